@@ -1,0 +1,121 @@
+cmake_minimum_required(VERSION 3.20)
+project(HapticTwin VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(HAPTICTWIN_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(HAPTICTWIN_BUILD_APPS "Build the apps" ON)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# --- Simbody: our Release build only -------------------------------------------------------------
+# Debian's libsimbody-dev is built without NDEBUG (debug text on every contact step, ~10x slower).
+# tools/install-deps.sh builds Simbody 3.7 in Release into this prefix; we never fall back.
+set(HAPTICTWIN_SIMBODY_PREFIX "/opt/haptictwin/simbody" CACHE PATH
+    "Prefix of the Release Simbody build made by tools/install-deps.sh")
+if(NOT EXISTS "${HAPTICTWIN_SIMBODY_PREFIX}/.haptictwin-release-build")
+  message(FATAL_ERROR
+    "No Release Simbody build in ${HAPTICTWIN_SIMBODY_PREFIX} (marker "
+    ".haptictwin-release-build missing). Run tools/install-deps.sh first; Debian's "
+    "libsimbody-dev is a debug-asserting build and is not accepted.")
+endif()
+find_package(Simbody 3.7 REQUIRED CONFIG PATHS "${HAPTICTWIN_SIMBODY_PREFIX}" NO_DEFAULT_PATH)
+get_filename_component(_ht_simbody_prefix_real "${HAPTICTWIN_SIMBODY_PREFIX}" REALPATH)
+foreach(_ht_dir IN ITEMS "${Simbody_INCLUDE_DIR}" "${Simbody_LIB_DIR}")
+  get_filename_component(_ht_dir_real "${_ht_dir}" REALPATH)
+  string(FIND "${_ht_dir_real}" "${_ht_simbody_prefix_real}" _ht_pos)
+  if(NOT _ht_pos EQUAL 0)
+    message(FATAL_ERROR "Simbody resolved to ${_ht_dir}, outside our Release build in "
+                        "${HAPTICTWIN_SIMBODY_PREFIX}; refusing to use it.")
+  endif()
+endforeach()
+message(STATUS "Simbody (Release build): ${Simbody_LIB_DIR}")
+
+# --- Other dependencies (Debian packages) --------------------------------------------------------
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)
+pkg_check_modules(CONSOLE_BRIDGE REQUIRED IMPORTED_TARGET console_bridge)
+
+set(HAPTICTWIN_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+
+# --- Built-in models: the URDFs in models/ compiled into the library ----------------------------
+file(GLOB HAPTICTWIN_MODEL_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/models/*.urdf)
+set(HAPTICTWIN_BUILTIN_CPP ${CMAKE_BINARY_DIR}/generated/builtin_model_data.cpp)
+include(cmake/EmbedModels.cmake)
+haptictwin_embed_models("${HAPTICTWIN_BUILTIN_CPP}" ${HAPTICTWIN_MODEL_FILES})
+
+# --- Library -------------------------------------------------------------------------------------
+add_library(haptictwin SHARED
+  src/adapter.cpp
+  src/twin.cpp
+  src/twin_parameters.cpp
+  src/engine/simbody_engine.cpp
+  src/io/trajectory_recorder.cpp
+  src/io/trajectory_csv.cpp
+  src/io/atomic_file.cpp
+  src/model/artificial_inertia.cpp
+  src/model/builtin_models.cpp
+  src/model/joint.cpp
+  src/model/robot_model.cpp
+  src/model/urdf_loader.cpp
+  src/sim/scripted_wrench.cpp
+  ${HAPTICTWIN_BUILTIN_CPP})
+add_library(HapticTwin::haptictwin ALIAS haptictwin)
+target_include_directories(haptictwin PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(haptictwin
+  PUBLIC Eigen3::Eigen
+  PRIVATE ${Simbody_LIBRARIES} PkgConfig::URDFDOM PkgConfig::TINYXML PkgConfig::CONSOLE_BRIDGE)
+target_include_directories(haptictwin SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
+target_include_directories(haptictwin PRIVATE ${CMAKE_SOURCE_DIR}/src/model)
+target_compile_options(haptictwin PRIVATE ${HAPTICTWIN_WARNINGS})
+set_target_properties(haptictwin PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+
+# Counting operator new for apps and tests (never linked into the library itself).
+add_library(haptictwin_alloc_counter STATIC src/util/allocation_counter.cpp)
+target_include_directories(haptictwin_alloc_counter PUBLIC ${CMAKE_SOURCE_DIR}/include)
+target_compile_options(haptictwin_alloc_counter PRIVATE ${HAPTICTWIN_WARNINGS})
+
+set(CMAKE_INSTALL_RPATH "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR};${Simbody_LIB_DIR}")
+
+if(HAPTICTWIN_BUILD_APPS)
+  find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
+  add_subdirectory(apps)
+endif()
+
+if(HAPTICTWIN_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+
+# --- Install and package config ------------------------------------------------------------------
+install(TARGETS haptictwin EXPORT HapticTwinTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/haptictwin DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+  PATTERN "util" EXCLUDE)
+install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/haptictwin/models)
+install(DIRECTORY meshes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/haptictwin/meshes OPTIONAL)
+install(EXPORT HapticTwinTargets NAMESPACE HapticTwin::
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/HapticTwin)
+configure_package_config_file(cmake/HapticTwinConfig.cmake.in
+  ${CMAKE_BINARY_DIR}/HapticTwinConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/HapticTwin)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/HapticTwinConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/HapticTwinConfig.cmake
+  ${CMAKE_BINARY_DIR}/HapticTwinConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/HapticTwin)

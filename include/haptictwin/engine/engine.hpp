@@ -1,0 +1,78 @@
+// The engine interface: joint-space dynamics of the twin (paper eq. 5-22). The Simbody engine
+// implements it; the reference engine answers the same calls so both can be compared line by
+// line. Engines see only frames R and E; the adapter handles H and F.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "haptictwin/model/robot_model.hpp"
+#include "haptictwin/twin_parameters.hpp"
+#include "haptictwin/types.hpp"
+
+namespace haptictwin {
+
+class Engine {
+ public:
+  virtual ~Engine() = default;
+
+  /// Short engine name ("simbody", "reference"), for logs and CSV sidecars.
+  virtual const char* getName() const = 0;
+  virtual const RobotModel& getModel() const = 0;
+  virtual const TwinParameters& getParameters() const = 0;
+
+  /// Sets time (s), q (rad or m) and qd (rad/s or m/s). q must already be within the limits
+  /// (RobotModel::checkConfiguration). Not real-time: may allocate and throw.
+  virtual void setState(double time_s, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) = 0;
+
+  /// Advances exactly one step of dt_s seconds with the wrench wrench_E_R = [f (N); m (N m)]
+  /// acting at E, expressed in R, held constant over the step: impact with the limits that are
+  /// touched, constrained dynamics, integration, clamping to the limits. The caller guarantees
+  /// dt_s > 0 and finite inputs. Real-time: never throws; ours allocates nothing.
+  virtual void step(double dt_s, const Vector6d& wrench_E_R) noexcept = 0;
+
+  virtual double getTime() const = 0;
+  virtual const Eigen::VectorXd& getQ() const = 0;
+  virtual const Eigen::VectorXd& getQd() const = 0;
+  /// Pose of E in R at the current q.
+  virtual const Eigen::Isometry3d& getX_RE() const = 0;
+  /// Per joint, whether it touches a limit (within TwinParameters::limit_contact_tolerance).
+  virtual const std::vector<LimitState>& getLimitStates() const = 0;
+  /// Steps the underlying solver failed on (the state was then held); 0 in normal operation.
+  virtual std::uint64_t getNumFailedSteps() const = 0;
+
+  // --- Analysis at the current state (for comparison tests; may allocate). ---
+
+  /// Joint-space inertia matrix H(q) (kg m^2, kg, kg m), n x n.
+  virtual Eigen::MatrixXd calcMassMatrix() const = 0;
+  /// Coriolis and centrifugal torques c(q, qd) (N m or N); gravity is off.
+  virtual Eigen::VectorXd calcBiasTorques() const = 0;
+  /// Geometric Jacobian of E in R at q: [v_RE; w_RE] = J qd.
+  virtual Jacobian calcJacobian() const = 0;
+  /// Kinetic energy 0.5 qd^T H qd (J).
+  virtual double calcKineticEnergy() const = 0;
+};
+
+/// Settings of Simbody's impulse solver. The defaults are the product's; the alternatives exist
+/// so that the choice can be re-measured (tools/impulse_solver_sweep, docs/simbody-engine.md).
+struct SimbodySolverOptions {
+  enum class Solver { kPgs, kPlus };
+  /// PGS (projected Gauss-Seidel) by default: Simbody's PLUS default was seen to engage the
+  /// wrong set of stops when several are near at once.
+  Solver solver = Solver::kPgs;
+  /// PGS convergence tolerance (dimensionless, on the constraint-space velocity error, m/s or
+  /// rad/s) and iteration cap.
+  double pgs_convergence_tol = 1e-13;
+  int pgs_max_iterations = 10000;
+};
+
+/// Creates the Simbody engine (Release Simbody, HardStopUpper/Lower with
+/// SemiExplicitEulerTimeStepper; see docs/simbody-engine.md). Starts at q = default
+/// configuration, qd = 0, t = 0. Throws ParameterError for invalid parameters.
+std::unique_ptr<Engine> makeSimbodyEngine(std::shared_ptr<const RobotModel> model,
+                                          const TwinParameters& params,
+                                          const SimbodySolverOptions& solver = {});
+
+}  // namespace haptictwin

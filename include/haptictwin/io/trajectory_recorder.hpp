@@ -1,0 +1,43 @@
+// Records the twin's trajectory into storage reserved up front, so recording inside a control
+// loop never allocates. Written out by writeTrajectoryCsv() (docs/csv-schema.md).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "haptictwin/twin.hpp"
+
+namespace haptictwin {
+
+class TrajectoryRecorder {
+ public:
+  /// Reserves room for `capacity_rows` samples of a chain with `model`'s joints.
+  TrajectoryRecorder(const RobotModel& model, std::size_t capacity_rows);
+
+  /// Appends one sample of the twin's state after a step, with the wrench measured at F in H
+  /// that the step received. Never allocates or throws; when full, counts the sample as dropped.
+  void record(const Twin& twin, const Vector6d& wrench_F_H) noexcept;
+
+  std::size_t getNumRows() const { return num_rows_; }
+  std::size_t getCapacity() const { return capacity_; }
+  std::uint64_t getNumDropped() const { return num_dropped_; }
+  int getNumColumns() const { return static_cast<int>(columns_.size()); }
+  const std::vector<std::string>& getColumnNames() const { return columns_; }
+  /// Value of column `col` in row `row` (column order as getColumnNames()).
+  double get(std::size_t row, int col) const {
+    return data_[row * columns_.size() + static_cast<std::size_t>(col)];
+  }
+  /// Index of a column by name, -1 when absent.
+  int findColumn(const std::string& name) const;
+
+ private:
+  int n_;
+  std::vector<std::string> columns_;
+  std::vector<double> data_;
+  std::size_t capacity_;
+  std::size_t num_rows_ = 0;
+  std::uint64_t num_dropped_ = 0;
+};
+
+}  // namespace haptictwin

@@ -1,0 +1,89 @@
+// The twin: adapter + engine + parameters. step() is the one call a control loop makes per
+// cycle: measured wrench at the flange in -> flange pose setpoint out (paper Fig. 3).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "haptictwin/engine/engine.hpp"
+#include "haptictwin/model/robot_model.hpp"
+#include "haptictwin/twin_parameters.hpp"
+
+namespace haptictwin {
+
+enum class EngineKind { kSimbody };
+
+/// Returns "simbody"; parseEngineKind() is its inverse (throws std::invalid_argument).
+const char* toString(EngineKind kind);
+EngineKind parseEngineKind(const std::string& name);
+
+/// Where the twin sits relative to the haptic robot (paper Fig. 2).
+struct TwinPlacement {
+  /// Pose of the twin base R in the haptic robot base H (m).
+  Eigen::Isometry3d X_HR = Eigen::Isometry3d::Identity();
+  /// Pose of the haptic robot flange F (the force/torque sensor) in the twin's end effector E
+  /// (m): the handle linkage.
+  Eigen::Isometry3d X_EF = Eigen::Isometry3d::Identity();
+};
+
+/// How the last step() treated its input.
+enum class StepStatus : std::uint8_t {
+  kOk = 0,
+  kWrenchNotFinite,  ///< NaN/Inf in the wrench: zero wrench applied instead
+  kWrenchAbsurd,     ///< |f| > max_force_N or |m| > max_moment_Nm: zero wrench applied instead
+  kBadTimeStep,      ///< dt not in (0, max_dt_s] or not finite: state held, nothing integrated
+};
+const char* toString(StepStatus status);
+
+class Twin {
+ public:
+  /// Builds the twin and puts it at rest at q0 (rad or m; empty: the model's default
+  /// configuration). A joint of q0 outside its limits throws ConfigurationError unless
+  /// `out_of_limits` is kClamp, so the twin never starts with a jump. Throws ParameterError for
+  /// invalid parameters.
+  Twin(std::shared_ptr<const RobotModel> model, const TwinParameters& params,
+       const TwinPlacement& placement, const Eigen::VectorXd& q0 = Eigen::VectorXd(),
+       OutOfLimits out_of_limits = OutOfLimits::kReject, EngineKind engine = EngineKind::kSimbody);
+
+  /// One control cycle of dt_s seconds: wrench_F_H = [f (N); m (N m)] measured at F, expressed
+  /// in H -> eq. 3-4 -> engine step -> eq. 23. Returns the new flange setpoint X_HF*. Never
+  /// throws; invalid input is refused as described in StepStatus and counted.
+  const Eigen::Isometry3d& step(double dt_s, const Vector6d& wrench_F_H) noexcept;
+
+  /// Puts the twin at rest at q (same checks as the constructor), time unchanged.
+  void reset(const Eigen::VectorXd& q, OutOfLimits out_of_limits = OutOfLimits::kReject);
+
+  const RobotModel& getModel() const { return *model_; }
+  const TwinParameters& getParameters() const { return params_; }
+  const TwinPlacement& getPlacement() const { return placement_; }
+  const Engine& getEngine() const { return *engine_; }
+
+  double getTime() const { return engine_->getTime(); }
+  const Eigen::VectorXd& getQ() const { return engine_->getQ(); }
+  const Eigen::VectorXd& getQd() const { return engine_->getQd(); }
+  const Eigen::Isometry3d& getX_RE() const { return engine_->getX_RE(); }
+  const std::vector<LimitState>& getLimitStates() const { return engine_->getLimitStates(); }
+  /// The latest flange setpoint X_HF* (eq. 23).
+  const Eigen::Isometry3d& getX_HF_setpoint() const { return X_HF_setpoint_; }
+  /// The wrench the last step applied at E in R (zero when the input was refused).
+  const Vector6d& getWrench_E_R() const { return wrench_E_R_; }
+
+  StepStatus getLastStepStatus() const { return last_status_; }
+  /// Number of steps whose input was refused since construction.
+  std::uint64_t getNumRefusedSteps() const { return num_refused_; }
+
+ private:
+  void updateSetpoint();
+
+  std::shared_ptr<const RobotModel> model_;
+  TwinParameters params_;
+  TwinPlacement placement_;
+  std::unique_ptr<Engine> engine_;
+  Eigen::Isometry3d X_HF_setpoint_ = Eigen::Isometry3d::Identity();
+  Vector6d wrench_E_R_ = Vector6d::Zero();
+  StepStatus last_status_ = StepStatus::kOk;
+  std::uint64_t num_refused_ = 0;
+};
+
+}  // namespace haptictwin

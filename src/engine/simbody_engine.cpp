@@ -1,0 +1,337 @@
+// The Simbody engine: the chain as a SimTK::MultibodySystem of Pin/Slider mobilizers carrying
+// the artificial inertia, joint limits as HardStopUpper/HardStopLower unilateral contacts, one
+// SemiExplicitEulerTimeStepper step per control cycle. See docs/simbody-engine.md.
+#include <Simbody.h>
+
+#include <cmath>
+
+#include "haptictwin/engine/engine.hpp"
+#include "haptictwin/errors.hpp"
+#include "haptictwin/model/artificial_inertia.hpp"
+
+namespace haptictwin {
+namespace {
+
+SimTK::Vec3 toVec3(const Eigen::Vector3d& v) {
+  return SimTK::Vec3(v.x(), v.y(), v.z());
+}
+
+SimTK::Transform toTransform(const Eigen::Isometry3d& X) {
+  const Eigen::Matrix3d& R = X.linear();
+  SimTK::Mat33 m;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) m(r, c) = R(r, c);
+  return SimTK::Transform(SimTK::Rotation(m, true), toVec3(X.translation()));
+}
+
+void toIsometry(const SimTK::Transform& X, Eigen::Isometry3d& out) {
+  const SimTK::Mat33& R = X.R().asMat33();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) out.linear()(r, c) = R(r, c);
+    out.translation()[r] = X.p()[r];
+  }
+}
+
+// A rotation whose `from` axis (z for Pin, x for Slider) is mapped onto the unit vector `axis`.
+Eigen::Isometry3d alignAxis(const Eigen::Vector3d& from, const Eigen::Vector3d& axis) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::Quaterniond::FromTwoVectors(from, axis).toRotationMatrix();
+  return X;
+}
+
+// Everything the twin applies besides the limits, in one force element: viscous joint friction
+// (eq. 9), isotropic Cartesian friction at E (eq. 10-11, as a force and torque on the end body,
+// which is exactly J^T D J qd) and the driving wrench at E (eq. 7, as a force at E and a torque).
+class TwinForces : public SimTK::Force::Custom::Implementation {
+ public:
+  TwinForces(std::vector<SimTK::MobilizedBody> bodies, const SimTK::Vec3& p_CE,
+             const TwinParameters& params)
+      : bodies_(std::move(bodies)),
+        p_CE_(p_CE),
+        d_joint_(params.d_joint),
+        d_p_(params.d_cart_p_Nspm),
+        d_theta_(params.d_cart_theta_Nmsprad) {}
+
+  void setWrench_E_R(const Vector6d& w) {
+    f_E_R_ = SimTK::Vec3(w[0], w[1], w[2]);
+    m_E_R_ = SimTK::Vec3(w[3], w[4], w[5]);
+  }
+
+  void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
+                 SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector& mobilityForces) const override {
+    for (const SimTK::MobilizedBody& b : bodies_) {
+      b.applyOneMobilityForce(s, SimTK::MobilizerUIndex(0), -d_joint_ * b.getOneU(s, 0),
+                              mobilityForces);
+    }
+    const SimTK::MobilizedBody& end = bodies_.back();
+    const SimTK::Vec3 v_RE = end.findStationVelocityInGround(s, p_CE_);
+    const SimTK::Vec3 w_RE = end.getBodyAngularVelocity(s);
+    end.applyForceToBodyPoint(s, p_CE_, f_E_R_ - d_p_ * v_RE, bodyForces);
+    end.applyBodyTorque(s, m_E_R_ - d_theta_ * w_RE, bodyForces);
+  }
+
+  SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
+  bool dependsOnlyOnPositions() const override { return false; }
+
+ private:
+  std::vector<SimTK::MobilizedBody> bodies_;
+  SimTK::Vec3 p_CE_;
+  double d_joint_, d_p_, d_theta_;
+  SimTK::Vec3 f_E_R_{0, 0, 0};
+  SimTK::Vec3 m_E_R_{0, 0, 0};
+};
+
+class SimbodyEngine final : public Engine {
+ public:
+  SimbodyEngine(std::shared_ptr<const RobotModel> model, const TwinParameters& params,
+                const SimbodySolverOptions& solver)
+      : model_(std::move(model)),
+        params_(params),
+        solver_(solver),
+        matter_(system_),
+        forces_(system_),
+        n_(model_->getNumJoints()) {
+    params_.validate();
+    buildSystem();
+    q_.resize(n_);
+    qd_.resize(n_);
+    limit_states_.assign(static_cast<size_t>(n_), LimitState::kFree);
+    setState(0.0, model_->getDefaultConfiguration(), Eigen::VectorXd::Zero(n_));
+  }
+
+  const char* getName() const override { return "simbody"; }
+  const RobotModel& getModel() const override { return *model_; }
+  const TwinParameters& getParameters() const override { return params_; }
+
+  void setState(double time_s, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) override {
+    model_->checkConfiguration(q);
+    model_->checkVelocity(qd);
+    SimTK::State s = system_.getDefaultState();
+    s.setTime(time_s);
+    for (int i = 0; i < n_; ++i) {
+      bodies_[static_cast<size_t>(i)].setOneQ(s, 0, q[i]);
+      bodies_[static_cast<size_t>(i)].setOneU(s, 0, qd[i]);
+    }
+    stepper_->initialize(s);
+    readOutputs();
+  }
+
+  void step(double dt_s, const Vector6d& wrench_E_R) noexcept override {
+    try {
+      forces_impl_->setWrench_E_R(wrench_E_R);
+      SimTK::State& s = stepper_->updState();
+      // The stepper leaves Dynamics realized with the previous wrench; force a re-evaluation.
+      s.invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
+      stepper_->stepTo(s.getTime() + dt_s);
+      clampToLimits(stepper_->updState());
+      readOutputs();
+    } catch (...) {
+      ++num_failed_steps_;
+      restoreState();
+    }
+  }
+
+  double getTime() const override { return time_; }
+  const Eigen::VectorXd& getQ() const override { return q_; }
+  const Eigen::VectorXd& getQd() const override { return qd_; }
+  const Eigen::Isometry3d& getX_RE() const override { return X_RE_; }
+  const std::vector<LimitState>& getLimitStates() const override { return limit_states_; }
+  std::uint64_t getNumFailedSteps() const override { return num_failed_steps_; }
+
+  Eigen::MatrixXd calcMassMatrix() const override {
+    const SimTK::State& s = realized(SimTK::Stage::Position);
+    SimTK::Matrix M;
+    matter_.calcM(s, M);
+    Eigen::MatrixXd H(n_, n_);
+    for (int r = 0; r < n_; ++r)
+      for (int c = 0; c < n_; ++c) H(r, c) = M(r, c);
+    return H;
+  }
+
+  Eigen::VectorXd calcBiasTorques() const override {
+    const SimTK::State& s = realized(SimTK::Stage::Velocity);
+    SimTK::Vector residual;
+    matter_.calcResidualForceIgnoringConstraints(
+        s, SimTK::Vector(), SimTK::Vector_<SimTK::SpatialVec>(), SimTK::Vector(), residual);
+    Eigen::VectorXd c(n_);
+    for (int i = 0; i < n_; ++i) c[i] = residual[i];
+    return c;
+  }
+
+  Jacobian calcJacobian() const override {
+    const SimTK::State& s = realized(SimTK::Stage::Position);
+    SimTK::Matrix JF;  // 6 x n, rows [w; v]
+    matter_.calcFrameJacobian(s, bodies_.back().getMobilizedBodyIndex(), p_CE_, JF);
+    Jacobian J(6, n_);
+    for (int c = 0; c < n_; ++c) {
+      for (int k = 0; k < 3; ++k) {
+        J(k, c) = JF(3 + k, c);
+        J(3 + k, c) = JF(k, c);
+      }
+    }
+    return J;
+  }
+
+  double calcKineticEnergy() const override {
+    return matter_.calcKineticEnergy(realized(SimTK::Stage::Velocity));
+  }
+
+ private:
+  void buildSystem() {
+    const std::vector<BodyInertia> inertia = calcArtificialInertia(*model_, params_);
+    SimTK::MobilizedBody parent = matter_.Ground();
+    for (int i = 0; i < n_; ++i) {
+      const Joint& j = model_->getJoint(i);
+      const BodyInertia& bi = inertia[static_cast<size_t>(i)];
+      const SimTK::Vec3 com = toVec3(bi.p_com);
+      SimTK::Mat33 I;
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) I(r, c) = bi.I_com(r, c);
+      // MassProperties wants the inertia about the body origin.
+      const SimTK::Inertia I_about_origin = SimTK::Inertia(I).shiftFromMassCenter(com, bi.mass_kg);
+      const SimTK::Body::Rigid body(SimTK::MassProperties(bi.mass_kg, com, I_about_origin));
+
+      // Pin turns about z of its F/M frames, Slider moves along x: rotate both frames so that
+      // axis maps onto the URDF axis. Body frame = URDF child-link frame C_i.
+      const bool prismatic = j.type == JointType::kPrismatic;
+      const Eigen::Isometry3d X_JM =
+          alignAxis(prismatic ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ(), j.axis);
+      const SimTK::Transform X_PF = toTransform(j.X_PJ * X_JM);
+      const SimTK::Transform X_BM = toTransform(X_JM);
+      SimTK::MobilizedBody mobod =
+          prismatic ? SimTK::MobilizedBody(SimTK::MobilizedBody::Slider(parent, X_PF, body, X_BM))
+                    : SimTK::MobilizedBody(SimTK::MobilizedBody::Pin(parent, X_PF, body, X_BM));
+      if (j.hasPositionLimits()) {
+        // Restitution 0: the compression phase only, no rebound (paper eq. 20-22).
+        matter_.adoptUnilateralContact(
+            new SimTK::HardStopUpper(mobod, SimTK::MobilizerQIndex(0), j.upper, 0.0));
+        matter_.adoptUnilateralContact(
+            new SimTK::HardStopLower(mobod, SimTK::MobilizerQIndex(0), j.lower, 0.0));
+      }
+      bodies_.push_back(mobod);
+      parent = mobod;
+    }
+    p_CE_ = toVec3(model_->getX_CE().translation());
+    X_CE_ = toTransform(model_->getX_CE());
+    forces_impl_ = new TwinForces(bodies_, p_CE_, params_);
+    SimTK::Force::Custom(forces_, forces_impl_);  // the subsystem owns it
+    system_.realizeTopology();
+
+    SimTK::State s = system_.getDefaultState();
+    system_.realizeModel(s);
+    for (const SimTK::MobilizedBody& b : bodies_) {
+      q_index_.push_back(b.getFirstQIndex(s));
+      u_index_.push_back(b.getFirstUIndex(s));
+    }
+
+    stepper_ = std::make_unique<SimTK::SemiExplicitEulerTimeStepper>(system_);
+    stepper_->setConstraintTolerance(params_.limit_contact_tolerance);
+    stepper_->setRestitutionModel(SimTK::SemiExplicitEulerTimeStepper::NoRestitution);
+    stepper_->setInducedImpactModel(SimTK::SemiExplicitEulerTimeStepper::Simultaneous);
+    // We clamp q onto the limits after each step (paper Algorithm 1, line 14) instead.
+    stepper_->setPositionProjectionMethod(
+        SimTK::SemiExplicitEulerTimeStepper::NoPositionProjection);
+    // PGS at a tight tolerance: Simbody's default PLUS solver was seen to engage the wrong set
+    // of stops when several are near at once (docs/simbody-engine.md).
+    if (solver_.solver == SimbodySolverOptions::Solver::kPlus) {
+      stepper_->setImpulseSolverType(SimTK::SemiExplicitEulerTimeStepper::PLUS);
+      return;  // initialize() creates it with Simbody's defaults
+    }
+    stepper_->setImpulseSolverType(SimTK::SemiExplicitEulerTimeStepper::PGS);
+    auto* pgs = new SimTK::PGSImpulseSolver(stepper_->getDefaultFrictionTransitionVelocityInUse());
+    pgs->setConvergenceTol(solver_.pgs_convergence_tol);
+    pgs->setMaxIterations(solver_.pgs_max_iterations);
+    stepper_->setImpulseSolver(pgs);  // the stepper owns it
+  }
+
+  void clampToLimits(SimTK::State& s) const {
+    for (int i = 0; i < n_; ++i) {
+      const Joint& j = model_->getJoint(i);
+      if (!j.hasPositionLimits()) continue;
+      const SimTK::QIndex qx = q_index_[static_cast<size_t>(i)];
+      const double q = s.getQ()[qx];
+      if (q > j.upper) {
+        s.updQ()[qx] = j.upper;
+      } else if (q < j.lower) {
+        s.updQ()[qx] = j.lower;
+      }
+    }
+  }
+
+  // Copies the stepper state into our Eigen outputs (no allocation: sizes are fixed).
+  void readOutputs() {
+    const SimTK::State& s = stepper_->getState();
+    system_.realize(s, SimTK::Stage::Position);
+    time_ = s.getTime();
+    for (int i = 0; i < n_; ++i) {
+      q_[i] = s.getQ()[q_index_[static_cast<size_t>(i)]];
+      qd_[i] = s.getU()[u_index_[static_cast<size_t>(i)]];
+      const Joint& j = model_->getJoint(i);
+      LimitState ls = LimitState::kFree;
+      if (j.hasPositionLimits()) {
+        if (q_[i] >= j.upper - params_.limit_contact_tolerance) {
+          ls = LimitState::kAtUpper;
+        } else if (q_[i] <= j.lower + params_.limit_contact_tolerance) {
+          ls = LimitState::kAtLower;
+        }
+      }
+      limit_states_[static_cast<size_t>(i)] = ls;
+    }
+    toIsometry(bodies_.back().getBodyTransform(s) * X_CE_, X_RE_);
+  }
+
+  // After a solver failure: go back to the last outputs, at rest, so the loop can go on.
+  void restoreState() noexcept {
+    try {
+      SimTK::State& s = stepper_->updState();
+      for (int i = 0; i < n_; ++i) {
+        s.updQ()[q_index_[static_cast<size_t>(i)]] = q_[i];
+        s.updU()[u_index_[static_cast<size_t>(i)]] = 0.0;
+      }
+      readOutputs();
+    } catch (...) {
+    }
+  }
+
+  const SimTK::State& realized(SimTK::Stage stage) const {
+    const SimTK::State& s = stepper_->getState();
+    system_.realize(s, stage);
+    return s;
+  }
+
+  std::shared_ptr<const RobotModel> model_;
+  TwinParameters params_;
+  SimbodySolverOptions solver_;
+  SimTK::MultibodySystem system_;
+  SimTK::SimbodyMatterSubsystem matter_;
+  SimTK::GeneralForceSubsystem forces_;
+  int n_;
+  std::vector<SimTK::MobilizedBody> bodies_;
+  std::vector<SimTK::QIndex> q_index_;
+  std::vector<SimTK::UIndex> u_index_;
+  SimTK::Vec3 p_CE_;
+  SimTK::Transform X_CE_;
+  TwinForces* forces_impl_ = nullptr;
+  std::unique_ptr<SimTK::SemiExplicitEulerTimeStepper> stepper_;
+
+  double time_ = 0.0;
+  Eigen::VectorXd q_, qd_;
+  Eigen::Isometry3d X_RE_ = Eigen::Isometry3d::Identity();
+  std::vector<LimitState> limit_states_;
+  std::uint64_t num_failed_steps_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<Engine> makeSimbodyEngine(std::shared_ptr<const RobotModel> model,
+                                          const TwinParameters& params,
+                                          const SimbodySolverOptions& solver) {
+  if (!(solver.pgs_convergence_tol > 0.0) || solver.pgs_max_iterations < 1) {
+    throw ParameterError(
+        "Simbody PGS solver: convergence tolerance must be > 0 and the "
+        "iteration cap >= 1");
+  }
+  return std::make_unique<SimbodyEngine>(std::move(model), params, solver);
+}
+
+}  // namespace haptictwin

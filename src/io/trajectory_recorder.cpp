@@ -1,0 +1,63 @@
+#include "haptictwin/io/trajectory_recorder.hpp"
+
+namespace haptictwin {
+namespace {
+
+void appendPoseColumns(std::vector<std::string>& cols, const std::string& frame) {
+  for (const char* c : {"x", "y", "z"}) cols.push_back("p_" + frame + "_" + c);
+  for (const char* c : {"w", "x", "y", "z"}) cols.push_back("quat_" + frame + "_" + c);
+}
+
+double* writePose(double* out, const Eigen::Isometry3d& X) {
+  const Eigen::Quaterniond quat(X.linear());
+  for (int k = 0; k < 3; ++k) *out++ = X.translation()[k];
+  *out++ = quat.w();
+  *out++ = quat.x();
+  *out++ = quat.y();
+  *out++ = quat.z();
+  return out;
+}
+
+}  // namespace
+
+TrajectoryRecorder::TrajectoryRecorder(const RobotModel& model, std::size_t capacity_rows)
+    : n_(model.getNumJoints()), capacity_(capacity_rows) {
+  columns_.push_back("time_s");
+  for (const Joint& j : model.getJoints()) columns_.push_back("q_" + j.name);
+  for (const Joint& j : model.getJoints()) columns_.push_back("qd_" + j.name);
+  for (const Joint& j : model.getJoints()) columns_.push_back("limit_" + j.name);
+  appendPoseColumns(columns_, "RE");
+  appendPoseColumns(columns_, "HF_setpoint");
+  for (const char* c : {"x", "y", "z"}) columns_.push_back(std::string("f_F_H_") + c);
+  for (const char* c : {"x", "y", "z"}) columns_.push_back(std::string("m_F_H_") + c);
+  columns_.push_back("step_status");
+  data_.resize(capacity_ * columns_.size());
+}
+
+int TrajectoryRecorder::findColumn(const std::string& name) const {
+  for (size_t i = 0; i < columns_.size(); ++i) {
+    if (columns_[i] == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+void TrajectoryRecorder::record(const Twin& twin, const Vector6d& wrench_F_H) noexcept {
+  if (num_rows_ >= capacity_) {
+    ++num_dropped_;
+    return;
+  }
+  double* out = &data_[num_rows_ * columns_.size()];
+  *out++ = twin.getTime();
+  for (int i = 0; i < n_; ++i) *out++ = twin.getQ()[i];
+  for (int i = 0; i < n_; ++i) *out++ = twin.getQd()[i];
+  for (int i = 0; i < n_; ++i) {
+    *out++ = static_cast<double>(twin.getLimitStates()[static_cast<size_t>(i)]);
+  }
+  out = writePose(out, twin.getX_RE());
+  out = writePose(out, twin.getX_HF_setpoint());
+  for (int k = 0; k < 6; ++k) *out++ = wrench_F_H[k];
+  *out++ = static_cast<double>(twin.getLastStepStatus());
+  ++num_rows_;
+}
+
+}  // namespace haptictwin

@@ -1,0 +1,39 @@
+include(GoogleTest)
+
+set(HAPTICTWIN_TESTS
+  test_adapter
+  test_allocations
+  test_builtin_models
+  test_energy
+  test_impact_sweep
+  test_joint_limits
+  test_kinematics
+  test_one_joint
+  test_robot_model
+  test_simbody_release
+  test_trajectory_io
+  test_twin
+  test_urdf_corpus
+  test_urdf_errors
+  test_urdf_loader)
+
+# Helpers shared by the tests (and the solver-sweep tool).
+add_library(haptictwin_test_support STATIC test_support.cpp impact_sweep.cpp)
+target_link_libraries(haptictwin_test_support PUBLIC haptictwin PRIVATE PkgConfig::TINYXML)
+target_include_directories(haptictwin_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(haptictwin_test_support PRIVATE
+  HAPTICTWIN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_options(haptictwin_test_support PRIVATE ${HAPTICTWIN_WARNINGS})
+
+foreach(name IN LISTS HAPTICTWIN_TESTS)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE haptictwin_test_support haptictwin_alloc_counter
+    GTest::gtest_main)
+  target_compile_options(${name} PRIVATE ${HAPTICTWIN_WARNINGS})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endforeach()
+
+# Re-measures the impulse-solver table of docs/simbody-engine.md (not a test: it only reports).
+add_executable(haptictwin-solver-sweep ${CMAKE_SOURCE_DIR}/tools/solver_sweep.cpp)
+target_link_libraries(haptictwin-solver-sweep PRIVATE haptictwin_test_support)
+target_compile_options(haptictwin-solver-sweep PRIVATE ${HAPTICTWIN_WARNINGS})

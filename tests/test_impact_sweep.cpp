@@ -1,0 +1,26 @@
+// Evidence for the impulse-solver choice (docs/simbody-engine.md): with our PGS settings no
+// random multi-stop impact leaves a joint moving into its stop. Simbody's default PLUS solver is
+// run on the same 4000 states and its count printed beside.
+#include <gtest/gtest.h>
+
+#include <iostream>
+
+#include "impact_sweep.hpp"
+
+namespace haptictwin {
+namespace {
+
+TEST(ImpactSweep, PgsLeavesNoJointMovingIntoItsStop) {
+  SimbodySolverOptions plus;
+  plus.solver = SimbodySolverOptions::Solver::kPlus;
+  const test::SweepResult p = test::sweepImpacts(plus, 4000, 2024);
+  std::cout << "[ sweep    ] PLUS: " << p.still_closing << " of " << p.states
+            << " states end with a joint moving into its stop (worst " << p.worst << " rad/s)\n";
+  const test::SweepResult g = test::sweepImpacts(SimbodySolverOptions{}, 4000, 2024);
+  std::cout << "[ sweep    ] PGS (defaults): " << g.still_closing << " of " << g.states
+            << " (worst " << g.worst << " rad/s)\n";
+  EXPECT_EQ(g.still_closing, 0) << "worst " << g.worst << " rad/s";
+}
+
+}  // namespace
+}  // namespace haptictwin

@@ -1,0 +1,37 @@
+// Shared helpers for the tests: where the models and the shared corpus are, random states, and an
+// FK reference composed straight from the URDF text (independent of urdfdom and our loader).
+#pragma once
+
+#include <random>
+#include <string>
+#include <vector>
+
+#include "haptictwin/model/robot_model.hpp"
+
+namespace haptictwin::test {
+
+/// models/ in the source tree.
+std::string modelsDir();
+/// ../shared next to the project root, or "" when it is not there.
+std::string sharedDir();
+/// models/<name>.urdf
+std::string modelPath(const std::string& name);
+/// Names of the models in models/ (file names without .urdf).
+std::vector<std::string> modelNames();
+
+/// A uniformly random configuration inside the limits (continuous joints in [-pi, pi]).
+Eigen::VectorXd randomConfiguration(const RobotModel& model, std::mt19937& rng);
+
+/// X_base,tip(q) composed directly from the <joint> origin/axis text of a URDF file with
+/// tinyxml (roll-pitch-yaw as URDF defines it), scaling translations and prismatic q by `scale`.
+/// `q_by_joint` gives q for each movable joint by name, in model units (rad, or m after scaling).
+Eigen::Isometry3d referenceFk(const std::string& urdf_path, const std::string& base,
+                              const std::string& tip, double scale,
+                              const std::vector<std::pair<std::string, double>>& q_by_joint);
+
+/// Reads a whole file.
+std::string readFile(const std::string& path);
+/// Writes `text` to a new file under the test temp dir and returns its path.
+std::string writeTempFile(const std::string& name, const std::string& text);
+
+}  // namespace haptictwin::test

@@ -1,0 +1,123 @@
+#!/usr/bin/env bash
+# Installs everything HapticTwin needs on Debian 12 (bookworm), idempotently.
+#
+#  1. Debian packages: toolchain, Eigen, urdfdom, assimp, Boost.Program_options, GoogleTest,
+#     Google Benchmark, KDL, gnuplot.
+#  2. Simbody 3.7 rebuilt in Release from Debian's own source package into $SIMBODY_PREFIX
+#     (default /opt/haptictwin/simbody). Debian's libsimbody-dev is built without NDEBUG: its
+#     SemiExplicitEulerTimeStepper prints debug text on every step with an engaged joint stop and
+#     runs all its asserts (~10x slower). We never install libsimbody-dev.
+#
+# Skips each part when it is already in place, so a second run takes seconds.
+# Must run as root (or with sudo available).
+set -euo pipefail
+
+SIMBODY_PREFIX=${SIMBODY_PREFIX:-/opt/haptictwin/simbody}
+BUILD_ROOT=${HAPTICTWIN_BUILD_ROOT:-/var/tmp/haptictwin-deps}
+JOBS=${JOBS:-$(nproc)}
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then
+  SUDO="sudo"
+fi
+
+log() { printf '[install-deps] %s\n' "$*"; }
+
+PACKAGES=(
+  build-essential cmake pkg-config git ca-certificates
+  libeigen3-dev liburdfdom-dev liburdfdom-headers-dev libassimp-dev
+  libboost-program-options-dev libgtest-dev libgmock-dev libbenchmark-dev
+  liborocos-kdl-dev gnuplot-nox clang-format
+  # Simbody's build dependencies (visualizer included: the visual-rendering work uses it).
+  libblas-dev liblapack-dev freeglut3-dev libxi-dev libxmu-dev dpkg-dev
+)
+
+missing_packages() {
+  local p
+  for p in "${PACKAGES[@]}"; do
+    if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+      echo "$p"
+    fi
+  done
+}
+
+# --- 1. Debian packages -------------------------------------------------------------------------
+mapfile -t MISSING < <(missing_packages)
+if [ "${#MISSING[@]}" -gt 0 ]; then
+  log "installing Debian packages: ${MISSING[*]}"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${MISSING[@]}"
+else
+  log "Debian packages: all present"
+fi
+
+# --- 2. Simbody 3.7 Release build ---------------------------------------------------------------
+# Bump when the way we build Simbody changes, so existing prefixes are rebuilt.
+SIMBODY_RECIPE="simbody-3.7 Release, RUNPATH=$SIMBODY_PREFIX/lib, recipe 2"
+
+simbody_ok() {
+  grep -qxF "$SIMBODY_RECIPE" "$SIMBODY_PREFIX/.haptictwin-release-build" 2>/dev/null &&
+    [ -f "$SIMBODY_PREFIX/include/simbody/Simbody.h" ] &&
+    ls "$SIMBODY_PREFIX"/lib*/libSimTKsimbody.so* >/dev/null 2>&1
+}
+
+if simbody_ok; then
+  log "Simbody Release build: present in $SIMBODY_PREFIX"
+  exit 0
+fi
+
+# A deb-src entry of our own, derived from the machine's Debian apt source (never edited).
+SRC_LIST=/etc/apt/sources.list.d/haptictwin-deb-src.sources
+if ! apt-get indextargets 2>/dev/null | grep -q "Identifier: Sources"; then
+  if [ -f /etc/apt/sources.list.d/debian.sources ]; then
+    log "adding deb-src entry $SRC_LIST (derived from debian.sources)"
+    sed -e 's/^Types:.*/Types: deb-src/' /etc/apt/sources.list.d/debian.sources |
+      $SUDO tee "$SRC_LIST" >/dev/null
+  elif [ -f /etc/apt/sources.list ]; then
+    log "adding deb-src entry $SRC_LIST (derived from sources.list)"
+    grep -E '^deb ' /etc/apt/sources.list | sed -e 's/^deb /deb-src /' |
+      $SUDO tee "${SRC_LIST%.sources}.list" >/dev/null
+  else
+    echo "install-deps: no Debian apt source found to derive a deb-src entry from" >&2
+    exit 1
+  fi
+  $SUDO apt-get update -qq
+fi
+
+mkdir -p "$BUILD_ROOT"
+cd "$BUILD_ROOT"
+if ! ls -d simbody-3.7*/ >/dev/null 2>&1; then
+  log "fetching Debian's simbody source package"
+  apt-get source -qq simbody
+fi
+SRC_DIR=$(ls -d "$BUILD_ROOT"/simbody-3.7*/ | head -n 1)
+SRC_DIR=${SRC_DIR%/}
+
+log "configuring Simbody (Release) from $SRC_DIR"
+rm -rf "$BUILD_ROOT/build"
+mkdir -p "$BUILD_ROOT/build"
+cmake -S "$SRC_DIR" -B "$BUILD_ROOT/build" \
+  -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_INSTALL_PREFIX="$SIMBODY_PREFIX" \
+  -DCMAKE_INSTALL_LIBDIR=lib \
+  -DCMAKE_INSTALL_RPATH="$SIMBODY_PREFIX/lib" \
+  -DSIMBODY_VISUALIZER_INSTALL_DIR="$SIMBODY_PREFIX/libexec/simbody" \
+  -DBUILD_EXAMPLES=OFF -DBUILD_TESTING=OFF -DBUILD_TESTS_AND_EXAMPLES_STATIC=OFF \
+  -DBUILD_TESTS_AND_EXAMPLES_SHARED=OFF -DBUILD_STATIC_LIBRARIES=OFF \
+  -DBUILD_VISUALIZER=ON -DINSTALL_DOCS=OFF >"$BUILD_ROOT/configure.log" 2>&1 || {
+  tail -n 40 "$BUILD_ROOT/configure.log" >&2
+  exit 1
+}
+
+log "building Simbody with $JOBS jobs (about 6 minutes on 2 cores)"
+cmake --build "$BUILD_ROOT/build" -j "$JOBS" >"$BUILD_ROOT/build.log" 2>&1 || {
+  tail -n 40 "$BUILD_ROOT/build.log" >&2
+  exit 1
+}
+$SUDO cmake --install "$BUILD_ROOT/build" >"$BUILD_ROOT/install.log" 2>&1 || {
+  tail -n 40 "$BUILD_ROOT/install.log" >&2
+  exit 1
+}
+echo "$SIMBODY_RECIPE" |
+  $SUDO tee "$SIMBODY_PREFIX/.haptictwin-release-build" >/dev/null
+log "Simbody Release build installed in $SIMBODY_PREFIX"
