@@ -62,6 +62,7 @@ add_library(haptictwin SHARED
   src/engine/simbody_engine.cpp
   src/io/trajectory_recorder.cpp
   src/io/trajectory_csv.cpp
+  src/io/session_summary.cpp
   src/io/atomic_file.cpp
   src/model/artificial_inertia.cpp
   src/model/builtin_models.cpp

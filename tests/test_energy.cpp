@@ -39,7 +39,7 @@ TEST_P(Energy, NeverIncreasesAndDecaysToRestWithoutInput) {
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryModel, Energy, ::testing::ValuesIn(test::modelNames()),
-                         [](const auto& info) { return info.param; });
+                         [](const auto& param_info) { return param_info.param; });
 
 }  // namespace
 }  // namespace haptictwin

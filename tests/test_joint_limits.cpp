@@ -158,7 +158,7 @@ TEST_P(JointLimits, SixtySecondsOfLimitSeeking) {
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryModel, JointLimits, ::testing::ValuesIn(test::modelNames()),
-                         [](const auto& info) { return info.param; });
+                         [](const auto& param_info) { return param_info.param; });
 
 }  // namespace
 }  // namespace haptictwin

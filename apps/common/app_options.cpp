@@ -1,0 +1,129 @@
+#include "app_options.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace po = boost::program_options;
+
+namespace haptictwin::app {
+
+std::vector<double> parseNumbers(const std::string& option, const std::string& text,
+                                 std::size_t expected) {
+  std::string s = text;
+  for (char& c : s) {
+    if (c == ',') c = ' ';
+  }
+  std::istringstream in(s);
+  std::vector<double> out;
+  std::string token;
+  while (in >> token) {
+    std::size_t used = 0;
+    double v = 0.0;
+    try {
+      v = std::stod(token, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != token.size() || !std::isfinite(v)) {
+      throw std::invalid_argument("--" + option + ": '" + token + "' in '" + text +
+                                  "' is not a finite number");
+    }
+    out.push_back(v);
+  }
+  if (expected != 0 && out.size() != expected) {
+    throw std::invalid_argument("--" + option + ": expected " + std::to_string(expected) +
+                                " numbers, got " + std::to_string(out.size()) + " in '" + text +
+                                "'");
+  }
+  return out;
+}
+
+Eigen::Isometry3d parsePose(const std::string& option, const std::string& text) {
+  const std::vector<double> v = parseNumbers(option, text, 6);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() << v[0], v[1], v[2];
+  X.linear() = (Eigen::AngleAxisd(v[5], Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(v[4], Eigen::Vector3d::UnitY()) *
+                Eigen::AngleAxisd(v[3], Eigen::Vector3d::UnitX()))
+                   .toRotationMatrix();
+  return X;
+}
+
+void addModelOptions(po::options_description& desc, ModelOptions& o) {
+  desc.add_options()("model", po::value(&o.builtin)->default_value(o.builtin),
+                     "built-in robot model (see --list-models)")(
+      "urdf", po::value(&o.urdf), "URDF file to load instead of a built-in model")(
+      "base", po::value(&o.base), "base link of the chain (frame R); default: the URDF root")(
+      "tip", po::value(&o.tip),
+      "tip link of the chain (frame E); default: the single leaf below the base")(
+      "scale", po::value(&o.scale)->default_value(0.0),
+      "static scale of the robot (dimensionless; 0: the built-in model's recommendation, 1 "
+      "for a URDF file)")(
+      "q0", po::value(&o.q0),
+      "initial joint positions, comma separated, one per joint (rad or m after scaling); "
+      "default: the built-in home, else 0 or mid-range")(
+      "clamp-initial", po::bool_switch(&o.clamp_initial),
+      "move initial positions outside the limits onto the limits instead of failing");
+}
+
+void addTwinOptions(po::options_description& desc, TwinParameters& p, std::string& X_HR,
+                    std::string& X_EF) {
+  desc.add_options()("m-main", po::value(&p.m_main_kg)->default_value(p.m_main_kg),
+                     "artificial mass at the end effector E (kg)")(
+      "I-main", po::value(&p.I_main_kgm2)->default_value(p.I_main_kgm2),
+      "artificial isotropic rotational inertia at E (kg m^2)")(
+      "m-other", po::value(&p.m_other_kg)->default_value(p.m_other_kg),
+      "artificial mass of every other moving body, at its frame origin (kg)")(
+      "I-other", po::value(&p.I_other_kgm2)->default_value(p.I_other_kgm2),
+      "artificial isotropic rotational inertia of every other moving body (kg m^2)")(
+      "d-joint", po::value(&p.d_joint)->default_value(p.d_joint),
+      "viscous joint friction (N m s/rad, or N s/m for prismatic joints)")(
+      "d-cart-p", po::value(&p.d_cart_p_Nspm)->default_value(p.d_cart_p_Nspm),
+      "isotropic translational Cartesian friction at E (N s/m)")(
+      "d-cart-theta", po::value(&p.d_cart_theta_Nmsprad)->default_value(p.d_cart_theta_Nmsprad),
+      "isotropic rotational Cartesian friction at E (N m s/rad)")(
+      "max-force", po::value(&p.max_force_N)->default_value(p.max_force_N),
+      "a measured force above this is refused as absurd (N)")(
+      "max-moment", po::value(&p.max_moment_Nm)->default_value(p.max_moment_Nm),
+      "a measured moment above this is refused as absurd (N m)")(
+      "X_HR", po::value(&X_HR)->default_value("0,0,0,0,0,0"),
+      "pose of the twin base R in the haptic robot base H: x,y,z (m),roll,pitch,yaw (rad)")(
+      "X_EF", po::value(&X_EF)->default_value("0,0,0,0,0,0"),
+      "pose of the haptic robot flange F in the twin end effector E: x,y,z (m),roll,pitch,yaw "
+      "(rad)");
+}
+
+LoadedModel loadModel(const ModelOptions& o) {
+  LoadedModel out;
+  if (!o.urdf.empty()) {
+    out.model = std::make_shared<const RobotModel>(
+        loadRobotModel(o.urdf, {o.base, o.tip, o.scale > 0.0 ? o.scale : 1.0}));
+    out.q0 = out.model->getDefaultConfiguration();
+  } else {
+    const BuiltinModel b = getBuiltinModel(o.builtin);
+    ChainSpec chain = b.chain;
+    if (!o.base.empty()) chain.base_link = o.base;
+    if (!o.tip.empty()) chain.tip_link = o.tip;
+    if (o.scale > 0.0) chain.scale = o.scale;
+    out.model = std::make_shared<const RobotModel>(
+        loadRobotModelFromString(b.urdf, "builtin:" + b.name, chain));
+    out.q0 = (o.base.empty() && o.tip.empty()) ? getHomeConfiguration(b, *out.model)
+                                               : out.model->getDefaultConfiguration();
+  }
+  if (!o.q0.empty()) {
+    const std::vector<double> v =
+        parseNumbers("q0", o.q0, static_cast<std::size_t>(out.model->getNumJoints()));
+    out.q0 = Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+  }
+  out.out_of_limits = o.clamp_initial ? OutOfLimits::kClamp : OutOfLimits::kReject;
+  return out;
+}
+
+void printBuiltinModels(std::ostream& out) {
+  for (const std::string& name : listBuiltinModels()) {
+    out << "  " << name << "  " << getBuiltinModel(name).description << "\n";
+  }
+}
+
+}  // namespace haptictwin::app

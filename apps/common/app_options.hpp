@@ -1,0 +1,50 @@
+// Command-line and config-file options shared by the apps (Boost.Program_options): robot model,
+// twin parameters and placement, each with its unit in the --help text.
+#pragma once
+
+#include <boost/program_options.hpp>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "haptictwin/model/builtin_models.hpp"
+#include "haptictwin/twin.hpp"
+
+namespace haptictwin::app {
+
+/// Parses "a,b,c" (or space separated) into numbers; throws std::invalid_argument naming the
+/// option, the text and the expected count (0: any count).
+std::vector<double> parseNumbers(const std::string& option, const std::string& text,
+                                 std::size_t expected = 0);
+
+/// Parses "x,y,z,roll,pitch,yaw" (m, rad; roll-pitch-yaw as URDF) into a pose.
+Eigen::Isometry3d parsePose(const std::string& option, const std::string& text);
+
+struct ModelOptions {
+  std::string builtin = kDefaultBuiltinModel;
+  std::string urdf, base, tip;
+  double scale = 0.0;  // 0: the built-in recommendation, or 1 for a URDF file
+  std::string q0;
+  bool clamp_initial = false;
+};
+
+/// Adds --model, --urdf, --base, --tip, --scale, --q0, --clamp-initial.
+void addModelOptions(boost::program_options::options_description& desc, ModelOptions& o);
+/// Adds the twin parameters (--m-main ... --d-cart-theta) and the placement (--X_HR, --X_EF).
+void addTwinOptions(boost::program_options::options_description& desc, TwinParameters& p,
+                    std::string& X_HR, std::string& X_EF);
+
+struct LoadedModel {
+  std::shared_ptr<const RobotModel> model;
+  Eigen::VectorXd q0;
+  OutOfLimits out_of_limits = OutOfLimits::kReject;
+};
+
+/// Loads the model the options name and the initial configuration (from --q0, else the
+/// built-in home, else the model's default). Throws ModelError / std::invalid_argument.
+LoadedModel loadModel(const ModelOptions& o);
+
+/// Prints the built-in models, one per line.
+void printBuiltinModels(std::ostream& out);
+
+}  // namespace haptictwin::app

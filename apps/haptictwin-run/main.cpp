@@ -1,0 +1,164 @@
+// haptictwin-run: the main job. Runs the twin of a robot (built-in Panda by default) under a
+// scripted operator wrench for a given duration and writes the trajectory CSV
+// (docs/csv-schema.md), a JSON summary, and a summary on stdout.
+#include <boost/program_options.hpp>
+#include <chrono>
+#include <fstream>
+#include <iostream>
+
+#include "app_options.hpp"
+#include "haptictwin/errors.hpp"
+#include "haptictwin/io/atomic_file.hpp"
+#include "haptictwin/io/session_summary.hpp"
+#include "haptictwin/io/trajectory_csv.hpp"
+#include "haptictwin/sim/scripted_wrench.hpp"
+#include "haptictwin/util/allocation_counter.hpp"
+
+namespace po = boost::program_options;
+using namespace haptictwin;
+
+namespace {
+
+struct RunOptions {
+  double duration_s = 10.0;
+  double dt_s = 1e-3;
+  std::string profile = "tour";
+  double force_amplitude_N = 25.0;
+  double moment_amplitude_Nm = 2.0;
+  std::string push = "0,0,0,0,0,0";
+  double release_s = -1.0;
+  std::string output = "haptictwin-run.csv";
+  std::string summary;
+  int record_every = 1;
+  std::string config;
+};
+
+int run(int argc, char** argv) {
+  RunOptions r;
+  app::ModelOptions m;
+  TwinParameters params;
+  std::string X_HR_text, X_EF_text;
+
+  po::options_description general("General");
+  general.add_options()("help,h", "print this help")("list-models", "list the built-in models")(
+      "config", po::value(&r.config),
+      "INI-style config file with any of the long options below (key = value); the command line "
+      "wins");
+  po::options_description session("Session");
+  session.add_options()("duration", po::value(&r.duration_s)->default_value(r.duration_s),
+                        "simulated duration (s)")("dt", po::value(&r.dt_s)->default_value(r.dt_s),
+                                                  "control period, one twin step (s)")(
+      "profile", po::value(&r.profile)->default_value(r.profile),
+      "scripted operator wrench: tour (sinusoids), push (constant --push), zero")(
+      "force-amplitude", po::value(&r.force_amplitude_N)->default_value(r.force_amplitude_N),
+      "tour: amplitude of each force component (N)")(
+      "moment-amplitude", po::value(&r.moment_amplitude_Nm)->default_value(r.moment_amplitude_Nm),
+      "tour: amplitude of each moment component (N m)")(
+      "push", po::value(&r.push)->default_value(r.push),
+      "push: constant wrench at F in H, fx,fy,fz (N),mx,my,mz (N m)")(
+      "release", po::value(&r.release_s)->default_value(r.release_s),
+      "time at which the operator lets go (s); negative: at 80 % of the duration")(
+      "output,o", po::value(&r.output)->default_value(r.output),
+      "trajectory CSV to write (docs/csv-schema.md)")(
+      "summary", po::value(&r.summary),
+      "JSON summary to write (default: the output path with .json)")(
+      "record-every", po::value(&r.record_every)->default_value(r.record_every),
+      "record every N-th step (1: all)");
+  po::options_description model("Robot model");
+  app::addModelOptions(model, m);
+  po::options_description twin_opts("Twin parameters and placement");
+  app::addTwinOptions(twin_opts, params, X_HR_text, X_EF_text);
+  po::options_description all;
+  all.add(general).add(session).add(model).add(twin_opts);
+
+  po::variables_map vm;
+  po::store(po::parse_command_line(argc, argv, all), vm);
+  if (vm.count("help")) {
+    std::cout << "Usage: haptictwin-run [options]\n"
+                 "Runs the haptic twin of a robot under a scripted operator wrench and writes "
+                 "its trajectory.\n\n"
+              << all << "\nBuilt-in models:\n";
+    app::printBuiltinModels(std::cout);
+    return 0;
+  }
+  if (vm.count("list-models")) {
+    app::printBuiltinModels(std::cout);
+    return 0;
+  }
+  if (vm.count("config")) {
+    const std::string path = vm["config"].as<std::string>();
+    std::ifstream in(path);
+    if (!in) throw std::invalid_argument("--config: cannot open '" + path + "'");
+    po::store(po::parse_config_file(in, all), vm);
+  }
+  po::notify(vm);
+
+  if (!(r.duration_s > 0.0)) throw std::invalid_argument("--duration must be > 0 s");
+  if (!(r.dt_s > 0.0) || r.dt_s > params.max_dt_s) {
+    throw std::invalid_argument("--dt must be in (0, " + std::to_string(params.max_dt_s) + "] s");
+  }
+  if (r.record_every < 1) throw std::invalid_argument("--record-every must be >= 1");
+
+  const app::LoadedModel loaded = app::loadModel(m);
+  TwinPlacement placement;
+  placement.X_HR = app::parsePose("X_HR", X_HR_text);
+  placement.X_EF = app::parsePose("X_EF", X_EF_text);
+  Twin twin(loaded.model, params, placement, loaded.q0, loaded.out_of_limits);
+
+  ScriptedWrench script;
+  script.kind = parseWrenchProfileKind(r.profile);
+  script.force_amplitude_N = r.force_amplitude_N;
+  script.moment_amplitude_Nm = r.moment_amplitude_Nm;
+  const std::vector<double> push = app::parseNumbers("push", r.push, 6);
+  script.push = Eigen::Map<const Vector6d>(push.data());
+  script.release_time_s = r.release_s >= 0.0 ? r.release_s : 0.8 * r.duration_s;
+
+  const std::size_t steps = static_cast<std::size_t>(std::llround(r.duration_s / r.dt_s));
+  TrajectoryRecorder recorder(*loaded.model, steps / static_cast<std::size_t>(r.record_every) + 2);
+  recorder.record(twin, Vector6d::Zero());  // the initial state, t = 0
+  SessionSummary summary(twin);
+
+  std::cerr << "haptictwin-run: " << loaded.model->getRobotName() << ", " << steps << " steps of "
+            << r.dt_s << " s, profile " << toString(script.kind) << "\n";
+  const std::uint64_t alloc_before = getAllocationCount();
+  const auto start = std::chrono::steady_clock::now();
+  for (std::size_t k = 0; k < steps; ++k) {
+    const Vector6d wrench_F_H = script.calcWrench_F_H(static_cast<double>(k) * r.dt_s);
+    twin.step(r.dt_s, wrench_F_H);
+    summary.add(twin);
+    if ((k + 1) % static_cast<std::size_t>(r.record_every) == 0) {
+      recorder.record(twin, wrench_F_H);
+    }
+  }
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  summary.setWallTime(wall);
+  summary.setAllocations(getAllocationCount() - alloc_before);
+
+  writeTrajectoryCsvFile(r.output, recorder);
+  const std::string summary_path =
+      r.summary.empty() ? (r.output.size() > 4 && r.output.substr(r.output.size() - 4) == ".csv"
+                               ? r.output.substr(0, r.output.size() - 4)
+                               : r.output) +
+                              ".json"
+                        : r.summary;
+  writeFileAtomically(summary_path, [&](std::ostream& out) { summary.printJson(out); });
+
+  summary.printText(std::cout);
+  std::cout << "wrote      " << r.output << " (" << recorder.getNumRows() << " rows), "
+            << summary_path << "\n";
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const po::error& e) {
+    std::cerr << "haptictwin-run: " << e.what() << " (see --help)\n";
+  } catch (const std::exception& e) {
+    std::cerr << "haptictwin-run: " << e.what() << "\n";
+  }
+  return 2;
+}

@@ -1,0 +1,63 @@
+// Statistics of a twin session, accumulated step by step without allocating: which joints hit
+// which limits and when, joint ranges and speeds, refused inputs. Printed by the apps and
+// written as JSON next to trajectory files.
+#pragma once
+
+#include <cstdint>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "haptictwin/twin.hpp"
+
+namespace haptictwin {
+
+struct JointStats {
+  double q_min = 0.0, q_max = 0.0;   ///< visited range (rad or m)
+  double max_speed = 0.0;            ///< max |qd| (rad/s or m/s)
+  std::uint64_t steps_at_lower = 0;  ///< steps ending at the lower limit
+  std::uint64_t steps_at_upper = 0;  ///< steps ending at the upper limit
+  double first_at_lower_s = -1.0;    ///< time of the first step at the lower limit, -1: never
+  double first_at_upper_s = -1.0;
+};
+
+class SessionSummary {
+ public:
+  /// Starts the statistics at the twin's current state.
+  explicit SessionSummary(const Twin& twin);
+
+  /// Adds the state after one twin step. Never allocates or throws.
+  void add(const Twin& twin) noexcept;
+
+  /// Sets the wall-clock time spent stepping (s), for the steps/s figure.
+  void setWallTime(double seconds) { wall_time_s_ = seconds; }
+  /// Sets the heap allocations counted while stepping (for the per-step figure), if measured.
+  void setAllocations(std::uint64_t count) {
+    allocations_ = count;
+    has_allocations_ = true;
+  }
+
+  std::uint64_t getNumSteps() const { return steps_; }
+  double getSimulatedTime() const { return t_end_ - t_start_; }
+  double getWallTime() const { return wall_time_s_; }
+  const std::vector<JointStats>& getJointStats() const { return joints_; }
+  std::uint64_t getNumRefusedSteps() const { return refused_; }
+  /// Index of the joint with the highest max_speed.
+  int getFastestJoint() const;
+
+  /// Human-readable report.
+  void printText(std::ostream& out) const;
+  /// The same as a JSON object (keys documented in docs/csv-schema.md).
+  void printJson(std::ostream& out) const;
+
+ private:
+  const RobotModel* model_;
+  std::string engine_;
+  std::vector<JointStats> joints_;
+  std::uint64_t steps_ = 0, refused_ = 0, failed_engine_steps_ = 0;
+  double t_start_ = 0.0, t_end_ = 0.0, wall_time_s_ = 0.0;
+  std::uint64_t allocations_ = 0;
+  bool has_allocations_ = false;
+};
+
+}  // namespace haptictwin

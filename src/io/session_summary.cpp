@@ -1,0 +1,146 @@
+#include "haptictwin/io/session_summary.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+
+namespace haptictwin {
+
+SessionSummary::SessionSummary(const Twin& twin)
+    : model_(&twin.getModel()),
+      engine_(twin.getEngine().getName()),
+      joints_(static_cast<size_t>(twin.getModel().getNumJoints())),
+      refused_(twin.getNumRefusedSteps()),
+      failed_engine_steps_(twin.getEngine().getNumFailedSteps()),
+      t_start_(twin.getTime()),
+      t_end_(twin.getTime()) {
+  for (size_t i = 0; i < joints_.size(); ++i) {
+    joints_[i].q_min = joints_[i].q_max = twin.getQ()[static_cast<Eigen::Index>(i)];
+  }
+}
+
+void SessionSummary::add(const Twin& twin) noexcept {
+  ++steps_;
+  t_end_ = twin.getTime();
+  for (size_t i = 0; i < joints_.size(); ++i) {
+    JointStats& s = joints_[i];
+    const double q = twin.getQ()[static_cast<Eigen::Index>(i)];
+    s.q_min = std::min(s.q_min, q);
+    s.q_max = std::max(s.q_max, q);
+    s.max_speed = std::max(s.max_speed, std::abs(twin.getQd()[static_cast<Eigen::Index>(i)]));
+    const LimitState ls = twin.getLimitStates()[i];
+    if (ls == LimitState::kAtLower) {
+      if (s.steps_at_lower++ == 0) s.first_at_lower_s = t_end_;
+    } else if (ls == LimitState::kAtUpper) {
+      if (s.steps_at_upper++ == 0) s.first_at_upper_s = t_end_;
+    }
+  }
+  refused_ = twin.getNumRefusedSteps();
+  failed_engine_steps_ = twin.getEngine().getNumFailedSteps();
+}
+
+int SessionSummary::getFastestJoint() const {
+  int best = 0;
+  for (size_t i = 1; i < joints_.size(); ++i) {
+    if (joints_[i].max_speed > joints_[static_cast<size_t>(best)].max_speed) {
+      best = static_cast<int>(i);
+    }
+  }
+  return best;
+}
+
+namespace {
+const char* unitOf(const Joint& j) {
+  return j.type == JointType::kPrismatic ? "m" : "rad";
+}
+}  // namespace
+
+void SessionSummary::printText(std::ostream& out) const {
+  const double sim = getSimulatedTime();
+  out << "model      " << model_->getRobotName() << " (" << model_->getSource() << "), "
+      << model_->getBaseLink() << " -> " << model_->getTipLink() << ", scale " << model_->getScale()
+      << "\n";
+  out << "engine     " << engine_ << "\n";
+  out << "simulated  " << sim << " s in " << steps_ << " steps";
+  if (wall_time_s_ > 0.0) {
+    out << "; wall " << std::setprecision(4) << wall_time_s_ << " s, " << std::setprecision(6)
+        << static_cast<double>(steps_) / wall_time_s_ << " steps/s (" << sim / wall_time_s_
+        << "x real time)";
+  }
+  out << "\n";
+  if (has_allocations_ && steps_ > 0) {
+    out << "heap       " << static_cast<double>(allocations_) / static_cast<double>(steps_)
+        << " allocations per step (all inside Simbody's stepper; ours allocate none)\n";
+  }
+  out << "refused    " << refused_ << " steps with invalid input; engine failures "
+      << failed_engine_steps_ << "\n";
+  const int fastest = getFastestJoint();
+  out << "max speed  " << joints_[static_cast<size_t>(fastest)].max_speed << " "
+      << unitOf(model_->getJoint(fastest)) << "/s at " << model_->getJoint(fastest).name << "\n";
+  out << "joints     (range visited; limits; max speed; time at limits)\n";
+  for (size_t i = 0; i < joints_.size(); ++i) {
+    const Joint& j = model_->getJoint(static_cast<int>(i));
+    const JointStats& s = joints_[i];
+    out << "  " << std::left << std::setw(24) << j.name << std::right << " [" << std::setw(9)
+        << std::setprecision(4) << s.q_min << ", " << std::setw(9) << s.q_max << "] " << unitOf(j);
+    if (j.hasPositionLimits()) {
+      out << "  limits [" << j.lower << ", " << j.upper << "]";
+    } else {
+      out << "  continuous";
+    }
+    out << "  max " << s.max_speed << " " << unitOf(j) << "/s";
+    if (s.steps_at_lower > 0) {
+      out << "  LOWER " << s.steps_at_lower << " steps from t=" << s.first_at_lower_s << " s";
+    }
+    if (s.steps_at_upper > 0) {
+      out << "  UPPER " << s.steps_at_upper << " steps from t=" << s.first_at_upper_s << " s";
+    }
+    out << "\n";
+  }
+  out << std::setprecision(6);
+}
+
+void SessionSummary::printJson(std::ostream& out) const {
+  auto str = [](const std::string& s) {
+    std::string o = "\"";
+    for (char c : s) {
+      if (c == '"' || c == '\\') o += '\\';
+      if (static_cast<unsigned char>(c) < 0x20) continue;
+      o += c;
+    }
+    return o + "\"";
+  };
+  out << std::setprecision(17) << "{\n";
+  out << "  \"model\": " << str(model_->getRobotName()) << ",\n";
+  out << "  \"source\": " << str(model_->getSource()) << ",\n";
+  out << "  \"base_link\": " << str(model_->getBaseLink()) << ",\n";
+  out << "  \"tip_link\": " << str(model_->getTipLink()) << ",\n";
+  out << "  \"scale\": " << model_->getScale() << ",\n";
+  out << "  \"engine\": " << str(engine_) << ",\n";
+  out << "  \"steps\": " << steps_ << ",\n";
+  out << "  \"simulated_time_s\": " << getSimulatedTime() << ",\n";
+  out << "  \"wall_time_s\": " << wall_time_s_ << ",\n";
+  out << "  \"steps_per_s\": "
+      << (wall_time_s_ > 0 ? static_cast<double>(steps_) / wall_time_s_ : 0.0) << ",\n";
+  if (has_allocations_ && steps_ > 0) {
+    out << "  \"allocations_per_step\": "
+        << static_cast<double>(allocations_) / static_cast<double>(steps_) << ",\n";
+  }
+  out << "  \"refused_steps\": " << refused_ << ",\n";
+  out << "  \"engine_failures\": " << failed_engine_steps_ << ",\n";
+  out << "  \"joints\": [\n";
+  for (size_t i = 0; i < joints_.size(); ++i) {
+    const Joint& j = model_->getJoint(static_cast<int>(i));
+    const JointStats& s = joints_[i];
+    out << "    {\"name\": " << str(j.name) << ", \"type\": " << str(toString(j.type))
+        << ", \"q_min\": " << s.q_min << ", \"q_max\": " << s.q_max
+        << ", \"max_speed\": " << s.max_speed << ", \"steps_at_lower\": " << s.steps_at_lower
+        << ", \"steps_at_upper\": " << s.steps_at_upper
+        << ", \"first_at_lower_s\": " << s.first_at_lower_s
+        << ", \"first_at_upper_s\": " << s.first_at_upper_s << "}"
+        << (i + 1 < joints_.size() ? "," : "") << "\n";
+  }
+  out << "  ]\n}\n";
+}
+
+}  // namespace haptictwin
