@@ -55,6 +55,8 @@ include(cmake/EmbedModels.cmake)
 haptictwin_embed_models("${HAPTICTWIN_BUILTIN_CPP}" ${HAPTICTWIN_MODEL_FILES})
 
 # --- Library -------------------------------------------------------------------------------------
+# Installed binaries find our own library and the Release Simbody without LD_LIBRARY_PATH.
+set(CMAKE_INSTALL_RPATH "$ORIGIN;$ORIGIN/../${CMAKE_INSTALL_LIBDIR};${Simbody_LIB_DIR}")
 add_library(haptictwin SHARED
   src/adapter.cpp
   src/twin.cpp
@@ -87,8 +89,6 @@ set_target_properties(haptictwin PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION
 add_library(haptictwin_alloc_counter STATIC src/util/allocation_counter.cpp)
 target_include_directories(haptictwin_alloc_counter PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_compile_options(haptictwin_alloc_counter PRIVATE ${HAPTICTWIN_WARNINGS})
-
-set(CMAKE_INSTALL_RPATH "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR};${Simbody_LIB_DIR}")
 
 if(HAPTICTWIN_BUILD_APPS)
   find_package(Boost 1.74 REQUIRED COMPONENTS program_options)

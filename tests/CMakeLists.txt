@@ -37,3 +37,25 @@ endforeach()
 add_executable(haptictwin-solver-sweep ${CMAKE_SOURCE_DIR}/tools/solver_sweep.cpp)
 target_link_libraries(haptictwin-solver-sweep PRIVATE haptictwin_test_support)
 target_compile_options(haptictwin-solver-sweep PRIVATE ${HAPTICTWIN_WARNINGS})
+
+# cmake --install into a scratch prefix, then build and run a separate project against it with
+# find_package(HapticTwin).
+set(HT_INSTALL_TEST_DIR ${CMAKE_BINARY_DIR}/install-test)
+add_test(NAME InstallAndFindPackage
+  COMMAND ${CMAKE_COMMAND} -E env bash -c
+    "set -e; rm -rf '${HT_INSTALL_TEST_DIR}'; \
+     '${CMAKE_COMMAND}' --install '${CMAKE_BINARY_DIR}' --prefix '${HT_INSTALL_TEST_DIR}/prefix' >/dev/null; \
+     '${CMAKE_COMMAND}' -S '${CMAKE_CURRENT_SOURCE_DIR}/install_consumer' -B '${HT_INSTALL_TEST_DIR}/build' \
+       -DCMAKE_PREFIX_PATH='${HT_INSTALL_TEST_DIR}/prefix' >/dev/null; \
+     '${CMAKE_COMMAND}' --build '${HT_INSTALL_TEST_DIR}/build' >/dev/null; \
+     '${HT_INSTALL_TEST_DIR}/build/consumer'")
+set_tests_properties(InstallAndFindPackage PROPERTIES
+  PASS_REGULAR_EXPRESSION "consumer ok 4 joints" TIMEOUT 300)
+
+# The committed meshes are what tools/make_meshes.py generates.
+find_program(HT_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(HT_PYTHON3)
+  add_test(NAME MeshesAreUpToDate
+    COMMAND ${HT_PYTHON3} ${CMAKE_SOURCE_DIR}/tools/make_meshes.py --check
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+endif()

@@ -18,6 +18,10 @@ JOBS=${JOBS:-$(nproc)}
 
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then
+  if ! command -v sudo >/dev/null 2>&1; then
+    echo "install-deps: run as root, or install sudo: packages and /opt need root" >&2
+    exit 1
+  fi
   SUDO="sudo"
 fi
 

@@ -17,6 +17,9 @@ namespace haptictwin::app {
 std::vector<double> parseNumbers(const std::string& option, const std::string& text,
                                  std::size_t expected = 0);
 
+/// A number as --help shows a default: shortest form ("0.03", not "0.029999999999999999").
+std::string formatDefault(double value);
+
 /// Parses "x,y,z,roll,pitch,yaw" (m, rad; roll-pitch-yaw as URDF) into a pose.
 Eigen::Isometry3d parsePose(const std::string& option, const std::string& text);
 

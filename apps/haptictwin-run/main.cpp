@@ -45,24 +45,33 @@ int run(int argc, char** argv) {
       "INI-style config file with any of the long options below (key = value); the command line "
       "wins");
   po::options_description session("Session");
-  session.add_options()("duration", po::value(&r.duration_s)->default_value(r.duration_s),
-                        "simulated duration (s)")("dt", po::value(&r.dt_s)->default_value(r.dt_s),
-                                                  "control period, one twin step (s)")(
+  session.add_options()(
+      "duration",
+      po::value(&r.duration_s)->default_value(r.duration_s, app::formatDefault(r.duration_s)),
+      "simulated duration (s)")(
+      "dt", po::value(&r.dt_s)->default_value(r.dt_s, app::formatDefault(r.dt_s)),
+      "control period, one twin step (s)")(
       "profile", po::value(&r.profile)->default_value(r.profile),
       "scripted operator wrench: tour (sinusoids), push (constant --push), zero")(
-      "force-amplitude", po::value(&r.force_amplitude_N)->default_value(r.force_amplitude_N),
+      "force-amplitude",
+      po::value(&r.force_amplitude_N)
+          ->default_value(r.force_amplitude_N, app::formatDefault(r.force_amplitude_N)),
       "tour: amplitude of each force component (N)")(
-      "moment-amplitude", po::value(&r.moment_amplitude_Nm)->default_value(r.moment_amplitude_Nm),
+      "moment-amplitude",
+      po::value(&r.moment_amplitude_Nm)
+          ->default_value(r.moment_amplitude_Nm, app::formatDefault(r.moment_amplitude_Nm)),
       "tour: amplitude of each moment component (N m)")(
       "push", po::value(&r.push)->default_value(r.push),
       "push: constant wrench at F in H, fx,fy,fz (N),mx,my,mz (N m)")(
-      "release", po::value(&r.release_s)->default_value(r.release_s),
+      "release",
+      po::value(&r.release_s)->default_value(r.release_s, app::formatDefault(r.release_s)),
       "time at which the operator lets go (s); negative: at 80 % of the duration")(
       "output,o", po::value(&r.output)->default_value(r.output),
       "trajectory CSV to write (docs/csv-schema.md)")(
       "summary", po::value(&r.summary),
       "JSON summary to write (default: the output path with .json)")(
-      "record-every", po::value(&r.record_every)->default_value(r.record_every),
+      "record-every",
+      po::value(&r.record_every)->default_value(r.record_every, app::formatDefault(r.record_every)),
       "record every N-th step (1: all)");
   po::options_description model("Robot model");
   app::addModelOptions(model, m);

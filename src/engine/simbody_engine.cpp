@@ -113,6 +113,8 @@ class SimbodyEngine final : public Engine {
       bodies_[static_cast<size_t>(i)].setOneU(s, 0, qd[i]);
     }
     stepper_->initialize(s);
+    time_ = time_s;
+    time_compensation_ = 0.0;
     readOutputs();
   }
 
@@ -124,6 +126,7 @@ class SimbodyEngine final : public Engine {
       s.invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
       stepper_->stepTo(s.getTime() + dt_s);
       clampToLimits(stepper_->updState());
+      advanceTime(dt_s);
       readOutputs();
     } catch (...) {
       ++num_failed_steps_;
@@ -262,7 +265,6 @@ class SimbodyEngine final : public Engine {
   void readOutputs() {
     const SimTK::State& s = stepper_->getState();
     system_.realize(s, SimTK::Stage::Position);
-    time_ = s.getTime();
     for (int i = 0; i < n_; ++i) {
       q_[i] = s.getQ()[q_index_[static_cast<size_t>(i)]];
       qd_[i] = s.getU()[u_index_[static_cast<size_t>(i)]];
@@ -278,6 +280,15 @@ class SimbodyEngine final : public Engine {
       limit_states_[static_cast<size_t>(i)] = ls;
     }
     toIsometry(bodies_.back().getBodyTransform(s) * X_CE_, X_RE_);
+  }
+
+  // Our clock, summed with Kahan compensation so that 10000 steps of 1 ms read 10 s (the forces
+  // do not depend on time, so Simbody's own clock only sets the step length).
+  void advanceTime(double dt_s) {
+    const double y = dt_s - time_compensation_;
+    const double t = time_ + y;
+    time_compensation_ = (t - time_) - y;
+    time_ = t;
   }
 
   // After a solver failure: go back to the last outputs, at rest, so the loop can go on.
@@ -315,6 +326,7 @@ class SimbodyEngine final : public Engine {
   std::unique_ptr<SimTK::SemiExplicitEulerTimeStepper> stepper_;
 
   double time_ = 0.0;
+  double time_compensation_ = 0.0;
   Eigen::VectorXd q_, qd_;
   Eigen::Isometry3d X_RE_ = Eigen::Isometry3d::Identity();
   std::vector<LimitState> limit_states_;

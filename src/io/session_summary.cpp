@@ -132,8 +132,11 @@ void SessionSummary::printJson(std::ostream& out) const {
   for (size_t i = 0; i < joints_.size(); ++i) {
     const Joint& j = model_->getJoint(static_cast<int>(i));
     const JointStats& s = joints_[i];
-    out << "    {\"name\": " << str(j.name) << ", \"type\": " << str(toString(j.type))
-        << ", \"q_min\": " << s.q_min << ", \"q_max\": " << s.q_max
+    out << "    {\"name\": " << str(j.name) << ", \"type\": " << str(toString(j.type));
+    if (j.hasPositionLimits()) {
+      out << ", \"lower\": " << j.lower << ", \"upper\": " << j.upper;
+    }
+    out << ", \"q_min\": " << s.q_min << ", \"q_max\": " << s.q_max
         << ", \"max_speed\": " << s.max_speed << ", \"steps_at_lower\": " << s.steps_at_lower
         << ", \"steps_at_upper\": " << s.steps_at_upper
         << ", \"first_at_lower_s\": " << s.first_at_lower_s
