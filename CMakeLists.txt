@@ -45,6 +45,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)
 pkg_check_modules(CONSOLE_BRIDGE REQUIRED IMPORTED_TARGET console_bridge)
+pkg_check_modules(KDL REQUIRED IMPORTED_TARGET orocos-kdl)
 
 set(HAPTICTWIN_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 
@@ -61,6 +62,8 @@ add_library(haptictwin SHARED
   src/adapter.cpp
   src/twin.cpp
   src/twin_parameters.cpp
+  src/engine/lcp_solver.cpp
+  src/engine/reference_engine.cpp
   src/engine/simbody_engine.cpp
   src/io/trajectory_recorder.cpp
   src/io/trajectory_csv.cpp
@@ -79,7 +82,8 @@ target_include_directories(haptictwin PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(haptictwin
   PUBLIC Eigen3::Eigen
-  PRIVATE ${Simbody_LIBRARIES} PkgConfig::URDFDOM PkgConfig::TINYXML PkgConfig::CONSOLE_BRIDGE)
+  PRIVATE ${Simbody_LIBRARIES} PkgConfig::URDFDOM PkgConfig::TINYXML PkgConfig::CONSOLE_BRIDGE
+          PkgConfig::KDL)
 target_include_directories(haptictwin SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
 target_include_directories(haptictwin PRIVATE ${CMAKE_SOURCE_DIR}/src/model)
 target_compile_options(haptictwin PRIVATE ${HAPTICTWIN_WARNINGS})

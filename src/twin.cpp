@@ -11,13 +11,16 @@ const char* toString(EngineKind kind) {
   switch (kind) {
     case EngineKind::kSimbody:
       return "simbody";
+    case EngineKind::kReference:
+      return "reference";
   }
   return "unknown";
 }
 
 EngineKind parseEngineKind(const std::string& name) {
   if (name == "simbody") return EngineKind::kSimbody;
-  throw std::invalid_argument("unknown engine '" + name + "' (known: simbody)");
+  if (name == "reference") return EngineKind::kReference;
+  throw std::invalid_argument("unknown engine '" + name + "' (known: simbody, reference)");
 }
 
 const char* toString(StepStatus status) {
@@ -41,6 +44,8 @@ std::unique_ptr<Engine> makeEngine(EngineKind kind, std::shared_ptr<const RobotM
   switch (kind) {
     case EngineKind::kSimbody:
       return makeSimbodyEngine(std::move(model), params);
+    case EngineKind::kReference:
+      return makeReferenceEngine(std::move(model), params);
   }
   throw std::invalid_argument("unknown engine kind");
 }

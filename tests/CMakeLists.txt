@@ -5,9 +5,11 @@ set(HAPTICTWIN_TESTS
   test_allocations
   test_builtin_models
   test_energy
+  test_engine_comparison
   test_impact_sweep
   test_joint_limits
   test_kinematics
+  test_lcp_solver
   test_one_joint
   test_robot_model
   test_simbody_release

@@ -11,6 +11,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "haptictwin/model/urdf_loader.hpp"
+
 namespace haptictwin::test {
 namespace fs = std::filesystem;
 
@@ -34,6 +36,35 @@ std::vector<std::string> modelNames() {
   }
   std::sort(names.begin(), names.end());
   return names;
+}
+
+std::vector<ChainCase> allChains() {
+  std::vector<ChainCase> chains;
+  for (const std::string& name : modelNames())
+    chains.push_back({name, modelPath(name), "", "", 1.0});
+  const std::string shared = sharedDir();
+  if (!shared.empty()) {
+    std::ifstream in(shared + "/urdf-corpus/MANIFEST.tsv");
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      std::istringstream f(line);
+      std::string file, base, tip, dof, expect;
+      std::getline(f, file, '\t');
+      std::getline(f, base, '\t');
+      std::getline(f, tip, '\t');
+      std::getline(f, dof, '\t');
+      std::getline(f, expect, '\t');
+      if (expect != "ok") continue;
+      std::string label = "corpus_" + file.substr(0, file.find('.'));
+      chains.push_back({label, shared + "/urdf-corpus/" + file, base, tip, 1.0});
+    }
+  }
+  return chains;
+}
+
+RobotModel loadChain(const ChainCase& c) {
+  return loadRobotModel(c.path, {c.base, c.tip, c.scale});
 }
 
 Eigen::VectorXd randomConfiguration(const RobotModel& model, std::mt19937& rng) {

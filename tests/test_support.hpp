@@ -19,6 +19,17 @@ std::string modelPath(const std::string& name);
 /// Names of the models in models/ (file names without .urdf).
 std::vector<std::string> modelNames();
 
+/// A chain to test on: a URDF file with base, tip and scale, and a short label for test names.
+struct ChainCase {
+  std::string label, path, base, tip;
+  double scale = 1.0;
+};
+/// Every model in models/ (at scale 1) and, when ../shared is there, every `ok` chain of the
+/// corpus manifest.
+std::vector<ChainCase> allChains();
+/// Loads a chain case.
+RobotModel loadChain(const ChainCase& c);
+
 /// A uniformly random configuration inside the limits (continuous joints in [-pi, pi]).
 Eigen::VectorXd randomConfiguration(const RobotModel& model, std::mt19937& rng);
 

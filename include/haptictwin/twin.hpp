@@ -12,9 +12,13 @@
 
 namespace haptictwin {
 
-enum class EngineKind { kSimbody };
+enum class EngineKind {
+  kSimbody,    ///< the product engine (Simbody), the default
+  kReference,  ///< the paper's Algorithm 1 on KDL, for comparison
+};
 
-/// Returns "simbody"; parseEngineKind() is its inverse (throws std::invalid_argument).
+/// Returns "simbody" or "reference"; parseEngineKind() is its inverse (throws
+/// std::invalid_argument).
 const char* toString(EngineKind kind);
 EngineKind parseEngineKind(const std::string& name);
 

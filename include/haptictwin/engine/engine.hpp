@@ -75,4 +75,11 @@ std::unique_ptr<Engine> makeSimbodyEngine(std::shared_ptr<const RobotModel> mode
                                           const TwinParameters& params,
                                           const SimbodySolverOptions& solver = {});
 
+/// Creates the reference engine: the paper's Algorithm 1 on KDL (CRBA, RNE, Jacobian, FK),
+/// joint limits as exact complementarity problems (impact, then constraint torques), RK4
+/// integration and clamping; an independent check of the Simbody engine (docs/validation.md).
+/// Throws ParameterError for invalid parameters or more than 16 limited joints.
+std::unique_ptr<Engine> makeReferenceEngine(std::shared_ptr<const RobotModel> model,
+                                            const TwinParameters& params);
+
 }  // namespace haptictwin

@@ -1,0 +1,355 @@
+// The reference engine: the paper's Algorithm 1 written directly on KDL, as an independent check
+// of the Simbody engine. H from ChainDynParam (CRBA), c from ChainDynParam (RNE), J from
+// ChainJntToJacSolver, forward kinematics from ChainFkSolverPos_recursive; joint limits as an
+// impact (eq. 20-22) followed by constraint torques (eq. 12-19), both solved exactly by
+// LcpSolver; RK4 integration; clamping. See docs/validation.md.
+#include <kdl/chain.hpp>
+#include <kdl/chaindynparam.hpp>
+#include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/chainjnttojacsolver.hpp>
+
+#include <Eigen/Cholesky>
+#include <cmath>
+
+#include "haptictwin/engine/engine.hpp"
+#include "haptictwin/engine/lcp_solver.hpp"
+#include "haptictwin/errors.hpp"
+#include "haptictwin/model/artificial_inertia.hpp"
+
+namespace haptictwin {
+namespace {
+
+KDL::Vector toKdlVector(const Eigen::Vector3d& v) {
+  return KDL::Vector(v.x(), v.y(), v.z());
+}
+
+KDL::Rotation toKdlRotation(const Eigen::Matrix3d& R) {
+  return KDL::Rotation(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1),
+                       R(2, 2));
+}
+
+KDL::Frame toKdlFrame(const Eigen::Isometry3d& X) {
+  return KDL::Frame(toKdlRotation(X.linear()), toKdlVector(X.translation()));
+}
+
+// The KDL chain starts with a fixed segment R -> J_1 (joint 1's frame). Segment i then holds
+// joint i, turning (or sliding) about the URDF axis through the origin of J_i, and its tip is
+// the next joint frame J_{i+1} (or E after the last joint). KDL joints are therefore always
+// created with a zero origin, which every KDL version reads the same way. KDL expresses a
+// segment's inertia in the segment's tip frame, so body i's inertia, defined in C_i by
+// calcArtificialInertia(), is carried over into J_{i+1}.
+KDL::Chain buildChain(const RobotModel& model, const std::vector<BodyInertia>& inertia) {
+  KDL::Chain chain;
+  const int n = model.getNumJoints();
+  chain.addSegment(KDL::Segment(model.getBaseLink(), KDL::Joint(KDL::Joint::Fixed),
+                                toKdlFrame(model.getJoint(0).X_PJ)));
+  for (int i = 0; i < n; ++i) {
+    const Joint& j = model.getJoint(i);
+    const Eigen::Isometry3d& X_CiNext = i + 1 < n ? model.getJoint(i + 1).X_PJ : model.getX_CE();
+    const KDL::Joint::JointType type =
+        j.type == JointType::kPrismatic ? KDL::Joint::TransAxis : KDL::Joint::RotAxis;
+    const KDL::Joint joint(j.name, KDL::Vector::Zero(), toKdlVector(j.axis), type);
+    const BodyInertia& b = inertia[static_cast<size_t>(i)];
+    const Eigen::Matrix3d& I = b.I_com;
+    const KDL::RigidBodyInertia inertia_C(
+        b.mass_kg, toKdlVector(b.p_com),
+        KDL::RotationalInertia(I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)));
+    chain.addSegment(KDL::Segment(j.child_link, joint, toKdlFrame(X_CiNext),
+                                  toKdlFrame(X_CiNext.inverse()) * inertia_C));
+  }
+  return chain;
+}
+
+class ReferenceEngine final : public Engine {
+ public:
+  ReferenceEngine(std::shared_ptr<const RobotModel> model, const TwinParameters& params)
+      : model_(std::move(model)),
+        params_(params),
+        n_(model_->getNumJoints()),
+        chain_(buildChain(*model_, calcArtificialInertia(*model_, params_))),
+        dyn_(chain_, KDL::Vector::Zero()),
+        jac_solver_(chain_),
+        fk_solver_(chain_),
+        kq_(static_cast<unsigned>(n_)),
+        kqd_(static_cast<unsigned>(n_)),
+        kc_(static_cast<unsigned>(n_)),
+        kH_(static_cast<unsigned>(n_)),
+        kJ_(static_cast<unsigned>(n_)),
+        llt_(n_),
+        lcp_(countLimited()) {
+    params_.validate();
+    q_.setZero(n_);
+    qd_.setZero(n_);
+    H_.setZero(n_, n_);
+    J_.setZero(6, n_);
+    c_.setZero(n_);
+    for (Eigen::VectorXd* v :
+         {&tau_hat_, &u_, &qdd_, &q_stage_, &qd_stage_, &k_qd_sum_, &k_qdd_sum_, &q0_, &qd0_}) {
+      v->setZero(n_);
+    }
+    HinvF_.setZero(n_, n_);
+    A_.setZero(n_, n_);
+    b_.setZero(n_);
+    x_.setZero(n_);
+    contact_joint_.assign(static_cast<size_t>(n_), 0);
+    contact_sign_.assign(static_cast<size_t>(n_), 0.0);
+    limit_states_.assign(static_cast<size_t>(n_), LimitState::kFree);
+    damping_ << params_.d_cart_p_Nspm, params_.d_cart_p_Nspm, params_.d_cart_p_Nspm,
+        params_.d_cart_theta_Nmsprad, params_.d_cart_theta_Nmsprad, params_.d_cart_theta_Nmsprad;
+    setState(0.0, model_->getDefaultConfiguration(), Eigen::VectorXd::Zero(n_));
+  }
+
+  const char* getName() const override { return "reference"; }
+  const RobotModel& getModel() const override { return *model_; }
+  const TwinParameters& getParameters() const override { return params_; }
+
+  void setState(double time_s, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) override {
+    model_->checkConfiguration(q);
+    model_->checkVelocity(qd);
+    q_ = q;
+    qd_ = qd;
+    time_ = time_s;
+    time_compensation_ = 0.0;
+    updateContacts();
+    updatePose();
+  }
+
+  // Algorithm 1 of the paper, one step.
+  void step(double dt, const Vector6d& wrench_E_R) noexcept override {
+    // Lines 2-4: impact with the contacts found after the previous step (eq. 20-22).
+    if (m_ > 0) {
+      calcMassMatrixAt(q_);
+      llt_.compute(H_);
+      calcHinvF();
+      for (int i = 0; i < m_; ++i) b_[i] = sign(i) * qd_[joint(i)];
+      if (!lcp_.solve(A_.topLeftCorner(m_, m_), b_.head(m_), x_.head(m_))) ++num_failed_;
+      max_residual_ = std::max(max_residual_, lcp_.getResidual());
+      qd_.noalias() += HinvF_.leftCols(m_) * x_.head(m_);
+    }
+    // A contact that the impact leaves separating takes no part in the constrained dynamics:
+    // the acceleration-level conditions (eq. 17) are those of a closed contact at rest [15].
+    int kept = 0;
+    for (int k = 0; k < m_; ++k) {
+      if (sign(k) * qd_[joint(k)] <= kSeparationSpeed) {
+        contact_joint_[static_cast<size_t>(kept)] = joint(k);
+        contact_sign_[static_cast<size_t>(kept)] = sign(k);
+        ++kept;
+      }
+    }
+    m_ = kept;
+    // Lines 5-12: constrained dynamics (eq. 12-19), integrated with RK4. The contact set F is
+    // the one of this step; each stage solves its own complementarity problem.
+    q0_ = q_;
+    qd0_ = qd_;
+    const double h = dt;
+    calcAcceleration(q0_, qd0_, wrench_E_R);  // k1
+    k_qd_sum_ = qd0_;
+    k_qdd_sum_ = qdd_;
+    for (int stage = 1; stage <= 3; ++stage) {
+      const double a = stage == 3 ? h : 0.5 * h;
+      // Stage state from the previous stage's derivatives (qd_stage_, qdd_).
+      const Eigen::VectorXd& qd_prev = stage == 1 ? qd0_ : qd_stage_;
+      q_stage_ = q0_ + a * qd_prev;
+      qd_stage_ = qd0_ + a * qdd_;
+      calcAcceleration(q_stage_, qd_stage_, wrench_E_R);
+      const double weight = stage == 3 ? 1.0 : 2.0;
+      k_qd_sum_ += weight * qd_stage_;
+      k_qdd_sum_ += weight * qdd_;
+    }
+    q_ = q0_ + (h / 6.0) * k_qd_sum_;
+    qd_ = qd0_ + (h / 6.0) * k_qdd_sum_;
+    // Lines 13-14: clamp to the limits, then the contact set for the next step (eq. 14, 16).
+    for (int i = 0; i < n_; ++i) {
+      const Joint& j = model_->getJoint(i);
+      if (j.hasPositionLimits()) q_[i] = std::min(std::max(q_[i], j.lower), j.upper);
+    }
+    advanceTime(dt);
+    updateContacts();
+    updatePose();
+  }
+
+  double getTime() const override { return time_; }
+  const Eigen::VectorXd& getQ() const override { return q_; }
+  const Eigen::VectorXd& getQd() const override { return qd_; }
+  const Eigen::Isometry3d& getX_RE() const override { return X_RE_; }
+  const std::vector<LimitState>& getLimitStates() const override { return limit_states_; }
+  std::uint64_t getNumFailedSteps() const override { return num_failed_; }
+
+  Eigen::MatrixXd calcMassMatrix() const override {
+    calcMassMatrixAt(q_);
+    return H_;
+  }
+  Eigen::VectorXd calcBiasTorques() const override {
+    calcCoriolisAt(q_, qd_);
+    return c_;
+  }
+  Jacobian calcJacobian() const override {
+    calcJacobianAt(q_);
+    return J_;
+  }
+  double calcKineticEnergy() const override {
+    const Eigen::MatrixXd H = calcMassMatrix();
+    return 0.5 * qd_.dot(H * qd_);
+  }
+
+  /// Largest complementarity residual of any LCP solved so far.
+  double getMaxResidual() const { return max_residual_; }
+
+ private:
+  int countLimited() const {
+    int m = 0;
+    for (const Joint& j : model_->getJoints()) m += j.hasPositionLimits() ? 1 : 0;
+    if (m > LcpSolver::kMaxSize) {
+      throw ParameterError(model_->getSource() +
+                           ": the reference engine solves joint limits "
+                           "exactly for up to " +
+                           std::to_string(LcpSolver::kMaxSize) +
+                           " limited joints; this chain has " + std::to_string(m));
+    }
+    return m;
+  }
+
+  // Speed away from a limit (rad/s or m/s) above which a contact counts as separating.
+  static constexpr double kSeparationSpeed = 1e-9;
+
+  int joint(int contact) const { return contact_joint_[static_cast<size_t>(contact)]; }
+  double sign(int contact) const { return contact_sign_[static_cast<size_t>(contact)]; }
+
+  void toKdl(const Eigen::VectorXd& q, KDL::JntArray& out) const {
+    for (int i = 0; i < n_; ++i) out(static_cast<unsigned>(i)) = q[i];
+  }
+
+  void calcMassMatrixAt(const Eigen::VectorXd& q) const {
+    toKdl(q, kq_);
+    dyn_.JntToMass(kq_, kH_);
+    H_ = kH_.data;
+  }
+  void calcCoriolisAt(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const {
+    toKdl(q, kq_);
+    toKdl(qd, kqd_);
+    dyn_.JntToCoriolis(kq_, kqd_, kc_);
+    c_ = kc_.data;
+  }
+  void calcJacobianAt(const Eigen::VectorXd& q) const {
+    toKdl(q, kq_);
+    jac_solver_.JntToJac(kq_, kJ_);
+    J_ = kJ_.data;
+  }
+
+  // H^-1 F (n x m) and A = F^T H^-1 F (m x m) for the current contacts; needs llt_ of H.
+  void calcHinvF() {
+    for (int k = 0; k < m_; ++k) {
+      HinvF_.col(k).setZero();
+      HinvF_(joint(k), k) = sign(k);
+      llt_.solveInPlace(HinvF_.col(k));
+    }
+    for (int r = 0; r < m_; ++r) {
+      for (int k = 0; k < m_; ++k) A_(r, k) = sign(r) * HinvF_(joint(r), k);
+    }
+  }
+
+  // qdd_ = H^-1 (tau_hat + F alpha) at (q, qd), eq. 8 with 12-19.
+  void calcAcceleration(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Vector6d& w) {
+    calcMassMatrixAt(q);
+    calcCoriolisAt(q, qd);
+    calcJacobianAt(q);
+    // tau_hat = J^T w - d_jnt qd - J^T D J qd - c   (eq. 7, 9, 11, 12)
+    v_RE_.noalias() = J_ * qd;
+    cart_.noalias() = w - damping_.cwiseProduct(v_RE_);
+    tau_hat_.noalias() = J_.transpose() * cart_;
+    tau_hat_ -= params_.d_joint * qd + c_;
+    llt_.compute(H_);
+    u_ = tau_hat_;
+    llt_.solveInPlace(u_);
+    qdd_ = u_;
+    if (m_ > 0) {
+      calcHinvF();
+      for (int i = 0; i < m_; ++i) b_[i] = sign(i) * u_[joint(i)];
+      if (!lcp_.solve(A_.topLeftCorner(m_, m_), b_.head(m_), x_.head(m_))) ++num_failed_;
+      max_residual_ = std::max(max_residual_, lcp_.getResidual());
+      qdd_.noalias() += HinvF_.leftCols(m_) * x_.head(m_);
+    }
+  }
+
+  // Eq. 14, 16: the joints at (within the tolerance of) a limit, with the sign of the limit.
+  void updateContacts() {
+    m_ = 0;
+    const double tol = params_.limit_contact_tolerance;
+    for (int i = 0; i < n_; ++i) {
+      const Joint& j = model_->getJoint(i);
+      LimitState ls = LimitState::kFree;
+      if (j.hasPositionLimits()) {
+        if (q_[i] >= j.upper - tol) {
+          ls = LimitState::kAtUpper;
+        } else if (q_[i] <= j.lower + tol) {
+          ls = LimitState::kAtLower;
+        }
+      }
+      limit_states_[static_cast<size_t>(i)] = ls;
+      if (ls != LimitState::kFree) {
+        contact_joint_[static_cast<size_t>(m_)] = i;
+        contact_sign_[static_cast<size_t>(m_)] = ls == LimitState::kAtUpper ? -1.0 : 1.0;
+        ++m_;
+      }
+    }
+  }
+
+  void updatePose() {
+    toKdl(q_, kq_);
+    fk_solver_.JntToCart(kq_, kX_);
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) X_RE_.linear()(r, c) = kX_.M(r, c);
+      X_RE_.translation()[r] = kX_.p(r);
+    }
+  }
+
+  void advanceTime(double dt) {  // Kahan summation, as in the Simbody engine
+    const double y = dt - time_compensation_;
+    const double t = time_ + y;
+    time_compensation_ = (t - time_) - y;
+    time_ = t;
+  }
+
+  std::shared_ptr<const RobotModel> model_;
+  TwinParameters params_;
+  int n_;
+  KDL::Chain chain_;
+  // KDL's solvers and our scratch buffers are not const; the analysis calls are, so they are
+  // mutable (the state q_, qd_ is never touched by them).
+  mutable KDL::ChainDynParam dyn_;
+  mutable KDL::ChainJntToJacSolver jac_solver_;
+  KDL::ChainFkSolverPos_recursive fk_solver_;
+  mutable KDL::JntArray kq_, kqd_, kc_;
+  mutable KDL::JntSpaceInertiaMatrix kH_;
+  mutable KDL::Jacobian kJ_;
+  KDL::Frame kX_;
+  Eigen::LLT<Eigen::MatrixXd> llt_;
+  LcpSolver lcp_;
+
+  Eigen::VectorXd q_, qd_;
+  mutable Eigen::MatrixXd H_;
+  mutable Jacobian J_;
+  mutable Eigen::VectorXd c_;
+  Eigen::VectorXd tau_hat_, u_, qdd_, q_stage_, qd_stage_, k_qd_sum_, k_qdd_sum_, q0_, qd0_;
+  Vector6d damping_, v_RE_, cart_;
+  Eigen::MatrixXd HinvF_, A_;
+  Eigen::VectorXd b_, x_;
+  std::vector<int> contact_joint_;
+  std::vector<double> contact_sign_;
+  int m_ = 0;
+
+  double time_ = 0.0, time_compensation_ = 0.0;
+  Eigen::Isometry3d X_RE_ = Eigen::Isometry3d::Identity();
+  std::vector<LimitState> limit_states_;
+  std::uint64_t num_failed_ = 0;
+  double max_residual_ = 0.0;
+};
+
+}  // namespace
+
+std::unique_ptr<Engine> makeReferenceEngine(std::shared_ptr<const RobotModel> model,
+                                            const TwinParameters& params) {
+  return std::make_unique<ReferenceEngine>(std::move(model), params);
+}
+
+}  // namespace haptictwin
