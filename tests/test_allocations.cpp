@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "haptictwin/adapter.hpp"
+#include "haptictwin/engine/engine.hpp"
 #include "haptictwin/io/trajectory_recorder.hpp"
 #include "haptictwin/model/builtin_models.hpp"
 #include "haptictwin/sim/scripted_wrench.hpp"
@@ -67,6 +68,28 @@ TEST(Allocations, PerStepCountDoesNotGrowOverALongSteadyRun) {
   std::cout << "[ alloc    ] Simbody stepper, " << engaged << " stops engaged: " << first
             << " allocations/step in the first window, " << last << " in the last\n";
   for (std::uint64_t w : per_window) EXPECT_LE(w, per_window.front());
+}
+
+}  // namespace
+}  // namespace haptictwin
+
+namespace haptictwin {
+namespace {
+
+TEST(Allocations, ReferenceEngineStepAllocatesNothing) {
+  auto model = std::make_shared<const RobotModel>(loadBuiltinModel("panda"));
+  auto engine = makeReferenceEngine(model, TwinParameters{});
+  engine->setState(0.0, getHomeConfiguration(getBuiltinModel("panda"), *model),
+                   Eigen::VectorXd::Zero(model->getNumJoints()));
+  Vector6d push;
+  push << 40, 0, -40, 0, 3, 0;
+  for (int k = 0; k < 3000; ++k) engine->step(1e-3, push);  // into the limits
+  int engaged = 0;
+  for (LimitState s : engine->getLimitStates()) engaged += s != LimitState::kFree;
+  ASSERT_GE(engaged, 1);
+  const std::uint64_t before = getAllocationCount();
+  for (int k = 0; k < 2000; ++k) engine->step(1e-3, push);
+  EXPECT_EQ(getAllocationCount() - before, 0u);
 }
 
 }  // namespace

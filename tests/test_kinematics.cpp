@@ -111,7 +111,7 @@ TEST(Kinematics, MassMatrixIsSymmetricPositiveDefiniteAndGivesKineticEnergy) {
     auto engine = makeSimbodyEngine(model, TwinParameters{});
     for (int k = 0; k < 10; ++k) {
       const Eigen::VectorXd q = test::randomConfiguration(*model, rng);
-      const Eigen::VectorXd qd = Eigen::VectorXd::Random(q.size());
+      const Eigen::VectorXd qd = test::randomUnitBox(q.size(), rng);
       engine->setState(0.0, q, qd);
       const Eigen::MatrixXd H = engine->calcMassMatrix();
       EXPECT_LT((H - H.transpose()).norm(), 1e-12 * H.norm());

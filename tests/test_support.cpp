@@ -78,6 +78,13 @@ Eigen::VectorXd randomConfiguration(const RobotModel& model, std::mt19937& rng) 
   return q;
 }
 
+Eigen::VectorXd randomUnitBox(Eigen::Index n, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::VectorXd v(n);
+  for (Eigen::Index i = 0; i < n; ++i) v[i] = u(rng);
+  return v;
+}
+
 namespace {
 
 Eigen::Vector3d parseVec(const TiXmlElement* e, const char* attr, const Eigen::Vector3d& dflt) {

@@ -33,6 +33,10 @@ RobotModel loadChain(const ChainCase& c);
 /// A uniformly random configuration inside the limits (continuous joints in [-pi, pi]).
 Eigen::VectorXd randomConfiguration(const RobotModel& model, std::mt19937& rng);
 
+/// Uniform in [-1, 1]^n from `rng` (Eigen's Random() shares rand()'s global state, so results
+/// would depend on which tests ran before).
+Eigen::VectorXd randomUnitBox(Eigen::Index n, std::mt19937& rng);
+
 /// X_base,tip(q) composed directly from the <joint> origin/axis text of a URDF file with
 /// tinyxml (roll-pitch-yaw as URDF defines it), scaling translations and prismatic q by `scale`.
 /// `q_by_joint` gives q for each movable joint by name, in model units (rad, or m after scaling).

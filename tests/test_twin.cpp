@@ -123,7 +123,26 @@ TEST(Twin, TrajectoryDoesNotDependOnTheLoopRate) {
 
 TEST(Twin, EngineNames) {
   EXPECT_EQ(parseEngineKind("simbody"), EngineKind::kSimbody);
+  EXPECT_EQ(parseEngineKind("reference"), EngineKind::kReference);
+  EXPECT_STREQ(toString(EngineKind::kReference), "reference");
   EXPECT_THROW(parseEngineKind("bullet"), std::invalid_argument);
+}
+
+TEST(Twin, RunsOnTheReferenceEngineAndAgreesWithSimbody) {
+  auto model = panda();
+  Twin simbody(model, TwinParameters{}, somePlacement(), pandaHome(*model));
+  Twin reference(model, TwinParameters{}, somePlacement(), pandaHome(*model), OutOfLimits::kReject,
+                 EngineKind::kReference);
+  EXPECT_STREQ(reference.getEngine().getName(), "reference");
+  ScriptedWrench script;
+  for (int k = 0; k < 1000; ++k) {
+    simbody.step(1e-3, script.calcWrench_F_H(k * 1e-3));
+    reference.step(1e-3, script.calcWrench_F_H(k * 1e-3));
+  }
+  // 1 s of the tour: the first-order difference of the Simbody step (docs/validation.md).
+  EXPECT_LT((simbody.getX_HF_setpoint().translation() - reference.getX_HF_setpoint().translation())
+                .norm(),
+            1e-3);
 }
 
 }  // namespace

@@ -74,8 +74,10 @@ void addModelOptions(po::options_description& desc, ModelOptions& o) {
 }
 
 void addTwinOptions(po::options_description& desc, TwinParameters& p, std::string& X_HR,
-                    std::string& X_EF) {
-  desc.add_options()(
+                    std::string& X_EF, std::string& engine) {
+  desc.add_options()("engine", po::value(&engine)->default_value("simbody"),
+                     "dynamics engine: simbody (the product), or reference (the paper's Algorithm "
+                     "1 on KDL, for comparison)")(
       "m-main",
       po::value(&p.m_main_kg)->default_value(p.m_main_kg, app::formatDefault(p.m_main_kg)),
       "artificial mass at the end effector E (kg)")(

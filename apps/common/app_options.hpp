@@ -33,9 +33,10 @@ struct ModelOptions {
 
 /// Adds --model, --urdf, --base, --tip, --scale, --q0, --clamp-initial.
 void addModelOptions(boost::program_options::options_description& desc, ModelOptions& o);
-/// Adds the twin parameters (--m-main ... --d-cart-theta) and the placement (--X_HR, --X_EF).
+/// Adds the twin parameters (--m-main ... --d-cart-theta), the placement (--X_HR, --X_EF) and
+/// the engine (--engine simbody|reference).
 void addTwinOptions(boost::program_options::options_description& desc, TwinParameters& p,
-                    std::string& X_HR, std::string& X_EF);
+                    std::string& X_HR, std::string& X_EF, std::string& engine);
 
 struct LoadedModel {
   std::shared_ptr<const RobotModel> model;

@@ -37,7 +37,7 @@ int run(int argc, char** argv) {
   RunOptions r;
   app::ModelOptions m;
   TwinParameters params;
-  std::string X_HR_text, X_EF_text;
+  std::string X_HR_text, X_EF_text, engine_name;
 
   po::options_description general("General");
   general.add_options()("help,h", "print this help")("list-models", "list the built-in models")(
@@ -76,7 +76,7 @@ int run(int argc, char** argv) {
   po::options_description model("Robot model");
   app::addModelOptions(model, m);
   po::options_description twin_opts("Twin parameters and placement");
-  app::addTwinOptions(twin_opts, params, X_HR_text, X_EF_text);
+  app::addTwinOptions(twin_opts, params, X_HR_text, X_EF_text, engine_name);
   po::options_description all;
   all.add(general).add(session).add(model).add(twin_opts);
 
@@ -112,7 +112,8 @@ int run(int argc, char** argv) {
   TwinPlacement placement;
   placement.X_HR = app::parsePose("X_HR", X_HR_text);
   placement.X_EF = app::parsePose("X_EF", X_EF_text);
-  Twin twin(loaded.model, params, placement, loaded.q0, loaded.out_of_limits);
+  Twin twin(loaded.model, params, placement, loaded.q0, loaded.out_of_limits,
+            parseEngineKind(engine_name));
 
   ScriptedWrench script;
   script.kind = parseWrenchProfileKind(r.profile);
@@ -127,8 +128,9 @@ int run(int argc, char** argv) {
   recorder.record(twin, Vector6d::Zero());  // the initial state, t = 0
   SessionSummary summary(twin);
 
-  std::cerr << "haptictwin-run: " << loaded.model->getRobotName() << ", " << steps << " steps of "
-            << r.dt_s << " s, profile " << toString(script.kind) << "\n";
+  std::cerr << "haptictwin-run: " << loaded.model->getRobotName() << ", engine "
+            << twin.getEngine().getName() << ", " << steps << " steps of " << r.dt_s
+            << " s, profile " << toString(script.kind) << "\n";
   const std::uint64_t alloc_before = getAllocationCount();
   const auto start = std::chrono::steady_clock::now();
   for (std::size_t k = 0; k < steps; ++k) {

@@ -126,17 +126,6 @@ class ReferenceEngine final : public Engine {
       max_residual_ = std::max(max_residual_, lcp_.getResidual());
       qd_.noalias() += HinvF_.leftCols(m_) * x_.head(m_);
     }
-    // A contact that the impact leaves separating takes no part in the constrained dynamics:
-    // the acceleration-level conditions (eq. 17) are those of a closed contact at rest [15].
-    int kept = 0;
-    for (int k = 0; k < m_; ++k) {
-      if (sign(k) * qd_[joint(k)] <= kSeparationSpeed) {
-        contact_joint_[static_cast<size_t>(kept)] = joint(k);
-        contact_sign_[static_cast<size_t>(kept)] = sign(k);
-        ++kept;
-      }
-    }
-    m_ = kept;
     // Lines 5-12: constrained dynamics (eq. 12-19), integrated with RK4. The contact set F is
     // the one of this step; each stage solves its own complementarity problem.
     q0_ = q_;
@@ -208,9 +197,6 @@ class ReferenceEngine final : public Engine {
     }
     return m;
   }
-
-  // Speed away from a limit (rad/s or m/s) above which a contact counts as separating.
-  static constexpr double kSeparationSpeed = 1e-9;
 
   int joint(int contact) const { return contact_joint_[static_cast<size_t>(contact)]; }
   double sign(int contact) const { return contact_sign_[static_cast<size_t>(contact)]; }

@@ -70,7 +70,8 @@ void SessionSummary::printText(std::ostream& out) const {
   out << "\n";
   if (has_allocations_ && steps_ > 0) {
     out << "heap       " << static_cast<double>(allocations_) / static_cast<double>(steps_)
-        << " allocations per step (all inside Simbody's stepper; ours allocate none)\n";
+        << " heap allocations per step (HapticTwin's own code allocates none; any counted "
+           "here are the Simbody stepper's)\n";
   }
   out << "refused    " << refused_ << " steps with invalid input; engine failures "
       << failed_engine_steps_ << "\n";
