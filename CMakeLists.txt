@@ -74,7 +74,12 @@ add_library(haptictwin SHARED
   src/model/joint.cpp
   src/model/robot_model.cpp
   src/model/urdf_loader.cpp
+  src/sim/closed_loop.cpp
+  src/sim/rotation_math.cpp
   src/sim/scripted_wrench.cpp
+  src/sim/simulated_haptic_robot.cpp
+  src/sim/simulated_operator.cpp
+  src/io/gnuplot_plots.cpp
   ${HAPTICTWIN_BUILTIN_CPP})
 add_library(HapticTwin::haptictwin ALIAS haptictwin)
 target_include_directories(haptictwin PUBLIC

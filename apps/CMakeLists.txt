@@ -1,5 +1,5 @@
-# Option handling shared by every app.
-add_library(haptictwin_app_common STATIC common/app_options.cpp)
+# Option handling and the closed-loop runner shared by every app.
+add_library(haptictwin_app_common STATIC common/app_options.cpp common/closed_loop_app.cpp)
 target_include_directories(haptictwin_app_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(haptictwin_app_common PUBLIC haptictwin Boost::program_options)
 target_compile_options(haptictwin_app_common PRIVATE ${HAPTICTWIN_WARNINGS})
@@ -7,5 +7,20 @@ target_compile_options(haptictwin_app_common PRIVATE ${HAPTICTWIN_WARNINGS})
 add_executable(haptictwin-run haptictwin-run/main.cpp)
 target_link_libraries(haptictwin-run PRIVATE haptictwin_app_common haptictwin_alloc_counter)
 target_compile_options(haptictwin-run PRIVATE ${HAPTICTWIN_WARNINGS})
+
+# One closed-loop app per robot model, each with its scenario compiled in.
+foreach(robot IN ITEMS excavator scara panda)
+  string(SUBSTRING ${robot} 0 1 first)
+  string(TOUPPER ${first} first)
+  string(SUBSTRING ${robot} 1 -1 rest)
+  set(symbol "k${first}${rest}Scenario")
+  set(scenario_cpp ${CMAKE_BINARY_DIR}/generated/${robot}_scenario.cpp)
+  haptictwin_embed_text(${scenario_cpp} ${symbol} ${CMAKE_CURRENT_SOURCE_DIR}/${robot}/${robot}.ini)
+  add_executable(haptictwin-${robot} ${robot}/main.cpp ${scenario_cpp})
+  target_link_libraries(haptictwin-${robot} PRIVATE haptictwin_app_common)
+  target_compile_options(haptictwin-${robot} PRIVATE ${HAPTICTWIN_WARNINGS})
+  install(TARGETS haptictwin-${robot} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(FILES ${robot}/${robot}.ini DESTINATION ${CMAKE_INSTALL_DATADIR}/haptictwin/scenarios)
+endforeach()
 
 install(TARGETS haptictwin-run RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -28,3 +28,18 @@ function(haptictwin_embed_models out_cpp)
     file(WRITE "${out_cpp}" "${body}")
   endif()
 endfunction()
+
+# haptictwin_embed_text(<out.cpp> <symbol> <file>): a C++ source defining
+# `extern const char <symbol>[]` with the file's text (the apps' built-in scenarios).
+function(haptictwin_embed_text out_cpp symbol file)
+  file(READ "${file}" text)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${file}")
+  set(body "// Generated from ${file} by cmake/EmbedModels.cmake. Do not edit.\n")
+  string(APPEND body "extern const char ${symbol}[];\nconst char ${symbol}[] = R\"haptictwin_text(${text})haptictwin_text\";\n")
+  if(EXISTS "${out_cpp}")
+    file(READ "${out_cpp}" old)
+  endif()
+  if(NOT "${old}" STREQUAL "${body}")
+    file(WRITE "${out_cpp}" "${body}")
+  endif()
+endfunction()

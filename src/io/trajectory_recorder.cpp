@@ -20,8 +20,9 @@ double* writePose(double* out, const Eigen::Isometry3d& X) {
 
 }  // namespace
 
-TrajectoryRecorder::TrajectoryRecorder(const RobotModel& model, std::size_t capacity_rows)
-    : n_(model.getNumJoints()), capacity_(capacity_rows) {
+TrajectoryRecorder::TrajectoryRecorder(const RobotModel& model, std::size_t capacity_rows,
+                                       bool with_haptic_robot)
+    : n_(model.getNumJoints()), with_haptic_robot_(with_haptic_robot), capacity_(capacity_rows) {
   columns_.push_back("time_s");
   for (const Joint& j : model.getJoints()) columns_.push_back("q_" + j.name);
   for (const Joint& j : model.getJoints()) columns_.push_back("qd_" + j.name);
@@ -31,6 +32,7 @@ TrajectoryRecorder::TrajectoryRecorder(const RobotModel& model, std::size_t capa
   for (const char* c : {"x", "y", "z"}) columns_.push_back(std::string("f_F_H_") + c);
   for (const char* c : {"x", "y", "z"}) columns_.push_back(std::string("m_F_H_") + c);
   columns_.push_back("step_status");
+  if (with_haptic_robot_) appendPoseColumns(columns_, "HF_actual");
   data_.resize(capacity_ * columns_.size());
 }
 
@@ -41,7 +43,8 @@ int TrajectoryRecorder::findColumn(const std::string& name) const {
   return -1;
 }
 
-void TrajectoryRecorder::record(const Twin& twin, const Vector6d& wrench_F_H) noexcept {
+void TrajectoryRecorder::record(const Twin& twin, const Vector6d& wrench_F_H,
+                                const Eigen::Isometry3d* X_HF_actual) noexcept {
   if (num_rows_ >= capacity_) {
     ++num_dropped_;
     return;
@@ -57,6 +60,9 @@ void TrajectoryRecorder::record(const Twin& twin, const Vector6d& wrench_F_H) no
   out = writePose(out, twin.getX_HF_setpoint());
   for (int k = 0; k < 6; ++k) *out++ = wrench_F_H[k];
   *out++ = static_cast<double>(twin.getLastStepStatus());
+  if (with_haptic_robot_) {
+    out = writePose(out, X_HF_actual ? *X_HF_actual : twin.getX_HF_setpoint());
+  }
   ++num_rows_;
 }
 

@@ -12,12 +12,16 @@ namespace haptictwin {
 
 class TrajectoryRecorder {
  public:
-  /// Reserves room for `capacity_rows` samples of a chain with `model`'s joints.
-  TrajectoryRecorder(const RobotModel& model, std::size_t capacity_rows);
+  /// Reserves room for `capacity_rows` samples of a chain with `model`'s joints. With
+  /// `with_haptic_robot`, seven more columns hold the haptic robot's actual flange pose.
+  TrajectoryRecorder(const RobotModel& model, std::size_t capacity_rows,
+                     bool with_haptic_robot = false);
 
   /// Appends one sample of the twin's state after a step, with the wrench measured at F in H
-  /// that the step received. Never allocates or throws; when full, counts the sample as dropped.
-  void record(const Twin& twin, const Vector6d& wrench_F_H) noexcept;
+  /// that the step received, and (when recording it) the haptic robot's actual flange pose.
+  /// Never allocates or throws; when full, counts the sample as dropped.
+  void record(const Twin& twin, const Vector6d& wrench_F_H,
+              const Eigen::Isometry3d* X_HF_actual = nullptr) noexcept;
 
   std::size_t getNumRows() const { return num_rows_; }
   std::size_t getCapacity() const { return capacity_; }
@@ -33,6 +37,7 @@ class TrajectoryRecorder {
 
  private:
   int n_;
+  bool with_haptic_robot_;
   std::vector<std::string> columns_;
   std::vector<double> data_;
   std::size_t capacity_;

@@ -1,0 +1,342 @@
+#include "closed_loop_app.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "haptictwin/io/atomic_file.hpp"
+#include "haptictwin/io/session_summary.hpp"
+#include "haptictwin/io/trajectory_csv.hpp"
+#include "haptictwin/sim/closed_loop.hpp"
+
+namespace po = boost::program_options;
+
+namespace haptictwin::app {
+namespace {
+
+std::vector<double> parseLimits(const std::string& option, const std::string& text) {
+  std::vector<double> out;
+  std::string s = text;
+  for (char& c : s) {
+    if (c == ',') c = ' ';
+  }
+  std::istringstream in(s);
+  std::string token;
+  while (in >> token) {
+    if (token == "inf" || token == "infinity") {
+      out.push_back(std::numeric_limits<double>::infinity());
+    } else {
+      out.push_back(parseNumbers(option, token, 1)[0]);
+    }
+  }
+  if (out.empty()) throw std::invalid_argument("--" + option + ": no value in '" + text + "'");
+  return out;
+}
+
+std::string formatLimit(double v, const char* unit) {
+  if (std::isinf(v)) return "inf";
+  std::ostringstream s;
+  s << v << " " << unit;
+  return s.str();
+}
+
+OperatorTarget makeTarget(const ClosedLoopScenario& s, const Eigen::Isometry3d& X_HF_start) {
+  if (s.target == "random") {
+    return OperatorTarget::randomMotion(X_HF_start, s.random_amplitude_m, s.random_amplitude_rad,
+                                        s.random_bandwidth_hz, s.seed);
+  }
+  if (s.target != "waypoints") {
+    throw std::invalid_argument("--target: '" + s.target + "' (known: waypoints, random)");
+  }
+  std::vector<TimedPose> poses;
+  for (const std::string& w : s.waypoints) {
+    const std::vector<double> v = parseNumbers("waypoint", w, 7);
+    TimedPose p;
+    p.time_s = v[0];
+    p.X_HT = X_HF_start;
+    p.X_HT.translation() += Eigen::Vector3d(v[1], v[2], v[3]);
+    p.X_HT.linear() = parsePose("waypoint", "0,0,0," + std::to_string(v[4]) + "," +
+                                                std::to_string(v[5]) + "," + std::to_string(v[6]))
+                          .linear() *
+                      X_HF_start.linear();
+    poses.push_back(p);
+  }
+  if (poses.empty()) throw std::invalid_argument("--waypoint: the scenario has no waypoints");
+  return OperatorTarget::waypoints(std::move(poses));
+}
+
+}  // namespace
+
+po::options_description describeScenario(ClosedLoopScenario& s) {
+  po::options_description all;
+  po::options_description session("Session");
+  session.add_options()("name", po::value(&s.name)->default_value(s.name),
+                        "name of the output files")(
+      "output-dir", po::value(&s.output_dir)->default_value(s.output_dir),
+      "directory for the CSV, JSON and PNG files (created if missing)")(
+      "duration",
+      po::value(&s.duration_s)->default_value(s.duration_s, formatDefault(s.duration_s)),
+      "simulated duration of each session (s)")(
+      "dt", po::value(&s.dt_s)->default_value(s.dt_s, formatDefault(s.dt_s)), "control period (s)")(
+      "plots", po::value(&s.plots)->default_value(s.plots), "draw PNG plots with gnuplot");
+  po::options_description model("Robot model");
+  addModelOptions(model, s.model);
+  po::options_description twin("Twin parameters and placement");
+  addTwinOptions(twin, s.twin, s.X_HR, s.X_EF, s.engine);
+  po::options_description robot("Simulated haptic robot");
+  robot.add_options()("robot-frequency",
+                      po::value(&s.robot.natural_frequency_hz)
+                          ->default_value(s.robot.natural_frequency_hz,
+                                          formatDefault(s.robot.natural_frequency_hz)),
+                      "natural frequency of the Cartesian tracking, per axis (Hz)")(
+      "robot-damping-ratio",
+      po::value(&s.robot.damping_ratio)
+          ->default_value(s.robot.damping_ratio, formatDefault(s.robot.damping_ratio)),
+      "damping ratio of the Cartesian tracking (dimensionless)")(
+      "robot-delay",
+      po::value(&s.robot.transport_delay_ms)
+          ->default_value(s.robot.transport_delay_ms, formatDefault(s.robot.transport_delay_ms)),
+      "transport delay of the setpoints (ms)")(
+      "sensor-noise-force",
+      po::value(&s.robot.noise_force_N)
+          ->default_value(s.robot.noise_force_N, formatDefault(s.robot.noise_force_N)),
+      "force/torque sensor: force noise, standard deviation per axis (N)")(
+      "sensor-noise-moment",
+      po::value(&s.robot.noise_moment_Nm)
+          ->default_value(s.robot.noise_moment_Nm, formatDefault(s.robot.noise_moment_Nm)),
+      "force/torque sensor: moment noise, standard deviation per axis (N m)")(
+      "sensor-bias", po::value(&s.sensor_bias)->default_value(s.sensor_bias),
+      "force/torque sensor: constant bias fx,fy,fz (N),mx,my,mz (N m)")(
+      "sensor-seed", po::value(&s.robot.seed)->default_value(s.robot.seed),
+      "seed of the sensor noise");
+  po::options_description hand("Simulated operator (hand-arm spring-damper)");
+  hand.add_options()("hand-stiffness",
+                     po::value(&s.hand.stiffness_Npm)
+                         ->default_value(s.hand.stiffness_Npm, formatDefault(s.hand.stiffness_Npm)),
+                     "translational stiffness (N/m)")(
+      "hand-rot-stiffness",
+      po::value(&s.hand.stiffness_Nmprad)
+          ->default_value(s.hand.stiffness_Nmprad, formatDefault(s.hand.stiffness_Nmprad)),
+      "rotational stiffness (N m/rad)")(
+      "hand-damping",
+      po::value(&s.hand.damping_Nspm)
+          ->default_value(s.hand.damping_Nspm, formatDefault(s.hand.damping_Nspm)),
+      "translational damping (N s/m)")(
+      "hand-rot-damping",
+      po::value(&s.hand.damping_Nmsprad)
+          ->default_value(s.hand.damping_Nmsprad, formatDefault(s.hand.damping_Nmsprad)),
+      "rotational damping (N m s/rad)")(
+      "max-hand-force", po::value(&s.max_force)->default_value(s.max_force),
+      "force limit F_max of the hand (N), or a list for one session each: 10,20,40,inf")(
+      "max-hand-moment", po::value(&s.max_moment)->default_value(s.max_moment),
+      "moment limit M_max (N m), one per F_max (or a single value for all)")(
+      "release", po::value(&s.hand.release_time_s)->default_value(1e300, "never"),
+      "time the hand lets go of the handle (s)")("target",
+                                                 po::value(&s.target)->default_value(s.target),
+                                                 "what the hand follows: waypoints or random")(
+      "waypoint", po::value(&s.waypoints),
+      "timed target, repeatable: t,dx,dy,dz,droll,dpitch,dyaw (s, m in H, rad about H's axes), "
+      "offsets from the handle's start pose")(
+      "random-amplitude",
+      po::value(&s.random_amplitude_m)
+          ->default_value(s.random_amplitude_m, formatDefault(s.random_amplitude_m)),
+      "random target: translation amplitude (m)")(
+      "random-rot-amplitude",
+      po::value(&s.random_amplitude_rad)
+          ->default_value(s.random_amplitude_rad, formatDefault(s.random_amplitude_rad)),
+      "random target: rotation amplitude (rad)")(
+      "random-bandwidth",
+      po::value(&s.random_bandwidth_hz)
+          ->default_value(s.random_bandwidth_hz, formatDefault(s.random_bandwidth_hz)),
+      "random target: highest frequency (Hz)")("seed", po::value(&s.seed)->default_value(s.seed),
+                                               "random target: seed");
+  all.add(session).add(model).add(twin).add(robot).add(hand);
+  return all;
+}
+
+bool parseScenario(int argc, const char* const* argv, const std::string& config_text,
+                   ClosedLoopScenario& s, std::ostream& out, const std::string& usage) {
+  po::options_description desc = describeScenario(s);
+  po::options_description general("General");
+  general.add_options()("help,h", "print this help")("list-models", "list the built-in models")(
+      "config", po::value<std::string>(),
+      "INI-style config file (key = value, as the long options); overrides the app's "
+      "built-in scenario, the command line overrides both");
+  po::options_description all;
+  all.add(general).add(desc);
+  po::variables_map vm;
+  // First stored wins in Boost.Program_options: command line, then --config, then defaults.
+  po::store(po::parse_command_line(argc, argv, all), vm);
+  if (vm.count("help")) {
+    out << usage << "\n" << all << "\nBuilt-in models:\n";
+    printBuiltinModels(out);
+    out << "\nThe app's built-in scenario (a config file):\n" << config_text;
+    return false;
+  }
+  if (vm.count("list-models")) {
+    printBuiltinModels(out);
+    return false;
+  }
+  if (vm.count("config")) {
+    const std::string path = vm["config"].as<std::string>();
+    std::ifstream in(path);
+    if (!in) throw std::invalid_argument("--config: cannot open '" + path + "'");
+    po::store(po::parse_config_file(in, desc), vm);
+  }
+  std::istringstream defaults(config_text);
+  po::store(po::parse_config_file(defaults, desc), vm);
+  po::notify(vm);
+  if (!(s.duration_s > 0.0)) throw std::invalid_argument("--duration must be > 0 s");
+  if (!(s.dt_s > 0.0) || s.dt_s > s.twin.max_dt_s) throw std::invalid_argument("--dt out of range");
+  const std::vector<double> bias = parseNumbers("sensor-bias", s.sensor_bias, 6);
+  s.robot.bias = Eigen::Map<const Vector6d>(bias.data());
+  return true;
+}
+
+SessionResult runSession(const ClosedLoopScenario& s, double max_force_N, double max_moment_Nm,
+                         const std::string& label, bool write_files) {
+  const LoadedModel loaded = loadModel(s.model);
+  TwinPlacement placement;
+  placement.X_HR = parsePose("X_HR", s.X_HR);
+  placement.X_EF = parsePose("X_EF", s.X_EF);
+  Twin twin(loaded.model, s.twin, placement, loaded.q0, loaded.out_of_limits,
+            parseEngineKind(s.engine));
+  SimulatedHapticRobot robot(s.robot, s.dt_s, twin.getX_HF_setpoint());
+  OperatorParameters hand_params = s.hand;
+  hand_params.max_force_N = max_force_N;
+  hand_params.max_moment_Nm = max_moment_Nm;
+  const SimulatedOperator hand(hand_params, makeTarget(s, twin.getX_HF_setpoint()));
+  ClosedLoop loop(twin, robot, hand, s.dt_s);
+
+  const auto steps = static_cast<std::size_t>(std::llround(s.duration_s / s.dt_s));
+  const RobotModel& model = *loaded.model;
+  const int n = model.getNumJoints();
+  TrajectoryRecorder recorder(model, write_files ? steps + 1 : 1, true);
+  recorder.record(twin, Vector6d::Zero(), &robot.getX_HF());
+  SessionSummary summary(twin);
+  SessionResult r;
+  r.label = label;
+  r.errors.label = label;
+  r.errors.translation_m.reserve(steps);
+  r.errors.rotation_rad.reserve(steps);
+  const Eigen::Vector3d p_start = twin.getX_RE().translation();
+  const auto start = std::chrono::steady_clock::now();
+  for (std::size_t k = 0; k < steps; ++k) {
+    loop.step();
+    summary.add(twin);
+    if (write_files) recorder.record(twin, loop.getMeasuredWrench(), &robot.getX_HF());
+    r.errors.translation_m.push_back(loop.getTranslationError());
+    r.errors.rotation_rad.push_back(loop.getRotationError());
+    for (int i = 0; i < n; ++i) {
+      const Joint& j = model.getJoint(i);
+      r.max_speed = std::max(r.max_speed, std::abs(twin.getQd()[i]));
+      if (j.hasPositionLimits()) {
+        r.max_limit_violation =
+            std::max({r.max_limit_violation, twin.getQ()[i] - j.upper, j.lower - twin.getQ()[i]});
+      }
+    }
+  }
+  r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  summary.setWallTime(r.wall_time_s);
+  r.steps = summary.getNumSteps();
+  r.refused_steps = summary.getNumRefusedSteps();
+  for (const JointStats& js : summary.getJointStats()) {
+    r.steps_at_lower.push_back(js.steps_at_lower);
+    r.steps_at_upper.push_back(js.steps_at_upper);
+  }
+  r.final_twin_speed = twin.getQd().norm();
+  r.end_effector_travel_m = (twin.getX_RE().translation() - p_start).norm();
+  std::ostringstream text;
+  summary.printText(text);
+  r.summary_text = text.str();
+
+  if (write_files) {
+    std::filesystem::create_directories(s.output_dir);
+    const std::string stem = s.output_dir + "/" + s.name + (label.empty() ? "" : "_" + label);
+    r.csv_path = stem + ".csv";
+    r.json_path = stem + ".json";
+    writeTrajectoryCsvFile(r.csv_path, recorder);
+    writeFileAtomically(r.json_path, [&](std::ostream& out) { summary.printJson(out); });
+    if (s.plots) {
+      r.plot_path = stem + "_joints.png";
+      std::string why;
+      const std::string title = model.getRobotName() + ": joint trajectories" +
+                                (label.empty() ? "" : " (" + label + ")") +
+                                ", limits dashed, at a limit in red";
+      if (!plotJointTrajectories(r.csv_path, r.plot_path, model, title, &why)) {
+        std::cerr << "warning: no joint plot: " << why << "\n";
+        r.plot_path.clear();
+      }
+    }
+  }
+  return r;
+}
+
+int runClosedLoopApp(int argc, char** argv, const std::string& app_name,
+                     const std::string& description, const std::string& default_config) {
+  try {
+    ClosedLoopScenario s;
+    if (!parseScenario(argc, argv, default_config, s, std::cout,
+                       "Usage: " + app_name + " [options]\n" + description)) {
+      return 0;
+    }
+    const std::vector<double> forces = parseLimits("max-hand-force", s.max_force);
+    std::vector<double> moments = parseLimits("max-hand-moment", s.max_moment);
+    if (moments.size() == 1) moments.assign(forces.size(), moments.front());
+    if (moments.size() != forces.size()) {
+      throw std::invalid_argument("--max-hand-moment: " + std::to_string(moments.size()) +
+                                  " values for " + std::to_string(forces.size()) + " force limits");
+    }
+    std::vector<TrackingErrorSeries> series;
+    std::cout << std::setprecision(4);
+    for (size_t k = 0; k < forces.size(); ++k) {
+      const std::string label =
+          forces.size() == 1
+              ? ""
+              : "F" + (std::isinf(forces[k]) ? std::string("inf") : formatDefault(forces[k]));
+      std::cerr << app_name << ": session " << (k + 1) << "/" << forces.size() << ", F_max "
+                << formatLimit(forces[k], "N") << ", M_max " << formatLimit(moments[k], "N m")
+                << ", " << s.duration_s << " s\n";
+      SessionResult r = runSession(s, forces[k], moments[k], label, true);
+      std::vector<double> ep = r.errors.translation_m, er = r.errors.rotation_rad;
+      std::sort(ep.begin(), ep.end());
+      std::sort(er.begin(), er.end());
+      auto pct = [](const std::vector<double>& v, double p) {
+        return v.empty() ? 0.0 : v[static_cast<size_t>(p * static_cast<double>(v.size() - 1))];
+      };
+      std::cout << r.summary_text;
+      std::cout << "tracking   translation median " << pct(ep, 0.5) * 1e3 << " mm, p95 "
+                << pct(ep, 0.95) * 1e3 << " mm, max " << ep.back() * 1e3 << " mm; rotation median "
+                << pct(er, 0.5) * 180 / M_PI << " deg, p95 " << pct(er, 0.95) * 180 / M_PI
+                << " deg, max " << er.back() * 180 / M_PI << " deg\n";
+      std::cout << "wrote      " << r.csv_path << ", " << r.json_path
+                << (r.plot_path.empty() ? "" : ", " + r.plot_path) << "\n\n";
+      r.errors.label =
+          "F_max " + formatLimit(forces[k], "N") + ", M_max " + formatLimit(moments[k], "N m");
+      series.push_back(std::move(r.errors));
+    }
+    if (s.plots) {
+      const std::string png = s.output_dir + "/" + s.name + "_tracking.png";
+      std::string why;
+      if (plotTrackingErrors(series, png,
+                             "tracking error between the haptic robot's setpoint and its pose",
+                             &why)) {
+        std::cout << "wrote      " << png << "\n";
+      } else {
+        std::cerr << "warning: no tracking plot: " << why << "\n";
+      }
+    }
+    return 0;
+  } catch (const po::error& e) {
+    std::cerr << app_name << ": " << e.what() << " (see --help)\n";
+  } catch (const std::exception& e) {
+    std::cerr << app_name << ": " << e.what() << "\n";
+  }
+  return 2;
+}
+
+}  // namespace haptictwin::app

@@ -1,0 +1,71 @@
+// The shared runner of the per-robot closed-loop apps (apps/excavator, apps/scara, apps/panda):
+// a twin, a simulated haptic robot and a simulated operator in the paper's Fig. 3 loop, with a
+// scenario from an INI-style config (each app embeds its own defaults; --config and the command
+// line override them). Writes the trajectory CSV (docs/csv-schema.md plus the haptic robot's
+// actual pose), a JSON summary and PNG plots.
+#pragma once
+
+#include <boost/program_options.hpp>
+#include <string>
+#include <vector>
+
+#include "app_options.hpp"
+#include "haptictwin/io/gnuplot_plots.hpp"
+#include "haptictwin/sim/simulated_haptic_robot.hpp"
+#include "haptictwin/sim/simulated_operator.hpp"
+
+namespace haptictwin::app {
+
+struct ClosedLoopScenario {
+  std::string name = "session";
+  ModelOptions model;
+  TwinParameters twin;
+  std::string X_HR = "0,0,0,0,0,0", X_EF = "0,0,0,0,0,0", engine = "simbody";
+  HapticRobotParameters robot;
+  std::string sensor_bias = "0,0,0,0,0,0";
+  OperatorParameters hand;
+  /// Force and moment limits of the hand, one session per pair: "10,20,40,inf" (N, N m).
+  std::string max_force = "inf", max_moment = "inf";
+  /// "waypoints" (timed offsets from the start pose) or "random" (smooth random motion).
+  std::string target = "waypoints";
+  /// "t, dx, dy, dz, droll, dpitch, dyaw": s, m (in H), rad (about H's axes), from the start.
+  std::vector<std::string> waypoints;
+  double random_amplitude_m = 0.1, random_amplitude_rad = 0.2, random_bandwidth_hz = 0.5;
+  unsigned seed = 1;
+  double duration_s = 20.0, dt_s = 1e-3;
+  std::string output_dir = ".";
+  bool plots = true;
+};
+
+/// Every scenario option, with units, for --help and config files.
+boost::program_options::options_description describeScenario(ClosedLoopScenario& s);
+
+/// Parses the scenario: defaults, then `config_text` (INI), then the --config file if given,
+/// then the command line (which wins). Returns false when --help was asked (printed to out).
+bool parseScenario(int argc, const char* const* argv, const std::string& config_text,
+                   ClosedLoopScenario& s, std::ostream& out, const std::string& usage);
+
+/// One closed-loop session at one force/moment limit.
+struct SessionResult {
+  std::string label;
+  std::string csv_path, json_path, plot_path;
+  TrackingErrorSeries errors;
+  std::uint64_t steps = 0, refused_steps = 0;
+  double wall_time_s = 0.0;
+  double max_speed = 0.0;            ///< max |qd| over all joints (rad/s or m/s)
+  double max_limit_violation = 0.0;  ///< max distance beyond a limit (rad or m)
+  std::vector<std::uint64_t> steps_at_lower, steps_at_upper;  ///< per joint
+  double final_twin_speed = 0.0;                              ///< |qd| at the end
+  double end_effector_travel_m = 0.0;                         ///< |p_RE(end) - p_RE(start)|
+  std::string summary_text;
+};
+
+/// Runs one session; `write_files` false keeps everything in memory (tests).
+SessionResult runSession(const ClosedLoopScenario& s, double max_force_N, double max_moment_Nm,
+                         const std::string& label, bool write_files);
+
+/// The whole app: parse, run one session per force limit, write plots, print a summary.
+int runClosedLoopApp(int argc, char** argv, const std::string& app_name,
+                     const std::string& description, const std::string& default_config);
+
+}  // namespace haptictwin::app

@@ -1,0 +1,17 @@
+// Small SO(3) helpers for the simulations: rotation vectors (axis * angle, rad) and back.
+#pragma once
+
+#include "haptictwin/types.hpp"
+
+namespace haptictwin {
+
+/// Rotation vector of R (axis * angle, angle in [0, pi]), rad.
+Eigen::Vector3d calcRotationVector(const Eigen::Matrix3d& R);
+
+/// Rotation matrix of a rotation vector (rad).
+Eigen::Matrix3d calcRotationMatrix(const Eigen::Vector3d& rotation_vector);
+
+/// Angle (rad) of the rotation between two orientations.
+double calcRotationAngle(const Eigen::Matrix3d& R_a, const Eigen::Matrix3d& R_b);
+
+}  // namespace haptictwin

@@ -1,0 +1,143 @@
+#include "haptictwin/io/gnuplot_plots.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "haptictwin/io/atomic_file.hpp"
+
+namespace haptictwin {
+namespace {
+
+std::string quotePath(const std::string& s) {
+  std::string out;
+  for (char c : s) out += (c == '\'' ? std::string("''") : std::string(1, c));
+  return out;
+}
+
+bool runGnuplot(const std::string& script_path, std::string* why) {
+  const std::string cmd = "gnuplot '" + script_path + "' 2>&1";
+  const int rc = std::system(cmd.c_str());
+  if (rc != 0) {
+    if (why) *why = "gnuplot failed (exit " + std::to_string(rc) + ") on " + script_path;
+    return false;
+  }
+  return true;
+}
+
+std::vector<std::string> readHeader(const std::string& csv) {
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> cols;
+  std::istringstream s(line);
+  std::string c;
+  while (std::getline(s, c, ',')) cols.push_back(c);
+  return cols;
+}
+
+int columnOf(const std::vector<std::string>& cols, const std::string& name) {
+  auto it = std::find(cols.begin(), cols.end(), name);
+  return it == cols.end() ? -1 : static_cast<int>(it - cols.begin()) + 1;  // gnuplot: 1-based
+}
+
+}  // namespace
+
+bool plotJointTrajectories(const std::string& csv, const std::string& png, const RobotModel& model,
+                           const std::string& title, std::string* why) {
+  const std::vector<std::string> cols = readHeader(csv);
+  const int n = model.getNumJoints();
+  std::ostringstream gp;
+  gp.precision(17);
+  gp << "set terminal pngcairo size 1000," << (170 * n + 70) << " font ',9'\n"
+     << "set output '" << quotePath(png) << "'\n"
+     << "set datafile separator ','\n"
+     << "set multiplot layout " << n << ",1 title '" << quotePath(title) << "' noenhanced\n"
+     << "set grid\nset key off\nset lmargin 12\n";
+  for (int i = 0; i < n; ++i) {
+    const Joint& j = model.getJoint(i);
+    const int qc = columnOf(cols, "q_" + j.name), lc = columnOf(cols, "limit_" + j.name);
+    if (qc < 0 || lc < 0) {
+      if (why) *why = csv + ": no q_/limit_ column for joint '" + j.name + "'";
+      return false;
+    }
+    gp << "set ylabel '" << quotePath(j.name) << " ("
+       << (j.type == JointType::kPrismatic ? "m" : "rad") << ")' noenhanced\n"
+       << "set xlabel '" << (i + 1 == n ? "t (s)" : "") << "'\n"
+       << "plot '" << quotePath(csv) << "' every ::1 using 1:" << qc
+       << " with lines lw 1.5 lc rgb '#1f77b4', '' every ::1 using 1:($" << lc << " != 0 ? $" << qc
+       << " : 1/0) with points pt 7 ps 0.25 lc rgb '#d62728'";
+    if (j.hasPositionLimits()) {
+      gp << ", " << j.lower << " with lines dt 2 lc rgb 'black', " << j.upper
+         << " with lines dt 2 lc rgb 'black'";
+    }
+    gp << "\n";
+  }
+  gp << "unset multiplot\n";
+  const std::string script = png + ".gp";
+  writeFileAtomically(script, [&](std::ostream& out) { out << gp.str(); });
+  return runGnuplot(script, why);
+}
+
+bool plotTrackingErrors(const std::vector<TrackingErrorSeries>& series, const std::string& png,
+                        const std::string& title, std::string* why) {
+  // Normalised histograms (probability density) on shared bins, one column per series.
+  constexpr int kBins = 60;
+  double max_p = 0.0, max_r = 0.0;
+  for (const auto& s : series) {
+    for (double e : s.translation_m) max_p = std::max(max_p, e * 1e3);
+    for (double e : s.rotation_rad) max_r = std::max(max_r, e * 180.0 / M_PI);
+  }
+  max_p = std::max(max_p, 1e-6);
+  max_r = std::max(max_r, 1e-6);
+  auto histogram = [&](const std::vector<double>& v, double scale, double max) {
+    std::vector<double> h(kBins, 0.0);
+    for (double e : v) {
+      const int b = std::min(kBins - 1, static_cast<int>(e * scale / max * kBins));
+      h[static_cast<size_t>(b)] += 1.0;
+    }
+    const double width = max / kBins;
+    for (double& x : h) x /= std::max<size_t>(1, v.size()) * width;
+    return h;
+  };
+  std::ostringstream data;
+  data.precision(10);
+  std::vector<std::vector<double>> hp, hr;
+  for (const auto& s : series) {
+    hp.push_back(histogram(s.translation_m, 1e3, max_p));
+    hr.push_back(histogram(s.rotation_rad, 180.0 / M_PI, max_r));
+  }
+  for (int b = 0; b < kBins; ++b) {
+    data << (b + 0.5) * max_p / kBins << ' ' << (b + 0.5) * max_r / kBins;
+    for (size_t k = 0; k < series.size(); ++k) {
+      data << ' ' << hp[k][static_cast<size_t>(b)] << ' ' << hr[k][static_cast<size_t>(b)];
+    }
+    data << '\n';
+  }
+  const std::string data_path = png + ".dat";
+  writeFileAtomically(data_path, [&](std::ostream& out) { out << data.str(); });
+  std::ostringstream gp;
+  gp << "set terminal pngcairo size 1100,420 font ',10'\n"
+     << "set output '" << quotePath(png) << "'\n"
+     << "set multiplot layout 1,2 title '" << quotePath(title) << "' noenhanced\n"
+     << "set grid\nset key top right\nset style data lines\n";
+  for (int panel = 0; panel < 2; ++panel) {
+    gp << "set xlabel '"
+       << (panel == 0 ? "translational error |p_{H*} - p_H| (mm)" : "rotational error (deg)")
+       << "'\nset ylabel 'probability density (1/" << (panel == 0 ? "mm" : "deg") << ")'\n"
+       << "plot ";
+    for (size_t k = 0; k < series.size(); ++k) {
+      gp << (k ? ", " : "") << "'" << quotePath(data_path) << "' using " << (panel + 1) << ":"
+         << (3 + 2 * k + panel) << " lw 2 title '" << quotePath(series[k].label) << "' noenhanced";
+    }
+    gp << "\n";
+  }
+  gp << "unset multiplot\n";
+  const std::string script = png + ".gp";
+  writeFileAtomically(script, [&](std::ostream& out) { out << gp.str(); });
+  return runGnuplot(script, why);
+}
+
+}  // namespace haptictwin
