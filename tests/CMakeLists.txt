@@ -13,6 +13,7 @@ set(HAPTICTWIN_TESTS
   test_one_joint
   test_robot_model
   test_simbody_release
+  test_simulation
   test_trajectory_io
   test_twin
   test_urdf_corpus
@@ -39,6 +40,16 @@ endforeach()
 add_executable(haptictwin-solver-sweep ${CMAKE_SOURCE_DIR}/tools/solver_sweep.cpp)
 target_link_libraries(haptictwin-solver-sweep PRIVATE haptictwin_test_support)
 target_compile_options(haptictwin-solver-sweep PRIVATE ${HAPTICTWIN_WARNINGS})
+
+# The closed loop with the apps' scenarios (needs the apps' shared runner).
+if(HAPTICTWIN_BUILD_APPS)
+  add_executable(test_closed_loop test_closed_loop.cpp)
+  target_link_libraries(test_closed_loop PRIVATE haptictwin_test_support haptictwin_app_common
+    GTest::gtest_main)
+  target_compile_options(test_closed_loop PRIVATE ${HAPTICTWIN_WARNINGS})
+  target_compile_definitions(test_closed_loop PRIVATE HAPTICTWIN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  gtest_discover_tests(test_closed_loop DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endif()
 
 # cmake --install into a scratch prefix, then build and run a separate project against it with
 # find_package(HapticTwin).

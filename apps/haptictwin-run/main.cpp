@@ -9,6 +9,7 @@
 #include "app_options.hpp"
 #include "haptictwin/errors.hpp"
 #include "haptictwin/io/atomic_file.hpp"
+#include "haptictwin/io/gnuplot_plots.hpp"
 #include "haptictwin/io/session_summary.hpp"
 #include "haptictwin/io/trajectory_csv.hpp"
 #include "haptictwin/sim/scripted_wrench.hpp"
@@ -30,6 +31,7 @@ struct RunOptions {
   std::string output = "haptictwin-run.csv";
   std::string summary;
   int record_every = 1;
+  bool plot = true;
   std::string config;
 };
 
@@ -158,6 +160,18 @@ int run(int argc, char** argv) {
   summary.printText(std::cout);
   std::cout << "wrote      " << r.output << " (" << recorder.getNumRows() << " rows), "
             << summary_path << "\n";
+  if (r.plot) {
+    const std::string png = summary_path.substr(0, summary_path.size() - 5) + ".png";
+    std::string why;
+    if (plotJointTrajectories(r.output, png, *loaded.model,
+                              loaded.model->getRobotName() + ": joint trajectories (" +
+                                  toString(script.kind) + " profile), limits dashed",
+                              &why)) {
+      std::cout << "wrote      " << png << "\n";
+    } else {
+      std::cerr << "haptictwin-run: warning: no plot: " << why << "\n";
+    }
+  }
   return 0;
 }
 

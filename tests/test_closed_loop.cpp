@@ -1,0 +1,110 @@
+// The closed loop (hand -> sensor -> twin -> setpoint -> haptic robot) with the apps' own
+// scenarios (apps/*/*.ini), shortened.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numeric>
+#include <sstream>
+
+#include "closed_loop_app.hpp"
+#include "test_support.hpp"
+
+namespace haptictwin {
+namespace {
+
+app::ClosedLoopScenario loadScenario(const std::string& app, std::vector<std::string> args) {
+  const std::string ini =
+      test::readFile(std::string(HAPTICTWIN_SOURCE_DIR) + "/apps/" + app + "/" + app + ".ini");
+  args.insert(args.begin(), "test");
+  std::vector<const char*> argv;
+  for (const std::string& a : args) argv.push_back(a.c_str());
+  app::ClosedLoopScenario s;
+  std::ostringstream out;
+  EXPECT_TRUE(app::parseScenario(static_cast<int>(argv.size()), argv.data(), ini, s, out, ""));
+  return s;
+}
+
+double mean(const std::vector<double>& v) {
+  return std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+}
+
+class AppScenario : public ::testing::TestWithParam<std::string> {};
+
+// Each app's scenario, 8 s: bounded, every limit respected, no input refused, the haptic robot
+// tracks within a few centimetres (its 10 Hz dynamics at hand speeds).
+TEST_P(AppScenario, RunsClosedLoopBoundedAndWithinLimits) {
+  const app::ClosedLoopScenario s = loadScenario(GetParam(), {"--duration", "8"});
+  const app::SessionResult r = app::runSession(s, 40.0, 4.0, "", false);
+  EXPECT_EQ(r.steps, 8000u);
+  EXPECT_EQ(r.refused_steps, 0u);
+  EXPECT_LE(r.max_limit_violation, 1e-9);
+  EXPECT_LT(r.max_speed, 10.0);
+  double worst = 0.0;
+  for (double e : r.errors.translation_m) worst = std::max(worst, e);
+  EXPECT_TRUE(std::isfinite(worst));
+  EXPECT_LT(worst, 0.05);
+  EXPECT_GT(r.end_effector_travel_m + worst, 1e-3) << "the hand did not move the handle";
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryApp, AppScenario, ::testing::Values("excavator", "scara", "panda"),
+                         [](const auto& param_info) { return param_info.param; });
+
+TEST(ClosedLoop, ExcavatorScenarioHitsLimitsFromTheStart) {
+  const app::ClosedLoopScenario s = loadScenario("excavator", {"--duration", "10"});
+  const app::SessionResult r = app::runSession(s, 40.0, 5.0, "", false);
+  // stick (index 2) fully open from 1.3 s; the boom (1) reaches its lower limit near 8.9 s.
+  EXPECT_GT(r.steps_at_lower[2], 5000u);
+  EXPECT_GT(r.steps_at_lower[1], 0u);
+}
+
+// With zero operator force (the hand pulls for 2 s, then lets go) the loop comes to rest: the
+// twin's joints and the haptic robot stop.
+TEST(ClosedLoop, ComesToRestWithoutOperatorForce) {
+  app::ClosedLoopScenario s = loadScenario("panda", {"--duration", "20", "--release", "2"});
+  const app::SessionResult r = app::runSession(s, 20.0, 2.0, "", false);
+  EXPECT_LT(r.final_twin_speed, 1e-4);
+  EXPECT_LT(r.errors.translation_m.back(), 1e-5);  // the robot has caught up with the setpoint
+}
+
+// Sensor noise of 0.5 N sigma per axis, handle released from the start, 10 s at 1 kHz. Far from
+// limits the twin is a damped mass: the handle's drift is the noise integrated through the
+// Cartesian damping, x = (1/d) * integral(F dt), whose standard deviation per axis is
+// sigma_F * sqrt(T * dt) / d_cart,p = 0.5 * sqrt(10 * 1e-3) / 17 = 2.9 mm (the joint damping
+// only reduces it). Bound: 4 standard deviations of the 3-D norm, 4 * sqrt(3) * 2.9 = 20 mm.
+TEST(ClosedLoop, SensorNoiseMakesTheReleasedHandleDriftLittle) {
+  const app::ClosedLoopScenario s =
+      loadScenario("panda", {"--duration", "10", "--release", "0", "--sensor-noise-force", "0.5"});
+  const app::SessionResult r = app::runSession(s, 40.0, 4.0, "", false);
+  std::cout << "[ measure  ] drift under 0.5 N noise over 10 s: " << r.end_effector_travel_m * 1e3
+            << " mm\n";
+  EXPECT_LT(r.end_effector_travel_m, 0.020);
+  EXPECT_GT(r.end_effector_travel_m, 1e-5);  // the noise does reach the twin
+}
+
+// The tracking error falls when F_max falls (paper Fig. 7), on a 15 s seeded run.
+TEST(ClosedLoop, TrackingErrorFallsWithTheForceLimit) {
+  const app::ClosedLoopScenario s = loadScenario("panda", {"--duration", "15"});
+  const app::SessionResult low = app::runSession(s, 10.0, 1.0, "F10", false);
+  const app::SessionResult high = app::runSession(s, 40.0, 4.0, "F40", false);
+  std::cout << "[ measure  ] mean tracking error F_max 10 N: "
+            << mean(low.errors.translation_m) * 1e3 << " mm, "
+            << mean(low.errors.rotation_rad) * 180 / M_PI
+            << " deg; 40 N: " << mean(high.errors.translation_m) * 1e3 << " mm, "
+            << mean(high.errors.rotation_rad) * 180 / M_PI << " deg\n";
+  EXPECT_LT(mean(low.errors.translation_m), mean(high.errors.translation_m));
+  EXPECT_LT(mean(low.errors.rotation_rad), mean(high.errors.rotation_rad));
+}
+
+TEST(ClosedLoop, BadScenarioInputIsNamed) {
+  const app::ClosedLoopScenario dance = loadScenario("panda", {"--target", "dance"});
+  EXPECT_THROW(app::runSession(dance, 10.0, 1.0, "", false), std::invalid_argument);
+  try {
+    app::runSession(loadScenario("excavator", {"--waypoint", "1,2,3"}), 10, 1, "", false);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("waypoint"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace haptictwin
