@@ -12,6 +12,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(HAPTICTWIN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HAPTICTWIN_BUILD_APPS "Build the apps" ON)
+option(HAPTICTWIN_BUILD_BENCHMARKS "Build the Google Benchmark programs in bench/" ON)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -68,6 +69,8 @@ add_library(haptictwin SHARED
   src/io/trajectory_recorder.cpp
   src/io/trajectory_csv.cpp
   src/io/session_summary.cpp
+  src/io/timed_csv.cpp
+  src/util/sha256.cpp
   src/io/atomic_file.cpp
   src/model/artificial_inertia.cpp
   src/model/builtin_models.cpp
@@ -102,6 +105,10 @@ target_compile_options(haptictwin_alloc_counter PRIVATE ${HAPTICTWIN_WARNINGS})
 if(HAPTICTWIN_BUILD_APPS)
   find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
   add_subdirectory(apps)
+endif()
+
+if(HAPTICTWIN_BUILD_BENCHMARKS AND HAPTICTWIN_BUILD_APPS)
+  add_subdirectory(bench)
 endif()
 
 if(HAPTICTWIN_BUILD_TESTS)

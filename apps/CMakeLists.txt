@@ -1,5 +1,8 @@
-# Option handling and the closed-loop runner shared by every app.
-add_library(haptictwin_app_common STATIC common/app_options.cpp common/closed_loop_app.cpp)
+find_package(Threads REQUIRED)
+
+# Option handling, the closed-loop runner and the batch jobs shared by the apps.
+add_library(haptictwin_app_common STATIC common/app_options.cpp common/closed_loop_app.cpp
+  common/batch_job.cpp)
 target_include_directories(haptictwin_app_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(haptictwin_app_common PUBLIC haptictwin Boost::program_options)
 target_compile_options(haptictwin_app_common PRIVATE ${HAPTICTWIN_WARNINGS})
@@ -23,4 +26,8 @@ foreach(robot IN ITEMS excavator scara panda)
   install(FILES ${robot}/${robot}.ini DESTINATION ${CMAKE_INSTALL_DATADIR}/haptictwin/scenarios)
 endforeach()
 
-install(TARGETS haptictwin-run RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+add_executable(haptictwin-batch haptictwin-batch/main.cpp)
+target_link_libraries(haptictwin-batch PRIVATE haptictwin_app_common Threads::Threads)
+target_compile_options(haptictwin-batch PRIVATE ${HAPTICTWIN_WARNINGS})
+
+install(TARGETS haptictwin-run haptictwin-batch RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

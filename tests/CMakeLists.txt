@@ -41,14 +41,16 @@ add_executable(haptictwin-solver-sweep ${CMAKE_SOURCE_DIR}/tools/solver_sweep.cp
 target_link_libraries(haptictwin-solver-sweep PRIVATE haptictwin_test_support)
 target_compile_options(haptictwin-solver-sweep PRIVATE ${HAPTICTWIN_WARNINGS})
 
-# The closed loop with the apps' scenarios (needs the apps' shared runner).
+# The closed loop with the apps' scenarios, and the batch jobs (need the apps' shared code).
 if(HAPTICTWIN_BUILD_APPS)
-  add_executable(test_closed_loop test_closed_loop.cpp)
-  target_link_libraries(test_closed_loop PRIVATE haptictwin_test_support haptictwin_app_common
-    GTest::gtest_main)
-  target_compile_options(test_closed_loop PRIVATE ${HAPTICTWIN_WARNINGS})
-  target_compile_definitions(test_closed_loop PRIVATE HAPTICTWIN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  gtest_discover_tests(test_closed_loop DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  foreach(name IN ITEMS test_closed_loop test_batch)
+    add_executable(${name} ${name}.cpp)
+    target_link_libraries(${name} PRIVATE haptictwin_test_support haptictwin_app_common
+      GTest::gtest_main)
+    target_compile_options(${name} PRIVATE ${HAPTICTWIN_WARNINGS})
+    target_compile_definitions(${name} PRIVATE HAPTICTWIN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endforeach()
 endif()
 
 # cmake --install into a scratch prefix, then build and run a separate project against it with

@@ -11,6 +11,7 @@
 #include "haptictwin/io/atomic_file.hpp"
 #include "haptictwin/io/gnuplot_plots.hpp"
 #include "haptictwin/io/session_summary.hpp"
+#include "haptictwin/io/timed_csv.hpp"
 #include "haptictwin/io/trajectory_csv.hpp"
 #include "haptictwin/sim/scripted_wrench.hpp"
 #include "haptictwin/util/allocation_counter.hpp"
@@ -32,6 +33,7 @@ struct RunOptions {
   std::string summary;
   int record_every = 1;
   bool plot = true;
+  std::string wrench_log;
   std::string config;
 };
 
@@ -74,7 +76,12 @@ int run(int argc, char** argv) {
       "JSON summary to write (default: the output path with .json)")(
       "record-every",
       po::value(&r.record_every)->default_value(r.record_every, app::formatDefault(r.record_every)),
-      "record every N-th step (1: all)");
+      "record every N-th step (1: all)")(
+      "wrench-log", po::value(&r.wrench_log),
+      "also write the wrench applied in each step as a wrench log (time_s and f_F_H/m_F_H), "
+      "which haptictwin-batch replays bit-exactly")(
+      "plot", po::value(&r.plot)->default_value(r.plot),
+      "draw the joint trajectories with their limits as <output>.png (needs gnuplot)");
   po::options_description model("Robot model");
   app::addModelOptions(model, m);
   po::options_description twin_opts("Twin parameters and placement");
@@ -133,10 +140,19 @@ int run(int argc, char** argv) {
   std::cerr << "haptictwin-run: " << loaded.model->getRobotName() << ", engine "
             << twin.getEngine().getName() << ", " << steps << " steps of " << r.dt_s
             << " s, profile " << toString(script.kind) << "\n";
+  std::vector<TimedRow> wrench_rows;
+  if (!r.wrench_log.empty()) wrench_rows.reserve(steps);
   const std::uint64_t alloc_before = getAllocationCount();
   const auto start = std::chrono::steady_clock::now();
   for (std::size_t k = 0; k < steps; ++k) {
-    const Vector6d wrench_F_H = script.calcWrench_F_H(static_cast<double>(k) * r.dt_s);
+    const double t = static_cast<double>(k) * r.dt_s;
+    const Vector6d wrench_F_H = script.calcWrench_F_H(t);
+    if (!r.wrench_log.empty()) {
+      TimedRow row;
+      row.time_s = t;
+      for (int i = 0; i < 6; ++i) row.values[static_cast<size_t>(i)] = wrench_F_H[i];
+      wrench_rows.push_back(row);  // reserved: no allocation
+    }
     twin.step(r.dt_s, wrench_F_H);
     summary.add(twin);
     if ((k + 1) % static_cast<std::size_t>(r.record_every) == 0) {
@@ -149,6 +165,7 @@ int run(int argc, char** argv) {
   summary.setAllocations(getAllocationCount() - alloc_before);
 
   writeTrajectoryCsvFile(r.output, recorder);
+  if (!r.wrench_log.empty()) writeWrenchLogCsv(r.wrench_log, wrench_rows);
   const std::string summary_path =
       r.summary.empty() ? (r.output.size() > 4 && r.output.substr(r.output.size() - 4) == ".csv"
                                ? r.output.substr(0, r.output.size() - 4)

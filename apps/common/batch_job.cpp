@@ -1,0 +1,437 @@
+#include "batch_job.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "app_options.hpp"
+#include "haptictwin/io/atomic_file.hpp"
+#include "haptictwin/io/session_summary.hpp"
+#include "haptictwin/io/timed_csv.hpp"
+#include "haptictwin/io/trajectory_csv.hpp"
+#include "haptictwin/sim/closed_loop.hpp"
+#include "haptictwin/util/sha256.hpp"
+
+namespace haptictwin::app {
+namespace {
+
+double toNumber(const std::string& key, const std::string& value) {
+  return parseNumbers(key, value, 1)[0];
+}
+
+std::string stemOf(const std::string& path) {
+  return path.size() > 4 && path.substr(path.size() - 4) == ".csv" ? path.substr(0, path.size() - 4)
+                                                                   : path;
+}
+
+std::string jsonString(const std::string& s) {
+  std::string o = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') o += '\\';
+    if (static_cast<unsigned char>(c) >= 0x20) o += c;
+  }
+  return o + "\"";
+}
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return "";
+  return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
+}
+
+}  // namespace
+
+void setJobOption(BatchJob& job, const std::string& key, const std::string& value,
+                  const std::string& where) {
+  using Setter = std::function<void(BatchJob&, const std::string&)>;
+  auto number = [](double BatchJob::*field) -> Setter {
+    return [field](BatchJob& j, const std::string& v) { j.*field = toNumber("value", v); };
+  };
+  static const std::map<std::string, Setter> setters = {
+      {"name", [](BatchJob& j, const std::string& v) { j.name = v; }},
+      {"model", [](BatchJob& j, const std::string& v) { j.model = v; }},
+      {"urdf", [](BatchJob& j, const std::string& v) { j.urdf = v; }},
+      {"base", [](BatchJob& j, const std::string& v) { j.base = v; }},
+      {"tip", [](BatchJob& j, const std::string& v) { j.tip = v; }},
+      {"scale", number(&BatchJob::scale)},
+      {"q0", [](BatchJob& j, const std::string& v) { j.q0 = v; }},
+      {"clamp-initial",
+       [](BatchJob& j, const std::string& v) {
+         if (v != "true" && v != "false") throw std::invalid_argument("expected true or false");
+         j.clamp_initial = v == "true";
+       }},
+      {"input", [](BatchJob& j, const std::string& v) { j.input = v; }},
+      {"kind",
+       [](BatchJob& j, const std::string& v) {
+         if (v == "wrench-log") {
+           j.kind = InputKind::kWrenchLog;
+         } else if (v == "target-path") {
+           j.kind = InputKind::kTargetPath;
+         } else {
+           throw std::invalid_argument("'" + v + "' (known: wrench-log, target-path)");
+         }
+       }},
+      {"interpolation",
+       [](BatchJob& j, const std::string& v) {
+         if (v == "hold") {
+           j.interpolation = Interpolation::kHold;
+         } else if (v == "linear") {
+           j.interpolation = Interpolation::kLinear;
+         } else {
+           throw std::invalid_argument("'" + v + "' (known: hold, linear)");
+         }
+       }},
+      {"output", [](BatchJob& j, const std::string& v) { j.output = v; }},
+      {"engine",
+       [](BatchJob& j, const std::string& v) {
+         parseEngineKind(v);
+         j.engine = v;
+       }},
+      {"dt", number(&BatchJob::dt_s)},
+      {"settle", number(&BatchJob::settle_s)},
+      {"waypoint-tolerance", number(&BatchJob::waypoint_tolerance)},
+      {"X_HR",
+       [](BatchJob& j, const std::string& v) {
+         parsePose("X_HR", v);
+         j.X_HR = v;
+       }},
+      {"X_EF",
+       [](BatchJob& j, const std::string& v) {
+         parsePose("X_EF", v);
+         j.X_EF = v;
+       }},
+      {"m-main", [](BatchJob& j, const std::string& v) { j.params.m_main_kg = toNumber("", v); }},
+      {"I-main", [](BatchJob& j, const std::string& v) { j.params.I_main_kgm2 = toNumber("", v); }},
+      {"m-other", [](BatchJob& j, const std::string& v) { j.params.m_other_kg = toNumber("", v); }},
+      {"I-other",
+       [](BatchJob& j, const std::string& v) { j.params.I_other_kgm2 = toNumber("", v); }},
+      {"d-joint", [](BatchJob& j, const std::string& v) { j.params.d_joint = toNumber("", v); }},
+      {"d-cart-p",
+       [](BatchJob& j, const std::string& v) { j.params.d_cart_p_Nspm = toNumber("", v); }},
+      {"d-cart-theta",
+       [](BatchJob& j, const std::string& v) { j.params.d_cart_theta_Nmsprad = toNumber("", v); }},
+      {"hand-stiffness",
+       [](BatchJob& j, const std::string& v) { j.hand.stiffness_Npm = toNumber("", v); }},
+      {"hand-rot-stiffness",
+       [](BatchJob& j, const std::string& v) { j.hand.stiffness_Nmprad = toNumber("", v); }},
+      {"hand-damping",
+       [](BatchJob& j, const std::string& v) { j.hand.damping_Nspm = toNumber("", v); }},
+      {"hand-rot-damping",
+       [](BatchJob& j, const std::string& v) { j.hand.damping_Nmsprad = toNumber("", v); }},
+      {"max-hand-force",
+       [](BatchJob& j, const std::string& v) { j.hand.max_force_N = toNumber("", v); }},
+      {"max-hand-moment",
+       [](BatchJob& j, const std::string& v) { j.hand.max_moment_Nm = toNumber("", v); }},
+      {"robot-frequency",
+       [](BatchJob& j, const std::string& v) { j.robot.natural_frequency_hz = toNumber("", v); }},
+      {"robot-damping-ratio",
+       [](BatchJob& j, const std::string& v) { j.robot.damping_ratio = toNumber("", v); }},
+      {"robot-delay",
+       [](BatchJob& j, const std::string& v) { j.robot.transport_delay_ms = toNumber("", v); }},
+  };
+  auto it = setters.find(key);
+  if (it == setters.end()) {
+    std::string known;
+    for (const auto& [k, s] : setters) known += (known.empty() ? "" : ", ") + k;
+    throw std::invalid_argument(where + ": unknown key '" + key + "' (known: " + known + ")");
+  }
+  try {
+    it->second(job, value);
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(where + ": " + key + " = " + value + ": " + e.what());
+  }
+  job.settings[key] = value;
+}
+
+std::vector<BatchJob> readManifest(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open the manifest");
+  std::vector<BatchJob> jobs;
+  std::string line;
+  int line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    const std::string where = path + ":" + std::to_string(line_no);
+    std::string t = trim(line.substr(0, line.find('#')));
+    if (t.empty()) continue;
+    if (t.front() == '[') {
+      if (t.back() != ']' || t.size() < 3) {
+        throw std::runtime_error(where + ": a section header is [job name], got '" + t + "'");
+      }
+      jobs.emplace_back();
+      jobs.back().name = trim(t.substr(1, t.size() - 2));
+      jobs.back().where = where + " [" + jobs.back().name + "]";
+      continue;
+    }
+    const auto eq = t.find('=');
+    if (eq == std::string::npos) throw std::runtime_error(where + ": expected key = value");
+    if (jobs.empty()) throw std::runtime_error(where + ": key before the first [job] section");
+    try {
+      setJobOption(jobs.back(), trim(t.substr(0, eq)), trim(t.substr(eq + 1)), where);
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(e.what());
+    }
+  }
+  if (jobs.empty()) throw std::runtime_error(path + ": the manifest has no [job] section");
+  for (const BatchJob& j : jobs) checkJob(j);
+  return jobs;
+}
+
+void checkJob(const BatchJob& job) {
+  if (job.input.empty()) throw std::runtime_error(job.where + ": the job has no input");
+  if (job.output.empty()) throw std::runtime_error(job.where + ": the job has no output");
+  if (!(job.dt_s > 0.0) || job.dt_s > job.params.max_dt_s) {
+    throw std::runtime_error(job.where + ": dt must be in (0, " +
+                             std::to_string(job.params.max_dt_s) + "] s");
+  }
+}
+
+std::vector<std::size_t> selectShard(std::size_t count, unsigned i, unsigned n) {
+  if (n == 0 || i >= n) {
+    throw std::invalid_argument("shard " + std::to_string(i) + "/" + std::to_string(n) +
+                                ": expected 0 <= i < N");
+  }
+  std::vector<std::size_t> out;
+  for (std::size_t j = i; j < count; j += n) out.push_back(j);
+  return out;
+}
+
+std::vector<JobResult> runBatchJobs(
+    const std::vector<BatchJob>& jobs, const std::vector<std::size_t>& which, unsigned threads,
+    std::atomic<std::uint64_t>* steps_done,
+    const std::function<void(std::size_t, const JobResult&)>& on_done) {
+  std::vector<JobResult> results(jobs.size());
+  std::atomic<std::size_t> next{0};
+  std::mutex done_mutex;
+  auto worker = [&] {
+    for (std::size_t k; (k = next.fetch_add(1)) < which.size();) {
+      const std::size_t j = which[k];
+      results[j] = runBatchJob(jobs[j], steps_done);
+      if (on_done) {
+        std::lock_guard<std::mutex> lock(done_mutex);
+        on_done(j, results[j]);
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  const std::size_t n =
+      std::min<std::size_t>(std::max(1u, threads), std::max<std::size_t>(1, which.size()));
+  for (std::size_t t = 0; t < n; ++t) pool.emplace_back(worker);
+  for (std::thread& t : pool) t.join();
+  return results;
+}
+
+std::vector<std::size_t> reduceWaypoints(const std::vector<double>& times,
+                                         const std::vector<std::vector<double>>& q,
+                                         double tolerance) {
+  const std::size_t n = times.size();
+  if (n <= 2) {
+    std::vector<std::size_t> all(n);
+    for (std::size_t i = 0; i < n; ++i) all[i] = i;
+    return all;
+  }
+  std::vector<bool> keep(n, false);
+  keep.front() = keep.back() = true;
+  std::vector<std::pair<std::size_t, std::size_t>> stack = {{0, n - 1}};
+  while (!stack.empty()) {
+    const auto [a, b] = stack.back();
+    stack.pop_back();
+    double worst = 0.0;
+    std::size_t worst_i = a;
+    for (std::size_t i = a + 1; i < b; ++i) {
+      const double s = (times[i] - times[a]) / (times[b] - times[a]);
+      for (std::size_t j = 0; j < q[i].size(); ++j) {
+        const double d = std::abs(q[i][j] - ((1 - s) * q[a][j] + s * q[b][j]));
+        if (d > worst) {
+          worst = d;
+          worst_i = i;
+        }
+      }
+    }
+    if (worst > tolerance) {
+      keep[worst_i] = true;
+      stack.push_back({a, worst_i});
+      stack.push_back({worst_i, b});
+    }
+  }
+  std::vector<std::size_t> out;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (keep[i]) out.push_back(i);
+  }
+  return out;
+}
+
+JobResult runBatchJob(const BatchJob& job, std::atomic<std::uint64_t>* steps_done) noexcept {
+  JobResult r;
+  std::vector<std::string> written;
+  try {
+    checkJob(job);
+    const auto wall_start = std::chrono::steady_clock::now();
+    ModelOptions mo;
+    mo.builtin = job.model;
+    mo.urdf = job.urdf;
+    mo.base = job.base;
+    mo.tip = job.tip;
+    mo.scale = job.scale;
+    mo.q0 = job.q0;
+    mo.clamp_initial = job.clamp_initial;
+    const LoadedModel loaded = loadModel(mo);
+    const std::string model_file = job.urdf.empty() ? "builtin:" + job.model : job.urdf;
+    const std::string model_sha =
+        job.urdf.empty() ? sha256Hex(getBuiltinModel(job.model).urdf) : sha256HexOfFile(job.urdf);
+    const std::vector<TimedRow> rows = readTimedCsv(
+        job.input, job.kind == InputKind::kWrenchLog ? wrenchLogColumns() : posePathColumns());
+
+    TwinPlacement placement;
+    placement.X_HR = parsePose("X_HR", job.X_HR);
+    placement.X_EF = parsePose("X_EF", job.X_EF);
+    Twin twin(loaded.model, job.params, placement, loaded.q0, loaded.out_of_limits,
+              parseEngineKind(job.engine));
+    const double t_end =
+        rows.back().time_s + (job.kind == InputKind::kTargetPath ? job.settle_s : 0.0);
+    // A wrench log's sample at t is applied in the step starting at t: the last one included.
+    const auto steps = static_cast<std::size_t>(std::floor(t_end / job.dt_s + 1e-9)) + 1;
+    TrajectoryRecorder recorder(*loaded.model, steps + 1, job.kind == InputKind::kTargetPath);
+    recorder.record(twin, Vector6d::Zero(),
+                    job.kind == InputKind::kTargetPath ? &twin.getX_HF_setpoint() : nullptr);
+    SessionSummary summary(twin);
+
+    if (job.kind == InputKind::kWrenchLog) {
+      std::size_t next = 0;  // first sample with time > t
+      for (std::size_t k = 0; k < steps; ++k) {
+        const double t = static_cast<double>(k) * job.dt_s;
+        while (next < rows.size() && rows[next].time_s <= t) ++next;
+        Vector6d w = Vector6d::Zero();  // before the first sample: no wrench
+        if (next > 0) {
+          const TimedRow& a = rows[next - 1];
+          for (int i = 0; i < 6; ++i) w[i] = a.values[static_cast<size_t>(i)];
+          if (job.interpolation == Interpolation::kLinear && next < rows.size()) {
+            const TimedRow& b = rows[next];
+            const double s = (t - a.time_s) / (b.time_s - a.time_s);
+            for (int i = 0; i < 6; ++i) {
+              w[i] =
+                  (1 - s) * a.values[static_cast<size_t>(i)] + s * b.values[static_cast<size_t>(i)];
+            }
+          }
+        }
+        twin.step(job.dt_s, w);
+        summary.add(twin);
+        recorder.record(twin, w);
+        if (steps_done && (k % 1024) == 1023) steps_done->fetch_add(1024);
+      }
+    } else {
+      std::vector<TimedPose> poses;
+      for (const TimedRow& row : rows) {
+        const auto& v = row.values;
+        std::ostringstream pose;
+        pose.precision(17);
+        pose << v[0] << "," << v[1] << "," << v[2] << "," << v[3] << "," << v[4] << "," << v[5];
+        // The target of E in R, as a target of the handle F in H.
+        poses.push_back(
+            {row.time_s, placement.X_HR * parsePose("input", pose.str()) * placement.X_EF});
+      }
+      SimulatedHapticRobot robot(job.robot, job.dt_s, twin.getX_HF_setpoint());
+      const SimulatedOperator hand(job.hand, OperatorTarget::waypoints(std::move(poses)));
+      ClosedLoop loop(twin, robot, hand, job.dt_s);
+      for (std::size_t k = 0; k < steps; ++k) {
+        loop.step();
+        summary.add(twin);
+        recorder.record(twin, loop.getMeasuredWrench(), &robot.getX_HF());
+        if (steps_done && (k % 1024) == 1023) steps_done->fetch_add(1024);
+      }
+    }
+    if (steps_done) steps_done->fetch_add(steps % 1024);
+    r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    summary.setWallTime(r.wall_s);
+    r.steps = summary.getNumSteps();
+    r.simulated_s = summary.getSimulatedTime();
+    const RobotModel& model = *loaded.model;
+    std::string hits;
+    for (int i = 0; i < model.getNumJoints(); ++i) {
+      const JointStats& s = summary.getJointStats()[static_cast<size_t>(i)];
+      r.max_speed = std::max(r.max_speed, s.max_speed);
+      if (s.steps_at_lower) hits += (hits.empty() ? "" : ", ") + model.getJoint(i).name + " lower";
+      if (s.steps_at_upper) hits += (hits.empty() ? "" : ", ") + model.getJoint(i).name + " upper";
+    }
+    r.limits_hit = hits.empty() ? "-" : hits;
+
+    // Outputs: the trajectory, the optional waypoints, then the sidecar; each atomic, and all
+    // removed again if a later one fails.
+    const std::string stem = stemOf(job.output);
+    writeTrajectoryCsvFile(job.output, recorder);
+    written.push_back(job.output);
+    if (job.waypoint_tolerance > 0.0) {
+      std::vector<double> times(recorder.getNumRows());
+      std::vector<std::vector<double>> q(recorder.getNumRows());
+      for (std::size_t row = 0; row < recorder.getNumRows(); ++row) {
+        times[row] = recorder.get(row, 0);
+        for (int i = 0; i < model.getNumJoints(); ++i) q[row].push_back(recorder.get(row, 1 + i));
+      }
+      const std::vector<std::size_t> kept = reduceWaypoints(times, q, job.waypoint_tolerance);
+      const std::string wp = stem + ".waypoints.csv";
+      writeFileAtomically(wp, [&](std::ostream& out) {
+        out << "time_s";
+        for (const Joint& j : model.getJoints()) out << ",q_" << j.name;
+        out << "\n";
+        out.precision(17);
+        for (std::size_t idx : kept) {
+          out << times[idx];
+          for (double v : q[idx]) out << "," << v;
+          out << "\n";
+        }
+      });
+      written.push_back(wp);
+    }
+    const std::string sidecar = stem + ".json";
+    writeFileAtomically(sidecar, [&](std::ostream& out) {
+      out.precision(17);
+      out << "{\n  \"job\": " << jsonString(job.name)
+          << ",\n  \"defined_at\": " << jsonString(job.where)
+          << ",\n  \"model_file\": " << jsonString(model_file)
+          << ",\n  \"model_sha256\": " << jsonString(model_sha)
+          << ",\n  \"input\": " << jsonString(job.input)
+          << ",\n  \"input_sha256\": " << jsonString(sha256HexOfFile(job.input))
+          << ",\n  \"input_kind\": "
+          << jsonString(job.kind == InputKind::kWrenchLog ? "wrench-log" : "target-path")
+          << ",\n  \"interpolation\": "
+          << jsonString(job.interpolation == Interpolation::kHold ? "hold" : "linear")
+          << ",\n  \"dt_s\": " << job.dt_s << ",\n  \"q0\": [";
+      for (int i = 0; i < loaded.q0.size(); ++i) out << (i ? ", " : "") << loaded.q0[i];
+      const TwinParameters& p = job.params;
+      out << "],\n  \"parameters\": {\"m_main_kg\": " << p.m_main_kg
+          << ", \"I_main_kgm2\": " << p.I_main_kgm2 << ", \"m_other_kg\": " << p.m_other_kg
+          << ", \"I_other_kgm2\": " << p.I_other_kgm2 << ", \"d_joint\": " << p.d_joint
+          << ", \"d_cart_p_Nspm\": " << p.d_cart_p_Nspm
+          << ", \"d_cart_theta_Nmsprad\": " << p.d_cart_theta_Nmsprad
+          << ", \"X_HR\": " << jsonString(job.X_HR) << ", \"X_EF\": " << jsonString(job.X_EF)
+          << "},\n  \"settings\": {";
+      bool first = true;
+      for (const auto& [k, v] : job.settings) {
+        out << (first ? "" : ", ") << jsonString(k) << ": " << jsonString(v);
+        first = false;
+      }
+      out << "},\n  \"outputs\": [";
+      for (size_t i = 0; i < written.size(); ++i) out << (i ? ", " : "") << jsonString(written[i]);
+      out << "],\n  \"summary\": ";
+      summary.printJson(out);
+      out << "}\n";
+    });
+    written.push_back(sidecar);
+    r.outputs = written;
+    r.ok = true;
+  } catch (const std::exception& e) {
+    r.error = e.what();
+    for (const std::string& f : written) std::remove(f.c_str());
+  } catch (...) {
+    r.error = "unknown error";
+    for (const std::string& f : written) std::remove(f.c_str());
+  }
+  return r;
+}
+
+}  // namespace haptictwin::app

@@ -1,0 +1,189 @@
+// haptictwin-batch: offline trajectory generation for many jobs at once (docs/batch.md). Jobs come
+// from a manifest (--manifest) or from flags (one job); they run on N threads, or a shard of them
+// (--shard i/N) for a cluster job array. Exit code 1 when any job failed, each failure named.
+#include <unistd.h>
+
+#include <boost/program_options.hpp>
+#include <chrono>
+#include <cstdio>
+#include <iomanip>
+#include <iostream>
+#include <thread>
+
+#include "batch_job.hpp"
+
+namespace po = boost::program_options;
+using namespace haptictwin::app;
+
+namespace {
+
+const char* kJobKeys[] = {"name",
+                          "model",
+                          "urdf",
+                          "base",
+                          "tip",
+                          "scale",
+                          "q0",
+                          "clamp-initial",
+                          "input",
+                          "kind",
+                          "interpolation",
+                          "output",
+                          "engine",
+                          "dt",
+                          "settle",
+                          "waypoint-tolerance",
+                          "X_HR",
+                          "X_EF",
+                          "m-main",
+                          "I-main",
+                          "m-other",
+                          "I-other",
+                          "d-joint",
+                          "d-cart-p",
+                          "d-cart-theta",
+                          "hand-stiffness",
+                          "hand-rot-stiffness",
+                          "hand-damping",
+                          "hand-rot-damping",
+                          "max-hand-force",
+                          "max-hand-moment",
+                          "robot-frequency",
+                          "robot-damping-ratio",
+                          "robot-delay"};
+
+std::string formatDuration(double s) {
+  char buf[32];
+  const int total = static_cast<int>(s + 0.5);
+  std::snprintf(buf, sizeof(buf), "%02d:%02d", total / 60, total % 60);
+  return buf;
+}
+
+int run(int argc, char** argv) {
+  std::string manifest, shard = "0/1";
+  unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+  po::options_description general("Batch");
+  general.add_options()("help,h", "print this help")(
+      "manifest", po::value(&manifest),
+      "manifest file: one [job name] section per job (docs/batch.md)")(
+      "threads,j", po::value(&threads)->default_value(threads),
+      "worker threads (default: all cores)")(
+      "shard", po::value(&shard)->default_value(shard),
+      "run only jobs i, i+N, i+2N, ... of the manifest (i/N, 0 <= i < N), for job arrays");
+  po::options_description job_opts(
+      "One job from flags (the same keys as a manifest section; units in docs/batch.md)");
+  for (const char* key : kJobKeys) job_opts.add_options()(key, po::value<std::string>(), "");
+  po::options_description all;
+  all.add(general).add(job_opts);
+  po::variables_map vm;
+  po::store(po::parse_command_line(argc, argv, all), vm);
+  po::notify(vm);
+  if (vm.count("help")) {
+    std::cout
+        << "Usage: haptictwin-batch --manifest jobs.ini [--threads N] [--shard i/N]\n"
+           "       haptictwin-batch --input log.csv --output out.csv [job keys...]\n\n"
+        << general << "\nJob keys (manifest or --key value):\n"
+        << "  name, model (built-in) | urdf + base + tip, scale, q0 (rad or m), clamp-initial,\n"
+        << "  input, kind (wrench-log | target-path), interpolation (hold | linear),\n"
+        << "  output (trajectory CSV; sidecar <stem>.json), engine (simbody | reference),\n"
+        << "  dt (s), settle (s, target paths), waypoint-tolerance (rad or m),\n"
+        << "  X_HR, X_EF (x,y,z m, roll,pitch,yaw rad), m-main (kg), I-main (kg m^2),\n"
+        << "  m-other (kg), I-other (kg m^2), d-joint (N m s/rad), d-cart-p (N s/m),\n"
+        << "  d-cart-theta (N m s/rad), hand-stiffness (N/m), hand-rot-stiffness (N m/rad),\n"
+        << "  hand-damping (N s/m), hand-rot-damping (N m s/rad), max-hand-force (N),\n"
+        << "  max-hand-moment (N m), robot-frequency (Hz), robot-damping-ratio, robot-delay (ms)\n";
+    return 0;
+  }
+  unsigned shard_i = 0, shard_n = 1;
+  char rest = 0;
+  if (std::sscanf(shard.c_str(), "%u/%u%c", &shard_i, &shard_n, &rest) != 2 || shard_n == 0 ||
+      shard_i >= shard_n) {
+    throw std::invalid_argument("--shard: expected i/N with 0 <= i < N, got '" + shard + "'");
+  }
+  if (threads == 0) throw std::invalid_argument("--threads must be >= 1");
+
+  std::vector<BatchJob> jobs;
+  if (!manifest.empty()) {
+    jobs = readManifest(manifest);
+  } else {
+    BatchJob job;
+    job.where = "command line";
+    for (const char* key : kJobKeys) {
+      if (vm.count(key)) setJobOption(job, key, vm[key].as<std::string>(), "--" + std::string(key));
+    }
+    if (job.name.empty()) job.name = job.output;
+    checkJob(job);
+    jobs.push_back(job);
+  }
+  const std::vector<std::size_t> mine = selectShard(jobs.size(), shard_i, shard_n);
+  std::atomic<std::size_t> done{0};
+  std::atomic<std::uint64_t> steps{0};
+  std::vector<JobResult> results;
+  const bool tty = ::isatty(2);
+  const auto start = std::chrono::steady_clock::now();
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  // Progress: a bar redrawn on a terminal, one plain line per finished job otherwise.
+  std::thread progress;
+  if (tty) {
+    progress = std::thread([&] {
+      while (done.load() < mine.size()) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));
+        const double t = elapsed(), frac = static_cast<double>(done.load()) / mine.size();
+        const int width = 30, filled = static_cast<int>(frac * width);
+        std::cerr << "\r[" << std::string(static_cast<size_t>(filled), '#')
+                  << std::string(static_cast<size_t>(width - filled), '.') << "] " << done.load()
+                  << "/" << mine.size() << " jobs, " << std::fixed << std::setprecision(0)
+                  << static_cast<double>(steps.load()) / std::max(t, 1e-9) << " steps/s, ETA "
+                  << (frac > 0 ? formatDuration(t / frac - t) : std::string("--:--")) << "   "
+                  << std::flush;
+      }
+      std::cerr << "\n";
+    });
+  }
+  results = runBatchJobs(jobs, mine, threads, &steps, [&](std::size_t j, const JobResult& r) {
+    const std::size_t d = ++done;
+    if (!tty) {
+      std::cerr << "[" << d << "/" << mine.size() << "] " << jobs[j].name << ": "
+                << (r.ok ? "ok" : "FAILED: " + r.error) << "\n";
+    }
+  });
+  if (progress.joinable()) progress.join();
+
+  // Summary table.
+  int failures = 0;
+  std::cout << std::left << std::setw(24) << "job" << std::setw(8) << "status" << std::right
+            << std::setw(10) << "steps" << std::setw(10) << "sim s" << std::setw(9) << "wall s"
+            << "  limits hit / error\n";
+  std::cout << std::fixed;
+  for (std::size_t j : mine) {
+    const JobResult& r = results[j];
+    failures += !r.ok;
+    std::cout << std::left << std::setw(24) << jobs[j].name.substr(0, 23) << std::setw(8)
+              << (r.ok ? "ok" : "FAILED") << std::right << std::setw(10) << r.steps << std::setw(10)
+              << std::setprecision(2) << r.simulated_s << std::setw(9) << std::setprecision(2)
+              << r.wall_s << "  " << (r.ok ? r.limits_hit : r.error) << "\n";
+  }
+  std::cout << std::defaultfloat << mine.size() - failures << " of " << mine.size()
+            << " jobs ok (shard " << shard_i << "/" << shard_n << ", " << threads << " threads), "
+            << std::setprecision(3) << elapsed() << " s\n";
+  for (std::size_t j : mine) {
+    if (!results[j].ok)
+      std::cerr << "failed: " << jobs[j].where << ": " << results[j].error << "\n";
+  }
+  return failures ? 1 : 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const po::error& e) {
+    std::cerr << "haptictwin-batch: " << e.what() << " (see --help)\n";
+  } catch (const std::exception& e) {
+    std::cerr << "haptictwin-batch: " << e.what() << "\n";
+  }
+  return 2;
+}
