@@ -4,9 +4,6 @@
 // every chain of the corpus manifest.
 #include <gtest/gtest.h>
 
-#include <fstream>
-#include <sstream>
-
 #include "haptictwin/engine/engine.hpp"
 #include "haptictwin/model/urdf_loader.hpp"
 #include "test_support.hpp"
@@ -14,32 +11,14 @@
 namespace haptictwin {
 namespace {
 
-struct Chain {
-  std::string path, base, tip;
-  double scale;
-};
+using Chain = test::ChainCase;
 
+// Every chain of test::allChains(), and the models in models/ once more at scale 0.37, so that
+// scaling goes through too.
 std::vector<Chain> allChains() {
-  std::vector<Chain> chains;
+  std::vector<Chain> chains = test::allChains();
   for (const std::string& name : test::modelNames()) {
-    chains.push_back({test::modelPath(name), "", "", 1.0});
-    chains.push_back({test::modelPath(name), "", "", 0.37});  // scaling goes through too
-  }
-  const std::string shared = test::sharedDir();
-  if (!shared.empty()) {
-    std::ifstream in(shared + "/urdf-corpus/MANIFEST.tsv");
-    std::string line;
-    std::getline(in, line);
-    while (std::getline(in, line)) {
-      std::istringstream f(line);
-      std::string file, base, tip, dof, expect;
-      std::getline(f, file, '\t');
-      std::getline(f, base, '\t');
-      std::getline(f, tip, '\t');
-      std::getline(f, dof, '\t');
-      std::getline(f, expect, '\t');
-      if (expect == "ok") chains.push_back({shared + "/urdf-corpus/" + file, base, tip, 1.0});
-    }
+    chains.push_back({name + "_scaled", test::modelPath(name), "", "", 0.37});
   }
   return chains;
 }
