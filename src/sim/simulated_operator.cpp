@@ -1,5 +1,6 @@
 #include "haptictwin/sim/simulated_operator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -73,10 +74,11 @@ Eigen::Isometry3d OperatorTarget::calcTarget(double t) const noexcept {
   }
   if (t <= waypoints_.front().time_s) return waypoints_.front().X_HT;
   if (t >= waypoints_.back().time_s) return waypoints_.back().X_HT;
-  size_t i = 1;
-  while (waypoints_[i].time_s < t) ++i;
-  const TimedPose& a = waypoints_[i - 1];
-  const TimedPose& b = waypoints_[i];
+  // First waypoint after t (binary search: long recorded paths stay cheap per step).
+  const auto it = std::upper_bound(waypoints_.begin(), waypoints_.end(), t,
+                                   [](double time, const TimedPose& p) { return time < p.time_s; });
+  const TimedPose& b = *it;
+  const TimedPose& a = *(it - 1);
   const double s = (t - a.time_s) / (b.time_s - a.time_s);
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.translation() = (1.0 - s) * a.X_HT.translation() + s * b.X_HT.translation();
