@@ -45,15 +45,24 @@ std::string formatDefault(double value) {
   return out.str();
 }
 
-Eigen::Isometry3d parsePose(const std::string& option, const std::string& text) {
-  const std::vector<double> v = parseNumbers(option, text, 6);
+Eigen::Isometry3d makePose(double x, double y, double z, double roll, double pitch, double yaw) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() << v[0], v[1], v[2];
-  X.linear() = (Eigen::AngleAxisd(v[5], Eigen::Vector3d::UnitZ()) *
-                Eigen::AngleAxisd(v[4], Eigen::Vector3d::UnitY()) *
-                Eigen::AngleAxisd(v[3], Eigen::Vector3d::UnitX()))
+  X.translation() << x, y, z;
+  X.linear() = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+                Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
                    .toRotationMatrix();
   return X;
+}
+
+Eigen::Isometry3d parsePose(const std::string& option, const std::string& text) {
+  const std::vector<double> v = parseNumbers(option, text, 6);
+  return makePose(v[0], v[1], v[2], v[3], v[4], v[5]);
+}
+
+std::string stemOf(const std::string& path) {
+  return path.size() > 4 && path.substr(path.size() - 4) == ".csv" ? path.substr(0, path.size() - 4)
+                                                                   : path;
 }
 
 void addModelOptions(po::options_description& desc, ModelOptions& o) {

@@ -20,8 +20,14 @@ std::vector<double> parseNumbers(const std::string& option, const std::string& t
 /// A number as --help shows a default: shortest form ("0.03", not "0.029999999999999999").
 std::string formatDefault(double value);
 
+/// The pose of x, y, z (m) and roll, pitch, yaw (rad; fixed-axis x-y-z as URDF).
+Eigen::Isometry3d makePose(double x, double y, double z, double roll, double pitch, double yaw);
+
 /// Parses "x,y,z,roll,pitch,yaw" (m, rad; roll-pitch-yaw as URDF) into a pose.
 Eigen::Isometry3d parsePose(const std::string& option, const std::string& text);
+
+/// `path` without a trailing ".csv" (the stem that sidecars and plots are named after).
+std::string stemOf(const std::string& path);
 
 struct ModelOptions {
   std::string builtin = kDefaultBuiltinModel;

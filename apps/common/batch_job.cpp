@@ -24,11 +24,6 @@ double toNumber(const std::string& key, const std::string& value) {
   return parseNumbers(key, value, 1)[0];
 }
 
-std::string stemOf(const std::string& path) {
-  return path.size() > 4 && path.substr(path.size() - 4) == ".csv" ? path.substr(0, path.size() - 4)
-                                                                   : path;
-}
-
 std::string jsonString(const std::string& s) {
   std::string o = "\"";
   for (char c : s) {
@@ -44,11 +39,15 @@ std::string trim(const std::string& s) {
   return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
 }
 
-}  // namespace
+using Setter = std::function<void(BatchJob&, const std::string&)>;
 
-void setJobOption(BatchJob& job, const std::string& key, const std::string& value,
-                  const std::string& where) {
-  using Setter = std::function<void(BatchJob&, const std::string&)>;
+// A numeric field of a part of the job (job.params.d_joint, job.hand.max_force_N, ...).
+template <class Part>
+Setter numberIn(Part BatchJob::*part, double Part::*field) {
+  return [part, field](BatchJob& j, const std::string& v) { (j.*part).*field = toNumber("", v); };
+}
+
+const std::map<std::string, Setter>& jobSetters() {
   auto number = [](double BatchJob::*field) -> Setter {
     return [field](BatchJob& j, const std::string& v) { j.*field = toNumber("value", v); };
   };
@@ -105,35 +104,37 @@ void setJobOption(BatchJob& job, const std::string& key, const std::string& valu
          parsePose("X_EF", v);
          j.X_EF = v;
        }},
-      {"m-main", [](BatchJob& j, const std::string& v) { j.params.m_main_kg = toNumber("", v); }},
-      {"I-main", [](BatchJob& j, const std::string& v) { j.params.I_main_kgm2 = toNumber("", v); }},
-      {"m-other", [](BatchJob& j, const std::string& v) { j.params.m_other_kg = toNumber("", v); }},
-      {"I-other",
-       [](BatchJob& j, const std::string& v) { j.params.I_other_kgm2 = toNumber("", v); }},
-      {"d-joint", [](BatchJob& j, const std::string& v) { j.params.d_joint = toNumber("", v); }},
-      {"d-cart-p",
-       [](BatchJob& j, const std::string& v) { j.params.d_cart_p_Nspm = toNumber("", v); }},
-      {"d-cart-theta",
-       [](BatchJob& j, const std::string& v) { j.params.d_cart_theta_Nmsprad = toNumber("", v); }},
-      {"hand-stiffness",
-       [](BatchJob& j, const std::string& v) { j.hand.stiffness_Npm = toNumber("", v); }},
-      {"hand-rot-stiffness",
-       [](BatchJob& j, const std::string& v) { j.hand.stiffness_Nmprad = toNumber("", v); }},
-      {"hand-damping",
-       [](BatchJob& j, const std::string& v) { j.hand.damping_Nspm = toNumber("", v); }},
-      {"hand-rot-damping",
-       [](BatchJob& j, const std::string& v) { j.hand.damping_Nmsprad = toNumber("", v); }},
-      {"max-hand-force",
-       [](BatchJob& j, const std::string& v) { j.hand.max_force_N = toNumber("", v); }},
-      {"max-hand-moment",
-       [](BatchJob& j, const std::string& v) { j.hand.max_moment_Nm = toNumber("", v); }},
-      {"robot-frequency",
-       [](BatchJob& j, const std::string& v) { j.robot.natural_frequency_hz = toNumber("", v); }},
-      {"robot-damping-ratio",
-       [](BatchJob& j, const std::string& v) { j.robot.damping_ratio = toNumber("", v); }},
-      {"robot-delay",
-       [](BatchJob& j, const std::string& v) { j.robot.transport_delay_ms = toNumber("", v); }},
+      {"m-main", numberIn(&BatchJob::params, &TwinParameters::m_main_kg)},
+      {"I-main", numberIn(&BatchJob::params, &TwinParameters::I_main_kgm2)},
+      {"m-other", numberIn(&BatchJob::params, &TwinParameters::m_other_kg)},
+      {"I-other", numberIn(&BatchJob::params, &TwinParameters::I_other_kgm2)},
+      {"d-joint", numberIn(&BatchJob::params, &TwinParameters::d_joint)},
+      {"d-cart-p", numberIn(&BatchJob::params, &TwinParameters::d_cart_p_Nspm)},
+      {"d-cart-theta", numberIn(&BatchJob::params, &TwinParameters::d_cart_theta_Nmsprad)},
+      {"hand-stiffness", numberIn(&BatchJob::hand, &OperatorParameters::stiffness_Npm)},
+      {"hand-rot-stiffness", numberIn(&BatchJob::hand, &OperatorParameters::stiffness_Nmprad)},
+      {"hand-damping", numberIn(&BatchJob::hand, &OperatorParameters::damping_Nspm)},
+      {"hand-rot-damping", numberIn(&BatchJob::hand, &OperatorParameters::damping_Nmsprad)},
+      {"max-hand-force", numberIn(&BatchJob::hand, &OperatorParameters::max_force_N)},
+      {"max-hand-moment", numberIn(&BatchJob::hand, &OperatorParameters::max_moment_Nm)},
+      {"robot-frequency", numberIn(&BatchJob::robot, &HapticRobotParameters::natural_frequency_hz)},
+      {"robot-damping-ratio", numberIn(&BatchJob::robot, &HapticRobotParameters::damping_ratio)},
+      {"robot-delay", numberIn(&BatchJob::robot, &HapticRobotParameters::transport_delay_ms)},
   };
+  return setters;
+}
+
+}  // namespace
+
+std::vector<std::string> jobOptionKeys() {
+  std::vector<std::string> keys;
+  for (const auto& [key, setter] : jobSetters()) keys.push_back(key);
+  return keys;
+}
+
+void setJobOption(BatchJob& job, const std::string& key, const std::string& value,
+                  const std::string& where) {
+  const std::map<std::string, Setter>& setters = jobSetters();
   auto it = setters.find(key);
   if (it == setters.end()) {
     std::string known;
@@ -328,12 +329,9 @@ JobResult runBatchJob(const BatchJob& job, std::atomic<std::uint64_t>* steps_don
       std::vector<TimedPose> poses;
       for (const TimedRow& row : rows) {
         const auto& v = row.values;
-        std::ostringstream pose;
-        pose.precision(17);
-        pose << v[0] << "," << v[1] << "," << v[2] << "," << v[3] << "," << v[4] << "," << v[5];
         // The target of E in R, as a target of the handle F in H.
-        poses.push_back(
-            {row.time_s, placement.X_HR * parsePose("input", pose.str()) * placement.X_EF});
+        poses.push_back({row.time_s, placement.X_HR * makePose(v[0], v[1], v[2], v[3], v[4], v[5]) *
+                                         placement.X_EF});
       }
       SimulatedHapticRobot robot(job.robot, job.dt_s, twin.getX_HF_setpoint());
       const SimulatedOperator hand(job.hand, OperatorTarget::waypoints(std::move(poses)));

@@ -46,6 +46,9 @@ struct BatchJob {
 void setJobOption(BatchJob& job, const std::string& key, const std::string& value,
                   const std::string& where);
 
+/// Every key setJobOption() knows, sorted (the batch tool's flags are exactly these).
+std::vector<std::string> jobOptionKeys();
+
 /// Reads a manifest: INI sections, one [job name] per job, key = value lines, '#' comments.
 /// Throws std::runtime_error "file:line: ..." for syntax errors, unknown keys, bad values, a job
 /// without input or output.

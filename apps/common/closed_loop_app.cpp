@@ -59,10 +59,7 @@ OperatorTarget makeTarget(const ClosedLoopScenario& s, const Eigen::Isometry3d& 
     p.time_s = v[0];
     p.X_HT = X_HF_start;
     p.X_HT.translation() += Eigen::Vector3d(v[1], v[2], v[3]);
-    p.X_HT.linear() = parsePose("waypoint", "0,0,0," + std::to_string(v[4]) + "," +
-                                                std::to_string(v[5]) + "," + std::to_string(v[6]))
-                          .linear() *
-                      X_HF_start.linear();
+    p.X_HT.linear() = makePose(0, 0, 0, v[4], v[5], v[6]).linear() * X_HF_start.linear();
     poses.push_back(p);
   }
   if (poses.empty()) throw std::invalid_argument("--waypoint: the scenario has no waypoints");

@@ -17,41 +17,6 @@ using namespace haptictwin::app;
 
 namespace {
 
-const char* kJobKeys[] = {"name",
-                          "model",
-                          "urdf",
-                          "base",
-                          "tip",
-                          "scale",
-                          "q0",
-                          "clamp-initial",
-                          "input",
-                          "kind",
-                          "interpolation",
-                          "output",
-                          "engine",
-                          "dt",
-                          "settle",
-                          "waypoint-tolerance",
-                          "X_HR",
-                          "X_EF",
-                          "m-main",
-                          "I-main",
-                          "m-other",
-                          "I-other",
-                          "d-joint",
-                          "d-cart-p",
-                          "d-cart-theta",
-                          "hand-stiffness",
-                          "hand-rot-stiffness",
-                          "hand-damping",
-                          "hand-rot-damping",
-                          "max-hand-force",
-                          "max-hand-moment",
-                          "robot-frequency",
-                          "robot-damping-ratio",
-                          "robot-delay"};
-
 std::string formatDuration(double s) {
   char buf[32];
   const int total = static_cast<int>(s + 0.5);
@@ -72,7 +37,9 @@ int run(int argc, char** argv) {
       "run only jobs i, i+N, i+2N, ... of the manifest (i/N, 0 <= i < N), for job arrays");
   po::options_description job_opts(
       "One job from flags (the same keys as a manifest section; units in docs/batch.md)");
-  for (const char* key : kJobKeys) job_opts.add_options()(key, po::value<std::string>(), "");
+  for (const std::string& key : jobOptionKeys()) {
+    job_opts.add_options()(key.c_str(), po::value<std::string>(), "");
+  }
   po::options_description all;
   all.add(general).add(job_opts);
   po::variables_map vm;
@@ -108,8 +75,8 @@ int run(int argc, char** argv) {
   } else {
     BatchJob job;
     job.where = "command line";
-    for (const char* key : kJobKeys) {
-      if (vm.count(key)) setJobOption(job, key, vm[key].as<std::string>(), "--" + std::string(key));
+    for (const std::string& key : jobOptionKeys()) {
+      if (vm.count(key)) setJobOption(job, key, vm[key].as<std::string>(), "--" + key);
     }
     if (job.name.empty()) job.name = job.output;
     checkJob(job);

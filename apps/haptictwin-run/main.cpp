@@ -166,19 +166,14 @@ int run(int argc, char** argv) {
 
   writeTrajectoryCsvFile(r.output, recorder);
   if (!r.wrench_log.empty()) writeWrenchLogCsv(r.wrench_log, wrench_rows);
-  const std::string summary_path =
-      r.summary.empty() ? (r.output.size() > 4 && r.output.substr(r.output.size() - 4) == ".csv"
-                               ? r.output.substr(0, r.output.size() - 4)
-                               : r.output) +
-                              ".json"
-                        : r.summary;
+  const std::string summary_path = r.summary.empty() ? app::stemOf(r.output) + ".json" : r.summary;
   writeFileAtomically(summary_path, [&](std::ostream& out) { summary.printJson(out); });
 
   summary.printText(std::cout);
   std::cout << "wrote      " << r.output << " (" << recorder.getNumRows() << " rows), "
             << summary_path << "\n";
   if (r.plot) {
-    const std::string png = summary_path.substr(0, summary_path.size() - 5) + ".png";
+    const std::string png = app::stemOf(r.output) + ".png";
     std::string why;
     if (plotJointTrajectories(r.output, png, *loaded.model,
                               loaded.model->getRobotName() + ": joint trajectories (" +
