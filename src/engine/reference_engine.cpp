@@ -131,7 +131,8 @@ class ReferenceEngine final : public Engine {
     q0_ = q_;
     qd0_ = qd_;
     const double h = dt;
-    calcAcceleration(q0_, qd0_, wrench_E_R);  // k1
+    // k1 at q0 = q: when the impact ran, H(q) and its factor are already there.
+    calcAcceleration(q0_, qd0_, wrench_E_R, /*mass_matrix_ready=*/m_ > 0);
     k_qd_sum_ = qd0_;
     k_qdd_sum_ = qdd_;
     for (int stage = 1; stage <= 3; ++stage) {
@@ -140,7 +141,7 @@ class ReferenceEngine final : public Engine {
       const Eigen::VectorXd& qd_prev = stage == 1 ? qd0_ : qd_stage_;
       q_stage_ = q0_ + a * qd_prev;
       qd_stage_ = qd0_ + a * qdd_;
-      calcAcceleration(q_stage_, qd_stage_, wrench_E_R);
+      calcAcceleration(q_stage_, qd_stage_, wrench_E_R, false);
       const double weight = stage == 3 ? 1.0 : 2.0;
       k_qd_sum_ += weight * qd_stage_;
       k_qdd_sum_ += weight * qdd_;
@@ -235,8 +236,10 @@ class ReferenceEngine final : public Engine {
   }
 
   // qdd_ = H^-1 (tau_hat + F alpha) at (q, qd), eq. 8 with 12-19.
-  void calcAcceleration(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Vector6d& w) {
-    calcMassMatrixAt(q);
+  // With mass_matrix_ready, H_ and llt_ already hold H(q) and its factor.
+  void calcAcceleration(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Vector6d& w,
+                        bool mass_matrix_ready) {
+    if (!mass_matrix_ready) calcMassMatrixAt(q);
     calcCoriolisAt(q, qd);
     calcJacobianAt(q);
     // tau_hat = J^T w - d_jnt qd - J^T D J qd - c   (eq. 7, 9, 11, 12)
@@ -244,7 +247,7 @@ class ReferenceEngine final : public Engine {
     cart_.noalias() = w - damping_.cwiseProduct(v_RE_);
     tau_hat_.noalias() = J_.transpose() * cart_;
     tau_hat_ -= params_.d_joint * qd + c_;
-    llt_.compute(H_);
+    if (!mass_matrix_ready) llt_.compute(H_);
     u_ = tau_hat_;
     llt_.solveInPlace(u_);
     qdd_ = u_;
