@@ -86,35 +86,23 @@ void addTwinOptions(po::options_description& desc, TwinParameters& p, std::strin
                     std::string& X_EF, std::string& engine) {
   desc.add_options()("engine", po::value(&engine)->default_value("simbody"),
                      "dynamics engine: simbody (the product), or reference (the paper's Algorithm "
-                     "1 on KDL, for comparison)")(
-      "m-main",
-      po::value(&p.m_main_kg)->default_value(p.m_main_kg, app::formatDefault(p.m_main_kg)),
-      "artificial mass at the end effector E (kg)")(
-      "I-main",
-      po::value(&p.I_main_kgm2)->default_value(p.I_main_kgm2, app::formatDefault(p.I_main_kgm2)),
+                     "1 on KDL, for comparison)")("m-main", withDefault(p.m_main_kg),
+                                                  "artificial mass at the end effector E (kg)")(
+      "I-main", withDefault(p.I_main_kgm2),
       "artificial isotropic rotational inertia at E (kg m^2)")(
-      "m-other",
-      po::value(&p.m_other_kg)->default_value(p.m_other_kg, app::formatDefault(p.m_other_kg)),
+      "m-other", withDefault(p.m_other_kg),
       "artificial mass of every other moving body, at its frame origin (kg)")(
-      "I-other",
-      po::value(&p.I_other_kgm2)->default_value(p.I_other_kgm2, app::formatDefault(p.I_other_kgm2)),
+      "I-other", withDefault(p.I_other_kgm2),
       "artificial isotropic rotational inertia of every other moving body (kg m^2)")(
-      "d-joint", po::value(&p.d_joint)->default_value(p.d_joint, app::formatDefault(p.d_joint)),
+      "d-joint", withDefault(p.d_joint),
       "viscous joint friction (N m s/rad, or N s/m for prismatic joints)")(
-      "d-cart-p",
-      po::value(&p.d_cart_p_Nspm)
-          ->default_value(p.d_cart_p_Nspm, app::formatDefault(p.d_cart_p_Nspm)),
+      "d-cart-p", withDefault(p.d_cart_p_Nspm),
       "isotropic translational Cartesian friction at E (N s/m)")(
-      "d-cart-theta",
-      po::value(&p.d_cart_theta_Nmsprad)
-          ->default_value(p.d_cart_theta_Nmsprad, app::formatDefault(p.d_cart_theta_Nmsprad)),
+      "d-cart-theta", withDefault(p.d_cart_theta_Nmsprad),
       "isotropic rotational Cartesian friction at E (N m s/rad)")(
-      "max-force",
-      po::value(&p.max_force_N)->default_value(p.max_force_N, app::formatDefault(p.max_force_N)),
+      "max-force", withDefault(p.max_force_N),
       "a measured force above this is refused as absurd (N)")(
-      "max-moment",
-      po::value(&p.max_moment_Nm)
-          ->default_value(p.max_moment_Nm, app::formatDefault(p.max_moment_Nm)),
+      "max-moment", withDefault(p.max_moment_Nm),
       "a measured moment above this is refused as absurd (N m)")(
       "X_HR", po::value(&X_HR)->default_value("0,0,0,0,0,0"),
       "pose of the twin base R in the haptic robot base H: x,y,z (m),roll,pitch,yaw (rad)")(

@@ -12,13 +12,19 @@
 
 namespace haptictwin::app {
 
+/// A number as --help shows a default: shortest form ("0.03", not "0.029999999999999999").
+std::string formatDefault(double value);
+
+/// po::value(&v) with v's current value as its default, shown in --help in shortest form.
+template <class T>
+boost::program_options::typed_value<T>* withDefault(T& v) {
+  return boost::program_options::value(&v)->default_value(v, formatDefault(static_cast<double>(v)));
+}
+
 /// Parses "a,b,c" (or space separated) into numbers; throws std::invalid_argument naming the
 /// option, the text and the expected count (0: any count).
 std::vector<double> parseNumbers(const std::string& option, const std::string& text,
                                  std::size_t expected = 0);
-
-/// A number as --help shows a default: shortest form ("0.03", not "0.029999999999999999").
-std::string formatDefault(double value);
 
 /// The pose of x, y, z (m) and roll, pitch, yaw (rad; fixed-axis x-y-z as URDF).
 Eigen::Isometry3d makePose(double x, double y, double z, double roll, double pitch, double yaw);

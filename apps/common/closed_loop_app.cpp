@@ -75,58 +75,34 @@ po::options_description describeScenario(ClosedLoopScenario& s) {
                         "name of the output files")(
       "output-dir", po::value(&s.output_dir)->default_value(s.output_dir),
       "directory for the CSV, JSON and PNG files (created if missing)")(
-      "duration",
-      po::value(&s.duration_s)->default_value(s.duration_s, formatDefault(s.duration_s)),
-      "simulated duration of each session (s)")(
-      "dt", po::value(&s.dt_s)->default_value(s.dt_s, formatDefault(s.dt_s)), "control period (s)")(
+      "duration", withDefault(s.duration_s), "simulated duration of each session (s)")(
+      "dt", withDefault(s.dt_s), "control period (s)")(
       "plots", po::value(&s.plots)->default_value(s.plots), "draw PNG plots with gnuplot");
   po::options_description model("Robot model");
   addModelOptions(model, s.model);
   po::options_description twin("Twin parameters and placement");
   addTwinOptions(twin, s.twin, s.X_HR, s.X_EF, s.engine);
   po::options_description robot("Simulated haptic robot");
-  robot.add_options()("robot-frequency",
-                      po::value(&s.robot.natural_frequency_hz)
-                          ->default_value(s.robot.natural_frequency_hz,
-                                          formatDefault(s.robot.natural_frequency_hz)),
+  robot.add_options()("robot-frequency", withDefault(s.robot.natural_frequency_hz),
                       "natural frequency of the Cartesian tracking, per axis (Hz)")(
-      "robot-damping-ratio",
-      po::value(&s.robot.damping_ratio)
-          ->default_value(s.robot.damping_ratio, formatDefault(s.robot.damping_ratio)),
+      "robot-damping-ratio", withDefault(s.robot.damping_ratio),
       "damping ratio of the Cartesian tracking (dimensionless)")(
-      "robot-delay",
-      po::value(&s.robot.transport_delay_ms)
-          ->default_value(s.robot.transport_delay_ms, formatDefault(s.robot.transport_delay_ms)),
+      "robot-delay", withDefault(s.robot.transport_delay_ms),
       "transport delay of the setpoints (ms)")(
-      "sensor-noise-force",
-      po::value(&s.robot.noise_force_N)
-          ->default_value(s.robot.noise_force_N, formatDefault(s.robot.noise_force_N)),
+      "sensor-noise-force", withDefault(s.robot.noise_force_N),
       "force/torque sensor: force noise, standard deviation per axis (N)")(
-      "sensor-noise-moment",
-      po::value(&s.robot.noise_moment_Nm)
-          ->default_value(s.robot.noise_moment_Nm, formatDefault(s.robot.noise_moment_Nm)),
+      "sensor-noise-moment", withDefault(s.robot.noise_moment_Nm),
       "force/torque sensor: moment noise, standard deviation per axis (N m)")(
       "sensor-bias", po::value(&s.sensor_bias)->default_value(s.sensor_bias),
       "force/torque sensor: constant bias fx,fy,fz (N),mx,my,mz (N m)")(
       "sensor-seed", po::value(&s.robot.seed)->default_value(s.robot.seed),
       "seed of the sensor noise");
   po::options_description hand("Simulated operator (hand-arm spring-damper)");
-  hand.add_options()("hand-stiffness",
-                     po::value(&s.hand.stiffness_Npm)
-                         ->default_value(s.hand.stiffness_Npm, formatDefault(s.hand.stiffness_Npm)),
+  hand.add_options()("hand-stiffness", withDefault(s.hand.stiffness_Npm),
                      "translational stiffness (N/m)")(
-      "hand-rot-stiffness",
-      po::value(&s.hand.stiffness_Nmprad)
-          ->default_value(s.hand.stiffness_Nmprad, formatDefault(s.hand.stiffness_Nmprad)),
-      "rotational stiffness (N m/rad)")(
-      "hand-damping",
-      po::value(&s.hand.damping_Nspm)
-          ->default_value(s.hand.damping_Nspm, formatDefault(s.hand.damping_Nspm)),
-      "translational damping (N s/m)")(
-      "hand-rot-damping",
-      po::value(&s.hand.damping_Nmsprad)
-          ->default_value(s.hand.damping_Nmsprad, formatDefault(s.hand.damping_Nmsprad)),
-      "rotational damping (N m s/rad)")(
+      "hand-rot-stiffness", withDefault(s.hand.stiffness_Nmprad), "rotational stiffness (N m/rad)")(
+      "hand-damping", withDefault(s.hand.damping_Nspm), "translational damping (N s/m)")(
+      "hand-rot-damping", withDefault(s.hand.damping_Nmsprad), "rotational damping (N m s/rad)")(
       "max-hand-force", po::value(&s.max_force)->default_value(s.max_force),
       "force limit F_max of the hand (N), or a list for one session each: 10,20,40,inf")(
       "max-hand-moment", po::value(&s.max_moment)->default_value(s.max_moment),
@@ -137,20 +113,13 @@ po::options_description describeScenario(ClosedLoopScenario& s) {
                                                  "what the hand follows: waypoints or random")(
       "waypoint", po::value(&s.waypoints),
       "timed target, repeatable: t,dx,dy,dz,droll,dpitch,dyaw (s, m in H, rad about H's axes), "
-      "offsets from the handle's start pose")(
-      "random-amplitude",
-      po::value(&s.random_amplitude_m)
-          ->default_value(s.random_amplitude_m, formatDefault(s.random_amplitude_m)),
-      "random target: translation amplitude (m)")(
-      "random-rot-amplitude",
-      po::value(&s.random_amplitude_rad)
-          ->default_value(s.random_amplitude_rad, formatDefault(s.random_amplitude_rad)),
-      "random target: rotation amplitude (rad)")(
-      "random-bandwidth",
-      po::value(&s.random_bandwidth_hz)
-          ->default_value(s.random_bandwidth_hz, formatDefault(s.random_bandwidth_hz)),
-      "random target: highest frequency (Hz)")("seed", po::value(&s.seed)->default_value(s.seed),
-                                               "random target: seed");
+      "offsets from the handle's start pose")("random-amplitude", withDefault(s.random_amplitude_m),
+                                              "random target: translation amplitude (m)")(
+      "random-rot-amplitude", withDefault(s.random_amplitude_rad),
+      "random target: rotation amplitude (rad)")("random-bandwidth",
+                                                 withDefault(s.random_bandwidth_hz),
+                                                 "random target: highest frequency (Hz)")(
+      "seed", po::value(&s.seed)->default_value(s.seed), "random target: seed");
   all.add(session).add(model).add(twin).add(robot).add(hand);
   return all;
 }

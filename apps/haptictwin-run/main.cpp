@@ -49,34 +49,23 @@ int run(int argc, char** argv) {
       "INI-style config file with any of the long options below (key = value); the command line "
       "wins");
   po::options_description session("Session");
-  session.add_options()(
-      "duration",
-      po::value(&r.duration_s)->default_value(r.duration_s, app::formatDefault(r.duration_s)),
-      "simulated duration (s)")(
-      "dt", po::value(&r.dt_s)->default_value(r.dt_s, app::formatDefault(r.dt_s)),
-      "control period, one twin step (s)")(
+  session.add_options()("duration", app::withDefault(r.duration_s), "simulated duration (s)")(
+      "dt", app::withDefault(r.dt_s), "control period, one twin step (s)")(
       "profile", po::value(&r.profile)->default_value(r.profile),
       "scripted operator wrench: tour (sinusoids), push (constant --push), zero")(
-      "force-amplitude",
-      po::value(&r.force_amplitude_N)
-          ->default_value(r.force_amplitude_N, app::formatDefault(r.force_amplitude_N)),
+      "force-amplitude", app::withDefault(r.force_amplitude_N),
       "tour: amplitude of each force component (N)")(
-      "moment-amplitude",
-      po::value(&r.moment_amplitude_Nm)
-          ->default_value(r.moment_amplitude_Nm, app::formatDefault(r.moment_amplitude_Nm)),
+      "moment-amplitude", app::withDefault(r.moment_amplitude_Nm),
       "tour: amplitude of each moment component (N m)")(
       "push", po::value(&r.push)->default_value(r.push),
       "push: constant wrench at F in H, fx,fy,fz (N),mx,my,mz (N m)")(
-      "release",
-      po::value(&r.release_s)->default_value(r.release_s, app::formatDefault(r.release_s)),
+      "release", app::withDefault(r.release_s),
       "time at which the operator lets go (s); negative: at 80 % of the duration")(
       "output,o", po::value(&r.output)->default_value(r.output),
       "trajectory CSV to write (docs/csv-schema.md)")(
       "summary", po::value(&r.summary),
       "JSON summary to write (default: the output path with .json)")(
-      "record-every",
-      po::value(&r.record_every)->default_value(r.record_every, app::formatDefault(r.record_every)),
-      "record every N-th step (1: all)")(
+      "record-every", app::withDefault(r.record_every), "record every N-th step (1: all)")(
       "wrench-log", po::value(&r.wrench_log),
       "also write the wrench applied in each step as a wrench log (time_s and f_F_H/m_F_H), "
       "which haptictwin-batch replays bit-exactly")(
