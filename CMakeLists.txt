@@ -83,13 +83,26 @@ add_library(haptictwin SHARED
   src/sim/simulated_haptic_robot.cpp
   src/sim/simulated_operator.cpp
   src/io/gnuplot_plots.cpp
+  src/node/cycle_stats.cpp
+  src/node/haptic_node.cpp
+  src/node/periodic_clock.cpp
+  src/node/protocol.cpp
+  src/node/sensor_conditioner.cpp
+  src/node/session_writer.cpp
+  src/node/setpoint_limiter.cpp
+  src/node/simulated_haptic_device.cpp
+  src/node/simulated_station.cpp
+  src/node/startup_ramp.cpp
+  src/node/udp_haptic_device.cpp
+  src/node/udp_socket.cpp
   ${HAPTICTWIN_BUILTIN_CPP})
 add_library(HapticTwin::haptictwin ALIAS haptictwin)
 target_include_directories(haptictwin PUBLIC
   $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+find_package(Threads REQUIRED)
 target_link_libraries(haptictwin
-  PUBLIC Eigen3::Eigen
+  PUBLIC Eigen3::Eigen Threads::Threads
   PRIVATE ${Simbody_LIBRARIES} PkgConfig::URDFDOM PkgConfig::TINYXML PkgConfig::CONSOLE_BRIDGE
           PkgConfig::KDL)
 target_include_directories(haptictwin SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})

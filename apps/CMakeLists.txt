@@ -2,7 +2,8 @@ find_package(Threads REQUIRED)
 
 # Option handling, the closed-loop runner and the batch jobs shared by the apps.
 add_library(haptictwin_app_common STATIC common/app_options.cpp common/closed_loop_app.cpp
-  common/batch_job.cpp)
+  common/batch_job.cpp
+  common/simulation_options.cpp common/sidecar.cpp)
 target_include_directories(haptictwin_app_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(haptictwin_app_common PUBLIC haptictwin Boost::program_options)
 target_compile_options(haptictwin_app_common PRIVATE ${HAPTICTWIN_WARNINGS})
@@ -31,3 +32,13 @@ target_link_libraries(haptictwin-batch PRIVATE haptictwin_app_common Threads::Th
 target_compile_options(haptictwin-batch PRIVATE ${HAPTICTWIN_WARNINGS})
 
 install(TARGETS haptictwin-run haptictwin-batch RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The real-time node and the reference device process of its UDP bridge (docs/node.md).
+target_sources(haptictwin_app_common PRIVATE common/node_app.cpp)
+add_executable(haptictwin-node haptictwin-node/main.cpp)
+target_link_libraries(haptictwin-node PRIVATE haptictwin_app_common Threads::Threads)
+target_compile_options(haptictwin-node PRIVATE ${HAPTICTWIN_WARNINGS})
+add_executable(haptictwin-device-sim haptictwin-device-sim/main.cpp)
+target_link_libraries(haptictwin-device-sim PRIVATE haptictwin_app_common)
+target_compile_options(haptictwin-device-sim PRIVATE ${HAPTICTWIN_WARNINGS})
+install(TARGETS haptictwin-node haptictwin-device-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

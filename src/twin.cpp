@@ -59,7 +59,19 @@ Twin::Twin(std::shared_ptr<const RobotModel> model, const TwinParameters& params
   if (!model_) throw std::invalid_argument("Twin: model is null");
   params_.validate();
   engine_ = makeEngine(engine, model_, params_);
+  q_hold_ = Eigen::VectorXd::Zero(model_->getNumJoints());
+  qd_zero_ = Eigen::VectorXd::Zero(model_->getNumJoints());
   reset(q0.size() == 0 ? model_->getDefaultConfiguration() : q0, out_of_limits);
+}
+
+void Twin::stopMotion() noexcept {
+  q_hold_ = engine_->getQ();
+  try {
+    engine_->setState(engine_->getTime(), q_hold_, qd_zero_);
+  } catch (...) {
+    // q came from the engine itself, within its limits: setState has nothing to refuse.
+  }
+  wrench_E_R_.setZero();
 }
 
 void Twin::reset(const Eigen::VectorXd& q, OutOfLimits out_of_limits) {

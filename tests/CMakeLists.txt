@@ -10,6 +10,12 @@ set(HAPTICTWIN_TESTS
   test_joint_limits
   test_kinematics
   test_lcp_solver
+  test_haptic_node
+  test_node_timing
+  test_protocol
+  test_sensor_conditioner
+  test_session_writer
+  test_setpoint_safety
   test_one_joint
   test_robot_model
   test_simbody_release

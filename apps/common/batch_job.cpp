@@ -1,4 +1,5 @@
 #include "batch_job.hpp"
+#include "sidecar.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -22,15 +23,6 @@ namespace {
 
 double toNumber(const std::string& key, const std::string& value) {
   return parseNumbers(key, value, 1)[0];
-}
-
-std::string jsonString(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    if (static_cast<unsigned char>(c) >= 0x20) o += c;
-  }
-  return o + "\"";
 }
 
 std::string trim(const std::string& s) {
@@ -386,39 +378,23 @@ JobResult runBatchJob(const BatchJob& job, std::atomic<std::uint64_t>* steps_don
       written.push_back(wp);
     }
     const std::string sidecar = stem + ".json";
-    writeFileAtomically(sidecar, [&](std::ostream& out) {
-      out.precision(17);
-      out << "{\n  \"job\": " << jsonString(job.name)
-          << ",\n  \"defined_at\": " << jsonString(job.where)
-          << ",\n  \"model_file\": " << jsonString(model_file)
-          << ",\n  \"model_sha256\": " << jsonString(model_sha)
-          << ",\n  \"input\": " << jsonString(job.input)
-          << ",\n  \"input_sha256\": " << jsonString(sha256HexOfFile(job.input))
-          << ",\n  \"input_kind\": "
-          << jsonString(job.kind == InputKind::kWrenchLog ? "wrench-log" : "target-path")
-          << ",\n  \"interpolation\": "
-          << jsonString(job.interpolation == Interpolation::kHold ? "hold" : "linear")
-          << ",\n  \"dt_s\": " << job.dt_s << ",\n  \"q0\": [";
-      for (int i = 0; i < loaded.q0.size(); ++i) out << (i ? ", " : "") << loaded.q0[i];
-      const TwinParameters& p = job.params;
-      out << "],\n  \"parameters\": {\"m_main_kg\": " << p.m_main_kg
-          << ", \"I_main_kgm2\": " << p.I_main_kgm2 << ", \"m_other_kg\": " << p.m_other_kg
-          << ", \"I_other_kgm2\": " << p.I_other_kgm2 << ", \"d_joint\": " << p.d_joint
-          << ", \"d_cart_p_Nspm\": " << p.d_cart_p_Nspm
-          << ", \"d_cart_theta_Nmsprad\": " << p.d_cart_theta_Nmsprad
-          << ", \"X_HR\": " << jsonString(job.X_HR) << ", \"X_EF\": " << jsonString(job.X_EF)
-          << "},\n  \"settings\": {";
-      bool first = true;
-      for (const auto& [k, v] : job.settings) {
-        out << (first ? "" : ", ") << jsonString(k) << ": " << jsonString(v);
-        first = false;
-      }
-      out << "},\n  \"outputs\": [";
-      for (size_t i = 0; i < written.size(); ++i) out << (i ? ", " : "") << jsonString(written[i]);
-      out << "],\n  \"summary\": ";
-      summary.printJson(out);
-      out << "}\n";
-    });
+    Sidecar info;
+    info.job = job.name;
+    info.defined_at = job.where;
+    info.model_file = model_file;
+    info.model_sha256 = model_sha;
+    info.input = job.input;
+    info.input_sha256 = sha256HexOfFile(job.input);
+    info.input_kind = job.kind == InputKind::kWrenchLog ? "wrench-log" : "target-path";
+    info.interpolation = job.interpolation == Interpolation::kHold ? "hold" : "linear";
+    info.dt_s = job.dt_s;
+    info.q0 = loaded.q0;
+    info.params = job.params;
+    info.X_HR = job.X_HR;
+    info.X_EF = job.X_EF;
+    info.settings = job.settings;
+    info.outputs = written;
+    writeFileAtomically(sidecar, [&](std::ostream& out) { writeSidecarJson(out, info, summary); });
     written.push_back(sidecar);
     r.outputs = written;
     r.ok = true;

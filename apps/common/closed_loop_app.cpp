@@ -44,28 +44,6 @@ std::string formatLimit(double v, const char* unit) {
   return s.str();
 }
 
-OperatorTarget makeTarget(const ClosedLoopScenario& s, const Eigen::Isometry3d& X_HF_start) {
-  if (s.target == "random") {
-    return OperatorTarget::randomMotion(X_HF_start, s.random_amplitude_m, s.random_amplitude_rad,
-                                        s.random_bandwidth_hz, s.seed);
-  }
-  if (s.target != "waypoints") {
-    throw std::invalid_argument("--target: '" + s.target + "' (known: waypoints, random)");
-  }
-  std::vector<TimedPose> poses;
-  for (const std::string& w : s.waypoints) {
-    const std::vector<double> v = parseNumbers("waypoint", w, 7);
-    TimedPose p;
-    p.time_s = v[0];
-    p.X_HT = X_HF_start;
-    p.X_HT.translation() += Eigen::Vector3d(v[1], v[2], v[3]);
-    p.X_HT.linear() = makePose(0, 0, 0, v[4], v[5], v[6]).linear() * X_HF_start.linear();
-    poses.push_back(p);
-  }
-  if (poses.empty()) throw std::invalid_argument("--waypoint: the scenario has no waypoints");
-  return OperatorTarget::waypoints(std::move(poses));
-}
-
 }  // namespace
 
 po::options_description describeScenario(ClosedLoopScenario& s) {
@@ -83,43 +61,15 @@ po::options_description describeScenario(ClosedLoopScenario& s) {
   po::options_description twin("Twin parameters and placement");
   addTwinOptions(twin, s.twin, s.X_HR, s.X_EF, s.engine);
   po::options_description robot("Simulated haptic robot");
-  robot.add_options()("robot-frequency", withDefault(s.robot.natural_frequency_hz),
-                      "natural frequency of the Cartesian tracking, per axis (Hz)")(
-      "robot-damping-ratio", withDefault(s.robot.damping_ratio),
-      "damping ratio of the Cartesian tracking (dimensionless)")(
-      "robot-delay", withDefault(s.robot.transport_delay_ms),
-      "transport delay of the setpoints (ms)")(
-      "sensor-noise-force", withDefault(s.robot.noise_force_N),
-      "force/torque sensor: force noise, standard deviation per axis (N)")(
-      "sensor-noise-moment", withDefault(s.robot.noise_moment_Nm),
-      "force/torque sensor: moment noise, standard deviation per axis (N m)")(
-      "sensor-bias", po::value(&s.sensor_bias)->default_value(s.sensor_bias),
-      "force/torque sensor: constant bias fx,fy,fz (N),mx,my,mz (N m)")(
-      "sensor-seed", po::value(&s.robot.seed)->default_value(s.robot.seed),
-      "seed of the sensor noise");
+  addSimulatedRobotOptions(robot, s.robot, s.sensor_bias);
   po::options_description hand("Simulated operator (hand-arm spring-damper)");
-  hand.add_options()("hand-stiffness", withDefault(s.hand.stiffness_Npm),
-                     "translational stiffness (N/m)")(
-      "hand-rot-stiffness", withDefault(s.hand.stiffness_Nmprad), "rotational stiffness (N m/rad)")(
-      "hand-damping", withDefault(s.hand.damping_Nspm), "translational damping (N s/m)")(
-      "hand-rot-damping", withDefault(s.hand.damping_Nmsprad), "rotational damping (N m s/rad)")(
-      "max-hand-force", po::value(&s.max_force)->default_value(s.max_force),
-      "force limit F_max of the hand (N), or a list for one session each: 10,20,40,inf")(
+  addHandOptions(hand, s.hand);
+  hand.add_options()("max-hand-force", po::value(&s.max_force)->default_value(s.max_force),
+                     "force limit F_max of the hand (N), or a list for one session each: "
+                     "10,20,40,inf")(
       "max-hand-moment", po::value(&s.max_moment)->default_value(s.max_moment),
-      "moment limit M_max (N m), one per F_max (or a single value for all)")(
-      "release", po::value(&s.hand.release_time_s)->default_value(1e300, "never"),
-      "time the hand lets go of the handle (s)")("target",
-                                                 po::value(&s.target)->default_value(s.target),
-                                                 "what the hand follows: waypoints or random")(
-      "waypoint", po::value(&s.waypoints),
-      "timed target, repeatable: t,dx,dy,dz,droll,dpitch,dyaw (s, m in H, rad about H's axes), "
-      "offsets from the handle's start pose")("random-amplitude", withDefault(s.random_amplitude_m),
-                                              "random target: translation amplitude (m)")(
-      "random-rot-amplitude", withDefault(s.random_amplitude_rad),
-      "random target: rotation amplitude (rad)")("random-bandwidth",
-                                                 withDefault(s.random_bandwidth_hz),
-                                                 "random target: highest frequency (Hz)")(
-      "seed", po::value(&s.seed)->default_value(s.seed), "random target: seed");
+      "moment limit M_max (N m), one per F_max (or a single value for all)");
+  addHandMotionOptions(hand, s.motion);
   all.add(session).add(model).add(twin).add(robot).add(hand);
   return all;
 }
@@ -158,8 +108,7 @@ bool parseScenario(int argc, const char* const* argv, const std::string& config_
   po::notify(vm);
   if (!(s.duration_s > 0.0)) throw std::invalid_argument("--duration must be > 0 s");
   if (!(s.dt_s > 0.0) || s.dt_s > s.twin.max_dt_s) throw std::invalid_argument("--dt out of range");
-  const std::vector<double> bias = parseNumbers("sensor-bias", s.sensor_bias, 6);
-  s.robot.bias = Eigen::Map<const Vector6d>(bias.data());
+  applySensorBias(s.sensor_bias, s.robot);
   return true;
 }
 
@@ -175,7 +124,7 @@ SessionResult runSession(const ClosedLoopScenario& s, double max_force_N, double
   OperatorParameters hand_params = s.hand;
   hand_params.max_force_N = max_force_N;
   hand_params.max_moment_Nm = max_moment_Nm;
-  const SimulatedOperator hand(hand_params, makeTarget(s, twin.getX_HF_setpoint()));
+  const SimulatedOperator hand(hand_params, makeHandTarget(s.motion, twin.getX_HF_setpoint()));
   ClosedLoop loop(twin, robot, hand, s.dt_s);
 
   const auto steps = static_cast<std::size_t>(std::llround(s.duration_s / s.dt_s));

@@ -13,6 +13,7 @@
 #include "haptictwin/io/gnuplot_plots.hpp"
 #include "haptictwin/sim/simulated_haptic_robot.hpp"
 #include "haptictwin/sim/simulated_operator.hpp"
+#include "simulation_options.hpp"
 
 namespace haptictwin::app {
 
@@ -26,12 +27,7 @@ struct ClosedLoopScenario {
   OperatorParameters hand;
   /// Force and moment limits of the hand, one session per pair: "10,20,40,inf" (N, N m).
   std::string max_force = "inf", max_moment = "inf";
-  /// "waypoints" (timed offsets from the start pose) or "random" (smooth random motion).
-  std::string target = "waypoints";
-  /// "t, dx, dy, dz, droll, dpitch, dyaw": s, m (in H), rad (about H's axes), from the start.
-  std::vector<std::string> waypoints;
-  double random_amplitude_m = 0.1, random_amplitude_rad = 0.2, random_bandwidth_hz = 0.5;
-  unsigned seed = 1;
+  HandMotionOptions motion;
   double duration_s = 20.0, dt_s = 1e-3;
   std::string output_dir = ".";
   bool plots = true;

@@ -1,0 +1,306 @@
+#include "node_app.hpp"
+
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <thread>
+
+#include "haptictwin/io/atomic_file.hpp"
+#include "haptictwin/model/builtin_models.hpp"
+#include "haptictwin/node/periodic_clock.hpp"
+#include "haptictwin/node/session_writer.hpp"
+#include "haptictwin/node/simulated_haptic_device.hpp"
+#include "haptictwin/node/udp_haptic_device.hpp"
+#include "haptictwin/util/sha256.hpp"
+#include "sidecar.hpp"
+
+namespace haptictwin::app {
+
+namespace po = boost::program_options;
+
+namespace {
+
+po::options_description describeNode(NodeOptions& o) {
+  po::options_description session("Session");
+  session.add_options()("device", po::value(&o.device)->default_value(o.device),
+                        "the haptic robot: simulated (in process) or udp:HOST:PORT (a device "
+                        "process, docs/protocol.md)")(
+      "bind", po::value(&o.bind)->default_value(o.bind), "the node's UDP address HOST:PORT")(
+      "rate", withDefault(o.node.rate_hz), "loop rate (Hz); the twin steps 1/rate s per cycle")(
+      "duration", withDefault(o.duration_s),
+      "stop after this much rendering (s); 0: run until SIGINT or SIGTERM")(
+      "output", po::value(&o.output)->default_value(o.output),
+      "trajectory CSV; <stem>.json and <stem>.wrench.csv are written beside it")(
+      "realtime", po::value(&o.realtime)->default_value(o.realtime),
+      "ask for SCHED_FIFO and mlockall (a warning when refused)")(
+      "priority", po::value(&o.priority)->default_value(o.priority), "SCHED_FIFO priority")(
+      "ring", po::value(&o.ring_records)->default_value(o.ring_records),
+      "recording ring buffer between the loop and the writer (records)");
+  po::options_description model("Robot model");
+  addModelOptions(model, o.model);
+  po::options_description twin("Twin parameters and placement");
+  addTwinOptions(twin, o.twin, o.X_HR, o.X_EF, o.engine);
+  SensorConditioningParameters& s = o.node.sensor;
+  po::options_description sensor("Sensor conditioning (before the twin)");
+  sensor.add_options()("tare", withDefault(s.tare_duration_s),
+                       "bias estimation window at the initial pose (s); 0: no tare")(
+      "tare-max-spread-force", withDefault(s.tare_max_spread_N),
+      "tare restarts if a force component varies more than this (N)")(
+      "tare-max-spread-moment", withDefault(s.tare_max_spread_Nm),
+      "tare restarts if a moment component varies more than this (N m)")(
+      "cutoff", withDefault(s.cutoff_hz), "first-order low-pass cutoff (Hz); 0: off")(
+      "deadband-force", withDefault(s.deadband_N), "force deadband (N)")(
+      "deadband-moment", withDefault(s.deadband_Nm), "moment deadband (N m)")(
+      "saturate-force", withDefault(s.max_force_N), "force saturation (N)")(
+      "saturate-moment", withDefault(s.max_moment_Nm), "moment saturation (N m)")(
+      "reject-force", withDefault(s.reject_force_N),
+      "a reading beyond this force is absurd: rejected (N)")(
+      "reject-moment", withDefault(s.reject_moment_Nm),
+      "a reading beyond this moment is absurd: rejected (N m)")(
+      "max-hold", withDefault(s.max_hold_s),
+      "after rejected readings, the last good one is held at most this long (s)");
+  po::options_description safety("Safety");
+  safety.add_options()("watchdog", withDefault(o.node.watchdog_timeout_s),
+                       "no fresh sensor data for this long: the twin freezes (s)")(
+      "connect-timeout", withDefault(o.node.connect_timeout_s),
+      "no first sample within this time: the run fails (s)")(
+      "max-step", withDefault(o.node.limits.max_step_m), "setpoint step limit per cycle (m)")(
+      "max-step-rot", withDefault(o.node.limits.max_step_rad), "rotation step limit (rad)")(
+      "max-speed", withDefault(o.node.limits.max_speed_mps), "setpoint speed limit (m/s)")(
+      "max-speed-rot", withDefault(o.node.limits.max_speed_radps),
+      "setpoint angular speed limit (rad/s)")("ramp-speed", withDefault(o.node.ramp.speed_mps),
+                                              "start-up ramp: peak speed (m/s)")(
+      "ramp-speed-rot", withDefault(o.node.ramp.speed_radps),
+      "start-up ramp: peak angular speed (rad/s)")(
+      "ramp-tolerance", withDefault(o.node.ramp.tolerance_m),
+      "rendering starts when the robot is this close to the twin's pose (m)")(
+      "ramp-tolerance-rot", withDefault(o.node.ramp.tolerance_rad), "... and this close (rad)");
+  po::options_description sim("In-process simulated device (--device simulated)");
+  addSimulatedRobotOptions(sim, o.robot, o.sensor_bias);
+  addHandOptions(sim, o.hand);
+  addHandMotionOptions(sim, o.motion);
+  sim.add_options()("sim-start-offset",
+                    po::value(&o.sim_start_offset)->default_value(o.sim_start_offset),
+                    "the simulated flange starts at the twin's pose plus x,y,z (m),roll,pitch,yaw "
+                    "(rad)");
+  po::options_description all;
+  all.add(session).add(model).add(twin).add(sensor).add(safety).add(sim);
+  return all;
+}
+
+std::pair<std::string, std::uint16_t> splitHostPort(const std::string& option,
+                                                    const std::string& text) {
+  const auto colon = text.rfind(':');
+  if (colon == std::string::npos || colon + 1 == text.size()) {
+    throw std::invalid_argument("--" + option + ": expected HOST:PORT, got '" + text + "'");
+  }
+  int port = -1;
+  try {
+    port = std::stoi(text.substr(colon + 1));
+  } catch (const std::exception&) {
+  }
+  if (port < 0 || port > 65535) {
+    throw std::invalid_argument("--" + option + ": bad port in '" + text + "'");
+  }
+  return {text.substr(0, colon), static_cast<std::uint16_t>(port)};
+}
+
+}  // namespace
+
+bool parseNodeOptions(int argc, const char* const* argv, NodeOptions& o, std::ostream& out) {
+  po::options_description desc = describeNode(o);
+  po::options_description general("General");
+  general.add_options()("help,h", "print this help")("list-models", "list the built-in models")(
+      "config", po::value<std::string>(),
+      "INI-style config file (key = value, as the long "
+      "options); the command line wins");
+  po::options_description all;
+  all.add(general).add(desc);
+  po::variables_map vm;
+  po::store(po::parse_command_line(argc, argv, all), vm);
+  if (vm.count("help")) {
+    out << "haptictwin-node: the twin in real time against a haptic robot (docs/node.md)\n\n"
+        << all << "\nBuilt-in models:\n";
+    printBuiltinModels(out);
+    return false;
+  }
+  if (vm.count("list-models")) {
+    printBuiltinModels(out);
+    return false;
+  }
+  if (vm.count("config")) {
+    const std::string path = vm["config"].as<std::string>();
+    std::ifstream in(path);
+    if (!in) throw std::invalid_argument("--config: cannot open '" + path + "'");
+    po::store(po::parse_config_file(in, desc), vm);
+  }
+  po::notify(vm);
+  for (const auto& [key, value] : vm) {
+    if (value.defaulted() || key == "help") continue;
+    std::ostringstream text;
+    if (const auto* s = boost::any_cast<std::string>(&value.value())) {
+      text << *s;
+    } else if (const auto* d = boost::any_cast<double>(&value.value())) {
+      text << formatDefault(*d);
+    } else if (const auto* v = boost::any_cast<std::vector<std::string>>(&value.value())) {
+      for (std::size_t i = 0; i < v->size(); ++i) text << (i ? "; " : "") << (*v)[i];
+    } else {
+      text << "(set)";
+    }
+    o.settings[key] = text.str();
+  }
+  if (o.motion.target == "waypoints" && o.motion.waypoints.empty()) {
+    o.motion.waypoints = defaultDeviceWaypoints();
+  }
+  applySensorBias(o.sensor_bias, o.robot);
+  o.robot.validate();
+  o.hand.validate();
+  o.node.validate();
+  if (o.device != "simulated" && o.device.rfind("udp:", 0) != 0) {
+    throw std::invalid_argument("--device: '" + o.device + "' (known: simulated, udp:HOST:PORT)");
+  }
+  if (!(o.duration_s >= 0.0)) throw std::invalid_argument("--duration must be >= 0 s");
+  if (1.0 / o.node.rate_hz > o.twin.max_dt_s) {
+    throw std::invalid_argument("--rate: " + formatDefault(o.node.rate_hz) +
+                                " Hz is a step longer than the twin's max_dt");
+  }
+  return true;
+}
+
+NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::ostream& out) {
+  NodeRunResult result;
+  const LoadedModel loaded = loadModel(o.model);
+  TwinPlacement placement;
+  placement.X_HR = parsePose("X_HR", o.X_HR);
+  placement.X_EF = parsePose("X_EF", o.X_EF);
+  Twin twin(loaded.model, o.twin, placement, loaded.q0, loaded.out_of_limits,
+            parseEngineKind(o.engine));
+  const double dt = 1.0 / o.node.rate_hz;
+
+  std::unique_ptr<HapticDevice> device;
+  if (o.device == "simulated") {
+    Eigen::Isometry3d X_HF_start = twin.getX_HF_setpoint();
+    const Eigen::Isometry3d offset = parsePose("sim-start-offset", o.sim_start_offset);
+    X_HF_start.translation() += offset.translation();
+    X_HF_start.linear() = offset.linear() * X_HF_start.linear();
+    device = std::make_unique<SimulatedHapticDevice>(SimulatedStation(
+        o.robot, o.hand, makeHandTarget(o.motion, Eigen::Isometry3d::Identity()), dt, X_HF_start));
+  } else {
+    const auto [host, port] = splitHostPort("device", o.device.substr(4));
+    const auto [bind_host, bind_port] = splitHostPort("bind", o.bind);
+    device = std::make_unique<UdpHapticDevice>(host, port, bind_host, bind_port);
+  }
+
+  const std::string stem = stemOf(o.output);
+  const std::string wrench_log = stem + ".wrench.csv", sidecar = stem + ".json";
+  SessionWriter writer(twin, o.output, wrench_log, dt, o.ring_records);
+  HapticNode node(twin, *device, o.node, &writer.getRing());
+  CycleStats stats(static_cast<std::int64_t>(std::llround(1e9 * dt)));
+
+  RealtimeStatus rt;
+  std::atomic<bool> loop_done{false};
+  writer.start();
+  // The loop runs on its own thread, so that only it gets SCHED_FIFO and locked memory.
+  std::thread loop([&] {
+    if (o.realtime) rt = enableRealtime(o.priority, true);
+    runRealtime(node, stop, o.duration_s, stats);
+    loop_done = true;
+  });
+  loop.join();
+  if (!rt.warnings.empty()) out << "warning: " << rt.warnings;
+
+  const NodeCounters& c = node.getCounters();
+  result.counters = c;
+  result.final_state = node.getState();
+  result.link = device->getLinkStats();
+  result.cycles = stats.getNumCycles();
+  result.deadline_misses = stats.getNumDeadlineMisses();
+  result.jitter_p999_us =
+      static_cast<double>(stats.getPeriodJitter().calcPercentile_ns(0.999)) * 1e-3;
+  if (node.hasConnectTimedOut()) {
+    writer.abandon();
+    result.exit_code = 1;
+    result.error = "no sample from " + std::string(device->getName()) + " within " +
+                   formatDefault(o.node.connect_timeout_s) + " s (--connect-timeout)";
+    out << "haptictwin-node: " << result.error << "\n";
+    return result;
+  }
+  result.rows_written = writer.finish();
+
+  std::ostringstream node_json;
+  const DeviceLinkStats& l = result.link;
+  const SensorConditioner& sc = node.getConditioner();
+  const SetpointLimiter& lim = node.getLimiter();
+  node_json.precision(17);
+  node_json << "  \"node\": {\"device\": " << jsonString(device->getName())
+            << ", \"rate_hz\": " << o.node.rate_hz
+            << ", \"sched_fifo\": " << (rt.fifo ? "true" : "false")
+            << ", \"mlockall\": " << (rt.locked ? "true" : "false") << ", \"cycles\": " << c.cycles
+            << ", \"rendering_cycles\": " << c.rendering_cycles
+            << ", \"rows_written\": " << result.rows_written
+            << ", \"records_dropped\": " << c.records_dropped
+            << ", \"connect_cycles\": " << c.connect_cycles
+            << ", \"ramp_cycles\": " << c.ramp_cycles << ", \"tare_cycles\": " << c.tare_cycles
+            << ", \"frozen_cycles\": " << c.frozen_cycles << ", \"freezes\": " << c.freezes
+            << ", \"watchdog_trips\": " << c.watchdog_trips
+            << ", \"sensor_expired\": " << c.sensor_expired
+            << ", \"device_stops\": " << c.device_stops
+            << ", \"replay_exact\": " << (c.freezes == 0 ? "true" : "false") << ", \"bias\": [";
+  for (int k = 0; k < 6; ++k) node_json << (k ? ", " : "") << sc.getBias()[k];
+  node_json << "], \"sensor\": {\"not_finite\": " << sc.getNumRejectedNotFinite()
+            << ", \"absurd\": " << sc.getNumRejectedAbsurd()
+            << ", \"saturated\": " << sc.getNumSaturated()
+            << ", \"tare_restarts\": " << sc.getNumTareRestarts()
+            << "}, \"setpoint_limits\": {\"step_limited\": " << lim.getNumStepLimited()
+            << ", \"speed_limited\": " << lim.getNumSpeedLimited()
+            << ", \"rejected\": " << lim.getNumRejected()
+            << "}, \"link\": {\"received\": " << l.received << ", \"rejected\": " << l.rejected
+            << ", \"duplicates\": " << l.duplicates << ", \"stale\": " << l.stale
+            << ", \"lost\": " << l.lost << ", \"foreign\": " << l.foreign
+            << ", \"sent\": " << l.sent << ", \"send_errors\": " << l.send_errors
+            << "}, \"timing\": ";
+  stats.printJson(node_json);
+  node_json << "}";
+
+  Sidecar info;
+  info.job = stem;
+  info.defined_at = "haptictwin-node command line";
+  info.model_file = o.model.urdf.empty() ? "builtin:" + o.model.builtin : o.model.urdf;
+  info.model_sha256 = o.model.urdf.empty() ? sha256Hex(getBuiltinModel(o.model.builtin).urdf)
+                                           : sha256HexOfFile(o.model.urdf);
+  info.input = wrench_log;
+  info.input_sha256 = sha256HexOfFile(wrench_log);
+  info.input_kind = "wrench-log";
+  info.interpolation = "hold";
+  info.dt_s = dt;
+  info.q0 = loaded.q0;
+  info.params = o.twin;
+  info.X_HR = o.X_HR;
+  info.X_EF = o.X_EF;
+  info.settings = o.settings;
+  info.outputs = {o.output, wrench_log, sidecar};
+  writeFileAtomically(sidecar, [&](std::ostream& s) {
+    writeSidecarJson(s, info, node.getSummary(), node_json.str());
+  });
+
+  out << "haptictwin-node: " << device->getName() << ", " << c.rendering_cycles
+      << " twin steps recorded to " << o.output << " (" << result.rows_written
+      << " rows + the initial one), " << wrench_log << ", " << sidecar << "\n"
+      << "  states: " << c.connect_cycles << " connecting, " << c.ramp_cycles << " ramping, "
+      << c.tare_cycles << " taring, " << c.rendering_cycles << " rendering, " << c.frozen_cycles
+      << " frozen cycles; " << c.freezes << " freezes (" << c.watchdog_trips << " watchdog, "
+      << c.sensor_expired << " sensor, " << c.device_stops << " device)\n"
+      << "  sensor: bias [" << sc.getBias().transpose() << "], " << sc.getNumRejectedNotFinite()
+      << " not finite, " << sc.getNumRejectedAbsurd() << " absurd, " << sc.getNumSaturated()
+      << " saturated; setpoint limits acted " << lim.getNumStepLimited() << " (step) + "
+      << lim.getNumSpeedLimited() << " (speed) times\n"
+      << "  link: " << l.received << " samples, " << l.rejected << " malformed, " << l.duplicates
+      << " duplicates, " << l.stale << " out of order, " << l.lost << " lost, " << l.sent
+      << " setpoints sent\n  timing: ";
+  stats.printText(out);
+  out << "  real-time: SCHED_FIFO " << (rt.fifo ? "yes" : "no") << ", mlockall "
+      << (rt.locked ? "yes" : "no") << "\n";
+  return result;
+}
+
+}  // namespace haptictwin::app

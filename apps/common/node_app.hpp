@@ -1,0 +1,59 @@
+// haptictwin-node (docs/node.md): the twin in real time against a haptic robot, in process
+// (simulated) or over the UDP bridge (docs/protocol.md). Records the session as the batch tool
+// does: <stem>.csv, <stem>.json, and <stem>.wrench.csv for a replay with haptictwin-batch.
+#pragma once
+
+#include <atomic>
+#include <boost/program_options.hpp>
+#include <ostream>
+#include <string>
+
+#include "app_options.hpp"
+#include "haptictwin/node/haptic_node.hpp"
+#include "simulation_options.hpp"
+
+namespace haptictwin::app {
+
+struct NodeOptions {
+  ModelOptions model;
+  TwinParameters twin;
+  std::string X_HR = "0,0,0,0,0,0", X_EF = "0,0,0,0,0,0", engine = "simbody";
+  NodeParameters node;
+  /// "simulated" (in process) or "udp:HOST:PORT".
+  std::string device = "simulated";
+  std::string bind = "0.0.0.0:0";  ///< the node's UDP address (port 0: any)
+  double duration_s = 0.0;         ///< of rendering (s); 0: until SIGINT/SIGTERM
+  std::string output = "haptictwin-node.csv";
+  bool realtime = true;  ///< ask for SCHED_FIFO and mlockall
+  int priority = 80;     ///< SCHED_FIFO priority (1..99)
+  std::size_t ring_records = 65536;
+  // The in-process simulated device.
+  HapticRobotParameters robot;
+  std::string sensor_bias = "0,0,0,0,0,0";
+  OperatorParameters hand;
+  HandMotionOptions motion;
+  /// Where the simulated flange starts, relative to the twin's initial flange pose (offsets
+  /// x,y,z in H (m), roll,pitch,yaw about H's axes (rad)): the ramp brings it there.
+  std::string sim_start_offset = "0.02,-0.02,0.03,0,0,0.05";
+  /// Every option given (for the sidecar).
+  std::map<std::string, std::string> settings;
+};
+
+/// Parses the command line (and --config). Returns false when --help was printed.
+bool parseNodeOptions(int argc, const char* const* argv, NodeOptions& o, std::ostream& out);
+
+struct NodeRunResult {
+  int exit_code = 0;
+  std::string error;
+  NodeCounters counters;
+  std::uint64_t rows_written = 0;
+  NodeState final_state = NodeState::kConnecting;
+  DeviceLinkStats link;
+  std::uint64_t cycles = 0, deadline_misses = 0;
+  double jitter_p999_us = 0.0;
+};
+
+/// Runs a session until `stop` is set or the duration has passed, prints the report to `out`.
+NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::ostream& out);
+
+}  // namespace haptictwin::app

@@ -1,0 +1,36 @@
+// The JSON sidecar written next to every trajectory CSV that a batch job or a live node session
+// produces (docs/batch.md): where the trajectory came from, with what model and parameters, so
+// that it can be reproduced.
+#pragma once
+
+#include <map>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "haptictwin/io/session_summary.hpp"
+#include "haptictwin/twin_parameters.hpp"
+
+namespace haptictwin::app {
+
+struct Sidecar {
+  std::string job, defined_at;
+  std::string model_file, model_sha256;
+  std::string input, input_sha256, input_kind, interpolation;
+  double dt_s = 0.0;
+  Eigen::VectorXd q0;
+  TwinParameters params;
+  std::string X_HR, X_EF;
+  std::map<std::string, std::string> settings;
+  std::vector<std::string> outputs;
+};
+
+/// A JSON string literal of s (quotes and backslashes escaped, control characters dropped).
+std::string jsonString(const std::string& s);
+
+/// Writes the sidecar object; `extra` (if not empty) is inserted verbatim as further
+/// `"key": value` members before the summary.
+void writeSidecarJson(std::ostream& out, const Sidecar& s, const SessionSummary& summary,
+                      const std::string& extra = "");
+
+}  // namespace haptictwin::app

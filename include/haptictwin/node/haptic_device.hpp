@@ -1,0 +1,75 @@
+// The haptic robot as the real-time node sees it: a source of force/torque readings and actual
+// flange poses, and a sink of flange pose setpoints. Implementations: SimulatedHapticDevice (in
+// process) and UdpHapticDevice (docs/protocol.md, for a bridge beside a real robot's driver).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <ostream>
+
+#include "haptictwin/types.hpp"
+
+namespace haptictwin {
+
+/// The node's state, also sent to the device with every setpoint (docs/protocol.md).
+enum class NodeState : std::uint32_t {
+  kConnecting = 0,  ///< waiting for the first reading; the setpoint is not valid yet
+  kRamping = 1,     ///< moving the haptic robot to the twin's initial flange pose
+  kRendering = 2,   ///< the twin follows the operator's wrench
+  kFrozen = 3,      ///< no fresh sensor data: twin at rest, setpoint held
+  kStopping = 4,    ///< the node is shutting down: setpoint held
+  kTaring = 5,      ///< at the initial pose, estimating the sensor bias; setpoint held
+};
+const char* toString(NodeState state);
+
+/// Device status flags (protocol field `status`).
+enum DeviceFlags : std::uint32_t {
+  kDeviceReady = 1u << 0,     ///< the robot accepts setpoints
+  kProtectiveStop = 1u << 1,  ///< the robot's own safety stopped it
+  kSensorFault = 1u << 2,     ///< the force/torque sensor reports a fault
+};
+
+/// The newest data from the device at one poll.
+struct DeviceReading {
+  bool fresh = false;     ///< a new sample arrived since the previous poll
+  std::int64_t t_ns = 0;  ///< when the newest sample arrived (node's CLOCK_MONOTONIC, ns)
+  Vector6d wrench_F_H = Vector6d::Zero();                  ///< raw reading at F in H [N; N m]
+  Eigen::Isometry3d X_HF = Eigen::Isometry3d::Identity();  ///< actual flange pose (m)
+  std::uint32_t flags = 0;                                 ///< DeviceFlags
+  bool valid = false;                                      ///< at least one sample has ever arrived
+};
+
+/// The node's output of one cycle.
+struct DeviceCommand {
+  static constexpr int kMaxJoints = 16;
+  Eigen::Isometry3d X_HF_setpoint = Eigen::Isometry3d::Identity();  ///< flange setpoint in H (m)
+  NodeState state = NodeState::kConnecting;
+  int num_joints = 0;                           ///< twin state for the device's display and logs
+  std::array<double, kMaxJoints> q{}, qd{};     ///< rad or m, rad/s or m/s
+  std::array<std::int8_t, kMaxJoints> limit{};  ///< -1, 0, +1 (LimitState)
+};
+
+/// Counters a device keeps about its link.
+struct DeviceLinkStats {
+  std::uint64_t received = 0;  ///< samples accepted
+  std::uint64_t rejected = 0;  ///< malformed packets (wrong size, version, NaN ...)
+  std::uint64_t duplicates = 0, stale = 0, lost = 0;  ///< by sequence number
+  std::uint64_t foreign = 0;  ///< datagrams from an address other than the device's
+  std::uint64_t sent = 0, send_errors = 0;
+  std::uint64_t rejected_by_reason[16] = {};  ///< indexed by DecodeStatus (UDP only)
+};
+
+class HapticDevice {
+ public:
+  virtual ~HapticDevice() = default;
+  /// "simulated" or "udp:HOST:PORT".
+  virtual const char* getName() const = 0;
+  /// Called once per cycle at now_ns: drains what arrived and returns the newest sample.
+  /// Never allocates, blocks or throws.
+  virtual void poll(std::int64_t now_ns, DeviceReading& reading) noexcept = 0;
+  /// Sends this cycle's command. Never allocates, blocks or throws.
+  virtual void send(std::int64_t now_ns, const DeviceCommand& command) noexcept = 0;
+  virtual DeviceLinkStats getLinkStats() const = 0;
+};
+
+}  // namespace haptictwin

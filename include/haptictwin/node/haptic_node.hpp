@@ -1,0 +1,110 @@
+// The real-time node's cycle (docs/node.md): device reading -> watchdog -> sensor conditioning
+// -> twin step -> setpoint limits -> device command, driven through the states connecting ->
+// ramping -> taring -> rendering <-> frozen -> stopping. cycle() is deterministic given its
+// inputs, so tests can drive it with simulated time; runRealtime() drives it on a fixed-rate
+// real-time thread.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+
+#include "haptictwin/io/session_summary.hpp"
+#include "haptictwin/node/cycle_stats.hpp"
+#include "haptictwin/node/haptic_device.hpp"
+#include "haptictwin/node/node_record.hpp"
+#include "haptictwin/node/sensor_conditioner.hpp"
+#include "haptictwin/node/setpoint_limiter.hpp"
+#include "haptictwin/node/spsc_ring.hpp"
+#include "haptictwin/node/startup_ramp.hpp"
+#include "haptictwin/twin.hpp"
+
+namespace haptictwin {
+
+struct NodeParameters {
+  /// Loop rate (Hz); the twin steps by exactly 1/rate_hz every rendering cycle.
+  double rate_hz = 1000.0;
+  /// No fresh sensor sample for this long (s) -> the twin freezes and the setpoint is held.
+  double watchdog_timeout_s = 0.02;
+  /// No first sample within this time (s) after start -> the run fails.
+  double connect_timeout_s = 5.0;
+  SensorConditioningParameters sensor;
+  SetpointLimits limits;
+  RampParameters ramp;
+  /// Throws ParameterError naming the field.
+  void validate() const;
+};
+
+/// What the node counts (all since construction).
+struct NodeCounters {
+  std::uint64_t cycles = 0;
+  std::uint64_t rendering_cycles = 0;  ///< twin steps
+  std::uint64_t frozen_cycles = 0, ramp_cycles = 0, tare_cycles = 0, connect_cycles = 0;
+  std::uint64_t freezes = 0;          ///< transitions into kFrozen
+  std::uint64_t watchdog_trips = 0;   ///< freezes because the data went stale
+  std::uint64_t sensor_expired = 0;   ///< freezes because readings stayed invalid
+  std::uint64_t device_stops = 0;     ///< freezes because the device reported a stop or fault
+  std::uint64_t records_dropped = 0;  ///< the writer could not keep up (ring full)
+};
+
+class HapticNode {
+ public:
+  /// Does not own its parts. `ring` may be null (nothing recorded). Throws ParameterError.
+  HapticNode(Twin& twin, HapticDevice& device, const NodeParameters& params,
+             SpscRing<NodeRecord>* ring);
+
+  /// One cycle at now_ns (CLOCK_MONOTONIC or simulated). Never allocates (except in a
+  /// freeze transition, see Twin::stopMotion) or throws.
+  void cycle(std::int64_t now_ns) noexcept;
+
+  /// From the next cycle on: hold the setpoint, report kStopping, step no more.
+  void requestStop() noexcept { stop_requested_ = true; }
+
+  NodeState getState() const { return state_; }
+  const NodeCounters& getCounters() const { return counters_; }
+  const SensorConditioner& getConditioner() const { return conditioner_; }
+  const SetpointLimiter& getLimiter() const { return limiter_; }
+  const StartupRamp& getRamp() const { return ramp_; }
+  const SessionSummary& getSummary() const { return summary_; }
+  const DeviceReading& getLastReading() const { return reading_; }
+  const DeviceCommand& getLastCommand() const { return command_; }
+  const Twin& getTwin() const { return twin_; }
+  const NodeParameters& getParameters() const { return params_; }
+  /// Time (s) since the first cycle; the first time rendering started (-1: never).
+  double getElapsed_s() const { return elapsed_s_; }
+  double getRenderingStart_s() const { return rendering_start_s_; }
+  /// The connect timeout passed without a sample.
+  bool hasConnectTimedOut() const { return connect_timed_out_; }
+
+ private:
+  void enter(NodeState s) noexcept;
+  void record(std::int64_t now_ns, const Vector6d& raw) noexcept;
+  void fillCommand() noexcept;
+
+  Twin& twin_;
+  HapticDevice& device_;
+  NodeParameters params_;
+  SpscRing<NodeRecord>* ring_;
+  double dt_;
+  SensorConditioner conditioner_;
+  SetpointLimiter limiter_;
+  StartupRamp ramp_;
+  SessionSummary summary_;
+  DeviceReading reading_;
+  DeviceCommand command_;
+  NodeCounters counters_;
+  NodeState state_ = NodeState::kConnecting;
+  std::int64_t start_ns_ = -1, last_fresh_ns_ = -1;
+  std::uint64_t cycles_since_sample_ = 0;
+  double elapsed_s_ = 0.0, rendering_start_s_ = -1.0;
+  bool stop_requested_ = false, connect_timed_out_ = false;
+  Vector6d wrench_ = Vector6d::Zero();
+  NodeRecord rec_;
+};
+
+/// Runs `node` on the calling thread at its rate with absolute deadlines until `stop` is set,
+/// `duration_s` of rendering has passed (<= 0: no limit), or the connect timeout passes; then
+/// runs one last kStopping cycle. Fills `stats`. The caller decides about enableRealtime().
+void runRealtime(HapticNode& node, const std::atomic<bool>& stop, double duration_s,
+                 CycleStats& stats) noexcept;
+
+}  // namespace haptictwin

@@ -1,0 +1,38 @@
+// The simulated haptic robot in the node's own process: one SimulatedStation stepped once per
+// node cycle. An optional sensor outage (no fresh samples in a time window) exercises the
+// watchdog without a network.
+#pragma once
+
+#include <limits>
+
+#include "haptictwin/node/haptic_device.hpp"
+#include "haptictwin/node/simulated_station.hpp"
+
+namespace haptictwin {
+
+class SimulatedHapticDevice final : public HapticDevice {
+ public:
+  /// The station is stepped in send(), once per node cycle (its period must be the node's).
+  explicit SimulatedHapticDevice(SimulatedStation station);
+
+  /// No fresh samples while the station's step count is in [from, from + count) (steps).
+  void setOutage(std::uint64_t from_step, std::uint64_t count) {
+    outage_from_ = from_step;
+    outage_count_ = count;
+  }
+
+  const char* getName() const override { return "simulated"; }
+  void poll(std::int64_t now_ns, DeviceReading& reading) noexcept override;
+  void send(std::int64_t now_ns, const DeviceCommand& command) noexcept override;
+  DeviceLinkStats getLinkStats() const override { return stats_; }
+
+  const SimulatedStation& getStation() const { return station_; }
+
+ private:
+  SimulatedStation station_;
+  bool new_sample_ = true;
+  std::uint64_t outage_from_ = std::numeric_limits<std::uint64_t>::max(), outage_count_ = 0;
+  DeviceLinkStats stats_;
+};
+
+}  // namespace haptictwin

@@ -1,0 +1,101 @@
+// A thin POSIX IPv4 UDP socket for the node <-> device protocol (node/protocol.hpp).
+//
+// Set-up calls (bind, resolve, setPeer(host, port)) may allocate and throw
+// std::runtime_error; the per-cycle calls (send, sendTo, receive, waitReadable) never allocate
+// or throw, and never block except waitReadable() up to its timeout.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+namespace haptictwin {
+
+/// An IPv4 address and UDP port.
+struct UdpEndpoint {
+  std::uint32_t address = 0;  ///< IPv4 address in host byte order (0x7F000001 is 127.0.0.1)
+  std::uint16_t port = 0;
+
+  /// "a.b.c.d:port".
+  std::string toString() const;
+
+  friend bool operator==(const UdpEndpoint& a, const UdpEndpoint& b) noexcept {
+    return a.address == b.address && a.port == b.port;
+  }
+  friend bool operator!=(const UdpEndpoint& a, const UdpEndpoint& b) noexcept { return !(a == b); }
+};
+
+class UdpSocket {
+ public:
+  /// A closed socket (isOpen() false): every send fails, receive returns -1.
+  UdpSocket() noexcept = default;
+  ~UdpSocket();
+  UdpSocket(UdpSocket&& other) noexcept;
+  UdpSocket& operator=(UdpSocket&& other) noexcept;
+  UdpSocket(const UdpSocket&) = delete;
+  UdpSocket& operator=(const UdpSocket&) = delete;
+
+  /// Opens a socket bound to host (dotted IPv4, a host name, or "0.0.0.0" for every interface)
+  /// and port (0: an ephemeral port, see getLocalPort()). Throws std::runtime_error
+  /// "cannot bind UDP <host>:<port>: <reason>".
+  static UdpSocket bind(const std::string& host, std::uint16_t port);
+
+  /// Resolves host (dotted IPv4 or a host name) to an IPv4 endpoint. Throws std::runtime_error
+  /// "invalid UDP address <host>:<port>: <reason>" (port 0 is invalid too).
+  static UdpEndpoint resolve(const std::string& host, std::uint16_t port);
+
+  bool isOpen() const noexcept { return fd_ >= 0; }
+  /// The port the socket is bound to (0 if closed).
+  std::uint16_t getLocalPort() const noexcept { return local_port_; }
+
+  /// Sets the destination of send(). The string form throws as resolve() does.
+  void setPeer(const std::string& host, std::uint16_t port);
+  void setPeer(const UdpEndpoint& peer) noexcept;
+  bool hasPeer() const noexcept { return has_peer_; }
+  /// The current peer (meaningless unless hasPeer()).
+  const UdpEndpoint& getPeer() const noexcept { return peer_; }
+
+  /// Learn-peer mode: every received datagram makes its sender the peer, so that send()
+  /// answers whoever spoke last (the device side uses this to answer the node). A bridge that
+  /// wants to answer only valid packets leaves this off and calls setPeer(from) after decoding.
+  void setLearnPeer(bool learn) noexcept { learn_peer_ = learn; }
+  bool getLearnPeer() const noexcept { return learn_peer_; }
+
+  /// Sends one datagram of len bytes to the peer without blocking. False (and counted by
+  /// getNumSendErrors()) if there is no peer, the socket is closed, or the send failed
+  /// (including a full socket buffer).
+  bool send(const std::uint8_t* data, std::size_t len) noexcept;
+  /// As send(), to the given endpoint.
+  bool sendTo(const UdpEndpoint& to, const std::uint8_t* data, std::size_t len) noexcept;
+
+  /// Takes one pending datagram without blocking: copies at most cap bytes into buf and
+  /// returns the datagram's true size, which exceeds cap when it was truncated (so a buffer of
+  /// kMaxPacketSize bytes makes the decoder reject an oversize datagram as wrong size; only
+  /// min(result, cap) bytes of buf are valid). Returns -1 when nothing is pending (or on an
+  /// error, counted by getNumReceiveErrors()). If from is not null it receives the sender.
+  long receive(std::uint8_t* buf, std::size_t cap, UdpEndpoint* from = nullptr) noexcept;
+
+  /// Waits until a datagram is pending or timeout_s (s) has passed; a timeout <= 0 (or NaN)
+  /// only checks. True if a datagram is pending.
+  bool waitReadable(double timeout_s) noexcept;
+
+  /// Closes the socket (also done by the destructor); idempotent.
+  void close() noexcept;
+
+  std::uint64_t getNumSendErrors() const noexcept { return num_send_errors_; }
+  std::uint64_t getNumReceiveErrors() const noexcept { return num_receive_errors_; }
+  /// Received datagrams larger than the buffer given to receive().
+  std::uint64_t getNumTruncated() const noexcept { return num_truncated_; }
+
+ private:
+  int fd_ = -1;
+  std::uint16_t local_port_ = 0;
+  bool has_peer_ = false;
+  bool learn_peer_ = false;
+  UdpEndpoint peer_;
+  std::uint64_t num_send_errors_ = 0;
+  std::uint64_t num_receive_errors_ = 0;
+  std::uint64_t num_truncated_ = 0;
+};
+
+}  // namespace haptictwin

@@ -1,0 +1,232 @@
+#include "haptictwin/node/haptic_node.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "haptictwin/errors.hpp"
+#include "haptictwin/node/periodic_clock.hpp"
+
+namespace haptictwin {
+
+const char* toString(NodeState state) {
+  switch (state) {
+    case NodeState::kConnecting:
+      return "connecting";
+    case NodeState::kRamping:
+      return "ramping";
+    case NodeState::kRendering:
+      return "rendering";
+    case NodeState::kFrozen:
+      return "frozen";
+    case NodeState::kStopping:
+      return "stopping";
+    case NodeState::kTaring:
+      return "taring";
+  }
+  return "unknown";
+}
+
+void NodeParameters::validate() const {
+  auto positive = [](const char* name, double v) {
+    if (!(v > 0.0) || !std::isfinite(v)) {
+      throw ParameterError(std::string("node parameter ") + name +
+                           " must be positive and finite, got " + std::to_string(v));
+    }
+  };
+  positive("rate_hz", rate_hz);
+  positive("watchdog_timeout_s", watchdog_timeout_s);
+  positive("connect_timeout_s", connect_timeout_s);
+  if (watchdog_timeout_s < 1.0 / rate_hz) {
+    throw ParameterError("node parameter watchdog_timeout_s (" +
+                         std::to_string(watchdog_timeout_s) + " s) is shorter than one cycle (" +
+                         std::to_string(1.0 / rate_hz) + " s)");
+  }
+  sensor.validate();
+  limits.validate();
+  ramp.validate();
+}
+
+namespace {
+
+NodeParameters validated(const NodeParameters& p) {
+  p.validate();
+  return p;
+}
+
+}  // namespace
+
+HapticNode::HapticNode(Twin& twin, HapticDevice& device, const NodeParameters& params,
+                       SpscRing<NodeRecord>* ring)
+    : twin_(twin),
+      device_(device),
+      params_(validated(params)),
+      ring_(ring),
+      dt_(1.0 / params.rate_hz),
+      conditioner_(params.sensor),
+      limiter_(params.limits, twin.getX_HF_setpoint()),
+      ramp_(params.ramp),
+      summary_(twin) {
+  if (twin.getModel().getNumJoints() > DeviceCommand::kMaxJoints) {
+    throw ParameterError("the node handles at most " + std::to_string(DeviceCommand::kMaxJoints) +
+                         " joints; the model '" + twin.getModel().getRobotName() + "' has " +
+                         std::to_string(twin.getModel().getNumJoints()));
+  }
+  fillCommand();
+}
+
+void HapticNode::enter(NodeState s) noexcept {
+  if (s == NodeState::kFrozen && state_ != NodeState::kFrozen) ++counters_.freezes;
+  if (s == NodeState::kRendering && rendering_start_s_ < 0.0) rendering_start_s_ = elapsed_s_;
+  state_ = s;
+}
+
+void HapticNode::cycle(std::int64_t now_ns) noexcept {
+  if (start_ns_ < 0) start_ns_ = now_ns;
+  elapsed_s_ = static_cast<double>(now_ns - start_ns_) * 1e-9;
+  ++counters_.cycles;
+  ++cycles_since_sample_;
+
+  device_.poll(now_ns, reading_);
+  double sample_dt = 0.0;
+  if (reading_.fresh) {
+    last_fresh_ns_ = now_ns;
+    sample_dt = static_cast<double>(cycles_since_sample_) * dt_;
+    cycles_since_sample_ = 0;
+  }
+  const bool stale = last_fresh_ns_ < 0 || static_cast<double>(now_ns - last_fresh_ns_) * 1e-9 >
+                                               params_.watchdog_timeout_s;
+  const bool device_ok = reading_.valid && (reading_.flags & kDeviceReady) &&
+                         !(reading_.flags & (kProtectiveStop | kSensorFault));
+  if (stop_requested_) enter(NodeState::kStopping);
+
+  switch (state_) {
+    case NodeState::kConnecting:
+      ++counters_.connect_cycles;
+      if (reading_.fresh && device_ok) {
+        // Start from where the robot is, never from where we think it should be.
+        limiter_.reset(reading_.X_HF);
+        ramp_.start(reading_.X_HF, twin_.getX_HF_setpoint());
+        enter(NodeState::kRamping);
+      } else if (elapsed_s_ > params_.connect_timeout_s) {
+        connect_timed_out_ = true;
+      }
+      break;
+    case NodeState::kRamping:
+      ++counters_.ramp_cycles;
+      if (!stale && device_ok) {  // without fresh data the ramp pauses
+        limiter_.limit(dt_, ramp_.update(dt_));
+        if (ramp_.hasArrived(reading_.X_HF)) {
+          conditioner_.startTare();
+          enter(NodeState::kTaring);
+        }
+      }
+      break;
+    case NodeState::kTaring:
+      ++counters_.tare_cycles;
+      if (reading_.fresh) {
+        conditioner_.update(sample_dt, reading_.wrench_F_H);
+        if (conditioner_.getStatus() == SensorStatus::kOk) enter(NodeState::kRendering);
+      }
+      break;
+    case NodeState::kRendering:
+    case NodeState::kFrozen: {
+      if (reading_.fresh) conditioner_.update(sample_dt, reading_.wrench_F_H);
+      const bool expired = conditioner_.getStatus() == SensorStatus::kExpired;
+      if (state_ == NodeState::kRendering && (stale || !device_ok || expired)) {
+        if (stale) {
+          ++counters_.watchdog_trips;
+        } else if (!device_ok) {
+          ++counters_.device_stops;
+        } else {
+          ++counters_.sensor_expired;
+        }
+        enter(NodeState::kFrozen);
+        twin_.stopMotion();
+      } else if (state_ == NodeState::kFrozen && reading_.fresh && device_ok &&
+                 conditioner_.getStatus() == SensorStatus::kOk) {
+        enter(NodeState::kRendering);  // only fresh, good data resumes rendering
+      }
+      if (state_ == NodeState::kRendering) {
+        wrench_ = conditioner_.getOutput();
+        twin_.step(dt_, wrench_);
+        summary_.add(twin_);
+        limiter_.limit(dt_, twin_.getX_HF_setpoint());
+        ++counters_.rendering_cycles;
+        record(now_ns, reading_.wrench_F_H);
+      } else {
+        ++counters_.frozen_cycles;  // the setpoint stays the limiter's last output
+      }
+      break;
+    }
+    case NodeState::kStopping:
+      break;
+  }
+  fillCommand();
+  device_.send(now_ns, command_);
+}
+
+void HapticNode::fillCommand() noexcept {
+  command_.state = state_;
+  command_.X_HF_setpoint = limiter_.getOutput();
+  const int n = twin_.getModel().getNumJoints();
+  command_.num_joints = n;
+  for (int i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    command_.q[k] = twin_.getQ()[i];
+    command_.qd[k] = twin_.getQd()[i];
+    command_.limit[k] = static_cast<std::int8_t>(twin_.getLimitStates()[k]);
+  }
+}
+
+void HapticNode::record(std::int64_t now_ns, const Vector6d& raw) noexcept {
+  if (!ring_) return;
+  rec_.cycle = counters_.cycles - 1;
+  rec_.twin_step = counters_.rendering_cycles;
+  rec_.wall_time_s = static_cast<double>(now_ns - start_ns_) * 1e-9;
+  rec_.twin_time_s = twin_.getTime();
+  const int n = twin_.getModel().getNumJoints();
+  for (int i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    rec_.q[k] = twin_.getQ()[i];
+    rec_.qd[k] = twin_.getQd()[i];
+    rec_.limit[k] = static_cast<std::int8_t>(twin_.getLimitStates()[k]);
+  }
+  storePose(twin_.getX_RE(), rec_.X_RE);
+  storePose(twin_.getX_HF_setpoint(), rec_.X_HF_setpoint);
+  storePose(limiter_.getOutput(), rec_.X_HF_sent);
+  storePose(reading_.X_HF, rec_.X_HF_actual);
+  for (int k = 0; k < 6; ++k) {
+    rec_.wrench_F_H[static_cast<std::size_t>(k)] = wrench_[k];
+    rec_.raw_F_H[static_cast<std::size_t>(k)] = raw[k];
+  }
+  rec_.step_status = static_cast<std::uint8_t>(twin_.getLastStepStatus());
+  rec_.node_state = static_cast<std::uint8_t>(state_);
+  rec_.sensor_status = static_cast<std::uint8_t>(conditioner_.getStatus());
+  if (!ring_->push(rec_)) ++counters_.records_dropped;
+}
+
+void runRealtime(HapticNode& node, const std::atomic<bool>& stop, double duration_s,
+                 CycleStats& stats) noexcept {
+  PeriodicClock clock(stats.getPeriod_ns());
+  clock.start();
+  for (;;) {
+    const std::int64_t deadline = clock.waitNext();
+    const std::int64_t wake = monotonicNow_ns();
+    node.cycle(wake);
+    stats.add(deadline, wake, monotonicNow_ns());
+    if (stop.load(std::memory_order_relaxed) || node.hasConnectTimedOut()) break;
+    if (duration_s > 0.0 && node.getRenderingStart_s() >= 0.0 &&
+        node.getElapsed_s() - node.getRenderingStart_s() >= duration_s) {
+      break;
+    }
+  }
+  // One last cycle tells the device that the node stops, with the setpoint held.
+  node.requestStop();
+  const std::int64_t deadline = clock.waitNext();
+  const std::int64_t wake = monotonicNow_ns();
+  node.cycle(wake);
+  stats.add(deadline, wake, monotonicNow_ns());
+  stats.addSkippedCycles(clock.getNumSkipped());
+}
+
+}  // namespace haptictwin

@@ -1,0 +1,221 @@
+// The node's cycle on simulated time against the in-process simulated haptic robot: start-up
+// ramp, tare, rendering, watchdog freeze and resume, recording, and no allocation of ours.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "haptictwin/errors.hpp"
+#include "haptictwin/model/builtin_models.hpp"
+#include "haptictwin/node/haptic_node.hpp"
+#include "haptictwin/node/simulated_haptic_device.hpp"
+#include "haptictwin/sim/rotation_math.hpp"
+#include "haptictwin/util/allocation_counter.hpp"
+
+namespace haptictwin {
+namespace {
+
+constexpr std::int64_t kPeriodNs = 1'000'000;  // 1 kHz
+constexpr double kDt = 1e-3;
+
+std::shared_ptr<const RobotModel> panda() {
+  static auto model = std::make_shared<const RobotModel>(loadBuiltinModel("panda"));
+  return model;
+}
+
+struct Rig {
+  explicit Rig(const HapticRobotParameters& robot = {}, const OperatorParameters& hand_params = {},
+               OperatorTarget hand = defaultHand(),
+               Eigen::Vector3d start_offset = Eigen::Vector3d(0.03, -0.02, 0.02),
+               NodeParameters params = {}, EngineKind engine = EngineKind::kSimbody)
+      : twin(panda(), TwinParameters{}, TwinPlacement{},
+             getHomeConfiguration(getBuiltinModel("panda"), *panda()), OutOfLimits::kReject,
+             engine),
+        device(SimulatedStation(robot, hand_params, std::move(hand), kDt,
+                                offset(twin.getX_HF_setpoint(), start_offset))),
+        ring(1 << 16),
+        node(twin, device, params, &ring) {}
+
+  static OperatorTarget defaultHand() {
+    TimedPose a, b;
+    b.time_s = 2.0;
+    b.X_HT.translation() << 0.08, 0.05, -0.04;  // an offset from the grip
+    return OperatorTarget::waypoints({a, b});
+  }
+  static Eigen::Isometry3d offset(Eigen::Isometry3d X, const Eigen::Vector3d& d) {
+    X.translation() += d;
+    return X;
+  }
+  /// Runs cycles until `pred` holds or `max` cycles passed; returns the cycles run.
+  template <class Pred>
+  int runUntil(Pred pred, int max) {
+    for (int k = 0; k < max; ++k) {
+      if (pred()) return k;
+      node.cycle(now);
+      now += kPeriodNs;
+    }
+    return max;
+  }
+  void run(int cycles) {
+    runUntil([] { return false; }, cycles);
+  }
+
+  Twin twin;
+  SimulatedHapticDevice device;
+  SpscRing<NodeRecord> ring;
+  HapticNode node;
+  std::int64_t now = 5'000'000'000;
+};
+
+TEST(HapticNode, RampsToTheTwinsPoseThenTaresThenRenders) {
+  Rig rig;
+  const Eigen::Isometry3d X_target = rig.twin.getX_HF_setpoint();
+  EXPECT_EQ(rig.node.getState(), NodeState::kConnecting);
+  rig.run(1);
+  EXPECT_EQ(rig.node.getState(), NodeState::kRamping);
+  // During the ramp the twin does not move, the commanded pose moves at most at the ramp's
+  // speed, and rendering does not start before the robot is there.
+  const double v_max = rig.node.getParameters().ramp.speed_mps;
+  Eigen::Vector3d last = rig.node.getLastCommand().X_HF_setpoint.translation();
+  int ramp_cycles = 0;
+  while (rig.node.getState() == NodeState::kRamping && ramp_cycles < 20000) {
+    rig.run(1);
+    ++ramp_cycles;
+    const Eigen::Vector3d p = rig.node.getLastCommand().X_HF_setpoint.translation();
+    EXPECT_LE((p - last).norm(), v_max * kDt * (1 + 1e-9));
+    last = p;
+    EXPECT_EQ(rig.twin.getTime(), 0.0);
+  }
+  ASSERT_EQ(rig.node.getState(), NodeState::kTaring);
+  const Eigen::Isometry3d& X_actual = rig.device.getStation().getX_HF();
+  EXPECT_LE((X_actual.translation() - X_target.translation()).norm(),
+            rig.node.getParameters().ramp.tolerance_m);
+  // The minimum-jerk ramp over 4.1 cm at 5 cm/s peak takes 1.875 * 0.041 / 0.05 = 1.55 s; the
+  // robot then needs a little longer to settle inside the tolerance.
+  const double distance = std::sqrt(0.03 * 0.03 + 0.02 * 0.02 + 0.02 * 0.02);
+  EXPECT_GE(ramp_cycles * kDt, 1.875 * distance / v_max - 2 * kDt);
+  EXPECT_LE(ramp_cycles * kDt, 1.875 * distance / v_max + 1.0);
+  rig.runUntil([&] { return rig.node.getState() != NodeState::kTaring; }, 5000);
+  ASSERT_EQ(rig.node.getState(), NodeState::kRendering);
+  EXPECT_NEAR(rig.node.getCounters().tare_cycles * kDt,
+              rig.node.getParameters().sensor.tare_duration_s, 0.01);
+  // The hand grips and pulls: the twin follows it.
+  const Eigen::Vector3d p0 = rig.twin.getX_RE().translation();
+  rig.run(3000);
+  EXPECT_EQ(rig.node.getState(), NodeState::kRendering);
+  EXPECT_GT((rig.twin.getX_RE().translation() - p0).norm(), 0.05);
+  EXPECT_EQ(rig.node.getCounters().rendering_cycles, 3000u);
+  EXPECT_NEAR(rig.twin.getTime(), 3.0, 1e-9);
+}
+
+TEST(HapticNode, TareRemovesTheSensorBiasSoAReleasedHandleStaysPut) {
+  HapticRobotParameters robot;
+  robot.bias << 4.0, -3.0, 2.5, 0.3, -0.2, 0.1;
+  OperatorParameters released;
+  released.release_time_s = 0.0;
+  // No hand at all: only the bias acts. Tared, the twin must not move; untared, it drifts.
+  for (const double tare_s : {0.5, 0.0}) {
+    NodeParameters params;
+    params.sensor.tare_duration_s = tare_s;
+    Rig rig(robot, released, Rig::defaultHand(), Eigen::Vector3d::Zero(), params);
+    rig.runUntil([&] { return rig.node.getState() == NodeState::kRendering; }, 10000);
+    ASSERT_EQ(rig.node.getState(), NodeState::kRendering);
+    const Eigen::Vector3d p0 = rig.twin.getX_RE().translation();
+    rig.run(5000);
+    const double drift = (rig.twin.getX_RE().translation() - p0).norm();
+    if (tare_s > 0) {
+      EXPECT_TRUE(rig.node.getConditioner().getBias().isApprox(robot.bias, 1e-12))
+          << rig.node.getConditioner().getBias().transpose();
+      EXPECT_LT(drift, 1e-9);
+    } else {
+      EXPECT_GT(drift, 0.01);  // the drift the tare prevents
+    }
+  }
+}
+
+TEST(HapticNode, WatchdogFreezesOnStaleDataAndResumesOnFreshData) {
+  Rig rig;
+  rig.runUntil([&] { return rig.node.getState() == NodeState::kRendering; }, 10000);
+  rig.run(800);  // the hand is pulling: the twin moves
+  ASSERT_GT(rig.twin.getQd().norm(), 1e-3);
+  // 60 ms without samples; the watchdog trips after 20 ms.
+  const std::uint64_t outage_start = rig.device.getStation().getNumSteps();
+  rig.device.setOutage(outage_start, 60);
+  const int to_freeze =
+      rig.runUntil([&] { return rig.node.getState() == NodeState::kFrozen; }, 100);
+  EXPECT_NEAR(to_freeze * kDt, rig.node.getParameters().watchdog_timeout_s, 2.5 * kDt);
+  EXPECT_EQ(rig.twin.getQd().norm(), 0.0);
+  const Eigen::Isometry3d held = rig.node.getLastCommand().X_HF_setpoint;
+  const double t_frozen = rig.twin.getTime();
+  rig.runUntil([&] { return rig.node.getState() != NodeState::kFrozen; }, 200);
+  EXPECT_EQ(rig.node.getState(), NodeState::kRendering);
+  // While frozen: setpoint held, twin not stepped.
+  EXPECT_EQ(rig.twin.getTime(), t_frozen + kDt);  // the one step of the resuming cycle
+  EXPECT_EQ(rig.node.getCounters().watchdog_trips, 1u);
+  EXPECT_EQ(rig.node.getCounters().freezes, 1u);
+  EXPECT_NEAR(static_cast<double>(rig.node.getCounters().frozen_cycles), 60 - 20, 3);
+  EXPECT_LE((rig.node.getLastCommand().X_HF_setpoint.translation() - held.translation()).norm(),
+            rig.node.getParameters().limits.max_step_m);
+}
+
+TEST(HapticNode, RecordsEveryTwinStepInOrder) {
+  Rig rig;
+  rig.runUntil([&] { return rig.node.getState() == NodeState::kRendering; }, 10000);
+  rig.run(1500);
+  NodeRecord r;
+  std::uint64_t expected = 1;
+  double last_t = 0.0;
+  while (rig.ring.pop(r)) {
+    EXPECT_EQ(r.twin_step, expected++);
+    EXPECT_GT(r.twin_time_s, last_t);
+    last_t = r.twin_time_s;
+  }
+  EXPECT_EQ(expected - 1, rig.node.getCounters().rendering_cycles);
+  EXPECT_EQ(rig.node.getCounters().records_dropped, 0u);
+}
+
+TEST(HapticNode, StopHoldsTheSetpointAndStepsNoMore) {
+  Rig rig;
+  rig.runUntil([&] { return rig.node.getState() == NodeState::kRendering; }, 10000);
+  rig.run(500);
+  rig.node.requestStop();
+  rig.run(1);
+  const Eigen::Isometry3d held = rig.node.getLastCommand().X_HF_setpoint;
+  const double t = rig.twin.getTime();
+  rig.run(50);
+  EXPECT_EQ(rig.node.getState(), NodeState::kStopping);
+  EXPECT_EQ(rig.device.getStation().getNodeState(), NodeState::kStopping);
+  EXPECT_EQ(rig.twin.getTime(), t);
+  EXPECT_TRUE(rig.node.getLastCommand().X_HF_setpoint.isApprox(held, 0.0));
+}
+
+TEST(HapticNode, ConnectTimeoutWithoutSamples) {
+  Rig rig;
+  rig.device.setOutage(0, 1'000'000);
+  rig.run(static_cast<int>(rig.node.getParameters().connect_timeout_s / kDt) + 5);
+  EXPECT_TRUE(rig.node.hasConnectTimedOut());
+  EXPECT_EQ(rig.node.getState(), NodeState::kConnecting);
+}
+
+TEST(HapticNode, OurCycleAllocatesNothingWithTheReferenceEngine) {
+  // The reference engine allocates nothing per step, so any allocation counted here is ours.
+  Rig rig(HapticRobotParameters{}, OperatorParameters{}, Rig::defaultHand(),
+          Eigen::Vector3d(0.01, 0, 0), NodeParameters{}, EngineKind::kReference);
+  rig.runUntil([&] { return rig.node.getState() == NodeState::kRendering; }, 10000);
+  rig.run(10);
+  const std::uint64_t before = getAllocationCount();
+  rig.run(2000);
+  EXPECT_EQ(getAllocationCount() - before, 0u);
+  EXPECT_EQ(rig.node.getState(), NodeState::kRendering);
+}
+
+TEST(HapticNode, RejectsBadParameters) {
+  NodeParameters p;
+  p.watchdog_timeout_s = 0.0005;  // shorter than a cycle at 1 kHz
+  EXPECT_THROW(p.validate(), ParameterError);
+  p = NodeParameters{};
+  p.rate_hz = std::nan("");
+  EXPECT_THROW(p.validate(), ParameterError);
+}
+
+}  // namespace
+}  // namespace haptictwin
