@@ -80,3 +80,17 @@ if(HT_PYTHON3)
     COMMAND ${HT_PYTHON3} ${CMAKE_SOURCE_DIR}/tools/make_meshes.py --check
     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 endif()
+
+# The node against the reference device process over loopback UDP. Timing-sensitive: run alone.
+if(HAPTICTWIN_BUILD_APPS)
+  add_executable(test_node_loopback test_node_loopback.cpp)
+  target_link_libraries(test_node_loopback PRIVATE haptictwin GTest::gtest_main)
+  target_compile_options(test_node_loopback PRIVATE ${HAPTICTWIN_WARNINGS})
+  target_compile_definitions(test_node_loopback PRIVATE
+    HAPTICTWIN_NODE="$<TARGET_FILE:haptictwin-node>"
+    HAPTICTWIN_DEVICE_SIM="$<TARGET_FILE:haptictwin-device-sim>"
+    HAPTICTWIN_BATCH="$<TARGET_FILE:haptictwin-batch>")
+  add_dependencies(test_node_loopback haptictwin-node haptictwin-device-sim haptictwin-batch)
+  gtest_discover_tests(test_node_loopback DISCOVERY_TIMEOUT 60
+    PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+endif()

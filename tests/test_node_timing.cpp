@@ -106,5 +106,18 @@ TEST(PeriodicClock, KeepsAbsoluteDeadlinesAndReanchorsWhenFarBehind) {
   EXPECT_THROW(PeriodicClock(0), std::invalid_argument);
 }
 
+TEST(PeriodicClock, SpinningNeverReturnsBeforeTheDeadline) {
+  PeriodicClock clock(1'000'000, 10, 300'000);  // 1 kHz, the last 0.3 ms spun
+  clock.start();
+  const std::int64_t first = clock.waitNext();
+  for (int k = 1; k < 200; ++k) {
+    const std::int64_t deadline = clock.waitNext();
+    EXPECT_EQ(deadline - first, k * 1'000'000);
+    EXPECT_GE(monotonicNow_ns(), deadline);
+  }
+  EXPECT_THROW(PeriodicClock(1'000'000, 10, 1'000'000), std::invalid_argument);
+  EXPECT_THROW(PeriodicClock(1'000'000, 10, -1), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace haptictwin

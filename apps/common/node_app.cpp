@@ -34,6 +34,8 @@ po::options_description describeNode(NodeOptions& o) {
       "realtime", po::value(&o.realtime)->default_value(o.realtime),
       "ask for SCHED_FIFO and mlockall (a warning when refused)")(
       "priority", po::value(&o.priority)->default_value(o.priority), "SCHED_FIFO priority")(
+      "spin", withDefault(o.node.spin_s),
+      "busy-wait this long before each deadline instead of sleeping (s); 0: sleep only")(
       "ring", po::value(&o.ring_records)->default_value(o.ring_records),
       "recording ring buffer between the loop and the writer (records)");
   po::options_description model("Robot model");

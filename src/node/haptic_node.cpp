@@ -41,6 +41,10 @@ void NodeParameters::validate() const {
                          std::to_string(watchdog_timeout_s) + " s) is shorter than one cycle (" +
                          std::to_string(1.0 / rate_hz) + " s)");
   }
+  if (!(spin_s >= 0.0) || spin_s >= 1.0 / rate_hz) {
+    throw ParameterError("node parameter spin_s must be in [0, one cycle = " +
+                         std::to_string(1.0 / rate_hz) + " s), got " + std::to_string(spin_s));
+  }
   sensor.validate();
   limits.validate();
   ramp.validate();
@@ -207,7 +211,8 @@ void HapticNode::record(std::int64_t now_ns, const Vector6d& raw) noexcept {
 
 void runRealtime(HapticNode& node, const std::atomic<bool>& stop, double duration_s,
                  CycleStats& stats) noexcept {
-  PeriodicClock clock(stats.getPeriod_ns());
+  PeriodicClock clock(stats.getPeriod_ns(), 10,
+                      static_cast<std::int64_t>(node.getParameters().spin_s * 1e9));
   clock.start();
   for (;;) {
     const std::int64_t deadline = clock.waitNext();

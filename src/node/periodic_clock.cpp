@@ -47,11 +47,13 @@ RealtimeStatus enableRealtime(int priority, bool lock_memory) {
   return status;
 }
 
-PeriodicClock::PeriodicClock(std::int64_t period_ns, int max_catch_up)
-    : period_ns_(period_ns), max_catch_up_(max_catch_up) {
-  if (period_ns <= 0 || max_catch_up < 0) {
-    throw std::invalid_argument("PeriodicClock: need period > 0 ns and max_catch_up >= 0, got " +
-                                std::to_string(period_ns) + " ns, " + std::to_string(max_catch_up));
+PeriodicClock::PeriodicClock(std::int64_t period_ns, int max_catch_up, std::int64_t spin_ns)
+    : period_ns_(period_ns), max_catch_up_(max_catch_up), spin_ns_(spin_ns) {
+  if (period_ns <= 0 || max_catch_up < 0 || spin_ns < 0 || spin_ns >= period_ns) {
+    throw std::invalid_argument(
+        "PeriodicClock: need period > 0 ns, max_catch_up >= 0 and 0 <= spin < period, got " +
+        std::to_string(period_ns) + " ns, " + std::to_string(max_catch_up) + ", " +
+        std::to_string(spin_ns) + " ns");
   }
 }
 
@@ -68,10 +70,13 @@ std::int64_t PeriodicClock::waitNext() noexcept {
     skipped_ += static_cast<std::uint64_t>(behind);
     next_ns_ += behind * period_ns_;
   }
+  const std::int64_t wake_ns = next_ns_ - spin_ns_;
   timespec ts{};
-  ts.tv_sec = static_cast<time_t>(next_ns_ / 1'000'000'000);
-  ts.tv_nsec = static_cast<long>(next_ns_ % 1'000'000'000);
+  ts.tv_sec = static_cast<time_t>(wake_ns / 1'000'000'000);
+  ts.tv_nsec = static_cast<long>(wake_ns % 1'000'000'000);
   while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+  }
+  while (spin_ns_ > 0 && monotonicNow_ns() < next_ns_) {
   }
   const std::int64_t deadline = next_ns_;
   next_ns_ += period_ns_;

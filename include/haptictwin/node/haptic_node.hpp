@@ -23,6 +23,10 @@ namespace haptictwin {
 struct NodeParameters {
   /// Loop rate (Hz); the twin steps by exactly 1/rate_hz every rendering cycle.
   double rate_hz = 1000.0;
+  /// Busy-wait this long before each deadline instead of sleeping (s; 0: sleep only). Waking from
+  /// a timer costs up to milliseconds on a virtual machine (measured in docs/node.md); spinning
+  /// the last 0.2 ms costs a fifth of one core at 1 kHz.
+  double spin_s = 200e-6;
   /// No fresh sensor sample for this long (s) -> the twin freezes and the setpoint is held.
   double watchdog_timeout_s = 0.02;
   /// No first sample within this time (s) after start -> the run fails.

@@ -1,0 +1,291 @@
+// haptictwin-node against the reference device process haptictwin-device-sim, both real
+// processes talking UDP on loopback: a 10 s closed loop replayed bit-exactly in batch, a faulty
+// link, the watchdog, SIGTERM mid-run, and a device that never answers.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <thread>
+
+#include "haptictwin/node/udp_socket.hpp"
+
+namespace haptictwin {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Process {
+  pid_t pid = -1;
+};
+
+Process spawn(const std::vector<std::string>& args, const std::string& log) {
+  Process p;
+  p.pid = fork();
+  if (p.pid == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(fd, 1);
+    dup2(fd, 2);
+    std::vector<char*> argv;
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  return p;
+}
+
+/// Exit code, or -1 (and the process killed) after timeout_s.
+int waitExit(Process& p, double timeout_s) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  for (;;) {
+    int status = 0;
+    if (waitpid(p.pid, &status, WNOHANG) == p.pid) {
+      p.pid = -1;
+      return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    }
+    if (std::chrono::steady_clock::now() > end) {
+      kill(p.pid, SIGKILL);
+      waitpid(p.pid, &status, 0);
+      p.pid = -1;
+      return -1;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+
+std::string readText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// The number after "key": in a JSON text (the first occurrence); NaN when absent.
+double jsonNumber(const std::string& json, const std::string& key) {
+  std::smatch m;
+  if (!std::regex_search(json, m, std::regex("\"" + key + "\": (-?[0-9.eE+-]+)"))) return NAN;
+  return std::stod(m[1]);
+}
+
+/// The number after "key": inside the JSON object named `object` (flat objects only).
+double jsonNumberIn(const std::string& json, const std::string& object, const std::string& key) {
+  std::smatch m;
+  if (!std::regex_search(
+          json, m, std::regex("\"" + object + "\": \\{[^}]*\"" + key + "\": (-?[0-9.eE+-]+)"))) {
+    return NAN;
+  }
+  return std::stod(m[1]);
+}
+
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  int col(const std::string& name) const {
+    for (std::size_t i = 0; i < header.size(); ++i) {
+      if (header[i] == name) return static_cast<int>(i);
+    }
+    ADD_FAILURE() << "no column " << name;
+    return 0;
+  }
+  double at(std::size_t row, const std::string& name) const {
+    return std::stod(rows[row][static_cast<std::size_t>(col(name))]);
+  }
+};
+
+Csv readCsv(const std::string& path) {
+  Csv csv;
+  std::ifstream in(path);
+  std::string line;
+  auto split = [](const std::string& l) {
+    std::vector<std::string> out;
+    std::stringstream s(l);
+    for (std::string f; std::getline(s, f, ',');) out.push_back(f);
+    return out;
+  };
+  if (std::getline(in, line)) csv.header = split(line);
+  while (std::getline(in, line)) csv.rows.push_back(split(line));
+  return csv;
+}
+
+// This shared VM stalls processes for up to ~20 ms now and then (docs/node.md); tests that are
+// not about the watchdog give it more room than the 20 ms default so such a stall is no freeze.
+constexpr const char* kWatchdog = "0.05";
+
+std::uint16_t freePort() {
+  return UdpSocket::bind("127.0.0.1", 0).getLocalPort();
+}
+
+class NodeLoopback : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("haptictwin_loopback_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    port_ = std::to_string(freePort());
+  }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  Process startDevice(std::vector<std::string> extra) {
+    std::vector<std::string> args = {HAPTICTWIN_DEVICE_SIM, "--listen", "127.0.0.1:" + port_,
+                                     "--duration", "60"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return spawn(args, path("device.log"));
+  }
+  Process startNode(std::vector<std::string> extra) {
+    std::vector<std::string> args = {HAPTICTWIN_NODE, "--device", "udp:127.0.0.1:" + port_,
+                                     "--output", path("run.csv")};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return spawn(args, path("node.log"));
+  }
+  std::string nodeLog() const { return readText(path("node.log")); }
+
+  fs::path dir_;
+  std::string port_;
+};
+
+TEST_F(NodeLoopback, TenSecondClosedLoopReplaysBitExactlyInBatch) {
+  Process device = startDevice({"--exit-on-stop"});
+  Process node = startNode({"--duration", "10", "--watchdog", kWatchdog});
+  ASSERT_EQ(waitExit(node, 60), 0) << nodeLog();
+  EXPECT_EQ(waitExit(device, 10), 0) << readText(path("device.log"));
+  const std::string json = readText(path("run.json"));
+  const Csv csv = readCsv(path("run.csv"));
+  const double steps = jsonNumber(json, "rendering_cycles");
+  EXPECT_GE(steps, 10000);
+  ASSERT_EQ(static_cast<double>(csv.rows.size()), steps + 1) << "initial row + one per step";
+  EXPECT_EQ(jsonNumber(json, "rows_written"), steps);
+  EXPECT_EQ(jsonNumber(json, "watchdog_trips"), 0);
+  EXPECT_EQ(jsonNumber(json, "records_dropped"), 0);
+
+  // The ramp brought the robot to the twin's flange pose before the first step.
+  const double dx = csv.at(1, "p_HF_actual_x") - csv.at(0, "p_HF_setpoint_x");
+  const double dy = csv.at(1, "p_HF_actual_y") - csv.at(0, "p_HF_setpoint_y");
+  const double dz = csv.at(1, "p_HF_actual_z") - csv.at(0, "p_HF_setpoint_z");
+  EXPECT_LT(std::sqrt(dx * dx + dy * dy + dz * dz), 0.002 + 1e-3);
+  // The hand moved the twin 10 cm along x then y: E followed (and the robot followed E).
+  double max_travel = 0.0, max_tracking = 0.0;
+  for (std::size_t r = 1; r < csv.rows.size(); ++r) {
+    const double ex = csv.at(r, "p_RE_x") - csv.at(0, "p_RE_x");
+    const double ey = csv.at(r, "p_RE_y") - csv.at(0, "p_RE_y");
+    max_travel = std::max(max_travel, std::hypot(ex, ey));
+    max_tracking =
+        std::max(max_tracking, std::hypot(csv.at(r, "p_HF_sent_x") - csv.at(r, "p_HF_actual_x"),
+                                          csv.at(r, "p_HF_sent_y") - csv.at(r, "p_HF_actual_y")));
+  }
+  EXPECT_GT(max_travel, 0.08);
+  EXPECT_LT(max_tracking, 0.02);
+
+  // Replay the recorded wrench log in batch: the same joint trajectory, bit for bit.
+  Process batch = spawn({HAPTICTWIN_BATCH, "--input", path("run.wrench.csv"), "--output",
+                         path("replay.csv"), "--model", "panda", "--dt", "0.001"},
+                        path("batch.log"));
+  ASSERT_EQ(waitExit(batch, 120), 0) << readText(path("batch.log"));
+  const Csv replay = readCsv(path("replay.csv"));
+  ASSERT_EQ(replay.rows.size(), csv.rows.size());
+  for (const char* joint : {"q_panda_joint1", "q_panda_joint4", "q_panda_joint7"}) {
+    const int a = csv.col(joint), b = replay.col(joint);
+    std::size_t differing = 0;
+    for (std::size_t r = 0; r < csv.rows.size(); ++r) {
+      differing +=
+          csv.rows[r][static_cast<std::size_t>(a)] != replay.rows[r][static_cast<std::size_t>(b)];
+    }
+    EXPECT_EQ(differing, 0u) << joint;
+  }
+}
+
+TEST_F(NodeLoopback, FaultyLinkIsRejectedAndCountedAndTheRateIsKept) {
+  Process device = startDevice({"--exit-on-stop", "--loss", "0.1", "--reorder", "0.05",
+                                "--duplicate", "0.05", "--malformed", "0.05"});
+  Process node = startNode({"--duration", "5"});
+  ASSERT_EQ(waitExit(node, 60), 0) << nodeLog();
+  EXPECT_EQ(waitExit(device, 10), 0);
+  const std::string json = readText(path("run.json"));
+  EXPECT_GT(jsonNumberIn(json, "link", "rejected"), 100);  // malformed: size, version, NaN, magic
+  EXPECT_GT(jsonNumberIn(json, "link", "duplicates"), 100);
+  EXPECT_GT(jsonNumberIn(json, "link", "stale"), 50);  // reordered: arrived after a newer one
+  EXPECT_GT(jsonNumberIn(json, "link", "lost"), 300);
+  EXPECT_GE(jsonNumber(json, "rendering_cycles"), 5000);
+  EXPECT_LT(jsonNumber(json, "skipped_cycles"), 50);  // only host stalls > 10 ms skip cycles
+  // The loop kept its rate: twin time and wall time advance together over the session.
+  const Csv csv = readCsv(path("run.csv"));
+  const std::size_t last = csv.rows.size() - 1;
+  const double wall = csv.at(last, "wall_time_s") - csv.at(1, "wall_time_s");
+  const double twin = csv.at(last, "time_s") - csv.at(1, "time_s");
+  const double frozen_s = jsonNumber(json, "frozen_cycles") * 1e-3;
+  EXPECT_NEAR(wall, twin + frozen_s, 0.01 * wall);
+}
+
+TEST_F(NodeLoopback, WatchdogFreezesTheTwinAndFreshDataResumesIt) {
+  Process device = startDevice({"--exit-on-stop", "--outage-at", "1.5", "--outage-for", "0.2"});
+  Process node = startNode({"--duration", "3", "--watchdog", "0.04"});
+  ASSERT_EQ(waitExit(node, 60), 0) << nodeLog();
+  EXPECT_EQ(waitExit(device, 10), 0);
+  const std::string json = readText(path("run.json"));
+  EXPECT_EQ(jsonNumber(json, "watchdog_trips"), 1);
+  EXPECT_EQ(jsonNumber(json, "freezes"), 1);
+  // 200 ms without data, 40 ms until the watchdog trips: about 160 frozen cycles.
+  EXPECT_NEAR(jsonNumber(json, "frozen_cycles"), 160, 15);
+  EXPECT_NE(json.find("\"replay_exact\": false"), std::string::npos);
+  // In the recording: one gap of ~160 ms wall time during which the twin did not advance, and
+  // the first step after it starts from rest.
+  const Csv csv = readCsv(path("run.csv"));
+  std::size_t gaps = 0;
+  for (std::size_t r = 2; r < csv.rows.size(); ++r) {
+    const double dwall = csv.at(r, "wall_time_s") - csv.at(r - 1, "wall_time_s");
+    if (dwall > 0.1) {
+      ++gaps;
+      EXPECT_NEAR(csv.at(r, "time_s") - csv.at(r - 1, "time_s"), 1e-3, 1e-9);
+      EXPECT_NEAR(dwall, 0.161, 0.015);
+    }
+  }
+  EXPECT_EQ(gaps, 1u);
+}
+
+TEST_F(NodeLoopback, SigtermMidRunLosesNoRecordedCycle) {
+  Process device = startDevice({});
+  Process node = startNode({"--duration", "0", "--watchdog", kWatchdog});
+  // Let it ramp (~1.3 s), tare (0.5 s) and render for a while.
+  std::this_thread::sleep_for(std::chrono::milliseconds(3500));
+  EXPECT_TRUE(fs::exists(path("run.csv.partial")));
+  kill(node.pid, SIGTERM);
+  ASSERT_EQ(waitExit(node, 20), 0) << nodeLog();
+  kill(device.pid, SIGTERM);
+  EXPECT_EQ(waitExit(device, 10), 0);
+  EXPECT_FALSE(fs::exists(path("run.csv.partial")));
+  EXPECT_FALSE(fs::exists(path("run.wrench.csv.partial")));
+  const std::string json = readText(path("run.json"));
+  const double steps = jsonNumber(json, "rendering_cycles");
+  EXPECT_GT(steps, 500);
+  EXPECT_EQ(jsonNumber(json, "rows_written"), steps);
+  EXPECT_EQ(jsonNumber(json, "records_dropped"), 0);
+  EXPECT_EQ(static_cast<double>(readCsv(path("run.csv")).rows.size()), steps + 1);
+  EXPECT_EQ(static_cast<double>(readCsv(path("run.wrench.csv")).rows.size()), steps);
+  // Every step is there once, in order.
+  const Csv csv = readCsv(path("run.csv"));
+  for (std::size_t r = 2; r < csv.rows.size(); ++r) {
+    ASSERT_NEAR(csv.at(r, "time_s") - csv.at(r - 1, "time_s"), 1e-3, 1e-9) << "row " << r;
+  }
+}
+
+TEST_F(NodeLoopback, SilentDeviceFailsNamingItAndWritesNothing) {
+  Process node = startNode({"--connect-timeout", "0.3"});
+  EXPECT_EQ(waitExit(node, 20), 1);
+  EXPECT_NE(nodeLog().find("no sample from udp:127.0.0.1:" + port_ + " within 0.3 s"),
+            std::string::npos)
+      << nodeLog();
+  for (const char* f : {"run.csv", "run.csv.partial", "run.json", "run.wrench.csv"}) {
+    EXPECT_FALSE(fs::exists(path(f))) << f;
+  }
+}
+
+}  // namespace
+}  // namespace haptictwin
