@@ -13,6 +13,7 @@ set(HAPTICTWIN_TESTS
   test_haptic_node
   test_node_timing
   test_protocol
+  test_udp_haptic_device
   test_sensor_conditioner
   test_session_writer
   test_setpoint_safety

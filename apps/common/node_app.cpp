@@ -260,7 +260,33 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
             << ", \"duplicates\": " << l.duplicates << ", \"stale\": " << l.stale
             << ", \"lost\": " << l.lost << ", \"foreign\": " << l.foreign
             << ", \"sent\": " << l.sent << ", \"send_errors\": " << l.send_errors
-            << "}, \"timing\": ";
+            << ", \"rejected_by_reason\": {";
+  // Why malformed datagrams were rejected, by DecodeStatus.
+  std::string reasons;
+  bool first_reason = true;
+  for (std::uint8_t k = 1; k <= static_cast<std::uint8_t>(DecodeStatus::kBadLimitValue); ++k) {
+    const std::uint64_t count = l.rejected_by_reason[k];
+    if (count == 0) continue;
+    const char* reason = toString(static_cast<DecodeStatus>(k));
+    node_json << (first_reason ? "" : ", ") << jsonString(reason) << ": " << count;
+    reasons += std::string(first_reason ? " (" : ", ") + std::to_string(count) + " " + reason;
+    first_reason = false;
+  }
+  if (!reasons.empty()) reasons += ")";
+  node_json << "}";
+  std::string round_trip;
+  if (const auto* udp = dynamic_cast<const UdpHapticDevice*>(device.get())) {
+    const DurationHistogram& rtt = udp->getRoundTrip();
+    node_json << ", \"round_trip\": {\"count\": " << rtt.getCount()
+              << ", \"p50_us\": " << static_cast<double>(rtt.calcPercentile_ns(0.5)) * 1e-3
+              << ", \"p99_us\": " << static_cast<double>(rtt.calcPercentile_ns(0.99)) * 1e-3
+              << ", \"max_us\": " << static_cast<double>(rtt.getMax_ns()) * 1e-3 << "}";
+    std::ostringstream text;
+    text << "; round trip p50 " << static_cast<double>(rtt.calcPercentile_ns(0.5)) * 1e-3
+         << " us, p99 " << static_cast<double>(rtt.calcPercentile_ns(0.99)) * 1e-3 << " us";
+    round_trip = text.str();
+  }
+  node_json << "}, \"timing\": ";
   stats.printJson(node_json);
   node_json << "}";
 
@@ -296,9 +322,9 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
       << " not finite, " << sc.getNumRejectedAbsurd() << " absurd, " << sc.getNumSaturated()
       << " saturated; setpoint limits acted " << lim.getNumStepLimited() << " (step) + "
       << lim.getNumSpeedLimited() << " (speed) times\n"
-      << "  link: " << l.received << " samples, " << l.rejected << " malformed, " << l.duplicates
-      << " duplicates, " << l.stale << " out of order, " << l.lost << " lost, " << l.sent
-      << " setpoints sent\n  timing: ";
+      << "  link: " << l.received << " samples, " << l.rejected << " malformed" << reasons << ", "
+      << l.duplicates << " duplicates, " << l.stale << " out of order, " << l.lost << " lost, "
+      << l.sent << " setpoints sent" << round_trip << "\n  timing: ";
   stats.printText(out);
   out << "  real-time: SCHED_FIFO " << (rt.fifo ? "yes" : "no") << ", mlockall "
       << (rt.locked ? "yes" : "no") << "\n";
