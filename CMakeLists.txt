@@ -47,6 +47,9 @@ pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)
 pkg_check_modules(CONSOLE_BRIDGE REQUIRED IMPORTED_TARGET console_bridge)
 pkg_check_modules(KDL REQUIRED IMPORTED_TARGET orocos-kdl)
+pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
+# Boost.Beast (header-only) serves the browser view; Program_options is for the apps.
+find_package(Boost 1.74 REQUIRED)
 
 set(HAPTICTWIN_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 
@@ -95,6 +98,12 @@ add_library(haptictwin SHARED
   src/node/startup_ramp.cpp
   src/node/udp_haptic_device.cpp
   src/node/udp_socket.cpp
+  src/visual/desktop_view.cpp
+  src/visual/gltf_export.cpp
+  src/visual/twin_viewer.cpp
+  src/visual/view_state.cpp
+  src/visual/visual_model.cpp
+  src/visual/web_view_server.cpp
   ${HAPTICTWIN_BUILTIN_CPP})
 add_library(HapticTwin::haptictwin ALIAS haptictwin)
 target_include_directories(haptictwin PUBLIC
@@ -104,7 +113,13 @@ find_package(Threads REQUIRED)
 target_link_libraries(haptictwin
   PUBLIC Eigen3::Eigen Threads::Threads
   PRIVATE ${Simbody_LIBRARIES} PkgConfig::URDFDOM PkgConfig::TINYXML PkgConfig::CONSOLE_BRIDGE
-          PkgConfig::KDL)
+          PkgConfig::KDL PkgConfig::ASSIMP Boost::headers)
+# Where meshes and the built browser view are found without options: the source tree first,
+# then the install prefix.
+set_property(SOURCE src/visual/visual_model.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+  HAPTICTWIN_DEFAULT_MESH_PATH="${CMAKE_SOURCE_DIR}/models:${CMAKE_INSTALL_FULL_DATADIR}/haptictwin/models")
+set_property(SOURCE src/visual/twin_viewer.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+  HAPTICTWIN_DEFAULT_WEB_DIRS="${CMAKE_SOURCE_DIR}/web/dist:${CMAKE_INSTALL_FULL_DATADIR}/haptictwin/web")
 target_include_directories(haptictwin SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
 target_include_directories(haptictwin PRIVATE ${CMAKE_SOURCE_DIR}/src/model)
 target_compile_options(haptictwin PRIVATE ${HAPTICTWIN_WARNINGS})
@@ -139,6 +154,7 @@ install(DIRECTORY include/haptictwin DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
   PATTERN "util" EXCLUDE)
 install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/haptictwin/models)
 install(DIRECTORY meshes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/haptictwin/meshes OPTIONAL)
+install(DIRECTORY web/dist/ DESTINATION ${CMAKE_INSTALL_DATADIR}/haptictwin/web OPTIONAL)
 install(EXPORT HapticTwinTargets NAMESPACE HapticTwin::
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/HapticTwin)
 configure_package_config_file(cmake/HapticTwinConfig.cmake.in

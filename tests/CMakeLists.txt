@@ -14,6 +14,9 @@ set(HAPTICTWIN_TESTS
   test_node_timing
   test_protocol
   test_udp_haptic_device
+  test_view_state
+  test_web_view_server
+  test_visual_model
   test_sensor_conditioner
   test_session_writer
   test_setpoint_safety
@@ -94,4 +97,24 @@ if(HAPTICTWIN_BUILD_APPS)
   add_dependencies(test_node_loopback haptictwin-node haptictwin-device-sim haptictwin-batch)
   gtest_discover_tests(test_node_loopback DISCOVERY_TIMEOUT 60
     PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+endif()
+
+# The desktop view (Simbody's visualizer) under Xvfb, with a screenshot kept as an artifact.
+if(HAPTICTWIN_BUILD_APPS)
+  add_executable(screenshot_check screenshot_check.cpp)
+  add_test(NAME DesktopViewScreenshot
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/desktop_view_test.sh $<TARGET_FILE:haptictwin-run>
+            $<TARGET_FILE:screenshot_check> ${CMAKE_BINARY_DIR}/test-artifacts/desktop-view.png)
+  set_tests_properties(DesktopViewScreenshot PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+endif()
+
+# The glTF round trip re-imports with assimp.
+target_link_libraries(test_visual_model PRIVATE PkgConfig::ASSIMP)
+
+# The browser view in headless Chromium (playwright-core from web/node_modules).
+if(HAPTICTWIN_BUILD_APPS)
+  add_test(NAME BrowserView
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser_view_test.sh $<TARGET_FILE:haptictwin-run>
+            ${CMAKE_SOURCE_DIR}/web ${CMAKE_BINARY_DIR}/test-artifacts/browser-view.png)
+  set_tests_properties(BrowserView PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
 endif()

@@ -3,7 +3,9 @@
 #
 #  1. Debian packages: toolchain, Eigen, urdfdom, assimp, Boost.Program_options, GoogleTest,
 #     Google Benchmark, KDL, gnuplot.
-#  2. Simbody 3.7 rebuilt in Release from Debian's own source package into $SIMBODY_PREFIX
+#  2. The browser view's front-end (web/): npm ci and a vite build into web/dist, which the apps
+#     serve with --serve (docs/visual.md).
+#  3. Simbody 3.7 rebuilt in Release from Debian's own source package into $SIMBODY_PREFIX
 #     (default /opt/haptictwin/simbody). Debian's libsimbody-dev is built without NDEBUG: its
 #     SemiExplicitEulerTimeStepper prints debug text on every step with an engaged joint stop and
 #     runs all its asserts (~10x slower). We never install libsimbody-dev.
@@ -34,6 +36,9 @@ PACKAGES=(
   liborocos-kdl-dev gnuplot-nox clang-format
   # Simbody's build dependencies (visualizer included: the visual-rendering work uses it).
   libblas-dev liblapack-dev freeglut3-dev libxi-dev libxmu-dev dpkg-dev
+  # Views: Boost.Beast (headers), a virtual X display and screenshots for the desktop view's
+  # test, Chromium for the browser view's headless test.
+  libboost-dev xvfb x11-apps netpbm libgl1-mesa-dri chromium
 )
 
 missing_packages() {
@@ -55,7 +60,31 @@ else
   log "Debian packages: all present"
 fi
 
-# --- 2. Simbody 3.7 Release build ---------------------------------------------------------------
+# --- 2. The browser view's front-end ------------------------------------------------------------
+REPO_DIR=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+WEB_DIR="$REPO_DIR/web"
+if ! command -v npm >/dev/null 2>&1; then
+  log "installing Node.js and npm (Debian's)"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends nodejs npm
+fi
+web_built() {
+  [ -f "$WEB_DIR/dist/index.html" ] && [ -d "$WEB_DIR/node_modules" ] &&
+    [ -z "$(find "$WEB_DIR/index.html" "$WEB_DIR/src" "$WEB_DIR/package-lock.json" \
+      "$WEB_DIR/vite.config.js" -newer "$WEB_DIR/dist/index.html" 2>/dev/null)" ]
+}
+if web_built; then
+  log "browser view: built in $WEB_DIR/dist"
+else
+  log "building the browser view (npm ci, vite build) in $WEB_DIR"
+  (cd "$WEB_DIR" && npm ci --no-audit --no-fund --loglevel=error && npm run --silent build) \
+    >"$WEB_DIR/build.log" 2>&1 || {
+    tail -n 40 "$WEB_DIR/build.log" >&2
+    exit 1
+  }
+fi
+
+# --- 3. Simbody 3.7 Release build ---------------------------------------------------------------
 # Bump when the way we build Simbody changes, so existing prefixes are rebuilt.
 SIMBODY_RECIPE="simbody-3.7 Release, RUNPATH=$SIMBODY_PREFIX/lib, recipe 2"
 

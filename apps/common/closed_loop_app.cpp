@@ -7,6 +7,7 @@
 #include <iomanip>
 #include <iostream>
 #include <sstream>
+#include <thread>
 
 #include "haptictwin/io/atomic_file.hpp"
 #include "haptictwin/io/session_summary.hpp"
@@ -70,7 +71,9 @@ po::options_description describeScenario(ClosedLoopScenario& s) {
       "max-hand-moment", po::value(&s.max_moment)->default_value(s.max_moment),
       "moment limit M_max (N m), one per F_max (or a single value for all)");
   addHandMotionOptions(hand, s.motion);
-  all.add(session).add(model).add(twin).add(robot).add(hand);
+  po::options_description views("Views (docs/visual.md)");
+  addViewOptions(views, s.view);
+  all.add(session).add(model).add(twin).add(robot).add(hand).add(views);
   return all;
 }
 
@@ -113,7 +116,7 @@ bool parseScenario(int argc, const char* const* argv, const std::string& config_
 }
 
 SessionResult runSession(const ClosedLoopScenario& s, double max_force_N, double max_moment_Nm,
-                         const std::string& label, bool write_files) {
+                         const std::string& label, bool write_files, TwinViewer* viewer) {
   const LoadedModel loaded = loadModel(s.model);
   TwinPlacement placement;
   placement.X_HR = parsePose("X_HR", s.X_HR);
@@ -140,9 +143,15 @@ SessionResult runSession(const ClosedLoopScenario& s, double max_force_N, double
   r.errors.rotation_rad.reserve(steps);
   const Eigen::Vector3d p_start = twin.getX_RE().translation();
   const auto start = std::chrono::steady_clock::now();
+  ViewState frame;
   for (std::size_t k = 0; k < steps; ++k) {
     loop.step();
     summary.add(twin);
+    if (viewer) {
+      fillViewState(twin, "simulation", frame);
+      viewer->publish(frame);
+      paceTo(start, static_cast<double>(k + 1) * s.dt_s);
+    }
     if (write_files) recorder.record(twin, loop.getMeasuredWrench(), &robot.getX_HF());
     r.errors.translation_m.push_back(loop.getTranslationError());
     r.errors.rotation_rad.push_back(loop.getRotationError());
@@ -208,6 +217,9 @@ int runClosedLoopApp(int argc, char** argv, const std::string& app_name,
     }
     std::vector<TrackingErrorSeries> series;
     std::cout << std::setprecision(4);
+    std::unique_ptr<TwinViewer> viewer;
+    if (s.view.any())
+      viewer = openViewer(s.model, loadModel(s.model).model, s.view, app_name, std::cerr);
     for (size_t k = 0; k < forces.size(); ++k) {
       const std::string label =
           forces.size() == 1
@@ -216,7 +228,7 @@ int runClosedLoopApp(int argc, char** argv, const std::string& app_name,
       std::cerr << app_name << ": session " << (k + 1) << "/" << forces.size() << ", F_max "
                 << formatLimit(forces[k], "N") << ", M_max " << formatLimit(moments[k], "N m")
                 << ", " << s.duration_s << " s\n";
-      SessionResult r = runSession(s, forces[k], moments[k], label, true);
+      SessionResult r = runSession(s, forces[k], moments[k], label, true, viewer.get());
       std::vector<double> ep = r.errors.translation_m, er = r.errors.rotation_rad;
       std::sort(ep.begin(), ep.end());
       std::sort(er.begin(), er.end());
@@ -244,6 +256,10 @@ int runClosedLoopApp(int argc, char** argv, const std::string& app_name,
       } else {
         std::cerr << "warning: no tracking plot: " << why << "\n";
       }
+    }
+    if (viewer) {
+      std::this_thread::sleep_for(std::chrono::duration<double>(s.view.hold_s));
+      viewer->stop();
     }
     return 0;
   } catch (const po::error& e) {

@@ -14,6 +14,7 @@
 #include "haptictwin/sim/simulated_haptic_robot.hpp"
 #include "haptictwin/sim/simulated_operator.hpp"
 #include "simulation_options.hpp"
+#include "view_options.hpp"
 
 namespace haptictwin::app {
 
@@ -28,6 +29,7 @@ struct ClosedLoopScenario {
   /// Force and moment limits of the hand, one session per pair: "10,20,40,inf" (N, N m).
   std::string max_force = "inf", max_moment = "inf";
   HandMotionOptions motion;
+  ViewOptions view;
   double duration_s = 20.0, dt_s = 1e-3;
   std::string output_dir = ".";
   bool plots = true;
@@ -56,9 +58,10 @@ struct SessionResult {
   std::string summary_text;
 };
 
-/// Runs one session; `write_files` false keeps everything in memory (tests).
+/// Runs one session; `write_files` false keeps everything in memory (tests). With a `viewer`
+/// every step is shown and the session plays in real time.
 SessionResult runSession(const ClosedLoopScenario& s, double max_force_N, double max_moment_Nm,
-                         const std::string& label, bool write_files);
+                         const std::string& label, bool write_files, TwinViewer* viewer = nullptr);
 
 /// The whole app: parse, run one session per force limit, write plots, print a summary.
 int runClosedLoopApp(int argc, char** argv, const std::string& app_name,

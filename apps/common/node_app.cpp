@@ -85,8 +85,10 @@ po::options_description describeNode(NodeOptions& o) {
                     po::value(&o.sim_start_offset)->default_value(o.sim_start_offset),
                     "the simulated flange starts at the twin's pose plus x,y,z (m),roll,pitch,yaw "
                     "(rad)");
+  po::options_description views("Views (docs/visual.md)");
+  addViewOptions(views, o.view);
   po::options_description all;
-  all.add(session).add(model).add(twin).add(sensor).add(safety).add(sim);
+  all.add(session).add(model).add(twin).add(sensor).add(safety).add(sim).add(views);
   return all;
 }
 
@@ -197,6 +199,9 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
   const std::string wrench_log = stem + ".wrench.csv", sidecar = stem + ".json";
   SessionWriter writer(twin, o.output, wrench_log, dt, o.ring_records);
   HapticNode node(twin, *device, o.node, &writer.getRing());
+  std::unique_ptr<TwinViewer> viewer = openViewer(
+      o.model, loaded.model, o.view, "haptictwin-node: " + loaded.model->getRobotName(), out);
+  if (viewer) node.setViewOutput(&viewer->getBuffer());
   CycleStats stats(static_cast<std::int64_t>(std::llround(1e9 * dt)));
 
   RealtimeStatus rt;
@@ -209,6 +214,10 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
     loop_done = true;
   });
   loop.join();
+  if (viewer) {
+    std::this_thread::sleep_for(std::chrono::duration<double>(o.view.hold_s));
+    viewer->stop();
+  }
   if (!rt.warnings.empty()) out << "warning: " << rt.warnings;
 
   const NodeCounters& c = node.getCounters();

@@ -11,6 +11,7 @@
 #include "app_options.hpp"
 #include "haptictwin/node/haptic_node.hpp"
 #include "simulation_options.hpp"
+#include "view_options.hpp"
 
 namespace haptictwin::app {
 
@@ -35,6 +36,7 @@ struct NodeOptions {
   /// Where the simulated flange starts, relative to the twin's initial flange pose (offsets
   /// x,y,z in H (m), roll,pitch,yaw about H's axes (rad)): the ramp brings it there.
   std::string sim_start_offset = "0.02,-0.02,0.03,0,0,0.05";
+  ViewOptions view;
   /// Every option given (for the sidecar).
   std::map<std::string, std::string> settings;
 };

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <fstream>
 #include <iostream>
+#include <thread>
 
 #include "app_options.hpp"
 #include "haptictwin/errors.hpp"
@@ -15,6 +16,7 @@
 #include "haptictwin/io/trajectory_csv.hpp"
 #include "haptictwin/sim/scripted_wrench.hpp"
 #include "haptictwin/util/allocation_counter.hpp"
+#include "view_options.hpp"
 
 namespace po = boost::program_options;
 using namespace haptictwin;
@@ -40,6 +42,7 @@ struct RunOptions {
 int run(int argc, char** argv) {
   RunOptions r;
   app::ModelOptions m;
+  app::ViewOptions view;
   TwinParameters params;
   std::string X_HR_text, X_EF_text, engine_name;
 
@@ -75,8 +78,10 @@ int run(int argc, char** argv) {
   app::addModelOptions(model, m);
   po::options_description twin_opts("Twin parameters and placement");
   app::addTwinOptions(twin_opts, params, X_HR_text, X_EF_text, engine_name);
+  po::options_description views("Views (docs/visual.md)");
+  app::addViewOptions(views, view);
   po::options_description all;
-  all.add(general).add(session).add(model).add(twin_opts);
+  all.add(general).add(session).add(model).add(twin_opts).add(views);
 
   po::variables_map vm;
   po::store(po::parse_command_line(argc, argv, all), vm);
@@ -131,6 +136,11 @@ int run(int argc, char** argv) {
             << " s, profile " << toString(script.kind) << "\n";
   std::vector<TimedRow> wrench_rows;
   if (!r.wrench_log.empty()) wrench_rows.reserve(steps);
+  // With a view open the session plays in real time, and the viewer thread's allocations would
+  // spoil the per-step count: it is then not reported.
+  std::unique_ptr<TwinViewer> viewer = app::openViewer(
+      m, loaded.model, view, "haptictwin-run: " + loaded.model->getRobotName(), std::cerr);
+  ViewState frame;
   const std::uint64_t alloc_before = getAllocationCount();
   const auto start = std::chrono::steady_clock::now();
   for (std::size_t k = 0; k < steps; ++k) {
@@ -147,11 +157,20 @@ int run(int argc, char** argv) {
     if ((k + 1) % static_cast<std::size_t>(r.record_every) == 0) {
       recorder.record(twin, wrench_F_H);
     }
+    if (viewer) {
+      fillViewState(twin, "simulation", frame);
+      viewer->publish(frame);
+      app::paceTo(start, static_cast<double>(k + 1) * r.dt_s);
+    }
   }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   summary.setWallTime(wall);
-  summary.setAllocations(getAllocationCount() - alloc_before);
+  if (!viewer) summary.setAllocations(getAllocationCount() - alloc_before);
+  if (viewer) {
+    std::this_thread::sleep_for(std::chrono::duration<double>(view.hold_s));
+    viewer->stop();
+  }
 
   writeTrajectoryCsvFile(r.output, recorder);
   if (!r.wrench_log.empty()) writeWrenchLogCsv(r.wrench_log, wrench_rows);

@@ -167,6 +167,10 @@ void HapticNode::cycle(std::int64_t now_ns) noexcept {
   }
   fillCommand();
   device_.send(now_ns, command_);
+  if (views_) {
+    fillViewState(twin_, toString(state_), view_);
+    views_->write(view_);
+  }
 }
 
 void HapticNode::fillCommand() noexcept {

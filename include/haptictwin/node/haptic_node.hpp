@@ -17,6 +17,8 @@
 #include "haptictwin/node/spsc_ring.hpp"
 #include "haptictwin/node/startup_ramp.hpp"
 #include "haptictwin/twin.hpp"
+#include "haptictwin/visual/triple_buffer.hpp"
+#include "haptictwin/visual/view_state.hpp"
 
 namespace haptictwin {
 
@@ -59,6 +61,9 @@ class HapticNode {
   /// One cycle at now_ns (CLOCK_MONOTONIC or simulated). Never allocates (except in a
   /// freeze transition, see Twin::stopMotion) or throws.
   void cycle(std::int64_t now_ns) noexcept;
+
+  /// Every cycle also writes the twin's state into `views` (null: none), for the viewer thread.
+  void setViewOutput(TripleBuffer<ViewState>* views) { views_ = views; }
 
   /// From the next cycle on: hold the setpoint, report kStopping, step no more.
   void requestStop() noexcept { stop_requested_ = true; }
@@ -103,6 +108,8 @@ class HapticNode {
   bool stop_requested_ = false, connect_timed_out_ = false;
   Vector6d wrench_ = Vector6d::Zero();
   NodeRecord rec_;
+  TripleBuffer<ViewState>* views_ = nullptr;
+  ViewState view_;
 };
 
 /// Runs `node` on the calling thread at its rate with absolute deadlines until `stop` is set,

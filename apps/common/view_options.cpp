@@ -1,0 +1,67 @@
+#include "view_options.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "haptictwin/model/builtin_models.hpp"
+
+namespace haptictwin::app {
+
+namespace po = boost::program_options;
+
+void addViewOptions(po::options_description& desc, ViewOptions& v) {
+  desc.add_options()("visualize", po::bool_switch(&v.visualize),
+                     "show the twin in Simbody's visualizer window (needs a display); a "
+                     "simulated session then runs in real time")(
+      "serve", po::value(&v.serve),
+      "serve the browser view (three.js, VR/AR) on [ADDRESS:]PORT, e.g. 8080 or "
+      "127.0.0.1:0; a simulated session then runs in real time")(
+      "mesh-path", po::value(&v.mesh_path),
+      "extra directories for package:// and relative mesh URIs, ':' separated (also "
+      "HAPTICTWIN_MESH_PATH)")("web-dir", po::value(&v.web_dir),
+                               "the built browser view (default: web/dist of the build)")(
+      "hold", withDefault(v.hold_s), "keep the views open this long after the session (s)");
+}
+
+std::unique_ptr<TwinViewer> openViewer(const ModelOptions& mo,
+                                       std::shared_ptr<const RobotModel> model,
+                                       const ViewOptions& v, const std::string& title,
+                                       std::ostream& log) {
+  if (!v.any()) return nullptr;
+  VisualOptions vo;
+  std::string urdf_text;
+  if (mo.urdf.empty()) {
+    urdf_text = getBuiltinModel(mo.builtin).urdf;
+  } else {
+    std::ifstream in(mo.urdf);
+    std::stringstream s;
+    s << in.rdbuf();
+    urdf_text = s.str();
+    vo.urdf_dir = std::filesystem::path(mo.urdf).parent_path().string();
+  }
+  std::stringstream extra(v.mesh_path);
+  for (std::string dir; std::getline(extra, dir, ':');) {
+    if (!dir.empty()) vo.search_path.push_back(dir);
+  }
+  for (const std::string& dir : defaultMeshSearchPath()) vo.search_path.push_back(dir);
+  const VisualModel visuals = loadVisualModel(*model, urdf_text, vo);
+  for (const std::string& w : visuals.warnings) log << "warning: " << w << "\n";
+  ViewerOptions options;
+  options.desktop = v.visualize;
+  options.serve = v.serve;
+  options.web_dir = v.web_dir;
+  options.title = title;
+  auto viewer = std::make_unique<TwinViewer>(std::move(model), visuals, options);
+  if (!viewer->getUrl().empty()) log << "browser view: " << viewer->getUrl() << std::endl;
+  return viewer;
+}
+
+void paceTo(std::chrono::steady_clock::time_point start, double t_s) {
+  std::this_thread::sleep_until(start +
+                                std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                    std::chrono::duration<double>(t_s)));
+}
+
+}  // namespace haptictwin::app

@@ -1,0 +1,38 @@
+// --visualize, --serve, --mesh-path and --web-dir for every app (docs/visual.md): opens the
+// desktop and/or browser views of the twin and paces a simulated session to real time so it can
+// be watched.
+#pragma once
+
+#include <boost/program_options.hpp>
+#include <chrono>
+#include <memory>
+#include <ostream>
+#include <string>
+
+#include "app_options.hpp"
+#include "haptictwin/visual/twin_viewer.hpp"
+
+namespace haptictwin::app {
+
+struct ViewOptions {
+  bool visualize = false;
+  std::string serve;
+  std::string mesh_path;  ///< extra mesh search directories, ':' separated
+  std::string web_dir;
+  double hold_s = 0.0;  ///< keep the views open this long after the session (s)
+  bool any() const { return visualize || !serve.empty(); }
+};
+
+void addViewOptions(boost::program_options::options_description& desc, ViewOptions& v);
+
+/// Loads the model's visuals (warnings to `log`) and opens the requested views; null when none
+/// was asked for. Prints the browser view's URL.
+std::unique_ptr<TwinViewer> openViewer(const ModelOptions& model_options,
+                                       std::shared_ptr<const RobotModel> model,
+                                       const ViewOptions& v, const std::string& title,
+                                       std::ostream& log);
+
+/// Sleeps until `t_s` of simulated time has passed since `start` in wall time: 1x playback.
+void paceTo(std::chrono::steady_clock::time_point start, double t_s);
+
+}  // namespace haptictwin::app

@@ -1,0 +1,145 @@
+#include "haptictwin/visual/twin_viewer.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+
+#include "haptictwin/visual/desktop_view.hpp"
+#include "haptictwin/visual/gltf_export.hpp"
+#include "haptictwin/visual/web_view_server.hpp"
+
+#ifndef HAPTICTWIN_DEFAULT_WEB_DIRS
+#define HAPTICTWIN_DEFAULT_WEB_DIRS ""
+#endif
+
+namespace haptictwin {
+namespace {
+
+std::string jsonText(const std::string& s) {
+  std::string o = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') o += '\\';
+    if (static_cast<unsigned char>(c) >= 0x20) o += c;
+  }
+  return o + "\"";
+}
+
+std::string jsonLimit(double v) {
+  if (!std::isfinite(v)) return "null";
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+std::string defaultWebDir() {
+  std::vector<std::string> candidates;
+  if (const char* env = std::getenv("HAPTICTWIN_WEB_DIR")) candidates.emplace_back(env);
+  std::stringstream list(HAPTICTWIN_DEFAULT_WEB_DIRS);
+  for (std::string dir; std::getline(list, dir, ':');) {
+    if (!dir.empty()) candidates.push_back(dir);
+  }
+  for (const std::string& dir : candidates) {
+    if (std::filesystem::exists(std::filesystem::path(dir) / "index.html")) return dir;
+  }
+  return "";
+}
+
+std::string makeViewModelJson(const RobotModel& model, const VisualModel& visuals) {
+  std::string out = "{\"name\": " + jsonText(model.getRobotName()) + ", \"frame\": \"R\"";
+  out += ", \"scale\": " + jsonLimit(model.getScale()) + ", \"joints\": [";
+  for (int i = 0; i < model.getNumJoints(); ++i) {
+    const Joint& j = model.getJoint(i);
+    out += std::string(i ? ", " : "") + "{\"name\": " + jsonText(j.name) +
+           ", \"type\": " + jsonText(toString(j.type)) + ", \"lower\": " + jsonLimit(j.lower) +
+           ", \"upper\": " + jsonLimit(j.upper) +
+           ", \"unit\": " + (j.type == JointType::kPrismatic ? "\"m\"" : "\"rad\"") + "}";
+  }
+  out += "], \"bodies\": [\"body_base\"";
+  for (int i = 0; i < model.getNumJoints(); ++i) out += ", \"body_" + std::to_string(i) + "\"";
+  out += "], \"mesh_url\": \"/api/model.glb\", \"warnings\": [";
+  for (std::size_t i = 0; i < visuals.warnings.size(); ++i) {
+    out += (i ? ", " : "") + jsonText(visuals.warnings[i]);
+  }
+  return out + "]}";
+}
+
+TwinViewer::TwinViewer(std::shared_ptr<const RobotModel> model, const VisualModel& visuals,
+                       const ViewerOptions& options)
+    : model_(std::move(model)), options_(options) {
+  if (!(options_.frame_rate_hz > 0.0)) {
+    throw std::invalid_argument("viewer frame rate must be positive");
+  }
+  if (!options_.serve.empty()) {
+    std::string address = "0.0.0.0", port = options_.serve;
+    const auto colon = options_.serve.rfind(':');
+    if (colon != std::string::npos) {
+      address = options_.serve.substr(0, colon);
+      port = options_.serve.substr(colon + 1);
+    }
+    int port_number = -1;
+    try {
+      port_number = std::stoi(port);
+    } catch (const std::exception&) {
+    }
+    if (port_number < 0 || port_number > 65535) {
+      throw std::invalid_argument("--serve: expected [ADDRESS:]PORT, got '" + options_.serve + "'");
+    }
+    WebViewContent content;
+    content.static_dir = options_.web_dir.empty() ? defaultWebDir() : options_.web_dir;
+    if (content.static_dir.empty()) {
+      throw std::runtime_error(
+          "--serve: no built browser view found (web/dist/index.html); build it with "
+          "'cd web && npm ci && npm run build' (tools/install-deps.sh does), or set "
+          "HAPTICTWIN_WEB_DIR");
+    }
+    content.model_json = makeViewModelJson(*model_, visuals);
+    content.model_glb = exportGlb(visuals);
+    server_ = std::make_unique<WebViewServer>(address, static_cast<std::uint16_t>(port_number),
+                                              std::move(content), options_.frame_rate_hz);
+  }
+  if (options_.desktop) desktop_ = std::make_unique<DesktopView>(*model_, visuals, options_.title);
+  thread_ = std::thread([this] { run(); });
+}
+
+TwinViewer::~TwinViewer() {
+  stop();
+}
+
+std::string TwinViewer::getUrl() const {
+  return server_ ? server_->getUrl() : "";
+}
+
+void TwinViewer::run() {
+  const auto period = std::chrono::duration<double>(1.0 / options_.frame_rate_hz);
+  auto next = std::chrono::steady_clock::now();
+  ViewState view;
+  bool have = false;
+  for (;;) {
+    const bool stopping = stop_.load();
+    if (buffer_.read(view)) have = true;
+    if (have) {
+      if (server_) server_->publish(toViewJson(*model_, view));
+      if (desktop_) desktop_->draw(view);
+      frames_.fetch_add(1);
+    }
+    if (stopping) break;
+    next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
+    std::this_thread::sleep_until(next);
+  }
+}
+
+void TwinViewer::stop() {
+  if (thread_.joinable()) {
+    stop_ = true;
+    thread_.join();
+  }
+  desktop_.reset();
+  if (server_) server_->stop();
+}
+
+}  // namespace haptictwin

@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# The browser view in headless Chromium: starts haptictwin-run --serve on a free port with the
+# tour profile (the twin keeps moving), and runs web/tests/view-test.mjs (playwright-core with
+# Debian's chromium) on the page: robot drawn, one panel row per joint, the panel follows the
+# twin. The screenshot is kept as an artifact.
+# Usage: browser_view_test.sh <haptictwin-run> <web dir> <artifact.png>
+set -euo pipefail
+RUN=$1 WEB=$2 PNG=$3
+WORK=$(mktemp -d)
+trap 'kill $APP_PID 2>/dev/null || true; rm -rf "$WORK"' EXIT
+"$RUN" --serve 127.0.0.1:0 --model panda --profile tour --duration 120 --plot false \
+  --output "$WORK/run.csv" >"$WORK/run.log" 2>&1 &
+APP_PID=$!
+URL=""
+for _ in $(seq 100); do
+  URL=$(sed -n 's/^browser view: \(http[^ ]*\)$/\1/p' "$WORK/run.log" | head -n 1)
+  [ -n "$URL" ] && break
+  kill -0 $APP_PID 2>/dev/null || { cat "$WORK/run.log"; exit 1; }
+  sleep 0.1
+done
+[ -n "$URL" ] || { echo "no URL from haptictwin-run"; cat "$WORK/run.log"; exit 1; }
+mkdir -p "$(dirname "$PNG")"
+node "$WEB/tests/view-test.mjs" "$URL" "$PNG"
