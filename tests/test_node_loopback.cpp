@@ -160,7 +160,7 @@ TEST_F(NodeLoopback, TenSecondClosedLoopReplaysBitExactlyInBatch) {
   const std::string json = readText(path("run.json"));
   const Csv csv = readCsv(path("run.csv"));
   const double steps = jsonNumber(json, "rendering_cycles");
-  EXPECT_GE(steps, 10000);
+  EXPECT_EQ(steps, 10000);  // --duration counts twin time
   ASSERT_EQ(static_cast<double>(csv.rows.size()), steps + 1) << "initial row + one per step";
   EXPECT_EQ(jsonNumber(json, "rows_written"), steps);
   EXPECT_EQ(jsonNumber(json, "watchdog_trips"), 0);
@@ -213,7 +213,7 @@ TEST_F(NodeLoopback, FaultyLinkIsRejectedAndCountedAndTheRateIsKept) {
   EXPECT_GT(jsonNumberIn(json, "link", "duplicates"), 100);
   EXPECT_GT(jsonNumberIn(json, "link", "stale"), 50);  // reordered: arrived after a newer one
   EXPECT_GT(jsonNumberIn(json, "link", "lost"), 300);
-  EXPECT_GE(jsonNumber(json, "rendering_cycles"), 5000);
+  EXPECT_EQ(jsonNumber(json, "rendering_cycles"), 5000);
   EXPECT_LT(jsonNumber(json, "skipped_cycles"), 50);  // only host stalls > 10 ms skip cycles
   // The loop kept its rate: twin time and wall time advance together over the session.
   const Csv csv = readCsv(path("run.csv"));

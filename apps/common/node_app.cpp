@@ -28,9 +28,9 @@ po::options_description describeNode(NodeOptions& o) {
       "bind", po::value(&o.bind)->default_value(o.bind), "the node's UDP address HOST:PORT")(
       "rate", withDefault(o.node.rate_hz), "loop rate (Hz); the twin steps 1/rate s per cycle")(
       "duration", withDefault(o.duration_s),
-      "stop after this much rendering (s); 0: run until SIGINT or SIGTERM")(
-      "output", po::value(&o.output)->default_value(o.output),
-      "trajectory CSV; <stem>.json and <stem>.wrench.csv are written beside it")(
+      "stop after this much twin time (s): duration * rate twin steps; 0: run until SIGINT or "
+      "SIGTERM")("output", po::value(&o.output)->default_value(o.output),
+                 "trajectory CSV; <stem>.json and <stem>.wrench.csv are written beside it")(
       "realtime", po::value(&o.realtime)->default_value(o.realtime),
       "ask for SCHED_FIFO and mlockall (a warning when refused)")(
       "priority", po::value(&o.priority)->default_value(o.priority), "SCHED_FIFO priority")(

@@ -1,5 +1,6 @@
 #include "haptictwin/node/haptic_node.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -217,6 +218,10 @@ void runRealtime(HapticNode& node, const std::atomic<bool>& stop, double duratio
                  CycleStats& stats) noexcept {
   PeriodicClock clock(stats.getPeriod_ns(), 10,
                       static_cast<std::int64_t>(node.getParameters().spin_s * 1e9));
+  // The duration counts twin steps, so a session of d seconds is exactly d * rate steps however
+  // long the twin was frozen or the machine stalled.
+  const auto steps = static_cast<std::uint64_t>(
+      std::llround(std::max(duration_s, 0.0) * node.getParameters().rate_hz));
   clock.start();
   for (;;) {
     const std::int64_t deadline = clock.waitNext();
@@ -224,10 +229,7 @@ void runRealtime(HapticNode& node, const std::atomic<bool>& stop, double duratio
     node.cycle(wake);
     stats.add(deadline, wake, monotonicNow_ns());
     if (stop.load(std::memory_order_relaxed) || node.hasConnectTimedOut()) break;
-    if (duration_s > 0.0 && node.getRenderingStart_s() >= 0.0 &&
-        node.getElapsed_s() - node.getRenderingStart_s() >= duration_s) {
-      break;
-    }
+    if (steps > 0 && node.getCounters().rendering_cycles >= steps) break;
   }
   // One last cycle tells the device that the node stops, with the setpoint held.
   node.requestStop();

@@ -113,7 +113,7 @@ class HapticNode {
 };
 
 /// Runs `node` on the calling thread at its rate with absolute deadlines until `stop` is set,
-/// `duration_s` of rendering has passed (<= 0: no limit), or the connect timeout passes; then
+/// the twin has stepped `duration_s` of its time (duration_s * rate steps; <= 0: no limit), or the connect timeout passes; then
 /// runs one last kStopping cycle. Fills `stats`. The caller decides about enableRealtime().
 void runRealtime(HapticNode& node, const std::atomic<bool>& stop, double duration_s,
                  CycleStats& stats) noexcept;
