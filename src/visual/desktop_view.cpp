@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <mutex>
 #include <thread>
 
@@ -135,11 +136,17 @@ DesktopView::DesktopView(const RobotModel& model, const VisualModel& visuals,
   v.matter.setShowDefaultGeometry(false);  // no body frames: only the robot's own visuals
   v.system.realizeTopology();
   v.state = v.system.getDefaultState();
+  const char* display = std::getenv("DISPLAY");
+  if (!display || !*display) {
+    throw std::runtime_error(
+        "--visualize needs a display, and DISPLAY is not set: run it in a desktop session (or "
+        "under Xvfb), or use --serve for the browser view");
+  }
   try {
     v.viz = std::make_unique<SimTK::Visualizer>(v.system);
   } catch (const std::exception& e) {
-    throw std::runtime_error(std::string("cannot open Simbody's visualizer (is DISPLAY set?): ") +
-                             e.what());
+    throw std::runtime_error(std::string("cannot start Simbody's visualizer on DISPLAY=") +
+                             display + " (simbody-visualizer, GLUT): " + e.what());
   }
   v.viz->setShutdownWhenDestructed(true);
   v.viz->setSystemUpDirection(SimTK::ZAxis);
