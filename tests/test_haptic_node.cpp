@@ -146,7 +146,16 @@ TEST(HapticNode, WatchdogFreezesOnStaleDataAndResumesOnFreshData) {
   EXPECT_EQ(rig.twin.getQd().norm(), 0.0);
   const Eigen::Isometry3d held = rig.node.getLastCommand().X_HF_setpoint;
   const double t_frozen = rig.twin.getTime();
-  rig.runUntil([&] { return rig.node.getState() != NodeState::kFrozen; }, 200);
+  bool held_exactly = true;
+  rig.runUntil(
+      [&] {
+        if (rig.node.getState() == NodeState::kFrozen) {
+          held_exactly = held_exactly && rig.node.getLastCommand().X_HF_setpoint.isApprox(held, 0);
+        }
+        return rig.node.getState() != NodeState::kFrozen;
+      },
+      200);
+  EXPECT_TRUE(held_exactly) << "the setpoint moved while frozen";
   EXPECT_EQ(rig.node.getState(), NodeState::kRendering);
   // While frozen: setpoint held, twin not stepped.
   EXPECT_EQ(rig.twin.getTime(), t_frozen + kDt);  // the one step of the resuming cycle
@@ -155,6 +164,42 @@ TEST(HapticNode, WatchdogFreezesOnStaleDataAndResumesOnFreshData) {
   EXPECT_NEAR(static_cast<double>(rig.node.getCounters().frozen_cycles), 60 - 20, 3);
   EXPECT_LE((rig.node.getLastCommand().X_HF_setpoint.translation() - held.translation()).norm(),
             rig.node.getParameters().limits.max_step_m);
+}
+
+TEST(HapticNode, AFaultyOrSilentDeviceDuringStartUpRestartsItAndNeverEntersTheTare) {
+  OperatorParameters released;
+  released.release_time_s = 0.0;
+  Rig rig(HapticRobotParameters{}, released);
+  rig.runUntil([&] { return rig.node.getState() == NodeState::kTaring; }, 10000);
+  ASSERT_EQ(rig.node.getState(), NodeState::kTaring);
+  // The sensor turns faulty and reads 50 N for 0.3 s: that must not become the bias.
+  Vector6d bogus = Vector6d::Zero();
+  bogus[2] = 50.0;
+  rig.device.setSensorFault(rig.device.getStation().getNumSteps(), 300, bogus);
+  rig.run(2);
+  EXPECT_EQ(rig.node.getState(), NodeState::kConnecting);
+  EXPECT_EQ(rig.node.getCounters().startup_restarts, 1u);
+  rig.runUntil([&] { return rig.node.getState() == NodeState::kRendering; }, 20000);
+  ASSERT_EQ(rig.node.getState(), NodeState::kRendering);
+  EXPECT_EQ(rig.node.getConditioner().getBias().norm(), 0.0);
+  // A released handle stays put: nothing of the bogus reading leaked in.
+  const Eigen::Vector3d p0 = rig.twin.getX_RE().translation();
+  rig.run(1000);
+  EXPECT_LT((rig.twin.getX_RE().translation() - p0).norm(), 1e-12);
+
+  // A silent device mid-ramp: back to connecting, and the new ramp starts from the robot.
+  Rig again;
+  again.run(200);
+  ASSERT_EQ(again.node.getState(), NodeState::kRamping);
+  again.device.setOutage(again.device.getStation().getNumSteps(), 100);
+  again.runUntil([&] { return again.node.getState() == NodeState::kConnecting; }, 100);
+  EXPECT_EQ(again.node.getState(), NodeState::kConnecting);
+  again.runUntil([&] { return again.node.getState() == NodeState::kRamping; }, 200);
+  EXPECT_TRUE(again.node.getLastCommand().X_HF_setpoint.translation().isApprox(
+      again.device.getStation().getX_HF().translation(), 1e-3));
+  again.runUntil([&] { return again.node.getState() == NodeState::kRendering; }, 20000);
+  EXPECT_EQ(again.node.getState(), NodeState::kRendering);
+  EXPECT_EQ(again.node.getCounters().startup_restarts, 1u);
 }
 
 TEST(HapticNode, RecordsEveryTwinStepInOrder) {

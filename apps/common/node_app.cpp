@@ -1,6 +1,8 @@
 #include "node_app.hpp"
 
+#include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <memory>
 #include <sstream>
 #include <thread>
@@ -164,6 +166,33 @@ bool parseNodeOptions(int argc, const char* const* argv, NodeOptions& o, std::os
     throw std::invalid_argument("--device: '" + o.device + "' (known: simulated, udp:HOST:PORT)");
   }
   if (!(o.duration_s >= 0.0)) throw std::invalid_argument("--duration must be >= 0 s");
+  if (o.priority < 1 || o.priority > 99) {
+    throw std::invalid_argument("--priority: SCHED_FIFO priorities are 1..99, got " +
+                                std::to_string(o.priority));
+  }
+  if (o.ring_records < 1024) {
+    throw std::invalid_argument("--ring: at least 1024 records, got " +
+                                std::to_string(o.ring_records));
+  }
+  // Checked before the session, so a bad path never costs a ramp, a tare and a session.
+  const std::filesystem::path out_path(o.output);
+  if (o.output.empty() || !out_path.has_filename() || std::filesystem::is_directory(out_path)) {
+    throw std::invalid_argument("--output: '" + o.output +
+                                "' must name a CSV file, not a directory");
+  }
+  const std::filesystem::path out_dir = out_path.has_parent_path() ? out_path.parent_path() : ".";
+  if (!std::filesystem::is_directory(out_dir)) {
+    throw std::invalid_argument("--output: directory '" + out_dir.string() + "' does not exist");
+  }
+  if (o.node.sensor.max_force_N > o.twin.max_force_N ||
+      o.node.sensor.max_moment_Nm > o.twin.max_moment_Nm) {
+    throw std::invalid_argument(
+        "--saturate-force/--saturate-moment (" + formatDefault(o.node.sensor.max_force_N) + " N, " +
+        formatDefault(o.node.sensor.max_moment_Nm) +
+        " N m) must not exceed the twin's --max-force/--max-moment (" +
+        formatDefault(o.twin.max_force_N) + " N, " + formatDefault(o.twin.max_moment_Nm) +
+        " N m): the twin would refuse what the conditioner passes");
+  }
   if (1.0 / o.node.rate_hz > o.twin.max_dt_s) {
     throw std::invalid_argument("--rate: " + formatDefault(o.node.rate_hz) +
                                 " Hz is a step longer than the twin's max_dt");
@@ -209,7 +238,11 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
   writer.start();
   // The loop runs on its own thread, so that only it gets SCHED_FIFO and locked memory.
   std::thread loop([&] {
-    if (o.realtime) rt = enableRealtime(o.priority, true);
+    if (o.realtime) {
+      rt = enableRealtime(o.priority, true);
+      // Said now, before the loop starts, not when the session ends.
+      if (!rt.warnings.empty()) std::cerr << "haptictwin-node: warning: " << rt.warnings;
+    }
     runRealtime(node, stop, o.duration_s, stats);
     loop_done = true;
   });
@@ -218,7 +251,6 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
     std::this_thread::sleep_for(std::chrono::duration<double>(o.view.hold_s));
     viewer->stop();
   }
-  if (!rt.warnings.empty()) out << "warning: " << rt.warnings;
 
   const NodeCounters& c = node.getCounters();
   result.counters = c;
@@ -237,6 +269,9 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
     return result;
   }
   result.rows_written = writer.finish();
+  if (node.getRenderingStart_s() >= 0.0) {
+    node.setWallTime(node.getElapsed_s() - node.getRenderingStart_s());
+  }
 
   std::ostringstream node_json;
   const DeviceLinkStats& l = result.link;
@@ -253,6 +288,7 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
             << ", \"connect_cycles\": " << c.connect_cycles
             << ", \"ramp_cycles\": " << c.ramp_cycles << ", \"tare_cycles\": " << c.tare_cycles
             << ", \"frozen_cycles\": " << c.frozen_cycles << ", \"freezes\": " << c.freezes
+            << ", \"startup_restarts\": " << c.startup_restarts
             << ", \"watchdog_trips\": " << c.watchdog_trips
             << ", \"sensor_expired\": " << c.sensor_expired
             << ", \"device_stops\": " << c.device_stops

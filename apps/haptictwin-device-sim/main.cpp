@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
         "listen", po::value(&listen)->default_value(listen), "HOST:PORT to receive setpoints on")(
         "rate", app::withDefault(rate_hz), "sensor sample rate and robot step rate (Hz)")(
         "start-pose", po::value(&start_pose)->default_value(start_pose),
-        "the flange's pose in H at start: x,y,z (m),roll,pitch,yaw (rad); the default is 3.5 cm "
+        "the flange's pose in H at start: x,y,z (m),roll,pitch,yaw (rad); the default is 3.3 cm "
         "from the built-in Panda twin's home flange pose")(
         "duration", app::withDefault(duration_s), "stop after this long (s); 0: on a signal")(
         "realtime", po::value(&realtime)->default_value(realtime),
@@ -117,7 +117,10 @@ int main(int argc, char** argv) {
     hand.max_force_N = max_force;
     hand.max_moment_Nm = max_moment;
     hand.validate();
-    if (!(rate_hz > 0.0)) throw std::invalid_argument("--rate must be > 0 Hz");
+    if (!(rate_hz >= 1.0 && rate_hz <= 10000.0)) {
+      throw std::invalid_argument("--rate must be in [1, 10000] Hz, got " +
+                                  app::formatDefault(rate_hz));
+    }
     for (double p : {faults.loss, faults.duplicate, faults.reorder, faults.malformed}) {
       if (!(p >= 0.0 && p <= 1.0)) throw std::invalid_argument("fault probabilities: [0, 1]");
     }
@@ -181,9 +184,12 @@ int main(int argc, char** argv) {
         station.applyCommand(command);
         stopping = command.state == NodeState::kStopping;
       }
-      if (last_setpoint_ns >= 0 && (now - last_setpoint_ns) * 1e-9 > setpoint_timeout_s) {
-        command.state = NodeState::kConnecting;  // no setpoint: hold still where the robot is
-        command.X_HF_setpoint = station.getX_HF();
+      // The bridge's own watchdog: no setpoint for a while -> hold still where the robot is,
+      // and say so (not ready) until setpoints come back.
+      const bool holding =
+          last_setpoint_ns >= 0 && (now - last_setpoint_ns) * 1e-9 > setpoint_timeout_s;
+      if (holding) {
+        command.state = NodeState::kConnecting;
         station.applyCommand(command);
       }
       station.step();
@@ -199,7 +205,7 @@ int main(int argc, char** argv) {
       sample.t_device_ns = now;
       sample.wrench_F_H = station.getMeasuredWrench_F_H();
       sample.X_HF = station.getX_HF();
-      sample.status = SensorPacket::kDeviceReady;
+      sample.status = holding ? 0u : SensorPacket::kDeviceReady;
       sample.echo_sequence = last_setpoint_seq;
       std::size_t len = encode(sample, out.data(), out.size());
       if (uniform(rng) < faults.loss) {

@@ -167,10 +167,6 @@ int run(int argc, char** argv) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   summary.setWallTime(wall);
   if (!viewer) summary.setAllocations(getAllocationCount() - alloc_before);
-  if (viewer) {
-    std::this_thread::sleep_for(std::chrono::duration<double>(view.hold_s));
-    viewer->stop();
-  }
 
   writeTrajectoryCsvFile(r.output, recorder);
   if (!r.wrench_log.empty()) writeWrenchLogCsv(r.wrench_log, wrench_rows);
@@ -191,6 +187,11 @@ int run(int argc, char** argv) {
     } else {
       std::cerr << "haptictwin-run: warning: no plot: " << why << "\n";
     }
+  }
+  if (viewer) {
+    // The files are written: the views stay open on the final state for --hold seconds.
+    std::this_thread::sleep_for(std::chrono::duration<double>(view.hold_s));
+    viewer->stop();
   }
   return 0;
 }

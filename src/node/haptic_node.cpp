@@ -112,25 +112,34 @@ void HapticNode::cycle(std::int64_t now_ns) noexcept {
         limiter_.reset(reading_.X_HF);
         ramp_.start(reading_.X_HF, twin_.getX_HF_setpoint());
         enter(NodeState::kRamping);
-      } else if (elapsed_s_ > params_.connect_timeout_s) {
+      } else if (elapsed_s_ - connecting_since_s_ > params_.connect_timeout_s) {
         connect_timed_out_ = true;
       }
       break;
     case NodeState::kRamping:
-      ++counters_.ramp_cycles;
-      if (!stale && device_ok) {  // without fresh data the ramp pauses
+    case NodeState::kTaring:
+      if (stale || !device_ok) {
+        // Start-up needs a live, healthy device: a dropout or a fault sends the node back to
+        // connecting, and the next ramp starts from wherever the robot then is. A tare never
+        // takes in readings the device flags as faulty.
+        ++counters_.startup_restarts;
+        enter(NodeState::kConnecting);
+        connecting_since_s_ = elapsed_s_;
+        break;
+      }
+      if (state_ == NodeState::kRamping) {
+        ++counters_.ramp_cycles;
         limiter_.limit(dt_, ramp_.update(dt_));
         if (ramp_.hasArrived(reading_.X_HF)) {
           conditioner_.startTare();
           enter(NodeState::kTaring);
         }
-      }
-      break;
-    case NodeState::kTaring:
-      ++counters_.tare_cycles;
-      if (reading_.fresh) {
-        conditioner_.update(sample_dt, reading_.wrench_F_H);
-        if (conditioner_.getStatus() == SensorStatus::kOk) enter(NodeState::kRendering);
+      } else {
+        ++counters_.tare_cycles;
+        if (reading_.fresh) {
+          conditioner_.update(sample_dt, reading_.wrench_F_H);
+          if (conditioner_.getStatus() == SensorStatus::kOk) enter(NodeState::kRendering);
+        }
       }
       break;
     case NodeState::kRendering:
@@ -231,12 +240,15 @@ void runRealtime(HapticNode& node, const std::atomic<bool>& stop, double duratio
     if (stop.load(std::memory_order_relaxed) || node.hasConnectTimedOut()) break;
     if (steps > 0 && node.getCounters().rendering_cycles >= steps) break;
   }
-  // One last cycle tells the device that the node stops, with the setpoint held.
+  // A few last cycles tell the device that the node stops, with the setpoint held (several, so
+  // that one lost datagram does not hide it).
   node.requestStop();
-  const std::int64_t deadline = clock.waitNext();
-  const std::int64_t wake = monotonicNow_ns();
-  node.cycle(wake);
-  stats.add(deadline, wake, monotonicNow_ns());
+  for (int k = 0; k < 5; ++k) {
+    const std::int64_t deadline = clock.waitNext();
+    const std::int64_t wake = monotonicNow_ns();
+    node.cycle(wake);
+    stats.add(deadline, wake, monotonicNow_ns());
+  }
   stats.addSkippedCycles(clock.getNumSkipped());
 }
 

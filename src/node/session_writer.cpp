@@ -1,8 +1,10 @@
 #include "haptictwin/node/session_writer.hpp"
 
+#include <cerrno>
 #include <charconv>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <stdexcept>
 
 #include "haptictwin/io/timed_csv.hpp"
@@ -17,7 +19,9 @@ std::string partial(const std::string& path) {
 
 void openOrThrow(std::ofstream& out, const std::string& path) {
   out.open(partial(path), std::ios::out | std::ios::trunc);
-  if (!out) throw std::runtime_error("cannot create " + partial(path));
+  if (!out) {
+    throw std::runtime_error("cannot create " + partial(path) + ": " + std::strerror(errno));
+  }
 }
 
 void appendPoseNames(std::vector<std::string>& cols, const std::string& frame) {
@@ -165,10 +169,21 @@ std::uint64_t SessionWriter::finish() {
     throw std::runtime_error("write error on " + partial(csv_path_) + " or " + partial(log_path_) +
                              " (disk full?)");
   }
-  for (const std::string* p : {&csv_path_, &log_path_}) {
-    if (std::rename(partial(*p).c_str(), p->c_str()) != 0) {
-      throw std::runtime_error("cannot rename " + partial(*p) + " to " + *p);
-    }
+  // The wrench log first, then the CSV; if the second rename fails the first is taken back, so
+  // a session is published whole or not at all.
+  if (std::rename(partial(log_path_).c_str(), log_path_.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    std::remove(partial(csv_path_).c_str());
+    std::remove(partial(log_path_).c_str());
+    throw std::runtime_error("cannot rename " + partial(log_path_) + " to " + log_path_ + ": " +
+                             why);
+  }
+  if (std::rename(partial(csv_path_).c_str(), csv_path_.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    std::remove(log_path_.c_str());
+    std::remove(partial(csv_path_).c_str());
+    throw std::runtime_error("cannot rename " + partial(csv_path_) + " to " + csv_path_ + ": " +
+                             why);
   }
   return written_.load();
 }

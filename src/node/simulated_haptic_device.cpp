@@ -19,6 +19,10 @@ void SimulatedHapticDevice::poll(std::int64_t now_ns, DeviceReading& reading) no
   reading.wrench_F_H = station_.getMeasuredWrench_F_H();
   reading.X_HF = station_.getX_HF();
   reading.flags = kDeviceReady;
+  if (k >= fault_from_ && k - fault_from_ < fault_count_) {
+    reading.wrench_F_H = bogus_;
+    reading.flags |= kSensorFault;
+  }
 }
 
 void SimulatedHapticDevice::send(std::int64_t /*now_ns*/, const DeviceCommand& command) noexcept {

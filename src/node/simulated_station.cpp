@@ -15,8 +15,15 @@ SimulatedStation::SimulatedStation(const HapticRobotParameters& robot,
 }
 
 void SimulatedStation::applyCommand(const DeviceCommand& command) noexcept {
+  const bool follow = command.state == NodeState::kRamping || command.state == NodeState::kTaring ||
+                      command.state == NodeState::kRendering || command.state == NodeState::kFrozen;
+  if (follow) {
+    setpoint_ = command.X_HF_setpoint;
+  } else if (following_) {
+    setpoint_ = robot_.getX_HF();  // connecting, stopping or unknown: hold still where it is
+  }
+  following_ = follow;
   node_state_ = command.state;
-  if (command.state != NodeState::kConnecting) setpoint_ = command.X_HF_setpoint;
 }
 
 void SimulatedStation::step() noexcept {

@@ -13,7 +13,8 @@ UdpHapticDevice::UdpHapticDevice(const std::string& device_host, std::uint16_t d
 void UdpHapticDevice::poll(std::int64_t now_ns, DeviceReading& reading) noexcept {
   reading.fresh = false;
   UdpEndpoint from;
-  for (;;) {
+  // At most 64 datagrams per cycle: a flood cannot stretch the cycle; the rest waits.
+  for (int k = 0; k < 64; ++k) {
     const long len = socket_.receive(buf_.data(), buf_.size(), &from);
     if (len < 0) break;
     if (from != device_) {

@@ -2,9 +2,14 @@
 
 #include <Simbody.h>
 
+#include <signal.h>
+#include <unistd.h>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <mutex>
 #include <thread>
 
@@ -76,14 +81,24 @@ class TwinDecorations : public SimTK::DecorationGenerator {
     const SimTK::Vec3 f(view.wrench_E_R[0], view.wrench_E_R[1], view.wrench_E_R[2]);
     if (f.norm() > 0.5) {
       const double length = 0.01 * std::min(f.norm(), 100.0);
-      const SimTK::UnitVec3 dir(f);
+      const SimTK::Vec3 dir = SimTK::Vec3(SimTK::UnitVec3(f));
       const SimTK::Vec3 green(0.1, 0.75, 0.1);
-      SimTK::DecorativeLine shaft(p_E, p_E + (length - 0.04) * SimTK::Vec3(dir));
+      const SimTK::Vec3 tip = p_E + length * dir;
+      SimTK::DecorativeLine shaft(p_E, tip);
       shaft.setColor(green).setLineThickness(5);
       geometry.push_back(shaft);
-      SimTK::DecorativeCone head(p_E + (length - 0.04) * SimTK::Vec3(dir), dir, 0.04, 0.015);
-      head.setColor(green);
-      geometry.push_back(head);
+      // The head: four short lines back from the tip, 25 degrees off the shaft (the
+      // visualizer draws lines reliably; its cones are not drawn everywhere).
+      const SimTK::Vec3 side1 = SimTK::Vec3(SimTK::UnitVec3(f).perp());
+      const SimTK::Vec3 side2 = SimTK::cross(dir, side1);
+      const double head = std::min(0.05, 0.4 * length);
+      const SimTK::Vec3 sides[4] = {side1, -side1, side2, -side2};
+      for (const SimTK::Vec3& side : sides) {
+        SimTK::DecorativeLine barb(tip,
+                                   tip - head * (dir * std::cos(0.44) + side * std::sin(0.44)));
+        barb.setColor(green).setLineThickness(5);
+        geometry.push_back(barb);
+      }
     }
     char text[64];
     std::snprintf(text, sizeof(text), "t = %.2f s  %s", view.t_s, view.state);
@@ -136,6 +151,9 @@ DesktopView::DesktopView(const RobotModel& model, const VisualModel& visuals,
   v.matter.setShowDefaultGeometry(false);  // no body frames: only the robot's own visuals
   v.system.realizeTopology();
   v.state = v.system.getDefaultState();
+  // The visualizer is a separate process fed through a pipe: if its window is closed, writes
+  // must fail with EPIPE (draw() then throws) instead of killing this process.
+  std::signal(SIGPIPE, SIG_IGN);
   const char* display = std::getenv("DISPLAY");
   if (!display || !*display) {
     throw std::runtime_error(
@@ -167,7 +185,26 @@ DesktopView::DesktopView(const RobotModel& model, const VisualModel& visuals,
   v.viz->setCameraFieldOfView(0.4);
 }
 
-DesktopView::~DesktopView() = default;
+DesktopView::~DesktopView() {
+  // Close the window now: Simbody's listener thread keeps a reference to the Visualizer, so its
+  // own shutdown-on-destruction never runs. Writing to a window that is already gone throws.
+  try {
+    if (impl_ && impl_->viz) impl_->viz->shutdown();
+  } catch (...) {
+  }
+  // The window process does not always act on the message before we exit: end our own
+  // simbody-visualizer children so no window outlives the app.
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc", ec)) {
+    std::ifstream stat(entry.path() / "stat");
+    std::string pid, comm, state;
+    long ppid = 0;
+    if (!(stat >> pid >> comm >> state >> ppid)) continue;
+    if (ppid == static_cast<long>(getpid()) && comm.rfind("(simbody-visuali", 0) == 0) {
+      kill(static_cast<pid_t>(std::stol(pid)), SIGTERM);
+    }
+  }
+}
 
 void DesktopView::draw(const ViewState& view) {
   Impl& v = *impl_;

@@ -1,7 +1,9 @@
 #include "haptictwin/visual/twin_viewer.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
@@ -74,20 +76,29 @@ TwinViewer::TwinViewer(std::shared_ptr<const RobotModel> model, const VisualMode
   if (!(options_.frame_rate_hz > 0.0)) {
     throw std::invalid_argument("viewer frame rate must be positive");
   }
+  if (model_->getNumJoints() > ViewState::kMaxJoints) {
+    throw std::invalid_argument(
+        "the views show chains of at most " + std::to_string(ViewState::kMaxJoints) + " joints; '" +
+        model_->getRobotName() + "' has " + std::to_string(model_->getNumJoints()));
+  }
   if (!options_.serve.empty()) {
     std::string address = "0.0.0.0", port = options_.serve;
     const auto colon = options_.serve.rfind(':');
     if (colon != std::string::npos) {
       address = options_.serve.substr(0, colon);
       port = options_.serve.substr(colon + 1);
+      if (address.size() >= 2 && address.front() == '[' && address.back() == ']') {
+        address = address.substr(1, address.size() - 2);  // [::1]:8080
+      }
     }
-    int port_number = -1;
-    try {
-      port_number = std::stoi(port);
-    } catch (const std::exception&) {
-    }
-    if (port_number < 0 || port_number > 65535) {
-      throw std::invalid_argument("--serve: expected [ADDRESS:]PORT, got '" + options_.serve + "'");
+    const bool digits = !port.empty() && port.size() <= 5 &&
+                        port.find_first_not_of("0123456789") == std::string::npos;
+    const int port_number = digits ? std::stoi(port) : -1;
+    if (address.empty() || port_number < 0 || port_number > 65535) {
+      throw std::invalid_argument(
+          "--serve: expected [ADDRESS:]PORT (e.g. 8080, 127.0.0.1:0, "
+          "[::1]:8080), got '" +
+          options_.serve + "'");
     }
     WebViewContent content;
     content.static_dir = options_.web_dir.empty() ? defaultWebDir() : options_.web_dir;
@@ -99,8 +110,9 @@ TwinViewer::TwinViewer(std::shared_ptr<const RobotModel> model, const VisualMode
     }
     content.model_json = makeViewModelJson(*model_, visuals);
     content.model_glb = exportGlb(visuals);
+    // The server's cap sits above the viewer's rate, so timing jitter never drops a frame.
     server_ = std::make_unique<WebViewServer>(address, static_cast<std::uint16_t>(port_number),
-                                              std::move(content), options_.frame_rate_hz);
+                                              std::move(content), 2.0 * options_.frame_rate_hz);
   }
   if (options_.desktop) desktop_ = std::make_unique<DesktopView>(*model_, visuals, options_.title);
   thread_ = std::thread([this] { run(); });
@@ -115,7 +127,8 @@ std::string TwinViewer::getUrl() const {
 }
 
 void TwinViewer::run() {
-  const auto period = std::chrono::duration<double>(1.0 / options_.frame_rate_hz);
+  const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(1.0 / options_.frame_rate_hz));
   auto next = std::chrono::steady_clock::now();
   ViewState view;
   bool have = false;
@@ -124,11 +137,20 @@ void TwinViewer::run() {
     if (buffer_.read(view)) have = true;
     if (have) {
       if (server_) server_->publish(toViewJson(*model_, view));
-      if (desktop_) desktop_->draw(view);
+      if (desktop_) {
+        try {
+          desktop_->draw(view);
+        } catch (const std::exception& e) {
+          // The window was closed (or its process died): the session and the browser view go on.
+          std::fprintf(stderr, "haptictwin: the desktop view stopped: %s\n", e.what());
+          desktop_.reset();
+        }
+      }
       frames_.fetch_add(1);
     }
     if (stopping) break;
-    next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
+    // A late frame is not made up for with a burst: the schedule restarts from now.
+    next = std::max(next + period, std::chrono::steady_clock::now());
     std::this_thread::sleep_until(next);
   }
 }

@@ -16,15 +16,23 @@ import fs from 'node:fs';
 import path from 'node:path';
 import { chromium } from 'playwright-core';
 
-const [url, shotPath] = process.argv.slice(2);
+const [url, shotPath, finalCsv] = process.argv.slice(2);
 if (!url || !shotPath) {
-  console.error('usage: node tests/view-test.mjs <url> <screenshot.png>');
+  console.error('usage: node tests/view-test.mjs <url> <screenshot.png> [final.csv]');
   process.exit(2);
+}
+
+// The app's own record of the twin: the last row of its trajectory CSV, by joint name.
+function lastCsvRow(file) {
+  const lines = fs.readFileSync(file, 'utf8').trim().split('\n');
+  const header = lines[0].split(',');
+  const row = lines[lines.length - 1].split(',').map(Number);
+  return Object.fromEntries(header.map((h, i) => [h, row[i]]));
 }
 
 const READY_TIMEOUT_MS = 30000;
 const FOLLOW_WAIT_MS = 1500;
-const TOTAL_TIMEOUT_MS = 120000;
+const TOTAL_TIMEOUT_MS = 180000;
 
 class CheckFailed extends Error {
   constructor(check, detail) {
@@ -136,6 +144,7 @@ async function main() {
     const readyS = (Date.now() - t0) / 1000;
     check(pageErrors.length === 0, 'page errors', pageErrors.join(' | '));
 
+
     // 2. not blank; the robot draws pixels (screenshots with and without it)
     const bg = await page.evaluate(() => {
       const c = getComputedStyle(document.body).backgroundColor.match(/\d+/g).map(Number);
@@ -190,6 +199,29 @@ async function main() {
     }
     check(pageErrors.length === 0, 'page errors', pageErrors.join(' | '));
 
+    // 7. With the app's trajectory CSV: once the session has ended (the app writes the CSV and
+    // keeps serving), the panel shows exactly the twin's final joint values as the app recorded
+    // them, not only what the page itself received.
+    let finalNote = '';
+    if (finalCsv) {
+      const deadline = Date.now() + 60000;
+      while (!fs.existsSync(finalCsv) && Date.now() < deadline) await page.waitForTimeout(200);
+      check(fs.existsSync(finalCsv), 'final state', `${finalCsv} did not appear within 60 s`);
+      await page.waitForTimeout(1000);  // the last frames reach the page
+      const last = lastCsvRow(finalCsv);
+      const shown = await readPanel();
+      want.forEach((name, i) => {
+        const recorded = last['q_' + name];
+        check(Number.isFinite(recorded), 'final state', `no column q_${name} in ${finalCsv}`);
+        check(Math.abs(shown.values[i] - recorded) <= 1e-12 * Math.max(1, Math.abs(recorded)),
+          'panel follows the twin',
+          `joint ${name}: the panel shows ${shown.values[i]}, the app recorded ${recorded} at t ${last.time_s}`);
+      });
+      check(Math.abs(shown.t - last.time_s) <= 1e-9, 'final state',
+        `the page's last state is t ${shown.t}, the app's last row t ${last.time_s}`);
+      finalNote = `, final panel = the app's last CSV row (t ${last.time_s} s)`;
+    }
+
     const info = await page.evaluate(() => {
       const h = window.__haptictwin;
       return { meshCount: h.meshCount, framesRendered: h.framesRendered, messages: h.messages, rate: h.messageRate, state: h.lastState?.state };
@@ -202,7 +234,7 @@ async function main() {
         `${info.framesRendered} frames, ${info.messages} messages (${info.rate}/s), state ${info.state}, ` +
         `${changed} joint values moved in ${FOLLOW_WAIT_MS / 1000} s (t ${first.t} -> ${second.t}), ` +
         `${((100 * px.notBg) / px.n).toFixed(1)}% non-background pixels, robot ${((100 * px.diff) / px.n).toFixed(1)}%; ` +
-        `screenshot ${shotPath}` +
+        `screenshot ${shotPath}${finalNote}` +
         (consoleErrors.length ? `; console errors: ${consoleErrors.length}` : ''),
     );
   } catch (e) {

@@ -45,11 +45,12 @@ struct NodeCounters {
   std::uint64_t cycles = 0;
   std::uint64_t rendering_cycles = 0;  ///< twin steps
   std::uint64_t frozen_cycles = 0, ramp_cycles = 0, tare_cycles = 0, connect_cycles = 0;
-  std::uint64_t freezes = 0;          ///< transitions into kFrozen
-  std::uint64_t watchdog_trips = 0;   ///< freezes because the data went stale
-  std::uint64_t sensor_expired = 0;   ///< freezes because readings stayed invalid
-  std::uint64_t device_stops = 0;     ///< freezes because the device reported a stop or fault
-  std::uint64_t records_dropped = 0;  ///< the writer could not keep up (ring full)
+  std::uint64_t freezes = 0;           ///< transitions into kFrozen
+  std::uint64_t startup_restarts = 0;  ///< ramps or tares abandoned: stale data or a device fault
+  std::uint64_t watchdog_trips = 0;    ///< freezes because the data went stale
+  std::uint64_t sensor_expired = 0;    ///< freezes because readings stayed invalid
+  std::uint64_t device_stops = 0;      ///< freezes because the device reported a stop or fault
+  std::uint64_t records_dropped = 0;   ///< the writer could not keep up (ring full)
 };
 
 class HapticNode {
@@ -64,6 +65,9 @@ class HapticNode {
 
   /// Every cycle also writes the twin's state into `views` (null: none), for the viewer thread.
   void setViewOutput(TripleBuffer<ViewState>* views) { views_ = views; }
+
+  /// The wall-clock time spent rendering (s), for the session summary's steps/s figure.
+  void setWallTime(double seconds) { summary_.setWallTime(seconds); }
 
   /// From the next cycle on: hold the setpoint, report kStopping, step no more.
   void requestStop() noexcept { stop_requested_ = true; }
@@ -104,7 +108,7 @@ class HapticNode {
   NodeState state_ = NodeState::kConnecting;
   std::int64_t start_ns_ = -1, last_fresh_ns_ = -1;
   std::uint64_t cycles_since_sample_ = 0;
-  double elapsed_s_ = 0.0, rendering_start_s_ = -1.0;
+  double elapsed_s_ = 0.0, rendering_start_s_ = -1.0, connecting_since_s_ = 0.0;
   bool stop_requested_ = false, connect_timed_out_ = false;
   Vector6d wrench_ = Vector6d::Zero();
   NodeRecord rec_;
@@ -113,8 +117,9 @@ class HapticNode {
 };
 
 /// Runs `node` on the calling thread at its rate with absolute deadlines until `stop` is set,
-/// the twin has stepped `duration_s` of its time (duration_s * rate steps; <= 0: no limit), or the connect timeout passes; then
-/// runs one last kStopping cycle. Fills `stats`. The caller decides about enableRealtime().
+/// the twin has stepped `duration_s` of its time (duration_s * rate steps; <= 0: no limit), or the
+/// connect timeout passes; then runs five kStopping cycles. Fills `stats`. The caller decides about
+/// enableRealtime().
 void runRealtime(HapticNode& node, const std::atomic<bool>& stop, double duration_s,
                  CycleStats& stats) noexcept;
 

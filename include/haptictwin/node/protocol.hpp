@@ -53,7 +53,7 @@ struct SensorPacket {
   /// Sender's packet counter: 1 for the first packet, +1 per packet sent.
   std::uint64_t sequence = 0;
   /// The device's monotonic clock when the wrench was sampled (ns). Not synchronised with the
-  /// node's clock: only differences are meaningful.
+  /// node's clock: only differences are meaningful (version 1 of the node does not read it).
   std::int64_t t_device_ns = 0;
   /// Raw (not tared) force/torque reading [force (N); moment (N m)], measured at the flange F,
   /// expressed in the haptic robot base H.

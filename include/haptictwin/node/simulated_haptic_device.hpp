@@ -21,6 +21,14 @@ class SimulatedHapticDevice final : public HapticDevice {
     outage_count_ = count;
   }
 
+  /// While the station's step count is in [from, from + count): the samples carry
+  /// kSensorFault and read `bogus` [N; N m] instead of the sensor (a faulty sensor).
+  void setSensorFault(std::uint64_t from_step, std::uint64_t count, const Vector6d& bogus) {
+    fault_from_ = from_step;
+    fault_count_ = count;
+    bogus_ = bogus;
+  }
+
   const char* getName() const override { return "simulated"; }
   void poll(std::int64_t now_ns, DeviceReading& reading) noexcept override;
   void send(std::int64_t now_ns, const DeviceCommand& command) noexcept override;
@@ -32,6 +40,8 @@ class SimulatedHapticDevice final : public HapticDevice {
   SimulatedStation station_;
   bool new_sample_ = true;
   std::uint64_t outage_from_ = std::numeric_limits<std::uint64_t>::max(), outage_count_ = 0;
+  std::uint64_t fault_from_ = std::numeric_limits<std::uint64_t>::max(), fault_count_ = 0;
+  Vector6d bogus_ = Vector6d::Zero();
   DeviceLinkStats stats_;
 };
 

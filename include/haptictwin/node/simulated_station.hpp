@@ -21,8 +21,9 @@ class SimulatedStation {
                    OperatorTarget hand_motion, double period_s,
                    const Eigen::Isometry3d& X_HF_start);
 
-  /// Takes the node's latest command. Setpoints sent while the node is connecting are ignored
-  /// (the robot holds its pose). Never allocates or throws.
+  /// Takes the node's latest command. The robot follows the setpoint while the node is ramping,
+  /// taring, rendering or frozen; in any other state (connecting, stopping, unknown) it holds
+  /// still where it is, as docs/protocol.md asks of a bridge. Never allocates or throws.
   void applyCommand(const DeviceCommand& command) noexcept;
   /// One device period: the robot tracks the setpoint, then the sensor reads the hand.
   void step() noexcept;
@@ -46,7 +47,7 @@ class SimulatedStation {
   Eigen::Isometry3d setpoint_;
   Eigen::Isometry3d X_H_grip_ = Eigen::Isometry3d::Identity();
   NodeState node_state_ = NodeState::kConnecting;
-  bool gripped_ = false;
+  bool gripped_ = false, following_ = false;
   double hand_time_s_ = 0.0;
   std::uint64_t steps_ = 0, grip_step_ = 0;
   Vector6d applied_ = Vector6d::Zero(), measured_ = Vector6d::Zero();

@@ -23,7 +23,7 @@ struct ViewerOptions {
   bool desktop = false;         ///< open Simbody's Visualizer
   std::string serve;            ///< "" or [ADDRESS:]PORT of the browser view (port 0: any)
   std::string web_dir;          ///< the built front-end (web/dist); "" = the default
-  double frame_rate_hz = 30.0;  ///< frames per second of both views (Hz)
+  double frame_rate_hz = 50.0;  ///< frames per second of both views (Hz)
   std::string title = "HapticTwin";
 };
 
