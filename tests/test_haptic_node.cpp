@@ -245,11 +245,12 @@ TEST(HapticNode, OurCycleAllocatesNothingWithTheReferenceEngine) {
   // The reference engine allocates nothing per step, so any allocation counted here is ours.
   Rig rig(HapticRobotParameters{}, OperatorParameters{}, Rig::defaultHand(),
           Eigen::Vector3d(0.01, 0, 0), NodeParameters{}, EngineKind::kReference);
-  rig.runUntil([&] { return rig.node.getState() == NodeState::kRendering; }, 10000);
-  rig.run(10);
+  // Every state of a session: connecting, ramping, taring and then rendering.
   const std::uint64_t before = getAllocationCount();
+  rig.runUntil([&] { return rig.node.getState() == NodeState::kRendering; }, 10000);
   rig.run(2000);
   EXPECT_EQ(getAllocationCount() - before, 0u);
+  EXPECT_GT(rig.node.getCounters().ramp_cycles, 100u);
   EXPECT_EQ(rig.node.getState(), NodeState::kRendering);
 }
 

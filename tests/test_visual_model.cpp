@@ -468,6 +468,21 @@ TEST(VisualModel, PackageUrisResolveThroughTheSearchPathAndDaeAndObjLoad) {
   for (const Eigen::Vector3f& n : tri.normals) EXPECT_TRUE(n.isApprox(Eigen::Vector3f::UnitZ()));
 }
 
+TEST(VisualModel, PackageUrisFindTheUrdfsOwnPackageWithoutASearchPath) {
+  const fs::path root = tempDir("own_package");
+  writeFile(root / "ws" / "src" / "my_robot" / "meshes" / "tri.obj", kTriangleObj);
+  writeFile(root / "ws" / "src" / "tools_pkg" / "tri.obj", kTriangleObj);
+  const std::string urdf = twoJointUrdf(meshVisual("package://my_robot/meshes/tri.obj"),
+                                        meshVisual("package://tools_pkg/tri.obj"), "");
+  // The URDF sits in my_robot/urdf: its own package is an ancestor, tools_pkg a sibling of it.
+  const Loaded l = loadText(urdf, {(root / "ws/src/my_robot/urdf").string(), {}});
+  EXPECT_TRUE(l.visuals.warnings.empty()) << l.visuals.warnings.front();
+  EXPECT_EQ(findMesh(l.visuals, "base").source,
+            "mesh " + (root / "ws/src/my_robot/meshes/tri.obj").string());
+  EXPECT_EQ(findMesh(l.visuals, "l1").source,
+            "mesh " + (root / "ws/src/tools_pkg/tri.obj").string());
+}
+
 TEST(VisualModel, RelativeUrisTryTheUrdfDirectoryThenTheSearchPath) {
   const fs::path root = tempDir("relative");
   writeFile(root / "robot" / "urdf" / "here.obj", kTriangleObj);

@@ -23,11 +23,11 @@ struct NodeOptions {
   /// "simulated" (in process) or "udp:HOST:PORT".
   std::string device = "simulated";
   std::string bind = "0.0.0.0:0";  ///< the node's UDP address (port 0: any)
-  double duration_s = 0.0;         ///< of twin time (s): duration * rate steps; 0: until SIGINT/SIGTERM
+  double duration_s = 0.0;  ///< of twin time (s): duration * rate steps; 0: until SIGINT/SIGTERM
   std::string output = "haptictwin-node.csv";
-  bool realtime = true;  ///< ask for SCHED_FIFO and mlockall
-  int priority = 80;     ///< SCHED_FIFO priority (1..99)
-  std::size_t ring_records = 65536;
+  bool realtime = true;              ///< ask for SCHED_FIFO and mlockall
+  int priority = 80;                 ///< SCHED_FIFO priority (1..99)
+  std::size_t ring_records = 65536;  ///< recording ring between loop and writer (records)
   // The in-process simulated device.
   HapticRobotParameters robot;
   std::string sensor_bias = "0,0,0,0,0,0";

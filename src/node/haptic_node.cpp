@@ -161,8 +161,8 @@ void HapticNode::cycle(std::int64_t now_ns) noexcept {
         enter(NodeState::kRendering);  // only fresh, good data resumes rendering
       }
       if (state_ == NodeState::kRendering) {
-        wrench_ = conditioner_.getOutput();
-        twin_.step(dt_, wrench_);
+        wrench_F_H_ = conditioner_.getOutput();
+        twin_.step(dt_, wrench_F_H_);
         summary_.add(twin_);
         limiter_.limit(dt_, twin_.getX_HF_setpoint());
         ++counters_.rendering_cycles;
@@ -214,7 +214,7 @@ void HapticNode::record(std::int64_t now_ns, const Vector6d& raw) noexcept {
   storePose(limiter_.getOutput(), rec_.X_HF_sent);
   storePose(reading_.X_HF, rec_.X_HF_actual);
   for (int k = 0; k < 6; ++k) {
-    rec_.wrench_F_H[static_cast<std::size_t>(k)] = wrench_[k];
+    rec_.wrench_F_H[static_cast<std::size_t>(k)] = wrench_F_H_[k];
     rec_.raw_F_H[static_cast<std::size_t>(k)] = raw[k];
   }
   rec_.step_status = static_cast<std::uint8_t>(twin_.getLastStepStatus());

@@ -192,7 +192,20 @@ Resolution resolveUri(const std::string& uri, const VisualOptions& options) {
       candidates.push_back(fs::path(dir) / pkg / file);
       candidates.push_back(fs::path(dir) / file);
     }
-    if (options.search_path.empty()) r.problem = "the mesh search path is empty";
+    // Then the URDF's own package, as ROS lays it out: an ancestor directory named <pkg>
+    // (<pkg>/urdf/robot.urdf next to <pkg>/meshes/...), or <pkg> beside an ancestor (a
+    // workspace's src/<pkg>).
+    if (!options.urdf_dir.empty()) {
+      std::error_code ec;
+      fs::path dir = fs::absolute(options.urdf_dir, ec).lexically_normal();
+      for (int depth = 0; depth < 8 && !dir.empty(); ++depth) {
+        if (dir.filename() == pkg) candidates.push_back(dir / file);
+        candidates.push_back(dir / pkg / file);
+        if (dir == dir.parent_path()) break;
+        dir = dir.parent_path();
+      }
+    }
+    if (candidates.empty()) r.problem = "the mesh search path is empty";
   } else if (startsWith(lower, "file://")) {
     const std::string p = uri.substr(7);
     if (fs::path(p).is_absolute()) {

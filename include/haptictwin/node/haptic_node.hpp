@@ -110,7 +110,7 @@ class HapticNode {
   std::uint64_t cycles_since_sample_ = 0;
   double elapsed_s_ = 0.0, rendering_start_s_ = -1.0, connecting_since_s_ = 0.0;
   bool stop_requested_ = false, connect_timed_out_ = false;
-  Vector6d wrench_ = Vector6d::Zero();
+  Vector6d wrench_F_H_ = Vector6d::Zero();  // conditioned, at F in H [N; N m]
   NodeRecord rec_;
   TripleBuffer<ViewState>* views_ = nullptr;
   ViewState view_;
