@@ -1,5 +1,6 @@
 #include "node_app.hpp"
 
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -7,6 +8,7 @@
 #include <sstream>
 #include <thread>
 
+#include "haptictwin/errors.hpp"
 #include "haptictwin/io/atomic_file.hpp"
 #include "haptictwin/model/builtin_models.hpp"
 #include "haptictwin/node/periodic_clock.hpp"
@@ -161,7 +163,52 @@ bool parseNodeOptions(int argc, const char* const* argv, NodeOptions& o, std::os
   applySensorBias(o.sensor_bias, o.robot);
   o.robot.validate();
   o.hand.validate();
-  o.node.validate();
+  try {
+    o.node.validate();
+  } catch (const ParameterError& e) {
+    // The library names its fields; say which option sets the one at fault.
+    static const std::pair<const char*, const char*> kOptions[] = {
+        {"rate_hz", "--rate"},
+        {"watchdog_timeout_s", "--watchdog"},
+        {"connect_timeout_s", "--connect-timeout"},
+        {"spin_s", "--spin"},
+        {"tare_duration_s", "--tare"},
+        {"tare_max_spread_N", "--tare-max-spread-force"},
+        {"tare_max_spread_Nm", "--tare-max-spread-moment"},
+        {"cutoff_hz", "--cutoff"},
+        {"deadband_N", "--deadband-force"},
+        {"deadband_Nm", "--deadband-moment"},
+        {"max_force_N", "--saturate-force"},
+        {"max_moment_Nm", "--saturate-moment"},
+        {"reject_force_N", "--reject-force"},
+        {"reject_moment_Nm", "--reject-moment"},
+        {"max_hold_s", "--max-hold"},
+        {"max_step_m", "--max-step"},
+        {"max_step_rad", "--max-step-rot"},
+        {"max_speed_mps", "--max-speed"},
+        {"max_speed_radps", "--max-speed-rot"},
+        {"speed_mps", "--ramp-speed"},
+        {"speed_radps", "--ramp-speed-rot"},
+        {"tolerance_m", "--ramp-tolerance"},
+        {"tolerance_rad", "--ramp-tolerance-rot"},
+    };
+    std::string options;
+    const std::string what = e.what();
+    for (const auto& [field, option] : kOptions) {
+      // Whole field names only ("speed_mps" must not match inside "max_speed_mps").
+      auto word = [&](std::size_t i) {
+        return i < what.size() &&
+               (std::isalnum(static_cast<unsigned char>(what[i])) || what[i] == '_');
+      };
+      for (auto at = what.find(field); at != std::string::npos; at = what.find(field, at + 1)) {
+        if ((at == 0 || !word(at - 1)) && !word(at + std::string(field).size())) {
+          options += std::string(options.empty() ? "" : ", ") + option;
+          break;
+        }
+      }
+    }
+    throw std::invalid_argument(what + (options.empty() ? "" : " (option " + options + ")"));
+  }
   if (o.device != "simulated" && o.device.rfind("udp:", 0) != 0) {
     throw std::invalid_argument("--device: '" + o.device + "' (known: simulated, udp:HOST:PORT)");
   }
