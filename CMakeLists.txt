@@ -86,6 +86,9 @@ add_library(haptictwin SHARED
   src/sim/simulated_haptic_robot.cpp
   src/sim/simulated_operator.cpp
   src/io/gnuplot_plots.cpp
+  src/io/host_port.cpp
+  src/io/json.cpp
+  src/io/pose_columns.cpp
   src/node/cycle_stats.cpp
   src/node/haptic_node.cpp
   src/node/periodic_clock.cpp

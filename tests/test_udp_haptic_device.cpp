@@ -6,6 +6,7 @@
 #include <array>
 #include <thread>
 
+#include "haptictwin/io/host_port.hpp"
 #include "haptictwin/node/udp_haptic_device.hpp"
 #include "haptictwin/util/allocation_counter.hpp"
 
@@ -158,6 +159,27 @@ TEST(UdpHapticDevice, BadAddressesAreNamed) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("203.0.113.7"), std::string::npos);
   }
+}
+
+TEST(HostPort, ParsesTheOptionFormsAndNamesTheOptionOnErrors) {
+  HostPort a = parseHostPort("device", "127.0.0.1:47000");
+  EXPECT_EQ(a.host, "127.0.0.1");
+  EXPECT_EQ(a.port, 47000);
+  a = parseHostPort("serve", "[::1]:8080", "0.0.0.0");
+  EXPECT_EQ(a.host, "::1");
+  EXPECT_EQ(a.port, 8080);
+  a = parseHostPort("serve", "0", "0.0.0.0");
+  EXPECT_EQ(a.host, "0.0.0.0");
+  EXPECT_EQ(a.port, 0);
+  for (const char* bad : {"8080", "host:", ":80", "host:80x", "host:70000", "host:-1", ""}) {
+    try {
+      parseHostPort("listen", bad);
+      ADD_FAILURE() << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("--listen"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(parseHostPort("serve", "80x", "0.0.0.0"), std::invalid_argument);
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 
 #include "haptictwin/errors.hpp"
 #include "haptictwin/io/atomic_file.hpp"
+#include "haptictwin/io/host_port.hpp"
 #include "haptictwin/model/builtin_models.hpp"
 #include "haptictwin/node/periodic_clock.hpp"
 #include "haptictwin/node/session_writer.hpp"
@@ -94,23 +95,6 @@ po::options_description describeNode(NodeOptions& o) {
   po::options_description all;
   all.add(session).add(model).add(twin).add(sensor).add(safety).add(sim).add(views);
   return all;
-}
-
-std::pair<std::string, std::uint16_t> splitHostPort(const std::string& option,
-                                                    const std::string& text) {
-  const auto colon = text.rfind(':');
-  if (colon == std::string::npos || colon + 1 == text.size()) {
-    throw std::invalid_argument("--" + option + ": expected HOST:PORT, got '" + text + "'");
-  }
-  int port = -1;
-  try {
-    port = std::stoi(text.substr(colon + 1));
-  } catch (const std::exception&) {
-  }
-  if (port < 0 || port > 65535) {
-    throw std::invalid_argument("--" + option + ": bad port in '" + text + "'");
-  }
-  return {text.substr(0, colon), static_cast<std::uint16_t>(port)};
 }
 
 }  // namespace
@@ -266,9 +250,10 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
     device = std::make_unique<SimulatedHapticDevice>(SimulatedStation(
         o.robot, o.hand, makeHandTarget(o.motion, Eigen::Isometry3d::Identity()), dt, X_HF_start));
   } else {
-    const auto [host, port] = splitHostPort("device", o.device.substr(4));
-    const auto [bind_host, bind_port] = splitHostPort("bind", o.bind);
-    device = std::make_unique<UdpHapticDevice>(host, port, bind_host, bind_port);
+    const HostPort device_at = parseHostPort("device", o.device.substr(4));
+    const HostPort bind_at = parseHostPort("bind", o.bind);
+    device = std::make_unique<UdpHapticDevice>(device_at.host, device_at.port, bind_at.host,
+                                               bind_at.port);
   }
 
   const std::string stem = stemOf(o.output);
@@ -325,7 +310,7 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
   const SensorConditioner& sc = node.getConditioner();
   const SetpointLimiter& lim = node.getLimiter();
   node_json.precision(17);
-  node_json << "  \"node\": {\"device\": " << jsonString(device->getName())
+  node_json << "  \"node\": {\"device\": " << quoteJson(device->getName())
             << ", \"rate_hz\": " << o.node.rate_hz
             << ", \"sched_fifo\": " << (rt.fifo ? "true" : "false")
             << ", \"mlockall\": " << (rt.locked ? "true" : "false") << ", \"cycles\": " << c.cycles
@@ -360,7 +345,7 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
     const std::uint64_t count = l.rejected_by_reason[k];
     if (count == 0) continue;
     const char* reason = toString(static_cast<DecodeStatus>(k));
-    node_json << (first_reason ? "" : ", ") << jsonString(reason) << ": " << count;
+    node_json << (first_reason ? "" : ", ") << quoteJson(reason) << ": " << count;
     reasons += std::string(first_reason ? " (" : ", ") + std::to_string(count) + " " + reason;
     first_reason = false;
   }

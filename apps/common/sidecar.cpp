@@ -2,26 +2,16 @@
 
 namespace haptictwin::app {
 
-std::string jsonString(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    if (static_cast<unsigned char>(c) >= 0x20) o += c;
-  }
-  return o + "\"";
-}
-
 void writeSidecarJson(std::ostream& out, const Sidecar& s, const SessionSummary& summary,
                       const std::string& extra) {
   out.precision(17);
-  out << "{\n  \"job\": " << jsonString(s.job)
-      << ",\n  \"defined_at\": " << jsonString(s.defined_at)
-      << ",\n  \"model_file\": " << jsonString(s.model_file)
-      << ",\n  \"model_sha256\": " << jsonString(s.model_sha256)
-      << ",\n  \"input\": " << jsonString(s.input)
-      << ",\n  \"input_sha256\": " << jsonString(s.input_sha256)
-      << ",\n  \"input_kind\": " << jsonString(s.input_kind)
-      << ",\n  \"interpolation\": " << jsonString(s.interpolation) << ",\n  \"dt_s\": " << s.dt_s
+  out << "{\n  \"job\": " << quoteJson(s.job) << ",\n  \"defined_at\": " << quoteJson(s.defined_at)
+      << ",\n  \"model_file\": " << quoteJson(s.model_file)
+      << ",\n  \"model_sha256\": " << quoteJson(s.model_sha256)
+      << ",\n  \"input\": " << quoteJson(s.input)
+      << ",\n  \"input_sha256\": " << quoteJson(s.input_sha256)
+      << ",\n  \"input_kind\": " << quoteJson(s.input_kind)
+      << ",\n  \"interpolation\": " << quoteJson(s.interpolation) << ",\n  \"dt_s\": " << s.dt_s
       << ",\n  \"q0\": [";
   for (int i = 0; i < s.q0.size(); ++i) out << (i ? ", " : "") << s.q0[i];
   const TwinParameters& p = s.params;
@@ -30,16 +20,16 @@ void writeSidecarJson(std::ostream& out, const Sidecar& s, const SessionSummary&
       << ", \"I_other_kgm2\": " << p.I_other_kgm2 << ", \"d_joint\": " << p.d_joint
       << ", \"d_cart_p_Nspm\": " << p.d_cart_p_Nspm
       << ", \"d_cart_theta_Nmsprad\": " << p.d_cart_theta_Nmsprad
-      << ", \"X_HR\": " << jsonString(s.X_HR) << ", \"X_EF\": " << jsonString(s.X_EF)
+      << ", \"X_HR\": " << quoteJson(s.X_HR) << ", \"X_EF\": " << quoteJson(s.X_EF)
       << "},\n  \"settings\": {";
   bool first = true;
   for (const auto& [k, v] : s.settings) {
-    out << (first ? "" : ", ") << jsonString(k) << ": " << jsonString(v);
+    out << (first ? "" : ", ") << quoteJson(k) << ": " << quoteJson(v);
     first = false;
   }
   out << "},\n  \"outputs\": [";
   for (size_t i = 0; i < s.outputs.size(); ++i) {
-    out << (i ? ", " : "") << jsonString(s.outputs[i]);
+    out << (i ? ", " : "") << quoteJson(s.outputs[i]);
   }
   out << "],\n";
   if (!extra.empty()) out << extra << ",\n";

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "haptictwin/io/json.hpp"
 #include "haptictwin/io/session_summary.hpp"
 #include "haptictwin/twin_parameters.hpp"
 
@@ -24,9 +25,6 @@ struct Sidecar {
   std::map<std::string, std::string> settings;
   std::vector<std::string> outputs;
 };
-
-/// A JSON string literal of s (quotes and backslashes escaped, control characters dropped).
-std::string jsonString(const std::string& s);
 
 /// Writes the sidecar object; `extra` (if not empty) is inserted verbatim as further
 /// `"key": value` members before the summary.

@@ -9,6 +9,7 @@
 #include <boost/program_options.hpp>
 
 #include "app_options.hpp"
+#include "haptictwin/io/host_port.hpp"
 #include "haptictwin/node/periodic_clock.hpp"
 #include "haptictwin/node/protocol.hpp"
 #include "haptictwin/node/simulated_station.hpp"
@@ -128,10 +129,8 @@ int main(int argc, char** argv) {
       motion.waypoints = app::defaultDeviceWaypoints();
     }
 
-    const auto colon = listen.rfind(':');
-    if (colon == std::string::npos) throw std::invalid_argument("--listen: expected HOST:PORT");
-    UdpSocket socket = UdpSocket::bind(
-        listen.substr(0, colon), static_cast<std::uint16_t>(std::stoi(listen.substr(colon + 1))));
+    const HostPort at = parseHostPort("listen", listen);
+    UdpSocket socket = UdpSocket::bind(at.host, at.port);
     const double period_s = 1.0 / rate_hz;
     SimulatedStation station(robot, hand,
                              app::makeHandTarget(motion, Eigen::Isometry3d::Identity()), period_s,

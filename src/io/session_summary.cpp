@@ -4,6 +4,8 @@
 #include <cmath>
 #include <iomanip>
 
+#include "haptictwin/io/json.hpp"
+
 namespace haptictwin {
 
 SessionSummary::SessionSummary(const Twin& twin)
@@ -102,15 +104,7 @@ void SessionSummary::printText(std::ostream& out) const {
 }
 
 void SessionSummary::printJson(std::ostream& out) const {
-  auto str = [](const std::string& s) {
-    std::string o = "\"";
-    for (char c : s) {
-      if (c == '"' || c == '\\') o += '\\';
-      if (static_cast<unsigned char>(c) < 0x20) continue;
-      o += c;
-    }
-    return o + "\"";
-  };
+  const auto str = quoteJson;
   out << std::setprecision(17) << "{\n";
   out << "  \"model\": " << str(model_->getRobotName()) << ",\n";
   out << "  \"source\": " << str(model_->getSource()) << ",\n";

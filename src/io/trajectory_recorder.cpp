@@ -1,24 +1,9 @@
 #include "haptictwin/io/trajectory_recorder.hpp"
 
+#include "haptictwin/io/pose_columns.hpp"
+
 namespace haptictwin {
-namespace {
-
-void appendPoseColumns(std::vector<std::string>& cols, const std::string& frame) {
-  for (const char* c : {"x", "y", "z"}) cols.push_back("p_" + frame + "_" + c);
-  for (const char* c : {"w", "x", "y", "z"}) cols.push_back("quat_" + frame + "_" + c);
-}
-
-double* writePose(double* out, const Eigen::Isometry3d& X) {
-  const Eigen::Quaterniond quat(X.linear());
-  for (int k = 0; k < 3; ++k) *out++ = X.translation()[k];
-  *out++ = quat.w();
-  *out++ = quat.x();
-  *out++ = quat.y();
-  *out++ = quat.z();
-  return out;
-}
-
-}  // namespace
+namespace {}  // namespace
 
 TrajectoryRecorder::TrajectoryRecorder(const RobotModel& model, std::size_t capacity_rows,
                                        bool with_haptic_robot)
@@ -56,12 +41,12 @@ void TrajectoryRecorder::record(const Twin& twin, const Vector6d& wrench_F_H,
   for (int i = 0; i < n_; ++i) {
     *out++ = static_cast<double>(twin.getLimitStates()[static_cast<size_t>(i)]);
   }
-  out = writePose(out, twin.getX_RE());
-  out = writePose(out, twin.getX_HF_setpoint());
+  out = storePose(twin.getX_RE(), out);
+  out = storePose(twin.getX_HF_setpoint(), out);
   for (int k = 0; k < 6; ++k) *out++ = wrench_F_H[k];
   *out++ = static_cast<double>(twin.getLastStepStatus());
   if (with_haptic_robot_) {
-    out = writePose(out, X_HF_actual ? *X_HF_actual : twin.getX_HF_setpoint());
+    out = storePose(X_HF_actual ? *X_HF_actual : twin.getX_HF_setpoint(), out);
   }
   ++num_rows_;
 }

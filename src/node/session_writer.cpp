@@ -7,6 +7,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "haptictwin/io/pose_columns.hpp"
 #include "haptictwin/io/timed_csv.hpp"
 #include "haptictwin/io/trajectory_recorder.hpp"
 
@@ -24,17 +25,12 @@ void openOrThrow(std::ofstream& out, const std::string& path) {
   }
 }
 
-void appendPoseNames(std::vector<std::string>& cols, const std::string& frame) {
-  for (const char* c : {"x", "y", "z"}) cols.push_back("p_" + frame + "_" + c);
-  for (const char* c : {"w", "x", "y", "z"}) cols.push_back("quat_" + frame + "_" + c);
-}
-
 }  // namespace
 
 const std::vector<std::string>& SessionWriter::nodeColumns() {
   static const std::vector<std::string> cols = [] {
     std::vector<std::string> c = {"wall_time_s", "cycle", "node_state", "sensor_status"};
-    appendPoseNames(c, "HF_sent");
+    appendPoseColumns(c, "HF_sent");
     for (const char* a : {"x", "y", "z"}) c.push_back(std::string("f_raw_F_H_") + a);
     for (const char* a : {"x", "y", "z"}) c.push_back(std::string("m_raw_F_H_") + a);
     return c;

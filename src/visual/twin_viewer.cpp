@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <sstream>
 
+#include "haptictwin/io/host_port.hpp"
+#include "haptictwin/io/json.hpp"
 #include "haptictwin/visual/desktop_view.hpp"
 #include "haptictwin/visual/gltf_export.hpp"
 #include "haptictwin/visual/web_view_server.hpp"
@@ -18,15 +20,6 @@
 
 namespace haptictwin {
 namespace {
-
-std::string jsonText(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    if (static_cast<unsigned char>(c) >= 0x20) o += c;
-  }
-  return o + "\"";
-}
 
 std::string jsonLimit(double v) {
   if (!std::isfinite(v)) return "null";
@@ -52,12 +45,12 @@ std::string defaultWebDir() {
 }
 
 std::string makeViewModelJson(const RobotModel& model, const VisualModel& visuals) {
-  std::string out = "{\"name\": " + jsonText(model.getRobotName()) + ", \"frame\": \"R\"";
+  std::string out = "{\"name\": " + quoteJson(model.getRobotName()) + ", \"frame\": \"R\"";
   out += ", \"scale\": " + jsonLimit(model.getScale()) + ", \"joints\": [";
   for (int i = 0; i < model.getNumJoints(); ++i) {
     const Joint& j = model.getJoint(i);
-    out += std::string(i ? ", " : "") + "{\"name\": " + jsonText(j.name) +
-           ", \"type\": " + jsonText(toString(j.type)) + ", \"lower\": " + jsonLimit(j.lower) +
+    out += std::string(i ? ", " : "") + "{\"name\": " + quoteJson(j.name) +
+           ", \"type\": " + quoteJson(toString(j.type)) + ", \"lower\": " + jsonLimit(j.lower) +
            ", \"upper\": " + jsonLimit(j.upper) +
            ", \"unit\": " + (j.type == JointType::kPrismatic ? "\"m\"" : "\"rad\"") + "}";
   }
@@ -65,7 +58,7 @@ std::string makeViewModelJson(const RobotModel& model, const VisualModel& visual
   for (int i = 0; i < model.getNumJoints(); ++i) out += ", \"body_" + std::to_string(i) + "\"";
   out += "], \"mesh_url\": \"/api/model.glb\", \"warnings\": [";
   for (std::size_t i = 0; i < visuals.warnings.size(); ++i) {
-    out += (i ? ", " : "") + jsonText(visuals.warnings[i]);
+    out += (i ? ", " : "") + quoteJson(visuals.warnings[i]);
   }
   return out + "]}";
 }
@@ -82,24 +75,7 @@ TwinViewer::TwinViewer(std::shared_ptr<const RobotModel> model, const VisualMode
         model_->getRobotName() + "' has " + std::to_string(model_->getNumJoints()));
   }
   if (!options_.serve.empty()) {
-    std::string address = "0.0.0.0", port = options_.serve;
-    const auto colon = options_.serve.rfind(':');
-    if (colon != std::string::npos) {
-      address = options_.serve.substr(0, colon);
-      port = options_.serve.substr(colon + 1);
-      if (address.size() >= 2 && address.front() == '[' && address.back() == ']') {
-        address = address.substr(1, address.size() - 2);  // [::1]:8080
-      }
-    }
-    const bool digits = !port.empty() && port.size() <= 5 &&
-                        port.find_first_not_of("0123456789") == std::string::npos;
-    const int port_number = digits ? std::stoi(port) : -1;
-    if (address.empty() || port_number < 0 || port_number > 65535) {
-      throw std::invalid_argument(
-          "--serve: expected [ADDRESS:]PORT (e.g. 8080, 127.0.0.1:0, "
-          "[::1]:8080), got '" +
-          options_.serve + "'");
-    }
+    const HostPort where = parseHostPort("serve", options_.serve, "0.0.0.0");
     WebViewContent content;
     content.static_dir = options_.web_dir.empty() ? defaultWebDir() : options_.web_dir;
     if (content.static_dir.empty()) {
@@ -111,8 +87,8 @@ TwinViewer::TwinViewer(std::shared_ptr<const RobotModel> model, const VisualMode
     content.model_json = makeViewModelJson(*model_, visuals);
     content.model_glb = exportGlb(visuals);
     // The server's cap sits above the viewer's rate, so timing jitter never drops a frame.
-    server_ = std::make_unique<WebViewServer>(address, static_cast<std::uint16_t>(port_number),
-                                              std::move(content), 2.0 * options_.frame_rate_hz);
+    server_ = std::make_unique<WebViewServer>(where.host, where.port, std::move(content),
+                                              2.0 * options_.frame_rate_hz);
   }
   if (options_.desktop) desktop_ = std::make_unique<DesktopView>(*model_, visuals, options_.title);
   thread_ = std::thread([this] { run(); });

@@ -1,5 +1,7 @@
 #include "haptictwin/visual/view_state.hpp"
 
+#include "haptictwin/io/pose_columns.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <cstring>
@@ -14,14 +16,8 @@ void put(std::string& out, double v) {
 }
 
 void putPose(std::string& out, const Eigen::Isometry3d& X) {
-  const Eigen::Quaterniond quat(X.linear());
-  const double v[7] = {X.translation().x(),
-                       X.translation().y(),
-                       X.translation().z(),
-                       quat.w(),
-                       quat.x(),
-                       quat.y(),
-                       quat.z()};
+  double v[7];
+  storePose(X, v);
   out += '[';
   for (int k = 0; k < 7; ++k) {
     if (k) out += ',';
@@ -51,9 +47,7 @@ void fillViewState(const Twin& twin, const char* state, ViewState& view) noexcep
     view.qd[k] = twin.getQd()[i];
     view.limit[k] = static_cast<std::int8_t>(twin.getLimitStates()[k]);
   }
-  const Eigen::Quaterniond quat(twin.getX_RE().linear());
-  const Eigen::Vector3d& p = twin.getX_RE().translation();
-  view.X_RE = {p.x(), p.y(), p.z(), quat.w(), quat.x(), quat.y(), quat.z()};
+  storePose(twin.getX_RE(), view.X_RE.data());
   for (int k = 0; k < 6; ++k)
     view.wrench_E_R[static_cast<std::size_t>(k)] = twin.getWrench_E_R()[k];
   std::strncpy(view.state, state, sizeof(view.state) - 1);

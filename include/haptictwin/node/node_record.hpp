@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 
+#include "haptictwin/io/pose_columns.hpp"
 #include "haptictwin/node/haptic_device.hpp"
 
 namespace haptictwin {
@@ -25,14 +26,7 @@ struct NodeRecord {
 
 /// p (m) and quaternion w, x, y, z of a pose, as recorded.
 inline void storePose(const Eigen::Isometry3d& X, std::array<double, 7>& out) noexcept {
-  const Eigen::Quaterniond quat(X.linear());
-  out = {X.translation().x(),
-         X.translation().y(),
-         X.translation().z(),
-         quat.w(),
-         quat.x(),
-         quat.y(),
-         quat.z()};
+  storePose(X, out.data());
 }
 
 }  // namespace haptictwin
