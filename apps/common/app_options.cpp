@@ -1,6 +1,7 @@
 #include "app_options.hpp"
 
 #include <cmath>
+#include <fstream>
 #include <sstream>
 #include <stdexcept>
 
@@ -63,6 +64,41 @@ Eigen::Isometry3d parsePose(const std::string& option, const std::string& text) 
 std::string stemOf(const std::string& path) {
   return path.size() > 4 && path.substr(path.size() - 4) == ".csv" ? path.substr(0, path.size() - 4)
                                                                    : path;
+}
+
+bool parseAppOptions(int argc, const char* const* argv, const po::options_description& desc,
+                     const std::string& config_help, const std::string& help_header,
+                     const std::string& help_footer, const std::string& builtin_config,
+                     po::variables_map& vm, std::ostream& out) {
+  po::options_description general("General");
+  general.add_options()("help,h", "print this help")("list-models", "list the built-in models")(
+      "config", po::value<std::string>(), config_help.c_str());
+  po::options_description all;
+  all.add(general).add(desc);
+  // First stored wins in Boost.Program_options: command line, then --config, then built-ins.
+  po::store(po::parse_command_line(argc, argv, all), vm);
+  if (vm.count("help")) {
+    out << help_header << "\n" << all << "\nBuilt-in models:\n";
+    printBuiltinModels(out);
+    out << help_footer;
+    return false;
+  }
+  if (vm.count("list-models")) {
+    printBuiltinModels(out);
+    return false;
+  }
+  if (vm.count("config")) {
+    const std::string path = vm["config"].as<std::string>();
+    std::ifstream in(path);
+    if (!in) throw std::invalid_argument("--config: cannot open '" + path + "'");
+    po::store(po::parse_config_file(in, desc), vm);
+  }
+  if (!builtin_config.empty()) {
+    std::istringstream defaults(builtin_config);
+    po::store(po::parse_config_file(defaults, desc), vm);
+  }
+  po::notify(vm);
+  return true;
 }
 
 void addModelOptions(po::options_description& desc, ModelOptions& o) {

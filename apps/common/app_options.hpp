@@ -35,6 +35,17 @@ Eigen::Isometry3d parsePose(const std::string& option, const std::string& text);
 /// `path` without a trailing ".csv" (the stem that sidecars and plots are named after).
 std::string stemOf(const std::string& path);
 
+/// The common parse of the closed-loop apps and the node: --help, --list-models and --config
+/// beside `desc`. The command line wins over the --config file, which wins over
+/// `builtin_config` (INI text, may be empty). --help prints `help_header`, the options, the
+/// built-in models and `help_footer`; --help and --list-models return false. Otherwise `vm` is
+/// stored and notified and true is returned. Throws for an unreadable --config file.
+bool parseAppOptions(int argc, const char* const* argv,
+                     const boost::program_options::options_description& desc,
+                     const std::string& config_help, const std::string& help_header,
+                     const std::string& help_footer, const std::string& builtin_config,
+                     boost::program_options::variables_map& vm, std::ostream& out);
+
 struct ModelOptions {
   std::string builtin = kDefaultBuiltinModel;
   std::string urdf, base, tip;

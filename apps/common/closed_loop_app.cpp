@@ -80,35 +80,14 @@ po::options_description describeScenario(ClosedLoopScenario& s) {
 bool parseScenario(int argc, const char* const* argv, const std::string& config_text,
                    ClosedLoopScenario& s, std::ostream& out, const std::string& usage) {
   po::options_description desc = describeScenario(s);
-  po::options_description general("General");
-  general.add_options()("help,h", "print this help")("list-models", "list the built-in models")(
-      "config", po::value<std::string>(),
-      "INI-style config file (key = value, as the long options); overrides the app's "
-      "built-in scenario, the command line overrides both");
-  po::options_description all;
-  all.add(general).add(desc);
   po::variables_map vm;
-  // First stored wins in Boost.Program_options: command line, then --config, then defaults.
-  po::store(po::parse_command_line(argc, argv, all), vm);
-  if (vm.count("help")) {
-    out << usage << "\n" << all << "\nBuilt-in models:\n";
-    printBuiltinModels(out);
-    out << "\nThe app's built-in scenario (a config file):\n" << config_text;
+  if (!parseAppOptions(argc, argv, desc,
+                       "INI-style config file (key = value, as the long options); overrides the "
+                       "app's built-in scenario, the command line overrides both",
+                       usage, "\nThe app's built-in scenario (a config file):\n" + config_text,
+                       config_text, vm, out)) {
     return false;
   }
-  if (vm.count("list-models")) {
-    printBuiltinModels(out);
-    return false;
-  }
-  if (vm.count("config")) {
-    const std::string path = vm["config"].as<std::string>();
-    std::ifstream in(path);
-    if (!in) throw std::invalid_argument("--config: cannot open '" + path + "'");
-    po::store(po::parse_config_file(in, desc), vm);
-  }
-  std::istringstream defaults(config_text);
-  po::store(po::parse_config_file(defaults, desc), vm);
-  po::notify(vm);
   if (!(s.duration_s > 0.0)) throw std::invalid_argument("--duration must be > 0 s");
   if (!(s.dt_s > 0.0) || s.dt_s > s.twin.max_dt_s) throw std::invalid_argument("--dt out of range");
   applySensorBias(s.sensor_bias, s.robot);

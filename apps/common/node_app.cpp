@@ -101,32 +101,15 @@ po::options_description describeNode(NodeOptions& o) {
 
 bool parseNodeOptions(int argc, const char* const* argv, NodeOptions& o, std::ostream& out) {
   po::options_description desc = describeNode(o);
-  po::options_description general("General");
-  general.add_options()("help,h", "print this help")("list-models", "list the built-in models")(
-      "config", po::value<std::string>(),
-      "INI-style config file (key = value, as the long "
-      "options); the command line wins");
-  po::options_description all;
-  all.add(general).add(desc);
   po::variables_map vm;
-  po::store(po::parse_command_line(argc, argv, all), vm);
-  if (vm.count("help")) {
-    out << "haptictwin-node: the twin in real time against a haptic robot (docs/node.md)\n\n"
-        << all << "\nBuilt-in models:\n";
-    printBuiltinModels(out);
+  if (!parseAppOptions(argc, argv, desc,
+                       "INI-style config file (key = value, as the long options); the command "
+                       "line wins",
+                       "haptictwin-node: the twin in real time against a haptic robot "
+                       "(docs/node.md)\n",
+                       "", "", vm, out)) {
     return false;
   }
-  if (vm.count("list-models")) {
-    printBuiltinModels(out);
-    return false;
-  }
-  if (vm.count("config")) {
-    const std::string path = vm["config"].as<std::string>();
-    std::ifstream in(path);
-    if (!in) throw std::invalid_argument("--config: cannot open '" + path + "'");
-    po::store(po::parse_config_file(in, desc), vm);
-  }
-  po::notify(vm);
   for (const auto& [key, value] : vm) {
     if (value.defaulted() || key == "help") continue;
     std::ostringstream text;
