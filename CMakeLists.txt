@@ -69,6 +69,7 @@ add_library(haptictwin SHARED
   src/engine/lcp_solver.cpp
   src/engine/reference_engine.cpp
   src/engine/simbody_engine.cpp
+  src/engine/stop_stepper.cpp
   src/io/trajectory_recorder.cpp
   src/io/trajectory_csv.cpp
   src/io/session_summary.cpp

@@ -6,3 +6,25 @@ target_compile_options(bench_batch PRIVATE ${HAPTICTWIN_WARNINGS})
 add_executable(bench_node_jitter bench_node_jitter.cpp)
 target_link_libraries(bench_node_jitter PRIVATE haptictwin benchmark::benchmark)
 target_compile_options(bench_node_jitter PRIVATE ${HAPTICTWIN_WARNINGS})
+
+# Per-cycle cost of every engine on every built-in model (docs/performance.md). MuJoCo is the
+# yardstick where Debian's libmujoco-dev is installed; its CMake config names a missing qhull
+# include directory, so the header and library are found directly.
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+find_library(MUJOCO_LIBRARY mujoco)
+add_executable(bench_engines bench_engines.cpp)
+target_link_libraries(bench_engines PRIVATE haptictwin haptictwin_alloc_counter
+  benchmark::benchmark)
+target_compile_options(bench_engines PRIVATE ${HAPTICTWIN_WARNINGS})
+if(MUJOCO_INCLUDE_DIR AND MUJOCO_LIBRARY)
+  message(STATUS "MuJoCo yardstick: ${MUJOCO_LIBRARY}")
+  add_library(haptictwin_mujoco_twin STATIC mujoco_twin.cpp)
+  target_include_directories(haptictwin_mujoco_twin PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+    ${MUJOCO_INCLUDE_DIR})
+  target_link_libraries(haptictwin_mujoco_twin PUBLIC haptictwin ${MUJOCO_LIBRARY})
+  target_compile_options(haptictwin_mujoco_twin PRIVATE ${HAPTICTWIN_WARNINGS})
+  target_link_libraries(bench_engines PRIVATE haptictwin_mujoco_twin)
+  target_compile_definitions(bench_engines PRIVATE HAPTICTWIN_HAVE_MUJOCO)
+else()
+  message(STATUS "MuJoCo yardstick: libmujoco-dev not found, bench_engines runs without it")
+endif()

@@ -24,6 +24,7 @@ set(HAPTICTWIN_TESTS
   test_robot_model
   test_simbody_release
   test_simulation
+  test_stop_stepper
   test_trajectory_io
   test_twin
   test_urdf_corpus
@@ -117,4 +118,13 @@ if(HAPTICTWIN_BUILD_APPS)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser_view_test.sh $<TARGET_FILE:haptictwin-run>
             ${CMAKE_SOURCE_DIR}/web ${CMAKE_BINARY_DIR}/test-artifacts/browser-view.png)
   set_tests_properties(BrowserView PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
+endif()
+
+# The benchmarks' MuJoCo yardstick, where libmujoco-dev is installed (bench/CMakeLists.txt).
+if(TARGET haptictwin_mujoco_twin)
+  add_executable(test_mujoco_twin test_mujoco_twin.cpp)
+  target_link_libraries(test_mujoco_twin PRIVATE haptictwin_mujoco_twin haptictwin_alloc_counter
+    GTest::gtest_main)
+  target_compile_options(test_mujoco_twin PRIVATE ${HAPTICTWIN_WARNINGS})
+  gtest_discover_tests(test_mujoco_twin DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endif()

@@ -1,6 +1,6 @@
-// Heap allocations in the per-cycle path. Ours: none (adapter, input checks, recording).
-// Simbody's stepper allocates on its own (the benchmarks issue works on that); here we check
-// that the count per step does not grow over a long steady run with stops engaged.
+// Heap allocations in the per-cycle path: none (adapter, input checks, recording, both engines'
+// steps). Simbody's own SemiExplicitEulerTimeStepper allocates on every step; the product
+// steps with our StopStepper instead (docs/performance.md).
 #include <gtest/gtest.h>
 
 #include "haptictwin/adapter.hpp"
@@ -46,28 +46,59 @@ TEST(Allocations, RefusedInputsAllocateNothing) {
   EXPECT_EQ(getAllocationCount() - before, 0u);
 }
 
-TEST(Allocations, PerStepCountDoesNotGrowOverALongSteadyRun) {
+// The Simbody engine's step (our fixed-step stepper) allocates nothing, on every built-in
+// model: in free motion, at impacts and with stops engaged, through a whole session of pushes
+// that drive joints into their limits and pull them out again, from the first step on.
+class SimbodyStepAllocations : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SimbodyStepAllocations, NoneInFreeMotionImpactsAndEngagedStops) {
+  auto model = std::make_shared<const RobotModel>(loadBuiltinModel(GetParam()));
+  auto engine = makeSimbodyEngine(model, TwinParameters{});
+  engine->setState(0.0, getHomeConfiguration(getBuiltinModel(GetParam()), *model),
+                   Eigen::VectorXd::Zero(model->getNumJoints()));
+  std::vector<Vector6d> pushes(4);
+  pushes[0] << 40, 0, -40, 0, 3, 0;
+  pushes[1] << -40, 30, 40, 2, -3, 1;
+  pushes[2] << 0, -40, 20, -3, 0, -2;
+  pushes[3] << 20, 20, 20, 1, 1, 1;
+  int steps_engaged = 0, impacts = 0;
+  std::uint64_t allocations = 0;
+  std::vector<LimitState> previous = engine->getLimitStates();
+  for (int k = 0; k < 16000; ++k) {
+    const Vector6d& w = pushes[static_cast<size_t>((k / 2000) % 4)];
+    const std::uint64_t before = getAllocationCount();
+    engine->step(1e-3, w);
+    allocations += getAllocationCount() - before;
+    const std::vector<LimitState>& now = engine->getLimitStates();
+    bool engaged = false;
+    for (size_t i = 0; i < now.size(); ++i) {
+      engaged = engaged || now[i] != LimitState::kFree;
+      impacts += now[i] != LimitState::kFree && previous[i] == LimitState::kFree;
+      previous[i] = now[i];
+    }
+    steps_engaged += engaged;
+  }
+  std::cout << "[ alloc    ] " << GetParam() << ": " << allocations
+            << " allocations in 16000 steps, " << steps_engaged << " of them with a stop engaged, "
+            << impacts << " stop arrivals\n";
+  ASSERT_GE(steps_engaged, 1000) << "the scenario must engage stops";
+  ASSERT_GE(impacts, 2) << "the scenario must reach stops more than once";
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_EQ(engine->getNumFailedSteps(), 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryModel, SimbodyStepAllocations,
+                         ::testing::ValuesIn(listBuiltinModels()));
+
+TEST(Allocations, TwinStepWithTheSimbodyEngineAllocatesNothing) {
   auto model = std::make_shared<const RobotModel>(loadBuiltinModel("panda"));
   Twin twin(model, TwinParameters{}, TwinPlacement{},
             getHomeConfiguration(getBuiltinModel("panda"), *model));
-  // A constant push that drives several joints into their limits and holds them there.
   Vector6d push;
   push << 40, 0, -40, 0, 3, 0;
+  const std::uint64_t before = getAllocationCount();  // from the very first step
   for (int k = 0; k < 3000; ++k) twin.step(1e-3, push);
-  int engaged = 0;
-  for (LimitState s : twin.getLimitStates()) engaged += s != LimitState::kFree;
-  ASSERT_GE(engaged, 1) << "the scenario must engage stops";
-
-  std::vector<std::uint64_t> per_window;
-  for (int window = 0; window < 10; ++window) {
-    const std::uint64_t before = getAllocationCount();
-    for (int k = 0; k < 2000; ++k) twin.step(1e-3, push);
-    per_window.push_back(getAllocationCount() - before);
-  }
-  const double first = per_window.front() / 2000.0, last = per_window.back() / 2000.0;
-  std::cout << "[ alloc    ] Simbody stepper, " << engaged << " stops engaged: " << first
-            << " allocations/step in the first window, " << last << " in the last\n";
-  for (std::uint64_t w : per_window) EXPECT_LE(w, per_window.front());
+  EXPECT_EQ(getAllocationCount() - before, 0u);
 }
 
 }  // namespace

@@ -2,11 +2,12 @@
 # Installs everything HapticTwin needs on Debian 12 (bookworm), idempotently.
 #
 #  1. Debian packages: toolchain, Eigen, urdfdom, assimp, Boost.Program_options, GoogleTest,
-#     Google Benchmark, KDL, gnuplot.
+#     Google Benchmark, KDL, gnuplot, MuJoCo (the benchmarks' yardstick).
 #  2. The browser view's front-end (web/): npm ci and a vite build into web/dist, which the apps
 #     serve with --serve (docs/visual.md).
 #  3. Simbody 3.7 rebuilt in Release from Debian's own source package into $SIMBODY_PREFIX
-#     (default /opt/haptictwin/simbody). Debian's libsimbody-dev is built without NDEBUG: its
+#     (default /opt/haptictwin/simbody), with our patches (tools/simbody-patches/) applied.
+#     Debian's libsimbody-dev is built without NDEBUG: its
 #     SemiExplicitEulerTimeStepper prints debug text on every step with an engaged joint stop and
 #     runs all its asserts (~10x slower). We never install libsimbody-dev.
 #
@@ -33,7 +34,9 @@ PACKAGES=(
   build-essential cmake pkg-config git ca-certificates
   libeigen3-dev liburdfdom-dev liburdfdom-headers-dev libassimp-dev
   libboost-program-options-dev libgtest-dev libgmock-dev libbenchmark-dev
-  liborocos-kdl-dev gnuplot-nox clang-format
+  liborocos-kdl-dev gnuplot-nox clang-format patch
+  # The speed yardstick of bench/bench_engines (docs/performance.md).
+  libmujoco-dev
   # Simbody's build dependencies (visualizer included: the visual-rendering work uses it).
   libblas-dev liblapack-dev freeglut3-dev libxi-dev libxmu-dev dpkg-dev
   # Views: Boost.Beast (headers), a virtual X display and screenshots for the desktop view's
@@ -85,8 +88,12 @@ else
 fi
 
 # --- 3. Simbody 3.7 Release build ---------------------------------------------------------------
+# Our patches to Simbody's source (tools/simbody-patches/, docs/performance.md): they remove
+# the heap allocations of the calls our stepper makes each cycle, nothing else.
+PATCH_DIR="$REPO_DIR/tools/simbody-patches"
+PATCHES_SHA=$(cat "$PATCH_DIR"/*.patch | sha256sum | cut -c1-16)
 # Bump when the way we build Simbody changes, so existing prefixes are rebuilt.
-SIMBODY_RECIPE="simbody-3.7 Release, RUNPATH=$SIMBODY_PREFIX/lib, recipe 2"
+SIMBODY_RECIPE="simbody-3.7 Release, RUNPATH=$SIMBODY_PREFIX/lib, recipe 3, patches $PATCHES_SHA"
 
 simbody_ok() {
   grep -qxF "$SIMBODY_RECIPE" "$SIMBODY_PREFIX/.haptictwin-release-build" 2>/dev/null &&
@@ -125,6 +132,18 @@ if ! ls -d simbody-3.7*/ >/dev/null 2>&1; then
 fi
 SRC_DIR=$(ls -d "$BUILD_ROOT"/simbody-3.7*/ | head -n 1)
 SRC_DIR=${SRC_DIR%/}
+
+for p in "$PATCH_DIR"/*.patch; do
+  if patch -d "$SRC_DIR" -p1 -R --dry-run -s -f <"$p" >/dev/null 2>&1; then
+    log "Simbody patch already applied: $(basename "$p")"
+  else
+    log "applying Simbody patch $(basename "$p")"
+    patch -d "$SRC_DIR" -p1 -N -s <"$p" || {
+      echo "install-deps: $(basename "$p") does not apply to $SRC_DIR" >&2
+      exit 1
+    }
+  fi
+done
 
 log "configuring Simbody (Release) from $SRC_DIR"
 rm -rf "$BUILD_ROOT/build"

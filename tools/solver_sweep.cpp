@@ -1,6 +1,7 @@
 // haptictwin-solver-sweep: re-measures the impulse-solver choice of docs/simbody-engine.md.
 // For PLUS and for PGS at several tolerances and iteration caps, counts the random multi-stop
-// Panda impacts (tests/impact_sweep.cpp) after which a joint still moves into its stop.
+// Panda impacts (tests/impact_sweep.cpp) after which a joint still moves into its stop, with
+// Simbody's stepper; last, the product default (our fixed-step stepper, exact LCP).
 #include <cstdio>
 #include <cstdlib>
 
@@ -13,6 +14,7 @@ int main(int argc, char** argv) {
   std::printf("%-6s %-9s %-9s %-14s %s\n", "solver", "tol", "max_iter", "still_closing",
               "worst (rad/s)");
   SimbodySolverOptions plus;
+  plus.stepper = SimbodySolverOptions::Stepper::kSimbody;
   plus.solver = SimbodySolverOptions::Solver::kPlus;
   auto r = haptictwin::test::sweepImpacts(plus, states, seed);
   std::printf("%-6s %-9s %-9s %5d / %-6d %.3g\n", "PLUS", "-", "-", r.still_closing, r.states,
@@ -20,6 +22,7 @@ int main(int argc, char** argv) {
   for (double tol : {1e-6, 1e-10, 1e-13}) {
     for (int iters : {100, 1000, 10000}) {
       SimbodySolverOptions o;
+      o.stepper = SimbodySolverOptions::Stepper::kSimbody;
       o.pgs_convergence_tol = tol;
       o.pgs_max_iterations = iters;
       r = haptictwin::test::sweepImpacts(o, states, seed);
@@ -27,5 +30,8 @@ int main(int argc, char** argv) {
                   r.states, r.worst);
     }
   }
+  r = haptictwin::test::sweepImpacts(SimbodySolverOptions{}, states, seed);
+  std::printf("%-6s %-9s %-9s %5d / %-6d %.3g\n", "exact", "-", "-", r.still_closing, r.states,
+              r.worst);
   return 0;
 }

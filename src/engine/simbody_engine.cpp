@@ -1,9 +1,13 @@
 // The Simbody engine: the chain as a SimTK::MultibodySystem of Pin/Slider mobilizers carrying
 // the artificial inertia, joint limits as HardStopUpper/HardStopLower unilateral contacts, one
-// SemiExplicitEulerTimeStepper step per control cycle. See docs/simbody-engine.md.
+// fixed step per control cycle, taken by our allocation-free StopStepper (the physics of
+// Simbody's SemiExplicitEulerTimeStepper, which remains selectable). See
+// docs/simbody-engine.md.
 #include <Simbody.h>
 
 #include <cmath>
+
+#include "stop_stepper.hpp"
 
 #include "haptictwin/engine/engine.hpp"
 #include "haptictwin/errors.hpp"
@@ -112,7 +116,12 @@ class SimbodyEngine final : public Engine {
       bodies_[static_cast<size_t>(i)].setOneQ(s, 0, q[i]);
       bodies_[static_cast<size_t>(i)].setOneU(s, 0, qd[i]);
     }
-    stepper_->initialize(s);
+    if (stepper_) {
+      stepper_->initialize(s);
+    } else {
+      state_ = s;
+      stop_stepper_->prepare(state_);
+    }
     time_ = time_s;
     time_compensation_ = 0.0;
     readOutputs();
@@ -121,11 +130,17 @@ class SimbodyEngine final : public Engine {
   void step(double dt_s, const Vector6d& wrench_E_R) noexcept override {
     try {
       forces_impl_->setWrench_E_R(wrench_E_R);
-      SimTK::State& s = stepper_->updState();
-      // The stepper leaves Dynamics realized with the previous wrench; force a re-evaluation.
+      SimTK::State& s = updState();
+      // Dynamics may be realized with the previous wrench; force a re-evaluation.
       s.invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
-      stepper_->stepTo(s.getTime() + dt_s);
-      clampToLimits(stepper_->updState());
+      if (stepper_) {
+        stepper_->stepTo(s.getTime() + dt_s);
+        clampToLimits(s);
+      } else if (!stop_stepper_->step(s, dt_s)) {  // clamps, too
+        ++num_failed_steps_;
+        restoreState();
+        return;
+      }
       advanceTime(dt_s);
       readOutputs();
     } catch (...) {
@@ -206,10 +221,11 @@ class SimbodyEngine final : public Engine {
                     : SimTK::MobilizedBody(SimTK::MobilizedBody::Pin(parent, X_PF, body, X_BM));
       if (j.hasPositionLimits()) {
         // Restitution 0: the compression phase only, no rebound (paper eq. 20-22).
-        matter_.adoptUnilateralContact(
-            new SimTK::HardStopUpper(mobod, SimTK::MobilizerQIndex(0), j.upper, 0.0));
-        matter_.adoptUnilateralContact(
-            new SimTK::HardStopLower(mobod, SimTK::MobilizerQIndex(0), j.lower, 0.0));
+        auto* upper = new SimTK::HardStopUpper(mobod, SimTK::MobilizerQIndex(0), j.upper, 0.0);
+        auto* lower = new SimTK::HardStopLower(mobod, SimTK::MobilizerQIndex(0), j.lower, 0.0);
+        matter_.adoptUnilateralContact(upper);  // the subsystem owns them
+        matter_.adoptUnilateralContact(lower);
+        stop_of_joint_.push_back({i, lower, upper});
       }
       bodies_.push_back(mobod);
       parent = mobod;
@@ -222,11 +238,24 @@ class SimbodyEngine final : public Engine {
 
     SimTK::State s = system_.getDefaultState();
     system_.realizeModel(s);
+    std::vector<detail::JointCoordinate> coordinates;
     for (const SimTK::MobilizedBody& b : bodies_) {
       q_index_.push_back(b.getFirstQIndex(s));
       u_index_.push_back(b.getFirstUIndex(s));
+      coordinates.push_back({q_index_.back(), u_index_.back()});
     }
 
+    if (solver_.stepper == SimbodySolverOptions::Stepper::kFixedStep) {
+      std::vector<detail::JointStops> stops;
+      for (const LimitedJoint& l : stop_of_joint_) {
+        const size_t i = static_cast<size_t>(l.joint);
+        const Joint& j = model_->getJoint(l.joint);
+        stops.push_back({q_index_[i], u_index_[i], l.lower, l.upper, j.lower, j.upper});
+      }
+      stop_stepper_ = std::make_unique<detail::StopStepper>(
+          system_, std::move(coordinates), std::move(stops), params_.limit_contact_tolerance);
+      return;
+    }
     stepper_ = std::make_unique<SimTK::SemiExplicitEulerTimeStepper>(system_);
     stepper_->setConstraintTolerance(params_.limit_contact_tolerance);
     stepper_->setRestitutionModel(SimTK::SemiExplicitEulerTimeStepper::NoRestitution);
@@ -261,9 +290,12 @@ class SimbodyEngine final : public Engine {
     }
   }
 
+  const SimTK::State& getState() const { return stepper_ ? stepper_->getState() : state_; }
+  SimTK::State& updState() { return stepper_ ? stepper_->updState() : state_; }
+
   // Copies the stepper state into our Eigen outputs (no allocation: sizes are fixed).
   void readOutputs() {
-    const SimTK::State& s = stepper_->getState();
+    const SimTK::State& s = getState();
     system_.realize(s, SimTK::Stage::Position);
     for (int i = 0; i < n_; ++i) {
       q_[i] = s.getQ()[q_index_[static_cast<size_t>(i)]];
@@ -294,7 +326,7 @@ class SimbodyEngine final : public Engine {
   // After a solver failure: go back to the last outputs, at rest, so the loop can go on.
   void restoreState() noexcept {
     try {
-      SimTK::State& s = stepper_->updState();
+      SimTK::State& s = updState();
       for (int i = 0; i < n_; ++i) {
         s.updQ()[q_index_[static_cast<size_t>(i)]] = q_[i];
         s.updU()[u_index_[static_cast<size_t>(i)]] = 0.0;
@@ -305,7 +337,7 @@ class SimbodyEngine final : public Engine {
   }
 
   const SimTK::State& realized(SimTK::Stage stage) const {
-    const SimTK::State& s = stepper_->getState();
+    const SimTK::State& s = getState();
     system_.realize(s, stage);
     return s;
   }
@@ -323,6 +355,15 @@ class SimbodyEngine final : public Engine {
   SimTK::Vec3 p_CE_;
   SimTK::Transform X_CE_;
   TwinForces* forces_impl_ = nullptr;
+  struct LimitedJoint {
+    int joint;
+    const SimTK::HardStopLower* lower;
+    const SimTK::HardStopUpper* upper;
+  };
+  std::vector<LimitedJoint> stop_of_joint_;
+  // Exactly one of the two steps the state: ours (with state_) or Simbody's (owns its state).
+  std::unique_ptr<detail::StopStepper> stop_stepper_;
+  SimTK::State state_;
   std::unique_ptr<SimTK::SemiExplicitEulerTimeStepper> stepper_;
 
   double time_ = 0.0;

@@ -55,9 +55,18 @@ class Engine {
   virtual double calcKineticEnergy() const = 0;
 };
 
-/// Settings of Simbody's impulse solver. The defaults are the product's; the alternatives exist
-/// so that the choice can be re-measured (tools/impulse_solver_sweep, docs/simbody-engine.md).
+/// How the Simbody engine steps, and the settings of Simbody's impulse solver. The defaults are
+/// the product's; the alternatives exist so that the choice can be re-measured
+/// (tools/solver_sweep, bench/bench_engines, docs/simbody-engine.md, docs/performance.md).
 struct SimbodySolverOptions {
+  enum class Stepper { kFixedStep, kSimbody };
+  /// kFixedStep (default): our StopStepper, the physics of Simbody's
+  /// SemiExplicitEulerTimeStepper (semi-explicit Euler, impact then velocity-level
+  /// complementarity at the HardStops) with every workspace sized once: no heap allocation per
+  /// step, limits solved exactly. kSimbody: SemiExplicitEulerTimeStepper itself, with the
+  /// impulse solver below (allocates on every step).
+  Stepper stepper = Stepper::kFixedStep;
+  /// Impulse solver of the kSimbody stepper.
   enum class Solver { kPgs, kPlus };
   /// PGS (projected Gauss-Seidel) by default: Simbody's PLUS default was seen to engage the
   /// wrong set of stops when several are near at once.
@@ -68,9 +77,9 @@ struct SimbodySolverOptions {
   int pgs_max_iterations = 10000;
 };
 
-/// Creates the Simbody engine (Release Simbody, HardStopUpper/Lower with
-/// SemiExplicitEulerTimeStepper; see docs/simbody-engine.md). Starts at q = default
-/// configuration, qd = 0, t = 0. Throws ParameterError for invalid parameters.
+/// Creates the Simbody engine (Release Simbody, HardStopUpper/Lower joint stops, stepped by our
+/// fixed-step StopStepper or by SemiExplicitEulerTimeStepper; see docs/simbody-engine.md). Starts
+/// at q = default configuration, qd = 0, t = 0. Throws ParameterError for invalid parameters.
 std::unique_ptr<Engine> makeSimbodyEngine(std::shared_ptr<const RobotModel> model,
                                           const TwinParameters& params,
                                           const SimbodySolverOptions& solver = {});

@@ -1,0 +1,134 @@
+#include "stop_stepper.hpp"
+
+#include <algorithm>
+
+namespace haptictwin::detail {
+
+StopStepper::StopStepper(const SimTK::MultibodySystem& system,
+                         std::vector<JointCoordinate> coordinates, std::vector<JointStops> stops,
+                         double contact_tol)
+    : system_(system),
+      matter_(system.getMatterSubsystem()),
+      coordinates_(std::move(coordinates)),
+      stops_(std::move(stops)),
+      tol_(contact_tol),
+      nu_(system.getMatterSubsystem().getNumMobilities()),
+      lcp_(std::min(2 * static_cast<int>(stops_.size()), LcpSolver::kMaxSize)) {
+  const int m_max = std::min(2 * static_cast<int>(stops_.size()), LcpSolver::kMaxSize);
+  joint_.resize(static_cast<size_t>(m_max));
+  sign_.resize(static_cast<size_t>(m_max));
+  unit_.resize(nu_);
+  unit_ = 0.0;
+  minv_col_.resize(nu_);
+  columns_.setZero(nu_, m_max);
+  A_.setZero(m_max, m_max);
+  v_.setZero(m_max);
+  p_.setZero(m_max);
+  udot_.setZero(nu_);
+}
+
+void StopStepper::prepare(SimTK::State& s) {
+  system_.realize(s, SimTK::Stage::Acceleration);
+  matter_.multiplyByMInv(s, unit_, minv_col_);
+}
+
+int StopStepper::collectProximal(const SimTK::State& s) {
+  const int m_max = static_cast<int>(joint_.size());
+  int m = 0;
+  for (int k = 0; k < static_cast<int>(stops_.size()); ++k) {
+    const JointStops& j = stops_[static_cast<size_t>(k)];
+    // Both sides can be proximal only for a range within 2 tol; Simbody takes both then, too.
+    for (const SimTK::UnilateralContact* stop :
+         {static_cast<const SimTK::UnilateralContact*>(j.lower),
+          static_cast<const SimTK::UnilateralContact*>(j.upper)}) {
+      if (!stop->isProximal(s, tol_)) continue;
+      if (m == m_max) return -1;
+      joint_[static_cast<size_t>(m)] = k;
+      sign_[static_cast<size_t>(m)] = stop->getSignConvention();
+      ++m;
+    }
+  }
+  return m;
+}
+
+// Columns M^-1 G^T (one articulated-body solve per proximal stop) and A = G M^-1 G^T.
+void StopStepper::calcContactCompliance(const SimTK::State& s) {
+  for (int a = 0; a < m_; ++a) {
+    const SimTK::UIndex ua = stops_[static_cast<size_t>(joint_[static_cast<size_t>(a)])].u;
+    unit_[ua] = 1.0;
+    matter_.multiplyByMInv(s, unit_, minv_col_);
+    unit_[ua] = 0.0;
+    const double sa = sign_[static_cast<size_t>(a)];
+    for (int r = 0; r < nu_; ++r) columns_(r, a) = sa * minv_col_[r];
+  }
+  for (int a = 0; a < m_; ++a) {
+    const SimTK::UIndex ua = stops_[static_cast<size_t>(joint_[static_cast<size_t>(a)])].u;
+    for (int b = 0; b < m_; ++b)
+      A_(a, b) = sign_[static_cast<size_t>(a)] * columns_(static_cast<int>(ua), b);
+  }
+}
+
+// u += M^-1 G^T p (p in N s or N m s per stop).
+void StopStepper::addContactImpulse(SimTK::State& s, const Eigen::VectorXd& p) const {
+  SimTK::Vector& u = s.updU();
+  for (int r = 0; r < nu_; ++r) {
+    double du = 0.0;
+    for (int a = 0; a < m_; ++a) du += columns_(r, a) * p[a];
+    u[r] += du;
+  }
+}
+
+bool StopStepper::step(SimTK::State& s, double h) {
+  system_.realize(s, SimTK::Stage::Position);
+  m_ = collectProximal(s);
+  if (m_ < 0) {
+    m_ = static_cast<int>(joint_.size());
+    return false;
+  }
+
+  if (m_ > 0) {
+    calcContactCompliance(s);
+    // Impact, compression phase only (no restitution), all proximal stops taking part.
+    bool closing = false;
+    for (int a = 0; a < m_; ++a) {
+      const SimTK::UIndex ua = stops_[static_cast<size_t>(joint_[static_cast<size_t>(a)])].u;
+      v_[a] = sign_[static_cast<size_t>(a)] * s.getU()[ua];
+      closing = closing || v_[a] < -0.1 * tol_;
+    }
+    if (closing) {
+      if (!lcp_.solve(A_, v_.head(m_), p_.head(m_))) return false;
+      addContactImpulse(s, p_);
+      v_.head(m_) += A_.topLeftCorner(m_, m_) * p_.head(m_);
+    }
+  }
+
+  // Unconstrained accelerations M^-1 (f - c) at the (post-impact) velocities; the stops'
+  // constraints are never enabled, so this is Simbody's tree forward dynamics.
+  system_.realize(s, SimTK::Stage::Acceleration);
+  const SimTK::Vector& udot = s.getUDot();
+  for (int r = 0; r < nu_; ++r) udot_[r] = udot[r];
+
+  if (m_ > 0) {
+    // The step's constraint impulse (lambda h): end-of-step contact velocities >= 0,
+    // complementary to the impulses.
+    for (int a = 0; a < m_; ++a) {
+      const SimTK::UIndex ua = stops_[static_cast<size_t>(joint_[static_cast<size_t>(a)])].u;
+      v_[a] += h * sign_[static_cast<size_t>(a)] * udot_[static_cast<int>(ua)];
+    }
+    if (!lcp_.solve(A_, v_.head(m_), p_.head(m_))) return false;
+  }
+
+  SimTK::Vector& u = s.updU();
+  for (int r = 0; r < nu_; ++r) u[r] += h * udot_[r];
+  if (m_ > 0) addContactImpulse(s, p_);
+
+  // Semi-explicit Euler: positions with the new velocities (Pin/Slider: qdot = u).
+  const SimTK::Vector& u_new = s.getU();
+  SimTK::Vector& q = s.updQ();
+  for (const JointCoordinate& c : coordinates_) q[c.q] += h * u_new[c.u];
+  for (const JointStops& j : stops_) q[j.q] = std::clamp(q[j.q], j.lower_limit, j.upper_limit);
+  system_.realize(s, SimTK::Stage::Position);
+  return true;
+}
+
+}  // namespace haptictwin::detail

@@ -1,0 +1,98 @@
+// Our fixed-step stepper for a Simbody chain with HardStop joint limits: the same physics as
+// SimTK::SemiExplicitEulerTimeStepper with NoRestitution, Simultaneous induced impacts and
+// NoPositionProjection (docs/simbody-engine.md), without its heap allocations.
+//
+// Why not the stepper itself: it allocates on every step (Vector temporaries, deep copies,
+// enabling and disabling the stops' constraints re-realizes Instance and reassigns multipliers;
+// Simbody's impulse solvers allocate their own work arrays). Here everything is sized once:
+//  - Simbody realizes the chain (Position, Velocity, Acceleration: forces, the articulated-body
+//    forward dynamics) and applies M^-1 (multiplyByMInv) into preallocated Vectors;
+//  - the HardStops say which stops are proximal (isProximal at the constraint tolerance) and
+//    give the sign convention; their constraints are never enabled: for a stop on a one-dof
+//    mobilizer the constraint row G is the unit row of its u, so G M^-1 G^T is read off the
+//    columns of M^-1 at the proximal joints;
+//  - the velocity-level complementarity problems (impact, then the step's constraint impulse)
+//    are solved exactly by LcpSolver, the reference engine's allocation-free solver.
+// Per step of length h, with the proximal stops P (sign s = +1 lower, -1 upper):
+//   1. v0 = s u_P; if a stop closes (v0 < -0.1 tol): impact p >= 0 _|_ A p + v0 >= 0, u += M^-1 G^T
+//   p
+//   2. udot = M^-1 (f - c) (unconstrained), b = v0 + h s udot_P
+//   3. impulse p >= 0 _|_ A p + b >= 0; u += h udot + M^-1 G^T p; q += h u (semi-explicit Euler)
+//   4. q clamped into [lower, upper]
+// Pin and Slider mobilizers only (one q per u, qdot = u).
+#pragma once
+
+#include <Simbody.h>
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "haptictwin/engine/lcp_solver.hpp"
+
+namespace haptictwin::detail {
+
+/// One limited joint: its coordinate and speed in the State and its two HardStops (owned by the
+/// matter subsystem).
+/// One joint's coordinate and speed in the State.
+struct JointCoordinate {
+  SimTK::QIndex q;
+  SimTK::UIndex u;
+};
+
+struct JointStops {
+  SimTK::QIndex q;
+  SimTK::UIndex u;
+  const SimTK::HardStopLower* lower = nullptr;
+  const SimTK::HardStopUpper* upper = nullptr;
+  double lower_limit = 0.0, upper_limit = 0.0;  // rad or m, the stops' positions
+};
+
+class StopStepper {
+ public:
+  /// `contact_tol` (rad or m) is the distance within which a stop is proximal (Simbody's
+  /// constraint tolerance). Sizes all workspaces. Not real-time.
+  /// `coordinates`: every joint of the chain (each a Pin or Slider).
+  StopStepper(const SimTK::MultibodySystem& system, std::vector<JointCoordinate> coordinates,
+              std::vector<JointStops> stops, double contact_tol);
+
+  /// Advances `s` by h seconds (time is not touched: the forces do not depend on it), clamps q
+  /// into the limits (paper Algorithm 1, line 14) and leaves Position realized, so a clamp
+  /// costs no second realization. Returns false, with s unspecified, when a complementarity problem
+  /// has no solution (more proximal stops than LcpSolver::kMaxSize, or an ill-posed A). Never
+  /// allocates; may throw only what Simbody's realize throws.
+  bool step(SimTK::State& s, double h);
+
+  /// Realizes `s` through Acceleration and applies M^-1 once, so that Simbody allocates its
+  /// lazily created cache entries here and not in the first step. Not real-time.
+  void prepare(SimTK::State& s);
+
+  /// Proximal stops in the last step (0 in free motion).
+  int getNumProximal() const { return m_; }
+
+ private:
+  int collectProximal(const SimTK::State& s);
+  void calcContactCompliance(const SimTK::State& s);
+  void addContactImpulse(SimTK::State& s, const Eigen::VectorXd& p) const;
+
+  const SimTK::MultibodySystem& system_;
+  const SimTK::SimbodyMatterSubsystem& matter_;
+  std::vector<JointCoordinate> coordinates_;
+  std::vector<JointStops> stops_;
+  double tol_;
+  int nu_;
+
+  // Proximal stops of this step: index into stops_ and sign (+1 lower, -1 upper).
+  std::vector<int> joint_;
+  std::vector<double> sign_;
+  int m_ = 0;
+
+  SimTK::Vector unit_;       // e_u, nu
+  SimTK::Vector minv_col_;   // M^-1 e_u, nu
+  Eigen::MatrixXd columns_;  // nu x m_max: M^-1 G^T (signed columns)
+  Eigen::MatrixXd A_;        // m_max x m_max: G M^-1 G^T
+  Eigen::VectorXd v_, p_;    // contact velocities (m/s or rad/s) and impulses (N s or N m s)
+  Eigen::VectorXd udot_;     // unconstrained accelerations, nu
+  LcpSolver lcp_;
+};
+
+}  // namespace haptictwin::detail
