@@ -241,10 +241,12 @@ TEST(HapticNode, ConnectTimeoutWithoutSamples) {
   EXPECT_EQ(rig.node.getState(), NodeState::kConnecting);
 }
 
-TEST(HapticNode, OurCycleAllocatesNothingWithTheReferenceEngine) {
-  // The reference engine allocates nothing per step, so any allocation counted here is ours.
+class HapticNodeAllocations : public ::testing::TestWithParam<EngineKind> {};
+
+TEST_P(HapticNodeAllocations, TheWholeCycleAllocatesNothing) {
+  // Neither engine allocates per step, so the node's whole cycle must not either.
   Rig rig(HapticRobotParameters{}, OperatorParameters{}, Rig::defaultHand(),
-          Eigen::Vector3d(0.01, 0, 0), NodeParameters{}, EngineKind::kReference);
+          Eigen::Vector3d(0.01, 0, 0), NodeParameters{}, GetParam());
   // Every state of a session: connecting, ramping, taring and then rendering.
   const std::uint64_t before = getAllocationCount();
   rig.runUntil([&] { return rig.node.getState() == NodeState::kRendering; }, 10000);
@@ -253,6 +255,12 @@ TEST(HapticNode, OurCycleAllocatesNothingWithTheReferenceEngine) {
   EXPECT_GT(rig.node.getCounters().ramp_cycles, 100u);
   EXPECT_EQ(rig.node.getState(), NodeState::kRendering);
 }
+
+INSTANTIATE_TEST_SUITE_P(BothEngines, HapticNodeAllocations,
+                         ::testing::Values(EngineKind::kSimbody, EngineKind::kReference),
+                         [](const ::testing::TestParamInfo<EngineKind>& p) {
+                           return std::string(toString(p.param));
+                         });
 
 TEST(HapticNode, RejectsBadParameters) {
   NodeParameters p;

@@ -72,8 +72,8 @@ void SessionSummary::printText(std::ostream& out) const {
   out << "\n";
   if (has_allocations_ && steps_ > 0) {
     out << "heap       " << static_cast<double>(allocations_) / static_cast<double>(steps_)
-        << " heap allocations per step (HapticTwin's own code allocates none; any counted "
-           "here are the Simbody stepper's)\n";
+        << " heap allocations per step (neither engine allocates per step, so anything "
+           "counted here is a regression)\n";
   }
   out << "refused    " << refused_ << " steps with invalid input; engine failures "
       << failed_engine_steps_ << "\n";
