@@ -126,23 +126,27 @@ fi
 
 mkdir -p "$BUILD_ROOT"
 cd "$BUILD_ROOT"
-if ! ls -d simbody-3.7*/ >/dev/null 2>&1; then
+# A fresh tree from Debian's source package every time we build, so that our patches always
+# apply to pristine sources (an older version of them may be applied to a previous tree).
+if ! ls simbody_3.7*.dsc >/dev/null 2>&1; then
   log "fetching Debian's simbody source package"
-  apt-get source -qq simbody
+  apt-get source -qq --download-only simbody
 fi
+rm -rf "$BUILD_ROOT"/simbody-3.7*/
+DSC=$(ls simbody_3.7*.dsc | head -n 1)
+dpkg-source -x "$DSC" >"$BUILD_ROOT/extract.log" 2>&1 || {
+  tail -n 20 "$BUILD_ROOT/extract.log" >&2
+  exit 1
+}
 SRC_DIR=$(ls -d "$BUILD_ROOT"/simbody-3.7*/ | head -n 1)
 SRC_DIR=${SRC_DIR%/}
 
 for p in "$PATCH_DIR"/*.patch; do
-  if patch -d "$SRC_DIR" -p1 -R --dry-run -s -f <"$p" >/dev/null 2>&1; then
-    log "Simbody patch already applied: $(basename "$p")"
-  else
-    log "applying Simbody patch $(basename "$p")"
-    patch -d "$SRC_DIR" -p1 -N -s <"$p" || {
-      echo "install-deps: $(basename "$p") does not apply to $SRC_DIR" >&2
-      exit 1
-    }
-  fi
+  log "applying Simbody patch $(basename "$p")"
+  patch -d "$SRC_DIR" -p1 -N -s <"$p" || {
+    echo "install-deps: $(basename "$p") does not apply to $SRC_DIR" >&2
+    exit 1
+  }
 done
 
 log "configuring Simbody (Release) from $SRC_DIR"
