@@ -88,8 +88,8 @@ else
 fi
 
 # --- 3. Simbody 3.7 Release build ---------------------------------------------------------------
-# Our patches to Simbody's source (tools/simbody-patches/, docs/performance.md): they remove
-# the heap allocations of the calls our stepper makes each cycle, nothing else.
+# Our patches to Simbody's source (tools/simbody-patches/, docs/performance.md): 0001 removes
+# the heap allocations of the calls our stepper makes each cycle, 0002 builds Release at -O3.
 PATCH_DIR="$REPO_DIR/tools/simbody-patches"
 PATCHES_SHA=$(cat "$PATCH_DIR"/*.patch | sha256sum | cut -c1-16)
 # Bump when the way we build Simbody changes, so existing prefixes are rebuilt.
