@@ -225,8 +225,7 @@ std::string makeMujocoUrdf(const RobotModel& model, const TwinParameters& params
        << "\" iyy=\"" << I(1, 1) << "\" iyz=\"" << I(1, 2) << "\" izz=\"" << I(2, 2) << "\"/>\n";
     os << "    </inertial>\n";
     os << "  </link>\n";
-    os << "  <joint name=\"" << xmlEscape(j.name) << "\" type=\"" << toString(j.type)
-       << "\">\n";
+    os << "  <joint name=\"" << xmlEscape(j.name) << "\" type=\"" << toString(j.type) << "\">\n";
     os << "    <parent link=\"" << xmlEscape(parent) << "\"/>\n";
     os << "    <child link=\"" << xmlEscape(j.child_link) << "\"/>\n";
     os << "    <origin xyz=\"";
