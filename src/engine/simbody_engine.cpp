@@ -197,6 +197,12 @@ class SimbodyEngine final : public Engine {
  private:
   void buildSystem() {
     const std::vector<BodyInertia> inertia = calcArtificialInertia(*model_, params_);
+    struct LimitedJoint {
+      int joint;
+      const SimTK::HardStopLower* lower;
+      const SimTK::HardStopUpper* upper;
+    };
+    std::vector<LimitedJoint> limited;  // the subsystem owns the stops
     SimTK::MobilizedBody parent = matter_.Ground();
     for (int i = 0; i < n_; ++i) {
       const Joint& j = model_->getJoint(i);
@@ -225,7 +231,7 @@ class SimbodyEngine final : public Engine {
         auto* lower = new SimTK::HardStopLower(mobod, SimTK::MobilizerQIndex(0), j.lower, 0.0);
         matter_.adoptUnilateralContact(upper);  // the subsystem owns them
         matter_.adoptUnilateralContact(lower);
-        stop_of_joint_.push_back({i, lower, upper});
+        limited.push_back({i, lower, upper});
       }
       bodies_.push_back(mobod);
       parent = mobod;
@@ -247,7 +253,7 @@ class SimbodyEngine final : public Engine {
 
     if (solver_.stepper == SimbodySolverOptions::Stepper::kFixedStep) {
       std::vector<detail::JointStops> stops;
-      for (const LimitedJoint& l : stop_of_joint_) {
+      for (const LimitedJoint& l : limited) {
         const size_t i = static_cast<size_t>(l.joint);
         const Joint& j = model_->getJoint(l.joint);
         stops.push_back({q_index_[i], u_index_[i], l.lower, l.upper, j.lower, j.upper});
@@ -355,12 +361,6 @@ class SimbodyEngine final : public Engine {
   SimTK::Vec3 p_CE_;
   SimTK::Transform X_CE_;
   TwinForces* forces_impl_ = nullptr;
-  struct LimitedJoint {
-    int joint;
-    const SimTK::HardStopLower* lower;
-    const SimTK::HardStopUpper* upper;
-  };
-  std::vector<LimitedJoint> stop_of_joint_;
   // Exactly one of the two steps the state: ours (with state_) or Simbody's (owns its state).
   std::unique_ptr<detail::StopStepper> stop_stepper_;
   SimTK::State state_;

@@ -3,6 +3,15 @@
 #include <algorithm>
 
 namespace haptictwin::detail {
+namespace {
+
+// Largest number of proximal stops one step can take: both sides of every limited joint, at
+// most what LcpSolver solves.
+int maxProximal(const std::vector<JointStops>& stops) {
+  return std::min(2 * static_cast<int>(stops.size()), LcpSolver::kMaxSize);
+}
+
+}  // namespace
 
 StopStepper::StopStepper(const SimTK::MultibodySystem& system,
                          std::vector<JointCoordinate> coordinates, std::vector<JointStops> stops,
@@ -13,8 +22,8 @@ StopStepper::StopStepper(const SimTK::MultibodySystem& system,
       stops_(std::move(stops)),
       tol_(contact_tol),
       nu_(system.getMatterSubsystem().getNumMobilities()),
-      lcp_(std::min(2 * static_cast<int>(stops_.size()), LcpSolver::kMaxSize)) {
-  const int m_max = std::min(2 * static_cast<int>(stops_.size()), LcpSolver::kMaxSize);
+      lcp_(maxProximal(stops_)) {
+  const int m_max = maxProximal(stops_);
   joint_.resize(static_cast<size_t>(m_max));
   sign_.resize(static_cast<size_t>(m_max));
   unit_.resize(nu_);
