@@ -81,6 +81,7 @@ add_library(haptictwin SHARED
   src/model/joint.cpp
   src/model/robot_model.cpp
   src/model/urdf_loader.cpp
+  src/model/urdf_parse.cpp
   src/sim/closed_loop.cpp
   src/sim/rotation_math.cpp
   src/sim/scripted_wrench.cpp

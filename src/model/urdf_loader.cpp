@@ -1,6 +1,5 @@
 #include "haptictwin/model/urdf_loader.hpp"
 
-#include <console_bridge/console.h>
 #include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
 
@@ -8,31 +7,13 @@
 #include <cmath>
 #include <fstream>
 #include <map>
-#include <mutex>
 #include <sstream>
 
 #include "haptictwin/errors.hpp"
+#include "urdf_parse.hpp"
 
 namespace haptictwin {
 namespace {
-
-// urdfdom reports problems through console_bridge, which is process-global and not thread-safe:
-// one parse at a time, with a handler that collects the messages for our exception text.
-std::mutex& parserMutex() {
-  static std::mutex m;
-  return m;
-}
-
-class CollectingHandler : public console_bridge::OutputHandler {
- public:
-  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
-    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) {
-      if (!messages.empty()) messages += "; ";
-      messages += text;
-    }
-  }
-  std::string messages;
-};
 
 std::string fmt(double v) {
   std::ostringstream out;
@@ -89,34 +70,6 @@ XmlIndex checkXml(const std::string& xml, const std::string& source) {
   return index;
 }
 
-urdf::ModelInterfaceSharedPtr parseWithUrdfdom(const std::string& xml, const std::string& source) {
-  std::lock_guard<std::mutex> lock(parserMutex());
-  CollectingHandler handler;
-  console_bridge::useOutputHandler(&handler);
-  urdf::ModelInterfaceSharedPtr model;
-  try {
-    model = urdf::parseURDF(xml);
-  } catch (const std::exception& e) {
-    handler.messages += std::string(handler.messages.empty() ? "" : "; ") + e.what();
-    model.reset();
-  }
-  console_bridge::restorePreviousOutputHandler();
-  if (!model) {
-    throw ModelError(
-        source + ": invalid URDF: " +
-        (handler.messages.empty() ? std::string("urdfdom rejected it") : handler.messages));
-  }
-  return model;
-}
-
-Eigen::Isometry3d toIsometry(const urdf::Pose& pose, double scale) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  const urdf::Rotation& r = pose.rotation;
-  X.linear() = Eigen::Quaterniond(r.w, r.x, r.y, r.z).normalized().toRotationMatrix();
-  X.translation() = scale * Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
-  return X;
-}
-
 std::string listNames(std::vector<std::string> names) {
   std::sort(names.begin(), names.end());
   std::string out;
@@ -164,7 +117,7 @@ RobotModel loadRobotModelFromString(const std::string& urdf_xml, const std::stri
     throw ModelError(source + ": scale must be a positive finite number, got " + fmt(spec.scale));
   }
   const XmlIndex index = checkXml(urdf_xml, source);
-  const urdf::ModelInterfaceSharedPtr model = parseWithUrdfdom(urdf_xml, source);
+  const urdf::ModelInterfaceSharedPtr model = detail::parseUrdfText(urdf_xml, source);
   if (!model->getRoot()) throw ModelError(source + ": the URDF has no root link");
 
   const urdf::LinkConstSharedPtr base =
@@ -199,7 +152,8 @@ RobotModel loadRobotModelFromString(const std::string& urdf_xml, const std::stri
   Eigen::Isometry3d pending = Eigen::Isometry3d::Identity();  // fixed joints since last movable
   for (const urdf::JointConstSharedPtr& uj : path) {
     const std::string where = at(source, index.joint_line, uj->name) + ": joint '" + uj->name + "'";
-    const Eigen::Isometry3d X_origin = toIsometry(uj->parent_to_joint_origin_transform, spec.scale);
+    const Eigen::Isometry3d X_origin =
+        detail::toIsometry(uj->parent_to_joint_origin_transform, spec.scale);
     if (uj->type == urdf::Joint::FIXED) {
       pending = pending * X_origin;
       continue;

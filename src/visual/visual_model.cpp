@@ -18,6 +18,7 @@
 #include <system_error>
 
 #include "haptictwin/errors.hpp"
+#include "urdf_parse.hpp"
 
 #ifndef HAPTICTWIN_DEFAULT_MESH_PATH
 #define HAPTICTWIN_DEFAULT_MESH_PATH ""
@@ -42,14 +43,6 @@ std::vector<std::string> splitPath(const std::string& list) {
     if (!item.empty()) out.push_back(item);
   }
   return out;
-}
-
-Eigen::Isometry3d toIsometry(const urdf::Pose& pose, double scale) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  const urdf::Rotation& r = pose.rotation;
-  X.linear() = Eigen::Quaterniond(r.w, r.x, r.y, r.z).normalized().toRotationMatrix();
-  X.translation() = scale * Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
-  return X;
 }
 
 // ---- Primitives (in the visual frame, already scaled) -------------------------------------
@@ -360,12 +353,13 @@ std::vector<std::pair<urdf::LinkConstSharedPtr, Placement>> placeLinks(
     };
     for (const urdf::JointSharedPtr& joint : link->child_joints) {
       if (!joint || chain_joints.count(joint->name)) continue;
-      visit(joint->child_link_name, toIsometry(joint->parent_to_joint_origin_transform, scale));
+      visit(joint->child_link_name,
+            detail::toIsometry(joint->parent_to_joint_origin_transform, scale));
     }
     const urdf::JointSharedPtr& up = link->parent_joint;
     if (up && !chain_joints.count(up->name)) {
       visit(up->parent_link_name,
-            toIsometry(up->parent_to_joint_origin_transform, scale).inverse());
+            detail::toIsometry(up->parent_to_joint_origin_transform, scale).inverse());
     }
   }
   return out;
@@ -383,13 +377,7 @@ std::vector<std::string> defaultMeshSearchPath() {
 VisualModel loadVisualModel(const RobotModel& model, const std::string& urdf_text,
                             const VisualOptions& options) {
   const std::string& source = model.getSource();
-  urdf::ModelInterfaceSharedPtr urdf;
-  try {
-    urdf = urdf::parseURDF(urdf_text);
-  } catch (const std::exception& e) {
-    throw ModelError(source + ": invalid URDF: " + e.what());
-  }
-  if (!urdf) throw ModelError(source + ": invalid URDF (urdfdom rejected it)");
+  const urdf::ModelInterfaceSharedPtr urdf = detail::parseUrdfText(urdf_text, source);
 
   VisualModel out;
   out.num_bodies = model.getNumJoints();
@@ -402,7 +390,7 @@ VisualModel loadVisualModel(const RobotModel& model, const std::string& urdf_tex
       VisualMesh mesh;
       mesh.link = link->name;
       mesh.body = placement.body;
-      mesh.X_BV = placement.X_BL * toIsometry(visual->origin, scale);
+      mesh.X_BV = placement.X_BL * detail::toIsometry(visual->origin, scale);
       const std::string where = "link '" + link->name + "': ";
       if (visual->material) {
         const urdf::Color& c = visual->material->color;
