@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "batch_job.hpp"
+#include "batch_manifest.hpp"
 #include "haptictwin/io/timed_csv.hpp"
 #include "haptictwin/model/builtin_models.hpp"
 #include "haptictwin/sim/scripted_wrench.hpp"

@@ -108,7 +108,7 @@ void addModelOptions(po::options_description& desc, ModelOptions& o) {
       "base", po::value(&o.base), "base link of the chain (frame R); default: the URDF root")(
       "tip", po::value(&o.tip),
       "tip link of the chain (frame E); default: the single leaf below the base")(
-      "scale", po::value(&o.scale)->default_value(0.0),
+      "scale", withRange(o.scale, "scale"),
       "static scale of the robot (dimensionless; 0: the built-in model's recommendation, 1 "
       "for a URDF file)")(
       "q0", po::value(&o.q0),
@@ -122,23 +122,23 @@ void addTwinOptions(po::options_description& desc, TwinParameters& p, std::strin
                     std::string& X_EF, std::string& engine) {
   desc.add_options()("engine", po::value(&engine)->default_value("simbody"),
                      "dynamics engine: simbody (the product), or reference (the paper's Algorithm "
-                     "1 on KDL, for comparison)")("m-main", withDefault(p.m_main_kg),
+                     "1 on KDL, for comparison)")("m-main", withRange(p.m_main_kg, "m-main"),
                                                   "artificial mass at the end effector E (kg)")(
-      "I-main", withDefault(p.I_main_kgm2),
+      "I-main", withRange(p.I_main_kgm2, "I-main"),
       "artificial isotropic rotational inertia at E (kg m^2)")(
-      "m-other", withDefault(p.m_other_kg),
+      "m-other", withRange(p.m_other_kg, "m-other"),
       "artificial mass of every other moving body, at its frame origin (kg)")(
-      "I-other", withDefault(p.I_other_kgm2),
+      "I-other", withRange(p.I_other_kgm2, "I-other"),
       "artificial isotropic rotational inertia of every other moving body (kg m^2)")(
-      "d-joint", withDefault(p.d_joint),
+      "d-joint", withRange(p.d_joint, "d-joint"),
       "viscous joint friction (N m s/rad, or N s/m for prismatic joints)")(
-      "d-cart-p", withDefault(p.d_cart_p_Nspm),
+      "d-cart-p", withRange(p.d_cart_p_Nspm, "d-cart-p"),
       "isotropic translational Cartesian friction at E (N s/m)")(
-      "d-cart-theta", withDefault(p.d_cart_theta_Nmsprad),
+      "d-cart-theta", withRange(p.d_cart_theta_Nmsprad, "d-cart-theta"),
       "isotropic rotational Cartesian friction at E (N m s/rad)")(
-      "max-force", withDefault(p.max_force_N),
+      "max-force", withRange(p.max_force_N, "max-force"),
       "a measured force above this is refused as absurd (N)")(
-      "max-moment", withDefault(p.max_moment_Nm),
+      "max-moment", withRange(p.max_moment_Nm, "max-moment"),
       "a measured moment above this is refused as absurd (N m)")(
       "X_HR", po::value(&X_HR)->default_value("0,0,0,0,0,0"),
       "pose of the twin base R in the haptic robot base H: x,y,z (m),roll,pitch,yaw (rad)")(

@@ -9,6 +9,7 @@
 
 #include "haptictwin/model/builtin_models.hpp"
 #include "haptictwin/twin.hpp"
+#include "option_ranges.hpp"
 
 namespace haptictwin::app {
 
@@ -19,6 +20,15 @@ std::string formatDefault(double value);
 template <class T>
 boost::program_options::typed_value<T>* withDefault(T& v) {
   return boost::program_options::value(&v)->default_value(v, formatDefault(static_cast<double>(v)));
+}
+
+/// withDefault(v), checked at notify against the range of `option` (its name without "--") in
+/// option_ranges; a value outside it throws std::invalid_argument naming the option and range.
+template <class T>
+boost::program_options::typed_value<T>* withRange(T& v, const std::string& option) {
+  checkOptionValue(option, static_cast<double>(v));  // the default itself is in range
+  return withDefault(v)->notifier(
+      [option](const T& x) { checkOptionValue(option, static_cast<double>(x)); });
 }
 
 /// Parses "a,b,c" (or space separated) into numbers; throws std::invalid_argument naming the

@@ -25,12 +25,6 @@ double toNumber(const std::string& key, const std::string& value) {
   return parseNumbers(key, value, 1)[0];
 }
 
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return "";
-  return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
-}
-
 using Setter = std::function<void(BatchJob&, const std::string&)>;
 
 // A numeric field of a part of the job (job.params.d_joint, job.hand.max_force_N, ...).
@@ -135,44 +129,11 @@ void setJobOption(BatchJob& job, const std::string& key, const std::string& valu
   }
   try {
     it->second(job, value);
+    if (const OptionRange* range = findOptionRange(key)) checkInRange(*range, toNumber(key, value));
   } catch (const std::exception& e) {
     throw std::invalid_argument(where + ": " + key + " = " + value + ": " + e.what());
   }
   job.settings[key] = value;
-}
-
-std::vector<BatchJob> readManifest(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open the manifest");
-  std::vector<BatchJob> jobs;
-  std::string line;
-  int line_no = 0;
-  while (std::getline(in, line)) {
-    ++line_no;
-    const std::string where = path + ":" + std::to_string(line_no);
-    std::string t = trim(line.substr(0, line.find('#')));
-    if (t.empty()) continue;
-    if (t.front() == '[') {
-      if (t.back() != ']' || t.size() < 3) {
-        throw std::runtime_error(where + ": a section header is [job name], got '" + t + "'");
-      }
-      jobs.emplace_back();
-      jobs.back().name = trim(t.substr(1, t.size() - 2));
-      jobs.back().where = where + " [" + jobs.back().name + "]";
-      continue;
-    }
-    const auto eq = t.find('=');
-    if (eq == std::string::npos) throw std::runtime_error(where + ": expected key = value");
-    if (jobs.empty()) throw std::runtime_error(where + ": key before the first [job] section");
-    try {
-      setJobOption(jobs.back(), trim(t.substr(0, eq)), trim(t.substr(eq + 1)), where);
-    } catch (const std::invalid_argument& e) {
-      throw std::runtime_error(e.what());
-    }
-  }
-  if (jobs.empty()) throw std::runtime_error(path + ": the manifest has no [job] section");
-  for (const BatchJob& j : jobs) checkJob(j);
-  return jobs;
 }
 
 void checkJob(const BatchJob& job) {

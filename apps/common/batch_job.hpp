@@ -49,11 +49,6 @@ void setJobOption(BatchJob& job, const std::string& key, const std::string& valu
 /// Every key setJobOption() knows, sorted (the batch tool's flags are exactly these).
 std::vector<std::string> jobOptionKeys();
 
-/// Reads a manifest: INI sections, one [job name] per job, key = value lines, '#' comments.
-/// Throws std::runtime_error "file:line: ..." for syntax errors, unknown keys, bad values, a job
-/// without input or output.
-std::vector<BatchJob> readManifest(const std::string& path);
-
 /// Checks that a job has what it needs (input, output, positive dt); throws naming the job.
 void checkJob(const BatchJob& job);
 

@@ -8,19 +8,19 @@ namespace po = boost::program_options;
 
 void addSimulatedRobotOptions(po::options_description& desc, HapticRobotParameters& robot,
                               std::string& sensor_bias) {
-  desc.add_options()("robot-frequency", withDefault(robot.natural_frequency_hz),
+  desc.add_options()("robot-frequency", withRange(robot.natural_frequency_hz, "robot-frequency"),
                      "natural frequency of the Cartesian tracking, per axis (Hz)")(
-      "robot-damping-ratio", withDefault(robot.damping_ratio),
+      "robot-damping-ratio", withRange(robot.damping_ratio, "robot-damping-ratio"),
       "damping ratio of the Cartesian tracking (dimensionless)")(
-      "robot-delay", withDefault(robot.transport_delay_ms),
+      "robot-delay", withRange(robot.transport_delay_ms, "robot-delay"),
       "transport delay of the setpoints (ms)")(
-      "sensor-noise-force", withDefault(robot.noise_force_N),
+      "sensor-noise-force", withRange(robot.noise_force_N, "sensor-noise-force"),
       "force/torque sensor: force noise, standard deviation per axis (N)")(
-      "sensor-noise-moment", withDefault(robot.noise_moment_Nm),
+      "sensor-noise-moment", withRange(robot.noise_moment_Nm, "sensor-noise-moment"),
       "force/torque sensor: moment noise, standard deviation per axis (N m)")(
       "sensor-bias", po::value(&sensor_bias)->default_value(sensor_bias),
       "force/torque sensor: constant bias fx,fy,fz (N),mx,my,mz (N m)")(
-      "sensor-seed", po::value(&robot.seed)->default_value(robot.seed), "seed of the sensor noise");
+      "sensor-seed", countOption(robot.seed, "sensor-seed", 0, ~0u), "seed of the sensor noise");
 }
 
 void applySensorBias(const std::string& sensor_bias, HapticRobotParameters& robot) {
@@ -29,12 +29,18 @@ void applySensorBias(const std::string& sensor_bias, HapticRobotParameters& robo
 }
 
 void addHandOptions(po::options_description& desc, OperatorParameters& hand) {
-  desc.add_options()("hand-stiffness", withDefault(hand.stiffness_Npm),
+  desc.add_options()("hand-stiffness", withRange(hand.stiffness_Npm, "hand-stiffness"),
                      "translational stiffness (N/m)")(
-      "hand-rot-stiffness", withDefault(hand.stiffness_Nmprad), "rotational stiffness (N m/rad)")(
-      "hand-damping", withDefault(hand.damping_Nspm), "translational damping (N s/m)")(
-      "hand-rot-damping", withDefault(hand.damping_Nmsprad), "rotational damping (N m s/rad)")(
-      "release", po::value(&hand.release_time_s)->default_value(1e300, "never"),
+      "hand-rot-stiffness", withRange(hand.stiffness_Nmprad, "hand-rot-stiffness"),
+      "rotational stiffness (N m/rad)")("hand-damping",
+                                        withRange(hand.damping_Nspm, "hand-damping"),
+                                        "translational damping (N s/m)")(
+      "hand-rot-damping", withRange(hand.damping_Nmsprad, "hand-rot-damping"),
+      "rotational damping (N m s/rad)")(
+      "release",
+      po::value(&hand.release_time_s)->default_value(1e300, "never")->notifier([](double t) {
+        checkOptionValue("release", t);
+      }),
       "time the hand lets go of the handle (s)");
 }
 
@@ -43,13 +49,14 @@ void addHandMotionOptions(po::options_description& desc, HandMotionOptions& m) {
                      "what the hand follows: waypoints or random")(
       "waypoint", po::value(&m.waypoints),
       "timed target, repeatable: t,dx,dy,dz,droll,dpitch,dyaw (s, m in H, rad about H's axes), "
-      "offsets from the handle's start pose")("random-amplitude", withDefault(m.random_amplitude_m),
+      "offsets from the handle's start pose")("random-amplitude",
+                                              withRange(m.random_amplitude_m, "random-amplitude"),
                                               "random target: translation amplitude (m)")(
-      "random-rot-amplitude", withDefault(m.random_amplitude_rad),
-      "random target: rotation amplitude (rad)")("random-bandwidth",
-                                                 withDefault(m.random_bandwidth_hz),
-                                                 "random target: highest frequency (Hz)")(
-      "seed", po::value(&m.seed)->default_value(m.seed), "random target: seed");
+      "random-rot-amplitude", withRange(m.random_amplitude_rad, "random-rot-amplitude"),
+      "random target: rotation amplitude (rad)")(
+      "random-bandwidth", withRange(m.random_bandwidth_hz, "random-bandwidth"),
+      "random target: highest frequency (Hz)")("seed", countOption(m.seed, "seed", 0, ~0u),
+                                               "random target: seed");
 }
 
 std::vector<std::string> defaultDeviceWaypoints() {

@@ -3,6 +3,7 @@
 // (--shard i/N) for a cluster job array. Exit code 1 when any job failed, each failure named.
 #include <unistd.h>
 
+#include <algorithm>
 #include <boost/program_options.hpp>
 #include <chrono>
 #include <cstdio>
@@ -11,6 +12,8 @@
 #include <thread>
 
 #include "batch_job.hpp"
+#include "batch_manifest.hpp"
+#include "option_ranges.hpp"
 
 namespace po = boost::program_options;
 using namespace haptictwin::app;
@@ -26,13 +29,13 @@ std::string formatDuration(double s) {
 
 int run(int argc, char** argv) {
   std::string manifest, shard = "0/1";
-  unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+  unsigned threads = std::clamp(std::thread::hardware_concurrency(), 1u, kMaxThreads);
   po::options_description general("Batch");
   general.add_options()("help,h", "print this help")(
       "manifest", po::value(&manifest),
       "manifest file: one [job name] section per job (docs/batch.md)")(
-      "threads,j", po::value(&threads)->default_value(threads),
-      "worker threads (default: all cores)")(
+      "threads,j", countOption(threads, "threads", 1, kMaxThreads),
+      ("worker threads, 1 to " + std::to_string(kMaxThreads) + " (default: all cores)").c_str())(
       "shard", po::value(&shard)->default_value(shard),
       "run only jobs i, i+N, i+2N, ... of the manifest (i/N, 0 <= i < N), for job arrays");
   po::options_description job_opts(
@@ -61,13 +64,8 @@ int run(int argc, char** argv) {
         << "  max-hand-moment (N m), robot-frequency (Hz), robot-damping-ratio, robot-delay (ms)\n";
     return 0;
   }
-  unsigned shard_i = 0, shard_n = 1;
-  char rest = 0;
-  if (std::sscanf(shard.c_str(), "%u/%u%c", &shard_i, &shard_n, &rest) != 2 || shard_n == 0 ||
-      shard_i >= shard_n) {
-    throw std::invalid_argument("--shard: expected i/N with 0 <= i < N, got '" + shard + "'");
-  }
-  if (threads == 0) throw std::invalid_argument("--threads must be >= 1");
+  const Shard my_shard = parseShard(shard);
+  const unsigned shard_i = my_shard.index, shard_n = my_shard.count;
 
   std::vector<BatchJob> jobs;
   if (!manifest.empty()) {

@@ -1,5 +1,6 @@
 #include "haptictwin/io/timed_csv.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -7,21 +8,45 @@
 #include <stdexcept>
 
 #include "haptictwin/io/atomic_file.hpp"
+#include "haptictwin/io/quote_input.hpp"
+#include "haptictwin/io/text_lines.hpp"
 
 namespace haptictwin {
 namespace {
 
-std::vector<std::string> splitCsv(const std::string& line) {
+static_assert(sizeof(TimedRow) == 64, "docs/limits.md states the memory a row costs");
+
+std::string trimCell(const std::string& cell) {
+  const auto b = cell.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return std::string();
+  return cell.substr(b, cell.find_last_not_of(" \t\r") - b + 1);
+}
+
+// Splits a line known to hold exactly `count` comma-separated cells, trimmed.
+std::vector<std::string> splitCsv(const std::string& line, std::size_t count) {
   std::vector<std::string> out;
-  std::string cell;
-  std::istringstream in(line);
-  while (std::getline(in, cell, ',')) {
-    const auto b = cell.find_first_not_of(" \t\r");
-    const auto e = cell.find_last_not_of(" \t\r");
-    out.push_back(b == std::string::npos ? std::string() : cell.substr(b, e - b + 1));
+  out.reserve(count);
+  std::size_t begin = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::size_t comma = std::min(line.find(',', begin), line.size());
+    out.push_back(trimCell(line.substr(begin, comma - begin)));
+    begin = comma + 1;
   }
-  if (!line.empty() && line.back() == ',') out.emplace_back();
   return out;
+}
+
+std::size_t countFields(const std::string& line) {
+  return static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1;
+}
+
+bool isBlank(const std::string& line) {
+  return line.find_first_not_of(" \t\r") == std::string::npos;
+}
+
+std::string headerOf(const std::vector<std::string>& columns) {
+  std::string h;
+  for (const std::string& c : columns) h += (h.empty() ? "" : ",") + c;
+  return h;
 }
 
 std::string fmt(double v) {
@@ -29,6 +54,50 @@ std::string fmt(double v) {
   s.precision(17);
   s << v;
   return s.str();
+}
+
+void checkHeader(const TextLineReader& reader, const std::string& line,
+                 const std::vector<std::string>& columns, const std::string& expected) {
+  const std::size_t fields = countFields(line);
+  const std::vector<std::string> header = splitCsv(line, std::min(fields, columns.size() + 1));
+  const std::string where = reader.where();
+  for (std::size_t i = 0; i < header.size(); ++i) {
+    if (i >= columns.size()) {
+      throw std::runtime_error(where + "unexpected column " + quoteInput(header[i]) +
+                               " (expected " + expected + ")");
+    }
+    if (header[i] != columns[i]) {
+      throw std::runtime_error(where + "column " + std::to_string(i + 1) + " is " +
+                               quoteInput(header[i]) + ", expected '" + columns[i] +
+                               "' (expected " + expected + ")");
+    }
+  }
+  if (header.size() < columns.size()) {
+    throw std::runtime_error(where + "missing column '" + columns[header.size()] + "' (expected " +
+                             expected + ")");
+  }
+}
+
+double parseCell(const std::string& cell, const std::string& where, const std::string& column) {
+  double v = 0.0;
+  const char* b = cell.data();
+  const char* e = b + cell.size();
+  const auto res = std::from_chars(b, e, v);
+  // from_chars also reads "nan" and "inf": refused below as not finite, not as not a number.
+  if (cell.empty() || res.ptr != e ||
+      (res.ec != std::errc() && res.ec != std::errc::result_out_of_range)) {
+    throw std::runtime_error(where + "column '" + column + "': " + quoteInput(cell) +
+                             " is not a number");
+  }
+  if (res.ec == std::errc::result_out_of_range) {
+    throw std::runtime_error(where + "column '" + column + "': " + quoteInput(cell) +
+                             " is outside the range of a double");
+  }
+  if (!std::isfinite(v)) {
+    throw std::runtime_error(where + "column '" + column + "': " + quoteInput(cell) +
+                             " is not finite");
+  }
+  return v;
 }
 
 }  // namespace
@@ -44,64 +113,39 @@ const std::vector<std::string>& posePathColumns() {
   return c;
 }
 
-std::vector<TimedRow> readTimedCsv(const std::string& path,
-                                   const std::vector<std::string>& columns) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open the file");
+std::vector<TimedRow> readTimedCsv(std::istream& in, const std::string& source,
+                                   const std::vector<std::string>& columns, std::size_t max_rows) {
+  TextLineReader reader(in, source, kMaxTimedCsvLineBytes);
   std::string line;
-  std::string expected;
-  for (const std::string& c : columns) expected += (expected.empty() ? "" : ",") + c;
-  if (!std::getline(in, line) || line.find_first_not_of(" \t\r") == std::string::npos) {
-    throw std::runtime_error(path + ": empty file (expected the header " + expected + ")");
+  const std::string expected = headerOf(columns);
+  if (!reader.next(line) || isBlank(line)) {
+    throw std::runtime_error(source + ": empty file (expected the header " + expected + ")");
   }
-  const std::vector<std::string> header = splitCsv(line);
-  for (size_t i = 0; i < std::max(header.size(), columns.size()); ++i) {
-    if (i >= header.size()) {
-      throw std::runtime_error(path + ":1: missing column '" + columns[i] + "' (expected " +
-                               expected + ")");
-    }
-    if (i >= columns.size()) {
-      throw std::runtime_error(path + ":1: unexpected column '" + header[i] + "' (expected " +
-                               expected + ")");
-    }
-    if (header[i] != columns[i]) {
-      throw std::runtime_error(path + ":1: column " + std::to_string(i + 1) + " is '" + header[i] +
-                               "', expected '" + columns[i] + "' (expected " + expected + ")");
-    }
-  }
+  checkHeader(reader, line, columns, expected);
   std::vector<TimedRow> rows;
-  int line_no = 1;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;  // blank lines
-    const std::vector<std::string> cells = splitCsv(line);
-    const std::string where = path + ":" + std::to_string(line_no) + ": ";
-    if (cells.size() != columns.size()) {
-      throw std::runtime_error(where + std::to_string(cells.size()) + " fields, expected " +
+  while (reader.next(line)) {
+    if (isBlank(line)) continue;
+    const std::string where = reader.where();
+    const std::size_t fields = countFields(line);
+    if (fields != columns.size()) {
+      throw std::runtime_error(where + std::to_string(fields) + " fields, expected " +
                                std::to_string(columns.size()));
     }
+    if (rows.size() == max_rows) {
+      throw std::runtime_error(where + "more than " + std::to_string(max_rows) +
+                               " data rows (the limit, 64 bytes each in memory); split the "
+                               "input into several jobs");
+    }
+    const std::vector<std::string> cells = splitCsv(line, fields);
     TimedRow row;
-    row.line = line_no;
-    for (size_t c = 0; c < cells.size(); ++c) {
-      double v = 0.0;
-      const char* b = cells[c].data();
-      const char* e = b + cells[c].size();
-      const auto res = std::from_chars(b, e, v);
-      const bool lowered_nan = cells[c] == "nan" || cells[c] == "NaN" || cells[c] == "inf" ||
-                               cells[c] == "-inf" || cells[c] == "Inf";
-      if (!lowered_nan && (cells[c].empty() || res.ec != std::errc() || res.ptr != e)) {
-        throw std::runtime_error(where + "column '" + columns[c] + "': '" + cells[c] +
-                                 "' is not a number");
-      }
-      if (lowered_nan || !std::isfinite(v)) {
-        throw std::runtime_error(where + "column '" + columns[c] + "': " + cells[c] +
-                                 " is not finite");
-      }
-      if (c == 0) {
-        row.time_s = v;
-      } else {
-        row.values[c - 1] = v;
-      }
+    row.line = reader.lineNumber();
+    row.time_s = parseCell(cells[0], where, columns[0]);
+    for (std::size_t c = 1; c < cells.size(); ++c) {
+      row.values[c - 1] = parseCell(cells[c], where, columns[c]);
+    }
+    if (row.time_s < 0.0) {
+      throw std::runtime_error(where + "time " + fmt(row.time_s) +
+                               " s is negative (time starts at 0 s or later)");
     }
     if (!rows.empty()) {
       if (row.time_s == rows.back().time_s) {
@@ -115,8 +159,14 @@ std::vector<TimedRow> readTimedCsv(const std::string& path,
     }
     rows.push_back(row);
   }
-  if (rows.empty()) throw std::runtime_error(path + ": no data rows after the header");
+  if (rows.empty()) throw std::runtime_error(source + ": no data rows after the header");
   return rows;
+}
+
+std::vector<TimedRow> readTimedCsv(const std::string& path,
+                                   const std::vector<std::string>& columns) {
+  std::ifstream in = openTextInput(path, "a CSV file with the header " + headerOf(columns));
+  return readTimedCsv(in, path, columns);
 }
 
 void writeWrenchLogCsv(const std::string& path, const std::vector<TimedRow>& rows) {

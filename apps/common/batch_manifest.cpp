@@ -1,0 +1,96 @@
+#include "batch_manifest.hpp"
+
+#include <map>
+#include <stdexcept>
+
+#include "haptictwin/io/quote_input.hpp"
+#include "haptictwin/io/text_lines.hpp"
+
+namespace haptictwin::app {
+namespace {
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return "";
+  return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
+}
+
+// The line without its comment: whole-line '#' or ';', or '#' after a blank (space or tab).
+std::string stripComment(const std::string& line) {
+  const std::string t = trim(line);
+  if (t.empty() || t.front() == '#' || t.front() == ';') return "";
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    if (t[i] == '#' && (t[i - 1] == ' ' || t[i - 1] == '\t')) return trim(t.substr(0, i));
+  }
+  return t;
+}
+
+// A job name as messages show it: as written when it is short printable text, else quoted.
+std::string shownName(const std::string& name) {
+  const std::string quoted = quoteInput(name);
+  return quoted == "'" + name + "'" ? name : quoted;
+}
+
+}  // namespace
+
+std::vector<BatchJob> readManifest(std::istream& in, const std::string& source,
+                                   std::size_t max_jobs) {
+  TextLineReader reader(in, source, kMaxManifestLineBytes);
+  std::vector<BatchJob> jobs;
+  std::map<std::string, int> key_lines;  // the keys of the current job, at their line
+  std::string line;
+  while (reader.next(line)) {
+    const std::string where = source + ":" + std::to_string(reader.lineNumber());
+    const std::string t = stripComment(line);
+    if (t.empty()) continue;
+    if (t.front() == '[') {
+      if (t.back() != ']' || t.size() < 3) {
+        throw std::runtime_error(where + ": a section header is [job name], got " + quoteInput(t));
+      }
+      if (jobs.size() == max_jobs) {
+        throw std::runtime_error(where + ": more than " + std::to_string(max_jobs) +
+                                 " jobs (the limit); split the manifest");
+      }
+      jobs.emplace_back();
+      jobs.back().name = trim(t.substr(1, t.size() - 2));
+      jobs.back().where = where + " [" + shownName(jobs.back().name) + "]";
+      key_lines.clear();
+      continue;
+    }
+    const auto eq = t.find('=');
+    if (eq == std::string::npos) {
+      throw std::runtime_error(where + ": expected key = value, got " + quoteInput(t));
+    }
+    if (jobs.empty()) throw std::runtime_error(where + ": key before the first [job] section");
+    const std::string key = trim(t.substr(0, eq));
+    const auto [it, inserted] = key_lines.emplace(key, reader.lineNumber());
+    if (!inserted) {
+      throw std::runtime_error(where + ": " + quoteInput(key) + " is already set at line " +
+                               std::to_string(it->second) + " in " + jobs.back().where +
+                               "; a key may appear once per job");
+    }
+    try {
+      setJobOption(jobs.back(), key, trim(t.substr(eq + 1)), where);
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(e.what());
+    }
+  }
+  if (jobs.empty()) throw std::runtime_error(source + ": the manifest has no [job] section");
+  std::map<std::string, std::string> first_with_name;  // job name -> where it was defined
+  for (const BatchJob& j : jobs) {
+    const auto [it, inserted] = first_with_name.emplace(j.name, j.where);
+    if (!inserted) {
+      throw std::runtime_error(j.where + ": the job name " + quoteInput(j.name) +
+                               " is already used by " + it->second + "; job names must be unique");
+    }
+    checkJob(j);
+  }
+  return jobs;
+}
+
+std::vector<BatchJob> readManifest(const std::string& path) {
+  std::ifstream in = openTextInput(path, "a batch manifest");
+  return readManifest(in, path);
+}
+
+}  // namespace haptictwin::app

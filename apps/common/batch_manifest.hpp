@@ -1,0 +1,32 @@
+// The batch manifest (docs/batch.md): INI style, one [job name] section per job, key = value
+// lines. Comments: a line whose first non-blank character is '#' or ';', and the rest of a line
+// from a '#' that follows a blank ("scale = 0.05  # note"). A '#' inside a value ("runs/#3.csv")
+// is part of the value. Bounds in docs/limits.md.
+#pragma once
+
+#include <cstddef>
+#include <istream>
+#include <string>
+#include <vector>
+
+#include "batch_job.hpp"
+
+namespace haptictwin::app {
+
+/// Longest manifest line (bytes, without the line break): room for a key and a PATH_MAX path.
+inline constexpr std::size_t kMaxManifestLineBytes = 8192;
+/// Most jobs in one manifest (a parsed job holds about 2 KB); split larger runs into manifests.
+inline constexpr std::size_t kMaxManifestJobs = 100'000;
+
+/// Reads a manifest from `in`; `source` names it in messages and in each job's `where`. Throws
+/// std::runtime_error "source:line: ..." for syntax errors, unknown keys, bad values, a key given
+/// twice in one job, two jobs with one name, a job without input or output, and input beyond the
+/// bounds above. A UTF-8 byte-order mark and "\r\n" line ends are accepted.
+/// `max_jobs` lowers the job bound (tests, fuzzing).
+std::vector<BatchJob> readManifest(std::istream& in, const std::string& source,
+                                   std::size_t max_jobs = kMaxManifestJobs);
+
+/// Opens `path` (refusing a directory or a non-regular file, naming it) and reads it as above.
+std::vector<BatchJob> readManifest(const std::string& path);
+
+}  // namespace haptictwin::app

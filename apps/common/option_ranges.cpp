@@ -1,0 +1,138 @@
+#include "option_ranges.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include "haptictwin/io/quote_input.hpp"
+
+namespace haptictwin::app {
+namespace {
+
+std::string shortest(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+std::string describe(const OptionRange& r) {
+  std::string text = (r.min_open ? "(" : "[") + shortest(r.min) + ", " + shortest(r.max) + "]";
+  if (*r.unit) text += std::string(" ") + r.unit;
+  if (r.zero_means_default) text += " (or 0: the default)";
+  return text;
+}
+
+// Magnitudes far beyond any haptic device or robot twin, but far below overflow in the products
+// the twin forms (m * a, d * v): what they catch is a slip of the exponent, not a design choice.
+constexpr double kBig = 1e6;
+
+const std::map<std::string, OptionRange>& ranges() {
+  static const std::map<std::string, OptionRange> table = {
+      {"scale", {1e-3, 1e3, false, true, ""}},
+      {"m-main", {0.0, kBig, true, false, "kg"}},
+      {"m-other", {0.0, kBig, true, false, "kg"}},
+      {"I-main", {0.0, kBig, true, false, "kg m^2"}},
+      {"I-other", {0.0, kBig, true, false, "kg m^2"}},
+      {"d-joint", {0.0, kBig, false, false, "N m s/rad (N s/m)"}},
+      {"d-cart-p", {0.0, kBig, false, false, "N s/m"}},
+      {"d-cart-theta", {0.0, kBig, false, false, "N m s/rad"}},
+      {"max-force", {0.0, kBig, true, false, "N"}},
+      {"max-moment", {0.0, kBig, true, false, "N m"}},
+      {"robot-frequency", {0.0, 1e4, true, false, "Hz"}},
+      {"robot-damping-ratio", {0.0, 100.0, false, false, ""}},
+      {"robot-delay", {0.0, 1000.0, false, false, "ms"}},
+      {"sensor-noise-force", {0.0, kBig, false, false, "N"}},
+      {"sensor-noise-moment", {0.0, kBig, false, false, "N m"}},
+      {"hand-stiffness", {0.0, kBig, false, false, "N/m"}},
+      {"hand-rot-stiffness", {0.0, kBig, false, false, "N m/rad"}},
+      {"hand-damping", {0.0, kBig, false, false, "N s/m"}},
+      {"hand-rot-damping", {0.0, kBig, false, false, "N m s/rad"}},
+      {"max-hand-force", {0.0, kBig, true, false, "N"}},
+      {"max-hand-moment", {0.0, kBig, true, false, "N m"}},
+      {"release", {0.0, 1e300, false, false, "s"}},
+      {"random-amplitude", {0.0, 10.0, false, false, "m"}},
+      {"random-rot-amplitude", {0.0, M_PI, false, false, "rad"}},
+      {"random-bandwidth", {0.05, 1e3, true, false, "Hz"}},
+      {"waypoint-tolerance", {0.0, kBig, false, false, "rad or m"}},
+  };
+  return table;
+}
+
+}  // namespace
+
+const OptionRange* findOptionRange(const std::string& option) {
+  const auto it = ranges().find(option);
+  return it == ranges().end() ? nullptr : &it->second;
+}
+
+void checkOptionValue(const std::string& option, double value) {
+  const OptionRange* r = findOptionRange(option);
+  if (r == nullptr) throw std::logic_error("option_ranges: no range for --" + option);
+  try {
+    checkInRange(*r, value);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("--" + option + ": " + e.what());
+  }
+}
+
+void checkInRange(const OptionRange& r, double value) {
+  if (!std::isfinite(value)) {
+    throw std::invalid_argument(shortest(value) +
+                                " is not a finite number (accepted: " + describe(r) + ")");
+  }
+  if (r.zero_means_default && value == 0.0) return;
+  const bool above_min = r.min_open ? value > r.min : value >= r.min;
+  if (!above_min || value > r.max) {
+    throw std::invalid_argument(shortest(value) + (*r.unit ? std::string(" ") + r.unit : "") +
+                                " is outside the accepted range " + describe(r));
+  }
+}
+
+unsigned long long parseCount(const std::string& option, const std::string& text,
+                              unsigned long long min, unsigned long long max) {
+  const std::string range = "[" + std::to_string(min) + ", " + std::to_string(max) + "]";
+  unsigned long long v = 0;
+  const char* b = text.data();
+  const char* e = b + text.size();
+  const auto res = std::from_chars(b, e, v);  // digits only: no sign, no point, no exponent
+  if (text.empty() || res.ptr != e ||
+      (res.ec != std::errc() && res.ec != std::errc::result_out_of_range)) {
+    throw std::invalid_argument("--" + option + ": " + quoteInput(text) +
+                                " is not a whole number (accepted: " + range + ")");
+  }
+  if (res.ec == std::errc::result_out_of_range || v < min || v > max) {
+    throw std::invalid_argument("--" + option + ": " + quoteInput(text) +
+                                " is outside the accepted range " + range);
+  }
+  return v;
+}
+
+boost::program_options::typed_value<std::string>* countOption(unsigned& target,
+                                                              const std::string& option,
+                                                              unsigned min, unsigned max) {
+  return boost::program_options::value<std::string>()
+      ->default_value(std::to_string(target))
+      ->notifier([&target, option, min, max](const std::string& text) {
+        target = static_cast<unsigned>(parseCount(option, text, min, max));
+      });
+}
+
+Shard parseShard(const std::string& text) {
+  const auto slash = text.find('/');
+  if (slash == std::string::npos) {
+    throw std::invalid_argument("--shard: expected i/N (0 <= i < N), got " + quoteInput(text));
+  }
+  Shard s;
+  s.count = static_cast<unsigned>(parseCount("shard", text.substr(slash + 1), 1, kMaxShards));
+  s.index = static_cast<unsigned>(parseCount("shard", text.substr(0, slash), 0, kMaxShards - 1));
+  if (s.index >= s.count) {
+    throw std::invalid_argument("--shard: " + quoteInput(text) + ": the index " +
+                                std::to_string(s.index) + " must be below the count " +
+                                std::to_string(s.count) + " (shards are 0 to N-1)");
+  }
+  return s;
+}
+
+}  // namespace haptictwin::app

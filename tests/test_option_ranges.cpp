@@ -1,0 +1,121 @@
+// Numeric command-line values: counts and shards parsed strictly (no wrap of "-1" into an
+// unsigned), and the twin, robot and hand options checked against one range table, each refusal
+// naming the option, the value and the accepted range.
+#include <gtest/gtest.h>
+
+#include <boost/program_options.hpp>
+
+#include "app_options.hpp"
+#include "option_ranges.hpp"
+#include "simulation_options.hpp"
+
+namespace haptictwin {
+namespace {
+
+namespace po = boost::program_options;
+
+// What parsing and notifying `args` against the twin, model, robot and hand options throws ("" if
+// nothing).
+std::string errorFor(std::vector<std::string> args) {
+  TwinParameters params;
+  app::ModelOptions model;
+  HapticRobotParameters robot;
+  OperatorParameters hand;
+  app::HandMotionOptions motion;
+  std::string X_HR, X_EF, engine, bias;
+  po::options_description desc;
+  app::addModelOptions(desc, model);
+  app::addTwinOptions(desc, params, X_HR, X_EF, engine);
+  app::addSimulatedRobotOptions(desc, robot, bias);
+  app::addHandOptions(desc, hand);
+  app::addHandMotionOptions(desc, motion);
+  args.insert(args.begin(), "test");
+  std::vector<const char*> argv;
+  for (const std::string& a : args) argv.push_back(a.c_str());
+  try {
+    po::variables_map vm;
+    po::store(po::parse_command_line(static_cast<int>(argv.size()), argv.data(), desc), vm);
+    po::notify(vm);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string countError(const std::string& text) {
+  try {
+    app::parseCount("threads", text, 1, app::kMaxThreads);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string shardError(const std::string& text) {
+  try {
+    app::parseShard(text);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(OptionRanges, ThreadCountsAreWholeNumbersWithinTheBound) {
+  EXPECT_EQ(app::parseCount("threads", "8", 1, app::kMaxThreads), 8u);
+  EXPECT_EQ(app::parseCount("threads", "1024", 1, app::kMaxThreads), 1024u);
+  EXPECT_EQ(countError("-1"), "--threads: '-1' is not a whole number (accepted: [1, 1024])");
+  EXPECT_EQ(countError("4294967295"),
+            "--threads: '4294967295' is outside the accepted range [1, 1024]");
+  EXPECT_EQ(countError("99999999999999999999999"),
+            "--threads: '99999999999999999999999' is outside the accepted range [1, 1024]");
+  EXPECT_EQ(countError("0"), "--threads: '0' is outside the accepted range [1, 1024]");
+  for (const char* bad : {"+3", " 3", "3x", "1.5", "1e3", ""}) {
+    EXPECT_NE(countError(bad).find("is not a whole number"), std::string::npos) << bad;
+  }
+}
+
+TEST(OptionRanges, ShardsAreStrictAndBounded) {
+  const app::Shard s = app::parseShard("3/10");
+  EXPECT_EQ(s.index, 3u);
+  EXPECT_EQ(s.count, 10u);
+  EXPECT_EQ(shardError("0/4294967296"),
+            "--shard: '4294967296' is outside the accepted range [1, 1000000]");
+  EXPECT_EQ(shardError("5/3"),
+            "--shard: '5/3': the index 5 must be below the count 3 (shards are 0 to N-1)");
+  EXPECT_EQ(shardError("-1/2"), "--shard: '-1' is not a whole number (accepted: [0, 999999])");
+  EXPECT_EQ(shardError("1"), "--shard: expected i/N (0 <= i < N), got '1'");
+  for (const char* bad : {"a/b", "1/2x", "1/2/3", "/2", "1/", "1 /2"}) {
+    EXPECT_NE(shardError(bad).find("is not a whole number"), std::string::npos) << bad;
+  }
+}
+
+TEST(OptionRanges, NegativeNonFiniteAndHugeValuesAreRefusedNamingOptionAndRange) {
+  EXPECT_EQ(errorFor({"--m-main", "-1"}),
+            "--m-main: -1 kg is outside the accepted range (0, 1e+06] kg");
+  EXPECT_EQ(errorFor({"--I-other", "nan"}),
+            "--I-other: nan is not a finite number (accepted: (0, 1e+06] kg m^2)");
+  EXPECT_EQ(errorFor({"--d-joint", "inf"}),
+            "--d-joint: inf is not a finite number (accepted: [0, 1e+06] N m s/rad (N s/m))");
+  EXPECT_EQ(errorFor({"--scale", "1e300"}),
+            "--scale: 1e+300 is outside the accepted range [0.001, 1000] (or 0: the default)");
+  EXPECT_EQ(errorFor({"--robot-delay", "-4"}),
+            "--robot-delay: -4 ms is outside the accepted range [0, 1000] ms");
+  EXPECT_EQ(errorFor({"--release", "-1"}),
+            "--release: -1 s is outside the accepted range [0, 1e+300] s");
+  EXPECT_EQ(errorFor({"--random-bandwidth", "0.05"}),
+            "--random-bandwidth: 0.05 Hz is outside the accepted range (0.05, 1000] Hz");
+  EXPECT_EQ(errorFor({"--seed", "-1"}),
+            "--seed: '-1' is not a whole number (accepted: [0, 4294967295])");
+  EXPECT_EQ(errorFor({"--sensor-seed", "4294967296"}),
+            "--sensor-seed: '4294967296' is outside the accepted range [0, 4294967295]");
+}
+
+TEST(OptionRanges, TheDefaultsAndValuesInRangeAreAccepted) {
+  EXPECT_EQ(errorFor({}), "");
+  EXPECT_EQ(errorFor({"--m-main", "12", "--scale", "0", "--d-joint", "0", "--seed", "4294967295",
+                      "--release", "3", "--max-force", "1e6"}),
+            "");
+}
+
+}  // namespace
+}  // namespace haptictwin

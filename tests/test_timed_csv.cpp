@@ -1,0 +1,137 @@
+// The timed CSV readers (wrench logs, target paths) on hostile input: a byte-order mark, a
+// directory, binary bytes, huge fields and lines, NUL bytes, negative times, row bounds. Each
+// refusal names the source and the line; input is echoed escaped and shortened.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "haptictwin/io/quote_input.hpp"
+#include "haptictwin/io/timed_csv.hpp"
+
+namespace haptictwin {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kHeader = "time_s,f_F_H_x,f_F_H_y,f_F_H_z,m_F_H_x,m_F_H_y,m_F_H_z\n";
+
+std::vector<TimedRow> read(const std::string& text, std::size_t max_rows = kMaxTimedCsvRows) {
+  std::istringstream in(text);
+  return readTimedCsv(in, "log.csv", wrenchLogColumns(), max_rows);
+}
+
+// The message readTimedCsv throws for `text` ("" when it reads it).
+std::string errorFor(const std::string& text, std::size_t max_rows = kMaxTimedCsvRows) {
+  try {
+    read(text, max_rows);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+bool allPrintable(const std::string& s) {
+  for (char c : s) {
+    if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) return false;
+  }
+  return true;
+}
+
+TEST(QuoteInput, EscapesNonPrintableBytesAndShortensLongText) {
+  EXPECT_EQ(quoteInput("abc"), "'abc'");
+  EXPECT_EQ(quoteInput(std::string("a\x01\xff\n'", 5)), "'a\\x01\\xff\\n\\''");
+  const std::string huge(1 << 20, 'x');
+  const std::string q = quoteInput(huge);
+  EXPECT_EQ(q, "'" + std::string(kMaxQuotedInputBytes, 'x') + "'... (1048576 bytes)");
+}
+
+TEST(TimedCsv, AByteOrderMarkBeforeTheHeaderIsAccepted) {
+  const std::vector<TimedRow> rows = read("\xEF\xBB\xBF" + kHeader + "0,1,2,3,4,5,6\n");
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].values[5], 6.0);
+  EXPECT_EQ(rows[0].line, 2);
+}
+
+TEST(TimedCsv, ADirectoryIsNamedAsADirectory) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("haptictwin-csv-dir-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  try {
+    readTimedCsv(dir.string(), wrenchLogColumns());
+    FAIL() << "a directory was read";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(dir.string() + ": is a directory"), std::string::npos) << what;
+    EXPECT_EQ(what.find("empty"), std::string::npos) << what;
+  }
+  fs::remove_all(dir);
+}
+
+TEST(TimedCsv, BinaryInputIsEscapedInTheMessage) {
+  const std::string e = errorFor("time_s,\x01\x02\xfe\x1b[31m,b\n");
+  EXPECT_NE(e.find("log.csv:1: column 2 is '\\x01\\x02\\xfe\\x1b[31m'"), std::string::npos) << e;
+  EXPECT_TRUE(allPrintable(e)) << e;
+}
+
+TEST(TimedCsv, AHugeFieldIsEchoedShortened) {
+  const std::string field(4000, '7');  // within the line bound, but no number (out of range)
+  const std::string e = errorFor(kHeader + "0,1,2,3,4,5,z" + field + "\n");
+  EXPECT_NE(e.find("log.csv:2: column 'm_F_H_z': 'z777"), std::string::npos) << e;
+  EXPECT_NE(e.find("... (4001 bytes) is not a number"), std::string::npos) << e;
+  EXPECT_LT(e.size(), 200u) << e;
+}
+
+TEST(TimedCsv, ANulByteMeansNotAText) {
+  const std::string e = errorFor(kHeader + std::string("0,1,2\0,3,4,5,6\n", 15));
+  EXPECT_NE(e.find("log.csv:2: NUL byte at column 6: not a text file"), std::string::npos) << e;
+}
+
+TEST(TimedCsv, ALineLongerThanTheBoundIsRefusedOneAtTheBoundIsRead) {
+  const std::string row = "0,1,2,3,4,5,6";
+  const std::string at_bound = row + std::string(kMaxTimedCsvLineBytes - row.size(), ' ');
+  EXPECT_EQ(read(kHeader + at_bound + "\n").size(), 1u);
+  const std::string e = errorFor(kHeader + at_bound + " \n");
+  EXPECT_NE(e.find("log.csv:2: line longer than " + std::to_string(kMaxTimedCsvLineBytes) +
+                   " bytes (starts '0,1,2,3,4,5,6"),
+            std::string::npos)
+      << e;
+  EXPECT_LT(e.size(), 200u) << e;
+}
+
+TEST(TimedCsv, MoreRowsThanTheBoundAreRefused) {
+  const std::string three = kHeader + "0,0,0,0,0,0,0\n1,0,0,0,0,0,0\n2,0,0,0,0,0,0\n";
+  EXPECT_EQ(read(three, 3).size(), 3u);
+  const std::string e = errorFor(three + "3,0,0,0,0,0,0\n", 3);
+  EXPECT_NE(e.find("log.csv:5: more than 3 data rows"), std::string::npos) << e;
+}
+
+TEST(TimedCsv, ManyColumnsAreCountedNotStored) {
+  const std::string e = errorFor(kHeader + "0" + std::string(3000, ',') + "\n");
+  EXPECT_NE(e.find("log.csv:2: 3001 fields, expected 7"), std::string::npos) << e;
+}
+
+TEST(TimedCsv, NegativeAndOutOfRangeTimesAreRefused) {
+  std::string e = errorFor(kHeader + "-0.5,0,0,0,0,0,0\n");
+  EXPECT_NE(e.find("log.csv:2: time -0.5 s is negative"), std::string::npos) << e;
+  e = errorFor(kHeader + "1e999,0,0,0,0,0,0\n");
+  EXPECT_NE(e.find("log.csv:2: column 'time_s': '1e999' is outside the range of a double"),
+            std::string::npos)
+      << e;
+  e = errorFor(kHeader + "0,0,0,0,0,0,0\n-inf,0,0,0,0,0,0\n");
+  EXPECT_NE(e.find("log.csv:3: column 'time_s': '-inf' is not finite"), std::string::npos) << e;
+}
+
+TEST(TimedCsv, CrLfLineEndsAndBlankLinesAreRead) {
+  const std::vector<TimedRow> rows = read(
+      "time_s,f_F_H_x,f_F_H_y,f_F_H_z,m_F_H_x,m_F_H_y,m_F_H_z\r\n0,1,2,3,4,5,6\r\n\r\n1,0,0,0,0,0,"
+      "0");
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[1].line, 4);
+}
+
+}  // namespace
+}  // namespace haptictwin
