@@ -81,7 +81,10 @@ add_library(haptictwin SHARED
   src/model/joint.cpp
   src/model/robot_model.cpp
   src/model/urdf_loader.cpp
+  src/model/model_limits.cpp
   src/model/urdf_parse.cpp
+  src/model/urdf_text.cpp
+  src/model/urdf_xml.cpp
   src/sim/closed_loop.cpp
   src/sim/rotation_math.cpp
   src/sim/scripted_wrench.cpp

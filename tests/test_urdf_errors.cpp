@@ -1,12 +1,14 @@
 // Bad robot descriptions and start configurations: each a clear exception naming the cause.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "haptictwin/errors.hpp"
 #include "haptictwin/model/builtin_models.hpp"
 #include "haptictwin/model/urdf_loader.hpp"
 #include "haptictwin/twin.hpp"
+#include "haptictwin/visual/visual_model.hpp"
 #include "test_support.hpp"
 
 namespace haptictwin {
@@ -31,6 +33,41 @@ std::string oneJoint(const std::string& joint_body, const std::string& type = "r
          "  <joint name=\"j\" type=\"" +
          type + "\">\n    <parent link=\"a\"/><child link=\"b\"/>\n" + joint_body +
          "\n  </joint>\n</robot>\n";
+}
+
+// Expects loadRobotModelFromString(xml, "hostile.urdf") to throw ModelError containing every
+// needle; returns the message.
+std::string expectTextError(const std::string& xml, const std::vector<std::string>& needles,
+                            const ChainSpec& spec = {}) {
+  try {
+    loadRobotModelFromString(xml, "hostile.urdf", spec);
+    ADD_FAILURE() << "expected ModelError";
+    return "";
+  } catch (const ModelError& e) {
+    const std::string msg = e.what();
+    for (const std::string& needle : needles) {
+      EXPECT_NE(msg.find(needle), std::string::npos) << "'" << needle << "' not in: " << msg;
+    }
+    return msg;
+  }
+}
+
+const char* kLimit = "<limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/>";
+
+// A joint on one line: name, type, parent, child, and extra elements.
+std::string joint(const std::string& name, const std::string& parent, const std::string& child,
+                  const std::string& type = "revolute", const std::string& extra = kLimit) {
+  return "  <joint name=\"" + name + "\" type=\"" + type + "\"><parent link=\"" + parent +
+         "\"/><child link=\"" + child + "\"/>" + extra + "</joint>\n";
+}
+
+// <robot> with links a..e on line 2 and then one joint per line (the first on line 3).
+std::string robot(const std::vector<std::string>& joints) {
+  std::string xml =
+      "<robot name=\"r\">\n  <link name=\"a\"/><link name=\"b\"/>"
+      "<link name=\"c\"/><link name=\"d\"/><link name=\"e\"/>\n";
+  for (const std::string& j : joints) xml += j;
+  return xml + "</robot>\n";
 }
 
 TEST(UrdfErrors, TruncatedFileNamesFileAndLine) {
@@ -101,6 +138,174 @@ TEST(UrdfErrors, CorpusErrorRowIsRejectedWithAClearMessage) {
   if (shared.empty()) GTEST_SKIP() << "../shared is not present";
   const std::string path = shared + "/urdf-corpus/spot_arm_fragment.urdf";
   expectModelError(path, {"base_arm_link", "finger", 1.0}, {path, "invalid URDF"});
+}
+
+// ---- Kinematic cycles (urdfdom takes a link with two parents silently; a cycle made the leaf
+// search recurse without end and the tip -> base walk loop growing memory).
+
+TEST(UrdfErrors, LinkWithTwoParentJointsIsRefusedNamingBoth) {
+  expectTextError(
+      robot({joint("j1", "a", "b"), joint("j2", "b", "c"), joint("j3", "a", "c")}),
+      {"hostile.urdf:5:", "link 'c'", "two parent joints", "'j2' (line 4)", "'j3' (line 5)"});
+}
+
+TEST(UrdfErrors, SelfLoopJointIsRefused) {
+  expectTextError(robot({joint("j1", "a", "b"), joint("loop", "b", "b")}),
+                  {"hostile.urdf:4:", "joint 'loop'", "link 'b'", "cycle"});
+}
+
+TEST(UrdfErrors, TipInsideADisconnectedCycleIsRefused) {
+  // a -> b is the tree; c -> d -> e -> c is a cycle beside it, and the tip is in it.
+  expectTextError(robot({joint("j1", "a", "b"), joint("jc", "c", "d"), joint("jd", "d", "e"),
+                         joint("je", "e", "c")}),
+                  {"hostile.urdf:4:", "'jc'", "'jd'", "'je'", "cycle"}, {"a", "e", 1.0});
+}
+
+TEST(UrdfErrors, ALongChainDoesNotOverflowTheLeafSearch) {
+  // 30,000 links in a row (about 3 MB; urdfdom alone takes about 0.6 s): the leaf search and
+  // the tip -> base walk are loops, not recursion.
+  const int n = 30000;
+  std::string xml = "<robot name=\"long\"><link name=\"l0\"/>\n";
+  xml.reserve(static_cast<size_t>(n) * 96);
+  for (int i = 1; i <= n; ++i) {
+    const std::string p = "l" + std::to_string(i - 1), c = "l" + std::to_string(i);
+    xml +=
+        "<link name=\"" + c + "\"/>" +
+        joint("j" + std::to_string(i), p, c, i == 1 ? "revolute" : "fixed", i == 1 ? kLimit : "");
+  }
+  xml += "</robot>\n";
+  const RobotModel m = loadRobotModelFromString(xml, "long.urdf");
+  EXPECT_EQ(m.getTipLink(), "l" + std::to_string(n));
+  EXPECT_EQ(m.getNumJoints(), 1);
+}
+
+// ---- Size, depth and attributes, bounded before tinyxml (which recurses per level and checks
+// attributes pairwise) or urdfdom see the text.
+
+TEST(UrdfErrors, DeepNestingIsRefusedBeforeTheXmlParser) {
+  const int depth = 100000;
+  std::string xml = "<robot name=\"r\">\n";
+  for (int i = 0; i < depth; ++i) xml += "<a>";
+  for (int i = 0; i < depth; ++i) xml += "</a>";
+  xml += "\n</robot>\n";
+  expectTextError(xml, {"hostile.urdf:2:", "nested deeper than 100 levels"});
+  // The visual model parses the same text through the same guard.
+  const RobotModel model = loadRobotModel(test::modelPath("scara"));
+  EXPECT_THROW(loadVisualModel(model, xml, VisualOptions{}), ModelError);
+}
+
+TEST(UrdfErrors, TooManyAttributesOnOneElementAreRefused) {
+  std::string xml = "<robot name=\"r\">\n  <link name=\"a\"\n";
+  for (int i = 0; i < 200000; ++i) xml += " x" + std::to_string(i) + "=\"1\"";
+  xml += "/>\n</robot>\n";
+  expectTextError(xml, {"hostile.urdf:3:", "<link>", "more than 64 attributes"});
+}
+
+TEST(UrdfErrors, TextLargerThanTheSizeBoundIsRefused) {
+  std::string xml = "<robot name=\"r\">\n<!--";
+  xml.append((size_t{16} << 20), ' ');
+  xml += "-->\n</robot>\n";
+  expectTextError(xml, {"hostile.urdf", "larger than the limit of 16777216 bytes"});
+}
+
+// ---- Magnitudes: finite but huge values gave NaN q, qd and poses from the first step.
+
+TEST(UrdfErrors, HugeOriginIsRefusedNamingLineJointValueAndBound) {
+  expectTextError(oneJoint("    <origin xyz=\"1e300 0 0\"/>" + std::string(kLimit)),
+                  {"hostile.urdf:4:", "joint 'j'", "1e+300", "1000 m"});
+  // 10 m is fine, but not at scale 1000.
+  const std::string ten = oneJoint("    <origin xyz=\"10 0 0\"/>" + std::string(kLimit));
+  EXPECT_NO_THROW(loadRobotModelFromString(ten, "ten.urdf"));
+  expectTextError(ten, {"hostile.urdf:4:", "joint 'j'", "10000", "scale 1000", "1000 m"},
+                  {"", "", 1000.0});
+}
+
+TEST(UrdfErrors, ScaleOutsideItsRangeIsRefused) {
+  const std::string xml = oneJoint(kLimit);
+  for (const double scale : {1e300, 1e-300, 1e4, 1e-4}) {
+    SCOPED_TRACE(scale);
+    expectTextError(xml, {"hostile.urdf", "scale", "[0.001, 1000]"}, {"", "", scale});
+  }
+  EXPECT_NO_THROW(loadRobotModelFromString(xml, "ok.urdf", {"", "", 1e3}));
+  EXPECT_NO_THROW(loadRobotModelFromString(xml, "ok.urdf", {"", "", 1e-3}));
+}
+
+TEST(UrdfErrors, HugeLimitsAndAxesAreRefused) {
+  expectTextError(
+      oneJoint("<limit lower=\"-1e300\" upper=\"1\" effort=\"1\" velocity=\"1\"/>", "prismatic"),
+      {"hostile.urdf:4:", "joint 'j'", "lower limit", "-1e+300", "1000 m"});
+  expectTextError(oneJoint("<limit lower=\"-1\" upper=\"1e300\" effort=\"1\" velocity=\"1\"/>"),
+                  {"hostile.urdf:4:", "joint 'j'", "1e+300", "1000 rad"});
+  expectTextError(oneJoint("<axis xyz=\"1e300 0 0\"/>" + std::string(kLimit)),
+                  {"hostile.urdf:4:", "joint 'j'", "axis", "1e+300"});
+  // A chain whose lengths are each within the bound but add up beyond it.
+  std::vector<std::string> joints;
+  for (const auto& [p, c] : {std::pair{"a", "b"}, {"b", "c"}, {"c", "d"}}) {
+    joints.push_back(joint(std::string("j") + p, p, c, "revolute",
+                           "<origin xyz=\"0 0 400\"/>" + std::string(kLimit)));
+  }
+  joints.push_back(joint("jd", "d", "e", "fixed", ""));
+  expectTextError(robot(joints), {"hostile.urdf", "reach", "1200", "1000 m"});
+}
+
+// ---- Limits that urdfdom reads as 0 when missing: the robot loaded locked, exit 0.
+
+TEST(UrdfErrors, LimitWithoutLowerOrUpperIsRefused) {
+  expectTextError(oneJoint("<limit effort=\"1\" velocity=\"1\"/>"),
+                  {"hostile.urdf:4:", "joint 'j'", "lower and upper", "continuous or fixed"});
+  expectTextError(oneJoint("<limit upper=\"0.3\" effort=\"1\" velocity=\"1\"/>", "prismatic"),
+                  {"hostile.urdf:4:", "joint 'j'", "lower and upper", "fixed"});
+}
+
+TEST(UrdfErrors, EmptyRangeIsRefused) {
+  expectTextError(oneJoint("<limit lower=\"0.5\" upper=\"0.5\" effort=\"1\" velocity=\"1\"/>"),
+                  {"hostile.urdf:4:", "joint 'j'", "empty range", "0.5", "lower < upper"});
+}
+
+// ---- Messages.
+
+TEST(UrdfErrors, TruncatedFileNamesItsRealLastLine) {
+  const std::string full = test::readFile(test::modelPath("panda"));
+  for (const size_t cut : {full.size() / 2, full.find("<joint") + 10, full.size() - 3}) {
+    const std::string text = full.substr(0, cut);
+    const size_t newlines = static_cast<size_t>(std::count(text.begin(), text.end(), '\n'));
+    const std::string last = std::to_string(newlines + (text.back() == '\n' ? 0 : 1));
+    SCOPED_TRACE(cut);
+    expectTextError(text, {"hostile.urdf:" + last + ":", "unexpected end of file at line " + last});
+  }
+}
+
+TEST(UrdfErrors, LongNamesAreShortenedInMessages) {
+  const std::string name(1000000, 'n');
+  const std::string msg =
+      expectTextError(oneJoint("<limit lower=\"1\" upper=\"0\" effort=\"1\" velocity=\"1\"/>")
+                          .replace(oneJoint("").find("name=\"j\"") + 6, 1, name),
+                      {"hostile.urdf:4:", "(1000000 bytes)", "lower limit"});
+  EXPECT_LT(msg.size(), 400u) << msg.substr(0, 400);
+  const std::string tip = expectTextError(oneJoint(kLimit), {"(1000000 bytes)"}, {"", name, 1.0});
+  EXPECT_LT(tip.size(), 400u) << tip.substr(0, 400);
+}
+
+TEST(UrdfErrors, BinaryBytesAreEscapedInMessages) {
+  const std::string name = "j\x01\x1b[2J\xff";
+  const std::string msg =
+      expectTextError(oneJoint("<limit lower=\"1\" upper=\"0\" effort=\"1\" velocity=\"1\"/>")
+                          .replace(oneJoint("").find("name=\"j\"") + 6, 1, name),
+                      {"joint 'j\\x01\\x1b[2J\\xff'"});
+  EXPECT_TRUE(std::all_of(msg.begin(), msg.end(), [](char c) {
+    return static_cast<unsigned char>(c) >= 0x20 && static_cast<unsigned char>(c) < 0x7f;
+  })) << msg;
+  expectTextError(std::string("<robot name=\"r\">\n\n<link name=\"a\0\"/></robot>", 38),
+                  {"hostile.urdf:3:", "not a text file", "NUL"});
+}
+
+TEST(UrdfErrors, DirectoryAndUnreadablePathsSayWhy) {
+  const std::string dir =
+      std::filesystem::path(test::writeTempFile("in_dir.urdf", "")).parent_path();
+  expectModelError(dir, {}, {dir, "is a directory"});
+  expectModelError("/nonexistent/robot.urdf", {}, {"cannot open", "No such file or directory"});
+  const std::string file = test::writeTempFile("not_a_dir.urdf", "x");
+  expectModelError(file + "/robot.urdf", {}, {"cannot open", "Not a directory"});
 }
 
 TEST(StartConfiguration, OutsideLimitsIsAnErrorNamingJointAndValue) {

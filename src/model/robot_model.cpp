@@ -1,22 +1,18 @@
 #include "haptictwin/model/robot_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include "haptictwin/errors.hpp"
+#include "haptictwin/model/model_limits.hpp"
+#include "urdf_text.hpp"
 
 namespace haptictwin {
 namespace {
 
 bool isFinite(const Eigen::Isometry3d& X) {
   return X.matrix().allFinite();
-}
-
-std::string formatValue(double v) {
-  std::ostringstream out;
-  out.precision(10);
-  out << v;
-  return out.str();
 }
 
 }  // namespace
@@ -31,38 +27,27 @@ RobotModel::RobotModel(std::string robot_name, std::string source, std::string b
       scale_(scale),
       joints_(std::move(joints)),
       X_CE_(X_CE) {
-  const std::string where = source_ + ": chain " + base_link_ + " -> " + tip_link_;
-  if (!(scale_ > 0.0) || !std::isfinite(scale_)) {
-    throw ModelError(where + ": scale must be a positive finite number, got " +
-                     formatValue(scale_));
-  }
+  const std::string where = source_ + ": chain " + detail::quoteInput(base_link_) + " -> " +
+                            detail::quoteInput(tip_link_);
+  checkModelScale(scale_, where);
   if (joints_.empty()) {
     throw ModelError(where + ": the chain has no movable joint");
   }
   if (!isFinite(X_CE_)) throw ModelError(where + ": tip transform is not finite");
+  checkModelLength(X_CE_.translation().stableNorm(), "tip offset", where);
   const int n = getNumJoints();
   lower_.resize(n);
   upper_.resize(n);
+  double reach_m = X_CE_.translation().stableNorm();
   for (int i = 0; i < n; ++i) {
     const Joint& j = joints_[static_cast<size_t>(i)];
-    const std::string jw = source_ + ": joint '" + j.name + "'";
-    if (!isFinite(j.X_PJ)) throw ModelError(jw + ": origin is not finite");
-    if (!j.axis.allFinite() || std::abs(j.axis.norm() - 1.0) > 1e-12) {
-      throw ModelError(jw + ": axis must be a unit vector");
-    }
-    if (j.hasPositionLimits()) {
-      if (!std::isfinite(j.lower) || !std::isfinite(j.upper)) {
-        throw ModelError(jw + ": position limits must be finite, got [" + formatValue(j.lower) +
-                         ", " + formatValue(j.upper) + "]");
-      }
-      if (j.lower > j.upper) {
-        throw ModelError(jw + ": lower limit " + formatValue(j.lower) + " > upper limit " +
-                         formatValue(j.upper));
-      }
-    }
+    checkJointValues(j, source_ + ": joint '" + detail::quoteInput(j.name) + "'");
+    reach_m += j.X_PJ.translation().stableNorm();
+    if (j.type == JointType::kPrismatic) reach_m += std::max(std::abs(j.lower), std::abs(j.upper));
     lower_[i] = j.hasPositionLimits() ? j.lower : -std::numeric_limits<double>::infinity();
     upper_[i] = j.hasPositionLimits() ? j.upper : std::numeric_limits<double>::infinity();
   }
+  checkModelLength(reach_m, "reach (the sum of every origin distance and prismatic travel)", where);
 }
 
 std::optional<int> RobotModel::findJointIndex(const std::string& name) const {
@@ -105,16 +90,16 @@ Eigen::VectorXd RobotModel::checkConfiguration(const Eigen::VectorXd& q, OutOfLi
     const Joint& j = joints_[static_cast<size_t>(i)];
     if (!std::isfinite(q[i])) {
       throw ConfigurationError(source_ + ": joint '" + j.name + "': initial position " +
-                               formatValue(q[i]) + " is not finite");
+                               detail::formatValue(q[i]) + " is not finite");
     }
     if (q[i] < lower_[i] || q[i] > upper_[i]) {
       if (policy == OutOfLimits::kClamp) {
         out[i] = std::min(std::max(q[i], lower_[i]), upper_[i]);
       } else {
         throw ConfigurationError(source_ + ": joint '" + j.name + "': initial position " +
-                                 formatValue(q[i]) + " is outside its limits [" +
-                                 formatValue(lower_[i]) + ", " + formatValue(upper_[i]) +
-                                 "] (clamping was not requested)");
+                                 detail::formatValue(q[i]) + " is outside its limits [" +
+                                 detail::formatValue(lower_[i]) + ", " +
+                                 detail::formatValue(upper_[i]) + "] (clamping was not requested)");
       }
     }
   }
@@ -129,7 +114,7 @@ void RobotModel::checkVelocity(const Eigen::VectorXd& qd) const {
   for (int i = 0; i < getNumJoints(); ++i) {
     if (!std::isfinite(qd[i])) {
       throw ConfigurationError(source_ + ": joint '" + getJoint(i).name + "': velocity " +
-                               formatValue(qd[i]) + " is not finite");
+                               detail::formatValue(qd[i]) + " is not finite");
     }
   }
 }

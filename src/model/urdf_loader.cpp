@@ -1,33 +1,18 @@
 #include "haptictwin/model/urdf_loader.hpp"
 
-#include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <map>
-#include <sstream>
 
 #include "haptictwin/errors.hpp"
+#include "haptictwin/model/model_limits.hpp"
 #include "urdf_parse.hpp"
+#include "urdf_text.hpp"
 
 namespace haptictwin {
 namespace {
-
-std::string fmt(double v) {
-  std::ostringstream out;
-  out.precision(10);
-  out << v;
-  return out.str();
-}
-
-// Line numbers of the direct <robot>/<joint> and <robot>/<link> elements (only those are part
-// of the kinematic tree; <transmission>, <gazebo>, <ros2_control> contain <joint> too).
-struct XmlIndex {
-  std::map<std::string, int> joint_line;
-  std::map<std::string, int> link_line;
-};
 
 std::string at(const std::string& source, const std::map<std::string, int>& lines,
                const std::string& name) {
@@ -35,60 +20,25 @@ std::string at(const std::string& source, const std::map<std::string, int>& line
   return it == lines.end() ? source : source + ":" + std::to_string(it->second);
 }
 
-std::string attr(const TiXmlElement* e, const char* name) {
-  const char* v = e->Attribute(name);
-  return v ? std::string(v) : std::string();
-}
-
-// XML syntax and the checks urdfdom does not make (or makes without saying where).
-XmlIndex checkXml(const std::string& xml, const std::string& source) {
-  TiXmlDocument doc;
-  doc.Parse(xml.c_str());
-  if (doc.Error()) {
-    throw ModelError(source + ":" + std::to_string(doc.ErrorRow()) +
-                     ": malformed XML: " + doc.ErrorDesc());
-  }
-  const TiXmlElement* robot = doc.RootElement();
-  if (robot == nullptr || std::string(robot->Value()) != "robot") {
-    throw ModelError(source + ": not a URDF file: the root element is not <robot>");
-  }
-  XmlIndex index;
-  for (const TiXmlElement* e = robot->FirstChildElement("link"); e;
-       e = e->NextSiblingElement("link")) {
-    index.link_line[attr(e, "name")] = e->Row();
-  }
-  for (const TiXmlElement* e = robot->FirstChildElement("joint"); e;
-       e = e->NextSiblingElement("joint")) {
-    const std::string name = attr(e, "name");
-    const std::string type = attr(e, "type");
-    const std::string where = source + ":" + std::to_string(e->Row()) + ": joint '" + name + "'";
-    index.joint_line[name] = e->Row();
-    if ((type == "revolute" || type == "prismatic") && e->FirstChildElement("limit") == nullptr) {
-      throw ModelError(where + ": a " + type + " joint needs <limit lower=... upper=...>");
-    }
-  }
-  return index;
-}
-
 std::string listNames(std::vector<std::string> names) {
   std::sort(names.begin(), names.end());
-  std::string out;
-  for (size_t i = 0; i < names.size(); ++i) {
-    if (i == 12) {
-      out += ", ... (" + std::to_string(names.size()) + " in all)";
-      break;
-    }
-    out += (i ? ", " : "") + ("'" + names[i] + "'");
-  }
-  return out;
+  return detail::quoteList(names);
 }
 
-void collectLeaves(const urdf::LinkConstSharedPtr& link, std::vector<std::string>& leaves) {
-  if (link->child_links.empty()) {
-    leaves.push_back(link->name);
-    return;
+// The leaves of the tree below `base`, depth first with an explicit stack (a chain of 100,000
+// links must not overflow the call stack). checkUrdfXml has refused cycles, so this ends.
+std::vector<std::string> collectLeaves(const urdf::LinkConstSharedPtr& base) {
+  std::vector<std::string> leaves;
+  std::vector<urdf::LinkConstSharedPtr> stack{base};
+  while (!stack.empty()) {
+    const urdf::LinkConstSharedPtr link = stack.back();
+    stack.pop_back();
+    if (link->child_links.empty()) leaves.push_back(link->name);
+    for (auto c = link->child_links.rbegin(); c != link->child_links.rend(); ++c) {
+      stack.push_back(*c);
+    }
   }
-  for (const auto& child : link->child_links) collectLeaves(child, leaves);
+  return leaves;
 }
 
 std::vector<std::string> allLinkNames(const urdf::ModelInterface& model) {
@@ -103,7 +53,7 @@ urdf::LinkConstSharedPtr findLink(const urdf::ModelInterface& model, const std::
                                   const std::string& role, const std::string& source) {
   urdf::LinkConstSharedPtr link = model.getLink(name);
   if (!link) {
-    throw ModelError(source + ": " + role + " link '" + name +
+    throw ModelError(source + ": " + role + " link '" + detail::quoteInput(name) +
                      "' is not in the URDF; links are: " + listNames(allLinkNames(model)));
   }
   return link;
@@ -113,21 +63,19 @@ urdf::LinkConstSharedPtr findLink(const urdf::ModelInterface& model, const std::
 
 RobotModel loadRobotModelFromString(const std::string& urdf_xml, const std::string& source,
                                     const ChainSpec& spec) {
-  if (!(spec.scale > 0.0) || !std::isfinite(spec.scale)) {
-    throw ModelError(source + ": scale must be a positive finite number, got " + fmt(spec.scale));
-  }
-  const XmlIndex index = checkXml(urdf_xml, source);
-  const urdf::ModelInterfaceSharedPtr model = detail::parseUrdfText(urdf_xml, source);
+  checkModelScale(spec.scale, source);
+  const detail::ParsedUrdf parsed = detail::parseUrdf(urdf_xml, source);
+  const urdf::ModelInterfaceSharedPtr& model = parsed.model;
+  const detail::UrdfXmlIndex& index = parsed.index;
   if (!model->getRoot()) throw ModelError(source + ": the URDF has no root link");
 
   const urdf::LinkConstSharedPtr base =
       spec.base_link.empty() ? model->getRoot() : findLink(*model, spec.base_link, "base", source);
   urdf::LinkConstSharedPtr tip;
   if (spec.tip_link.empty()) {
-    std::vector<std::string> leaves;
-    collectLeaves(base, leaves);
+    const std::vector<std::string> leaves = collectLeaves(base);
     if (leaves.size() != 1) {
-      throw ModelError(source + ": the tree below '" + base->name + "' has " +
+      throw ModelError(source + ": the tree below '" + detail::quoteInput(base->name) + "' has " +
                        std::to_string(leaves.size()) +
                        " leaves; choose the tip link among: " + listNames(leaves));
     }
@@ -140,20 +88,29 @@ RobotModel loadRobotModelFromString(const std::string& urdf_xml, const std::stri
   std::vector<urdf::JointConstSharedPtr> path;
   for (urdf::LinkConstSharedPtr link = tip; link != base;) {
     if (!link->parent_joint) {
-      throw ModelError(source + ": tip link '" + tip->name + "' is not below base link '" +
-                       base->name + "'");
+      throw ModelError(source + ": tip link '" + detail::quoteInput(tip->name) +
+                       "' is not below base link '" + detail::quoteInput(base->name) + "'");
     }
     path.push_back(link->parent_joint);
+    if (path.size() > model->joints_.size()) {  // only on a cycle, which checkUrdfXml refuses
+      throw ModelError(source + ": the path from tip link '" + detail::quoteInput(tip->name) +
+                       "' to the base does not end (a kinematic cycle)");
+    }
     link = model->getLink(link->parent_joint->parent_link_name);
   }
   std::reverse(path.begin(), path.end());
 
   std::vector<Joint> joints;
   Eigen::Isometry3d pending = Eigen::Isometry3d::Identity();  // fixed joints since last movable
+  const std::string scaled =
+      spec.scale == 1.0 ? "" : " at scale " + detail::formatValue(spec.scale);
   for (const urdf::JointConstSharedPtr& uj : path) {
-    const std::string where = at(source, index.joint_line, uj->name) + ": joint '" + uj->name + "'";
+    const std::string where =
+        at(source, index.joint_line, uj->name) + ": joint '" + detail::quoteInput(uj->name) + "'";
     const Eigen::Isometry3d X_origin =
         detail::toIsometry(uj->parent_to_joint_origin_transform, spec.scale);
+    if (!X_origin.matrix().allFinite()) throw ModelError(where + ": origin is not finite");
+    checkModelLength(X_origin.translation().stableNorm(), "origin distance" + scaled, where);
     if (uj->type == urdf::Joint::FIXED) {
       pending = pending * X_origin;
       continue;
@@ -162,10 +119,10 @@ RobotModel loadRobotModelFromString(const std::string& urdf_xml, const std::stri
         uj->type == urdf::Joint::UNKNOWN) {
       throw ModelError(where +
                        ": floating, planar and unknown joints cannot be part of the chain " +
-                       base->name + " -> " + tip->name);
+                       detail::quoteInput(base->name) + " -> " + detail::quoteInput(tip->name));
     }
     if (uj->mimic) {
-      throw ModelError(where + ": mimics joint '" + uj->mimic->joint_name +
+      throw ModelError(where + ": mimics joint '" + detail::quoteInput(uj->mimic->joint_name) +
                        "'; mimic joints inside the chain are not supported (choose a chain "
                        "without it)");
     }
@@ -175,11 +132,8 @@ RobotModel loadRobotModelFromString(const std::string& urdf_xml, const std::stri
     j.X_PJ = pending * X_origin;
     pending = Eigen::Isometry3d::Identity();
     const Eigen::Vector3d axis(uj->axis.x, uj->axis.y, uj->axis.z);
-    if (!axis.allFinite() || axis.norm() < 1e-9) {
-      throw ModelError(where + ": a movable joint needs a non-zero axis, got [" + fmt(axis.x()) +
-                       " " + fmt(axis.y()) + " " + fmt(axis.z()) + "]");
-    }
-    j.axis = axis.normalized();
+    checkJointAxis(axis, where);
+    j.axis = axis.stableNormalized();
     if (uj->type == urdf::Joint::CONTINUOUS) {
       j.type = JointType::kContinuous;
     } else {
@@ -187,41 +141,25 @@ RobotModel loadRobotModelFromString(const std::string& urdf_xml, const std::stri
       const double s = j.type == JointType::kPrismatic ? spec.scale : 1.0;
       j.lower = s * uj->limits->lower;
       j.upper = s * uj->limits->upper;
-      if (!std::isfinite(j.lower) || !std::isfinite(j.upper)) {
-        throw ModelError(where + ": limits must be finite, got lower " + fmt(uj->limits->lower) +
-                         ", upper " + fmt(uj->limits->upper));
-      }
-      if (j.lower > j.upper) {
-        throw ModelError(where + ": lower limit " + fmt(uj->limits->lower) + " > upper limit " +
-                         fmt(uj->limits->upper));
-      }
     }
     if (uj->limits) {
       const double s = j.type == JointType::kPrismatic ? spec.scale : 1.0;
       j.velocity_limit = s * uj->limits->velocity;
       j.effort_limit = uj->limits->effort;
     }
+    checkJointValues(j, where + (j.type == JointType::kPrismatic ? scaled : ""));
     joints.push_back(std::move(j));
   }
   if (joints.empty()) {
-    throw ModelError(source + ": the chain " + base->name + " -> " + tip->name +
-                     " has no movable joint");
+    throw ModelError(source + ": the chain " + detail::quoteInput(base->name) + " -> " +
+                     detail::quoteInput(tip->name) + " has no movable joint");
   }
   return RobotModel(model->getName(), source, base->name, tip->name, spec.scale, std::move(joints),
                     pending);
 }
 
 RobotModel loadRobotModel(const std::string& urdf_path, const ChainSpec& spec) {
-  std::ifstream in(urdf_path, std::ios::binary);
-  if (!in) throw ModelError(urdf_path + ": cannot open the URDF file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw ModelError(urdf_path + ": error while reading the URDF file");
-  const std::string xml = text.str();
-  if (xml.find_first_not_of(" \t\r\n") == std::string::npos) {
-    throw ModelError(urdf_path + ": the URDF file is empty");
-  }
-  return loadRobotModelFromString(xml, urdf_path, spec);
+  return loadRobotModelFromString(detail::readUrdfFile(urdf_path), urdf_path, spec);
 }
 
 }  // namespace haptictwin

@@ -5,6 +5,7 @@
 #include <mutex>
 
 #include "haptictwin/errors.hpp"
+#include "urdf_text.hpp"
 
 namespace haptictwin::detail {
 namespace {
@@ -29,7 +30,9 @@ class CollectingHandler : public console_bridge::OutputHandler {
 
 }  // namespace
 
-urdf::ModelInterfaceSharedPtr parseUrdfText(const std::string& xml, const std::string& source) {
+ParsedUrdf parseUrdf(const std::string& xml, const std::string& source) {
+  checkUrdfText(xml, source);
+  ParsedUrdf out{nullptr, checkUrdfXml(xml, source)};
   std::lock_guard<std::mutex> lock(parserMutex());
   CollectingHandler handler;
   console_bridge::useOutputHandler(&handler);
@@ -42,11 +45,16 @@ urdf::ModelInterfaceSharedPtr parseUrdfText(const std::string& xml, const std::s
   }
   console_bridge::restorePreviousOutputHandler();
   if (!model) {
-    throw ModelError(
-        source + ": invalid URDF: " +
-        (handler.messages.empty() ? std::string("urdfdom rejected it") : handler.messages));
+    throw ModelError(source + ": invalid URDF: " +
+                     (handler.messages.empty() ? std::string("urdfdom rejected it")
+                                               : quoteInput(handler.messages, 400)));
   }
-  return model;
+  out.model = std::move(model);
+  return out;
+}
+
+urdf::ModelInterfaceSharedPtr parseUrdfText(const std::string& xml, const std::string& source) {
+  return parseUrdf(xml, source).model;
 }
 
 Eigen::Isometry3d toIsometry(const urdf::Pose& pose, double scale) {

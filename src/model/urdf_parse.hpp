@@ -7,11 +7,22 @@
 #include <Eigen/Geometry>
 #include <string>
 
+#include "urdf_xml.hpp"
+
 namespace haptictwin::detail {
 
-/// Parses URDF text with urdfdom, one parse at a time (urdfdom reports through console_bridge,
-/// which is process-global), and collects urdfdom's error messages. Throws ModelError
-/// "<source>: invalid URDF: <messages>".
+struct ParsedUrdf {
+  urdf::ModelInterfaceSharedPtr model;  ///< never null
+  UrdfXmlIndex index;
+};
+
+/// Checks URDF text (checkUrdfText: size, depth, attributes; checkUrdfXml: XML, limits, tree)
+/// and then parses it with urdfdom, one parse at a time (urdfdom reports through
+/// console_bridge, which is process-global), collecting urdfdom's error messages. Throws
+/// ModelError naming the problem, or "<source>: invalid URDF: <messages>".
+ParsedUrdf parseUrdf(const std::string& xml, const std::string& source);
+
+/// parseUrdf's model only.
 urdf::ModelInterfaceSharedPtr parseUrdfText(const std::string& xml, const std::string& source);
 
 /// A URDF pose as an isometry, with its translation multiplied by `scale` (dimensionless).
