@@ -144,13 +144,17 @@ TEST(UrdfErrors, CorpusErrorRowIsRejectedWithAClearMessage) {
 // search recurse without end and the tip -> base walk loop growing memory).
 
 TEST(UrdfErrors, LinkWithTwoParentJointsIsRefusedNamingBoth) {
+  // urdfdom keeps the last parent joint silently and the robot loaded.
   expectTextError(
-      robot({joint("j1", "a", "b"), joint("j2", "b", "c"), joint("j3", "a", "c")}),
+      robot({joint("j1", "a", "b"), joint("j2", "b", "c"), joint("j3", "a", "c"),
+             joint("j4", "c", "d"), joint("j5", "d", "e")}),
       {"hostile.urdf:5:", "link 'c'", "two parent joints", "'j2' (line 4)", "'j3' (line 5)"});
 }
 
 TEST(UrdfErrors, SelfLoopJointIsRefused) {
-  expectTextError(robot({joint("j1", "a", "b"), joint("loop", "b", "b")}),
+  // The loop makes b its own child: the recursive leaf search overflowed the stack.
+  expectTextError(robot({joint("j1", "a", "b"), joint("loop", "b", "b"), joint("j2", "b", "c"),
+                         joint("j3", "c", "d"), joint("j4", "d", "e")}),
                   {"hostile.urdf:4:", "joint 'loop'", "link 'b'", "cycle"});
 }
 
