@@ -165,22 +165,26 @@ TEST(UrdfErrors, TipInsideADisconnectedCycleIsRefused) {
                   {"hostile.urdf:4:", "'jc'", "'jd'", "'je'", "cycle"}, {"a", "e", 1.0});
 }
 
-TEST(UrdfErrors, ALongChainDoesNotOverflowTheLeafSearch) {
-  // 30,000 links in a row (about 3 MB; urdfdom alone takes about 0.6 s): the leaf search and
-  // the tip -> base walk are loops, not recursion.
-  const int n = 30000;
+// A serial chain l0 -> l1 -> ... -> l<n> whose first joint is revolute and the others fixed.
+std::string serialChain(int n) {
   std::string xml = "<robot name=\"long\"><link name=\"l0\"/>\n";
-  xml.reserve(static_cast<size_t>(n) * 96);
   for (int i = 1; i <= n; ++i) {
     const std::string p = "l" + std::to_string(i - 1), c = "l" + std::to_string(i);
     xml +=
         "<link name=\"" + c + "\"/>" +
         joint("j" + std::to_string(i), p, c, i == 1 ? "revolute" : "fixed", i == 1 ? kLimit : "");
   }
-  xml += "</robot>\n";
-  const RobotModel m = loadRobotModelFromString(xml, "long.urdf");
-  EXPECT_EQ(m.getTipLink(), "l" + std::to_string(n));
+  return xml + "</robot>\n";
+}
+
+TEST(UrdfErrors, TreeDepthIsBounded) {
+  // urdfdom recurses once per joint (a 150,000-link chain overflowed its stack); the loader's
+  // leaf search and tip -> base walk are loops.
+  const RobotModel m = loadRobotModelFromString(serialChain(1000), "long.urdf");
+  EXPECT_EQ(m.getTipLink(), "l1000");
   EXPECT_EQ(m.getNumJoints(), 1);
+  expectTextError(serialChain(1001),
+                  {"hostile.urdf:1002:", "link 'l1001'", "more than 1000 joints below its root"});
 }
 
 // ---- Size, depth and attributes, bounded before tinyxml (which recurses per level and checks
@@ -207,9 +211,9 @@ TEST(UrdfErrors, TooManyAttributesOnOneElementAreRefused) {
 
 TEST(UrdfErrors, TextLargerThanTheSizeBoundIsRefused) {
   std::string xml = "<robot name=\"r\">\n<!--";
-  xml.append((size_t{16} << 20), ' ');
+  xml.append((size_t{8} << 20), ' ');
   xml += "-->\n</robot>\n";
-  expectTextError(xml, {"hostile.urdf", "larger than the limit of 16777216 bytes"});
+  expectTextError(xml, {"hostile.urdf", "larger than the limit of 8388608 bytes (8 MiB)"});
 }
 
 // ---- Magnitudes: finite but huge values gave NaN q, qd and poses from the first step.

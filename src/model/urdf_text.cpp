@@ -21,7 +21,7 @@ std::string sizeText(std::size_t bytes) {
 // `actual` is "" or " (N bytes)".
 std::string tooLarge(const std::string& source, const std::string& actual) {
   return source + ": the URDF file" + actual + " is larger than the limit of " +
-         sizeText(kMaxUrdfBytes) + " (16 MiB)";
+         sizeText(kMaxUrdfBytes) + " (" + std::to_string(kMaxUrdfBytes >> 20) + " MiB)";
 }
 
 // One pass over the text, counting lines, with a stack of the open elements (at most

@@ -11,8 +11,8 @@
 namespace haptictwin::detail {
 
 /// Largest URDF text accepted (bytes). The largest real-world URDF of the corpus (pr2.urdf) is
-/// 133 kB; large humanoids are a few MB.
-inline constexpr std::size_t kMaxUrdfBytes = std::size_t{16} << 20;  // 16 MiB
+/// 133 kB. At this size a hostile file takes a few seconds and a few hundred MB to refuse.
+inline constexpr std::size_t kMaxUrdfBytes = std::size_t{8} << 20;  // 8 MiB
 /// Deepest element nesting accepted (<robot> is level 1). The corpus reaches 5.
 inline constexpr int kMaxUrdfElementDepth = 100;
 /// Most attributes on one element. The corpus reaches 12 (pr2).

@@ -74,16 +74,20 @@ void checkTree(const std::vector<JointXml>& joints, const std::string& source) {
                        "remove one of them or give it another child link");
     }
   }
-  enum class Mark { kOnPath, kDone };
-  std::map<std::string, Mark> mark;
-  std::vector<std::string> path;  // links, each the child of the next one's joint
+  constexpr int kOnPath = -1;
+  std::map<std::string, int> depth;  // joints between a link and its root, or kOnPath
+  std::vector<std::string> path;     // links, each the child of the next one's parent joint
   for (const JointXml& start : joints) {
     path.clear();
     std::string link = start.child;
+    int above = -1;  // depth of the link above path.back(); -1 when path.back() is a root
     while (true) {
-      const auto m = mark.find(link);
-      if (m != mark.end() && m->second == Mark::kDone) break;
-      if (m != mark.end()) {  // back on this walk's path: a cycle
+      const auto d = depth.find(link);
+      if (d != depth.end() && d->second != kOnPath) {
+        above = d->second;
+        break;
+      }
+      if (d != depth.end()) {  // back on this walk's path: a cycle
         std::vector<std::string> cycle_joints;
         int line = 0;
         for (auto l = std::find(path.begin(), path.end(), link); l != path.end(); ++l) {
@@ -95,13 +99,22 @@ void checkTree(const std::vector<JointXml>& joints, const std::string& source) {
                          quoteList(cycle_joints) + " form a kinematic cycle through link '" +
                          quoteInput(link) + "'; a URDF must be a tree");
       }
-      mark.emplace(link, Mark::kOnPath);
+      depth.emplace(link, kOnPath);
       path.push_back(link);
       const auto up = parent_joint.find(link);
       if (up == parent_joint.end()) break;
       link = joints[up->second].parent;
     }
-    for (const std::string& l : path) mark[l] = Mark::kDone;
+    for (auto l = path.rbegin(); l != path.rend(); ++l) {
+      depth[*l] = ++above;
+      if (above > kMaxUrdfTreeDepth) {
+        const JointXml& j = joints[parent_joint.at(*l)];
+        throw ModelError(source + ":" + std::to_string(j.line) + ": link '" + quoteInput(*l) +
+                         "' is more than " + std::to_string(kMaxUrdfTreeDepth) +
+                         " joints below its root, the limit on a URDF tree's depth (urdfdom "
+                         "recurses once per joint)");
+      }
+    }
   }
 }
 
