@@ -26,6 +26,34 @@ TEST(RobotModel, RejectsBadChains) {
   EXPECT_THROW(RobotModel("r", "src", "a", "b", 0.0, {revolute("j", -1, 1)}, I), ModelError);
 }
 
+// Expects the constructor to throw ModelError whose text contains `needle`.
+void expectRefused(const std::vector<Joint>& joints, const std::string& needle, double scale = 1.0,
+                   const Eigen::Isometry3d& X_CE = Eigen::Isometry3d::Identity()) {
+  try {
+    RobotModel("r", "src", "a", "b", scale, joints, X_CE);
+    ADD_FAILURE() << "expected ModelError with '" << needle << "'";
+  } catch (const ModelError& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  }
+}
+
+TEST(RobotModel, RejectsMagnitudesThatWouldOverflowTheKinematics) {
+  Joint far = revolute("far", -1, 1);
+  far.X_PJ.translation() = Eigen::Vector3d(1e300, 0, 0);
+  expectRefused({far}, "joint 'far': origin distance 1e+300 m");
+  expectRefused({revolute("j", -1, 1)}, "scale must be a finite number in [0.001, 1000]", 1e300);
+  expectRefused({revolute("j", -1e300, 1)}, "rad, the bound on a revolute joint's range");
+  expectRefused({revolute("j", 0.25, 0.25)}, "empty range [0.25, 0.25]");
+  Eigen::Isometry3d X_CE = Eigen::Isometry3d::Identity();
+  X_CE.translation() = Eigen::Vector3d(0, 0, 600);
+  Joint mid = revolute("mid", -1, 1);
+  mid.X_PJ.translation() = Eigen::Vector3d(0, 0, 600);
+  expectRefused({mid}, "reach", 1.0, X_CE);  // 1200 m in all, each part below 1000 m
+  Joint slide = revolute("slide", -1e4, 1);
+  slide.type = JointType::kPrismatic;
+  expectRefused({slide}, "lower limit -10000 m (after scale) exceeds 1000 m");
+}
+
 TEST(RobotModel, DefaultConfigurationIsZeroOrMidRange) {
   const RobotModel m("r", "src", "a", "b", 1.0,
                      {revolute("j1", -1, 1), revolute("j2", 0.5, 1.5), revolute("j3", -3, -1)},
