@@ -283,6 +283,12 @@ TEST(UrdfErrors, TruncatedFileNamesItsRealLastLine) {
   }
 }
 
+TEST(UrdfErrors, MismatchedEndTagIsNotCalledAnEndOfFile) {
+  const std::string msg =
+      expectTextError("<robot name='x'>\n<link name='a'>\n</robot>\n", {"malformed XML"});
+  EXPECT_EQ(msg.find("end of file"), std::string::npos) << msg;
+}
+
 TEST(UrdfErrors, LongNamesAreShortenedInMessages) {
   const std::string name(1000000, 'n');
   const std::string msg =

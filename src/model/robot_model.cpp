@@ -43,11 +43,10 @@ RobotModel::RobotModel(std::string robot_name, std::string source, std::string b
     const Joint& j = joints_[static_cast<size_t>(i)];
     checkJointValues(j, source_ + ": joint '" + detail::quoteInput(j.name) + "'");
     reach_m += j.X_PJ.translation().stableNorm();
-    if (j.type == JointType::kPrismatic) reach_m += std::max(std::abs(j.lower), std::abs(j.upper));
     lower_[i] = j.hasPositionLimits() ? j.lower : -std::numeric_limits<double>::infinity();
     upper_[i] = j.hasPositionLimits() ? j.upper : std::numeric_limits<double>::infinity();
   }
-  checkModelLength(reach_m, "reach (the sum of every origin distance and prismatic travel)", where);
+  checkModelLength(reach_m, "reach (the sum of the origin distances)", where);
 }
 
 std::optional<int> RobotModel::findJointIndex(const std::string& name) const {

@@ -45,13 +45,16 @@ class PreScan {
       } else if (startsWith(rest, "<!")) {
         skipPast(">", "a declaration");
       } else if (startsWith(rest, "</")) {
+        const std::string_view name = rest.substr(2, rest.find_first_of(" \t\r\n>", 2) - 2);
+        // A mismatched end tag is tinyxml's to report; then the open elements mean nothing.
+        mismatched_ = mismatched_ || open_.empty() || open_.back().name != name;
         skipPast(">", "an end tag");
         if (!open_.empty()) open_.pop_back();
       } else {
         scanStartTag();
       }
     }
-    if (!open_.empty()) {
+    if (!open_.empty() && !mismatched_) {
       unexpectedEnd("element <" + quoteInput(open_.back().name) + "> opened at line " +
                     std::to_string(open_.back().line) + " is not closed");
     }
@@ -136,6 +139,7 @@ class PreScan {
   std::size_t pos_ = 0;
   int line_ = 1;
   std::vector<Open> open_;
+  bool mismatched_ = false;
 };
 
 }  // namespace

@@ -14,9 +14,9 @@ namespace haptictwin {
 inline constexpr double kMinModelScale = 1e-3;
 inline constexpr double kMaxModelScale = 1e3;
 
-/// Longest distance in a chain (m, after scale): any joint or tip origin's translation, any
-/// prismatic limit, and their sum, the chain's reach. A robot spans at most 1 km (the largest
-/// built-in, the excavator, reaches about 12 m).
+/// Longest distance in a chain (m, after scale): any joint or tip origin's translation, their
+/// sum (the chain's reach at q = 0), and any prismatic limit. A robot spans at most 1 km (the
+/// largest built-in, the excavator, reaches about 12 m).
 inline constexpr double kMaxModelLength_m = 1e3;
 
 /// Largest |lower| and |upper| of a revolute joint (rad): about 159 turns; at this magnitude a
