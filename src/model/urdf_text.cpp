@@ -77,10 +77,7 @@ class PreScan {
   }
 
   [[noreturn]] void unexpectedEnd(const std::string& what) {
-    const std::size_t newlines =
-        static_cast<std::size_t>(std::count(text_.begin(), text_.end(), '\n'));
-    const bool ends_with_newline = !text_.empty() && text_.back() == '\n';
-    const std::string last = std::to_string(newlines + (ends_with_newline ? 0 : 1));
+    const std::string last = std::to_string(lastLineNumber(text_));
     throw ModelError(source_ + ":" + last + ": malformed XML: unexpected end of file at line " +
                      last + ": " + what + " (the file is truncated?)");
   }
@@ -161,6 +158,11 @@ std::string quoteInput(std::string_view text, std::size_t max_bytes) {
   }
   if (shown.size() < text.size()) out += "... (" + sizeText(text.size()) + ")";
   return out;
+}
+
+int lastLineNumber(std::string_view text) {
+  const auto newlines = std::count(text.begin(), text.end(), '\n');
+  return static_cast<int>(newlines) + (!text.empty() && text.back() == '\n' ? 0 : 1);
 }
 
 std::string formatValue(double v) {

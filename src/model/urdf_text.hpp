@@ -25,6 +25,9 @@ std::string quoteInput(std::string_view text, std::size_t max_bytes = 80);
 /// `v` for an error message, with 10 significant digits.
 std::string formatValue(double v);
 
+/// The number of the last line of `text` (1 for an empty text; a final newline ends a line).
+int lastLineNumber(std::string_view text);
+
 /// Names for an error message: "'a', 'b', ..." in the given order, each through quoteInput,
 /// at most `max_names` of them and then "... (N in all)".
 std::string quoteList(const std::vector<std::string>& names, std::size_t max_names = 12);

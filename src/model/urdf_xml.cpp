@@ -28,10 +28,7 @@ struct JointXml {
 
 // tinyxml's error row is 0 for some errors at the end of the text; name the real last line.
 int errorLine(const TiXmlDocument& doc, const std::string& xml) {
-  if (doc.ErrorRow() > 0) return doc.ErrorRow();
-  int lines = 1;
-  for (const char c : xml) lines += c == '\n';
-  return xml.empty() || xml.back() != '\n' ? lines : lines - 1;
+  return doc.ErrorRow() > 0 ? doc.ErrorRow() : lastLineNumber(xml);
 }
 
 void checkLimits(const TiXmlElement* joint, const std::string& type, const std::string& where) {
