@@ -298,6 +298,11 @@ TEST(UrdfErrors, LongNamesAreShortenedInMessages) {
   EXPECT_LT(msg.size(), 400u) << msg.substr(0, 400);
   const std::string tip = expectTextError(oneJoint(kLimit), {"(1000000 bytes)"}, {"", name, 1.0});
   EXPECT_LT(tip.size(), 400u) << tip.substr(0, 400);
+  // urdfdom's own messages (here: a duplicate link name) are cut too.
+  const std::string dup = expectTextError(
+      "<robot name=\"r\"><link name=\"" + name + "\"/><link name=\"" + name + "\"/></robot>",
+      {"invalid URDF", "(", "bytes)"});
+  EXPECT_LT(dup.size(), 600u) << dup.substr(0, 600);
 }
 
 TEST(UrdfErrors, BinaryBytesAreEscapedInMessages) {
