@@ -75,6 +75,7 @@ add_library(haptictwin SHARED
   src/io/session_summary.cpp
   src/io/timed_csv.cpp
   src/util/sha256.cpp
+  src/util/step_count.cpp
   src/io/atomic_file.cpp
   src/model/artificial_inertia.cpp
   src/model/builtin_models.cpp

@@ -312,7 +312,7 @@ std::string poseRow(double t, const Eigen::Isometry3d& X) {
 
 JobResult runPathJob(const std::string& dir, const std::string& path_text, BatchJob* job_out) {
   writeText(dir + "/path.csv", "time_s,x,y,z,roll,pitch,yaw\n" + path_text);
-  BatchJob job = wrenchJob(dir, "path", dir + "/path.csv");
+  BatchJob job = wrenchJob(dir, "path_out", dir + "/path.csv");  // not over its own input
   job.kind = app::InputKind::kTargetPath;
   job.settle_s = 12.0;
   *job_out = job;

@@ -11,12 +11,15 @@
 #include <thread>
 
 #include "app_options.hpp"
+#include "batch_outputs.hpp"
+#include "failed_steps.hpp"
 #include "haptictwin/io/atomic_file.hpp"
 #include "haptictwin/io/session_summary.hpp"
 #include "haptictwin/io/timed_csv.hpp"
 #include "haptictwin/io/trajectory_csv.hpp"
 #include "haptictwin/sim/closed_loop.hpp"
 #include "haptictwin/util/sha256.hpp"
+#include "haptictwin/util/step_count.hpp"
 
 namespace haptictwin::app {
 namespace {
@@ -178,9 +181,19 @@ std::vector<BatchJob> readManifest(const std::string& path) {
 void checkJob(const BatchJob& job) {
   if (job.input.empty()) throw std::runtime_error(job.where + ": the job has no input");
   if (job.output.empty()) throw std::runtime_error(job.where + ": the job has no output");
-  if (!(job.dt_s > 0.0) || job.dt_s > job.params.max_dt_s) {
-    throw std::runtime_error(job.where + ": dt must be in (0, " +
-                             std::to_string(job.params.max_dt_s) + "] s");
+  try {
+    checkControlPeriod(job.dt_s, job.params.max_dt_s, job.where);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(e.what());
+  }
+  if (!std::isfinite(job.settle_s) || job.settle_s < 0.0) {
+    throw std::runtime_error(job.where + ": settle = " + std::to_string(job.settle_s) +
+                             " s: expected a finite duration >= 0 s");
+  }
+  if (!std::isfinite(job.waypoint_tolerance) || job.waypoint_tolerance < 0.0) {
+    throw std::runtime_error(job.where +
+                             ": waypoint-tolerance = " + std::to_string(job.waypoint_tolerance) +
+                             ": expected a finite value >= 0 (rad or m; 0: no waypoints)");
   }
 }
 
@@ -198,6 +211,7 @@ std::vector<JobResult> runBatchJobs(
     const std::vector<BatchJob>& jobs, const std::vector<std::size_t>& which, unsigned threads,
     std::atomic<std::uint64_t>* steps_done,
     const std::function<void(std::size_t, const JobResult&)>& on_done) {
+  checkJobOutputs(jobs);  // all of them, not only `which`: shards must not collide either
   std::vector<JobResult> results(jobs.size());
   std::atomic<std::size_t> next{0};
   std::mutex done_mutex;
@@ -222,12 +236,23 @@ std::vector<JobResult> runBatchJobs(
 std::vector<std::size_t> reduceWaypoints(const std::vector<double>& times,
                                          const std::vector<std::vector<double>>& q,
                                          double tolerance) {
+  const std::size_t num_joints = q.empty() ? 0 : q.front().size();
+  std::vector<double> flat;
+  flat.reserve(q.size() * num_joints);
+  for (const std::vector<double>& row : q) flat.insert(flat.end(), row.begin(), row.end());
+  return reduceWaypoints(times, flat, num_joints, tolerance);
+}
+
+std::vector<std::size_t> reduceWaypoints(const std::vector<double>& times,
+                                         const std::vector<double>& q, std::size_t num_joints,
+                                         double tolerance) {
   const std::size_t n = times.size();
   if (n <= 2) {
     std::vector<std::size_t> all(n);
     for (std::size_t i = 0; i < n; ++i) all[i] = i;
     return all;
   }
+  auto at = [&](std::size_t row, std::size_t j) { return q[row * num_joints + j]; };
   std::vector<bool> keep(n, false);
   keep.front() = keep.back() = true;
   std::vector<std::pair<std::size_t, std::size_t>> stack = {{0, n - 1}};
@@ -238,8 +263,8 @@ std::vector<std::size_t> reduceWaypoints(const std::vector<double>& times,
     std::size_t worst_i = a;
     for (std::size_t i = a + 1; i < b; ++i) {
       const double s = (times[i] - times[a]) / (times[b] - times[a]);
-      for (std::size_t j = 0; j < q[i].size(); ++j) {
-        const double d = std::abs(q[i][j] - ((1 - s) * q[a][j] + s * q[b][j]));
+      for (std::size_t j = 0; j < num_joints; ++j) {
+        const double d = std::abs(at(i, j) - ((1 - s) * at(a, j) + s * at(b, j)));
         if (d > worst) {
           worst = d;
           worst_i = i;
@@ -259,11 +284,78 @@ std::vector<std::size_t> reduceWaypoints(const std::vector<double>& times,
   return out;
 }
 
+namespace {
+
+// Rows recorded in memory before they are written to the staged CSV: the memory of a job does
+// not grow with its length (about 1.6 MB for a 7-joint arm).
+constexpr std::size_t kChunkRows = 4096;
+
+// Streams the recorded trajectory to the staged CSV, and keeps the q history that the waypoint
+// reduction needs (bounded by kMaxRecordingBytes), only when waypoints are written.
+class JobRecording {
+ public:
+  JobRecording(const BatchJob& job, const Twin& twin, std::size_t rows, std::ostream& csv,
+               bool keep_q)
+      : twin_(twin),
+        n_(static_cast<std::size_t>(twin.getModel().getNumJoints())),
+        recorder_(twin.getModel(), std::min(rows, kChunkRows), job.kind == InputKind::kTargetPath),
+        csv_(csv),
+        keep_q_(keep_q) {
+    writeTrajectoryCsvHeader(csv_, recorder_);
+    if (keep_q_) {
+      checkRecordingSize(rows, n_ + 1, job.where + ": waypoint-tolerance (the q of every step)");
+      times_.reserve(rows);
+      q_.reserve(rows * n_);
+    }
+  }
+
+  void record(const Vector6d& wrench_F_H, const Eigen::Isometry3d* X_HF_actual = nullptr) {
+    recorder_.record(twin_, wrench_F_H, X_HF_actual);
+    if (recorder_.isFull()) flush();
+    if (keep_q_) {
+      times_.push_back(twin_.getTime());
+      for (std::size_t i = 0; i < n_; ++i) q_.push_back(twin_.getQ()[static_cast<int>(i)]);
+    }
+  }
+
+  void flush() {
+    writeTrajectoryCsvRows(csv_, recorder_);
+    recorder_.clear();
+  }
+
+  void writeWaypoints(std::ostream& out, double tolerance) const {
+    out << "time_s";
+    for (const Joint& j : twin_.getModel().getJoints()) out << ",q_" << j.name;
+    out << "\n";
+    out.precision(17);
+    for (std::size_t row : reduceWaypoints(times_, q_, n_, tolerance)) {
+      out << times_[row];
+      for (std::size_t j = 0; j < n_; ++j) out << "," << q_[row * n_ + j];
+      out << "\n";
+    }
+  }
+
+ private:
+  const Twin& twin_;
+  std::size_t n_;
+  TrajectoryRecorder recorder_;
+  std::ostream& csv_;
+  bool keep_q_;
+  std::vector<double> times_, q_;
+};
+
+}  // namespace
+
 JobResult runBatchJob(const BatchJob& job, std::atomic<std::uint64_t>* steps_done) noexcept {
+  return runBatchJob(job, steps_done, {});
+}
+
+JobResult runBatchJob(const BatchJob& job, std::atomic<std::uint64_t>* steps_done,
+                      const std::function<void(const std::string&)>& after_publish) noexcept {
   JobResult r;
-  std::vector<std::string> written;
   try {
     checkJob(job);
+    checkJobOutputs({job});
     const auto wall_start = std::chrono::steady_clock::now();
     ModelOptions mo;
     mo.builtin = job.model;
@@ -277,24 +369,41 @@ JobResult runBatchJob(const BatchJob& job, std::atomic<std::uint64_t>* steps_don
     const std::string model_file = job.urdf.empty() ? "builtin:" + job.model : job.urdf;
     const std::string model_sha =
         job.urdf.empty() ? sha256Hex(getBuiltinModel(job.model).urdf) : sha256HexOfFile(job.urdf);
-    const std::vector<TimedRow> rows = readTimedCsv(
-        job.input, job.kind == InputKind::kWrenchLog ? wrenchLogColumns() : posePathColumns());
+    const bool path_job = job.kind == InputKind::kTargetPath;
+    const std::vector<TimedRow> rows =
+        readTimedCsv(job.input, path_job ? posePathColumns() : wrenchLogColumns());
+    const std::string input_sha = sha256HexOfFile(job.input);  // of what was read
 
     TwinPlacement placement;
     placement.X_HR = parsePose("X_HR", job.X_HR);
     placement.X_EF = parsePose("X_EF", job.X_EF);
     Twin twin(loaded.model, job.params, placement, loaded.q0, loaded.out_of_limits,
               parseEngineKind(job.engine));
-    const double t_end =
-        rows.back().time_s + (job.kind == InputKind::kTargetPath ? job.settle_s : 0.0);
     // A wrench log's sample at t is applied in the step starting at t: the last one included.
-    const auto steps = static_cast<std::size_t>(std::floor(t_end / job.dt_s + 1e-9)) + 1;
-    TrajectoryRecorder recorder(*loaded.model, steps + 1, job.kind == InputKind::kTargetPath);
-    recorder.record(twin, Vector6d::Zero(),
-                    job.kind == InputKind::kTargetPath ? &twin.getX_HF_setpoint() : nullptr);
-    SessionSummary summary(twin);
+    const std::size_t steps = countSteps(
+        rows.back().time_s + (path_job ? job.settle_s : 0.0), job.dt_s,
+        job.where + ": " + job.input +
+            (path_job ? ": the last target's time plus settle" : ": the last sample's time"),
+        StepRounding::kThroughEnd);
 
-    if (job.kind == InputKind::kWrenchLog) {
+    // Every output is staged now, so that a bad path fails before the run.
+    std::vector<std::unique_ptr<StagedFile>> staged;
+    for (const JobOutputFile& f : jobOutputFiles(job)) {
+      for (const std::string& gone : removeDeadPartials(f.path)) {
+        r.notes.push_back("removed " + gone + ", left by a process that is no longer running");
+      }
+      staged.push_back(std::make_unique<StagedFile>(f.path));
+    }
+    StagedFile& csv = *staged.front();
+    StagedFile& sidecar = *staged.back();
+    StagedFile* waypoints = job.waypoint_tolerance > 0.0 ? staged[1].get() : nullptr;
+
+    JobRecording recording(job, twin, steps + 1, csv.stream(), waypoints != nullptr);
+    recording.record(Vector6d::Zero(), path_job ? &twin.getX_HF_setpoint() : nullptr);
+    SessionSummary summary(twin);
+    FailedStepWatch failures(twin);
+
+    if (!path_job) {
       std::size_t next = 0;  // first sample with time > t
       for (std::size_t k = 0; k < steps; ++k) {
         const double t = static_cast<double>(k) * job.dt_s;
@@ -313,8 +422,9 @@ JobResult runBatchJob(const BatchJob& job, std::atomic<std::uint64_t>* steps_don
           }
         }
         twin.step(job.dt_s, w);
+        failures.afterStep(t);
         summary.add(twin);
-        recorder.record(twin, w);
+        recording.record(w);
         if (steps_done && (k % 1024) == 1023) steps_done->fetch_add(1024);
       }
     } else {
@@ -329,17 +439,21 @@ JobResult runBatchJob(const BatchJob& job, std::atomic<std::uint64_t>* steps_don
       const SimulatedOperator hand(job.hand, OperatorTarget::waypoints(std::move(poses)));
       ClosedLoop loop(twin, robot, hand, job.dt_s);
       for (std::size_t k = 0; k < steps; ++k) {
+        const double t = twin.getTime();
         loop.step();
+        failures.afterStep(t);
         summary.add(twin);
-        recorder.record(twin, loop.getMeasuredWrench(), &robot.getX_HF());
+        recording.record(loop.getMeasuredWrench(), &robot.getX_HF());
         if (steps_done && (k % 1024) == 1023) steps_done->fetch_add(1024);
       }
     }
     if (steps_done) steps_done->fetch_add(steps % 1024);
+    failures.check(job.where + ": " + job.input, steps);
     r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     summary.setWallTime(r.wall_s);
     r.steps = summary.getNumSteps();
     r.simulated_s = summary.getSimulatedTime();
+    r.refused_steps = twin.getNumRefusedSteps();
     const RobotModel& model = *loaded.model;
     std::string hits;
     for (int i = 0; i < model.getNumJoints(); ++i) {
@@ -349,43 +463,21 @@ JobResult runBatchJob(const BatchJob& job, std::atomic<std::uint64_t>* steps_don
       if (s.steps_at_upper) hits += (hits.empty() ? "" : ", ") + model.getJoint(i).name + " upper";
     }
     r.limits_hit = hits.empty() ? "-" : hits;
-
-    // Outputs: the trajectory, the optional waypoints, then the sidecar; each atomic, and all
-    // removed again if a later one fails.
-    const std::string stem = stemOf(job.output);
-    writeTrajectoryCsvFile(job.output, recorder);
-    written.push_back(job.output);
-    if (job.waypoint_tolerance > 0.0) {
-      std::vector<double> times(recorder.getNumRows());
-      std::vector<std::vector<double>> q(recorder.getNumRows());
-      for (std::size_t row = 0; row < recorder.getNumRows(); ++row) {
-        times[row] = recorder.get(row, 0);
-        for (int i = 0; i < model.getNumJoints(); ++i) q[row].push_back(recorder.get(row, 1 + i));
-      }
-      const std::vector<std::size_t> kept = reduceWaypoints(times, q, job.waypoint_tolerance);
-      const std::string wp = stem + ".waypoints.csv";
-      writeFileAtomically(wp, [&](std::ostream& out) {
-        out << "time_s";
-        for (const Joint& j : model.getJoints()) out << ",q_" << j.name;
-        out << "\n";
-        out.precision(17);
-        for (std::size_t idx : kept) {
-          out << times[idx];
-          for (double v : q[idx]) out << "," << v;
-          out << "\n";
-        }
-      });
-      written.push_back(wp);
+    if (r.refused_steps) {
+      r.limits_hit += "; " + std::to_string(r.refused_steps) + " refused inputs (zero wrench)";
     }
-    const std::string sidecar = stem + ".json";
+
+    recording.flush();
+    if (waypoints) recording.writeWaypoints(waypoints->stream(), job.waypoint_tolerance);
+    csv.finish();
     Sidecar info;
     info.job = job.name;
     info.defined_at = job.where;
     info.model_file = model_file;
     info.model_sha256 = model_sha;
     info.input = job.input;
-    info.input_sha256 = sha256HexOfFile(job.input);
-    info.input_kind = job.kind == InputKind::kWrenchLog ? "wrench-log" : "target-path";
+    info.input_sha256 = input_sha;
+    info.input_kind = path_job ? "target-path" : "wrench-log";
     info.interpolation = job.interpolation == Interpolation::kHold ? "hold" : "linear";
     info.dt_s = job.dt_s;
     info.q0 = loaded.q0;
@@ -393,17 +485,20 @@ JobResult runBatchJob(const BatchJob& job, std::atomic<std::uint64_t>* steps_don
     info.X_HR = job.X_HR;
     info.X_EF = job.X_EF;
     info.settings = job.settings;
-    info.outputs = written;
-    writeFileAtomically(sidecar, [&](std::ostream& out) { writeSidecarJson(out, info, summary); });
-    written.push_back(sidecar);
-    r.outputs = written;
+    for (const auto& f : staged) r.outputs.push_back(f->getPath());
+    info.outputs.assign(r.outputs.begin(), r.outputs.end() - 1);  // those the sidecar vouches for
+    info.output_sha256 = sha256HexOfFile(csv.getStagingPath());
+    writeSidecarJson(sidecar.stream(), info, summary);
+    std::vector<StagedFile*> data = {&csv};
+    if (waypoints) data.push_back(waypoints);
+    publishWithMarkerLast(data, sidecar, after_publish);
     r.ok = true;
   } catch (const std::exception& e) {
-    r.error = e.what();
-    for (const std::string& f : written) std::remove(f.c_str());
+    r.error = e.what();  // the staged files remove themselves; published ones stay complete
+    r.outputs.clear();
   } catch (...) {
     r.error = "unknown error";
-    for (const std::string& f : written) std::remove(f.c_str());
+    r.outputs.clear();
   }
   return r;
 }

@@ -54,7 +54,9 @@ std::vector<std::string> jobOptionKeys();
 /// without input or output.
 std::vector<BatchJob> readManifest(const std::string& path);
 
-/// Checks that a job has what it needs (input, output, positive dt); throws naming the job.
+/// Checks that a job has what it needs (input, output, a control period dt in
+/// [kMinControlPeriod_s, max_dt_s], a finite settle >= 0 s, a finite waypoint-tolerance >= 0);
+/// throws naming the job.
 void checkJob(const BatchJob& job);
 
 struct JobResult {
@@ -64,16 +66,23 @@ struct JobResult {
   double simulated_s = 0.0, wall_s = 0.0, max_speed = 0.0;
   std::string limits_hit;  ///< "boom lower, stick upper" or "-"
   std::vector<std::string> outputs;
+  std::uint64_t refused_steps = 0;  ///< steps whose input the twin refused (zero wrench applied)
+  std::vector<std::string> notes;   ///< e.g. leftovers of dead processes removed
 };
 
-/// Runs one job and writes its outputs atomically; a failed job leaves no output behind.
+/// Runs one job and publishes its outputs (docs/batch.md, "Outputs"): every output is staged
+/// before the run (a bad path fails at once), the trajectory is streamed to its staging file, and
+/// all are published when all are complete, the sidecar last. A failed job leaves no output
+/// behind and an existing result untouched. A job whose engine failed steps fails.
 /// `steps_done` (optional) is advanced as the job runs, for progress reports. Never throws.
 JobResult runBatchJob(const BatchJob& job, std::atomic<std::uint64_t>* steps_done) noexcept;
 
 /// The jobs of shard i of n (0 <= i < n): indices i, i+n, i+2n, ... of `count` jobs.
 std::vector<std::size_t> selectShard(std::size_t count, unsigned i, unsigned n);
 
-/// Runs the jobs `which` on `threads` workers; results[j] for every j in `which` (others stay
+/// Runs the jobs `which` on `threads` workers, after checking every job's outputs against every
+/// other job's (checkJobOutputs in batch_outputs.hpp; throws std::runtime_error before any job
+/// runs); results[j] for every j in `which` (others stay
 /// default). Each job is independent and deterministic, so results do not depend on `threads`.
 /// `on_done(j, result)` is called (serialised) when job j finishes; `steps_done` counts steps.
 std::vector<JobResult> runBatchJobs(
@@ -86,6 +95,16 @@ std::vector<JobResult> runBatchJobs(
 /// indices, first and last always included.
 std::vector<std::size_t> reduceWaypoints(const std::vector<double>& times,
                                          const std::vector<std::vector<double>>& q,
+                                         double tolerance);
+
+/// runBatchJob() with `after_publish` called with each output path just published (tests: what
+/// a reader sees between the renames, or a process killed there).
+JobResult runBatchJob(const BatchJob& job, std::atomic<std::uint64_t>* steps_done,
+                      const std::function<void(const std::string&)>& after_publish) noexcept;
+
+/// reduceWaypoints() on q stored row by row in one vector: q[row * num_joints + joint].
+std::vector<std::size_t> reduceWaypoints(const std::vector<double>& times,
+                                         const std::vector<double>& q, std::size_t num_joints,
                                          double tolerance);
 
 }  // namespace haptictwin::app

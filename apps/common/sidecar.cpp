@@ -1,5 +1,10 @@
 #include "sidecar.hpp"
 
+#include <fstream>
+#include <sstream>
+
+#include "haptictwin/util/sha256.hpp"
+
 namespace haptictwin::app {
 
 void writeSidecarJson(std::ostream& out, const Sidecar& s, const SessionSummary& summary,
@@ -32,10 +37,28 @@ void writeSidecarJson(std::ostream& out, const Sidecar& s, const SessionSummary&
     out << (i ? ", " : "") << quoteJson(s.outputs[i]);
   }
   out << "],\n";
+  if (!s.output_sha256.empty())
+    out << "  \"output_sha256\": " << quoteJson(s.output_sha256) << ",\n";
   if (!extra.empty()) out << extra << ",\n";
   out << "  \"summary\": ";
   summary.printJson(out);
   out << "}\n";
+}
+
+bool sidecarVouchesFor(const std::string& sidecar_path, const std::string& csv_path) {
+  std::ifstream in(sidecar_path, std::ios::binary);
+  if (!in) return false;
+  std::ostringstream text;
+  text << in.rdbuf();
+  const std::string key = "\"output_sha256\": \"";
+  const std::string& json = text.str();
+  const auto at = json.find(key);
+  if (at == std::string::npos) return false;
+  try {
+    return json.compare(at + key.size(), 64, sha256HexOfFile(csv_path)) == 0;
+  } catch (const std::exception&) {
+    return false;  // no CSV
+  }
 }
 
 }  // namespace haptictwin::app

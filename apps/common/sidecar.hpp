@@ -24,11 +24,18 @@ struct Sidecar {
   std::string X_HR, X_EF;
   std::map<std::string, std::string> settings;
   std::vector<std::string> outputs;
+  /// sha256 of the trajectory CSV (`output`): the sidecar is the completion marker of a batch
+  /// job, published last (docs/batch.md). Empty: not written.
+  std::string output_sha256;
 };
 
 /// Writes the sidecar object; `extra` (if not empty) is inserted verbatim as further
 /// `"key": value` members before the summary.
 void writeSidecarJson(std::ostream& out, const Sidecar& s, const SessionSummary& summary,
                       const std::string& extra = "");
+
+/// True when `sidecar_path` exists and records the sha256 of `csv_path` as it is now: the pair
+/// is one complete publication. False for a CSV without its sidecar, or beside an old one.
+bool sidecarVouchesFor(const std::string& sidecar_path, const std::string& csv_path);
 
 }  // namespace haptictwin::app

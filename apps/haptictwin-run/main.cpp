@@ -8,6 +8,8 @@
 #include <thread>
 
 #include "app_options.hpp"
+#include "batch_outputs.hpp"
+#include "failed_steps.hpp"
 #include "haptictwin/errors.hpp"
 #include "haptictwin/io/atomic_file.hpp"
 #include "haptictwin/io/gnuplot_plots.hpp"
@@ -16,6 +18,7 @@
 #include "haptictwin/io/trajectory_csv.hpp"
 #include "haptictwin/sim/scripted_wrench.hpp"
 #include "haptictwin/util/allocation_counter.hpp"
+#include "haptictwin/util/step_count.hpp"
 #include "view_options.hpp"
 
 namespace po = boost::program_options;
@@ -106,10 +109,34 @@ int run(int argc, char** argv) {
   po::notify(vm);
 
   if (!(r.duration_s > 0.0)) throw std::invalid_argument("--duration must be > 0 s");
-  if (!(r.dt_s > 0.0) || r.dt_s > params.max_dt_s) {
-    throw std::invalid_argument("--dt must be in (0, " + std::to_string(params.max_dt_s) + "] s");
-  }
+  checkControlPeriod(r.dt_s, params.max_dt_s, "--dt");
+  const std::size_t steps = countSteps(r.duration_s, r.dt_s, "--duration");
   if (r.record_every < 1) throw std::invalid_argument("--record-every must be >= 1");
+
+  // Every output is checked and staged before the session, so a bad path fails at once; they
+  // are published only when the session is complete and right.
+  const std::string summary_path = r.summary.empty() ? app::stemOf(r.output) + ".json" : r.summary;
+  std::vector<std::string> outputs = {r.output, summary_path};
+  if (!r.wrench_log.empty()) outputs.push_back(r.wrench_log);
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    for (const std::string& gone : removeDeadPartials(outputs[i])) {
+      std::cerr << "haptictwin-run: removed " << gone
+                << ", left by a process that is no longer running\n";
+    }
+    checkOutputTarget(outputs[i]);
+    for (std::size_t j = 0; j < i; ++j) {
+      if (app::normalisedOutputPath(outputs[i]) == app::normalisedOutputPath(outputs[j])) {
+        throw std::invalid_argument(outputs[i] + " and " + outputs[j] +
+                                    " are the same file: -o, --summary and --wrench-log need "
+                                    "different paths");
+      }
+    }
+    if (!m.urdf.empty() &&
+        app::normalisedOutputPath(outputs[i]) == app::normalisedOutputPath(m.urdf)) {
+      throw std::invalid_argument(outputs[i] + " is the URDF (--urdf): choose another output");
+    }
+  }
+  StagedFile csv_file(r.output), summary_file(summary_path);
 
   const app::LoadedModel loaded = app::loadModel(m);
   TwinPlacement placement;
@@ -126,10 +153,24 @@ int run(int argc, char** argv) {
   script.push = Eigen::Map<const Vector6d>(push.data());
   script.release_time_s = r.release_s >= 0.0 ? r.release_s : 0.8 * r.duration_s;
 
-  const std::size_t steps = static_cast<std::size_t>(std::llround(r.duration_s / r.dt_s));
-  TrajectoryRecorder recorder(*loaded.model, steps / static_cast<std::size_t>(r.record_every) + 2);
+  const std::string bound = "--duration " + app::formatDefault(r.duration_s) + " s at --dt " +
+                            app::formatDefault(r.dt_s) + " s, --record-every " +
+                            std::to_string(r.record_every);
+  std::unique_ptr<TrajectoryRecorder> recorder_storage;
+  try {
+    recorder_storage = std::make_unique<TrajectoryRecorder>(
+        *loaded.model, steps / static_cast<std::size_t>(r.record_every) + 2);
+    if (!r.wrench_log.empty()) {
+      checkRecordingSize(steps, sizeof(TimedRow) / sizeof(double), "the wrench log");
+    }
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(bound + ": " + e.what() +
+                                " (a larger --record-every records less)");
+  }
+  TrajectoryRecorder& recorder = *recorder_storage;
   recorder.record(twin, Vector6d::Zero());  // the initial state, t = 0
   SessionSummary summary(twin);
+  app::FailedStepWatch failures(twin);
 
   std::cerr << "haptictwin-run: " << loaded.model->getRobotName() << ", engine "
             << twin.getEngine().getName() << ", " << steps << " steps of " << r.dt_s
@@ -153,6 +194,7 @@ int run(int argc, char** argv) {
       wrench_rows.push_back(row);  // reserved: no allocation
     }
     twin.step(r.dt_s, wrench_F_H);
+    failures.afterStep(t);
     summary.add(twin);
     if ((k + 1) % static_cast<std::size_t>(r.record_every) == 0) {
       recorder.record(twin, wrench_F_H);
@@ -168,10 +210,12 @@ int run(int argc, char** argv) {
   summary.setWallTime(wall);
   if (!viewer) summary.setAllocations(getAllocationCount() - alloc_before);
 
-  writeTrajectoryCsvFile(r.output, recorder);
+  failures.check("haptictwin-run", steps);  // nothing is published
+
+  writeTrajectoryCsv(csv_file.stream(), recorder);
+  summary.printJson(summary_file.stream());
   if (!r.wrench_log.empty()) writeWrenchLogCsv(r.wrench_log, wrench_rows);
-  const std::string summary_path = r.summary.empty() ? app::stemOf(r.output) + ".json" : r.summary;
-  writeFileAtomically(summary_path, [&](std::ostream& out) { summary.printJson(out); });
+  publishWithMarkerLast({&csv_file}, summary_file);
 
   summary.printText(std::cout);
   std::cout << "wrote      " << r.output << " (" << recorder.getNumRows() << " rows), "

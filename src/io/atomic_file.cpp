@@ -1,38 +1,151 @@
 #include "haptictwin/io/atomic_file.hpp"
 
+#include <dirent.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <stdexcept>
 
 namespace haptictwin {
+namespace {
+
+std::string errnoText() {
+  return std::strerror(errno);
+}
+
+// Directory (with its trailing '/', or empty) and name of a path.
+std::pair<std::string, std::string> splitPath(const std::string& path) {
+  const auto slash = path.rfind('/');
+  if (slash == std::string::npos) return {"", path};
+  return {path.substr(0, slash + 1), path.substr(slash + 1)};
+}
+
+// ".<name>.haptictwin-partial-": what every staging file of `path` starts with, in its directory.
+std::string partialPrefix(const std::string& name) {
+  return "." + name + ".haptictwin-partial-";
+}
+
+const char* describeMode(mode_t mode) {
+  if (S_ISLNK(mode)) return "a symbolic link";
+  if (S_ISFIFO(mode)) return "a FIFO";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a regular file";
+}
+
+void fsyncPath(const std::string& path, int flags) {
+  const int fd = ::open(path.c_str(), flags | O_CLOEXEC);
+  if (fd < 0) return;  // a directory we cannot open: the rename is still atomic
+  ::fsync(fd);
+  ::close(fd);
+}
+
+}  // namespace
+
+void checkOutputTarget(const std::string& path) {
+  struct stat st {};
+  if (::lstat(path.c_str(), &st) != 0) return;  // absent (or unreachable: creating will say)
+  if (!S_ISREG(st.st_mode)) {
+    throw std::runtime_error(path + ": refusing to write the output over " +
+                             describeMode(st.st_mode) +
+                             ": an output is replaced only when it is a regular file; choose "
+                             "another path or remove it");
+  }
+}
+
+std::vector<std::string> removeDeadPartials(const std::string& path) {
+  const auto [dir, name] = splitPath(path);
+  const std::string prefix = partialPrefix(name);
+  std::vector<std::string> removed;
+  DIR* d = ::opendir(dir.empty() ? "." : dir.c_str());
+  if (!d) return removed;
+  while (const dirent* e = ::readdir(d)) {
+    const std::string entry = e->d_name;
+    if (entry.compare(0, prefix.size(), prefix) != 0) continue;
+    const long pid = std::strtol(entry.c_str() + prefix.size(), nullptr, 10);
+    if (pid <= 0 || pid == ::getpid()) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // still running
+    if (std::remove((dir + entry).c_str()) == 0) removed.push_back(dir + entry);
+  }
+  ::closedir(d);
+  return removed;
+}
+
+StagedFile::StagedFile(std::string path) : path_(std::move(path)) {
+  static std::atomic<unsigned> counter{0};
+  checkOutputTarget(path_);
+  const auto [dir, name] = splitPath(path_);
+  staging_ = dir + partialPrefix(name) + std::to_string(::getpid()) + "-" +
+             std::to_string(counter.fetch_add(1));
+  // O_EXCL: never write through something planted at the staging name.
+  const int fd = ::open(staging_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  if (fd < 0) throw std::runtime_error(path_ + ": cannot create file (" + errnoText() + ")");
+  ::close(fd);
+  out_.open(staging_, std::ios::binary | std::ios::trunc);
+  if (!out_) {
+    std::remove(staging_.c_str());
+    throw std::runtime_error(path_ + ": cannot create file (" + errnoText() + ")");
+  }
+}
+
+StagedFile::~StagedFile() {
+  if (!published_) {
+    out_.close();
+    std::remove(staging_.c_str());
+  }
+}
+
+void StagedFile::finish() {
+  if (finished_) return;
+  out_.flush();
+  if (!out_) throw std::runtime_error(path_ + ": write failed (" + errnoText() + ")");
+  out_.close();
+  if (out_.fail()) throw std::runtime_error(path_ + ": write failed (" + errnoText() + ")");
+  fsyncPath(staging_, O_RDONLY);
+  finished_ = true;
+}
+
+void StagedFile::publish() {
+  finish();
+  checkOutputTarget(path_);
+  if (std::rename(staging_.c_str(), path_.c_str()) != 0) {
+    throw std::runtime_error(path_ + ": cannot rename temporary file into place (" + errnoText() +
+                             ")");
+  }
+  published_ = true;
+  const std::string dir = splitPath(path_).first;
+  fsyncPath(dir.empty() ? "." : dir, O_RDONLY | O_DIRECTORY);
+}
+
+void publishWithMarkerLast(const std::vector<StagedFile*>& data, StagedFile& marker,
+                           const std::function<void(const std::string&)>& after_each) {
+  for (StagedFile* f : data) f->finish();
+  marker.finish();
+  checkOutputTarget(marker.getPath());
+  if (std::remove(marker.getPath().c_str()) != 0 && errno != ENOENT) {
+    throw std::runtime_error(marker.getPath() + ": cannot remove the previous file (" +
+                             errnoText() + ")");
+  }
+  for (StagedFile* f : data) {
+    f->publish();
+    if (after_each) after_each(f->getPath());
+  }
+  marker.publish();
+  if (after_each) after_each(marker.getPath());
+}
 
 void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
-  static std::atomic<unsigned> counter{0};
-  const std::string tmp =
-      path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter.fetch_add(1));
-  try {
-    {
-      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-      if (!out) {
-        throw std::runtime_error(path + ": cannot create file (" + std::strerror(errno) + ")");
-      }
-      write(out);
-      out.flush();
-      if (!out) throw std::runtime_error(path + ": write failed (" + std::strerror(errno) + ")");
-    }
-    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-      throw std::runtime_error(path + ": cannot rename temporary file into place (" +
-                               std::strerror(errno) + ")");
-    }
-  } catch (...) {
-    std::remove(tmp.c_str());
-    throw;
-  }
+  StagedFile file(path);
+  write(file.stream());
+  file.publish();
 }
 
 }  // namespace haptictwin

@@ -7,10 +7,18 @@
 
 namespace haptictwin {
 
-void writeTrajectoryCsv(std::ostream& out, const TrajectoryRecorder& recorder) {
+void writeTrajectoryCsvHeader(std::ostream& out, const TrajectoryRecorder& recorder) {
   const auto& cols = recorder.getColumnNames();
   for (size_t c = 0; c < cols.size(); ++c) out << (c ? "," : "") << cols[c];
   out << '\n';
+}
+
+void writeTrajectoryCsv(std::ostream& out, const TrajectoryRecorder& recorder) {
+  writeTrajectoryCsvHeader(out, recorder);
+  writeTrajectoryCsvRows(out, recorder);
+}
+
+void writeTrajectoryCsvRows(std::ostream& out, const TrajectoryRecorder& recorder) {
   char buf[64];
   for (std::size_t r = 0; r < recorder.getNumRows(); ++r) {
     for (int c = 0; c < recorder.getNumColumns(); ++c) {

@@ -1,9 +1,23 @@
 #include "haptictwin/io/trajectory_recorder.hpp"
 
+#include <limits>
+#include <stdexcept>
+
 #include "haptictwin/io/pose_columns.hpp"
 
 namespace haptictwin {
-namespace {}  // namespace
+
+void checkRecordingSize(std::size_t rows, std::size_t values_per_row, const std::string& what) {
+  const std::size_t row_bytes = values_per_row * sizeof(double);
+  // Division, not multiplication: rows * row_bytes may wrap.
+  if (row_bytes != 0 && rows > kMaxRecordingBytes / row_bytes) {
+    throw std::invalid_argument(
+        what + ": " + std::to_string(rows) + " rows of " + std::to_string(row_bytes) +
+        " bytes exceed the in-memory limit of " + std::to_string(kMaxRecordingBytes) +
+        " bytes (docs/limits.md): at most " + std::to_string(kMaxRecordingBytes / row_bytes) +
+        " rows; record fewer steps");
+  }
+}
 
 TrajectoryRecorder::TrajectoryRecorder(const RobotModel& model, std::size_t capacity_rows,
                                        bool with_haptic_robot)
@@ -18,6 +32,7 @@ TrajectoryRecorder::TrajectoryRecorder(const RobotModel& model, std::size_t capa
   for (const char* c : {"x", "y", "z"}) columns_.push_back(std::string("m_F_H_") + c);
   columns_.push_back("step_status");
   if (with_haptic_robot_) appendPoseColumns(columns_, "HF_actual");
+  checkRecordingSize(capacity_, columns_.size(), "trajectory recorder");
   data_.resize(capacity_ * columns_.size());
 }
 

@@ -9,8 +9,13 @@
 
 namespace haptictwin {
 
-/// Writes the recorded rows as CSV to a stream.
+/// Writes the recorded rows as CSV to a stream: the header, then the rows.
 void writeTrajectoryCsv(std::ostream& out, const TrajectoryRecorder& recorder);
+
+/// The header line alone, and the rows alone: a streamed recording writes the header once and
+/// then each chunk of rows.
+void writeTrajectoryCsvHeader(std::ostream& out, const TrajectoryRecorder& recorder);
+void writeTrajectoryCsvRows(std::ostream& out, const TrajectoryRecorder& recorder);
 
 /// Writes the CSV file atomically (temporary file, then rename). Throws std::runtime_error
 /// naming the path when it cannot be written; an existing file is then left untouched.

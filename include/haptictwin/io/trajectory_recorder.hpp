@@ -1,5 +1,6 @@
 // Records the twin's trajectory into storage reserved up front, so recording inside a control
-// loop never allocates. Written out by writeTrajectoryCsv() (docs/csv-schema.md).
+// loop never allocates. Written out by writeTrajectoryCsv() (docs/csv-schema.md). The storage is
+// bounded (kMaxRecordingBytes); a long job streams: it records a chunk, writes it, clear()s.
 #pragma once
 
 #include <cstdint>
@@ -10,10 +11,21 @@
 
 namespace haptictwin {
 
+/// Most memory (bytes) one recording held in memory may take: 1 GiB, a quarter of a small
+/// machine's RAM. For a 7-joint arm (50 columns, 400 bytes a row) that is 2.7e6 rows, 45 min at
+/// 1 kHz; longer sessions stream or record every N-th step.
+inline constexpr std::size_t kMaxRecordingBytes = std::size_t{1} << 30;
+
+/// Throws std::invalid_argument "<what>: ..." naming the rows, the bytes and the limit unless
+/// `rows` rows of `values_per_row` doubles fit in kMaxRecordingBytes (no overflow on the way).
+void checkRecordingSize(std::size_t rows, std::size_t values_per_row, const std::string& what);
+
 class TrajectoryRecorder {
  public:
   /// Reserves room for `capacity_rows` samples of a chain with `model`'s joints. With
-  /// `with_haptic_robot`, seven more columns hold the haptic robot's actual flange pose.
+  /// `with_haptic_robot`, seven more columns hold the haptic robot's actual flange pose. Throws
+  /// std::invalid_argument (checkRecordingSize) when that storage would exceed
+  /// kMaxRecordingBytes: it never allocates a wrapped or unbounded size.
   TrajectoryRecorder(const RobotModel& model, std::size_t capacity_rows,
                      bool with_haptic_robot = false);
 
@@ -22,6 +34,10 @@ class TrajectoryRecorder {
   /// Never allocates or throws; when full, counts the sample as dropped.
   void record(const Twin& twin, const Vector6d& wrench_F_H,
               const Eigen::Isometry3d* X_HF_actual = nullptr) noexcept;
+
+  /// Forgets the recorded rows (the storage is kept): the next chunk of a streamed recording.
+  void clear() noexcept { num_rows_ = 0; }
+  bool isFull() const { return num_rows_ >= capacity_; }
 
   std::size_t getNumRows() const { return num_rows_; }
   std::size_t getCapacity() const { return capacity_; }
