@@ -18,6 +18,8 @@
 #include "haptictwin/util/sha256.hpp"
 #include "test_support.hpp"
 
+#include "batch_test_files.hpp"  // after the others: merges with other branches
+
 namespace haptictwin {
 namespace {
 
@@ -25,49 +27,12 @@ namespace fs = std::filesystem;
 using app::BatchJob;
 using app::JobResult;
 
-std::string tempDir(const std::string& name) {
-  const fs::path p =
-      fs::temp_directory_path() / ("haptictwin-batch-" + std::to_string(::getpid()) + "-" + name);
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p.string();
-}
+using test::tempDir;
+using test::tourLog;
+using test::writeText;
 
-void writeText(const std::string& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
-}
-
-// A wrench log: the tour profile for `seconds` at 1 kHz (what haptictwin-run --wrench-log writes).
-std::vector<TimedRow> tourLog(double seconds) {
-  ScriptedWrench script;
-  std::vector<TimedRow> rows;
-  for (int k = 0; k < static_cast<int>(std::lround(seconds / 1e-3)); ++k) {
-    TimedRow r;
-    r.time_s = static_cast<double>(k) * 1e-3;
-    const Vector6d w = script.calcWrench_F_H(r.time_s);
-    for (int i = 0; i < 6; ++i) r.values[static_cast<size_t>(i)] = w[i];
-    rows.push_back(r);
-  }
-  return rows;
-}
-
-BatchJob wrenchJob(const std::string& dir, const std::string& name, const std::string& input) {
-  BatchJob j;
-  j.name = name;
-  j.where = "test [" + name + "]";
-  j.input = input;
-  j.output = dir + "/" + name + ".csv";
-  return j;
-}
-
-void expectFailure(const BatchJob& job, const std::vector<std::string>& needles) {
-  const JobResult r = app::runBatchJob(job, nullptr);
-  EXPECT_FALSE(r.ok);
-  for (const std::string& n : needles) {
-    EXPECT_NE(r.error.find(n), std::string::npos) << "'" << n << "' not in: " << r.error;
-  }
-  EXPECT_FALSE(fs::exists(job.output)) << "a failed job left " << job.output;
-}
+using test::expectFailure;
+using test::wrenchJob;
 
 TEST(Sha256, KnownVectors) {
   EXPECT_EQ(sha256Hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");

@@ -1,13 +1,16 @@
 // The trajectory CSV: header, one row per step, exact round trip of every value, atomic writes.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <filesystem>
+#include <limits>
 #include <sstream>
 
 #include "haptictwin/io/atomic_file.hpp"
 #include "haptictwin/io/trajectory_csv.hpp"
 #include "haptictwin/model/builtin_models.hpp"
 #include "haptictwin/sim/scripted_wrench.hpp"
+#include "haptictwin/util/step_count.hpp"
 #include "test_support.hpp"
 
 namespace haptictwin {
@@ -70,6 +73,7 @@ TEST(AtomicFile, FailedWriteLeavesTheOldFileAndNoTemporary) {
   const auto dir = std::filesystem::path(path).parent_path();
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
     EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
+    EXPECT_EQ(e.path().string().find(".haptictwin-partial-"), std::string::npos) << e.path();
   }
 }
 
@@ -80,6 +84,85 @@ TEST(AtomicFile, UnwritableDirectoryNamesThePath) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent-dir/out.csv"), std::string::npos);
   }
+}
+
+// Before: --duration 4.3e14 gave a capacity whose rows x columns wrapped size_t; the recorder
+// allocated the wrapped (small) size and record() wrote past it (SIGSEGV).
+TEST(TrajectoryRecorder, ACapacityBeyondTheMemoryBoundIsRefusedNotWrapped) {
+  const RobotModel model = loadBuiltinModel("panda");
+  const std::size_t columns = TrajectoryRecorder(model, 0).getColumnNames().size();
+  const std::size_t wraps = std::numeric_limits<std::size_t>::max() / columns + 2;
+  EXPECT_THROW(TrajectoryRecorder(model, wraps), std::invalid_argument);
+  const std::size_t fits = kMaxRecordingBytes / (columns * sizeof(double));
+  EXPECT_THROW(TrajectoryRecorder(model, fits + 1), std::invalid_argument);
+  EXPECT_NO_THROW(checkRecordingSize(fits, columns, "fits"));
+  try {
+    checkRecordingSize(fits + 1, columns, "--duration 1e9");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("--duration 1e9"), std::string::npos) << msg;
+    EXPECT_NE(msg.find(std::to_string(kMaxRecordingBytes)), std::string::npos) << msg;
+  }
+}
+
+TEST(StepCount, CountsAndRefusalsNameTheValueAndTheLimit) {
+  EXPECT_EQ(countSteps(10.0, 1e-3, "d"), 10000u);
+  EXPECT_EQ(countSteps(0.0, 1e-3, "d"), 0u);
+  // Through the end: every step up to the one containing the time, k * dt itself included.
+  EXPECT_EQ(countSteps(0.999, 1e-3, "d", StepRounding::kThroughEnd), 1000u);
+  EXPECT_EQ(countSteps(0.0, 1e-3, "d", StepRounding::kThroughEnd), 1u);
+  const double max_s = static_cast<double>(kMaxSteps) * 1e-3;
+  EXPECT_EQ(countSteps(max_s, 1e-3, "d"), kMaxSteps);
+  auto message = [](double duration, double dt) {
+    try {
+      countSteps(duration, dt, "--duration");
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  for (const double bad : {4.3e14, 1e308, max_s * 1.001, std::numeric_limits<double>::infinity(),
+                           std::nan(""), -1.0, -100.0}) {
+    const std::string msg = message(bad, 1e-3);
+    EXPECT_EQ(msg.rfind("--duration: ", 0), 0u) << bad << ": " << msg;
+  }
+  EXPECT_NE(message(4.3e14, 1e-3).find("limit of " + std::to_string(kMaxSteps)), std::string::npos);
+  EXPECT_NE(message(4.3e14, 1e-3).find("4.3e+14 s"), std::string::npos);
+  EXPECT_NE(message(-100.0, 1e-3).find("negative"), std::string::npos);
+  EXPECT_NE(message(1.0, 1e-300).find("shortest control period"), std::string::npos);
+  EXPECT_THROW(checkControlPeriod(1e-300, 0.05, "--dt"), std::invalid_argument);
+  EXPECT_THROW(checkControlPeriod(0.06, 0.05, "--dt"), std::invalid_argument);
+  EXPECT_NO_THROW(checkControlPeriod(kMinControlPeriod_s, 0.05, "--dt"));
+}
+
+// Before: the rename replaced a symbolic link, a FIFO or a device node at the target.
+TEST(AtomicFile, ANonRegularTargetIsRefusedAndKept) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("haptictwin-special-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string target = (dir / "target.txt").string(), link = (dir / "link").string(),
+                    fifo = (dir / "fifo").string();
+  { std::ofstream(target) << "kept"; }
+  std::filesystem::create_symlink(target, link);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  for (const auto& [path, what] : std::vector<std::pair<std::string, std::string>>{
+           {link, "a symbolic link"}, {fifo, "a FIFO"}, {dir.string(), "a directory"}}) {
+    try {
+      writeFileAtomically(path, [](std::ostream& out) { out << "new"; });
+      ADD_FAILURE() << path << " replaced";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_TRUE(std::filesystem::is_symlink(link));
+  EXPECT_TRUE(std::filesystem::is_fifo(fifo));
+  EXPECT_EQ(test::readFile(target), "kept");
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir),
+                          std::filesystem::directory_iterator()),
+            3);  // no staging file left
 }
 
 }  // namespace

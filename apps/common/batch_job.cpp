@@ -181,19 +181,14 @@ std::vector<BatchJob> readManifest(const std::string& path) {
 void checkJob(const BatchJob& job) {
   if (job.input.empty()) throw std::runtime_error(job.where + ": the job has no input");
   if (job.output.empty()) throw std::runtime_error(job.where + ": the job has no output");
-  try {
+  try {  // dt bounded below too (kMinControlPeriod_s), settle as a duration
     checkControlPeriod(job.dt_s, job.params.max_dt_s, job.where);
   } catch (const std::invalid_argument& e) {
     throw std::runtime_error(e.what());
   }
   if (!std::isfinite(job.settle_s) || job.settle_s < 0.0) {
-    throw std::runtime_error(job.where + ": settle = " + std::to_string(job.settle_s) +
+    throw std::runtime_error(job.where + ": settle = " + formatDefault(job.settle_s) +
                              " s: expected a finite duration >= 0 s");
-  }
-  if (!std::isfinite(job.waypoint_tolerance) || job.waypoint_tolerance < 0.0) {
-    throw std::runtime_error(job.where +
-                             ": waypoint-tolerance = " + std::to_string(job.waypoint_tolerance) +
-                             ": expected a finite value >= 0 (rad or m; 0: no waypoints)");
   }
 }
 

@@ -54,9 +54,7 @@ std::vector<std::string> jobOptionKeys();
 /// without input or output.
 std::vector<BatchJob> readManifest(const std::string& path);
 
-/// Checks that a job has what it needs (input, output, a control period dt in
-/// [kMinControlPeriod_s, max_dt_s], a finite settle >= 0 s, a finite waypoint-tolerance >= 0);
-/// throws naming the job.
+/// Checks that a job has what it needs (input, output, positive dt); throws naming the job.
 void checkJob(const BatchJob& job);
 
 struct JobResult {

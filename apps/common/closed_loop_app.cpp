@@ -13,6 +13,7 @@
 #include "haptictwin/io/session_summary.hpp"
 #include "haptictwin/io/trajectory_csv.hpp"
 #include "haptictwin/sim/closed_loop.hpp"
+#include "haptictwin/util/step_count.hpp"
 
 namespace po = boost::program_options;
 
@@ -89,7 +90,8 @@ bool parseScenario(int argc, const char* const* argv, const std::string& config_
     return false;
   }
   if (!(s.duration_s > 0.0)) throw std::invalid_argument("--duration must be > 0 s");
-  if (!(s.dt_s > 0.0) || s.dt_s > s.twin.max_dt_s) throw std::invalid_argument("--dt out of range");
+  checkControlPeriod(s.dt_s, s.twin.max_dt_s, "--dt");
+  countSteps(s.duration_s, s.dt_s, "--duration");  // refused here, before any session
   applySensorBias(s.sensor_bias, s.robot);
   return true;
 }
@@ -109,10 +111,20 @@ SessionResult runSession(const ClosedLoopScenario& s, double max_force_N, double
   const SimulatedOperator hand(hand_params, makeHandTarget(s.motion, twin.getX_HF_setpoint()));
   ClosedLoop loop(twin, robot, hand, s.dt_s);
 
-  const auto steps = static_cast<std::size_t>(std::llround(s.duration_s / s.dt_s));
+  const std::size_t steps = countSteps(s.duration_s, s.dt_s, "--duration");
   const RobotModel& model = *loaded.model;
   const int n = model.getNumJoints();
-  TrajectoryRecorder recorder(model, write_files ? steps + 1 : 1, true);
+  // The whole session is held in memory (the plots need it): bounded by kMaxRecordingBytes.
+  std::unique_ptr<TrajectoryRecorder> recorder_storage;
+  try {
+    checkRecordingSize(steps, 2, "the tracking errors");
+    recorder_storage =
+        std::make_unique<TrajectoryRecorder>(model, write_files ? steps + 1 : 1, true);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("--duration " + formatDefault(s.duration_s) + " s at --dt " +
+                                formatDefault(s.dt_s) + " s: " + e.what());
+  }
+  TrajectoryRecorder& recorder = *recorder_storage;
   recorder.record(twin, Vector6d::Zero(), &robot.getX_HF());
   SessionSummary summary(twin);
   SessionResult r;

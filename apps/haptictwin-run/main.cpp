@@ -210,7 +210,7 @@ int run(int argc, char** argv) {
   summary.setWallTime(wall);
   if (!viewer) summary.setAllocations(getAllocationCount() - alloc_before);
 
-  failures.check("haptictwin-run", steps);  // nothing is published
+  failures.check("the session", steps);  // nothing is published
 
   writeTrajectoryCsv(csv_file.stream(), recorder);
   summary.printJson(summary_file.stream());

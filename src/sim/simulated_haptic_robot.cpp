@@ -5,6 +5,7 @@
 
 #include "haptictwin/errors.hpp"
 #include "haptictwin/sim/rotation_math.hpp"
+#include "haptictwin/util/step_count.hpp"
 
 namespace haptictwin {
 
@@ -28,8 +29,13 @@ SimulatedHapticRobot::SimulatedHapticRobot(const HapticRobotParameters& params,
   params_.validate();
   if (!(dt_ > 0.0)) throw ParameterError("haptic robot: control period must be > 0 s");
   // The setpoint received now acts `delay` cycles later; slots hold the pending setpoints.
-  const auto delay_cycles =
-      static_cast<std::size_t>(std::lround(params_.transport_delay_ms * 1e-3 / dt_));
+  std::size_t delay_cycles = 0;
+  try {
+    delay_cycles =
+        countSteps(params_.transport_delay_ms * 1e-3, dt_, "haptic robot: transport delay");
+  } catch (const std::invalid_argument& e) {
+    throw ParameterError(e.what());
+  }
   delay_line_.assign(delay_cycles + 1, X_HF_start);
 }
 

@@ -1,0 +1,271 @@
+// Batch and haptictwin-run sizes, step counts and outputs (issue 13, docs/limits.md): durations
+// that would need absurd step counts are refused before anything runs, long jobs stream, outputs
+// are staged and published sidecar last, collisions and inputs as outputs are refused before any
+// job, non-regular targets are never replaced, and a job whose engine failed steps fails.
+#include <gtest/gtest.h>
+
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "batch_job.hpp"
+#include "haptictwin/io/timed_csv.hpp"
+#include "haptictwin/io/trajectory_csv.hpp"
+#include "haptictwin/model/builtin_models.hpp"
+#include "haptictwin/sim/scripted_wrench.hpp"
+#include "haptictwin/util/step_count.hpp"
+#include "sidecar.hpp"
+#include "test_support.hpp"
+
+#include "batch_test_files.hpp"  // after the others: merges with other branches
+
+namespace haptictwin {
+namespace {
+
+namespace fs = std::filesystem;
+using app::BatchJob;
+using app::JobResult;
+
+using test::tempDir;
+using test::writeText;
+
+const std::string kHeader = "time_s,f_F_H_x,f_F_H_y,f_F_H_z,m_F_H_x,m_F_H_y,m_F_H_z\n";
+
+std::string writeTourLog(const std::string& path, double seconds) {
+  writeWrenchLogCsv(path, test::tourLog(seconds));
+  return path;
+}
+
+using test::expectFailure;
+using test::wrenchJob;
+
+// Names in `dir` that are staging files.
+std::vector<std::string> partials(const std::string& dir) {
+  std::vector<std::string> out;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().filename().string().find(".haptictwin-partial-") != std::string::npos) {
+      out.push_back(e.path().filename().string());
+    }
+  }
+  return out;
+}
+
+// --- 1. Step counts and sizes. ---
+
+TEST(BatchLimits, HugeNegativeAndNonFiniteTimesAreRefusedNamingTheValueAndTheLimit) {
+  const std::string dir = tempDir("huge");
+  const std::string limit = std::to_string(kMaxSteps);
+  // Before: 4.3e14 s overflowed the recorder's rows x columns (SIGSEGV), 1e308 s was a
+  // float-cast overflow, negative times a vector length error, 1e6 s bad_alloc.
+  for (const auto& [t, needle] : std::vector<std::pair<std::string, std::string>>{
+           {"4.3e14", limit}, {"1e308", limit}, {"1e6", limit}, {"-1", "negative"}}) {
+    writeText(dir + "/log.csv", kHeader + "-2,0,0,0,0,0,0\n" + t + ",0,0,0,0,0,0\n");
+    BatchJob j = wrenchJob(dir, "huge", dir + "/log.csv");
+    expectFailure(j, {j.where, "log.csv", "last sample", needle});
+  }
+  writeText(dir + "/path.csv", "time_s,x,y,z,roll,pitch,yaw\n0,0.3,0,0.5,3.14,0,0\n");
+  for (const double settle : {1e300, -100.0}) {
+    BatchJob j = wrenchJob(dir, "settle", dir + "/path.csv");
+    j.kind = app::InputKind::kTargetPath;
+    j.settle_s = settle;
+    expectFailure(j, {j.where, "settle"});
+  }
+  BatchJob tiny = wrenchJob(dir, "tiny", writeTourLog(dir + "/tour.csv", 0.01));
+  tiny.dt_s = 1e-300;  // before: ran one step and exited 0
+  expectFailure(tiny, {tiny.where, "dt = 1e-300 s", "1e-06 s"});
+}
+
+// A job longer than the recorder's chunk (4096 rows) streams its CSV: the result is the same
+// bytes as a whole in-memory recording of the same session.
+TEST(BatchLimits, AStreamedTrajectoryIsTheSameAsAWholeRecording) {
+  const std::string dir = tempDir("stream");
+  const std::string log = writeTourLog(dir + "/log.csv", 5.0);
+  const std::vector<TimedRow> rows = readTimedCsv(log, wrenchLogColumns());
+  auto model = std::make_shared<const RobotModel>(loadBuiltinModel("panda"));
+  Twin twin(model, TwinParameters{}, TwinPlacement{},
+            getHomeConfiguration(getBuiltinModel("panda"), *model));
+  TrajectoryRecorder whole(*model, rows.size() + 1);
+  whole.record(twin, Vector6d::Zero());
+  for (const TimedRow& r : rows) {
+    const Vector6d w = Eigen::Map<const Vector6d>(r.values.data());
+    twin.step(1e-3, w);
+    whole.record(twin, w);
+  }
+  std::ostringstream expected;
+  writeTrajectoryCsv(expected, whole);
+  BatchJob j = wrenchJob(dir, "stream", log);
+  const JobResult r = app::runBatchJob(j, nullptr);
+  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_GT(whole.getNumRows(), 4096u);
+  EXPECT_EQ(test::readFile(j.output), expected.str());
+  EXPECT_TRUE(app::sidecarVouchesFor(dir + "/stream.json", j.output));
+}
+
+// --- 2. Output paths. ---
+
+TEST(BatchOutputs, AJobFailingLateLeavesTheExistingResultUntouched) {
+  const std::string dir = tempDir("late");
+  BatchJob j = wrenchJob(dir, "keep", writeTourLog(dir + "/log.csv", 0.2));
+  writeText(j.output, "old trajectory");
+  fs::create_directories(dir + "/keep.json");  // the sidecar cannot be written
+  // Before: the CSV was written over the old one, then removed when the sidecar failed.
+  EXPECT_FALSE(app::runBatchJob(j, nullptr).ok);
+  EXPECT_EQ(test::readFile(j.output), "old trajectory");
+  EXPECT_TRUE(partials(dir).empty());
+}
+
+TEST(BatchOutputs, ASymlinkOrAFifoAtAnOutputIsRefusedAndKept) {
+  const std::string dir = tempDir("special");
+  const std::string log = writeTourLog(dir + "/log.csv", 0.05);
+  writeText(dir + "/precious.csv", "precious");
+  BatchJob link = wrenchJob(dir, "link", log);
+  fs::create_symlink(dir + "/precious.csv", link.output);
+  const JobResult r = app::runBatchJob(link, nullptr);
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("a symbolic link"), std::string::npos) << r.error;
+  EXPECT_TRUE(fs::is_symlink(link.output));
+  EXPECT_EQ(test::readFile(dir + "/precious.csv"), "precious");
+
+  BatchJob fifo = wrenchJob(dir, "fifo", log);
+  ASSERT_EQ(::mkfifo((dir + "/fifo.json").c_str(), 0600), 0);  // its sidecar
+  const JobResult f = app::runBatchJob(fifo, nullptr);
+  EXPECT_FALSE(f.ok);
+  EXPECT_NE(f.error.find("a FIFO"), std::string::npos) << f.error;
+  EXPECT_NE(f.error.find(fifo.where), std::string::npos) << f.error;
+  EXPECT_TRUE(fs::is_fifo(dir + "/fifo.json"));
+  EXPECT_FALSE(fs::exists(fifo.output));
+}
+
+TEST(BatchOutputs, CollidingOutputsAreRefusedBeforeAnyJobRuns) {
+  const std::string dir = tempDir("collide");
+  const std::string log = writeTourLog(dir + "/log.csv", 0.05);
+  BatchJob a = wrenchJob(dir, "coll", log), b = wrenchJob(dir, "coll", log);
+  b.where = "jobs.ini:9 [coll again]";
+  BatchJob c = wrenchJob(dir, "coll", log);
+  c.output = dir + "/coll";  // no .csv: its sidecar is coll.json, as a's
+  c.where = "jobs.ini:14 [coll bare]";
+  BatchJob d = wrenchJob(dir, "d", log);
+  d.output = dir + "/sub/../coll.json";  // a's sidecar, spelled otherwise
+  d.where = "jobs.ini:20 [d]";
+  fs::create_directories(dir + "/sub");
+  for (const BatchJob& other : {b, c, d}) {
+    try {
+      app::runBatchJobs({a, other}, {0, 1}, 1, nullptr, nullptr);
+      ADD_FAILURE() << other.where << ": no collision reported";
+    } catch (const std::runtime_error& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find(a.where), std::string::npos) << msg;
+      EXPECT_NE(msg.find(other.where), std::string::npos) << msg;
+      EXPECT_NE(msg.find("same file"), std::string::npos) << msg;
+    }
+    EXPECT_FALSE(fs::exists(a.output)) << "a job ran before the check";
+  }
+}
+
+TEST(BatchOutputs, AnOutputThatIsAnInputIsRefusedUnderAnyName) {
+  const std::string dir = tempDir("input");
+  const std::string log = writeTourLog(dir + "/log.csv", 0.05);
+  const std::string before = test::readFile(log);
+  ASSERT_EQ(::link(log.c_str(), (dir + "/alias.csv").c_str()), 0);
+  for (const std::string& out : {log, dir + "/./log.csv", dir + "/alias.csv"}) {
+    BatchJob j = wrenchJob(dir, "self", log);
+    j.output = out;
+    const JobResult r = app::runBatchJob(j, nullptr);
+    EXPECT_FALSE(r.ok) << out;
+    EXPECT_NE(r.error.find("is the input of"), std::string::npos) << r.error;
+  }
+  // Another job's input or URDF is refused too.
+  BatchJob a = wrenchJob(dir, "a", log), b = wrenchJob(dir, "b", log);
+  b.urdf = test::modelPath("scara");
+  a.output = b.urdf;
+  EXPECT_THROW(app::runBatchJobs({a, b}, {0}, 1, nullptr, nullptr), std::runtime_error);
+  EXPECT_EQ(test::readFile(log), before);
+  EXPECT_EQ(test::readFile(dir + "/alias.csv"), before);
+}
+
+// A kill -9 between the renames, done deterministically: the hook stops the job after the CSV
+// is published. A reader then finds no sidecar vouching for that CSV (the old sidecar went
+// first), so it cannot take the pair for a complete result.
+TEST(BatchOutputs, APublicationCutBetweenTheRenamesIsRecognisableAsIncomplete) {
+  const std::string dir = tempDir("cut");
+  BatchJob j = wrenchJob(dir, "cut", writeTourLog(dir + "/log.csv", 0.1));
+  ASSERT_TRUE(app::runBatchJob(j, nullptr).ok);
+  ASSERT_TRUE(app::sidecarVouchesFor(dir + "/cut.json", j.output));
+  j.params.d_joint *= 2;  // another trajectory
+  std::vector<std::string> published;
+  const JobResult cut = app::runBatchJob(j, nullptr, [&](const std::string& path) {
+    published.push_back(path);
+    EXPECT_FALSE(fs::exists(dir + "/cut.json")) << "an old sidecar stands beside a new CSV";
+    throw std::runtime_error("killed");
+  });
+  EXPECT_FALSE(cut.ok);
+  ASSERT_EQ(published, std::vector<std::string>{j.output});
+  EXPECT_TRUE(fs::exists(j.output));
+  EXPECT_FALSE(app::sidecarVouchesFor(dir + "/cut.json", j.output));
+  EXPECT_TRUE(partials(dir).empty()) << "the staged sidecar was left behind";
+  ASSERT_TRUE(app::runBatchJob(j, nullptr).ok);  // a rerun completes the publication
+  EXPECT_TRUE(app::sidecarVouchesFor(dir + "/cut.json", j.output));
+  writeText(j.output, test::readFile(j.output) + "1,2,3\n");  // a CSV changed since
+  EXPECT_FALSE(app::sidecarVouchesFor(dir + "/cut.json", j.output));
+}
+
+pid_t deadPid() {
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ::waitpid(child, nullptr, 0);
+  return child;  // reaped: no process has this id until the kernel reuses it
+}
+
+TEST(BatchOutputs, LeftoversOfDeadProcessesAreRemovedAndReported) {
+  const std::string dir = tempDir("leftovers");
+  BatchJob j = wrenchJob(dir, "left", writeTourLog(dir + "/log.csv", 0.05));
+  const std::string dead =
+      dir + "/.left.csv.haptictwin-partial-" + std::to_string(deadPid()) + "-0";
+  const std::string dead_json =
+      dir + "/.left.json.haptictwin-partial-" + std::to_string(deadPid()) + "-3";
+  const std::string alive = dir + "/.left.csv.haptictwin-partial-1-0";  // init is running
+  for (const std::string& f : {dead, dead_json, alive}) writeText(f, "partial");
+  const JobResult r = app::runBatchJob(j, nullptr);
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_FALSE(fs::exists(dead));
+  EXPECT_FALSE(fs::exists(dead_json));
+  EXPECT_TRUE(fs::exists(alive));
+  ASSERT_EQ(r.notes.size(), 2u);
+  for (const std::string& n : r.notes) {
+    EXPECT_NE(n.find("no longer running"), std::string::npos) << n;
+  }
+}
+
+// --- 3. A twin that failed steps or refused inputs. ---
+
+// I_other = 1e-5 kg m^2 at 1 kHz is beyond the explicit step's stability bound: the engines
+// diverge and fail steps (measured: the first near t = 1.5 s). Before: exit 0 and the
+// trajectory written over the old one.
+TEST(BatchTwinHealth, AJobWithFailedEngineStepsFailsAndPublishesNothing) {
+  const std::string dir = tempDir("failed");
+  BatchJob j = wrenchJob(dir, "failed", writeTourLog(dir + "/log.csv", 2.0));
+  j.params.I_other_kgm2 = 1e-5;
+  writeText(j.output, "old trajectory");
+  const JobResult r = app::runBatchJob(j, nullptr);
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("engine failed"), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find(j.where), std::string::npos) << r.error;
+  EXPECT_EQ(test::readFile(j.output), "old trajectory");
+  EXPECT_FALSE(fs::exists(dir + "/failed.json"));
+}
+
+TEST(BatchTwinHealth, RefusedInputsAreCountedAndReported) {
+  const std::string dir = tempDir("refused");
+  // 1e4 N is above the default force limit (TwinParameters::max_force_N): refused, zero applied.
+  writeText(dir + "/log.csv", kHeader + "0,0,0,0,0,0,0\n0.01,10000,0,0,0,0,0\n0.02,0,0,0,0,0,0\n");
+  const JobResult r = app::runBatchJob(wrenchJob(dir, "refused", dir + "/log.csv"), nullptr);
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(r.refused_steps, 10u);  // the steps from t = 0.01 s to 0.019 s hold that sample
+  EXPECT_NE(r.limits_hit.find("10 refused inputs"), std::string::npos) << r.limits_hit;
+}
+
+}  // namespace
+}  // namespace haptictwin
