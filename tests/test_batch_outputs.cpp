@@ -113,7 +113,7 @@ TEST(BatchOutputs, AJobFailingLateLeavesTheExistingResultUntouched) {
   fs::create_directories(dir + "/keep.json");  // the sidecar cannot be written
   // Before: the CSV was written over the old one, then removed when the sidecar failed.
   EXPECT_FALSE(app::runBatchJob(j, nullptr).ok);
-  EXPECT_EQ(test::readFile(j.output), "old trajectory");
+  EXPECT_TRUE(test::readFile(j.output) == "old trajectory") << "the old result was replaced";
   EXPECT_TRUE(partials(dir).empty());
 }
 
