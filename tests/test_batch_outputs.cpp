@@ -64,14 +64,14 @@ TEST(BatchLimits, HugeNegativeAndNonFiniteTimesAreRefusedNamingTheValueAndTheLim
            {"4.3e14", limit}, {"1e308", limit}, {"1e6", limit}, {"-1", "negative"}}) {
     writeText(dir + "/log.csv", kHeader + "-2,0,0,0,0,0,0\n" + t + ",0,0,0,0,0,0\n");
     BatchJob j = wrenchJob(dir, "huge", dir + "/log.csv");
-    expectFailure(j, {j.where, "log.csv", "last sample", needle});
+    expectFailure(j, {"log.csv: the last sample's time", needle});
   }
   writeText(dir + "/path.csv", "time_s,x,y,z,roll,pitch,yaw\n0,0.3,0,0.5,3.14,0,0\n");
   for (const double settle : {1e300, -100.0}) {
     BatchJob j = wrenchJob(dir, "settle", dir + "/path.csv");
     j.kind = app::InputKind::kTargetPath;
     j.settle_s = settle;
-    expectFailure(j, {j.where, "settle"});
+    expectFailure(j, {"settle"});  // named as the key (checkJob) or with path.csv (countSteps)
   }
   BatchJob tiny = wrenchJob(dir, "tiny", writeTourLog(dir + "/tour.csv", 0.01));
   tiny.dt_s = 1e-300;  // before: ran one step and exited 0
@@ -252,8 +252,8 @@ TEST(BatchTwinHealth, AJobWithFailedEngineStepsFailsAndPublishesNothing) {
   const JobResult r = app::runBatchJob(j, nullptr);
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.error.find("engine failed"), std::string::npos) << r.error;
-  EXPECT_NE(r.error.find(j.where), std::string::npos) << r.error;
-  EXPECT_EQ(test::readFile(j.output), "old trajectory");
+  EXPECT_NE(r.error.find("log.csv"), std::string::npos) << r.error;
+  EXPECT_TRUE(test::readFile(j.output) == "old trajectory") << "the old result was replaced";
   EXPECT_FALSE(fs::exists(dir + "/failed.json"));
 }
 

@@ -375,11 +375,11 @@ JobResult runBatchJob(const BatchJob& job, std::atomic<std::uint64_t>* steps_don
     Twin twin(loaded.model, job.params, placement, loaded.q0, loaded.out_of_limits,
               parseEngineKind(job.engine));
     // A wrench log's sample at t is applied in the step starting at t: the last one included.
-    const std::size_t steps = countSteps(
-        rows.back().time_s + (path_job ? job.settle_s : 0.0), job.dt_s,
-        job.where + ": " + job.input +
-            (path_job ? ": the last target's time plus settle" : ": the last sample's time"),
-        StepRounding::kThroughEnd);
+    const std::size_t steps =
+        countSteps(rows.back().time_s + (path_job ? job.settle_s : 0.0), job.dt_s,
+                   job.input + (path_job ? ": the last target's time plus settle"
+                                         : ": the last sample's time"),
+                   StepRounding::kThroughEnd);
 
     // Every output is staged now, so that a bad path fails before the run.
     std::vector<std::unique_ptr<StagedFile>> staged;
@@ -443,7 +443,7 @@ JobResult runBatchJob(const BatchJob& job, std::atomic<std::uint64_t>* steps_don
       }
     }
     if (steps_done) steps_done->fetch_add(steps % 1024);
-    failures.check(job.where + ": " + job.input, steps);
+    failures.check(job.input, steps);
     r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     summary.setWallTime(r.wall_s);
     r.steps = summary.getNumSteps();
