@@ -136,6 +136,9 @@ int run(int argc, char** argv) {
             << " jobs ok (shard " << shard_i << "/" << shard_n << ", " << threads << " threads), "
             << std::setprecision(3) << elapsed() << " s\n";
   for (std::size_t j : mine) {
+    for (const std::string& note : results[j].notes) {
+      std::cerr << "note: " << jobs[j].where << ": " << note << "\n";
+    }
     if (!results[j].ok)
       std::cerr << "failed: " << jobs[j].where << ": " << results[j].error << "\n";
   }
