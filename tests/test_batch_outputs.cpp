@@ -97,11 +97,32 @@ TEST(BatchLimits, AStreamedTrajectoryIsTheSameAsAWholeRecording) {
   std::ostringstream expected;
   writeTrajectoryCsv(expected, whole);
   BatchJob j = wrenchJob(dir, "stream", log);
+  j.waypoint_tolerance = 1e-4;  // rad: the q history is kept beside the stream
   const JobResult r = app::runBatchJob(j, nullptr);
   ASSERT_TRUE(r.ok) << r.error;
   ASSERT_GT(whole.getNumRows(), 4096u);
-  EXPECT_EQ(test::readFile(j.output), expected.str());
+  EXPECT_TRUE(test::readFile(j.output) == expected.str()) << "the streamed CSV differs";
   EXPECT_TRUE(app::sidecarVouchesFor(dir + "/stream.json", j.output));
+  // Every waypoint is a row of the whole recording (time and q exactly), first and last kept.
+  std::ifstream wp(dir + "/stream.waypoints.csv");
+  std::string line;
+  std::getline(wp, line);
+  std::vector<double> times;
+  std::size_t row = 0;
+  while (std::getline(wp, line)) {
+    std::vector<double> v;
+    std::istringstream cells(line);
+    for (std::string c; std::getline(cells, c, ',');) v.push_back(std::strtod(c.c_str(), nullptr));
+    while (row < whole.getNumRows() && whole.get(row, 0) < v[0]) ++row;
+    ASSERT_LT(row, whole.getNumRows()) << line;
+    for (int i = 0; i < model->getNumJoints(); ++i) {
+      EXPECT_EQ(v[static_cast<size_t>(1 + i)], whole.get(row, 1 + i)) << line;
+    }
+    times.push_back(v[0]);
+  }
+  ASSERT_GE(times.size(), 2u);
+  EXPECT_EQ(times.front(), 0.0);
+  EXPECT_EQ(times.back(), whole.get(whole.getNumRows() - 1, 0));
 }
 
 // --- 2. Output paths. ---
