@@ -1,10 +1,11 @@
 #include "haptictwin/util/sha256.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <fstream>
-#include <sstream>
 #include <stdexcept>
+#include <vector>
 
 namespace haptictwin {
 namespace {
@@ -61,33 +62,67 @@ void compress(std::array<std::uint32_t, 8>& h, const unsigned char* block) {
   h[7] += k;
 }
 
+// Incremental: a file is hashed in chunks, so its size never has to fit in memory.
+class Sha256 {
+ public:
+  void update(const char* data, std::size_t size) {
+    length_ += size;
+    while (size > 0) {
+      const std::size_t take = std::min(size, block_.size() - used_);
+      std::copy(data, data + take, block_.begin() + static_cast<std::ptrdiff_t>(used_));
+      used_ += take;
+      data += take;
+      size -= take;
+      if (used_ == block_.size()) {
+        compress(h_, block_.data());
+        used_ = 0;
+      }
+    }
+  }
+
+  std::string finishHex() {
+    const std::uint64_t bit_length = length_ * 8;
+    const char one = static_cast<char>(0x80), zero = '\0';
+    update(&one, 1);
+    while (used_ != 56) update(&zero, 1);
+    for (int i = 7; i >= 0; --i) {
+      const char byte = static_cast<char>((bit_length >> (8 * i)) & 0xff);
+      update(&byte, 1);
+    }
+    static const char* hex = "0123456789abcdef";
+    std::string out;
+    for (std::uint32_t v : h_) {
+      for (int i = 7; i >= 0; --i) out.push_back(hex[(v >> (4 * i)) & 0xf]);
+    }
+    return out;
+  }
+
+ private:
+  std::array<std::uint32_t, 8> h_ = {0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
+                                     0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19};
+  std::array<unsigned char, 64> block_{};
+  std::size_t used_ = 0;
+  std::uint64_t length_ = 0;
+};
+
 }  // namespace
 
 std::string sha256Hex(const std::string& bytes) {
-  std::array<std::uint32_t, 8> h = {0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
-                                    0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19};
-  std::string msg = bytes;
-  const std::uint64_t bit_length = static_cast<std::uint64_t>(bytes.size()) * 8;
-  msg.push_back(static_cast<char>(0x80));
-  while (msg.size() % 64 != 56) msg.push_back('\0');
-  for (int i = 7; i >= 0; --i) msg.push_back(static_cast<char>((bit_length >> (8 * i)) & 0xff));
-  for (size_t off = 0; off < msg.size(); off += 64) {
-    compress(h, reinterpret_cast<const unsigned char*>(msg.data() + off));
-  }
-  static const char* hex = "0123456789abcdef";
-  std::string out;
-  for (std::uint32_t v : h) {
-    for (int i = 7; i >= 0; --i) out.push_back(hex[(v >> (4 * i)) & 0xf]);
-  }
-  return out;
+  Sha256 hash;
+  hash.update(bytes.data(), bytes.size());
+  return hash.finishHex();
 }
 
 std::string sha256HexOfFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path + ": cannot open to compute its sha256");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return sha256Hex(s.str());
+  Sha256 hash;
+  std::vector<char> chunk(1 << 16);
+  while (in.read(chunk.data(), static_cast<std::streamsize>(chunk.size())) || in.gcount() > 0) {
+    hash.update(chunk.data(), static_cast<std::size_t>(in.gcount()));
+  }
+  if (in.bad()) throw std::runtime_error(path + ": read error while computing its sha256");
+  return hash.finishHex();
 }
 
 }  // namespace haptictwin
