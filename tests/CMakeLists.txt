@@ -109,6 +109,13 @@ if(HAPTICTWIN_BUILD_APPS)
   set_tests_properties(DesktopViewScreenshot PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
 endif()
 
+# haptictwin-run's output checks and duration bounds (issue 13).
+if(HAPTICTWIN_BUILD_APPS)
+  add_test(NAME RunOutputs
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_outputs_test.sh $<TARGET_FILE:haptictwin-run>)
+  set_tests_properties(RunOutputs PROPERTIES TIMEOUT 60 PASS_REGULAR_EXPRESSION "run outputs ok")
+endif()
+
 # The glTF round trip re-imports with assimp.
 target_link_libraries(test_visual_model PRIVATE PkgConfig::ASSIMP)
 
