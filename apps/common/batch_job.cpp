@@ -298,7 +298,7 @@ class JobRecording {
         keep_q_(keep_q) {
     writeTrajectoryCsvHeader(csv_, recorder_);
     if (keep_q_) {
-      checkRecordingSize(rows, n_ + 1, job.where + ": waypoint-tolerance (the q of every step)");
+      checkRecordingSize(rows, n_ + 1, "waypoint-tolerance (the q of every step)");
       times_.reserve(rows);
       q_.reserve(rows * n_);
     }
