@@ -247,14 +247,16 @@ TEST(BatchOutputs, LeftoversOfDeadProcessesAreRemovedAndReported) {
       dir + "/.left.csv.haptictwin-partial-" + std::to_string(deadPid()) + "-0";
   const std::string dead_json =
       dir + "/.left.json.haptictwin-partial-" + std::to_string(deadPid()) + "-3";
+  const std::string old_style = dir + "/left.csv.tmp." + std::to_string(deadPid()) + ".0";
   const std::string alive = dir + "/.left.csv.haptictwin-partial-1-0";  // init is running
-  for (const std::string& f : {dead, dead_json, alive}) writeText(f, "partial");
+  for (const std::string& f : {dead, dead_json, old_style, alive}) writeText(f, "partial");
   const JobResult r = app::runBatchJob(j, nullptr);
   ASSERT_TRUE(r.ok) << r.error;
   EXPECT_FALSE(fs::exists(dead));
   EXPECT_FALSE(fs::exists(dead_json));
+  EXPECT_FALSE(fs::exists(old_style));
   EXPECT_TRUE(fs::exists(alive));
-  ASSERT_EQ(r.notes.size(), 2u);
+  ASSERT_EQ(r.notes.size(), 3u);
   for (const std::string& n : r.notes) {
     EXPECT_NE(n.find("no longer running"), std::string::npos) << n;
   }

@@ -63,14 +63,19 @@ void checkOutputTarget(const std::string& path) {
 
 std::vector<std::string> removeDeadPartials(const std::string& path) {
   const auto [dir, name] = splitPath(path);
-  const std::string prefix = partialPrefix(name);
+  // Also "<name>.tmp.<pid>.<n>", the staging name before issue 13, which a kill -9 left behind.
+  const std::string prefixes[] = {partialPrefix(name), name + ".tmp."};
   std::vector<std::string> removed;
   DIR* d = ::opendir(dir.empty() ? "." : dir.c_str());
   if (!d) return removed;
   while (const dirent* e = ::readdir(d)) {
     const std::string entry = e->d_name;
-    if (entry.compare(0, prefix.size(), prefix) != 0) continue;
-    const long pid = std::strtol(entry.c_str() + prefix.size(), nullptr, 10);
+    std::size_t pid_at = 0;
+    for (const std::string& prefix : prefixes) {
+      if (entry.compare(0, prefix.size(), prefix) == 0) pid_at = prefix.size();
+    }
+    if (pid_at == 0) continue;
+    const long pid = std::strtol(entry.c_str() + pid_at, nullptr, 10);
     if (pid <= 0 || pid == ::getpid()) continue;
     if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // still running
     if (std::remove((dir + entry).c_str()) == 0) removed.push_back(dir + entry);
