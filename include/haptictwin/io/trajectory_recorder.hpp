@@ -12,7 +12,7 @@
 namespace haptictwin {
 
 /// Most memory (bytes) one recording held in memory may take: 1 GiB, a quarter of a small
-/// machine's RAM. For a 7-joint arm (50 columns, 400 bytes a row) that is 2.7e6 rows, 45 min at
+/// machine's RAM. For a 7-joint arm (43 columns, 344 bytes a row) that is 3.1e6 rows, 52 min at
 /// 1 kHz; longer sessions stream or record every N-th step.
 inline constexpr std::size_t kMaxRecordingBytes = std::size_t{1} << 30;
 

@@ -10,8 +10,9 @@
 namespace haptictwin {
 
 /// Most steps one job or session may run: 1e8 (27.8 h of simulated time at 1 kHz). Memory does
-/// not grow with it (outputs are streamed), but the output does: about 1 KB of CSV per step for
-/// a 7-joint arm, so 1e8 steps is about 100 GB, and about 17 min of wall time on one core.
+/// not grow with it (batch streams its CSV), but the output and the run time do: for a 7-joint
+/// arm about 660 B of CSV and 30 us per step (measured on a 300 s replay), so 66 GB and 50 min
+/// at the bound.
 inline constexpr std::size_t kMaxSteps = 100'000'000;
 
 /// Shortest control period (s): 1 us. No haptic loop runs faster, and below it a step count of
