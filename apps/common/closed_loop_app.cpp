@@ -1,4 +1,5 @@
 #include "closed_loop_app.hpp"
+#include "failed_steps.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -125,9 +126,20 @@ SessionResult runSession(const ClosedLoopScenario& s, double max_force_N, double
                                 formatDefault(s.dt_s) + " s: " + e.what());
   }
   TrajectoryRecorder& recorder = *recorder_storage;
+  SessionResult r;
+  // The outputs are staged before the session, so a bad path fails at once (docs/limits.md).
+  std::unique_ptr<StagedFile> csv_file, json_file;
+  if (write_files) {
+    std::filesystem::create_directories(s.output_dir);
+    const std::string stem = s.output_dir + "/" + s.name + (label.empty() ? "" : "_" + label);
+    r.csv_path = stem + ".csv";
+    r.json_path = stem + ".json";
+    csv_file = std::make_unique<StagedFile>(r.csv_path);
+    json_file = std::make_unique<StagedFile>(r.json_path);
+  }
   recorder.record(twin, Vector6d::Zero(), &robot.getX_HF());
   SessionSummary summary(twin);
-  SessionResult r;
+  FailedStepWatch failures(twin);
   r.label = label;
   r.errors.label = label;
   r.errors.translation_m.reserve(steps);
@@ -136,7 +148,9 @@ SessionResult runSession(const ClosedLoopScenario& s, double max_force_N, double
   const auto start = std::chrono::steady_clock::now();
   ViewState frame;
   for (std::size_t k = 0; k < steps; ++k) {
+    const double t = twin.getTime();
     loop.step();
+    failures.afterStep(t);
     summary.add(twin);
     if (viewer) {
       fillViewState(twin, "simulation", frame);
@@ -169,15 +183,13 @@ SessionResult runSession(const ClosedLoopScenario& s, double max_force_N, double
   summary.printText(text);
   r.summary_text = text.str();
 
+  failures.check("session " + (label.empty() ? s.name : label), steps);  // nothing published
   if (write_files) {
-    std::filesystem::create_directories(s.output_dir);
-    const std::string stem = s.output_dir + "/" + s.name + (label.empty() ? "" : "_" + label);
-    r.csv_path = stem + ".csv";
-    r.json_path = stem + ".json";
-    writeTrajectoryCsvFile(r.csv_path, recorder);
-    writeFileAtomically(r.json_path, [&](std::ostream& out) { summary.printJson(out); });
+    writeTrajectoryCsv(csv_file->stream(), recorder);
+    summary.printJson(json_file->stream());
+    publishWithMarkerLast({csv_file.get()}, *json_file);
     if (s.plots) {
-      r.plot_path = stem + "_joints.png";
+      r.plot_path = stemOf(r.csv_path) + "_joints.png";
       std::string why;
       const std::string title = model.getRobotName() + ": joint trajectories" +
                                 (label.empty() ? "" : " (" + label + ")") +
