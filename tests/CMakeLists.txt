@@ -54,7 +54,7 @@ target_compile_options(haptictwin-solver-sweep PRIVATE ${HAPTICTWIN_WARNINGS})
 
 # The closed loop with the apps' scenarios, and the batch jobs (need the apps' shared code).
 if(HAPTICTWIN_BUILD_APPS)
-  foreach(name IN ITEMS test_closed_loop test_batch)
+  foreach(name IN ITEMS test_closed_loop test_batch test_batch_outputs)
     add_executable(${name} ${name}.cpp)
     target_link_libraries(${name} PRIVATE haptictwin_test_support haptictwin_app_common
       GTest::gtest_main)
@@ -107,6 +107,13 @@ if(HAPTICTWIN_BUILD_APPS)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/desktop_view_test.sh $<TARGET_FILE:haptictwin-run>
             $<TARGET_FILE:screenshot_check> ${CMAKE_BINARY_DIR}/test-artifacts/desktop-view.png)
   set_tests_properties(DesktopViewScreenshot PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+endif()
+
+# haptictwin-run's output checks and duration bounds (issue 13).
+if(HAPTICTWIN_BUILD_APPS)
+  add_test(NAME RunOutputs
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_outputs_test.sh $<TARGET_FILE:haptictwin-run>)
+  set_tests_properties(RunOutputs PROPERTIES TIMEOUT 60 PASS_REGULAR_EXPRESSION "run outputs ok")
 endif()
 
 # The glTF round trip re-imports with assimp.

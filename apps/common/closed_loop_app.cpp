@@ -1,4 +1,5 @@
 #include "closed_loop_app.hpp"
+#include "failed_steps.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -13,6 +14,7 @@
 #include "haptictwin/io/session_summary.hpp"
 #include "haptictwin/io/trajectory_csv.hpp"
 #include "haptictwin/sim/closed_loop.hpp"
+#include "haptictwin/util/step_count.hpp"
 
 namespace po = boost::program_options;
 
@@ -89,7 +91,8 @@ bool parseScenario(int argc, const char* const* argv, const std::string& config_
     return false;
   }
   if (!(s.duration_s > 0.0)) throw std::invalid_argument("--duration must be > 0 s");
-  if (!(s.dt_s > 0.0) || s.dt_s > s.twin.max_dt_s) throw std::invalid_argument("--dt out of range");
+  checkControlPeriod(s.dt_s, s.twin.max_dt_s, "--dt");
+  countSteps(s.duration_s, s.dt_s, "--duration");  // refused here, before any session
   applySensorBias(s.sensor_bias, s.robot);
   return true;
 }
@@ -109,13 +112,34 @@ SessionResult runSession(const ClosedLoopScenario& s, double max_force_N, double
   const SimulatedOperator hand(hand_params, makeHandTarget(s.motion, twin.getX_HF_setpoint()));
   ClosedLoop loop(twin, robot, hand, s.dt_s);
 
-  const auto steps = static_cast<std::size_t>(std::llround(s.duration_s / s.dt_s));
+  const std::size_t steps = countSteps(s.duration_s, s.dt_s, "--duration");
   const RobotModel& model = *loaded.model;
   const int n = model.getNumJoints();
-  TrajectoryRecorder recorder(model, write_files ? steps + 1 : 1, true);
+  // The whole session is held in memory (the plots need it): bounded by kMaxRecordingBytes.
+  std::unique_ptr<TrajectoryRecorder> recorder_storage;
+  try {
+    checkRecordingSize(steps, 2, "the tracking errors");
+    recorder_storage =
+        std::make_unique<TrajectoryRecorder>(model, write_files ? steps + 1 : 1, true);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("--duration " + formatDefault(s.duration_s) + " s at --dt " +
+                                formatDefault(s.dt_s) + " s: " + e.what());
+  }
+  TrajectoryRecorder& recorder = *recorder_storage;
+  SessionResult r;
+  // The outputs are staged before the session, so a bad path fails at once (docs/limits.md).
+  std::unique_ptr<StagedFile> csv_file, json_file;
+  if (write_files) {
+    std::filesystem::create_directories(s.output_dir);
+    const std::string stem = s.output_dir + "/" + s.name + (label.empty() ? "" : "_" + label);
+    r.csv_path = stem + ".csv";
+    r.json_path = stem + ".json";
+    csv_file = std::make_unique<StagedFile>(r.csv_path);
+    json_file = std::make_unique<StagedFile>(r.json_path);
+  }
   recorder.record(twin, Vector6d::Zero(), &robot.getX_HF());
   SessionSummary summary(twin);
-  SessionResult r;
+  FailedStepWatch failures(twin);
   r.label = label;
   r.errors.label = label;
   r.errors.translation_m.reserve(steps);
@@ -124,7 +148,9 @@ SessionResult runSession(const ClosedLoopScenario& s, double max_force_N, double
   const auto start = std::chrono::steady_clock::now();
   ViewState frame;
   for (std::size_t k = 0; k < steps; ++k) {
+    const double t = twin.getTime();
     loop.step();
+    failures.afterStep(t);
     summary.add(twin);
     if (viewer) {
       fillViewState(twin, "simulation", frame);
@@ -157,15 +183,13 @@ SessionResult runSession(const ClosedLoopScenario& s, double max_force_N, double
   summary.printText(text);
   r.summary_text = text.str();
 
+  failures.check("session " + (label.empty() ? s.name : label), steps);  // nothing published
   if (write_files) {
-    std::filesystem::create_directories(s.output_dir);
-    const std::string stem = s.output_dir + "/" + s.name + (label.empty() ? "" : "_" + label);
-    r.csv_path = stem + ".csv";
-    r.json_path = stem + ".json";
-    writeTrajectoryCsvFile(r.csv_path, recorder);
-    writeFileAtomically(r.json_path, [&](std::ostream& out) { summary.printJson(out); });
+    writeTrajectoryCsv(csv_file->stream(), recorder);
+    summary.printJson(json_file->stream());
+    publishWithMarkerLast({csv_file.get()}, *json_file);
     if (s.plots) {
-      r.plot_path = stem + "_joints.png";
+      r.plot_path = stemOf(r.csv_path) + "_joints.png";
       std::string why;
       const std::string title = model.getRobotName() + ": joint trajectories" +
                                 (label.empty() ? "" : " (" + label + ")") +
