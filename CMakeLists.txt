@@ -75,13 +75,17 @@ add_library(haptictwin SHARED
   src/io/session_summary.cpp
   src/io/timed_csv.cpp
   src/util/sha256.cpp
+  src/util/step_count.cpp
   src/io/atomic_file.cpp
   src/model/artificial_inertia.cpp
   src/model/builtin_models.cpp
   src/model/joint.cpp
   src/model/robot_model.cpp
   src/model/urdf_loader.cpp
+  src/model/model_limits.cpp
   src/model/urdf_parse.cpp
+  src/model/urdf_text.cpp
+  src/model/urdf_xml.cpp
   src/sim/closed_loop.cpp
   src/sim/rotation_math.cpp
   src/sim/scripted_wrench.cpp

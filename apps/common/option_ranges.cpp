@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "haptictwin/io/quote_input.hpp"
+#include "haptictwin/model/model_limits.hpp"
 
 namespace haptictwin::app {
 namespace {
@@ -30,7 +31,7 @@ constexpr double kBig = 1e6;
 
 const std::map<std::string, OptionRange>& ranges() {
   static const std::map<std::string, OptionRange> table = {
-      {"scale", {1e-3, 1e3, false, true, ""}},
+      {"scale", {kMinModelScale, kMaxModelScale, false, true, ""}},  // the loader's bound
       {"m-main", {0.0, kBig, true, false, "kg"}},
       {"m-other", {0.0, kBig, true, false, "kg"}},
       {"I-main", {0.0, kBig, true, false, "kg m^2"}},
