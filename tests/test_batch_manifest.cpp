@@ -121,6 +121,14 @@ TEST(BatchManifest, NumbersOutsideTheirRangeAreRefusedNamingKeyValueAndRange) {
   EXPECT_NE(e.find("jobs.ini:4: scale = 1e300: 1e+300 is outside the accepted range [0.001, 1000]"),
             std::string::npos)
       << e;
+  e = errorFor("[j]\ninput = a.csv\noutput = a.out\nd-joint = nan\n");
+  EXPECT_NE(e.find("jobs.ini:4: d-joint = nan: 'nan' is not a finite number"), std::string::npos)
+      << e;
+  e = errorFor("[j]\ninput = a.csv\noutput = a.out\nX_HR = 0,0,0,0,0,\x01\n");
+  EXPECT_NE(e.find("jobs.ini:4: X_HR = '0,0,0,0,0,\\x01': --X_HR: '\\x01' in '0,0,0,0,0,\\x01' "
+                   "is not a finite number"),
+            std::string::npos)
+      << e;
   e = errorFor("[j]\ninput = a.csv\noutput = a.out\nwaypoint-tolerance = -0.1\n");
   EXPECT_NE(e.find("waypoint-tolerance = -0.1: -0.1 rad or m is outside"), std::string::npos) << e;
 }

@@ -47,6 +47,9 @@ TEST(QuoteInput, EscapesNonPrintableBytesAndShortensLongText) {
   const std::string huge(1 << 20, 'x');
   const std::string q = quoteInput(huge);
   EXPECT_EQ(q, "'" + std::string(kMaxQuotedInputBytes, 'x') + "'... (1048576 bytes)");
+  EXPECT_EQ(shownInput("fast"), "fast");
+  EXPECT_EQ(shownInput("a\x01"), "'a\\x01'");
+  EXPECT_EQ(shownInput(huge), q);
 }
 
 TEST(TimedCsv, AByteOrderMarkBeforeTheHeaderIsAccepted) {

@@ -5,12 +5,16 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "haptictwin/io/quote_input.hpp"
+
 namespace po = boost::program_options;
 
 namespace haptictwin::app {
 
 std::vector<double> parseNumbers(const std::string& option, const std::string& text,
                                  std::size_t expected) {
+  // An empty `option`: the caller names it (setJobOption's "<where>: key = value: ").
+  const std::string prefix = option.empty() ? "" : "--" + option + ": ";
   std::string s = text;
   for (char& c : s) {
     if (c == ',') c = ' ';
@@ -27,15 +31,15 @@ std::vector<double> parseNumbers(const std::string& option, const std::string& t
       used = 0;
     }
     if (used != token.size() || !std::isfinite(v)) {
-      throw std::invalid_argument("--" + option + ": '" + token + "' in '" + text +
-                                  "' is not a finite number");
+      throw std::invalid_argument(prefix + quoteInput(token) +
+                                  (token == text ? "" : " in " + quoteInput(text)) +
+                                  " is not a finite number");
     }
     out.push_back(v);
   }
   if (expected != 0 && out.size() != expected) {
-    throw std::invalid_argument("--" + option + ": expected " + std::to_string(expected) +
-                                " numbers, got " + std::to_string(out.size()) + " in '" + text +
-                                "'");
+    throw std::invalid_argument(prefix + "expected " + std::to_string(expected) + " numbers, got " +
+                                std::to_string(out.size()) + " in " + quoteInput(text));
   }
   return out;
 }

@@ -14,6 +14,7 @@
 #include "batch_outputs.hpp"
 #include "failed_steps.hpp"
 #include "haptictwin/io/atomic_file.hpp"
+#include "haptictwin/io/quote_input.hpp"
 #include "haptictwin/io/session_summary.hpp"
 #include "haptictwin/io/timed_csv.hpp"
 #include "haptictwin/io/trajectory_csv.hpp"
@@ -134,7 +135,7 @@ void setJobOption(BatchJob& job, const std::string& key, const std::string& valu
     it->second(job, value);
     if (const OptionRange* range = findOptionRange(key)) checkInRange(*range, toNumber(key, value));
   } catch (const std::exception& e) {
-    throw std::invalid_argument(where + ": " + key + " = " + value + ": " + e.what());
+    throw std::invalid_argument(where + ": " + key + " = " + shownInput(value) + ": " + e.what());
   }
   job.settings[key] = value;
 }

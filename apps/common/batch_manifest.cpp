@@ -25,12 +25,6 @@ std::string stripComment(const std::string& line) {
   return t;
 }
 
-// A job name as messages show it: as written when it is short printable text, else quoted.
-std::string shownName(const std::string& name) {
-  const std::string quoted = quoteInput(name);
-  return quoted == "'" + name + "'" ? name : quoted;
-}
-
 }  // namespace
 
 std::vector<BatchJob> readManifest(std::istream& in, const std::string& source,
@@ -53,7 +47,7 @@ std::vector<BatchJob> readManifest(std::istream& in, const std::string& source,
       }
       jobs.emplace_back();
       jobs.back().name = trim(t.substr(1, t.size() - 2));
-      jobs.back().where = where + " [" + shownName(jobs.back().name) + "]";
+      jobs.back().where = where + " [" + shownInput(jobs.back().name) + "]";
       key_lines.clear();
       continue;
     }

@@ -52,4 +52,11 @@ inline std::string quoteInput(std::string_view text, std::size_t max_bytes = kMa
   return out;
 }
 
+/// `text` as written when it is short printable ASCII (names, numbers: "dt = fast"), else
+/// quoteInput(text).
+inline std::string shownInput(std::string_view text) {
+  std::string quoted = quoteInput(text);
+  return quoted.size() == text.size() + 2 ? std::string(text) : quoted;
+}
+
 }  // namespace haptictwin
