@@ -60,12 +60,14 @@ TEST(BatchLimits, HugeNegativeAndNonFiniteTimesAreRefusedNamingTheValueAndTheLim
   const std::string limit = std::to_string(kMaxSteps);
   // Before: 4.3e14 s overflowed the recorder's rows x columns (SIGSEGV), 1e308 s was a
   // float-cast overflow, negative times a vector length error, 1e6 s bad_alloc.
-  for (const auto& [t, needle] : std::vector<std::pair<std::string, std::string>>{
-           {"4.3e14", limit}, {"1e308", limit}, {"1e6", limit}, {"-1", "negative"}}) {
-    writeText(dir + "/log.csv", kHeader + "-2,0,0,0,0,0,0\n" + t + ",0,0,0,0,0,0\n");
+  for (const std::string t : {"4.3e14", "1e308", "1e6"}) {
+    writeText(dir + "/log.csv", kHeader + "0,0,0,0,0,0,0\n" + t + ",0,0,0,0,0,0\n");
     BatchJob j = wrenchJob(dir, "huge", dir + "/log.csv");
-    expectFailure(j, {"log.csv: the last sample's time", needle});
+    expectFailure(j, {"log.csv: the last sample's time", limit});
   }
+  // Negative times are refused by the reader (test_timed_csv), naming the line.
+  writeText(dir + "/log.csv", kHeader + "-2,0,0,0,0,0,0\n-1,0,0,0,0,0,0\n");
+  expectFailure(wrenchJob(dir, "huge", dir + "/log.csv"), {"log.csv:2: time -2 s is negative"});
   writeText(dir + "/path.csv", "time_s,x,y,z,roll,pitch,yaw\n0,0.3,0,0.5,3.14,0,0\n");
   for (const double settle : {1e300, -100.0}) {
     BatchJob j = wrenchJob(dir, "settle", dir + "/path.csv");
