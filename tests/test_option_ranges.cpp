@@ -3,7 +3,12 @@
 // naming the option, the value and the accepted range.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <boost/program_options.hpp>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "app_options.hpp"
 #include "option_ranges.hpp"
@@ -115,6 +120,46 @@ TEST(OptionRanges, TheDefaultsAndValuesInRangeAreAccepted) {
   EXPECT_EQ(errorFor({"--m-main", "12", "--scale", "0", "--d-joint", "0", "--seed", "4294967295",
                       "--release", "3", "--max-force", "1e6"}),
             "");
+}
+
+// A --config file read by parseAppOptions; returns the m-main it set or throws.
+double mMainFromConfig(const std::string& config_path) {
+  TwinParameters params;
+  std::string X_HR, X_EF, engine;
+  po::options_description desc;
+  app::addTwinOptions(desc, params, X_HR, X_EF, engine);
+  const char* argv[] = {"test", "--config", config_path.c_str()};
+  po::variables_map vm;
+  std::ostringstream out;
+  app::parseAppOptions(3, argv, desc, "config", "", "", "", vm, out);
+  return params.m_main_kg;
+}
+
+TEST(OptionRanges, ConfigFilesAreReadAsTextWithABomADirectoryIsNamed) {
+  namespace fs = std::filesystem;
+  const fs::path dir =
+      fs::temp_directory_path() / ("haptictwin-config-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string bom = (dir / "bom.ini").string(), nul = (dir / "nul.ini").string();
+  std::ofstream(bom, std::ios::binary) << "\xEF\xBB\xBFm-main = 12\r\n";
+  std::ofstream(nul, std::ios::binary) << std::string("m-main = 1\0\n", 12);
+  EXPECT_EQ(mMainFromConfig(bom), 12.0);
+  auto errorOf = [](const std::string& path) -> std::string {
+    try {
+      mMainFromConfig(path);
+    } catch (const std::exception& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(
+      errorOf(dir.string()),
+      dir.string() + ": is a directory, not a file (expected a --config file (key = value lines))");
+  EXPECT_EQ(errorOf(nul), nul + ":1: NUL byte at column 11: not a text file");
+  EXPECT_EQ(errorOf((dir / "range.ini").string()),
+            (dir / "range.ini").string() +
+                ": no such file (expected a --config file (key = value lines))");
+  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "haptictwin/io/quote_input.hpp"
+#include "haptictwin/io/text_lines.hpp"
 
 namespace po = boost::program_options;
 
@@ -70,6 +71,20 @@ std::string stemOf(const std::string& path) {
                                                                    : path;
 }
 
+std::string readConfigText(const std::string& path) {
+  std::ifstream file = openTextInput(path, "a --config file (key = value lines)");
+  TextLineReader reader(file, path, kMaxConfigLineBytes);
+  std::string text, line;
+  while (reader.next(line)) {
+    if (reader.lineNumber() > kMaxConfigLines) {
+      throw std::runtime_error(reader.where() + "more than " + std::to_string(kMaxConfigLines) +
+                               " lines (the limit of a --config file)");
+    }
+    text += line + "\n";
+  }
+  return text;
+}
+
 bool parseAppOptions(int argc, const char* const* argv, const po::options_description& desc,
                      const std::string& config_help, const std::string& help_header,
                      const std::string& help_footer, const std::string& builtin_config,
@@ -92,9 +107,7 @@ bool parseAppOptions(int argc, const char* const* argv, const po::options_descri
     return false;
   }
   if (vm.count("config")) {
-    const std::string path = vm["config"].as<std::string>();
-    std::ifstream in(path);
-    if (!in) throw std::invalid_argument("--config: cannot open '" + path + "'");
+    std::istringstream in(readConfigText(vm["config"].as<std::string>()));
     po::store(po::parse_config_file(in, desc), vm);
   }
   if (!builtin_config.empty()) {

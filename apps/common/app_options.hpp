@@ -45,6 +45,15 @@ Eigen::Isometry3d parsePose(const std::string& option, const std::string& text);
 /// `path` without a trailing ".csv" (the stem that sidecars and plots are named after).
 std::string stemOf(const std::string& path);
 
+/// Longest line (bytes) and most lines of a --config file (INI, key = value).
+inline constexpr std::size_t kMaxConfigLineBytes = 8192;
+inline constexpr int kMaxConfigLines = 100'000;
+
+/// The text of a --config file, read as every text input is (TextLineReader: a byte-order mark
+/// skipped, a NUL byte, an over-long line or too many lines refused naming file:line, a directory
+/// or a device named as such) for po::parse_config_file. Throws std::runtime_error.
+std::string readConfigText(const std::string& path);
+
 /// The common parse of the closed-loop apps and the node: --help, --list-models and --config
 /// beside `desc`. The command line wins over the --config file, which wins over
 /// `builtin_config` (INI text, may be empty). --help prints `help_header`, the options, the
