@@ -47,6 +47,11 @@ foreach(name IN LISTS HAPTICTWIN_TESTS)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
 
+# Checks at run time that the loaded Simbody libraries are the NDEBUG build under this prefix.
+target_compile_definitions(test_simbody_release PRIVATE
+  HAPTICTWIN_SIMBODY_PREFIX="${HAPTICTWIN_SIMBODY_PREFIX}")
+target_link_libraries(test_simbody_release PRIVATE ${CMAKE_DL_LIBS})
+
 # Re-measures the impulse-solver table of docs/simbody-engine.md (not a test: it only reports).
 add_executable(haptictwin-solver-sweep ${CMAKE_SOURCE_DIR}/tools/solver_sweep.cpp)
 target_link_libraries(haptictwin-solver-sweep PRIVATE haptictwin_test_support)
