@@ -42,6 +42,8 @@ TEST(SpscRing, TwoThreadsLoseAndReorderNothing) {
       if (ring.pop(r)) {
         in_order = in_order && r.k == received && r.payload[7] == static_cast<double>(r.k);
         ++received;
+      } else {
+        std::this_thread::yield();  // on a busy machine the producer may share this core
       }
     }
   });
@@ -49,7 +51,11 @@ TEST(SpscRing, TwoThreadsLoseAndReorderNothing) {
   for (std::uint64_t k = 0; k < kN;) {
     Rec r{k, {}};
     r.payload[7] = static_cast<double>(k);
-    if (ring.push(r)) ++k;
+    if (ring.push(r)) {
+      ++k;
+    } else {
+      std::this_thread::yield();
+    }
   }
   const std::uint64_t pushed_allocations = getAllocationCount() - allocations;
   consumer.join();
@@ -86,35 +92,83 @@ TEST(CycleStats, CountsDeadlineMissesAndJitter) {
   EXPECT_EQ(s.getWorkTime().getMax_ns(), 1'495'000);
 }
 
-TEST(PeriodicClock, KeepsAbsoluteDeadlinesAndReanchorsWhenFarBehind) {
-  PeriodicClock clock(2'000'000, 5);  // 500 Hz
-  clock.start();
-  const std::int64_t t0 = monotonicNow_ns();
-  std::int64_t first = clock.waitNext();
-  for (int k = 1; k < 50; ++k) {
-    const std::int64_t deadline = clock.waitNext();
-    EXPECT_EQ(deadline - first, k * 2'000'000);  // exact multiples: no drift
-    EXPECT_GE(monotonicNow_ns(), deadline);
+// A busy machine may stall this thread for longer than max_catch_up periods at any moment; the
+// clock then re-anchors and counts the dropped cycles. So no test assumes that no cycle was
+// dropped: each checks the invariant that holds either way, that consecutive deadlines are
+// (1 + cycles dropped in between) periods apart, and that waitNext() never returns early.
+
+/// Calls waitNext() `n` times and checks every deadline against the one before it.
+void expectDeadlinesOnTheGrid(PeriodicClock& clock, int n, std::int64_t& deadline) {
+  const std::int64_t period = clock.getPeriod_ns();
+  for (int k = 0; k < n; ++k) {
+    const std::uint64_t skipped = clock.getNumSkipped();
+    const std::int64_t next = clock.waitNext();
+    const std::int64_t woke = monotonicNow_ns();
+    const auto dropped = static_cast<std::int64_t>(clock.getNumSkipped() - skipped);
+    EXPECT_EQ(next - deadline, (1 + dropped) * period)
+        << "cycle " << k << ", " << dropped << " dropped";
+    EXPECT_GE(woke, next) << "cycle " << k << " returned before its deadline";
+    deadline = next;
   }
-  EXPECT_GE(monotonicNow_ns() - t0, 49 * 2'000'000);
-  EXPECT_EQ(clock.getNumSkipped(), 0u);
-  // Fall 40 ms (20 periods) behind: more than the 5 allowed, so the missed cycles are dropped.
+}
+
+TEST(PeriodicClock, KeepsAbsoluteDeadlinesAndReanchorsWhenFarBehind) {
+  constexpr std::int64_t kPeriod = 2'000'000;  // 500 Hz
+  constexpr int kMaxCatchUp = 5;
+  PeriodicClock clock(kPeriod, kMaxCatchUp);
+  clock.start();
+  std::int64_t deadline = clock.waitNext();
+  expectDeadlinesOnTheGrid(clock, 49, deadline);
+
+  // Fall 40 ms (20 periods) behind, more than the 5 allowed: the missed cycles are dropped.
+  // A sleep lasts at least what was asked, so at least 20 - 1 deadlines have passed when
+  // waitNext() looks, and at most one period of the new schedule has.
   std::this_thread::sleep_for(std::chrono::milliseconds(40));
+  const std::uint64_t skipped = clock.getNumSkipped();
+  const std::int64_t asked = monotonicNow_ns();
   const std::int64_t late = clock.waitNext();
-  EXPECT_GE(clock.getNumSkipped(), 14u);
-  EXPECT_EQ((late - first) % 2'000'000, 0);  // the phase is kept
+  const auto dropped = static_cast<std::int64_t>(clock.getNumSkipped() - skipped);
+  EXPECT_GE(dropped, 40'000'000 / kPeriod - 1);
+  EXPECT_EQ(late - deadline, (1 + dropped) * kPeriod);  // the phase is kept
+  EXPECT_GT(late, asked - kPeriod) << "re-anchored onto a deadline more than a period old";
+  deadline = late;
+  expectDeadlinesOnTheGrid(clock, 10, deadline);
   EXPECT_THROW(PeriodicClock(0), std::invalid_argument);
+}
+
+TEST(PeriodicClock, CatchesUpWithinMaxCatchUpWithoutDroppingCycles) {
+  constexpr std::int64_t kPeriod = 2'000'000;
+  constexpr int kMaxCatchUp = 5;
+  PeriodicClock clock(kPeriod, kMaxCatchUp);
+  clock.start();
+  std::int64_t deadline = clock.waitNext();
+  // Fall 3 periods (6 ms) behind, within the 5 allowed: the next deadline is the first missed
+  // one, run at once, and nothing is dropped. The clock may drop cycles only if it looked more
+  // than 5 periods after that deadline; it looks before it returns, so whenever it returned
+  // earlier than that, dropping was wrong. A stall can make one attempt inconclusive, so try
+  // a few times and require at least one conclusive attempt.
+  int conclusive = 0;
+  for (int attempt = 0; attempt < 5; ++attempt) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(6));
+    const std::uint64_t skipped = clock.getNumSkipped();
+    const std::int64_t next = clock.waitNext();
+    const std::int64_t woke = monotonicNow_ns();
+    if (woke - (deadline + kPeriod) <= kMaxCatchUp * kPeriod) {
+      ++conclusive;
+      EXPECT_EQ(clock.getNumSkipped(), skipped) << "attempt " << attempt;
+      EXPECT_EQ(next - deadline, kPeriod) << "attempt " << attempt;
+    }
+    deadline = next;
+    expectDeadlinesOnTheGrid(clock, 10, deadline);  // the backlog runs at once, then on time
+  }
+  EXPECT_GE(conclusive, 1);
 }
 
 TEST(PeriodicClock, SpinningNeverReturnsBeforeTheDeadline) {
   PeriodicClock clock(1'000'000, 10, 300'000);  // 1 kHz, the last 0.3 ms spun
   clock.start();
-  const std::int64_t first = clock.waitNext();
-  for (int k = 1; k < 200; ++k) {
-    const std::int64_t deadline = clock.waitNext();
-    EXPECT_EQ(deadline - first, k * 1'000'000);
-    EXPECT_GE(monotonicNow_ns(), deadline);
-  }
+  std::int64_t deadline = clock.waitNext();
+  expectDeadlinesOnTheGrid(clock, 199, deadline);
   EXPECT_THROW(PeriodicClock(1'000'000, 10, 1'000'000), std::invalid_argument);
   EXPECT_THROW(PeriodicClock(1'000'000, 10, -1), std::invalid_argument);
 }
