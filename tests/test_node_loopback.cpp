@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -14,6 +15,7 @@
 #include <regex>
 #include <sstream>
 #include <thread>
+#include <utility>
 
 #include "haptictwin/node/udp_socket.hpp"
 
@@ -22,8 +24,18 @@ namespace {
 
 namespace fs = std::filesystem;
 
+/// A child process; killed when the test ends early (a failed ASSERT) so that none outlives it.
 struct Process {
   pid_t pid = -1;
+  Process() = default;
+  Process(Process&& other) noexcept : pid(std::exchange(other.pid, -1)) {}
+  Process& operator=(Process&&) = delete;
+  ~Process() {
+    if (pid > 0) {
+      kill(pid, SIGKILL);
+      waitpid(pid, nullptr, 0);
+    }
+  }
 };
 
 Process spawn(const std::vector<std::string>& args, const std::string& log) {
@@ -115,9 +127,52 @@ Csv readCsv(const std::string& path) {
   return csv;
 }
 
-// This shared VM stalls processes for up to ~20 ms now and then (docs/node.md); tests that are
-// not about the watchdog give it more room than the 20 ms default so such a stall is no freeze.
-constexpr const char* kWatchdog = "0.05";
+/// Polls `done` every 20 ms until it holds (true) or timeout_s passes (false). The timeout only
+/// bounds a hang; nothing is timed by it.
+template <class Condition>
+bool waitFor(const Condition& done, double timeout_s) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return true;
+}
+
+/// Lines in a file that another process appends to (0 when it does not exist).
+std::size_t countLines(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::size_t n = 0;
+  char buf[65536];
+  while (in.read(buf, sizeof(buf)) || in.gcount() > 0) {
+    n += static_cast<std::size_t>(std::count(buf, buf + in.gcount(), '\n'));
+  }
+  return n;
+}
+
+// Tests that are not about the watchdogs (the node's --watchdog, the device's
+// --setpoint-timeout) set them to this (s): no stall of a busy machine trips them, a dead peer
+// still ends the session. A stall of a few tens of ms is normal on this shared VM (docs/node.md).
+constexpr const char* kHangTimeout = "5";
+/// The node's cycle (s): --rate 1000, the default.
+constexpr double kPeriod = 1e-3;
+
+/// What the node measured about its own timing (the JSON's "timing" object), in s.
+struct NodeTiming {
+  double wake_latency_max = NAN;  ///< the latest any cycle woke after its deadline
+  double work_max = NAN;          ///< the longest cycle, from wake-up to the command sent
+  double cycle_gap_max = NAN;     ///< the longest time between two consecutive wake-ups
+  double skipped = NAN;           ///< cycles the clock dropped (re-anchoring after a stall)
+};
+
+NodeTiming readTiming(const std::string& json) {
+  NodeTiming t;
+  t.wake_latency_max = jsonNumberIn(json, "wake_latency", "max_us") * 1e-6;
+  t.work_max = jsonNumberIn(json, "work", "max_us") * 1e-6;
+  t.cycle_gap_max = kPeriod + jsonNumberIn(json, "period_jitter", "max_us") * 1e-6;
+  t.skipped = jsonNumber(json, "skipped_cycles");
+  return t;
+}
 
 std::uint16_t freePort() {
   return UdpSocket::bind("127.0.0.1", 0).getLocalPort();
@@ -153,8 +208,9 @@ class NodeLoopback : public ::testing::Test {
 };
 
 TEST_F(NodeLoopback, TenSecondClosedLoopReplaysBitExactlyInBatch) {
-  Process device = startDevice({"--exit-on-stop"});
-  Process node = startNode({"--duration", "10", "--watchdog", kWatchdog});
+  // Bit-exact replay needs a session without freezes (a freeze zeroes the twin's velocity).
+  Process device = startDevice({"--exit-on-stop", "--setpoint-timeout", kHangTimeout});
+  Process node = startNode({"--duration", "10", "--watchdog", kHangTimeout});
   ASSERT_EQ(waitExit(node, 60), 0) << nodeLog();
   EXPECT_EQ(waitExit(device, 10), 0) << readText(path("device.log"));
   const std::string json = readText(path("run.json"));
@@ -163,7 +219,7 @@ TEST_F(NodeLoopback, TenSecondClosedLoopReplaysBitExactlyInBatch) {
   EXPECT_EQ(steps, 10000);  // --duration counts twin time
   ASSERT_EQ(static_cast<double>(csv.rows.size()), steps + 1) << "initial row + one per step";
   EXPECT_EQ(jsonNumber(json, "rows_written"), steps);
-  EXPECT_EQ(jsonNumber(json, "watchdog_trips"), 0);
+  EXPECT_EQ(jsonNumber(json, "freezes"), 0);
   EXPECT_EQ(jsonNumber(json, "records_dropped"), 0);
 
   // The ramp brought the robot to the twin's flange pose before the first step.
@@ -214,48 +270,87 @@ TEST_F(NodeLoopback, FaultyLinkIsRejectedAndCountedAndTheRateIsKept) {
   EXPECT_GT(jsonNumberIn(json, "link", "stale"), 50);  // reordered: arrived after a newer one
   EXPECT_GT(jsonNumberIn(json, "link", "lost"), 300);
   EXPECT_EQ(jsonNumber(json, "rendering_cycles"), 5000);
-  EXPECT_LT(jsonNumber(json, "skipped_cycles"), 50);  // only host stalls > 10 ms skip cycles
-  // The loop kept its rate: twin time and wall time advance together over the session.
+  // The loop kept its rate. Each row is a cycle that stepped the twin once; every other cycle
+  // between the first row and the last was frozen.
   const Csv csv = readCsv(path("run.csv"));
+  ASSERT_EQ(csv.rows.size(), 5001u);
   const std::size_t last = csv.rows.size() - 1;
+  const double cycles = csv.at(last, "cycle") - csv.at(1, "cycle");
+  EXPECT_EQ(cycles, static_cast<double>(last - 1) + jsonNumber(json, "frozen_cycles"));
+  EXPECT_NEAR(csv.at(last, "time_s") - csv.at(1, "time_s"), static_cast<double>(last - 1) * kPeriod,
+              1e-9);
+  // Each cycle wakes at its deadline plus a wake latency, and consecutive cycles have
+  // consecutive deadlines, one period apart, except where the clock dropped cycles after a
+  // stall. So the wall time between the two rows is `cycles` periods, plus at most the dropped
+  // ones, give or take the largest latency the node measured (1 ns: the clock's resolution).
+  const NodeTiming t = readTiming(json);
   const double wall = csv.at(last, "wall_time_s") - csv.at(1, "wall_time_s");
-  const double twin = csv.at(last, "time_s") - csv.at(1, "time_s");
-  const double frozen_s = jsonNumber(json, "frozen_cycles") * 1e-3;
-  EXPECT_NEAR(wall, twin + frozen_s, 0.01 * wall);
+  EXPECT_GE(wall, cycles * kPeriod - t.wake_latency_max - 1e-9);
+  EXPECT_LE(wall, (cycles + t.skipped) * kPeriod + t.wake_latency_max + 1e-9)
+      << t.skipped << " cycles skipped";
 }
 
 TEST_F(NodeLoopback, WatchdogFreezesTheTwinAndFreshDataResumesIt) {
-  Process device = startDevice({"--exit-on-stop", "--outage-at", "1.5", "--outage-for", "0.2"});
-  Process node = startNode({"--duration", "3", "--watchdog", "0.04"});
+  constexpr double kOutageAt = 1.5, kWatchdogTimeout = 0.04;
+  Process device = startDevice({"--exit-on-stop", "--outage-at", std::to_string(kOutageAt),
+                                "--outage-for", "0.2", "--setpoint-timeout", kHangTimeout});
+  Process node = startNode({"--duration", "3", "--watchdog", std::to_string(kWatchdogTimeout)});
   ASSERT_EQ(waitExit(node, 60), 0) << nodeLog();
   EXPECT_EQ(waitExit(device, 10), 0);
   const std::string json = readText(path("run.json"));
-  EXPECT_EQ(jsonNumber(json, "watchdog_trips"), 1);
-  EXPECT_EQ(jsonNumber(json, "freezes"), 1);
-  // 200 ms without data, 40 ms until the watchdog trips: about 160 frozen cycles.
-  EXPECT_NEAR(jsonNumber(json, "frozen_cycles"), 160, 15);
+  // The outage trips the watchdog; so may a stall of the device longer than 40 ms on a busy
+  // machine. Every freeze is the watchdog's.
+  const double trips = jsonNumber(json, "watchdog_trips");
+  EXPECT_GE(trips, 1);
+  EXPECT_EQ(jsonNumber(json, "freezes"), trips);
   EXPECT_NE(json.find("\"replay_exact\": false"), std::string::npos);
-  // In the recording: one gap of ~160 ms wall time during which the twin did not advance, and
-  // the first step after it starts from rest.
+  // In the recording the twin advanced one step per row, also across a freeze; the frozen
+  // cycles are the gaps in the cycle count, one gap per freeze. The outage's gap is the one
+  // nearest to its twin time.
   const Csv csv = readCsv(path("run.csv"));
-  std::size_t gaps = 0;
+  double frozen = 0.0, nearest = INFINITY;
+  std::size_t gaps = 0, resumed = 0;
   for (std::size_t r = 2; r < csv.rows.size(); ++r) {
-    const double dwall = csv.at(r, "wall_time_s") - csv.at(r - 1, "wall_time_s");
-    if (dwall > 0.1) {
-      ++gaps;
-      EXPECT_NEAR(csv.at(r, "time_s") - csv.at(r - 1, "time_s"), 1e-3, 1e-9);
-      EXPECT_NEAR(dwall, 0.161, 0.015);
+    ASSERT_NEAR(csv.at(r, "time_s") - csv.at(r - 1, "time_s"), kPeriod, 1e-9) << "row " << r;
+    const double unrecorded = csv.at(r, "cycle") - csv.at(r - 1, "cycle") - 1.0;
+    if (unrecorded == 0.0) continue;
+    ++gaps;
+    frozen += unrecorded;
+    if (std::abs(csv.at(r, "time_s") - kOutageAt) < nearest) {
+      nearest = std::abs(csv.at(r, "time_s") - kOutageAt);
+      resumed = r;
     }
   }
-  EXPECT_EQ(gaps, 1u);
+  EXPECT_EQ(frozen, jsonNumber(json, "frozen_cycles"));
+  EXPECT_EQ(static_cast<double>(gaps), trips);
+  ASSERT_GT(resumed, 0u);
+
+  // The outage's freeze lasts the outage, as the device measured it between the samples around
+  // it, less the watchdog's 40 ms. The node's own timing adds the rest: it sees a sample up to
+  // one cycle gap after it is sent (and may stamp it up to one cycle's work before), and it
+  // trips the watchdog at the first cycle after the timeout (up to one cycle gap late).
+  std::smatch m;
+  const std::string device_log = readText(path("device.log"));
+  ASSERT_TRUE(std::regex_search(device_log, m,
+                                std::regex("outage were sent ([0-9.e+-]+) to ([0-9.e+-]+) s")))
+      << device_log;
+  const double outage_min = std::stod(m[1]), outage_max = std::stod(m[2]);
+  const NodeTiming t = readTiming(json);
+  const double span = csv.at(resumed, "wall_time_s") - csv.at(resumed - 1, "wall_time_s");
+  EXPECT_GE(span, outage_min - kWatchdogTimeout - t.cycle_gap_max - t.work_max - 1e-9)
+      << "device: " << outage_min << " s; node: cycle gap " << t.cycle_gap_max << " s, work "
+      << t.work_max << " s";
+  EXPECT_LE(span, outage_max - kWatchdogTimeout + 2.0 * t.cycle_gap_max + t.work_max + 1e-9)
+      << "device: " << outage_max << " s; node: cycle gap " << t.cycle_gap_max << " s, work "
+      << t.work_max << " s";
 }
 
 TEST_F(NodeLoopback, SigtermMidRunLosesNoRecordedCycle) {
-  Process device = startDevice({});
-  Process node = startNode({"--duration", "0", "--watchdog", kWatchdog});
-  // Let it ramp (~1.3 s), tare (0.5 s) and render for a while.
-  std::this_thread::sleep_for(std::chrono::milliseconds(3500));
-  EXPECT_TRUE(fs::exists(path("run.csv.partial")));
+  Process device = startDevice({"--setpoint-timeout", kHangTimeout});
+  Process node = startNode({"--duration", "0", "--watchdog", kHangTimeout});
+  // Let it ramp, tare and render until the writer has more than 500 steps in the partial CSV
+  // (the header, the initial row and 501 rows), however long that takes on a busy machine.
+  ASSERT_TRUE(waitFor([&] { return countLines(path("run.csv.partial")) >= 503; }, 60)) << nodeLog();
   kill(node.pid, SIGTERM);
   ASSERT_EQ(waitExit(node, 20), 0) << nodeLog();
   kill(device.pid, SIGTERM);

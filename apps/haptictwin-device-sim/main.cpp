@@ -156,6 +156,8 @@ int main(int argc, char** argv) {
     std::uint64_t sequence = 0, last_setpoint_seq = 0;
     std::int64_t last_setpoint_ns = -1;
     bool have_peer = false, stopping = false;
+    std::int64_t last_before_send_ns = 0, last_after_send_ns = 0;
+    double outage_gap_min_s = -1.0, outage_gap_max_s = -1.0;
     PeriodicClock clock(static_cast<std::int64_t>(1e9 * period_s));
     clock.start();
     const std::int64_t t0 = monotonicNow_ns();
@@ -220,7 +222,17 @@ int main(int argc, char** argv) {
         ++n.reordered;
         continue;
       }
+      const std::int64_t before_send = monotonicNow_ns();
       socket.send(out.data(), len);
+      const std::int64_t after_send = monotonicNow_ns();
+      if (n.outage_skipped > 0 && outage_gap_max_s < 0.0) {
+        // The first sample after the outage: how far apart it and the last one before it were
+        // sent (s), bracketed by the clock readings around each send (tests measure against it).
+        outage_gap_min_s = static_cast<double>(before_send - last_after_send_ns) * 1e-9;
+        outage_gap_max_s = static_cast<double>(after_send - last_before_send_ns) * 1e-9;
+      }
+      last_before_send_ns = before_send;
+      last_after_send_ns = after_send;
       ++n.samples_sent;
       if (uniform(rng) < faults.duplicate) {
         socket.send(out.data(), len);
@@ -235,7 +247,13 @@ int main(int argc, char** argv) {
               << " dropped, " << n.duplicated << " duplicated, " << n.reordered << " reordered, "
               << n.malformed << " malformed, " << n.outage_skipped << " withheld in the outage); "
               << n.setpoints << " setpoints used, " << n.setpoints_rejected << " rejected, "
-              << n.setpoints_ignored << " out of order or duplicate" << std::endl;
+              << n.setpoints_ignored << " out of order or duplicate; " << clock.getNumSkipped()
+              << " cycles skipped by the clock" << std::endl;
+    if (outage_gap_max_s >= 0.0) {
+      std::cout.precision(9);  // ns
+      std::cout << "haptictwin-device-sim: the samples around the outage were sent "
+                << outage_gap_min_s << " to " << outage_gap_max_s << " s apart" << std::endl;
+    }
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "haptictwin-device-sim: " << e.what() << "\n";
