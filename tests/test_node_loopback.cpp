@@ -12,6 +12,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <regex>
 #include <sstream>
 #include <thread>
@@ -181,12 +182,17 @@ std::uint16_t freePort() {
 class NodeLoopback : public ::testing::Test {
  protected:
   void SetUp() override {
+    // Per process too: other checkouts on this machine run the same tests at the same time.
     dir_ = fs::temp_directory_path() /
            ("haptictwin_loopback_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
+            std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     port_ = std::to_string(freePort());
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(dir_);  // kept for a look when the test failed
   }
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
   Process startDevice(std::vector<std::string> extra) {
@@ -285,6 +291,8 @@ TEST_F(NodeLoopback, FaultyLinkIsRejectedAndCountedAndTheRateIsKept) {
   // ones, give or take the largest latency the node measured (1 ns: the clock's resolution).
   const NodeTiming t = readTiming(json);
   const double wall = csv.at(last, "wall_time_s") - csv.at(1, "wall_time_s");
+  std::cout << "[ measured ] " << cycles << " cycles, " << t.skipped
+            << " skipped, wake latency max " << t.wake_latency_max << " s; wall " << wall << " s\n";
   EXPECT_GE(wall, cycles * kPeriod - t.wake_latency_max - 1e-9);
   EXPECT_LE(wall, (cycles + t.skipped) * kPeriod + t.wake_latency_max + 1e-9)
       << t.skipped << " cycles skipped";
@@ -337,6 +345,9 @@ TEST_F(NodeLoopback, WatchdogFreezesTheTwinAndFreshDataResumesIt) {
   const double outage_min = std::stod(m[1]), outage_max = std::stod(m[2]);
   const NodeTiming t = readTiming(json);
   const double span = csv.at(resumed, "wall_time_s") - csv.at(resumed - 1, "wall_time_s");
+  std::cout << "[ measured ] " << trips << " watchdog trips; the outage's freeze " << span
+            << " s, the device's gap " << outage_min << " s, node cycle gap max " << t.cycle_gap_max
+            << " s, work max " << t.work_max << " s\n";
   EXPECT_GE(span, outage_min - kWatchdogTimeout - t.cycle_gap_max - t.work_max - 1e-9)
       << "device: " << outage_min << " s; node: cycle gap " << t.cycle_gap_max << " s, work "
       << t.work_max << " s";
