@@ -54,9 +54,9 @@ std::string captureStdout(const Run& run) {
 }
 
 TEST(SimbodyRelease, EveryLoadedSimbodyLibraryWasCompiledWithNdebug) {
-  // The engine is what loads Simbody: make sure it is in use before asking.
-  makeSimbodyEngine(std::make_shared<const RobotModel>(loadBuiltinModel("scara")),
-                    TwinParameters{});
+  // libhaptictwin links the three libraries, so they are loaded before main(). Ask them before
+  // building any engine: code compiled with NDEBUG crashes against Debian's build (Simbody's
+  // inline State code differs with NDEBUG), and a crash would hide the answer.
   const fs::path prefix = fs::canonical(HAPTICTWIN_SIMBODY_PREFIX);
   EXPECT_TRUE(fs::exists(prefix / ".haptictwin-release-build")) << prefix;
   for (const char* name : kAboutFunctions) {
@@ -68,7 +68,8 @@ TEST(SimbodyRelease, EveryLoadedSimbodyLibraryWasCompiledWithNdebug) {
     Dl_info info{};
     ASSERT_NE(::dladdr(symbol, &info), 0) << name;
     const fs::path library = fs::canonical(info.dli_fname);
-    const auto [end, unused] = std::mismatch(prefix.begin(), prefix.end(), library.begin());
+    const auto [end, unused] =
+        std::mismatch(prefix.begin(), prefix.end(), library.begin(), library.end());
     EXPECT_TRUE(end == prefix.end()) << name << " comes from " << library << ", outside " << prefix;
   }
 }
