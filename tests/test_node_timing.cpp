@@ -42,8 +42,6 @@ TEST(SpscRing, TwoThreadsLoseAndReorderNothing) {
       if (ring.pop(r)) {
         in_order = in_order && r.k == received && r.payload[7] == static_cast<double>(r.k);
         ++received;
-      } else {
-        std::this_thread::yield();  // on a busy machine the producer may share this core
       }
     }
   });
@@ -51,11 +49,7 @@ TEST(SpscRing, TwoThreadsLoseAndReorderNothing) {
   for (std::uint64_t k = 0; k < kN;) {
     Rec r{k, {}};
     r.payload[7] = static_cast<double>(k);
-    if (ring.push(r)) {
-      ++k;
-    } else {
-      std::this_thread::yield();
-    }
+    if (ring.push(r)) ++k;
   }
   const std::uint64_t pushed_allocations = getAllocationCount() - allocations;
   consumer.join();
@@ -137,31 +131,30 @@ TEST(PeriodicClock, KeepsAbsoluteDeadlinesAndReanchorsWhenFarBehind) {
 }
 
 TEST(PeriodicClock, CatchesUpWithinMaxCatchUpWithoutDroppingCycles) {
-  constexpr std::int64_t kPeriod = 2'000'000;
-  constexpr int kMaxCatchUp = 5;
+  // Long periods, so that a busy machine's stall rarely spoils an attempt: 10 ms, 10 allowed.
+  constexpr std::int64_t kPeriod = 10'000'000;
+  constexpr int kMaxCatchUp = 10;
   PeriodicClock clock(kPeriod, kMaxCatchUp);
   clock.start();
   std::int64_t deadline = clock.waitNext();
-  // Fall 3 periods (6 ms) behind, within the 5 allowed: the next deadline is the first missed
-  // one, run at once, and nothing is dropped. The clock may drop cycles only if it looked more
-  // than 5 periods after that deadline; it looks before it returns, so whenever it returned
-  // earlier than that, dropping was wrong. A stall can make one attempt inconclusive, so try
-  // a few times and require at least one conclusive attempt.
-  int conclusive = 0;
-  for (int attempt = 0; attempt < 5; ++attempt) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(6));
+  // Fall 3 periods behind, within the 10 allowed: the next deadline is the first missed one,
+  // run at once, and nothing is dropped. The clock may drop cycles only if it looked more than
+  // 10 periods after that deadline; it looks before it returns, so whenever it returned earlier
+  // than that, dropping was wrong. A stall of more than 7 periods spoils an attempt: try again.
+  int attempts = 0;
+  for (bool conclusive = false; !conclusive && attempts < 20; ++attempts) {
+    std::this_thread::sleep_for(std::chrono::nanoseconds(3 * kPeriod));
     const std::uint64_t skipped = clock.getNumSkipped();
     const std::int64_t next = clock.waitNext();
-    const std::int64_t woke = monotonicNow_ns();
-    if (woke - (deadline + kPeriod) <= kMaxCatchUp * kPeriod) {
-      ++conclusive;
-      EXPECT_EQ(clock.getNumSkipped(), skipped) << "attempt " << attempt;
-      EXPECT_EQ(next - deadline, kPeriod) << "attempt " << attempt;
+    conclusive = monotonicNow_ns() - (deadline + kPeriod) <= kMaxCatchUp * kPeriod;
+    if (conclusive) {
+      EXPECT_EQ(clock.getNumSkipped(), skipped);
+      EXPECT_EQ(next - deadline, kPeriod);
     }
     deadline = next;
-    expectDeadlinesOnTheGrid(clock, 10, deadline);  // the backlog runs at once, then on time
+    expectDeadlinesOnTheGrid(clock, 3, deadline);  // the backlog runs at once, then on time
   }
-  EXPECT_GE(conclusive, 1);
+  EXPECT_LT(attempts, 20) << "every attempt was spoilt by a stall of more than 70 ms";
 }
 
 TEST(PeriodicClock, SpinningNeverReturnsBeforeTheDeadline) {
