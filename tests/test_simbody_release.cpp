@@ -98,8 +98,9 @@ TEST(SimbodyRelease, SteppingAnEngagedStopWritesNothingToStdout) {
       }
     });
     EXPECT_EQ(engaged_steps, 200);
-    EXPECT_EQ(printed, "") << "Simbody printed " << printed.size()
-                           << " bytes, beginning: " << printed.substr(0, 200);
+    // Only the beginning: Debian's build prints about 2.7 kB per step.
+    EXPECT_TRUE(printed.empty()) << "Simbody printed " << printed.size() << " bytes, beginning:\n"
+                                 << printed.substr(0, 300);
   }
 }
 
