@@ -175,6 +175,27 @@ NodeTiming readTiming(const std::string& json) {
   return t;
 }
 
+/// UDP datagrams the kernel dropped because a receive buffer was full, counted machine-wide
+/// (RcvbufErrors in /proc/net/snmp); NaN when unreadable.
+double readUdpReceiveBufferErrors() {
+  std::ifstream in("/proc/net/snmp");
+  std::string names, values;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("Udp: ", 0) != 0) continue;
+    if (names.empty()) {
+      names = line;
+    } else {
+      values = line;
+      break;
+    }
+  }
+  std::istringstream n(names), v(values);
+  for (std::string name, value; n >> name && v >> value;) {
+    if (name == "RcvbufErrors") return std::stod(value);
+  }
+  return NAN;
+}
+
 std::uint16_t freePort() {
   return UdpSocket::bind("127.0.0.1", 0).getLocalPort();
 }
@@ -267,10 +288,33 @@ TEST_F(NodeLoopback, TenSecondClosedLoopReplaysBitExactlyInBatch) {
 TEST_F(NodeLoopback, FaultyLinkIsRejectedAndCountedAndTheRateIsKept) {
   Process device = startDevice({"--exit-on-stop", "--loss", "0.1", "--reorder", "0.05",
                                 "--duplicate", "0.05", "--malformed", "0.05"});
+  const double kernel_drops_before = readUdpReceiveBufferErrors();
   Process node = startNode({"--duration", "5"});
   ASSERT_EQ(waitExit(node, 60), 0) << nodeLog();
   EXPECT_EQ(waitExit(device, 10), 0);
+  const double kernel_drops = readUdpReceiveBufferErrors() - kernel_drops_before;
   const std::string json = readText(path("run.json"));
+  // Every datagram the device sent was received and classified once: accepted, malformed,
+  // duplicate, stale or foreign. The device sends a sample (unless lost), maybe its duplicate,
+  // and a held-back (reordered) one after the next; one may still be held at exit.
+  std::smatch m;
+  const std::string device_log = readText(path("device.log"));
+  ASSERT_TRUE(std::regex_search(device_log, m,
+                                std::regex("([0-9]+) samples sent \\([0-9]+ dropped, ([0-9]+) "
+                                           "duplicated, ([0-9]+) reordered")))
+      << device_log;
+  const double sent = std::stod(m[1]) + std::stod(m[2]) + std::stod(m[3]);
+  double classified = 0.0;
+  for (const char* key : {"received", "rejected", "duplicates", "stale", "foreign"}) {
+    classified += jsonNumberIn(json, "link", key);
+  }
+  std::cout << "[ measured ] the device sent " << sent << " datagrams, the node classified "
+            << classified << "; " << kernel_drops << " kernel drops on the machine\n";
+  EXPECT_LE(classified, sent);
+  // Short only by what the kernel dropped (counted machine-wide, so other tests' drops are
+  // allowed too), the one still held, and what the device sent in its last two cycles (3
+  // datagrams at most each), which may arrive after the node's last poll.
+  EXPECT_GE(classified, sent - kernel_drops - 1 - 2 * 3) << kernel_drops << " kernel drops";
   EXPECT_GT(jsonNumberIn(json, "link", "rejected"), 100);  // malformed: size, version, NaN, magic
   EXPECT_GT(jsonNumberIn(json, "link", "duplicates"), 100);
   EXPECT_GT(jsonNumberIn(json, "link", "stale"), 50);  // reordered: arrived after a newer one
