@@ -69,6 +69,8 @@ add_library(haptictwin SHARED
   src/engine/lcp_solver.cpp
   src/engine/reference_engine.cpp
   src/engine/simbody_engine.cpp
+  src/engine/step_bounds.cpp
+  src/engine/step_guard.cpp
   src/engine/stop_stepper.cpp
   src/io/trajectory_recorder.cpp
   src/io/trajectory_csv.cpp

@@ -1,9 +1,12 @@
 #include "haptictwin/twin.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 #include "haptictwin/adapter.hpp"
+#include "haptictwin/errors.hpp"
 
 namespace haptictwin {
 
@@ -33,6 +36,8 @@ const char* toString(StepStatus status) {
       return "wrench beyond plausibility limits";
     case StepStatus::kBadTimeStep:
       return "bad time step";
+    case StepStatus::kEngineFailed:
+      return "engine step failed, state held";
   }
   return "unknown";
 }
@@ -41,6 +46,7 @@ namespace {
 
 std::unique_ptr<Engine> makeEngine(EngineKind kind, std::shared_ptr<const RobotModel> model,
                                    const TwinParameters& params) {
+  if (!model) throw std::invalid_argument("Twin: model is null");
   switch (kind) {
     case EngineKind::kSimbody:
       return makeSimbodyEngine(std::move(model), params);
@@ -55,10 +61,19 @@ std::unique_ptr<Engine> makeEngine(EngineKind kind, std::shared_ptr<const RobotM
 Twin::Twin(std::shared_ptr<const RobotModel> model, const TwinParameters& params,
            const TwinPlacement& placement, const Eigen::VectorXd& q0, OutOfLimits out_of_limits,
            EngineKind engine)
-    : model_(std::move(model)), params_(params), placement_(placement) {
-  if (!model_) throw std::invalid_argument("Twin: model is null");
+    : Twin(model, makeEngine(engine, model, params), placement, q0, out_of_limits) {}
+
+Twin::Twin(std::shared_ptr<const RobotModel> model, std::unique_ptr<Engine> engine,
+           const TwinPlacement& placement, const Eigen::VectorXd& q0, OutOfLimits out_of_limits)
+    : model_(std::move(model)), placement_(placement), engine_(std::move(engine)) {
+  if (!model_ || !engine_ || &engine_->getModel() != model_.get()) {
+    throw std::invalid_argument("Twin: model or engine is null, or the engine has another model");
+  }
+  params_ = engine_->getParameters();
   params_.validate();
-  engine_ = makeEngine(engine, model_, params_);
+  if (!placement_.X_HR.matrix().allFinite() || !placement_.X_EF.matrix().allFinite()) {
+    throw ParameterError("twin placement: X_HR or X_EF is not finite");
+  }
   q_hold_ = Eigen::VectorXd::Zero(model_->getNumJoints());
   qd_zero_ = Eigen::VectorXd::Zero(model_->getNumJoints());
   reset(q0.size() == 0 ? model_->getDefaultConfiguration() : q0, out_of_limits);
@@ -86,8 +101,34 @@ void Twin::updateSetpoint() {
   X_HF_setpoint_ = calcX_HF_setpoint(placement_.X_HR, engine_->getX_RE(), placement_.X_EF);
 }
 
+double Twin::getMaxTimeStep() const {
+  return std::min(params_.max_dt_s, getStableTimeStep());
+}
+
+void Twin::checkTimeStep(double dt_s) const {
+  if (dt_s > 0.0 && dt_s <= getMaxTimeStep()) return;
+  std::ostringstream msg;
+  msg << "time step dt = " << dt_s << " s";
+  if (!(dt_s > 0.0) || !std::isfinite(dt_s)) {
+    msg << ": must be positive and finite";
+  } else if (dt_s > params_.max_dt_s) {
+    msg << " exceeds max_dt_s = " << params_.max_dt_s << " s: use a shorter time step";
+  } else {
+    const StepBounds& b = engine_->getStepBounds();
+    msg << " exceeds the stable time step " << b.stable_dt_s << " s of the twin of '"
+        << model_->getRobotName() << "' (half the explicit bound 2 / lambda_max(M^-1 D); its "
+        << "fastest mode is at joint '" << model_->getJoint(b.limiting_joint).name
+        << "', damped mostly by " << b.limiting_damping << "): use dt <= " << b.stable_dt_s
+        << " s (a rate >= " << 1.0 / b.stable_dt_s
+        << " Hz), or raise the artificial inertia (I_main_kgm2 = " << params_.I_main_kgm2
+        << ", I_other_kgm2 = " << params_.I_other_kgm2 << ", m_main_kg, m_other_kg), or lower "
+        << b.limiting_damping;
+  }
+  throw ParameterError(msg.str());
+}
+
 const Eigen::Isometry3d& Twin::step(double dt_s, const Vector6d& wrench_F_H) noexcept {
-  if (!(dt_s > 0.0) || !(dt_s <= params_.max_dt_s)) {  // also refuses NaN
+  if (!(dt_s > 0.0) || !(dt_s <= getMaxTimeStep())) {  // also refuses NaN
     last_status_ = StepStatus::kBadTimeStep;
     ++num_refused_;
     return X_HF_setpoint_;
@@ -105,7 +146,9 @@ const Eigen::Isometry3d& Twin::step(double dt_s, const Vector6d& wrench_F_H) noe
     wrench_E_R_.setZero();
     ++num_refused_;
   }
+  const std::uint64_t failed_before = engine_->getNumFailedSteps();
   engine_->step(dt_s, wrench_E_R_);
+  if (engine_->getNumFailedSteps() != failed_before) last_status_ = StepStatus::kEngineFailed;
   updateSetpoint();
   return X_HF_setpoint_;
 }

@@ -24,6 +24,7 @@ set(HAPTICTWIN_TESTS
   test_robot_model
   test_simbody_release
   test_simulation
+  test_step_guard
   test_stop_stepper
   test_trajectory_io
   test_twin

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "fault_engine.hpp"
 #include "haptictwin/errors.hpp"
 #include "haptictwin/model/builtin_models.hpp"
 #include "haptictwin/node/haptic_node.hpp"
@@ -34,6 +35,15 @@ struct Rig {
                                 offset(twin.getX_HF_setpoint(), start_offset))),
         ring(1 << 16),
         node(twin, device, params, &ring) {}
+  /// The default scene on an engine made by the test.
+  explicit Rig(std::unique_ptr<Engine> engine)
+      : twin(panda(), std::move(engine), TwinPlacement{},
+             getHomeConfiguration(getBuiltinModel("panda"), *panda())),
+        device(
+            SimulatedStation({}, {}, defaultHand(), kDt,
+                             offset(twin.getX_HF_setpoint(), Eigen::Vector3d(0.03, -0.02, 0.02)))),
+        ring(1 << 16),
+        node(twin, device, NodeParameters{}, &ring) {}
 
   static OperatorTarget defaultHand() {
     TimedPose a, b;
@@ -164,6 +174,33 @@ TEST(HapticNode, WatchdogFreezesOnStaleDataAndResumesOnFreshData) {
   EXPECT_NEAR(static_cast<double>(rig.node.getCounters().frozen_cycles), 60 - 20, 3);
   EXPECT_LE((rig.node.getLastCommand().X_HF_setpoint.translation() - held.translation()).norm(),
             rig.node.getParameters().limits.max_step_m);
+}
+
+TEST(HapticNode, AFailedTwinStepFreezesTheNodeLikeTheWatchdog) {
+  auto fault = std::make_unique<test::FaultEngine>(makeSimbodyEngine(panda(), TwinParameters{}));
+  test::FaultEngine& faults = *fault;
+  Rig rig(std::move(fault));
+  rig.runUntil([&] { return rig.node.getState() == NodeState::kRendering; }, 10000);
+  rig.run(800);  // the hand is pulling: the twin moves
+  ASSERT_GT(rig.twin.getQd().norm(), 1e-3);
+  const Eigen::Isometry3d sent = rig.node.getLastCommand().X_HF_setpoint;
+  faults.failNextSteps(1);
+  rig.run(1);
+  EXPECT_EQ(rig.node.getState(), NodeState::kFrozen);
+  EXPECT_EQ(rig.twin.getLastStepStatus(), StepStatus::kEngineFailed);
+  EXPECT_EQ(rig.node.getCounters().engine_failures, 1u);
+  EXPECT_EQ(rig.node.getCounters().freezes, 1u);
+  EXPECT_EQ(rig.node.getCounters().watchdog_trips, 0u);
+  EXPECT_EQ(rig.twin.getQd().norm(), 0.0) << "frozen at rest, as by the watchdog";
+  const Eigen::Isometry3d& held = rig.node.getLastCommand().X_HF_setpoint;
+  EXPECT_TRUE(held.matrix().allFinite());
+  EXPECT_LE((held.translation() - sent.translation()).norm(),
+            rig.node.getParameters().limits.max_step_m);
+  EXPECT_EQ(rig.node.getSummary().getNumFailedEngineSteps(), 1u);
+  // Fresh, good data resumes rendering from rest on the next cycle.
+  rig.run(1);
+  EXPECT_EQ(rig.node.getState(), NodeState::kRendering);
+  EXPECT_EQ(rig.twin.getLastStepStatus(), StepStatus::kOk);
 }
 
 TEST(HapticNode, AFaultyOrSilentDeviceDuringStartUpRestartsItAndNeverEntersTheTare) {

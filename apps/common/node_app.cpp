@@ -307,6 +307,7 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
             << ", \"watchdog_trips\": " << c.watchdog_trips
             << ", \"sensor_expired\": " << c.sensor_expired
             << ", \"device_stops\": " << c.device_stops
+            << ", \"engine_failures\": " << c.engine_failures
             << ", \"replay_exact\": " << (c.freezes == 0 ? "true" : "false") << ", \"bias\": [";
   for (int k = 0; k < 6; ++k) node_json << (k ? ", " : "") << sc.getBias()[k];
   node_json << "], \"sensor\": {\"not_finite\": " << sc.getNumRejectedNotFinite()
@@ -377,7 +378,8 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
       << "  states: " << c.connect_cycles << " connecting, " << c.ramp_cycles << " ramping, "
       << c.tare_cycles << " taring, " << c.rendering_cycles << " rendering, " << c.frozen_cycles
       << " frozen cycles; " << c.freezes << " freezes (" << c.watchdog_trips << " watchdog, "
-      << c.sensor_expired << " sensor, " << c.device_stops << " device)\n"
+      << c.sensor_expired << " sensor, " << c.device_stops << " device, " << c.engine_failures
+      << " engine)\n"
       << "  sensor: bias [" << sc.getBias().transpose() << "], " << sc.getNumRejectedNotFinite()
       << " not finite, " << sc.getNumRejectedAbsurd() << " absurd, " << sc.getNumSaturated()
       << " saturated; setpoint limits acted " << lim.getNumStepLimited() << " (step) + "

@@ -36,7 +36,10 @@ enum class StepStatus : std::uint8_t {
   kOk = 0,
   kWrenchNotFinite,  ///< NaN/Inf in the wrench: zero wrench applied instead
   kWrenchAbsurd,     ///< |f| > max_force_N or |m| > max_moment_Nm: zero wrench applied instead
-  kBadTimeStep,      ///< dt not in (0, max_dt_s] or not finite: state held, nothing integrated
+  kBadTimeStep,      ///< dt not in (0, getMaxTimeStep()] or not finite: state held, nothing
+                     ///< integrated
+  kEngineFailed,     ///< the engine failed the step (solver failure, non-finite or implausible
+                     ///< state; Engine::step): state held, setpoint unchanged
 };
 const char* toString(StepStatus status);
 
@@ -45,14 +48,21 @@ class Twin {
   /// Builds the twin and puts it at rest at q0 (rad or m; empty: the model's default
   /// configuration). A joint of q0 outside its limits throws ConfigurationError unless
   /// `out_of_limits` is kClamp, so the twin never starts with a jump. Throws ParameterError for
-  /// invalid parameters.
+  /// invalid parameters or a non-finite placement, ModelError for a model whose mass matrix or
+  /// Jacobian is not finite (calcStepBounds).
   Twin(std::shared_ptr<const RobotModel> model, const TwinParameters& params,
        const TwinPlacement& placement, const Eigen::VectorXd& q0 = Eigen::VectorXd(),
        OutOfLimits out_of_limits = OutOfLimits::kReject, EngineKind engine = EngineKind::kSimbody);
+  /// The same on an engine made elsewhere (other solver options, or a test double); its model
+  /// must be `model` (std::invalid_argument otherwise) and its parameters become the twin's.
+  Twin(std::shared_ptr<const RobotModel> model, std::unique_ptr<Engine> engine,
+       const TwinPlacement& placement, const Eigen::VectorXd& q0 = Eigen::VectorXd(),
+       OutOfLimits out_of_limits = OutOfLimits::kReject);
 
   /// One control cycle of dt_s seconds: wrench_F_H = [f (N); m (N m)] measured at F, expressed
   /// in H -> eq. 3-4 -> engine step -> eq. 23. Returns the new flange setpoint X_HF*. Never
-  /// throws; invalid input is refused as described in StepStatus and counted.
+  /// throws; invalid input is refused as described in StepStatus and counted, a failed engine
+  /// step is reported as kEngineFailed (getNumFailedSteps()). The setpoint is always finite.
   const Eigen::Isometry3d& step(double dt_s, const Vector6d& wrench_F_H) noexcept;
 
   /// Puts the twin at rest at q (same checks as the constructor), time unchanged.
@@ -81,6 +91,17 @@ class Twin {
   StepStatus getLastStepStatus() const { return last_status_; }
   /// Number of steps whose input was refused since construction.
   std::uint64_t getNumRefusedSteps() const { return num_refused_; }
+  /// Number of steps the engine failed (kEngineFailed) since construction; 0 in a good run.
+  std::uint64_t getNumFailedSteps() const { return engine_->getNumFailedSteps(); }
+
+  /// The longest stable time step of the explicit step for this model and these parameters (s;
+  /// StepBounds::stable_dt_s, docs/twin-parameters.md).
+  double getStableTimeStep() const { return engine_->getStepBounds().stable_dt_s; }
+  /// The longest time step step() accepts: min(max_dt_s, getStableTimeStep()) (s).
+  double getMaxTimeStep() const;
+  /// Throws ParameterError when step() would refuse dt_s, naming dt, the bound and what to
+  /// change. For apps, before the first step.
+  void checkTimeStep(double dt_s) const;
 
  private:
   void updateSetpoint();

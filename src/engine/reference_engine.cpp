@@ -10,6 +10,9 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
+#include <limits>
+
+#include "step_guard.hpp"
 
 #include "haptictwin/engine/engine.hpp"
 #include "haptictwin/engine/lcp_solver.hpp"
@@ -76,7 +79,8 @@ class ReferenceEngine final : public Engine {
         kH_(static_cast<unsigned>(n_)),
         kJ_(static_cast<unsigned>(n_)),
         llt_(n_),
-        lcp_(countLimited()) {
+        lcp_(countLimited()),
+        guard_(n_, std::numeric_limits<double>::infinity()) {
     params_.validate();
     q_.setZero(n_);
     qd_.setZero(n_);
@@ -97,6 +101,8 @@ class ReferenceEngine final : public Engine {
     damping_ << params_.d_cart_p_Nspm, params_.d_cart_p_Nspm, params_.d_cart_p_Nspm,
         params_.d_cart_theta_Nmsprad, params_.d_cart_theta_Nmsprad, params_.d_cart_theta_Nmsprad;
     setState(0.0, model_->getDefaultConfiguration(), Eigen::VectorXd::Zero(n_));
+    bounds_ = calcStepBounds(*this);
+    guard_ = detail::StepGuard(n_, bounds_.max_speed);
   }
 
   const char* getName() const override { return "reference"; }
@@ -106,6 +112,7 @@ class ReferenceEngine final : public Engine {
   void setState(double time_s, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) override {
     model_->checkConfiguration(q);
     model_->checkVelocity(qd);
+    guard_.checkStartSpeed(qd);
     q_ = q;
     qd_ = qd;
     time_ = time_s;
@@ -116,13 +123,15 @@ class ReferenceEngine final : public Engine {
 
   // Algorithm 1 of the paper, one step.
   void step(double dt, const Vector6d& wrench_E_R) noexcept override {
+    guard_.save(time_, time_compensation_, q_, qd_, X_RE_);
+    lcp_failed_ = false;
     // Lines 2-4: impact with the contacts found after the previous step (eq. 20-22).
     if (m_ > 0) {
       calcMassMatrixAt(q_);
       llt_.compute(H_);
       calcHinvF();
       for (int i = 0; i < m_; ++i) b_[i] = sign(i) * qd_[joint(i)];
-      if (!lcp_.solve(A_.topLeftCorner(m_, m_), b_.head(m_), x_.head(m_))) ++num_failed_;
+      if (!lcp_.solve(A_.topLeftCorner(m_, m_), b_.head(m_), x_.head(m_))) lcp_failed_ = true;
       max_residual_ = std::max(max_residual_, lcp_.getResidual());
       qd_.noalias() += HinvF_.leftCols(m_) * x_.head(m_);
     }
@@ -156,6 +165,12 @@ class ReferenceEngine final : public Engine {
     advanceTime(dt);
     updateContacts();
     updatePose();
+    // A failed complementarity solve (any of the up to five) or a diverged state fails the
+    // whole step, once.
+    if (lcp_failed_ || !guard_.accepts(q_, qd_, X_RE_)) {
+      guard_.restore(time_, time_compensation_, q_, qd_, X_RE_);
+      updateContacts();
+    }
   }
 
   double getTime() const override { return time_; }
@@ -163,7 +178,8 @@ class ReferenceEngine final : public Engine {
   const Eigen::VectorXd& getQd() const override { return qd_; }
   const Eigen::Isometry3d& getX_RE() const override { return X_RE_; }
   const std::vector<LimitState>& getLimitStates() const override { return limit_states_; }
-  std::uint64_t getNumFailedSteps() const override { return num_failed_; }
+  std::uint64_t getNumFailedSteps() const override { return guard_.getNumFailedSteps(); }
+  const StepBounds& getStepBounds() const override { return bounds_; }
 
   Eigen::MatrixXd calcMassMatrix() const override {
     calcMassMatrixAt(q_);
@@ -254,7 +270,7 @@ class ReferenceEngine final : public Engine {
     if (m_ > 0) {
       calcHinvF();
       for (int i = 0; i < m_; ++i) b_[i] = sign(i) * u_[joint(i)];
-      if (!lcp_.solve(A_.topLeftCorner(m_, m_), b_.head(m_), x_.head(m_))) ++num_failed_;
+      if (!lcp_.solve(A_.topLeftCorner(m_, m_), b_.head(m_), x_.head(m_))) lcp_failed_ = true;
       max_residual_ = std::max(max_residual_, lcp_.getResidual());
       qdd_.noalias() += HinvF_.leftCols(m_) * x_.head(m_);
     }
@@ -330,7 +346,9 @@ class ReferenceEngine final : public Engine {
   double time_ = 0.0, time_compensation_ = 0.0;
   Eigen::Isometry3d X_RE_ = Eigen::Isometry3d::Identity();
   std::vector<LimitState> limit_states_;
-  std::uint64_t num_failed_ = 0;
+  detail::StepGuard guard_;
+  StepBounds bounds_;
+  bool lcp_failed_ = false;
   double max_residual_ = 0.0;
 };
 

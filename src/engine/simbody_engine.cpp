@@ -6,7 +6,9 @@
 #include <Simbody.h>
 
 #include <cmath>
+#include <limits>
 
+#include "step_guard.hpp"
 #include "stop_stepper.hpp"
 
 #include "haptictwin/engine/engine.hpp"
@@ -94,13 +96,16 @@ class SimbodyEngine final : public Engine {
         solver_(solver),
         matter_(system_),
         forces_(system_),
-        n_(model_->getNumJoints()) {
+        n_(model_->getNumJoints()),
+        guard_(n_, std::numeric_limits<double>::infinity()) {
     params_.validate();
     buildSystem();
     q_.resize(n_);
     qd_.resize(n_);
     limit_states_.assign(static_cast<size_t>(n_), LimitState::kFree);
     setState(0.0, model_->getDefaultConfiguration(), Eigen::VectorXd::Zero(n_));
+    bounds_ = calcStepBounds(*this);
+    guard_ = detail::StepGuard(n_, bounds_.max_speed);
   }
 
   const char* getName() const override { return "simbody"; }
@@ -110,6 +115,7 @@ class SimbodyEngine final : public Engine {
   void setState(double time_s, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) override {
     model_->checkConfiguration(q);
     model_->checkVelocity(qd);
+    guard_.checkStartSpeed(qd);
     SimTK::State s = system_.getDefaultState();
     s.setTime(time_s);
     for (int i = 0; i < n_; ++i) {
@@ -128,6 +134,7 @@ class SimbodyEngine final : public Engine {
   }
 
   void step(double dt_s, const Vector6d& wrench_E_R) noexcept override {
+    guard_.save(time_, time_compensation_, q_, qd_, X_RE_);
     try {
       forces_impl_->setWrench_E_R(wrench_E_R);
       SimTK::State& s = updState();
@@ -137,14 +144,13 @@ class SimbodyEngine final : public Engine {
         stepper_->stepTo(s.getTime() + dt_s);
         clampToLimits(s);
       } else if (!stop_stepper_->step(s, dt_s)) {  // clamps, too
-        ++num_failed_steps_;
         restoreState();
         return;
       }
       advanceTime(dt_s);
       readOutputs();
+      if (!guard_.accepts(q_, qd_, X_RE_)) restoreState();
     } catch (...) {
-      ++num_failed_steps_;
       restoreState();
     }
   }
@@ -154,7 +160,8 @@ class SimbodyEngine final : public Engine {
   const Eigen::VectorXd& getQd() const override { return qd_; }
   const Eigen::Isometry3d& getX_RE() const override { return X_RE_; }
   const std::vector<LimitState>& getLimitStates() const override { return limit_states_; }
-  std::uint64_t getNumFailedSteps() const override { return num_failed_steps_; }
+  std::uint64_t getNumFailedSteps() const override { return guard_.getNumFailedSteps(); }
+  const StepBounds& getStepBounds() const override { return bounds_; }
 
   Eigen::MatrixXd calcMassMatrix() const override {
     const SimTK::State& s = realized(SimTK::Stage::Position);
@@ -329,16 +336,18 @@ class SimbodyEngine final : public Engine {
     time_ = t;
   }
 
-  // After a solver failure: go back to the last outputs, at rest, so the loop can go on.
+  // A failed step: back to the state from before it (the guard's copies), counted once.
   void restoreState() noexcept {
+    guard_.restore(time_, time_compensation_, q_, qd_, X_RE_);
     try {
       SimTK::State& s = updState();
       for (int i = 0; i < n_; ++i) {
         s.updQ()[q_index_[static_cast<size_t>(i)]] = q_[i];
-        s.updU()[u_index_[static_cast<size_t>(i)]] = 0.0;
+        s.updU()[u_index_[static_cast<size_t>(i)]] = qd_[i];
       }
       readOutputs();
     } catch (...) {
+      // The outputs are already the last accepted state.
     }
   }
 
@@ -371,7 +380,8 @@ class SimbodyEngine final : public Engine {
   Eigen::VectorXd q_, qd_;
   Eigen::Isometry3d X_RE_ = Eigen::Isometry3d::Identity();
   std::vector<LimitState> limit_states_;
-  std::uint64_t num_failed_steps_ = 0;
+  detail::StepGuard guard_;
+  StepBounds bounds_;
 };
 
 }  // namespace

@@ -13,7 +13,7 @@ SessionSummary::SessionSummary(const Twin& twin)
       engine_(twin.getEngine().getName()),
       joints_(static_cast<size_t>(twin.getModel().getNumJoints())),
       refused_(twin.getNumRefusedSteps()),
-      failed_engine_steps_(twin.getEngine().getNumFailedSteps()),
+      failed_engine_steps_(twin.getNumFailedSteps()),
       t_start_(twin.getTime()),
       t_end_(twin.getTime()) {
   for (size_t i = 0; i < joints_.size(); ++i) {
@@ -38,7 +38,7 @@ void SessionSummary::add(const Twin& twin) noexcept {
     }
   }
   refused_ = twin.getNumRefusedSteps();
-  failed_engine_steps_ = twin.getEngine().getNumFailedSteps();
+  failed_engine_steps_ = twin.getNumFailedSteps();  // the steps that reported kEngineFailed
 }
 
 int SessionSummary::getFastestJoint() const {
@@ -76,7 +76,9 @@ void SessionSummary::printText(std::ostream& out) const {
            "counted here is a regression)\n";
   }
   out << "refused    " << refused_ << " steps with invalid input; engine failures "
-      << failed_engine_steps_ << "\n";
+      << failed_engine_steps_;
+  if (failed_engine_steps_ > 0) out << " (FAILED: steps the engine could not take, state held)";
+  out << "\n";
   const int fastest = getFastestJoint();
   out << "max speed  " << joints_[static_cast<size_t>(fastest)].max_speed << " "
       << unitOf(model_->getJoint(fastest)) << "/s at " << model_->getJoint(fastest).name << "\n";

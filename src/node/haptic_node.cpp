@@ -167,6 +167,13 @@ void HapticNode::cycle(std::int64_t now_ns) noexcept {
         limiter_.limit(dt_, twin_.getX_HF_setpoint());
         ++counters_.rendering_cycles;
         record(now_ns, reading_.wrench_F_H);
+        if (twin_.getLastStepStatus() == StepStatus::kEngineFailed) {
+          // The engine held its state; stop it there, as the watchdog does, until fresh good
+          // data resumes rendering from rest.
+          ++counters_.engine_failures;
+          enter(NodeState::kFrozen);
+          twin_.stopMotion();
+        }
       } else {
         ++counters_.frozen_cycles;  // the setpoint stays the limiter's last output
       }

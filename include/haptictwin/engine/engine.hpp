@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "haptictwin/engine/step_bounds.hpp"
 #include "haptictwin/model/robot_model.hpp"
 #include "haptictwin/twin_parameters.hpp"
 #include "haptictwin/types.hpp"
@@ -24,13 +25,18 @@ class Engine {
   virtual const TwinParameters& getParameters() const = 0;
 
   /// Sets time (s), q (rad or m) and qd (rad/s or m/s). q must already be within the limits
-  /// (RobotModel::checkConfiguration). Not real-time: may allocate and throw.
+  /// (RobotModel::checkConfiguration) and |qd| within getStepBounds().max_speed
+  /// (ConfigurationError otherwise). Not real-time: may allocate and throw.
   virtual void setState(double time_s, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) = 0;
 
   /// Advances exactly one step of dt_s seconds with the wrench wrench_E_R = [f (N); m (N m)]
   /// acting at E, expressed in R, held constant over the step: impact with the limits that are
   /// touched, constrained dynamics, integration, clamping to the limits. The caller guarantees
-  /// dt_s > 0 and finite inputs. Real-time: never throws; ours allocates nothing.
+  /// dt_s > 0 and finite inputs; the step is stable for dt_s <= getStepBounds().stable_dt_s.
+  /// A step whose solver fails, or whose q, qd or pose is not finite or whose |qd| exceeds
+  /// getStepBounds().max_speed, is a failed step: the state (time, q, qd, pose) is put back to
+  /// what it was before the step and getNumFailedSteps() counts it once. Real-time: never
+  /// throws; ours allocates nothing.
   virtual void step(double dt_s, const Vector6d& wrench_E_R) noexcept = 0;
 
   virtual double getTime() const = 0;
@@ -40,8 +46,10 @@ class Engine {
   virtual const Eigen::Isometry3d& getX_RE() const = 0;
   /// Per joint, whether it touches a limit (within TwinParameters::limit_contact_tolerance).
   virtual const std::vector<LimitState>& getLimitStates() const = 0;
-  /// Steps the underlying solver failed on (the state was then held); 0 in normal operation.
+  /// Failed steps (see step(); the state was then held); 0 in normal operation.
   virtual std::uint64_t getNumFailedSteps() const = 0;
+  /// The stable time step and the speed bound, computed at construction (calcStepBounds).
+  virtual const StepBounds& getStepBounds() const = 0;
 
   // --- Analysis at the current state (for comparison tests; may allocate). ---
 

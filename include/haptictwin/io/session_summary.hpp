@@ -42,6 +42,9 @@ class SessionSummary {
   double getWallTime() const { return wall_time_s_; }
   const std::vector<JointStats>& getJointStats() const { return joints_; }
   std::uint64_t getNumRefusedSteps() const { return refused_; }
+  /// Steps the engine failed (StepStatus::kEngineFailed, "engine_failures"); a run with any
+  /// is not a good run.
+  std::uint64_t getNumFailedEngineSteps() const { return failed_engine_steps_; }
   /// Index of the joint with the highest max_speed.
   int getFastestJoint() const;
 

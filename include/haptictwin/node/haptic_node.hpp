@@ -50,6 +50,7 @@ struct NodeCounters {
   std::uint64_t watchdog_trips = 0;    ///< freezes because the data went stale
   std::uint64_t sensor_expired = 0;    ///< freezes because readings stayed invalid
   std::uint64_t device_stops = 0;      ///< freezes because the device reported a stop or fault
+  std::uint64_t engine_failures = 0;   ///< freezes because the twin's engine failed a step
   std::uint64_t records_dropped = 0;   ///< the writer could not keep up (ring full)
 };
 

@@ -1,0 +1,54 @@
+// A test double: a real engine whose next steps can be made to fail. It passes a NaN wrench to
+// the real engine (against Engine::step's contract), so the failure goes through that engine's
+// own step guard, reached through a Twin or a node as in a real run.
+#pragma once
+
+#include <limits>
+#include <memory>
+
+#include "haptictwin/engine/engine.hpp"
+
+namespace haptictwin::test {
+
+class FaultEngine final : public Engine {
+ public:
+  explicit FaultEngine(std::unique_ptr<Engine> inner) : inner_(std::move(inner)) {}
+
+  /// The next `steps` steps get a NaN wrench.
+  void failNextSteps(int steps) { fail_ = steps; }
+
+  void step(double dt_s, const Vector6d& wrench_E_R) noexcept override {
+    if (fail_ > 0) {
+      --fail_;
+      inner_->step(dt_s, Vector6d::Constant(std::numeric_limits<double>::quiet_NaN()));
+    } else {
+      inner_->step(dt_s, wrench_E_R);
+    }
+  }
+
+  const char* getName() const override { return inner_->getName(); }
+  const RobotModel& getModel() const override { return inner_->getModel(); }
+  const TwinParameters& getParameters() const override { return inner_->getParameters(); }
+  void setState(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) override {
+    inner_->setState(t, q, qd);
+  }
+  double getTime() const override { return inner_->getTime(); }
+  const Eigen::VectorXd& getQ() const override { return inner_->getQ(); }
+  const Eigen::VectorXd& getQd() const override { return inner_->getQd(); }
+  const Eigen::Isometry3d& getX_RE() const override { return inner_->getX_RE(); }
+  const std::vector<LimitState>& getLimitStates() const override {
+    return inner_->getLimitStates();
+  }
+  std::uint64_t getNumFailedSteps() const override { return inner_->getNumFailedSteps(); }
+  const StepBounds& getStepBounds() const override { return inner_->getStepBounds(); }
+  Eigen::MatrixXd calcMassMatrix() const override { return inner_->calcMassMatrix(); }
+  Eigen::VectorXd calcBiasTorques() const override { return inner_->calcBiasTorques(); }
+  Jacobian calcJacobian() const override { return inner_->calcJacobian(); }
+  double calcKineticEnergy() const override { return inner_->calcKineticEnergy(); }
+
+ private:
+  std::unique_ptr<Engine> inner_;
+  int fail_ = 0;
+};
+
+}  // namespace haptictwin::test
