@@ -27,7 +27,8 @@ struct TwinParameters {
   double max_force_N = 2000.0;
   /// Input plausibility for the measured moment magnitude (N m).
   double max_moment_Nm = 300.0;
-  /// Longest accepted control period (s); a step with dt outside (0, max_dt_s] is refused.
+  /// Longest accepted control period (s); a step with dt outside (0, max_dt_s] is refused, and so
+  /// is one beyond the model's stable time step (Twin::getMaxTimeStep(), StepBounds).
   double max_dt_s = 0.1;
 
   /// Distance (rad or m) within which a joint counts as touching its limit. Also the Simbody
