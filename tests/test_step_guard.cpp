@@ -14,6 +14,12 @@
 #include "haptictwin/twin.hpp"
 
 namespace haptictwin {
+
+// gtest prints a failed status by name (found by argument-dependent lookup).
+void PrintTo(StepStatus status, std::ostream* out) {
+  *out << toString(status);
+}
+
 namespace {
 
 std::shared_ptr<const RobotModel> panda() {
@@ -176,44 +182,59 @@ INSTANTIATE_TEST_SUITE_P(BothEngines, DivergingEngine,
                            return std::string(toString(p.param));
                          });
 
-// A non-finite step reached through the twin: kEngineFailed, state and setpoint held, counted
-// once, and the session summary reports it; the next good step goes on.
+// A non-finite step reached through the twin, once in free motion (the guard catches the state)
+// and once with a stop engaged (the complementarity solve fails first): kEngineFailed, state and
+// setpoint held, counted once per step, reported by the session summary; the next good step goes
+// on.
 class FailedTwinStep : public ::testing::TestWithParam<EngineKind> {};
+
+int countEngaged(const Twin& twin) {
+  int engaged = 0;
+  for (LimitState s : twin.getLimitStates()) engaged += s != LimitState::kFree;
+  return engaged;
+}
+
+void expectFailedAndHeld(Twin& twin, test::FaultEngine& faults, std::uint64_t failed_after) {
+  const Eigen::VectorXd q = twin.getQ(), qd = twin.getQd();
+  const Eigen::Isometry3d X_HF = twin.getX_HF_setpoint();
+  const double t = twin.getTime();
+  faults.failNextSteps(1);
+  twin.step(1e-3, push());
+  EXPECT_EQ(twin.getLastStepStatus(), StepStatus::kEngineFailed);
+  // Once, although the reference engine's failed step solved up to five complementarity
+  // problems.
+  EXPECT_EQ(twin.getNumFailedSteps(), failed_after);
+  EXPECT_EQ(twin.getTime(), t);
+  EXPECT_EQ((twin.getQ() - q).norm(), 0.0);
+  EXPECT_EQ((twin.getQd() - qd).norm(), 0.0);
+  EXPECT_TRUE(twin.getX_HF_setpoint().isApprox(X_HF, 0.0));
+  twin.step(1e-3, push());
+  EXPECT_EQ(twin.getLastStepStatus(), StepStatus::kOk);
+  EXPECT_GT(twin.getTime(), t);
+  EXPECT_EQ(twin.getNumFailedSteps(), failed_after);
+}
 
 TEST_P(FailedTwinStep, IsReportedHeldAndCounted) {
   auto fault = std::make_unique<test::FaultEngine>(makeEngine(GetParam(), TwinParameters{}));
   test::FaultEngine& faults = *fault;
   Twin twin(panda(), std::move(fault), TwinPlacement{}, pandaHome());
   SessionSummary summary(twin);
+  for (int k = 0; k < 100; ++k) twin.step(1e-3, push());
+  ASSERT_EQ(countEngaged(twin), 0) << "the first failure must come in free motion";
+  expectFailedAndHeld(twin, faults, 1);
+  EXPECT_STREQ(toString(StepStatus::kEngineFailed), "engine step failed, state held");
+
   for (int k = 0; k < 3000; ++k) twin.step(1e-3, push());  // into the limits
-  int engaged = 0;
-  for (LimitState s : twin.getLimitStates()) engaged += s != LimitState::kFree;
-  ASSERT_GE(engaged, 1) << "the failure must also come while a stop is engaged";
-  const Eigen::VectorXd q = twin.getQ(), qd = twin.getQd();
-  const Eigen::Isometry3d X_HF = twin.getX_HF_setpoint();
-  const double t = twin.getTime();
+  ASSERT_GE(countEngaged(twin), 1) << "the second failure must come while a stop is engaged";
+  expectFailedAndHeld(twin, faults, 2);
 
-  faults.failNextSteps(1);
-  twin.step(1e-3, push());
   summary.add(twin);
-  EXPECT_EQ(twin.getLastStepStatus(), StepStatus::kEngineFailed);
-  EXPECT_STREQ(toString(twin.getLastStepStatus()), "engine step failed, state held");
-  // Once, although the reference engine's failed step solved up to five complementarity
-  // problems.
-  EXPECT_EQ(twin.getNumFailedSteps(), 1u);
-  EXPECT_EQ(twin.getTime(), t);
-  EXPECT_EQ((twin.getQ() - q).norm(), 0.0);
-  EXPECT_EQ((twin.getQd() - qd).norm(), 0.0);
-  EXPECT_TRUE(twin.getX_HF_setpoint().isApprox(X_HF, 0.0));
-  EXPECT_EQ(summary.getNumFailedEngineSteps(), 1u);
-  std::ostringstream json;
+  EXPECT_EQ(summary.getNumFailedEngineSteps(), 2u);
+  std::ostringstream json, text;
   summary.printJson(json);
-  EXPECT_NE(json.str().find("\"engine_failures\": 1,"), std::string::npos) << json.str();
-
-  twin.step(1e-3, push());
-  EXPECT_EQ(twin.getLastStepStatus(), StepStatus::kOk);
-  EXPECT_GT(twin.getTime(), t);
-  EXPECT_EQ(twin.getNumFailedSteps(), 1u);
+  EXPECT_NE(json.str().find("\"engine_failures\": 2,"), std::string::npos) << json.str();
+  summary.printText(text);
+  EXPECT_NE(text.str().find("engine failures 2 (FAILED"), std::string::npos) << text.str();
 }
 
 INSTANTIATE_TEST_SUITE_P(BothEngines, FailedTwinStep,

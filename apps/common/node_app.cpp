@@ -223,6 +223,7 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
   Twin twin(loaded.model, o.twin, placement, loaded.q0, loaded.out_of_limits,
             parseEngineKind(o.engine));
   const double dt = 1.0 / o.node.rate_hz;
+  twin.checkTimeStep(dt);  // --rate too low for this model's stable time step: say so now
 
   std::unique_ptr<HapticDevice> device;
   if (o.device == "simulated") {
