@@ -243,6 +243,28 @@ INSTANTIATE_TEST_SUITE_P(BothEngines, FailedTwinStep,
                            return std::string(toString(p.param));
                          });
 
+// With the paper's parameters every built-in model runs at the paper's 2 ms (and our 1 ms), and
+// both engines, from their own M and J, find the same bounds (M and J agree to about 1e-12,
+// docs/validation.md; the relative tolerance leaves three orders of magnitude for the
+// eigenvalue solves).
+TEST(StepBounds, EveryBuiltinModelRunsAt2msAndBothEnginesAgree) {
+  for (const std::string& name : listBuiltinModels()) {
+    auto model = std::make_shared<const RobotModel>(loadBuiltinModel(name));
+    const auto simbody = makeSimbodyEngine(model, TwinParameters{});
+    const auto reference = makeReferenceEngine(model, TwinParameters{});
+    const StepBounds& a = simbody->getStepBounds();
+    const StepBounds& b = reference->getStepBounds();
+    std::cout << "[ measure  ] " << name << ": stable time step " << a.stable_dt_s * 1e3
+              << " ms (fastest mode at " << model->getJoint(a.limiting_joint).name << ", "
+              << a.limiting_damping << "), |J^T w| <= " << a.max_joint_torque << ", speed bound "
+              << a.max_speed << "\n";
+    EXPECT_GE(a.stable_dt_s, 2e-3) << name;
+    EXPECT_NEAR(a.stable_dt_s, b.stable_dt_s, 1e-9 * b.stable_dt_s) << name;
+    EXPECT_NEAR(a.max_speed, b.max_speed, 1e-9 * b.max_speed) << name;
+    EXPECT_EQ(a.limiting_joint, b.limiting_joint) << name;
+  }
+}
+
 TEST(StepBounds, StartSpeedBeyondTheBoundIsRefused) {
   const auto engine = makeEngine(EngineKind::kReference, TwinParameters{});
   Eigen::VectorXd qd = Eigen::VectorXd::Zero(engine->getQ().size());

@@ -101,7 +101,13 @@ class ReferenceEngine final : public Engine {
     damping_ << params_.d_cart_p_Nspm, params_.d_cart_p_Nspm, params_.d_cart_p_Nspm,
         params_.d_cart_theta_Nmsprad, params_.d_cart_theta_Nmsprad, params_.d_cart_theta_Nmsprad;
     setState(0.0, model_->getDefaultConfiguration(), Eigen::VectorXd::Zero(n_));
-    bounds_ = calcStepBounds(*this);
+    bounds_ = calcStepBounds(*model_, params_,
+                             [this](const Eigen::VectorXd& q, Eigen::MatrixXd& M, Jacobian& J) {
+                               calcMassMatrixAt(q);
+                               M = H_;
+                               calcJacobianAt(q);
+                               J = J_;
+                             });
     guard_ = detail::StepGuard(n_, bounds_.max_speed);
   }
 

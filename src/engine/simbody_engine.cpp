@@ -104,7 +104,18 @@ class SimbodyEngine final : public Engine {
     qd_.resize(n_);
     limit_states_.assign(static_cast<size_t>(n_), LimitState::kFree);
     setState(0.0, model_->getDefaultConfiguration(), Eigen::VectorXd::Zero(n_));
-    bounds_ = calcStepBounds(*this);
+    // On a scratch State: setting q there costs a realization, a full setState() ten times more.
+    bounds_ =
+        calcStepBounds(*model_, params_,
+                       [this, s = system_.getDefaultState()](
+                           const Eigen::VectorXd& q, Eigen::MatrixXd& M, Jacobian& J) mutable {
+                         for (int i = 0; i < n_; ++i) {
+                           bodies_[static_cast<size_t>(i)].setOneQ(s, 0, q[i]);
+                         }
+                         system_.realize(s, SimTK::Stage::Position);
+                         M = massMatrixAt(s);
+                         J = jacobianAt(s);
+                       });
     guard_ = detail::StepGuard(n_, bounds_.max_speed);
   }
 
@@ -164,13 +175,7 @@ class SimbodyEngine final : public Engine {
   const StepBounds& getStepBounds() const override { return bounds_; }
 
   Eigen::MatrixXd calcMassMatrix() const override {
-    const SimTK::State& s = realized(SimTK::Stage::Position);
-    SimTK::Matrix M;
-    matter_.calcM(s, M);
-    Eigen::MatrixXd H(n_, n_);
-    for (int r = 0; r < n_; ++r)
-      for (int c = 0; c < n_; ++c) H(r, c) = M(r, c);
-    return H;
+    return massMatrixAt(realized(SimTK::Stage::Position));
   }
 
   Eigen::VectorXd calcBiasTorques() const override {
@@ -183,8 +188,24 @@ class SimbodyEngine final : public Engine {
     return c;
   }
 
-  Jacobian calcJacobian() const override {
-    const SimTK::State& s = realized(SimTK::Stage::Position);
+  Jacobian calcJacobian() const override { return jacobianAt(realized(SimTK::Stage::Position)); }
+
+  double calcKineticEnergy() const override {
+    return matter_.calcKineticEnergy(realized(SimTK::Stage::Velocity));
+  }
+
+ private:
+  // H(q) and J(q) at a State realized through Position.
+  Eigen::MatrixXd massMatrixAt(const SimTK::State& s) const {
+    SimTK::Matrix M;
+    matter_.calcM(s, M);
+    Eigen::MatrixXd H(n_, n_);
+    for (int r = 0; r < n_; ++r)
+      for (int c = 0; c < n_; ++c) H(r, c) = M(r, c);
+    return H;
+  }
+
+  Jacobian jacobianAt(const SimTK::State& s) const {
     SimTK::Matrix JF;  // 6 x n, rows [w; v]
     matter_.calcFrameJacobian(s, bodies_.back().getMobilizedBodyIndex(), p_CE_, JF);
     Jacobian J(6, n_);
@@ -197,11 +218,6 @@ class SimbodyEngine final : public Engine {
     return J;
   }
 
-  double calcKineticEnergy() const override {
-    return matter_.calcKineticEnergy(realized(SimTK::Stage::Velocity));
-  }
-
- private:
   void buildSystem() {
     const std::vector<BodyInertia> inertia = calcArtificialInertia(*model_, params_);
     struct LimitedJoint {

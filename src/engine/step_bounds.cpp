@@ -7,7 +7,6 @@
 #include <random>
 #include <string>
 
-#include "haptictwin/engine/engine.hpp"
 #include "haptictwin/errors.hpp"
 
 namespace haptictwin {
@@ -36,12 +35,10 @@ double largestSingularValue(const Eigen::Matrix<double, 3, Eigen::Dynamic>& A) {
 
 }  // namespace
 
-StepBounds calcStepBounds(Engine& engine) {
-  const RobotModel& model = engine.getModel();
-  const TwinParameters& p = engine.getParameters();
+StepBounds calcStepBounds(const RobotModel& model, const TwinParameters& p,
+                          const MassAndJacobianAt& at) {
   const int n = model.getNumJoints();
   const double inf = std::numeric_limits<double>::infinity();
-  const Eigen::VectorXd rest = Eigen::VectorXd::Zero(n);
   Eigen::Matrix<double, 6, 1> d_cart;
   d_cart << p.d_cart_p_Nspm, p.d_cart_p_Nspm, p.d_cart_p_Nspm, p.d_cart_theta_Nmsprad,
       p.d_cart_theta_Nmsprad, p.d_cart_theta_Nmsprad;
@@ -52,9 +49,9 @@ StepBounds calcStepBounds(Engine& engine) {
   for (int k = 0; k <= StepBounds::kNumSamples; ++k) {
     const Eigen::VectorXd q =
         k == 0 ? model.getDefaultConfiguration() : sampleConfiguration(model, rng);
-    engine.setState(0.0, q, rest);
-    const Eigen::MatrixXd M = engine.calcMassMatrix();
-    const Jacobian J = engine.calcJacobian();
+    Eigen::MatrixXd M;
+    Jacobian J;
+    at(q, M, J);
     const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig_M(M, Eigen::EigenvaluesOnly);
     if (!M.allFinite() || !J.allFinite() || eig_M.info() != Eigen::Success ||
         !(eig_M.eigenvalues()[0] > 0.0)) {
@@ -88,8 +85,6 @@ StepBounds calcStepBounds(Engine& engine) {
                          : by_p >= by_theta                   ? "d_cart_p_Nspm"
                                                               : "d_cart_theta_Nmsprad";
   }
-  engine.setState(0.0, model.getDefaultConfiguration(), rest);
-
   b.stable_dt_s = StepBounds::kStableTimeStepMargin * min_bound;
   b.max_speed = p.d_joint > 0.0 ? StepBounds::kSpeedSafetyFactor * b.max_joint_torque / p.d_joint *
                                       std::sqrt(max_eig_M / min_eig_M)

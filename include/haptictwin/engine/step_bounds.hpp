@@ -4,11 +4,13 @@
 // mass matrix and Jacobian, and guards every step with them.
 #pragma once
 
-#include <Eigen/Core>
+#include <functional>
+
+#include "haptictwin/model/robot_model.hpp"
+#include "haptictwin/twin_parameters.hpp"
+#include "haptictwin/types.hpp"
 
 namespace haptictwin {
-
-class Engine;
 
 struct StepBounds {
   /// Safety factor on the explicit step's stability bound 2 / lambda_max(M^-1 D): at half of it
@@ -39,11 +41,15 @@ struct StepBounds {
   double max_speed = 0.0;
 };
 
-/// Computes the bounds from `engine`'s mass matrix and Jacobian at its model's default
-/// configuration and kNumSamples deterministic configurations within the limits (continuous
-/// joints in [-pi, pi]). Leaves the engine at rest at the default configuration, time 0. Not
-/// real-time. Throws ModelError naming the configuration when M or J is not finite or M is not
+/// An engine's own mass matrix M(q) (n x n) and Jacobian of E J(q) (6 x n) at q.
+using MassAndJacobianAt =
+    std::function<void(const Eigen::VectorXd& q, Eigen::MatrixXd& M, Jacobian& J)>;
+
+/// Computes the bounds from an engine's M and J (`at`) at the model's default configuration and
+/// kNumSamples deterministic configurations within the limits (continuous joints in [-pi, pi]).
+/// Not real-time. Throws ModelError naming the sample when M or J is not finite or M is not
 /// positive definite there (a model whose magnitudes overflow).
-StepBounds calcStepBounds(Engine& engine);
+StepBounds calcStepBounds(const RobotModel& model, const TwinParameters& params,
+                          const MassAndJacobianAt& at);
 
 }  // namespace haptictwin
