@@ -265,6 +265,22 @@ TEST(StepBounds, EveryBuiltinModelRunsAt2msAndBothEnginesAgree) {
   }
 }
 
+// A model whose lengths overflow the dynamics (scale 1e300: NaN poses from the first step, once
+// with step_status 0) never becomes a twin, on either engine. The loader may refuse it first;
+// either way it is a ModelError.
+TEST(StepBounds, AModelWhoseMagnitudesOverflowIsRefused) {
+  for (EngineKind kind : {EngineKind::kSimbody, EngineKind::kReference}) {
+    EXPECT_THROW(
+        {
+          auto model = std::make_shared<const RobotModel>(loadBuiltinModel("panda", 1e300));
+          Twin twin(model, TwinParameters{}, TwinPlacement{}, Eigen::VectorXd(),
+                    OutOfLimits::kClamp, kind);
+        },
+        ModelError)
+        << toString(kind);
+  }
+}
+
 TEST(StepBounds, StartSpeedBeyondTheBoundIsRefused) {
   const auto engine = makeEngine(EngineKind::kReference, TwinParameters{});
   Eigen::VectorXd qd = Eigen::VectorXd::Zero(engine->getQ().size());
