@@ -111,7 +111,7 @@ void Twin::checkTimeStep(double dt_s) const {
   msg << "time step dt = " << dt_s << " s";
   if (!(dt_s > 0.0) || !std::isfinite(dt_s)) {
     msg << ": must be positive and finite";
-  } else if (dt_s > params_.max_dt_s) {
+  } else if (params_.max_dt_s <= getStableTimeStep()) {  // max_dt_s is the tighter bound
     msg << " exceeds max_dt_s = " << params_.max_dt_s << " s: use a shorter time step";
   } else {
     const StepBounds& b = engine_->getStepBounds();

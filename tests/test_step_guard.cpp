@@ -71,6 +71,14 @@ TEST(StableTimeStep, PaperParametersOnThePandaRefuse50msAndNameTheBound) {
   EXPECT_NE(msg.find("dt = 0.05 s"), std::string::npos) << msg;
   EXPECT_NE(msg.find("stable time step " + bound_text.str() + " s"), std::string::npos) << msg;
   EXPECT_NE(msg.find("I_main_kgm2"), std::string::npos) << msg;
+  // The message names the tighter of the two bounds, and a dt that is no time step at all.
+  EXPECT_NE(expectThrowMessage(twin, 1.0).find("stable time step"), std::string::npos);
+  EXPECT_NE(expectThrowMessage(twin, std::nan("")).find("must be positive and finite"),
+            std::string::npos);
+  TwinParameters short_max;
+  short_max.max_dt_s = 1e-3;
+  const Twin capped(panda(), short_max, TwinPlacement{}, pandaHome());
+  EXPECT_NE(expectThrowMessage(capped, 0.05).find("exceeds max_dt_s = 0.001 s"), std::string::npos);
 
   const Eigen::VectorXd q = twin.getQ();
   const double t = twin.getTime();
