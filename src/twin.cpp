@@ -74,18 +74,11 @@ Twin::Twin(std::shared_ptr<const RobotModel> model, std::unique_ptr<Engine> engi
   if (!placement_.X_HR.matrix().allFinite() || !placement_.X_EF.matrix().allFinite()) {
     throw ParameterError("twin placement: X_HR or X_EF is not finite");
   }
-  q_hold_ = Eigen::VectorXd::Zero(model_->getNumJoints());
-  qd_zero_ = Eigen::VectorXd::Zero(model_->getNumJoints());
   reset(q0.size() == 0 ? model_->getDefaultConfiguration() : q0, out_of_limits);
 }
 
 void Twin::stopMotion() noexcept {
-  q_hold_ = engine_->getQ();
-  try {
-    engine_->setState(engine_->getTime(), q_hold_, qd_zero_);
-  } catch (...) {
-    // q came from the engine itself, within its limits: setState has nothing to refuse.
-  }
+  engine_->stopMotion();
   wrench_E_R_.setZero();
 }
 

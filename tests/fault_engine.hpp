@@ -32,6 +32,7 @@ class FaultEngine final : public Engine {
   void setState(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) override {
     inner_->setState(t, q, qd);
   }
+  void stopMotion() noexcept override { inner_->stopMotion(); }
   double getTime() const override { return inner_->getTime(); }
   const Eigen::VectorXd& getQ() const override { return inner_->getQ(); }
   const Eigen::VectorXd& getQd() const override { return inner_->getQd(); }

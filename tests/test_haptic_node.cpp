@@ -201,6 +201,14 @@ TEST(HapticNode, AFailedTwinStepFreezesTheNodeLikeTheWatchdog) {
   rig.run(1);
   EXPECT_EQ(rig.node.getState(), NodeState::kRendering);
   EXPECT_EQ(rig.twin.getLastStepStatus(), StepStatus::kOk);
+
+  // A failure that persists freezes every other cycle, and still nothing is allocated.
+  faults.failNextSteps(100);
+  const std::uint64_t before = getAllocationCount();
+  rig.run(200);
+  EXPECT_EQ(getAllocationCount() - before, 0u);
+  EXPECT_EQ(rig.node.getCounters().engine_failures, 101u);
+  EXPECT_TRUE(rig.node.getLastCommand().X_HF_setpoint.matrix().allFinite());
 }
 
 TEST(HapticNode, AFaultyOrSilentDeviceDuringStartUpRestartsItAndNeverEntersTheTare) {

@@ -12,6 +12,7 @@
 #include "haptictwin/io/session_summary.hpp"
 #include "haptictwin/model/builtin_models.hpp"
 #include "haptictwin/twin.hpp"
+#include "haptictwin/util/allocation_counter.hpp"
 
 namespace haptictwin {
 
@@ -286,6 +287,31 @@ TEST(StepBounds, AModelWhoseMagnitudesOverflowIsRefused) {
         },
         ModelError)
         << toString(kind);
+  }
+}
+
+// The node's freezes stop the twin in place: qd = 0, q, time and setpoint unchanged, nothing
+// allocated, and the next steps allocate nothing either.
+TEST(StopMotion, HoldsQAndAllocatesNothingOnBothEngines) {
+  for (EngineKind kind : {EngineKind::kSimbody, EngineKind::kReference}) {
+    Twin twin(panda(), TwinParameters{}, TwinPlacement{}, pandaHome(), OutOfLimits::kReject, kind);
+    for (int k = 0; k < 200; ++k) twin.step(1e-3, push());
+    const Eigen::VectorXd q = twin.getQ();
+    const Eigen::Isometry3d X_HF = twin.getX_HF_setpoint();
+    const double t = twin.getTime();
+    const std::uint64_t before = getAllocationCount();
+    twin.stopMotion();
+    EXPECT_EQ(getAllocationCount() - before, 0u) << toString(kind);
+    EXPECT_EQ(twin.getQd().norm(), 0.0);
+    EXPECT_EQ((twin.getQ() - q).norm(), 0.0);
+    EXPECT_EQ(twin.getTime(), t);
+    EXPECT_TRUE(twin.getX_HF_setpoint().isApprox(X_HF, 0.0));
+    for (int k = 0; k < 100; ++k) {
+      twin.step(1e-3, push());
+      if (k % 10 == 0) twin.stopMotion();
+    }
+    EXPECT_EQ(getAllocationCount() - before, 0u) << toString(kind);
+    EXPECT_GT((twin.getQ() - q).norm(), 0.0) << "it moves on after a stop";
   }
 }
 

@@ -69,8 +69,7 @@ class Twin {
   void reset(const Eigen::VectorXd& q, OutOfLimits out_of_limits = OutOfLimits::kReject);
 
   /// Stops the twin where it is: qd = 0 at the current q, time and setpoint unchanged (the
-  /// real-time node's watchdog freeze). Never throws; a rare transition, not a per-cycle call
-  /// (the Simbody engine re-realizes its state and may allocate there).
+  /// real-time node's freezes). Never throws or allocates (Engine::stopMotion).
   void stopMotion() noexcept;
 
   const RobotModel& getModel() const { return *model_; }
@@ -112,7 +111,6 @@ class Twin {
   std::unique_ptr<Engine> engine_;
   Eigen::Isometry3d X_HF_setpoint_ = Eigen::Isometry3d::Identity();
   Vector6d wrench_E_R_ = Vector6d::Zero();
-  Eigen::VectorXd q_hold_, qd_zero_;  // stopMotion()'s storage, sized once
   StepStatus last_status_ = StepStatus::kOk;
   std::uint64_t num_refused_ = 0;
 };

@@ -179,6 +179,8 @@ class ReferenceEngine final : public Engine {
     }
   }
 
+  void stopMotion() noexcept override { qd_.setZero(); }  // q, contacts and pose unchanged
+
   double getTime() const override { return time_; }
   const Eigen::VectorXd& getQ() const override { return q_; }
   const Eigen::VectorXd& getQd() const override { return qd_; }

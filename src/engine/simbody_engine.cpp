@@ -166,6 +166,18 @@ class SimbodyEngine final : public Engine {
     }
   }
 
+  // In place, unlike setState(): the State keeps its cache entries, so nothing is allocated.
+  void stopMotion() noexcept override {
+    qd_.setZero();
+    try {
+      SimTK::State& s = updState();
+      for (int i = 0; i < n_; ++i) s.updU()[u_index_[static_cast<size_t>(i)]] = 0.0;
+      readOutputs();
+    } catch (...) {
+      // Setting speeds and realizing Position at a q that was already realized does not throw.
+    }
+  }
+
   double getTime() const override { return time_; }
   const Eigen::VectorXd& getQ() const override { return q_; }
   const Eigen::VectorXd& getQd() const override { return qd_; }

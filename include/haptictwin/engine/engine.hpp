@@ -39,6 +39,10 @@ class Engine {
   /// throws; ours allocates nothing.
   virtual void step(double dt_s, const Vector6d& wrench_E_R) noexcept = 0;
 
+  /// qd = 0 at the current q and time (the node's freezes). Real-time: never throws or
+  /// allocates.
+  virtual void stopMotion() noexcept = 0;
+
   virtual double getTime() const = 0;
   virtual const Eigen::VectorXd& getQ() const = 0;
   virtual const Eigen::VectorXd& getQd() const = 0;

@@ -60,8 +60,8 @@ class HapticNode {
   HapticNode(Twin& twin, HapticDevice& device, const NodeParameters& params,
              SpscRing<NodeRecord>* ring);
 
-  /// One cycle at now_ns (CLOCK_MONOTONIC or simulated). Never allocates (except in a
-  /// freeze transition, see Twin::stopMotion) or throws.
+  /// One cycle at now_ns (CLOCK_MONOTONIC or simulated). Never allocates or throws, freezes
+  /// included (Twin::stopMotion).
   void cycle(std::int64_t now_ns) noexcept;
 
   /// Every cycle also writes the twin's state into `views` (null: none), for the viewer thread.
