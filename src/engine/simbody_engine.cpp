@@ -6,7 +6,9 @@
 #include <Simbody.h>
 
 #include <cmath>
+#include <limits>
 
+#include "step_guard.hpp"
 #include "stop_stepper.hpp"
 
 #include "haptictwin/engine/engine.hpp"
@@ -94,13 +96,27 @@ class SimbodyEngine final : public Engine {
         solver_(solver),
         matter_(system_),
         forces_(system_),
-        n_(model_->getNumJoints()) {
+        n_(model_->getNumJoints()),
+        guard_(n_, std::numeric_limits<double>::infinity()) {
     params_.validate();
     buildSystem();
     q_.resize(n_);
     qd_.resize(n_);
     limit_states_.assign(static_cast<size_t>(n_), LimitState::kFree);
     setState(0.0, model_->getDefaultConfiguration(), Eigen::VectorXd::Zero(n_));
+    // On a scratch State: setting q there costs a realization, a full setState() ten times more.
+    bounds_ =
+        calcStepBounds(*model_, params_,
+                       [this, s = system_.getDefaultState()](
+                           const Eigen::VectorXd& q, Eigen::MatrixXd& M, Jacobian& J) mutable {
+                         for (int i = 0; i < n_; ++i) {
+                           bodies_[static_cast<size_t>(i)].setOneQ(s, 0, q[i]);
+                         }
+                         system_.realize(s, SimTK::Stage::Position);
+                         M = massMatrixAt(s);
+                         J = jacobianAt(s);
+                       });
+    guard_ = detail::StepGuard(n_, bounds_.max_speed);
   }
 
   const char* getName() const override { return "simbody"; }
@@ -110,6 +126,7 @@ class SimbodyEngine final : public Engine {
   void setState(double time_s, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) override {
     model_->checkConfiguration(q);
     model_->checkVelocity(qd);
+    guard_.checkStartSpeed(qd);
     SimTK::State s = system_.getDefaultState();
     s.setTime(time_s);
     for (int i = 0; i < n_; ++i) {
@@ -128,6 +145,7 @@ class SimbodyEngine final : public Engine {
   }
 
   void step(double dt_s, const Vector6d& wrench_E_R) noexcept override {
+    guard_.save(time_, time_compensation_, q_, qd_, X_RE_);
     try {
       forces_impl_->setWrench_E_R(wrench_E_R);
       SimTK::State& s = updState();
@@ -137,15 +155,26 @@ class SimbodyEngine final : public Engine {
         stepper_->stepTo(s.getTime() + dt_s);
         clampToLimits(s);
       } else if (!stop_stepper_->step(s, dt_s)) {  // clamps, too
-        ++num_failed_steps_;
         restoreState();
         return;
       }
       advanceTime(dt_s);
       readOutputs();
+      if (!guard_.accepts(q_, qd_, X_RE_)) restoreState();
     } catch (...) {
-      ++num_failed_steps_;
       restoreState();
+    }
+  }
+
+  // In place, unlike setState(): the State keeps its cache entries, so nothing is allocated.
+  void stopMotion() noexcept override {
+    qd_.setZero();
+    try {
+      SimTK::State& s = updState();
+      for (int i = 0; i < n_; ++i) s.updU()[u_index_[static_cast<size_t>(i)]] = 0.0;
+      readOutputs();
+    } catch (...) {
+      // Setting speeds and realizing Position at a q that was already realized does not throw.
     }
   }
 
@@ -154,16 +183,11 @@ class SimbodyEngine final : public Engine {
   const Eigen::VectorXd& getQd() const override { return qd_; }
   const Eigen::Isometry3d& getX_RE() const override { return X_RE_; }
   const std::vector<LimitState>& getLimitStates() const override { return limit_states_; }
-  std::uint64_t getNumFailedSteps() const override { return num_failed_steps_; }
+  std::uint64_t getNumFailedSteps() const override { return guard_.getNumFailedSteps(); }
+  const StepBounds& getStepBounds() const override { return bounds_; }
 
   Eigen::MatrixXd calcMassMatrix() const override {
-    const SimTK::State& s = realized(SimTK::Stage::Position);
-    SimTK::Matrix M;
-    matter_.calcM(s, M);
-    Eigen::MatrixXd H(n_, n_);
-    for (int r = 0; r < n_; ++r)
-      for (int c = 0; c < n_; ++c) H(r, c) = M(r, c);
-    return H;
+    return massMatrixAt(realized(SimTK::Stage::Position));
   }
 
   Eigen::VectorXd calcBiasTorques() const override {
@@ -176,8 +200,24 @@ class SimbodyEngine final : public Engine {
     return c;
   }
 
-  Jacobian calcJacobian() const override {
-    const SimTK::State& s = realized(SimTK::Stage::Position);
+  Jacobian calcJacobian() const override { return jacobianAt(realized(SimTK::Stage::Position)); }
+
+  double calcKineticEnergy() const override {
+    return matter_.calcKineticEnergy(realized(SimTK::Stage::Velocity));
+  }
+
+ private:
+  // H(q) and J(q) at a State realized through Position.
+  Eigen::MatrixXd massMatrixAt(const SimTK::State& s) const {
+    SimTK::Matrix M;
+    matter_.calcM(s, M);
+    Eigen::MatrixXd H(n_, n_);
+    for (int r = 0; r < n_; ++r)
+      for (int c = 0; c < n_; ++c) H(r, c) = M(r, c);
+    return H;
+  }
+
+  Jacobian jacobianAt(const SimTK::State& s) const {
     SimTK::Matrix JF;  // 6 x n, rows [w; v]
     matter_.calcFrameJacobian(s, bodies_.back().getMobilizedBodyIndex(), p_CE_, JF);
     Jacobian J(6, n_);
@@ -190,11 +230,6 @@ class SimbodyEngine final : public Engine {
     return J;
   }
 
-  double calcKineticEnergy() const override {
-    return matter_.calcKineticEnergy(realized(SimTK::Stage::Velocity));
-  }
-
- private:
   void buildSystem() {
     const std::vector<BodyInertia> inertia = calcArtificialInertia(*model_, params_);
     struct LimitedJoint {
@@ -329,16 +364,18 @@ class SimbodyEngine final : public Engine {
     time_ = t;
   }
 
-  // After a solver failure: go back to the last outputs, at rest, so the loop can go on.
+  // A failed step: back to the state from before it (the guard's copies), counted once.
   void restoreState() noexcept {
+    guard_.restore(time_, time_compensation_, q_, qd_, X_RE_);
     try {
       SimTK::State& s = updState();
       for (int i = 0; i < n_; ++i) {
         s.updQ()[q_index_[static_cast<size_t>(i)]] = q_[i];
-        s.updU()[u_index_[static_cast<size_t>(i)]] = 0.0;
+        s.updU()[u_index_[static_cast<size_t>(i)]] = qd_[i];
       }
       readOutputs();
     } catch (...) {
+      // The outputs are already the last accepted state.
     }
   }
 
@@ -371,7 +408,8 @@ class SimbodyEngine final : public Engine {
   Eigen::VectorXd q_, qd_;
   Eigen::Isometry3d X_RE_ = Eigen::Isometry3d::Identity();
   std::vector<LimitState> limit_states_;
-  std::uint64_t num_failed_steps_ = 0;
+  detail::StepGuard guard_;
+  StepBounds bounds_;
 };
 
 }  // namespace

@@ -50,6 +50,7 @@ struct NodeCounters {
   std::uint64_t watchdog_trips = 0;    ///< freezes because the data went stale
   std::uint64_t sensor_expired = 0;    ///< freezes because readings stayed invalid
   std::uint64_t device_stops = 0;      ///< freezes because the device reported a stop or fault
+  std::uint64_t engine_failures = 0;   ///< freezes because the twin's engine failed a step
   std::uint64_t records_dropped = 0;   ///< the writer could not keep up (ring full)
 };
 
@@ -59,8 +60,8 @@ class HapticNode {
   HapticNode(Twin& twin, HapticDevice& device, const NodeParameters& params,
              SpscRing<NodeRecord>* ring);
 
-  /// One cycle at now_ns (CLOCK_MONOTONIC or simulated). Never allocates (except in a
-  /// freeze transition, see Twin::stopMotion) or throws.
+  /// One cycle at now_ns (CLOCK_MONOTONIC or simulated). Never allocates or throws, freezes
+  /// included (Twin::stopMotion).
   void cycle(std::int64_t now_ns) noexcept;
 
   /// Every cycle also writes the twin's state into `views` (null: none), for the viewer thread.
