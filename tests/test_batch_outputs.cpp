@@ -12,6 +12,9 @@
 #include <fstream>
 
 #include "batch_job.hpp"
+#include "failed_steps.hpp"
+#include "fault_engine.hpp"
+#include "haptictwin/engine/engine.hpp"
 #include "haptictwin/io/timed_csv.hpp"
 #include "haptictwin/io/trajectory_csv.hpp"
 #include "haptictwin/model/builtin_models.hpp"
@@ -269,17 +272,47 @@ TEST(BatchOutputs, LeftoversOfDeadProcessesAreRemovedAndReported) {
 // I_other = 1e-5 kg m^2 at 1 kHz is beyond the explicit step's stability bound: the engines
 // diverge and fail steps (measured: the first near t = 1.5 s). Before: exit 0 and the
 // trajectory written over the old one.
-TEST(BatchTwinHealth, AJobWithFailedEngineStepsFailsAndPublishesNothing) {
-  const std::string dir = tempDir("failed");
-  BatchJob j = wrenchJob(dir, "failed", writeTourLog(dir + "/log.csv", 2.0));
+TEST(BatchTwinHealth, ADtBeyondTheStableStepIsRefusedBeforeRunningAndPublishesNothing) {
+  // I_other = 1e-5 at 1 kHz diverged to 1e200 rad/s before issue 13; the twin's stable step
+  // (Twin::checkTimeStep) now refuses the job before its first step.
+  const std::string dir = tempDir("unstable");
+  BatchJob j = wrenchJob(dir, "unstable", writeTourLog(dir + "/log.csv", 2.0));
   j.params.I_other_kgm2 = 1e-5;
   writeText(j.output, "old trajectory");
   const JobResult r = app::runBatchJob(j, nullptr);
   EXPECT_FALSE(r.ok);
-  EXPECT_NE(r.error.find("engine failed"), std::string::npos) << r.error;
-  EXPECT_NE(r.error.find("log.csv"), std::string::npos) << r.error;
+  EXPECT_EQ(r.error.rfind(j.where, 0), 0u) << r.error;
+  EXPECT_NE(r.error.find("exceeds the stable time step"), std::string::npos) << r.error;
+  EXPECT_EQ(r.steps, 0u);
   EXPECT_TRUE(test::readFile(j.output) == "old trajectory") << "the old result was replaced";
-  EXPECT_FALSE(fs::exists(dir + "/failed.json"));
+  EXPECT_FALSE(fs::exists(dir + "/unstable.json"));
+}
+
+TEST(BatchTwinHealth, FailedEngineStepsAreNamedWithTheirCountAndFirstTime) {
+  // No input reaches a failed step any more (stable step, guards), so the batch job's and
+  // haptictwin-run's refusal is checked on a twin whose engine is made to fail.
+  auto model = std::make_shared<const RobotModel>(loadBuiltinModel("panda"));
+  auto fault = std::make_unique<test::FaultEngine>(makeSimbodyEngine(model, TwinParameters{}));
+  test::FaultEngine& faults = *fault;
+  Twin twin(model, std::move(fault), TwinPlacement{});
+  app::FailedStepWatch watch(twin);
+  for (int k = 0; k < 20; ++k) {
+    if (k == 7) faults.failNextSteps(2);
+    const double t = twin.getTime();
+    twin.step(1e-3, Vector6d::Zero());
+    watch.afterStep(t);
+    if (k < 7) {
+      EXPECT_NO_THROW(watch.check("job", static_cast<std::uint64_t>(k) + 1));
+    }
+  }
+  try {
+    watch.check("job", 20);
+    FAIL() << "failed steps were not reported";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("job: the simbody engine failed 2 of 20 steps"), std::string::npos) << m;
+    EXPECT_NE(m.find("t = 0.007"), std::string::npos) << m;
+  }
 }
 
 TEST(BatchTwinHealth, RefusedInputsAreCountedAndReported) {

@@ -13,6 +13,7 @@
 #include "app_options.hpp"
 #include "batch_outputs.hpp"
 #include "failed_steps.hpp"
+#include "haptictwin/errors.hpp"
 #include "haptictwin/io/atomic_file.hpp"
 #include "haptictwin/io/quote_input.hpp"
 #include "haptictwin/io/session_summary.hpp"
@@ -336,6 +337,11 @@ JobResult runBatchJob(const BatchJob& job, std::atomic<std::uint64_t>* steps_don
     placement.X_EF = parsePose("X_EF", job.X_EF);
     Twin twin(loaded.model, job.params, placement, loaded.q0, loaded.out_of_limits,
               parseEngineKind(job.engine));
+    try {
+      twin.checkTimeStep(job.dt_s);  // beyond the stable step every step would be refused
+    } catch (const ParameterError& e) {
+      throw std::runtime_error(job.where + ": dt: " + e.what());
+    }
     // A wrench log's sample at t is applied in the step starting at t: the last one included.
     const std::size_t steps =
         countSteps(rows.back().time_s + (path_job ? job.settle_s : 0.0), job.dt_s,

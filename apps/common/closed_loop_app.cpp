@@ -105,6 +105,7 @@ SessionResult runSession(const ClosedLoopScenario& s, double max_force_N, double
   placement.X_EF = parsePose("X_EF", s.X_EF);
   Twin twin(loaded.model, s.twin, placement, loaded.q0, loaded.out_of_limits,
             parseEngineKind(s.engine));
+  twin.checkTimeStep(s.dt_s);  // --dt beyond the stable step: say so before the session
   SimulatedHapticRobot robot(s.robot, s.dt_s, twin.getX_HF_setpoint());
   OperatorParameters hand_params = s.hand;
   hand_params.max_force_N = max_force_N;

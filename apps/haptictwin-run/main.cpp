@@ -144,6 +144,7 @@ int run(int argc, char** argv) {
   placement.X_EF = app::parsePose("X_EF", X_EF_text);
   Twin twin(loaded.model, params, placement, loaded.q0, loaded.out_of_limits,
             parseEngineKind(engine_name));
+  twin.checkTimeStep(r.dt_s);  // --dt beyond the stable step: say so before the session
 
   ScriptedWrench script;
   script.kind = parseWrenchProfileKind(r.profile);
