@@ -115,6 +115,11 @@ if(HAPTICTWIN_BUILD_APPS)
   add_test(NAME RunOutputs
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_outputs_test.sh $<TARGET_FILE:haptictwin-run>)
   set_tests_properties(RunOutputs PROPERTIES TIMEOUT 60 PASS_REGULAR_EXPRESSION "run outputs ok")
+  add_test(NAME DeviceSimOptions
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/device_sim_options_test.sh
+            $<TARGET_FILE:haptictwin-device-sim>)
+  set_tests_properties(DeviceSimOptions PROPERTIES TIMEOUT 60
+    PASS_REGULAR_EXPRESSION "device sim options ok")
 endif()
 
 # The glTF round trip re-imports with assimp.

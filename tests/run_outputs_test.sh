@@ -2,7 +2,7 @@
 # haptictwin-run's outputs and durations (issue 13, docs/limits.md): a bad -o fails before the
 # session (its banner, printed just before the first step, never appears), a symbolic link at -o
 # is refused and kept, a huge --duration is refused naming the limit, and a session whose engine
-# failed steps exits 2 and publishes nothing.
+# failed steps exits 2 and publishes nothing; its own numeric options are range-checked.
 # Usage: run_outputs_test.sh <haptictwin-run>
 set -uo pipefail
 RUN=$1
@@ -26,6 +26,23 @@ expect "refusing to write the output over a symbolic link" --duration 1 -o "$WOR
 expect "more than the limit of 100000000 steps" --duration 4.3e14 -o "$WORK/big.csv"
 expect "is not a control period" --dt 1e-300 -o "$WORK/tiny.csv"
 expect "are the same file" --duration 1 -o "$WORK/a.csv" --summary "$WORK/a.csv"
+# Its own numeric options and --config are refused naming the option, the value and the range
+# (-o into $WORK: a regression that runs the session must not write into the working directory).
+O=(-o "$WORK/opt.csv")
+expect "--record-every: '-1' is not a whole number (accepted: [1, 100000000])" --record-every -1 "${O[@]}"
+expect "--record-every: '0' is outside the accepted range" --record-every 0 "${O[@]}"
+expect "--force-amplitude: nan is not a finite number" --force-amplitude nan "${O[@]}"
+expect "--moment-amplitude: -2 N m is outside the accepted range [0, 1e+06] N m" \
+  --moment-amplitude -2 "${O[@]}"
+expect "--push: 1e+300 N or N m is outside the accepted range" --profile push --push 0,0,1e300,0,0,0 "${O[@]}"
+expect "--profile: unknown wrench profile 'p\\x01' (known: tour, push, zero)" --profile $'p\x01' "${O[@]}"
+expect "--release: nan is not a time" --release nan "${O[@]}"
+expect "--hold: 1e+300 s is outside the accepted range [0, 86400] s" --hold 1e300 "${O[@]}"
+expect "--duration: nan s: must be > 0 s" --duration nan "${O[@]}"
+expect "is a directory, not a file" --config "$WORK" "${O[@]}"
+printf 'record-every = -1\n' >"$WORK/bad.ini"
+expect "--record-every: '-1' is not a whole number" --config "$WORK/bad.ini" "${O[@]}"
+grep -q "steps of" "$WORK/err" && fail "a session ran with a refused option"
 # I_other = 1e-5 kg m^2 at 1 kHz diverges: the engine fails steps (docs/twin-parameters.md).
 expect "engine failed" --duration 2 --I-other 1e-5 -o "$WORK/diverged.csv"
 [ -e "$WORK/diverged.csv" ] || [ -e "$WORK/diverged.json" ] && fail "a failed session published"

@@ -133,5 +133,17 @@ TEST(BatchManifest, NumbersOutsideTheirRangeAreRefusedNamingKeyValueAndRange) {
   EXPECT_NE(e.find("waypoint-tolerance = -0.1: -0.1 rad or m is outside"), std::string::npos) << e;
 }
 
+TEST(BatchManifest, ABadNumberIsNamedByItsManifestKeyOnly) {
+  // The message names the key once, as the manifest writes it: no option of some other name.
+  for (const char* key : {"dt", "settle", "scale", "waypoint-tolerance", "m-main"}) {
+    const std::string e =
+        errorFor(std::string("[j]\ninput = a.csv\noutput = a.out\n") + key + " = fast\n");
+    EXPECT_NE(e.find(std::string("jobs.ini:4: ") + key + " = fast: 'fast' is not a"),
+              std::string::npos)
+        << e;
+    EXPECT_EQ(e.find("--"), std::string::npos) << e;
+  }
+}
+
 }  // namespace
 }  // namespace haptictwin

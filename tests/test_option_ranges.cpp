@@ -6,11 +6,15 @@
 #include <unistd.h>
 
 #include <boost/program_options.hpp>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "app_options.hpp"
+#include "haptictwin/errors.hpp"
+#include "haptictwin/sim/simulated_haptic_robot.hpp"
+#include "node_app.hpp"
 #include "option_ranges.hpp"
 #include "simulation_options.hpp"
 
@@ -19,9 +23,16 @@ namespace {
 
 namespace po = boost::program_options;
 
+// argv of a program called "test" with `args` (which must outlive it).
+std::vector<const char*> argvOf(const std::vector<std::string>& args) {
+  std::vector<const char*> argv = {"test"};
+  for (const std::string& a : args) argv.push_back(a.c_str());
+  return argv;
+}
+
 // What parsing and notifying `args` against the twin, model, robot and hand options throws ("" if
 // nothing).
-std::string errorFor(std::vector<std::string> args) {
+std::string errorFor(const std::vector<std::string>& args) {
   TwinParameters params;
   app::ModelOptions model;
   HapticRobotParameters robot;
@@ -34,9 +45,7 @@ std::string errorFor(std::vector<std::string> args) {
   app::addSimulatedRobotOptions(desc, robot, bias);
   app::addHandOptions(desc, hand);
   app::addHandMotionOptions(desc, motion);
-  args.insert(args.begin(), "test");
-  std::vector<const char*> argv;
-  for (const std::string& a : args) argv.push_back(a.c_str());
+  const std::vector<const char*> argv = argvOf(args);
   try {
     po::variables_map vm;
     po::store(po::parse_command_line(static_cast<int>(argv.size()), argv.data(), desc), vm);
@@ -113,6 +122,61 @@ TEST(OptionRanges, NegativeNonFiniteAndHugeValuesAreRefusedNamingOptionAndRange)
             "--seed: '-1' is not a whole number (accepted: [0, 4294967295])");
   EXPECT_EQ(errorFor({"--sensor-seed", "4294967296"}),
             "--sensor-seed: '4294967296' is outside the accepted range [0, 4294967295]");
+}
+
+// What parseNodeOptions throws for `args` ("" if nothing).
+std::string nodeErrorFor(const std::vector<std::string>& args) {
+  const std::vector<const char*> argv = argvOf(args);
+  app::NodeOptions o;
+  std::ostringstream out;
+  try {
+    app::parseNodeOptions(static_cast<int>(argv.size()), argv.data(), o, out);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(OptionRanges, TheNodesLoopOptionsAreRefusedNamingOptionValueAndRange) {
+  EXPECT_EQ(nodeErrorFor({"--rate", "1e300"}),
+            "--rate: 1e+300 Hz is outside the accepted range [1, 10000] Hz");
+  EXPECT_EQ(nodeErrorFor({"--rate", "nan"}),
+            "--rate: nan is not a finite number (accepted: [1, 10000] Hz)");
+  EXPECT_EQ(nodeErrorFor({"--duration", "inf"}),
+            "--duration: inf is not a finite number (accepted: [0, 604800] s)");
+  EXPECT_EQ(nodeErrorFor({"--duration", "-1"}),
+            "--duration: -1 s is outside the accepted range [0, 604800] s");
+  EXPECT_EQ(nodeErrorFor({"--ring", "-1"}),
+            "--ring: '-1' is not a whole number (accepted: [1024, 1048576])");
+  EXPECT_EQ(nodeErrorFor({"--ring", "1e9"}),
+            "--ring: '1e9' is not a whole number (accepted: [1024, 1048576])");
+  EXPECT_EQ(nodeErrorFor({"--ring", "99999999999"}),
+            "--ring: '99999999999' is outside the accepted range [1024, 1048576]");
+  EXPECT_EQ(nodeErrorFor({"--priority", "100"}),
+            "--priority: '100' is outside the accepted range [1, 99]");
+  EXPECT_EQ(nodeErrorFor({"--priority", "-5"}),
+            "--priority: '-5' is not a whole number (accepted: [1, 99])");
+  EXPECT_EQ(nodeErrorFor({"--hold", "-1"}),
+            "--hold: -1 s is outside the accepted range [0, 86400] s");
+  const std::string device = nodeErrorFor({"--device", std::string(1000, 'd') + "\x01"});
+  EXPECT_NE(device.find("--device: 'ddd"), std::string::npos) << device;
+  EXPECT_NE(device.find("... (1001 bytes)"), std::string::npos) << device;
+  EXPECT_LT(device.size(), 200u) << device;
+  EXPECT_EQ(nodeErrorFor(
+                {"--rate", "1000", "--duration", "604800", "--ring", "1024", "--priority", "99"}),
+            "");
+}
+
+TEST(OptionRanges, TheRobotDelayRangeIsTheRobotsOwnBound) {
+  // One bound: what --robot-delay accepts, the simulated robot accepts, and no more.
+  const app::OptionRange* delay = app::findOptionRange("robot-delay");
+  ASSERT_NE(delay, nullptr);
+  EXPECT_EQ(delay->max, kMaxTransportDelay_ms);
+  HapticRobotParameters p;
+  p.transport_delay_ms = delay->max;
+  EXPECT_NO_THROW(p.validate());
+  p.transport_delay_ms = std::nextafter(delay->max, 2 * delay->max);
+  EXPECT_THROW(p.validate(), ParameterError);
 }
 
 TEST(OptionRanges, TheDefaultsAndValuesInRangeAreAccepted) {

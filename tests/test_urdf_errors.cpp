@@ -314,6 +314,10 @@ TEST(UrdfErrors, BinaryBytesAreEscapedInMessages) {
   EXPECT_TRUE(std::all_of(msg.begin(), msg.end(), [](char c) {
     return static_cast<unsigned char>(c) >= 0x20 && static_cast<unsigned char>(c) < 0x7f;
   })) << msg;
+  // A quote in a name is escaped, so that the quoted name ends where the name does.
+  expectTextError(oneJoint("<limit lower=\"1\" upper=\"0\" effort=\"1\" velocity=\"1\"/>")
+                      .replace(oneJoint("").find("name=\"j\"") + 6, 1, "j'"),
+                  {"joint 'j\\''"});
   expectTextError(std::string("<robot name=\"r\">\n\n<link name=\"a\0\"/></robot>", 38),
                   {"hostile.urdf:3:", "not a text file", "NUL"});
 }

@@ -25,6 +25,7 @@
 namespace haptictwin::app {
 namespace {
 
+// `key` "" for a setter: setJobOption names the manifest key itself ("dt = fast: ...").
 double toNumber(const std::string& key, const std::string& value) {
   return parseNumbers(key, value, 1)[0];
 }
@@ -39,7 +40,7 @@ Setter numberIn(Part BatchJob::*part, double Part::*field) {
 
 const std::map<std::string, Setter>& jobSetters() {
   auto number = [](double BatchJob::*field) -> Setter {
-    return [field](BatchJob& j, const std::string& v) { j.*field = toNumber("value", v); };
+    return [field](BatchJob& j, const std::string& v) { j.*field = toNumber("", v); };
   };
   static const std::map<std::string, Setter> setters = {
       {"name", [](BatchJob& j, const std::string& v) { j.name = v; }},
@@ -62,7 +63,7 @@ const std::map<std::string, Setter>& jobSetters() {
          } else if (v == "target-path") {
            j.kind = InputKind::kTargetPath;
          } else {
-           throw std::invalid_argument("'" + v + "' (known: wrench-log, target-path)");
+           throw std::invalid_argument(quoteInput(v) + " (known: wrench-log, target-path)");
          }
        }},
       {"interpolation",
@@ -72,7 +73,7 @@ const std::map<std::string, Setter>& jobSetters() {
          } else if (v == "linear") {
            j.interpolation = Interpolation::kLinear;
          } else {
-           throw std::invalid_argument("'" + v + "' (known: hold, linear)");
+           throw std::invalid_argument(quoteInput(v) + " (known: hold, linear)");
          }
        }},
       {"output", [](BatchJob& j, const std::string& v) { j.output = v; }},
@@ -129,7 +130,8 @@ void setJobOption(BatchJob& job, const std::string& key, const std::string& valu
   if (it == setters.end()) {
     std::string known;
     for (const auto& [k, s] : setters) known += (known.empty() ? "" : ", ") + k;
-    throw std::invalid_argument(where + ": unknown key '" + key + "' (known: " + known + ")");
+    throw std::invalid_argument(where + ": unknown key " + quoteInput(key) + " (known: " + known +
+                                ")");
   }
   try {
     it->second(job, value);

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "haptictwin/io/atomic_file.hpp"
+#include "haptictwin/io/quote_input.hpp"
 #include "haptictwin/io/session_summary.hpp"
 #include "haptictwin/io/trajectory_csv.hpp"
 #include "haptictwin/sim/closed_loop.hpp"
@@ -36,7 +37,7 @@ std::vector<double> parseLimits(const std::string& option, const std::string& te
       out.push_back(parseNumbers(option, token, 1)[0]);
     }
   }
-  if (out.empty()) throw std::invalid_argument("--" + option + ": no value in '" + text + "'");
+  if (out.empty()) throw std::invalid_argument("--" + option + ": no value in " + quoteInput(text));
   return out;
 }
 

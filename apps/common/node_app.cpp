@@ -11,6 +11,7 @@
 #include "haptictwin/errors.hpp"
 #include "haptictwin/io/atomic_file.hpp"
 #include "haptictwin/io/host_port.hpp"
+#include "haptictwin/io/quote_input.hpp"
 #include "haptictwin/model/builtin_models.hpp"
 #include "haptictwin/node/periodic_clock.hpp"
 #include "haptictwin/node/session_writer.hpp"
@@ -31,17 +32,18 @@ po::options_description describeNode(NodeOptions& o) {
                         "the haptic robot: simulated (in process) or udp:HOST:PORT (a device "
                         "process, docs/protocol.md)")(
       "bind", po::value(&o.bind)->default_value(o.bind), "the node's UDP address HOST:PORT")(
-      "rate", withDefault(o.node.rate_hz), "loop rate (Hz); the twin steps 1/rate s per cycle")(
-      "duration", withDefault(o.duration_s),
+      "rate", withRange(o.node.rate_hz, "rate"),
+      "loop rate (Hz); the twin steps 1/rate s per cycle")(
+      "duration", withRange(o.duration_s, "duration"),
       "stop after this much twin time (s): duration * rate twin steps; 0: run until SIGINT or "
       "SIGTERM")("output", po::value(&o.output)->default_value(o.output),
                  "trajectory CSV; <stem>.json and <stem>.wrench.csv are written beside it")(
       "realtime", po::value(&o.realtime)->default_value(o.realtime),
       "ask for SCHED_FIFO and mlockall (a warning when refused)")(
-      "priority", po::value(&o.priority)->default_value(o.priority), "SCHED_FIFO priority")(
+      "priority", countOption(o.priority, "priority", 1, 99), "SCHED_FIFO priority")(
       "spin", withDefault(o.node.spin_s),
       "busy-wait this long before each deadline instead of sleeping (s); 0: sleep only")(
-      "ring", po::value(&o.ring_records)->default_value(o.ring_records),
+      "ring", countOption(o.ring_records, "ring", kMinRingRecords, kMaxRingRecords),
       "recording ring buffer between the loop and the writer (records)");
   po::options_description model("Robot model");
   addModelOptions(model, o.model);
@@ -177,26 +179,20 @@ bool parseNodeOptions(int argc, const char* const* argv, NodeOptions& o, std::os
     throw std::invalid_argument(what + (options.empty() ? "" : " (option " + options + ")"));
   }
   if (o.device != "simulated" && o.device.rfind("udp:", 0) != 0) {
-    throw std::invalid_argument("--device: '" + o.device + "' (known: simulated, udp:HOST:PORT)");
-  }
-  if (!(o.duration_s >= 0.0)) throw std::invalid_argument("--duration must be >= 0 s");
-  if (o.priority < 1 || o.priority > 99) {
-    throw std::invalid_argument("--priority: SCHED_FIFO priorities are 1..99, got " +
-                                std::to_string(o.priority));
-  }
-  if (o.ring_records < 1024) {
-    throw std::invalid_argument("--ring: at least 1024 records, got " +
-                                std::to_string(o.ring_records));
+    throw std::invalid_argument("--device: " + quoteInput(o.device) +
+                                " (known: simulated, udp:HOST:PORT)");
   }
   // Checked before the session, so a bad path never costs a ramp, a tare and a session.
   const std::filesystem::path out_path(o.output);
   if (o.output.empty() || !out_path.has_filename() || std::filesystem::is_directory(out_path)) {
-    throw std::invalid_argument("--output: '" + o.output +
-                                "' must name a CSV file, not a directory");
+    throw std::invalid_argument("--output: " + quoteInput(o.output, kMaxQuotedPathBytes) +
+                                " must name a CSV file, not a directory");
   }
   const std::filesystem::path out_dir = out_path.has_parent_path() ? out_path.parent_path() : ".";
   if (!std::filesystem::is_directory(out_dir)) {
-    throw std::invalid_argument("--output: directory '" + out_dir.string() + "' does not exist");
+    throw std::invalid_argument("--output: directory " +
+                                quoteInput(out_dir.string(), kMaxQuotedPathBytes) +
+                                " does not exist");
   }
   if (o.node.sensor.max_force_N > o.twin.max_force_N ||
       o.node.sensor.max_moment_Nm > o.twin.max_moment_Nm) {

@@ -8,6 +8,7 @@
 
 #include "haptictwin/io/quote_input.hpp"
 #include "haptictwin/model/model_limits.hpp"
+#include "haptictwin/sim/simulated_haptic_robot.hpp"
 
 namespace haptictwin::app {
 namespace {
@@ -43,7 +44,7 @@ const std::map<std::string, OptionRange>& ranges() {
       {"max-moment", {0.0, kBig, true, false, "N m"}},
       {"robot-frequency", {0.0, 1e4, true, false, "Hz"}},
       {"robot-damping-ratio", {0.0, 100.0, false, false, ""}},
-      {"robot-delay", {0.0, 1000.0, false, false, "ms"}},
+      {"robot-delay", {0.0, kMaxTransportDelay_ms, false, false, "ms"}},  // the robot's bound
       {"sensor-noise-force", {0.0, kBig, false, false, "N"}},
       {"sensor-noise-moment", {0.0, kBig, false, false, "N m"}},
       {"hand-stiffness", {0.0, kBig, false, false, "N/m"}},
@@ -57,6 +58,23 @@ const std::map<std::string, OptionRange>& ranges() {
       {"random-rot-amplitude", {0.0, M_PI, false, false, "rad"}},
       {"random-bandwidth", {0.05, 1e3, true, false, "Hz"}},
       {"waypoint-tolerance", {0.0, kBig, false, false, "rad or m"}},
+      // haptictwin-run's scripted wrench
+      {"force-amplitude", {0.0, kBig, false, false, "N"}},
+      {"moment-amplitude", {0.0, kBig, false, false, "N m"}},
+      {"push", {-kBig, kBig, false, false, "N or N m"}},
+      // the node and haptictwin-device-sim: a loop of 1 Hz to 10 kHz (the node's cycle is
+      // measured at 20 us, docs/node.md), for at most kMaxRunTime_s (0: until a signal)
+      {"rate", {1.0, 1e4, false, false, "Hz"}},
+      {"duration", {0.0, kMaxRunTime_s, false, false, "s"}},
+      {"setpoint-timeout", {0.0, 60.0, true, false, "s"}},
+      {"loss", {0.0, 1.0, false, false, ""}},
+      {"duplicate", {0.0, 1.0, false, false, ""}},
+      {"reorder", {0.0, 1.0, false, false, ""}},
+      {"malformed", {0.0, 1.0, false, false, ""}},
+      {"outage-at", {-kBig, kBig, false, false, "s"}},
+      {"outage-for", {0.0, kBig, false, false, "s"}},
+      // the views: how long they stay open after a session
+      {"hold", {0.0, 86400.0, false, false, "s"}},
   };
   return table;
 }
@@ -108,16 +126,6 @@ unsigned long long parseCount(const std::string& option, const std::string& text
                                 " is outside the accepted range " + range);
   }
   return v;
-}
-
-boost::program_options::typed_value<std::string>* countOption(unsigned& target,
-                                                              const std::string& option,
-                                                              unsigned min, unsigned max) {
-  return boost::program_options::value<std::string>()
-      ->default_value(std::to_string(target))
-      ->notifier([&target, option, min, max](const std::string& text) {
-        target = static_cast<unsigned>(parseCount(option, text, min, max));
-      });
 }
 
 Shard parseShard(const std::string& text) {

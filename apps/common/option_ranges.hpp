@@ -36,11 +36,19 @@ void checkOptionValue(const std::string& option, double value);
 unsigned long long parseCount(const std::string& option, const std::string& text,
                               unsigned long long min, unsigned long long max);
 
-/// An option read as text and parsed strictly by parseCount into `target` at notify (so that
-/// "-1" is refused instead of wrapping); the default is target's current value.
-boost::program_options::typed_value<std::string>* countOption(unsigned& target,
-                                                              const std::string& option,
-                                                              unsigned min, unsigned max);
+/// An option read as text and parsed strictly by parseCount into `target` (an integer type that
+/// holds [min, max]) at notify, so that "-1" is refused instead of wrapping; the default is
+/// target's current value.
+template <class T>
+boost::program_options::typed_value<std::string>* countOption(T& target, const std::string& option,
+                                                              unsigned long long min,
+                                                              unsigned long long max) {
+  return boost::program_options::value<std::string>()
+      ->default_value(std::to_string(target))
+      ->notifier([&target, option, min, max](const std::string& text) {
+        target = static_cast<T>(parseCount(option, text, min, max));
+      });
+}
 
 /// "i/N" of a shard (0 <= i < N <= kMaxShards), both strict whole numbers. Throws
 /// std::invalid_argument naming --shard.
@@ -53,5 +61,9 @@ Shard parseShard(const std::string& text);
 /// Most worker threads of haptictwin-batch (jobs are CPU-bound; more threads than this only
 /// cost memory, 8 MB of stack each).
 inline constexpr unsigned kMaxThreads = 1024;
+
+/// Longest --duration of the node and haptictwin-device-sim (s): a week of wall time. Longer
+/// sessions are not a use case; at 10 kHz it is 6e9 cycles, far below any counter's overflow.
+inline constexpr double kMaxRunTime_s = 7 * 86400.0;
 
 }  // namespace haptictwin::app

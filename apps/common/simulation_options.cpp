@@ -1,6 +1,7 @@
 #include "simulation_options.hpp"
 
 #include "app_options.hpp"
+#include "haptictwin/io/quote_input.hpp"
 
 namespace haptictwin::app {
 
@@ -69,7 +70,8 @@ OperatorTarget makeHandTarget(const HandMotionOptions& m, const Eigen::Isometry3
                                         m.random_bandwidth_hz, m.seed);
   }
   if (m.target != "waypoints") {
-    throw std::invalid_argument("--target: '" + m.target + "' (known: waypoints, random)");
+    throw std::invalid_argument("--target: " + quoteInput(m.target) +
+                                " (known: waypoints, random)");
   }
   std::vector<TimedPose> poses;
   for (const std::string& w : m.waypoints) {

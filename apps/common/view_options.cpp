@@ -22,7 +22,7 @@ void addViewOptions(po::options_description& desc, ViewOptions& v) {
       "extra directories for package:// and relative mesh URIs, ':' separated (also "
       "HAPTICTWIN_MESH_PATH)")("web-dir", po::value(&v.web_dir),
                                "the built browser view (default: web/dist of the build)")(
-      "hold", withDefault(v.hold_s), "keep the views open this long after the session (s)");
+      "hold", withRange(v.hold_s, "hold"), "keep the views open this long after the session (s)");
 }
 
 std::unique_ptr<TwinViewer> openViewer(const ModelOptions& mo,

@@ -74,16 +74,17 @@ int main(int argc, char** argv) {
         "UDP (docs/protocol.md)");
     general.add_options()("help,h", "print this help")(
         "listen", po::value(&listen)->default_value(listen), "HOST:PORT to receive setpoints on")(
-        "rate", app::withDefault(rate_hz), "sensor sample rate and robot step rate (Hz)")(
+        "rate", app::withRange(rate_hz, "rate"), "sensor sample rate and robot step rate (Hz)")(
         "start-pose", po::value(&start_pose)->default_value(start_pose),
         "the flange's pose in H at start: x,y,z (m),roll,pitch,yaw (rad); the default is 3.3 cm "
         "from the built-in Panda twin's home flange pose")(
-        "duration", app::withDefault(duration_s), "stop after this long (s); 0: on a signal")(
+        "duration", app::withRange(duration_s, "duration"),
+        "stop after this long (s); 0: on a signal")(
         "realtime", po::value(&realtime)->default_value(realtime),
         "ask for SCHED_FIFO (priority 70) and mlockall (a warning when refused)")(
         "exit-on-stop", po::bool_switch(&exit_on_stop),
         "exit when the node reports that it is stopping")(
-        "setpoint-timeout", app::withDefault(setpoint_timeout_s),
+        "setpoint-timeout", app::withRange(setpoint_timeout_s, "setpoint-timeout"),
         "no setpoint for this long (s): the robot holds still (a bridge's own safety)")(
         "max-hand-force", app::withDefault(max_force), "force limit of the hand (N)")(
         "max-hand-moment", app::withDefault(max_moment), "moment limit of the hand (N m)");
@@ -93,17 +94,19 @@ int main(int argc, char** argv) {
     app::addHandOptions(op, hand);
     app::addHandMotionOptions(op, motion);
     po::options_description fault("Fault injection (tests)");
-    fault.add_options()("loss", app::withDefault(faults.loss),
+    fault.add_options()("loss", app::withRange(faults.loss, "loss"),
                         "probability that a sample is not sent")(
-        "duplicate", app::withDefault(faults.duplicate), "probability that a sample is sent twice")(
-        "reorder", app::withDefault(faults.reorder),
+        "duplicate", app::withRange(faults.duplicate, "duplicate"),
+        "probability that a sample is sent twice")(
+        "reorder", app::withRange(faults.reorder, "reorder"),
         "probability that a sample is held back and sent after the next one")(
-        "malformed", app::withDefault(faults.malformed),
+        "malformed", app::withRange(faults.malformed, "malformed"),
         "probability that a malformed datagram (size, version, NaN, magic in turn) is sent "
-        "instead")("outage-at", app::withDefault(faults.outage_at_s),
+        "instead")("outage-at", app::withRange(faults.outage_at_s, "outage-at"),
                    "start of a sensor outage, s after the grip (< 0: none)")(
-        "outage-for", app::withDefault(faults.outage_for_s), "length of the outage (s)")(
-        "fault-seed", po::value(&fault_seed)->default_value(fault_seed), "seed of the faults");
+        "outage-for", app::withRange(faults.outage_for_s, "outage-for"),
+        "length of the outage (s)")(
+        "fault-seed", app::countOption(fault_seed, "fault-seed", 0, ~0u), "seed of the faults");
     po::options_description all;
     all.add(general).add(sim).add(op).add(fault);
     po::variables_map vm;
@@ -118,13 +121,6 @@ int main(int argc, char** argv) {
     hand.max_force_N = max_force;
     hand.max_moment_Nm = max_moment;
     hand.validate();
-    if (!(rate_hz >= 1.0 && rate_hz <= 10000.0)) {
-      throw std::invalid_argument("--rate must be in [1, 10000] Hz, got " +
-                                  app::formatDefault(rate_hz));
-    }
-    for (double p : {faults.loss, faults.duplicate, faults.reorder, faults.malformed}) {
-      if (!(p >= 0.0 && p <= 1.0)) throw std::invalid_argument("fault probabilities: [0, 1]");
-    }
     if (motion.waypoints.empty() && motion.target == "waypoints") {
       motion.waypoints = app::defaultDeviceWaypoints();
     }

@@ -3,6 +3,7 @@
 // (docs/csv-schema.md), a JSON summary, and a summary on stdout.
 #include <boost/program_options.hpp>
 #include <chrono>
+#include <cmath>
 #include <fstream>
 #include <iostream>
 #include <thread>
@@ -13,6 +14,7 @@
 #include "haptictwin/errors.hpp"
 #include "haptictwin/io/atomic_file.hpp"
 #include "haptictwin/io/gnuplot_plots.hpp"
+#include "haptictwin/io/quote_input.hpp"
 #include "haptictwin/io/session_summary.hpp"
 #include "haptictwin/io/timed_csv.hpp"
 #include "haptictwin/io/trajectory_csv.hpp"
@@ -36,10 +38,9 @@ struct RunOptions {
   double release_s = -1.0;
   std::string output = "haptictwin-run.csv";
   std::string summary;
-  int record_every = 1;
+  unsigned record_every = 1;
   bool plot = true;
   std::string wrench_log;
-  std::string config;
 };
 
 int run(int argc, char** argv) {
@@ -49,19 +50,14 @@ int run(int argc, char** argv) {
   TwinParameters params;
   std::string X_HR_text, X_EF_text, engine_name;
 
-  po::options_description general("General");
-  general.add_options()("help,h", "print this help")("list-models", "list the built-in models")(
-      "config", po::value(&r.config),
-      "INI-style config file with any of the long options below (key = value); the command line "
-      "wins");
   po::options_description session("Session");
   session.add_options()("duration", app::withDefault(r.duration_s), "simulated duration (s)")(
       "dt", app::withDefault(r.dt_s), "control period, one twin step (s)")(
       "profile", po::value(&r.profile)->default_value(r.profile),
       "scripted operator wrench: tour (sinusoids), push (constant --push), zero")(
-      "force-amplitude", app::withDefault(r.force_amplitude_N),
+      "force-amplitude", app::withRange(r.force_amplitude_N, "force-amplitude"),
       "tour: amplitude of each force component (N)")(
-      "moment-amplitude", app::withDefault(r.moment_amplitude_Nm),
+      "moment-amplitude", app::withRange(r.moment_amplitude_Nm, "moment-amplitude"),
       "tour: amplitude of each moment component (N m)")(
       "push", po::value(&r.push)->default_value(r.push),
       "push: constant wrench at F in H, fx,fy,fz (N),mx,my,mz (N m)")(
@@ -71,7 +67,8 @@ int run(int argc, char** argv) {
       "trajectory CSV to write (docs/csv-schema.md)")(
       "summary", po::value(&r.summary),
       "JSON summary to write (default: the output path with .json)")(
-      "record-every", app::withDefault(r.record_every), "record every N-th step (1: all)")(
+      "record-every", app::countOption(r.record_every, "record-every", 1, kMaxSteps),
+      "record every N-th step (1: all)")(
       "wrench-log", po::value(&r.wrench_log),
       "also write the wrench applied in each step as a wrench log (time_s and f_F_H/m_F_H), "
       "which haptictwin-batch replays bit-exactly")(
@@ -84,34 +81,40 @@ int run(int argc, char** argv) {
   po::options_description views("Views (docs/visual.md)");
   app::addViewOptions(views, view);
   po::options_description all;
-  all.add(general).add(session).add(model).add(twin_opts).add(views);
+  all.add(session).add(model).add(twin_opts).add(views);
 
   po::variables_map vm;
-  po::store(po::parse_command_line(argc, argv, all), vm);
-  if (vm.count("help")) {
-    std::cout << "Usage: haptictwin-run [options]\n"
-                 "Runs the haptic twin of a robot under a scripted operator wrench and writes "
-                 "its trajectory.\n\n"
-              << all << "\nBuilt-in models:\n";
-    app::printBuiltinModels(std::cout);
+  if (!app::parseAppOptions(argc, argv, all,
+                            "INI-style config file with any of the long options below (key = "
+                            "value); the command line wins",
+                            "Usage: haptictwin-run [options]\nRuns the haptic twin of a robot "
+                            "under a scripted operator wrench and writes its trajectory.\n",
+                            "", "", vm, std::cout)) {
     return 0;
   }
-  if (vm.count("list-models")) {
-    app::printBuiltinModels(std::cout);
-    return 0;
-  }
-  if (vm.count("config")) {
-    const std::string path = vm["config"].as<std::string>();
-    std::ifstream in(path);
-    if (!in) throw std::invalid_argument("--config: cannot open '" + path + "'");
-    po::store(po::parse_config_file(in, all), vm);
-  }
-  po::notify(vm);
 
-  if (!(r.duration_s > 0.0)) throw std::invalid_argument("--duration must be > 0 s");
+  if (!(r.duration_s > 0.0)) {
+    throw std::invalid_argument("--duration: " + app::formatDefault(r.duration_s) +
+                                " s: must be > 0 s");
+  }
+  if (std::isnan(r.release_s)) {
+    throw std::invalid_argument(
+        "--release: nan is not a time (s; negative: at 80 % of the duration)");
+  }
+  ScriptedWrench script;  // its options are refused here, before any output is staged
+  try {
+    script.kind = parseWrenchProfileKind(r.profile);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("--profile: ") + e.what());
+  }
+  script.force_amplitude_N = r.force_amplitude_N;
+  script.moment_amplitude_Nm = r.moment_amplitude_Nm;
+  const std::vector<double> push = app::parseNumbers("push", r.push, 6);
+  for (const double v : push) app::checkOptionValue("push", v);
+  script.push = Eigen::Map<const Vector6d>(push.data());
+  script.release_time_s = r.release_s >= 0.0 ? r.release_s : 0.8 * r.duration_s;
   checkControlPeriod(r.dt_s, params.max_dt_s, "--dt");
   const std::size_t steps = countSteps(r.duration_s, r.dt_s, "--duration");
-  if (r.record_every < 1) throw std::invalid_argument("--record-every must be >= 1");
 
   // Every output is checked and staged before the session, so a bad path fails at once; they
   // are published only when the session is complete and right.
@@ -126,14 +129,15 @@ int run(int argc, char** argv) {
     checkOutputTarget(outputs[i]);
     for (std::size_t j = 0; j < i; ++j) {
       if (app::normalisedOutputPath(outputs[i]) == app::normalisedOutputPath(outputs[j])) {
-        throw std::invalid_argument(outputs[i] + " and " + outputs[j] +
+        throw std::invalid_argument(shownPath(outputs[i]) + " and " + shownPath(outputs[j]) +
                                     " are the same file: -o, --summary and --wrench-log need "
                                     "different paths");
       }
     }
     if (!m.urdf.empty() &&
         app::normalisedOutputPath(outputs[i]) == app::normalisedOutputPath(m.urdf)) {
-      throw std::invalid_argument(outputs[i] + " is the URDF (--urdf): choose another output");
+      throw std::invalid_argument(shownPath(outputs[i]) +
+                                  " is the URDF (--urdf): choose another output");
     }
   }
   StagedFile csv_file(r.output), summary_file(summary_path);
@@ -144,14 +148,6 @@ int run(int argc, char** argv) {
   placement.X_EF = app::parsePose("X_EF", X_EF_text);
   Twin twin(loaded.model, params, placement, loaded.q0, loaded.out_of_limits,
             parseEngineKind(engine_name));
-
-  ScriptedWrench script;
-  script.kind = parseWrenchProfileKind(r.profile);
-  script.force_amplitude_N = r.force_amplitude_N;
-  script.moment_amplitude_Nm = r.moment_amplitude_Nm;
-  const std::vector<double> push = app::parseNumbers("push", r.push, 6);
-  script.push = Eigen::Map<const Vector6d>(push.data());
-  script.release_time_s = r.release_s >= 0.0 ? r.release_s : 0.8 * r.duration_s;
 
   const std::string bound = "--duration " + app::formatDefault(r.duration_s) + " s at --dt " +
                             app::formatDefault(r.dt_s) + " s, --record-every " +

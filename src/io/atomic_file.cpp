@@ -12,6 +12,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "haptictwin/io/quote_input.hpp"
+
 namespace haptictwin {
 namespace {
 
@@ -54,7 +56,7 @@ void checkOutputTarget(const std::string& path) {
   struct stat st {};
   if (::lstat(path.c_str(), &st) != 0) return;  // absent (or unreachable: creating will say)
   if (!S_ISREG(st.st_mode)) {
-    throw std::runtime_error(path + ": refusing to write the output over " +
+    throw std::runtime_error(shownPath(path) + ": refusing to write the output over " +
                              describeMode(st.st_mode) +
                              ": an output is replaced only when it is a regular file; choose "
                              "another path or remove it");
@@ -92,12 +94,13 @@ StagedFile::StagedFile(std::string path) : path_(std::move(path)) {
              std::to_string(counter.fetch_add(1));
   // O_EXCL: never write through something planted at the staging name.
   const int fd = ::open(staging_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-  if (fd < 0) throw std::runtime_error(path_ + ": cannot create file (" + errnoText() + ")");
+  if (fd < 0)
+    throw std::runtime_error(shownPath(path_) + ": cannot create file (" + errnoText() + ")");
   ::close(fd);
   out_.open(staging_, std::ios::binary | std::ios::trunc);
   if (!out_) {
     std::remove(staging_.c_str());
-    throw std::runtime_error(path_ + ": cannot create file (" + errnoText() + ")");
+    throw std::runtime_error(shownPath(path_) + ": cannot create file (" + errnoText() + ")");
   }
 }
 
@@ -111,9 +114,10 @@ StagedFile::~StagedFile() {
 void StagedFile::finish() {
   if (finished_) return;
   out_.flush();
-  if (!out_) throw std::runtime_error(path_ + ": write failed (" + errnoText() + ")");
+  if (!out_) throw std::runtime_error(shownPath(path_) + ": write failed (" + errnoText() + ")");
   out_.close();
-  if (out_.fail()) throw std::runtime_error(path_ + ": write failed (" + errnoText() + ")");
+  if (out_.fail())
+    throw std::runtime_error(shownPath(path_) + ": write failed (" + errnoText() + ")");
   fsyncPath(staging_, O_RDONLY);
   finished_ = true;
 }
@@ -122,8 +126,8 @@ void StagedFile::publish() {
   finish();
   checkOutputTarget(path_);
   if (std::rename(staging_.c_str(), path_.c_str()) != 0) {
-    throw std::runtime_error(path_ + ": cannot rename temporary file into place (" + errnoText() +
-                             ")");
+    throw std::runtime_error(shownPath(path_) + ": cannot rename temporary file into place (" +
+                             errnoText() + ")");
   }
   published_ = true;
   const std::string dir = splitPath(path_).first;

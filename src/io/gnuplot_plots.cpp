@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "haptictwin/io/atomic_file.hpp"
+#include "haptictwin/io/quote_input.hpp"
 
 namespace haptictwin {
 namespace {
@@ -60,7 +61,7 @@ bool plotJointTrajectories(const std::string& csv, const std::string& png, const
     const Joint& j = model.getJoint(i);
     const int qc = columnOf(cols, "q_" + j.name), lc = columnOf(cols, "limit_" + j.name);
     if (qc < 0 || lc < 0) {
-      if (why) *why = csv + ": no q_/limit_ column for joint '" + j.name + "'";
+      if (why) *why = csv + ": no q_/limit_ column for joint " + quoteInput(j.name);
       return false;
     }
     gp << "set ylabel '" << quotePath(j.name) << " ("

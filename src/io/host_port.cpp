@@ -1,4 +1,5 @@
 #include "haptictwin/io/host_port.hpp"
+#include "haptictwin/io/quote_input.hpp"
 
 #include <stdexcept>
 
@@ -9,7 +10,7 @@ HostPort parseHostPort(const std::string& option, const std::string& text,
   const auto fail = [&] {
     return std::invalid_argument("--" + option + ": expected " +
                                  (default_host.empty() ? "HOST:PORT" : "[HOST:]PORT") +
-                                 " with a port in 0..65535, got '" + text + "'");
+                                 " with a port in 0..65535, got " + quoteInput(text));
   };
   HostPort out;
   std::string port = text;

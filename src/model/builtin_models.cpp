@@ -5,6 +5,7 @@
 
 #include "builtin_model_data.hpp"
 #include "haptictwin/errors.hpp"
+#include "haptictwin/io/quote_input.hpp"
 
 namespace haptictwin {
 namespace {
@@ -63,7 +64,7 @@ BuiltinModel getBuiltinModel(const std::string& name) {
   }
   std::string known;
   for (const std::string& n : listBuiltinModels()) known += (known.empty() ? "" : ", ") + n;
-  throw ModelError("no built-in model '" + name + "' (built-in: " + known + ")");
+  throw ModelError("no built-in model " + quoteInput(name) + " (built-in: " + known + ")");
 }
 
 RobotModel loadBuiltinModel(const std::string& name, double scale) {

@@ -27,8 +27,8 @@ RobotModel::RobotModel(std::string robot_name, std::string source, std::string b
       scale_(scale),
       joints_(std::move(joints)),
       X_CE_(X_CE) {
-  const std::string where = source_ + ": chain " + detail::quoteInput(base_link_) + " -> " +
-                            detail::quoteInput(tip_link_);
+  const std::string where =
+      source_ + ": chain " + shownInput(base_link_) + " -> " + shownInput(tip_link_);
   checkModelScale(scale_, where);
   if (joints_.empty()) {
     throw ModelError(where + ": the chain has no movable joint");
@@ -41,7 +41,7 @@ RobotModel::RobotModel(std::string robot_name, std::string source, std::string b
   double reach_m = X_CE_.translation().stableNorm();
   for (int i = 0; i < n; ++i) {
     const Joint& j = joints_[static_cast<size_t>(i)];
-    checkJointValues(j, source_ + ": joint '" + detail::quoteInput(j.name) + "'");
+    checkJointValues(j, source_ + ": joint " + quoteInput(j.name));
     reach_m += j.X_PJ.translation().stableNorm();
     lower_[i] = j.hasPositionLimits() ? j.lower : -std::numeric_limits<double>::infinity();
     upper_[i] = j.hasPositionLimits() ? j.upper : std::numeric_limits<double>::infinity();
@@ -88,14 +88,14 @@ Eigen::VectorXd RobotModel::checkConfiguration(const Eigen::VectorXd& q, OutOfLi
   for (int i = 0; i < getNumJoints(); ++i) {
     const Joint& j = joints_[static_cast<size_t>(i)];
     if (!std::isfinite(q[i])) {
-      throw ConfigurationError(source_ + ": joint '" + j.name + "': initial position " +
+      throw ConfigurationError(source_ + ": joint " + quoteInput(j.name) + ": initial position " +
                                detail::formatValue(q[i]) + " is not finite");
     }
     if (q[i] < lower_[i] || q[i] > upper_[i]) {
       if (policy == OutOfLimits::kClamp) {
         out[i] = std::min(std::max(q[i], lower_[i]), upper_[i]);
       } else {
-        throw ConfigurationError(source_ + ": joint '" + j.name + "': initial position " +
+        throw ConfigurationError(source_ + ": joint " + quoteInput(j.name) + ": initial position " +
                                  detail::formatValue(q[i]) + " is outside its limits [" +
                                  detail::formatValue(lower_[i]) + ", " +
                                  detail::formatValue(upper_[i]) + "] (clamping was not requested)");

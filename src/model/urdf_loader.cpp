@@ -53,8 +53,8 @@ urdf::LinkConstSharedPtr findLink(const urdf::ModelInterface& model, const std::
                                   const std::string& role, const std::string& source) {
   urdf::LinkConstSharedPtr link = model.getLink(name);
   if (!link) {
-    throw ModelError(source + ": " + role + " link '" + detail::quoteInput(name) +
-                     "' is not in the URDF; links are: " + listNames(allLinkNames(model)));
+    throw ModelError(source + ": " + role + " link " + quoteInput(name) +
+                     " is not in the URDF; links are: " + listNames(allLinkNames(model)));
   }
   return link;
 }
@@ -75,7 +75,7 @@ RobotModel loadRobotModelFromString(const std::string& urdf_xml, const std::stri
   if (spec.tip_link.empty()) {
     const std::vector<std::string> leaves = collectLeaves(base);
     if (leaves.size() != 1) {
-      throw ModelError(source + ": the tree below '" + detail::quoteInput(base->name) + "' has " +
+      throw ModelError(source + ": the tree below " + quoteInput(base->name) + " has " +
                        std::to_string(leaves.size()) +
                        " leaves; choose the tip link among: " + listNames(leaves));
     }
@@ -88,13 +88,13 @@ RobotModel loadRobotModelFromString(const std::string& urdf_xml, const std::stri
   std::vector<urdf::JointConstSharedPtr> path;
   for (urdf::LinkConstSharedPtr link = tip; link != base;) {
     if (!link->parent_joint) {
-      throw ModelError(source + ": tip link '" + detail::quoteInput(tip->name) +
-                       "' is not below base link '" + detail::quoteInput(base->name) + "'");
+      throw ModelError(source + ": tip link " + quoteInput(tip->name) + " is not below base link " +
+                       quoteInput(base->name));
     }
     path.push_back(link->parent_joint);
     if (path.size() > model->joints_.size()) {  // only on a cycle, which checkUrdfXml refuses
-      throw ModelError(source + ": the path from tip link '" + detail::quoteInput(tip->name) +
-                       "' to the base does not end (a kinematic cycle)");
+      throw ModelError(source + ": the path from tip link " + quoteInput(tip->name) +
+                       " to the base does not end (a kinematic cycle)");
     }
     link = model->getLink(link->parent_joint->parent_link_name);
   }
@@ -106,7 +106,7 @@ RobotModel loadRobotModelFromString(const std::string& urdf_xml, const std::stri
       spec.scale == 1.0 ? "" : " at scale " + detail::formatValue(spec.scale);
   for (const urdf::JointConstSharedPtr& uj : path) {
     const std::string where =
-        at(source, index.joint_line, uj->name) + ": joint '" + detail::quoteInput(uj->name) + "'";
+        at(source, index.joint_line, uj->name) + ": joint " + quoteInput(uj->name);
     const Eigen::Isometry3d X_origin =
         detail::toIsometry(uj->parent_to_joint_origin_transform, spec.scale);
     if (!X_origin.matrix().allFinite()) throw ModelError(where + ": origin is not finite");
@@ -119,11 +119,11 @@ RobotModel loadRobotModelFromString(const std::string& urdf_xml, const std::stri
         uj->type == urdf::Joint::UNKNOWN) {
       throw ModelError(where +
                        ": floating, planar and unknown joints cannot be part of the chain " +
-                       detail::quoteInput(base->name) + " -> " + detail::quoteInput(tip->name));
+                       shownInput(base->name) + " -> " + shownInput(tip->name));
     }
     if (uj->mimic) {
-      throw ModelError(where + ": mimics joint '" + detail::quoteInput(uj->mimic->joint_name) +
-                       "'; mimic joints inside the chain are not supported (choose a chain "
+      throw ModelError(where + ": mimics joint " + quoteInput(uj->mimic->joint_name) +
+                       "; mimic joints inside the chain are not supported (choose a chain "
                        "without it)");
     }
     Joint j;
@@ -151,8 +151,8 @@ RobotModel loadRobotModelFromString(const std::string& urdf_xml, const std::stri
     joints.push_back(std::move(j));
   }
   if (joints.empty()) {
-    throw ModelError(source + ": the chain " + detail::quoteInput(base->name) + " -> " +
-                     detail::quoteInput(tip->name) + " has no movable joint");
+    throw ModelError(source + ": the chain " + shownInput(base->name) + " -> " +
+                     shownInput(tip->name) + " has no movable joint");
   }
   return RobotModel(model->getName(), source, base->name, tip->name, spec.scale, std::move(joints),
                     pending);

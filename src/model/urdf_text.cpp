@@ -55,7 +55,7 @@ class PreScan {
       }
     }
     if (!open_.empty() && !mismatched_) {
-      unexpectedEnd("element <" + quoteInput(open_.back().name) + "> opened at line " +
+      unexpectedEnd("element <" + shownInput(open_.back().name) + "> opened at line " +
                     std::to_string(open_.back().line) + " is not closed");
     }
   }
@@ -104,13 +104,13 @@ class PreScan {
         const std::size_t close = text_.find(c, i + 1);
         if (close == std::string_view::npos) {
           advanceTo(i);
-          unexpectedEnd("an attribute value of <" + quoteInput(name) + "> opened at line " +
+          unexpectedEnd("an attribute value of <" + shownInput(name) + "> opened at line " +
                         std::to_string(line_) + " is not closed");
         }
         i = close;
       } else if (c == '=' && ++attributes > kMaxUrdfAttributes) {
         advanceTo(i);
-        throw ModelError(source_ + ":" + std::to_string(line_) + ": element <" + quoteInput(name) +
+        throw ModelError(source_ + ":" + std::to_string(line_) + ": element <" + shownInput(name) +
                          "> has more than " + std::to_string(kMaxUrdfAttributes) +
                          " attributes, the limit per element");
       } else if (c == '>') {
@@ -119,7 +119,7 @@ class PreScan {
         if (self_closing) return;
         if (open_.size() >= static_cast<std::size_t>(kMaxUrdfElementDepth)) {
           throw ModelError(source_ + ":" + std::to_string(start) + ": element <" +
-                           quoteInput(name) + "> is nested deeper than " +
+                           shownInput(name) + "> is nested deeper than " +
                            std::to_string(kMaxUrdfElementDepth) +
                            " levels, the limit for a URDF file");
         }
@@ -127,7 +127,7 @@ class PreScan {
         return;
       }
     }
-    unexpectedEnd("the tag <" + quoteInput(name) + "> opened at line " + std::to_string(start) +
+    unexpectedEnd("the tag <" + shownInput(name) + "> opened at line " + std::to_string(start) +
                   " is not closed");
   }
 
@@ -140,25 +140,6 @@ class PreScan {
 };
 
 }  // namespace
-
-std::string quoteInput(std::string_view text, std::size_t max_bytes) {
-  static const char* const kHex = "0123456789abcdef";
-  std::string out;
-  const std::string_view shown = text.substr(0, std::min(text.size(), max_bytes));
-  out.reserve(shown.size() + 24);
-  for (const char ch : shown) {
-    const auto c = static_cast<unsigned char>(ch);
-    if (c >= 0x20 && c < 0x7f) {
-      out += ch;
-    } else {
-      out += "\\x";
-      out += kHex[c >> 4];
-      out += kHex[c & 0xf];
-    }
-  }
-  if (shown.size() < text.size()) out += "... (" + sizeText(text.size()) + ")";
-  return out;
-}
 
 int lastLineNumber(std::string_view text) {
   const auto newlines = std::count(text.begin(), text.end(), '\n');
@@ -179,7 +160,7 @@ std::string quoteList(const std::vector<std::string>& names, std::size_t max_nam
       out += ", ... (" + std::to_string(names.size()) + " in all)";
       break;
     }
-    out += (i ? ", '" : "'") + quoteInput(names[i]) + "'";
+    out += (i ? ", " : "") + quoteInput(names[i]);
   }
   return out;
 }
@@ -187,13 +168,14 @@ std::string quoteList(const std::vector<std::string>& names, std::size_t max_nam
 std::string readUrdfFile(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
-    throw ModelError(path + ": is a directory, not a URDF file (give the path of a .urdf file)");
+    throw ModelError(shownPath(path) +
+                     ": is a directory, not a URDF file (give the path of a .urdf file)");
   }
   errno = 0;
   const std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"),
                                                              &std::fclose);
   if (!file) {
-    throw ModelError(path + ": cannot open the URDF file: " + std::strerror(errno));
+    throw ModelError(shownPath(path) + ": cannot open the URDF file: " + std::strerror(errno));
   }
   std::string text;
   std::vector<char> buffer(std::size_t{1} << 16);
@@ -203,7 +185,8 @@ std::string readUrdfFile(const std::string& path) {
     text.append(buffer.data(), n);
   }
   if (std::ferror(file.get())) {
-    throw ModelError(path + ": error while reading the URDF file: " + std::strerror(errno));
+    throw ModelError(shownPath(path) +
+                     ": error while reading the URDF file: " + std::strerror(errno));
   }
   return text;
 }

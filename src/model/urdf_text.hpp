@@ -1,12 +1,15 @@
 // Internal: the URDF text before any XML parser sees it. Reading a file with clear reasons, a
 // linear pre-scan that bounds size, element depth and attributes per element (tinyxml recurses
-// per nesting level and checks attributes pairwise), and quoting input in messages.
+// per nesting level and checks attributes pairwise), and listing input in messages
+// (each item through quoteInput, haptictwin/io/quote_input.hpp).
 #pragma once
 
 #include <cstddef>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "haptictwin/io/quote_input.hpp"
 
 namespace haptictwin::detail {
 
@@ -17,10 +20,6 @@ inline constexpr std::size_t kMaxUrdfBytes = std::size_t{8} << 20;  // 8 MiB
 inline constexpr int kMaxUrdfElementDepth = 100;
 /// Most attributes on one element. The corpus reaches 12 (pr2).
 inline constexpr int kMaxUrdfAttributes = 64;
-
-/// `text` for an error message: bytes outside printable ASCII as \xNN, and text longer than
-/// `max_bytes` cut to its first `max_bytes` bytes followed by "... (N bytes)".
-std::string quoteInput(std::string_view text, std::size_t max_bytes = 80);
 
 /// `v` for an error message, with 10 significant digits.
 std::string formatValue(double v);

@@ -55,18 +55,18 @@ void checkTree(const std::vector<JointXml>& joints, const std::string& source) {
   for (std::size_t i = 0; i < joints.size(); ++i) {
     const JointXml& j = joints[i];
     const std::string where =
-        source + ":" + std::to_string(j.line) + ": joint '" + quoteInput(j.name) + "'";
+        source + ":" + std::to_string(j.line) + ": joint " + quoteInput(j.name);
     if (j.parent.empty() || j.child.empty()) continue;  // urdfdom names what is missing
     if (j.parent == j.child) {
-      throw ModelError(where + " has link '" + quoteInput(j.child) +
-                       "' as both parent and child, a kinematic cycle; a URDF must be a tree");
+      throw ModelError(where + " has link " + quoteInput(j.child) +
+                       " as both parent and child, a kinematic cycle; a URDF must be a tree");
     }
     const auto [it, inserted] = parent_joint.emplace(j.child, i);
     if (!inserted) {
       const JointXml& first = joints[it->second];
-      throw ModelError(where + ": link '" + quoteInput(j.child) + "' has two parent joints, '" +
-                       quoteInput(first.name) + "' (line " + std::to_string(first.line) +
-                       ") and '" + quoteInput(j.name) + "' (line " + std::to_string(j.line) +
+      throw ModelError(where + ": link " + quoteInput(j.child) + " has two parent joints, " +
+                       quoteInput(first.name) + " (line " + std::to_string(first.line) + ") and " +
+                       quoteInput(j.name) + " (line " + std::to_string(j.line) +
                        "); a URDF must be a tree (each link has at most one parent joint): "
                        "remove one of them or give it another child link");
     }
@@ -93,8 +93,8 @@ void checkTree(const std::vector<JointXml>& joints, const std::string& source) {
           if (line == 0 || j.line < line) line = j.line;
         }
         throw ModelError(source + ":" + std::to_string(line) + ": joints " +
-                         quoteList(cycle_joints) + " form a kinematic cycle through link '" +
-                         quoteInput(link) + "'; a URDF must be a tree");
+                         quoteList(cycle_joints) + " form a kinematic cycle through link " +
+                         quoteInput(link) + "; a URDF must be a tree");
       }
       depth.emplace(link, kOnPath);
       path.push_back(link);
@@ -106,8 +106,8 @@ void checkTree(const std::vector<JointXml>& joints, const std::string& source) {
       depth[*l] = ++above;
       if (above > kMaxUrdfTreeDepth) {
         const JointXml& j = joints[parent_joint.at(*l)];
-        throw ModelError(source + ":" + std::to_string(j.line) + ": link '" + quoteInput(*l) +
-                         "' is more than " + std::to_string(kMaxUrdfTreeDepth) +
+        throw ModelError(source + ":" + std::to_string(j.line) + ": link " + quoteInput(*l) +
+                         " is more than " + std::to_string(kMaxUrdfTreeDepth) +
                          " joints below its root, the limit on a URDF tree's depth (urdfdom "
                          "recurses once per joint)");
       }
@@ -138,7 +138,7 @@ UrdfXmlIndex checkUrdfXml(const std::string& xml, const std::string& source) {
        e = e->NextSiblingElement("joint")) {
     JointXml j{attr(e, "name"), childLink(e, "parent"), childLink(e, "child"), e->Row()};
     checkLimits(e, attr(e, "type"),
-                source + ":" + std::to_string(j.line) + ": joint '" + quoteInput(j.name) + "'");
+                source + ":" + std::to_string(j.line) + ": joint " + quoteInput(j.name));
     index.joint_line[j.name] = j.line;
     joints.push_back(std::move(j));
   }

@@ -3,13 +3,16 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "haptictwin/io/quote_input.hpp"
+
 namespace haptictwin {
 
 WrenchProfileKind parseWrenchProfileKind(const std::string& name) {
   if (name == "tour") return WrenchProfileKind::kTour;
   if (name == "push") return WrenchProfileKind::kPush;
   if (name == "zero") return WrenchProfileKind::kZero;
-  throw std::invalid_argument("unknown wrench profile '" + name + "' (known: tour, push, zero)");
+  throw std::invalid_argument("unknown wrench profile " + quoteInput(name) +
+                              " (known: tour, push, zero)");
 }
 
 const char* toString(WrenchProfileKind kind) {

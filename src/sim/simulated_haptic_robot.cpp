@@ -15,8 +15,9 @@ void HapticRobotParameters::validate() const {
     fail("natural frequency must be > 0 Hz");
   }
   if (!(damping_ratio >= 0.0) || !std::isfinite(damping_ratio)) fail("damping ratio must be >= 0");
-  if (!(transport_delay_ms >= 0.0) || transport_delay_ms > 1000.0) {
-    fail("transport delay must be in [0, 1000] ms");
+  if (!(transport_delay_ms >= 0.0) || transport_delay_ms > kMaxTransportDelay_ms) {
+    fail("transport delay must be in [0, " +
+         std::to_string(static_cast<int>(kMaxTransportDelay_ms)) + "] ms");
   }
   if (!(noise_force_N >= 0.0) || !(noise_moment_Nm >= 0.0)) fail("noise must be >= 0");
   if (!bias.allFinite()) fail("bias must be finite");

@@ -52,11 +52,21 @@ inline std::string quoteInput(std::string_view text, std::size_t max_bytes = kMa
   return out;
 }
 
-/// `text` as written when it is short printable ASCII (names, numbers: "dt = fast"), else
-/// quoteInput(text).
-inline std::string shownInput(std::string_view text) {
-  std::string quoted = quoteInput(text);
+/// Longest path echoed whole in a message (bytes): PATH_MAX on Linux, so that a real path is
+/// never cut, while a megabyte "path" from a file still is.
+inline constexpr std::size_t kMaxQuotedPathBytes = 4096;
+
+/// `text` as written when it is printable ASCII of at most `max_bytes` bytes (names, numbers:
+/// "dt = fast"), else quoteInput(text, max_bytes).
+inline std::string shownInput(std::string_view text, std::size_t max_bytes = kMaxQuotedInputBytes) {
+  std::string quoted = quoteInput(text, max_bytes);
   return quoted.size() == text.size() + 2 ? std::string(text) : quoted;
+}
+
+/// A path for a message ("<path>: cannot create file"): as written unless it is binary or
+/// longer than kMaxQuotedPathBytes.
+inline std::string shownPath(std::string_view path) {
+  return shownInput(path, kMaxQuotedPathBytes);
 }
 
 }  // namespace haptictwin

@@ -72,17 +72,19 @@ inline std::ifstream openTextInput(const std::string& path, const std::string& w
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
   if (st.type() == fs::file_type::not_found) {
-    throw std::runtime_error(path + ": no such file (expected " + what + ")");
+    throw std::runtime_error(shownPath(path) + ": no such file (expected " + what + ")");
   }
   if (st.type() == fs::file_type::directory) {
-    throw std::runtime_error(path + ": is a directory, not a file (expected " + what + ")");
+    throw std::runtime_error(shownPath(path) + ": is a directory, not a file (expected " + what +
+                             ")");
   }
   if (!ec && st.type() != fs::file_type::regular) {
-    throw std::runtime_error(path + ": not a regular file (a device, FIFO or socket; expected " +
-                             what + ")");
+    throw std::runtime_error(
+        shownPath(path) + ": not a regular file (a device, FIFO or socket; expected " + what + ")");
   }
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open the file (expected " + what + ")");
+  if (!in)
+    throw std::runtime_error(shownPath(path) + ": cannot open the file (expected " + what + ")");
   return in;
 }
 

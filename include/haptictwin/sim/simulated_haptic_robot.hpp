@@ -10,6 +10,10 @@
 
 namespace haptictwin {
 
+/// Longest transport delay accepted (ms): far beyond any robot interface (a few ms), and it bounds
+/// the delay line (delay / control period setpoints).
+inline constexpr double kMaxTransportDelay_ms = 1000.0;
+
 struct HapticRobotParameters {
   /// Natural frequency of the tracking dynamics, per translational and rotational axis (Hz).
   /// Default 10 Hz: a UR16e under streamed Cartesian pose control (servoj-style, 500 Hz) follows
@@ -29,7 +33,8 @@ struct HapticRobotParameters {
   /// Seed of the noise generator.
   unsigned seed = 1;
 
-  /// Throws ParameterError for non-positive frequency, negative damping ratio, delay or noise.
+  /// Throws ParameterError for non-positive frequency, negative damping ratio, a delay outside
+  /// [0, kMaxTransportDelay_ms] or negative noise.
   void validate() const;
 };
 

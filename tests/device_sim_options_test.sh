@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# haptictwin-device-sim's numeric options (issue 13, docs/limits.md): negative, non-finite, huge
+# and wrapped values are refused before the socket opens, naming the option, the value and the
+# range (the probabilities were refused without naming either; -1 wrapped into the seed).
+# Usage: device_sim_options_test.sh <haptictwin-device-sim>
+set -uo pipefail
+SIM=$1
+ERR=$(mktemp)
+trap 'rm -f "$ERR"' EXIT
+fail() { echo "FAIL: $*"; cat "$ERR"; exit 1; }
+# expect <needle> <args...>: exit code 2 and the needle on stderr, nothing served.
+expect() {
+  local needle=$1; shift
+  timeout 20 "$SIM" --realtime false --listen 127.0.0.1:0 "$@" >/dev/null 2>"$ERR"
+  local rc=$?
+  [ "$rc" = 2 ] || fail "exit $rc for $*"
+  grep -qF -- "$needle" "$ERR" || fail "'$needle' not in the message for $*"
+}
+expect "--rate: 1e+300 Hz is outside the accepted range [1, 10000] Hz" --rate 1e300
+expect "--rate: nan is not a finite number" --rate nan
+expect "--duration: -1 s is outside the accepted range [0, 604800] s" --duration -1
+expect "--setpoint-timeout: 0 s is outside the accepted range (0, 60] s" --setpoint-timeout 0
+expect "--loss: 1.5 is outside the accepted range [0, 1]" --loss 1.5
+expect "--duplicate: nan is not a finite number" --duplicate nan
+expect "--reorder: -0.1 is outside the accepted range [0, 1]" --reorder -0.1
+expect "--malformed: inf is not a finite number" --malformed inf
+expect "--outage-at: nan is not a finite number" --outage-at nan
+expect "--outage-for: -1 s is outside the accepted range" --outage-for -1
+expect "--fault-seed: '-1' is not a whole number (accepted: [0, 4294967295])" --fault-seed -1
+expect "--robot-delay: 2000 ms is outside the accepted range [0, 1000] ms" --robot-delay 2000
+echo "device sim options ok"
