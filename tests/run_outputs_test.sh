@@ -19,6 +19,8 @@ expect() {
 }
 expect "/nonexistent-dir/x.csv: cannot create file" --duration 30 -o /nonexistent-dir/x.csv
 grep -q "steps of" "$WORK/err" && fail "the session ran before -o was checked"
+# A path with control bytes is echoed escaped, not raw to the terminal.
+expect "'/nonexistent-dir/\\x1b[2J.csv': cannot create file" --duration 1 -o $'/nonexistent-dir/\x1b[2J.csv'
 echo kept >"$WORK/kept.csv"
 ln -s "$WORK/kept.csv" "$WORK/link.csv"
 expect "refusing to write the output over a symbolic link" --duration 1 -o "$WORK/link.csv"

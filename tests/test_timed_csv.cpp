@@ -50,6 +50,11 @@ TEST(QuoteInput, EscapesNonPrintableBytesAndShortensLongText) {
   EXPECT_EQ(shownInput("fast"), "fast");
   EXPECT_EQ(shownInput("a\x01"), "'a\\x01'");
   EXPECT_EQ(shownInput(huge), q);
+  // A path is shown whole up to PATH_MAX, so that a real one is never cut; binary is escaped.
+  const std::string long_path = "/tmp/" + std::string(200, 'p') + "/out.csv";
+  EXPECT_EQ(shownPath(long_path), long_path);
+  EXPECT_EQ(shownPath("/tmp/a\x1b[2J.csv"), "'/tmp/a\\x1b[2J.csv'");
+  EXPECT_EQ(shownPath(huge), "'" + huge.substr(0, kMaxQuotedPathBytes) + "'... (1048576 bytes)");
 }
 
 TEST(TimedCsv, AByteOrderMarkBeforeTheHeaderIsAccepted) {

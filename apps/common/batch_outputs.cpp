@@ -8,6 +8,7 @@
 
 #include "app_options.hpp"
 #include "haptictwin/io/atomic_file.hpp"
+#include "haptictwin/io/quote_input.hpp"
 
 namespace haptictwin::app {
 namespace {
@@ -38,7 +39,7 @@ struct Seen {
 };
 
 std::string describe(const Seen& s) {
-  return s.job->where + " (" + s.file.role + " " + s.file.path + ")";
+  return s.job->where + " (" + s.file.role + " " + shownPath(s.file.path) + ")";
 }
 
 }  // namespace
@@ -83,7 +84,7 @@ void checkJobOutputs(const std::vector<BatchJob>& jobs) {
       const auto [it, fresh] = outputs.emplace(key, here);
       if (!fresh) {
         throw std::runtime_error(describe(here) + " and " + describe(it->second) +
-                                 " are the same file " + key +
+                                 " are the same file " + shownPath(key) +
                                  ": every job needs its own output (the sidecar is <stem>.json, "
                                  "the waypoints <stem>.waypoints.csv)");
       }
@@ -92,7 +93,7 @@ void checkJobOutputs(const std::vector<BatchJob>& jobs) {
         if (key == in.normalised ||
             (id.exists && in.id.exists && id.dev == in.id.dev && id.ino == in.id.ino)) {
           throw std::runtime_error(describe(here) + " is the " + in.role + " of " + in.job->where +
-                                   " (" + in.path +
+                                   " (" + shownPath(in.path) +
                                    "): writing it would destroy that input; choose another output");
         }
       }
