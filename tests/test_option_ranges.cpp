@@ -167,6 +167,25 @@ TEST(OptionRanges, TheNodesLoopOptionsAreRefusedNamingOptionValueAndRange) {
             "");
 }
 
+TEST(OptionRanges, TheNodesSafetyAndSensorOptionsAreBounded) {
+  // Huge values passed the node's own checks (positive and finite) and switched a guard off.
+  EXPECT_EQ(nodeErrorFor({"--watchdog", "1e300"}),
+            "--watchdog: 1e+300 s is outside the accepted range (0, 10] s");
+  EXPECT_EQ(nodeErrorFor({"--connect-timeout", "1e9"}),
+            "--connect-timeout: 1e+09 s is outside the accepted range (0, 3600] s");
+  EXPECT_EQ(nodeErrorFor({"--max-step", "1e300"}),
+            "--max-step: 1e+300 m is outside the accepted range (0, 1] m");
+  EXPECT_EQ(nodeErrorFor({"--max-speed-rot", "inf"}),
+            "--max-speed-rot: inf is not a finite number (accepted: (0, 100] rad/s)");
+  EXPECT_EQ(nodeErrorFor({"--max-hold", "1e6"}),
+            "--max-hold: 1e+06 s is outside the accepted range [0, 60] s");
+  EXPECT_EQ(nodeErrorFor({"--tare", "-1"}), "--tare: -1 s is outside the accepted range [0, 60] s");
+  EXPECT_EQ(nodeErrorFor({"--reject-force", "1e300"}),
+            "--reject-force: 1e+300 N is outside the accepted range (0, 1e+06] N");
+  // The relations stay the library's: a watchdog shorter than one cycle names --watchdog.
+  EXPECT_NE(nodeErrorFor({"--watchdog", "1e-4"}).find("(option --watchdog)"), std::string::npos);
+}
+
 TEST(OptionRanges, TheRobotDelayRangeIsTheRobotsOwnBound) {
   // One bound: what --robot-delay accepts, the simulated robot accepts, and no more.
   const app::OptionRange* delay = app::findOptionRange("robot-delay");

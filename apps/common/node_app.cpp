@@ -41,7 +41,7 @@ po::options_description describeNode(NodeOptions& o) {
       "realtime", po::value(&o.realtime)->default_value(o.realtime),
       "ask for SCHED_FIFO and mlockall (a warning when refused)")(
       "priority", countOption(o.priority, "priority", 1, 99), "SCHED_FIFO priority")(
-      "spin", withDefault(o.node.spin_s),
+      "spin", withRange(o.node.spin_s, "spin"),
       "busy-wait this long before each deadline instead of sleeping (s); 0: sleep only")(
       "ring", countOption(o.ring_records, "ring", kMinRingRecords, kMaxRingRecords),
       "recording ring buffer between the loop and the writer (records)");
@@ -51,39 +51,43 @@ po::options_description describeNode(NodeOptions& o) {
   addTwinOptions(twin, o.twin, o.X_HR, o.X_EF, o.engine);
   SensorConditioningParameters& s = o.node.sensor;
   po::options_description sensor("Sensor conditioning (before the twin)");
-  sensor.add_options()("tare", withDefault(s.tare_duration_s),
+  sensor.add_options()("tare", withRange(s.tare_duration_s, "tare"),
                        "bias estimation window at the initial pose (s); 0: no tare")(
-      "tare-max-spread-force", withDefault(s.tare_max_spread_N),
+      "tare-max-spread-force", withRange(s.tare_max_spread_N, "tare-max-spread-force"),
       "tare restarts if a force component varies more than this (N)")(
-      "tare-max-spread-moment", withDefault(s.tare_max_spread_Nm),
+      "tare-max-spread-moment", withRange(s.tare_max_spread_Nm, "tare-max-spread-moment"),
       "tare restarts if a moment component varies more than this (N m)")(
-      "cutoff", withDefault(s.cutoff_hz), "first-order low-pass cutoff (Hz); 0: off")(
-      "deadband-force", withDefault(s.deadband_N), "force deadband (N)")(
-      "deadband-moment", withDefault(s.deadband_Nm), "moment deadband (N m)")(
-      "saturate-force", withDefault(s.max_force_N), "force saturation (N)")(
-      "saturate-moment", withDefault(s.max_moment_Nm), "moment saturation (N m)")(
-      "reject-force", withDefault(s.reject_force_N),
+      "cutoff", withRange(s.cutoff_hz, "cutoff"), "first-order low-pass cutoff (Hz); 0: off")(
+      "deadband-force", withRange(s.deadband_N, "deadband-force"), "force deadband (N)")(
+      "deadband-moment", withRange(s.deadband_Nm, "deadband-moment"), "moment deadband (N m)")(
+      "saturate-force", withRange(s.max_force_N, "saturate-force"), "force saturation (N)")(
+      "saturate-moment", withRange(s.max_moment_Nm, "saturate-moment"), "moment saturation (N m)")(
+      "reject-force", withRange(s.reject_force_N, "reject-force"),
       "a reading beyond this force is absurd: rejected (N)")(
-      "reject-moment", withDefault(s.reject_moment_Nm),
+      "reject-moment", withRange(s.reject_moment_Nm, "reject-moment"),
       "a reading beyond this moment is absurd: rejected (N m)")(
-      "max-hold", withDefault(s.max_hold_s),
+      "max-hold", withRange(s.max_hold_s, "max-hold"),
       "after rejected readings, the last good one is held at most this long (s)");
   po::options_description safety("Safety");
-  safety.add_options()("watchdog", withDefault(o.node.watchdog_timeout_s),
+  safety.add_options()("watchdog", withRange(o.node.watchdog_timeout_s, "watchdog"),
                        "no fresh sensor data for this long: the twin freezes (s)")(
-      "connect-timeout", withDefault(o.node.connect_timeout_s),
+      "connect-timeout", withRange(o.node.connect_timeout_s, "connect-timeout"),
       "no first sample within this time: the run fails (s)")(
-      "max-step", withDefault(o.node.limits.max_step_m), "setpoint step limit per cycle (m)")(
-      "max-step-rot", withDefault(o.node.limits.max_step_rad), "rotation step limit (rad)")(
-      "max-speed", withDefault(o.node.limits.max_speed_mps), "setpoint speed limit (m/s)")(
-      "max-speed-rot", withDefault(o.node.limits.max_speed_radps),
-      "setpoint angular speed limit (rad/s)")("ramp-speed", withDefault(o.node.ramp.speed_mps),
+      "max-step", withRange(o.node.limits.max_step_m, "max-step"),
+      "setpoint step limit per cycle (m)")(
+      "max-step-rot", withRange(o.node.limits.max_step_rad, "max-step-rot"),
+      "rotation step limit (rad)")("max-speed", withRange(o.node.limits.max_speed_mps, "max-speed"),
+                                   "setpoint speed limit (m/s)")(
+      "max-speed-rot", withRange(o.node.limits.max_speed_radps, "max-speed-rot"),
+      "setpoint angular speed limit (rad/s)")("ramp-speed",
+                                              withRange(o.node.ramp.speed_mps, "ramp-speed"),
                                               "start-up ramp: peak speed (m/s)")(
-      "ramp-speed-rot", withDefault(o.node.ramp.speed_radps),
+      "ramp-speed-rot", withRange(o.node.ramp.speed_radps, "ramp-speed-rot"),
       "start-up ramp: peak angular speed (rad/s)")(
-      "ramp-tolerance", withDefault(o.node.ramp.tolerance_m),
+      "ramp-tolerance", withRange(o.node.ramp.tolerance_m, "ramp-tolerance"),
       "rendering starts when the robot is this close to the twin's pose (m)")(
-      "ramp-tolerance-rot", withDefault(o.node.ramp.tolerance_rad), "... and this close (rad)");
+      "ramp-tolerance-rot", withRange(o.node.ramp.tolerance_rad, "ramp-tolerance-rot"),
+      "... and this close (rad)");
   po::options_description sim("In-process simulated device (--device simulated)");
   addSimulatedRobotOptions(sim, o.robot, o.sensor_bias);
   addHandOptions(sim, o.hand);

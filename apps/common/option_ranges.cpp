@@ -73,6 +73,32 @@ const std::map<std::string, OptionRange>& ranges() {
       {"malformed", {0.0, 1.0, false, false, ""}},
       {"outage-at", {-kBig, kBig, false, false, "s"}},
       {"outage-for", {0.0, kBig, false, false, "s"}},
+      // the node: loop, sensor conditioning, safety (NodeParameters::validate also checks the
+      // relations: spin below one cycle, the watchdog at least one, deadband < saturation <
+      // rejection). Time and motion bounds are far beyond any haptic robot: a watchdog or a hold
+      // longer than that, or a step or speed limit larger, would disable the guard, not tune it.
+      {"spin", {0.0, 1.0, false, false, "s"}},
+      {"tare", {0.0, 60.0, false, false, "s"}},
+      {"tare-max-spread-force", {0.0, kBig, true, false, "N"}},
+      {"tare-max-spread-moment", {0.0, kBig, true, false, "N m"}},
+      {"cutoff", {0.0, 1e4, false, false, "Hz"}},
+      {"deadband-force", {0.0, kBig, false, false, "N"}},
+      {"deadband-moment", {0.0, kBig, false, false, "N m"}},
+      {"saturate-force", {0.0, kBig, true, false, "N"}},
+      {"saturate-moment", {0.0, kBig, true, false, "N m"}},
+      {"reject-force", {0.0, kBig, true, false, "N"}},
+      {"reject-moment", {0.0, kBig, true, false, "N m"}},
+      {"max-hold", {0.0, 60.0, false, false, "s"}},
+      {"watchdog", {0.0, 10.0, true, false, "s"}},
+      {"connect-timeout", {0.0, 3600.0, true, false, "s"}},
+      {"max-step", {0.0, 1.0, true, false, "m"}},
+      {"max-step-rot", {0.0, M_PI, true, false, "rad"}},
+      {"max-speed", {0.0, 10.0, true, false, "m/s"}},
+      {"max-speed-rot", {0.0, 100.0, true, false, "rad/s"}},
+      {"ramp-speed", {0.0, 1.0, true, false, "m/s"}},
+      {"ramp-speed-rot", {0.0, 10.0, true, false, "rad/s"}},
+      {"ramp-tolerance", {0.0, 1.0, true, false, "m"}},
+      {"ramp-tolerance-rot", {0.0, M_PI, true, false, "rad"}},
       // the views: how long they stay open after a session
       {"hold", {0.0, 86400.0, false, false, "s"}},
   };

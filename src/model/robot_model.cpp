@@ -112,7 +112,7 @@ void RobotModel::checkVelocity(const Eigen::VectorXd& qd) const {
   }
   for (int i = 0; i < getNumJoints(); ++i) {
     if (!std::isfinite(qd[i])) {
-      throw ConfigurationError(source_ + ": joint '" + getJoint(i).name + "': velocity " +
+      throw ConfigurationError(source_ + ": joint " + quoteInput(getJoint(i).name) + ": velocity " +
                                detail::formatValue(qd[i]) + " is not finite");
     }
   }
