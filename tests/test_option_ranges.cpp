@@ -147,11 +147,11 @@ TEST(OptionRanges, TheNodesLoopOptionsAreRefusedNamingOptionValueAndRange) {
   EXPECT_EQ(nodeErrorFor({"--duration", "-1"}),
             "--duration: -1 s is outside the accepted range [0, 604800] s");
   EXPECT_EQ(nodeErrorFor({"--ring", "-1"}),
-            "--ring: '-1' is not a whole number (accepted: [1024, 1048576])");
+            "--ring: '-1' is not a whole number (accepted: [1024, 524288])");
   EXPECT_EQ(nodeErrorFor({"--ring", "1e9"}),
-            "--ring: '1e9' is not a whole number (accepted: [1024, 1048576])");
+            "--ring: '1e9' is not a whole number (accepted: [1024, 524288])");
   EXPECT_EQ(nodeErrorFor({"--ring", "99999999999"}),
-            "--ring: '99999999999' is outside the accepted range [1024, 1048576]");
+            "--ring: '99999999999' is outside the accepted range [1024, 524288]");
   EXPECT_EQ(nodeErrorFor({"--priority", "100"}),
             "--priority: '100' is outside the accepted range [1, 99]");
   EXPECT_EQ(nodeErrorFor({"--priority", "-5"}),

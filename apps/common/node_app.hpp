@@ -16,9 +16,10 @@
 namespace haptictwin::app {
 
 /// Bounds of --ring (records): below kMinRingRecords (1 s at 1 kHz) a writer's stall drops
-/// records; kMaxRingRecords (about 17 min at 1 kHz) keeps the ring's memory below a few hundred MB.
+/// records; kMaxRingRecords (8.7 min at 1 kHz) keeps the ring at most 331 MB (a NodeRecord is
+/// 632 bytes with the default kMaxJoints).
 inline constexpr std::size_t kMinRingRecords = 1024;
-inline constexpr std::size_t kMaxRingRecords = std::size_t{1} << 20;
+inline constexpr std::size_t kMaxRingRecords = std::size_t{1} << 19;
 
 struct NodeOptions {
   ModelOptions model;
