@@ -8,6 +8,7 @@
 
 #include "haptictwin/io/quote_input.hpp"
 #include "haptictwin/model/model_limits.hpp"
+#include "haptictwin/sim/simulated_haptic_robot.hpp"
 
 namespace haptictwin::app {
 namespace {
@@ -43,7 +44,7 @@ const std::map<std::string, OptionRange>& ranges() {
       {"max-moment", {0.0, kBig, true, false, "N m"}},
       {"robot-frequency", {0.0, 1e4, true, false, "Hz"}},
       {"robot-damping-ratio", {0.0, 100.0, false, false, ""}},
-      {"robot-delay", {0.0, 1000.0, false, false, "ms"}},
+      {"robot-delay", {0.0, kMaxTransportDelay_ms, false, false, "ms"}},  // the robot's bound
       {"sensor-noise-force", {0.0, kBig, false, false, "N"}},
       {"sensor-noise-moment", {0.0, kBig, false, false, "N m"}},
       {"hand-stiffness", {0.0, kBig, false, false, "N/m"}},
@@ -57,6 +58,49 @@ const std::map<std::string, OptionRange>& ranges() {
       {"random-rot-amplitude", {0.0, M_PI, false, false, "rad"}},
       {"random-bandwidth", {0.05, 1e3, true, false, "Hz"}},
       {"waypoint-tolerance", {0.0, kBig, false, false, "rad or m"}},
+      // haptictwin-run's scripted wrench
+      {"force-amplitude", {0.0, kBig, false, false, "N"}},
+      {"moment-amplitude", {0.0, kBig, false, false, "N m"}},
+      {"push", {-kBig, kBig, false, false, "N or N m"}},
+      // the node and haptictwin-device-sim: a loop of 1 Hz to 10 kHz (the node's cycle is
+      // measured at 20 us, docs/node.md), for at most kMaxRunTime_s (0: until a signal)
+      {"rate", {1.0, 1e4, false, false, "Hz"}},
+      {"duration", {0.0, kMaxRunTime_s, false, false, "s"}},
+      {"setpoint-timeout", {0.0, 60.0, true, false, "s"}},
+      {"loss", {0.0, 1.0, false, false, ""}},
+      {"duplicate", {0.0, 1.0, false, false, ""}},
+      {"reorder", {0.0, 1.0, false, false, ""}},
+      {"malformed", {0.0, 1.0, false, false, ""}},
+      {"outage-at", {-kBig, kBig, false, false, "s"}},
+      {"outage-for", {0.0, kBig, false, false, "s"}},
+      // the node: loop, sensor conditioning, safety (NodeParameters::validate also checks the
+      // relations: spin below one cycle, the watchdog at least one, deadband < saturation <
+      // rejection). Time and motion bounds are far beyond any haptic robot: a watchdog or a hold
+      // longer than that, or a step or speed limit larger, would disable the guard, not tune it.
+      {"spin", {0.0, 1.0, false, false, "s"}},
+      {"tare", {0.0, 60.0, false, false, "s"}},
+      {"tare-max-spread-force", {0.0, kBig, true, false, "N"}},
+      {"tare-max-spread-moment", {0.0, kBig, true, false, "N m"}},
+      {"cutoff", {0.0, 1e4, false, false, "Hz"}},
+      {"deadband-force", {0.0, kBig, false, false, "N"}},
+      {"deadband-moment", {0.0, kBig, false, false, "N m"}},
+      {"saturate-force", {0.0, kBig, true, false, "N"}},
+      {"saturate-moment", {0.0, kBig, true, false, "N m"}},
+      {"reject-force", {0.0, kBig, true, false, "N"}},
+      {"reject-moment", {0.0, kBig, true, false, "N m"}},
+      {"max-hold", {0.0, 60.0, false, false, "s"}},
+      {"watchdog", {0.0, 10.0, true, false, "s"}},
+      {"connect-timeout", {0.0, 3600.0, true, false, "s"}},
+      {"max-step", {0.0, 1.0, true, false, "m"}},
+      {"max-step-rot", {0.0, M_PI, true, false, "rad"}},
+      {"max-speed", {0.0, 10.0, true, false, "m/s"}},
+      {"max-speed-rot", {0.0, 100.0, true, false, "rad/s"}},
+      {"ramp-speed", {0.0, 1.0, true, false, "m/s"}},
+      {"ramp-speed-rot", {0.0, 10.0, true, false, "rad/s"}},
+      {"ramp-tolerance", {0.0, 1.0, true, false, "m"}},
+      {"ramp-tolerance-rot", {0.0, M_PI, true, false, "rad"}},
+      // the views: how long they stay open after a session
+      {"hold", {0.0, 86400.0, false, false, "s"}},
   };
   return table;
 }
@@ -108,16 +152,6 @@ unsigned long long parseCount(const std::string& option, const std::string& text
                                 " is outside the accepted range " + range);
   }
   return v;
-}
-
-boost::program_options::typed_value<std::string>* countOption(unsigned& target,
-                                                              const std::string& option,
-                                                              unsigned min, unsigned max) {
-  return boost::program_options::value<std::string>()
-      ->default_value(std::to_string(target))
-      ->notifier([&target, option, min, max](const std::string& text) {
-        target = static_cast<unsigned>(parseCount(option, text, min, max));
-      });
 }
 
 Shard parseShard(const std::string& text) {
