@@ -13,6 +13,24 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(HAPTICTWIN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HAPTICTWIN_BUILD_APPS "Build the apps" ON)
 option(HAPTICTWIN_BUILD_BENCHMARKS "Build the Google Benchmark programs in bench/" ON)
+# Both off by default; tools/sanitize-and-fuzz.sh turns them on in its own build dir (clang only,
+# docs/testing.md). SANITIZE: everything we compile with ASan + UBSan, UB fatal. FUZZ: also the
+# libFuzzer targets in fuzz/ and coverage instrumentation for them (implies SANITIZE).
+option(HAPTICTWIN_SANITIZE "Build with -fsanitize=address,undefined (clang)" OFF)
+option(HAPTICTWIN_FUZZ "Build the libFuzzer targets in fuzz/ (clang; implies HAPTICTWIN_SANITIZE)"
+       OFF)
+if(HAPTICTWIN_SANITIZE OR HAPTICTWIN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "HAPTICTWIN_SANITIZE/HAPTICTWIN_FUZZ need clang "
+                        "(-DCMAKE_CXX_COMPILER=clang++), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  set(_ht_sanitizers -fsanitize=address,undefined -fno-sanitize-recover=undefined)
+  add_compile_options(${_ht_sanitizers} -fno-omit-frame-pointer -O1 -g)
+  add_link_options(${_ht_sanitizers})
+  if(HAPTICTWIN_FUZZ)
+    add_compile_options(-fsanitize=fuzzer-no-link)
+  endif()
+endif()
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -148,6 +166,10 @@ if(HAPTICTWIN_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+
+if(HAPTICTWIN_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 # --- Install and package config ------------------------------------------------------------------

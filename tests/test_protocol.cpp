@@ -171,6 +171,28 @@ TEST(Protocol, SetpointUnusedJointEntriesAreSentAsZero) {
   }
 }
 
+TEST(Protocol, SetpointUnusedJointEntriesAreDecodedAsZero) {
+  // A sender that leaves values in the entries >= num_joints (fuzz_protocol's finding): they are
+  // finite and in range, so the packet is accepted, but decode() reads only num_joints entries:
+  // the decoded packet is the one encode() would send.
+  SetpointPacket in = someSetpointPacket();
+  std::array<std::uint8_t, kSetpointPacketSize> buf{};
+  ASSERT_EQ(encode(in, buf.data(), buf.size()), kSetpointPacketSize);
+  writeLe(buf.data() + 84, 2, 4);  // num_joints = 2; entries 2..6 keep their values
+  ASSERT_NE(readF64(buf.data() + 88 + 8 * 5), 0.0);
+  ASSERT_NE(readF64(buf.data() + 216 + 8 * 3), 0.0);
+  ASSERT_NE(buf[344 + 3], 0);
+  SetpointPacket out;
+  ASSERT_EQ(decode(buf.data(), buf.size(), out), DecodeStatus::kOk);
+  ASSERT_EQ(out.num_joints, 2);
+  for (int i = 0; i < 2; ++i) EXPECT_TRUE(sameBits(out.q[i], in.q[i])) << i;
+  for (int i = 2; i < kMaxPacketJoints; ++i) {
+    EXPECT_TRUE(sameBits(out.q[i], 0.0)) << i << ": " << out.q[i];
+    EXPECT_TRUE(sameBits(out.qd[i], 0.0)) << i << ": " << out.qd[i];
+    EXPECT_EQ(out.limit[i], 0) << i;
+  }
+}
+
 TEST(Protocol, EncodeRejectsSmallBufferAndBadJointCount) {
   std::array<std::uint8_t, kSetpointPacketSize> buf{};
   EXPECT_EQ(encode(someSensorPacket(), buf.data(), kSensorPacketSize - 1), 0u);

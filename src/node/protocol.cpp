@@ -247,7 +247,12 @@ DecodeStatus decode(const std::uint8_t* buf, std::size_t len, SetpointPacket& ou
   out.X_HF_setpoint = X_HF;
   out.node_state = getU32(buf + kSetpointOffState);
   out.num_joints = static_cast<int>(num_joints);
-  for (std::size_t k = 0; k < static_cast<std::size_t>(kMaxPacketJoints); ++k) {
+  // Entries >= num_joints are 0 by the specification, whatever a sender put there: the decoded
+  // packet is the one encode() sends (checked but not passed on, like the reserved fields).
+  out.q.fill(0.0);
+  out.qd.fill(0.0);
+  out.limit.fill(0);
+  for (std::size_t k = 0; k < num_joints; ++k) {
     out.q[k] = getF64(buf + kSetpointOffQ + 8 * k);
     out.qd[k] = getF64(buf + kSetpointOffQd + 8 * k);
     std::memcpy(&out.limit[k], buf + kSetpointOffLimit + k, 1);
