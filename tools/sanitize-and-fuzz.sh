@@ -30,7 +30,7 @@ EXCLUDED_TESTS='^(BrowserView|DesktopViewScreenshot|InstallAndFindPackage)$'
 # -timeout, -rss_limit_mb and -malloc_limit_mb are common (docs/limits.md derives them).
 declare -A MAX_LEN=([fuzz_urdf]=65536 [fuzz_timed_csv]=16384 [fuzz_manifest]=8192
                     [fuzz_protocol]=512)
-declare -A SEED_DIRS=([fuzz_urdf]="fuzz/corpus/urdf models"
+declare -A SEED_DIRS=([fuzz_urdf]="fuzz/corpus/urdf models $WORK/urdf-seeds"
                       [fuzz_timed_csv]="fuzz/corpus/timed_csv"
                       [fuzz_manifest]="fuzz/corpus/manifest"
                       [fuzz_protocol]="fuzz/corpus/protocol $WORK/protocol-seeds")
@@ -51,7 +51,7 @@ stage_deps() {
 }
 
 stage_build() {
-  cmake -S . -B "$BUILD_DIR" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug \
+  cmake -S . -B "$BUILD_DIR" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DHAPTICTWIN_SANITIZE=ON -DHAPTICTWIN_FUZZ=ON -DHAPTICTWIN_BUILD_BENCHMARKS=OFF >/dev/null &&
     cmake --build "$BUILD_DIR" -j"$JOBS"
 }
@@ -76,6 +76,12 @@ stage_fuzz() {
   [[ ${#targets[@]} -gt 0 ]] || targets=("${FUZZ_TARGETS[@]}")
   mkdir -p "$WORK/protocol-seeds" || return 1
   "$BUILD_DIR/bin/haptictwin-fuzz-protocol-seeds" "$WORK/protocol-seeds" || return 1
+  # Issue 13's hostile shapes, too big to commit (63 KB each): 21,000 unclosed elements, and
+  # 7,000 attributes on one element; each must be refused fast.
+  mkdir -p "$WORK/urdf-seeds" || return 1
+  { printf '<robot name="n">'; printf '<x>%.0s' {1..21000}; } >"$WORK/urdf-seeds/deep-nesting.urdf"
+  { printf '<robot name="m"><link name="a"'; for i in {1..7000}; do printf ' a%d=""' "$i"; done
+    printf '/></robot>\n'; } >"$WORK/urdf-seeds/many-attributes.urdf"
   for t in "${targets[@]}"; do
     local start=$SECONDS
     if fuzz_one "$t"; then
