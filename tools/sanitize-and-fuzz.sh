@@ -28,7 +28,7 @@ EXCLUDED_TESTS='^(BrowserView|DesktopViewScreenshot|InstallAndFindPackage)$'
 # Per fuzz target: -max_len (bytes; above every seed, and large enough for the known hostile
 # shapes: deep nesting, many attributes, long lines) and its seed directories. The per-input
 # -timeout, -rss_limit_mb and -malloc_limit_mb are common (docs/limits.md derives them).
-declare -A MAX_LEN=([fuzz_urdf]=65536 [fuzz_timed_csv]=16384 [fuzz_manifest]=8192
+declare -A MAX_LEN=([fuzz_urdf]=262144 [fuzz_timed_csv]=16384 [fuzz_manifest]=8192
                     [fuzz_protocol]=512)
 declare -A SEED_DIRS=([fuzz_urdf]="fuzz/corpus/urdf models $WORK/urdf-seeds"
                       [fuzz_timed_csv]="fuzz/corpus/timed_csv"
@@ -76,11 +76,11 @@ stage_fuzz() {
   [[ ${#targets[@]} -gt 0 ]] || targets=("${FUZZ_TARGETS[@]}")
   mkdir -p "$WORK/protocol-seeds" || return 1
   "$BUILD_DIR/bin/haptictwin-fuzz-protocol-seeds" "$WORK/protocol-seeds" || return 1
-  # Issue 13's hostile shapes, too big to commit (63 KB each): 21,000 unclosed elements, and
-  # 7,000 attributes on one element; each must be refused fast.
+  # Issue 13's hostile shapes, too big to commit (~240 KB each): 80,000 unclosed elements, and
+  # 25,000 attributes on one element; each must be refused fast.
   mkdir -p "$WORK/urdf-seeds" || return 1
-  { printf '<robot name="n">'; printf '<x>%.0s' {1..21000}; } >"$WORK/urdf-seeds/deep-nesting.urdf"
-  { printf '<robot name="m"><link name="a"'; for i in {1..7000}; do printf ' a%d=""' "$i"; done
+  { printf '<robot name="n">'; printf '<x>%.0s' {1..80000}; } >"$WORK/urdf-seeds/deep-nesting.urdf"
+  { printf '<robot name="m"><link name="a"'; for i in {1..25000}; do printf ' a%d=""' "$i"; done
     printf '/></robot>\n'; } >"$WORK/urdf-seeds/many-attributes.urdf"
   for t in "${targets[@]}"; do
     local start=$SECONDS
