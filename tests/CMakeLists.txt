@@ -147,3 +147,10 @@ if(TARGET haptictwin_mujoco_twin)
   target_compile_options(test_mujoco_twin PRIVATE ${HAPTICTWIN_WARNINGS})
   gtest_discover_tests(test_mujoco_twin DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endif()
+
+# haptictwin-batch on a pseudo-terminal: colliding outputs exit 2, names shown escaped.
+if(HAPTICTWIN_BUILD_APPS)
+  add_test(NAME BatchTerminal
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/batch_tty_test.sh $<TARGET_FILE:haptictwin-batch>)
+  set_tests_properties(BatchTerminal PROPERTIES TIMEOUT 60 PASS_REGULAR_EXPRESSION "batch tty ok")
+endif()

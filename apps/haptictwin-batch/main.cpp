@@ -9,10 +9,13 @@
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <thread>
 
 #include "batch_job.hpp"
 #include "batch_manifest.hpp"
+#include "batch_outputs.hpp"
+#include "haptictwin/io/quote_input.hpp"
 #include "option_ranges.hpp"
 
 namespace po = boost::program_options;
@@ -26,6 +29,25 @@ std::string formatDuration(double s) {
   std::snprintf(buf, sizeof(buf), "%02d:%02d", total / 60, total % 60);
   return buf;
 }
+
+// A thread joined on every path out of its scope (an exception included): a joinable
+// std::thread destroyed unjoined calls std::terminate. `stop` ends the thread's loop.
+class ScopedThread {
+ public:
+  template <class F>
+  explicit ScopedThread(F&& body) : thread_(std::forward<F>(body), std::cref(stop_)) {}
+  ~ScopedThread() { join(); }
+  ScopedThread(const ScopedThread&) = delete;
+  ScopedThread& operator=(const ScopedThread&) = delete;
+  void join() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+  }
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
 
 int run(int argc, char** argv) {
   std::string manifest, shard = "0/1";
@@ -89,11 +111,13 @@ int run(int argc, char** argv) {
   auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
+  // Refused before the progress thread starts (runBatchJobs checks again, cheaply).
+  checkJobOutputs(jobs);
   // Progress: a bar redrawn on a terminal, one plain line per finished job otherwise.
-  std::thread progress;
+  std::optional<ScopedThread> progress;
   if (tty) {
-    progress = std::thread([&] {
-      while (done.load() < mine.size()) {
+    progress.emplace([&](const std::atomic<bool>& stop) {
+      while (!stop.load() && done.load() < mine.size()) {
         std::this_thread::sleep_for(std::chrono::milliseconds(200));
         const double t = elapsed(), frac = static_cast<double>(done.load()) / mine.size();
         const int width = 30, filled = static_cast<int>(frac * width);
@@ -110,11 +134,11 @@ int run(int argc, char** argv) {
   results = runBatchJobs(jobs, mine, threads, &steps, [&](std::size_t j, const JobResult& r) {
     const std::size_t d = ++done;
     if (!tty) {
-      std::cerr << "[" << d << "/" << mine.size() << "] " << jobs[j].name << ": "
-                << (r.ok ? "ok" : "FAILED: " + r.error) << "\n";
+      std::cerr << "[" << d << "/" << mine.size() << "] " << haptictwin::shownInput(jobs[j].name)
+                << ": " << (r.ok ? "ok" : "FAILED: " + r.error) << "\n";
     }
   });
-  if (progress.joinable()) progress.join();
+  if (progress) progress->join();
 
   // Summary table.
   int failures = 0;
@@ -125,10 +149,11 @@ int run(int argc, char** argv) {
   for (std::size_t j : mine) {
     const JobResult& r = results[j];
     failures += !r.ok;
-    std::cout << std::left << std::setw(24) << jobs[j].name.substr(0, 23) << std::setw(8)
-              << (r.ok ? "ok" : "FAILED") << std::right << std::setw(10) << r.steps << std::setw(10)
-              << std::setprecision(2) << r.simulated_s << std::setw(9) << std::setprecision(2)
-              << r.wall_s << "  " << (r.ok ? r.limits_hit : r.error) << "\n";
+    std::cout << std::left << std::setw(24) << haptictwin::shownInput(jobs[j].name, 23)
+              << std::setw(8) << (r.ok ? "ok" : "FAILED") << std::right << std::setw(10) << r.steps
+              << std::setw(10) << std::setprecision(2) << r.simulated_s << std::setw(9)
+              << std::setprecision(2) << r.wall_s << "  " << (r.ok ? r.limits_hit : r.error)
+              << "\n";
   }
   std::cout << std::defaultfloat << mine.size() - failures << " of " << mine.size()
             << " jobs ok (shard " << shard_i << "/" << shard_n << ", " << threads << " threads), "
