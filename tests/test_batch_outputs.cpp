@@ -12,6 +12,8 @@
 #include <fstream>
 
 #include "batch_job.hpp"
+#include "batch_manifest.hpp"
+#include "batch_outputs.hpp"
 #include "failed_steps.hpp"
 #include "fault_engine.hpp"
 #include "haptictwin/engine/engine.hpp"
@@ -210,6 +212,27 @@ TEST(BatchOutputs, AnOutputThatIsAnInputIsRefusedUnderAnyName) {
   EXPECT_THROW(app::runBatchJobs({a, b}, {0}, 1, nullptr, nullptr), std::runtime_error);
   EXPECT_EQ(test::readFile(log), before);
   EXPECT_EQ(test::readFile(dir + "/alias.csv"), before);
+}
+
+// The check keys outputs and inputs (n log n): at the manifest's limit of jobs it finishes in
+// about a second. Pairwise (every output against every input, 2e10 comparisons here) it took
+// minutes, before any job, in every shard: ctest's timeout is the bound. The last job's
+// output, the first job's input, is still found.
+TEST(BatchOutputs, TheOutputCheckAtTheJobLimitIsNotQuadratic) {
+  const std::string dir = tempDir("many");
+  std::vector<BatchJob> jobs(app::kMaxManifestJobs);
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    jobs[i] = wrenchJob(dir, "j" + std::to_string(i), dir + "/in" + std::to_string(i) + ".csv");
+  }
+  EXPECT_NO_THROW(app::checkJobOutputs(jobs));
+  jobs.back().output = jobs.front().input;
+  try {
+    app::checkJobOutputs(jobs);
+    ADD_FAILURE() << "the last job's output, the first job's input, was not refused";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("is the input of test [j0]"), std::string::npos)
+        << e.what();
+  }
 }
 
 // A kill -9 between the renames, done deterministically: the hook stops the job after the CSV

@@ -15,24 +15,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string normalisedInput(const std::string& path) {
-  std::error_code ec;
-  return fs::weakly_canonical(fs::absolute(path, ec), ec).string();
-}
-
-struct FileId {
-  bool exists = false;
-  dev_t dev{};
-  ino_t ino{};
-};
-
-FileId fileId(const std::string& path) {
-  struct stat st {};
-  FileId id;
-  if (::stat(path.c_str(), &st) == 0) id = {true, st.st_dev, st.st_ino};
-  return id;
-}
-
 struct Seen {
   const BatchJob* job;
   JobOutputFile file;
@@ -43,6 +25,31 @@ std::string describe(const Seen& s) {
 }
 
 }  // namespace
+
+std::string normalisedInput(const std::string& path) {
+  std::error_code ec;
+  return fs::weakly_canonical(fs::absolute(path, ec), ec).string();
+}
+
+void InputIndex::add(const std::string& path, std::string role, std::string where) {
+  const std::size_t i = inputs_.size();
+  inputs_.push_back({path, std::move(role), std::move(where)});
+  by_path_.emplace(normalisedInput(path), i);  // the first of equal inputs is named
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0) by_id_.emplace(std::make_pair(st.st_dev, st.st_ino), i);
+}
+
+const InputIndex::Input* InputIndex::find(const std::string& output) const {
+  // An output is its input when its path resolves to the input's (a symbolic link at the output
+  // is refused by checkOutputTarget, so only its directory is resolved), or under another name
+  // when it is the same file (a hard link, or the output followed through a link): same inode.
+  const auto at = by_path_.find(normalisedOutputPath(output));
+  if (at != by_path_.end()) return &inputs_[at->second];
+  struct stat st {};
+  if (::stat(output.c_str(), &st) != 0) return nullptr;
+  const auto id = by_id_.find(std::make_pair(st.st_dev, st.st_ino));
+  return id == by_id_.end() ? nullptr : &inputs_[id->second];
+}
 
 std::string normalisedOutputPath(const std::string& path) {
   std::error_code ec;
@@ -59,17 +66,11 @@ std::vector<JobOutputFile> jobOutputFiles(const BatchJob& job) {
 }
 
 void checkJobOutputs(const std::vector<BatchJob>& jobs) {
-  struct Input {
-    const BatchJob* job;
-    std::string role, path, normalised;
-    FileId id;
-  };
-  std::vector<Input> inputs;
+  // Keyed, not compared pairwise: n log n for the allowed 100,000 jobs (docs/limits.md).
+  InputIndex inputs;
   for (const BatchJob& job : jobs) {
-    inputs.push_back({&job, "input", job.input, normalisedInput(job.input), fileId(job.input)});
-    if (!job.urdf.empty()) {
-      inputs.push_back({&job, "URDF", job.urdf, normalisedInput(job.urdf), fileId(job.urdf)});
-    }
+    inputs.add(job.input, "input", job.where);
+    if (!job.urdf.empty()) inputs.add(job.urdf, "URDF", job.where);
   }
   std::map<std::string, Seen> outputs;  // by normalised path
   for (const BatchJob& job : jobs) {
@@ -88,14 +89,10 @@ void checkJobOutputs(const std::vector<BatchJob>& jobs) {
                                  ": every job needs its own output (the sidecar is <stem>.json, "
                                  "the waypoints <stem>.waypoints.csv)");
       }
-      const FileId id = fileId(file.path);
-      for (const Input& in : inputs) {
-        if (key == in.normalised ||
-            (id.exists && in.id.exists && id.dev == in.id.dev && id.ino == in.id.ino)) {
-          throw std::runtime_error(describe(here) + " is the " + in.role + " of " + in.job->where +
-                                   " (" + shownPath(in.path) +
-                                   "): writing it would destroy that input; choose another output");
-        }
+      if (const InputIndex::Input* in = inputs.find(file.path)) {
+        throw std::runtime_error(describe(here) + " is the " + in->role + " of " + in->where +
+                                 " (" + shownPath(in->path) +
+                                 "): writing it would destroy that input; choose another output");
       }
     }
   }

@@ -2,7 +2,11 @@
 // be another job's output or any job's input, nor something other than a regular file.
 #pragma once
 
+#include <sys/types.h>
+
+#include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "batch_job.hpp"
@@ -17,6 +21,30 @@ struct JobOutputFile {
 /// `path` with its directory made real (absolute, symbolic links and ".." resolved as far as it
 /// exists) and its name kept: two outputs are the same file when these are equal.
 std::string normalisedOutputPath(const std::string& path);
+
+/// `path` made real (absolute, every symbolic link and ".." resolved as far as it exists).
+std::string normalisedInput(const std::string& path);
+
+/// The files a run reads (inputs, URDFs, a config), keyed by normalised path and by (device,
+/// inode), so that checking an output against all of them is a look-up (log n), not a scan.
+/// The one input-vs-output check of haptictwin-batch and haptictwin-run.
+class InputIndex {
+ public:
+  struct Input {
+    std::string path;   ///< as given
+    std::string role;   ///< "input", "URDF", "config"
+    std::string where;  ///< who reads it: "jobs.ini:3 [a]", "--urdf"
+  };
+  void add(const std::string& path, std::string role, std::string where);
+  /// The input that writing `output` would destroy: the same normalised path or the same file
+  /// (device and inode, a hard link or a symbolic link to it); nullptr when none.
+  const Input* find(const std::string& output) const;
+
+ private:
+  std::vector<Input> inputs_;
+  std::map<std::string, std::size_t> by_path_;
+  std::map<std::pair<dev_t, ino_t>, std::size_t> by_id_;
+};
 
 /// The outputs of `job` in publication order: the trajectory CSV, the waypoints (with
 /// waypoint-tolerance > 0), and the sidecar <stem>.json, which is published last.
