@@ -119,7 +119,8 @@ endif()
 # haptictwin-run's output checks and duration bounds (issue 13).
 if(HAPTICTWIN_BUILD_APPS)
   add_test(NAME RunOutputs
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_outputs_test.sh $<TARGET_FILE:haptictwin-run>)
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_outputs_test.sh $<TARGET_FILE:haptictwin-run>
+            ${CMAKE_SOURCE_DIR}/models/scara.urdf)
   set_tests_properties(RunOutputs PROPERTIES TIMEOUT 60 PASS_REGULAR_EXPRESSION "run outputs ok")
   add_test(NAME DeviceSimOptions
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/device_sim_options_test.sh

@@ -4,9 +4,10 @@
 # is refused and kept, a huge --duration is refused naming the limit, a --dt beyond the twin's
 # stable time step exits 2 before the session and publishes nothing; its own numeric options
 # are range-checked.
-# Usage: run_outputs_test.sh <haptictwin-run>
+# Usage: run_outputs_test.sh <haptictwin-run> <a URDF, e.g. models/scara.urdf>
 set -uo pipefail
 RUN=$1
+URDF=$2
 WORK=$(mktemp -d)
 trap 'rm -rf "$WORK"' EXIT
 fail() { echo "FAIL: $*"; cat "$WORK/err"; exit 1; }
@@ -51,4 +52,15 @@ grep -q "steps of" "$WORK/err" && fail "a session ran with a refused option"
 expect "exceeds the stable time step" --duration 2 --I-other 1e-5 -o "$WORK/diverged.csv"
 [ -e "$WORK/diverged.csv" ] || [ -e "$WORK/diverged.json" ] && fail "a failed session published"
 ls -A "$WORK" | grep -q haptictwin-partial && fail "staging files left behind"
+# An output that is an input under another name: -o the file a --urdf symlink points to, a hard
+# link to the URDF, the --config file. Each refused before the session, the input kept.
+cp "$URDF" "$WORK/robot.urdf"
+ln -s "$WORK/robot.urdf" "$WORK/link.urdf"
+ln "$WORK/robot.urdf" "$WORK/hard.urdf"
+expect "is the URDF (--urdf" --duration 1 --urdf "$WORK/link.urdf" -o "$WORK/robot.urdf"
+expect "is the URDF (--urdf" --duration 1 --urdf "$WORK/robot.urdf" -o "$WORK/hard.urdf"
+cmp -s "$URDF" "$WORK/robot.urdf" || fail "the URDF was overwritten"
+printf 'duration = 1\n' >"$WORK/run.ini"
+expect "is the config file (--config" --config "$WORK/run.ini" -o "$WORK/run.ini"
+[ "$(cat "$WORK/run.ini")" = "duration = 1" ] || fail "the config file was overwritten"
 echo "run outputs ok"

@@ -121,6 +121,9 @@ int run(int argc, char** argv) {
   const std::string summary_path = r.summary.empty() ? app::stemOf(r.output) + ".json" : r.summary;
   std::vector<std::string> outputs = {r.output, summary_path};
   if (!r.wrench_log.empty()) outputs.push_back(r.wrench_log);
+  app::InputIndex inputs;  // the files the session reads, also under another name
+  if (!m.urdf.empty()) inputs.add(m.urdf, "URDF", "--urdf");
+  if (vm.count("config")) inputs.add(vm["config"].as<std::string>(), "config file", "--config");
   for (std::size_t i = 0; i < outputs.size(); ++i) {
     for (const std::string& gone : removeDeadPartials(outputs[i])) {
       std::cerr << "haptictwin-run: removed " << gone
@@ -134,10 +137,10 @@ int run(int argc, char** argv) {
                                     "different paths");
       }
     }
-    if (!m.urdf.empty() &&
-        app::normalisedOutputPath(outputs[i]) == app::normalisedOutputPath(m.urdf)) {
-      throw std::invalid_argument(shownPath(outputs[i]) +
-                                  " is the URDF (--urdf): choose another output");
+    if (const app::InputIndex::Input* in = inputs.find(outputs[i])) {
+      throw std::invalid_argument(shownPath(outputs[i]) + " is the " + in->role + " (" + in->where +
+                                  " " + shownPath(in->path) +
+                                  "): writing it would destroy that input; choose another output");
     }
   }
   StagedFile csv_file(r.output), summary_file(summary_path);
