@@ -277,6 +277,17 @@ TEST(BatchOutputs, LeftoversOfDeadProcessesAreRemovedAndReported) {
       dir + "/.left.json.haptictwin-partial-" + std::to_string(deadPid()) + "-3";
   const std::string old_style = dir + "/left.csv.tmp." + std::to_string(deadPid()) + ".0";
   const std::string alive = dir + "/.left.csv.haptictwin-partial-1-0";  // init is running
+  // A user's files that only look like the old staging name: kept (strtol read "1x" as pid 1...
+  // and "<pid>" alone as a staging file).
+  const std::string dead_pid = std::to_string(deadPid());
+  const std::vector<std::string> users = {
+      dir + "/left.csv.tmp.1",
+      dir + "/left.csv.tmp.1x",
+      dir + "/left.csv.tmp." + dead_pid,
+      dir + "/left.csv.tmp." + dead_pid + ".1x",
+      dir + "/left.csv.tmp." + dead_pid + "x.0",
+      dir + "/.left.csv.haptictwin-partial-" + dead_pid + "-0x"};
+  for (const std::string& f : users) writeText(f, "mine");
   for (const std::string& f : {dead, dead_json, old_style, alive}) writeText(f, "partial");
   const JobResult r = app::runBatchJob(j, nullptr);
   ASSERT_TRUE(r.ok) << r.error;
@@ -284,6 +295,7 @@ TEST(BatchOutputs, LeftoversOfDeadProcessesAreRemovedAndReported) {
   EXPECT_FALSE(fs::exists(dead_json));
   EXPECT_FALSE(fs::exists(old_style));
   EXPECT_TRUE(fs::exists(alive));
+  for (const std::string& f : users) EXPECT_TRUE(fs::exists(f)) << f << " was removed";
   ASSERT_EQ(r.notes.size(), 3u);
   for (const std::string& n : r.notes) {
     EXPECT_NE(n.find("no longer running"), std::string::npos) << n;

@@ -10,6 +10,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 
 #include "haptictwin/io/quote_input.hpp"
@@ -63,22 +64,36 @@ void checkOutputTarget(const std::string& path) {
   }
 }
 
+namespace {
+
+// The pid in `entry` when it is exactly `prefix` <pid> `sep` <n>, both whole decimal numbers;
+// 0 otherwise (a user's "results.csv.tmp.1x" or "results.csv.tmp.1" is no staging file).
+long stagingPid(const std::string& entry, const std::string& prefix, char sep) {
+  if (entry.compare(0, prefix.size(), prefix) != 0) return 0;
+  const std::string rest = entry.substr(prefix.size());
+  const auto digits = [](const std::string& t) {
+    return !t.empty() && t.size() <= 18 && t.find_first_not_of("0123456789") == std::string::npos;
+  };
+  const auto at = rest.find(sep);
+  if (at == std::string::npos || !digits(rest.substr(0, at)) || !digits(rest.substr(at + 1))) {
+    return 0;
+  }
+  return std::stol(rest.substr(0, at));
+}
+
+}  // namespace
+
 std::vector<std::string> removeDeadPartials(const std::string& path) {
   const auto [dir, name] = splitPath(path);
-  // Also "<name>.tmp.<pid>.<n>", the staging name before issue 13, which a kill -9 left behind.
-  const std::string prefixes[] = {partialPrefix(name), name + ".tmp."};
   std::vector<std::string> removed;
   DIR* d = ::opendir(dir.empty() ? "." : dir.c_str());
   if (!d) return removed;
   while (const dirent* e = ::readdir(d)) {
     const std::string entry = e->d_name;
-    std::size_t pid_at = 0;
-    for (const std::string& prefix : prefixes) {
-      if (entry.compare(0, prefix.size(), prefix) == 0) pid_at = prefix.size();
-    }
-    if (pid_at == 0) continue;
-    const long pid = std::strtol(entry.c_str() + pid_at, nullptr, 10);
-    if (pid <= 0 || pid == ::getpid()) continue;
+    // Also "<name>.tmp.<pid>.<n>", the staging name before issue 13, which a kill -9 left behind.
+    long pid = stagingPid(entry, partialPrefix(name), '-');
+    if (pid == 0) pid = stagingPid(entry, name + ".tmp.", '.');
+    if (pid <= 0 || pid > std::numeric_limits<pid_t>::max() || pid == ::getpid()) continue;
     if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // still running
     if (std::remove((dir + entry).c_str()) == 0) removed.push_back(dir + entry);
   }
