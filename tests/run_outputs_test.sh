@@ -52,6 +52,11 @@ grep -q "steps of" "$WORK/err" && fail "a session ran with a refused option"
 expect "exceeds the stable time step" --duration 2 --I-other 1e-5 -o "$WORK/diverged.csv"
 [ -e "$WORK/diverged.csv" ] || [ -e "$WORK/diverged.json" ] && fail "a failed session published"
 ls -A "$WORK" | grep -q haptictwin-partial && fail "staging files left behind"
+# A --wrench-log that haptictwin-batch could not replay (more rows than its reader takes) is
+# refused at start, naming both bounds' terms (the recording alone would be accepted).
+expect "is 4001000 rows, more than the 4000000 data rows a wrench log may have" \
+  --duration 4001 --record-every 10 --wrench-log "$WORK/long_wrench.csv" -o "$WORK/long.csv"
+grep -q "steps of" "$WORK/err" && fail "the session ran with a wrench log batch cannot read"
 # An output that is an input under another name: -o the file a --urdf symlink points to, a hard
 # link to the URDF, the --config file. Each refused before the session, the input kept.
 cp "$URDF" "$WORK/robot.urdf"

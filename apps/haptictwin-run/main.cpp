@@ -115,6 +115,15 @@ int run(int argc, char** argv) {
   script.release_time_s = r.release_s >= 0.0 ? r.release_s : 0.8 * r.duration_s;
   checkControlPeriod(r.dt_s, params.max_dt_s, "--dt");
   const std::size_t steps = countSteps(r.duration_s, r.dt_s, "--duration");
+  if (!r.wrench_log.empty() && steps > kMaxTimedCsvRows) {
+    // One bound: a wrench log is written only if haptictwin-batch can replay it.
+    throw std::invalid_argument(
+        "--wrench-log: --duration " + app::formatDefault(r.duration_s) + " s at --dt " +
+        app::formatDefault(r.dt_s) + " s is " + std::to_string(steps) + " rows, more than the " +
+        std::to_string(kMaxTimedCsvRows) +
+        " data rows a wrench log may have (kMaxTimedCsvRows, what haptictwin-batch reads): "
+        "shorten --duration or record the session in parts");
+  }
 
   // Every output is checked and staged before the session, so a bad path fails at once; they
   // are published only when the session is complete and right.
