@@ -134,14 +134,30 @@ TEST(BatchLimits, AStreamedTrajectoryIsTheSameAsAWholeRecording) {
 
 // --- 2. Output paths. ---
 
+// Late: everything simulated and staged, then a target turns out unwritable (here a directory
+// planted at the waypoints just before the publication). Every target is checked again before
+// the old sidecar goes, so the old result stays whole. Before: the old sidecar was removed and
+// the CSV replaced before the waypoints failed.
 TEST(BatchOutputs, AJobFailingLateLeavesTheExistingResultUntouched) {
   const std::string dir = tempDir("late");
   BatchJob j = wrenchJob(dir, "keep", writeTourLog(dir + "/log.csv", 0.2));
-  writeText(j.output, "old trajectory");
-  fs::create_directories(dir + "/keep.json");  // the sidecar cannot be written
-  // Before: the CSV was written over the old one, then removed when the sidecar failed.
-  EXPECT_FALSE(app::runBatchJob(j, nullptr).ok);
-  EXPECT_TRUE(test::readFile(j.output) == "old trajectory") << "the old result was replaced";
+  j.waypoint_tolerance = 0.01;
+  ASSERT_TRUE(app::runBatchJob(j, nullptr).ok);
+  const std::string old_csv = test::readFile(j.output),
+                    old_json = test::readFile(dir + "/keep.json");
+  j.params.d_joint *= 2;  // another trajectory
+  const std::string waypoints = dir + "/keep.waypoints.csv";
+  const JobResult r = app::runBatchJob(j, nullptr, [&](const std::string& path) {
+    if (!path.empty()) return;
+    fs::remove(waypoints);
+    fs::create_directories(waypoints);
+  });
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("a directory"), std::string::npos) << r.error;
+  EXPECT_TRUE(test::readFile(j.output) == old_csv) << "the old trajectory was replaced";
+  ASSERT_TRUE(fs::exists(dir + "/keep.json")) << "the old sidecar was removed";
+  EXPECT_TRUE(test::readFile(dir + "/keep.json") == old_json);
+  EXPECT_TRUE(app::sidecarVouchesFor(dir + "/keep.json", j.output));
   EXPECT_TRUE(partials(dir).empty());
 }
 
@@ -246,6 +262,7 @@ TEST(BatchOutputs, APublicationCutBetweenTheRenamesIsRecognisableAsIncomplete) {
   j.params.d_joint *= 2;  // another trajectory
   std::vector<std::string> published;
   const JobResult cut = app::runBatchJob(j, nullptr, [&](const std::string& path) {
+    if (path.empty()) return;  // before the publication
     published.push_back(path);
     EXPECT_FALSE(fs::exists(dir + "/cut.json")) << "an old sidecar stands beside a new CSV";
     throw std::runtime_error("killed");

@@ -90,8 +90,9 @@ std::vector<std::size_t> reduceWaypoints(const std::vector<double>& times,
                                          const std::vector<std::vector<double>>& q,
                                          double tolerance);
 
-/// runBatchJob() with `after_publish` called with each output path just published (tests: what
-/// a reader sees between the renames, or a process killed there).
+/// runBatchJob() with `after_publish` called with "" once the outputs are staged and finished,
+/// then with each output path just published (tests: a target changed before the publication,
+/// what a reader sees between the renames, or a process killed there).
 JobResult runBatchJob(const BatchJob& job, std::atomic<std::uint64_t>* steps_done,
                       const std::function<void(const std::string&)>& after_publish) noexcept;
 

@@ -153,6 +153,11 @@ void publishWithMarkerLast(const std::vector<StagedFile*>& data, StagedFile& mar
                            const std::function<void(const std::string&)>& after_each) {
   for (StagedFile* f : data) f->finish();
   marker.finish();
+  if (after_each) after_each("");  // tests: the moment before the publication
+  // Everything that can fail is done before the old marker goes: contents finished and fsynced,
+  // every target checked again (it may have changed while the job ran). Left: a rename in the
+  // same directory failing after these checks (docs/batch.md).
+  for (StagedFile* f : data) checkOutputTarget(f->getPath());
   checkOutputTarget(marker.getPath());
   if (std::remove(marker.getPath().c_str()) != 0 && errno != ENOENT) {
     throw std::runtime_error(marker.getPath() + ": cannot remove the previous file (" +

@@ -48,9 +48,12 @@ class StagedFile {
   bool finished_ = false, published_ = false;
 };
 
-/// Publishes finished files: first removes `marker`'s old target, then renames each of `data`
-/// in order, then `marker` last, so that an old marker never stands beside new data. `after_each`
-/// (tests) is called with each path just published. Throws on the first failure.
+/// Publishes finished files: finishes all and checks every target again (nothing is touched when
+/// one is refused), then removes `marker`'s old target, renames each of `data` in order, then
+/// `marker` last, so that an old marker never stands beside new data. `after_each` (tests) is
+/// called with "" once everything is finished, before the checks, then with each path just
+/// published. Throws on the first failure; only a rename failing after the checks leaves data
+/// without its marker (recognisably incomplete).
 void publishWithMarkerLast(const std::vector<StagedFile*>& data, StagedFile& marker,
                            const std::function<void(const std::string&)>& after_each = {});
 
