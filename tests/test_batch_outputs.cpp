@@ -17,6 +17,7 @@
 #include "failed_steps.hpp"
 #include "fault_engine.hpp"
 #include "haptictwin/engine/engine.hpp"
+#include "haptictwin/io/atomic_file.hpp"
 #include "haptictwin/io/timed_csv.hpp"
 #include "haptictwin/io/trajectory_csv.hpp"
 #include "haptictwin/model/builtin_models.hpp"
@@ -159,6 +160,29 @@ TEST(BatchOutputs, AJobFailingLateLeavesTheExistingResultUntouched) {
   EXPECT_TRUE(test::readFile(dir + "/keep.json") == old_json);
   EXPECT_TRUE(app::sidecarVouchesFor(dir + "/keep.json", j.output));
   EXPECT_TRUE(partials(dir).empty());
+}
+
+// The staging file is written through the descriptor that created it (O_EXCL | O_NOFOLLOW),
+// and only that file is published: a symbolic link planted at the staging name while the job
+// runs is neither written through nor renamed into place. Before: the link was published at
+// the output path, pointing at the victim.
+TEST(BatchOutputs, AStagingFileReplacedWhileWritingIsNotPublished) {
+  const std::string dir = tempDir("swap");
+  const std::string victim = dir + "/victim.txt", out = dir + "/out.csv";
+  writeText(victim, "victim");
+  StagedFile f(out);
+  f.stream() << "data\n";
+  fs::remove(f.getStagingPath());
+  fs::create_symlink(victim, f.getStagingPath());
+  f.stream() << "more\n";
+  try {
+    f.publish();
+    ADD_FAILURE() << "a replaced staging file was published";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("was replaced"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::is_symlink(out)) << "a planted link was published";
+  EXPECT_EQ(test::readFile(victim), "victim");
 }
 
 TEST(BatchOutputs, ASymlinkOrAFifoAtAnOutputIsRefusedAndKept) {

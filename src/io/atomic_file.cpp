@@ -12,6 +12,8 @@
 #include <cstring>
 #include <limits>
 #include <stdexcept>
+#include <streambuf>
+#include <vector>
 
 #include "haptictwin/io/quote_input.hpp"
 
@@ -101,50 +103,95 @@ std::vector<std::string> removeDeadPartials(const std::string& path) {
   return removed;
 }
 
+// A stream buffer over a file descriptor: the staging file is written through the descriptor
+// that created it, never reopened by name (a link planted there would be followed).
+class StagedFile::FdBuffer : public std::streambuf {
+ public:
+  explicit FdBuffer(int fd) : fd_(fd), buffer_(std::size_t{1} << 16) { reset(); }
+  /// errno of the first failed write, 0 when none.
+  int getError() const { return error_; }
+
+ protected:
+  int_type overflow(int_type ch) override {
+    if (!drain()) return traits_type::eof();
+    if (!traits_type::eq_int_type(ch, traits_type::eof())) {
+      *pptr() = traits_type::to_char_type(ch);
+      pbump(1);
+    }
+    return traits_type::not_eof(ch);
+  }
+  int sync() override { return drain() ? 0 : -1; }
+
+ private:
+  void reset() { setp(buffer_.data(), buffer_.data() + buffer_.size()); }
+  bool drain() {
+    for (const char* p = pbase(); p < pptr();) {
+      const ssize_t n = ::write(fd_, p, static_cast<std::size_t>(pptr() - p));
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) {
+        error_ = errno;
+        return false;
+      }
+      p += n;
+    }
+    reset();
+    return true;
+  }
+
+  int fd_;
+  std::vector<char> buffer_;
+  int error_ = 0;
+};
+
 StagedFile::StagedFile(std::string path) : path_(std::move(path)) {
   static std::atomic<unsigned> counter{0};
   checkOutputTarget(path_);
   const auto [dir, name] = splitPath(path_);
   staging_ = dir + partialPrefix(name) + std::to_string(::getpid()) + "-" +
              std::to_string(counter.fetch_add(1));
-  // O_EXCL: never write through something planted at the staging name.
-  const int fd = ::open(staging_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-  if (fd < 0)
+  // O_EXCL | O_NOFOLLOW: never write through something planted at the staging name; the file
+  // is written through this descriptor only.
+  fd_ = ::open(staging_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+  if (fd_ < 0)
     throw std::runtime_error(shownPath(path_) + ": cannot create file (" + errnoText() + ")");
-  ::close(fd);
-  out_.open(staging_, std::ios::binary | std::ios::trunc);
-  if (!out_) {
-    std::remove(staging_.c_str());
-    throw std::runtime_error(shownPath(path_) + ": cannot create file (" + errnoText() + ")");
-  }
+  buffer_ = std::make_unique<FdBuffer>(fd_);
+  out_.rdbuf(buffer_.get());  // clears the bad state of the null buffer
 }
 
 StagedFile::~StagedFile() {
-  if (!published_) {
-    out_.close();
-    std::remove(staging_.c_str());
-  }
+  if (fd_ >= 0) ::close(fd_);
+  if (!published_) std::remove(staging_.c_str());
 }
 
 void StagedFile::finish() {
   if (finished_) return;
   out_.flush();
-  if (!out_) throw std::runtime_error(shownPath(path_) + ": write failed (" + errnoText() + ")");
-  out_.close();
-  if (out_.fail())
+  if (!out_) {
+    errno = buffer_->getError();
     throw std::runtime_error(shownPath(path_) + ": write failed (" + errnoText() + ")");
-  fsyncPath(staging_, O_RDONLY);
+  }
+  if (::fsync(fd_) != 0)
+    throw std::runtime_error(shownPath(path_) + ": write failed (" + errnoText() + ")");
   finished_ = true;
 }
 
 void StagedFile::publish() {
   finish();
   checkOutputTarget(path_);
+  struct stat written {
+  }, named{};
+  if (::fstat(fd_, &written) != 0 || ::lstat(staging_.c_str(), &named) != 0 ||
+      written.st_dev != named.st_dev || written.st_ino != named.st_ino) {
+    throw std::runtime_error(shownPath(path_) + ": the staging file " + shownPath(staging_) +
+                             " was replaced while it was written: refusing to publish it");
+  }
   if (std::rename(staging_.c_str(), path_.c_str()) != 0) {
     throw std::runtime_error(shownPath(path_) + ": cannot rename temporary file into place (" +
                              errnoText() + ")");
   }
   published_ = true;
+  ::close(fd_);
+  fd_ = -1;
   const std::string dir = splitPath(path_).first;
   fsyncPath(dir.empty() ? "." : dir, O_RDONLY | O_DIRECTORY);
 }

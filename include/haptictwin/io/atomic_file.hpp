@@ -5,8 +5,9 @@
 // together are published in an order that a reader can check (docs/batch.md, "Outputs").
 #pragma once
 
-#include <fstream>
+#include <fstream>  // includers rely on it
 #include <functional>
+#include <memory>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -36,15 +37,20 @@ class StagedFile {
   std::ostream& stream() { return out_; }
   /// Flushes, checks for write errors, fsyncs and closes. Throws naming `path`.
   void finish();
-  /// Renames the finished staging file onto `path` (checking the target again). Throws.
+  /// Renames the finished staging file onto `path` (checking the target again, and that the
+  /// staging name is still the file this object created and wrote). Throws.
   void publish();
 
   const std::string& getPath() const { return path_; }
   const std::string& getStagingPath() const { return staging_; }
 
  private:
+  class FdBuffer;  // writes to fd_, the descriptor opened with O_EXCL | O_NOFOLLOW
+
   std::string path_, staging_;
-  std::ofstream out_;
+  int fd_ = -1;
+  std::unique_ptr<FdBuffer> buffer_;
+  std::ostream out_{nullptr};
   bool finished_ = false, published_ = false;
 };
 
