@@ -42,6 +42,21 @@ TEST(Sha256, KnownVectors) {
             "41edece42d63e8d9bf515a9ba6932e1c20cbc9f5a5d134645adb5db1b9737ea3");
 }
 
+// The bytes a reader pulls through HashingInput are hashed as they are read (a 2 MB stream, so
+// several 64 KiB refills), and what the reader left is hashed by finishHex: the digest is the
+// whole stream's, from one read.
+TEST(Sha256, HashingInputHashesTheBytesAReaderReads) {
+  std::string text;
+  for (int i = 0; text.size() < 2'000'000; ++i) text += std::to_string(i) + ",";
+  std::istringstream source(text);
+  HashingInput hashed(*source.rdbuf());
+  std::istream in(&hashed);
+  std::string first;
+  std::getline(in, first, ',');
+  EXPECT_EQ(first, "0");
+  EXPECT_EQ(hashed.finishHex(), sha256Hex(text));
+}
+
 TEST(Batch, ReplayingARecordedSessionReproducesItsTrajectoryExactly) {
   const std::string dir = tempDir("replay");
   // The session, as haptictwin-run runs it.
@@ -77,6 +92,7 @@ TEST(Batch, ReplayingARecordedSessionReproducesItsTrajectoryExactly) {
   // Sidecar: model hash, parameters, limits, timing.
   const std::string json = test::readFile(dir + "/replay.json");
   EXPECT_NE(json.find(sha256Hex(getBuiltinModel("panda").urdf)), std::string::npos);
+  EXPECT_NE(json.find(sha256HexOfFile(dir + "/log.csv")), std::string::npos) << "input sha256";
   EXPECT_NE(json.find("\"m_main_kg\": 30"), std::string::npos);
   EXPECT_NE(json.find("\"wall_time_s\""), std::string::npos);
   EXPECT_NE(json.find("\"steps_at_upper\""), std::string::npos);

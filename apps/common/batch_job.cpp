@@ -17,6 +17,7 @@
 #include "haptictwin/io/atomic_file.hpp"
 #include "haptictwin/io/quote_input.hpp"
 #include "haptictwin/io/session_summary.hpp"
+#include "haptictwin/io/text_lines.hpp"
 #include "haptictwin/io/timed_csv.hpp"
 #include "haptictwin/io/trajectory_csv.hpp"
 #include "haptictwin/sim/closed_loop.hpp"
@@ -330,9 +331,14 @@ JobResult runBatchJob(const BatchJob& job, std::atomic<std::uint64_t>* steps_don
     const std::string model_sha =
         job.urdf.empty() ? sha256Hex(getBuiltinModel(job.model).urdf) : sha256HexOfFile(job.urdf);
     const bool path_job = job.kind == InputKind::kTargetPath;
+    // One open, one read: the sha256 recorded is of the bytes parsed.
+    std::ifstream input_file =
+        openTextInput(job.input, path_job ? "a target path CSV" : "a wrench log CSV");
+    HashingInput hashed(*input_file.rdbuf());
+    std::istream input(&hashed);
     const std::vector<TimedRow> rows =
-        readTimedCsv(job.input, path_job ? posePathColumns() : wrenchLogColumns());
-    const std::string input_sha = sha256HexOfFile(job.input);  // of what was read
+        readTimedCsv(input, job.input, path_job ? posePathColumns() : wrenchLogColumns());
+    const std::string input_sha = hashed.finishHex();
 
     TwinPlacement placement;
     placement.X_HR = parsePose("X_HR", job.X_HR);

@@ -62,50 +62,58 @@ void compress(std::array<std::uint32_t, 8>& h, const unsigned char* block) {
   h[7] += k;
 }
 
-// Incremental: a file is hashed in chunks, so its size never has to fit in memory.
-class Sha256 {
- public:
-  void update(const char* data, std::size_t size) {
-    length_ += size;
-    while (size > 0) {
-      const std::size_t take = std::min(size, block_.size() - used_);
-      std::copy(data, data + take, block_.begin() + static_cast<std::ptrdiff_t>(used_));
-      used_ += take;
-      data += take;
-      size -= take;
-      if (used_ == block_.size()) {
-        compress(h_, block_.data());
-        used_ = 0;
-      }
-    }
-  }
-
-  std::string finishHex() {
-    const std::uint64_t bit_length = length_ * 8;
-    const char one = static_cast<char>(0x80), zero = '\0';
-    update(&one, 1);
-    while (used_ != 56) update(&zero, 1);
-    for (int i = 7; i >= 0; --i) {
-      const char byte = static_cast<char>((bit_length >> (8 * i)) & 0xff);
-      update(&byte, 1);
-    }
-    static const char* hex = "0123456789abcdef";
-    std::string out;
-    for (std::uint32_t v : h_) {
-      for (int i = 7; i >= 0; --i) out.push_back(hex[(v >> (4 * i)) & 0xf]);
-    }
-    return out;
-  }
-
- private:
-  std::array<std::uint32_t, 8> h_ = {0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
-                                     0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19};
-  std::array<unsigned char, 64> block_{};
-  std::size_t used_ = 0;
-  std::uint64_t length_ = 0;
-};
-
 }  // namespace
+
+void Sha256::update(const char* data, std::size_t size) {
+  length_ += size;
+  while (size > 0) {
+    const std::size_t take = std::min(size, block_.size() - used_);
+    std::copy(data, data + take, block_.begin() + static_cast<std::ptrdiff_t>(used_));
+    used_ += take;
+    data += take;
+    size -= take;
+    if (used_ == block_.size()) {
+      compress(h_, block_.data());
+      used_ = 0;
+    }
+  }
+}
+
+std::string Sha256::finishHex() {
+  const std::uint64_t bit_length = length_ * 8;
+  const char one = static_cast<char>(0x80), zero = '\0';
+  update(&one, 1);
+  while (used_ != 56) update(&zero, 1);
+  for (int i = 7; i >= 0; --i) {
+    const char byte = static_cast<char>((bit_length >> (8 * i)) & 0xff);
+    update(&byte, 1);
+  }
+  static const char* hex = "0123456789abcdef";
+  std::string out;
+  for (std::uint32_t v : h_) {
+    for (int i = 7; i >= 0; --i) out.push_back(hex[(v >> (4 * i)) & 0xf]);
+  }
+  return out;
+}
+
+HashingInput::HashingInput(std::streambuf& source)
+    : source_(source), buffer_(std::size_t{1} << 16) {}
+
+HashingInput::int_type HashingInput::underflow() {
+  const std::streamsize n =
+      source_.sgetn(buffer_.data(), static_cast<std::streamsize>(buffer_.size()));
+  if (n <= 0) return traits_type::eof();
+  hash_.update(buffer_.data(), static_cast<std::size_t>(n));
+  setg(buffer_.data(), buffer_.data(), buffer_.data() + n);
+  return traits_type::to_int_type(buffer_[0]);
+}
+
+std::string HashingInput::finishHex() {
+  setg(nullptr, nullptr, nullptr);  // what the reader left unread is hashed too
+  while (underflow() != traits_type::eof()) {
+  }
+  return hash_.finishHex();
+}
 
 std::string sha256Hex(const std::string& bytes) {
   Sha256 hash;
