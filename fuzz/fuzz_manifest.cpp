@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "batch_job.hpp"
+#include "batch_manifest.hpp"
 #include "fuzz_support.hpp"
 
 namespace {
