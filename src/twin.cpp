@@ -7,6 +7,7 @@
 
 #include "haptictwin/adapter.hpp"
 #include "haptictwin/errors.hpp"
+#include "haptictwin/io/quote_input.hpp"
 
 namespace haptictwin {
 
@@ -23,7 +24,8 @@ const char* toString(EngineKind kind) {
 EngineKind parseEngineKind(const std::string& name) {
   if (name == "simbody") return EngineKind::kSimbody;
   if (name == "reference") return EngineKind::kReference;
-  throw std::invalid_argument("unknown engine '" + name + "' (known: simbody, reference)");
+  throw std::invalid_argument("unknown engine " + quoteInput(name) +
+                              " (known: simbody, reference)");
 }
 
 const char* toString(StepStatus status) {

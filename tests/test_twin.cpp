@@ -126,6 +126,12 @@ TEST(Twin, EngineNames) {
   EXPECT_EQ(parseEngineKind("reference"), EngineKind::kReference);
   EXPECT_STREQ(toString(EngineKind::kReference), "reference");
   EXPECT_THROW(parseEngineKind("bullet"), std::invalid_argument);
+  try {  // a name from a file is echoed escaped (fuzz_manifest found it raw)
+    parseEngineKind("ref\xd9\x1b");
+    ADD_FAILURE() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'ref\\xd9\\x1b'"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Twin, RunsOnTheReferenceEngineAndAgreesWithSimbody) {
