@@ -57,6 +57,23 @@ TEST(QuoteInput, EscapesNonPrintableBytesAndShortensLongText) {
   EXPECT_EQ(shownPath(huge), "'" + huge.substr(0, kMaxQuotedPathBytes) + "'... (1048576 bytes)");
 }
 
+// Cutting plus escaping can give the quoted text exactly the length of the input plus two
+// quotes; shownInput must still cut and escape (it decided by that length before).
+TEST(QuoteInput, ShownInputDecidesByTheTextNotByTheQuotedLength) {
+  // 94 printable bytes: cut to 80 + 2 quotes + "... (94 bytes)" (14) = 96 = 94 + 2.
+  const std::string printable(94, 'a');
+  EXPECT_EQ(shownInput(printable), "'" + std::string(80, 'a') + "'... (94 bytes)");
+  // 97 bytes with one ESC among the first 80: 79 + 4 (\x1b) + 2 + "... (97 bytes)" (14) = 99.
+  const std::string escaped = "a\x1b" + std::string(95, 'b');
+  ASSERT_EQ(escaped.size(), 97u);
+  const std::string shown = shownInput(escaped);
+  EXPECT_EQ(shown, "'a\\x1b" + std::string(78, 'b') + "'... (97 bytes)");
+  EXPECT_TRUE(allPrintable(shown)) << shown;
+  // A quote or a backslash is not printed as written either: it would read as a delimiter.
+  EXPECT_EQ(shownInput("a'b"), "'a\\'b'");
+  EXPECT_EQ(shownInput(std::string(80, 'c')), std::string(80, 'c'));
+}
+
 TEST(TimedCsv, AByteOrderMarkBeforeTheHeaderIsAccepted) {
   const std::vector<TimedRow> rows = read("\xEF\xBB\xBF" + kHeader + "0,1,2,3,4,5,6\n");
   ASSERT_EQ(rows.size(), 1u);

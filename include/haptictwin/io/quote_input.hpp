@@ -59,8 +59,14 @@ inline constexpr std::size_t kMaxQuotedPathBytes = 4096;
 /// `text` as written when it is printable ASCII of at most `max_bytes` bytes (names, numbers:
 /// "dt = fast"), else quoteInput(text, max_bytes).
 inline std::string shownInput(std::string_view text, std::size_t max_bytes = kMaxQuotedInputBytes) {
-  std::string quoted = quoteInput(text, max_bytes);
-  return quoted.size() == text.size() + 2 ? std::string(text) : quoted;
+  // Decided by the text, not by the quoted length: cutting and escaping can add up to exactly
+  // the two quotes' length by coincidence.
+  bool as_written = text.size() <= max_bytes;
+  for (std::size_t i = 0; as_written && i < text.size(); ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    as_written = c >= 0x20 && c < 0x7f && c != '\'' && c != '\\';
+  }
+  return as_written ? std::string(text) : quoteInput(text, max_bytes);
 }
 
 /// A path for a message ("<path>: cannot create file"): as written unless it is binary or
