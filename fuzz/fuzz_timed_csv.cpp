@@ -20,7 +20,7 @@ using haptictwin::fuzz::finding;
 
 void checkRows(const std::vector<TimedRow>& rows) {
   if (rows.empty()) finding("readTimedCsv returned no rows without an error");
-  int previous_line = 1;  // the header
+  std::uint64_t previous_line = 1;  // the header
   for (std::size_t k = 0; k < rows.size(); ++k) {
     const TimedRow& r = rows[k];
     if (!std::isfinite(r.time_s)) finding("non-finite time at line " + std::to_string(r.line));

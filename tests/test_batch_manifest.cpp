@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "batch_manifest.hpp"
+#include "haptictwin/io/text_fields.hpp"
 
 namespace haptictwin {
 namespace {
@@ -64,9 +65,9 @@ TEST(BatchManifest, TwoJobsWithOneNameAreRefusedNamingBothLines) {
 }
 
 TEST(BatchManifest, ALineLongerThanTheBoundIsRefused) {
-  const std::string value(app::kMaxManifestLineBytes, 'p');
+  const std::string value(kMaxKeyValueLineBytes, 'p');
   const std::string e = errorFor("[j]\ninput = " + value + "\noutput = a.out\n");
-  EXPECT_NE(e.find("jobs.ini:2: line longer than " + std::to_string(app::kMaxManifestLineBytes) +
+  EXPECT_NE(e.find("jobs.ini:2: line longer than " + std::to_string(kMaxKeyValueLineBytes) +
                    " bytes (starts 'input = ppp"),
             std::string::npos)
       << e;

@@ -7,9 +7,11 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "haptictwin/io/quote_input.hpp"
+#include "haptictwin/io/text_lines.hpp"
 #include "haptictwin/io/timed_csv.hpp"
 
 namespace haptictwin {
@@ -72,6 +74,16 @@ TEST(QuoteInput, ShownInputDecidesByTheTextNotByTheQuotedLength) {
   // A quote or a backslash is not printed as written either: it would read as a delimiter.
   EXPECT_EQ(shownInput("a'b"), "'a\\'b'");
   EXPECT_EQ(shownInput(std::string(80, 'c')), std::string(80, 'c'));
+}
+
+// Blank lines are not bounded, so a file can have more than 2^31 lines: the counters are 64-bit
+// (an int overflowed). Reading 2^31 lines would take tens of seconds, so the types are checked.
+TEST(TextLineReader, LineNumbersDoNotOverflowPastTwoToTheThirtyOneLines) {
+  using ReaderLine = decltype(std::declval<const TextLineReader&>().lineNumber());
+  using RowLine = decltype(TimedRow::line);
+  EXPECT_GE(std::numeric_limits<ReaderLine>::max(), std::numeric_limits<std::uint64_t>::max());
+  EXPECT_GE(std::numeric_limits<RowLine>::max(), std::numeric_limits<std::uint64_t>::max());
+  EXPECT_FALSE(std::numeric_limits<ReaderLine>::is_signed);
 }
 
 TEST(TimedCsv, AByteOrderMarkBeforeTheHeaderIsAccepted) {

@@ -3,10 +3,12 @@
 #pragma once
 
 #include <boost/program_options.hpp>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "haptictwin/io/text_fields.hpp"
 #include "haptictwin/model/builtin_models.hpp"
 #include "haptictwin/twin.hpp"
 #include "option_ranges.hpp"
@@ -45,9 +47,8 @@ Eigen::Isometry3d parsePose(const std::string& option, const std::string& text);
 /// `path` without a trailing ".csv" (the stem that sidecars and plots are named after).
 std::string stemOf(const std::string& path);
 
-/// Longest line (bytes) and most lines of a --config file (INI, key = value).
-inline constexpr std::size_t kMaxConfigLineBytes = 8192;
-inline constexpr int kMaxConfigLines = 100'000;
+/// Most lines of a --config file (INI, key = value; each at most kMaxKeyValueLineBytes).
+inline constexpr std::uint64_t kMaxConfigLines = 100'000;
 
 /// The text of a --config file, read as every text input is (TextLineReader: a byte-order mark
 /// skipped, a NUL byte, an over-long line or too many lines refused naming file:line, a directory

@@ -1,26 +1,22 @@
 #include "batch_manifest.hpp"
 
+#include <cstdint>
 #include <map>
 #include <stdexcept>
 
 #include "haptictwin/io/quote_input.hpp"
+#include "haptictwin/io/text_fields.hpp"
 #include "haptictwin/io/text_lines.hpp"
 
 namespace haptictwin::app {
 namespace {
 
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return "";
-  return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
-}
-
 // The line without its comment: whole-line '#' or ';', or '#' after a blank (space or tab).
 std::string stripComment(const std::string& line) {
-  const std::string t = trim(line);
+  const std::string t = trimBlanks(line);
   if (t.empty() || t.front() == '#' || t.front() == ';') return "";
   for (std::size_t i = 1; i < t.size(); ++i) {
-    if (t[i] == '#' && (t[i - 1] == ' ' || t[i - 1] == '\t')) return trim(t.substr(0, i));
+    if (t[i] == '#' && (t[i - 1] == ' ' || t[i - 1] == '\t')) return trimBlanks(t.substr(0, i));
   }
   return t;
 }
@@ -29,9 +25,9 @@ std::string stripComment(const std::string& line) {
 
 std::vector<BatchJob> readManifest(std::istream& in, const std::string& source,
                                    std::size_t max_jobs) {
-  TextLineReader reader(in, source, kMaxManifestLineBytes);
+  TextLineReader reader(in, source, kMaxKeyValueLineBytes);
   std::vector<BatchJob> jobs;
-  std::map<std::string, int> key_lines;  // the keys of the current job, at their line
+  std::map<std::string, std::uint64_t> key_lines;  // the keys of the current job, at their line
   std::string line;
   while (reader.next(line)) {
     const std::string where = source + ":" + std::to_string(reader.lineNumber());
@@ -46,7 +42,7 @@ std::vector<BatchJob> readManifest(std::istream& in, const std::string& source,
                                  " jobs (the limit); split the manifest");
       }
       jobs.emplace_back();
-      jobs.back().name = trim(t.substr(1, t.size() - 2));
+      jobs.back().name = trimBlanks(t.substr(1, t.size() - 2));
       jobs.back().where = where + " [" + shownInput(jobs.back().name) + "]";
       key_lines.clear();
       continue;
@@ -56,7 +52,7 @@ std::vector<BatchJob> readManifest(std::istream& in, const std::string& source,
       throw std::runtime_error(where + ": expected key = value, got " + quoteInput(t));
     }
     if (jobs.empty()) throw std::runtime_error(where + ": key before the first [job] section");
-    const std::string key = trim(t.substr(0, eq));
+    const std::string key = trimBlanks(t.substr(0, eq));
     const auto [it, inserted] = key_lines.emplace(key, reader.lineNumber());
     if (!inserted) {
       throw std::runtime_error(where + ": " + quoteInput(key) + " is already set at line " +
@@ -64,7 +60,7 @@ std::vector<BatchJob> readManifest(std::istream& in, const std::string& source,
                                "; a key may appear once per job");
     }
     try {
-      setJobOption(jobs.back(), key, trim(t.substr(eq + 1)), where);
+      setJobOption(jobs.back(), key, trimBlanks(t.substr(eq + 1)), where);
     } catch (const std::invalid_argument& e) {
       throw std::runtime_error(e.what());
     }

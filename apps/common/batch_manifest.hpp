@@ -13,8 +13,6 @@
 
 namespace haptictwin::app {
 
-/// Longest manifest line (bytes, without the line break): room for a key and a PATH_MAX path.
-inline constexpr std::size_t kMaxManifestLineBytes = 8192;
 /// Most jobs in one manifest (a parsed job holds about 2 KB); split larger runs into manifests.
 inline constexpr std::size_t kMaxManifestJobs = 100'000;
 

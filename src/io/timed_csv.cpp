@@ -9,18 +9,13 @@
 
 #include "haptictwin/io/atomic_file.hpp"
 #include "haptictwin/io/quote_input.hpp"
+#include "haptictwin/io/text_fields.hpp"
 #include "haptictwin/io/text_lines.hpp"
 
 namespace haptictwin {
 namespace {
 
 static_assert(sizeof(TimedRow) == 64, "docs/limits.md states the memory a row costs");
-
-std::string trimCell(const std::string& cell) {
-  const auto b = cell.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return std::string();
-  return cell.substr(b, cell.find_last_not_of(" \t\r") - b + 1);
-}
 
 // Splits a line known to hold exactly `count` comma-separated cells, trimmed.
 std::vector<std::string> splitCsv(const std::string& line, std::size_t count) {
@@ -29,7 +24,7 @@ std::vector<std::string> splitCsv(const std::string& line, std::size_t count) {
   std::size_t begin = 0;
   for (std::size_t i = 0; i < count; ++i) {
     const std::size_t comma = std::min(line.find(',', begin), line.size());
-    out.push_back(trimCell(line.substr(begin, comma - begin)));
+    out.push_back(trimBlanks(std::string_view(line).substr(begin, comma - begin)));
     begin = comma + 1;
   }
   return out;

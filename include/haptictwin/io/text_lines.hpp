@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <istream>
@@ -52,7 +53,7 @@ class TextLineReader {
   }
 
   /// The number of the last line next() returned (1: the first line).
-  int lineNumber() const { return line_no_; }
+  std::uint64_t lineNumber() const { return line_no_; }
   /// "source:line: ", the prefix of every message about the last line.
   std::string where() const { return source_ + ":" + std::to_string(line_no_) + ": "; }
   const std::string& source() const { return source_; }
@@ -61,7 +62,7 @@ class TextLineReader {
   std::istream& in_;
   std::string source_;
   std::size_t max_line_bytes_;
-  int line_no_ = 0;
+  std::uint64_t line_no_ = 0;  // blank lines are not bounded: no int overflow
 };
 
 /// Opens `path` for reading `what` ("a wrench log", "the manifest"). Throws std::runtime_error

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <istream>
 #include <string>
 #include <vector>
@@ -18,7 +19,7 @@ namespace haptictwin {
 struct TimedRow {
   double time_s = 0.0;
   std::array<double, 6> values{};
-  int line = 0;  ///< line in the file (1: header)
+  std::uint64_t line = 0;  ///< line in the file (1: header); blank lines are not bounded
 };
 
 /// time_s, f_F_H_x, f_F_H_y, f_F_H_z (N), m_F_H_x, m_F_H_y, m_F_H_z (N m)
