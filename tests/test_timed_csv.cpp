@@ -108,6 +108,24 @@ TEST(TimedCsv, ADirectoryIsNamedAsADirectory) {
   fs::remove_all(dir);
 }
 
+// The path is input too: every "file:line:" message names it escaped (it was echoed raw).
+TEST(TimedCsv, ABinaryPathIsEscapedInTheMessages) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("haptictwin-csv-path-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string path = (dir / "log\x1b[2J\nx.csv").string();
+  std::ofstream(path) << kHeader << "0,1,2,3,4,5\n";
+  try {
+    readTimedCsv(path, wrenchLogColumns());
+    ADD_FAILURE() << "a row of 6 fields was read";
+  } catch (const std::runtime_error& e) {
+    const std::string shown = "'" + dir.string() + "/log\\x1b[2J\\nx.csv'";
+    EXPECT_EQ(std::string(e.what()).rfind(shown + ":2: 6 fields, expected 7", 0), 0u) << e.what();
+    EXPECT_TRUE(allPrintable(e.what())) << e.what();
+  }
+  fs::remove_all(dir);
+}
+
 TEST(TimedCsv, BinaryInputIsEscapedInTheMessage) {
   const std::string e = errorFor("time_s,\x01\x02\xfe\x1b[31m,b\n");
   EXPECT_NE(e.find("log.csv:1: column 2 is '\\x01\\x02\\xfe\\x1b[31m'"), std::string::npos) << e;

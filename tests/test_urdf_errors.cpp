@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 
 #include "haptictwin/errors.hpp"
 #include "haptictwin/model/builtin_models.hpp"
@@ -320,6 +321,48 @@ TEST(UrdfErrors, BinaryBytesAreEscapedInMessages) {
                   {"joint 'j\\''"});
   expectTextError(std::string("<robot name=\"r\">\n\n<link name=\"a\0\"/></robot>", 38),
                   {"hostile.urdf:3:", "not a text file", "NUL"});
+}
+
+// A path is input too: the pre-scan's, the size bound's and the tree checks' messages name it
+// escaped (they echoed it raw, so a path with ESC and a newline reached the terminal).
+TEST(UrdfErrors, ABinaryPathIsEscapedInTheLoadersMessages) {
+  const std::string dir =
+      std::filesystem::path(test::writeTempFile("binary_path_dir.urdf", "")).parent_path();
+  const std::string path = dir + "/r\x1b[2J\nx.urdf";
+  const std::string shown = "'" + dir + "/r\\x1b[2J\\nx.urdf'";
+  const auto printable = [](const std::string& msg) {
+    return std::all_of(msg.begin(), msg.end(), [](char c) {
+      return static_cast<unsigned char>(c) >= 0x20 && static_cast<unsigned char>(c) < 0x7f;
+    });
+  };
+  { std::ofstream(path, std::ios::binary) << std::string("<robot name=\"r\">\0</robot>\n", 24); }
+  try {
+    loadRobotModel(path);
+    ADD_FAILURE() << "a NUL byte was loaded";
+  } catch (const ModelError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(shown + ":1: ", 0), 0u) << e.what();
+    EXPECT_TRUE(printable(e.what())) << e.what();
+  }
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << "<robot name=\"r\">\n<!--" << std::string(std::size_t{8} << 20, ' ')
+        << "-->\n</robot>\n";
+  }
+  try {
+    loadRobotModel(path);
+    ADD_FAILURE() << "a file above the size bound was loaded";
+  } catch (const ModelError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(shown + ": the URDF file", 0), 0u) << e.what();
+    EXPECT_TRUE(printable(e.what())) << e.what();
+  }
+  std::filesystem::remove(path);
+  try {  // the tree and limit checks name the source given to loadRobotModelFromString
+    loadRobotModelFromString(oneJoint("<limit lower=\"1\" upper=\"0\"/>"), path);
+    ADD_FAILURE() << "an empty range was loaded";
+  } catch (const ModelError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(shown + ":", 0), 0u) << e.what();
+    EXPECT_TRUE(printable(e.what())) << e.what();
+  }
 }
 
 TEST(UrdfErrors, DirectoryAndUnreadablePathsSayWhy) {

@@ -73,7 +73,7 @@ std::string stemOf(const std::string& path) {
 
 std::string readConfigText(const std::string& path) {
   std::ifstream file = openTextInput(path, "a --config file (key = value lines)");
-  TextLineReader reader(file, path, kMaxKeyValueLineBytes);
+  TextLineReader reader(file, shownPath(path), kMaxKeyValueLineBytes);
   std::string text, line;
   while (reader.next(line)) {
     if (reader.lineNumber() > kMaxConfigLines) {

@@ -23,8 +23,9 @@ std::string stripComment(const std::string& line) {
 
 }  // namespace
 
-std::vector<BatchJob> readManifest(std::istream& in, const std::string& source,
+std::vector<BatchJob> readManifest(std::istream& in, const std::string& raw_source,
                                    std::size_t max_jobs) {
+  const std::string source = shownPath(raw_source);  // a path may be binary
   TextLineReader reader(in, source, kMaxKeyValueLineBytes);
   std::vector<BatchJob> jobs;
   std::map<std::string, std::uint64_t> key_lines;  // the keys of the current job, at their line

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "haptictwin/io/quote_input.hpp"
 #include "haptictwin/twin.hpp"
 
 namespace haptictwin::app {
@@ -22,13 +23,14 @@ class FailedStepWatch {
   }
 
   /// Throws std::runtime_error "<what>: the <engine> engine failed N of M steps (the first at
-  /// t = ... s) ..." when any step failed.
+  /// t = ... s) ..." when any step failed; `what` (a session, a job's input path) as given, shown
+  /// here through shownPath.
   void check(const std::string& what, std::uint64_t steps) const {
     const std::uint64_t failed = twin_.getEngine().getNumFailedSteps();
     if (failed == 0) return;
     throw std::runtime_error(
-        what + ": the " + twin_.getEngine().getName() + " engine failed " + std::to_string(failed) +
-        " of " + std::to_string(steps) +
+        shownPath(what) + ": the " + twin_.getEngine().getName() + " engine failed " +
+        std::to_string(failed) + " of " + std::to_string(steps) +
         " steps (the first in the step from t = " + std::to_string(first_failure_s_) +
         " s); the state was held there, so the trajectory is not the "
         "robot's and nothing was written. A shorter dt or larger artificial "

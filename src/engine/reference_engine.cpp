@@ -17,6 +17,7 @@
 #include "haptictwin/engine/engine.hpp"
 #include "haptictwin/engine/lcp_solver.hpp"
 #include "haptictwin/errors.hpp"
+#include "haptictwin/io/quote_input.hpp"
 #include "haptictwin/model/artificial_inertia.hpp"
 
 namespace haptictwin {
@@ -214,7 +215,7 @@ class ReferenceEngine final : public Engine {
     int m = 0;
     for (const Joint& j : model_->getJoints()) m += j.hasPositionLimits() ? 1 : 0;
     if (m > LcpSolver::kMaxSize) {
-      throw ParameterError(model_->getSource() +
+      throw ParameterError(shownPath(model_->getSource()) +
                            ": the reference engine solves joint limits "
                            "exactly for up to " +
                            std::to_string(LcpSolver::kMaxSize) +

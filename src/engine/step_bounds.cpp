@@ -8,6 +8,7 @@
 #include <string>
 
 #include "haptictwin/errors.hpp"
+#include "haptictwin/io/quote_input.hpp"
 
 namespace haptictwin {
 namespace {
@@ -55,7 +56,7 @@ StepBounds calcStepBounds(const RobotModel& model, const TwinParameters& p,
     const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig_M(M, Eigen::EigenvaluesOnly);
     if (!M.allFinite() || !J.allFinite() || eig_M.info() != Eigen::Success ||
         !(eig_M.eigenvalues()[0] > 0.0)) {
-      throw ModelError(model.getSource() +
+      throw ModelError(shownPath(model.getSource()) +
                        ": the mass matrix or the Jacobian of E is not finite "
                        "or not positive definite at a configuration within the limits (sample " +
                        std::to_string(k) + "); check the model's lengths and scale");

@@ -108,8 +108,9 @@ const std::vector<std::string>& posePathColumns() {
   return c;
 }
 
-std::vector<TimedRow> readTimedCsv(std::istream& in, const std::string& source,
+std::vector<TimedRow> readTimedCsv(std::istream& in, const std::string& raw_source,
                                    const std::vector<std::string>& columns, std::size_t max_rows) {
+  const std::string source = shownPath(raw_source);  // a path may be binary
   TextLineReader reader(in, source, kMaxTimedCsvLineBytes);
   std::string line;
   const std::string expected = headerOf(columns);

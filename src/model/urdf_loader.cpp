@@ -7,6 +7,7 @@
 #include <map>
 
 #include "haptictwin/errors.hpp"
+#include "haptictwin/io/quote_input.hpp"
 #include "haptictwin/model/model_limits.hpp"
 #include "urdf_parse.hpp"
 #include "urdf_text.hpp"
@@ -61,8 +62,10 @@ urdf::LinkConstSharedPtr findLink(const urdf::ModelInterface& model, const std::
 
 }  // namespace
 
-RobotModel loadRobotModelFromString(const std::string& urdf_xml, const std::string& source,
+RobotModel loadRobotModelFromString(const std::string& urdf_xml, const std::string& urdf_source,
                                     const ChainSpec& spec) {
+  // Every message names the source as shown (a path may be binary); the model keeps it as given.
+  const std::string source = shownPath(urdf_source);
   checkModelScale(spec.scale, source);
   const detail::ParsedUrdf parsed = detail::parseUrdf(urdf_xml, source);
   const urdf::ModelInterfaceSharedPtr& model = parsed.model;
@@ -154,8 +157,8 @@ RobotModel loadRobotModelFromString(const std::string& urdf_xml, const std::stri
     throw ModelError(source + ": the chain " + shownInput(base->name) + " -> " +
                      shownInput(tip->name) + " has no movable joint");
   }
-  return RobotModel(model->getName(), source, base->name, tip->name, spec.scale, std::move(joints),
-                    pending);
+  return RobotModel(model->getName(), urdf_source, base->name, tip->name, spec.scale,
+                    std::move(joints), pending);
 }
 
 RobotModel loadRobotModel(const std::string& urdf_path, const ChainSpec& spec) {

@@ -181,7 +181,7 @@ std::string readUrdfFile(const std::string& path) {
   std::vector<char> buffer(std::size_t{1} << 16);
   std::size_t n = 0;
   while ((n = std::fread(buffer.data(), 1, buffer.size(), file.get())) > 0) {
-    if (text.size() + n > kMaxUrdfBytes) throw ModelError(tooLarge(path, ""));
+    if (text.size() + n > kMaxUrdfBytes) throw ModelError(tooLarge(shownPath(path), ""));
     text.append(buffer.data(), n);
   }
   if (std::ferror(file.get())) {

@@ -18,6 +18,7 @@
 #include <system_error>
 
 #include "haptictwin/errors.hpp"
+#include "haptictwin/io/quote_input.hpp"
 #include "urdf_parse.hpp"
 
 #ifndef HAPTICTWIN_DEFAULT_MESH_PATH
@@ -376,7 +377,7 @@ std::vector<std::string> defaultMeshSearchPath() {
 
 VisualModel loadVisualModel(const RobotModel& model, const std::string& urdf_text,
                             const VisualOptions& options) {
-  const std::string& source = model.getSource();
+  const std::string source = shownPath(model.getSource());
   const urdf::ModelInterfaceSharedPtr urdf = detail::parseUrdfText(urdf_text, source);
 
   VisualModel out;
