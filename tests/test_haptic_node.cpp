@@ -11,6 +11,7 @@
 #include "haptictwin/node/simulated_haptic_device.hpp"
 #include "haptictwin/sim/rotation_math.hpp"
 #include "haptictwin/util/allocation_counter.hpp"
+#include "haptictwin/util/step_count.hpp"
 
 namespace haptictwin {
 namespace {
@@ -276,6 +277,38 @@ TEST(HapticNode, StopHoldsTheSetpointAndStepsNoMore) {
   EXPECT_EQ(rig.device.getStation().getNodeState(), NodeState::kStopping);
   EXPECT_EQ(rig.twin.getTime(), t);
   EXPECT_TRUE(rig.node.getLastCommand().X_HF_setpoint.isApprox(held, 0.0));
+}
+
+// runRealtime's step count went through llround(max(duration, 0) * rate): NaN passed max() and
+// llround of NaN or of a huge product is unspecified. It goes through countSteps now, bounded by
+// a week at 10 kHz, and a refusal comes before the first cycle.
+TEST(HapticNode, RealtimeStepCountsRefuseNonFiniteAndHugeDurationsAndRates) {
+  const double nan = std::nan(""), inf = INFINITY;
+  EXPECT_EQ(countRealtimeSteps(0.0, 1000.0), 0u);  // until stopped
+  EXPECT_EQ(countRealtimeSteps(-1.0, 1000.0), 0u);
+  EXPECT_EQ(countRealtimeSteps(2.5, 1000.0), 2500u);
+  EXPECT_EQ(countRealtimeSteps(kMaxRunTime_s, kMaxRealtimeRate_hz), kMaxRealtimeSteps);
+  for (const double duration : {nan, inf, -inf, 1e300, kMaxRunTime_s * 1.001}) {
+    EXPECT_THROW(countRealtimeSteps(duration, kMaxRealtimeRate_hz), std::invalid_argument)
+        << duration;
+  }
+  for (const double rate : {nan, inf, 0.0, -1000.0, 1e300}) {
+    EXPECT_THROW(countRealtimeSteps(1.0, rate), std::invalid_argument) << rate;
+  }
+  try {
+    countRealtimeSteps(1e300, 1000.0);
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("more than the limit of " +
+                                         std::to_string(kMaxRealtimeSteps) + " steps"),
+              std::string::npos)
+        << e.what();
+  }
+  Rig rig;
+  const std::atomic<bool> stop{false};
+  CycleStats stats(1'000'000);
+  EXPECT_THROW(runRealtime(rig.node, stop, nan, stats), std::invalid_argument);
+  EXPECT_EQ(rig.node.getCounters().cycles, 0u);  // refused without running
+  EXPECT_EQ(stats.getNumCycles(), 0u);
 }
 
 TEST(HapticNode, ConnectTimeoutWithoutSamples) {

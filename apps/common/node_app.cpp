@@ -224,6 +224,7 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
             parseEngineKind(o.engine));
   const double dt = 1.0 / o.node.rate_hz;
   twin.checkTimeStep(dt);  // --rate too low for this model's stable time step: say so now
+  countRealtimeSteps(o.duration_s, o.node.rate_hz);  // refused here, not in the loop's thread
 
   std::unique_ptr<HapticDevice> device;
   if (o.device == "simulated") {

@@ -64,7 +64,7 @@ const std::map<std::string, OptionRange>& ranges() {
       {"push", {-kBig, kBig, false, false, "N or N m"}},
       // the node and haptictwin-device-sim: a loop of 1 Hz to 10 kHz (the node's cycle is
       // measured at 20 us, docs/node.md), for at most kMaxRunTime_s (0: until a signal)
-      {"rate", {1.0, 1e4, false, false, "Hz"}},
+      {"rate", {1.0, kMaxRealtimeRate_hz, false, false, "Hz"}},
       {"duration", {0.0, kMaxRunTime_s, false, false, "s"}},
       {"setpoint-timeout", {0.0, 60.0, true, false, "s"}},
       {"loss", {0.0, 1.0, false, false, ""}},

@@ -8,6 +8,8 @@
 #include <boost/program_options.hpp>
 #include <string>
 
+#include "haptictwin/util/step_count.hpp"
+
 namespace haptictwin::app {
 
 /// [min, max] (min excluded when `min_open`) in `unit`; every accepted value is finite. With
@@ -61,9 +63,5 @@ Shard parseShard(const std::string& text);
 /// Most worker threads of haptictwin-batch (jobs are CPU-bound; more threads than this only
 /// cost memory, 8 MB of stack each).
 inline constexpr unsigned kMaxThreads = 1024;
-
-/// Longest --duration of the node and haptictwin-device-sim (s): a week of wall time. Longer
-/// sessions are not a use case; at 10 kHz it is 6e9 cycles, far below any counter's overflow.
-inline constexpr double kMaxRunTime_s = 7 * 86400.0;
 
 }  // namespace haptictwin::app

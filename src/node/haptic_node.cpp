@@ -6,6 +6,7 @@
 
 #include "haptictwin/errors.hpp"
 #include "haptictwin/node/periodic_clock.hpp"
+#include "haptictwin/util/step_count.hpp"
 
 namespace haptictwin {
 
@@ -230,14 +231,20 @@ void HapticNode::record(std::int64_t now_ns, const Vector6d& raw) noexcept {
   if (!ring_->push(rec_)) ++counters_.records_dropped;
 }
 
+std::uint64_t countRealtimeSteps(double duration_s, double rate_hz) {
+  if (std::isfinite(duration_s) && duration_s <= 0.0) return 0;  // until stopped
+  return countSteps(duration_s, 1.0 / rate_hz,
+                    "node duration at " + std::to_string(rate_hz) + " Hz", StepRounding::kNearest,
+                    kMaxRealtimeSteps);
+}
+
 void runRealtime(HapticNode& node, const std::atomic<bool>& stop, double duration_s,
-                 CycleStats& stats) noexcept {
+                 CycleStats& stats) {
+  // The duration counts twin steps, so a session of d seconds is exactly d * rate steps however
+  // long the twin was frozen or the machine stalled. Refused here, before the first cycle.
+  const std::uint64_t steps = countRealtimeSteps(duration_s, node.getParameters().rate_hz);
   PeriodicClock clock(stats.getPeriod_ns(), 10,
                       static_cast<std::int64_t>(node.getParameters().spin_s * 1e9));
-  // The duration counts twin steps, so a session of d seconds is exactly d * rate steps however
-  // long the twin was frozen or the machine stalled.
-  const auto steps = static_cast<std::uint64_t>(
-      std::llround(std::max(duration_s, 0.0) * node.getParameters().rate_hz));
   clock.start();
   for (;;) {
     const std::int64_t deadline = clock.waitNext();

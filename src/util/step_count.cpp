@@ -29,7 +29,7 @@ void checkControlPeriod(double dt_s, double max_dt_s, const std::string& what) {
 }
 
 std::size_t countSteps(double duration_s, double dt_s, const std::string& what,
-                       StepRounding rounding) {
+                       StepRounding rounding, std::size_t max_steps) {
   if (!std::isfinite(dt_s) || dt_s < kMinControlPeriod_s) {
     refuse(what, "dt = " + seconds(dt_s) + " is below the shortest control period " +
                      seconds(kMinControlPeriod_s) + " (or not finite)");
@@ -43,11 +43,11 @@ std::size_t countSteps(double duration_s, double dt_s, const std::string& what,
                                                           // 1e-9: k * dt given as a time is in
                                                           // step k, whatever its last bit.
                                                           : std::floor(periods + 1e-9) + 1.0;
-  if (!(steps <= static_cast<double>(kMaxSteps))) {
+  if (!(steps <= static_cast<double>(max_steps))) {
     std::ostringstream s;
     s.precision(6);
     s << seconds(duration_s) << " at dt = " << seconds(dt_s) << " is " << steps
-      << " steps, more than the limit of " << kMaxSteps
+      << " steps, more than the limit of " << max_steps
       << " steps (docs/limits.md): split the job or use a longer dt";
     refuse(what, s.str());
   }

@@ -120,8 +120,15 @@ class HapticNode {
 /// Runs `node` on the calling thread at its rate with absolute deadlines until `stop` is set,
 /// the twin has stepped `duration_s` of its time (duration_s * rate steps; <= 0: no limit), or the
 /// connect timeout passes; then runs five kStopping cycles. Fills `stats`. The caller decides about
-/// enableRealtime().
+/// enableRealtime(). Throws std::invalid_argument (countRealtimeSteps) before the first cycle;
+/// the cycles themselves do not throw.
 void runRealtime(HapticNode& node, const std::atomic<bool>& stop, double duration_s,
-                 CycleStats& stats) noexcept;
+                 CycleStats& stats);
+
+/// The twin steps of a run of `duration_s` (s) at `rate_hz` (Hz): 0 (until stopped) for a finite
+/// duration <= 0, else countSteps with dt = 1 / rate_hz, at most kMaxRealtimeSteps. Throws
+/// std::invalid_argument naming the value for a non-finite or too long duration, or a rate whose
+/// period is not finite or below kMinControlPeriod_s (NaN, infinite, <= 0 or above 1 MHz).
+std::uint64_t countRealtimeSteps(double duration_s, double rate_hz);
 
 }  // namespace haptictwin
