@@ -5,9 +5,11 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <functional>
 #include <sstream>
 
 #include "fault_engine.hpp"
+#include "haptictwin/engine/step_bounds.hpp"
 #include "haptictwin/errors.hpp"
 #include "haptictwin/io/session_summary.hpp"
 #include "haptictwin/model/builtin_models.hpp"
@@ -277,16 +279,38 @@ TEST(StepBounds, EveryBuiltinModelRunsAt2msAndBothEnginesAgree) {
 // A model whose lengths overflow the dynamics (scale 1e300: NaN poses from the first step, once
 // with step_status 0) never becomes a twin, on either engine. The loader may refuse it first;
 // either way it is a ModelError.
-TEST(StepBounds, AModelWhoseMagnitudesOverflowIsRefused) {
-  for (EngineKind kind : {EngineKind::kSimbody, EngineKind::kReference}) {
-    EXPECT_THROW(
-        {
-          auto model = std::make_shared<const RobotModel>(loadBuiltinModel("panda", 1e300));
-          Twin twin(model, TwinParameters{}, TwinPlacement{}, Eigen::VectorXd(),
-                    OutOfLimits::kClamp, kind);
-        },
-        ModelError)
-        << toString(kind);
+// calcStepBounds' own check (the magnitude bounds at load refuse a panda at scale 1e300 before
+// any engine exists): an engine whose M or J is not finite, or whose M is not positive definite,
+// at a sampled configuration gives no bounds but a ModelError naming the model and the sample.
+TEST(StepBounds, ANonFiniteOrIndefiniteMassMatrixOrJacobianIsRefused) {
+  const auto model = panda();
+  const int n = model->getNumJoints();
+  const double nan = std::nan("");
+  struct Case {
+    const char* what;
+    std::function<void(Eigen::MatrixXd&, Jacobian&)> spoil;
+  };
+  const Case cases[] = {
+      {"NaN in M", [&](Eigen::MatrixXd& M, Jacobian&) { M(1, 1) = nan; }},
+      {"inf in J", [&](Eigen::MatrixXd&, Jacobian& J) { J(0, 2) = INFINITY; }},
+      {"M not positive definite", [&](Eigen::MatrixXd& M, Jacobian&) { M(0, 0) = -1.0; }},
+  };
+  for (const Case& c : cases) {
+    int calls = 0;
+    const MassAndJacobianAt at = [&](const Eigen::VectorXd&, Eigen::MatrixXd& M, Jacobian& J) {
+      M = Eigen::MatrixXd::Identity(n, n);  // valid but for the spoilt entry, from sample 3 on
+      J = Jacobian::Identity(6, n);
+      if (++calls > 3) c.spoil(M, J);
+    };
+    try {
+      calcStepBounds(*model, TwinParameters{}, at);
+      ADD_FAILURE() << c.what << " was accepted";
+    } catch (const ModelError& e) {
+      const std::string msg = e.what();
+      EXPECT_EQ(msg.rfind(model->getSource() + ": the mass matrix", 0), 0u)
+          << c.what << ": " << msg;
+      EXPECT_NE(msg.find("(sample 3)"), std::string::npos) << c.what << ": " << msg;
+    }
   }
 }
 
