@@ -49,6 +49,29 @@ TEST_P(AppScenario, RunsClosedLoopBoundedAndWithinLimits) {
 INSTANTIATE_TEST_SUITE_P(EveryApp, AppScenario, ::testing::Values("excavator", "scara", "panda"),
                          [](const auto& param_info) { return param_info.param; });
 
+// The closed-loop apps and haptictwin-run refuse a bad --duration with one message (they said
+// "--duration must be > 0 s" and "--duration: nan s: must be > 0 s").
+TEST(ClosedLoop, ABadDurationIsRefusedWithTheSessionDurationMessage) {
+  for (const char* duration : {"nan", "0", "-1"}) {
+    std::string expected;
+    try {
+      app::checkSessionDuration(std::stod(duration));
+    } catch (const std::invalid_argument& e) {
+      expected = e.what();
+    }
+    ASSERT_EQ(expected.rfind("--duration: ", 0), 0u) << duration << ": " << expected;
+    const std::vector<const char*> argv = {"test", "--duration", duration};
+    app::ClosedLoopScenario s;
+    std::ostringstream out;
+    try {
+      app::parseScenario(3, argv.data(), "", s, out, "");
+      ADD_FAILURE() << "--duration " << duration << " was accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()), expected);
+    }
+  }
+}
+
 TEST(ClosedLoop, ExcavatorScenarioHitsLimitsFromTheStart) {
   const app::ClosedLoopScenario s = loadScenario("excavator", {"--duration", "10"});
   const app::SessionResult r = app::runSession(s, 40.0, 5.0, "", false);

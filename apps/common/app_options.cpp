@@ -66,6 +66,12 @@ Eigen::Isometry3d parsePose(const std::string& option, const std::string& text) 
   return makePose(v[0], v[1], v[2], v[3], v[4], v[5]);
 }
 
+void checkSessionDuration(double duration_s) {
+  if (!(duration_s > 0.0)) {
+    throw std::invalid_argument("--duration: " + formatDefault(duration_s) + " s: must be > 0 s");
+  }
+}
+
 std::string stemOf(const std::string& path) {
   return path.size() > 4 && path.substr(path.size() - 4) == ".csv" ? path.substr(0, path.size() - 4)
                                                                    : path;

@@ -44,6 +44,10 @@ Eigen::Isometry3d makePose(double x, double y, double z, double roll, double pit
 /// Parses "x,y,z,roll,pitch,yaw" (m, rad; roll-pitch-yaw as URDF) into a pose.
 Eigen::Isometry3d parsePose(const std::string& option, const std::string& text);
 
+/// Throws std::invalid_argument "--duration: <value> s: must be > 0 s" unless duration_s (s) is
+/// positive: the one check of a session's --duration (haptictwin-run, the closed-loop apps).
+void checkSessionDuration(double duration_s);
+
 /// `path` without a trailing ".csv" (the stem that sidecars and plots are named after).
 std::string stemOf(const std::string& path);
 

@@ -91,7 +91,7 @@ bool parseScenario(int argc, const char* const* argv, const std::string& config_
                        config_text, vm, out)) {
     return false;
   }
-  if (!(s.duration_s > 0.0)) throw std::invalid_argument("--duration must be > 0 s");
+  checkSessionDuration(s.duration_s);
   checkControlPeriod(s.dt_s, s.twin.max_dt_s, "--dt");
   countSteps(s.duration_s, s.dt_s, "--duration");  // refused here, before any session
   applySensorBias(s.sensor_bias, s.robot);
