@@ -7,9 +7,11 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "haptictwin/io/quote_input.hpp"
+#include "haptictwin/io/text_lines.hpp"
 #include "haptictwin/io/timed_csv.hpp"
 
 namespace haptictwin {
@@ -57,6 +59,33 @@ TEST(QuoteInput, EscapesNonPrintableBytesAndShortensLongText) {
   EXPECT_EQ(shownPath(huge), "'" + huge.substr(0, kMaxQuotedPathBytes) + "'... (1048576 bytes)");
 }
 
+// Cutting plus escaping can give the quoted text exactly the length of the input plus two
+// quotes; shownInput must still cut and escape (it decided by that length before).
+TEST(QuoteInput, ShownInputDecidesByTheTextNotByTheQuotedLength) {
+  // 94 printable bytes: cut to 80 + 2 quotes + "... (94 bytes)" (14) = 96 = 94 + 2.
+  const std::string printable(94, 'a');
+  EXPECT_EQ(shownInput(printable), "'" + std::string(80, 'a') + "'... (94 bytes)");
+  // 97 bytes with one ESC among the first 80: 79 + 4 (\x1b) + 2 + "... (97 bytes)" (14) = 99.
+  const std::string escaped = "a\x1b" + std::string(95, 'b');
+  ASSERT_EQ(escaped.size(), 97u);
+  const std::string shown = shownInput(escaped);
+  EXPECT_EQ(shown, "'a\\x1b" + std::string(78, 'b') + "'... (97 bytes)");
+  EXPECT_TRUE(allPrintable(shown)) << shown;
+  // A quote or a backslash is not printed as written either: it would read as a delimiter.
+  EXPECT_EQ(shownInput("a'b"), "'a\\'b'");
+  EXPECT_EQ(shownInput(std::string(80, 'c')), std::string(80, 'c'));
+}
+
+// Blank lines are not bounded, so a file can have more than 2^31 lines: the counters are 64-bit
+// (an int overflowed). Reading 2^31 lines would take tens of seconds, so the types are checked.
+TEST(TextLineReader, LineNumbersDoNotOverflowPastTwoToTheThirtyOneLines) {
+  using ReaderLine = decltype(std::declval<const TextLineReader&>().lineNumber());
+  using RowLine = decltype(TimedRow::line);
+  EXPECT_GE(std::numeric_limits<ReaderLine>::max(), std::numeric_limits<std::uint64_t>::max());
+  EXPECT_GE(std::numeric_limits<RowLine>::max(), std::numeric_limits<std::uint64_t>::max());
+  EXPECT_FALSE(std::numeric_limits<ReaderLine>::is_signed);
+}
+
 TEST(TimedCsv, AByteOrderMarkBeforeTheHeaderIsAccepted) {
   const std::vector<TimedRow> rows = read("\xEF\xBB\xBF" + kHeader + "0,1,2,3,4,5,6\n");
   ASSERT_EQ(rows.size(), 1u);
@@ -75,6 +104,24 @@ TEST(TimedCsv, ADirectoryIsNamedAsADirectory) {
     const std::string what = e.what();
     EXPECT_NE(what.find(dir.string() + ": is a directory"), std::string::npos) << what;
     EXPECT_EQ(what.find("empty"), std::string::npos) << what;
+  }
+  fs::remove_all(dir);
+}
+
+// The path is input too: every "file:line:" message names it escaped (it was echoed raw).
+TEST(TimedCsv, ABinaryPathIsEscapedInTheMessages) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("haptictwin-csv-path-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string path = (dir / "log\x1b[2J\nx.csv").string();
+  std::ofstream(path) << kHeader << "0,1,2,3,4,5\n";
+  try {
+    readTimedCsv(path, wrenchLogColumns());
+    ADD_FAILURE() << "a row of 6 fields was read";
+  } catch (const std::runtime_error& e) {
+    const std::string shown = "'" + dir.string() + "/log\\x1b[2J\\nx.csv'";
+    EXPECT_EQ(std::string(e.what()).rfind(shown + ":2: 6 fields, expected 7", 0), 0u) << e.what();
+    EXPECT_TRUE(allPrintable(e.what())) << e.what();
   }
   fs::remove_all(dir);
 }
