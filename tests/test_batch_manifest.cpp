@@ -46,6 +46,19 @@ TEST(BatchManifest, AHashInsideAValueIsPartOfTheValue) {
   EXPECT_EQ(jobs[0].scale, 0.05);
 }
 
+TEST(BatchManifest, ACommentAfterAPathIsRefusedNotCutSilently) {
+  // "runs/take #3.csv" would have been cut to "runs/take": a path keeps no inline comment.
+  for (const char* line : {"output = runs/take #3.csv\n", "output = out.csv   # a note\n",
+                           "input = logs/a.csv #x\n", "urdf = r.urdf\t# x\n"}) {
+    const std::string text = std::string(line).rfind("output", 0) == 0
+                                 ? "[j]\ninput = a.csv\n" + std::string(line)
+                                 : "[j]\noutput = o.csv\n" + std::string(line);
+    const std::string msg = errorFor(text);
+    EXPECT_NE(msg.find("jobs.ini:3: "), std::string::npos) << line << msg;
+    EXPECT_NE(msg.find("would be cut as a comment"), std::string::npos) << line << msg;
+  }
+}
+
 TEST(BatchManifest, AKeyGivenTwiceInOneJobIsRefusedNamingBothLines) {
   const std::string e = errorFor("[j]\ninput = a.csv\noutput = first.csv\noutput = second.csv\n");
   EXPECT_NE(e.find("jobs.ini:4: 'output' is already set at line 3 in jobs.ini:1 [j]"),

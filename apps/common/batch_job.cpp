@@ -353,8 +353,8 @@ JobResult runBatchJob(const BatchJob& job, std::atomic<std::uint64_t>* steps_don
     // A wrench log's sample at t is applied in the step starting at t: the last one included.
     const std::size_t steps =
         countSteps(rows.back().time_s + (path_job ? job.settle_s : 0.0), job.dt_s,
-                   job.input + (path_job ? ": the last target's time plus settle"
-                                         : ": the last sample's time"),
+                   shownPath(job.input) + (path_job ? ": the last target's time plus settle"
+                                                    : ": the last sample's time"),
                    StepRounding::kThroughEnd);
 
     // Every output is staged now, so that a bad path fails before the run.

@@ -12,13 +12,25 @@ namespace haptictwin::app {
 namespace {
 
 // The line without its comment: whole-line '#' or ';', or '#' after a blank (space or tab).
-std::string stripComment(const std::string& line) {
+// `cut` tells whether a comment was cut from the end of a key = value line.
+std::string stripComment(const std::string& line, bool& cut) {
+  cut = false;
   const std::string t = trimBlanks(line);
   if (t.empty() || t.front() == '#' || t.front() == ';') return "";
   for (std::size_t i = 1; i < t.size(); ++i) {
-    if (t[i] == '#' && (t[i - 1] == ' ' || t[i - 1] == '\t')) return trimBlanks(t.substr(0, i));
+    if (t[i] == '#' && (t[i - 1] == ' ' || t[i - 1] == '\t')) {
+      cut = true;
+      return trimBlanks(t.substr(0, i));
+    }
   }
   return t;
+}
+
+// Keys whose value is a path or a name: a " #" there may be part of it ("runs/take #3.csv"),
+// so a comment after them is refused rather than silently cutting the value.
+bool takesAPathOrName(const std::string& key) {
+  return key == "input" || key == "output" || key == "urdf" || key == "name" || key == "base" ||
+         key == "tip" || key == "model";
 }
 
 }  // namespace
@@ -32,7 +44,8 @@ std::vector<BatchJob> readManifest(std::istream& in, const std::string& raw_sour
   std::string line;
   while (reader.next(line)) {
     const std::string where = source + ":" + std::to_string(reader.lineNumber());
-    const std::string t = stripComment(line);
+    bool comment_cut = false;
+    const std::string t = stripComment(line, comment_cut);
     if (t.empty()) continue;
     if (t.front() == '[') {
       if (t.back() != ']' || t.size() < 3) {
@@ -59,6 +72,13 @@ std::vector<BatchJob> readManifest(std::istream& in, const std::string& raw_sour
       throw std::runtime_error(where + ": " + quoteInput(key) + " is already set at line " +
                                std::to_string(it->second) + " in " + jobs.back().where +
                                "; a key may appear once per job");
+    }
+    if (comment_cut && takesAPathOrName(key)) {
+      throw std::runtime_error(
+          where + ": " + quoteInput(key) + " = " + quoteInput(trimBlanks(t.substr(eq + 1))) +
+          " is followed by a '#' after a blank, which would be cut as a comment: write the "
+          "comment on a line of its own (a " +
+          key + " that contains \" #\" cannot be given)");
     }
     try {
       setJobOption(jobs.back(), key, trimBlanks(t.substr(eq + 1)), where);

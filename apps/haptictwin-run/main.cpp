@@ -93,10 +93,7 @@ int run(int argc, char** argv) {
     return 0;
   }
 
-  if (!(r.duration_s > 0.0)) {
-    throw std::invalid_argument("--duration: " + app::formatDefault(r.duration_s) +
-                                " s: must be > 0 s");
-  }
+  app::checkSessionDuration(r.duration_s);
   if (std::isnan(r.release_s)) {
     throw std::invalid_argument(
         "--release: nan is not a time (s; negative: at 80 % of the duration)");
