@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "haptictwin/errors.hpp"
 #include "haptictwin/io/quote_input.hpp"
 #include "haptictwin/io/text_lines.hpp"
 
@@ -194,6 +195,22 @@ LoadedModel loadModel(const ModelOptions& o) {
   }
   out.out_of_limits = o.clamp_initial ? OutOfLimits::kClamp : OutOfLimits::kReject;
   return out;
+}
+
+Twin makeTwin(const LoadedModel& loaded, const TwinParameters& params, const std::string& X_HR,
+              const std::string& X_EF, const std::string& engine, double dt_s,
+              const std::string& dt_what) {
+  TwinPlacement placement;
+  placement.X_HR = parsePose("X_HR", X_HR);
+  placement.X_EF = parsePose("X_EF", X_EF);
+  Twin twin(loaded.model, params, placement, loaded.q0, loaded.out_of_limits,
+            parseEngineKind(engine));
+  try {
+    twin.checkTimeStep(dt_s);  // beyond the stable step every step would be refused
+  } catch (const ParameterError& e) {
+    throw ParameterError(dt_what + ": " + e.what());
+  }
+  return twin;
 }
 
 void printBuiltinModels(std::ostream& out) {

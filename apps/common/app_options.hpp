@@ -95,6 +95,14 @@ struct LoadedModel {
 /// built-in home, else the model's default). Throws ModelError / std::invalid_argument.
 LoadedModel loadModel(const ModelOptions& o);
 
+/// The twin every app builds: the loaded model at its q0, placed by the X_HR and X_EF texts
+/// (x,y,z (m), roll,pitch,yaw (rad)), on the named engine. A control period dt_s (s) beyond the
+/// twin's stable time step is refused here, before any step (ParameterError "<dt_what>: time
+/// step ..."; dt_what names where dt came from: "--dt", "--rate", "jobs.ini:3 [a]: dt").
+Twin makeTwin(const LoadedModel& loaded, const TwinParameters& params, const std::string& X_HR,
+              const std::string& X_EF, const std::string& engine, double dt_s,
+              const std::string& dt_what);
+
 /// Prints the built-in models, one per line.
 void printBuiltinModels(std::ostream& out);
 

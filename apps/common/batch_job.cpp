@@ -13,7 +13,6 @@
 #include "app_options.hpp"
 #include "batch_outputs.hpp"
 #include "failed_steps.hpp"
-#include "haptictwin/errors.hpp"
 #include "haptictwin/io/atomic_file.hpp"
 #include "haptictwin/io/quote_input.hpp"
 #include "haptictwin/io/session_summary.hpp"
@@ -340,16 +339,9 @@ JobResult runBatchJob(const BatchJob& job, std::atomic<std::uint64_t>* steps_don
         readTimedCsv(input, job.input, path_job ? posePathColumns() : wrenchLogColumns());
     const std::string input_sha = hashed.finishHex();
 
-    TwinPlacement placement;
-    placement.X_HR = parsePose("X_HR", job.X_HR);
-    placement.X_EF = parsePose("X_EF", job.X_EF);
-    Twin twin(loaded.model, job.params, placement, loaded.q0, loaded.out_of_limits,
-              parseEngineKind(job.engine));
-    try {
-      twin.checkTimeStep(job.dt_s);  // beyond the stable step every step would be refused
-    } catch (const ParameterError& e) {
-      throw std::runtime_error(job.where + ": dt: " + e.what());
-    }
+    Twin twin =
+        makeTwin(loaded, job.params, job.X_HR, job.X_EF, job.engine, job.dt_s, job.where + ": dt");
+    const TwinPlacement& placement = twin.getPlacement();
     // A wrench log's sample at t is applied in the step starting at t: the last one included.
     const std::size_t steps =
         countSteps(rows.back().time_s + (path_job ? job.settle_s : 0.0), job.dt_s,

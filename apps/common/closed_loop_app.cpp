@@ -101,12 +101,7 @@ bool parseScenario(int argc, const char* const* argv, const std::string& config_
 SessionResult runSession(const ClosedLoopScenario& s, double max_force_N, double max_moment_Nm,
                          const std::string& label, bool write_files, TwinViewer* viewer) {
   const LoadedModel loaded = loadModel(s.model);
-  TwinPlacement placement;
-  placement.X_HR = parsePose("X_HR", s.X_HR);
-  placement.X_EF = parsePose("X_EF", s.X_EF);
-  Twin twin(loaded.model, s.twin, placement, loaded.q0, loaded.out_of_limits,
-            parseEngineKind(s.engine));
-  twin.checkTimeStep(s.dt_s);  // --dt beyond the stable step: say so before the session
+  Twin twin = makeTwin(loaded, s.twin, s.X_HR, s.X_EF, s.engine, s.dt_s, "--dt");
   SimulatedHapticRobot robot(s.robot, s.dt_s, twin.getX_HF_setpoint());
   OperatorParameters hand_params = s.hand;
   hand_params.max_force_N = max_force_N;

@@ -217,13 +217,8 @@ bool parseNodeOptions(int argc, const char* const* argv, NodeOptions& o, std::os
 NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::ostream& out) {
   NodeRunResult result;
   const LoadedModel loaded = loadModel(o.model);
-  TwinPlacement placement;
-  placement.X_HR = parsePose("X_HR", o.X_HR);
-  placement.X_EF = parsePose("X_EF", o.X_EF);
-  Twin twin(loaded.model, o.twin, placement, loaded.q0, loaded.out_of_limits,
-            parseEngineKind(o.engine));
   const double dt = 1.0 / o.node.rate_hz;
-  twin.checkTimeStep(dt);  // --rate too low for this model's stable time step: say so now
+  Twin twin = makeTwin(loaded, o.twin, o.X_HR, o.X_EF, o.engine, dt, "--rate");
   countRealtimeSteps(o.duration_s, o.node.rate_hz);  // refused here, not in the loop's thread
 
   std::unique_ptr<HapticDevice> device;

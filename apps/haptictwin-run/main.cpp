@@ -152,12 +152,7 @@ int run(int argc, char** argv) {
   StagedFile csv_file(r.output), summary_file(summary_path);
 
   const app::LoadedModel loaded = app::loadModel(m);
-  TwinPlacement placement;
-  placement.X_HR = app::parsePose("X_HR", X_HR_text);
-  placement.X_EF = app::parsePose("X_EF", X_EF_text);
-  Twin twin(loaded.model, params, placement, loaded.q0, loaded.out_of_limits,
-            parseEngineKind(engine_name));
-  twin.checkTimeStep(r.dt_s);  // --dt beyond the stable step: say so before the session
+  Twin twin = app::makeTwin(loaded, params, X_HR_text, X_EF_text, engine_name, r.dt_s, "--dt");
 
   const std::string bound = "--duration " + app::formatDefault(r.duration_s) + " s at --dt " +
                             app::formatDefault(r.dt_s) + " s, --record-every " +
