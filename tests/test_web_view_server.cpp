@@ -1,13 +1,21 @@
 // The browser view's server against synchronous Beast clients: static files and the model over
 // HTTP (content types, keep-alive, path escapes rejected, GET/HEAD only), the latest state over
 // WebSocket (sent on connect, coalesced, rate-limited, to every client), client counting, bind
-// and content errors, and a prompt shutdown with clients still connected.
+// and content errors, and a prompt shutdown with clients still connected. Its limits (issue 14):
+// the connection cap under 2,000 idle connections, the HTTP idle and request deadline, a
+// WebSocket client that does not read, 431 for an oversized header, symbolic links only inside
+// the served tree.
 #include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/resource.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <cstdint>
 #include <filesystem>
@@ -466,6 +474,295 @@ TEST(WebViewServer, DestructorWithConnectedClientsReturnsPromptly) {
   EXPECT_LT(std::chrono::steady_clock::now() - start, 1s);
   EXPECT_ANY_THROW(a.read());
   EXPECT_ANY_THROW(http_client.get("/"));
+}
+
+// --- Limits (issue 14) --------------------------------------------------------------------------
+
+// A plain TCP connection to the server that sends what it is told and reads nothing unless told.
+class RawConnection {
+ public:
+  explicit RawConnection(std::uint16_t port) : fd_(::socket(AF_INET, SOCK_STREAM, 0)) {
+    if (fd_ < 0) throw std::runtime_error("socket() failed");
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_port = htons(port);
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    if (::connect(fd_, reinterpret_cast<const sockaddr*>(&addr), sizeof(addr)) != 0) {
+      ::close(fd_);
+      throw std::runtime_error("connect() failed");
+    }
+  }
+  ~RawConnection() { ::close(fd_); }
+  RawConnection(const RawConnection&) = delete;
+  RawConnection& operator=(const RawConnection&) = delete;
+
+  bool send(const std::string& bytes) {
+    return ::send(fd_, bytes.data(), bytes.size(), MSG_NOSIGNAL) ==
+           static_cast<ssize_t>(bytes.size());
+  }
+  /// True when the server has closed (EOF or reset) within `timeout`; data before it is read
+  /// and dropped.
+  bool closedWithin(std::chrono::milliseconds timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    for (;;) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+          deadline - std::chrono::steady_clock::now());
+      if (left.count() <= 0) return false;
+      pollfd p{fd_, POLLIN, 0};
+      if (::poll(&p, 1, static_cast<int>(left.count())) <= 0) return false;
+      char buf[4096];
+      const ssize_t n = ::recv(fd_, buf, sizeof(buf), 0);
+      if (n <= 0) return true;
+    }
+  }
+
+ private:
+  int fd_;
+};
+
+// Sets the soft RLIMIT_NOFILE for one test and restores it.
+class SoftFdLimit {
+ public:
+  explicit SoftFdLimit(rlim_t soft) {
+    ::getrlimit(RLIMIT_NOFILE, &saved_);
+    rlimit lim = saved_;
+    lim.rlim_cur = std::min(soft, saved_.rlim_max);
+    ok_ = ::setrlimit(RLIMIT_NOFILE, &lim) == 0 && lim.rlim_cur == soft;
+  }
+  ~SoftFdLimit() { ::setrlimit(RLIMIT_NOFILE, &saved_); }
+  SoftFdLimit(const SoftFdLimit&) = delete;
+  SoftFdLimit& operator=(const SoftFdLimit&) = delete;
+  bool ok() const { return ok_; }
+
+ private:
+  rlimit saved_{};
+  bool ok_ = false;
+};
+
+TEST(WebViewServer, SymbolicLinksAreServedOnlyInsideTheTree) {
+  TempSite site;
+  const fs::path static_dir = site.staticDir();
+  fs::create_symlink(site.root() / "secret.txt", static_dir / "out.txt");  // absolute, out
+  fs::create_symlink("..", static_dir / "up");                             // relative, out
+  fs::create_symlink(site.root(), static_dir / "outdir");                  // a directory, out
+  fs::create_symlink("assets/app.js", static_dir / "in.js");               // relative, in
+  fs::create_symlink(static_dir / "assets", static_dir / "indir");         // absolute, in
+  // The served directory itself may be reached through a link.
+  fs::create_symlink(static_dir, site.root() / "site");
+  WebViewContent content = site.content();
+  content.static_dir = (site.root() / "site").string();
+  WebViewServer server("127.0.0.1", 0, content);
+  HttpClient client(server.getPort());
+  for (const char* target : {"/out.txt", "/up/secret.txt", "/outdir/secret.txt"}) {
+    const auto res = client.get(target);
+    EXPECT_EQ(res.result(), http::status::not_found) << target;
+    EXPECT_NE(res.body(), "secret") << target;
+  }
+  EXPECT_EQ(server.getCounters().refused_paths, 3u);
+  for (const char* target : {"/in.js", "/indir/app.js", "/assets/app.js"}) {
+    const auto res = client.get(target);
+    EXPECT_EQ(res.result(), http::status::ok) << target;
+    EXPECT_EQ(res.body(), kAppJs) << target;
+    EXPECT_EQ(header(res, http::field::content_type), "text/javascript; charset=utf-8") << target;
+  }
+  EXPECT_EQ(client.get("/").body(), kIndexHtml);
+  EXPECT_EQ(server.getCounters().refused_paths, 3u);
+}
+
+TEST(WebViewServer, AnOversizedHeaderGets431) {
+  TempSite site;
+  WebViewServer server("127.0.0.1", 0, site.content());
+  const std::uint32_t bound = server.getLimits().max_header_bytes;
+  HttpClient client(server.getPort());
+  http::response<http::string_body> res;
+  // One field larger than the whole bound.
+  ASSERT_NO_THROW(res = client.request(http::verb::get, "/?" + std::string(bound, 'a')));
+  EXPECT_EQ(res.result(), http::status::request_header_fields_too_large);
+  EXPECT_FALSE(res.keep_alive());
+  EXPECT_EQ(server.getCounters().oversized_requests, 1u);
+  // Within the bound is fine.
+  HttpClient fine(server.getPort());
+  EXPECT_EQ(fine.get("/?" + std::string(bound / 2, 'a')).result(), http::status::ok);
+}
+
+TEST(WebViewServer, ConnectionsOverTheCapAreClosedAtAcceptAndCounted) {
+  TempSite site;
+  WebViewLimits limits;
+  limits.max_connections = 4;
+  WebViewServer server("127.0.0.1", 0, site.content(), 60.0, limits);
+  constexpr std::size_t kIdle = 10;
+  {
+    std::vector<std::unique_ptr<RawConnection>> idle;
+    for (std::size_t i = 0; i < kIdle; ++i) {
+      idle.push_back(std::make_unique<RawConnection>(server.getPort()));
+    }
+    ASSERT_TRUE(waitFor([&] {
+      const WebViewCounters c = server.getCounters();
+      return c.open_connections + c.refused_connections == kIdle;
+    })) << server.getCounters().open_connections;
+    const WebViewCounters c = server.getCounters();
+    EXPECT_EQ(c.open_connections, limits.max_connections);
+    EXPECT_EQ(c.refused_connections, kIdle - limits.max_connections);
+    // WebSocket clients count too: one more is refused.
+    EXPECT_ANY_THROW(WsClient ws(server.getPort()));
+    EXPECT_EQ(server.getCounters().refused_connections, kIdle - limits.max_connections + 1);
+  }
+  // The idle ones gone, the server serves again.
+  ASSERT_TRUE(waitFor([&] { return server.getCounters().open_connections == 0; }));
+  HttpClient client(server.getPort());
+  EXPECT_EQ(client.get("/").body(), kIndexHtml);
+}
+
+TEST(WebViewServer, TwoThousandIdleConnectionsHoldNoMoreThanTheCap) {
+  constexpr std::size_t kIdle = 2000;
+  rlimit lim{};
+  ASSERT_EQ(::getrlimit(RLIMIT_NOFILE, &lim), 0);
+  // This process holds both ends: the clients' 2,000 and the server's cap, plus the test's own.
+  const rlim_t needed = kIdle + kMaxWebConnections + 256;
+  std::optional<SoftFdLimit> raised;
+  if (lim.rlim_cur < needed) {
+    raised.emplace(needed);
+    if (!raised->ok()) GTEST_SKIP() << "the hard descriptor limit is below " << needed;
+  }
+  TempSite site;
+  WebViewServer server("127.0.0.1", 0, site.content());
+  const std::size_t cap = server.getLimits().max_connections;
+  EXPECT_EQ(cap, defaultMaxConnections());
+  ASSERT_LT(cap, kIdle);
+  std::vector<std::unique_ptr<RawConnection>> idle;
+  for (std::size_t i = 0; i < kIdle; ++i) {
+    idle.push_back(std::make_unique<RawConnection>(server.getPort()));
+  }
+  ASSERT_TRUE(waitFor(
+      [&] {
+        const WebViewCounters c = server.getCounters();
+        return c.open_connections + c.refused_connections == kIdle;
+      },
+      10000ms));
+  const WebViewCounters c = server.getCounters();
+  EXPECT_EQ(c.open_connections, cap);
+  EXPECT_EQ(c.refused_connections, kIdle - cap);
+  idle.clear();
+  ASSERT_TRUE(waitFor([&] { return server.getCounters().open_connections == 0; }));
+  HttpClient client(server.getPort());
+  EXPECT_EQ(client.get("/").body(), kIndexHtml);
+}
+
+TEST(WebViewServer, TheDefaultCapLeavesHalfTheDescriptorsToTheApp) {
+  constexpr rlim_t kSoft = 256;
+  SoftFdLimit limit(kSoft);
+  if (!limit.ok()) GTEST_SKIP() << "cannot set the soft descriptor limit to " << kSoft;
+  EXPECT_EQ(defaultMaxConnections(), kSoft / (2 * kFdsPerWebConnection));
+  TempSite site;
+  WebViewLimits limits;
+  limits.max_connections = kSoft / (2 * kFdsPerWebConnection) + 1;
+  try {
+    WebViewServer server("127.0.0.1", 0, site.content(), 60.0, limits);
+    ADD_FAILURE() << "a cap beyond the descriptor budget was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("max connections 65 is more than 64"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("ulimit -n"), std::string::npos) << e.what();
+  }
+}
+
+TEST(WebViewServer, RejectsBadLimitsNamingThem) {
+  TempSite site;
+  auto message = [&](const WebViewLimits& limits) {
+    try {
+      WebViewServer server("127.0.0.1", 0, site.content(), 60.0, limits);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  WebViewLimits l;
+  l.idle_timeout_s = 0.0;
+  EXPECT_NE(message(l).find("idle timeout 0.000000 s must be in (0, 86400] s"), std::string::npos)
+      << message(l);
+  l = {};
+  l.idle_timeout_s = std::nan("");
+  EXPECT_NE(message(l).find("idle timeout"), std::string::npos) << message(l);
+  l = {};
+  l.ws_send_timeout_s = 1e6;
+  EXPECT_NE(message(l).find("WebSocket send timeout"), std::string::npos) << message(l);
+  l = {};
+  l.max_header_bytes = 10;
+  EXPECT_NE(message(l).find("request header bound 10 bytes must be in [1024, 1048576]"),
+            std::string::npos)
+      << message(l);
+  l = {};
+  l.max_connections = kMaxWebConnections + 1;
+  EXPECT_NE(message(l).find("max connections 4097 is more than"), std::string::npos) << message(l);
+}
+
+// The deadlines: generous upper bounds, a multiple of the timeout, so that a busy machine cannot
+// make them flake; the counters say which mechanism closed the connection.
+constexpr double kTestTimeout_s = 0.2;
+constexpr auto kCloseBound = std::chrono::milliseconds(static_cast<int>(50 * 1e3 * kTestTimeout_s));
+
+// A server whose HTTP idle timeout is kTestTimeout_s.
+struct ShortIdleTimeoutServer {
+  static WebViewLimits limits() {
+    WebViewLimits l;
+    l.idle_timeout_s = kTestTimeout_s;
+    return l;
+  }
+  TempSite site;
+  WebViewServer server{"127.0.0.1", 0, site.content(), 60.0, limits()};
+};
+
+TEST(WebViewServer, AnIdleConnectionIsClosedAfterTheTimeout) {
+  ShortIdleTimeoutServer s;
+  WebViewServer& server = s.server;
+  RawConnection idle(server.getPort());
+  ASSERT_TRUE(waitFor([&] { return server.getCounters().open_connections == 1; }));
+  EXPECT_TRUE(idle.closedWithin(kCloseBound));
+  EXPECT_EQ(server.getCounters().timed_out_requests, 1u);
+  EXPECT_TRUE(waitFor([&] { return server.getCounters().open_connections == 0; }));
+}
+
+TEST(WebViewServer, AHeaderTrickledByteByByteIsClosedAfterTheTimeout) {
+  ShortIdleTimeoutServer s;
+  WebViewServer& server = s.server;
+  RawConnection slow(server.getPort());
+  ASSERT_TRUE(slow.send("GET / HTTP/1.1\r\n"));
+  // A header field every 20 ms, never the blank line: the server must still close at its
+  // deadline; the loop is bounded by kCloseBound.
+  const auto give_up = std::chrono::steady_clock::now() + kCloseBound;
+  bool closed = false;
+  while (!closed && std::chrono::steady_clock::now() < give_up) {
+    closed = !slow.send("X-a: b\r\n") || slow.closedWithin(20ms);
+  }
+  EXPECT_TRUE(closed);
+  EXPECT_EQ(server.getCounters().timed_out_requests, 1u);
+}
+
+TEST(WebViewServer, AWebSocketClientThatDoesNotReadIsDropped) {
+  TempSite site;
+  WebViewLimits limits;
+  limits.ws_send_timeout_s = kTestTimeout_s;
+  WebViewServer server("127.0.0.1", 0, site.content(), 60.0, limits);
+  // A client with a small receive buffer that never reads: a state larger than both ends'
+  // buffers (Linux caps the send buffer at net.ipv4.tcp_wmem's 4 MiB default max) never
+  // completes.
+  net::io_context ioc;
+  websocket::stream<tcp::socket> ws(ioc);
+  ws.next_layer().open(tcp::v4());
+  ws.next_layer().set_option(net::socket_base::receive_buffer_size(4096));
+  ws.next_layer().connect(loopback(server.getPort()));
+  Watchdog watchdog(ws.next_layer().native_handle(), kClientTimeout);
+  ws.handshake("127.0.0.1", "/ws");
+  ASSERT_TRUE(waitFor([&] { return server.getNumClients() == 1; }));
+  server.publish(std::string(32 * 1024 * 1024, 'x'));
+  EXPECT_TRUE(waitFor([&] { return server.getNumClients() == 0; }, kCloseBound));
+  EXPECT_EQ(server.getCounters().dropped_ws_clients, 1u);
+  EXPECT_EQ(server.getNumSent(), 0u);
+  // A client that reads is not dropped.
+  WsClient reader(server.getPort());
+  server.publish("{\"x\":1}");
+  EXPECT_EQ(reader.read(), "{\"x\":1}");
+  EXPECT_EQ(server.getCounters().dropped_ws_clients, 1u);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include "haptictwin/io/quote_input.hpp"
 #include "haptictwin/model/model_limits.hpp"
 #include "haptictwin/sim/simulated_haptic_robot.hpp"
+#include "haptictwin/visual/web_view_server.hpp"
 
 namespace haptictwin::app {
 namespace {
@@ -101,6 +102,7 @@ const std::map<std::string, OptionRange>& ranges() {
       {"ramp-tolerance-rot", {0.0, M_PI, true, false, "rad"}},
       // the views: how long they stay open after a session
       {"hold", {0.0, 86400.0, false, false, "s"}},
+      {"web-idle-timeout", {0.0, kMaxWebTimeout_s, true, false, "s"}},
   };
   return table;
 }

@@ -22,7 +22,14 @@ void addViewOptions(po::options_description& desc, ViewOptions& v) {
       "extra directories for package:// and relative mesh URIs, ':' separated (also "
       "HAPTICTWIN_MESH_PATH)")("web-dir", po::value(&v.web_dir),
                                "the built browser view (default: web/dist of the build)")(
-      "hold", withRange(v.hold_s, "hold"), "keep the views open this long after the session (s)");
+      "hold", withRange(v.hold_s, "hold"), "keep the views open this long after the session (s)")(
+      "web-max-connections",
+      countOption(v.web_limits.max_connections, "web-max-connections", 0, kMaxWebConnections),
+      "most browser-view connections open at once, HTTP and WebSocket together; more are "
+      "closed at accept (0: a quarter of the descriptor limit `ulimit -n`, at most 256)")(
+      "web-idle-timeout", withRange(v.web_limits.idle_timeout_s, "web-idle-timeout"),
+      "an HTTP connection of the browser view that sends no complete request for this long "
+      "is closed (s)");
 }
 
 std::unique_ptr<TwinViewer> openViewer(const ModelOptions& mo,
@@ -52,6 +59,7 @@ std::unique_ptr<TwinViewer> openViewer(const ModelOptions& mo,
   options.desktop = v.visualize;
   options.serve = v.serve;
   options.web_dir = v.web_dir;
+  options.web_limits = v.web_limits;
   options.title = title;
   auto viewer = std::make_unique<TwinViewer>(std::move(model), visuals, options);
   if (!viewer->getUrl().empty()) log << "browser view: " << viewer->getUrl() << std::endl;

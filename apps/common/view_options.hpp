@@ -1,6 +1,6 @@
-// --visualize, --serve, --mesh-path and --web-dir for every app (docs/visual.md): opens the
-// desktop and/or browser views of the twin and paces a simulated session to real time so it can
-// be watched.
+// --visualize, --serve, --mesh-path, --web-dir and the browser view's limits for every app
+// (docs/visual.md): opens the desktop and/or browser views of the twin and paces a simulated
+// session to real time so it can be watched.
 #pragma once
 
 #include <boost/program_options.hpp>
@@ -11,6 +11,7 @@
 
 #include "app_options.hpp"
 #include "haptictwin/visual/twin_viewer.hpp"
+#include "haptictwin/visual/web_view_server.hpp"
 
 namespace haptictwin::app {
 
@@ -20,6 +21,9 @@ struct ViewOptions {
   std::string mesh_path;  ///< extra mesh search directories, ':' separated
   std::string web_dir;
   double hold_s = 0.0;  ///< keep the views open this long after the session (s)
+  /// --web-max-connections (0: from the descriptor limit) and --web-idle-timeout (s); the
+  /// other limits keep WebViewLimits' defaults.
+  WebViewLimits web_limits;
   bool any() const { return visualize || !serve.empty(); }
 };
 

@@ -88,7 +88,7 @@ TwinViewer::TwinViewer(std::shared_ptr<const RobotModel> model, const VisualMode
     content.model_glb = exportGlb(visuals);
     // The server's cap sits above the viewer's rate, so timing jitter never drops a frame.
     server_ = std::make_unique<WebViewServer>(where.host, where.port, std::move(content),
-                                              2.0 * options_.frame_rate_hz);
+                                              2.0 * options_.frame_rate_hz, options_.web_limits);
   }
   if (options_.desktop) desktop_ = std::make_unique<DesktopView>(*model_, visuals, options_.title);
   thread_ = std::thread([this] { run(); });

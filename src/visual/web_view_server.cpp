@@ -1,6 +1,12 @@
 #include "haptictwin/visual/web_view_server.hpp"
 
+#include <fcntl.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cctype>
 #include <chrono>
@@ -37,15 +43,35 @@ using Clock = std::chrono::steady_clock;
 using Request = http::request<http::string_body>;
 
 constexpr char kServerName[] = "HapticTwin";
-constexpr auto kHttpIdleTimeout = std::chrono::seconds(30);
 constexpr auto kWsHandshakeTimeout = std::chrono::seconds(10);
 // No data from a WebSocket client for this long: ping it; another period without: drop it.
 constexpr auto kWsIdleTimeout = std::chrono::seconds(20);
 constexpr auto kAcceptRetryDelay = std::chrono::milliseconds(100);
-constexpr std::uint32_t kMaxRequestHeaderBytes = 16 * 1024;
 constexpr std::uint64_t kMaxRequestBodyBytes = 64 * 1024;
 constexpr std::size_t kMaxClientMessageBytes = 64 * 1024;
 constexpr double kMaxSendIntervalS = 3600.0;
+// WebViewLimits' bounds (docs/limits.md, "Web view server").
+constexpr std::uint32_t kMinHeaderBytes = 1024;
+constexpr std::uint32_t kMaxHeaderBytes = 1024 * 1024;
+constexpr std::size_t kMaxDefaultConnections = 256;
+// Bytes read and dropped per read while a refused request's remainder drains.
+constexpr std::size_t kDrainChunkBytes = 4096;
+
+Clock::duration toDuration(double s) {
+  return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+}
+
+// The soft RLIMIT_NOFILE (descriptors); a generous stand-in when unlimited or unknown.
+std::size_t descriptorBudget() {
+  rlimit lim{};
+  if (::getrlimit(RLIMIT_NOFILE, &lim) != 0 || lim.rlim_cur == RLIM_INFINITY) return 1 << 20;
+  return static_cast<std::size_t>(lim.rlim_cur);
+}
+
+// The most connections the descriptor budget allows: half of it, kFdsPerWebConnection each.
+std::size_t budgetedConnections() {
+  return descriptorBudget() / (2 * kFdsPerWebConnection);
+}
 
 // ---------------------------------------------------------------------------------------------
 // Request targets and files.
@@ -98,6 +124,16 @@ bool mapToStaticFile(const std::filesystem::path& root, std::string_view path,
   return true;
 }
 
+// True when `real` (a canonical path) is `root` (canonical) or lies below it, compared by
+// whole components ("/srv/web2" is not inside "/srv/web").
+bool isInside(const std::filesystem::path& real, const std::filesystem::path& root) {
+  auto r = root.begin();
+  for (auto p = real.begin(); r != root.end(); ++r, ++p) {
+    if (p == real.end() || *p != *r) return false;
+  }
+  return true;
+}
+
 const char* mimeType(const std::filesystem::path& file) {
   std::string ext = file.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
@@ -144,16 +180,23 @@ class HttpSession : public Connection, public std::enable_shared_from_this<HttpS
                 http::field extra_field = http::field::unknown, const char* extra_value = "");
   void sendBytes(const Request& req, const char* data, std::size_t size, const char* content_type);
   void sendFile(const Request& req, const std::filesystem::path& file);
+  /// Answers a request the parser refused (431, 413) and closes after draining.
+  void refuseRequest(http::status status, const char* why);
   template <class Body>
   void send(http::response<Body>&& res);
   void onWrite(bool close, beast::error_code ec);
+  /// Ends the sending side, then reads and drops what the client still sends until it closes
+  /// or the idle timeout: closing with unread data would reset the connection, and the client
+  /// could lose the response (a 431 among them) before reading it.
   void closeSend();
+  void drain();
 
   ServerCore& core_;
   beast::tcp_stream stream_;
   beast::flat_buffer buffer_;
   boost::optional<http::request_parser<http::string_body>> parser_;
   std::shared_ptr<void> response_;  // the response being written
+  std::array<char, kDrainChunkBytes> drain_buffer_{};
 };
 
 class WsSession : public Connection, public std::enable_shared_from_this<WsSession> {
@@ -172,6 +215,7 @@ class WsSession : public Connection, public std::enable_shared_from_this<WsSessi
   void onRead(beast::error_code ec, std::size_t bytes);
   void onWrite(beast::error_code ec, std::size_t bytes);
   void onTimer(beast::error_code ec);
+  void onSendDeadline(std::uint64_t write, beast::error_code ec);
   /// The connection is over: uncounts it, stops sending, closes the socket. Idempotent.
   void finish();
 
@@ -179,6 +223,8 @@ class WsSession : public Connection, public std::enable_shared_from_this<WsSessi
   websocket::stream<beast::tcp_stream> ws_;
   beast::flat_buffer in_;
   asio::steady_timer timer_;
+  asio::steady_timer send_deadline_;        // WebViewLimits::ws_send_timeout_s per message
+  std::uint64_t writes_ = 0;                // writes started: tells a stale deadline apart
   std::shared_ptr<const std::string> out_;  // the message being written
   std::uint64_t sent_version_ = 0;
   Clock::time_point next_send_ = Clock::time_point::min();
@@ -189,8 +235,13 @@ class WsSession : public Connection, public std::enable_shared_from_this<WsSessi
 };
 
 struct ServerCore {
-  ServerCore(WebViewContent c, Clock::duration interval)
-      : content(std::move(c)), static_root(content.static_dir), min_interval(interval) {}
+  ServerCore(WebViewContent c, Clock::duration interval, const WebViewLimits& l)
+      : content(std::move(c)),
+        static_root(std::filesystem::canonical(content.static_dir)),
+        min_interval(interval),
+        limits(l),
+        idle_timeout(toDuration(l.idle_timeout_s)),
+        ws_send_timeout(toDuration(l.ws_send_timeout_s)) {}
 
   void startAccept();
   void onAccept(beast::error_code ec, tcp::socket socket);
@@ -199,8 +250,10 @@ struct ServerCore {
 
   // Immutable after construction.
   const WebViewContent content;
-  const std::filesystem::path static_root;
+  const std::filesystem::path static_root;  // canonical: every symbolic link resolved
   const Clock::duration min_interval;
+  const WebViewLimits limits;  // max_connections resolved
+  const Clock::duration idle_timeout, ws_send_timeout;
 
   // Shared with publish() (any thread).
   std::mutex state_mutex;
@@ -210,6 +263,12 @@ struct ServerCore {
   std::atomic<bool> accepting_states{true};
   std::atomic<std::size_t> num_clients{0};
   std::atomic<std::uint64_t> num_sent{0};
+  std::atomic<std::size_t> num_open{0};
+  std::atomic<std::uint64_t> num_refused_connections{0};
+  std::atomic<std::uint64_t> num_timed_out{0};
+  std::atomic<std::uint64_t> num_dropped_ws{0};
+  std::atomic<std::uint64_t> num_oversized{0};
+  std::atomic<std::uint64_t> num_refused_paths{0};
 
   // Server thread only. Declared before the io_context: sessions still owned by pending
   // handlers unregister themselves when the io_context destroys those handlers.
@@ -227,10 +286,12 @@ struct ServerCore {
 HttpSession::HttpSession(ServerCore& core, tcp::socket socket)
     : core_(core), stream_(std::move(socket)) {
   core_.connections.insert(this);
+  core_.num_open.store(core_.connections.size());
 }
 
 HttpSession::~HttpSession() {
   core_.connections.erase(this);
+  core_.num_open.store(core_.connections.size());
 }
 
 void HttpSession::shutdown() {
@@ -241,9 +302,10 @@ void HttpSession::shutdown() {
 
 void HttpSession::read() {
   parser_.emplace();
-  parser_->header_limit(kMaxRequestHeaderBytes);
+  parser_->header_limit(core_.limits.max_header_bytes);
   parser_->body_limit(kMaxRequestBodyBytes);
-  stream_.expires_after(kHttpIdleTimeout);
+  // One deadline for the whole request: silence and a trickled header end alike.
+  stream_.expires_after(core_.idle_timeout);
   http::async_read(stream_, buffer_, *parser_,
                    beast::bind_front_handler(&HttpSession::onRead, shared_from_this()));
 }
@@ -253,8 +315,19 @@ void HttpSession::onRead(beast::error_code ec, std::size_t /*bytes*/) {
     closeSend();
     return;
   }
-  // Timeout, reset, oversize or malformed request, server stop: the connection just ends.
-  if (ec || core_.stopping) return;
+  if (core_.stopping) return;
+  if (ec == http::error::header_limit) {
+    refuseRequest(http::status::request_header_fields_too_large,
+                  "request header fields too large\n");
+    return;
+  }
+  if (ec == http::error::body_limit) {
+    refuseRequest(http::status::payload_too_large, "request body too large\n");
+    return;
+  }
+  if (ec == beast::error::timeout) core_.num_timed_out.fetch_add(1);
+  // Timeout, reset, malformed request: the connection just ends.
+  if (ec) return;
   const Request req = parser_->release();
   if (websocket::is_upgrade(req)) {
     std::string path;
@@ -334,17 +407,46 @@ void HttpSession::sendBytes(const Request& req, const char* data, std::size_t si
 }
 
 void HttpSession::sendFile(const Request& req, const std::filesystem::path& path) {
-  std::filesystem::path file = path;
+  // Served only if its real path (every symbolic link resolved) is inside the real static_dir:
+  // a link in the tree may point anywhere in it, never out of it.
   std::error_code fs_ec;
-  if (std::filesystem::is_directory(file, fs_ec)) file /= "index.html";
-  // Only regular files: opening a FIFO or a device could block the server thread.
-  if (!std::filesystem::is_regular_file(file, fs_ec)) {
+  std::filesystem::path file = std::filesystem::canonical(path, fs_ec);
+  if (!fs_ec && isInside(file, core_.static_root) && std::filesystem::is_directory(file, fs_ec)) {
+    file = std::filesystem::canonical(file / "index.html", fs_ec);
+  }
+  if (fs_ec) {
     sendText(req, http::status::not_found, "not found\n");
     return;
   }
+  if (!isInside(file, core_.static_root)) {
+    core_.num_refused_paths.fetch_add(1);
+    sendText(req, http::status::not_found, "not found\n");
+    return;
+  }
+  // O_NONBLOCK: opening a FIFO must not block the server thread; O_NOFOLLOW: the last component
+  // must still be what was checked.
+  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK);
+  struct stat st {};
+  if (fd < 0 || ::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    if (fd >= 0) ::close(fd);
+    sendText(req, http::status::not_found, "not found\n");
+    return;
+  }
+  // A directory on the way swapped for a link since the check would have been followed: the
+  // opened file's own path must still be inside (fails closed without /proc).
+  const std::filesystem::path opened =
+      std::filesystem::read_symlink("/proc/self/fd/" + std::to_string(fd), fs_ec);
+  if (fs_ec || !isInside(opened, core_.static_root)) {
+    ::close(fd);
+    core_.num_refused_paths.fetch_add(1);
+    sendText(req, http::status::not_found, "not found\n");
+    return;
+  }
+  beast::file beast_file;
+  beast_file.native_handle(fd);  // owns fd from here
   http::file_body::value_type body;
   beast::error_code ec;
-  body.open(file.c_str(), beast::file_mode::scan, ec);
+  body.reset(std::move(beast_file), ec);
   if (ec) {
     sendText(req, http::status::not_found, "not found\n");
     return;
@@ -366,12 +468,19 @@ void HttpSession::sendFile(const Request& req, const std::filesystem::path& path
   send(std::move(res));
 }
 
+void HttpSession::refuseRequest(http::status status, const char* why) {
+  core_.num_oversized.fetch_add(1);
+  Request req{http::verb::get, "/", 11};
+  req.keep_alive(false);
+  sendText(req, status, why);
+}
+
 template <class Body>
 void HttpSession::send(http::response<Body>&& res) {
   auto response = std::make_shared<http::response<Body>>(std::move(res));
   const bool close = response->need_eof();
   response_ = response;
-  stream_.expires_after(kHttpIdleTimeout);
+  stream_.expires_after(core_.idle_timeout);
   http::async_write(stream_, *response,
                     [self = shared_from_this(), close](beast::error_code ec, std::size_t) {
                       self->onWrite(close, ec);
@@ -380,6 +489,7 @@ void HttpSession::send(http::response<Body>&& res) {
 
 void HttpSession::onWrite(bool close, beast::error_code ec) {
   response_.reset();
+  if (ec == beast::error::timeout) core_.num_timed_out.fetch_add(1);
   if (ec || core_.stopping) return;
   if (close) {
     closeSend();
@@ -391,13 +501,23 @@ void HttpSession::onWrite(bool close, beast::error_code ec) {
 void HttpSession::closeSend() {
   beast::error_code ignored;
   stream_.socket().shutdown(tcp::socket::shutdown_send, ignored);
+  stream_.expires_after(core_.idle_timeout);
+  drain();
+}
+
+void HttpSession::drain() {
+  stream_.async_read_some(asio::buffer(drain_buffer_),
+                          [self = shared_from_this()](beast::error_code ec, std::size_t) {
+                            if (!ec && !self->core_.stopping) self->drain();
+                          });
 }
 
 // --- WsSession --------------------------------------------------------------------------------
 
 WsSession::WsSession(ServerCore& core, tcp::socket socket)
-    : core_(core), ws_(std::move(socket)), timer_(core.ioc) {
+    : core_(core), ws_(std::move(socket)), timer_(core.ioc), send_deadline_(core.ioc) {
   core_.connections.insert(this);
+  core_.num_open.store(core_.connections.size());
 }
 
 WsSession::~WsSession() {
@@ -406,6 +526,7 @@ WsSession::~WsSession() {
     core_.num_clients.fetch_sub(1);
   }
   core_.connections.erase(this);
+  core_.num_open.store(core_.connections.size());
 }
 
 void WsSession::start(const Request& upgrade) {
@@ -470,12 +591,16 @@ void WsSession::maybeSend() {
   sent_version_ = version;
   out_ = std::move(state);
   writing_ = true;
+  send_deadline_.expires_after(core_.ws_send_timeout);
+  send_deadline_.async_wait(
+      beast::bind_front_handler(&WsSession::onSendDeadline, shared_from_this(), ++writes_));
   ws_.async_write(asio::buffer(*out_),
                   beast::bind_front_handler(&WsSession::onWrite, shared_from_this()));
 }
 
 void WsSession::onWrite(beast::error_code ec, std::size_t /*bytes*/) {
   writing_ = false;
+  send_deadline_.cancel();
   out_.reset();
   if (ec) {
     finish();
@@ -491,6 +616,13 @@ void WsSession::onTimer(beast::error_code ec) {
   maybeSend();
 }
 
+void WsSession::onSendDeadline(std::uint64_t write, beast::error_code ec) {
+  // Cancelled, or a deadline of a write that has completed since: nothing to do.
+  if (ec || !writing_ || write != writes_ || finished_) return;
+  core_.num_dropped_ws.fetch_add(1);
+  finish();
+}
+
 void WsSession::finish() {
   if (finished_) return;
   finished_ = true;
@@ -500,6 +632,7 @@ void WsSession::finish() {
     core_.num_clients.fetch_sub(1);
   }
   timer_.cancel();
+  send_deadline_.cancel();
   // Ends a read or write still in flight (which then completes with an error).
   beast::error_code ignored;
   beast::get_lowest_layer(ws_).socket().shutdown(tcp::socket::shutdown_both, ignored);
@@ -523,7 +656,14 @@ void ServerCore::onAccept(beast::error_code ec, tcp::socket socket) {
     });
     return;
   }
-  std::make_shared<HttpSession>(*this, std::move(socket))->start();
+  if (connections.size() >= limits.max_connections) {
+    // Over the cap: closed at once, so that the descriptor is back before the next accept.
+    num_refused_connections.fetch_add(1);
+    beast::error_code ignored;
+    socket.close(ignored);
+  } else {
+    std::make_shared<HttpSession>(*this, std::move(socket))->start();
+  }
   startAccept();
 }
 
@@ -559,7 +699,8 @@ std::string urlHost(const std::string& address) {
 // ---------------------------------------------------------------------------------------------
 
 struct WebViewServer::Impl {
-  Impl(WebViewContent content, Clock::duration interval) : core(std::move(content), interval) {}
+  Impl(WebViewContent content, Clock::duration interval, const WebViewLimits& limits)
+      : core(std::move(content), interval, limits) {}
   ~Impl() { stop(); }
 
   void bind(const std::string& address, std::uint16_t requested_port) {
@@ -619,8 +760,46 @@ struct WebViewServer::Impl {
   std::thread thread;
 };
 
+std::size_t defaultMaxConnections() {
+  return std::clamp<std::size_t>(budgetedConnections(), 1, kMaxDefaultConnections);
+}
+
+namespace {
+
+// `limits` with max_connections resolved; throws std::invalid_argument naming the bad field.
+WebViewLimits checkedLimits(WebViewLimits limits) {
+  auto fail = [](const std::string& what) { throw std::invalid_argument("web view: " + what); };
+  auto checkTimeout = [&](const char* name, double s) {
+    if (!std::isfinite(s) || s <= 0.0 || s > kMaxWebTimeout_s) {
+      fail(std::string(name) + " " + std::to_string(s) + " s must be in (0, " +
+           std::to_string(static_cast<int>(kMaxWebTimeout_s)) + "] s");
+    }
+  };
+  checkTimeout("idle timeout", limits.idle_timeout_s);
+  checkTimeout("WebSocket send timeout", limits.ws_send_timeout_s);
+  if (limits.max_header_bytes < kMinHeaderBytes || limits.max_header_bytes > kMaxHeaderBytes) {
+    fail("request header bound " + std::to_string(limits.max_header_bytes) + " bytes must be in [" +
+         std::to_string(kMinHeaderBytes) + ", " + std::to_string(kMaxHeaderBytes) + "]");
+  }
+  if (limits.max_connections == 0) {
+    limits.max_connections = defaultMaxConnections();
+  } else {
+    const std::size_t budget = std::min(budgetedConnections(), kMaxWebConnections);
+    if (limits.max_connections > budget) {
+      fail("max connections " + std::to_string(limits.max_connections) + " is more than " +
+           std::to_string(budget) + " (at most " + std::to_string(kMaxWebConnections) + ", and " +
+           std::to_string(kFdsPerWebConnection) +
+           " descriptors each within half the soft descriptor limit " +
+           std::to_string(descriptorBudget()) + "): lower it or raise `ulimit -n`");
+    }
+  }
+  return limits;
+}
+
+}  // namespace
+
 WebViewServer::WebViewServer(const std::string& address, std::uint16_t port, WebViewContent content,
-                             double max_rate_hz) {
+                             double max_rate_hz, const WebViewLimits& limits) {
   if (!std::isfinite(max_rate_hz) || max_rate_hz <= 0.0) {
     throw std::invalid_argument("web view: max_rate_hz must be finite and > 0, got " +
                                 std::to_string(max_rate_hz));
@@ -632,9 +811,7 @@ WebViewServer::WebViewServer(const std::string& address, std::uint16_t port, Web
                              "' has no index.html");
   }
   const double interval_s = std::min(1.0 / max_rate_hz, kMaxSendIntervalS);
-  const auto interval =
-      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(interval_s));
-  impl_ = std::make_unique<Impl>(std::move(content), interval);
+  impl_ = std::make_unique<Impl>(std::move(content), toDuration(interval_s), checkedLimits(limits));
   impl_->bind(address, port);
   impl_->start();
 }
@@ -670,6 +847,22 @@ std::size_t WebViewServer::getNumClients() const {
 
 std::uint64_t WebViewServer::getNumSent() const {
   return impl_->core.num_sent.load();
+}
+
+WebViewCounters WebViewServer::getCounters() const {
+  const ServerCore& core = impl_->core;
+  WebViewCounters c;
+  c.open_connections = core.num_open.load();
+  c.refused_connections = core.num_refused_connections.load();
+  c.timed_out_requests = core.num_timed_out.load();
+  c.dropped_ws_clients = core.num_dropped_ws.load();
+  c.oversized_requests = core.num_oversized.load();
+  c.refused_paths = core.num_refused_paths.load();
+  return c;
+}
+
+const WebViewLimits& WebViewServer::getLimits() const {
+  return impl_->core.limits;
 }
 
 void WebViewServer::stop() {

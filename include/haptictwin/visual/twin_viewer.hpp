@@ -13,17 +13,18 @@
 #include "haptictwin/visual/triple_buffer.hpp"
 #include "haptictwin/visual/view_state.hpp"
 #include "haptictwin/visual/visual_model.hpp"
+#include "haptictwin/visual/web_view_server.hpp"
 
 namespace haptictwin {
 
 class DesktopView;
-class WebViewServer;
 
 struct ViewerOptions {
   bool desktop = false;         ///< open Simbody's Visualizer
   std::string serve;            ///< "" or [ADDRESS:]PORT of the browser view (port 0: any)
   std::string web_dir;          ///< the built front-end (web/dist); "" = the default
   double frame_rate_hz = 50.0;  ///< frames per second of both views (Hz)
+  WebViewLimits web_limits;     ///< the browser view's connection cap and timeouts
   std::string title = "HapticTwin";
 };
 

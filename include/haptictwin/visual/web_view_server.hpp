@@ -8,8 +8,13 @@
 //   /api/model.glb  WebViewContent::model_glb (model/gltf-binary)
 //   /ws             WebSocket upgrade: text messages, server to client only
 //   /<path>         the file under static_dir (URL-decoded, query string ignored; a ".." segment
-//                   is a 400), Content-Type by extension; a directory serves its index.html
+//                   is a 400), Content-Type by extension; a directory serves its index.html.
+//                   Symbolic links are followed only while they stay inside static_dir: a file
+//                   whose real path (every link resolved) is outside it is a 404, counted
 //   anything else   404
+//
+// Limits (WebViewLimits, docs/visual.md): a cap on open connections, a deadline for each HTTP
+// request, a deadline for each WebSocket message, a request header bound (431).
 //
 // The server runs on its own thread; Boost (Beast/Asio) is an implementation detail of the .cpp.
 #pragma once
@@ -29,6 +34,47 @@ struct WebViewContent {
   std::vector<std::uint8_t> model_glb;  ///< served as /api/model.glb
 };
 
+/// The server's bounds, so that clients (idle, slow or hostile) can never take the app's file
+/// descriptors, memory or thread.
+struct WebViewLimits {
+  /// Most connections open at once, HTTP and WebSocket together; one more is accepted and
+  /// closed at once (counted in refused_connections). 0: defaultMaxConnections().
+  std::size_t max_connections = 0;
+  /// An HTTP connection must deliver one complete request within this (s) of its accept or of
+  /// its previous response, or it is closed: bounds idle keep-alive clients and slow senders
+  /// ("slowloris": a header trickled byte by byte gets no more time than silence). Also the
+  /// time a client has to read a response.
+  double idle_timeout_s = 30.0;
+  /// A WebSocket message not completely written within this (s) drops its client: one that
+  /// does not read holds a connection only this long.
+  double ws_send_timeout_s = 10.0;
+  /// Request line and header fields (bytes); more: 431 Request Header Fields Too Large.
+  std::uint32_t max_header_bytes = 16 * 1024;
+};
+
+/// Longest WebViewLimits timeout (s): a day; longer would disable the bound, not tune it.
+inline constexpr double kMaxWebTimeout_s = 86400.0;
+/// Descriptors one connection may hold: its socket and the file being sent.
+inline constexpr std::size_t kFdsPerWebConnection = 2;
+/// Most connections a WebViewLimits may allow, whatever the descriptor limit (a browser view
+/// has a handful of clients).
+inline constexpr std::size_t kMaxWebConnections = 4096;
+/// The default cap for the budget given by RLIMIT_NOFILE's soft limit: the web view may use at
+/// most half the process's descriptors, kFdsPerWebConnection each, so the other half stays for
+/// the app's own files (outputs, meshes, the device socket):
+/// clamp(soft / (2 * kFdsPerWebConnection), 1, 256). With the common 1024: 256.
+std::size_t defaultMaxConnections();
+
+/// Connection counters (totals since start, except open_connections).
+struct WebViewCounters {
+  std::size_t open_connections = 0;       ///< HTTP and WebSocket connections open now
+  std::uint64_t refused_connections = 0;  ///< over max_connections: closed at accept
+  std::uint64_t timed_out_requests = 0;   ///< HTTP: no complete request (or read) in time
+  std::uint64_t dropped_ws_clients = 0;   ///< WebSocket: a message not written in time
+  std::uint64_t oversized_requests = 0;   ///< answered 431 (header) or 413 (body)
+  std::uint64_t refused_paths = 0;        ///< resolved outside static_dir: 404
+};
+
 class WebViewServer {
  public:
   /// Binds address:port (dotted IPv4/IPv6 or a host name; port 0: an ephemeral port, see
@@ -36,9 +82,12 @@ class WebViewServer {
   /// static_dir when it has no index.html, std::runtime_error
   /// "cannot serve the web view on <address>:<port>: <reason>" when the address cannot be
   /// resolved or bound (e.g. in use), and std::invalid_argument unless max_rate_hz is finite
-  /// and > 0.
+  /// and > 0 and `limits` are valid: timeouts finite in (0, 86400] s, max_header_bytes in
+  /// [1 KiB, 1 MiB], max_connections <= kMaxWebConnections and, when given, within half the
+  /// descriptor budget (soft RLIMIT_NOFILE / (2 * kFdsPerWebConnection)); each message names the
+  /// field, the value and the bound.
   WebViewServer(const std::string& address, std::uint16_t port, WebViewContent content,
-                double max_rate_hz = 60.0);
+                double max_rate_hz = 60.0, const WebViewLimits& limits = {});
   /// Stops (see stop()).
   ~WebViewServer();
   WebViewServer(const WebViewServer&) = delete;
@@ -62,6 +111,10 @@ class WebViewServer {
   std::size_t getNumClients() const;
   /// WebSocket messages sent (completely written) in total.
   std::uint64_t getNumSent() const;
+  /// Thread-safe snapshot of the counters.
+  WebViewCounters getCounters() const;
+  /// The limits in force (max_connections resolved when 0 was given).
+  const WebViewLimits& getLimits() const;
 
   /// Stops accepting, closes every connection (WebSocket clients see the TCP connection end)
   /// and joins the server thread. Idempotent; publish() after stop() is a no-op.
