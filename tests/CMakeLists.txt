@@ -122,6 +122,12 @@ if(HAPTICTWIN_BUILD_APPS)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_outputs_test.sh $<TARGET_FILE:haptictwin-run>
             ${CMAKE_SOURCE_DIR}/models/scara.urdf)
   set_tests_properties(RunOutputs PROPERTIES TIMEOUT 60 PASS_REGULAR_EXPRESSION "run outputs ok")
+  # Real time and 2,000 loopback connections: serial, like the loopback tests.
+  add_test(NAME RunWebLimits
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_web_limits_test.sh $<TARGET_FILE:haptictwin-run>
+            ${CMAKE_SOURCE_DIR}/models/scara.urdf)
+  set_tests_properties(RunWebLimits PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE
+    PASS_REGULAR_EXPRESSION "web limits ok")
   add_test(NAME DeviceSimOptions
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/device_sim_options_test.sh
             $<TARGET_FILE:haptictwin-device-sim>)

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# haptictwin-run's outputs and durations (issue 13, docs/limits.md): a bad -o fails before the
-# session (its banner, printed just before the first step, never appears), a symbolic link at -o
+# haptictwin-run's outputs and durations (issues 13, 14; docs/limits.md): a bad -o or --wrench-log
+# fails before the session (its banner, printed just before the first step, never appears), a symbolic link at -o
 # is refused and kept, a huge --duration is refused naming the limit, a --dt beyond the twin's
 # stable time step exits 2 before the session and publishes nothing; its own numeric options
 # are range-checked.
@@ -21,6 +21,11 @@ expect() {
 }
 expect "/nonexistent-dir/x.csv: cannot create file" --duration 30 -o /nonexistent-dir/x.csv
 grep -q "steps of" "$WORK/err" && fail "the session ran before -o was checked"
+# Every output is staged at start, --wrench-log too (issue 14: it was created at the end, where
+# a descriptor shortage lost the whole session).
+expect "/nonexistent-dir/w.csv: cannot create file" --duration 30 -o "$WORK/w.csv" \
+  --wrench-log /nonexistent-dir/w.csv
+grep -q "steps of" "$WORK/err" && fail "the session ran before --wrench-log was staged"
 # A path with control bytes is echoed escaped, not raw to the terminal.
 expect "'/nonexistent-dir/\\x1b[2J.csv': cannot create file" --duration 1 -o $'/nonexistent-dir/\x1b[2J.csv'
 echo kept >"$WORK/kept.csv"

@@ -2,7 +2,10 @@
 // scenarios (apps/*/*.ini), shortened.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
 #include <numeric>
 #include <sstream>
 
@@ -34,7 +37,7 @@ class AppScenario : public ::testing::TestWithParam<std::string> {};
 // tracks within a few centimetres (its 10 Hz dynamics at hand speeds).
 TEST_P(AppScenario, RunsClosedLoopBoundedAndWithinLimits) {
   const app::ClosedLoopScenario s = loadScenario(GetParam(), {"--duration", "8"});
-  const app::SessionResult r = app::runSession(s, 40.0, 4.0, "", false);
+  const app::SessionResult r = app::runSession(s, 40.0, 4.0, "", nullptr);
   EXPECT_EQ(r.steps, 8000u);
   EXPECT_EQ(r.refused_steps, 0u);
   EXPECT_LE(r.max_limit_violation, 1e-9);
@@ -74,7 +77,7 @@ TEST(ClosedLoop, ABadDurationIsRefusedWithTheSessionDurationMessage) {
 
 TEST(ClosedLoop, ExcavatorScenarioHitsLimitsFromTheStart) {
   const app::ClosedLoopScenario s = loadScenario("excavator", {"--duration", "10"});
-  const app::SessionResult r = app::runSession(s, 40.0, 5.0, "", false);
+  const app::SessionResult r = app::runSession(s, 40.0, 5.0, "", nullptr);
   // stick (index 2) fully open from 1.3 s; the boom (1) reaches its lower limit near 8.9 s.
   EXPECT_GT(r.steps_at_lower[2], 5000u);
   EXPECT_GT(r.steps_at_lower[1], 0u);
@@ -84,7 +87,7 @@ TEST(ClosedLoop, ExcavatorScenarioHitsLimitsFromTheStart) {
 // twin's joints and the haptic robot stop.
 TEST(ClosedLoop, ComesToRestWithoutOperatorForce) {
   app::ClosedLoopScenario s = loadScenario("panda", {"--duration", "20", "--release", "2"});
-  const app::SessionResult r = app::runSession(s, 20.0, 2.0, "", false);
+  const app::SessionResult r = app::runSession(s, 20.0, 2.0, "", nullptr);
   EXPECT_LT(r.final_twin_speed, 1e-4);
   EXPECT_LT(r.errors.translation_m.back(), 1e-5);  // the robot has caught up with the setpoint
 }
@@ -97,7 +100,7 @@ TEST(ClosedLoop, ComesToRestWithoutOperatorForce) {
 TEST(ClosedLoop, SensorNoiseMakesTheReleasedHandleDriftLittle) {
   const app::ClosedLoopScenario s =
       loadScenario("panda", {"--duration", "10", "--release", "0", "--sensor-noise-force", "0.5"});
-  const app::SessionResult r = app::runSession(s, 40.0, 4.0, "", false);
+  const app::SessionResult r = app::runSession(s, 40.0, 4.0, "", nullptr);
   std::cout << "[ measure  ] drift under 0.5 N noise over 10 s: " << r.end_effector_travel_m * 1e3
             << " mm\n";
   EXPECT_LT(r.end_effector_travel_m, 0.020);
@@ -107,8 +110,8 @@ TEST(ClosedLoop, SensorNoiseMakesTheReleasedHandleDriftLittle) {
 // The tracking error falls when F_max falls (paper Fig. 7), on a 15 s seeded run.
 TEST(ClosedLoop, TrackingErrorFallsWithTheForceLimit) {
   const app::ClosedLoopScenario s = loadScenario("panda", {"--duration", "15"});
-  const app::SessionResult low = app::runSession(s, 10.0, 1.0, "F10", false);
-  const app::SessionResult high = app::runSession(s, 40.0, 4.0, "F40", false);
+  const app::SessionResult low = app::runSession(s, 10.0, 1.0, "F10", nullptr);
+  const app::SessionResult high = app::runSession(s, 40.0, 4.0, "F40", nullptr);
   std::cout << "[ measure  ] mean tracking error F_max 10 N: "
             << mean(low.errors.translation_m) * 1e3 << " mm, "
             << mean(low.errors.rotation_rad) * 180 / M_PI
@@ -120,13 +123,39 @@ TEST(ClosedLoop, TrackingErrorFallsWithTheForceLimit) {
 
 TEST(ClosedLoop, BadScenarioInputIsNamed) {
   const app::ClosedLoopScenario dance = loadScenario("panda", {"--target", "dance"});
-  EXPECT_THROW(app::runSession(dance, 10.0, 1.0, "", false), std::invalid_argument);
+  EXPECT_THROW(app::runSession(dance, 10.0, 1.0, "", nullptr), std::invalid_argument);
   try {
-    app::runSession(loadScenario("excavator", {"--waypoint", "1,2,3"}), 10, 1, "", false);
+    app::runSession(loadScenario("excavator", {"--waypoint", "1,2,3"}), 10, 1, "", nullptr);
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("waypoint"), std::string::npos) << e.what();
   }
+}
+
+// Every session's outputs are staged before the first session (issue 14): a path that cannot be
+// written (here the second session's CSV is a directory) fails before any session runs, so no
+// session's work is lost and none is published.
+TEST(ClosedLoop, EverySessionsOutputsAreStagedBeforeTheFirstSession) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("ht_closed_loop_stage_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir / "t_F40.csv");
+  const std::string ini =
+      test::readFile(std::string(HAPTICTWIN_SOURCE_DIR) + "/apps/scara/scara.ini");
+  const std::string out_dir = dir.string();
+  const std::vector<const char*> argv = {"test",          "--name",     "t",    "--output-dir",
+                                         out_dir.c_str(), "--duration", "0.01", "--max-hand-force",
+                                         "10,40",         "--plots",    "false"};
+  EXPECT_EQ(app::runClosedLoopApp(static_cast<int>(argv.size()), const_cast<char**>(argv.data()),
+                                  "test", "", ini),
+            2);
+  EXPECT_FALSE(std::filesystem::exists(dir / "t_F10.csv")) << "the first session ran";
+  EXPECT_FALSE(std::filesystem::exists(dir / "t_F10.json")) << "the first session ran";
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    EXPECT_EQ(entry.path().filename().string().find("haptictwin-partial"), std::string::npos)
+        << entry.path();
+  }
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -98,8 +98,20 @@ bool parseScenario(int argc, const char* const* argv, const std::string& config_
   return true;
 }
 
+SessionFiles stageSessionFiles(const ClosedLoopScenario& s, const std::string& label) {
+  std::filesystem::create_directories(s.output_dir);
+  const std::string stem = s.output_dir + "/" + s.name + (label.empty() ? "" : "_" + label);
+  SessionFiles files;
+  files.csv_path = stem + ".csv";
+  files.json_path = stem + ".json";
+  files.csv = std::make_unique<StagedFile>(files.csv_path);
+  files.json = std::make_unique<StagedFile>(files.json_path);
+  return files;
+}
+
 SessionResult runSession(const ClosedLoopScenario& s, double max_force_N, double max_moment_Nm,
-                         const std::string& label, bool write_files, TwinViewer* viewer) {
+                         const std::string& label, SessionFiles* files, TwinViewer* viewer) {
+  const bool write_files = files != nullptr;
   const LoadedModel loaded = loadModel(s.model);
   Twin twin = makeTwin(loaded, s.twin, s.X_HR, s.X_EF, s.engine, s.dt_s, "--dt");
   SimulatedHapticRobot robot(s.robot, s.dt_s, twin.getX_HF_setpoint());
@@ -124,15 +136,9 @@ SessionResult runSession(const ClosedLoopScenario& s, double max_force_N, double
   }
   TrajectoryRecorder& recorder = *recorder_storage;
   SessionResult r;
-  // The outputs are staged before the session, so a bad path fails at once (docs/limits.md).
-  std::unique_ptr<StagedFile> csv_file, json_file;
   if (write_files) {
-    std::filesystem::create_directories(s.output_dir);
-    const std::string stem = s.output_dir + "/" + s.name + (label.empty() ? "" : "_" + label);
-    r.csv_path = stem + ".csv";
-    r.json_path = stem + ".json";
-    csv_file = std::make_unique<StagedFile>(r.csv_path);
-    json_file = std::make_unique<StagedFile>(r.json_path);
+    r.csv_path = files->csv_path;
+    r.json_path = files->json_path;
   }
   recorder.record(twin, Vector6d::Zero(), &robot.getX_HF());
   SessionSummary summary(twin);
@@ -182,9 +188,9 @@ SessionResult runSession(const ClosedLoopScenario& s, double max_force_N, double
 
   failures.check("session " + (label.empty() ? s.name : label), steps);  // nothing published
   if (write_files) {
-    writeTrajectoryCsv(csv_file->stream(), recorder);
-    summary.printJson(json_file->stream());
-    publishWithMarkerLast({csv_file.get()}, *json_file);
+    writeTrajectoryCsv(files->csv->stream(), recorder);
+    summary.printJson(files->json->stream());
+    publishWithMarkerLast({files->csv.get()}, *files->json);
     if (s.plots) {
       r.plot_path = stemOf(r.csv_path) + "_joints.png";
       std::string why;
@@ -217,18 +223,25 @@ int runClosedLoopApp(int argc, char** argv, const std::string& app_name,
     }
     std::vector<TrackingErrorSeries> series;
     std::cout << std::setprecision(4);
+    // Every session's outputs are staged before the first session and before the views open
+    // (docs/limits.md): a bad path costs no session, and no session's files wait on a
+    // descriptor that the browser view's clients could hold by then.
+    std::vector<std::string> labels;
+    std::vector<SessionFiles> files;
+    for (const double f : forces) {
+      labels.push_back(
+          forces.size() == 1 ? "" : "F" + (std::isinf(f) ? std::string("inf") : formatDefault(f)));
+      files.push_back(stageSessionFiles(s, labels.back()));
+    }
     std::unique_ptr<TwinViewer> viewer;
     if (s.view.any())
       viewer = openViewer(s.model, loadModel(s.model).model, s.view, app_name, std::cerr);
     for (size_t k = 0; k < forces.size(); ++k) {
-      const std::string label =
-          forces.size() == 1
-              ? ""
-              : "F" + (std::isinf(forces[k]) ? std::string("inf") : formatDefault(forces[k]));
+      const std::string& label = labels[k];
       std::cerr << app_name << ": session " << (k + 1) << "/" << forces.size() << ", F_max "
                 << formatLimit(forces[k], "N") << ", M_max " << formatLimit(moments[k], "N m")
                 << ", " << s.duration_s << " s\n";
-      SessionResult r = runSession(s, forces[k], moments[k], label, true, viewer.get());
+      SessionResult r = runSession(s, forces[k], moments[k], label, &files[k], viewer.get());
       std::vector<double> ep = r.errors.translation_m, er = r.errors.rotation_rad;
       std::sort(ep.begin(), ep.end());
       std::sort(er.begin(), er.end());
@@ -260,6 +273,7 @@ int runClosedLoopApp(int argc, char** argv, const std::string& app_name,
     if (viewer) {
       std::this_thread::sleep_for(std::chrono::duration<double>(s.view.hold_s));
       viewer->stop();
+      printWebViewCounters(*viewer, std::cout);
     }
     return 0;
   } catch (const po::error& e) {

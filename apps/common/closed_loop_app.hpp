@@ -6,10 +6,12 @@
 #pragma once
 
 #include <boost/program_options.hpp>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "app_options.hpp"
+#include "haptictwin/io/atomic_file.hpp"
 #include "haptictwin/io/gnuplot_plots.hpp"
 #include "haptictwin/sim/simulated_haptic_robot.hpp"
 #include "haptictwin/sim/simulated_operator.hpp"
@@ -58,10 +60,24 @@ struct SessionResult {
   std::string summary_text;
 };
 
-/// Runs one session; `write_files` false keeps everything in memory (tests). With a `viewer`
-/// every step is shown and the session plays in real time.
+/// The outputs of one session, staged (created with O_EXCL | O_NOFOLLOW and held open) before
+/// any session runs, so that a bad path fails before the first step and a later descriptor
+/// shortage (clients of the browser view) cannot lose a session; published when it is done.
+struct SessionFiles {
+  std::string csv_path, json_path;
+  std::unique_ptr<StagedFile> csv, json;
+};
+
+/// Creates s.output_dir if missing and stages <output_dir>/<name>[_<label>].csv and .json.
+/// Throws std::runtime_error naming the path (StagedFile).
+SessionFiles stageSessionFiles(const ClosedLoopScenario& s, const std::string& label);
+
+/// Runs one session and publishes it into `files` (staged by stageSessionFiles); null keeps
+/// everything in memory (tests). With a `viewer` every step is shown and the session plays in
+/// real time.
 SessionResult runSession(const ClosedLoopScenario& s, double max_force_N, double max_moment_Nm,
-                         const std::string& label, bool write_files, TwinViewer* viewer = nullptr);
+                         const std::string& label, SessionFiles* files,
+                         TwinViewer* viewer = nullptr);
 
 /// The whole app: parse, run one session per force limit, write plots, print a summary.
 int runClosedLoopApp(int argc, char** argv, const std::string& app_name,

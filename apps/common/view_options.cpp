@@ -66,6 +66,17 @@ std::unique_ptr<TwinViewer> openViewer(const ModelOptions& mo,
   return viewer;
 }
 
+void printWebViewCounters(const TwinViewer& viewer, std::ostream& out) {
+  const WebViewServer* server = viewer.getWebServer();
+  if (server == nullptr) return;
+  const WebViewCounters c = server->getCounters();
+  out << "browser    at most " << server->getLimits().max_connections
+      << " connections: " << c.refused_connections << " refused at the cap, "
+      << c.timed_out_requests << " timed out, " << c.dropped_ws_clients
+      << " WebSocket clients dropped (not reading), " << c.oversized_requests
+      << " oversized requests, " << c.refused_paths << " paths outside the served tree refused\n";
+}
+
 void paceTo(std::chrono::steady_clock::time_point start, double t_s) {
   std::this_thread::sleep_until(start +
                                 std::chrono::duration_cast<std::chrono::steady_clock::duration>(

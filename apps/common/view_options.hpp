@@ -36,6 +36,11 @@ std::unique_ptr<TwinViewer> openViewer(const ModelOptions& model_options,
                                        const ViewOptions& v, const std::string& title,
                                        std::ostream& log);
 
+/// One line on `out` with the browser view's connection cap and counters (refused at the cap,
+/// timed out, slow WebSocket clients dropped, oversized requests, paths outside the served tree);
+/// nothing without a browser view.
+void printWebViewCounters(const TwinViewer& viewer, std::ostream& out);
+
 /// Sleeps until `t_s` of simulated time has passed since `start` in wall time: 1x playback.
 void paceTo(std::chrono::steady_clock::time_point start, double t_s);
 

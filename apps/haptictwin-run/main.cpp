@@ -149,7 +149,11 @@ int run(int argc, char** argv) {
                                   "): writing it would destroy that input; choose another output");
     }
   }
+  // Staged (created and held open) now, not when the session ends: an fd shortage during the
+  // session (e.g. clients of the browser view) cannot lose it.
   StagedFile csv_file(r.output), summary_file(summary_path);
+  std::unique_ptr<StagedFile> wrench_file;
+  if (!r.wrench_log.empty()) wrench_file = std::make_unique<StagedFile>(r.wrench_log);
 
   const app::LoadedModel loaded = app::loadModel(m);
   Twin twin = app::makeTwin(loaded, params, X_HR_text, X_EF_text, engine_name, r.dt_s, "--dt");
@@ -215,12 +219,16 @@ int run(int argc, char** argv) {
 
   writeTrajectoryCsv(csv_file.stream(), recorder);
   summary.printJson(summary_file.stream());
-  if (!r.wrench_log.empty()) writeWrenchLogCsv(r.wrench_log, wrench_rows);
-  publishWithMarkerLast({&csv_file}, summary_file);
+  std::vector<StagedFile*> data = {&csv_file};
+  if (wrench_file) {
+    writeWrenchLogCsv(wrench_file->stream(), wrench_rows);
+    data.push_back(wrench_file.get());
+  }
+  publishWithMarkerLast(data, summary_file);
 
   summary.printText(std::cout);
   std::cout << "wrote      " << r.output << " (" << recorder.getNumRows() << " rows), "
-            << summary_path << "\n";
+            << summary_path << (r.wrench_log.empty() ? "" : ", " + r.wrench_log) << "\n";
   if (r.plot) {
     const std::string png = app::stemOf(r.output) + ".png";
     std::string why;
@@ -237,6 +245,7 @@ int run(int argc, char** argv) {
     // The files are written: the views stay open on the final state for --hold seconds.
     std::this_thread::sleep_for(std::chrono::duration<double>(view.hold_s));
     viewer->stop();
+    app::printWebViewCounters(*viewer, std::cout);
   }
   return 0;
 }

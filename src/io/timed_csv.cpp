@@ -165,23 +165,25 @@ std::vector<TimedRow> readTimedCsv(const std::string& path,
   return readTimedCsv(in, path, columns);
 }
 
-void writeWrenchLogCsv(const std::string& path, const std::vector<TimedRow>& rows) {
-  writeFileAtomically(path, [&](std::ostream& out) {
-    const auto& cols = wrenchLogColumns();
-    for (size_t c = 0; c < cols.size(); ++c) out << (c ? "," : "") << cols[c];
-    out << '\n';
-    char buf[64];
-    for (const TimedRow& r : rows) {
-      auto res = std::to_chars(buf, buf + sizeof(buf), r.time_s);
+void writeWrenchLogCsv(std::ostream& out, const std::vector<TimedRow>& rows) {
+  const auto& cols = wrenchLogColumns();
+  for (size_t c = 0; c < cols.size(); ++c) out << (c ? "," : "") << cols[c];
+  out << '\n';
+  char buf[64];
+  for (const TimedRow& r : rows) {
+    auto res = std::to_chars(buf, buf + sizeof(buf), r.time_s);
+    out.write(buf, res.ptr - buf);
+    for (double v : r.values) {
+      res = std::to_chars(buf, buf + sizeof(buf), v);
+      out << ',';
       out.write(buf, res.ptr - buf);
-      for (double v : r.values) {
-        res = std::to_chars(buf, buf + sizeof(buf), v);
-        out << ',';
-        out.write(buf, res.ptr - buf);
-      }
-      out << '\n';
     }
-  });
+    out << '\n';
+  }
+}
+
+void writeWrenchLogCsv(const std::string& path, const std::vector<TimedRow>& rows) {
+  writeFileAtomically(path, [&](std::ostream& out) { writeWrenchLogCsv(out, rows); });
 }
 
 }  // namespace haptictwin

@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <istream>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -48,7 +49,9 @@ std::vector<TimedRow> readTimedCsv(std::istream& in, const std::string& source,
 std::vector<TimedRow> readTimedCsv(const std::string& path,
                                    const std::vector<std::string>& columns);
 
-/// Writes a wrench log atomically (shortest round-trip numbers, so a replay is bit-exact).
+/// Writes a wrench log to `out` (shortest round-trip numbers, so a replay is bit-exact).
+void writeWrenchLogCsv(std::ostream& out, const std::vector<TimedRow>& rows);
+/// The same, atomically to `path` (writeFileAtomically).
 void writeWrenchLogCsv(const std::string& path, const std::vector<TimedRow>& rows);
 
 }  // namespace haptictwin

@@ -51,6 +51,8 @@ class TwinViewer {
 
   /// "http://127.0.0.1:PORT/" of the browser view, "" without one.
   std::string getUrl() const;
+  /// The browser view's server (its limits and counters), nullptr without one.
+  const WebViewServer* getWebServer() const { return server_.get(); }
   /// Frames the viewer thread has drawn or sent.
   std::uint64_t getNumFrames() const { return frames_.load(); }
   /// Stops the viewer thread after showing the newest state once more.

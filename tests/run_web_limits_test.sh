@@ -1,0 +1,89 @@
+#!/usr/bin/env bash
+# haptictwin-run serving the browser view under 2,000 idle TCP connections, with a low descriptor
+# limit, and a served tree holding symbolic links (issue 14, docs/visual.md "Limits"): the session
+# completes and publishes every output (1,100 idle connections used to lose it: "cannot create
+# file (Too many open files)"), the connection cap is what the app reports, and a link out of the
+# tree is not served while a link inside it is. Loopback only; real time (a few seconds).
+# Usage: run_web_limits_test.sh <haptictwin-run> <a URDF, e.g. models/scara.urdf>
+set -uo pipefail
+RUN=$1
+URDF=$2
+WORK=$(mktemp -d)
+RUN_PID=
+cleanup() {
+  [ -n "$RUN_PID" ] && kill "$RUN_PID" 2>/dev/null
+  rm -rf "$WORK"
+}
+trap cleanup EXIT
+fail() { echo "FAIL: $*"; cat "$WORK/err" "$WORK/out" 2>/dev/null | tail -20; exit 1; }
+
+# The app's descriptor limit: small enough that 2,000 connections would exhaust it many times
+# over, so only the cap (FDS / 4 connections, docs/visual.md) protects it.
+FDS=128
+IDLE=2000
+CAP=$((FDS / 4))
+WEB=$WORK/web
+mkdir -p "$WEB/assets"
+echo '<!doctype html><title>t</title>' >"$WEB/index.html"
+echo 'inside' >"$WEB/assets/inside.txt"
+echo 'outside-secret' >"$WORK/secret.txt"
+ln -s "$WORK/secret.txt" "$WEB/leak.txt"
+ln -s .. "$WEB/up"
+ln -s assets/inside.txt "$WEB/link.txt"
+
+# --duration 6 s of real time (a view paces the session): the flood below takes well under that
+# on a loaded 2-core machine; the test checks that the session was still running after it.
+(ulimit -n "$FDS" && exec "$RUN" --urdf "$URDF" --plot false --duration 6 --serve 127.0.0.1:0 \
+  --web-dir "$WEB" -o "$WORK/s.csv" --wrench-log "$WORK/s.wrench.csv") \
+  >"$WORK/out" 2>"$WORK/err" &
+RUN_PID=$!
+PORT=
+for _ in $(seq 300); do
+  PORT=$(sed -n 's|^browser view: http://127.0.0.1:\([0-9]*\)/$|\1|p' "$WORK/err")
+  [ -n "$PORT" ] && break
+  kill -0 "$RUN_PID" 2>/dev/null || fail "haptictwin-run ended before serving"
+  sleep 0.1
+done
+[ -n "$PORT" ] || fail "no browser view URL within 30 s"
+
+# get <path>: the whole HTTP/1.0 response (the server closes after it).
+get() {
+  local fd
+  exec {fd}<>"/dev/tcp/127.0.0.1/$PORT" || return 1
+  printf 'GET %s HTTP/1.0\r\n\r\n' "$1" >&"$fd"
+  timeout 10 cat <&"$fd"
+  exec {fd}>&-
+}
+get /leak.txt >"$WORK/leak" || fail "GET /leak.txt failed"
+head -1 "$WORK/leak" | grep -q " 404 " || fail "a link out of the tree: $(head -1 "$WORK/leak")"
+grep -q outside-secret "$WORK/leak" && fail "a link out of the tree was served"
+get /up/secret.txt >"$WORK/up" || fail "GET /up/secret.txt failed"
+grep -q outside-secret "$WORK/up" && fail "a directory link out of the tree was served"
+get /link.txt >"$WORK/link" || fail "GET /link.txt failed"
+head -1 "$WORK/link" | grep -q " 200 " || fail "a link inside the tree: $(head -1 "$WORK/link")"
+grep -q inside "$WORK/link" || fail "a link inside the tree was not served"
+
+# The flood: idle connections held open (this shell's own limit raised for them) until the app
+# has finished.
+ulimit -n $((IDLE + 64)) || fail "cannot raise this shell's descriptor limit to $((IDLE + 64))"
+FDLIST=()
+for _ in $(seq "$IDLE"); do
+  exec {fd}<>"/dev/tcp/127.0.0.1/$PORT" || fail "connection ${#FDLIST[@]} could not connect"
+  FDLIST+=("$fd")
+done
+kill -0 "$RUN_PID" 2>/dev/null || fail "the session ended before the flood was in place"
+wait "$RUN_PID"
+rc=$?
+RUN_PID=
+for fd in "${FDLIST[@]}"; do exec {fd}>&-; done
+[ "$rc" = 0 ] || fail "haptictwin-run exited $rc under $IDLE idle connections"
+for f in s.csv s.json s.wrench.csv; do
+  [ -s "$WORK/$f" ] || fail "$f was not written"
+done
+ls -A "$WORK" | grep -q haptictwin-partial && fail "staging files left behind"
+# Every idle connection above the cap was refused (the symlink requests had closed by then).
+grep -qF "browser    at most $CAP connections: $((IDLE - CAP)) refused at the cap" "$WORK/out" ||
+  fail "the cap's counters: $(grep '^browser' "$WORK/out")"
+grep -qF "2 paths outside the served tree refused" "$WORK/out" ||
+  fail "the refused paths: $(grep '^browser' "$WORK/out")"
+echo "web limits ok"
