@@ -37,6 +37,14 @@ std::unique_ptr<TwinViewer> openViewer(const ModelOptions& mo,
                                        const ViewOptions& v, const std::string& title,
                                        std::ostream& log) {
   if (!v.any()) return nullptr;
+  if (!v.serve.empty()) {
+    // Only the cap can fail here: the timeout's option range is the server's.
+    try {
+      resolveWebViewLimits(v.web_limits);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("--web-max-connections: ") + e.what());
+    }
+  }
   VisualOptions vo;
   std::string urdf_text;
   if (mo.urdf.empty()) {

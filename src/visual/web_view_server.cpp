@@ -764,10 +764,7 @@ std::size_t defaultMaxConnections() {
   return std::clamp<std::size_t>(budgetedConnections(), 1, kMaxDefaultConnections);
 }
 
-namespace {
-
-// `limits` with max_connections resolved; throws std::invalid_argument naming the bad field.
-WebViewLimits checkedLimits(WebViewLimits limits) {
+WebViewLimits resolveWebViewLimits(WebViewLimits limits) {
   auto fail = [](const std::string& what) { throw std::invalid_argument("web view: " + what); };
   auto checkTimeout = [&](const char* name, double s) {
     if (!std::isfinite(s) || s <= 0.0 || s > kMaxWebTimeout_s) {
@@ -796,8 +793,6 @@ WebViewLimits checkedLimits(WebViewLimits limits) {
   return limits;
 }
 
-}  // namespace
-
 WebViewServer::WebViewServer(const std::string& address, std::uint16_t port, WebViewContent content,
                              double max_rate_hz, const WebViewLimits& limits) {
   if (!std::isfinite(max_rate_hz) || max_rate_hz <= 0.0) {
@@ -811,7 +806,8 @@ WebViewServer::WebViewServer(const std::string& address, std::uint16_t port, Web
                              "' has no index.html");
   }
   const double interval_s = std::min(1.0 / max_rate_hz, kMaxSendIntervalS);
-  impl_ = std::make_unique<Impl>(std::move(content), toDuration(interval_s), checkedLimits(limits));
+  impl_ = std::make_unique<Impl>(std::move(content), toDuration(interval_s),
+                                 resolveWebViewLimits(limits));
   impl_->bind(address, port);
   impl_->start();
 }

@@ -65,6 +65,10 @@ inline constexpr std::size_t kMaxWebConnections = 4096;
 /// clamp(soft / (2 * kFdsPerWebConnection), 1, 256). With the common 1024: 256.
 std::size_t defaultMaxConnections();
 
+/// `limits` checked as the constructor does (std::invalid_argument naming the field, the value
+/// and the bound), with max_connections resolved when 0.
+WebViewLimits resolveWebViewLimits(WebViewLimits limits);
+
 /// Connection counters (totals since start, except open_connections).
 struct WebViewCounters {
   std::size_t open_connections = 0;       ///< HTTP and WebSocket connections open now
