@@ -127,7 +127,7 @@ if(HAPTICTWIN_BUILD_APPS)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_web_limits_test.sh $<TARGET_FILE:haptictwin-run>
             ${CMAKE_SOURCE_DIR}/models/scara.urdf)
   set_tests_properties(RunWebLimits PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE
-    PASS_REGULAR_EXPRESSION "web limits ok")
+    PASS_REGULAR_EXPRESSION "web limits ok" SKIP_REGULAR_EXPRESSION "web limits skipped")
   add_test(NAME DeviceSimOptions
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/device_sim_options_test.sh
             $<TARGET_FILE:haptictwin-device-sim>)

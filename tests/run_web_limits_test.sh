@@ -32,8 +32,11 @@ ln -s .. "$WEB/up"
 ln -s assets/inside.txt "$WEB/link.txt"
 
 # --duration 6 s of real time (a view paces the session): the flood below takes well under that
-# on a loaded 2-core machine; the test checks that the session was still running after it.
-(ulimit -n "$FDS" && exec "$RUN" --urdf "$URDF" --plot false --duration 6 --serve 127.0.0.1:0 \
+# on a loaded 2-core machine; the test checks that no output was published before it ended.
+# --hold 1: the server keeps accepting for 1 s after the session, so that every connection of
+# the flood has been accepted (or refused) when the counters are printed.
+(ulimit -n "$FDS" && exec "$RUN" --urdf "$URDF" --plot false --duration 6 --hold 1 \
+  --serve 127.0.0.1:0 \
   --web-dir "$WEB" -o "$WORK/s.csv" --wrench-log "$WORK/s.wrench.csv") \
   >"$WORK/out" 2>"$WORK/err" &
 RUN_PID=$!
@@ -65,13 +68,17 @@ grep -q inside "$WORK/link" || fail "a link inside the tree was not served"
 
 # The flood: idle connections held open (this shell's own limit raised for them) until the app
 # has finished.
-ulimit -n $((IDLE + 64)) || fail "cannot raise this shell's descriptor limit to $((IDLE + 64))"
+if ! ulimit -n $((IDLE + 64)) 2>/dev/null; then
+  echo "web limits skipped: the hard descriptor limit $(ulimit -Hn) is below $((IDLE + 64))"
+  exit 0
+fi
 FDLIST=()
 for _ in $(seq "$IDLE"); do
   exec {fd}<>"/dev/tcp/127.0.0.1/$PORT" || fail "connection ${#FDLIST[@]} could not connect"
   FDLIST+=("$fd")
 done
-kill -0 "$RUN_PID" 2>/dev/null || fail "the session ended before the flood was in place"
+# The outputs are published when the session ends: none yet means the flood came during it.
+[ -e "$WORK/s.csv" ] && fail "the session had ended before the flood was in place"
 wait "$RUN_PID"
 rc=$?
 RUN_PID=
