@@ -15,7 +15,7 @@ trap 'kill $APP_PID 2>/dev/null || true; rm -rf "$WORK"' EXIT
 APP_PID=$!
 URL=""
 for _ in $(seq 100); do
-  URL=$(sed -n 's/^browser view: \(http[^ ]*\)$/\1/p' "$WORK/run.log" | head -n 1)
+  URL=$(sed -n 's/^browser view: \(http[^ ]*\) (listening on .*)$/\1/p' "$WORK/run.log" | head -n 1)
   [ -n "$URL" ] && break
   kill -0 $APP_PID 2>/dev/null || { cat "$WORK/run.log"; exit 1; }
   sleep 0.1

@@ -36,18 +36,21 @@ ln -s assets/inside.txt "$WEB/link.txt"
 # --hold 1: the server keeps accepting for 1 s after the session, so that every connection of
 # the flood has been accepted (or refused) when the counters are printed.
 (ulimit -n "$FDS" && exec "$RUN" --urdf "$URDF" --plot false --duration 6 --hold 1 \
-  --serve 127.0.0.1:0 \
+  --serve 0 \
   --web-dir "$WEB" -o "$WORK/s.csv" --wrench-log "$WORK/s.wrench.csv") \
   >"$WORK/out" 2>"$WORK/err" &
 RUN_PID=$!
 PORT=
 for _ in $(seq 300); do
-  PORT=$(sed -n 's|^browser view: http://127.0.0.1:\([0-9]*\)/$|\1|p' "$WORK/err")
+  PORT=$(sed -n 's|^browser view: http://127.0.0.1:\([0-9]*\)/ (listening on .*)$|\1|p' "$WORK/err")
   [ -n "$PORT" ] && break
   kill -0 "$RUN_PID" 2>/dev/null || fail "haptictwin-run ended before serving"
   sleep 0.1
 done
 [ -n "$PORT" ] || fail "no browser view URL within 30 s"
+# A bare port (--serve 0) listens on the loopback only, never on every interface.
+grep -q "^browser view: .* (listening on 127.0.0.1:$PORT)$" "$WORK/err" ||
+  fail "--serve PORT does not listen on 127.0.0.1 only: $(grep '^browser view' "$WORK/err")"
 
 # get <path>: the whole HTTP/1.0 response (the server closes after it).
 get() {

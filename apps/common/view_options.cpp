@@ -16,8 +16,8 @@ void addViewOptions(po::options_description& desc, ViewOptions& v) {
                      "show the twin in Simbody's visualizer window (needs a display); a "
                      "simulated session then runs in real time")(
       "serve", po::value(&v.serve),
-      "serve the browser view (three.js, VR/AR) on [ADDRESS:]PORT, e.g. 8080 or "
-      "127.0.0.1:0; a simulated session then runs in real time")(
+      "serve the browser view (three.js, VR/AR) on [ADDRESS:]PORT, e.g. 8080 (127.0.0.1 "
+      "only) or 0.0.0.0:8080 (every interface); a simulated session then runs in real time")(
       "mesh-path", po::value(&v.mesh_path),
       "extra directories for package:// and relative mesh URIs, ':' separated (also "
       "HAPTICTWIN_MESH_PATH)")("web-dir", po::value(&v.web_dir),
@@ -70,7 +70,10 @@ std::unique_ptr<TwinViewer> openViewer(const ModelOptions& mo,
   options.web_limits = v.web_limits;
   options.title = title;
   auto viewer = std::make_unique<TwinViewer>(std::move(model), visuals, options);
-  if (!viewer->getUrl().empty()) log << "browser view: " << viewer->getUrl() << std::endl;
+  if (const WebViewServer* server = viewer->getWebServer()) {
+    log << "browser view: " << server->getUrl() << " (listening on " << server->getListenAddress()
+        << ")" << std::endl;
+  }
   return viewer;
 }
 

@@ -75,7 +75,8 @@ TwinViewer::TwinViewer(std::shared_ptr<const RobotModel> model, const VisualMode
         model_->getRobotName() + "' has " + std::to_string(model_->getNumJoints()));
   }
   if (!options_.serve.empty()) {
-    const HostPort where = parseHostPort("serve", options_.serve, "0.0.0.0");
+    // A bare port serves the loopback only: every other interface only when asked for.
+    const HostPort where = parseHostPort("serve", options_.serve, "127.0.0.1");
     WebViewContent content;
     content.static_dir = options_.web_dir.empty() ? defaultWebDir() : options_.web_dir;
     if (content.static_dir.empty()) {

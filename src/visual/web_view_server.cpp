@@ -727,6 +727,11 @@ struct WebViewServer::Impl {
     port = core.acceptor.local_endpoint(ec).port();
     if (ec) fail(ec);
     url = "http://" + urlHost(address) + ":" + std::to_string(port) + "/";
+    const tcp::endpoint local = core.acceptor.local_endpoint(ec);
+    if (ec) fail(ec);
+    const std::string host = local.address().to_string();
+    listen_address =
+        (local.address().is_v6() ? "[" + host + "]" : host) + ":" + std::to_string(port);
   }
 
   void start() {
@@ -754,7 +759,7 @@ struct WebViewServer::Impl {
 
   ServerCore core;
   std::uint16_t port = 0;
-  std::string url;
+  std::string url, listen_address;
   std::mutex stop_mutex;
   bool stopped = false;  // guarded by stop_mutex
   std::thread thread;
@@ -820,6 +825,10 @@ std::uint16_t WebViewServer::getPort() const {
 
 std::string WebViewServer::getUrl() const {
   return impl_->url;
+}
+
+std::string WebViewServer::getListenAddress() const {
+  return impl_->listen_address;
 }
 
 void WebViewServer::publish(std::string state_json) {

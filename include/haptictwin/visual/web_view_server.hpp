@@ -102,6 +102,9 @@ class WebViewServer {
   /// "http://<host>:<port>/" where host is the given address, 127.0.0.1 for 0.0.0.0 and [::1]
   /// for :: (IPv6 literals are bracketed).
   std::string getUrl() const;
+  /// The address and port the server actually listens on, as bound ("127.0.0.1:8080",
+  /// "0.0.0.0:8080", "[::]:8080"): unlike getUrl(), it says when every interface is served.
+  std::string getListenAddress() const;
 
   /// Makes state_json the latest state. Thread-safe and cheap for the caller: one
   /// mutex-protected pointer swap and at most one wake-up of the server thread; no network I/O
