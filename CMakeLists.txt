@@ -84,6 +84,8 @@ add_library(haptictwin SHARED
   src/adapter.cpp
   src/twin.cpp
   src/twin_parameters.cpp
+  src/felt_mass.cpp
+  src/wrench_sign.cpp
   src/engine/lcp_solver.cpp
   src/engine/reference_engine.cpp
   src/engine/simbody_engine.cpp

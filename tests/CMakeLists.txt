@@ -5,6 +5,7 @@ set(HAPTICTWIN_TESTS
   test_allocations
   test_builtin_models
   test_energy
+  test_felt_mass
   test_engine_comparison
   test_impact_sweep
   test_joint_limits
@@ -15,6 +16,7 @@ set(HAPTICTWIN_TESTS
   test_protocol
   test_udp_haptic_device
   test_view_state
+  test_wrench_sign
   test_web_view_server
   test_visual_model
   test_sensor_conditioner

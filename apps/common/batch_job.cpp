@@ -387,6 +387,7 @@ JobResult runBatchJob(const BatchJob& job, std::atomic<std::uint64_t>* steps_don
         twin.step(job.dt_s, w);
         failures.afterStep(t);
         summary.add(twin);
+        summary.sampleFeltMass(twin);
         recording.record(w);
         if (steps_done && (k % 1024) == 1023) steps_done->fetch_add(1024);
       }
@@ -406,6 +407,7 @@ JobResult runBatchJob(const BatchJob& job, std::atomic<std::uint64_t>* steps_don
         loop.step();
         failures.afterStep(t);
         summary.add(twin);
+        summary.sampleFeltMass(twin);
         recording.record(loop.getMeasuredWrench(), &robot.getX_HF());
         if (steps_done && (k % 1024) == 1023) steps_done->fetch_add(1024);
       }

@@ -149,6 +149,7 @@ SessionResult runSession(const ClosedLoopScenario& s, double max_force_N, double
     loop.step();
     failures.afterStep(t);
     summary.add(twin);
+    summary.sampleFeltMass(twin);
     if (viewer) {
       fillViewState(twin, "simulation", frame);
       viewer->publish(frame);

@@ -68,6 +68,7 @@ po::options_description describeNode(NodeOptions& o) {
       "a reading beyond this moment is absurd: rejected (N m)")(
       "max-hold", withRange(s.max_hold_s, "max-hold"),
       "after rejected readings, the last good one is held at most this long (s)");
+  addSensorReportsOption(sensor, s.reports);
   po::options_description safety("Safety");
   safety.add_options()("watchdog", withRange(o.node.watchdog_timeout_s, "watchdog"),
                        "no fresh sensor data for this long: the twin freezes (s)")(
@@ -227,8 +228,10 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
     const Eigen::Isometry3d offset = parsePose("sim-start-offset", o.sim_start_offset);
     X_HF_start.translation() += offset.translation();
     X_HF_start.linear() = offset.linear() * X_HF_start.linear();
-    device = std::make_unique<SimulatedHapticDevice>(SimulatedStation(
+    auto sim = std::make_unique<SimulatedHapticDevice>(SimulatedStation(
         o.robot, o.hand, makeHandTarget(o.motion, Eigen::Isometry3d::Identity()), dt, X_HF_start));
+    sim->setSensorReports(o.node.sensor.reports);
+    device = std::move(sim);
   } else {
     const HostPort device_at = parseHostPort("device", o.device.substr(4));
     const HostPort bind_at = parseHostPort("bind", o.bind);
@@ -239,6 +242,7 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
   const std::string stem = stemOf(o.output);
   const std::string wrench_log = stem + ".wrench.csv", sidecar = stem + ".json";
   SessionWriter writer(twin, o.output, wrench_log, dt, o.ring_records);
+  writer.sampleFeltMassWith(makeSimbodyEngine(loaded.model, o.twin));  // the same M and J
   HapticNode node(twin, *device, o.node, &writer.getRing());
   std::unique_ptr<TwinViewer> viewer = openViewer(
       o.model, loaded.model, o.view, "haptictwin-node: " + loaded.model->getRobotName(), out);
@@ -292,6 +296,7 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
   node_json.precision(17);
   node_json << "  \"node\": {\"device\": " << quoteJson(device->getName())
             << ", \"rate_hz\": " << o.node.rate_hz
+            << ", \"sensor_reports\": " << quoteJson(toString(o.node.sensor.reports))
             << ", \"sched_fifo\": " << (rt.fifo ? "true" : "false")
             << ", \"mlockall\": " << (rt.locked ? "true" : "false") << ", \"cycles\": " << c.cycles
             << ", \"rendering_cycles\": " << c.rendering_cycles
@@ -348,6 +353,8 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
   stats.printJson(node_json);
   node_json << "}";
 
+  SessionSummary summary = node.getSummary();
+  summary.mergeFeltMass(writer.getFeltMassRange());  // sampled by the writer thread
   Sidecar info;
   info.job = stem;
   info.defined_at = "haptictwin-node command line";
@@ -365,9 +372,8 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
   info.X_EF = o.X_EF;
   info.settings = o.settings;
   info.outputs = {o.output, wrench_log, sidecar};
-  writeFileAtomically(sidecar, [&](std::ostream& s) {
-    writeSidecarJson(s, info, node.getSummary(), node_json.str());
-  });
+  writeFileAtomically(
+      sidecar, [&](std::ostream& s) { writeSidecarJson(s, info, summary, node_json.str()); });
 
   out << "haptictwin-node: " << device->getName() << ", " << c.rendering_cycles
       << " twin steps recorded to " << o.output << " (" << result.rows_written
@@ -386,7 +392,8 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
       << l.sent << " setpoints sent" << round_trip << "\n  timing: ";
   stats.printText(out);
   out << "  real-time: SCHED_FIFO " << (rt.fifo ? "yes" : "no") << ", mlockall "
-      << (rt.locked ? "yes" : "no") << "\n";
+      << (rt.locked ? "yes" : "no") << "\n  ";
+  summary.printFeltMassText(out);
   return result;
 }
 

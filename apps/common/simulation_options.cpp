@@ -29,6 +29,19 @@ void applySensorBias(const std::string& sensor_bias, HapticRobotParameters& robo
   robot.bias = Eigen::Map<const Vector6d>(bias.data());
 }
 
+void addSensorReportsOption(po::options_description& desc, SensorReports& reports) {
+  desc.add_options()(
+      "sensor-reports",
+      po::value<std::string>()
+          ->default_value(toString(reports))
+          ->notifier([&reports](const std::string& text) {
+            reports = parseSensorReports(text, "--sensor-reports");
+          }),
+      "what the force/torque sensor reports: applied (the wrench the operator applies to the "
+      "handle, at F in H) or reaction (its negative, negated by the node on arrival); the "
+      "simulated sensor then reports it too (docs/node.md \"Wrench sign\")");
+}
+
 void addHandOptions(po::options_description& desc, OperatorParameters& hand) {
   desc.add_options()("hand-stiffness", withRange(hand.stiffness_Npm, "hand-stiffness"),
                      "translational stiffness (N/m)")(

@@ -8,6 +8,7 @@
 
 #include "haptictwin/sim/simulated_haptic_robot.hpp"
 #include "haptictwin/sim/simulated_operator.hpp"
+#include "haptictwin/wrench_sign.hpp"
 
 namespace haptictwin::app {
 
@@ -27,6 +28,12 @@ void addSimulatedRobotOptions(boost::program_options::options_description& desc,
                               HapticRobotParameters& robot, std::string& sensor_bias);
 /// Parses "fx,fy,fz,mx,my,mz" (N, N m) into robot.bias; throws naming --sensor-bias.
 void applySensorBias(const std::string& sensor_bias, HapticRobotParameters& robot);
+
+/// --sensor-reports applied|reaction (default applied) into `reports`: what the force/torque
+/// sensor reports (wrench_sign.hpp). The one definition for haptictwin-node and
+/// haptictwin-device-sim; an unknown value throws naming the option.
+void addSensorReportsOption(boost::program_options::options_description& desc,
+                            SensorReports& reports);
 
 /// --hand-stiffness, --hand-rot-stiffness, --hand-damping, --hand-rot-damping, --release.
 void addHandOptions(boost::program_options::options_description& desc, OperatorParameters& hand);

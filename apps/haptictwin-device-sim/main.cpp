@@ -65,6 +65,7 @@ int main(int argc, char** argv) {
   bool exit_on_stop = false, realtime = true;
   unsigned fault_seed = 7;
   HapticRobotParameters robot;
+  SensorReports sensor_reports = SensorReports::kApplied;
   OperatorParameters hand;
   app::HandMotionOptions motion;
   Faults faults;
@@ -90,6 +91,7 @@ int main(int argc, char** argv) {
         "max-hand-moment", app::withDefault(max_moment), "moment limit of the hand (N m)");
     po::options_description sim("Simulated haptic robot");
     app::addSimulatedRobotOptions(sim, robot, sensor_bias);
+    app::addSensorReportsOption(sim, sensor_reports);
     po::options_description op("Simulated operator: grips when the node starts rendering");
     app::addHandOptions(op, hand);
     app::addHandMotionOptions(op, motion);
@@ -200,7 +202,7 @@ int main(int argc, char** argv) {
       }
       sample.sequence = ++sequence;
       sample.t_device_ns = now;
-      sample.wrench_F_H = station.getMeasuredWrench_F_H();
+      sample.wrench_F_H = asReported(sensor_reports, station.getMeasuredWrench_F_H());
       sample.X_HF = station.getX_HF();
       sample.status = holding ? 0u : SensorPacket::kDeviceReady;
       sample.echo_sequence = last_setpoint_seq;

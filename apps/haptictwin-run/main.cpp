@@ -184,6 +184,7 @@ int run(int argc, char** argv) {
       m, loaded.model, view, "haptictwin-run: " + loaded.model->getRobotName(), std::cerr);
   ViewState frame;
   const std::uint64_t alloc_before = getAllocationCount();
+  std::uint64_t sampling_allocations = 0;
   const auto start = std::chrono::steady_clock::now();
   for (std::size_t k = 0; k < steps; ++k) {
     const double t = static_cast<double>(k) * r.dt_s;
@@ -197,6 +198,10 @@ int run(int argc, char** argv) {
     twin.step(r.dt_s, wrench_F_H);
     failures.afterStep(t);
     summary.add(twin);
+    // Sampling the felt mass allocates; it is not part of the step the per-step count is about.
+    const std::uint64_t before_sample = getAllocationCount();
+    summary.sampleFeltMass(twin);
+    sampling_allocations += getAllocationCount() - before_sample;
     if ((k + 1) % static_cast<std::size_t>(r.record_every) == 0) {
       recorder.record(twin, wrench_F_H);
     }
@@ -209,7 +214,9 @@ int run(int argc, char** argv) {
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   summary.setWallTime(wall);
-  if (!viewer) summary.setAllocations(getAllocationCount() - alloc_before);
+  if (!viewer) {
+    summary.setAllocations(getAllocationCount() - alloc_before - sampling_allocations);
+  }
 
   failures.check("the session", steps);  // nothing is published
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
+#include <stdexcept>
 
 #include "haptictwin/io/json.hpp"
 
@@ -18,6 +19,22 @@ SessionSummary::SessionSummary(const Twin& twin)
       t_end_(twin.getTime()) {
   for (size_t i = 0; i < joints_.size(); ++i) {
     joints_[i].q_min = joints_[i].q_max = twin.getQ()[static_cast<Eigen::Index>(i)];
+  }
+  try {
+    felt_start_ = calcFeltMass(twin.getEngine());
+    has_felt_start_ = true;
+    felt_range_.add(felt_start_);
+  } catch (const std::invalid_argument&) {
+    // An engine without a usable mass matrix here (a test double): reported as not available.
+  }
+}
+
+void SessionSummary::sampleFeltMass(const Twin& twin) {
+  if (steps_ == 0 || steps_ % kFeltMassSampleSteps != 0) return;
+  try {
+    felt_range_.add(calcFeltMass(twin.getEngine()));
+  } catch (const std::invalid_argument&) {
+    // As in the constructor: no sample, never a NaN in the range.
   }
 }
 
@@ -55,7 +72,45 @@ namespace {
 const char* unitOf(const Joint& j) {
   return j.type == JointType::kPrismatic ? "m" : "rad";
 }
+
+// A felt mass (kg): the number, or "unbounded" for +infinity (a singular J_v); in JSON, where
+// infinity is not a number, the string "unbounded".
+void printMass(std::ostream& out, double kg, bool json) {
+  if (std::isinf(kg)) {
+    out << (json ? "\"unbounded\"" : "unbounded");
+  } else {
+    out << kg;
+  }
+}
+// The felt mass along x, y, z of R, comma separated (kg).
+void printAlong(std::ostream& out, const Eigen::Vector3d& along_kg, bool json) {
+  for (int k = 0; k < 3; ++k) {
+    if (k) out << ", ";
+    printMass(out, along_kg[k], json);
+  }
+}
 }  // namespace
+
+void SessionSummary::printFeltMassText(std::ostream& out) const {
+  out << "felt mass  ";
+  if (!has_felt_start_) {
+    out << "not available (the engine gave no usable mass matrix)\n";
+    return;
+  }
+  const auto old = out.precision(3);
+  printMass(out, felt_start_.min_kg, false);
+  out << " to ";
+  printMass(out, felt_start_.max_kg, false);
+  out << " kg at the start pose (along x, y, z of R: ";
+  printAlong(out, felt_start_.along_R_kg, false);
+  out << " kg); ";
+  printMass(out, felt_range_.min_kg, false);
+  out << " to ";
+  printMass(out, felt_range_.max_kg, false);
+  out << " kg over the session (" << felt_range_.samples
+      << " samples); translational, Lambda_v = (J_v H^-1 J_v^T)^-1\n";
+  out.precision(old);
+}
 
 void SessionSummary::printText(std::ostream& out) const {
   const double sim = getSimulatedTime();
@@ -80,6 +135,7 @@ void SessionSummary::printText(std::ostream& out) const {
   if (failed_engine_steps_ > 0) out << " (FAILED: steps the engine could not take, state held)";
   out << "\n";
   const int fastest = getFastestJoint();
+  printFeltMassText(out);
   out << "max speed  " << joints_[static_cast<size_t>(fastest)].max_speed << " "
       << unitOf(model_->getJoint(fastest)) << "/s at " << model_->getJoint(fastest).name << "\n";
   out << "joints     (range visited; limits; max speed; time at limits)\n";
@@ -125,6 +181,19 @@ void SessionSummary::printJson(std::ostream& out) const {
   }
   out << "  \"refused_steps\": " << refused_ << ",\n";
   out << "  \"engine_failures\": " << failed_engine_steps_ << ",\n";
+  if (has_felt_start_) {
+    out << "  \"felt_mass\": {\"start\": {\"min_kg\": ";
+    printMass(out, felt_start_.min_kg, true);
+    out << ", \"max_kg\": ";
+    printMass(out, felt_start_.max_kg, true);
+    out << ", \"along_R_kg\": [";
+    printAlong(out, felt_start_.along_R_kg, true);
+    out << "]}, \"session\": {\"min_kg\": ";
+    printMass(out, felt_range_.min_kg, true);
+    out << ", \"max_kg\": ";
+    printMass(out, felt_range_.max_kg, true);
+    out << ", \"samples\": " << felt_range_.samples << "}},\n";
+  }
   out << "  \"joints\": [\n";
   for (size_t i = 0; i < joints_.size(); ++i) {
     const Joint& j = model_->getJoint(static_cast<int>(i));

@@ -93,6 +93,9 @@ void HapticNode::cycle(std::int64_t now_ns) noexcept {
   ++cycles_since_sample_;
 
   device_.poll(now_ns, reading_);
+  // The one place a reaction sensor's reading is negated (wrench_sign.hpp); poll() writes the
+  // wrench only with a fresh sample.
+  if (reading_.fresh) convertToApplied(params_.sensor.reports, reading_.wrench_F_H);
   double sample_dt = 0.0;
   if (reading_.fresh) {
     last_fresh_ns_ = now_ns;

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "haptictwin/io/pose_columns.hpp"
+#include "haptictwin/io/session_summary.hpp"
 #include "haptictwin/io/timed_csv.hpp"
 #include "haptictwin/io/trajectory_recorder.hpp"
 
@@ -88,6 +89,23 @@ SessionWriter::~SessionWriter() {
   if (!finished_) abandon();
 }
 
+void SessionWriter::sampleFeltMassWith(std::unique_ptr<Engine> engine) {
+  felt_engine_ = std::move(engine);
+  felt_q_ = Eigen::VectorXd::Zero(n_);
+  felt_qd_ = Eigen::VectorXd::Zero(n_);
+}
+
+void SessionWriter::sampleFeltMass(const NodeRecord& r) {
+  if (!felt_engine_ || r.twin_step % SessionSummary::kFeltMassSampleSteps != 0) return;
+  for (int i = 0; i < n_; ++i) felt_q_[i] = r.q[static_cast<std::size_t>(i)];
+  try {
+    felt_engine_->setState(r.twin_time_s, felt_q_, felt_qd_);
+    felt_range_.add(calcFeltMass(*felt_engine_));
+  } catch (const std::exception&) {
+    // A recorded q the engine refuses (outside the limits by rounding): no sample.
+  }
+}
+
 void SessionWriter::start() {
   thread_ = std::thread([this] { run(); });
 }
@@ -99,6 +117,7 @@ void SessionWriter::run() {
     while (ring_.pop(r)) {
       any = true;
       writeRecord(r);
+      sampleFeltMass(r);
       // The wrench log row: the step starting at (k - 1) dt received this wrench. Times are
       // multiples of dt, so a replay at the same dt meets every sample exactly.
       const double t = static_cast<double>(r.twin_step - 1) * dt_;

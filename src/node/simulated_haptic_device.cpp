@@ -16,7 +16,7 @@ void SimulatedHapticDevice::poll(std::int64_t now_ns, DeviceReading& reading) no
   ++stats_.received;
   reading.valid = true;
   reading.t_ns = now_ns;
-  reading.wrench_F_H = station_.getMeasuredWrench_F_H();
+  reading.wrench_F_H = asReported(reports_, station_.getMeasuredWrench_F_H());
   reading.X_HF = station_.getX_HF();
   reading.flags = kDeviceReady;
   if (k >= fault_from_ && k - fault_from_ < fault_count_) {

@@ -1,6 +1,7 @@
 // Statistics of a twin session, accumulated step by step without allocating: which joints hit
-// which limits and when, joint ranges and speeds, refused inputs. Printed by the apps and
-// written as JSON next to trajectory files.
+// which limits and when, joint ranges and speeds, refused inputs; and the felt translational mass
+// at the start pose and over the session (felt_mass.hpp), sampled outside the per-step path.
+// Printed by the apps and written as JSON next to trajectory files.
 #pragma once
 
 #include <cstdint>
@@ -8,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "haptictwin/felt_mass.hpp"
 #include "haptictwin/twin.hpp"
 
 namespace haptictwin {
@@ -23,11 +25,25 @@ struct JointStats {
 
 class SessionSummary {
  public:
-  /// Starts the statistics at the twin's current state.
+  /// The offline tools sample the felt mass every this many steps (sampleFeltMass): at 1 kHz
+  /// ten samples per second of twin time, about 10 us each on the Panda, under 1 % of the
+  /// stepping (docs/limits.md).
+  static constexpr std::uint64_t kFeltMassSampleSteps = 100;
+
+  /// Starts the statistics at the twin's current state, including the felt mass there (not
+  /// real-time: allocates).
   explicit SessionSummary(const Twin& twin);
 
-  /// Adds the state after one twin step. Never allocates or throws.
+  /// Adds the state after one twin step. Never allocates or throws; does not sample the felt
+  /// mass (the node calls it in its real-time cycle).
   void add(const Twin& twin) noexcept;
+
+  /// After add(): samples the felt mass at the twin's state when the steps added so far are a
+  /// multiple of kFeltMassSampleSteps, else does nothing. Not real-time: a sample allocates.
+  void sampleFeltMass(const Twin& twin);
+  /// Takes in felt-mass samples taken elsewhere (the node's writer thread, from recorded
+  /// states).
+  void mergeFeltMass(const FeltMassRange& range) { felt_range_.merge(range); }
 
   /// Sets the wall-clock time spent stepping (s), for the steps/s figure.
   void setWallTime(double seconds) { wall_time_s_ = seconds; }
@@ -45,11 +61,18 @@ class SessionSummary {
   /// Steps the engine failed (StepStatus::kEngineFailed, "engine_failures"); a run with any
   /// is not a good run.
   std::uint64_t getNumFailedEngineSteps() const { return failed_engine_steps_; }
+  /// The felt mass at the start pose; meaningful when hasStartFeltMass().
+  const FeltMass& getStartFeltMass() const { return felt_start_; }
+  bool hasStartFeltMass() const { return has_felt_start_; }
+  /// min of min_kg and max of max_kg over the start pose and every sample (kg).
+  const FeltMassRange& getFeltMassRange() const { return felt_range_; }
   /// Index of the joint with the highest max_speed.
   int getFastestJoint() const;
 
   /// Human-readable report.
   void printText(std::ostream& out) const;
+  /// Its "felt mass" line alone (for tools that print their own report, like the node).
+  void printFeltMassText(std::ostream& out) const;
   /// The same as a JSON object (keys documented in docs/csv-schema.md).
   void printJson(std::ostream& out) const;
 
@@ -61,6 +84,9 @@ class SessionSummary {
   double t_start_ = 0.0, t_end_ = 0.0, wall_time_s_ = 0.0;
   std::uint64_t allocations_ = 0;
   bool has_allocations_ = false;
+  FeltMass felt_start_;
+  bool has_felt_start_ = false;
+  FeltMassRange felt_range_;
 };
 
 }  // namespace haptictwin

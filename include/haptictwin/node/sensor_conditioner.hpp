@@ -11,10 +11,15 @@
 #include <cstdint>
 
 #include "haptictwin/types.hpp"
+#include "haptictwin/wrench_sign.hpp"
 
 namespace haptictwin {
 
 struct SensorConditioningParameters {
+  /// What the sensor's readings mean (wrench_sign.hpp). HapticNode turns a reaction reading into
+  /// the applied convention right after the device's poll, before the raw record and the tare;
+  /// the conditioner itself always sees the applied convention.
+  SensorReports reports = SensorReports::kApplied;
   /// Length of the bias estimation window (s); the handle must be at rest meanwhile. 0 disables
   /// the tare: the bias is zero.
   double tare_duration_s = 0.5;

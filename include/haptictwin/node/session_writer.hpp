@@ -10,10 +10,12 @@
 #include <atomic>
 #include <cstdint>
 #include <fstream>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "haptictwin/felt_mass.hpp"
 #include "haptictwin/node/node_record.hpp"
 #include "haptictwin/node/spsc_ring.hpp"
 #include "haptictwin/twin.hpp"
@@ -33,6 +35,13 @@ class SessionWriter {
 
   SpscRing<NodeRecord>& getRing() { return ring_; }
 
+  /// Before start(): the writer thread also samples the felt mass (felt_mass.hpp) at the
+  /// recorded q of every SessionSummary::kFeltMassSampleSteps-th twin step on `engine`, its own
+  /// engine of the twin's model and parameters, so that the loop never computes a mass matrix.
+  void sampleFeltMassWith(std::unique_ptr<Engine> engine);
+  /// The samples taken; read after finish().
+  const FeltMassRange& getFeltMassRange() const { return felt_range_; }
+
   /// Starts the writer thread.
   void start();
   /// Drains the ring, stops the thread, closes and renames both files. Returns the number of
@@ -50,6 +59,7 @@ class SessionWriter {
  private:
   void run();
   void writeRecord(const NodeRecord& r);
+  void sampleFeltMass(const NodeRecord& r);
   void stopThread() noexcept;
 
   int n_;
@@ -62,6 +72,9 @@ class SessionWriter {
   std::atomic<std::uint64_t> written_{0};
   bool finished_ = false;
   char buf_[64];
+  std::unique_ptr<Engine> felt_engine_;
+  Eigen::VectorXd felt_q_, felt_qd_;
+  FeltMassRange felt_range_;
 };
 
 }  // namespace haptictwin

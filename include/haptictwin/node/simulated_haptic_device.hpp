@@ -7,6 +7,7 @@
 
 #include "haptictwin/node/haptic_device.hpp"
 #include "haptictwin/node/simulated_station.hpp"
+#include "haptictwin/wrench_sign.hpp"
 
 namespace haptictwin {
 
@@ -29,6 +30,9 @@ class SimulatedHapticDevice final : public HapticDevice {
     bogus_ = bogus;
   }
 
+  /// The simulated sensor reports this convention (wrench_sign.hpp; --sensor-reports).
+  void setSensorReports(SensorReports reports) { reports_ = reports; }
+
   const char* getName() const override { return "simulated"; }
   void poll(std::int64_t now_ns, DeviceReading& reading) noexcept override;
   void send(std::int64_t now_ns, const DeviceCommand& command) noexcept override;
@@ -42,6 +46,7 @@ class SimulatedHapticDevice final : public HapticDevice {
   std::uint64_t outage_from_ = std::numeric_limits<std::uint64_t>::max(), outage_count_ = 0;
   std::uint64_t fault_from_ = std::numeric_limits<std::uint64_t>::max(), fault_count_ = 0;
   Vector6d bogus_ = Vector6d::Zero();
+  SensorReports reports_ = SensorReports::kApplied;
   DeviceLinkStats stats_;
 };
 
