@@ -1,5 +1,7 @@
 // The twin: adapter + engine + parameters. step() is the one call a control loop makes per
-// cycle: measured wrench at the flange in -> flange pose setpoint out (paper Fig. 3).
+// cycle: measured wrench at the flange in -> flange pose setpoint out (paper Fig. 3). The
+// wrench's sign is defined once, in wrench_sign.hpp; what the operator feels (the felt mass) in
+// felt_mass.hpp.
 #pragma once
 
 #include <cstdint>
@@ -59,8 +61,9 @@ class Twin {
        const TwinPlacement& placement, const Eigen::VectorXd& q0 = Eigen::VectorXd(),
        OutOfLimits out_of_limits = OutOfLimits::kReject);
 
-  /// One control cycle of dt_s seconds: wrench_F_H = [f (N); m (N m)] measured at F, expressed
-  /// in H -> eq. 3-4 -> engine step -> eq. 23. Returns the new flange setpoint X_HF*. Never
+  /// One control cycle of dt_s seconds: wrench_F_H = [f (N); m (N m)], the wrench the operator
+  /// applies to the handle, measured at F, expressed in H (the sign: wrench_sign.hpp) -> eq. 3-4
+  /// -> engine step -> eq. 23. Returns the new flange setpoint X_HF*. Never
   /// throws; invalid input is refused as described in StepStatus and counted, a failed engine
   /// step is reported as kEngineFailed (getNumFailedSteps()). The setpoint is always finite.
   const Eigen::Isometry3d& step(double dt_s, const Vector6d& wrench_F_H) noexcept;

@@ -26,8 +26,8 @@ struct JointStats {
 class SessionSummary {
  public:
   /// The offline tools sample the felt mass every this many steps (sampleFeltMass): at 1 kHz
-  /// ten samples per second of twin time, about 10 us each on the Panda, under 1 % of the
-  /// stepping (docs/limits.md).
+  /// ten samples per second of twin time, about 8 us each on the Panda, 1.3 % of the stepping
+  /// (docs/limits.md).
   static constexpr std::uint64_t kFeltMassSampleSteps = 100;
 
   /// Starts the statistics at the twin's current state, including the felt mass there (not

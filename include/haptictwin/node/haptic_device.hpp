@@ -33,7 +33,9 @@ enum DeviceFlags : std::uint32_t {
 struct DeviceReading {
   bool fresh = false;     ///< a new sample arrived since the previous poll
   std::int64_t t_ns = 0;  ///< when the newest sample arrived (node's CLOCK_MONOTONIC, ns)
-  Vector6d wrench_F_H = Vector6d::Zero();                  ///< raw reading at F in H [N; N m]
+  /// Raw reading at F in H [N; N m], in the sensor's own convention (SensorReports,
+  /// wrench_sign.hpp): HapticNode turns it into the applied one right after poll().
+  Vector6d wrench_F_H = Vector6d::Zero();
   Eigen::Isometry3d X_HF = Eigen::Isometry3d::Identity();  ///< actual flange pose (m)
   std::uint32_t flags = 0;                                 ///< DeviceFlags
   bool valid = false;                                      ///< at least one sample has ever arrived

@@ -19,8 +19,9 @@ struct NodeRecord {
   std::array<double, kMaxJoints> q{}, qd{};
   std::array<std::int8_t, kMaxJoints> limit{};
   std::array<double, 7> X_RE{}, X_HF_setpoint{}, X_HF_sent{}, X_HF_actual{};  ///< p (m), quat wxyz
-  std::array<double, 6> wrench_F_H{};  ///< conditioned: what the twin received [N; N m]
-  std::array<double, 6> raw_F_H{};     ///< the device's raw reading [N; N m]
+  /// Both in the applied convention (wrench_sign.hpp), whatever the sensor reports [N; N m]:
+  std::array<double, 6> wrench_F_H{};  ///< conditioned: what the twin received
+  std::array<double, 6> raw_F_H{};     ///< the device's raw reading, before tare and filtering
   std::uint8_t step_status = 0, node_state = 0, sensor_status = 0;
 };
 
