@@ -5,13 +5,16 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <random>
 #include <sstream>
+#include <thread>
 
 #include "haptictwin/felt_mass.hpp"
 #include "haptictwin/io/session_summary.hpp"
 #include "haptictwin/model/builtin_models.hpp"
+#include "haptictwin/node/session_writer.hpp"
 #include "haptictwin/twin.hpp"
 #include "test_support.hpp"
 
@@ -242,6 +245,37 @@ TEST(FeltMass, TheSessionSummaryReportsTheStartAndTheSampledRange) {
       << text2.str();
   EXPECT_NE(json2.str().find("\"max_kg\": \"unbounded\""), std::string::npos) << json2.str();
   EXPECT_EQ(json2.str().find("inf"), std::string::npos);
+}
+
+TEST(FeltMass, TheNodesWriterSamplesTheRecordedStatesOnItsOwnEngine) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "haptictwin_felt_mass_writer";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  auto model = builtin("panda");
+  Twin twin(model, TwinParameters{}, TwinPlacement{}, home("panda", *model));
+  SessionWriter writer(twin, (dir / "s.csv").string(), (dir / "s.wrench.csv").string(), 1e-3, 64);
+  writer.sampleFeltMassWith(makeSimbodyEngine(model, TwinParameters{}));
+  writer.start();
+  FeltMassRange expected;
+  const std::uint64_t steps = 3 * SessionSummary::kFeltMassSampleSteps + 50;
+  for (std::uint64_t k = 1; k <= steps; ++k) {
+    twin.step(1e-3, force(0, 30.0));
+    NodeRecord r;
+    r.twin_step = k;
+    r.twin_time_s = twin.getTime();
+    for (int i = 0; i < model->getNumJoints(); ++i)
+      r.q[static_cast<std::size_t>(i)] = twin.getQ()[i];
+    while (!writer.getRing().push(r)) std::this_thread::yield();
+    if (k % SessionSummary::kFeltMassSampleSteps == 0) expected.add(calcFeltMass(twin.getEngine()));
+  }
+  ASSERT_EQ(writer.finish(), steps);
+  // The same q gives the same H and J on a second engine, whatever qd the twin had.
+  const FeltMassRange& got = writer.getFeltMassRange();
+  EXPECT_EQ(got.samples, 3u);
+  EXPECT_NEAR(got.min_kg, expected.min_kg, 1e-12 * expected.min_kg);
+  EXPECT_NEAR(got.max_kg, expected.max_kg, 1e-12 * expected.max_kg);
+  fs::remove_all(dir);
 }
 
 }  // namespace

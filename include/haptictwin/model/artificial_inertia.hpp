@@ -6,9 +6,10 @@
 // joint i's axis), with isotropic rotational inertia I_other about that point. The last moving
 // body carries only m_main at E with isotropic I_main about E. URDF inertials are ignored: they
 // are often missing or wrong, and the twin must feel the same whatever they say. The mass of
-// body i therefore sits on joint i's own axis: it contributes I_other to joint i and inertia to
-// every joint before it, which keeps H well-conditioned without adding felt inertia at the
-// handle.
+// body i sits on joint i's own axis: for a revolute joint it contributes only I_other to joint
+// i, for a prismatic one its whole m_other (and no I_other); it adds inertia to every joint
+// before it, which keeps H well-conditioned. It also adds to the mass felt at the handle
+// (felt_mass.hpp, docs/twin-parameters.md).
 #pragma once
 
 #include <vector>
