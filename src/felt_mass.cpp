@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -50,7 +51,9 @@ FeltMass calcFeltMass(const Eigen::MatrixXd& H, const Jacobian& J) {
     for (int k = 0; k < 3; ++k) {
       if (a[k] > zero) continue;
       for (int i = 0; i < 3; ++i) {
-        if (std::abs(V(i, k)) <= 1e-9) continue;  // the axis lies in the reachable subspace
+        // A component at rounding level (eigenvectors are accurate to about epsilon here, the
+        // gap being of the order of the largest eigenvalue): the axis is reachable.
+        if (std::abs(V(i, k)) <= FeltMass::kSingularRatio) continue;
         m.Lambda_v_R.row(i).setConstant(kInf);
         m.Lambda_v_R.col(i).setConstant(kInf);
       }

@@ -11,6 +11,8 @@
 #include <sstream>
 #include <thread>
 
+#include <unistd.h>
+
 #include "haptictwin/felt_mass.hpp"
 #include "haptictwin/io/session_summary.hpp"
 #include "haptictwin/model/builtin_models.hpp"
@@ -80,7 +82,11 @@ TEST(FeltMass, IsNeverLighterThanMMainAnywhere) {
     for (int k = 0; k < 20; ++k) {
       twin.reset(test::randomConfiguration(*model, rng));
       const FeltMass m = calcFeltMass(twin.getEngine());
-      EXPECT_GE(m.min_kg, TwinParameters{}.m_main_kg * (1 - 1e-12)) << name << " sample " << k;
+      // Rounding of the solve and the eigenvalues: n epsilon times the condition number of H.
+      const Eigen::VectorXd h = twin.getEngine().calcMassMatrix().eigenvalues().real();
+      const double rounding = 8.0 * static_cast<double>(h.size()) *
+                              std::numeric_limits<double>::epsilon() * h.maxCoeff() / h.minCoeff();
+      EXPECT_GE(m.min_kg, TwinParameters{}.m_main_kg * (1 - rounding)) << name << " sample " << k;
     }
   }
 }
@@ -249,7 +255,8 @@ TEST(FeltMass, TheSessionSummaryReportsTheStartAndTheSampledRange) {
 
 TEST(FeltMass, TheNodesWriterSamplesTheRecordedStatesOnItsOwnEngine) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / "haptictwin_felt_mass_writer";
+  const fs::path dir =
+      fs::temp_directory_path() / ("haptictwin_felt_mass_writer_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   auto model = builtin("panda");

@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include <unistd.h>
+
 #include "haptictwin/io/timed_csv.hpp"
 #include "haptictwin/model/builtin_models.hpp"
 #include "haptictwin/node/haptic_node.hpp"
@@ -98,7 +100,8 @@ PushRun pushWithReactionSensor(SensorReports node_reports, const Vector6d& senso
 TEST(WrenchSign, AReactionSensorWithTheOptionMovesTheTwinTheWayThePushGoes) {
   const Vector6d bias = (Vector6d() << 3.0, -2.0, 1.0, 0.1, 0.0, -0.2).finished();
   const PushRun set = pushWithReactionSensor(SensorReports::kReaction, bias);
-  // At 10 N against 17 N s/m and a felt mass of about 32 kg the handle moves a few cm in 1 s.
+  // 10 N for 1 s moves the Panda's handle about 10 cm from home (9.6 cm measured); 1 cm is a clear
+  // move either way.
   EXPECT_GT(set.dx_m, 0.01) << "the twin moved against the push";
   // Negated on arrival: the raw column and the bias are in the applied convention.
   EXPECT_NEAR(set.raw_x_N, kPush_N - bias[0], 1e-12);
@@ -137,7 +140,8 @@ TEST(WrenchSign, AReactionSensorWithTheOptionRendersExactlyAsAnAppliedOne) {
 
 TEST(WrenchSign, TheRecordedWrenchLogAndRawColumnAreInTheAppliedConvention) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / "haptictwin_wrench_sign";
+  const fs::path dir =
+      fs::temp_directory_path() / ("haptictwin_wrench_sign_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string csv = (dir / "push.csv").string(), log = (dir / "push.wrench.csv").string();

@@ -2,10 +2,11 @@
 // Lambda_v = (J_v H^-1 J_v^T)^-1 (3x3, kg), with H the joint-space inertia of ALL the artificial
 // masses (m_main, I_main and every m_other, I_other body; docs/twin-parameters.md) and J_v the
 // translational rows of the geometric Jacobian of E in R. It is m_main only when E has full
-// Cartesian freedom and the other bodies do not move; on the Panda at home it is 31 to 40 kg for
-// m_main = 30 kg. Not real-time: allocates (Engine::calcMassMatrix).
+// Cartesian freedom and the other bodies do not move; on the Panda at home it is 30.7 to 42.3 kg
+// for m_main = 30 kg. Not real-time: allocates (Engine::calcMassMatrix).
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 
