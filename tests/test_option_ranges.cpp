@@ -245,5 +245,27 @@ TEST(OptionRanges, ConfigFilesAreReadAsTextWithABomADirectoryIsNamed) {
   fs::remove_all(dir);
 }
 
+TEST(OptionRanges, SensorReportsIsAppliedOrReactionOnTheNodeAndTheDeviceSim) {
+  // The node: into its sensor parameters and the sidecar's settings; an unknown value refused.
+  const std::vector<std::string> args = {"--sensor-reports", "reaction"};
+  const std::vector<const char*> argv = argvOf(args);
+  app::NodeOptions o;
+  std::ostringstream out;
+  ASSERT_TRUE(app::parseNodeOptions(static_cast<int>(argv.size()), argv.data(), o, out));
+  EXPECT_EQ(o.node.sensor.reports, SensorReports::kReaction);
+  EXPECT_EQ(o.settings["sensor-reports"], "reaction");
+  EXPECT_EQ(app::NodeOptions{}.node.sensor.reports, SensorReports::kApplied);
+  const std::string error = nodeErrorFor({"--sensor-reports", "Reaction"});
+  EXPECT_EQ(error.rfind("--sensor-reports: 'Reaction' (known: applied", 0), 0u) << error;
+  // The device sim registers the same definition.
+  SensorReports reports = SensorReports::kApplied;
+  po::options_description desc;
+  app::addSensorReportsOption(desc, reports);
+  po::variables_map vm;
+  po::store(po::parse_command_line(static_cast<int>(argv.size()), argv.data(), desc), vm);
+  po::notify(vm);
+  EXPECT_EQ(reports, SensorReports::kReaction);
+}
+
 }  // namespace
 }  // namespace haptictwin
