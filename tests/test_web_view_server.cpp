@@ -758,9 +758,10 @@ TEST(WebViewServer, AWebSocketClientThatDoesNotReadIsDropped) {
   EXPECT_TRUE(waitFor([&] { return server.getNumClients() == 0; }, kCloseBound));
   EXPECT_EQ(server.getCounters().dropped_ws_clients, 1u);
   EXPECT_EQ(server.getNumSent(), 0u);
-  // A client that reads is not dropped.
-  WsClient reader(server.getPort());
+  // A client that reads is not dropped. The small state is published before it connects, so
+  // that it is the latest one whichever comes first: the initial send or the publish.
   server.publish("{\"x\":1}");
+  WsClient reader(server.getPort());
   EXPECT_EQ(reader.read(), "{\"x\":1}");
   EXPECT_EQ(server.getCounters().dropped_ws_clients, 1u);
 }
