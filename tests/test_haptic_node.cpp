@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
+#include <tuple>
 
 #include "fault_engine.hpp"
 #include "haptictwin/errors.hpp"
@@ -24,6 +26,51 @@ std::shared_ptr<const RobotModel> panda() {
   return model;
 }
 
+/// A device that restarts on cue, in front of the simulated robot: from the next fresh sample
+/// after restart() on, its samples carry a new session id and, optionally, poses in a frame
+/// shifted by X_shift (the robot then follows setpoints in that frame, consistently), as a
+/// bridge that restarts, or whose robot was moved, would report. Transparent until restart().
+class RestartingDevice final : public HapticDevice {
+ public:
+  explicit RestartingDevice(SimulatedHapticDevice& inner) : inner_(inner) {}
+  void restart(std::uint64_t session_id, const Eigen::Isometry3d& X_shift) {
+    pending_session_ = session_id;
+    pending_shift_ = X_shift;
+    pending_ = true;
+  }
+  const char* getName() const override { return "restarting"; }
+  void poll(std::int64_t now_ns, DeviceReading& reading) noexcept override {
+    inner_.poll(now_ns, inner_reading_);
+    if (inner_reading_.fresh && pending_) {
+      session_id_ = pending_session_;
+      X_shift_ = pending_shift_;
+      pending_ = false;
+    }
+    if (inner_reading_.fresh) {
+      reading = inner_reading_;
+      reading.session_id = session_id_;
+      reading.X_HF = X_shift_ * inner_reading_.X_HF;
+    } else {
+      reading.fresh = false;
+    }
+  }
+  void send(std::int64_t now_ns, const DeviceCommand& command) noexcept override {
+    command_ = command;
+    command_.X_HF_setpoint = X_shift_.inverse() * command.X_HF_setpoint;
+    inner_.send(now_ns, command_);
+  }
+  DeviceLinkStats getLinkStats() const override { return inner_.getLinkStats(); }
+
+ private:
+  SimulatedHapticDevice& inner_;
+  DeviceReading inner_reading_;
+  DeviceCommand command_;
+  bool pending_ = false;
+  std::uint64_t session_id_ = SimulatedHapticDevice::kSessionId, pending_session_ = 0;
+  Eigen::Isometry3d X_shift_ = Eigen::Isometry3d::Identity(),
+                    pending_shift_ = Eigen::Isometry3d::Identity();
+};
+
 struct Rig {
   explicit Rig(const HapticRobotParameters& robot = {}, const OperatorParameters& hand_params = {},
                OperatorTarget hand = defaultHand(),
@@ -34,8 +81,9 @@ struct Rig {
              engine),
         device(SimulatedStation(robot, hand_params, std::move(hand), kDt,
                                 offset(twin.getX_HF_setpoint(), start_offset))),
+        link(device),
         ring(1 << 16),
-        node(twin, device, params, &ring) {}
+        node(twin, link, params, &ring) {}
   /// The default scene on an engine made by the test.
   explicit Rig(std::unique_ptr<Engine> engine)
       : twin(panda(), std::move(engine), TwinPlacement{},
@@ -43,8 +91,9 @@ struct Rig {
         device(
             SimulatedStation({}, {}, defaultHand(), kDt,
                              offset(twin.getX_HF_setpoint(), Eigen::Vector3d(0.03, -0.02, 0.02)))),
+        link(device),
         ring(1 << 16),
-        node(twin, device, NodeParameters{}, &ring) {}
+        node(twin, link, NodeParameters{}, &ring) {}
 
   static OperatorTarget defaultHand() {
     TimedPose a, b;
@@ -72,6 +121,7 @@ struct Rig {
 
   Twin twin;
   SimulatedHapticDevice device;
+  RestartingDevice link;  // between the node and the robot
   SpscRing<NodeRecord> ring;
   HapticNode node;
   std::int64_t now = 5'000'000'000;
@@ -248,6 +298,151 @@ TEST(HapticNode, AFaultyOrSilentDeviceDuringStartUpRestartsItAndNeverEntersTheTa
   EXPECT_EQ(again.node.getCounters().startup_restarts, 1u);
 }
 
+// Issue 14: after a device restart the node went straight back to rendering, its setpoint
+// 7.6 cm from the robot, with no new ramp and no tare. A new device session, or an actual pose
+// that jumps from the setpoint, now sends the node back to connecting from any state; the new
+// ramp starts exactly where the robot is and the tare runs again.
+enum class Restart { kNewSession, kTranslationJump, kRotationJump };
+
+std::string restartCaseName(const ::testing::TestParamInfo<std::tuple<NodeState, Restart>>& p) {
+  static const char* const kKinds[] = {"NewSession", "TranslationJump", "RotationJump"};
+  return std::string(toString(std::get<0>(p.param))) +
+         kKinds[static_cast<int>(std::get<1>(p.param))];
+}
+
+class HapticNodeRestart : public ::testing::TestWithParam<std::tuple<NodeState, Restart>> {};
+
+TEST_P(HapticNodeRestart, StartsOverFromConnectingWithARampFromTheRobotAndATare) {
+  const auto [where, kind] = GetParam();
+  OperatorParameters hand;
+  hand.release_time_s = 0.8;  // lets go before the restart, so the re-tare sees a free handle
+  Rig rig(HapticRobotParameters{}, hand);
+  switch (where) {
+    case NodeState::kRamping:
+      rig.run(200);
+      break;
+    case NodeState::kTaring:
+      rig.runUntil([&] { return rig.node.getState() == NodeState::kTaring; }, 10000);
+      rig.run(100);
+      break;
+    default:
+      rig.runUntil([&] { return rig.node.getState() == NodeState::kRendering; }, 10000);
+      rig.run(1000);  // pulled for 0.8 s, then released: the twin still moves
+      ASSERT_GT(rig.twin.getQd().norm(), 1e-6);
+      if (where == NodeState::kFrozen) {
+        rig.device.setOutage(rig.device.getStation().getNumSteps(), 60);
+        rig.runUntil([&] { return rig.node.getState() == NodeState::kFrozen; }, 100);
+      }
+  }
+  ASSERT_EQ(rig.node.getState(), where);
+  const NodeParameters& params = rig.node.getParameters();
+  // The restart: a new session, or the reported pose moved 1.5 times the jump bound.
+  const Eigen::Isometry3d X_HF = rig.node.getLastReading().X_HF;
+  Eigen::Isometry3d X_shift = Eigen::Isometry3d::Identity();
+  if (kind == Restart::kTranslationJump) {
+    X_shift.translation() << 1.5 * params.max_pose_jump_m, 0, 0;
+  } else if (kind == Restart::kRotationJump) {  // about the flange's own origin
+    X_shift = Eigen::Translation3d(X_HF.translation()) *
+              Eigen::AngleAxisd(1.5 * params.max_pose_jump_rad, Eigen::Vector3d::UnitZ()) *
+              Eigen::Translation3d(-X_HF.translation());
+  }
+  rig.link.restart(kind == Restart::kNewSession ? 2 : SimulatedHapticDevice::kSessionId, X_shift);
+  const double twin_time = rig.twin.getTime();
+  const NodeCounters before = rig.node.getCounters();
+  rig.runUntil([&] { return rig.node.getState() == NodeState::kConnecting; }, 200);
+  ASSERT_EQ(rig.node.getState(), NodeState::kConnecting);
+  EXPECT_EQ(rig.node.getLastCommand().state, NodeState::kConnecting) << "the device holds still";
+  EXPECT_EQ(rig.twin.getQd().norm(), 0.0) << "the twin stops where it is";
+  const NodeCounters& c = rig.node.getCounters();
+  EXPECT_EQ(c.device_restarts, kind == Restart::kNewSession ? 1u : 0u);
+  EXPECT_EQ(c.pose_jumps, kind == Restart::kNewSession ? 0u : 1u);
+  EXPECT_EQ(c.startup_restarts, 0u);
+
+  // The first setpoint after the restart is the robot's actual pose, exactly: never a jump.
+  rig.run(1);
+  ASSERT_EQ(rig.node.getState(), NodeState::kRamping);
+  EXPECT_TRUE(rig.node.getLastCommand().X_HF_setpoint.isApprox(rig.node.getLastReading().X_HF, 0))
+      << "sent\n"
+      << rig.node.getLastCommand().X_HF_setpoint.matrix() << "\nrobot\n"
+      << rig.node.getLastReading().X_HF.matrix();
+  // Then the ramp at its speed bound, the tare, and rendering; the twin waits meanwhile.
+  Eigen::Vector3d last = rig.node.getLastCommand().X_HF_setpoint.translation();
+  bool bounded = true, twin_waited = true;
+  rig.runUntil(
+      [&] {
+        const Eigen::Vector3d p = rig.node.getLastCommand().X_HF_setpoint.translation();
+        bounded = bounded && (p - last).norm() <= params.ramp.speed_mps * kDt * (1 + 1e-9);
+        last = p;
+        if (rig.node.getState() == NodeState::kRendering) return true;
+        twin_waited = twin_waited && rig.twin.getTime() == twin_time;
+        return false;
+      },
+      20000);
+  ASSERT_EQ(rig.node.getState(), NodeState::kRendering);
+  EXPECT_TRUE(bounded) << "the new ramp moved faster than --ramp-speed";
+  EXPECT_TRUE(twin_waited);
+  EXPECT_EQ(rig.twin.getTime(), twin_time);
+  rig.run(1);
+  // One step of dt (to rounding: the engine keeps its own clock).
+  EXPECT_DOUBLE_EQ(rig.twin.getTime(), twin_time + kDt)
+      << "rendering resumes where the twin stopped";
+  EXPECT_GT(c.ramp_cycles, before.ramp_cycles);
+  EXPECT_GE(static_cast<double>(c.tare_cycles - before.tare_cycles),
+            params.sensor.tare_duration_s / kDt - 1);
+  EXPECT_EQ(rig.node.getConditioner().getBias().norm(), 0.0) << "tared on the free handle";
+  // At the robot, which then keeps following: no second restart.
+  EXPECT_LE((rig.node.getLastReading().X_HF.translation() -
+             rig.node.getLastCommand().X_HF_setpoint.translation())
+                .norm(),
+            params.ramp.tolerance_m + params.ramp.speed_mps * kDt);
+  rig.run(1000);
+  EXPECT_EQ(c.device_restarts + c.pose_jumps, 1u);
+  EXPECT_EQ(c.startup_restarts, 0u);
+  EXPECT_EQ(c.freezes, where == NodeState::kFrozen ? 1u : 0u);
+  EXPECT_EQ(rig.node.getState(), NodeState::kRendering);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    EveryState, HapticNodeRestart,
+    ::testing::Combine(::testing::Values(NodeState::kRamping, NodeState::kTaring,
+                                         NodeState::kRendering, NodeState::kFrozen),
+                       ::testing::Values(Restart::kNewSession, Restart::kTranslationJump,
+                                         Restart::kRotationJump)),
+    restartCaseName);
+
+TEST(HapticNode, ARestartAfterRenderingWaitsForTheDeviceInsteadOfTimingOut) {
+  // Before the first rendering a silent device ends the run (--connect-timeout); after it, a
+  // restart followed by silence must not throw the session's recording away.
+  Rig rig;
+  rig.runUntil([&] { return rig.node.getState() == NodeState::kRendering; }, 10000);
+  rig.link.restart(2, Eigen::Isometry3d::Identity());
+  rig.run(1);
+  ASSERT_EQ(rig.node.getState(), NodeState::kConnecting);
+  rig.device.setOutage(rig.device.getStation().getNumSteps(), 1'000'000);
+  rig.run(static_cast<int>(rig.node.getParameters().connect_timeout_s / kDt) + 5);
+  EXPECT_FALSE(rig.node.hasConnectTimedOut());
+  EXPECT_EQ(rig.node.getState(), NodeState::kConnecting);
+}
+
+TEST(HapticNode, NormalTrackingIsNeverAPoseJump) {
+  // The simulated robot (10 Hz, 4 ms delay) following the hand's pull for 3 s: its largest
+  // distance from the setpoint, against the default bound derived in docs/node.md.
+  Rig rig;
+  rig.runUntil([&] { return rig.node.getState() == NodeState::kRendering; }, 10000);
+  double worst_m = 0.0;
+  for (int k = 0; k < 3000; ++k) {
+    const Eigen::Isometry3d sent = rig.node.getLastCommand().X_HF_setpoint;
+    rig.run(1);
+    worst_m = std::max(worst_m,
+                       (rig.node.getLastReading().X_HF.translation() - sent.translation()).norm());
+  }
+  std::cout << "[ measured ] largest distance of the robot from the setpoint " << worst_m
+            << " m; bound " << rig.node.getParameters().max_pose_jump_m << " m\n";
+  EXPECT_EQ(rig.node.getCounters().pose_jumps, 0u);
+  EXPECT_EQ(rig.node.getCounters().device_restarts, 0u);
+  EXPECT_EQ(rig.node.getState(), NodeState::kRendering);
+}
+
 TEST(HapticNode, RecordsEveryTwinStepInOrder) {
   Rig rig;
   rig.runUntil([&] { return rig.node.getState() == NodeState::kRendering; }, 10000);
@@ -342,6 +537,18 @@ INSTANTIATE_TEST_SUITE_P(BothEngines, HapticNodeAllocations,
 
 TEST(HapticNode, RejectsBadParameters) {
   NodeParameters p;
+  // A jump bound below one cycle's setpoint step would take normal tracking for a restart.
+  p.max_pose_jump_m = 0.5 * std::min(p.limits.max_step_m, p.limits.max_speed_mps / p.rate_hz);
+  try {
+    p.validate();
+    ADD_FAILURE() << "accepted";
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("max_pose_jump_m"), std::string::npos) << e.what();
+  }
+  p = NodeParameters{};
+  p.max_pose_jump_rad = std::nan("");
+  EXPECT_THROW(p.validate(), ParameterError);
+  p = NodeParameters{};
   p.watchdog_timeout_s = 0.0005;  // shorter than a cycle at 1 kHz
   EXPECT_THROW(p.validate(), ParameterError);
   p = NodeParameters{};

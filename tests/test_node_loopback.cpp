@@ -1,6 +1,7 @@
 // haptictwin-node against the reference device process haptictwin-device-sim, both real
 // processes talking UDP on loopback: a 10 s closed loop replayed bit-exactly in batch, a faulty
 // link, the watchdog, SIGTERM mid-run, and a device that never answers.
+#include <arpa/inet.h>
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -435,6 +436,50 @@ TEST_F(NodeLoopback, SilentDeviceFailsNamingItAndWritesNothing) {
   for (const char* f : {"run.csv", "run.csv.partial", "run.json", "run.wrench.csv"}) {
     EXPECT_FALSE(fs::exists(path(f))) << f;
   }
+}
+
+/// The local IPv4 addresses (host byte order) of the UDP sockets process `pid` has open, from
+/// /proc/<pid>/fd and /proc/net/udp.
+std::vector<std::uint32_t> udpLocalAddresses(pid_t pid) {
+  std::vector<std::string> inodes;
+  std::error_code ec;
+  for (const auto& fd : fs::directory_iterator("/proc/" + std::to_string(pid) + "/fd", ec)) {
+    const std::string target = fs::read_symlink(fd.path(), ec).string();
+    if (target.rfind("socket:[", 0) == 0) inodes.push_back(target.substr(8, target.size() - 9));
+  }
+  std::vector<std::uint32_t> addresses;
+  std::ifstream udp("/proc/net/udp");
+  std::string line;
+  std::getline(udp, line);  // header
+  while (std::getline(udp, line)) {
+    // sl local_address rem_address st tx_queue:rx_queue tr:tm->when retrnsmt uid timeout inode
+    std::istringstream f(line);
+    std::string sl, local, remote, st, queues, timer, retr, uid, timeout, inode;
+    f >> sl >> local >> remote >> st >> queues >> timer >> retr >> uid >> timeout >> inode;
+    if (std::find(inodes.begin(), inodes.end(), inode) == inodes.end()) continue;
+    // The kernel prints the address as the 32-bit word in host order: 0100007F is 127.0.0.1.
+    addresses.push_back(
+        ntohl(static_cast<std::uint32_t>(std::stoul(local.substr(0, 8), nullptr, 16))));
+  }
+  return addresses;
+}
+
+// Issue 14: haptictwin-node bound 0.0.0.0 by default, reachable from every host on the LAN.
+TEST_F(NodeLoopback, TheNodeBindsLoopbackByDefault) {
+  Process node = startNode({"--connect-timeout", "20"});  // no device: it waits, then fails
+  std::vector<std::uint32_t> addresses;
+  ASSERT_TRUE(waitFor(
+      [&] {
+        addresses = udpLocalAddresses(node.pid);
+        if (!addresses.empty()) return true;
+        if (waitpid(node.pid, nullptr, WNOHANG) != node.pid) return false;
+        node.pid = -1;  // exited before its socket was seen
+        return true;
+      },
+      20))
+      << nodeLog();
+  ASSERT_FALSE(addresses.empty()) << nodeLog();
+  for (const std::uint32_t a : addresses) EXPECT_EQ(a, 0x7F000001u) << std::hex << a;
 }
 
 }  // namespace

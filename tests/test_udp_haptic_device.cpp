@@ -161,6 +161,14 @@ TEST(UdpHapticDevice, BadAddressesAreNamed) {
   }
 }
 
+// Issue 14: the node bound 0.0.0.0 by default, so every host on the LAN could reach it
+// (haptictwin-node's own default: NodeLoopback.TheNodeBindsLoopbackByDefault).
+TEST(UdpHapticDevice, BindsLoopbackUnlessAnAddressIsGiven) {
+  const UdpHapticDevice node("127.0.0.1", 47000);
+  EXPECT_EQ(node.getLocalEndpoint().address, 0x7F000001u) << node.getLocalEndpoint().toString();
+  EXPECT_NE(node.getLocalEndpoint().port, 0u) << "an ephemeral port";
+}
+
 TEST(HostPort, ParsesTheOptionFormsAndNamesTheOptionOnErrors) {
   HostPort a = parseHostPort("device", "127.0.0.1:47000");
   EXPECT_EQ(a.host, "127.0.0.1");

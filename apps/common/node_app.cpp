@@ -31,7 +31,8 @@ po::options_description describeNode(NodeOptions& o) {
   session.add_options()("device", po::value(&o.device)->default_value(o.device),
                         "the haptic robot: simulated (in process) or udp:HOST:PORT (a device "
                         "process, docs/protocol.md)")(
-      "bind", po::value(&o.bind)->default_value(o.bind), "the node's UDP address HOST:PORT")(
+      "bind", po::value(&o.bind)->default_value(o.bind),
+      "the node's UDP address HOST:PORT; loopback unless given (docs/node.md, \"The link\")")(
       "rate", withRange(o.node.rate_hz, "rate"),
       "loop rate (Hz); the twin steps 1/rate s per cycle")(
       "duration", withRange(o.duration_s, "duration"),
@@ -87,7 +88,11 @@ po::options_description describeNode(NodeOptions& o) {
       "ramp-tolerance", withRange(o.node.ramp.tolerance_m, "ramp-tolerance"),
       "rendering starts when the robot is this close to the twin's pose (m)")(
       "ramp-tolerance-rot", withRange(o.node.ramp.tolerance_rad, "ramp-tolerance-rot"),
-      "... and this close (rad)");
+      "... and this close (rad)")(
+      "max-pose-jump", withRange(o.node.max_pose_jump_m, "max-pose-jump"),
+      "the robot farther than this from the setpoint: start over with a ramp and tare (m)")(
+      "max-pose-jump-rot", withRange(o.node.max_pose_jump_rad, "max-pose-jump-rot"),
+      "... or turned farther than this (rad)");
   po::options_description sim("In-process simulated device (--device simulated)");
   addSimulatedRobotOptions(sim, o.robot, o.sensor_bias);
   addHandOptions(sim, o.hand);
@@ -164,6 +169,8 @@ bool parseNodeOptions(int argc, const char* const* argv, NodeOptions& o, std::os
         {"speed_radps", "--ramp-speed-rot"},
         {"tolerance_m", "--ramp-tolerance"},
         {"tolerance_rad", "--ramp-tolerance-rot"},
+        {"max_pose_jump_m", "--max-pose-jump"},
+        {"max_pose_jump_rad", "--max-pose-jump-rot"},
     };
     std::string options;
     const std::string what = e.what();
@@ -301,11 +308,15 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
             << ", \"ramp_cycles\": " << c.ramp_cycles << ", \"tare_cycles\": " << c.tare_cycles
             << ", \"frozen_cycles\": " << c.frozen_cycles << ", \"freezes\": " << c.freezes
             << ", \"startup_restarts\": " << c.startup_restarts
-            << ", \"watchdog_trips\": " << c.watchdog_trips
+            << ", \"device_restarts\": " << c.device_restarts
+            << ", \"pose_jumps\": " << c.pose_jumps << ", \"watchdog_trips\": " << c.watchdog_trips
             << ", \"sensor_expired\": " << c.sensor_expired
-            << ", \"device_stops\": " << c.device_stops
-            << ", \"engine_failures\": " << c.engine_failures
-            << ", \"replay_exact\": " << (c.freezes == 0 ? "true" : "false") << ", \"bias\": [";
+            << ", \"device_stops\": " << c.device_stops << ", \"engine_failures\": "
+            << c.engine_failures
+            // A freeze or a restart stopped the twin; a wrench log cannot express that.
+            << ", \"replay_exact\": "
+            << (c.freezes + c.device_restarts + c.pose_jumps == 0 ? "true" : "false")
+            << ", \"bias\": [";
   for (int k = 0; k < 6; ++k) node_json << (k ? ", " : "") << sc.getBias()[k];
   node_json << "], \"sensor\": {\"not_finite\": " << sc.getNumRejectedNotFinite()
             << ", \"absurd\": " << sc.getNumRejectedAbsurd()
@@ -376,7 +387,8 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
       << c.tare_cycles << " taring, " << c.rendering_cycles << " rendering, " << c.frozen_cycles
       << " frozen cycles; " << c.freezes << " freezes (" << c.watchdog_trips << " watchdog, "
       << c.sensor_expired << " sensor, " << c.device_stops << " device, " << c.engine_failures
-      << " engine)\n"
+      << " engine); " << c.startup_restarts << " start-up restarts, " << c.device_restarts
+      << " device restarts, " << c.pose_jumps << " pose jumps\n"
       << "  sensor: bias [" << sc.getBias().transpose() << "], " << sc.getNumRejectedNotFinite()
       << " not finite, " << sc.getNumRejectedAbsurd() << " absurd, " << sc.getNumSaturated()
       << " saturated; setpoint limits acted " << lim.getNumStepLimited() << " (step) + "

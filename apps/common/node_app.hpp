@@ -28,7 +28,9 @@ struct NodeOptions {
   NodeParameters node;
   /// "simulated" (in process) or "udp:HOST:PORT".
   std::string device = "simulated";
-  std::string bind = "0.0.0.0:0";  ///< the node's UDP address (port 0: any)
+  /// The node's UDP address (port 0: any). Loopback unless given: a node on a LAN interface
+  /// is reachable by every host there (docs/node.md, "The link").
+  std::string bind = "127.0.0.1:0";
   double duration_s = 0.0;  ///< of twin time (s): duration * rate steps; 0: until SIGINT/SIGTERM
   std::string output = "haptictwin-node.csv";
   bool realtime = true;              ///< ask for SCHED_FIFO and mlockall

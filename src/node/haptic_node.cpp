@@ -50,6 +50,21 @@ void NodeParameters::validate() const {
   sensor.validate();
   limits.validate();
   ramp.validate();
+  // A robot one cycle behind its setpoint is normal tracking, never a jump.
+  auto atLeastOneStep = [&](const char* name, double v, double step, double speed,
+                            const char* unit) {
+    positive(name, v);
+    const double one_cycle = std::min(step, speed / rate_hz);
+    if (v < one_cycle) {
+      throw ParameterError(std::string("node parameter ") + name + " (" + std::to_string(v) + " " +
+                           unit + ") is below one cycle's setpoint step (" +
+                           std::to_string(one_cycle) + " " + unit +
+                           "): normal tracking would count as a pose jump");
+    }
+  };
+  atLeastOneStep("max_pose_jump_m", max_pose_jump_m, limits.max_step_m, limits.max_speed_mps, "m");
+  atLeastOneStep("max_pose_jump_rad", max_pose_jump_rad, limits.max_step_rad,
+                 limits.max_speed_radps, "rad");
 }
 
 namespace {
@@ -86,6 +101,37 @@ void HapticNode::enter(NodeState s) noexcept {
   state_ = s;
 }
 
+bool HapticNode::deviceRestarted() noexcept {
+  // Connecting takes whatever session comes; stopping only holds the setpoint.
+  if (state_ == NodeState::kConnecting || state_ == NodeState::kStopping || !reading_.valid) {
+    return false;
+  }
+  if (reading_.session_id != session_id_) {
+    ++counters_.device_restarts;
+    return true;
+  }
+  if (!reading_.fresh) return false;
+  // Against the setpoint sent last cycle: the robot is either following it or not ours.
+  const Eigen::Isometry3d& X_HF_sent = command_.X_HF_setpoint;
+  const double jump_m = (reading_.X_HF.translation() - X_HF_sent.translation()).norm();
+  const double jump_rad =
+      Eigen::AngleAxisd(X_HF_sent.linear().transpose() * reading_.X_HF.linear()).angle();
+  // NaN compares false: a non-finite pose is not a jump, the conditioner and limiter handle it.
+  if (jump_m > params_.max_pose_jump_m || jump_rad > params_.max_pose_jump_rad) {
+    ++counters_.pose_jumps;
+    return true;
+  }
+  return false;
+}
+
+void HapticNode::startOver() noexcept {
+  // The twin stops where it is (a freeze's stop, not a reset): the new ramp brings the robot
+  // from wherever it now is to the twin's flange pose, and the tare runs again there.
+  if (state_ == NodeState::kRendering || state_ == NodeState::kFrozen) twin_.stopMotion();
+  enter(NodeState::kConnecting);
+  connecting_since_s_ = elapsed_s_;
+}
+
 void HapticNode::cycle(std::int64_t now_ns) noexcept {
   if (start_ns_ < 0) start_ns_ = now_ns;
   elapsed_s_ = static_cast<double>(now_ns - start_ns_) * 1e-9;
@@ -104,16 +150,23 @@ void HapticNode::cycle(std::int64_t now_ns) noexcept {
   const bool device_ok = reading_.valid && (reading_.flags & kDeviceReady) &&
                          !(reading_.flags & (kProtectiveStop | kSensorFault));
   if (stop_requested_) enter(NodeState::kStopping);
+  // A restart's cycle is a connecting one: the device holds still, the next sample starts the ramp.
+  const bool restarted = deviceRestarted();
+  if (restarted) startOver();
 
   switch (state_) {
     case NodeState::kConnecting:
       ++counters_.connect_cycles;
-      if (reading_.fresh && device_ok) {
+      if (reading_.fresh && device_ok && !restarted) {
         // Start from where the robot is, never from where we think it should be.
         limiter_.reset(reading_.X_HF);
         ramp_.start(reading_.X_HF, twin_.getX_HF_setpoint());
+        session_id_ = reading_.session_id;
         enter(NodeState::kRamping);
-      } else if (elapsed_s_ - connecting_since_s_ > params_.connect_timeout_s) {
+      } else if (rendering_start_s_ < 0.0 &&
+                 elapsed_s_ - connecting_since_s_ > params_.connect_timeout_s) {
+        // Only before the first rendering: a session that has rendered waits for its device as
+        // a frozen one does, and keeps its recording.
         connect_timed_out_ = true;
       }
       break;
@@ -124,8 +177,7 @@ void HapticNode::cycle(std::int64_t now_ns) noexcept {
         // connecting, and the next ramp starts from wherever the robot then is. A tare never
         // takes in readings the device flags as faulty.
         ++counters_.startup_restarts;
-        enter(NodeState::kConnecting);
-        connecting_since_s_ = elapsed_s_;
+        startOver();
         break;
       }
       if (state_ == NodeState::kRamping) {

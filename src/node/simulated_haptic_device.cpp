@@ -15,6 +15,7 @@ void SimulatedHapticDevice::poll(std::int64_t now_ns, DeviceReading& reading) no
   if (!reading.fresh) return;
   ++stats_.received;
   reading.valid = true;
+  reading.session_id = kSessionId;
   reading.t_ns = now_ns;
   reading.wrench_F_H = station_.getMeasuredWrench_F_H();
   reading.X_HF = station_.getX_HF();

@@ -81,7 +81,7 @@ UdpSocket::~UdpSocket() {
 
 UdpSocket::UdpSocket(UdpSocket&& other) noexcept
     : fd_(std::exchange(other.fd_, -1)),
-      local_port_(std::exchange(other.local_port_, 0)),
+      local_(std::exchange(other.local_, UdpEndpoint{})),
       has_peer_(std::exchange(other.has_peer_, false)),
       learn_peer_(std::exchange(other.learn_peer_, false)),
       peer_(other.peer_),
@@ -93,7 +93,7 @@ UdpSocket& UdpSocket::operator=(UdpSocket&& other) noexcept {
   if (this != &other) {
     close();
     fd_ = std::exchange(other.fd_, -1);
-    local_port_ = std::exchange(other.local_port_, 0);
+    local_ = std::exchange(other.local_, UdpEndpoint{});
     has_peer_ = std::exchange(other.has_peer_, false);
     learn_peer_ = std::exchange(other.learn_peer_, false);
     peer_ = other.peer_;
@@ -121,7 +121,7 @@ UdpSocket UdpSocket::bind(const std::string& host, std::uint16_t port) {
   if (getsockname(socket.fd_, reinterpret_cast<sockaddr*>(&local), &local_len) != 0) {
     throw std::runtime_error(prefix + std::strerror(errno));
   }
-  socket.local_port_ = ntohs(local.sin_port);
+  socket.local_ = fromSockaddr(local);
   return socket;
 }
 
@@ -231,7 +231,7 @@ void UdpSocket::close() noexcept {
     ::close(fd_);
     fd_ = -1;
   }
-  local_port_ = 0;
+  local_ = UdpEndpoint{};
 }
 
 }  // namespace haptictwin

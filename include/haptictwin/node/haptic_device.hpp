@@ -21,6 +21,10 @@ enum class NodeState : std::uint32_t {
   kTaring = 5,      ///< at the initial pose, estimating the sensor bias; setpoint held
 };
 const char* toString(NodeState state);
+/// Writes toString(state) (for logs and test failures).
+inline std::ostream& operator<<(std::ostream& out, NodeState state) {
+  return out << toString(state);
+}
 
 /// Device status flags (protocol field `status`).
 enum DeviceFlags : std::uint32_t {
@@ -37,6 +41,10 @@ struct DeviceReading {
   Eigen::Isometry3d X_HF = Eigen::Isometry3d::Identity();  ///< actual flange pose (m)
   std::uint32_t flags = 0;                                 ///< DeviceFlags
   bool valid = false;                                      ///< at least one sample has ever arrived
+  /// The device session the newest sample belongs to (0: none, e.g. the link's session ended).
+  /// A change means the device restarted (a new session, docs/protocol.md): the node starts
+  /// over from connecting, with a new ramp and tare. SimulatedHapticDevice keeps it constant.
+  std::uint64_t session_id = 0;
 };
 
 /// The node's output of one cycle.

@@ -5,6 +5,7 @@
 // real-time thread.
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
 
@@ -31,10 +32,21 @@ struct NodeParameters {
   double spin_s = 200e-6;
   /// No fresh sensor sample for this long (s) -> the twin freezes and the setpoint is held.
   double watchdog_timeout_s = 0.02;
-  /// No first sample within this time (s) after start -> the run fails.
+  /// No first sample within this time (s) after start -> the run fails. Applies until rendering
+  /// first starts; after a restart mid-session the node waits in connecting as long as it takes.
   double connect_timeout_s = 5.0;
   SensorConditioningParameters sensor;
   SetpointLimits limits;
+  /// A fresh sample whose actual flange pose X_HF is farther than this from the last setpoint
+  /// sent (m, and rad about the relative rotation's axis) is not a robot following the node:
+  /// the node starts over from connecting (ramp and tare), as after a device restart. Default:
+  /// the farthest the setpoint can move in one watchdog time, min(max_step * rate, max_speed) *
+  /// watchdog_timeout_s (docs/node.md, "Device restarts"): 1 m/s * 0.02 s = 0.02 m and
+  /// 3 rad/s * 0.02 s = 0.06 rad.
+  double max_pose_jump_m =
+      std::min(limits.max_step_m * rate_hz, limits.max_speed_mps) * watchdog_timeout_s;
+  double max_pose_jump_rad =
+      std::min(limits.max_step_rad * rate_hz, limits.max_speed_radps) * watchdog_timeout_s;
   RampParameters ramp;
   /// Throws ParameterError naming the field.
   void validate() const;
@@ -47,11 +59,15 @@ struct NodeCounters {
   std::uint64_t frozen_cycles = 0, ramp_cycles = 0, tare_cycles = 0, connect_cycles = 0;
   std::uint64_t freezes = 0;           ///< transitions into kFrozen
   std::uint64_t startup_restarts = 0;  ///< ramps or tares abandoned: stale data or a device fault
-  std::uint64_t watchdog_trips = 0;    ///< freezes because the data went stale
-  std::uint64_t sensor_expired = 0;    ///< freezes because readings stayed invalid
-  std::uint64_t device_stops = 0;      ///< freezes because the device reported a stop or fault
-  std::uint64_t engine_failures = 0;   ///< freezes because the twin's engine failed a step
-  std::uint64_t records_dropped = 0;   ///< the writer could not keep up (ring full)
+  /// Back to connecting from any state because the device's session changed (a restart).
+  std::uint64_t device_restarts = 0;
+  /// Back to connecting because the actual pose jumped beyond max_pose_jump_* from the setpoint.
+  std::uint64_t pose_jumps = 0;
+  std::uint64_t watchdog_trips = 0;   ///< freezes because the data went stale
+  std::uint64_t sensor_expired = 0;   ///< freezes because readings stayed invalid
+  std::uint64_t device_stops = 0;     ///< freezes because the device reported a stop or fault
+  std::uint64_t engine_failures = 0;  ///< freezes because the twin's engine failed a step
+  std::uint64_t records_dropped = 0;  ///< the writer could not keep up (ring full)
 };
 
 class HapticNode {
@@ -91,6 +107,10 @@ class HapticNode {
 
  private:
   void enter(NodeState s) noexcept;
+  /// True (and counted) when the device restarted or its pose jumped: the node must start over.
+  bool deviceRestarted() noexcept;
+  /// Back to connecting; the twin is stopped where it is, and the next ramp starts from the robot.
+  void startOver() noexcept;
   void record(std::int64_t now_ns, const Vector6d& raw) noexcept;
   void fillCommand() noexcept;
 
@@ -109,6 +129,7 @@ class HapticNode {
   NodeState state_ = NodeState::kConnecting;
   std::int64_t start_ns_ = -1, last_fresh_ns_ = -1;
   std::uint64_t cycles_since_sample_ = 0;
+  std::uint64_t session_id_ = 0;  // the device session the current ramp, tare or rendering uses
   double elapsed_s_ = 0.0, rendering_start_s_ = -1.0, connecting_since_s_ = 0.0;
   bool stop_requested_ = false, connect_timed_out_ = false;
   Vector6d wrench_F_H_ = Vector6d::Zero();  // conditioned, at F in H [N; N m]

@@ -12,6 +12,9 @@ namespace haptictwin {
 
 class SimulatedHapticDevice final : public HapticDevice {
  public:
+  /// The in-process device never restarts: one session for the whole run.
+  static constexpr std::uint64_t kSessionId = 1;
+
   /// The station is stepped in send(), once per node cycle (its period must be the node's).
   explicit SimulatedHapticDevice(SimulatedStation station);
 

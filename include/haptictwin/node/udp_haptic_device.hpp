@@ -18,7 +18,7 @@ class UdpHapticDevice final : public HapticDevice {
   /// Binds bind_host:bind_port (port 0: ephemeral) and talks to device_host:device_port.
   /// Throws std::runtime_error naming the address that cannot be bound or resolved.
   UdpHapticDevice(const std::string& device_host, std::uint16_t device_port,
-                  const std::string& bind_host = "0.0.0.0", std::uint16_t bind_port = 0);
+                  const std::string& bind_host = "127.0.0.1", std::uint16_t bind_port = 0);
 
   const char* getName() const override { return name_.c_str(); }
   void poll(std::int64_t now_ns, DeviceReading& reading) noexcept override;
@@ -26,6 +26,7 @@ class UdpHapticDevice final : public HapticDevice {
   DeviceLinkStats getLinkStats() const override;
 
   std::uint16_t getLocalPort() const { return socket_.getLocalPort(); }
+  const UdpEndpoint& getLocalEndpoint() const { return socket_.getLocalEndpoint(); }
   /// Round trip from sending a setpoint to receiving a sample that echoes it (ns).
   const DurationHistogram& getRoundTrip() const { return round_trip_; }
 

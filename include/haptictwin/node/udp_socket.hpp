@@ -46,7 +46,9 @@ class UdpSocket {
 
   bool isOpen() const noexcept { return fd_ >= 0; }
   /// The port the socket is bound to (0 if closed).
-  std::uint16_t getLocalPort() const noexcept { return local_port_; }
+  std::uint16_t getLocalPort() const noexcept { return local_.port; }
+  /// The address and port the socket is bound to (0.0.0.0:0 if closed).
+  const UdpEndpoint& getLocalEndpoint() const noexcept { return local_; }
 
   /// Sets the destination of send(). The string form throws as resolve() does.
   void setPeer(const std::string& host, std::uint16_t port);
@@ -89,7 +91,7 @@ class UdpSocket {
 
  private:
   int fd_ = -1;
-  std::uint16_t local_port_ = 0;
+  UdpEndpoint local_;
   bool has_peer_ = false;
   bool learn_peer_ = false;
   UdpEndpoint peer_;
