@@ -68,6 +68,8 @@ pkg_check_modules(KDL REQUIRED IMPORTED_TARGET orocos-kdl)
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 # Boost.Beast (header-only) serves the browser view; Program_options is for the apps.
 find_package(Boost 1.74 REQUIRED)
+# libcrypto: HMAC-SHA256 tags and random session ids of the node <-> device protocol.
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 
 set(HAPTICTWIN_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 
@@ -117,6 +119,8 @@ add_library(haptictwin SHARED
   src/io/pose_columns.cpp
   src/node/cycle_stats.cpp
   src/node/haptic_node.cpp
+  src/node/link_session.cpp
+  src/node/packet_auth.cpp
   src/node/periodic_clock.cpp
   src/node/protocol.cpp
   src/node/sensor_conditioner.cpp
@@ -142,7 +146,7 @@ find_package(Threads REQUIRED)
 target_link_libraries(haptictwin
   PUBLIC Eigen3::Eigen Threads::Threads
   PRIVATE ${Simbody_LIBRARIES} PkgConfig::URDFDOM PkgConfig::TINYXML PkgConfig::CONSOLE_BRIDGE
-          PkgConfig::KDL PkgConfig::ASSIMP Boost::headers)
+          PkgConfig::KDL PkgConfig::ASSIMP Boost::headers OpenSSL::Crypto)
 # Where meshes and the built browser view are found without options: the source tree first,
 # then the install prefix.
 set_property(SOURCE src/visual/visual_model.cpp APPEND PROPERTY COMPILE_DEFINITIONS

@@ -42,6 +42,8 @@ PACKAGES=(
   # Views: Boost.Beast (headers), a virtual X display and screenshots for the desktop view's
   # test, Chromium for the browser view's headless test.
   libboost-dev xvfb x11-apps netpbm libgl1-mesa-dri chromium
+  # libcrypto (OpenSSL): the protocol's HMAC-SHA256 tags and random session ids.
+  libssl-dev
 )
 
 missing_packages() {

@@ -11,30 +11,48 @@ static_assert(std::numeric_limits<double>::is_iec559 && sizeof(double) == 8,
 
 namespace {
 
-// Byte offsets of version 1 (docs/protocol.md).
+// Byte offsets of version 2 (docs/protocol.md).
 constexpr std::size_t kOffMagic = 0;
 constexpr std::size_t kOffVersion = 4;
 constexpr std::size_t kOffType = 6;
-constexpr std::size_t kOffSequence = 8;
+constexpr std::size_t kOffFlags = kHeaderFlagsOffset;
+constexpr std::size_t kOffSession = 8;
+constexpr std::size_t kOffSequence = 16;
+static_assert(kOffSequence + 8 == kHeaderSize);
 
-constexpr std::size_t kSensorOffTime = 16;
-constexpr std::size_t kSensorOffWrench = 24;
-constexpr std::size_t kSensorOffPosition = 72;
-constexpr std::size_t kSensorOffQuaternion = 96;
-constexpr std::size_t kSensorOffStatus = 128;
-constexpr std::size_t kSensorOffReserved = 132;
-constexpr std::size_t kSensorOffEcho = 136;
+constexpr std::size_t kSensorOffTime = 24;
+constexpr std::size_t kSensorOffWrench = 32;
+constexpr std::size_t kSensorOffPosition = 80;
+constexpr std::size_t kSensorOffQuaternion = 104;
+constexpr std::size_t kSensorOffStatus = 136;
+constexpr std::size_t kSensorOffReserved = 140;
+constexpr std::size_t kSensorOffEcho = 144;
 static_assert(kSensorOffEcho + 8 == kSensorPacketSize);
 
-constexpr std::size_t kSetpointOffTime = 16;
-constexpr std::size_t kSetpointOffPosition = 24;
-constexpr std::size_t kSetpointOffQuaternion = 48;
-constexpr std::size_t kSetpointOffState = 80;
-constexpr std::size_t kSetpointOffNumJoints = 84;
-constexpr std::size_t kSetpointOffQ = 88;
+constexpr std::size_t kSetpointOffTime = 24;
+constexpr std::size_t kSetpointOffPosition = 32;
+constexpr std::size_t kSetpointOffQuaternion = 56;
+constexpr std::size_t kSetpointOffState = 88;
+constexpr std::size_t kSetpointOffNumJoints = 92;
+constexpr std::size_t kSetpointOffQ = 96;
 constexpr std::size_t kSetpointOffQd = kSetpointOffQ + 8 * kMaxPacketJoints;
 constexpr std::size_t kSetpointOffLimit = kSetpointOffQd + 8 * kMaxPacketJoints;
 static_assert(kSetpointOffLimit + kMaxPacketJoints == kSetpointPacketSize);
+
+constexpr std::size_t kHelloOffNonce = 24;
+static_assert(kHelloOffNonce + kNonceSize == kHelloPacketSize);
+
+constexpr std::size_t kWelcomeOffNodeNonce = 24;
+constexpr std::size_t kWelcomeOffDeviceNonce = 40;
+static_assert(kWelcomeOffDeviceNonce + kNonceSize == kWelcomePacketSize);
+
+constexpr std::size_t kRefuseOffReason = 24;
+constexpr std::size_t kRefuseOffReserved = 28;
+constexpr std::size_t kRefuseOffNonce = 32;
+static_assert(kRefuseOffNonce + kNonceSize == kRefusePacketSize);
+
+// Magic and version: the least a datagram must have to be told apart from a version 1 one.
+constexpr std::size_t kVersionEnd = kOffVersion + 2;
 
 // Little-endian stores and loads, byte by byte: correct on any host byte order.
 void putU16(std::uint8_t* p, std::uint16_t v) noexcept {
@@ -92,10 +110,13 @@ double getF64(const std::uint8_t* p) noexcept {
   return v;
 }
 
-void putHeader(std::uint8_t* p, PacketType type, std::uint64_t sequence) noexcept {
+void putHeader(std::uint8_t* p, PacketType type, std::uint64_t session,
+               std::uint64_t sequence) noexcept {
   putU32(p + kOffMagic, kMagic);
   putU16(p + kOffVersion, kProtocolVersion);
-  putU16(p + kOffType, static_cast<std::uint16_t>(type));
+  p[kOffType] = static_cast<std::uint8_t>(type);
+  p[kOffFlags] = 0;
+  putU64(p + kOffSession, session);
   putU64(p + kOffSequence, sequence);
 }
 
@@ -114,14 +135,45 @@ void putPose(std::uint8_t* buf, std::size_t off, std::size_t quat_off,
   putF64(buf + quat_off + 24, quat.z());
 }
 
-// Checks the header of a datagram that should be of the given type and size.
+void putNonce(std::uint8_t* p, const Nonce& nonce) noexcept {
+  std::memcpy(p, nonce.data(), kNonceSize);
+}
+
+void getNonce(const std::uint8_t* p, Nonce& nonce) noexcept {
+  std::memcpy(nonce.data(), p, kNonceSize);
+}
+
+// The size of a packet of the given type without its tag; 0 for a type of no packet.
+std::size_t packetSize(std::uint8_t type) noexcept {
+  switch (static_cast<PacketType>(type)) {
+    case PacketType::kSensor:
+      return kSensorPacketSize;
+    case PacketType::kSetpoint:
+      return kSetpointPacketSize;
+    case PacketType::kHello:
+      return kHelloPacketSize;
+    case PacketType::kWelcome:
+      return kWelcomePacketSize;
+    case PacketType::kRefuse:
+      return kRefusePacketSize;
+    case PacketType::kUnknown:
+      break;
+  }
+  return 0;
+}
+
+// Checks the header of a datagram that should be of the given type, then its session (zero
+// only in Hello; any in Refuse) and sequence.
 DecodeStatus checkHeader(const std::uint8_t* buf, std::size_t len, PacketType type,
-                         std::size_t size) noexcept {
-  if (buf == nullptr || len < kHeaderSize) return DecodeStatus::kWrongSize;
-  if (getU32(buf + kOffMagic) != kMagic) return DecodeStatus::kBadMagic;
-  if (getU16(buf + kOffVersion) != kProtocolVersion) return DecodeStatus::kWrongVersion;
-  if (getU16(buf + kOffType) != static_cast<std::uint16_t>(type)) return DecodeStatus::kWrongType;
-  if (len != size) return DecodeStatus::kWrongSize;
+                         PacketHeader& header) noexcept {
+  const DecodeStatus status = peekHeader(buf, len, header);
+  if (status != DecodeStatus::kOk) return status;
+  if (header.type != type) return DecodeStatus::kWrongType;
+  if (type == PacketType::kHello ? header.session != 0
+                                 : (header.session == 0 && type != PacketType::kRefuse)) {
+    return DecodeStatus::kBadSession;
+  }
+  if (header.sequence == 0) return DecodeStatus::kZeroSequence;
   return DecodeStatus::kOk;
 }
 
@@ -150,7 +202,7 @@ bool getPose(const std::uint8_t* buf, std::size_t off, std::size_t quat_off,
 
 std::size_t encode(const SensorPacket& packet, std::uint8_t* buf, std::size_t capacity) noexcept {
   if (buf == nullptr || capacity < kSensorPacketSize) return 0;
-  putHeader(buf, PacketType::kSensor, packet.sequence);
+  putHeader(buf, PacketType::kSensor, packet.session, packet.sequence);
   putI64(buf + kSensorOffTime, packet.t_device_ns);
   for (int i = 0; i < 6; ++i) putF64(buf + kSensorOffWrench + 8 * i, packet.wrench_F_H[i]);
   putPose(buf, kSensorOffPosition, kSensorOffQuaternion, packet.X_HF);
@@ -163,7 +215,7 @@ std::size_t encode(const SensorPacket& packet, std::uint8_t* buf, std::size_t ca
 std::size_t encode(const SetpointPacket& packet, std::uint8_t* buf, std::size_t capacity) noexcept {
   if (buf == nullptr || capacity < kSetpointPacketSize) return 0;
   if (packet.num_joints < 0 || packet.num_joints > kMaxPacketJoints) return 0;
-  putHeader(buf, PacketType::kSetpoint, packet.sequence);
+  putHeader(buf, PacketType::kSetpoint, packet.session, packet.sequence);
   putI64(buf + kSetpointOffTime, packet.t_node_ns);
   putPose(buf, kSetpointOffPosition, kSetpointOffQuaternion, packet.X_HF_setpoint);
   putU32(buf + kSetpointOffState, packet.node_state);
@@ -177,6 +229,30 @@ std::size_t encode(const SetpointPacket& packet, std::uint8_t* buf, std::size_t 
     std::memcpy(buf + kSetpointOffLimit + k, &limit, 1);
   }
   return kSetpointPacketSize;
+}
+
+std::size_t encode(const HelloPacket& packet, std::uint8_t* buf, std::size_t capacity) noexcept {
+  if (buf == nullptr || capacity < kHelloPacketSize) return 0;
+  putHeader(buf, PacketType::kHello, 0, packet.sequence);
+  putNonce(buf + kHelloOffNonce, packet.node_nonce);
+  return kHelloPacketSize;
+}
+
+std::size_t encode(const WelcomePacket& packet, std::uint8_t* buf, std::size_t capacity) noexcept {
+  if (buf == nullptr || capacity < kWelcomePacketSize) return 0;
+  putHeader(buf, PacketType::kWelcome, packet.session, packet.sequence);
+  putNonce(buf + kWelcomeOffNodeNonce, packet.node_nonce);
+  putNonce(buf + kWelcomeOffDeviceNonce, packet.device_nonce);
+  return kWelcomePacketSize;
+}
+
+std::size_t encode(const RefusePacket& packet, std::uint8_t* buf, std::size_t capacity) noexcept {
+  if (buf == nullptr || capacity < kRefusePacketSize) return 0;
+  putHeader(buf, PacketType::kRefuse, packet.session, packet.sequence);
+  putU32(buf + kRefuseOffReason, static_cast<std::uint32_t>(packet.reason));
+  putU32(buf + kRefuseOffReserved, 0);
+  putNonce(buf + kRefuseOffNonce, packet.echo_nonce);
+  return kRefusePacketSize;
 }
 
 const char* toString(DecodeStatus status) noexcept {
@@ -199,20 +275,69 @@ const char* toString(DecodeStatus status) noexcept {
       return "too many joints";
     case DecodeStatus::kBadLimitValue:
       return "bad limit value";
+    case DecodeStatus::kVersion1:
+      return "protocol version 1 peer";
+    case DecodeStatus::kBadFlags:
+      return "reserved flag set";
+    case DecodeStatus::kBadSession:
+      return "bad session id";
+    case DecodeStatus::kZeroSequence:
+      return "sequence 0";
+    case DecodeStatus::kBadReason:
+      return "bad refuse reason";
   }
   return "unknown decode status";
 }
 
+const char* toString(RefuseReason reason) noexcept {
+  switch (reason) {
+    case RefuseReason::kNone:
+      return "none";
+    case RefuseReason::kBusy:
+      return "busy: bound to another node";
+    case RefuseReason::kUnknownSession:
+      return "unknown session";
+    case RefuseReason::kVersion:
+      return "protocol version";
+    case RefuseReason::kTagRequired:
+      return "the device has a key and the datagram had no tag";
+    case RefuseReason::kTagUnexpected:
+      return "the device has no key and the datagram had a tag";
+  }
+  return "unknown refuse reason";
+}
+
+DecodeStatus peekHeader(const std::uint8_t* buf, std::size_t len, PacketHeader& out) noexcept {
+  if (buf == nullptr || len < kVersionEnd) return DecodeStatus::kWrongSize;
+  if (getU32(buf + kOffMagic) != kMagic) return DecodeStatus::kBadMagic;
+  const std::uint16_t version = getU16(buf + kOffVersion);
+  if (version == kProtocolVersion1) return DecodeStatus::kVersion1;
+  if (version != kProtocolVersion) return DecodeStatus::kWrongVersion;
+  if (len < kHeaderSize) return DecodeStatus::kWrongSize;
+  const std::size_t size = packetSize(buf[kOffType]);
+  if (size == 0) return DecodeStatus::kWrongType;
+  const std::uint8_t flags = buf[kOffFlags];
+  if ((flags & ~kFlagTagged) != 0) return DecodeStatus::kBadFlags;
+  if (len != size + ((flags & kFlagTagged) != 0 ? kTagSize : 0)) return DecodeStatus::kWrongSize;
+  out.type = static_cast<PacketType>(buf[kOffType]);
+  out.flags = flags;
+  out.session = getU64(buf + kOffSession);
+  out.sequence = getU64(buf + kOffSequence);
+  return DecodeStatus::kOk;
+}
+
 DecodeStatus decode(const std::uint8_t* buf, std::size_t len, SensorPacket& out) noexcept {
-  const DecodeStatus header = checkHeader(buf, len, PacketType::kSensor, kSensorPacketSize);
-  if (header != DecodeStatus::kOk) return header;
+  PacketHeader header;
+  const DecodeStatus status = checkHeader(buf, len, PacketType::kSensor, header);
+  if (status != DecodeStatus::kOk) return status;
   // wrench, position and quaternion are 13 consecutive f64.
   if (!allFinite(buf, kSensorOffWrench, 13)) return DecodeStatus::kNotFinite;
   Eigen::Isometry3d X_HF;
   if (!getPose(buf, kSensorOffPosition, kSensorOffQuaternion, X_HF)) {
     return DecodeStatus::kBadQuaternion;
   }
-  out.sequence = getU64(buf + kOffSequence);
+  out.session = header.session;
+  out.sequence = header.sequence;
   out.t_device_ns = getI64(buf + kSensorOffTime);
   for (int i = 0; i < 6; ++i) out.wrench_F_H[i] = getF64(buf + kSensorOffWrench + 8 * i);
   out.X_HF = X_HF;
@@ -222,8 +347,9 @@ DecodeStatus decode(const std::uint8_t* buf, std::size_t len, SensorPacket& out)
 }
 
 DecodeStatus decode(const std::uint8_t* buf, std::size_t len, SetpointPacket& out) noexcept {
-  const DecodeStatus header = checkHeader(buf, len, PacketType::kSetpoint, kSetpointPacketSize);
-  if (header != DecodeStatus::kOk) return header;
+  PacketHeader header;
+  const DecodeStatus status = checkHeader(buf, len, PacketType::kSetpoint, header);
+  if (status != DecodeStatus::kOk) return status;
   const std::uint32_t num_joints = getU32(buf + kSetpointOffNumJoints);
   if (num_joints > static_cast<std::uint32_t>(kMaxPacketJoints)) {
     return DecodeStatus::kBadJointCount;
@@ -242,7 +368,8 @@ DecodeStatus decode(const std::uint8_t* buf, std::size_t len, SetpointPacket& ou
   if (!getPose(buf, kSetpointOffPosition, kSetpointOffQuaternion, X_HF)) {
     return DecodeStatus::kBadQuaternion;
   }
-  out.sequence = getU64(buf + kOffSequence);
+  out.session = header.session;
+  out.sequence = header.sequence;
   out.t_node_ns = getI64(buf + kSetpointOffTime);
   out.X_HF_setpoint = X_HF;
   out.node_state = getU32(buf + kSetpointOffState);
@@ -260,18 +387,42 @@ DecodeStatus decode(const std::uint8_t* buf, std::size_t len, SetpointPacket& ou
   return DecodeStatus::kOk;
 }
 
+DecodeStatus decode(const std::uint8_t* buf, std::size_t len, HelloPacket& out) noexcept {
+  PacketHeader header;
+  const DecodeStatus status = checkHeader(buf, len, PacketType::kHello, header);
+  if (status != DecodeStatus::kOk) return status;
+  out.sequence = header.sequence;
+  getNonce(buf + kHelloOffNonce, out.node_nonce);
+  return DecodeStatus::kOk;
+}
+
+DecodeStatus decode(const std::uint8_t* buf, std::size_t len, WelcomePacket& out) noexcept {
+  PacketHeader header;
+  const DecodeStatus status = checkHeader(buf, len, PacketType::kWelcome, header);
+  if (status != DecodeStatus::kOk) return status;
+  out.session = header.session;
+  out.sequence = header.sequence;
+  getNonce(buf + kWelcomeOffNodeNonce, out.node_nonce);
+  getNonce(buf + kWelcomeOffDeviceNonce, out.device_nonce);
+  return DecodeStatus::kOk;
+}
+
+DecodeStatus decode(const std::uint8_t* buf, std::size_t len, RefusePacket& out) noexcept {
+  PacketHeader header;
+  const DecodeStatus status = checkHeader(buf, len, PacketType::kRefuse, header);
+  if (status != DecodeStatus::kOk) return status;
+  const std::uint32_t reason = getU32(buf + kRefuseOffReason);
+  if (reason == 0 || reason > kMaxRefuseReason) return DecodeStatus::kBadReason;
+  out.session = header.session;
+  out.sequence = header.sequence;
+  out.reason = static_cast<RefuseReason>(reason);
+  getNonce(buf + kRefuseOffNonce, out.echo_nonce);
+  return DecodeStatus::kOk;
+}
+
 PacketType peekType(const std::uint8_t* buf, std::size_t len) noexcept {
-  if (buf == nullptr || len < kHeaderSize) return PacketType::kUnknown;
-  if (getU32(buf + kOffMagic) != kMagic) return PacketType::kUnknown;
-  if (getU16(buf + kOffVersion) != kProtocolVersion) return PacketType::kUnknown;
-  switch (getU16(buf + kOffType)) {
-    case static_cast<std::uint16_t>(PacketType::kSensor):
-      return PacketType::kSensor;
-    case static_cast<std::uint16_t>(PacketType::kSetpoint):
-      return PacketType::kSetpoint;
-    default:
-      return PacketType::kUnknown;
-  }
+  PacketHeader header;
+  return peekHeader(buf, len, header) == DecodeStatus::kOk ? header.type : PacketType::kUnknown;
 }
 
 bool SequenceFilter::accept(std::uint64_t seq) noexcept {
@@ -279,37 +430,22 @@ bool SequenceFilter::accept(std::uint64_t seq) noexcept {
     ++num_invalid_;
     return false;
   }
-  if (last_ == 0) {  // first packet since construction or reset(): nothing to compare with
-    last_ = seq;
-    ++num_accepted_;
-    return true;
-  }
   if (seq == last_) {
     ++num_duplicates_;
     return false;
   }
   if (seq < last_) {
-    if (last_ - seq <= restart_window_) {
-      ++num_stale_;
-      return false;
-    }
-    // Too far behind to be reordering: the sender restarted; 1 .. seq-1 of it were lost.
-    ++num_restarts_;
-    if (seq > 1) {
-      ++num_gaps_;
-      num_lost_ += seq - 1;
-    }
-  } else if (seq > last_ + 1) {
+    ++num_stale_;
+    return false;
+  }
+  // The first packet (last_ 0) may start anywhere: 1 .. seq-1 of the session were lost.
+  if (seq > last_ + 1) {
     ++num_gaps_;
     num_lost_ += seq - last_ - 1;
   }
   last_ = seq;
   ++num_accepted_;
   return true;
-}
-
-void SequenceFilter::reset() noexcept {
-  *this = SequenceFilter(restart_window_);
 }
 
 }  // namespace haptictwin
