@@ -11,7 +11,9 @@ set(HAPTICTWIN_TESTS
   test_kinematics
   test_lcp_solver
   test_haptic_node
+  test_link_session
   test_node_timing
+  test_packet_auth
   test_protocol
   test_udp_haptic_device
   test_view_state
@@ -47,6 +49,10 @@ foreach(name IN LISTS HAPTICTWIN_TESTS)
   target_compile_options(${name} PRIVATE ${HAPTICTWIN_WARNINGS})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
+
+# The tag tests compare with libcrypto's EVP_MAC and count libcrypto's own allocations.
+target_link_libraries(test_packet_auth PRIVATE OpenSSL::Crypto)
+target_link_libraries(test_link_session PRIVATE OpenSSL::Crypto)
 
 # Checks at run time that the loaded Simbody libraries are the NDEBUG build under this prefix.
 target_compile_definitions(test_simbody_release PRIVATE

@@ -1,5 +1,7 @@
-// The node <-> device UDP protocol: byte layout, round trips, every rejection, the sequence
-// filter and the UDP socket over loopback.
+// The node <-> device UDP protocol (version 2): byte layout of every packet type, round trips,
+// every rejection, the worked example of docs/protocol.md, the sequence filter and the UDP
+// socket over loopback. The sessions are in test_link_session.cpp, the tags in
+// test_packet_auth.cpp.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -54,6 +56,7 @@ Eigen::Isometry3d somePose() {
 
 SensorPacket someSensorPacket() {
   SensorPacket p;
+  p.session = 0x1122334455667788ULL;
   p.sequence = 0x0102030405060708ULL;
   p.t_device_ns = -1234567890123LL;
   p.wrench_F_H << 1.5, -2.25, 3.0e-7, 0.1, -1.0 / 7.0, 42.0;
@@ -65,6 +68,7 @@ SensorPacket someSensorPacket() {
 
 SetpointPacket someSetpointPacket() {
   SetpointPacket p;
+  p.session = 0x0A0B0C0D0E0F1011ULL;
   p.sequence = 77;
   p.t_node_ns = 5000000001LL;
   p.X_HF_setpoint = somePose();
@@ -86,10 +90,16 @@ void expectPoseClose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
 }
 
 TEST(Protocol, SizesAndConstants) {
-  EXPECT_EQ(kSensorPacketSize, 144u);
-  EXPECT_EQ(kSetpointPacketSize, 360u);
+  EXPECT_EQ(kHeaderSize, 24u);
+  EXPECT_EQ(kSensorPacketSize, 152u);
+  EXPECT_EQ(kSetpointPacketSize, 368u);
+  EXPECT_EQ(kHelloPacketSize, 40u);
+  EXPECT_EQ(kWelcomePacketSize, 56u);
+  EXPECT_EQ(kRefusePacketSize, 48u);
+  EXPECT_EQ(kTagSize, 32u);
+  EXPECT_EQ(kMaxPacketSize, 400u);
   EXPECT_EQ(kMaxPacketJoints, 16);
-  EXPECT_EQ(kProtocolVersion, 1);
+  EXPECT_EQ(kProtocolVersion, 2);
   EXPECT_EQ(kMagic, 0x4E575448u);
 }
 
@@ -99,6 +109,7 @@ TEST(Protocol, SensorPacketRoundTrip) {
   ASSERT_EQ(encode(in, buf.data(), buf.size()), kSensorPacketSize);
   SensorPacket out;
   ASSERT_EQ(decode(buf.data(), kSensorPacketSize, out), DecodeStatus::kOk);
+  EXPECT_EQ(out.session, in.session);
   EXPECT_EQ(out.sequence, in.sequence);
   EXPECT_EQ(out.t_device_ns, in.t_device_ns);
   for (int i = 0; i < 6; ++i) EXPECT_TRUE(sameBits(out.wrench_F_H[i], in.wrench_F_H[i])) << i;
@@ -110,9 +121,9 @@ TEST(Protocol, SensorPacketRoundTrip) {
   // last-bit rounding of the quaternion through the rotation matrix.
   std::array<std::uint8_t, kSensorPacketSize> again{};
   ASSERT_EQ(encode(out, again.data(), again.size()), kSensorPacketSize);
-  EXPECT_EQ(std::memcmp(buf.data(), again.data(), 96), 0);
-  EXPECT_EQ(std::memcmp(buf.data() + 128, again.data() + 128, 16), 0);
-  for (std::size_t off = 96; off < 128; off += 8) {
+  EXPECT_EQ(std::memcmp(buf.data(), again.data(), 104), 0);
+  EXPECT_EQ(std::memcmp(buf.data() + 136, again.data() + 136, 16), 0);
+  for (std::size_t off = 104; off < 136; off += 8) {
     EXPECT_NEAR(readF64(buf.data() + off), readF64(again.data() + off), 1e-16);
   }
 }
@@ -143,6 +154,7 @@ TEST(Protocol, SetpointPacketRoundTrip) {
   ASSERT_EQ(encode(in, buf.data(), buf.size()), kSetpointPacketSize);
   SetpointPacket out;
   ASSERT_EQ(decode(buf.data(), buf.size(), out), DecodeStatus::kOk);
+  EXPECT_EQ(out.session, in.session);
   EXPECT_EQ(out.sequence, in.sequence);
   EXPECT_EQ(out.t_node_ns, in.t_node_ns);
   expectPoseClose(out.X_HF_setpoint, in.X_HF_setpoint);
@@ -178,10 +190,10 @@ TEST(Protocol, SetpointUnusedJointEntriesAreDecodedAsZero) {
   SetpointPacket in = someSetpointPacket();
   std::array<std::uint8_t, kSetpointPacketSize> buf{};
   ASSERT_EQ(encode(in, buf.data(), buf.size()), kSetpointPacketSize);
-  writeLe(buf.data() + 84, 2, 4);  // num_joints = 2; entries 2..6 keep their values
-  ASSERT_NE(readF64(buf.data() + 88 + 8 * 5), 0.0);
-  ASSERT_NE(readF64(buf.data() + 216 + 8 * 3), 0.0);
-  ASSERT_NE(buf[344 + 3], 0);
+  writeLe(buf.data() + 92, 2, 4);  // num_joints = 2; entries 2..6 keep their values
+  ASSERT_NE(readF64(buf.data() + 96 + 8 * 5), 0.0);
+  ASSERT_NE(readF64(buf.data() + 224 + 8 * 3), 0.0);
+  ASSERT_NE(buf[352 + 3], 0);
   SetpointPacket out;
   ASSERT_EQ(decode(buf.data(), buf.size(), out), DecodeStatus::kOk);
   ASSERT_EQ(out.num_joints, 2);
@@ -202,6 +214,10 @@ TEST(Protocol, EncodeRejectsSmallBufferAndBadJointCount) {
   EXPECT_EQ(encode(bad, buf.data(), buf.size()), 0u);
   bad.num_joints = -1;
   EXPECT_EQ(encode(bad, buf.data(), buf.size()), 0u);
+  EXPECT_EQ(encode(HelloPacket{}, buf.data(), kHelloPacketSize - 1), 0u);
+  EXPECT_EQ(encode(WelcomePacket{}, buf.data(), kWelcomePacketSize - 1), 0u);
+  EXPECT_EQ(encode(RefusePacket{}, buf.data(), kRefusePacketSize - 1), 0u);
+  EXPECT_EQ(encode(RefusePacket{}, nullptr, kRefusePacketSize), 0u);
 }
 
 TEST(Protocol, SensorByteLayout) {
@@ -211,27 +227,28 @@ TEST(Protocol, SensorByteLayout) {
   std::array<std::uint8_t, kSensorPacketSize> buf{};
   ASSERT_EQ(encode(in, buf.data(), buf.size()), kSensorPacketSize);
   EXPECT_EQ(std::memcmp(buf.data(), "HTWN", 4), 0);
-  EXPECT_EQ(buf[4], 1);  // version 1, little-endian u16
+  EXPECT_EQ(buf[4], 2);  // version 2, little-endian u16
   EXPECT_EQ(buf[5], 0);
   EXPECT_EQ(buf[6], 1);  // type 1
-  EXPECT_EQ(buf[7], 0);
+  EXPECT_EQ(buf[7], 0);  // flags: no tag
+  EXPECT_EQ(readLe(buf.data() + 8, 8), 0x1122334455667788u);
   const std::array<std::uint8_t, 8> seq = {0x08, 0x07, 0x06, 0x05, 0x04, 0x03, 0x02, 0x01};
-  EXPECT_EQ(std::memcmp(buf.data() + 8, seq.data(), 8), 0);
-  EXPECT_EQ(static_cast<std::int64_t>(readLe(buf.data() + 16, 8)), in.t_device_ns);
-  // force x = 1.5 = 0x3FF8000000000000 at offset 24.
+  EXPECT_EQ(std::memcmp(buf.data() + 16, seq.data(), 8), 0);
+  EXPECT_EQ(static_cast<std::int64_t>(readLe(buf.data() + 24, 8)), in.t_device_ns);
+  // force x = 1.5 = 0x3FF8000000000000 at offset 32.
   const std::array<std::uint8_t, 8> f64_1_5 = {0, 0, 0, 0, 0, 0, 0xF8, 0x3F};
-  EXPECT_EQ(std::memcmp(buf.data() + 24, f64_1_5.data(), 8), 0);
-  for (int i = 0; i < 6; ++i) EXPECT_EQ(readF64(buf.data() + 24 + 8 * i), in.wrench_F_H[i]);
-  EXPECT_EQ(readF64(buf.data() + 72), 0.25);
-  EXPECT_EQ(readF64(buf.data() + 80), -4.0);
-  EXPECT_EQ(readF64(buf.data() + 88), 8.5);
-  EXPECT_EQ(readF64(buf.data() + 96), 1.0);  // w
-  EXPECT_EQ(readF64(buf.data() + 104), 0.0);
+  EXPECT_EQ(std::memcmp(buf.data() + 32, f64_1_5.data(), 8), 0);
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(readF64(buf.data() + 32 + 8 * i), in.wrench_F_H[i]);
+  EXPECT_EQ(readF64(buf.data() + 80), 0.25);
+  EXPECT_EQ(readF64(buf.data() + 88), -4.0);
+  EXPECT_EQ(readF64(buf.data() + 96), 8.5);
+  EXPECT_EQ(readF64(buf.data() + 104), 1.0);  // w
   EXPECT_EQ(readF64(buf.data() + 112), 0.0);
   EXPECT_EQ(readF64(buf.data() + 120), 0.0);
-  EXPECT_EQ(readLe(buf.data() + 128, 4), 5u);  // kDeviceReady | kSensorFault
-  EXPECT_EQ(readLe(buf.data() + 132, 4), 0u);  // reserved
-  EXPECT_EQ(readLe(buf.data() + 136, 8), 987654321u);
+  EXPECT_EQ(readF64(buf.data() + 128), 0.0);
+  EXPECT_EQ(readLe(buf.data() + 136, 4), 5u);  // kDeviceReady | kSensorFault
+  EXPECT_EQ(readLe(buf.data() + 140, 4), 0u);  // reserved
+  EXPECT_EQ(readLe(buf.data() + 144, 8), 987654321u);
 }
 
 TEST(Protocol, SensorQuaternionOrderAndSign) {
@@ -240,14 +257,14 @@ TEST(Protocol, SensorQuaternionOrderAndSign) {
   in.X_HF.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()).matrix();
   std::array<std::uint8_t, kSensorPacketSize> buf{};
   ASSERT_EQ(encode(in, buf.data(), buf.size()), kSensorPacketSize);
-  EXPECT_NEAR(readF64(buf.data() + 96), std::sqrt(0.5), 1e-15);
   EXPECT_NEAR(readF64(buf.data() + 104), std::sqrt(0.5), 1e-15);
-  EXPECT_NEAR(readF64(buf.data() + 112), 0.0, 1e-15);
+  EXPECT_NEAR(readF64(buf.data() + 112), std::sqrt(0.5), 1e-15);
   EXPECT_NEAR(readF64(buf.data() + 120), 0.0, 1e-15);
+  EXPECT_NEAR(readF64(buf.data() + 128), 0.0, 1e-15);
   // 270 degrees about z gives w < 0 from some conversions; the wire form has w >= 0.
   in.X_HF.linear() = Eigen::AngleAxisd(1.5 * M_PI, Eigen::Vector3d::UnitZ()).matrix();
   ASSERT_EQ(encode(in, buf.data(), buf.size()), kSensorPacketSize);
-  EXPECT_GE(readF64(buf.data() + 96), 0.0);
+  EXPECT_GE(readF64(buf.data() + 104), 0.0);
 }
 
 TEST(Protocol, SetpointByteLayout) {
@@ -258,24 +275,119 @@ TEST(Protocol, SetpointByteLayout) {
   std::array<std::uint8_t, kSetpointPacketSize> buf{};
   ASSERT_EQ(encode(in, buf.data(), buf.size()), kSetpointPacketSize);
   EXPECT_EQ(std::memcmp(buf.data(), "HTWN", 4), 0);
-  EXPECT_EQ(readLe(buf.data() + 4, 2), 1u);
-  EXPECT_EQ(readLe(buf.data() + 6, 2), 2u);
-  EXPECT_EQ(readLe(buf.data() + 8, 8), 77u);
-  EXPECT_EQ(static_cast<std::int64_t>(readLe(buf.data() + 16, 8)), in.t_node_ns);
-  EXPECT_EQ(readF64(buf.data() + 24), 0.5);
-  EXPECT_EQ(readF64(buf.data() + 40), -1.5);
-  EXPECT_EQ(readF64(buf.data() + 48), 1.0);   // w
-  EXPECT_EQ(readLe(buf.data() + 80, 4), 2u);  // rendering
-  EXPECT_EQ(readLe(buf.data() + 84, 4), 7u);
+  EXPECT_EQ(readLe(buf.data() + 4, 2), 2u);
+  EXPECT_EQ(buf[6], 2u);
+  EXPECT_EQ(buf[7], 0u);
+  EXPECT_EQ(readLe(buf.data() + 8, 8), 0x0A0B0C0D0E0F1011u);
+  EXPECT_EQ(readLe(buf.data() + 16, 8), 77u);
+  EXPECT_EQ(static_cast<std::int64_t>(readLe(buf.data() + 24, 8)), in.t_node_ns);
+  EXPECT_EQ(readF64(buf.data() + 32), 0.5);
+  EXPECT_EQ(readF64(buf.data() + 48), -1.5);
+  EXPECT_EQ(readF64(buf.data() + 56), 1.0);   // w
+  EXPECT_EQ(readLe(buf.data() + 88, 4), 2u);  // rendering
+  EXPECT_EQ(readLe(buf.data() + 92, 4), 7u);
   const std::array<std::uint8_t, 8> f64_1_5 = {0, 0, 0, 0, 0, 0, 0xF8, 0x3F};
-  EXPECT_EQ(std::memcmp(buf.data() + 88 + 8 * 6, f64_1_5.data(), 8), 0);  // q[6]
+  EXPECT_EQ(std::memcmp(buf.data() + 96 + 8 * 6, f64_1_5.data(), 8), 0);  // q[6]
   for (int i = 0; i < 16; ++i) {
-    EXPECT_EQ(readF64(buf.data() + 88 + 8 * i), i < 7 ? in.q[i] : 0.0) << i;
-    EXPECT_EQ(readF64(buf.data() + 216 + 8 * i), i < 7 ? in.qd[i] : 0.0) << i;
+    EXPECT_EQ(readF64(buf.data() + 96 + 8 * i), i < 7 ? in.q[i] : 0.0) << i;
+    EXPECT_EQ(readF64(buf.data() + 224 + 8 * i), i < 7 ? in.qd[i] : 0.0) << i;
   }
-  EXPECT_EQ(buf[344], 0xFF);  // limit[0] = -1
-  EXPECT_EQ(buf[347], 1);     // limit[3] = +1
-  EXPECT_EQ(buf[345], 0);
+  EXPECT_EQ(buf[352], 0xFF);  // limit[0] = -1
+  EXPECT_EQ(buf[355], 1);     // limit[3] = +1
+  EXPECT_EQ(buf[353], 0);
+}
+
+TEST(Protocol, HandshakeByteLayoutsAndRoundTrips) {
+  Nonce a{}, b{};
+  for (std::size_t i = 0; i < kNonceSize; ++i) {
+    a[i] = static_cast<std::uint8_t>(0xA0 + i);
+    b[i] = static_cast<std::uint8_t>(0x10 + i);
+  }
+  std::array<std::uint8_t, kMaxPacketSize> buf{};
+
+  HelloPacket hello;
+  hello.sequence = 3;
+  hello.node_nonce = a;
+  ASSERT_EQ(encode(hello, buf.data(), buf.size()), kHelloPacketSize);
+  EXPECT_EQ(buf[6], 3u);
+  EXPECT_EQ(readLe(buf.data() + 8, 8), 0u);  // no session yet
+  EXPECT_EQ(readLe(buf.data() + 16, 8), 3u);
+  EXPECT_EQ(std::memcmp(buf.data() + 24, a.data(), kNonceSize), 0);
+  HelloPacket hello_out;
+  ASSERT_EQ(decode(buf.data(), kHelloPacketSize, hello_out), DecodeStatus::kOk);
+  EXPECT_EQ(hello_out.sequence, 3u);
+  EXPECT_EQ(hello_out.node_nonce, a);
+
+  WelcomePacket welcome;
+  welcome.session = 0xFEDCBA9876543210ULL;
+  welcome.sequence = 9;
+  welcome.node_nonce = a;
+  welcome.device_nonce = b;
+  ASSERT_EQ(encode(welcome, buf.data(), buf.size()), kWelcomePacketSize);
+  EXPECT_EQ(buf[6], 4u);
+  EXPECT_EQ(readLe(buf.data() + 8, 8), 0xFEDCBA9876543210u);
+  EXPECT_EQ(std::memcmp(buf.data() + 24, a.data(), kNonceSize), 0);
+  EXPECT_EQ(std::memcmp(buf.data() + 40, b.data(), kNonceSize), 0);
+  WelcomePacket welcome_out;
+  ASSERT_EQ(decode(buf.data(), kWelcomePacketSize, welcome_out), DecodeStatus::kOk);
+  EXPECT_EQ(welcome_out.session, welcome.session);
+  EXPECT_EQ(welcome_out.sequence, 9u);
+  EXPECT_EQ(welcome_out.node_nonce, a);
+  EXPECT_EQ(welcome_out.device_nonce, b);
+
+  RefusePacket refuse;
+  refuse.session = 0x55;
+  refuse.sequence = 10;
+  refuse.reason = RefuseReason::kUnknownSession;
+  refuse.echo_nonce = b;
+  ASSERT_EQ(encode(refuse, buf.data(), buf.size()), kRefusePacketSize);
+  EXPECT_EQ(buf[6], 5u);
+  EXPECT_EQ(readLe(buf.data() + 8, 8), 0x55u);
+  EXPECT_EQ(readLe(buf.data() + 24, 4), 2u);
+  EXPECT_EQ(readLe(buf.data() + 28, 4), 0u);  // reserved
+  EXPECT_EQ(std::memcmp(buf.data() + 32, b.data(), kNonceSize), 0);
+  RefusePacket refuse_out;
+  ASSERT_EQ(decode(buf.data(), kRefusePacketSize, refuse_out), DecodeStatus::kOk);
+  EXPECT_EQ(refuse_out.session, 0x55u);
+  EXPECT_EQ(refuse_out.reason, RefuseReason::kUnknownSession);
+  EXPECT_EQ(refuse_out.echo_nonce, b);
+  // A busy refusal has no session: 0 is valid in a Refuse.
+  refuse.session = 0;
+  refuse.reason = RefuseReason::kBusy;
+  ASSERT_EQ(encode(refuse, buf.data(), buf.size()), kRefusePacketSize);
+  ASSERT_EQ(decode(buf.data(), kRefusePacketSize, refuse_out), DecodeStatus::kOk);
+  EXPECT_EQ(refuse_out.reason, RefuseReason::kBusy);
+}
+
+TEST(Protocol, HandshakeDecodeRejections) {
+  std::array<std::uint8_t, kMaxPacketSize> buf{};
+  HelloPacket hello;
+  hello.sequence = 1;
+  ASSERT_EQ(encode(hello, buf.data(), buf.size()), kHelloPacketSize);
+  HelloPacket h;
+  writeLe(buf.data() + 8, 7, 8);  // a Hello with a session
+  EXPECT_EQ(decode(buf.data(), kHelloPacketSize, h), DecodeStatus::kBadSession);
+  writeLe(buf.data() + 8, 0, 8);
+  writeLe(buf.data() + 16, 0, 8);
+  EXPECT_EQ(decode(buf.data(), kHelloPacketSize, h), DecodeStatus::kZeroSequence);
+
+  WelcomePacket welcome;
+  welcome.sequence = 1;  // session 0: not a session
+  ASSERT_EQ(encode(welcome, buf.data(), buf.size()), kWelcomePacketSize);
+  WelcomePacket w;
+  EXPECT_EQ(decode(buf.data(), kWelcomePacketSize, w), DecodeStatus::kBadSession);
+  EXPECT_EQ(decode(buf.data(), kWelcomePacketSize, h), DecodeStatus::kWrongType);
+
+  RefusePacket refuse;
+  refuse.sequence = 1;
+  refuse.reason = RefuseReason::kBusy;
+  ASSERT_EQ(encode(refuse, buf.data(), buf.size()), kRefusePacketSize);
+  RefusePacket r;
+  ASSERT_EQ(decode(buf.data(), kRefusePacketSize, r), DecodeStatus::kOk);
+  for (std::uint32_t reason : {0u, kMaxRefuseReason + 1, 0xFFFFFFFFu}) {
+    writeLe(buf.data() + 24, reason, 4);
+    EXPECT_EQ(decode(buf.data(), kRefusePacketSize, r), DecodeStatus::kBadReason) << reason;
+  }
 }
 
 TEST(Protocol, PeekType) {
@@ -285,25 +397,74 @@ TEST(Protocol, PeekType) {
   encode(someSetpointPacket(), buf.data(), buf.size());
   EXPECT_EQ(peekType(buf.data(), kSetpointPacketSize), PacketType::kSetpoint);
   EXPECT_EQ(peekType(buf.data(), kHeaderSize - 1), PacketType::kUnknown);
-  buf[6] = 3;
+  buf[6] = 6;
   EXPECT_EQ(peekType(buf.data(), kSetpointPacketSize), PacketType::kUnknown);
   buf[6] = 2;
-  buf[4] = 2;
+  buf[4] = 3;
   EXPECT_EQ(peekType(buf.data(), kSetpointPacketSize), PacketType::kUnknown);
-  buf[4] = 1;
+  buf[4] = 2;
   buf[0] = 'X';
   EXPECT_EQ(peekType(buf.data(), kSetpointPacketSize), PacketType::kUnknown);
   EXPECT_EQ(peekType(nullptr, 100), PacketType::kUnknown);
 }
 
-TEST(Protocol, ToStringCoversEveryStatus) {
-  for (int s = 0; s <= static_cast<int>(DecodeStatus::kBadLimitValue); ++s) {
-    const char* text = toString(static_cast<DecodeStatus>(s));
-    ASSERT_NE(text, nullptr);
-    EXPECT_GT(std::strlen(text), 0u);
+TEST(Protocol, PeekHeaderChecksFlagsAndTheTaggedLength) {
+  std::array<std::uint8_t, kMaxPacketSize> buf{};
+  ASSERT_EQ(encode(someSensorPacket(), buf.data(), buf.size()), kSensorPacketSize);
+  PacketHeader h;
+  ASSERT_EQ(peekHeader(buf.data(), kSensorPacketSize, h), DecodeStatus::kOk);
+  EXPECT_EQ(h.type, PacketType::kSensor);
+  EXPECT_EQ(h.flags, 0u);
+  EXPECT_EQ(h.session, 0x1122334455667788u);
+  EXPECT_EQ(h.sequence, 0x0102030405060708u);
+  // Untagged packet with tag bytes after it, or the flag without them: wrong size.
+  EXPECT_EQ(peekHeader(buf.data(), kSensorPacketSize + kTagSize, h), DecodeStatus::kWrongSize);
+  buf[7] = kFlagTagged;
+  EXPECT_EQ(peekHeader(buf.data(), kSensorPacketSize, h), DecodeStatus::kWrongSize);
+  ASSERT_EQ(peekHeader(buf.data(), kSensorPacketSize + kTagSize, h), DecodeStatus::kOk);
+  EXPECT_EQ(h.flags, kFlagTagged);
+  SensorPacket out;  // decode() takes the tagged length too (the tag is checked elsewhere)
+  EXPECT_EQ(decode(buf.data(), kSensorPacketSize + kTagSize, out), DecodeStatus::kOk);
+  for (int bit = 1; bit < 8; ++bit) {
+    buf[7] = static_cast<std::uint8_t>(1u << bit);
+    EXPECT_EQ(peekHeader(buf.data(), kSensorPacketSize, h), DecodeStatus::kBadFlags) << bit;
   }
+}
+
+TEST(Protocol, AVersion1DatagramIsRefusedAsVersion1) {
+  // The v1 worked example's header (docs/protocol.md of version 1): 16 bytes, version 1.
+  const std::array<std::uint8_t, 16> v1 = {0x48, 0x54, 0x57, 0x4E, 0x01, 0x00, 0x01, 0x00,
+                                           0x02, 0x01, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00};
+  std::array<std::uint8_t, 144> sensor_v1{};
+  std::memcpy(sensor_v1.data(), v1.data(), v1.size());
+  std::array<std::uint8_t, 360> setpoint_v1{};
+  std::memcpy(setpoint_v1.data(), v1.data(), v1.size());
+  setpoint_v1[6] = 2;
+  SensorPacket s;
+  SetpointPacket p;
+  PacketHeader h;
+  EXPECT_EQ(decode(sensor_v1.data(), sensor_v1.size(), s), DecodeStatus::kVersion1);
+  EXPECT_EQ(decode(setpoint_v1.data(), setpoint_v1.size(), p), DecodeStatus::kVersion1);
+  EXPECT_EQ(peekHeader(v1.data(), 6, h), DecodeStatus::kVersion1);  // magic and version suffice
+  EXPECT_EQ(peekHeader(v1.data(), 5, h), DecodeStatus::kWrongSize);
+  EXPECT_STREQ(kVersion1Message,
+               "protocol version 1 peer: this node speaks version 2 "
+               "(docs/protocol.md#versioning)");
+}
+
+TEST(Protocol, ToStringCoversEveryStatusAndReason) {
+  for (std::size_t s = 0; s < kNumDecodeStatuses; ++s) {
+    const std::string text = toString(static_cast<DecodeStatus>(s));
+    EXPECT_FALSE(text.empty());
+    EXPECT_NE(text, "unknown decode status") << s;
+  }
+  EXPECT_STREQ(toString(static_cast<DecodeStatus>(kNumDecodeStatuses)), "unknown decode status");
   EXPECT_STREQ(toString(DecodeStatus::kOk), "ok");
   EXPECT_STREQ(toString(DecodeStatus::kWrongSize), "wrong size");
+  for (std::uint32_t r = 0; r <= kMaxRefuseReason; ++r) {
+    EXPECT_STRNE(toString(static_cast<RefuseReason>(r)), "unknown refuse reason") << r;
+  }
+  EXPECT_STREQ(toString(static_cast<RefuseReason>(kMaxRefuseReason + 1)), "unknown refuse reason");
 }
 
 // Decodes buf[0, len) as a SensorPacket and checks that the output is untouched on failure.
@@ -344,22 +505,33 @@ TEST(Protocol, SensorDecodeRejections) {
   bad[3] = 'X';
   EXPECT_EQ(decodeSensor(bad.data(), kSensorPacketSize), DecodeStatus::kBadMagic);
   bad = good;
-  bad[4] = 2;
+  bad[4] = 3;
   EXPECT_EQ(decodeSensor(bad.data(), kSensorPacketSize), DecodeStatus::kWrongVersion);
   bad = good;
-  bad[5] = 1;  // version 257
+  bad[5] = 1;  // version 258
   EXPECT_EQ(decodeSensor(bad.data(), kSensorPacketSize), DecodeStatus::kWrongVersion);
+  bad = good;
+  bad[4] = 1;
+  EXPECT_EQ(decodeSensor(bad.data(), kSensorPacketSize), DecodeStatus::kVersion1);
   bad = good;
   bad[6] = 2;
-  EXPECT_EQ(decodeSensor(bad.data(), kSensorPacketSize), DecodeStatus::kWrongType);
+  EXPECT_EQ(decodeSensor(bad.data(), kSensorPacketSize), DecodeStatus::kWrongSize);
   bad[6] = 0;
   EXPECT_EQ(decodeSensor(bad.data(), kSensorPacketSize), DecodeStatus::kWrongType);
+  bad[6] = 6;
+  EXPECT_EQ(decodeSensor(bad.data(), kSensorPacketSize), DecodeStatus::kWrongType);
+  bad = good;
+  writeLe(bad.data() + 8, 0, 8);
+  EXPECT_EQ(decodeSensor(bad.data(), kSensorPacketSize), DecodeStatus::kBadSession);
+  bad = good;
+  writeLe(bad.data() + 16, 0, 8);
+  EXPECT_EQ(decodeSensor(bad.data(), kSensorPacketSize), DecodeStatus::kZeroSequence);
 
-  // Every f64 (wrench 24.., position 72.., quaternion 96..) with NaN, +Inf and -Inf.
+  // Every f64 (wrench 32.., position 80.., quaternion 104..) with NaN, +Inf and -Inf.
   const double specials[] = {std::numeric_limits<double>::quiet_NaN(),
                              std::numeric_limits<double>::infinity(),
                              -std::numeric_limits<double>::infinity()};
-  for (std::size_t off = 24; off < 128; off += 8) {
+  for (std::size_t off = 32; off < 136; off += 8) {
     for (double v : specials) {
       bad = good;
       writeF64(bad.data() + off, v);
@@ -369,9 +541,9 @@ TEST(Protocol, SensorDecodeRejections) {
   }
 
   bad = good;
-  writeF64(bad.data() + 96, readF64(good.data() + 96) * (1.0 + 1e-5));
+  writeF64(bad.data() + 104, readF64(good.data() + 104) * (1.0 + 1e-5));
   EXPECT_EQ(decodeSensor(bad.data(), kSensorPacketSize), DecodeStatus::kBadQuaternion);
-  for (std::size_t off = 96; off < 128; off += 8) writeF64(bad.data() + off, 0.0);
+  for (std::size_t off = 104; off < 136; off += 8) writeF64(bad.data() + off, 0.0);
   EXPECT_EQ(decodeSensor(bad.data(), kSensorPacketSize), DecodeStatus::kBadQuaternion);
 }
 
@@ -379,7 +551,7 @@ TEST(Protocol, SensorDecodeNormalisesSlightlyOffQuaternion) {
   std::array<std::uint8_t, kSensorPacketSize> buf{};
   SensorPacket in = someSensorPacket();
   ASSERT_EQ(encode(in, buf.data(), buf.size()), kSensorPacketSize);
-  for (std::size_t off = 96; off < 128; off += 8) {
+  for (std::size_t off = 104; off < 136; off += 8) {
     writeF64(buf.data() + off, readF64(buf.data() + off) * (1.0 + 5e-7));
   }
   SensorPacket out;
@@ -402,11 +574,13 @@ TEST(Protocol, SetpointDecodeRejections) {
   bad[0] = 'h';
   EXPECT_EQ(decodeSetpoint(bad.data(), kSetpointPacketSize), DecodeStatus::kBadMagic);
   bad = good;
-  bad[4] = 2;
+  bad[4] = 3;
   EXPECT_EQ(decodeSetpoint(bad.data(), kSetpointPacketSize), DecodeStatus::kWrongVersion);
   bad = good;
   bad[6] = 1;
-  EXPECT_EQ(decodeSetpoint(bad.data(), kSetpointPacketSize), DecodeStatus::kWrongType);
+  EXPECT_EQ(decodeSetpoint(bad.data(), kSetpointPacketSize), DecodeStatus::kWrongSize);
+  bad[6] = 3;
+  EXPECT_EQ(decodeSetpoint(bad.data(), kSetpointPacketSize), DecodeStatus::kWrongSize);
 
   // A sensor packet handed to the setpoint decoder (and vice versa) is the wrong type.
   std::array<std::uint8_t, kSensorPacketSize> sensor{};
@@ -414,13 +588,13 @@ TEST(Protocol, SetpointDecodeRejections) {
   EXPECT_EQ(decodeSetpoint(sensor.data(), sensor.size()), DecodeStatus::kWrongType);
   EXPECT_EQ(decodeSensor(good.data(), kSetpointPacketSize), DecodeStatus::kWrongType);
 
-  // Every f64: position 24.., quaternion 48.., q 88.., qd 216.. up to 344.
+  // Every f64: position 32.., quaternion 56.., q 96.., qd 224.. up to 352.
   const double specials[] = {std::numeric_limits<double>::quiet_NaN(),
                              std::numeric_limits<double>::infinity(),
                              -std::numeric_limits<double>::infinity()};
   std::vector<std::size_t> offsets;
-  for (std::size_t off = 24; off < 80; off += 8) offsets.push_back(off);
-  for (std::size_t off = 88; off < 344; off += 8) offsets.push_back(off);
+  for (std::size_t off = 32; off < 88; off += 8) offsets.push_back(off);
+  for (std::size_t off = 96; off < 352; off += 8) offsets.push_back(off);
   ASSERT_EQ(offsets.size(), 7u + 32u);
   for (std::size_t off : offsets) {
     for (double v : specials) {
@@ -432,21 +606,21 @@ TEST(Protocol, SetpointDecodeRejections) {
   }
 
   bad = good;
-  writeF64(bad.data() + 56, readF64(good.data() + 56) + 1e-5);
+  writeF64(bad.data() + 64, readF64(good.data() + 64) + 1e-5);
   EXPECT_EQ(decodeSetpoint(bad.data(), kSetpointPacketSize), DecodeStatus::kBadQuaternion);
 
   bad = good;
-  writeLe(bad.data() + 84, 17, 4);
+  writeLe(bad.data() + 92, 17, 4);
   EXPECT_EQ(decodeSetpoint(bad.data(), kSetpointPacketSize), DecodeStatus::kBadJointCount);
-  writeLe(bad.data() + 84, 0xFFFFFFFFu, 4);
+  writeLe(bad.data() + 92, 0xFFFFFFFFu, 4);
   EXPECT_EQ(decodeSetpoint(bad.data(), kSetpointPacketSize), DecodeStatus::kBadJointCount);
-  writeLe(bad.data() + 84, 16, 4);
+  writeLe(bad.data() + 92, 16, 4);
   EXPECT_EQ(decodeSetpoint(bad.data(), kSetpointPacketSize), DecodeStatus::kOk);
 
   for (std::size_t i : {std::size_t{0}, std::size_t{15}}) {
     for (std::uint8_t v : {std::uint8_t{2}, std::uint8_t{0xFE}, std::uint8_t{0x80}}) {
       bad = good;
-      bad[344 + i] = v;
+      bad[352 + i] = v;
       EXPECT_EQ(decodeSetpoint(bad.data(), kSetpointPacketSize), DecodeStatus::kBadLimitValue)
           << "limit " << i << " byte " << int{v};
     }
@@ -474,45 +648,26 @@ TEST(SequenceFilter, InOrderDuplicatesReorderingAndGaps) {
   EXPECT_EQ(f.getNumInvalid(), 1u);
   EXPECT_EQ(f.getNumGaps(), 2u);
   EXPECT_EQ(f.getNumLost(), 4u);
-  EXPECT_EQ(f.getNumRestarts(), 0u);
 }
 
-TEST(SequenceFilter, FirstPacketCanHaveAnySequence) {
+TEST(SequenceFilter, TheFirstPacketOfASessionCountsWhatWentBeforeItAsLost) {
   SequenceFilter f;
-  EXPECT_TRUE(f.accept(5000));  // joined a running sender: nothing counted as lost
-  EXPECT_EQ(f.getNumLost(), 0u);
-  EXPECT_EQ(f.getNumGaps(), 0u);
-  EXPECT_TRUE(f.accept(5001));
-}
-
-TEST(SequenceFilter, SenderRestartIsDetectedBeyondTheWindow) {
-  SequenceFilter f;  // window 64
-  for (std::uint64_t s = 1; s <= 1000; ++s) ASSERT_TRUE(f.accept(s));
-  EXPECT_FALSE(f.accept(1000 - 64));  // within the window: reordering, dropped
-  EXPECT_TRUE(f.accept(1));           // the sender restarted
-  EXPECT_EQ(f.getNumRestarts(), 1u);
-  EXPECT_EQ(f.getNumLost(), 0u);
-  EXPECT_TRUE(f.accept(2));
-  EXPECT_FALSE(f.accept(1));
-  EXPECT_EQ(f.getLastSequence(), 2u);
-
-  // A restart whose first packets were lost is detected too: 1 and 2 count as lost.
-  for (std::uint64_t s = 3; s <= 500; ++s) ASSERT_TRUE(f.accept(s));
-  EXPECT_TRUE(f.accept(3));
-  EXPECT_EQ(f.getNumRestarts(), 2u);
-  EXPECT_EQ(f.getNumLost(), 2u);
+  EXPECT_TRUE(f.accept(5));  // a session starts at 1: 1..4 were lost
+  EXPECT_EQ(f.getNumLost(), 4u);
   EXPECT_EQ(f.getNumGaps(), 1u);
-  EXPECT_EQ(f.getNumStale(), 2u);
+  EXPECT_TRUE(f.accept(6));
 }
 
-TEST(SequenceFilter, EarlyRestartLosesAtMostTheWindow) {
-  SequenceFilter f(8);
-  for (std::uint64_t s = 1; s <= 5; ++s) ASSERT_TRUE(f.accept(s));
-  // The sender restarts after 5 packets: 1..5 look like reordering and are dropped.
-  for (std::uint64_t s = 1; s <= 4; ++s) EXPECT_FALSE(f.accept(s));
-  EXPECT_FALSE(f.accept(5));
-  EXPECT_TRUE(f.accept(6));
-  EXPECT_EQ(f.getNumRestarts(), 0u);
+TEST(SequenceFilter, NoRestartRuleAPacketFarBehindIsStale) {
+  // Version 1 took a packet more than 64 below the last one as a sender restart and accepted
+  // it: a replay of an old capture passed. In version 2 a restart is a new session.
+  SequenceFilter f;
+  for (std::uint64_t s = 1; s <= 1000; ++s) ASSERT_TRUE(f.accept(s));
+  EXPECT_FALSE(f.accept(1));
+  EXPECT_FALSE(f.accept(1000 - 65));
+  EXPECT_FALSE(f.accept(1000 - 64));
+  EXPECT_EQ(f.getNumStale(), 3u);
+  EXPECT_EQ(f.getLastSequence(), 1000u);
 }
 
 TEST(SequenceFilter, ResetForgetsTheSender) {
@@ -523,9 +678,9 @@ TEST(SequenceFilter, ResetForgetsTheSender) {
   EXPECT_EQ(f.getLastSequence(), 0u);
   EXPECT_EQ(f.getNumAccepted(), 0u);
   EXPECT_EQ(f.getNumStale(), 0u);
-  EXPECT_TRUE(f.accept(3));
-  EXPECT_TRUE(f.accept(4));
-  EXPECT_EQ(f.getNumRestarts(), 0u);
+  EXPECT_TRUE(f.accept(1));
+  EXPECT_TRUE(f.accept(2));
+  EXPECT_EQ(f.getNumLost(), 0u);
 }
 
 TEST(UdpSocket, LoopbackSendReceive) {
@@ -616,9 +771,9 @@ TEST(UdpSocket, LearnPeerAnswersTheSender) {
 
   // A third sender takes over the peer.
   UdpSocket other = UdpSocket::bind("127.0.0.1", 0);
-  ASSERT_TRUE(other.sendTo(UdpEndpoint{0x7F000001u, device.getLocalPort()}, out.data(), 16));
+  ASSERT_TRUE(other.sendTo(UdpEndpoint{0x7F000001u, device.getLocalPort()}, out.data(), 24));
   ASSERT_TRUE(device.waitReadable(1.0));
-  EXPECT_EQ(device.receive(buf.data(), buf.size()), 16);
+  EXPECT_EQ(device.receive(buf.data(), buf.size()), 24);
   EXPECT_EQ(device.getPeer().port, other.getLocalPort());
 }
 
