@@ -11,6 +11,7 @@
 #include <cstring>
 #include <limits>
 #include <memory>
+#include <ostream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -20,6 +21,25 @@
 #include "haptictwin/util/allocation_counter.hpp"
 
 namespace haptictwin {
+
+// Readable failures: names, not bytes (found by argument-dependent lookup, so not in the
+// anonymous namespace).
+void PrintTo(LinkReject r, std::ostream* os) {
+  *os << toString(r);
+}
+void PrintTo(DecodeStatus s, std::ostream* os) {
+  *os << toString(s);
+}
+void PrintTo(RefuseReason r, std::ostream* os) {
+  *os << toString(r);
+}
+void PrintTo(LinkEvent e, std::ostream* os) {
+  static const char* const kNames[] = {"rejected",        "accepted",      "handshake",
+                                       "session started", "session ended", "refused"};
+  const auto k = static_cast<std::size_t>(e);
+  *os << (k < 6 ? kNames[k] : "?");
+}
+
 namespace {
 
 const UdpEndpoint kNode{0x7F000001u, 40001};
