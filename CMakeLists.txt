@@ -119,6 +119,7 @@ add_library(haptictwin SHARED
   src/io/pose_columns.cpp
   src/node/cycle_stats.cpp
   src/node/haptic_node.cpp
+  src/node/link_report.cpp
   src/node/link_session.cpp
   src/node/packet_auth.cpp
   src/node/periodic_clock.cpp

@@ -27,7 +27,10 @@ expect "--malformed: inf is not a finite number" --malformed inf
 expect "--outage-at: nan is not a finite number" --outage-at nan
 expect "--outage-for: -1 s is outside the accepted range" --outage-for -1
 expect "--fault-seed: '-1' is not a whole number (accepted: [0, 4294967295])" --fault-seed -1
+expect "--session-timeout: 0 s is outside the accepted range (0, 3600] s" --session-timeout 0
+expect "--restart-at: nan is not a finite number" --restart-at nan
 expect "--robot-delay: 2000 ms is outside the accepted range [0, 1000] ms" --robot-delay 2000
 # Loopback unless another address is given (issue 14): the default is the loopback address.
-"$SIM" --help | grep -qF -- "--listen arg (=127.0.0.1:47000)" || fail "--listen's default is not 127.0.0.1:47000"
+HELP=$("$SIM" --help)
+grep -qF -- "--listen arg (=127.0.0.1:47000)" <<<"$HELP" || fail "--listen's default is not 127.0.0.1:47000"
 echo "device sim options ok"

@@ -1,9 +1,12 @@
-// The node's end of the UDP bridge against a hand-driven device socket: the newest valid sample
-// wins, malformed, duplicate, reordered and foreign datagrams are rejected and counted, setpoints
-// go out encoded, and polling and sending allocate nothing.
+// The node's end of the UDP bridge against a device socket the test owns, served by the
+// library's DeviceLinkSession: the handshake, the newest sample of the bound session wins,
+// the session id reaches the node, other sessions, replays, malformed, version 1 and foreign
+// datagrams are rejected and counted (foreign ones by the kernel, the socket being connected),
+// a flood is drained within one poll, keys are wired through, and nothing allocates per cycle.
 #include <gtest/gtest.h>
 
 #include <array>
+#include <memory>
 #include <thread>
 
 #include "haptictwin/io/host_port.hpp"
@@ -13,48 +16,100 @@
 namespace haptictwin {
 namespace {
 
+PresharedKey testKey(char digit) {
+  return PresharedKey::fromHex(std::string(64, digit), "test key");
+}
+
 struct Bridge {
-  Bridge()
+  explicit Bridge(const PresharedKey* node_key = nullptr, const PresharedKey* device_key = nullptr)
       : device_socket(UdpSocket::bind("127.0.0.1", 0)),
-        node("127.0.0.1", device_socket.getLocalPort(), "127.0.0.1", 0) {
-    device_socket.setPeer("127.0.0.1", node.getLocalPort());
+        device_auth(device_key ? std::make_unique<PacketAuthenticator>(*device_key) : nullptr),
+        device(device_auth.get()),
+        node("127.0.0.1", device_socket.getLocalPort(), "127.0.0.1", 0, node_key) {}
+
+  /// Lets the kernel deliver what was sent (loopback delivery is immediate in practice).
+  static void settle() { std::this_thread::sleep_for(std::chrono::milliseconds(5)); }
+
+  /// The device's part of a cycle: every pending datagram through its session, replies sent.
+  void serveDevice() {
+    settle();
+    std::array<std::uint8_t, kMaxPacketSize + 1> in{}, reply{};
+    UdpEndpoint from;
+    for (long len; (len = device_socket.receive(in.data(), in.size(), &from)) >= 0;) {
+      const LinkResult r = device.receive(in.data(), static_cast<std::size_t>(len), from, now,
+                                          setpoint, reply.data(), reply.size());
+      if (r.event == LinkEvent::kAccepted) ++setpoints;
+      if (r.reply_size > 0) device_socket.sendTo(from, reply.data(), r.reply_size);
+    }
   }
-  void sendSample(std::uint64_t seq, double fx, std::uint64_t echo = 0) {
+  /// One node cycle: poll, then send (a Hello while connecting, else a setpoint).
+  DeviceReading& cycle() {
+    settle();
+    node.poll(now, reading);
+    node.send(now, command);
+    now += 1'000'000;
+    return reading;
+  }
+  /// Hello, Welcome, the first setpoint: bound on both sides.
+  void connect() {
+    cycle();        // Hello
+    serveDevice();  // Welcome
+    cycle();        // the Welcome taken, the first setpoint sent
+    serveDevice();  // bound
+    ASSERT_TRUE(node.getLinkSession().isBound());
+    ASSERT_TRUE(device.isBound());
+    ASSERT_EQ(node.getSessionId(), device.getSessionId());
+  }
+  /// A sample with this session and sequence (0: the device's own), sealed if the device has a
+  /// key; returns its bytes (to replay them).
+  std::vector<std::uint8_t> sample(double fx, std::uint64_t session = 0, std::uint64_t seq = 0) {
     SensorPacket p;
-    p.sequence = seq;
-    p.t_device_ns = static_cast<std::int64_t>(seq) * 1000;
+    p.t_device_ns = 1000;
     p.wrench_F_H << fx, 0, 0, 0, 0, 0.5;
     p.X_HF.translation() << 0.3, 0.1, 0.4;
     p.status = SensorPacket::kDeviceReady;
-    p.echo_sequence = echo;
-    const std::size_t n = encode(p, buf.data(), buf.size());
-    ASSERT_TRUE(device_socket.send(buf.data(), n));
+    std::array<std::uint8_t, kMaxPacketSize> buf{};
+    std::size_t n = 0;
+    if (session == 0 && seq == 0) {
+      n = device.encodeSensor(p, buf.data(), buf.size());
+    } else {
+      p.session = session;
+      p.sequence = seq;
+      n = encode(p, buf.data(), buf.size());
+      if (device_auth) n = device_auth->seal(buf.data(), n, buf.size());
+    }
+    return {buf.begin(), buf.begin() + static_cast<long>(n)};
   }
-  void sendRaw(const std::uint8_t* data, std::size_t n) {
-    ASSERT_TRUE(device_socket.send(data, n));
-  }
-  DeviceReading pollSoon() {
-    DeviceReading r;
-    // Loopback delivery is immediate in practice; allow the kernel a moment.
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    node.poll(0, r);
-    return r;
+  void sendToNode(const std::vector<std::uint8_t>& bytes) {
+    ASSERT_TRUE(device_socket.sendTo(node.getLocalEndpoint(), bytes.data(), bytes.size()));
   }
 
   UdpSocket device_socket;
+  std::unique_ptr<PacketAuthenticator> device_auth;
+  DeviceLinkSession device;
   UdpHapticDevice node;
-  std::array<std::uint8_t, kMaxPacketSize + 1> buf{};
+  SetpointPacket setpoint;
+  std::uint64_t setpoints = 0;
+  DeviceReading reading;
+  DeviceCommand command;
+  std::int64_t now = 1'000'000'000;
 };
 
-TEST(UdpHapticDevice, TakesTheNewestValidSample) {
+TEST(UdpHapticDevice, HandshakesThenTakesTheNewestSampleOfItsSession) {
   Bridge b;
-  b.sendSample(1, 1.0);
-  b.sendSample(3, 3.0);
-  b.sendSample(2, 2.0);  // overtaken: stale
-  b.sendSample(3, 3.0);  // duplicate
-  const DeviceReading r = b.pollSoon();
+  EXPECT_EQ(b.node.getSessionId(), 0u);
+  b.connect();
+  EXPECT_EQ(b.setpoints, 1u);
+  const std::uint64_t session = b.device.getSessionId();
+  ASSERT_NE(session, 0u);
+  b.sendToNode(b.sample(1.0, session, 1));
+  b.sendToNode(b.sample(3.0, session, 3));
+  b.sendToNode(b.sample(2.0, session, 2));  // overtaken: stale
+  b.sendToNode(b.sample(3.0, session, 3));  // duplicate
+  const DeviceReading r = b.cycle();
   EXPECT_TRUE(r.fresh);
   EXPECT_TRUE(r.valid);
+  EXPECT_EQ(r.session_id, session) << "the session reaches the node's state machine";
   EXPECT_EQ(r.wrench_F_H[0], 3.0);
   EXPECT_EQ(r.wrench_F_H[5], 0.5);
   EXPECT_TRUE(r.X_HF.translation().isApprox(Eigen::Vector3d(0.3, 0.1, 0.4), 0.0));
@@ -64,87 +119,218 @@ TEST(UdpHapticDevice, TakesTheNewestValidSample) {
   EXPECT_EQ(s.stale, 1u);
   EXPECT_EQ(s.duplicates, 1u);
   EXPECT_EQ(s.lost, 1u);  // sequence 2 was skipped when 3 arrived
+  EXPECT_EQ(s.sessions_started, 1u);
+  EXPECT_EQ(s.hellos, 1u);
   // Nothing new: not fresh, the previous values kept.
-  DeviceReading again = r;
-  b.node.poll(0, again);
+  const DeviceReading again = b.cycle();
   EXPECT_FALSE(again.fresh);
   EXPECT_EQ(again.wrench_F_H[0], 3.0);
 }
 
-TEST(UdpHapticDevice, RejectsMalformedAndForeignDatagramsByReason) {
+TEST(UdpHapticDevice, SendsHellosWhileConnectingAtTheirIntervalAndNothingElse) {
   Bridge b;
-  b.sendSample(1, 1.0);
-  ASSERT_TRUE(b.pollSoon().fresh);
-  SensorPacket p;
-  p.sequence = 2;
-  std::array<std::uint8_t, kSensorPacketSize> good{};
-  encode(p, good.data(), good.size());
-  auto bad = good;
-  b.sendRaw(bad.data(), bad.size() - 1);  // wrong size
-  bad = good;
-  bad[4] = 2;  // version 2
-  b.sendRaw(bad.data(), bad.size());
-  bad = good;
-  for (int i = 24; i < 32; ++i) bad[static_cast<std::size_t>(i)] = 0xFF;  // NaN in fx
-  b.sendRaw(bad.data(), bad.size());
-  UdpSocket stranger = UdpSocket::bind("127.0.0.1", 0);
-  stranger.setPeer("127.0.0.1", b.node.getLocalPort());
-  ASSERT_TRUE(stranger.send(good.data(), good.size()));  // valid, but not from the device
-  const DeviceReading r = b.pollSoon();
+  for (int k = 0; k < 10; ++k) b.cycle();  // 10 ms of the node's clock: one Hello
+  b.serveDevice();
+  EXPECT_EQ(b.node.getLinkStats().hellos, 1u);
+  EXPECT_EQ(b.node.getLinkStats().sent, 0u) << "no setpoint before the session";
+  EXPECT_EQ(b.device.getStats().hellos, 1u);
+}
+
+TEST(UdpHapticDevice, RejectsOtherSessionsReplaysMalformedAndVersion1ByReason) {
+  Bridge b;
+  b.connect();
+  const std::uint64_t session = b.device.getSessionId();
+  const std::vector<std::uint8_t> good = b.sample(1.0);
+  b.sendToNode(good);
+  ASSERT_TRUE(b.cycle().fresh);
+  b.sendToNode(good);                             // a replay: the same bytes again
+  b.sendToNode(b.sample(9.0, session ^ 1u, 50));  // from the device's address, another session
+  auto bad = b.sample(9.0, session, 60);
+  bad.pop_back();  // wrong size
+  b.sendToNode(bad);
+  bad = b.sample(9.0, session, 61);
+  for (std::size_t i = kHeaderSize + 8; i < kHeaderSize + 16; ++i) bad[i] = 0xFF;  // NaN in fx
+  b.sendToNode(bad);
+  bad = b.sample(9.0, session, 62);
+  bad[4] = 1;  // a version 1 peer
+  b.sendToNode(bad);
+  const DeviceReading r = b.cycle();
   EXPECT_FALSE(r.fresh);
+  EXPECT_EQ(r.wrench_F_H[0], 1.0) << "nothing of the rejected datagrams reached the reading";
   const DeviceLinkStats s = b.node.getLinkStats();
-  EXPECT_EQ(s.rejected, 3u);
-  EXPECT_EQ(s.rejected_by_reason[static_cast<int>(DecodeStatus::kWrongSize)], 1u);
-  EXPECT_EQ(s.rejected_by_reason[static_cast<int>(DecodeStatus::kWrongVersion)], 1u);
-  EXPECT_EQ(s.rejected_by_reason[static_cast<int>(DecodeStatus::kNotFinite)], 1u);
-  EXPECT_EQ(s.foreign, 1u);
   EXPECT_EQ(s.received, 1u);
+  EXPECT_EQ(s.duplicates, 1u);
+  EXPECT_EQ(s.rejects.get(LinkReject::kWrongSession), 1u);
+  EXPECT_EQ(s.rejects.get(LinkReject::kVersion1), 1u);
+  EXPECT_EQ(s.rejected, 2u);
+  EXPECT_EQ(s.rejects.malformed_by_status[static_cast<std::size_t>(DecodeStatus::kWrongSize)], 1u);
+  EXPECT_EQ(s.rejects.malformed_by_status[static_cast<std::size_t>(DecodeStatus::kNotFinite)], 1u);
+  EXPECT_EQ(s.rejects.total(), 5u);
+}
+
+TEST(UdpHapticDevice, TheKernelDropsDatagramsFromAnyOtherAddress) {
+  // The socket is connected to the device: another socket's datagrams never reach the queue,
+  // so a foreign flood cannot fill it (docs/protocol.md, "Drain policy").
+  Bridge b;
+  b.connect();
+  UdpSocket stranger = UdpSocket::bind("127.0.0.1", 0);
+  const std::vector<std::uint8_t> valid = b.sample(100.0, b.device.getSessionId(), 1000);
+  for (int k = 0; k < 1000; ++k)
+    stranger.sendTo(b.node.getLocalEndpoint(), valid.data(), valid.size());
+  b.sendToNode(b.sample(2.0));
+  const DeviceReading r = b.cycle();
+  EXPECT_TRUE(r.fresh);
+  EXPECT_EQ(r.wrench_F_H[0], 2.0);
+  const DeviceLinkStats s = b.node.getLinkStats();
+  EXPECT_EQ(s.received, 1u);
+  EXPECT_EQ(s.rejects.total(), 0u) << "nothing foreign was even queued";
+  EXPECT_EQ(s.kernel_drops, 0u);
+}
+
+TEST(UdpHapticDevice, OnePollDrainsAFullQueueCountingWhatTheKernelDropped) {
+  // A flood from the device's own address (spoofed, or a broken bridge) fills the queue; one
+  // poll takes all of it, so the newest valid sample is used; what did not fit was dropped by
+  // the kernel and is counted (SO_RXQ_OVFL). Taken plus dropped is exactly what was sent.
+  Bridge b;
+  b.connect();
+  const std::uint64_t session = b.device.getSessionId();
+  const std::vector<std::uint8_t> junk = b.sample(50.0, session ^ 1u, 7);
+  constexpr int kFlood = 2000;
+  for (int k = 0; k < kFlood; ++k) b.sendToNode(junk);
+  b.cycle();
+  const std::uint64_t taken = b.node.getLinkStats().rejects.get(LinkReject::kWrongSession);
+  EXPECT_LT(taken, static_cast<std::uint64_t>(kFlood)) << "the flood did not fill the queue";
+  EXPECT_LT(taken, b.node.getDrainBound()) << "the bound is at least the queue's capacity";
+  EXPECT_EQ(b.node.getLinkStats().drain_limited, 0u);
+  // Junk before and after the bound device's sample: its sample is taken in the same poll.
+  for (int k = 0; k < 100; ++k) b.sendToNode(junk);
+  b.sendToNode(b.sample(4.0));
+  for (int k = 0; k < 100; ++k) b.sendToNode(junk);
+  const DeviceReading r = b.cycle();
+  EXPECT_TRUE(r.fresh);
+  EXPECT_EQ(r.wrench_F_H[0], 4.0);
+  // The kernel stamps its drop count on the datagrams queued after the drops.
+  const DeviceLinkStats s = b.node.getLinkStats();
+  std::cout << "[ measured ] the queue of " << b.node.getLocalEndpoint().toString() << " ("
+            << b.node.getDrainBound() << " datagrams drain bound) held " << taken << " of "
+            << kFlood << ", the kernel dropped " << s.kernel_drops << "\n";
+  EXPECT_EQ(taken + s.kernel_drops, static_cast<std::uint64_t>(kFlood));
+  EXPECT_EQ(s.rejects.get(LinkReject::kWrongSession), taken + 200);
+  EXPECT_EQ(s.drain_limited, 0u);
+}
+
+TEST(UdpHapticDevice, ARestartedDeviceEndsTheSessionAndTheNodeBindsANewOne) {
+  Bridge b;
+  b.connect();
+  b.sendToNode(b.sample(1.0));
+  const std::uint64_t first = b.device.getSessionId();
+  ASSERT_EQ(b.cycle().session_id, first);  // sends a setpoint of the first session
+  // The device process restarts: a new session object that knows nothing.
+  b.device = DeviceLinkSession(nullptr);
+  b.serveDevice();  // the old session's setpoint: Refuse(unknown session)
+  EXPECT_EQ(b.cycle().session_id, 0u) << "the node learns at once that its session is gone";
+  b.serveDevice();  // the Hello sent in that cycle: a new Welcome
+  b.cycle();        // the new session's first setpoint
+  b.serveDevice();
+  ASSERT_TRUE(b.device.isBound());
+  EXPECT_NE(b.device.getSessionId(), first);
+  b.sendToNode(b.sample(2.0));
+  const DeviceReading r = b.cycle();
+  EXPECT_TRUE(r.fresh);
+  EXPECT_EQ(r.session_id, b.device.getSessionId());
+  EXPECT_EQ(b.node.getLinkStats().sessions_started, 2u);
+  EXPECT_EQ(b.node.getLinkStats().sessions_ended, 1u);
 }
 
 TEST(UdpHapticDevice, SendsSetpointsTheDeviceCanDecode) {
   Bridge b;
-  DeviceCommand c;
-  c.X_HF_setpoint.translation() << 0.5, -0.1, 0.2;
-  c.state = NodeState::kRendering;
-  c.num_joints = 3;
-  c.q = {0.1, 0.2, 0.3};
-  c.limit = {0, 1, -1};
-  b.node.send(42, c);
-  b.node.send(43, c);
-  std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  SetpointPacket got;
-  for (std::uint64_t expected = 1; expected <= 2; ++expected) {
-    const long n = b.device_socket.receive(b.buf.data(), b.buf.size());
-    ASSERT_EQ(n, static_cast<long>(kSetpointPacketSize));
-    ASSERT_EQ(decode(b.buf.data(), static_cast<std::size_t>(n), got), DecodeStatus::kOk);
-    EXPECT_EQ(got.sequence, expected);
-  }
-  EXPECT_EQ(got.t_node_ns, 43);
-  EXPECT_EQ(got.node_state, static_cast<std::uint32_t>(NodeState::kRendering));
-  EXPECT_EQ(got.num_joints, 3);
-  EXPECT_EQ(got.q[2], 0.3);
-  EXPECT_EQ(got.limit[2], -1);
-  EXPECT_TRUE(got.X_HF_setpoint.translation().isApprox(c.X_HF_setpoint.translation(), 0.0));
+  b.connect();
+  b.command.X_HF_setpoint.translation() << 0.5, -0.1, 0.2;
+  b.command.state = NodeState::kRendering;
+  b.command.num_joints = 3;
+  b.command.q = {0.1, 0.2, 0.3};
+  b.command.limit = {0, 1, -1};
+  b.cycle();
+  b.serveDevice();
+  EXPECT_EQ(b.setpoints, 2u);
+  EXPECT_EQ(b.setpoint.sequence, 2u);
+  EXPECT_EQ(b.setpoint.session, b.device.getSessionId());
+  EXPECT_EQ(b.setpoint.node_state, static_cast<std::uint32_t>(NodeState::kRendering));
+  EXPECT_EQ(b.setpoint.num_joints, 3);
+  EXPECT_EQ(b.setpoint.q[2], 0.3);
+  EXPECT_EQ(b.setpoint.limit[2], -1);
+  EXPECT_TRUE(
+      b.setpoint.X_HF_setpoint.translation().isApprox(b.command.X_HF_setpoint.translation(), 0.0));
   EXPECT_EQ(b.node.getLinkStats().sent, 2u);
   // A sample echoing setpoint 2 gives a round-trip measurement.
-  b.sendSample(1, 0.0, 2);
-  b.pollSoon();
+  b.sendToNode(b.sample(0.0));
+  b.cycle();
   EXPECT_EQ(b.node.getRoundTrip().getCount(), 1u);
 }
 
-TEST(UdpHapticDevice, PollAndSendAllocateNothing) {
-  Bridge b;
-  DeviceCommand c;
-  DeviceReading r;
+TEST(UdpHapticDevice, WithAKeyTamperedAndUntaggedDatagramsAreRejected) {
+  const PresharedKey key = testKey('7');
+  Bridge b(&key, &key);
+  b.connect();
+  const std::uint64_t session = b.device.getSessionId();
+  b.sendToNode(b.sample(1.0));
+  ASSERT_TRUE(b.cycle().fresh);
+  std::vector<std::uint8_t> tampered = b.sample(2.0);
+  tampered[kHeaderSize + 9] ^= 0x01;  // a bit of fx
+  b.sendToNode(tampered);
+  SensorPacket p;
+  p.session = session;
+  p.sequence = 100;
+  std::array<std::uint8_t, kMaxPacketSize> plain{};
+  const std::size_t n = encode(p, plain.data(), plain.size());  // valid, but no tag
+  b.sendToNode({plain.begin(), plain.begin() + static_cast<long>(n)});
+  const DeviceReading r = b.cycle();
+  EXPECT_FALSE(r.fresh);
+  EXPECT_EQ(r.wrench_F_H[0], 1.0);
+  const DeviceLinkStats s = b.node.getLinkStats();
+  EXPECT_EQ(s.rejects.get(LinkReject::kBadTag), 1u);
+  EXPECT_EQ(s.rejects.get(LinkReject::kUntagged), 1u);
+}
+
+TEST(UdpHapticDevice, AKeyOnTheNodeOnlyNeverBindsAndSaysWhy) {
+  const PresharedKey key = testKey('3');
+  Bridge b(&key, nullptr);
+  b.cycle();  // a tagged Hello
+  b.serveDevice();
+  b.cycle();
+  EXPECT_FALSE(b.node.getLinkSession().isBound());
+  EXPECT_EQ(b.node.getLinkStats().refusals[static_cast<std::size_t>(RefuseReason::kTagUnexpected)],
+            1u);
+}
+
+class UdpHapticDeviceAllocations : public ::testing::TestWithParam<bool> {};
+
+TEST_P(UdpHapticDeviceAllocations, PollAndSendAllocateNothing) {
+  const PresharedKey key = testKey('5');
+  const bool keyed = GetParam();
+  Bridge b(keyed ? &key : nullptr, keyed ? &key : nullptr);
+  b.connect();
+  const std::vector<std::uint8_t> junk = b.sample(50.0, b.device.getSessionId() ^ 1u, 7);
+  std::array<std::uint8_t, kMaxPacketSize> buf{};
+  SensorPacket p;
   const std::uint64_t before = getAllocationCount();
-  for (std::uint64_t k = 1; k <= 500; ++k) {
-    b.sendSample(k, static_cast<double>(k));
-    b.node.poll(0, r);
-    b.node.send(0, c);
+  for (int k = 1; k <= 500; ++k) {
+    p.wrench_F_H[0] = k;
+    const std::size_t n = b.device.encodeSensor(p, buf.data(), buf.size());
+    b.device_socket.sendTo(b.node.getLocalEndpoint(), buf.data(), n);
+    b.device_socket.sendTo(b.node.getLocalEndpoint(), junk.data(), junk.size());
+    b.node.poll(b.now, b.reading);
+    b.node.send(b.now, b.command);
   }
   EXPECT_EQ(getAllocationCount() - before, 0u);
   EXPECT_GT(b.node.getLinkStats().received, 0u);
+  EXPECT_GT(b.node.getLinkStats().rejects.get(LinkReject::kWrongSession), 0u);
 }
+
+INSTANTIATE_TEST_SUITE_P(WithAndWithoutAKey, UdpHapticDeviceAllocations, ::testing::Bool(),
+                         [](const ::testing::TestParamInfo<bool>& p) {
+                           return std::string(p.param ? "Keyed" : "Plain");
+                         });
 
 TEST(UdpHapticDevice, BadAddressesAreNamed) {
   try {

@@ -13,6 +13,8 @@
 #include "haptictwin/io/host_port.hpp"
 #include "haptictwin/io/quote_input.hpp"
 #include "haptictwin/model/builtin_models.hpp"
+#include "haptictwin/node/link_report.hpp"
+#include "haptictwin/node/packet_auth.hpp"
 #include "haptictwin/node/periodic_clock.hpp"
 #include "haptictwin/node/session_writer.hpp"
 #include "haptictwin/node/simulated_haptic_device.hpp"
@@ -31,6 +33,9 @@ po::options_description describeNode(NodeOptions& o) {
   session.add_options()("device", po::value(&o.device)->default_value(o.device),
                         "the haptic robot: simulated (in process) or udp:HOST:PORT (a device "
                         "process, docs/protocol.md)")(
+      "key-file", po::value(&o.key_file),
+      "pre-shared key file (hex, chmod 600; make one with openssl rand -hex 32): authenticate "
+      "every datagram; the device needs the same (docs/protocol.md)")(
       "bind", po::value(&o.bind)->default_value(o.bind),
       "the node's UDP address HOST:PORT; loopback unless given (docs/node.md, \"The link\")")(
       "rate", withRange(o.node.rate_hz, "rate"),
@@ -193,6 +198,11 @@ bool parseNodeOptions(int argc, const char* const* argv, NodeOptions& o, std::os
     throw std::invalid_argument("--device: " + quoteInput(o.device) +
                                 " (known: simulated, udp:HOST:PORT)");
   }
+  if (!o.key_file.empty() && o.device == "simulated") {
+    throw std::invalid_argument(
+        "--key-file authenticates the UDP link: give --device "
+        "udp:HOST:PORT, or leave the key out");
+  }
   // Checked before the session, so a bad path never costs a ramp, a tare and a session.
   const std::filesystem::path out_path(o.output);
   if (o.output.empty() || !out_path.has_filename() || std::filesystem::is_directory(out_path)) {
@@ -239,8 +249,11 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
   } else {
     const HostPort device_at = parseHostPort("device", o.device.substr(4));
     const HostPort bind_at = parseHostPort("bind", o.bind);
+    std::unique_ptr<PresharedKey> key;
+    if (!o.key_file.empty())
+      key = std::make_unique<PresharedKey>(loadKeyFile("--key-file", o.key_file));
     device = std::make_unique<UdpHapticDevice>(device_at.host, device_at.port, bind_at.host,
-                                               bind_at.port);
+                                               bind_at.port, key.get());
   }
 
   const std::string stem = stemOf(o.output);
@@ -329,20 +342,19 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
             << ", \"duplicates\": " << l.duplicates << ", \"stale\": " << l.stale
             << ", \"lost\": " << l.lost << ", \"foreign\": " << l.foreign
             << ", \"sent\": " << l.sent << ", \"send_errors\": " << l.send_errors
-            << ", \"rejected_by_reason\": {";
-  // Why malformed datagrams were rejected, by DecodeStatus.
-  std::string reasons;
-  bool first_reason = true;
-  for (std::uint8_t k = 1; k <= static_cast<std::uint8_t>(DecodeStatus::kBadLimitValue); ++k) {
-    const std::uint64_t count = l.rejected_by_reason[k];
-    if (count == 0) continue;
-    const char* reason = toString(static_cast<DecodeStatus>(k));
-    node_json << (first_reason ? "" : ", ") << quoteJson(reason) << ": " << count;
-    reasons += std::string(first_reason ? " (" : ", ") + std::to_string(count) + " " + reason;
-    first_reason = false;
-  }
-  if (!reasons.empty()) reasons += ")";
-  node_json << "}";
+            << ", \"rejected_total\": " << l.rejects.total()
+            << ", \"sessions_started\": " << l.sessions_started
+            << ", \"sessions_ended\": " << l.sessions_ended << ", \"hellos\": " << l.hellos
+            << ", \"drain_limited\": " << l.drain_limited
+            << ", \"kernel_drops\": " << l.kernel_drops << ", \"rejected_by_reason\": ";
+  // The flat numbers first (tools read them as a flat object), then the reasons.
+  printMalformedJson(node_json, l.rejects);
+  node_json << ", \"rejects\": ";
+  printRejectsJson(node_json, l.rejects);
+  node_json << ", \"refusals\": ";
+  printRefusalsJson(node_json, l.refusals);
+  std::ostringstream reasons;
+  printRejects(reasons, l.rejects);
   std::string round_trip;
   if (const auto* udp = dynamic_cast<const UdpHapticDevice*>(device.get())) {
     const DurationHistogram& rtt = udp->getRoundTrip();
@@ -393,9 +405,10 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
       << " not finite, " << sc.getNumRejectedAbsurd() << " absurd, " << sc.getNumSaturated()
       << " saturated; setpoint limits acted " << lim.getNumStepLimited() << " (step) + "
       << lim.getNumSpeedLimited() << " (speed) times\n"
-      << "  link: " << l.received << " samples, " << l.rejected << " malformed" << reasons << ", "
-      << l.duplicates << " duplicates, " << l.stale << " out of order, " << l.lost << " lost, "
-      << l.sent << " setpoints sent" << round_trip << "\n  timing: ";
+      << "  link: " << l.received << " samples, " << l.lost << " lost, " << l.sent
+      << " setpoints sent" << round_trip << "; " << l.sessions_started << " sessions, " << l.hellos
+      << " hellos\n  rejected: " << reasons.str() << "; " << l.drain_limited
+      << " cycles at the drain bound, " << l.kernel_drops << " kernel drops\n  timing: ";
   stats.printText(out);
   out << "  real-time: SCHED_FIFO " << (rt.fifo ? "yes" : "no") << ", mlockall "
       << (rt.locked ? "yes" : "no") << "\n";

@@ -31,6 +31,8 @@ struct NodeOptions {
   /// The node's UDP address (port 0: any). Loopback unless given: a node on a LAN interface
   /// is reachable by every host there (docs/node.md, "The link").
   std::string bind = "127.0.0.1:0";
+  /// The pre-shared key's file (docs/protocol.md, "Key"); empty: no authentication.
+  std::string key_file;
   double duration_s = 0.0;  ///< of twin time (s): duration * rate steps; 0: until SIGINT/SIGTERM
   std::string output = "haptictwin-node.csv";
   bool realtime = true;              ///< ask for SCHED_FIFO and mlockall

@@ -8,6 +8,7 @@
 
 #include "haptictwin/io/quote_input.hpp"
 #include "haptictwin/model/model_limits.hpp"
+#include "haptictwin/node/link_session.hpp"
 #include "haptictwin/sim/simulated_haptic_robot.hpp"
 
 namespace haptictwin::app {
@@ -73,6 +74,8 @@ const std::map<std::string, OptionRange>& ranges() {
       {"malformed", {0.0, 1.0, false, false, ""}},
       {"outage-at", {-kBig, kBig, false, false, "s"}},
       {"outage-for", {0.0, kBig, false, false, "s"}},
+      {"restart-at", {-kBig, kBig, false, false, "s"}},
+      {"session-timeout", {0.0, kMaxSessionTimeout_s, true, false, "s"}},
       // the node: loop, sensor conditioning, safety (NodeParameters::validate also checks the
       // relations: spin below one cycle, the watchdog at least one, deadband < saturation <
       // rejection). Time and motion bounds are far beyond any haptic robot: a watchdog or a hold

@@ -1,49 +1,65 @@
 #include "haptictwin/node/udp_haptic_device.hpp"
 
+#include <algorithm>
+
 namespace haptictwin {
 
+namespace {
+
+std::unique_ptr<PacketAuthenticator> makeAuthenticator(const PresharedKey* key) {
+  return key != nullptr ? std::make_unique<PacketAuthenticator>(*key) : nullptr;
+}
+
+}  // namespace
+
 UdpHapticDevice::UdpHapticDevice(const std::string& device_host, std::uint16_t device_port,
-                                 const std::string& bind_host, std::uint16_t bind_port)
+                                 const std::string& bind_host, std::uint16_t bind_port,
+                                 const PresharedKey* key, const NodeLinkConfig& link)
     : name_("udp:" + device_host + ":" + std::to_string(device_port)),
       socket_(UdpSocket::bind(bind_host, bind_port)),
-      device_(UdpSocket::resolve(device_host, device_port)) {
-  socket_.setPeer(device_);
+      auth_(makeAuthenticator(key)),
+      link_(UdpSocket::resolve(device_host, device_port), auth_.get(), link),
+      // Enough to empty a full queue every cycle; a getsockopt that failed still gets a batch.
+      drain_bound_(std::max<std::size_t>(socket_.getReceiveQueueCapacity(), kMaxDatagramBatch)) {
+  socket_.connect(link_.getDevice());
 }
 
 void UdpHapticDevice::poll(std::int64_t now_ns, DeviceReading& reading) noexcept {
   reading.fresh = false;
-  UdpEndpoint from;
-  // At most 64 datagrams per cycle: a flood cannot stretch the cycle; the rest waits.
-  for (int k = 0; k < 64; ++k) {
-    const long len = socket_.receive(buf_.data(), buf_.size(), &from);
-    if (len < 0) break;
-    if (from != device_) {
-      ++stats_.foreign;
-      continue;
-    }
-    const DecodeStatus status = decode(buf_.data(), static_cast<std::size_t>(len), sensor_);
-    if (status != DecodeStatus::kOk) {
-      ++stats_.rejected;
-      ++stats_.rejected_by_reason[static_cast<std::size_t>(status) & 15u];
-      continue;
-    }
-    if (!filter_.accept(sensor_.sequence)) continue;  // duplicate or overtaken: counted there
-    ++stats_.received;
-    reading.fresh = true;
-    reading.valid = true;
-    reading.t_ns = now_ns;
-    reading.wrench_F_H = sensor_.wrench_F_H;
-    reading.X_HF = sensor_.X_HF;
-    reading.flags = sensor_.status;
-    const std::uint64_t echo = sensor_.echo_sequence;
-    if (echo != 0 && echo < next_sequence_ && next_sequence_ - echo <= sent_ns_.size()) {
-      round_trip_.add(now_ns - sent_ns_[echo & 255u]);
-    }
+  const std::size_t taken =
+      drainSocket(socket_, batch_, drain_bound_,
+                  [&](const std::uint8_t* data, std::size_t len, const UdpEndpoint& from) {
+                    // A truncated (oversize) datagram keeps kStride bytes: never a valid size.
+                    const LinkResult r =
+                        link_.receive(data, std::min(len, batch_.kStride), from, now_ns, sensor_);
+                    if (r.event == LinkEvent::kAccepted) take(now_ns, reading);
+                    // The device forgot our session (it restarted): tell the node at once.
+                    if (r.event == LinkEvent::kSessionEnded) reading.session_id = 0;
+                  });
+  if (taken == drain_bound_) ++stats_.drain_limited;
+}
+
+void UdpHapticDevice::take(std::int64_t now_ns, DeviceReading& reading) noexcept {
+  reading.fresh = true;
+  reading.valid = true;
+  reading.t_ns = now_ns;
+  reading.session_id = sensor_.session;
+  reading.wrench_F_H = sensor_.wrench_F_H;
+  reading.X_HF = sensor_.X_HF;
+  reading.flags = sensor_.status;
+  const std::uint64_t echo = sensor_.echo_sequence;
+  if (sensor_.session == rtt_session_ && echo != 0 && echo <= last_sent_sequence_ &&
+      last_sent_sequence_ - echo < sent_ns_.size()) {
+    round_trip_.add(now_ns - sent_ns_[echo & 255u]);
   }
 }
 
 void UdpHapticDevice::send(std::int64_t now_ns, const DeviceCommand& command) noexcept {
-  setpoint_.sequence = next_sequence_++;
+  if (!link_.isBound()) {
+    const std::size_t len = link_.makeHello(now_ns, out_.data(), out_.size());
+    if (len > 0 && !socket_.send(out_.data(), len)) ++stats_.send_errors;
+    return;
+  }
   setpoint_.t_node_ns = now_ns;
   setpoint_.X_HF_setpoint = command.X_HF_setpoint;
   setpoint_.node_state = static_cast<std::uint32_t>(command.state);
@@ -51,9 +67,11 @@ void UdpHapticDevice::send(std::int64_t now_ns, const DeviceCommand& command) no
   setpoint_.q = command.q;
   setpoint_.qd = command.qd;
   setpoint_.limit = command.limit;
+  const std::size_t len = link_.encodeSetpoint(setpoint_, out_.data(), out_.size());
+  rtt_session_ = setpoint_.session;
+  last_sent_sequence_ = setpoint_.sequence;
   sent_ns_[setpoint_.sequence & 255u] = now_ns;
-  const std::size_t len = encode(setpoint_, buf_.data(), buf_.size());
-  if (len > 0 && socket_.send(buf_.data(), len)) {
+  if (len > 0 && socket_.send(out_.data(), len)) {
     ++stats_.sent;
   } else {
     ++stats_.send_errors;
@@ -61,10 +79,21 @@ void UdpHapticDevice::send(std::int64_t now_ns, const DeviceCommand& command) no
 }
 
 DeviceLinkStats UdpHapticDevice::getLinkStats() const {
+  // One source of truth: the session's counters, in the node's summary vocabulary.
+  const LinkSessionStats& l = link_.getStats();
   DeviceLinkStats s = stats_;
-  s.duplicates = filter_.getNumDuplicates();
-  s.stale = filter_.getNumStale();
-  s.lost = filter_.getNumLost();
+  s.received = l.accepted;
+  s.rejected = l.rejects.get(LinkReject::kMalformed);
+  s.duplicates = l.rejects.get(LinkReject::kDuplicate);
+  s.stale = l.rejects.get(LinkReject::kStale);
+  s.lost = l.lost;
+  s.foreign = l.rejects.get(LinkReject::kForeignSource);
+  s.rejects = l.rejects;
+  s.sessions_started = l.sessions_started;
+  s.sessions_ended = l.sessions_ended;
+  s.hellos = l.hellos;
+  s.refusals = l.refusals;
+  s.kernel_drops = socket_.getNumKernelDrops();
   return s;
 }
 

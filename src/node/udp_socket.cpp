@@ -87,7 +87,9 @@ UdpSocket::UdpSocket(UdpSocket&& other) noexcept
       peer_(other.peer_),
       num_send_errors_(other.num_send_errors_),
       num_receive_errors_(other.num_receive_errors_),
-      num_truncated_(other.num_truncated_) {}
+      num_truncated_(other.num_truncated_),
+      rcvbuf_bytes_(other.rcvbuf_bytes_),
+      num_kernel_drops_(other.num_kernel_drops_) {}
 
 UdpSocket& UdpSocket::operator=(UdpSocket&& other) noexcept {
   if (this != &other) {
@@ -100,6 +102,8 @@ UdpSocket& UdpSocket::operator=(UdpSocket&& other) noexcept {
     num_send_errors_ = other.num_send_errors_;
     num_receive_errors_ = other.num_receive_errors_;
     num_truncated_ = other.num_truncated_;
+    rcvbuf_bytes_ = other.rcvbuf_bytes_;
+    num_kernel_drops_ = other.num_kernel_drops_;
   }
   return *this;
 }
@@ -122,6 +126,14 @@ UdpSocket UdpSocket::bind(const std::string& host, std::uint16_t port) {
     throw std::runtime_error(prefix + std::strerror(errno));
   }
   socket.local_ = fromSockaddr(local);
+  int rcvbuf = 0;
+  socklen_t rcvbuf_len = sizeof rcvbuf;
+  if (getsockopt(socket.fd_, SOL_SOCKET, SO_RCVBUF, &rcvbuf, &rcvbuf_len) == 0 && rcvbuf > 0) {
+    socket.rcvbuf_bytes_ = static_cast<std::size_t>(rcvbuf);
+  }
+  // The kernel's count of datagrams it dropped for a full queue, delivered with each datagram.
+  const int on = 1;
+  setsockopt(socket.fd_, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof on);
   return socket;
 }
 
@@ -141,6 +153,15 @@ void UdpSocket::setPeer(const std::string& host, std::uint16_t port) {
 void UdpSocket::setPeer(const UdpEndpoint& peer) noexcept {
   peer_ = peer;
   has_peer_ = true;
+}
+
+void UdpSocket::connect(const UdpEndpoint& peer) {
+  const sockaddr_in addr = toSockaddr(peer);
+  if (fd_ < 0 || ::connect(fd_, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0) {
+    throw std::runtime_error("cannot connect UDP " + local_.toString() + " to " + peer.toString() +
+                             ": " + (fd_ < 0 ? "socket closed" : std::strerror(errno)));
+  }
+  setPeer(peer);
 }
 
 bool UdpSocket::send(const std::uint8_t* data, std::size_t len) noexcept {
@@ -188,6 +209,54 @@ long UdpSocket::receive(std::uint8_t* buf, std::size_t cap, UdpEndpoint* from) n
   if (from != nullptr) *from = sender;
   if (learn_peer_) setPeer(sender);
   return static_cast<long>(size);
+}
+
+int UdpSocket::receiveMany(std::uint8_t* bufs, std::size_t stride, long* sizes, UdpEndpoint* from,
+                           int count) noexcept {
+  if (fd_ < 0 || bufs == nullptr || sizes == nullptr || count <= 0) return 0;
+  if (count > kMaxDatagramBatch) count = kMaxDatagramBatch;
+  // Everything on the stack: no allocation per cycle.
+  mmsghdr msgs[kMaxDatagramBatch];
+  iovec iov[kMaxDatagramBatch];
+  sockaddr_in addr[kMaxDatagramBatch];
+  alignas(cmsghdr) std::uint8_t control[kMaxDatagramBatch][CMSG_SPACE(sizeof(std::uint32_t))];
+  std::memset(msgs, 0, sizeof(mmsghdr) * static_cast<std::size_t>(count));
+  for (int i = 0; i < count; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    iov[i].iov_base = bufs + k * stride;
+    iov[i].iov_len = stride;
+    msgs[i].msg_hdr.msg_iov = &iov[i];
+    msgs[i].msg_hdr.msg_iovlen = 1;
+    msgs[i].msg_hdr.msg_name = &addr[i];
+    msgs[i].msg_hdr.msg_namelen = sizeof addr[i];
+    msgs[i].msg_hdr.msg_control = control[i];
+    msgs[i].msg_hdr.msg_controllen = sizeof control[i];
+  }
+  int n;
+  do {
+    // MSG_TRUNC: each msg_len is the datagram's real length even when it did not fit.
+    n = ::recvmmsg(fd_, msgs, static_cast<unsigned>(count), MSG_DONTWAIT | MSG_TRUNC, nullptr);
+  } while (n < 0 && errno == EINTR);
+  if (n < 0) {
+    if (errno != EAGAIN && errno != EWOULDBLOCK) ++num_receive_errors_;
+    return 0;
+  }
+  for (int i = 0; i < n; ++i) {
+    sizes[i] = static_cast<long>(msgs[i].msg_len);
+    if (msgs[i].msg_len > stride) ++num_truncated_;
+    const UdpEndpoint sender = fromSockaddr(addr[i]);
+    if (from != nullptr) from[i] = sender;
+    if (learn_peer_) setPeer(sender);
+    for (cmsghdr* c = CMSG_FIRSTHDR(&msgs[i].msg_hdr); c != nullptr;
+         c = CMSG_NXTHDR(&msgs[i].msg_hdr, c)) {
+      if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_RXQ_OVFL) {
+        std::uint32_t drops = 0;
+        std::memcpy(&drops, CMSG_DATA(c), sizeof drops);
+        num_kernel_drops_ = drops;
+      }
+    }
+  }
+  return n;
 }
 
 bool UdpSocket::waitReadable(double timeout_s) noexcept {

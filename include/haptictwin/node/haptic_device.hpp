@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <ostream>
 
+#include "haptictwin/node/link_session.hpp"
 #include "haptictwin/types.hpp"
 
 namespace haptictwin {
@@ -57,14 +58,21 @@ struct DeviceCommand {
   std::array<std::int8_t, kMaxJoints> limit{};  ///< -1, 0, +1 (LimitState)
 };
 
-/// Counters a device keeps about its link.
+/// Counters a device keeps about its link (the UDP link's come from its NodeLinkSession).
 struct DeviceLinkStats {
   std::uint64_t received = 0;  ///< samples accepted
-  std::uint64_t rejected = 0;  ///< malformed packets (wrong size, version, NaN ...)
-  std::uint64_t duplicates = 0, stale = 0, lost = 0;  ///< by sequence number
-  std::uint64_t foreign = 0;  ///< datagrams from an address other than the device's
-  std::uint64_t sent = 0, send_errors = 0;
-  std::uint64_t rejected_by_reason[16] = {};  ///< indexed by DecodeStatus (UDP only)
+  std::uint64_t rejected = 0;  ///< malformed datagrams (wrong size, version, NaN ...)
+  std::uint64_t duplicates = 0, stale = 0, lost = 0;  ///< by sequence number, within a session
+  std::uint64_t foreign = 0;                ///< datagrams from an address other than the device's
+  std::uint64_t sent = 0, send_errors = 0;  ///< setpoints (UDP: Hellos not included)
+  /// Every rejected datagram by reason, and the malformed ones by DecodeStatus (UDP only).
+  LinkRejectCounts rejects;
+  std::uint64_t sessions_started = 0, sessions_ended = 0, hellos = 0;  ///< UDP only
+  /// Refusals the device sent us, by RefuseReason (UDP only).
+  std::array<std::uint64_t, kMaxRefuseReason + 1> refusals{};
+  /// Cycles whose drain stopped at its bound with datagrams still queued (a flood), and the
+  /// datagrams the kernel dropped for a full receive queue (SO_RXQ_OVFL). UDP only.
+  std::uint64_t drain_limited = 0, kernel_drops = 0;
 };
 
 class HapticDevice {

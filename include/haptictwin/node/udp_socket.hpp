@@ -5,6 +5,7 @@
 // or throw, and never block except waitReadable() up to its timeout.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -23,6 +24,25 @@ struct UdpEndpoint {
     return a.address == b.address && a.port == b.port;
   }
   friend bool operator!=(const UdpEndpoint& a, const UdpEndpoint& b) noexcept { return !(a == b); }
+};
+
+/// The least receive-buffer space the kernel charges per queued datagram (bytes): the socket
+/// buffer (sk_buff) and its shared info, whatever the payload. Measured on loopback (Linux 6.18):
+/// 832 bytes for datagrams of 1 to 152 bytes (256 fit the default 212992-byte buffer); 512 is a
+/// lower bound for any driver, so rcvbuf / 512 datagrams is at least the queue's capacity.
+inline constexpr std::size_t kMinDatagramCharge_bytes = 512;
+
+/// Datagrams taken per receiveMany() call (one recvmmsg).
+inline constexpr int kMaxDatagramBatch = 64;
+
+/// Caller-owned storage for receiveMany(): kMaxDatagramBatch datagrams of up to kBytes each.
+template <std::size_t kBytes>
+struct DatagramBatch {
+  static constexpr std::size_t kStride = kBytes;
+  std::array<std::uint8_t, kBytes * kMaxDatagramBatch> bytes{};
+  std::array<long, kMaxDatagramBatch> size{};  ///< each datagram's true size (bytes)
+  std::array<UdpEndpoint, kMaxDatagramBatch> from{};
+  std::uint8_t* data(int i) noexcept { return bytes.data() + static_cast<std::size_t>(i) * kBytes; }
 };
 
 class UdpSocket {
@@ -53,6 +73,11 @@ class UdpSocket {
   /// Sets the destination of send(). The string form throws as resolve() does.
   void setPeer(const std::string& host, std::uint16_t port);
   void setPeer(const UdpEndpoint& peer) noexcept;
+  /// connect()s the socket to peer and makes it the peer: from then on the kernel delivers only
+  /// datagrams from exactly that address and port, and drops the others before they take space
+  /// in the receive queue (counted machine-wide as Udp NoPorts in /proc/net/snmp). Throws
+  /// std::runtime_error "cannot connect UDP <local> to <peer>: <reason>".
+  void connect(const UdpEndpoint& peer);
   bool hasPeer() const noexcept { return has_peer_; }
   /// The current peer (meaningless unless hasPeer()).
   const UdpEndpoint& getPeer() const noexcept { return peer_; }
@@ -77,6 +102,27 @@ class UdpSocket {
   /// error, counted by getNumReceiveErrors()). If from is not null it receives the sender.
   long receive(std::uint8_t* buf, std::size_t cap, UdpEndpoint* from = nullptr) noexcept;
 
+  /// Takes up to `count` (at most kMaxDatagramBatch) pending datagrams in one system call
+  /// (recvmmsg), without blocking: datagram i goes to bufs + i * stride (at most stride bytes),
+  /// its true size to sizes[i] (larger than stride when truncated) and its sender to from[i].
+  /// Returns how many were taken (0: none pending, or an error, counted as receive()'s).
+  int receiveMany(std::uint8_t* bufs, std::size_t stride, long* sizes, UdpEndpoint* from,
+                  int count) noexcept;
+  template <std::size_t kBytes>
+  int receiveMany(DatagramBatch<kBytes>& batch, int count = kMaxDatagramBatch) noexcept {
+    return receiveMany(batch.bytes.data(), kBytes, batch.size.data(), batch.from.data(), count);
+  }
+
+  /// The receive buffer the kernel gave the socket (bytes, SO_RCVBUF) and the most datagrams
+  /// its queue can hold, rcvbuf / kMinDatagramCharge_bytes: draining that many empties it.
+  std::size_t getReceiveBufferSize() const noexcept { return rcvbuf_bytes_; }
+  std::size_t getReceiveQueueCapacity() const noexcept {
+    return rcvbuf_bytes_ / kMinDatagramCharge_bytes;
+  }
+  /// Datagrams the kernel dropped for this socket because its queue was full (SO_RXQ_OVFL, as
+  /// of the last datagram receiveMany() took; 0 where the kernel does not report it).
+  std::uint64_t getNumKernelDrops() const noexcept { return num_kernel_drops_; }
+
   /// Waits until a datagram is pending or timeout_s (s) has passed; a timeout <= 0 (or NaN)
   /// only checks. True if a datagram is pending.
   bool waitReadable(double timeout_s) noexcept;
@@ -98,6 +144,31 @@ class UdpSocket {
   std::uint64_t num_send_errors_ = 0;
   std::uint64_t num_receive_errors_ = 0;
   std::uint64_t num_truncated_ = 0;
+  std::size_t rcvbuf_bytes_ = 0;
+  std::uint64_t num_kernel_drops_ = 0;
 };
+
+/// Takes every pending datagram from socket, in batches, but at most max_datagrams (a flood
+/// cannot stretch the cycle beyond that), calling handle(data, size, from) for each in arrival
+/// order; size may exceed Batch::kStride (truncated: only kStride bytes are valid). Returns how
+/// many were taken; when that is max_datagrams, some may still be pending.
+template <class Batch, class Handler>
+std::size_t drainSocket(UdpSocket& socket, Batch& batch, std::size_t max_datagrams,
+                        Handler&& handle) noexcept {
+  std::size_t taken = 0;
+  while (taken < max_datagrams) {
+    const std::size_t want = max_datagrams - taken;
+    const int n = socket.receiveMany(batch, want < static_cast<std::size_t>(kMaxDatagramBatch)
+                                                ? static_cast<int>(want)
+                                                : kMaxDatagramBatch);
+    for (int i = 0; i < n; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      handle(batch.data(i), static_cast<std::size_t>(batch.size[k]), batch.from[k]);
+    }
+    taken += static_cast<std::size_t>(n);
+    if (n < kMaxDatagramBatch) break;  // the queue is empty (or an error)
+  }
+  return taken;
+}
 
 }  // namespace haptictwin

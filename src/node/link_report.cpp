@@ -1,0 +1,62 @@
+#include "haptictwin/node/link_report.hpp"
+
+#include <string>
+
+#include "haptictwin/io/json.hpp"
+
+namespace haptictwin {
+
+namespace {
+
+// Writes {"name": count, ...} for the non-zero counts; name(k) names index k.
+template <class Counts, class Name>
+void printNonZeroJson(std::ostream& out, const Counts& counts, Name name) {
+  out << "{";
+  bool first = true;
+  for (std::size_t k = 1; k < counts.size(); ++k) {
+    if (counts[k] == 0) continue;
+    out << (first ? "" : ", ") << quoteJson(name(k)) << ": " << counts[k];
+    first = false;
+  }
+  out << "}";
+}
+
+}  // namespace
+
+void printRejects(std::ostream& out, const LinkRejectCounts& rejects) {
+  bool first = true;
+  for (std::size_t k = 1; k < kNumLinkRejects; ++k) {
+    const std::uint64_t n = rejects.by_reason[k];
+    if (n == 0) continue;
+    out << (first ? "" : ", ") << n << " " << toString(static_cast<LinkReject>(k));
+    first = false;
+    if (static_cast<LinkReject>(k) != LinkReject::kMalformed) continue;
+    bool first_status = true;
+    for (std::size_t s = 1; s < kNumDecodeStatuses; ++s) {
+      if (rejects.malformed_by_status[s] == 0) continue;
+      out << (first_status ? " (" : ", ") << rejects.malformed_by_status[s] << " "
+          << toString(static_cast<DecodeStatus>(s));
+      first_status = false;
+    }
+    if (!first_status) out << ")";
+  }
+  if (first) out << "none";
+}
+
+void printRejectsJson(std::ostream& out, const LinkRejectCounts& rejects) {
+  printNonZeroJson(out, rejects.by_reason,
+                   [](std::size_t k) { return toString(static_cast<LinkReject>(k)); });
+}
+
+void printMalformedJson(std::ostream& out, const LinkRejectCounts& rejects) {
+  printNonZeroJson(out, rejects.malformed_by_status,
+                   [](std::size_t k) { return toString(static_cast<DecodeStatus>(k)); });
+}
+
+void printRefusalsJson(std::ostream& out,
+                       const std::array<std::uint64_t, kMaxRefuseReason + 1>& refusals) {
+  printNonZeroJson(out, refusals,
+                   [](std::size_t k) { return toString(static_cast<RefuseReason>(k)); });
+}
+
+}  // namespace haptictwin
