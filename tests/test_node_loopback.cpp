@@ -14,11 +14,14 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <random>
 #include <regex>
 #include <sstream>
 #include <thread>
 #include <utility>
 
+#include "haptictwin/node/haptic_device.hpp"
+#include "haptictwin/node/protocol.hpp"
 #include "haptictwin/node/udp_socket.hpp"
 
 namespace haptictwin {
@@ -176,9 +179,9 @@ NodeTiming readTiming(const std::string& json) {
   return t;
 }
 
-/// UDP datagrams the kernel dropped because a receive buffer was full, counted machine-wide
-/// (RcvbufErrors in /proc/net/snmp); NaN when unreadable.
-double readUdpReceiveBufferErrors() {
+/// A UDP counter of the whole machine from /proc/net/snmp (NaN when unreadable): RcvbufErrors
+/// (datagrams dropped for a full receive buffer), NoPorts (datagrams no socket would take).
+double readUdpCounter(const std::string& counter) {
   std::ifstream in("/proc/net/snmp");
   std::string names, values;
   for (std::string line; std::getline(in, line);) {
@@ -192,10 +195,108 @@ double readUdpReceiveBufferErrors() {
   }
   std::istringstream n(names), v(values);
   for (std::string name, value; n >> name && v >> value;) {
-    if (name == "RcvbufErrors") return std::stod(value);
+    if (name == counter) return std::stod(value);
   }
   return NAN;
 }
+
+double readUdpReceiveBufferErrors() {
+  return readUdpCounter("RcvbufErrors");
+}
+
+/// The number before `label` in text (the first match of "<n> label"); NaN when absent.
+double countBefore(const std::string& text, const std::string& label) {
+  std::smatch m;
+  if (!std::regex_search(text, m, std::regex("([0-9]+) " + label))) return NAN;
+  return std::stod(m[1]);
+}
+
+/// Bytes waiting in the receive queue of the UDP socket bound to `port` (from /proc/net/udp);
+/// -1 when there is none.
+long udpReceiveQueue(std::uint16_t port) {
+  std::ifstream udp("/proc/net/udp");
+  std::string line;
+  std::getline(udp, line);  // header
+  while (std::getline(udp, line)) {
+    // sl local_address rem_address st tx_queue:rx_queue ...
+    std::istringstream f(line);
+    std::string sl, local, remote, st, queues;
+    f >> sl >> local >> remote >> st >> queues;
+    if (std::stoul(local.substr(local.find(':') + 1), nullptr, 16) != port) continue;
+    return std::stol(queues.substr(queues.find(':') + 1), nullptr, 16);
+  }
+  return -1;
+}
+
+/// Packets the kernel dropped from its per-CPU input backlog before any socket saw them
+/// (/proc/net/softnet_stat, second column, all CPUs; machine-wide).
+double readBacklogDrops() {
+  std::ifstream in("/proc/net/softnet_stat");
+  double sum = 0.0;
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream f(line);
+    std::string processed, dropped;
+    f >> processed >> dropped;
+    sum += static_cast<double>(std::stoul(dropped, nullptr, 16));
+  }
+  return sum;
+}
+
+/// A third process on this host, as the issue's probe was: its own socket, sending what it
+/// likes to the device and to the node. Every datagram it sends is counted.
+class Intruder {
+ public:
+  /// A setpoint 0.3 m from where the robot works, of `session`; with a random tag if `tag`.
+  std::size_t setpoint(std::uint64_t session, std::uint64_t seq, bool tag,
+                       NodeState state = NodeState::kRendering) {
+    SetpointPacket p;
+    p.session = session;
+    p.sequence = seq;
+    p.t_node_ns = 1;
+    p.X_HF_setpoint.translation() << 0.6, 0.3, 0.2;
+    p.node_state = static_cast<std::uint32_t>(state);
+    return finish(encode(p, buf_.data(), buf_.size()), tag);
+  }
+  /// A reading of 900 N (the probe's: it became 150 N at the twin after saturation).
+  std::size_t reading(std::uint64_t session, std::uint64_t seq, bool tag) {
+    SensorPacket p;
+    p.session = session;
+    p.sequence = seq;
+    p.wrench_F_H[0] = 900.0;
+    p.status = SensorPacket::kDeviceReady;
+    return finish(encode(p, buf_.data(), buf_.size()), tag);
+  }
+  std::size_t hello(bool tag) {
+    HelloPacket p;
+    p.sequence = ++hellos_sent;
+    for (auto& b : p.node_nonce) b = static_cast<std::uint8_t>(rng_());
+    return finish(encode(p, buf_.data(), buf_.size()), tag);
+  }
+  /// Sends the packet just built (or `bytes`) to `to`; counts it in `count` if it left.
+  void send(const UdpEndpoint& to, std::size_t n, double& count) {
+    if (socket.sendTo(to, buf_.data(), n)) ++count;
+  }
+  void send(const UdpEndpoint& to, const std::vector<std::uint8_t>& bytes, double& count) {
+    if (socket.sendTo(to, bytes.data(), bytes.size())) ++count;
+  }
+  std::vector<std::uint8_t> last(std::size_t n) const {
+    return {buf_.begin(), buf_.begin() + static_cast<long>(n)};
+  }
+  std::uint64_t random() { return rng_() | 1u; }
+
+  UdpSocket socket = UdpSocket::bind("127.0.0.1", 0);
+  std::uint64_t hellos_sent = 0;
+
+ private:
+  std::size_t finish(std::size_t n, bool tag) {
+    if (!tag) return n;
+    buf_[kHeaderFlagsOffset] |= kFlagTagged;  // a tag of the right size, but not of the key
+    for (std::size_t i = 0; i < kTagSize; ++i) buf_[n + i] = static_cast<std::uint8_t>(rng_());
+    return n + kTagSize;
+  }
+  std::array<std::uint8_t, kMaxPacketSize> buf_{};
+  std::mt19937_64 rng_{14};
+};
 
 std::uint16_t freePort() {
   return UdpSocket::bind("127.0.0.1", 0).getLocalPort();
@@ -203,12 +304,16 @@ std::uint16_t freePort() {
 
 class NodeLoopback : public ::testing::Test {
  protected:
+  /// The test's name, '/' of a parameterised one replaced, for a directory name.
+  static std::string testName() {
+    std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    std::replace(name.begin(), name.end(), '/', '_');
+    return name;
+  }
   void SetUp() override {
     // Per process too: other checkouts on this machine run the same tests at the same time.
     dir_ = fs::temp_directory_path() /
-           ("haptictwin_loopback_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
-            std::to_string(::getpid()));
+           ("haptictwin_loopback_" + testName() + "_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     port_ = std::to_string(freePort());
@@ -436,6 +541,242 @@ TEST_F(NodeLoopback, SilentDeviceFailsNamingItAndWritesNothing) {
   for (const char* f : {"run.csv", "run.csv.partial", "run.json", "run.wrench.csv"}) {
     EXPECT_FALSE(fs::exists(path(f))) << f;
   }
+}
+
+/// The largest distance (m) between the setpoint the node sent and the robot's actual position
+/// over the recorded rows: a robot that followed anyone else, or a rendering that started with
+/// a jump, shows here.
+double maxTrackingError(const Csv& csv) {
+  double worst = 0.0;
+  for (std::size_t r = 1; r < csv.rows.size(); ++r) {
+    const double dx = csv.at(r, "p_HF_sent_x") - csv.at(r, "p_HF_actual_x");
+    const double dy = csv.at(r, "p_HF_sent_y") - csv.at(r, "p_HF_actual_y");
+    const double dz = csv.at(r, "p_HF_sent_z") - csv.at(r, "p_HF_actual_z");
+    worst = std::max(worst, std::sqrt(dx * dx + dy * dy + dz * dz));
+  }
+  return worst;
+}
+
+/// The tracking bound of TenSecondClosedLoopReplaysBitExactlyInBatch (m): the simulated robot
+/// (10 Hz, 4 ms delay) stays within it of the node's setpoint while following the hand.
+constexpr double kTrackingBound = 0.02;
+
+// Issue 14's probe: a third process drove the device (893 setpoints followed, the robot 0.13 m
+// from the node's setpoint), received half the sensor stream, and one spoofed reading of 900 N
+// reached the twin. Now: valid-looking setpoints of guessed sessions, replays of a previous
+// session's capture, Hellos, readings to the node and a flood of both ports have no effect on
+// the bound session, and every datagram is counted: by the device per reason, by the kernel
+// (the node's connected socket; NoPorts) or as a kernel drop for a full queue.
+class NodeLoopbackIntruder : public NodeLoopback, public ::testing::WithParamInterface<bool> {};
+
+TEST_P(NodeLoopbackIntruder, HasNoEffectOnTheBoundSessionAndIsCountedByReason) {
+  const bool keyed = GetParam();
+  std::vector<std::string> key;
+  if (keyed) {
+    std::ofstream(path("key"))
+        << "00112233445566778899aabbccddeeff00112233445566778899aabbccddeeff\n";
+    fs::permissions(path("key"), fs::perms::owner_read | fs::perms::owner_write);
+    key = {"--key-file", path("key")};
+  }
+  // No --exit-on-stop: the device reads until its queue is empty, then the test ends it, so
+  // that every datagram sent to it is accounted for.
+  std::vector<std::string> device_args = {"--setpoint-timeout", kHangTimeout, "--session-timeout",
+                                          "0.3"};
+  device_args.insert(device_args.end(), key.begin(), key.end());
+  Process device = startDevice(device_args);
+  const UdpEndpoint device_at =
+      UdpSocket::resolve("127.0.0.1", static_cast<std::uint16_t>(std::stoi(port_)));
+  Intruder intruder;
+  double to_device = 0, to_node = 0;
+  std::vector<std::vector<std::uint8_t>> captured_setpoints, captured_samples;
+  std::array<std::uint8_t, kMaxPacketSize + 1> in{};
+  // Every datagram counted as sent must find the device's socket: wait until it listens.
+  ASSERT_TRUE(waitFor(
+      [&] { return readText(path("device.log")).find("listening on") != std::string::npos; }, 20));
+  if (!keyed) {
+    // A previous session (the intruder's own, as a node), captured: its setpoints, holding the
+    // robot still (connecting), and the samples the device sent it. It then goes silent and the
+    // device's binding ends after --session-timeout.
+    WelcomePacket welcome;
+    ASSERT_TRUE(waitFor(
+        [&] {
+          intruder.send(device_at, intruder.hello(false), to_device);
+          if (!intruder.socket.waitReadable(0.1)) return false;
+          const long n = intruder.socket.receive(in.data(), in.size());
+          return n > 0 &&
+                 decode(in.data(), static_cast<std::size_t>(n), welcome) == DecodeStatus::kOk;
+        },
+        20))
+        << readText(path("device.log"));
+    for (std::uint64_t k = 1; k <= 20; ++k) {
+      const std::size_t n = intruder.setpoint(welcome.session, k, false, NodeState::kConnecting);
+      captured_setpoints.push_back(intruder.last(n));
+      intruder.send(device_at, n, to_device);
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    while (intruder.socket.waitReadable(0.05)) {
+      const long n = intruder.socket.receive(in.data(), in.size());
+      if (n > 0 && peekType(in.data(), static_cast<std::size_t>(n)) == PacketType::kSensor) {
+        captured_samples.emplace_back(in.begin(), in.begin() + n);
+      }
+    }
+    ASSERT_FALSE(captured_samples.empty()) << "the device sent its previous node no sample";
+  }
+  const std::uint16_t node_port = freePort();
+  const UdpEndpoint node_at{0x7F000001u, node_port};
+  std::vector<std::string> node_args = {"--duration", "4",
+                                        "--watchdog", kHangTimeout,
+                                        "--bind",     "127.0.0.1:" + std::to_string(node_port)};
+  node_args.insert(node_args.end(), key.begin(), key.end());
+  const double no_ports_before = readUdpCounter("NoPorts");
+  const double backlog_drops_before = readBacklogDrops();
+  Process node = startNode(node_args);
+  // The attack starts once the node renders (the header, the initial row and 200 rows).
+  ASSERT_TRUE(waitFor([&] { return countLines(path("run.csv.partial")) >= 202; }, 60)) << nodeLog();
+  for (int round = 0; round < 10; ++round) {
+    for (int k = 0; k < 20; ++k) {
+      intruder.send(device_at, intruder.setpoint(intruder.random(), 1 + k, keyed && k % 2),
+                    to_device);
+      intruder.send(node_at, intruder.reading(intruder.random(), 1 + k, keyed && k % 2), to_node);
+    }
+    for (const auto& bytes : captured_setpoints) intruder.send(device_at, bytes, to_device);
+    for (const auto& bytes : captured_samples) intruder.send(node_at, bytes, to_node);
+    for (int k = 0; k < 2; ++k) intruder.send(device_at, intruder.hello(false), to_device);
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  // The flood: as fast as this thread can send, to both ports.
+  for (int k = 0; k < 20000; ++k) {
+    intruder.send(device_at, intruder.setpoint(intruder.random(), 1, false), to_device);
+    intruder.send(node_at, intruder.reading(intruder.random(), 1, false), to_node);
+  }
+  ASSERT_EQ(waitExit(node, 60), 0) << nodeLog();
+  const std::uint16_t device_port = static_cast<std::uint16_t>(std::stoi(port_));
+  ASSERT_TRUE(waitFor([&] { return udpReceiveQueue(device_port) == 0; }, 20));
+  kill(device.pid, SIGTERM);
+  ASSERT_EQ(waitExit(device, 10), 0) << readText(path("device.log"));
+  const double no_ports = readUdpCounter("NoPorts") - no_ports_before;
+  const double backlog_drops = readBacklogDrops() - backlog_drops_before;
+  const std::string json = readText(path("run.json"));
+  const std::string device_log = readText(path("device.log"));
+
+  // The node: one session, nothing foreign in its queue, the session ran to its end.
+  EXPECT_EQ(jsonNumber(json, "rendering_cycles"), 4000);
+  EXPECT_EQ(jsonNumber(json, "device_restarts"), 0);
+  EXPECT_EQ(jsonNumber(json, "pose_jumps"), 0);
+  EXPECT_EQ(jsonNumberIn(json, "link", "sessions_started"), 1);
+  EXPECT_EQ(jsonNumberIn(json, "link", "rejected_total"), 0) << "nothing foreign was queued";
+  EXPECT_EQ(jsonNumberIn(json, "link", "kernel_drops"), 0);
+  // The kernel dropped the intruder's datagrams to the node (machine-wide counter: others add).
+  std::cout << "[ measured ] intruder: " << to_device << " datagrams to the device, " << to_node
+            << " to the node; NoPorts +" << no_ports << "\n";
+  EXPECT_GE(no_ports, to_node);
+  // Every sample of the session the node took arrived in order: none lost (but for what the
+  // kernel dropped, for a full queue or a full input backlog), none duplicated or stale.
+  EXPECT_LE(jsonNumberIn(json, "link", "lost"),
+            jsonNumberIn(json, "link", "kernel_drops") + backlog_drops);
+  EXPECT_EQ(jsonNumberIn(json, "link", "duplicates") + jsonNumberIn(json, "link", "stale"), 0);
+  // No intruder reading reached the twin, no intruder setpoint moved the robot.
+  EXPECT_EQ(jsonNumberIn(json, "sensor", "saturated"), 0);
+  const Csv csv = readCsv(path("run.csv"));
+  std::size_t intruder_rows = 0;
+  for (std::size_t r = 1; r < csv.rows.size(); ++r)
+    intruder_rows += csv.at(r, "f_raw_F_H_x") == 900.0;
+  EXPECT_EQ(intruder_rows, 0u);
+  EXPECT_LT(maxTrackingError(csv), kTrackingBound);
+
+  // The device: every datagram sent to it was used, answered (a Hello) or rejected by reason,
+  // or dropped by the kernel for its full queue (its count) or a full input backlog
+  // (machine-wide).
+  const double used = countBefore(device_log, "setpoints used");
+  const double rejected = countBefore(device_log, "rejected \\(");
+  const double answered = countBefore(device_log, "hellos answered");
+  const double dropped = countBefore(device_log, "kernel drops");
+  const double node_sent =
+      jsonNumberIn(json, "link", "sent") + jsonNumberIn(json, "link", "hellos");
+  const double arrived = used + rejected + answered + dropped;
+  std::cout << "[ measured ] device: " << used << " used, " << rejected << " rejected, " << answered
+            << " hellos answered, " << dropped << " kernel drops; " << backlog_drops
+            << " backlog drops on the machine\n";
+  EXPECT_LE(arrived, to_device + node_sent) << device_log;
+  EXPECT_GE(arrived, to_device + node_sent - backlog_drops) << device_log;
+  if (keyed) {
+    EXPECT_GT(countBefore(device_log, "bad tag"), 0) << device_log;
+    EXPECT_GT(countBefore(device_log, "no tag but this side has a key"), 0) << device_log;
+    EXPECT_EQ(countBefore(device_log, "sessions bound"), 1);
+  } else {
+    EXPECT_GT(countBefore(device_log, "wrong session"), 0) << device_log;
+    EXPECT_GT(countBefore(device_log, "busy"), 0) << device_log;
+    EXPECT_EQ(countBefore(device_log, "sessions bound"), 2)
+        << "the previous session and the node's";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(WithAndWithoutAKey, NodeLoopbackIntruder, ::testing::Bool(),
+                         [](const ::testing::TestParamInfo<bool>& p) {
+                           return std::string(p.param ? "Keyed" : "Plain");
+                         });
+
+/// Checks a session with one device restart in it: one restart counted, no pose jump, the
+/// robot never farther than the tracking bound from the setpoint in any recorded row, and
+/// rendering resumed at the twin's pose after a new ramp and tare (one gap in the cycles).
+void expectOneRestartWithoutAJump(const std::string& json, const Csv& csv, double steps) {
+  EXPECT_EQ(jsonNumber(json, "rendering_cycles"), steps);
+  EXPECT_EQ(jsonNumber(json, "device_restarts"), 1);
+  EXPECT_EQ(jsonNumber(json, "pose_jumps"), 0);
+  EXPECT_EQ(jsonNumber(json, "startup_restarts"), 0);
+  EXPECT_EQ(jsonNumberIn(json, "link", "sessions_started"), 2);
+  EXPECT_NE(json.find("\"replay_exact\": false"), std::string::npos);
+  // Two tares: the first and the one after the restart.
+  EXPECT_GE(jsonNumber(json, "tare_cycles"), 2 * 0.5 / kPeriod);
+  ASSERT_EQ(static_cast<double>(csv.rows.size()), steps + 1);
+  EXPECT_LT(maxTrackingError(csv), kTrackingBound);
+  // The restart's gap: the longest in the cycle column; after it the robot is where the twin
+  // stopped (its setpoint in the row before), within the ramp's tolerance plus 1 mm as in
+  // TenSecondClosedLoopReplaysBitExactlyInBatch.
+  std::size_t after = 0;
+  double longest = 0.0;
+  for (std::size_t r = 2; r < csv.rows.size(); ++r) {
+    const double gap = csv.at(r, "cycle") - csv.at(r - 1, "cycle");
+    if (gap > longest) {
+      longest = gap;
+      after = r;
+    }
+  }
+  ASSERT_GT(after, 0u);
+  EXPECT_GE(longest, 0.5 / kPeriod) << "the gap holds at least a tare";
+  const double dx = csv.at(after, "p_HF_actual_x") - csv.at(after - 1, "p_HF_setpoint_x");
+  const double dy = csv.at(after, "p_HF_actual_y") - csv.at(after - 1, "p_HF_setpoint_y");
+  const double dz = csv.at(after, "p_HF_actual_z") - csv.at(after - 1, "p_HF_setpoint_z");
+  EXPECT_LT(std::sqrt(dx * dx + dy * dy + dz * dz), 0.002 + 1e-3) << "row " << after;
+}
+
+// Issue 14: after a device restart the node went straight back to rendering, its setpoint
+// 7.6 cm from the robot. --restart-at forgets the session as a process restart does; the
+// robot comes back 4 cm away (--restart-offset), as the probe's did.
+TEST_F(NodeLoopback, ADeviceRestartLeadsToARampAndATareNeverToAJump) {
+  Process device = startDevice({"--exit-on-stop", "--setpoint-timeout", kHangTimeout,
+                                "--restart-at", "1", "--restart-offset", "0.04,0,0,0,0,0"});
+  Process node = startNode({"--duration", "3", "--watchdog", kHangTimeout});
+  ASSERT_EQ(waitExit(node, 60), 0) << nodeLog();
+  ASSERT_EQ(waitExit(device, 10), 0);
+  const std::string device_log = readText(path("device.log"));
+  EXPECT_EQ(countBefore(device_log, "restarts"), 1) << device_log;
+  EXPECT_EQ(countBefore(device_log, "sessions bound"), 2) << device_log;
+  expectOneRestartWithoutAJump(readText(path("run.json")), readCsv(path("run.csv")), 3000);
+}
+
+// The same with a real process: the device killed mid-session and started again on its port.
+TEST_F(NodeLoopback, AKilledAndRestartedDeviceProcessIsANewSession) {
+  Process first = startDevice({"--setpoint-timeout", kHangTimeout});
+  // The watchdog freezes the twin while no device runs (the robot reports nothing then).
+  Process node = startNode({"--duration", "3", "--watchdog", "0.05"});
+  ASSERT_TRUE(waitFor([&] { return countLines(path("run.csv.partial")) >= 802; }, 60)) << nodeLog();
+  kill(first.pid, SIGKILL);
+  waitExit(first, 10);
+  Process second = startDevice({"--exit-on-stop", "--setpoint-timeout", kHangTimeout});
+  ASSERT_EQ(waitExit(node, 60), 0) << nodeLog();
+  ASSERT_EQ(waitExit(second, 10), 0);
+  expectOneRestartWithoutAJump(readText(path("run.json")), readCsv(path("run.csv")), 3000);
 }
 
 /// The local IPv4 addresses (host byte order) of the UDP sockets process `pid` has open, from

@@ -277,18 +277,19 @@ void addStats(LinkSessionStats& sum, const LinkSessionStats& s) {
 }
 
 void printSummary(const Counts& n, const LinkSessionStats& link, const FaultyLink& faults,
-                  std::uint64_t skipped_cycles) {
+                  std::uint64_t kernel_drops, std::uint64_t skipped_cycles) {
   std::cout << "haptictwin-device-sim: " << n.samples_sent << " samples sent (" << n.lost
             << " dropped, " << n.duplicated << " duplicated, " << n.reordered << " reordered, "
             << n.malformed << " malformed, " << n.outage_skipped << " withheld in the outage); "
-            << link.accepted << " setpoints used; rejected: ";
+            << link.accepted << " setpoints used; " << link.rejects.total() << " rejected (";
   printRejects(std::cout, link.rejects);
-  std::cout << "; " << link.sessions_started << " sessions bound, " << link.sessions_ended
+  std::cout << "); " << link.sessions_started << " sessions bound, " << link.sessions_ended
             << " ended, " << n.restarts << " restarts; " << link.hellos << " hellos answered, "
             << link.refusals[static_cast<std::size_t>(RefuseReason::kBusy)] << " busy, "
             << link.refusals[static_cast<std::size_t>(RefuseReason::kUnknownSession)]
             << " unknown-session refusals (" << link.refusals_rate_limited << " rate-limited); "
-            << skipped_cycles << " cycles skipped by the clock" << std::endl;
+            << kernel_drops << " kernel drops (full queue); " << skipped_cycles
+            << " cycles skipped by the clock" << std::endl;
   if (faults.outage_gap_max_s >= 0.0) {
     std::cout.precision(9);  // ns
     std::cout << "haptictwin-device-sim: the samples around the outage were sent "
@@ -383,7 +384,7 @@ int main(int argc, char** argv) {
     }
     LinkSessionStats total = n.link_before_restarts;
     addStats(total, link.session->getStats());
-    printSummary(n, total, faults, clock.getNumSkipped());
+    printSummary(n, total, faults, socket.getNumKernelDrops(), clock.getNumSkipped());
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "haptictwin-device-sim: " << e.what() << "\n";
