@@ -6,6 +6,10 @@ target_compile_options(bench_batch PRIVATE ${HAPTICTWIN_WARNINGS})
 add_executable(bench_node_jitter bench_node_jitter.cpp)
 target_link_libraries(bench_node_jitter PRIVATE haptictwin benchmark::benchmark)
 target_compile_options(bench_node_jitter PRIVATE ${HAPTICTWIN_WARNINGS})
+# What the protocol's HMAC tag costs per datagram (docs/protocol.md).
+add_executable(bench_packet_auth bench_packet_auth.cpp)
+target_link_libraries(bench_packet_auth PRIVATE haptictwin benchmark::benchmark)
+target_compile_options(bench_packet_auth PRIVATE ${HAPTICTWIN_WARNINGS})
 
 # Per-cycle cost of every engine on every built-in model (docs/performance.md). MuJoCo is the
 # yardstick where Debian's libmujoco-dev is installed; its CMake config names a missing qhull
