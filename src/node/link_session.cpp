@@ -184,8 +184,9 @@ LinkResult NodeLinkSession::receive(const std::uint8_t* data, std::size_t len,
   RefusePacket refusal;
   if (header.type == PacketType::kRefuse) {
     const DecodeStatus refuse_status = decode(data, len, refusal);
-    if (refuse_status != DecodeStatus::kOk)
+    if (refuse_status != DecodeStatus::kOk) {
       return rejected(stats_, LinkReject::kMalformed, refuse_status);
+    }
     if (refusal.reason != RefuseReason::kUnknownSession) {
       ++stats_.refusals[static_cast<std::size_t>(refusal.reason)];
       last_refusal_ = refusal.reason;
@@ -206,12 +207,14 @@ LinkResult NodeLinkSession::receive(const std::uint8_t* data, std::size_t len,
 
   switch (header.type) {
     case PacketType::kSensor: {
-      if (!isBound() || header.session != session_)
-        return rejected(stats_, LinkReject::kWrongSession);
       SensorPacket decoded;
       const DecodeStatus sensor_status = decode(data, len, decoded);
-      if (sensor_status != DecodeStatus::kOk)
+      if (sensor_status != DecodeStatus::kOk) {
         return rejected(stats_, LinkReject::kMalformed, sensor_status);
+      }
+      if (!isBound() || decoded.session != session_) {
+        return rejected(stats_, LinkReject::kWrongSession);
+      }
       const LinkReject order = acceptSequence(filter_, decoded.sequence, stats_);
       if (order != LinkReject::kNone) return rejected(stats_, order);
       ++stats_.accepted;
@@ -227,8 +230,9 @@ LinkResult NodeLinkSession::receive(const std::uint8_t* data, std::size_t len,
         return rejected(stats_, LinkReject::kMalformed, welcome_status);
       }
       if (isBound()) return rejected(stats_, LinkReject::kUnexpectedType);
-      if (!hello_pending_ || welcome.node_nonce != nonce_)
+      if (!hello_pending_ || welcome.node_nonce != nonce_) {
         return rejected(stats_, LinkReject::kBadNonce);
+      }
       session_ = welcome.session;
       next_sequence_ = 1;
       filter_.reset();
@@ -241,8 +245,9 @@ LinkResult NodeLinkSession::receive(const std::uint8_t* data, std::size_t len,
     case PacketType::kRefuse: {  // unknown session (the others were taken above)
       ++stats_.refusals[static_cast<std::size_t>(refusal.reason)];
       last_refusal_ = refusal.reason;
-      if (!isBound() || refusal.session != session_)
+      if (!isBound() || refusal.session != session_) {
         return rejected(stats_, LinkReject::kWrongSession);
+      }
       endSession();
       LinkResult result;
       result.event = LinkEvent::kSessionEnded;
@@ -324,8 +329,9 @@ LinkResult DeviceLinkSession::receive(const std::uint8_t* data, std::size_t len,
     case PacketType::kHello: {
       HelloPacket hello;
       const DecodeStatus hello_status = decode(data, len, hello);
-      if (hello_status != DecodeStatus::kOk)
+      if (hello_status != DecodeStatus::kOk) {
         return rejected(stats_, LinkReject::kMalformed, hello_status);
+      }
       ++stats_.hellos;
       LinkResult result;
       result.event = LinkEvent::kHandshake;
