@@ -365,6 +365,21 @@ TEST(LinkSession, TheDeviceEndsTheBindingAfterItsTimeoutAndTheNodeReconnects) {
   EXPECT_EQ(link.node.getStats().sessions_started, 2u);
 }
 
+TEST(LinkSession, ASetpointAfterTheTimeoutDoesNotReviveTheBindingEvenBeforeUpdate) {
+  // A bridge whose loop was late (no update() call during the gap): the binding is over all the
+  // same, and the late setpoint is refused as of an unknown session.
+  DeviceLinkConfig config;
+  config.session_timeout_s = 0.1;
+  Link link(nullptr, nullptr, config);
+  link.connect(0);
+  const LinkResult r = link.toDevice(link.nodeSetpoint(0.1), 100 * kMs + 1);
+  EXPECT_EQ(r.reject, LinkReject::kWrongSession);
+  EXPECT_EQ(r.refusal, RefuseReason::kUnknownSession);
+  EXPECT_FALSE(link.device.isBound());
+  EXPECT_EQ(link.device.getStats().sessions_ended, 1u);
+  EXPECT_FALSE(link.device.update(100 * kMs + 2));  // already ended, counted once
+}
+
 TEST(LinkSession, AWelcomeNotFollowedBySetpointsExpiresAndAnotherNodeCanBind) {
   DeviceLinkConfig config;
   config.session_timeout_s = 0.1;

@@ -297,6 +297,7 @@ LinkResult DeviceLinkSession::receive(const std::uint8_t* data, std::size_t len,
                                       const UdpEndpoint& from, std::int64_t now_ns,
                                       SetpointPacket& setpoint, std::uint8_t* reply,
                                       std::size_t reply_capacity) noexcept {
+  update(now_ns);  // a late loop must not let a setpoint revive an expired binding
   const Nonce no_nonce{};
   PacketHeader header;
   const DecodeStatus status = peekHeader(data, len, header);

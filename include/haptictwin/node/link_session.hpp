@@ -197,8 +197,9 @@ class DeviceLinkSession {
                      std::int64_t now_ns, SetpointPacket& setpoint, std::uint8_t* reply,
                      std::size_t reply_capacity) noexcept;
 
-  /// Ends the binding if no valid Setpoint arrived for session_timeout_s before now_ns; call once
-  /// per cycle. True if the binding ended now (counted).
+  /// Ends the binding if no valid Setpoint arrived for session_timeout_s before now_ns, and
+  /// forgets expired Welcomes; call once per cycle (receive() calls it too). True if the binding
+  /// ended now (counted).
   bool update(std::int64_t now_ns) noexcept;
 
   /// While bound: sets packet.session, packet.sequence (the next of this session) and
