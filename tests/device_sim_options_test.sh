@@ -30,6 +30,12 @@ expect "--fault-seed: '-1' is not a whole number (accepted: [0, 4294967295])" --
 expect "--session-timeout: 0 s is outside the accepted range (0, 3600] s" --session-timeout 0
 expect "--restart-at: nan is not a finite number" --restart-at nan
 expect "--robot-delay: 2000 ms is outside the accepted range [0, 1000] ms" --robot-delay 2000
+# A key file others may read is refused, saying how to fix it (docs/protocol.md, "Key").
+KEY=$(mktemp)
+trap 'rm -f "$ERR" "$KEY"' EXIT
+echo 00112233445566778899aabbccddeeff > "$KEY"
+chmod 644 "$KEY"
+expect "run: chmod 600 $KEY" --key-file "$KEY"
 # Loopback unless another address is given (issue 14): the default is the loopback address.
 HELP=$("$SIM" --help)
 grep -qF -- "--listen arg (=127.0.0.1:47000)" <<<"$HELP" || fail "--listen's default is not 127.0.0.1:47000"

@@ -705,7 +705,12 @@ TEST_P(NodeLoopbackIntruder, HasNoEffectOnTheBoundSessionAndIsCountedByReason) {
     EXPECT_EQ(countBefore(device_log, "sessions bound"), 1);
   } else {
     EXPECT_GT(countBefore(device_log, "wrong session"), 0) << device_log;
-    EXPECT_GT(countBefore(device_log, "busy"), 0) << device_log;
+    // Every Hello was answered (Welcome, or busy unless rate-limited: the refusals share one
+    // rate limit), none bound while the node was: two sessions, the previous one and the node's.
+    const double hellos =
+        static_cast<double>(intruder.hellos_sent) + jsonNumberIn(json, "link", "hellos");
+    EXPECT_LE(answered, hellos);
+    EXPECT_GE(answered, hellos - dropped);
     EXPECT_EQ(countBefore(device_log, "sessions bound"), 2)
         << "the previous session and the node's";
   }
@@ -777,6 +782,24 @@ TEST_F(NodeLoopback, AKilledAndRestartedDeviceProcessIsANewSession) {
   ASSERT_EQ(waitExit(node, 60), 0) << nodeLog();
   ASSERT_EQ(waitExit(second, 10), 0);
   expectOneRestartWithoutAJump(readText(path("run.json")), readCsv(path("run.csv")), 3000);
+}
+
+// A key file that others may read is refused before anything is sent, saying how to fix it;
+// a key with the in-process device is refused as meaningless.
+TEST_F(NodeLoopback, AKeyFileOthersCanReadIsRefused) {
+  std::ofstream(path("key")) << "00112233445566778899aabbccddeeff\n";
+  fs::permissions(path("key"), fs::perms::owner_read | fs::perms::owner_write |
+                                   fs::perms::group_read | fs::perms::others_read);
+  Process node = startNode({"--key-file", path("key")});
+  EXPECT_EQ(waitExit(node, 20), 2);
+  EXPECT_NE(nodeLog().find("run: chmod 600 " + path("key")), std::string::npos) << nodeLog();
+  Process simulated = spawn({HAPTICTWIN_NODE, "--device", "simulated", "--key-file", path("key"),
+                             "--output", path("run.csv")},
+                            path("node.log"));
+  EXPECT_EQ(waitExit(simulated, 20), 2);
+  EXPECT_NE(nodeLog().find("--key-file authenticates the UDP link"), std::string::npos)
+      << nodeLog();
+  EXPECT_FALSE(fs::exists(path("run.csv")));
 }
 
 /// The local IPv4 addresses (host byte order) of the UDP sockets process `pid` has open, from

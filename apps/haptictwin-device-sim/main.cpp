@@ -133,6 +133,13 @@ bool parseOptions(int argc, char** argv, Options& o) {
   return true;
 }
 
+// The robot: here the simulated one, in a bridge the driver's connection.
+SimulatedStation makeStation(const Options& o, const Eigen::Isometry3d& X_HF) {
+  return SimulatedStation(o.robot, o.hand,
+                          app::makeHandTarget(o.motion, Eigen::Isometry3d::Identity()),
+                          1.0 / o.rate_hz, X_HF);
+}
+
 // What the bridge counts (the link's own counters are in DeviceLinkSession::getStats()).
 struct Counts {
   std::uint64_t samples_sent = 0, lost = 0, duplicated = 0, reordered = 0, malformed = 0;
@@ -234,8 +241,24 @@ class FaultyLink {
       held_len_ = 0;
     }
   }
-  /// A restarted process holds nothing back.
-  void forget() { held_len_ = 0; }
+  /// True once, at --restart-at s after the grip.
+  bool restartDue(const SimulatedStation& station) {
+    if (restarted_ || f_.restart_at_s < 0.0 || !station.isGripped() ||
+        station.getHandTime_s() < f_.restart_at_s) {
+      return false;
+    }
+    restarted_ = true;
+    held_len_ = 0;  // a restarted process holds nothing back
+    return true;
+  }
+  /// True (and counted) while the sensor outage withholds samples.
+  bool inOutage(const SimulatedStation& station, Counts& n) const {
+    const double t = station.getHandTime_s();
+    const bool out = station.isGripped() && f_.outage_at_s >= 0.0 && t >= f_.outage_at_s &&
+                     t < f_.outage_at_s + f_.outage_for_s;
+    if (out) ++n.outage_skipped;
+    return out;
+  }
 
   double outage_gap_min_s = -1.0, outage_gap_max_s = -1.0;
 
@@ -246,21 +269,10 @@ class FaultyLink {
   std::array<std::uint8_t, kMaxPacketSize> held_{};
   std::size_t held_len_ = 0;
   std::int64_t last_before_send_ns_ = 0, last_after_send_ns_ = 0;
+  bool restarted_ = false;
 };
 
-// Part 4: the robot's newest sample, to the bound node only (nothing while unbound).
-void sendSample(UdpSocket& socket, Link& link, const SimulatedStation& station, bool holding,
-                std::int64_t now, FaultyLink& faults, Counts& n) {
-  SensorPacket sample;
-  sample.t_device_ns = now;
-  sample.wrench_F_H = station.getMeasuredWrench_F_H();
-  sample.X_HF = station.getX_HF();
-  sample.status = holding ? 0u : SensorPacket::kDeviceReady;  // honest: not following now
-  std::array<std::uint8_t, kMaxPacketSize> out{};
-  const std::size_t len = link.session->encodeSensor(sample, out.data(), out.size());
-  if (len > 0) faults.send(socket, link.session->getNode(), out.data(), len, n);
-}
-
+// Adds the counters of a session a restart forgot to the process's totals.
 void addStats(LinkSessionStats& sum, const LinkSessionStats& s) {
   for (std::size_t k = 0; k < kNumLinkRejects; ++k)
     sum.rejects.by_reason[k] += s.rejects.by_reason[k];
@@ -274,6 +286,49 @@ void addStats(LinkSessionStats& sum, const LinkSessionStats& s) {
   sum.sessions_ended += s.sessions_ended;
   sum.hellos += s.hellos;
   sum.refusals_rate_limited += s.refusals_rate_limited;
+}
+
+// The --restart-at fault: as a process restart, a new session object (no binding, sequences
+// from 1), no setpoint, the grip forgotten; the robot where it was, moved by --restart-offset.
+void restartAsANewProcess(const Options& o, PacketAuthenticator* auth, Link& link,
+                          std::optional<SimulatedStation>& station, DeviceCommand& command,
+                          Counts& n) {
+  const Eigen::Isometry3d offset = app::parsePose("restart-offset", o.faults.restart_offset);
+  Eigen::Isometry3d X_HF = station->getX_HF();
+  X_HF.translation() += offset.translation();
+  X_HF.linear() = offset.linear() * X_HF.linear();
+  addStats(n.link_before_restarts, link.session->getStats());
+  link = Link{};
+  link.session = std::make_unique<DeviceLinkSession>(auth, o.link);
+  command = DeviceCommand{};
+  station.emplace(makeStation(o, X_HF));
+  ++n.restarts;
+}
+
+// Part 2: the bridge's own watchdog. No setpoint for setpoint_timeout_s: hold still where the
+// robot is, and say so (not ready) until setpoints come back. True while holding.
+bool holdIfSilent(const Link& link, double setpoint_timeout_s, std::int64_t now,
+                  DeviceCommand& command, SimulatedStation& station) {
+  const bool holding =
+      link.last_setpoint_ns >= 0 && (now - link.last_setpoint_ns) * 1e-9 > setpoint_timeout_s;
+  if (holding) {
+    command.state = NodeState::kConnecting;
+    station.applyCommand(command);
+  }
+  return holding;
+}
+
+// Part 4: the robot's newest sample, to the bound node only (nothing while unbound).
+void sendSample(UdpSocket& socket, Link& link, const SimulatedStation& station, bool holding,
+                std::int64_t now, FaultyLink& faults, Counts& n) {
+  SensorPacket sample;
+  sample.t_device_ns = now;
+  sample.wrench_F_H = station.getMeasuredWrench_F_H();
+  sample.X_HF = station.getX_HF();
+  sample.status = holding ? 0u : SensorPacket::kDeviceReady;  // honest: not following now
+  std::array<std::uint8_t, kMaxPacketSize> out{};
+  const std::size_t len = link.session->encodeSensor(sample, out.data(), out.size());
+  if (len > 0) faults.send(socket, link.session->getNode(), out.data(), len, n);
 }
 
 void printSummary(const Counts& n, const LinkSessionStats& link, const FaultyLink& faults,
@@ -313,14 +368,8 @@ int main(int argc, char** argv) {
     }
     Link link;
     link.session = std::make_unique<DeviceLinkSession>(auth.get(), o.link);
-    const double period_s = 1.0 / o.rate_hz;
-    auto makeStation = [&](const Eigen::Isometry3d& X_HF) {
-      return SimulatedStation(o.robot, o.hand,
-                              app::makeHandTarget(o.motion, Eigen::Isometry3d::Identity()),
-                              period_s, X_HF);
-    };
     std::optional<SimulatedStation> station(
-        makeStation(app::parsePose("start-pose", o.start_pose)));
+        makeStation(o, app::parsePose("start-pose", o.start_pose)));
     if (o.realtime) {
       const RealtimeStatus rt = enableRealtime(70, true);
       if (!rt.warnings.empty()) std::cerr << "haptictwin-device-sim: warning: " << rt.warnings;
@@ -330,57 +379,29 @@ int main(int argc, char** argv) {
     std::cout << "haptictwin-device-sim: listening on " << socket.getLocalEndpoint().toString()
               << ", " << o.rate_hz << " Hz" << (auth ? ", key required" : "") << std::endl;
 
-    const Faults& f = o.faults;
-    FaultyLink faults(f);
-    auto batch = std::make_unique<DatagramBatch<kMaxPacketSize + 1>>();
+    FaultyLink faults(o.faults);
+    auto batch = std::make_unique<DatagramBatch<kMaxPacketSize + 1>>();  // once, not per period
     DeviceCommand command;
     Counts n;
-    bool restarted = false;
-    PeriodicClock clock(static_cast<std::int64_t>(1e9 * period_s));
+    PeriodicClock clock(static_cast<std::int64_t>(1e9 / o.rate_hz));
     clock.start();
     const std::int64_t t0 = monotonicNow_ns();
     while (!g_stop && !(o.exit_on_stop && link.stopping) &&
            !(o.duration_s > 0.0 && (monotonicNow_ns() - t0) * 1e-9 > o.duration_s)) {
       clock.waitNext();
       const std::int64_t now = monotonicNow_ns();
-      receiveDatagrams(socket, *batch, link, *station, command, now, n);
+      receiveDatagrams(socket, *batch, link, *station, command, now, n);  // part 1
       link.session->update(now);  // a silent node's binding ends after --session-timeout
-
-      // Part 2: the bridge's own watchdog: no setpoint for a while -> hold still where the
-      // robot is, and say so (not ready) until setpoints come back.
       const bool holding =
-          link.last_setpoint_ns >= 0 && (now - link.last_setpoint_ns) * 1e-9 > o.setpoint_timeout_s;
-      if (holding) {
-        command.state = NodeState::kConnecting;
-        station->applyCommand(command);
-      }
+          holdIfSilent(link, o.setpoint_timeout_s, now, command, *station);  // part 2
       station->step();  // part 3: the robot's period
-
-      const double t_hand = station->getHandTime_s();
-      if (!restarted && station->isGripped() && f.restart_at_s >= 0.0 && t_hand >= f.restart_at_s) {
-        // As a process restart: a new session object (no binding, sequences from 1), no
-        // setpoint, the grip forgotten; the robot where it was, moved by --restart-offset.
-        const Eigen::Isometry3d offset = app::parsePose("restart-offset", f.restart_offset);
-        Eigen::Isometry3d X_HF = station->getX_HF();
-        X_HF.translation() += offset.translation();
-        X_HF.linear() = offset.linear() * X_HF.linear();
-        addStats(n.link_before_restarts, link.session->getStats());
-        link.session = std::make_unique<DeviceLinkSession>(auth.get(), o.link);
-        link.last_setpoint_ns = -1;
-        command = DeviceCommand{};
-        station.emplace(makeStation(X_HF));
-        faults.forget();
-        restarted = true;
-        ++n.restarts;
+      if (faults.restartDue(*station)) {
+        restartAsANewProcess(o, auth.get(), link, station, command, n);
         continue;
       }
-      if (!link.session->isBound()) continue;
-      if (station->isGripped() && f.outage_at_s >= 0.0 && t_hand >= f.outage_at_s &&
-          t_hand < f.outage_at_s + f.outage_for_s) {
-        ++n.outage_skipped;
-        continue;
+      if (link.session->isBound() && !faults.inOutage(*station, n)) {
+        sendSample(socket, link, *station, holding, now, faults, n);  // part 4
       }
-      sendSample(socket, link, *station, holding, now, faults, n);
     }
     LinkSessionStats total = n.link_before_restarts;
     addStats(total, link.session->getStats());

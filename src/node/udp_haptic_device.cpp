@@ -19,8 +19,7 @@ UdpHapticDevice::UdpHapticDevice(const std::string& device_host, std::uint16_t d
       socket_(UdpSocket::bind(bind_host, bind_port)),
       auth_(makeAuthenticator(key)),
       link_(UdpSocket::resolve(device_host, device_port), auth_.get(), link),
-      // Enough to empty a full queue every cycle; a getsockopt that failed still gets a batch.
-      drain_bound_(std::max<std::size_t>(socket_.getReceiveQueueCapacity(), kMaxDatagramBatch)) {
+      drain_bound_(socket_.getReceiveQueueCapacity()) {  // empties a full queue every cycle
   socket_.connect(link_.getDevice());
 }
 

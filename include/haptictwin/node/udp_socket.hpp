@@ -114,10 +114,13 @@ class UdpSocket {
   }
 
   /// The receive buffer the kernel gave the socket (bytes, SO_RCVBUF) and the most datagrams
-  /// its queue can hold, rcvbuf / kMinDatagramCharge_bytes: draining that many empties it.
+  /// its queue can hold, rcvbuf / kMinDatagramCharge_bytes (at least one batch, should the
+  /// kernel not say): draining that many per cycle empties even a full queue.
   std::size_t getReceiveBufferSize() const noexcept { return rcvbuf_bytes_; }
   std::size_t getReceiveQueueCapacity() const noexcept {
-    return rcvbuf_bytes_ / kMinDatagramCharge_bytes;
+    const std::size_t capacity = rcvbuf_bytes_ / kMinDatagramCharge_bytes;
+    const auto batch = static_cast<std::size_t>(kMaxDatagramBatch);
+    return capacity > batch ? capacity : batch;
   }
   /// Datagrams the kernel dropped for this socket because its queue was full (SO_RXQ_OVFL, as
   /// of the last datagram receiveMany() took; 0 where the kernel does not report it).
