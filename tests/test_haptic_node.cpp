@@ -349,6 +349,7 @@ TEST_P(HapticNodeRestart, StartsOverFromConnectingWithARampFromTheRobotAndATare)
   rig.link.restart(kind == Restart::kNewSession ? 2 : SimulatedHapticDevice::kSessionId, X_shift);
   const double twin_time = rig.twin.getTime();
   const NodeCounters before = rig.node.getCounters();
+  const std::uint64_t allocations_before = getAllocationCount();
   rig.runUntil([&] { return rig.node.getState() == NodeState::kConnecting; }, 200);
   ASSERT_EQ(rig.node.getState(), NodeState::kConnecting);
   EXPECT_EQ(rig.node.getLastCommand().state, NodeState::kConnecting) << "the device holds still";
@@ -379,6 +380,7 @@ TEST_P(HapticNodeRestart, StartsOverFromConnectingWithARampFromTheRobotAndATare)
       },
       20000);
   ASSERT_EQ(rig.node.getState(), NodeState::kRendering);
+  EXPECT_EQ(getAllocationCount() - allocations_before, 0u) << "the restart allocated";
   EXPECT_TRUE(bounded) << "the new ramp moved faster than --ramp-speed";
   EXPECT_TRUE(twin_waited);
   EXPECT_EQ(rig.twin.getTime(), twin_time);
