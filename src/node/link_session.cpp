@@ -65,6 +65,14 @@ LinkResult rejected(LinkSessionStats& stats, LinkReject why,
   return result;
 }
 
+// What happened, with the refusal received if any.
+LinkResult happened(LinkEvent event, RefuseReason refusal = RefuseReason::kNone) noexcept {
+  LinkResult result;
+  result.event = event;
+  result.refusal = refusal;
+  return result;
+}
+
 // Passes seq through the session's filter: kNone if accepted (lost packets counted in stats),
 // else why not.
 LinkReject acceptSequence(SequenceFilter& filter, std::uint64_t seq,
@@ -190,10 +198,7 @@ LinkResult NodeLinkSession::receive(const std::uint8_t* data, std::size_t len,
     if (refusal.reason != RefuseReason::kUnknownSession) {
       ++stats_.refusals[static_cast<std::size_t>(refusal.reason)];
       last_refusal_ = refusal.reason;
-      LinkResult result;
-      result.event = LinkEvent::kRefused;
-      result.refusal = refusal.reason;
-      return result;
+      return happened(LinkEvent::kRefused, refusal.reason);
     }
   }
 
@@ -219,9 +224,7 @@ LinkResult NodeLinkSession::receive(const std::uint8_t* data, std::size_t len,
       if (order != LinkReject::kNone) return rejected(stats_, order);
       ++stats_.accepted;
       sensor = decoded;
-      LinkResult result;
-      result.event = LinkEvent::kAccepted;
-      return result;
+      return happened(LinkEvent::kAccepted);
     }
     case PacketType::kWelcome: {
       WelcomePacket welcome;
@@ -238,9 +241,7 @@ LinkResult NodeLinkSession::receive(const std::uint8_t* data, std::size_t len,
       filter_.reset();
       hello_pending_ = false;
       ++stats_.sessions_started;
-      LinkResult result;
-      result.event = LinkEvent::kSessionStarted;
-      return result;
+      return happened(LinkEvent::kSessionStarted);
     }
     case PacketType::kRefuse: {  // unknown session (the others were taken above)
       ++stats_.refusals[static_cast<std::size_t>(refusal.reason)];
@@ -249,10 +250,7 @@ LinkResult NodeLinkSession::receive(const std::uint8_t* data, std::size_t len,
         return rejected(stats_, LinkReject::kWrongSession);
       }
       endSession();
-      LinkResult result;
-      result.event = LinkEvent::kSessionEnded;
-      result.refusal = refusal.reason;
-      return result;
+      return happened(LinkEvent::kSessionEnded, refusal.reason);
     }
     case PacketType::kSetpoint:
     case PacketType::kHello:
@@ -334,8 +332,7 @@ LinkResult DeviceLinkSession::receive(const std::uint8_t* data, std::size_t len,
         return rejected(stats_, LinkReject::kMalformed, hello_status);
       }
       ++stats_.hellos;
-      LinkResult result;
-      result.event = LinkEvent::kHandshake;
+      LinkResult result = happened(LinkEvent::kHandshake);
       if (bound_ && from != node_) {
         result.reply_size =
             refuse(RefuseReason::kBusy, 0, hello.node_nonce, now_ns, reply, reply_capacity);
