@@ -802,6 +802,23 @@ TEST_F(NodeLoopback, AKeyFileOthersCanReadIsRefused) {
   EXPECT_FALSE(fs::exists(path("run.csv")));
 }
 
+// A key on one side only never binds, and the node says why when it gives up.
+TEST_F(NodeLoopback, AKeyOnTheDeviceOnlyIsReportedWithTheFix) {
+  std::ofstream(path("key")) << "00112233445566778899aabbccddeeff\n";
+  fs::permissions(path("key"), fs::perms::owner_read | fs::perms::owner_write);
+  Process device = startDevice({"--key-file", path("key")});
+  Process node = startNode({"--connect-timeout", "1"});
+  EXPECT_EQ(waitExit(node, 20), 1);
+  EXPECT_NE(nodeLog().find("the device refused: the device has a key and the datagram had no "
+                           "tag; give the node the device's --key-file"),
+            std::string::npos)
+      << nodeLog();
+  kill(device.pid, SIGTERM);
+  EXPECT_EQ(waitExit(device, 10), 0);
+  EXPECT_GT(countBefore(readText(path("device.log")), "no tag but this side has a key"), 0)
+      << readText(path("device.log"));
+}
+
 /// The local IPv4 addresses (host byte order) of the UDP sockets process `pid` has open, from
 /// /proc/<pid>/fd and /proc/net/udp.
 std::vector<std::uint32_t> udpLocalAddresses(pid_t pid) {

@@ -297,6 +297,10 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
     result.exit_code = 1;
     result.error = "no sample from " + std::string(device->getName()) + " within " +
                    formatDefault(o.node.connect_timeout_s) + " s (--connect-timeout)";
+    if (const auto* udp = dynamic_cast<const UdpHapticDevice*>(device.get())) {
+      const std::string why = udp->describeConnectFailure();
+      if (!why.empty()) result.error += ": " + why;
+    }
     out << "haptictwin-node: " << result.error << "\n";
     return result;
   }

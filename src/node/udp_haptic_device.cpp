@@ -77,6 +77,31 @@ void UdpHapticDevice::send(std::int64_t now_ns, const DeviceCommand& command) no
   }
 }
 
+std::string UdpHapticDevice::describeConnectFailure() const {
+  const LinkSessionStats& l = link_.getStats();
+  if (l.rejects.get(LinkReject::kVersion1) > 0) return kVersion1Message;
+  const RefuseReason why = link_.getLastRefusal();
+  const char* fix = "";
+  switch (why) {
+    case RefuseReason::kNone:
+    case RefuseReason::kUnknownSession:
+      return "";
+    case RefuseReason::kBusy:
+      fix = "another node is bound to it; stop that node or wait for its session to time out";
+      break;
+    case RefuseReason::kVersion:
+      fix = "it speaks another protocol version (docs/protocol.md#versioning)";
+      break;
+    case RefuseReason::kTagRequired:
+      fix = "give the node the device's --key-file";
+      break;
+    case RefuseReason::kTagUnexpected:
+      fix = "give the device the node's --key-file, or leave the node's out";
+      break;
+  }
+  return std::string("the device refused: ") + toString(why) + "; " + fix;
+}
+
 DeviceLinkStats UdpHapticDevice::getLinkStats() const {
   // One source of truth: the session's counters, in the node's summary vocabulary.
   const LinkSessionStats& l = link_.getStats();

@@ -45,6 +45,10 @@ class UdpHapticDevice final : public HapticDevice {
   const NodeLinkSession& getLinkSession() const { return link_; }
   /// The most datagrams one poll() takes: the receive queue's capacity (UdpSocket).
   std::size_t getDrainBound() const { return drain_bound_; }
+  /// Why no session came about, for the connect-timeout message (not real-time): the device's
+  /// last refusal and what to do about it, a version 1 peer, or "" if the device never
+  /// answered.
+  std::string describeConnectFailure() const;
   /// Round trip from sending a setpoint to receiving a sample that echoes it (ns).
   const DurationHistogram& getRoundTrip() const { return round_trip_; }
 
