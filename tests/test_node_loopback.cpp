@@ -325,6 +325,11 @@ class NodeLoopback : public ::testing::Test {
   Process startDevice(std::vector<std::string> extra) {
     std::vector<std::string> args = {HAPTICTWIN_DEVICE_SIM, "--listen", "127.0.0.1:" + port_,
                                      "--duration", "60"};
+    // A stall of the node longer than the device's session timeout (0.5 s by default) would end
+    // its session and restart it: only the tests about sessions set it.
+    if (std::find(extra.begin(), extra.end(), "--session-timeout") == extra.end()) {
+      args.insert(args.end(), {"--session-timeout", kHangTimeout});
+    }
     args.insert(args.end(), extra.begin(), extra.end());
     return spawn(args, path("device.log"));
   }
@@ -580,8 +585,10 @@ TEST_P(NodeLoopbackIntruder, HasNoEffectOnTheBoundSessionAndIsCountedByReason) {
   }
   // No --exit-on-stop: the device reads until its queue is empty, then the test ends it, so
   // that every datagram sent to it is accounted for.
+  // The session timeout ends the previous session before the node binds; 1 s: far above a
+  // stall of the node on a busy machine, which would end the node's session too.
   std::vector<std::string> device_args = {"--setpoint-timeout", kHangTimeout, "--session-timeout",
-                                          "0.3"};
+                                          "1"};
   device_args.insert(device_args.end(), key.begin(), key.end());
   Process device = startDevice(device_args);
   const UdpEndpoint device_at =
