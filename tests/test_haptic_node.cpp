@@ -304,10 +304,16 @@ TEST(HapticNode, AFaultyOrSilentDeviceDuringStartUpRestartsItAndNeverEntersTheTa
 // ramp starts exactly where the robot is and the tare runs again.
 enum class Restart { kNewSession, kTranslationJump, kRotationJump };
 
-std::string restartCaseName(const ::testing::TestParamInfo<std::tuple<NodeState, Restart>>& p) {
+const char* toString(Restart r) {
   static const char* const kKinds[] = {"NewSession", "TranslationJump", "RotationJump"};
-  return std::string(toString(std::get<0>(p.param))) +
-         kKinds[static_cast<int>(std::get<1>(p.param))];
+  return kKinds[static_cast<int>(r)];
+}
+std::ostream& operator<<(std::ostream& out, Restart r) {
+  return out << toString(r);
+}
+
+std::string restartCaseName(const ::testing::TestParamInfo<std::tuple<NodeState, Restart>>& p) {
+  return std::string(toString(std::get<0>(p.param))) + toString(std::get<1>(p.param));
 }
 
 class HapticNodeRestart : public ::testing::TestWithParam<std::tuple<NodeState, Restart>> {};
