@@ -5,7 +5,10 @@
 // a flood is drained within one poll, keys are wired through, and nothing allocates per cycle.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
+#include <chrono>
+#include <iostream>
 #include <memory>
 #include <thread>
 
@@ -301,6 +304,36 @@ TEST(UdpHapticDevice, AKeyOnTheNodeOnlyNeverBindsAndSaysWhy) {
   EXPECT_FALSE(b.node.getLinkSession().isBound());
   EXPECT_EQ(b.node.getLinkStats().refusals[static_cast<std::size_t>(RefuseReason::kTagUnexpected)],
             1u);
+}
+
+// What draining a full queue costs the cycle (printed, not asserted: wall-clock), with and
+// without a key: the numbers of docs/protocol.md, "Drain policy".
+TEST(UdpHapticDevice, MeasuresTheCostOfDrainingAFullQueue) {
+  for (const bool keyed : {false, true}) {
+    const PresharedKey key = testKey('9');
+    Bridge b(keyed ? &key : nullptr, keyed ? &key : nullptr);
+    b.connect();
+    const std::vector<std::uint8_t> junk = b.sample(50.0, b.device.getSessionId() ^ 1u, 7);
+    std::vector<double> poll_us;
+    std::uint64_t taken = 0;
+    for (int rep = 0; rep < 50; ++rep) {
+      for (int k = 0; k < 300; ++k) b.sendToNode(junk);  // more than the queue holds
+      Bridge::settle();
+      const std::uint64_t before = b.node.getLinkStats().rejects.total();
+      const auto t0 = std::chrono::steady_clock::now();
+      b.node.poll(b.now, b.reading);
+      const auto t1 = std::chrono::steady_clock::now();
+      taken += b.node.getLinkStats().rejects.total() - before;
+      poll_us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    }
+    std::sort(poll_us.begin(), poll_us.end());
+    const double per_poll = static_cast<double>(taken) / 50.0;
+    std::cout << "[ measured ] " << (keyed ? "with" : "without") << " a key: " << per_poll
+              << " datagrams of " << junk.size() << " bytes per poll, p50 " << poll_us[25]
+              << " us (" << poll_us[25] / per_poll << " us each), max " << poll_us.back()
+              << " us\n";
+    EXPECT_GT(per_poll, 0.0);
+  }
 }
 
 class UdpHapticDeviceAllocations : public ::testing::TestWithParam<bool> {};
