@@ -791,6 +791,29 @@ TEST_F(NodeLoopback, AKilledAndRestartedDeviceProcessIsANewSession) {
   expectOneRestartWithoutAJump(readText(path("run.json")), readCsv(path("run.csv")), 3000);
 }
 
+// A node that crashes and starts again (a new process, a new port) is refused as busy until the
+// device's session timeout ends the old binding, then binds, ramps, tares and renders.
+TEST_F(NodeLoopback, ARestartedNodeBindsAfterTheDevicesSessionTimeout) {
+  Process device = startDevice(
+      {"--exit-on-stop", "--setpoint-timeout", kHangTimeout, "--session-timeout", "0.3"});
+  Process first = startNode({"--duration", "0", "--watchdog", kHangTimeout});
+  ASSERT_TRUE(waitFor([&] { return countLines(path("run.csv.partial")) >= 202; }, 60)) << nodeLog();
+  kill(first.pid, SIGKILL);
+  waitExit(first, 10);
+  Process second = spawn({HAPTICTWIN_NODE, "--device", "udp:127.0.0.1:" + port_, "--output",
+                          path("again.csv"), "--duration", "1", "--watchdog", kHangTimeout},
+                         path("again.log"));
+  ASSERT_EQ(waitExit(second, 60), 0) << readText(path("again.log"));
+  ASSERT_EQ(waitExit(device, 10), 0);
+  const std::string json = readText(path("again.json"));
+  EXPECT_EQ(jsonNumber(json, "rendering_cycles"), 1000);
+  EXPECT_EQ(jsonNumberIn(json, "link", "sessions_started"), 1);
+  EXPECT_EQ(jsonNumber(json, "device_restarts"), 0);
+  const std::string device_log = readText(path("device.log"));
+  EXPECT_EQ(countBefore(device_log, "sessions bound"), 2) << device_log;
+  EXPECT_EQ(countBefore(device_log, "ended"), 1) << "the crashed node's, by the timeout";
+}
+
 // A key file that others may read is refused before anything is sent, saying how to fix it;
 // a key with the in-process device is refused as meaningless.
 TEST_F(NodeLoopback, AKeyFileOthersCanReadIsRefused) {
