@@ -143,7 +143,7 @@ SimulatedStation makeStation(const Options& o, const Eigen::Isometry3d& X_HF) {
 // What the bridge counts (the link's own counters are in DeviceLinkSession::getStats()).
 struct Counts {
   std::uint64_t samples_sent = 0, lost = 0, duplicated = 0, reordered = 0, malformed = 0;
-  std::uint64_t outage_skipped = 0, restarts = 0, replies = 0;
+  std::uint64_t outage_skipped = 0, restarts = 0;
   LinkSessionStats link_before_restarts;  // counters of the sessions a restart forgot
 };
 
@@ -160,16 +160,14 @@ struct Link {
 // (Welcome, Refuse) go to the datagram's sender; accepted setpoints to the robot.
 template <class Batch>
 void receiveDatagrams(UdpSocket& socket, Batch& batch, Link& link, SimulatedStation& station,
-                      DeviceCommand& command, std::int64_t now, Counts& n) {
+                      DeviceCommand& command, std::int64_t now) {
   std::array<std::uint8_t, kMaxPacketSize> reply{};
   drainSocket(socket, batch, socket.getReceiveQueueCapacity(),
               [&](const std::uint8_t* data, std::size_t len, const UdpEndpoint& from) {
                 const LinkResult r =
                     link.session->receive(data, std::min(len, Batch::kStride), from, now,
                                           link.setpoint, reply.data(), reply.size());
-                if (r.reply_size > 0 && socket.sendTo(from, reply.data(), r.reply_size)) {
-                  ++n.replies;
-                }
+                if (r.reply_size > 0) socket.sendTo(from, reply.data(), r.reply_size);
                 if (r.event != LinkEvent::kAccepted) return;
                 link.last_setpoint_ns = now;
                 link.stopping =
@@ -390,7 +388,7 @@ int main(int argc, char** argv) {
            !(o.duration_s > 0.0 && (monotonicNow_ns() - t0) * 1e-9 > o.duration_s)) {
       clock.waitNext();
       const std::int64_t now = monotonicNow_ns();
-      receiveDatagrams(socket, *batch, link, *station, command, now, n);  // part 1
+      receiveDatagrams(socket, *batch, link, *station, command, now);  // part 1
       link.session->update(now);  // a silent node's binding ends after --session-timeout
       const bool holding =
           holdIfSilent(link, o.setpoint_timeout_s, now, command, *station);  // part 2
