@@ -63,7 +63,9 @@ struct DeviceLinkStats {
   std::uint64_t received = 0;  ///< samples accepted
   std::uint64_t rejected = 0;  ///< malformed datagrams (wrong size, version, NaN ...)
   std::uint64_t duplicates = 0, stale = 0, lost = 0;  ///< by sequence number, within a session
-  std::uint64_t foreign = 0;                ///< datagrams from an address other than the device's
+  /// Datagrams from an address other than the device's (UDP: the node's socket is connected,
+  /// so the kernel drops them first and counts them machine-wide, as UDP NoPorts).
+  std::uint64_t foreign = 0;
   std::uint64_t sent = 0, send_errors = 0;  ///< setpoints (UDP: Hellos not included)
   /// Every rejected datagram by reason, and the malformed ones by DecodeStatus (UDP only).
   LinkRejectCounts rejects;

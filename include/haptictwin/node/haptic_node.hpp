@@ -41,7 +41,7 @@ struct NodeParameters {
   /// sent (m, and rad about the relative rotation's axis) is not a robot following the node:
   /// the node starts over from connecting (ramp and tare), as after a device restart. Default:
   /// the farthest the setpoint can move in one watchdog time, min(max_step * rate, max_speed) *
-  /// watchdog_timeout_s (docs/node.md, "Device restarts"): 1 m/s * 0.02 s = 0.02 m and
+  /// watchdog_timeout_s (docs/node.md, "The link"): 1 m/s * 0.02 s = 0.02 m and
   /// 3 rad/s * 0.02 s = 0.06 rad.
   double max_pose_jump_m =
       std::min(limits.max_step_m * rate_hz, limits.max_speed_mps) * watchdog_timeout_s;
