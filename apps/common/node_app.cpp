@@ -359,6 +359,8 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
   printRefusalsJson(node_json, l.refusals);
   std::ostringstream reasons;
   printRejects(reasons, l.rejects);
+  reasons << "; refusals from the device: ";
+  printRefusals(reasons, l.refusals);
   std::string round_trip;
   if (const auto* udp = dynamic_cast<const UdpHapticDevice*>(device.get())) {
     const DurationHistogram& rtt = udp->getRoundTrip();

@@ -43,6 +43,17 @@ void printRejects(std::ostream& out, const LinkRejectCounts& rejects) {
   if (first) out << "none";
 }
 
+void printRefusals(std::ostream& out,
+                   const std::array<std::uint64_t, kMaxRefuseReason + 1>& refusals) {
+  bool first = true;
+  for (std::size_t k = 1; k < refusals.size(); ++k) {
+    if (refusals[k] == 0) continue;
+    out << (first ? "" : ", ") << refusals[k] << " " << toString(static_cast<RefuseReason>(k));
+    first = false;
+  }
+  if (first) out << "none";
+}
+
 void printRejectsJson(std::ostream& out, const LinkRejectCounts& rejects) {
   printNonZeroJson(out, rejects.by_reason,
                    [](std::size_t k) { return toString(static_cast<LinkReject>(k)); });

@@ -13,6 +13,11 @@ namespace haptictwin {
 /// with a non-zero count, the malformed ones by DecodeStatus; "none" if nothing was rejected.
 void printRejects(std::ostream& out, const LinkRejectCounts& rejects);
 
+/// "3 busy: bound to another node, 1 unknown session": refusals by RefuseReason (non-zero ones);
+/// "none" if there were none.
+void printRefusals(std::ostream& out,
+                   const std::array<std::uint64_t, kMaxRefuseReason + 1>& refusals);
+
 /// {"foreign source": 12, "wrong session": 3, ...}: the non-zero reasons, named as toString().
 void printRejectsJson(std::ostream& out, const LinkRejectCounts& rejects);
 
