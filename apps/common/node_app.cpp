@@ -13,6 +13,8 @@
 #include "haptictwin/io/host_port.hpp"
 #include "haptictwin/io/quote_input.hpp"
 #include "haptictwin/model/builtin_models.hpp"
+#include "haptictwin/node/link_report.hpp"
+#include "haptictwin/node/packet_auth.hpp"
 #include "haptictwin/node/periodic_clock.hpp"
 #include "haptictwin/node/session_writer.hpp"
 #include "haptictwin/node/simulated_haptic_device.hpp"
@@ -31,7 +33,11 @@ po::options_description describeNode(NodeOptions& o) {
   session.add_options()("device", po::value(&o.device)->default_value(o.device),
                         "the haptic robot: simulated (in process) or udp:HOST:PORT (a device "
                         "process, docs/protocol.md)")(
-      "bind", po::value(&o.bind)->default_value(o.bind), "the node's UDP address HOST:PORT")(
+      "key-file", po::value(&o.key_file),
+      "pre-shared key file (hex, chmod 600; make one with openssl rand -hex 32): authenticate "
+      "every datagram; the device needs the same (docs/protocol.md)")(
+      "bind", po::value(&o.bind)->default_value(o.bind),
+      "the node's UDP address HOST:PORT; loopback unless given (docs/node.md, \"The link\")")(
       "rate", withRange(o.node.rate_hz, "rate"),
       "loop rate (Hz); the twin steps 1/rate s per cycle")(
       "duration", withRange(o.duration_s, "duration"),
@@ -88,7 +94,11 @@ po::options_description describeNode(NodeOptions& o) {
       "ramp-tolerance", withRange(o.node.ramp.tolerance_m, "ramp-tolerance"),
       "rendering starts when the robot is this close to the twin's pose (m)")(
       "ramp-tolerance-rot", withRange(o.node.ramp.tolerance_rad, "ramp-tolerance-rot"),
-      "... and this close (rad)");
+      "... and this close (rad)")(
+      "max-pose-jump", withRange(o.node.max_pose_jump_m, "max-pose-jump"),
+      "the robot farther than this from the setpoint: start over with a ramp and tare (m)")(
+      "max-pose-jump-rot", withRange(o.node.max_pose_jump_rad, "max-pose-jump-rot"),
+      "... or turned farther than this (rad)");
   po::options_description sim("In-process simulated device (--device simulated)");
   addSimulatedRobotOptions(sim, o.robot, o.sensor_bias);
   addHandOptions(sim, o.hand);
@@ -165,6 +175,8 @@ bool parseNodeOptions(int argc, const char* const* argv, NodeOptions& o, std::os
         {"speed_radps", "--ramp-speed-rot"},
         {"tolerance_m", "--ramp-tolerance"},
         {"tolerance_rad", "--ramp-tolerance-rot"},
+        {"max_pose_jump_m", "--max-pose-jump"},
+        {"max_pose_jump_rad", "--max-pose-jump-rot"},
     };
     std::string options;
     const std::string what = e.what();
@@ -186,6 +198,11 @@ bool parseNodeOptions(int argc, const char* const* argv, NodeOptions& o, std::os
   if (o.device != "simulated" && o.device.rfind("udp:", 0) != 0) {
     throw std::invalid_argument("--device: " + quoteInput(o.device) +
                                 " (known: simulated, udp:HOST:PORT)");
+  }
+  if (!o.key_file.empty() && o.device == "simulated") {
+    throw std::invalid_argument(
+        "--key-file authenticates the UDP link: give --device "
+        "udp:HOST:PORT, or leave the key out");
   }
   // Checked before the session, so a bad path never costs a ramp, a tare and a session.
   const std::filesystem::path out_path(o.output);
@@ -235,8 +252,11 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
   } else {
     const HostPort device_at = parseHostPort("device", o.device.substr(4));
     const HostPort bind_at = parseHostPort("bind", o.bind);
+    std::unique_ptr<PresharedKey> key;
+    if (!o.key_file.empty())
+      key = std::make_unique<PresharedKey>(loadKeyFile("--key-file", o.key_file));
     device = std::make_unique<UdpHapticDevice>(device_at.host, device_at.port, bind_at.host,
-                                               bind_at.port);
+                                               bind_at.port, key.get());
   }
 
   const std::string stem = stemOf(o.output);
@@ -281,6 +301,10 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
     result.exit_code = 1;
     result.error = "no sample from " + std::string(device->getName()) + " within " +
                    formatDefault(o.node.connect_timeout_s) + " s (--connect-timeout)";
+    if (const auto* udp = dynamic_cast<const UdpHapticDevice*>(device.get())) {
+      const std::string why = udp->describeConnectFailure();
+      if (!why.empty()) result.error += ": " + why;
+    }
     out << "haptictwin-node: " << result.error << "\n";
     return result;
   }
@@ -306,11 +330,15 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
             << ", \"ramp_cycles\": " << c.ramp_cycles << ", \"tare_cycles\": " << c.tare_cycles
             << ", \"frozen_cycles\": " << c.frozen_cycles << ", \"freezes\": " << c.freezes
             << ", \"startup_restarts\": " << c.startup_restarts
-            << ", \"watchdog_trips\": " << c.watchdog_trips
+            << ", \"device_restarts\": " << c.device_restarts
+            << ", \"pose_jumps\": " << c.pose_jumps << ", \"watchdog_trips\": " << c.watchdog_trips
             << ", \"sensor_expired\": " << c.sensor_expired
-            << ", \"device_stops\": " << c.device_stops
-            << ", \"engine_failures\": " << c.engine_failures
-            << ", \"replay_exact\": " << (c.freezes == 0 ? "true" : "false") << ", \"bias\": [";
+            << ", \"device_stops\": " << c.device_stops << ", \"engine_failures\": "
+            << c.engine_failures
+            // A freeze or a restart stopped the twin; a wrench log cannot express that.
+            << ", \"replay_exact\": "
+            << (c.freezes + c.device_restarts + c.pose_jumps == 0 ? "true" : "false")
+            << ", \"bias\": [";
   for (int k = 0; k < 6; ++k) node_json << (k ? ", " : "") << sc.getBias()[k];
   node_json << "], \"sensor\": {\"not_finite\": " << sc.getNumRejectedNotFinite()
             << ", \"absurd\": " << sc.getNumRejectedAbsurd()
@@ -323,20 +351,21 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
             << ", \"duplicates\": " << l.duplicates << ", \"stale\": " << l.stale
             << ", \"lost\": " << l.lost << ", \"foreign\": " << l.foreign
             << ", \"sent\": " << l.sent << ", \"send_errors\": " << l.send_errors
-            << ", \"rejected_by_reason\": {";
-  // Why malformed datagrams were rejected, by DecodeStatus.
-  std::string reasons;
-  bool first_reason = true;
-  for (std::uint8_t k = 1; k <= static_cast<std::uint8_t>(DecodeStatus::kBadLimitValue); ++k) {
-    const std::uint64_t count = l.rejected_by_reason[k];
-    if (count == 0) continue;
-    const char* reason = toString(static_cast<DecodeStatus>(k));
-    node_json << (first_reason ? "" : ", ") << quoteJson(reason) << ": " << count;
-    reasons += std::string(first_reason ? " (" : ", ") + std::to_string(count) + " " + reason;
-    first_reason = false;
-  }
-  if (!reasons.empty()) reasons += ")";
-  node_json << "}";
+            << ", \"rejected_total\": " << l.rejects.total()
+            << ", \"sessions_started\": " << l.sessions_started
+            << ", \"sessions_ended\": " << l.sessions_ended << ", \"hellos\": " << l.hellos
+            << ", \"drain_limited\": " << l.drain_limited
+            << ", \"kernel_drops\": " << l.kernel_drops << ", \"rejected_by_reason\": ";
+  // The flat numbers first (tools read them as a flat object), then the reasons.
+  printMalformedJson(node_json, l.rejects);
+  node_json << ", \"rejects\": ";
+  printRejectsJson(node_json, l.rejects);
+  node_json << ", \"refusals\": ";
+  printRefusalsJson(node_json, l.refusals);
+  std::ostringstream reasons;
+  printRejects(reasons, l.rejects);
+  reasons << "; refusals from the device: ";
+  printRefusals(reasons, l.refusals);
   std::string round_trip;
   if (const auto* udp = dynamic_cast<const UdpHapticDevice*>(device.get())) {
     const DurationHistogram& rtt = udp->getRoundTrip();
@@ -382,14 +411,16 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
       << c.tare_cycles << " taring, " << c.rendering_cycles << " rendering, " << c.frozen_cycles
       << " frozen cycles; " << c.freezes << " freezes (" << c.watchdog_trips << " watchdog, "
       << c.sensor_expired << " sensor, " << c.device_stops << " device, " << c.engine_failures
-      << " engine)\n"
+      << " engine); " << c.startup_restarts << " start-up restarts, " << c.device_restarts
+      << " device restarts, " << c.pose_jumps << " pose jumps\n"
       << "  sensor: bias [" << sc.getBias().transpose() << "], " << sc.getNumRejectedNotFinite()
       << " not finite, " << sc.getNumRejectedAbsurd() << " absurd, " << sc.getNumSaturated()
       << " saturated; setpoint limits acted " << lim.getNumStepLimited() << " (step) + "
       << lim.getNumSpeedLimited() << " (speed) times\n"
-      << "  link: " << l.received << " samples, " << l.rejected << " malformed" << reasons << ", "
-      << l.duplicates << " duplicates, " << l.stale << " out of order, " << l.lost << " lost, "
-      << l.sent << " setpoints sent" << round_trip << "\n  timing: ";
+      << "  link: " << l.received << " samples, " << l.lost << " lost, " << l.sent
+      << " setpoints sent" << round_trip << "; " << l.sessions_started << " sessions, " << l.hellos
+      << " hellos\n  rejected: " << reasons.str() << "; " << l.drain_limited
+      << " cycles at the drain bound, " << l.kernel_drops << " kernel drops\n  timing: ";
   stats.printText(out);
   out << "  real-time: SCHED_FIFO " << (rt.fifo ? "yes" : "no") << ", mlockall "
       << (rt.locked ? "yes" : "no") << "\n  ";

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <ostream>
 
+#include "haptictwin/node/link_session.hpp"
 #include "haptictwin/types.hpp"
 
 namespace haptictwin {
@@ -21,6 +22,10 @@ enum class NodeState : std::uint32_t {
   kTaring = 5,      ///< at the initial pose, estimating the sensor bias; setpoint held
 };
 const char* toString(NodeState state);
+/// Writes toString(state) (for logs and test failures).
+inline std::ostream& operator<<(std::ostream& out, NodeState state) {
+  return out << toString(state);
+}
 
 /// Device status flags (protocol field `status`).
 enum DeviceFlags : std::uint32_t {
@@ -39,6 +44,10 @@ struct DeviceReading {
   Eigen::Isometry3d X_HF = Eigen::Isometry3d::Identity();  ///< actual flange pose (m)
   std::uint32_t flags = 0;                                 ///< DeviceFlags
   bool valid = false;                                      ///< at least one sample has ever arrived
+  /// The device session the newest sample belongs to (0: none, e.g. the link's session ended).
+  /// A change means the device restarted (a new session, docs/protocol.md): the node starts
+  /// over from connecting, with a new ramp and tare. SimulatedHapticDevice keeps it constant.
+  std::uint64_t session_id = 0;
 };
 
 /// The node's output of one cycle.
@@ -51,14 +60,23 @@ struct DeviceCommand {
   std::array<std::int8_t, kMaxJoints> limit{};  ///< -1, 0, +1 (LimitState)
 };
 
-/// Counters a device keeps about its link.
+/// Counters a device keeps about its link (the UDP link's come from its NodeLinkSession).
 struct DeviceLinkStats {
   std::uint64_t received = 0;  ///< samples accepted
-  std::uint64_t rejected = 0;  ///< malformed packets (wrong size, version, NaN ...)
-  std::uint64_t duplicates = 0, stale = 0, lost = 0;  ///< by sequence number
-  std::uint64_t foreign = 0;  ///< datagrams from an address other than the device's
-  std::uint64_t sent = 0, send_errors = 0;
-  std::uint64_t rejected_by_reason[16] = {};  ///< indexed by DecodeStatus (UDP only)
+  std::uint64_t rejected = 0;  ///< malformed datagrams (wrong size, version, NaN ...)
+  std::uint64_t duplicates = 0, stale = 0, lost = 0;  ///< by sequence number, within a session
+  /// Datagrams from an address other than the device's (UDP: the node's socket is connected,
+  /// so the kernel drops them first and counts them machine-wide, as UDP NoPorts).
+  std::uint64_t foreign = 0;
+  std::uint64_t sent = 0, send_errors = 0;  ///< setpoints (UDP: Hellos not included)
+  /// Every rejected datagram by reason, and the malformed ones by DecodeStatus (UDP only).
+  LinkRejectCounts rejects;
+  std::uint64_t sessions_started = 0, sessions_ended = 0, hellos = 0;  ///< UDP only
+  /// Refusals the device sent us, by RefuseReason (UDP only).
+  std::array<std::uint64_t, kMaxRefuseReason + 1> refusals{};
+  /// Cycles whose drain stopped at its bound with datagrams still queued (a flood), and the
+  /// datagrams the kernel dropped for a full receive queue (SO_RXQ_OVFL). UDP only.
+  std::uint64_t drain_limited = 0, kernel_drops = 0;
 };
 
 class HapticDevice {
