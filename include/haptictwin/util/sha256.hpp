@@ -1,9 +1,10 @@
 // SHA-256 (FIPS 180-4) of a file or a string, as lower-case hex: the batch sidecars record which
-// exact model file a trajectory came from.
+// exact model file a trajectory came from. Computed by OpenSSL's libcrypto (EVP); this header
+// keeps OpenSSL out of the library's public interface.
 #pragma once
 
-#include <array>
 #include <cstdint>
+#include <memory>
 #include <streambuf>
 #include <string>
 #include <vector>
@@ -13,16 +14,21 @@ namespace haptictwin {
 /// Incremental SHA-256: a file is hashed in chunks, so its size never has to fit in memory.
 class Sha256 {
  public:
+  /// Throws std::runtime_error when libcrypto cannot set up SHA-256.
+  Sha256();
+  ~Sha256();
+  Sha256(Sha256&&) noexcept;
+  Sha256& operator=(Sha256&&) noexcept;
+  Sha256(const Sha256&) = delete;
+  Sha256& operator=(const Sha256&) = delete;
+
   void update(const char* data, std::size_t size);
   /// The digest as 64 lower-case hex digits; the object is spent after it.
   std::string finishHex();
 
  private:
-  std::array<std::uint32_t, 8> h_ = {0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
-                                     0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19};
-  std::array<unsigned char, 64> block_{};
-  std::size_t used_ = 0;
-  std::uint64_t length_ = 0;
+  struct Context;
+  std::unique_ptr<Context> context_;
 };
 
 /// An input stream buffer over `source` that hashes every byte it hands on, so that a file's
