@@ -204,6 +204,45 @@ TEST(LinkSession, AnIntrudersHelloWhileBoundIsRefusedBusy) {
   EXPECT_EQ(link.toDevice(link.nodeSetpoint(0.2), 2 * kMs).event, LinkEvent::kAccepted);
 }
 
+// Issue 14 follow-up: the Refuse rate limit was shared by all reasons, so a flood of
+// unknown-session setpoints took every reply and a second node's Hello got no "busy".
+TEST(LinkSession, AFloodOfUnknownSessionSetpointsLeavesTheBusyBudgetToASecondNode) {
+  Link link;
+  link.connect(0);
+  const DeviceLinkConfig config;
+  const auto interval_ns = static_cast<std::int64_t>(config.refuse_interval_s * 1e9);
+  // The flood: one unknown-session setpoint every microsecond, for a whole budget period.
+  SetpointPacket forged;
+  forged.session = link.node.getSessionId() ^ 1u;
+  std::array<std::uint8_t, kMaxPacketSize> buf{};
+  const std::int64_t t0 = kMs;
+  std::uint64_t flood = 0;
+  for (std::int64_t t = t0; t < t0 + interval_ns; t += 1000) {
+    forged.sequence = ++flood;
+    const std::size_t n = encode(forged, buf.data(), buf.size());
+    link.toDevice(Datagram(buf.begin(), buf.begin() + static_cast<long>(n)), t, kIntruder);
+  }
+  const LinkSessionStats& stats = link.device.getStats();
+  ASSERT_EQ(stats.refusals[static_cast<std::size_t>(RefuseReason::kUnknownSession)], 1u)
+      << "one unknown-session reply per period";
+  ASSERT_EQ(stats.refusals_rate_limited, flood - 1);
+  // A second node's Hello in the middle of that period: told busy at once, whatever the flood.
+  NodeLinkSession second(kDevice, nullptr);
+  const std::size_t n = second.makeHello(0, buf.data(), buf.size());
+  const LinkResult r = link.toDevice(Datagram(buf.begin(), buf.begin() + static_cast<long>(n)),
+                                     t0 + interval_ns / 2, kOtherNode);
+  EXPECT_EQ(r.refusal, RefuseReason::kBusy);
+  ASSERT_GT(r.reply_size, 0u) << "the flood spent the busy budget";
+  EXPECT_EQ(decodeRefuse(link.reply).reason, RefuseReason::kBusy);
+  // Its own budget is bounded too: a second Hello within the period gets no reply.
+  const std::size_t m = second.makeHello(100 * kMs, buf.data(), buf.size());  // a new Hello is due
+  EXPECT_EQ(link.toDevice(Datagram(buf.begin(), buf.begin() + static_cast<long>(m)),
+                          t0 + interval_ns / 2 + 1000, kOtherNode)
+                .reply_size,
+            0u);
+  EXPECT_EQ(stats.refusals[static_cast<std::size_t>(RefuseReason::kBusy)], 1u);
+}
+
 TEST(LinkSession, ForeignAndWrongSessionSetpointsAreRejectedAndCountedByReason) {
   Link link;
   link.connect(0);

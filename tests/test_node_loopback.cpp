@@ -661,6 +661,15 @@ TEST_P(NodeLoopbackIntruder, HasNoEffectOnTheBoundSessionAndIsCountedByReason) {
   ASSERT_TRUE(waitFor([&] { return udpReceiveQueue(device_port) == 0; }, 20));
   kill(device.pid, SIGTERM);
   ASSERT_EQ(waitExit(device, 10), 0) << readText(path("device.log"));
+  // What the intruder heard back: the refusals of its Hellos and of its guessed sessions.
+  std::array<double, kMaxRefuseReason + 1> heard{};
+  while (intruder.socket.waitReadable(0.05)) {
+    RefusePacket refusal;
+    const long n = intruder.socket.receive(in.data(), in.size());
+    if (n > 0 && decode(in.data(), static_cast<std::size_t>(n), refusal) == DecodeStatus::kOk) {
+      ++heard[static_cast<std::size_t>(refusal.reason)];
+    }
+  }
   const double no_ports = readUdpCounter("NoPorts") - no_ports_before;
   const double backlog_drops = readBacklogDrops() - backlog_drops_before;
   const std::string json = readText(path("run.json"));
@@ -712,8 +721,13 @@ TEST_P(NodeLoopbackIntruder, HasNoEffectOnTheBoundSessionAndIsCountedByReason) {
     EXPECT_EQ(countBefore(device_log, "sessions bound"), 1);
   } else {
     EXPECT_GT(countBefore(device_log, "wrong session"), 0) << device_log;
-    // Every Hello was answered (Welcome, or busy unless rate-limited: the refusals share one
-    // rate limit), none bound while the node was: two sessions, the previous one and the node's.
+    // Every Hello was answered (Welcome, or busy unless rate-limited), none bound while the
+    // node was: two sessions, the previous one and the node's. Busy has its own budget, so each
+    // round's guessed-session setpoints (refused first) never silence it: the intruder is told
+    // why it cannot bind, at least once, and heard every busy the device sent.
+    const double busy = countBefore(device_log, "busy");
+    EXPECT_GT(busy, 0) << device_log;
+    EXPECT_EQ(heard[static_cast<std::size_t>(RefuseReason::kBusy)], busy) << device_log;
     const double hellos =
         static_cast<double>(intruder.hellos_sent) + jsonNumberIn(json, "link", "hellos");
     EXPECT_LE(answered, hellos);

@@ -272,8 +272,10 @@ DeviceLinkSession::DeviceLinkSession(PacketAuthenticator* auth, const DeviceLink
 std::size_t DeviceLinkSession::refuse(RefuseReason reason, std::uint64_t session, const Nonce& echo,
                                       std::int64_t now_ns, std::uint8_t* reply,
                                       std::size_t capacity) noexcept {
-  if (refused_once_ &&
-      elapsed_ns(now_ns, last_refuse_ns_) < static_cast<std::uint64_t>(refuse_interval_ns_)) {
+  // Each reason spends its own budget (a RefuseReason is in [1, kMaxRefuseReason] here).
+  const auto k = static_cast<std::size_t>(reason);
+  if (refused_once_[k] &&
+      elapsed_ns(now_ns, last_refuse_ns_[k]) < static_cast<std::uint64_t>(refuse_interval_ns_)) {
     ++stats_.refusals_rate_limited;
     return 0;
   }
@@ -285,8 +287,8 @@ std::size_t DeviceLinkSession::refuse(RefuseReason reason, std::uint64_t session
   refusal.echo_nonce = echo;
   const std::size_t len = encodeSealed(refusal, auth_, reply, capacity);
   if (len == 0) return 0;
-  refused_once_ = true;
-  last_refuse_ns_ = now_ns;
+  refused_once_[k] = true;
+  last_refuse_ns_[k] = now_ns;
   ++stats_.refusals[static_cast<std::size_t>(reason)];
   return len;
 }

@@ -168,8 +168,10 @@ struct DeviceLinkConfig {
   /// The binding ends when no valid Setpoint arrived for this long (s), in
   /// (0, kMaxSessionTimeout_s]. A Welcome not followed by a Setpoint expires after the same time.
   double session_timeout_s = 0.5;
-  /// Least time between two Refuse replies (s), in [0, kMaxRefuseInterval_s]: a flood of bad
-  /// datagrams gets few answers.
+  /// Least time between two Refuse replies of the same reason (s), in [0, kMaxRefuseInterval_s]:
+  /// a flood of bad datagrams gets few answers. Each RefuseReason has its own budget (at most one
+  /// reply per reason per interval, so at most kMaxRefuseReason per interval in all): a flood of
+  /// unknown-session setpoints never silences the "busy" a second node needs to hear.
   double refuse_interval_s = 0.01;
 };
 
@@ -227,8 +229,9 @@ class DeviceLinkSession {
   std::uint64_t next_sequence_ = 1;  // of this session's Sensor packets
   std::uint64_t reply_sequence_ = 0;
   std::int64_t last_setpoint_ns_ = 0;
-  bool refused_once_ = false;
-  std::int64_t last_refuse_ns_ = 0;
+  // Per RefuseReason: when its last Refuse was sent (valid once refused_once_ is set).
+  std::array<bool, kMaxRefuseReason + 1> refused_once_{};
+  std::array<std::int64_t, kMaxRefuseReason + 1> last_refuse_ns_{};
   std::array<Pending, kMaxPendingSessions> pending_{};
   SequenceFilter filter_;
   LinkSessionStats stats_;
