@@ -132,6 +132,7 @@ add_library(haptictwin SHARED
   src/node/simulated_haptic_device.cpp
   src/node/simulated_station.cpp
   src/node/startup_ramp.cpp
+  src/node/tracking_path.cpp
   src/node/udp_haptic_device.cpp
   src/node/udp_socket.cpp
   src/visual/desktop_view.cpp

@@ -451,6 +451,272 @@ TEST(HapticNode, NormalTrackingIsNeverAPoseJump) {
   EXPECT_EQ(rig.node.getState(), NodeState::kRendering);
 }
 
+/// A robot that trails the node's setpoint by exactly `lag_cycles` cycles (transport, control
+/// and its own dynamics in one delay), reporting a fresh sample every cycle; its pose is the
+/// setpoint sent lag_cycles ago, plus `offset` (m, in H) once set. The wrench is the test's.
+class TrailingDevice final : public HapticDevice {
+ public:
+  TrailingDevice(std::size_t lag_cycles, const Eigen::Isometry3d& X_HF_start)
+      : lag_(lag_cycles), sent_(lag_cycles + 1, X_HF_start) {}
+  const char* getName() const override { return "trailing"; }
+  void poll(std::int64_t now_ns, DeviceReading& reading) noexcept override {
+    reading.fresh = true;
+    reading.valid = true;
+    reading.t_ns = now_ns;
+    reading.session_id = 1;
+    reading.flags = kDeviceReady;
+    reading.wrench_F_H = wrench_F_H;
+    reading.X_HF = sent_[(next_ + sent_.size() - lag_ - 1) % sent_.size()];  // lag cycles old
+    reading.X_HF.translation() += offset;
+  }
+  void send(std::int64_t, const DeviceCommand& command) noexcept override {
+    // Follows only what a bridge follows; holds still otherwise.
+    const bool follow =
+        command.state != NodeState::kConnecting && command.state != NodeState::kStopping;
+    const Eigen::Isometry3d held = sent_[(next_ + sent_.size() - 1) % sent_.size()];
+    sent_[next_] = follow ? command.X_HF_setpoint : held;
+    next_ = (next_ + 1) % sent_.size();
+  }
+  DeviceLinkStats getLinkStats() const override { return {}; }
+
+  Vector6d wrench_F_H = Vector6d::Zero();  // applied, at F in H [N; N m]
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+
+ private:
+  std::size_t lag_;
+  std::vector<Eigen::Isometry3d> sent_;  // the last lag + 1 poses the robot was told (a ring)
+  std::size_t next_ = 0;
+};
+
+struct TrailingRig {
+  explicit TrailingRig(const NodeParameters& params = {})
+      : twin(panda(), TwinParameters{}, TwinPlacement{},
+             getHomeConfiguration(getBuiltinModel("panda"), *panda())),
+        device(kLagCycles, twin.getX_HF_setpoint()),
+        node(twin, device, params, nullptr) {}
+  void run(int cycles) {
+    for (int k = 0; k < cycles; ++k) {
+      node.cycle(now);
+      now += kPeriodNs;
+    }
+  }
+  /// Renders, then pushes the handle along +y (N) until the setpoint moves at the limiter's
+  /// speed bound for longer than the lag; returns false if it never got there.
+  bool pushToFullSpeed(double force_N) {
+    for (int k = 0; k < 20000 && node.getState() != NodeState::kRendering; ++k) run(1);
+    if (node.getState() != NodeState::kRendering) return false;
+    device.wrench_F_H[1] = force_N;
+    const double v_max = node.getParameters().limits.max_speed_mps;
+    int at_full_speed = 0;
+    for (int k = 0; k < 5000 && at_full_speed <= static_cast<int>(kLagCycles); ++k) {
+      const Eigen::Vector3d before = node.getLastCommand().X_HF_setpoint.translation();
+      run(1);
+      const double v = (node.getLastCommand().X_HF_setpoint.translation() - before).norm() / kDt;
+      at_full_speed = v >= v_max * (1.0 - 1e-9) ? at_full_speed + 1 : 0;
+    }
+    return at_full_speed > static_cast<int>(kLagCycles);
+  }
+  static constexpr std::size_t kLagCycles = 40;  // 40 ms at 1 kHz
+
+  Twin twin;
+  TrailingDevice device;
+  HapticNode node;
+  std::int64_t now = 5'000'000'000;
+};
+
+// Issue 14 follow-up: the pose-jump check compared the robot with the LAST setpoint, so a robot
+// 40 ms behind its setpoint at the limiter's 1 m/s (4 cm) was taken for a jump (the bound is
+// 2 cm) and restarted mid-session. The robot is on its path when it is near any setpoint sent
+// during the last max_tracking_lag_s.
+TEST(HapticNode, ARobotTrailingItsSetpointBy40msAt1mpsIsNeverAPoseJump) {
+  TrailingRig rig;
+  const NodeParameters& params = rig.node.getParameters();
+  ASSERT_GE(params.max_tracking_lag_s, TrailingRig::kLagCycles * kDt) << "the default covers it";
+  ASSERT_TRUE(rig.pushToFullSpeed(100.0))
+      << "the setpoint never reached the speed bound for the lag: " << rig.node.getState()
+      << " after " << rig.node.getCounters().pose_jumps << " pose jumps";
+  double worst_m = 0.0;
+  for (int k = 0; k < 100 && rig.node.getState() == NodeState::kRendering; ++k) {
+    rig.run(1);
+    worst_m = std::max(worst_m, (rig.node.getLastReading().X_HF.translation() -
+                                 rig.node.getLastCommand().X_HF_setpoint.translation())
+                                    .norm());
+  }
+  std::cout << "[ measured ] the robot trailed the last setpoint by up to " << worst_m
+            << " m; bound " << params.max_pose_jump_m << " m\n";
+  EXPECT_GT(worst_m, params.max_pose_jump_m) << "the last setpoint alone would call it a jump";
+  EXPECT_EQ(rig.node.getCounters().pose_jumps, 0u);
+  EXPECT_EQ(rig.node.getState(), NodeState::kRendering);
+}
+
+TEST(HapticNode, AFourCentimetreJumpOffTheRecentPathStillTrips) {
+  TrailingRig rig;
+  ASSERT_TRUE(rig.pushToFullSpeed(100.0));
+  ASSERT_EQ(rig.node.getCounters().pose_jumps, 0u);
+  // Across the motion (along +y): 4 cm off every pose of the path.
+  rig.device.offset << 0.04, 0, 0;
+  ASSERT_GT(0.04, rig.node.getParameters().max_pose_jump_m);
+  rig.run(1);
+  EXPECT_EQ(rig.node.getCounters().pose_jumps, 1u);
+  EXPECT_EQ(rig.node.getState(), NodeState::kConnecting);
+}
+
+TEST(HapticNode, TheDerivedPoseJumpBoundsFollowTheActualParameters) {
+  // 0 (the default) is derived from the parameters given, not from the struct's defaults.
+  NodeParameters p;
+  p.limits.max_speed_mps = 0.5;
+  p.watchdog_timeout_s = 0.04;
+  const NodeParameters r = p.resolved();
+  EXPECT_EQ(r.max_pose_jump_m,
+            std::min(p.limits.max_step_m * p.rate_hz, p.limits.max_speed_mps) * 0.04);
+  EXPECT_EQ(r.max_pose_jump_rad,
+            std::min(p.limits.max_step_rad * p.rate_hz, p.limits.max_speed_radps) * 0.04);
+  EXPECT_EQ(r.reconnect_timeout_s, kReconnectWatchdogs * 0.04);
+  // The link's default is the node's derived one for the default watchdog.
+  EXPECT_EQ(NodeParameters{}.resolved().reconnect_timeout_s, NodeLinkConfig{}.reconnect_timeout_s);
+  // A bound given is kept; the path holds rate * lag + 1 setpoints.
+  p.max_pose_jump_m = 0.05;
+  EXPECT_EQ(p.resolved().max_pose_jump_m, 0.05);
+  EXPECT_EQ(
+      NodeParameters{}.getTrackingPathPoses(),
+      static_cast<std::size_t>(std::lround(NodeParameters{}.max_tracking_lag_s * 1000.0)) + 1);
+}
+
+/// The UDP link without sockets: the node's NodeLinkSession and a bridge's DeviceLinkSession
+/// hand their datagrams to each other directly, in front of the simulated robot, as
+/// UdpHapticDevice and haptictwin-device-sim do over UDP. resetSequence() makes the bridge
+/// number its samples from 1 again within its session (a bridge that lost its counter).
+class LinkedDevice final : public HapticDevice {
+ public:
+  explicit LinkedDevice(SimulatedHapticDevice& robot, const NodeLinkConfig& config)
+      : robot_(robot), node_(kBridgeAt, nullptr, config), bridge_(nullptr) {}
+  void resetSequence() {
+    reset_session_ = bridge_.getSessionId();
+    reset_sequence_ = 0;
+  }
+  const char* getName() const override { return "linked"; }
+  void poll(std::int64_t now_ns, DeviceReading& reading) noexcept override {
+    reading.fresh = false;
+    robot_.poll(now_ns, robot_reading_);
+    if (robot_reading_.fresh && bridge_.isBound()) {
+      SensorPacket p;
+      p.wrench_F_H = robot_reading_.wrench_F_H;
+      p.X_HF = robot_reading_.X_HF;
+      p.status = robot_reading_.flags;
+      std::size_t n = bridge_.encodeSensor(p, buf_.data(), buf_.size());
+      if (reset_session_ != 0 && bridge_.getSessionId() == reset_session_) {
+        p.sequence = ++reset_sequence_;  // the same session, its sequence from 1 again
+        n = encode(p, buf_.data(), buf_.size());
+      }
+      if (node_.receive(buf_.data(), n, kBridgeAt, now_ns, sensor_).event == LinkEvent::kAccepted) {
+        reading.fresh = reading.valid = true;
+        reading.t_ns = now_ns;
+        reading.session_id = sensor_.session;
+        reading.wrench_F_H = sensor_.wrench_F_H;
+        reading.X_HF = sensor_.X_HF;
+        reading.flags = sensor_.status;
+      }
+    }
+    if (node_.update(now_ns)) reading.session_id = 0;  // as UdpHapticDevice::poll
+  }
+  void send(std::int64_t now_ns, const DeviceCommand& command) noexcept override {
+    std::size_t n = node_.makeHello(now_ns, buf_.data(), buf_.size());
+    SetpointPacket p;
+    if (node_.isBound()) {
+      p.X_HF_setpoint = command.X_HF_setpoint;
+      p.node_state = static_cast<std::uint32_t>(command.state);
+      n = node_.encodeSetpoint(p, buf_.data(), buf_.size());
+    }
+    DeviceCommand followed = command;
+    followed.state = NodeState::kConnecting;  // the robot holds unless the bridge took it
+    if (n > 0) {
+      const LinkResult r =
+          bridge_.receive(buf_.data(), n, kNodeAt, now_ns, setpoint_, reply_.data(), reply_.size());
+      if (r.event == LinkEvent::kAccepted) followed = command;
+      if (r.reply_size > 0) node_.receive(reply_.data(), r.reply_size, kBridgeAt, now_ns, sensor_);
+    }
+    robot_.send(now_ns, followed);
+  }
+  DeviceLinkStats getLinkStats() const override { return {}; }
+  const NodeLinkSession& getNodeSession() const { return node_; }
+  const DeviceLinkSession& getBridgeSession() const { return bridge_; }
+
+ private:
+  static constexpr UdpEndpoint kBridgeAt{0x7F000001u, 47000}, kNodeAt{0x7F000001u, 40001};
+  SimulatedHapticDevice& robot_;
+  NodeLinkSession node_;
+  DeviceLinkSession bridge_;
+  DeviceReading robot_reading_;
+  SensorPacket sensor_;
+  SetpointPacket setpoint_;
+  std::uint64_t reset_session_ = 0, reset_sequence_ = 0;
+  std::array<std::uint8_t, kMaxPacketSize> buf_{}, reply_{};
+};
+
+// Issue 14 follow-up: a bridge that reset its sequence but kept its session was never
+// recovered: its samples were stale forever and the twin stayed frozen. With no sample taken
+// for the reconnect timeout, the node starts a new handshake; the bridge welcomes its own bound
+// node again, and the node ramps and tares in the new session.
+TEST(HapticNode, ABridgeThatResetsItsSequenceIsReconnectedThenRampedAndTared) {
+  OperatorParameters hand;
+  hand.release_time_s = 0.8;  // lets go before the reset, so the re-tare sees a free handle
+  Twin twin(panda(), TwinParameters{}, TwinPlacement{},
+            getHomeConfiguration(getBuiltinModel("panda"), *panda()));
+  SimulatedHapticDevice robot(
+      SimulatedStation({}, hand, Rig::defaultHand(), kDt,
+                       Rig::offset(twin.getX_HF_setpoint(), Eigen::Vector3d(0.03, -0.02, 0.02))));
+  const NodeParameters params = NodeParameters{}.resolved();
+  NodeLinkConfig config;
+  config.reconnect_timeout_s = params.reconnect_timeout_s;
+  LinkedDevice link(robot, config);
+  HapticNode node(twin, link, params, nullptr);
+  std::int64_t now = 5'000'000'000;
+  auto runUntil = [&](NodeState s, int max) {
+    int k = 0;
+    for (; k < max && node.getState() != s; ++k, now += kPeriodNs) node.cycle(now);
+    return k;
+  };
+  runUntil(NodeState::kRendering, 20000);
+  ASSERT_EQ(node.getState(), NodeState::kRendering);
+  for (int k = 0; k < 1000; ++k, now += kPeriodNs) node.cycle(now);
+  ASSERT_EQ(node.getState(), NodeState::kRendering);
+  const std::uint64_t first_session = link.getNodeSession().getSessionId();
+  const NodeCounters before = node.getCounters();
+
+  link.resetSequence();
+  const std::uint64_t allocations_before = getAllocationCount();
+  // Frozen at the watchdog, then connecting at the reconnect timeout (+ the cycle that sees it).
+  const int max_cycles = static_cast<int>(std::lround(params.reconnect_timeout_s / kDt)) + 2;
+  const int cycles = runUntil(NodeState::kConnecting, max_cycles + 1);
+  ASSERT_EQ(node.getState(), NodeState::kConnecting) << "the stale session is never left";
+  EXPECT_LE(cycles, max_cycles);
+  const NodeCounters& c = node.getCounters();
+  EXPECT_EQ(c.watchdog_trips, before.watchdog_trips + 1);
+  EXPECT_EQ(c.device_restarts, before.device_restarts + 1);
+  EXPECT_EQ(link.getNodeSession().getStats().reconnects, 1u);
+  EXPECT_GT(link.getNodeSession().getStats().rejects.get(LinkReject::kStale) +
+                link.getNodeSession().getStats().rejects.get(LinkReject::kDuplicate),
+            0u);
+
+  // A new session with the same bridge (its own node's Hello is welcomed, not refused busy),
+  // then a ramp, a tare, and rendering again.
+  runUntil(NodeState::kRendering, 20000);
+  ASSERT_EQ(node.getState(), NodeState::kRendering);
+  EXPECT_EQ(getAllocationCount() - allocations_before, 0u) << "the reconnection allocated";
+  EXPECT_NE(link.getNodeSession().getSessionId(), first_session);
+  EXPECT_EQ(link.getBridgeSession().getSessionId(), link.getNodeSession().getSessionId());
+  EXPECT_EQ(
+      link.getBridgeSession().getStats().refusals[static_cast<std::size_t>(RefuseReason::kBusy)],
+      0u);
+  EXPECT_GT(c.ramp_cycles, before.ramp_cycles);
+  EXPECT_GE(static_cast<double>(c.tare_cycles - before.tare_cycles),
+            params.sensor.tare_duration_s / kDt - 1);
+  for (int k = 0; k < 500; ++k, now += kPeriodNs) node.cycle(now);
+  EXPECT_EQ(node.getState(), NodeState::kRendering);
+  EXPECT_EQ(c.device_restarts, before.device_restarts + 1);
+  EXPECT_EQ(c.pose_jumps, 0u);
+}
+
 TEST(HapticNode, RecordsEveryTwinStepInOrder) {
   Rig rig;
   rig.runUntil([&] { return rig.node.getState() == NodeState::kRendering; }, 10000);
@@ -544,18 +810,28 @@ INSTANTIATE_TEST_SUITE_P(BothEngines, HapticNodeAllocations,
                          });
 
 TEST(HapticNode, RejectsBadParameters) {
+  // Refused, naming the field at fault.
+  auto refusedNaming = [](const NodeParameters& bad, const char* field) {
+    try {
+      bad.validate();
+      ADD_FAILURE() << field << " accepted";
+    } catch (const ParameterError& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
   NodeParameters p;
   // A jump bound below one cycle's setpoint step would take normal tracking for a restart.
   p.max_pose_jump_m = 0.5 * std::min(p.limits.max_step_m, p.limits.max_speed_mps / p.rate_hz);
-  try {
-    p.validate();
-    ADD_FAILURE() << "accepted";
-  } catch (const ParameterError& e) {
-    EXPECT_NE(std::string(e.what()).find("max_pose_jump_m"), std::string::npos) << e.what();
-  }
+  refusedNaming(p, "max_pose_jump_m");
   p = NodeParameters{};
   p.max_pose_jump_rad = std::nan("");
   EXPECT_THROW(p.validate(), ParameterError);
+  p = NodeParameters{};
+  p.max_tracking_lag_s = 5.0;  // more setpoints than kMaxTrackingPathPoses at 1 kHz
+  refusedNaming(p, "max_tracking_lag_s");
+  p = NodeParameters{};
+  p.reconnect_timeout_s = 0.5 * p.watchdog_timeout_s;  // before the freeze
+  refusedNaming(p, "reconnect_timeout_s");
   p = NodeParameters{};
   p.watchdog_timeout_s = 0.0005;  // shorter than a cycle at 1 kHz
   EXPECT_THROW(p.validate(), ParameterError);

@@ -591,16 +591,74 @@ TEST(LinkSession, ARehelloOfTheBoundNodeMovesTheBindingToItsNewSession) {
   EXPECT_EQ(link.toDevice(old_setpoint, 2 * kMs).reject, LinkReject::kWrongSession);
 }
 
+// Issue 14 follow-up: a bridge that reset its sequence but kept its session sent only stale
+// samples, and the node never left that session. No sample taken for reconnect_timeout_s, and
+// the node starts a new handshake, which its bound device welcomes (another node stays busy).
+TEST(LinkSession, NoSampleTakenForTheReconnectTimeoutStartsANewHandshakeTheDeviceWelcomes) {
+  Link link;
+  link.connect(0);
+  const std::uint64_t old_session = link.node.getSessionId();
+  const auto timeout_ns = static_cast<std::int64_t>(NodeLinkConfig{}.reconnect_timeout_s * 1e9);
+  // Samples taken keep the session: one every ms for two timeouts.
+  std::int64_t t = 0;
+  for (; t < 2 * timeout_ns; t += kMs) {
+    ASSERT_EQ(link.toNode(link.deviceSensor(1.0), t).event, LinkEvent::kAccepted);
+    ASSERT_FALSE(link.node.update(t));
+  }
+  // The bridge resets its sequence: the same session, numbered from 1 again, all stale.
+  const std::int64_t last_taken = t - kMs;
+  SensorPacket p;
+  p.session = old_session;
+  p.status = SensorPacket::kDeviceReady;
+  std::array<std::uint8_t, kMaxPacketSize> buf{};
+  for (std::uint64_t seq = 1; t <= last_taken + timeout_ns; t += kMs, ++seq) {
+    p.sequence = seq;
+    const std::size_t n = encode(p, buf.data(), buf.size());
+    const LinkResult r = link.toNode(Datagram(buf.begin(), buf.begin() + static_cast<long>(n)), t);
+    ASSERT_EQ(r.reject, LinkReject::kStale);
+    ASSERT_FALSE(link.node.update(t)) << "before the timeout";
+  }
+  EXPECT_TRUE(link.node.update(last_taken + timeout_ns + 1));
+  EXPECT_FALSE(link.node.isBound());
+  EXPECT_EQ(link.node.getStats().reconnects, 1u);
+  EXPECT_FALSE(link.node.update(last_taken + timeout_ns + 2)) << "once: it is connecting now";
+  // The new Hello comes from the bound endpoint: welcomed. The same Hello from another
+  // endpoint is refused busy.
+  t = last_taken + timeout_ns + 2;
+  const Datagram hello = link.hello(t);
+  ASSERT_FALSE(hello.empty()) << "the Hello is sent at once";
+  EXPECT_EQ(link.toDevice(hello, t, kOtherNode).refusal, RefuseReason::kBusy);
+  ASSERT_EQ(link.toDevice(hello, t).event, LinkEvent::kHandshake);
+  ASSERT_EQ(peekType(link.reply.data(), link.reply.size()), PacketType::kWelcome);
+  ASSERT_EQ(link.toNode(link.reply, t).event, LinkEvent::kSessionStarted);
+  const LinkResult first = link.toDevice(link.nodeSetpoint(0.0), t);
+  EXPECT_TRUE(first.new_session) << "the device rebinds its node in the new session";
+  EXPECT_NE(link.device.getSessionId(), old_session);
+  EXPECT_EQ(link.device.getSessionId(), link.node.getSessionId());
+  EXPECT_EQ(link.device.getNode(), kNode);
+  // Silence ends a session too: nothing at all for the timeout.
+  EXPECT_FALSE(link.node.update(t + timeout_ns));
+  EXPECT_TRUE(link.node.update(t + timeout_ns + 1));
+  EXPECT_EQ(link.node.getStats().reconnects, 2u);
+}
+
 TEST(LinkSession, BadSettingsAreRefusedNamingThem) {
-  for (double bad : {0.0, -1.0, std::nan(""), std::numeric_limits<double>::infinity(), 61.0}) {
+  // Each setting of the node's end, out of its range: refused naming it and its value.
+  auto refusedNaming = [](const char* name, double NodeLinkConfig::*field, double bad) {
     NodeLinkConfig c;
-    c.hello_interval_s = bad;
+    c.*field = bad;
     try {
       NodeLinkSession s(kDevice, nullptr, c);
-      ADD_FAILURE() << bad;
+      ADD_FAILURE() << name << " = " << bad << " accepted";
     } catch (const std::invalid_argument& e) {
-      EXPECT_EQ(std::string(e.what()).rfind("hello_interval_s = ", 0), 0u) << e.what();
+      EXPECT_EQ(std::string(e.what()).rfind(std::string(name) + " = ", 0), 0u) << e.what();
     }
+  };
+  for (double bad : {0.0, -1.0, std::nan(""), std::numeric_limits<double>::infinity(), 61.0}) {
+    refusedNaming("hello_interval_s", &NodeLinkConfig::hello_interval_s, bad);
+  }
+  for (double bad : {0.0, -1.0, std::nan(""), kMaxReconnectTimeout_s * 2}) {
+    refusedNaming("reconnect_timeout_s", &NodeLinkConfig::reconnect_timeout_s, bad);
   }
   DeviceLinkConfig d;
   d.session_timeout_s = 3601.0;

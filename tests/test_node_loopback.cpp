@@ -336,6 +336,11 @@ class NodeLoopback : public ::testing::Test {
   Process startNode(std::vector<std::string> extra) {
     std::vector<std::string> args = {HAPTICTWIN_NODE, "--device", "udp:127.0.0.1:" + port_,
                                      "--output", path("run.csv")};
+    // A stall of the device longer than the node's reconnect timeout (0.1 s by default) would
+    // make the node start a new session: only the tests about it set it.
+    if (std::find(extra.begin(), extra.end(), "--reconnect-timeout") == extra.end()) {
+      args.insert(args.end(), {"--reconnect-timeout", kHangTimeout});
+    }
     args.insert(args.end(), extra.begin(), extra.end());
     return spawn(args, path("node.log"));
   }

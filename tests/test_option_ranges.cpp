@@ -245,6 +245,39 @@ TEST(OptionRanges, ConfigFilesAreReadAsTextWithABomADirectoryIsNamed) {
   fs::remove_all(dir);
 }
 
+// Issue 14 follow-up: the pose-jump bounds were computed from the struct's defaults, so
+// --max-speed and --watchdog given on the command line did not change them. Unset (0) they are
+// derived from the options as given.
+TEST(OptionRanges, HapticNodeDerivedPoseJumpBoundsFollowMaxSpeedAndWatchdog) {
+  auto parsed = [](const std::vector<std::string>& args) {
+    const std::vector<const char*> argv = argvOf(args);
+    app::NodeOptions o;
+    std::ostringstream out;
+    EXPECT_TRUE(app::parseNodeOptions(static_cast<int>(argv.size()), argv.data(), o, out));
+    return o.node.resolved();
+  };
+  const NodeParameters defaults = parsed({});
+  const NodeParameters slower = parsed({"--max-speed", "0.5"});
+  // min(max_step * rate, max_speed) * watchdog: the speed bound is the smaller one here.
+  EXPECT_EQ(slower.max_pose_jump_m, 0.5 * defaults.watchdog_timeout_s);
+  EXPECT_LT(slower.max_pose_jump_m, defaults.max_pose_jump_m);
+  EXPECT_EQ(slower.max_pose_jump_rad, defaults.max_pose_jump_rad) << "the rotation's own limits";
+  const NodeParameters longer = parsed({"--watchdog", "0.04"});
+  EXPECT_EQ(longer.max_pose_jump_m, defaults.limits.max_speed_mps * 0.04);
+  EXPECT_EQ(longer.max_pose_jump_rad, defaults.limits.max_speed_radps * 0.04);
+  EXPECT_EQ(longer.reconnect_timeout_s, kReconnectWatchdogs * 0.04);
+  // Given, they are kept; 0 says "derived".
+  EXPECT_EQ(parsed({"--max-pose-jump", "0.05"}).max_pose_jump_m, 0.05);
+  EXPECT_EQ(parsed({"--max-pose-jump", "0"}).max_pose_jump_m, defaults.max_pose_jump_m);
+  EXPECT_EQ(parsed({"--reconnect-timeout", "2"}).reconnect_timeout_s, 2.0);
+  EXPECT_EQ(parsed({"--max-tracking-lag", "0.1"}).getTrackingPathPoses(), 101u);
+  // Refused naming the option: a lag longer than the path can hold, a reconnect before the freeze.
+  std::string error = nodeErrorFor({"--max-tracking-lag", "3", "--rate", "2000"});  // 6001 poses
+  EXPECT_NE(error.find("--max-tracking-lag"), std::string::npos) << error;
+  error = nodeErrorFor({"--reconnect-timeout", "0.01"});
+  EXPECT_NE(error.find("--reconnect-timeout"), std::string::npos) << error;
+}
+
 TEST(OptionRanges, SensorReportsIsAppliedOrReactionOnTheNodeAndTheDeviceSim) {
   // The node: into its sensor parameters and the sidecar's settings; an unknown value refused.
   const std::vector<std::string> args = {"--sensor-reports", "reaction"};

@@ -245,6 +245,31 @@ TEST(UdpHapticDevice, ARestartedDeviceEndsTheSessionAndTheNodeBindsANewOne) {
   EXPECT_EQ(b.node.getLinkStats().sessions_ended, 1u);
 }
 
+TEST(UdpHapticDevice, NoSampleTakenForTheReconnectTimeoutEndsTheSessionAndBindsANewOne) {
+  // A bridge that numbers its samples from 1 again within its session: all stale to the node.
+  Bridge b;
+  b.connect();
+  const std::uint64_t first = b.device.getSessionId();
+  for (std::uint64_t seq = 1; seq <= 3; ++seq) b.sendToNode(b.sample(1.0));
+  ASSERT_EQ(b.cycle().session_id, first);
+  b.sendToNode(b.sample(2.0, first, 1));  // sequence reset: stale
+  b.now += static_cast<std::int64_t>(NodeLinkConfig{}.reconnect_timeout_s * 1e9);
+  EXPECT_EQ(b.cycle().session_id, 0u) << "the node gives the session up";
+  EXPECT_EQ(b.node.getLinkStats().reconnects, 1u);
+  EXPECT_GE(b.node.getLinkStats().stale, 1u);
+  b.serveDevice();  // the Hello from the bound endpoint: a Welcome, not busy
+  b.cycle();        // the new session's first setpoint
+  b.serveDevice();
+  ASSERT_TRUE(b.device.isBound());
+  EXPECT_NE(b.device.getSessionId(), first);
+  EXPECT_EQ(b.device.getSessionId(), b.node.getSessionId());
+  EXPECT_EQ(b.device.getStats().refusals[static_cast<std::size_t>(RefuseReason::kBusy)], 0u);
+  b.sendToNode(b.sample(3.0));
+  const DeviceReading r = b.cycle();
+  EXPECT_TRUE(r.fresh);
+  EXPECT_EQ(r.session_id, b.device.getSessionId());
+}
+
 TEST(UdpHapticDevice, SendsSetpointsTheDeviceCanDecode) {
   Bridge b;
   b.connect();

@@ -95,10 +95,17 @@ po::options_description describeNode(NodeOptions& o) {
       "rendering starts when the robot is this close to the twin's pose (m)")(
       "ramp-tolerance-rot", withRange(o.node.ramp.tolerance_rad, "ramp-tolerance-rot"),
       "... and this close (rad)")(
+      "max-tracking-lag", withRange(o.node.max_tracking_lag_s, "max-tracking-lag"),
+      "the robot may trail its setpoint by this much: its pose is checked against every "
+      "setpoint sent in this time (s)")(
       "max-pose-jump", withRange(o.node.max_pose_jump_m, "max-pose-jump"),
-      "the robot farther than this from the setpoint: start over with a ramp and tare (m)")(
+      "the robot farther than this from each setpoint of that recent path: start over with a "
+      "ramp and tare (m); 0: min(max-step * rate, max-speed) * watchdog")(
       "max-pose-jump-rot", withRange(o.node.max_pose_jump_rad, "max-pose-jump-rot"),
-      "... or turned farther than this (rad)");
+      "... or turned farther than this (rad); 0: min(max-step-rot * rate, max-speed-rot) * "
+      "watchdog")("reconnect-timeout", withRange(o.node.reconnect_timeout_s, "reconnect-timeout"),
+                  "UDP: no sample taken for this long, a new handshake, ramp and tare (s); 0: 5 "
+                  "* watchdog");
   po::options_description sim("In-process simulated device (--device simulated)");
   addSimulatedRobotOptions(sim, o.robot, o.sensor_bias);
   addHandOptions(sim, o.hand);
@@ -177,6 +184,8 @@ bool parseNodeOptions(int argc, const char* const* argv, NodeOptions& o, std::os
         {"tolerance_rad", "--ramp-tolerance-rot"},
         {"max_pose_jump_m", "--max-pose-jump"},
         {"max_pose_jump_rad", "--max-pose-jump-rot"},
+        {"max_tracking_lag_s", "--max-tracking-lag"},
+        {"reconnect_timeout_s", "--reconnect-timeout"},
     };
     std::string options;
     const std::string what = e.what();
@@ -255,8 +264,10 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
     std::unique_ptr<PresharedKey> key;
     if (!o.key_file.empty())
       key = std::make_unique<PresharedKey>(loadKeyFile("--key-file", o.key_file));
+    NodeLinkConfig link;
+    link.reconnect_timeout_s = o.node.resolved().reconnect_timeout_s;
     device = std::make_unique<UdpHapticDevice>(device_at.host, device_at.port, bind_at.host,
-                                               bind_at.port, key.get());
+                                               bind_at.port, key.get(), link);
   }
 
   const std::string stem = stemOf(o.output);
@@ -317,10 +328,15 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
   const DeviceLinkStats& l = result.link;
   const SensorConditioner& sc = node.getConditioner();
   const SetpointLimiter& lim = node.getLimiter();
+  const NodeParameters& used = node.getParameters();  // the derived bounds resolved
   node_json.precision(17);
   node_json << "  \"node\": {\"device\": " << quoteJson(device->getName())
             << ", \"rate_hz\": " << o.node.rate_hz
             << ", \"sensor_reports\": " << quoteJson(toString(o.node.sensor.reports))
+            << ", \"max_tracking_lag_s\": " << used.max_tracking_lag_s
+            << ", \"max_pose_jump_m\": " << used.max_pose_jump_m
+            << ", \"max_pose_jump_rad\": " << used.max_pose_jump_rad
+            << ", \"reconnect_timeout_s\": " << used.reconnect_timeout_s
             << ", \"sched_fifo\": " << (rt.fifo ? "true" : "false")
             << ", \"mlockall\": " << (rt.locked ? "true" : "false") << ", \"cycles\": " << c.cycles
             << ", \"rendering_cycles\": " << c.rendering_cycles
@@ -354,7 +370,7 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
             << ", \"rejected_total\": " << l.rejects.total()
             << ", \"sessions_started\": " << l.sessions_started
             << ", \"sessions_ended\": " << l.sessions_ended << ", \"hellos\": " << l.hellos
-            << ", \"drain_limited\": " << l.drain_limited
+            << ", \"reconnects\": " << l.reconnects << ", \"drain_limited\": " << l.drain_limited
             << ", \"kernel_drops\": " << l.kernel_drops << ", \"rejected_by_reason\": ";
   // The flat numbers first (tools read them as a flat object), then the reasons.
   printMalformedJson(node_json, l.rejects);
@@ -419,8 +435,9 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
       << lim.getNumSpeedLimited() << " (speed) times\n"
       << "  link: " << l.received << " samples, " << l.lost << " lost, " << l.sent
       << " setpoints sent" << round_trip << "; " << l.sessions_started << " sessions, " << l.hellos
-      << " hellos\n  rejected: " << reasons.str() << "; " << l.drain_limited
-      << " cycles at the drain bound, " << l.kernel_drops << " kernel drops\n  timing: ";
+      << " hellos, " << l.reconnects << " reconnects\n  rejected: " << reasons.str() << "; "
+      << l.drain_limited << " cycles at the drain bound, " << l.kernel_drops
+      << " kernel drops\n  timing: ";
   stats.printText(out);
   out << "  real-time: SCHED_FIFO " << (rt.fifo ? "yes" : "no") << ", mlockall "
       << (rt.locked ? "yes" : "no") << "\n  ";

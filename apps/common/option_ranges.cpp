@@ -103,8 +103,10 @@ const std::map<std::string, OptionRange>& ranges() {
       {"ramp-speed-rot", {0.0, 10.0, true, false, "rad/s"}},
       {"ramp-tolerance", {0.0, 1.0, true, false, "m"}},
       {"ramp-tolerance-rot", {0.0, M_PI, true, false, "rad"}},
-      {"max-pose-jump", {0.0, 1.0, true, false, "m"}},
-      {"max-pose-jump-rot", {0.0, M_PI, true, false, "rad"}},
+      {"max-tracking-lag", {0.0, 4.0, false, false, "s"}},
+      {"max-pose-jump", {0.0, 1.0, true, true, "m"}},
+      {"max-pose-jump-rot", {0.0, M_PI, true, true, "rad"}},
+      {"reconnect-timeout", {0.0, kMaxReconnectTimeout_s, true, true, "s"}},
       // the views: how long they stay open after a session
       {"hold", {0.0, 86400.0, false, false, "s"}},
       {"web-idle-timeout", {0.0, kMaxWebTimeout_s, true, false, "s"}},

@@ -50,9 +50,19 @@ void NodeParameters::validate() const {
   sensor.validate();
   limits.validate();
   ramp.validate();
-  // A robot one cycle behind its setpoint is normal tracking, never a jump.
-  auto atLeastOneStep = [&](const char* name, double v, double step, double speed,
-                            const char* unit) {
+  if (!(max_tracking_lag_s >= 0.0) || !std::isfinite(max_tracking_lag_s) ||
+      max_tracking_lag_s * rate_hz + 1.0 > static_cast<double>(kMaxTrackingPathPoses)) {
+    throw ParameterError("node parameter max_tracking_lag_s (" +
+                         std::to_string(max_tracking_lag_s) + " s) must be in [0, " +
+                         std::to_string(static_cast<double>(kMaxTrackingPathPoses - 1) / rate_hz) +
+                         "] s at " + std::to_string(rate_hz) + " Hz (at most " +
+                         std::to_string(kMaxTrackingPathPoses) + " setpoints are kept)");
+  }
+  // 0 (derived) or a bound of its own; a robot one cycle behind its setpoint is normal tracking,
+  // never a jump.
+  auto derivedOrAtLeastOneStep = [&](const char* name, double v, double step, double speed,
+                                     const char* unit) {
+    if (v == 0.0) return;
     positive(name, v);
     const double one_cycle = std::min(step, speed / rate_hz);
     if (v < one_cycle) {
@@ -62,16 +72,47 @@ void NodeParameters::validate() const {
                            "): normal tracking would count as a pose jump");
     }
   };
-  atLeastOneStep("max_pose_jump_m", max_pose_jump_m, limits.max_step_m, limits.max_speed_mps, "m");
-  atLeastOneStep("max_pose_jump_rad", max_pose_jump_rad, limits.max_step_rad,
-                 limits.max_speed_radps, "rad");
+  derivedOrAtLeastOneStep("max_pose_jump_m", max_pose_jump_m, limits.max_step_m,
+                          limits.max_speed_mps, "m");
+  derivedOrAtLeastOneStep("max_pose_jump_rad", max_pose_jump_rad, limits.max_step_rad,
+                          limits.max_speed_radps, "rad");
+  if (reconnect_timeout_s != 0.0) {
+    positive("reconnect_timeout_s", reconnect_timeout_s);
+    if (reconnect_timeout_s < watchdog_timeout_s) {
+      throw ParameterError(
+          "node parameter reconnect_timeout_s (" + std::to_string(reconnect_timeout_s) +
+          " s) is shorter than watchdog_timeout_s (" + std::to_string(watchdog_timeout_s) +
+          " s): the watchdog freezes first, a reconnection only after it");
+    }
+  }
+}
+
+NodeParameters NodeParameters::resolved() const {
+  NodeParameters p = *this;
+  // The farthest the setpoint itself moves in one watchdog time (docs/node.md, "The link").
+  if (p.max_pose_jump_m == 0.0) {
+    p.max_pose_jump_m =
+        std::min(limits.max_step_m * rate_hz, limits.max_speed_mps) * watchdog_timeout_s;
+  }
+  if (p.max_pose_jump_rad == 0.0) {
+    p.max_pose_jump_rad =
+        std::min(limits.max_step_rad * rate_hz, limits.max_speed_radps) * watchdog_timeout_s;
+  }
+  if (p.reconnect_timeout_s == 0.0)
+    p.reconnect_timeout_s = kReconnectWatchdogs * watchdog_timeout_s;
+  return p;
+}
+
+std::size_t NodeParameters::getTrackingPathPoses() const {
+  // Rounded up (less a rounding error: 0.05 s * 1000 Hz is 50 cycles, not 51).
+  return static_cast<std::size_t>(std::ceil(max_tracking_lag_s * rate_hz - 1e-9)) + 1;
 }
 
 namespace {
 
 NodeParameters validated(const NodeParameters& p) {
   p.validate();
-  return p;
+  return p.resolved();
 }
 
 }  // namespace
@@ -85,6 +126,7 @@ HapticNode::HapticNode(Twin& twin, HapticDevice& device, const NodeParameters& p
       dt_(1.0 / params.rate_hz),
       conditioner_(params.sensor),
       limiter_(params.limits, twin.getX_HF_setpoint()),
+      path_(params_.getTrackingPathPoses()),
       ramp_(params.ramp),
       summary_(twin) {
   if (twin.getModel().getNumJoints() > DeviceCommand::kMaxJoints) {
@@ -111,13 +153,11 @@ bool HapticNode::deviceRestarted() noexcept {
     return true;
   }
   if (!reading_.fresh) return false;
-  // Against the setpoint sent last cycle: the robot is either following it or not ours.
-  const Eigen::Isometry3d& X_HF_sent = command_.X_HF_setpoint;
-  const double jump_m = (reading_.X_HF.translation() - X_HF_sent.translation()).norm();
-  const double jump_rad =
-      Eigen::AngleAxisd(X_HF_sent.linear().transpose() * reading_.X_HF.linear()).angle();
-  // NaN compares false: a non-finite pose is not a jump, the conditioner and limiter handle it.
-  if (jump_m > params_.max_pose_jump_m || jump_rad > params_.max_pose_jump_rad) {
+  // A non-finite pose is not a jump: the conditioner and limiter handle it.
+  if (!reading_.X_HF.matrix().allFinite()) return false;
+  // Against every setpoint sent in the last max_tracking_lag_s: a robot trailing its setpoint is
+  // on its path; one that left it is not following this node.
+  if (!path_.isNear(reading_.X_HF, params_.max_pose_jump_m, params_.max_pose_jump_rad)) {
     ++counters_.pose_jumps;
     return true;
   }
@@ -163,6 +203,7 @@ void HapticNode::cycle(std::int64_t now_ns) noexcept {
       if (reading_.fresh && device_ok && !restarted) {
         // Start from where the robot is, never from where we think it should be.
         limiter_.reset(reading_.X_HF);
+        path_.reset(reading_.X_HF);  // the old path is not this ramp's
         ramp_.start(reading_.X_HF, twin_.getX_HF_setpoint());
         session_id_ = reading_.session_id;
         enter(NodeState::kRamping);
@@ -239,6 +280,7 @@ void HapticNode::cycle(std::int64_t now_ns) noexcept {
       break;
   }
   fillCommand();
+  path_.push(command_.X_HF_setpoint);
   device_.send(now_ns, command_);
   if (views_) {
     fillViewState(twin_, toString(state_), view_);

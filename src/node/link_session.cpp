@@ -131,7 +131,9 @@ NodeLinkSession::NodeLinkSession(const UdpEndpoint& device, PacketAuthenticator*
     : device_(device),
       auth_(auth),
       hello_interval_ns_(checkedDuration_ns("hello_interval_s", config.hello_interval_s,
-                                            kMaxHelloInterval_s, false)) {}
+                                            kMaxHelloInterval_s, false)),
+      reconnect_timeout_ns_(checkedDuration_ns("reconnect_timeout_s", config.reconnect_timeout_s,
+                                               kMaxReconnectTimeout_s, false)) {}
 
 void NodeLinkSession::endSession() noexcept {
   if (session_ != 0) ++stats_.sessions_ended;
@@ -143,6 +145,18 @@ void NodeLinkSession::endSession() noexcept {
 
 void NodeLinkSession::reconnect() noexcept {
   endSession();
+}
+
+bool NodeLinkSession::update(std::int64_t now_ns) noexcept {
+  // Rejected datagrams of the session (stale, duplicate) do not count as a live device: a bridge
+  // that reset its sequence keeps sending them, and only a new session recovers it.
+  if (!isBound() ||
+      elapsed_ns(now_ns, last_accepted_ns_) <= static_cast<std::uint64_t>(reconnect_timeout_ns_)) {
+    return false;
+  }
+  ++stats_.reconnects;
+  reconnect();
+  return true;
 }
 
 std::size_t NodeLinkSession::makeHello(std::int64_t now_ns, std::uint8_t* buf,
@@ -179,7 +193,7 @@ std::size_t NodeLinkSession::encodeSetpoint(SetpointPacket& packet, std::uint8_t
 }
 
 LinkResult NodeLinkSession::receive(const std::uint8_t* data, std::size_t len,
-                                    const UdpEndpoint& from, std::int64_t /*now_ns*/,
+                                    const UdpEndpoint& from, std::int64_t now_ns,
                                     SensorPacket& sensor) noexcept {
   if (from != device_) return rejected(stats_, LinkReject::kForeignSource);
   PacketHeader header;
@@ -223,6 +237,7 @@ LinkResult NodeLinkSession::receive(const std::uint8_t* data, std::size_t len,
       const LinkReject order = acceptSequence(filter_, decoded.sequence, stats_);
       if (order != LinkReject::kNone) return rejected(stats_, order);
       ++stats_.accepted;
+      last_accepted_ns_ = now_ns;
       sensor = decoded;
       return happened(LinkEvent::kAccepted);
     }
@@ -237,6 +252,7 @@ LinkResult NodeLinkSession::receive(const std::uint8_t* data, std::size_t len,
         return rejected(stats_, LinkReject::kBadNonce);
       }
       session_ = welcome.session;
+      last_accepted_ns_ = now_ns;  // the reconnect timeout runs from here
       next_sequence_ = 1;
       filter_.reset();
       hello_pending_ = false;

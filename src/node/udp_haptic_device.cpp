@@ -36,6 +36,9 @@ void UdpHapticDevice::poll(std::int64_t now_ns, DeviceReading& reading) noexcept
                     if (r.event == LinkEvent::kSessionEnded) reading.session_id = 0;
                   });
   if (taken == drain_bound_) ++stats_.drain_limited;
+  // No sample of the session taken for the reconnect timeout (a bridge that reset its sequence,
+  // or went silent): a new handshake, and the node starts over as after a device restart.
+  if (link_.update(now_ns)) reading.session_id = 0;
 }
 
 void UdpHapticDevice::take(std::int64_t now_ns, DeviceReading& reading) noexcept {
@@ -116,6 +119,7 @@ DeviceLinkStats UdpHapticDevice::getLinkStats() const {
   s.sessions_started = l.sessions_started;
   s.sessions_ended = l.sessions_ended;
   s.hellos = l.hellos;
+  s.reconnects = l.reconnects;
   s.refusals = l.refusals;
   s.kernel_drops = socket_.getNumKernelDrops();
   return s;

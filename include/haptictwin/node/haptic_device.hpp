@@ -72,6 +72,8 @@ struct DeviceLinkStats {
   /// Every rejected datagram by reason, and the malformed ones by DecodeStatus (UDP only).
   LinkRejectCounts rejects;
   std::uint64_t sessions_started = 0, sessions_ended = 0, hellos = 0;  ///< UDP only
+  /// Sessions the node ended itself, no sample taken for its reconnect timeout (UDP only).
+  std::uint64_t reconnects = 0;
   /// Refusals the device sent us, by RefuseReason (UDP only).
   std::array<std::uint64_t, kMaxRefuseReason + 1> refusals{};
   /// Cycles whose drain stopped at its bound with datagrams still queued (a flood), and the

@@ -17,6 +17,7 @@
 #include "haptictwin/node/setpoint_limiter.hpp"
 #include "haptictwin/node/spsc_ring.hpp"
 #include "haptictwin/node/startup_ramp.hpp"
+#include "haptictwin/node/tracking_path.hpp"
 #include "haptictwin/twin.hpp"
 #include "haptictwin/visual/triple_buffer.hpp"
 #include "haptictwin/visual/view_state.hpp"
@@ -37,20 +38,37 @@ struct NodeParameters {
   double connect_timeout_s = 5.0;
   SensorConditioningParameters sensor;
   SetpointLimits limits;
-  /// A fresh sample whose actual flange pose X_HF is farther than this from the last setpoint
-  /// sent (m, and rad about the relative rotation's axis) is not a robot following the node:
-  /// the node starts over from connecting (ramp and tare), as after a device restart. Default:
-  /// the farthest the setpoint can move in one watchdog time, min(max_step * rate, max_speed) *
-  /// watchdog_timeout_s (docs/node.md, "The link"): 1 m/s * 0.02 s = 0.02 m and
-  /// 3 rad/s * 0.02 s = 0.06 rad.
-  double max_pose_jump_m =
-      std::min(limits.max_step_m * rate_hz, limits.max_speed_mps) * watchdog_timeout_s;
-  double max_pose_jump_rad =
-      std::min(limits.max_step_rad * rate_hz, limits.max_speed_radps) * watchdog_timeout_s;
+  /// The robot may trail its setpoint by up to this (s): a fresh sample's actual flange pose is
+  /// checked against every setpoint sent during the last max_tracking_lag_s (a TrackingPath of
+  /// getTrackingPathPoses() poses, at most kMaxTrackingPathPoses), so tracking lag never counts
+  /// as a pose jump. In [0, (kMaxTrackingPathPoses - 1) / rate_hz]. Default 0.05 s: the simulated
+  /// robot's lag is 32.6 ms (docs/node.md, "The link"); set it to your robot's measured lag.
+  double max_tracking_lag_s = 0.05;
+  /// A fresh sample whose actual flange pose X_HF is farther than this from every setpoint of
+  /// the recent path (m, and rad about the relative rotation's axis) is not a robot following
+  /// the node: it starts over from connecting (ramp and tare), as after a device restart.
+  /// 0: derived by resolved() from the other fields, the farthest the setpoint can move in one
+  /// watchdog time, min(max_step * rate, max_speed) * watchdog_timeout_s (docs/node.md, "The
+  /// link"): 1 m/s * 0.02 s = 0.02 m and 3 rad/s * 0.02 s = 0.06 rad with the defaults.
+  double max_pose_jump_m = 0.0;
+  double max_pose_jump_rad = 0.0;
+  /// The UDP link only (UdpHapticDevice's NodeLinkConfig): while bound, no sample of the session
+  /// accepted for this long (s), whatever else arrives, and the node starts a new handshake: a
+  /// new session, then ramp and tare (a bridge that reset its sequence, or went silent).
+  /// 0: derived by resolved(), kReconnectWatchdogs * watchdog_timeout_s (0.1 s by default).
+  double reconnect_timeout_s = 0.0;
   RampParameters ramp;
   /// Throws ParameterError naming the field.
   void validate() const;
+  /// A copy with every derived field (0: derived) computed from the others, as the node uses it.
+  NodeParameters resolved() const;
+  /// The poses of the recent path: rate_hz * max_tracking_lag_s (rounded up) + 1.
+  std::size_t getTrackingPathPoses() const;
 };
+
+/// The derived reconnect timeout in watchdog times (NodeParameters::reconnect_timeout_s): long
+/// enough that a dropout the watchdog freezes and rendering resumes from is not a new session.
+inline constexpr double kReconnectWatchdogs = 5.0;
 
 /// What the node counts (all since construction).
 struct NodeCounters {
@@ -61,7 +79,7 @@ struct NodeCounters {
   std::uint64_t startup_restarts = 0;  ///< ramps or tares abandoned: stale data or a device fault
   /// Back to connecting from any state because the device's session changed (a restart).
   std::uint64_t device_restarts = 0;
-  /// Back to connecting because the actual pose jumped beyond max_pose_jump_* from the setpoint.
+  /// Back to connecting because the actual pose left the recent path by more than max_pose_jump_*.
   std::uint64_t pose_jumps = 0;
   std::uint64_t watchdog_trips = 0;   ///< freezes because the data went stale
   std::uint64_t sensor_expired = 0;   ///< freezes because readings stayed invalid
@@ -107,7 +125,8 @@ class HapticNode {
 
  private:
   void enter(NodeState s) noexcept;
-  /// True (and counted) when the device restarted or its pose jumped: the node must start over.
+  /// True (and counted) when the device restarted or its pose left the recent path: the node
+  /// must start over.
   bool deviceRestarted() noexcept;
   /// Back to connecting; the twin is stopped where it is, and the next ramp starts from the robot.
   void startOver() noexcept;
@@ -121,6 +140,7 @@ class HapticNode {
   double dt_;
   SensorConditioner conditioner_;
   SetpointLimiter limiter_;
+  TrackingPath path_;  // the setpoints sent in the last max_tracking_lag_s
   StartupRamp ramp_;
   SessionSummary summary_;
   DeviceReading reading_;

@@ -72,6 +72,7 @@ struct LinkSessionStats {
   std::uint64_t sessions_started = 0;       ///< node: Welcomes taken; device: bindings made
   std::uint64_t sessions_ended = 0;         ///< node: by Refuse or reconnect(); device: by timeout
   std::uint64_t hellos = 0;                 ///< node: sent; device: answered (Welcome or Refuse)
+  std::uint64_t reconnects = 0;             ///< node: sessions update() ended (no sample taken)
   std::uint64_t refusals_rate_limited = 0;  ///< device: Refuse replies not sent (rate limit)
   /// node: refusals received; device: refusals sent. Indexed by RefuseReason.
   std::array<std::uint64_t, kMaxRefuseReason + 1> refusals{};
@@ -103,11 +104,18 @@ struct LinkResult {
 inline constexpr double kMaxHelloInterval_s = 60.0;
 inline constexpr double kMaxSessionTimeout_s = 3600.0;
 inline constexpr double kMaxRefuseInterval_s = 60.0;
+inline constexpr double kMaxReconnectTimeout_s = 3600.0;
 
 struct NodeLinkConfig {
   /// Time between Hello attempts while connecting (s), in (0, kMaxHelloInterval_s]: bounds the
   /// handshake rate.
   double hello_interval_s = 0.05;
+  /// While bound, no Sensor of the session accepted for this long (s), in
+  /// (0, kMaxReconnectTimeout_s], and update() starts a new handshake: whether the session's
+  /// datagrams keep arriving rejected (stale, duplicate: a bridge that reset its sequence) or
+  /// nothing arrives. The node derives its own from its watchdog (NodeParameters::
+  /// reconnect_timeout_s: kReconnectWatchdogs * 0.02 s, this default).
+  double reconnect_timeout_s = 0.1;
 };
 
 /// The node's end: connects to one device endpoint, then takes only that device session's
@@ -143,6 +151,11 @@ class NodeLinkSession {
   /// at once. For the node's own decision that the device is gone.
   void reconnect() noexcept;
 
+  /// While bound: reconnect()s (counted in reconnects) when no Sensor of the session was
+  /// accepted for reconnect_timeout_s before now_ns (since the Welcome, or the last one
+  /// accepted). Call once per cycle after the receive() calls. True if it did.
+  bool update(std::int64_t now_ns) noexcept;
+
   /// The last refusal received from the device (kNone if none).
   RefuseReason getLastRefusal() const noexcept { return last_refusal_; }
   const LinkSessionStats& getStats() const noexcept { return stats_; }
@@ -153,6 +166,8 @@ class NodeLinkSession {
   UdpEndpoint device_;
   PacketAuthenticator* auth_;
   std::int64_t hello_interval_ns_;
+  std::int64_t reconnect_timeout_ns_;
+  std::int64_t last_accepted_ns_ = 0;  // the Welcome's, then the last Sensor accepted
   std::uint64_t session_ = 0;
   std::uint64_t next_sequence_ = 1;  // of this session's Setpoints
   std::uint64_t hello_sequence_ = 0;
