@@ -2,6 +2,7 @@
 // ramp, tare, rendering, watchdog freeze and resume, recording, and no allocation of ours.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <iostream>
 #include <tuple>
@@ -580,6 +581,59 @@ TEST(HapticNode, TheDerivedPoseJumpBoundsFollowTheActualParameters) {
   EXPECT_EQ(
       NodeParameters{}.getTrackingPathPoses(),
       static_cast<std::size_t>(std::lround(NodeParameters{}.max_tracking_lag_s * 1000.0)) + 1);
+}
+
+TEST(HapticNodeTrackingPath, KeepsTheNewestPosesAndFindsAPoseNearAnyOfThem) {
+  TrackingPath path(3);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  path.reset(X);
+  for (int k = 1; k <= 4; ++k) {  // x = 0.1 ... 0.4: the first two fall out
+    X.translation().x() = 0.1 * k;
+    path.push(X);
+  }
+  EXPECT_EQ(path.getSize(), 3u);
+  Eigen::Isometry3d probe = Eigen::Isometry3d::Identity();
+  probe.translation() << 0.2 + 0.009, 0.0, 0.0;
+  EXPECT_TRUE(path.isNear(probe, 0.01, 0.01)) << "the oldest kept pose";
+  probe.translation().x() = 0.1;
+  EXPECT_FALSE(path.isNear(probe, 0.01, 0.01)) << "dropped";
+  probe.translation().x() = 0.4;
+  probe.linear() = Eigen::AngleAxisd(0.02, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  EXPECT_FALSE(path.isNear(probe, 0.01, 0.01)) << "near in translation, turned too far";
+  EXPECT_TRUE(path.isNear(probe, 0.01, 0.03));
+  probe.translation().x() = std::nan("");
+  EXPECT_FALSE(path.isNear(probe, 1.0, 1.0));
+  path.reset(Eigen::Isometry3d::Identity());
+  EXPECT_EQ(path.getSize(), 1u);
+  EXPECT_THROW(TrackingPath(0), ParameterError);
+  EXPECT_THROW(TrackingPath(kMaxTrackingPathPoses + 1), ParameterError);
+}
+
+TEST(HapticNodeTrackingPath, MeasuresTheCheckOfAPoseOffThePath) {
+  // Not asserted (wall clock): the cost per fresh sample when the pose is near no pose of the
+  // path (the worst case: every pose is checked), for the default path and for the largest.
+  for (const std::size_t n : {NodeParameters{}.getTrackingPathPoses(), kMaxTrackingPathPoses}) {
+    TrackingPath path(n);
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    path.reset(X);
+    for (std::size_t k = 1; k < n; ++k) {
+      X.translation().x() = 1e-6 * static_cast<double>(k);  // within 0.02 m of the origin
+      path.push(X);
+    }
+    // Near every pose in translation but turned 0.1 rad: both tests run for each pose.
+    Eigen::Isometry3d off = Eigen::Isometry3d::Identity();
+    off.linear() = Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const int repeats = 200;
+    bool any = false;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int r = 0; r < repeats; ++r) any = any || path.isNear(off, 0.02, 0.06);
+    const double us =
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() /
+        repeats;
+    EXPECT_FALSE(any);
+    std::cout << "[ measured ] a pose off a path of " << n << " setpoints: " << us
+              << " us per check\n";
+  }
 }
 
 /// The UDP link without sockets: the node's NodeLinkSession and a bridge's DeviceLinkSession

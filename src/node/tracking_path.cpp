@@ -1,5 +1,7 @@
 #include "haptictwin/node/tracking_path.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "haptictwin/errors.hpp"
@@ -34,12 +36,13 @@ bool TrackingPath::isNear(const Eigen::Isometry3d& X_HF, double bound_m,
   const Eigen::Vector3d p = X_HF.translation();
   const Eigen::Quaterniond q(X_HF.linear());
   const double bound2 = bound_m * bound_m;
+  // The relative rotation's angle is 2 acos(|q_s . q|) for unit quaternions: within bound_rad
+  // (<= pi) when |q_s . q| >= cos(bound_rad / 2), without a trigonometric call per pose.
+  const double min_dot = std::cos(0.5 * std::min(bound_rad, M_PI));
   // NaN compares false: a non-finite pose is near nothing.
   for (std::size_t k = 0; k < size_; ++k) {
     const Pose& s = poses_[k];
-    if ((p - s.p_HF).squaredNorm() <= bound2 && s.q_HF.angularDistance(q) <= bound_rad) {
-      return true;
-    }
+    if ((p - s.p_HF).squaredNorm() <= bound2 && std::abs(s.q_HF.dot(q)) >= min_dot) return true;
   }
   return false;
 }
