@@ -12,8 +12,9 @@
 namespace haptictwin {
 
 /// The most poses a TrackingPath holds (rate_hz * max_tracking_lag_s + 1): 4.1 s of lag at
-/// 1 kHz. Bounds the memory (56 bytes a pose: 229 KB) and the per-sample check (one distance and
-/// one dot product per pose, only on a fresh sample: 8.6 us for a full path, docs/node.md).
+/// 1 kHz. Bounds the memory (64 bytes an aligned pose: 262 KB) and the per-sample check (one
+/// distance and one dot product per pose, only on a fresh sample: 8.6 us for a full path,
+/// docs/node.md).
 inline constexpr std::size_t kMaxTrackingPathPoses = 4096;
 
 class TrackingPath {
