@@ -419,18 +419,37 @@ INSTANTIATE_TEST_SUITE_P(
                                          Restart::kRotationJump)),
     restartCaseName);
 
-TEST(HapticNode, ARestartAfterRenderingWaitsForTheDeviceInsteadOfTimingOut) {
-  // Before the first rendering a silent device ends the run (--connect-timeout); after it, a
-  // restart followed by silence must not throw the session's recording away.
+TEST(HapticNode, ARestartAfterRenderingWhoseDeviceComesBackInTimeResumesRendering) {
+  // A restart, then silence shorter than the connect timeout: the node waits, ramps and tares.
+  Rig rig;
+  rig.runUntil([&] { return rig.node.getState() == NodeState::kRendering; }, 10000);
+  rig.link.restart(2, Eigen::Isometry3d::Identity());
+  rig.run(1);
+  ASSERT_EQ(rig.node.getState(), NodeState::kConnecting);
+  const int silent_cycles =
+      static_cast<int>(0.5 * rig.node.getParameters().connect_timeout_s / kDt);
+  rig.device.setOutage(rig.device.getStation().getNumSteps(), silent_cycles);
+  rig.runUntil([&] { return rig.node.getState() == NodeState::kRendering; }, 4 * silent_cycles);
+  EXPECT_FALSE(rig.node.hasConnectTimedOut());
+  EXPECT_EQ(rig.node.getState(), NodeState::kRendering);
+}
+
+TEST(HapticNode, ADeviceLostAfterRenderingEndsTheRunWithinTheConnectTimeout) {
+  // A restart followed by silence for good: the node must not wait without end. It times out
+  // connect_timeout_s after entering connecting (to the cycle), marked as a lost device, so the
+  // app keeps the recording and fails the run.
   Rig rig;
   rig.runUntil([&] { return rig.node.getState() == NodeState::kRendering; }, 10000);
   rig.link.restart(2, Eigen::Isometry3d::Identity());
   rig.run(1);
   ASSERT_EQ(rig.node.getState(), NodeState::kConnecting);
   rig.device.setOutage(rig.device.getStation().getNumSteps(), 1'000'000);
-  rig.run(static_cast<int>(rig.node.getParameters().connect_timeout_s / kDt) + 5);
-  EXPECT_FALSE(rig.node.hasConnectTimedOut());
-  EXPECT_EQ(rig.node.getState(), NodeState::kConnecting);
+  const int timeout_cycles = static_cast<int>(rig.node.getParameters().connect_timeout_s / kDt);
+  rig.run(timeout_cycles - 1);
+  EXPECT_FALSE(rig.node.hasConnectTimedOut()) << "timed out before connect_timeout_s";
+  rig.run(3);
+  EXPECT_TRUE(rig.node.hasConnectTimedOut());
+  EXPECT_TRUE(rig.node.hasLostDevice());
 }
 
 TEST(HapticNode, NormalTrackingIsNeverAPoseJump) {

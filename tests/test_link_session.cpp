@@ -601,9 +601,12 @@ TEST(LinkSession, NoSampleTakenForTheReconnectTimeoutStartsANewHandshakeTheDevic
   const auto timeout_ns = static_cast<std::int64_t>(NodeLinkConfig{}.reconnect_timeout_s * 1e9);
   // Samples taken keep the session: one every ms for two timeouts.
   std::int64_t t = 0;
+  // The node sends a setpoint every cycle throughout, as HapticNode does, so the device stays
+  // bound whatever its session timeout.
   for (; t < 2 * timeout_ns; t += kMs) {
     ASSERT_EQ(link.toNode(link.deviceSensor(1.0), t).event, LinkEvent::kAccepted);
     ASSERT_FALSE(link.node.update(t));
+    ASSERT_EQ(link.toDevice(link.nodeSetpoint(0.0), t).event, LinkEvent::kAccepted);
   }
   // The bridge resets its sequence: the same session, numbered from 1 again, all stale.
   const std::int64_t last_taken = t - kMs;
@@ -617,6 +620,7 @@ TEST(LinkSession, NoSampleTakenForTheReconnectTimeoutStartsANewHandshakeTheDevic
     const LinkResult r = link.toNode(Datagram(buf.begin(), buf.begin() + static_cast<long>(n)), t);
     ASSERT_EQ(r.reject, LinkReject::kStale);
     ASSERT_FALSE(link.node.update(t)) << "before the timeout";
+    ASSERT_EQ(link.toDevice(link.nodeSetpoint(0.0), t).event, LinkEvent::kAccepted);
   }
   EXPECT_TRUE(link.node.update(last_taken + timeout_ns + 1));
   EXPECT_FALSE(link.node.isBound());

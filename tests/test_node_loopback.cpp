@@ -336,7 +336,7 @@ class NodeLoopback : public ::testing::Test {
   Process startNode(std::vector<std::string> extra) {
     std::vector<std::string> args = {HAPTICTWIN_NODE, "--device", "udp:127.0.0.1:" + port_,
                                      "--output", path("run.csv")};
-    // A stall of the device longer than the node's reconnect timeout (0.1 s by default) would
+    // A stall of the device longer than the node's reconnect timeout (1 s by default) would
     // make the node start a new session: only the tests about it set it.
     if (std::find(extra.begin(), extra.end(), "--reconnect-timeout") == extra.end()) {
       args.insert(args.end(), {"--reconnect-timeout", kHangTimeout});
@@ -808,6 +808,25 @@ TEST_F(NodeLoopback, AKilledAndRestartedDeviceProcessIsANewSession) {
   ASSERT_EQ(waitExit(node, 60), 0) << nodeLog();
   ASSERT_EQ(waitExit(second, 10), 0);
   expectOneRestartWithoutAJump(readText(path("run.json")), readCsv(path("run.csv")), 3000);
+}
+
+// A device that dies for good mid-session: the node reconnects, waits --connect-timeout, then
+// ends the run with a failure, the session recorded up to the loss (never a wait without end).
+TEST_F(NodeLoopback, ADeviceKilledForGoodEndsTheRunKeepingItsRecording) {
+  Process device = startDevice({"--setpoint-timeout", kHangTimeout});
+  Process node = startNode({"--duration", "30", "--watchdog", "0.05", "--reconnect-timeout", "0.2",
+                            "--connect-timeout", "1"});
+  ASSERT_TRUE(waitFor([&] { return countLines(path("run.csv.partial")) >= 802; }, 60)) << nodeLog();
+  kill(device.pid, SIGKILL);
+  waitExit(device, 10);
+  ASSERT_EQ(waitExit(node, 60), 1) << nodeLog();
+  EXPECT_NE(nodeLog().find("the device was lost after"), std::string::npos) << nodeLog();
+  EXPECT_NE(nodeLog().find("within 1 s (--connect-timeout)"), std::string::npos) << nodeLog();
+  const Csv csv = readCsv(path("run.csv"));
+  EXPECT_GE(csv.rows.size(), 801u);  // every row recorded before the loss is published
+  const std::string json = readText(path("run.json"));
+  EXPECT_NE(json.find("\"device_lost\": true"), std::string::npos) << json;
+  EXPECT_TRUE(fs::exists(path("run.wrench.csv")));
 }
 
 // A node that crashes and starts again (a new process, a new port) is refused as busy until the

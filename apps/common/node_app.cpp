@@ -79,7 +79,8 @@ po::options_description describeNode(NodeOptions& o) {
   safety.add_options()("watchdog", withRange(o.node.watchdog_timeout_s, "watchdog"),
                        "no fresh sensor data for this long: the twin freezes (s)")(
       "connect-timeout", withRange(o.node.connect_timeout_s, "connect-timeout"),
-      "no first sample within this time: the run fails (s)")(
+      "no usable sample within this time while connecting, at start or after losing the device: "
+      "the run ends (s; a session that rendered keeps its recording and fails)")(
       "max-step", withRange(o.node.limits.max_step_m, "max-step"),
       "setpoint step limit per cycle (m)")(
       "max-step-rot", withRange(o.node.limits.max_step_rad, "max-step-rot"),
@@ -307,15 +308,19 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
   result.deadline_misses = stats.getNumDeadlineMisses();
   result.jitter_p999_us =
       static_cast<double>(stats.getPeriodJitter().calcPercentile_ns(0.999)) * 1e-3;
+  std::string connect_failure;  // why no usable sample came within the connect timeout
   if (node.hasConnectTimedOut()) {
-    writer.abandon();
-    result.exit_code = 1;
-    result.error = "no sample from " + std::string(device->getName()) + " within " +
-                   formatDefault(o.node.connect_timeout_s) + " s (--connect-timeout)";
+    connect_failure = "no sample from " + std::string(device->getName()) + " within " +
+                      formatDefault(o.node.connect_timeout_s) + " s (--connect-timeout)";
     if (const auto* udp = dynamic_cast<const UdpHapticDevice*>(device.get())) {
       const std::string why = udp->describeConnectFailure();
-      if (!why.empty()) result.error += ": " + why;
+      if (!why.empty()) connect_failure += ": " + why;
     }
+  }
+  if (node.hasConnectTimedOut() && !node.hasLostDevice()) {
+    writer.abandon();  // nothing rendered: nothing worth keeping
+    result.exit_code = 1;
+    result.error = connect_failure;
     out << "haptictwin-node: " << result.error << "\n";
     return result;
   }
@@ -337,6 +342,7 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
             << ", \"max_pose_jump_m\": " << used.max_pose_jump_m
             << ", \"max_pose_jump_rad\": " << used.max_pose_jump_rad
             << ", \"reconnect_timeout_s\": " << used.reconnect_timeout_s
+            << ", \"device_lost\": " << (node.hasLostDevice() ? "true" : "false")
             << ", \"sched_fifo\": " << (rt.fifo ? "true" : "false")
             << ", \"mlockall\": " << (rt.locked ? "true" : "false") << ", \"cycles\": " << c.cycles
             << ", \"rendering_cycles\": " << c.rendering_cycles
@@ -442,6 +448,14 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
   out << "  real-time: SCHED_FIFO " << (rt.fifo ? "yes" : "no") << ", mlockall "
       << (rt.locked ? "yes" : "no") << "\n  ";
   summary.printFeltMassText(out);
+  if (node.hasLostDevice()) {
+    // The recording up to the loss is published and valid; the run still did not do what was
+    // asked, so it fails.
+    result.exit_code = 1;
+    result.error = "the device was lost after " + std::to_string(c.rendering_cycles) +
+                   " twin steps, the session so far is recorded: " + connect_failure;
+    out << "haptictwin-node: " << result.error << "\n";
+  }
   return result;
 }
 

@@ -207,10 +207,9 @@ void HapticNode::cycle(std::int64_t now_ns) noexcept {
         ramp_.start(reading_.X_HF, twin_.getX_HF_setpoint());
         session_id_ = reading_.session_id;
         enter(NodeState::kRamping);
-      } else if (rendering_start_s_ < 0.0 &&
-                 elapsed_s_ - connecting_since_s_ > params_.connect_timeout_s) {
-        // Only before the first rendering: a session that has rendered waits for its device as
-        // a frozen one does, and keeps its recording.
+      } else if (elapsed_s_ - connecting_since_s_ > params_.connect_timeout_s) {
+        // Bounded in every connecting period: a device that never comes back ends the run (a
+        // session that has rendered keeps its recording, hasLostDevice()).
         connect_timed_out_ = true;
       }
       break;

@@ -33,8 +33,10 @@ struct NodeParameters {
   double spin_s = 200e-6;
   /// No fresh sensor sample for this long (s) -> the twin freezes and the setpoint is held.
   double watchdog_timeout_s = 0.02;
-  /// No first sample within this time (s) after start -> the run fails. Applies until rendering
-  /// first starts; after a restart mid-session the node waits in connecting as long as it takes.
+  /// No usable sample within this time (s) in connecting -> the run ends (hasConnectTimedOut()).
+  /// Before the first rendering the run fails with nothing recorded; after it (the device was
+  /// lost: a restart or reconnection that never completes) the run ends with the recording kept
+  /// and a failure exit (hasLostDevice()), never a wait without end.
   double connect_timeout_s = 5.0;
   SensorConditioningParameters sensor;
   SetpointLimits limits;
@@ -55,7 +57,7 @@ struct NodeParameters {
   /// The UDP link only (UdpHapticDevice's NodeLinkConfig): while bound, no sample of the session
   /// accepted for this long (s), whatever else arrives, and the node starts a new handshake: a
   /// new session, then ramp and tare (a bridge that reset its sequence, or went silent).
-  /// 0: derived by resolved(), kReconnectWatchdogs * watchdog_timeout_s (0.1 s by default).
+  /// 0: derived by resolved(), kReconnectWatchdogs * watchdog_timeout_s (1 s by default).
   double reconnect_timeout_s = 0.0;
   RampParameters ramp;
   /// Throws ParameterError naming the field.
@@ -66,9 +68,12 @@ struct NodeParameters {
   std::size_t getTrackingPathPoses() const;
 };
 
-/// The derived reconnect timeout in watchdog times (NodeParameters::reconnect_timeout_s): long
-/// enough that a dropout the watchdog freezes and rendering resumes from is not a new session.
-inline constexpr double kReconnectWatchdogs = 5.0;
+/// The derived reconnect timeout in watchdog times (NodeParameters::reconnect_timeout_s). A new
+/// session costs a ramp and a tare, with the operator's hand off the handle, so a dropout that
+/// rendering could resume from must never cause one: 50 watchdogs (1 s by default) is far above
+/// the stalls seen on a loaded virtual machine (over 0.1 s made the loopback tests reconnect),
+/// and still recovers a bridge that lost its sequence within a second.
+inline constexpr double kReconnectWatchdogs = 50.0;
 
 /// What the node counts (all since construction).
 struct NodeCounters {
@@ -122,6 +127,8 @@ class HapticNode {
   double getRenderingStart_s() const { return rendering_start_s_; }
   /// The connect timeout passed without a sample.
   bool hasConnectTimedOut() const { return connect_timed_out_; }
+  /// The connect timeout passed after rendering had started: the device was lost mid-session.
+  bool hasLostDevice() const { return connect_timed_out_ && rendering_start_s_ >= 0.0; }
 
  private:
   void enter(NodeState s) noexcept;

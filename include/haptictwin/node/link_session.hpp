@@ -115,7 +115,7 @@ struct NodeLinkConfig {
   /// datagrams keep arriving rejected (stale, duplicate: a bridge that reset its sequence) or
   /// nothing arrives. The node derives its own from its watchdog (NodeParameters::
   /// reconnect_timeout_s: kReconnectWatchdogs * 0.02 s, this default).
-  double reconnect_timeout_s = 0.1;
+  double reconnect_timeout_s = 1.0;
 };
 
 /// The node's end: connects to one device endpoint, then takes only that device session's
