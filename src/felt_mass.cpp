@@ -59,7 +59,8 @@ FeltMass calcFeltMass(const Eigen::MatrixXd& H, const Jacobian& J) {
       }
     }
   }
-  m.along_R_kg = m.Lambda_v_R.diagonal();
+  // Effective mass along each axis u: 1 / (u^T A u), unbounded where E cannot move along u.
+  for (int i = 0; i < 3; ++i) m.along_R_kg[i] = A(i, i) > zero ? 1.0 / A(i, i) : kInf;
   return m;
 }
 

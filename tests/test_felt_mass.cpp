@@ -63,6 +63,10 @@ TEST(FeltMass, IsTheInverseOfTheAccelerationThePandaAtHomeGetsPerNewton) {
     const Eigen::Vector3d a2 = accelerationPerNewton(model, q0, axis, dt / 2);
     const double tol = (4.0 / 3.0) * (a1 - a2).norm() + 1e-12 * a1.norm();
     EXPECT_LE((a1 - A_model.col(axis)).norm(), tol) << "axis " << axis;
+    // What a push along the axis feels like: the force over the acceleration along it.
+    const double felt_kg = 1.0 / a1[axis];
+    const double felt_tol = felt_kg * felt_kg * tol;  // d(1/a) = da / a^2
+    EXPECT_NEAR(m.along_R_kg[axis], felt_kg, felt_tol) << "axis " << axis;
   }
   // Heavier than m_main in every direction: the other bodies' m_other moves with E.
   EXPECT_GT(m.min_kg, TwinParameters{}.m_main_kg);

@@ -21,8 +21,10 @@ struct FeltMass {
   /// The lightest and heaviest felt mass over all push directions (kg): the eigenvalues of
   /// Lambda_v. max_kg is +infinity when J_v is singular (E cannot move along some direction).
   double min_kg = 0.0, max_kg = 0.0;
-  /// The diagonal of Lambda_v: the force along x, y, z of R per unit acceleration of E along
-  /// that axis alone (kg); +infinity when that axis is not reachable by moving E freely.
+  /// What a push along x, y, z of R feels like (kg): the effective mass 1 / (u^T Lambda_v^-1 u)
+  /// for u each axis, i.e. a pure force f along u over the component of E's acceleration along
+  /// u (from rest). Not the diagonal of Lambda_v, which is the force needed to accelerate E along
+  /// that axis alone (with sideways forces too). +infinity when E cannot move along the axis.
   Eigen::Vector3d along_R_kg = Eigen::Vector3d::Zero();
   /// False when J_v H^-1 J_v^T is singular (to rounding, kSingularRatio): some direction has no
   /// finite felt mass.
