@@ -55,6 +55,7 @@ endforeach()
 # The tag tests compare with libcrypto's EVP_MAC and count libcrypto's own allocations.
 target_link_libraries(test_packet_auth PRIVATE OpenSSL::Crypto)
 target_link_libraries(test_link_session PRIVATE OpenSSL::Crypto)
+target_link_libraries(test_udp_haptic_device PRIVATE OpenSSL::Crypto)
 
 # Checks at run time that the loaded Simbody libraries are the NDEBUG build under this prefix.
 target_compile_definitions(test_simbody_release PRIVATE

@@ -12,6 +12,7 @@
 #include <memory>
 #include <thread>
 
+#include "crypto_allocations.hpp"
 #include "haptictwin/io/host_port.hpp"
 #include "haptictwin/node/udp_haptic_device.hpp"
 #include "haptictwin/util/allocation_counter.hpp"
@@ -137,6 +138,32 @@ TEST(UdpHapticDevice, SendsHellosWhileConnectingAtTheirIntervalAndNothingElse) {
   EXPECT_EQ(b.node.getLinkStats().hellos, 1u);
   EXPECT_EQ(b.node.getLinkStats().sent, 0u) << "no setpoint before the session";
   EXPECT_EQ(b.device.getStats().hellos, 1u);
+}
+
+// With no device listening, the connected socket hears ICMP port unreachable and the next Hello
+// fails with ECONNREFUSED (and is not sent) unless a poll() consumed the error first. No poll
+// here: of 2n Hellos, each sent one makes the next one fail, n in all. Those failures are
+// Hellos', not setpoints' (send_errors counts setpoints only, as haptic_device.hpp says).
+TEST(UdpHapticDevice, HellosThatCannotBeSentAreCountedApartFromSetpoints) {
+  std::uint16_t free_port = 0;
+  {
+    UdpSocket probe = UdpSocket::bind("127.0.0.1", 0);  // a port that nobody listens on after this
+    free_port = probe.getLocalPort();
+  }
+  UdpHapticDevice node("127.0.0.1", free_port);
+  const DeviceCommand command;
+  std::int64_t now = 1'000'000'000;
+  constexpr int kHellos = 6;
+  for (int k = 0; k < kHellos; ++k, now += 60'000'000) {  // > hello_interval_s: a Hello each
+    node.send(now, command);
+    Bridge::settle();  // the ICMP error reaches the socket
+  }
+  const DeviceLinkStats s = node.getLinkStats();
+  EXPECT_EQ(s.hellos, static_cast<std::uint64_t>(kHellos));
+  EXPECT_EQ(s.hello_send_errors, static_cast<std::uint64_t>(kHellos / 2))
+      << "each Hello sent makes the next one fail";
+  EXPECT_EQ(s.send_errors, 0u) << "no setpoint was sent, so none failed";
+  EXPECT_EQ(s.sent, 0u);
 }
 
 TEST(UdpHapticDevice, RejectsOtherSessionsReplaysMalformedAndVersion1ByReason) {
@@ -383,6 +410,42 @@ TEST_P(UdpHapticDeviceAllocations, PollAndSendAllocateNothing) {
   EXPECT_EQ(getAllocationCount() - before, 0u);
   EXPECT_GT(b.node.getLinkStats().received, 0u);
   EXPECT_GT(b.node.getLinkStats().rejects.get(LinkReject::kWrongSession), 0u);
+}
+
+// The first random bytes drawn on a thread create its generator inside libcrypto (and the first
+// of the process seed it): the node's first Hello allocated there, in its real-time cycle. After
+// prepareRealtimeThread(), as runRealtime calls it, a fresh thread's first handshake (Hello,
+// Welcome, the first setpoint, the first sample) allocates nothing, neither through operator new
+// nor inside libcrypto.
+TEST_P(UdpHapticDeviceAllocations, AFreshThreadsFirstHandshakeAllocatesNothingAfterItsWarmUp) {
+  ASSERT_TRUE(g_crypto_counting) << "CRYPTO_set_mem_functions came too late";
+  const PresharedKey key = testKey('6');
+  const bool keyed = GetParam();
+  Bridge b(keyed ? &key : nullptr, keyed ? &key : nullptr);
+  std::uint64_t allocations = 0, crypto_allocations = 0;
+  bool bound = false;
+  std::thread realtime([&] {
+    b.node.prepareRealtimeThread();  // what runRealtime does before its clock starts
+    const std::uint64_t before = getAllocationCount();
+    const std::uint64_t crypto_before = getCryptoAllocationCount();
+    b.cycle();        // the Hello: the node's nonce
+    b.serveDevice();  // the Welcome: the device's session id, on the same thread
+    b.cycle();        // the Welcome taken, the first setpoint sent
+    b.serveDevice();
+    SensorPacket p;
+    std::array<std::uint8_t, kMaxPacketSize> buf{};
+    const std::size_t n = b.device.encodeSensor(p, buf.data(), buf.size());
+    b.device_socket.sendTo(b.node.getLocalEndpoint(), buf.data(), n);
+    b.cycle();
+    allocations = getAllocationCount() - before;
+    crypto_allocations = getCryptoAllocationCount() - crypto_before;
+    bound = b.node.getLinkSession().isBound() && b.device.isBound();
+  });
+  realtime.join();
+  EXPECT_TRUE(bound);
+  EXPECT_EQ(b.node.getLinkStats().received, 1u);
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_EQ(crypto_allocations, 0u);
 }
 
 INSTANTIATE_TEST_SUITE_P(WithAndWithoutAKey, UdpHapticDeviceAllocations, ::testing::Bool(),

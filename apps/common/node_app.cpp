@@ -376,6 +376,7 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
             << ", \"rejected_total\": " << l.rejects.total()
             << ", \"sessions_started\": " << l.sessions_started
             << ", \"sessions_ended\": " << l.sessions_ended << ", \"hellos\": " << l.hellos
+            << ", \"hello_send_errors\": " << l.hello_send_errors
             << ", \"reconnects\": " << l.reconnects << ", \"drain_limited\": " << l.drain_limited
             << ", \"kernel_drops\": " << l.kernel_drops << ", \"rejected_by_reason\": ";
   // The flat numbers first (tools read them as a flat object), then the reasons.
@@ -441,9 +442,9 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
       << lim.getNumSpeedLimited() << " (speed) times\n"
       << "  link: " << l.received << " samples, " << l.lost << " lost, " << l.sent
       << " setpoints sent" << round_trip << "; " << l.sessions_started << " sessions, " << l.hellos
-      << " hellos, " << l.reconnects << " reconnects\n  rejected: " << reasons.str() << "; "
-      << l.drain_limited << " cycles at the drain bound, " << l.kernel_drops
-      << " kernel drops\n  timing: ";
+      << " hellos (" << l.hello_send_errors << " not sent), " << l.reconnects
+      << " reconnects\n  rejected: " << reasons.str() << "; " << l.drain_limited
+      << " cycles at the drain bound, " << l.kernel_drops << " kernel drops\n  timing: ";
   stats.printText(out);
   out << "  real-time: SCHED_FIFO " << (rt.fifo ? "yes" : "no") << ", mlockall "
       << (rt.locked ? "yes" : "no") << "\n  ";

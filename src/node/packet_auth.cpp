@@ -220,4 +220,11 @@ bool fillRandom(std::uint8_t* out, std::size_t len) noexcept {
   return RAND_bytes(out, static_cast<int>(len)) == 1;
 }
 
+bool warmUpRandomness() noexcept {
+  std::uint8_t bytes[kNonceSize];
+  const bool ok = fillRandom(bytes, sizeof bytes);
+  OPENSSL_cleanse(bytes, sizeof bytes);
+  return ok;
+}
+
 }  // namespace haptictwin

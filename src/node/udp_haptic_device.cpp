@@ -41,6 +41,11 @@ void UdpHapticDevice::poll(std::int64_t now_ns, DeviceReading& reading) noexcept
   if (link_.update(now_ns)) reading.session_id = 0;
 }
 
+void UdpHapticDevice::prepareRealtimeThread() noexcept {
+  // A failure shows later as makeHello() returning 0 (no Hello, the connect timeout ends the run).
+  warmUpRandomness();
+}
+
 void UdpHapticDevice::take(std::int64_t now_ns, DeviceReading& reading) noexcept {
   reading.fresh = true;
   reading.valid = true;
@@ -59,7 +64,7 @@ void UdpHapticDevice::take(std::int64_t now_ns, DeviceReading& reading) noexcept
 void UdpHapticDevice::send(std::int64_t now_ns, const DeviceCommand& command) noexcept {
   if (!link_.isBound()) {
     const std::size_t len = link_.makeHello(now_ns, out_.data(), out_.size());
-    if (len > 0 && !socket_.send(out_.data(), len)) ++stats_.send_errors;
+    if (len > 0 && !socket_.send(out_.data(), len)) ++stats_.hello_send_errors;
     return;
   }
   setpoint_.t_node_ns = now_ns;

@@ -68,7 +68,10 @@ struct DeviceLinkStats {
   /// Datagrams from an address other than the device's (UDP: the node's socket is connected,
   /// so the kernel drops them first and counts them machine-wide, as UDP NoPorts).
   std::uint64_t foreign = 0;
-  std::uint64_t sent = 0, send_errors = 0;  ///< setpoints (UDP: Hellos not included)
+  std::uint64_t sent = 0, send_errors = 0;  ///< setpoints only (Hellos: hello_send_errors)
+  /// Hellos the socket failed to send (UDP only): with no device listening, each one after the
+  /// first fails with ECONNREFUSED (the connected socket hears the ICMP port unreachable).
+  std::uint64_t hello_send_errors = 0;
   /// Every rejected datagram by reason, and the malformed ones by DecodeStatus (UDP only).
   LinkRejectCounts rejects;
   std::uint64_t sessions_started = 0, sessions_ended = 0, hellos = 0;  ///< UDP only
@@ -91,6 +94,10 @@ class HapticDevice {
   virtual void poll(std::int64_t now_ns, DeviceReading& reading) noexcept = 0;
   /// Sends this cycle's command. Never allocates, blocks or throws.
   virtual void send(std::int64_t now_ns, const DeviceCommand& command) noexcept = 0;
+  /// Called once on the real-time thread before its first cycle (runRealtime, before the clock
+  /// starts): whatever the first cycle would otherwise do for the first time and pay for there
+  /// (UDP: seeding this thread's random generator for the Hello nonces). May allocate.
+  virtual void prepareRealtimeThread() noexcept {}
   virtual DeviceLinkStats getLinkStats() const = 0;
 };
 

@@ -6,7 +6,8 @@
 // or other permission bits. Make one with `openssl rand -hex 32 > key && chmod 600 key`.
 //
 // loadKeyFile() and the PacketAuthenticator constructor may allocate and throw; seal(), verify()
-// and computeTag() never allocate, block or throw (called once per datagram).
+// and computeTag() never allocate, block or throw (called once per datagram). fillRandom() (the
+// handshake's nonces) allocates on a thread's first call: see warmUpRandomness().
 #pragma once
 
 #include <array>
@@ -85,7 +86,16 @@ class PacketAuthenticator {
 bool isTagged(const std::uint8_t* buf, std::size_t len) noexcept;
 
 /// Fills out[0, len) with cryptographically strong random bytes (OpenSSL RAND_bytes). False if
-/// the generator failed (out then unspecified). Never allocates after the first call.
+/// the generator failed (out then unspecified). The first call in a process seeds libcrypto's
+/// generator (thousands of allocations), the first on each thread creates that thread's
+/// generator (about 20): call warmUpRandomness() on a real-time thread before its loop. After
+/// that a call allocates only when the thread's generator reseeds from its parent: measured, one
+/// allocation every 65,535 calls (docs/protocol.md, "No allocation per datagram").
 bool fillRandom(std::uint8_t* out, std::size_t len) noexcept;
+
+/// Seeds the calling thread's random generator (one RAND_bytes call): may allocate, so call it
+/// on the real-time thread before its first cycle (HapticDevice::prepareRealtimeThread, the
+/// device-sim before its clock starts). False if the generator failed.
+bool warmUpRandomness() noexcept;
 
 }  // namespace haptictwin
