@@ -114,7 +114,7 @@ void checkHandshake(const std::uint8_t* data, std::size_t size) {
   ht::WelcomePacket w, w2;
   if (roundTrip(data, size, w, w2, "welcome") &&
       (w.session != w2.session || w.sequence != w2.sequence || w.node_nonce != w2.node_nonce ||
-       w.device_nonce != w2.device_nonce || w.session == 0)) {
+       w.session == 0)) {
     finding("welcome: a field changed in decode(encode()), or session 0 accepted");
   }
   ht::RefusePacket r, r2;

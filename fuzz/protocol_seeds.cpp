@@ -97,7 +97,6 @@ int main(int argc, char** argv) {
   welcome.session = 0x0123456789ABCDEFULL;
   welcome.sequence = 1;
   welcome.node_nonce = hello.node_nonce;
-  welcome.device_nonce.fill(0x5A);
   writeSeed(dir + "/welcome", welcome);
   for (std::uint32_t reason = 1; reason <= haptictwin::kMaxRefuseReason; ++reason) {
     haptictwin::RefusePacket refuse;

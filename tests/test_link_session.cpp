@@ -160,17 +160,132 @@ TEST(LinkSession, HellosAreRateLimitedWithAFreshNonceEach) {
   EXPECT_EQ(b.sequence, a.sequence + 1);
   EXPECT_EQ(link.node.getStats().hellos, 2u);
 
-  // The device answers both; only the Welcome echoing the newest nonce is taken.
+  // The device answers both, with the same session (one pending Welcome per endpoint); the node
+  // takes whichever comes first (a slow round trip), and no other once bound.
   ASSERT_EQ(link.toDevice(first, 60 * kMs).event, LinkEvent::kHandshake);
   const Datagram welcome_old = link.reply;
   ASSERT_EQ(link.toDevice(second, 60 * kMs).event, LinkEvent::kHandshake);
   const Datagram welcome_new = link.reply;
-  EXPECT_EQ(link.toNode(welcome_old, 61 * kMs).reject, LinkReject::kBadNonce);
-  EXPECT_FALSE(link.node.isBound());
-  EXPECT_EQ(link.toNode(welcome_new, 61 * kMs).event, LinkEvent::kSessionStarted);
-  // A replayed Welcome once bound is not taken either.
-  EXPECT_EQ(link.toNode(welcome_new, 62 * kMs).reject, LinkReject::kUnexpectedType);
+  WelcomePacket w_old, w_new;
+  ASSERT_EQ(decode(welcome_old.data(), welcome_old.size(), w_old), DecodeStatus::kOk);
+  ASSERT_EQ(decode(welcome_new.data(), welcome_new.size(), w_new), DecodeStatus::kOk);
+  EXPECT_EQ(w_old.session, w_new.session);
+  EXPECT_EQ(link.toNode(welcome_old, 61 * kMs).event, LinkEvent::kSessionStarted);
+  // The other Welcome, or a replayed one, once bound is not taken.
+  EXPECT_EQ(link.toNode(welcome_new, 61 * kMs).reject, LinkReject::kUnexpectedType);
+  EXPECT_EQ(link.toNode(welcome_old, 62 * kMs).reject, LinkReject::kUnexpectedType);
   EXPECT_TRUE(link.hello(1000 * kMs).empty());  // bound: no Hello
+}
+
+// Review of issue 14: with a key, one captured Hello replayed from 8 source ports took every
+// pending Welcome, the real node's included, and its first setpoint was refused as unknown
+// session. The device drops a Hello whose nonce it has seen.
+TEST(LinkSession, ACapturedHelloReplayedFromEightPortsLeavesTheRealNodesWelcome) {
+  auto node_key = makeAuth('5'), device_key = makeAuth('5');
+  Link link(node_key.get(), device_key.get());
+  const Datagram hello = link.hello(0);  // captured by the attacker on its way
+  ASSERT_EQ(link.toDevice(hello, 0).event, LinkEvent::kHandshake);
+  const Datagram welcome = link.reply;
+  static_assert(kMaxPendingSessions == 8, "one replay per pending slot");
+  for (std::uint16_t k = 0; k < kMaxPendingSessions; ++k) {
+    const UdpEndpoint port{kIntruder.address, static_cast<std::uint16_t>(41000 + k)};
+    const LinkResult r = link.toDevice(hello, kMs, port);
+    EXPECT_EQ(r.reject, LinkReject::kReplayedHello) << "replay " << k;
+    EXPECT_EQ(r.reply_size, 0u) << "a replay is never answered";
+  }
+  ASSERT_EQ(link.toNode(welcome, 2 * kMs).event, LinkEvent::kSessionStarted);
+  const LinkResult first = link.toDevice(link.nodeSetpoint(0.0), 2 * kMs);
+  EXPECT_EQ(first.event, LinkEvent::kAccepted) << toString(first.reject);
+  EXPECT_TRUE(first.new_session);
+  EXPECT_TRUE(link.device.isBound());
+  EXPECT_EQ(link.device.getNode(), kNode);
+  EXPECT_EQ(link.device.getStats().rejects.get(LinkReject::kReplayedHello), kMaxPendingSessions);
+}
+
+// Hellos the device never saw (fresh ones without a key, or captures it missed) from many ports
+// cannot push out a pending Welcome younger than kPendingProtection_s: the 8th finds the table
+// full and goes unanswered; once the protection has passed, the oldest is replaced.
+TEST(LinkSession, ABurstOfOtherHellosDoesNotReplaceAFreshPendingWelcome) {
+  Link link;
+  const Datagram hello = link.hello(0);
+  ASSERT_EQ(link.toDevice(hello, 0).event, LinkEvent::kHandshake);
+  const Datagram welcome = link.reply;
+  auto otherHello = [](std::int64_t t) {
+    NodeLinkSession other(kDevice, nullptr);
+    std::array<std::uint8_t, kMaxPacketSize> b{};
+    const std::size_t n = other.makeHello(t, b.data(), b.size());
+    return Datagram(b.begin(), b.begin() + static_cast<long>(n));
+  };
+  const auto protection_ns = static_cast<std::int64_t>(kPendingProtection_s * 1e9);
+  for (std::uint16_t k = 0; k < kMaxPendingSessions; ++k) {
+    const UdpEndpoint port{kIntruder.address, static_cast<std::uint16_t>(41000 + k)};
+    const LinkResult r = link.toDevice(otherHello(kMs), kMs, port);
+    if (k + 1u < kMaxPendingSessions) {
+      EXPECT_EQ(r.event, LinkEvent::kHandshake) << "a free slot for Hello " << k;
+    } else {
+      EXPECT_EQ(r.reject, LinkReject::kHandshakesFull) << "the node's slot is protected";
+      EXPECT_EQ(r.reply_size, 0u);
+    }
+  }
+  ASSERT_EQ(link.toNode(welcome, 2 * kMs).event, LinkEvent::kSessionStarted);
+  const LinkResult first = link.toDevice(link.nodeSetpoint(0.0), 2 * kMs);
+  EXPECT_EQ(first.event, LinkEvent::kAccepted) << toString(first.reject);
+  EXPECT_EQ(link.device.getNode(), kNode);
+
+  // Without a binding in between, the oldest slot is replaced once it is older than protected.
+  Link late;
+  ASSERT_EQ(late.toDevice(late.hello(0), 0).event, LinkEvent::kHandshake);
+  for (std::uint16_t k = 0; k + 1u < kMaxPendingSessions; ++k) {
+    const UdpEndpoint port{kIntruder.address, static_cast<std::uint16_t>(41000 + k)};
+    ASSERT_EQ(late.toDevice(otherHello(kMs), kMs, port).event, LinkEvent::kHandshake);
+  }
+  const UdpEndpoint last{kIntruder.address, 42000};
+  EXPECT_EQ(late.toDevice(otherHello(protection_ns - 1), protection_ns - 1, last).reject,
+            LinkReject::kHandshakesFull);
+  EXPECT_EQ(late.toDevice(otherHello(protection_ns), protection_ns, last).event,
+            LinkEvent::kHandshake);
+}
+
+// Review of issue 14: a Welcome that came back later than the Hello interval echoed an earlier
+// Hello's nonce and was rejected as "welcome for another hello", every time: the node never
+// connected over a link with a round trip above 50 ms. It takes a Welcome echoing any of its
+// last kNumRecentHelloNonces Hellos, and the device gives every Hello of one endpoint the same
+// pending session, so whichever Welcome is taken, the first setpoint binds.
+TEST(LinkSession, AWelcomeArriving120MsAfterItsHelloConnects) {
+  Link link;
+  constexpr std::int64_t kOneWay = 60 * kMs;  // a 120 ms round trip
+  std::vector<Datagram> hellos;
+  for (std::int64_t t = 0; t <= 100 * kMs; t += 50 * kMs) hellos.push_back(link.hello(t));
+  ASSERT_EQ(hellos.size(), 3u);
+  for (const Datagram& h : hellos) ASSERT_FALSE(h.empty());
+  std::vector<Datagram> welcomes;
+  for (std::size_t k = 0; k < hellos.size(); ++k) {
+    ASSERT_EQ(link.toDevice(hellos[k], kOneWay + 50 * kMs * static_cast<std::int64_t>(k)).event,
+              LinkEvent::kHandshake);
+    welcomes.push_back(link.reply);
+  }
+  // The first Welcome reaches the node at 120 ms, after the third Hello.
+  const LinkResult r = link.toNode(welcomes[0], 2 * kOneWay);
+  ASSERT_EQ(r.event, LinkEvent::kSessionStarted) << toString(r.reject);
+  // Its first setpoint reaches the device at 180 ms, after the third Hello's Welcome.
+  const LinkResult first = link.toDevice(link.nodeSetpoint(0.0), 3 * kOneWay);
+  EXPECT_EQ(first.event, LinkEvent::kAccepted) << toString(first.reject);
+  EXPECT_TRUE(first.new_session);
+  EXPECT_EQ(link.device.getSessionId(), link.node.getSessionId());
+}
+
+// The window is bounded: a Welcome to the Hello kNumRecentHelloNonces attempts back is late.
+TEST(LinkSession, AWelcomeToAHelloOlderThanTheRecentOnesIsRejected) {
+  Link link;
+  Datagram oldest;
+  for (std::size_t k = 0; k <= kNumRecentHelloNonces; ++k) {
+    const Datagram h = link.hello(static_cast<std::int64_t>(k) * 50 * kMs);
+    ASSERT_FALSE(h.empty());
+    if (k == 0) oldest = h;
+  }
+  ASSERT_EQ(link.toDevice(oldest, 300 * kMs).event, LinkEvent::kHandshake);
+  EXPECT_EQ(link.toNode(link.reply, 300 * kMs).reject, LinkReject::kBadNonce);
+  EXPECT_FALSE(link.node.isBound());
 }
 
 TEST(LinkSession, AnIntrudersHelloWhileBoundIsRefusedBusy) {
@@ -626,12 +741,17 @@ TEST(LinkSession, NoSampleTakenForTheReconnectTimeoutStartsANewHandshakeTheDevic
   EXPECT_FALSE(link.node.isBound());
   EXPECT_EQ(link.node.getStats().reconnects, 1u);
   EXPECT_FALSE(link.node.update(last_taken + timeout_ns + 2)) << "once: it is connecting now";
-  // The new Hello comes from the bound endpoint: welcomed. The same Hello from another
-  // endpoint is refused busy.
+  // The new Hello comes from the bound endpoint: welcomed. Another node's Hello is refused busy.
   t = last_taken + timeout_ns + 2;
   const Datagram hello = link.hello(t);
   ASSERT_FALSE(hello.empty()) << "the Hello is sent at once";
-  EXPECT_EQ(link.toDevice(hello, t, kOtherNode).refusal, RefuseReason::kBusy);
+  NodeLinkSession other_node(kDevice, nullptr);
+  std::array<std::uint8_t, kMaxPacketSize> other_hello{};
+  const std::size_t other_len = other_node.makeHello(t, other_hello.data(), other_hello.size());
+  EXPECT_EQ(
+      link.toDevice(Datagram(other_hello.begin(), other_hello.begin() + other_len), t, kOtherNode)
+          .refusal,
+      RefuseReason::kBusy);
   ASSERT_EQ(link.toDevice(hello, t).event, LinkEvent::kHandshake);
   ASSERT_EQ(peekType(link.reply.data(), link.reply.size()), PacketType::kWelcome);
   ASSERT_EQ(link.toNode(link.reply, t).event, LinkEvent::kSessionStarted);

@@ -95,7 +95,7 @@ TEST(Protocol, SizesAndConstants) {
   EXPECT_EQ(kSensorPacketSize, 152u);
   EXPECT_EQ(kSetpointPacketSize, 368u);
   EXPECT_EQ(kHelloPacketSize, 40u);
-  EXPECT_EQ(kWelcomePacketSize, 56u);
+  EXPECT_EQ(kWelcomePacketSize, 40u);
   EXPECT_EQ(kRefusePacketSize, 48u);
   EXPECT_EQ(kTagSize, 32u);
   EXPECT_EQ(kMaxPacketSize, 400u);
@@ -323,18 +323,15 @@ TEST(Protocol, HandshakeByteLayoutsAndRoundTrips) {
   welcome.session = 0xFEDCBA9876543210ULL;
   welcome.sequence = 9;
   welcome.node_nonce = a;
-  welcome.device_nonce = b;
   ASSERT_EQ(encode(welcome, buf.data(), buf.size()), kWelcomePacketSize);
   EXPECT_EQ(buf[6], 4u);
   EXPECT_EQ(readLe(buf.data() + 8, 8), 0xFEDCBA9876543210u);
   EXPECT_EQ(std::memcmp(buf.data() + 24, a.data(), kNonceSize), 0);
-  EXPECT_EQ(std::memcmp(buf.data() + 40, b.data(), kNonceSize), 0);
   WelcomePacket welcome_out;
   ASSERT_EQ(decode(buf.data(), kWelcomePacketSize, welcome_out), DecodeStatus::kOk);
   EXPECT_EQ(welcome_out.session, welcome.session);
   EXPECT_EQ(welcome_out.sequence, 9u);
   EXPECT_EQ(welcome_out.node_nonce, a);
-  EXPECT_EQ(welcome_out.device_nonce, b);
 
   RefusePacket refuse;
   refuse.session = 0x55;

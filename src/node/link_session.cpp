@@ -114,6 +114,10 @@ const char* toString(LinkReject reject) noexcept {
       return "welcome for another hello";
     case LinkReject::kUnexpectedType:
       return "unexpected packet type";
+    case LinkReject::kReplayedHello:
+      return "replayed hello";
+    case LinkReject::kHandshakesFull:
+      return "handshakes full";
   }
   return "unknown link reject";
 }
@@ -141,6 +145,7 @@ void NodeLinkSession::endSession() noexcept {
   next_sequence_ = 1;
   filter_.reset();
   hello_pending_ = false;  // the next makeHello() sends at once
+  num_nonces_ = 0;         // and no Welcome of an earlier attempt binds
 }
 
 void NodeLinkSession::reconnect() noexcept {
@@ -175,7 +180,8 @@ std::size_t NodeLinkSession::makeHello(std::int64_t now_ns, std::uint8_t* buf,
   hello.node_nonce = nonce;
   const std::size_t len = encodeSealed(hello, auth_, buf, capacity);
   if (len == 0) return 0;
-  nonce_ = nonce;  // a new attempt: a Welcome must echo this one, no earlier one
+  nonces_[num_nonces_ % nonces_.size()] = nonce;
+  ++num_nonces_;
   hello_pending_ = true;
   last_hello_ns_ = now_ns;
   ++stats_.hellos;
@@ -248,14 +254,16 @@ LinkResult NodeLinkSession::receive(const std::uint8_t* data, std::size_t len,
         return rejected(stats_, LinkReject::kMalformed, welcome_status);
       }
       if (isBound()) return rejected(stats_, LinkReject::kUnexpectedType);
-      if (!hello_pending_ || welcome.node_nonce != nonce_) {
-        return rejected(stats_, LinkReject::kBadNonce);
-      }
+      bool recent = false;  // one of this attempt's last Hellos (a slow round trip)
+      const std::size_t n = num_nonces_ < nonces_.size() ? num_nonces_ : nonces_.size();
+      for (std::size_t k = 0; k < n; ++k) recent = recent || welcome.node_nonce == nonces_[k];
+      if (!hello_pending_ || !recent) return rejected(stats_, LinkReject::kBadNonce);
       session_ = welcome.session;
       last_accepted_ns_ = now_ns;  // the reconnect timeout runs from here
       next_sequence_ = 1;
       filter_.reset();
       hello_pending_ = false;
+      num_nonces_ = 0;  // the other Welcomes of this attempt are late now
       ++stats_.sessions_started;
       return happened(LinkEvent::kSessionStarted);
     }
@@ -309,6 +317,32 @@ std::size_t DeviceLinkSession::refuse(RefuseReason reason, std::uint64_t session
   return len;
 }
 
+DeviceLinkSession::Pending* DeviceLinkSession::pendingSlotFor(const UdpEndpoint& from,
+                                                              std::int64_t now_ns) noexcept {
+  for (Pending& p : pending_) {
+    if (p.session != 0 && p.node == from) return &p;
+  }
+  for (Pending& p : pending_) {
+    if (p.session == 0) return &p;
+  }
+  Pending* oldest = &pending_[0];
+  for (Pending& p : pending_) {
+    if (p.since_ns < oldest->since_ns) oldest = &p;
+  }
+  static constexpr auto kProtected_ns = static_cast<std::uint64_t>(kPendingProtection_s * 1e9);
+  return elapsed_ns(now_ns, oldest->since_ns) >= kProtected_ns ? oldest : nullptr;
+}
+
+bool DeviceLinkSession::seenBefore(const Nonce& nonce) noexcept {
+  const std::uint64_t n = num_seen_ < kNumSeenHelloNonces ? num_seen_ : kNumSeenHelloNonces;
+  for (std::uint64_t k = 0; k < n; ++k) {
+    if (seen_nonces_[k] == nonce) return true;
+  }
+  seen_nonces_[num_seen_ % kNumSeenHelloNonces] = nonce;
+  ++num_seen_;
+  return false;
+}
+
 LinkResult DeviceLinkSession::receive(const std::uint8_t* data, std::size_t len,
                                       const UdpEndpoint& from, std::int64_t now_ns,
                                       SetpointPacket& setpoint, std::uint8_t* reply,
@@ -349,32 +383,30 @@ LinkResult DeviceLinkSession::receive(const std::uint8_t* data, std::size_t len,
       if (hello_status != DecodeStatus::kOk) {
         return rejected(stats_, LinkReject::kMalformed, hello_status);
       }
-      ++stats_.hellos;
+      // A nonce seen before is a replay (a node draws a new one for every Hello): dropped before
+      // it can take a pending Welcome or cost a reply.
+      if (seenBefore(hello.node_nonce)) return rejected(stats_, LinkReject::kReplayedHello);
       LinkResult result = happened(LinkEvent::kHandshake);
       if (bound_ && from != node_) {
+        ++stats_.hellos;
         result.reply_size =
             refuse(RefuseReason::kBusy, 0, hello.node_nonce, now_ns, reply, reply_capacity);
         result.refusal = RefuseReason::kBusy;
         return result;
       }
       if (reply == nullptr || reply_capacity < kMaxPacketSize) return result;
-      // One pending Welcome per node endpoint: its own slot, else a free one, else the oldest.
-      Pending* slot = nullptr;
-      for (Pending& p : pending_) {
-        if (p.session != 0 && p.node == from) slot = &p;
-      }
-      for (Pending& p : pending_) {
-        if (slot == nullptr && p.session == 0) slot = &p;
-      }
-      if (slot == nullptr) {
-        slot = &pending_[0];
-        for (Pending& p : pending_) {
-          if (p.since_ns < slot->since_ns) slot = &p;
-        }
-      }
+      // One pending Welcome per node endpoint: its own slot, else a free one, else the oldest
+      // unless it is still protected.
+      Pending* slot = pendingSlotFor(from, now_ns);
+      if (slot == nullptr) return rejected(stats_, LinkReject::kHandshakesFull);
+      ++stats_.hellos;
       WelcomePacket welcome;
-      if (!newSessionId(welcome.session) ||
-          !fillRandom(welcome.device_nonce.data(), welcome.device_nonce.size())) {
+      // A node's repeated Hello (its round trip exceeds its Hello interval) gets the session it
+      // was already offered: whichever Welcome it takes, its first Setpoint binds.
+      const bool repeated = slot->session != 0 && slot->node == from;
+      if (repeated) {
+        welcome.session = slot->session;
+      } else if (!newSessionId(welcome.session)) {
         return result;  // no randomness, no session
       }
       welcome.sequence = ++reply_sequence_;

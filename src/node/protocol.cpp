@@ -43,8 +43,7 @@ constexpr std::size_t kHelloOffNonce = 24;
 static_assert(kHelloOffNonce + kNonceSize == kHelloPacketSize);
 
 constexpr std::size_t kWelcomeOffNodeNonce = 24;
-constexpr std::size_t kWelcomeOffDeviceNonce = 40;
-static_assert(kWelcomeOffDeviceNonce + kNonceSize == kWelcomePacketSize);
+static_assert(kWelcomeOffNodeNonce + kNonceSize == kWelcomePacketSize);
 
 constexpr std::size_t kRefuseOffReason = 24;
 constexpr std::size_t kRefuseOffReserved = 28;
@@ -242,7 +241,6 @@ std::size_t encode(const WelcomePacket& packet, std::uint8_t* buf, std::size_t c
   if (buf == nullptr || capacity < kWelcomePacketSize) return 0;
   putHeader(buf, PacketType::kWelcome, packet.session, packet.sequence);
   putNonce(buf + kWelcomeOffNodeNonce, packet.node_nonce);
-  putNonce(buf + kWelcomeOffDeviceNonce, packet.device_nonce);
   return kWelcomePacketSize;
 }
 
@@ -403,7 +401,6 @@ DecodeStatus decode(const std::uint8_t* buf, std::size_t len, WelcomePacket& out
   out.session = header.session;
   out.sequence = header.sequence;
   getNonce(buf + kWelcomeOffNodeNonce, out.node_nonce);
-  getNonce(buf + kWelcomeOffDeviceNonce, out.device_nonce);
   return DecodeStatus::kOk;
 }
 

@@ -8,7 +8,7 @@
 //   Setpoint(session, seq 1, 2, ...) ------>  binds the node endpoint at the first valid one
 //                                   <-------  Sensor(session, seq 1, 2, ...), only to it
 //
-// The node accepts a Welcome only from the device endpoint echoing its current nonce, and then
+// The node accepts a Welcome only from the device endpoint echoing a recent Hello's nonce, then
 // Sensor packets only from there with its session and a strictly increasing sequence. The device
 // accepts Setpoints only from the bound endpoint and session, refuses another node's Hello
 // (busy), answers a Setpoint of an unknown session with Refuse(unknown session) (rate limited),
@@ -47,9 +47,11 @@ enum class LinkReject : std::uint8_t {
   kUnexpectedTag,   ///< a tag, but this side has no key: give it the peer's --key-file
   kBadNonce,        ///< a Welcome that does not echo the current Hello's nonce (late, replayed)
   kUnexpectedType,  ///< a valid packet this side does not take now (e.g. a Welcome while bound)
+  kReplayedHello,   ///< device: a Hello whose nonce it saw among its last kNumSeenHelloNonces
+  kHandshakesFull,  ///< device: every pending Welcome is another node's, younger than protected
 };
 inline constexpr std::size_t kNumLinkRejects =
-    static_cast<std::size_t>(LinkReject::kUnexpectedType) + 1;
+    static_cast<std::size_t>(LinkReject::kHandshakesFull) + 1;
 
 /// A short lower-case description ("foreign source", "bad tag", ...); never null.
 const char* toString(LinkReject reject) noexcept;
@@ -109,10 +111,18 @@ inline constexpr double kMaxSessionTimeout_s = 3600.0;
 inline constexpr double kMaxRefuseInterval_s = 60.0;
 inline constexpr double kMaxReconnectTimeout_s = 3600.0;
 
+/// The default time between Hello attempts (s); also how long the device protects a pending
+/// Welcome from being replaced by another node's (kPendingProtection_s).
+inline constexpr double kDefaultHelloInterval_s = 0.05;
+
+/// A Welcome may echo any of the node's last this many Hellos (a round trip longer than the Hello
+/// interval, up to this many intervals, still connects: a VPN, Wi-Fi).
+inline constexpr std::size_t kNumRecentHelloNonces = 4;
+
 struct NodeLinkConfig {
   /// Time between Hello attempts while connecting (s), in (0, kMaxHelloInterval_s]: bounds the
   /// handshake rate.
-  double hello_interval_s = 0.05;
+  double hello_interval_s = kDefaultHelloInterval_s;
   /// While bound, no Sensor of the session accepted for this long (s), in
   /// (0, kMaxReconnectTimeout_s], and update() starts a new handshake: whether the session's
   /// datagrams keep arriving rejected (stale, duplicate: a bridge that reset its sequence) or
@@ -136,7 +146,8 @@ class NodeLinkSession {
 
   /// While connecting, when hello_interval_s has passed since the last Hello (or none was sent):
   /// writes a new Hello with a fresh nonce into buf and returns its size (send it to the
-  /// device). Otherwise, or if capacity is too small or randomness failed, returns 0.
+  /// device). Otherwise, or if capacity is too small or randomness failed, returns 0. A Welcome
+  /// echoing any of the last kNumRecentHelloNonces Hellos' nonces of this attempt binds.
   std::size_t makeHello(std::int64_t now_ns, std::uint8_t* buf, std::size_t capacity) noexcept;
 
   /// While bound: sets packet.session and packet.sequence (the next of this session), encodes
@@ -174,9 +185,12 @@ class NodeLinkSession {
   std::uint64_t session_ = 0;
   std::uint64_t next_sequence_ = 1;  // of this session's Setpoints
   std::uint64_t hello_sequence_ = 0;
-  bool hello_pending_ = false;  // a Hello was sent; its nonce is the only one a Welcome may echo
+  bool hello_pending_ = false;  // a Hello of this attempt was sent
   std::int64_t last_hello_ns_ = 0;
-  Nonce nonce_{};
+  // The nonces of this attempt's last Hellos (the newest at (num_nonces_ - 1) % size): the only
+  // ones a Welcome may echo. Emptied when a session starts or ends.
+  std::array<Nonce, kNumRecentHelloNonces> nonces_{};
+  std::size_t num_nonces_ = 0;
   SequenceFilter filter_;
   RefuseReason last_refusal_ = RefuseReason::kNone;
   LinkSessionStats stats_;
@@ -193,8 +207,18 @@ struct DeviceLinkConfig {
   double refuse_interval_s = 0.01;
 };
 
-/// Welcomes outstanding at once (each for another node endpoint); the oldest is replaced.
+/// Welcomes outstanding at once (each for another node endpoint); when all are taken, the oldest
+/// is replaced, unless it is younger than kPendingProtection_s: then the Hello goes unanswered
+/// (LinkReject::kHandshakesFull).
 inline constexpr std::size_t kMaxPendingSessions = 8;
+/// A pending Welcome younger than this (s) is never replaced by another endpoint's: its node,
+/// Hello-ing every kDefaultHelloInterval_s, has time to send its first Setpoint, whatever a
+/// burst of other Hellos (replayed from many ports) does.
+inline constexpr double kPendingProtection_s = kDefaultHelloInterval_s;
+/// The device remembers this many last Hello nonces and drops a Hello that repeats one
+/// (LinkReject::kReplayedHello): with a key, a captured Hello replayed from other ports cannot
+/// take the pending Welcomes.
+inline constexpr std::size_t kNumSeenHelloNonces = 256;
 
 /// The device's end (the template for a real bridge): binds one node at a time. The
 /// PacketAuthenticator (nullptr: no key) must outlive the session.
@@ -233,8 +257,13 @@ class DeviceLinkSession {
   struct Pending {
     UdpEndpoint node;
     std::uint64_t session = 0;  // 0: free slot
-    std::int64_t since_ns = 0;
+    std::int64_t since_ns = 0;  // its node's latest Hello
   };
+  // The slot a Hello from `from` at now_ns takes: its own, a free one, or the oldest if it is
+  // older than kPendingProtection_s; null if none.
+  Pending* pendingSlotFor(const UdpEndpoint& from, std::int64_t now_ns) noexcept;
+  // True if nonce is among the last kNumSeenHelloNonces seen; else remembers it.
+  bool seenBefore(const Nonce& nonce) noexcept;
   std::size_t refuse(RefuseReason reason, std::uint64_t session, const Nonce& echo,
                      std::int64_t now_ns, std::uint8_t* reply, std::size_t capacity) noexcept;
 
@@ -251,6 +280,8 @@ class DeviceLinkSession {
   std::array<bool, kMaxRefuseReason + 1> refused_once_{};
   std::array<std::int64_t, kMaxRefuseReason + 1> last_refuse_ns_{};
   std::array<Pending, kMaxPendingSessions> pending_{};
+  std::array<Nonce, kNumSeenHelloNonces> seen_nonces_{};  // a ring, the next at num_seen_ % size
+  std::uint64_t num_seen_ = 0;
   SequenceFilter filter_;
   LinkSessionStats stats_;
 };

@@ -37,12 +37,12 @@ inline constexpr std::uint16_t kProtocolVersion1 = 1;
 inline constexpr std::size_t kHeaderSize = 24;        ///< bytes
 inline constexpr std::size_t kHeaderFlagsOffset = 7;  ///< byte offset of the header's flags
 inline constexpr std::size_t kTagSize = 32;    ///< bytes of HMAC-SHA256 after a tagged packet
-inline constexpr std::size_t kNonceSize = 16;  ///< bytes of a Hello's or Welcome's nonce
+inline constexpr std::size_t kNonceSize = 16;  ///< bytes of a Hello's nonce (echoed)
 /// Sizes without the tag (bytes); a tagged packet is kTagSize longer.
 inline constexpr std::size_t kSensorPacketSize = 152;    ///< type 1
 inline constexpr std::size_t kSetpointPacketSize = 368;  ///< type 2
 inline constexpr std::size_t kHelloPacketSize = 40;      ///< type 3
-inline constexpr std::size_t kWelcomePacketSize = 56;    ///< type 4
+inline constexpr std::size_t kWelcomePacketSize = 40;    ///< type 4
 inline constexpr std::size_t kRefusePacketSize = 48;     ///< type 5
 /// The largest datagram of this version (bytes), a tagged SetpointPacket. A receive buffer must
 /// hold at least this much, so that a truncated (oversize) datagram is reported larger than any
@@ -54,7 +54,7 @@ inline constexpr int kMaxPacketJoints = 16;
 /// packet. The other bits are reserved: a datagram with one of them set is rejected.
 inline constexpr std::uint8_t kFlagTagged = 1u << 0;
 
-/// A Hello's or Welcome's random nonce.
+/// A Hello's random nonce (echoed by the Welcome or Refuse that answers it).
 using Nonce = std::array<std::uint8_t, kNonceSize>;
 
 /// The header's type field.
@@ -140,12 +140,12 @@ struct HelloPacket {
 };
 
 /// Device -> node (type 4, kWelcomePacketSize bytes): grants the session in its header to the
-/// node whose Hello carried node_nonce.
+/// node whose Hello carried node_nonce. The session id is the device's challenge: random, sent
+/// only to that node, echoed in every Setpoint (docs/protocol.md, "What each nonce is for").
 struct WelcomePacket {
   std::uint64_t session = 0;   ///< the new session (random, non-zero, chosen by the device)
   std::uint64_t sequence = 0;  ///< the device's counter of handshake replies (from 1)
   Nonce node_nonce{};          ///< echoed from the Hello
-  Nonce device_nonce{};        ///< the device's own random nonce for this session
 };
 
 /// Why a device refused a datagram (RefusePacket::reason).
