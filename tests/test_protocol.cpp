@@ -4,10 +4,12 @@
 // test_packet_auth.cpp.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <fstream>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -820,6 +822,28 @@ TEST(UdpSocket, LearnPeerAnswersTheSender) {
   ASSERT_TRUE(device.waitReadable(1.0));
   EXPECT_EQ(device.receive(buf.data(), buf.size()), 24);
   EXPECT_EQ(device.getPeer().port, other.getLocalPort());
+}
+
+// Review of issue 14: bind() only read SO_RCVBUF, so a host tuned for DDS (net.core.
+// rmem_default of tens of MB) gave a drain bound of tens of thousands of datagrams, tens of ms
+// for one flooded poll. bind() asks for kReceiveBufferRequest_bytes; Linux grants twice the
+// request, capped at twice net.core.rmem_max.
+TEST(UdpSocket, BindAsksForAStatedReceiveBufferWhateverTheHostDefault) {
+  std::ifstream rmem_max_file("/proc/sys/net/core/rmem_max");
+  std::size_t rmem_max = 0;
+  if (!(rmem_max_file >> rmem_max)) GTEST_SKIP() << "no /proc/sys/net/core/rmem_max";
+  UdpSocket s = UdpSocket::bind("127.0.0.1", 0);
+  EXPECT_EQ(s.getReceiveBufferSize(), 2 * std::min(kReceiveBufferRequest_bytes, rmem_max));
+  EXPECT_LE(s.getReceiveQueueCapacity(), kMaxDrainPerPoll);
+}
+
+// Whatever the kernel grants (a failed setsockopt leaves the host's default), one drain takes
+// at most kMaxDrainPerPoll datagrams, and at least one batch.
+TEST(UdpSocket, TheDrainBoundIsClampedWhateverTheKernelGrants) {
+  EXPECT_EQ(drainBoundFor(64u << 20), kMaxDrainPerPoll) << "a 64 MiB DDS-tuned buffer";
+  EXPECT_EQ(drainBoundFor(2 * kReceiveBufferRequest_bytes), kMaxDrainPerPoll);
+  EXPECT_EQ(drainBoundFor(100 * kMinDatagramCharge_bytes), 100u);
+  EXPECT_EQ(drainBoundFor(0), static_cast<std::size_t>(kMaxDatagramBatch));
 }
 
 TEST(UdpSocket, WaitReadableTimesOut) {

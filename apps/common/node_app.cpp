@@ -378,7 +378,9 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
             << ", \"sessions_ended\": " << l.sessions_ended << ", \"hellos\": " << l.hellos
             << ", \"hello_send_errors\": " << l.hello_send_errors
             << ", \"reconnects\": " << l.reconnects << ", \"drain_limited\": " << l.drain_limited
-            << ", \"kernel_drops\": " << l.kernel_drops << ", \"rejected_by_reason\": ";
+            << ", \"kernel_drops\": " << l.kernel_drops
+            << ", \"receive_buffer_bytes\": " << l.receive_buffer_bytes
+            << ", \"drain_bound\": " << l.drain_bound << ", \"rejected_by_reason\": ";
   // The flat numbers first (tools read them as a flat object), then the reasons.
   printMalformedJson(node_json, l.rejects);
   node_json << ", \"rejects\": ";
@@ -444,7 +446,8 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
       << " setpoints sent" << round_trip << "; " << l.sessions_started << " sessions, " << l.hellos
       << " hellos (" << l.hello_send_errors << " not sent), " << l.reconnects
       << " reconnects\n  rejected: " << reasons.str() << "; " << l.drain_limited
-      << " cycles at the drain bound, " << l.kernel_drops << " kernel drops\n  timing: ";
+      << " cycles at the drain bound (" << l.drain_bound << " datagrams, receive buffer "
+      << l.receive_buffer_bytes << " bytes), " << l.kernel_drops << " kernel drops\n  timing: ";
   stats.printText(out);
   out << "  real-time: SCHED_FIFO " << (rt.fifo ? "yes" : "no") << ", mlockall "
       << (rt.locked ? "yes" : "no") << "\n  ";

@@ -380,7 +380,9 @@ int main(int argc, char** argv) {
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
     std::cout << "haptictwin-device-sim: listening on " << socket.getLocalEndpoint().toString()
-              << ", " << o.rate_hz << " Hz" << (auth ? ", key required" : "") << std::endl;
+              << ", " << o.rate_hz << " Hz" << (auth ? ", key required" : "") << ", receive buffer "
+              << socket.getReceiveBufferSize() << " bytes (drain bound "
+              << socket.getReceiveQueueCapacity() << ")" << std::endl;
 
     FaultyLink faults(o.faults);
     auto batch = std::make_unique<DatagramBatch<kMaxPacketSize + 1>>();  // once, not per period

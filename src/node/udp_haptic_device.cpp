@@ -127,6 +127,8 @@ DeviceLinkStats UdpHapticDevice::getLinkStats() const {
   s.reconnects = l.reconnects;
   s.refusals = l.refusals;
   s.kernel_drops = socket_.getNumKernelDrops();
+  s.receive_buffer_bytes = socket_.getReceiveBufferSize();
+  s.drain_bound = drain_bound_;
   return s;
 }
 

@@ -7,6 +7,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -69,6 +70,12 @@ std::string describe(const std::string& host, std::uint16_t port) {
 
 }  // namespace
 
+std::size_t drainBoundFor(std::size_t rcvbuf_bytes) noexcept {
+  const std::size_t capacity = rcvbuf_bytes / kMinDatagramCharge_bytes;
+  const auto batch = static_cast<std::size_t>(kMaxDatagramBatch);
+  return std::min(std::max(capacity, batch), kMaxDrainPerPoll);
+}
+
 std::string UdpEndpoint::toString() const {
   return std::to_string((address >> 24) & 0xFFu) + "." + std::to_string((address >> 16) & 0xFFu) +
          "." + std::to_string((address >> 8) & 0xFFu) + "." + std::to_string(address & 0xFFu) +
@@ -126,6 +133,10 @@ UdpSocket UdpSocket::bind(const std::string& host, std::uint16_t port) {
     throw std::runtime_error(prefix + std::strerror(errno));
   }
   socket.local_ = fromSockaddr(local);
+  // A stated buffer, not the host's default (a failure leaves the default: the drain bound's
+  // clamp still holds).
+  const int request = static_cast<int>(kReceiveBufferRequest_bytes);
+  setsockopt(socket.fd_, SOL_SOCKET, SO_RCVBUF, &request, sizeof request);
   int rcvbuf = 0;
   socklen_t rcvbuf_len = sizeof rcvbuf;
   if (getsockopt(socket.fd_, SOL_SOCKET, SO_RCVBUF, &rcvbuf, &rcvbuf_len) == 0 && rcvbuf > 0) {

@@ -82,6 +82,9 @@ struct DeviceLinkStats {
   /// Cycles whose drain stopped at its bound with datagrams still queued (a flood), and the
   /// datagrams the kernel dropped for a full receive queue (SO_RXQ_OVFL). UDP only.
   std::uint64_t drain_limited = 0, kernel_drops = 0;
+  /// The receive buffer the kernel granted (bytes, SO_RCVBUF; kReceiveBufferRequest_bytes
+  /// asked) and the drain bound it gives (datagrams per poll). UDP only.
+  std::uint64_t receive_buffer_bytes = 0, drain_bound = 0;
 };
 
 class HapticDevice {

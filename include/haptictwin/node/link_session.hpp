@@ -4,7 +4,7 @@
 //
 //   node                                      device
 //   Hello(node_nonce)               ------->  (unbound or the bound node: a pending session)
-//                                   <-------  Welcome(session, node_nonce, device_nonce)
+//                                   <-------  Welcome(session, node_nonce)
 //   Setpoint(session, seq 1, 2, ...) ------>  binds the node endpoint at the first valid one
 //                                   <-------  Sensor(session, seq 1, 2, ...), only to it
 //
@@ -19,7 +19,7 @@
 // After construction nothing here blocks or throws, and nothing allocates but the random draws
 // of the handshake (makeHello(), a Hello's Welcome: fillRandom): they allocate on a thread's
 // first draw unless warmUpRandomness() ran on it first (HapticDevice::prepareRealtimeThread),
-// and then once per 2^16 draws (libcrypto reseeding; docs/protocol.md). receive(), encode*(),
+// and then once per 65,535 draws (libcrypto reseeding; docs/protocol.md). receive(), encode*(),
 // makeHello() and update() are called in the real-time cycle, once per datagram or cycle.
 #pragma once
 

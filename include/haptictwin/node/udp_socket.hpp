@@ -32,6 +32,22 @@ struct UdpEndpoint {
 /// lower bound for any driver, so rcvbuf / 512 datagrams is at least the queue's capacity.
 inline constexpr std::size_t kMinDatagramCharge_bytes = 512;
 
+/// The receive buffer bind() asks for (bytes, SO_RCVBUF), whatever the host's default: hosts
+/// tuned for DDS set net.core.rmem_default to tens of MB, and draining such a queue once would
+/// cost tens of ms. Linux grants twice this (its bookkeeping), at most 2 * net.core.rmem_max:
+/// 256 KiB, about 315 queued datagrams of the protocol's sizes (832 bytes each on loopback), 0.3
+/// s of a 1 kHz stream.
+inline constexpr std::size_t kReceiveBufferRequest_bytes = 128 * 1024;
+
+/// The most datagrams one drain takes, whatever the kernel granted: the capacity of a full
+/// granted buffer (2 * kReceiveBufferRequest_bytes / kMinDatagramCharge_bytes).
+inline constexpr std::size_t kMaxDrainPerPoll =
+    2 * kReceiveBufferRequest_bytes / kMinDatagramCharge_bytes;
+
+/// The drain bound for a granted receive buffer of rcvbuf_bytes: its queue's capacity
+/// (rcvbuf_bytes / kMinDatagramCharge_bytes), at least one batch, at most kMaxDrainPerPoll.
+std::size_t drainBoundFor(std::size_t rcvbuf_bytes) noexcept;
+
 /// Datagrams taken per receiveMany() call (one recvmmsg).
 inline constexpr int kMaxDatagramBatch = 64;
 
@@ -113,15 +129,11 @@ class UdpSocket {
     return receiveMany(batch.bytes.data(), kBytes, batch.size.data(), batch.from.data(), count);
   }
 
-  /// The receive buffer the kernel gave the socket (bytes, SO_RCVBUF) and the most datagrams
-  /// its queue can hold, rcvbuf / kMinDatagramCharge_bytes (at least one batch, should the
-  /// kernel not say): draining that many per cycle empties even a full queue.
+  /// The receive buffer the kernel granted the socket (bytes, SO_RCVBUF as read back after
+  /// bind() asked for kReceiveBufferRequest_bytes), and the drain bound for it
+  /// (drainBoundFor): draining that many per cycle empties even a full queue.
   std::size_t getReceiveBufferSize() const noexcept { return rcvbuf_bytes_; }
-  std::size_t getReceiveQueueCapacity() const noexcept {
-    const std::size_t capacity = rcvbuf_bytes_ / kMinDatagramCharge_bytes;
-    const auto batch = static_cast<std::size_t>(kMaxDatagramBatch);
-    return capacity > batch ? capacity : batch;
-  }
+  std::size_t getReceiveQueueCapacity() const noexcept { return drainBoundFor(rcvbuf_bytes_); }
   /// Datagrams the kernel dropped for this socket because its queue was full (SO_RXQ_OVFL, as
   /// of the last datagram receiveMany() took; 0 where the kernel does not report it).
   std::uint64_t getNumKernelDrops() const noexcept { return num_kernel_drops_; }
