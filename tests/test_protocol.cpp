@@ -4,10 +4,12 @@
 // test_packet_auth.cpp.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <fstream>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -95,7 +97,7 @@ TEST(Protocol, SizesAndConstants) {
   EXPECT_EQ(kSensorPacketSize, 152u);
   EXPECT_EQ(kSetpointPacketSize, 368u);
   EXPECT_EQ(kHelloPacketSize, 40u);
-  EXPECT_EQ(kWelcomePacketSize, 56u);
+  EXPECT_EQ(kWelcomePacketSize, 40u);
   EXPECT_EQ(kRefusePacketSize, 48u);
   EXPECT_EQ(kTagSize, 32u);
   EXPECT_EQ(kMaxPacketSize, 400u);
@@ -323,18 +325,15 @@ TEST(Protocol, HandshakeByteLayoutsAndRoundTrips) {
   welcome.session = 0xFEDCBA9876543210ULL;
   welcome.sequence = 9;
   welcome.node_nonce = a;
-  welcome.device_nonce = b;
   ASSERT_EQ(encode(welcome, buf.data(), buf.size()), kWelcomePacketSize);
   EXPECT_EQ(buf[6], 4u);
   EXPECT_EQ(readLe(buf.data() + 8, 8), 0xFEDCBA9876543210u);
   EXPECT_EQ(std::memcmp(buf.data() + 24, a.data(), kNonceSize), 0);
-  EXPECT_EQ(std::memcmp(buf.data() + 40, b.data(), kNonceSize), 0);
   WelcomePacket welcome_out;
   ASSERT_EQ(decode(buf.data(), kWelcomePacketSize, welcome_out), DecodeStatus::kOk);
   EXPECT_EQ(welcome_out.session, welcome.session);
   EXPECT_EQ(welcome_out.sequence, 9u);
   EXPECT_EQ(welcome_out.node_nonce, a);
-  EXPECT_EQ(welcome_out.device_nonce, b);
 
   RefusePacket refuse;
   refuse.session = 0x55;
@@ -823,6 +822,28 @@ TEST(UdpSocket, LearnPeerAnswersTheSender) {
   ASSERT_TRUE(device.waitReadable(1.0));
   EXPECT_EQ(device.receive(buf.data(), buf.size()), 24);
   EXPECT_EQ(device.getPeer().port, other.getLocalPort());
+}
+
+// Review of issue 14: bind() only read SO_RCVBUF, so a host tuned for DDS (net.core.
+// rmem_default of tens of MB) gave a drain bound of tens of thousands of datagrams, tens of ms
+// for one flooded poll. bind() asks for kReceiveBufferRequest_bytes; Linux grants twice the
+// request, capped at twice net.core.rmem_max.
+TEST(UdpSocket, BindAsksForAStatedReceiveBufferWhateverTheHostDefault) {
+  std::ifstream rmem_max_file("/proc/sys/net/core/rmem_max");
+  std::size_t rmem_max = 0;
+  if (!(rmem_max_file >> rmem_max)) GTEST_SKIP() << "no /proc/sys/net/core/rmem_max";
+  UdpSocket s = UdpSocket::bind("127.0.0.1", 0);
+  EXPECT_EQ(s.getReceiveBufferSize(), 2 * std::min(kReceiveBufferRequest_bytes, rmem_max));
+  EXPECT_LE(s.getReceiveQueueCapacity(), kMaxDrainPerPoll);
+}
+
+// Whatever the kernel grants (a failed setsockopt leaves the host's default), one drain takes
+// at most kMaxDrainPerPoll datagrams, and at least one batch.
+TEST(UdpSocket, TheDrainBoundIsClampedWhateverTheKernelGrants) {
+  EXPECT_EQ(drainBoundFor(64u << 20), kMaxDrainPerPoll) << "a 64 MiB DDS-tuned buffer";
+  EXPECT_EQ(drainBoundFor(2 * kReceiveBufferRequest_bytes), kMaxDrainPerPoll);
+  EXPECT_EQ(drainBoundFor(100 * kMinDatagramCharge_bytes), 100u);
+  EXPECT_EQ(drainBoundFor(0), static_cast<std::size_t>(kMaxDatagramBatch));
 }
 
 TEST(UdpSocket, WaitReadableTimesOut) {

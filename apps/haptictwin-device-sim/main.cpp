@@ -16,6 +16,7 @@
 #include <memory>
 #include <optional>
 #include <random>
+#include <stdexcept>
 
 #include <boost/program_options.hpp>
 
@@ -379,12 +380,17 @@ int main(int argc, char** argv) {
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
     std::cout << "haptictwin-device-sim: listening on " << socket.getLocalEndpoint().toString()
-              << ", " << o.rate_hz << " Hz" << (auth ? ", key required" : "") << std::endl;
+              << ", " << o.rate_hz << " Hz" << (auth ? ", key required" : "") << ", receive buffer "
+              << socket.getReceiveBufferSize() << " bytes (drain bound "
+              << socket.getReceiveQueueCapacity() << ")" << std::endl;
 
     FaultyLink faults(o.faults);
     auto batch = std::make_unique<DatagramBatch<kMaxPacketSize + 1>>();  // once, not per period
     DeviceCommand command;
     Counts n;
+    // The first random bytes of the process seed libcrypto's generator (thousands of
+    // allocations): here, not at the first Welcome inside the real-time loop.
+    if (!warmUpRandomness()) throw std::runtime_error("libcrypto's random generator failed");
     PeriodicClock clock(static_cast<std::int64_t>(1e9 / o.rate_hz));
     clock.start();
     const std::int64_t t0 = monotonicNow_ns();
