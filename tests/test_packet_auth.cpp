@@ -61,7 +61,7 @@ TEST(PacketAuth, HexKeysParseAndBadOnesAreRefusedNamingWhy) {
   EXPECT_NE(short_key.find("--key-file k: a key of 15 bytes: it must have 16 to 64 bytes"),
             std::string::npos)
       << short_key;
-  EXPECT_NE(short_key.find("openssl rand -hex 32 > key && chmod 600 key"), std::string::npos);
+  EXPECT_NE(short_key.find(kMakeKeyCommand), std::string::npos);
   const std::string long_key = fromHexError(std::string(130, 'a'));
   EXPECT_NE(long_key.find("a key of 65 bytes"), std::string::npos) << long_key;
   const std::string odd = fromHexError(std::string(33, 'a'));

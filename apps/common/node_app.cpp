@@ -34,8 +34,9 @@ po::options_description describeNode(NodeOptions& o) {
                         "the haptic robot: simulated (in process) or udp:HOST:PORT (a device "
                         "process, docs/protocol.md)")(
       "key-file", po::value(&o.key_file),
-      "pre-shared key file (hex, chmod 600; make one with openssl rand -hex 32): authenticate "
-      "every datagram; the device needs the same (docs/protocol.md)")(
+      (std::string("pre-shared key file (hex, mode 600; make one with ") + kMakeKeyCommand +
+       "): authenticate every datagram; the device needs the same (docs/protocol.md)")
+          .c_str())(
       "bind", po::value(&o.bind)->default_value(o.bind),
       "the node's UDP address HOST:PORT; loopback unless given (docs/node.md, \"The link\")")(
       "rate", withRange(o.node.rate_hz, "rate"),

@@ -71,8 +71,9 @@ bool parseOptions(int argc, char** argv, Options& o) {
       "listen", po::value(&o.listen)->default_value(o.listen),
       "HOST:PORT to receive setpoints on; loopback unless given (docs/node.md, \"The link\")")(
       "key-file", po::value(&o.key_file),
-      "pre-shared key file (hex, chmod 600): authenticate every datagram; the node needs the "
-      "same (docs/protocol.md)")(
+      (std::string("pre-shared key file (hex, mode 600; make one with ") + kMakeKeyCommand +
+       "): authenticate every datagram; the node needs the same (docs/protocol.md)")
+          .c_str())(
       "session-timeout", app::withRange(o.link.session_timeout_s, "session-timeout"),
       "no valid setpoint for this long (s): the session ends and another node may bind")(
       "rate", app::withRange(o.rate_hz, "rate"), "sensor sample rate and robot step rate (Hz)")(

@@ -29,8 +29,8 @@ constexpr std::size_t kShaBlockBytes = 64;  // SHA-256's block: a key up to this
 static_assert(kMaxKeyBytes <= kShaBlockBytes, "longer keys would first be hashed (RFC 2104)");
 static_assert(SHA256_DIGEST_LENGTH == kTagSize);
 
-constexpr const char* kMakeKeyHint =
-    "make one with: openssl rand -hex 32 > key && chmod 600 key (docs/protocol.md#key)";
+const std::string kMakeKeyHint =
+    std::string("make one with: ") + kMakeKeyCommand + " (docs/protocol.md#key)";
 
 int hexValue(char c) noexcept {
   if (c >= '0' && c <= '9') return c - '0';

@@ -3,7 +3,8 @@
 //
 // The key comes from a file (`--key-file PATH`, never the command line): hex text, whitespace
 // trimmed, kMinKeyBytes to kMaxKeyBytes bytes, in a regular file owned by the user with no group
-// or other permission bits. Make one with `openssl rand -hex 32 > key && chmod 600 key`.
+// or other permission bits. Make one with kMakeKeyCommand (created 0600, never readable by
+// others, not even between its creation and a chmod).
 //
 // loadKeyFile() and the PacketAuthenticator constructor may allocate and throw; seal(), verify()
 // and computeTag() never allocate, block or throw (called once per datagram). fillRandom() (the
@@ -22,6 +23,8 @@
 namespace haptictwin {
 
 inline constexpr std::size_t kMinKeyBytes = 16;  ///< 32 hex digits
+/// The shell command that makes a key file "key" (32 bytes), quoted by every hint and help text.
+inline constexpr const char* kMakeKeyCommand = "(umask 077 && openssl rand -hex 32 > key)";
 inline constexpr std::size_t kMaxKeyBytes = 64;  ///< 128 hex digits
 /// The largest key file read (bytes): the longest key with generous whitespace around it.
 inline constexpr std::size_t kMaxKeyFileBytes = 4096;
