@@ -854,9 +854,9 @@ TEST(LinkSession, NoAllocationPerDatagramWithAKey) {
   expectNoAllocationPerDatagram(a.get(), b.get());
 }
 
-TEST(LinkSession, HandshakesAllocateNothingOnceRandomnessIsSeeded) {
-  // Hello and Welcome draw random bytes (RAND_bytes): after its first use per thread, which
-  // seeds the generator, a thousand handshakes allocate nothing.
+TEST(LinkSession, HandshakesAllocateNothing) {
+  // Hello and Welcome draw random bytes (fillRandom, the kernel's getrandom): a thousand
+  // handshakes allocate nothing, in operator new or inside libcrypto.
   Link link;
   link.connect(0);
   const std::uint64_t before = getAllocationCount();

@@ -15,6 +15,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "crypto_allocations.hpp"
@@ -280,6 +281,30 @@ TEST(PacketAuth, FillRandomGivesDifferentBytes) {
   ASSERT_TRUE(fillRandom(a.data(), a.size()));
   ASSERT_TRUE(fillRandom(b.data(), b.size()));
   EXPECT_NE(a, b);  // equal with probability 2^-128
+}
+
+// libcrypto's RAND_bytes allocated on a thread's first draw (its generator created) and again
+// whenever that generator reseeded: by count, every 2^16 draws, and by time (every 7 min, which
+// a test cannot wait for). fillRandom draws from the kernel: a fresh thread's first draw and
+// twice the count interval after it allocate nothing, in operator new or inside libcrypto.
+TEST(PacketAuth, FillRandomAllocatesNothingOnAFreshThreadNorAfterManyDraws) {
+  ASSERT_TRUE(g_crypto_counting);
+  constexpr int kOpenSslReseedInterval = 1 << 16;  // OpenSSL 3's secondary reseed_interval
+  constexpr int kDraws = 2 * kOpenSslReseedInterval;
+  std::uint64_t allocations = 0, crypto_allocations = 0;
+  int failures = 0;
+  std::thread fresh([&] {
+    const std::uint64_t before = getAllocationCount();
+    const std::uint64_t crypto_before = getCryptoAllocationCount();
+    std::uint8_t nonce[kNonceSize];
+    for (int k = 0; k < kDraws; ++k) failures += fillRandom(nonce, sizeof nonce) ? 0 : 1;
+    allocations = getAllocationCount() - before;
+    crypto_allocations = getCryptoAllocationCount() - crypto_before;
+  });
+  fresh.join();
+  EXPECT_EQ(failures, 0);
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_EQ(crypto_allocations, 0u);
 }
 
 }  // namespace

@@ -412,12 +412,12 @@ TEST_P(UdpHapticDeviceAllocations, PollAndSendAllocateNothing) {
   EXPECT_GT(b.node.getLinkStats().rejects.get(LinkReject::kWrongSession), 0u);
 }
 
-// The first random bytes drawn on a thread create its generator inside libcrypto (and the first
-// of the process seed it): the node's first Hello allocated there, in its real-time cycle. After
-// prepareRealtimeThread(), as runRealtime calls it, a fresh thread's first handshake (Hello,
-// Welcome, the first setpoint, the first sample) allocates nothing, neither through operator new
-// nor inside libcrypto.
-TEST_P(UdpHapticDeviceAllocations, AFreshThreadsFirstHandshakeAllocatesNothingAfterItsWarmUp) {
+// With libcrypto's RAND_bytes the first random bytes drawn on a thread created its generator
+// (and the first of the process seeded it): the node's first Hello allocated in its real-time
+// cycle. Drawn from the kernel (getrandom), a fresh thread's first handshake (Hello, Welcome,
+// the first setpoint, the first sample) allocates nothing, neither through operator new nor
+// inside libcrypto, with no warm-up.
+TEST_P(UdpHapticDeviceAllocations, AFreshThreadsFirstHandshakeAllocatesNothing) {
   ASSERT_TRUE(g_crypto_counting) << "CRYPTO_set_mem_functions came too late";
   const PresharedKey key = testKey('6');
   const bool keyed = GetParam();
@@ -425,7 +425,6 @@ TEST_P(UdpHapticDeviceAllocations, AFreshThreadsFirstHandshakeAllocatesNothingAf
   std::uint64_t allocations = 0, crypto_allocations = 0;
   bool bound = false;
   std::thread realtime([&] {
-    b.node.prepareRealtimeThread();  // what runRealtime does before its clock starts
     const std::uint64_t before = getAllocationCount();
     const std::uint64_t crypto_before = getCryptoAllocationCount();
     b.cycle();        // the Hello: the node's nonce

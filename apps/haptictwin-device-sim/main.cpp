@@ -389,9 +389,6 @@ int main(int argc, char** argv) {
     auto batch = std::make_unique<DatagramBatch<kMaxPacketSize + 1>>();  // once, not per period
     DeviceCommand command;
     Counts n;
-    // The first random bytes of the process seed libcrypto's generator (thousands of
-    // allocations): here, not at the first Welcome inside the real-time loop.
-    if (!warmUpRandomness()) throw std::runtime_error("libcrypto's random generator failed");
     PeriodicClock clock(static_cast<std::int64_t>(1e9 / o.rate_hz));
     clock.start();
     const std::int64_t t0 = monotonicNow_ns();

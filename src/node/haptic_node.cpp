@@ -341,7 +341,6 @@ void runRealtime(HapticNode& node, const std::atomic<bool>& stop, double duratio
   const std::uint64_t steps = countRealtimeSteps(duration_s, node.getParameters().rate_hz);
   PeriodicClock clock(stats.getPeriod_ns(), 10,
                       static_cast<std::int64_t>(node.getParameters().spin_s * 1e9));
-  node.prepareRealtimeThread();  // first-use costs (allocations) here, not in a cycle
   clock.start();
   for (;;) {
     const std::int64_t deadline = clock.waitNext();

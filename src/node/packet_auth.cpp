@@ -9,8 +9,8 @@
 
 #include <fcntl.h>
 #include <openssl/crypto.h>
-#include <openssl/rand.h>
 #include <openssl/sha.h>
+#include <sys/random.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -216,15 +216,16 @@ bool isTagged(const std::uint8_t* buf, std::size_t len) noexcept {
 }
 
 bool fillRandom(std::uint8_t* out, std::size_t len) noexcept {
-  if (len > static_cast<std::size_t>(INT32_MAX)) return false;
-  return RAND_bytes(out, static_cast<int>(len)) == 1;
-}
-
-bool warmUpRandomness() noexcept {
-  std::uint8_t bytes[kNonceSize];
-  const bool ok = fillRandom(bytes, sizeof bytes);
-  OPENSSL_cleanse(bytes, sizeof bytes);
-  return ok;
+  // The kernel's CSPRNG, not libcrypto's RAND_bytes: OpenSSL 3's per-thread generator reseeds
+  // by count and by time (every 7 min, its primary every hour) and allocates and locks when it
+  // does, which a real-time loop must not. getrandom allocates nothing and takes no user-space
+  // lock; GRND_NONBLOCK: never block in a cycle (EAGAIN before the pool is initialised: false).
+  // A short read (not expected for a nonce's few bytes) is a failure too, as is EAGAIN.
+  ssize_t n;
+  do {
+    n = ::getrandom(out, len, GRND_NONBLOCK);
+  } while (n < 0 && errno == EINTR);
+  return n >= 0 && static_cast<std::size_t>(n) == len;
 }
 
 }  // namespace haptictwin

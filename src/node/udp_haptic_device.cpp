@@ -41,11 +41,6 @@ void UdpHapticDevice::poll(std::int64_t now_ns, DeviceReading& reading) noexcept
   if (link_.update(now_ns)) reading.session_id = 0;
 }
 
-void UdpHapticDevice::prepareRealtimeThread() noexcept {
-  // A failure shows later as makeHello() returning 0 (no Hello, the connect timeout ends the run).
-  warmUpRandomness();
-}
-
 void UdpHapticDevice::take(std::int64_t now_ns, DeviceReading& reading) noexcept {
   reading.fresh = true;
   reading.valid = true;

@@ -97,10 +97,6 @@ class HapticDevice {
   virtual void poll(std::int64_t now_ns, DeviceReading& reading) noexcept = 0;
   /// Sends this cycle's command. Never allocates, blocks or throws.
   virtual void send(std::int64_t now_ns, const DeviceCommand& command) noexcept = 0;
-  /// Called once on the real-time thread before its first cycle (runRealtime, before the clock
-  /// starts): whatever the first cycle would otherwise do for the first time and pay for there
-  /// (UDP: seeding this thread's random generator for the Hello nonces). May allocate.
-  virtual void prepareRealtimeThread() noexcept {}
   virtual DeviceLinkStats getLinkStats() const = 0;
 };
 

@@ -109,10 +109,6 @@ class HapticNode {
   /// The wall-clock time spent rendering (s), for the session summary's steps/s figure.
   void setWallTime(double seconds) { summary_.setWallTime(seconds); }
 
-  /// On the real-time thread, before its first cycle (runRealtime does it): the device's
-  /// HapticDevice::prepareRealtimeThread(). May allocate.
-  void prepareRealtimeThread() noexcept { device_.prepareRealtimeThread(); }
-
   /// From the next cycle on: hold the setpoint, report kStopping, step no more.
   void requestStop() noexcept { stop_requested_ = true; }
 

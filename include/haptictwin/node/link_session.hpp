@@ -16,11 +16,10 @@
 // (PacketAuthenticator) every datagram must carry a valid tag, and untagged ones are rejected;
 // without one, tagged ones are (a key on one side only is refused, with a reason saying so).
 //
-// After construction nothing here blocks or throws, and nothing allocates but the random draws
-// of the handshake (makeHello(), a Hello's Welcome: fillRandom): they allocate on a thread's
-// first draw unless warmUpRandomness() ran on it first (HapticDevice::prepareRealtimeThread),
-// and then once per 65,535 draws (libcrypto reseeding; docs/protocol.md). receive(), encode*(),
-// makeHello() and update() are called in the real-time cycle, once per datagram or cycle.
+// After construction nothing here allocates, blocks or throws, the handshake's random draws
+// included (fillRandom: the kernel's getrandom, not libcrypto's reseeding generator).
+// receive(), encode*(), makeHello() and update() are called in the real-time cycle, once per
+// datagram or cycle.
 #pragma once
 
 #include <array>

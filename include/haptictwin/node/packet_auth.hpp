@@ -7,8 +7,8 @@
 // others, not even between its creation and a chmod).
 //
 // loadKeyFile() and the PacketAuthenticator constructor may allocate and throw; seal(), verify()
-// and computeTag() never allocate, block or throw (called once per datagram). fillRandom() (the
-// handshake's nonces) allocates on a thread's first call: see warmUpRandomness().
+// and computeTag() never allocate, block or throw (called once per datagram), nor does
+// fillRandom() (the handshake's nonces and session ids).
 #pragma once
 
 #include <array>
@@ -88,17 +88,11 @@ class PacketAuthenticator {
 /// True if the header flags of buf[0, len) announce a tag (len >= kHeaderSize and kFlagTagged).
 bool isTagged(const std::uint8_t* buf, std::size_t len) noexcept;
 
-/// Fills out[0, len) with cryptographically strong random bytes (OpenSSL RAND_bytes). False if
-/// the generator failed (out then unspecified). The first call in a process seeds libcrypto's
-/// generator (thousands of allocations), the first on each thread creates that thread's
-/// generator (about 20): call warmUpRandomness() on a real-time thread before its loop. After
-/// that a call allocates only when the thread's generator reseeds from its parent: measured, one
-/// allocation every 65,535 calls (docs/protocol.md, "No allocation per datagram").
+/// Fills out[0, len) with cryptographically strong random bytes from the kernel's CSPRNG
+/// (getrandom, GRND_NONBLOCK; EINTR retried). False if it failed, would block (its pool not yet
+/// initialised, early boot) or returned fewer bytes (out then unspecified). Never allocates,
+/// blocks or throws, on any thread, first call or later: unlike libcrypto's RAND_bytes, which
+/// allocates and locks whenever its per-thread generator reseeds (by count and every 7 min).
 bool fillRandom(std::uint8_t* out, std::size_t len) noexcept;
-
-/// Seeds the calling thread's random generator (one RAND_bytes call): may allocate, so call it
-/// on the real-time thread before its first cycle (HapticDevice::prepareRealtimeThread, the
-/// device-sim before its clock starts). False if the generator failed.
-bool warmUpRandomness() noexcept;
 
 }  // namespace haptictwin

@@ -36,9 +36,6 @@ class UdpHapticDevice final : public HapticDevice {
   void poll(std::int64_t now_ns, DeviceReading& reading) noexcept override;
   /// Bound: this cycle's setpoint; connecting: a Hello when its interval has passed.
   void send(std::int64_t now_ns, const DeviceCommand& command) noexcept override;
-  /// Seeds this thread's random generator (warmUpRandomness), so that the first Hello in the
-  /// loop allocates nothing.
-  void prepareRealtimeThread() noexcept override;
   DeviceLinkStats getLinkStats() const override;
 
   std::uint16_t getLocalPort() const { return socket_.getLocalPort(); }
