@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <boost/program_options.hpp>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -276,6 +277,22 @@ TEST(OptionRanges, HapticNodeDerivedPoseJumpBoundsFollowMaxSpeedAndWatchdog) {
   EXPECT_NE(error.find("--max-tracking-lag"), std::string::npos) << error;
   error = nodeErrorFor({"--reconnect-timeout", "0.01"});
   EXPECT_NE(error.find("--reconnect-timeout"), std::string::npos) << error;
+}
+
+TEST(OptionRanges, TheReconnectTimeoutsHelpStatesTheDerivedValueFromItsConstant) {
+  const std::vector<std::string> args = {"--help"};
+  const std::vector<const char*> argv = argvOf(args);
+  app::NodeOptions o;
+  std::ostringstream out;
+  EXPECT_FALSE(app::parseNodeOptions(static_cast<int>(argv.size()), argv.data(), o, out));
+  // Boost wraps the help at any space: compare with the whitespace collapsed.
+  std::string help;
+  for (const char c : out.str()) {
+    const bool space = std::isspace(static_cast<unsigned char>(c)) != 0;
+    if (!space || (!help.empty() && help.back() != ' ')) help += space ? ' ' : c;
+  }
+  const std::string derived = "0: " + app::formatDefault(kReconnectWatchdogs) + " * watchdog";
+  EXPECT_NE(help.find(derived), std::string::npos) << help;
 }
 
 TEST(OptionRanges, SensorReportsIsAppliedOrReactionOnTheNodeAndTheDeviceSim) {

@@ -106,8 +106,9 @@ po::options_description describeNode(NodeOptions& o) {
       "max-pose-jump-rot", withRange(o.node.max_pose_jump_rad, "max-pose-jump-rot"),
       "... or turned farther than this (rad); 0: min(max-step-rot * rate, max-speed-rot) * "
       "watchdog")("reconnect-timeout", withRange(o.node.reconnect_timeout_s, "reconnect-timeout"),
-                  "UDP: no sample taken for this long, a new handshake, ramp and tare (s); 0: 5 "
-                  "* watchdog");
+                  ("UDP: no sample taken for this long, a new handshake, ramp and tare (s); 0: " +
+                   formatDefault(kReconnectWatchdogs) + " * watchdog")
+                      .c_str());
   po::options_description sim("In-process simulated device (--device simulated)");
   addSimulatedRobotOptions(sim, o.robot, o.sensor_bias);
   addHandOptions(sim, o.hand);
