@@ -115,6 +115,11 @@ RefusePacket decodeRefuse(const Datagram& d) {
   EXPECT_EQ(decode(d.data(), d.size(), r), DecodeStatus::kOk);
   return r;
 }
+WelcomePacket decodeWelcome(const Datagram& d) {
+  WelcomePacket w;
+  EXPECT_EQ(decode(d.data(), d.size(), w), DecodeStatus::kOk);
+  return w;
+}
 
 TEST(LinkSession, HandshakeBindsOneSessionAndTheStreamsFlow) {
   Link link;
@@ -317,6 +322,89 @@ TEST(LinkSession, AnIntrudersHelloWhileBoundIsRefusedBusy) {
   EXPECT_EQ(link.device.getSessionId(), session);
   EXPECT_EQ(link.device.getNode(), kNode);
   EXPECT_EQ(link.toDevice(link.nodeSetpoint(0.2), 2 * kMs).event, LinkEvent::kAccepted);
+}
+
+// The device's `hellos` counts Hellos answered: a busy Hello the rate limit silenced is neither
+// counted nor reported as refused (both were, and the device-sim printed it as answered).
+TEST(LinkSession, ABusyHelloTheRateLimitSilencedIsNeitherCountedNorRefused) {
+  Link link;
+  link.connect(0);
+  const std::uint64_t hellos_bound = link.device.getStats().hellos;
+  std::array<std::uint8_t, kMaxPacketSize> buf{};
+  NodeLinkSession intruder(kDevice, nullptr);
+  std::size_t n = intruder.makeHello(0, buf.data(), buf.size());
+  const LinkResult answered = link.toDevice(Datagram(buf.begin(), buf.begin() + n), kMs, kIntruder);
+  ASSERT_GT(answered.reply_size, 0u);
+  EXPECT_EQ(answered.refusal, RefuseReason::kBusy);
+  EXPECT_EQ(link.device.getStats().hellos, hellos_bound + 1);
+  // Within the default refuse interval (10 ms): the same reason's budget is spent.
+  intruder.reconnect();  // a fresh nonce at once
+  n = intruder.makeHello(kMs, buf.data(), buf.size());
+  const LinkResult silenced =
+      link.toDevice(Datagram(buf.begin(), buf.begin() + n), 2 * kMs, kIntruder);
+  EXPECT_EQ(silenced.reply_size, 0u);
+  EXPECT_EQ(silenced.refusal, RefuseReason::kNone);
+  EXPECT_EQ(link.device.getStats().hellos, hellos_bound + 1);
+  EXPECT_EQ(link.device.getStats().refusals_rate_limited, 1u);
+}
+
+// Without a key the seen-Hello ring protects nothing (an intruder draws fresh nonces), so it is
+// not scanned: a Hello repeated without a key is answered as any Hello (its node's pending
+// session again), never dropped as a replay.
+TEST(LinkSession, WithoutAKeyARepeatedHelloIsAnsweredNotDroppedAsAReplay) {
+  Link link;
+  const Datagram hello = link.hello(0);
+  ASSERT_EQ(link.toDevice(hello, 0).event, LinkEvent::kHandshake);
+  const WelcomePacket first = decodeWelcome(link.reply);
+  const LinkResult again = link.toDevice(hello, kMs);
+  EXPECT_EQ(again.event, LinkEvent::kHandshake) << toString(again.reject);
+  ASSERT_GT(again.reply_size, 0u);
+  EXPECT_EQ(decodeWelcome(link.reply).session, first.session);
+  EXPECT_EQ(link.device.getStats().rejects.get(LinkReject::kReplayedHello), 0u);
+}
+
+TEST(LinkSession, StatsAddEveryCounter) {
+  LinkSessionStats a, b;
+  b.rejects.by_reason[static_cast<std::size_t>(LinkReject::kBadTag)] = 2;
+  b.rejects.malformed_by_status[1] = 3;
+  b.accepted = 5;
+  b.lost = 7;
+  b.sessions_started = 11;
+  b.sessions_ended = 13;
+  b.hellos = 17;
+  b.reconnects = 19;  // left out by the device-sim's hand-written sum
+  b.refusals_rate_limited = 23;
+  b.refusals[static_cast<std::size_t>(RefuseReason::kBusy)] = 29;
+  a += b;
+  a += b;
+  EXPECT_EQ(a.rejects.get(LinkReject::kBadTag), 4u);
+  EXPECT_EQ(a.rejects.malformed_by_status[1], 6u);
+  EXPECT_EQ(a.accepted, 10u);
+  EXPECT_EQ(a.lost, 14u);
+  EXPECT_EQ(a.sessions_started, 22u);
+  EXPECT_EQ(a.sessions_ended, 26u);
+  EXPECT_EQ(a.hellos, 34u);
+  EXPECT_EQ(a.reconnects, 38u);
+  EXPECT_EQ(a.refusals_rate_limited, 46u);
+  EXPECT_EQ(a.refusals[static_cast<std::size_t>(RefuseReason::kBusy)], 58u);
+}
+
+TEST(LinkSession, ANonceRingHoldsItsLastNNonces) {
+  NonceRing<3> ring;
+  const auto nonce = [](std::uint8_t k) {
+    Nonce n{};
+    n[0] = k;
+    return n;
+  };
+  EXPECT_TRUE(ring.empty());
+  EXPECT_FALSE(ring.contains(Nonce{}));  // the empty ring's zero slots are not nonces
+  for (std::uint8_t k = 1; k <= 4; ++k) ring.push(nonce(k));
+  EXPECT_FALSE(ring.empty());
+  EXPECT_FALSE(ring.contains(nonce(1)));  // the oldest, forgotten
+  for (std::uint8_t k = 2; k <= 4; ++k) EXPECT_TRUE(ring.contains(nonce(k))) << int(k);
+  ring.clear();
+  EXPECT_TRUE(ring.empty());
+  EXPECT_FALSE(ring.contains(nonce(4)));
 }
 
 // Issue 14 follow-up: the Refuse rate limit was shared by all reasons, so a flood of
@@ -674,6 +762,43 @@ TEST(LinkSession, AVersion1PeerIsRefusedAsVersion1) {
   EXPECT_EQ(link.node.getStats().rejects.get(LinkReject::kVersion1), 1u);
   EXPECT_EQ(link.device.getStats().rejects.get(LinkReject::kVersion1), 1u);
   EXPECT_EQ(link.node.getStats().rejects.get(LinkReject::kMalformed), 0u);
+}
+
+// The node's lost-device message names the last refusal and any version 1 peer: a busy refusal
+// and a stray v1 datagram before a session started were named as the cause of its loss later.
+TEST(LinkSession, ASessionStartForgetsTheRefusalsAndVersion1PeersBeforeIt) {
+  Link other;  // a device bound to another node refuses ours busy
+  other.connect(0);
+  NodeLinkSession node(kDevice, nullptr);
+  std::array<std::uint8_t, kMaxPacketSize> buf{};
+  const std::size_t n = node.makeHello(kMs, buf.data(), buf.size());
+  const LinkResult busy = other.toDevice(Datagram(buf.begin(), buf.begin() + n), kMs, kIntruder);
+  ASSERT_EQ(busy.refusal, RefuseReason::kBusy);
+  SensorPacket sensor;
+  ASSERT_EQ(node.receive(other.reply.data(), other.reply.size(), kDevice, kMs, sensor).event,
+            LinkEvent::kRefused);
+  Datagram sensor_v1(144, 0);
+  const std::uint8_t v1[] = {0x48, 0x54, 0x57, 0x4E, 0x01, 0x00, 0x01, 0x00, 0x01};
+  std::memcpy(sensor_v1.data(), v1, sizeof v1);
+  ASSERT_EQ(node.receive(sensor_v1.data(), sensor_v1.size(), kDevice, kMs, sensor).reject,
+            LinkReject::kVersion1);
+  EXPECT_EQ(node.getLastRefusal(), RefuseReason::kBusy);
+  EXPECT_EQ(node.getVersion1SinceSessionStart(), 1u);
+
+  // The device it asked is free now: the session starts, and nothing before it is reported.
+  DeviceLinkSession device(nullptr);
+  node.reconnect();
+  const std::size_t m = node.makeHello(2 * kMs, buf.data(), buf.size());
+  std::array<std::uint8_t, kMaxPacketSize> reply{};
+  SetpointPacket setpoint;
+  const LinkResult welcomed =
+      device.receive(buf.data(), m, kNode, 2 * kMs, setpoint, reply.data(), reply.size());
+  ASSERT_GT(welcomed.reply_size, 0u);
+  ASSERT_EQ(node.receive(reply.data(), welcomed.reply_size, kDevice, 2 * kMs, sensor).event,
+            LinkEvent::kSessionStarted);
+  EXPECT_EQ(node.getLastRefusal(), RefuseReason::kNone);
+  EXPECT_EQ(node.getVersion1SinceSessionStart(), 0u);
+  EXPECT_EQ(node.getStats().rejects.get(LinkReject::kVersion1), 1u) << "still counted";
 }
 
 TEST(LinkSession, MalformedDatagramsAreCountedByDecodeStatus) {

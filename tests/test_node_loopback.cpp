@@ -545,7 +545,7 @@ TEST_F(NodeLoopback, SigtermMidRunLosesNoRecordedCycle) {
 TEST_F(NodeLoopback, SilentDeviceFailsNamingItAndWritesNothing) {
   Process node = startNode({"--connect-timeout", "0.3"});
   EXPECT_EQ(waitExit(node, 20), 1);
-  EXPECT_NE(nodeLog().find("no sample from udp:127.0.0.1:" + port_ + " within 0.3 s"),
+  EXPECT_NE(nodeLog().find("no usable sample from udp:127.0.0.1:" + port_ + " within 0.3 s"),
             std::string::npos)
       << nodeLog();
   for (const char* f : {"run.csv", "run.csv.partial", "run.json", "run.wrench.csv"}) {

@@ -834,7 +834,7 @@ TEST(UdpSocket, BindAsksForAStatedReceiveBufferWhateverTheHostDefault) {
   if (!(rmem_max_file >> rmem_max)) GTEST_SKIP() << "no /proc/sys/net/core/rmem_max";
   UdpSocket s = UdpSocket::bind("127.0.0.1", 0);
   EXPECT_EQ(s.getReceiveBufferSize(), 2 * std::min(kReceiveBufferRequest_bytes, rmem_max));
-  EXPECT_LE(s.getReceiveQueueCapacity(), kMaxDrainPerPoll);
+  EXPECT_LE(s.getDrainBound(), kMaxDrainPerPoll);
 }
 
 // Whatever the kernel grants (a failed setsockopt leaves the host's default), one drain takes

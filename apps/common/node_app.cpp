@@ -312,7 +312,7 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
       static_cast<double>(stats.getPeriodJitter().calcPercentile_ns(0.999)) * 1e-3;
   std::string connect_failure;  // why no usable sample came within the connect timeout
   if (node.hasConnectTimedOut()) {
-    connect_failure = "no sample from " + std::string(device->getName()) + " within " +
+    connect_failure = "no usable sample from " + std::string(device->getName()) + " within " +
                       formatDefault(o.node.connect_timeout_s) + " s (--connect-timeout)";
     if (const auto* udp = dynamic_cast<const UdpHapticDevice*>(device.get())) {
       const std::string why = udp->describeConnectFailure();

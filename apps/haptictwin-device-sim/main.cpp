@@ -46,6 +46,7 @@ struct Faults {
   double outage_at_s = -1.0, outage_for_s = 0.0;  // s since the grip: no samples sent
   double restart_at_s = -1.0;  // s since the grip: forget the session, as a process restart
   std::string restart_offset = "0,0,0,0,0,0";  // where the robot is after the restart
+  Eigen::Isometry3d restart_offset_X = Eigen::Isometry3d::Identity();  // restart_offset, parsed
   unsigned seed = 7;
 };
 
@@ -133,7 +134,8 @@ bool parseOptions(int argc, char** argv, Options& o) {
   if (o.motion.waypoints.empty() && o.motion.target == "waypoints") {
     o.motion.waypoints = app::defaultDeviceWaypoints();
   }
-  app::parsePose("restart-offset", f.restart_offset);  // refused now, not at the restart
+  // Parsed (and refused) now, not at the restart inside the loop (parsePose allocates, throws).
+  f.restart_offset_X = app::parsePose("restart-offset", f.restart_offset);
   return true;
 }
 
@@ -166,7 +168,7 @@ template <class Batch>
 void receiveDatagrams(UdpSocket& socket, Batch& batch, Link& link, SimulatedStation& station,
                       DeviceCommand& command, std::int64_t now) {
   std::array<std::uint8_t, kMaxPacketSize> reply{};
-  drainSocket(socket, batch, socket.getReceiveQueueCapacity(),
+  drainSocket(socket, batch, socket.getDrainBound(),
               [&](const std::uint8_t* data, std::size_t len, const UdpEndpoint& from) {
                 const LinkResult r =
                     link.session->receive(data, std::min(len, Batch::kStride), from, now,
@@ -274,32 +276,16 @@ class FaultyLink {
   bool restarted_ = false;
 };
 
-// Adds the counters of a session a restart forgot to the process's totals.
-void addStats(LinkSessionStats& sum, const LinkSessionStats& s) {
-  for (std::size_t k = 0; k < kNumLinkRejects; ++k)
-    sum.rejects.by_reason[k] += s.rejects.by_reason[k];
-  for (std::size_t k = 0; k < kNumDecodeStatuses; ++k) {
-    sum.rejects.malformed_by_status[k] += s.rejects.malformed_by_status[k];
-  }
-  for (std::size_t k = 0; k < s.refusals.size(); ++k) sum.refusals[k] += s.refusals[k];
-  sum.accepted += s.accepted;
-  sum.lost += s.lost;
-  sum.sessions_started += s.sessions_started;
-  sum.sessions_ended += s.sessions_ended;
-  sum.hellos += s.hellos;
-  sum.refusals_rate_limited += s.refusals_rate_limited;
-}
-
 // The --restart-at fault: as a process restart, a new session object (no binding, sequences
 // from 1), no setpoint, the grip forgotten; the robot where it was, moved by --restart-offset.
 void restartAsANewProcess(const Options& o, PacketAuthenticator* auth, Link& link,
                           std::optional<SimulatedStation>& station, DeviceCommand& command,
                           Counts& n) {
-  const Eigen::Isometry3d offset = app::parsePose("restart-offset", o.faults.restart_offset);
+  const Eigen::Isometry3d& offset = o.faults.restart_offset_X;
   Eigen::Isometry3d X_HF = station->getX_HF();
   X_HF.translation() += offset.translation();
   X_HF.linear() = offset.linear() * X_HF.linear();
-  addStats(n.link_before_restarts, link.session->getStats());
+  n.link_before_restarts += link.session->getStats();  // what the restart forgets
   link = Link{};
   link.session = std::make_unique<DeviceLinkSession>(auth, o.link);
   command = DeviceCommand{};
@@ -382,8 +368,8 @@ int main(int argc, char** argv) {
     std::signal(SIGTERM, onSignal);
     std::cout << "haptictwin-device-sim: listening on " << socket.getLocalEndpoint().toString()
               << ", " << o.rate_hz << " Hz" << (auth ? ", key required" : "") << ", receive buffer "
-              << socket.getReceiveBufferSize() << " bytes (drain bound "
-              << socket.getReceiveQueueCapacity() << ")" << std::endl;
+              << socket.getReceiveBufferSize() << " bytes (drain bound " << socket.getDrainBound()
+              << ")" << std::endl;
 
     FaultyLink faults(o.faults);
     auto batch = std::make_unique<DatagramBatch<kMaxPacketSize + 1>>();  // once, not per period
@@ -410,7 +396,7 @@ int main(int argc, char** argv) {
       }
     }
     LinkSessionStats total = n.link_before_restarts;
-    addStats(total, link.session->getStats());
+    total += link.session->getStats();
     printSummary(n, total, faults, socket.getNumKernelDrops(), clock.getNumSkipped());
     return 0;
   } catch (const std::exception& e) {

@@ -128,6 +128,37 @@ std::uint64_t LinkRejectCounts::total() const noexcept {
   return sum;
 }
 
+namespace {
+template <typename T, std::size_t N>
+void addEach(std::array<T, N>& sum, const std::array<T, N>& other) noexcept {
+  for (std::size_t k = 0; k < N; ++k) sum[k] += other[k];
+}
+}  // namespace
+
+LinkRejectCounts& LinkRejectCounts::operator+=(const LinkRejectCounts& other) noexcept {
+  static_assert(sizeof(LinkRejectCounts) == sizeof(by_reason) + sizeof(malformed_by_status),
+                "a new counter: add it here");
+  addEach(by_reason, other.by_reason);
+  addEach(malformed_by_status, other.malformed_by_status);
+  return *this;
+}
+
+LinkSessionStats& LinkSessionStats::operator+=(const LinkSessionStats& other) noexcept {
+  static_assert(
+      sizeof(LinkSessionStats) == sizeof(rejects) + 7 * sizeof(std::uint64_t) + sizeof(refusals),
+      "a new counter: add it here");
+  rejects += other.rejects;
+  accepted += other.accepted;
+  lost += other.lost;
+  sessions_started += other.sessions_started;
+  sessions_ended += other.sessions_ended;
+  hellos += other.hellos;
+  reconnects += other.reconnects;
+  refusals_rate_limited += other.refusals_rate_limited;
+  addEach(refusals, other.refusals);
+  return *this;
+}
+
 // ---------------------------------------------------------------------------------------------
 
 NodeLinkSession::NodeLinkSession(const UdpEndpoint& device, PacketAuthenticator* auth,
@@ -144,8 +175,8 @@ void NodeLinkSession::endSession() noexcept {
   session_ = 0;
   next_sequence_ = 1;
   filter_.reset();
-  hello_pending_ = false;  // the next makeHello() sends at once
-  num_nonces_ = 0;         // and no Welcome of an earlier attempt binds
+  nonces_
+      .clear();  // the next makeHello() sends at once, and no Welcome of an earlier attempt binds
 }
 
 void NodeLinkSession::reconnect() noexcept {
@@ -167,7 +198,7 @@ bool NodeLinkSession::update(std::int64_t now_ns) noexcept {
 std::size_t NodeLinkSession::makeHello(std::int64_t now_ns, std::uint8_t* buf,
                                        std::size_t capacity) noexcept {
   if (isBound()) return 0;
-  if (hello_pending_ &&
+  if (!nonces_.empty() &&
       elapsed_ns(now_ns, last_hello_ns_) < static_cast<std::uint64_t>(hello_interval_ns_)) {
     return 0;
   }
@@ -180,9 +211,7 @@ std::size_t NodeLinkSession::makeHello(std::int64_t now_ns, std::uint8_t* buf,
   hello.node_nonce = nonce;
   const std::size_t len = encodeSealed(hello, auth_, buf, capacity);
   if (len == 0) return 0;
-  nonces_[num_nonces_ % nonces_.size()] = nonce;
-  ++num_nonces_;
-  hello_pending_ = true;
+  nonces_.push(nonce);
   last_hello_ns_ = now_ns;
   ++stats_.hellos;
   return len;
@@ -254,16 +283,16 @@ LinkResult NodeLinkSession::receive(const std::uint8_t* data, std::size_t len,
         return rejected(stats_, LinkReject::kMalformed, welcome_status);
       }
       if (isBound()) return rejected(stats_, LinkReject::kUnexpectedType);
-      bool recent = false;  // one of this attempt's last Hellos (a slow round trip)
-      const std::size_t n = num_nonces_ < nonces_.size() ? num_nonces_ : nonces_.size();
-      for (std::size_t k = 0; k < n; ++k) recent = recent || welcome.node_nonce == nonces_[k];
-      if (!hello_pending_ || !recent) return rejected(stats_, LinkReject::kBadNonce);
+      // One of this attempt's last Hellos (a slow round trip).
+      if (!nonces_.contains(welcome.node_nonce)) return rejected(stats_, LinkReject::kBadNonce);
       session_ = welcome.session;
       last_accepted_ns_ = now_ns;  // the reconnect timeout runs from here
       next_sequence_ = 1;
       filter_.reset();
-      hello_pending_ = false;
-      num_nonces_ = 0;  // the other Welcomes of this attempt are late now
+      nonces_.clear();  // the other Welcomes of this attempt are late now
+      // What went wrong before this session is not why a later one fails.
+      last_refusal_ = RefuseReason::kNone;
+      version1_at_session_start_ = stats_.rejects.get(LinkReject::kVersion1);
       ++stats_.sessions_started;
       return happened(LinkEvent::kSessionStarted);
     }
@@ -333,16 +362,6 @@ DeviceLinkSession::Pending* DeviceLinkSession::pendingSlotFor(const UdpEndpoint&
   return elapsed_ns(now_ns, oldest->since_ns) >= kProtected_ns ? oldest : nullptr;
 }
 
-bool DeviceLinkSession::seenBefore(const Nonce& nonce) noexcept {
-  const std::uint64_t n = num_seen_ < kNumSeenHelloNonces ? num_seen_ : kNumSeenHelloNonces;
-  for (std::uint64_t k = 0; k < n; ++k) {
-    if (seen_nonces_[k] == nonce) return true;
-  }
-  seen_nonces_[num_seen_ % kNumSeenHelloNonces] = nonce;
-  ++num_seen_;
-  return false;
-}
-
 LinkResult DeviceLinkSession::receive(const std::uint8_t* data, std::size_t len,
                                       const UdpEndpoint& from, std::int64_t now_ns,
                                       SetpointPacket& setpoint, std::uint8_t* reply,
@@ -383,15 +402,23 @@ LinkResult DeviceLinkSession::receive(const std::uint8_t* data, std::size_t len,
       if (hello_status != DecodeStatus::kOk) {
         return rejected(stats_, LinkReject::kMalformed, hello_status);
       }
-      // A nonce seen before is a replay (a node draws a new one for every Hello): dropped before
-      // it can take a pending Welcome or cost a reply.
-      if (seenBefore(hello.node_nonce)) return rejected(stats_, LinkReject::kReplayedHello);
+      // With a key, a nonce seen before is a replay (a node draws a new one for every Hello):
+      // dropped before it can take a pending Welcome or cost a reply. Without one the scan
+      // protects nothing (an intruder draws fresh nonces) and is skipped.
+      if (auth_ != nullptr) {
+        if (seen_nonces_.contains(hello.node_nonce)) {
+          return rejected(stats_, LinkReject::kReplayedHello);
+        }
+        seen_nonces_.push(hello.node_nonce);
+      }
       LinkResult result = happened(LinkEvent::kHandshake);
       if (bound_ && from != node_) {
-        ++stats_.hellos;
         result.reply_size =
             refuse(RefuseReason::kBusy, 0, hello.node_nonce, now_ns, reply, reply_capacity);
-        result.refusal = RefuseReason::kBusy;
+        if (result.reply_size > 0) {  // not when the rate limit silenced it
+          ++stats_.hellos;
+          result.refusal = RefuseReason::kBusy;
+        }
         return result;
       }
       if (reply == nullptr || reply_capacity < kMaxPacketSize) return result;
@@ -399,7 +426,6 @@ LinkResult DeviceLinkSession::receive(const std::uint8_t* data, std::size_t len,
       // unless it is still protected.
       Pending* slot = pendingSlotFor(from, now_ns);
       if (slot == nullptr) return rejected(stats_, LinkReject::kHandshakesFull);
-      ++stats_.hellos;
       WelcomePacket welcome;
       // A node's repeated Hello (its round trip exceeds its Hello interval) gets the session it
       // was already offered: whichever Welcome it takes, its first Setpoint binds.
@@ -413,6 +439,7 @@ LinkResult DeviceLinkSession::receive(const std::uint8_t* data, std::size_t len,
       welcome.node_nonce = hello.node_nonce;
       result.reply_size = encodeSealed(welcome, auth_, reply, reply_capacity);
       if (result.reply_size > 0) {
+        ++stats_.hellos;
         slot->node = from;
         slot->session = welcome.session;
         slot->since_ns = now_ns;
@@ -433,10 +460,8 @@ LinkResult DeviceLinkSession::receive(const std::uint8_t* data, std::size_t len,
       } else {
         Pending* slot = nullptr;
         for (Pending& p : pending_) {
-          if (p.session != 0 && p.session == decoded.session &&
-              elapsed_ns(now_ns, p.since_ns) <= static_cast<std::uint64_t>(timeout_ns_)) {
-            slot = &p;
-          }
+          // Expired ones were freed by update(now_ns) above.
+          if (p.session != 0 && p.session == decoded.session) slot = &p;
         }
         if (slot == nullptr) {
           result = rejected(stats_, LinkReject::kWrongSession);

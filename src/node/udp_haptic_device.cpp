@@ -19,7 +19,7 @@ UdpHapticDevice::UdpHapticDevice(const std::string& device_host, std::uint16_t d
       socket_(UdpSocket::bind(bind_host, bind_port)),
       auth_(makeAuthenticator(key)),
       link_(UdpSocket::resolve(device_host, device_port), auth_.get(), link),
-      drain_bound_(socket_.getReceiveQueueCapacity()) {  // empties a full queue every cycle
+      drain_bound_(socket_.getDrainBound()) {  // empties a full queue every cycle
   socket_.connect(link_.getDevice());
 }
 
@@ -81,8 +81,7 @@ void UdpHapticDevice::send(std::int64_t now_ns, const DeviceCommand& command) no
 }
 
 std::string UdpHapticDevice::describeConnectFailure() const {
-  const LinkSessionStats& l = link_.getStats();
-  if (l.rejects.get(LinkReject::kVersion1) > 0) return kVersion1Message;
+  if (link_.getVersion1SinceSessionStart() > 0) return kVersion1Message;
   const RefuseReason why = link_.getLastRefusal();
   const char* fix = "";
   switch (why) {

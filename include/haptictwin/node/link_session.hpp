@@ -26,6 +26,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "haptictwin/node/nonce_ring.hpp"
 #include "haptictwin/node/packet_auth.hpp"
 #include "haptictwin/node/protocol.hpp"
 #include "haptictwin/node/udp_socket.hpp"
@@ -66,20 +67,25 @@ struct LinkRejectCounts {
   }
   /// Every rejected datagram.
   std::uint64_t total() const noexcept;
+  /// Adds every counter of other (a session's, to a process's totals).
+  LinkRejectCounts& operator+=(const LinkRejectCounts& other) noexcept;
 };
 
 /// Counters of one end of the link, over all its sessions.
 struct LinkSessionStats {
   LinkRejectCounts rejects;
-  std::uint64_t accepted = 0;               ///< Sensor (node) or Setpoint (device) packets used
-  std::uint64_t lost = 0;                   ///< sequence numbers skipped within sessions
-  std::uint64_t sessions_started = 0;       ///< node: Welcomes taken; device: bindings made
-  std::uint64_t sessions_ended = 0;         ///< node: by Refuse or reconnect(); device: by timeout
-  std::uint64_t hellos = 0;                 ///< node: sent; device: answered (Welcome or Refuse)
+  std::uint64_t accepted = 0;          ///< Sensor (node) or Setpoint (device) packets used
+  std::uint64_t lost = 0;              ///< sequence numbers skipped within sessions
+  std::uint64_t sessions_started = 0;  ///< node: Welcomes taken; device: bindings made
+  std::uint64_t sessions_ended = 0;    ///< node: by Refuse or reconnect(); device: by timeout
+  std::uint64_t hellos = 0;  ///< node: sent; device: answered (a Welcome or busy Refuse written)
   std::uint64_t reconnects = 0;             ///< node: sessions update() ended (no sample taken)
   std::uint64_t refusals_rate_limited = 0;  ///< device: Refuse replies not sent (rate limit)
   /// node: refusals received; device: refusals sent. Indexed by RefuseReason.
   std::array<std::uint64_t, kMaxRefuseReason + 1> refusals{};
+
+  /// Adds every counter of other (a session a restart forgot, to the process's totals).
+  LinkSessionStats& operator+=(const LinkSessionStats& other) noexcept;
 };
 
 /// What receive() did with one datagram.
@@ -169,8 +175,12 @@ class NodeLinkSession {
   /// accepted). Call once per cycle after the receive() calls. True if it did.
   bool update(std::int64_t now_ns) noexcept;
 
-  /// The last refusal received from the device (kNone if none).
+  /// The last refusal received from the device since the last session started (kNone if none).
   RefuseReason getLastRefusal() const noexcept { return last_refusal_; }
+  /// Version 1 datagrams from the device's endpoint since the last session started.
+  std::uint64_t getVersion1SinceSessionStart() const noexcept {
+    return stats_.rejects.get(LinkReject::kVersion1) - version1_at_session_start_;
+  }
   const LinkSessionStats& getStats() const noexcept { return stats_; }
 
  private:
@@ -184,14 +194,13 @@ class NodeLinkSession {
   std::uint64_t session_ = 0;
   std::uint64_t next_sequence_ = 1;  // of this session's Setpoints
   std::uint64_t hello_sequence_ = 0;
-  bool hello_pending_ = false;  // a Hello of this attempt was sent
   std::int64_t last_hello_ns_ = 0;
-  // The nonces of this attempt's last Hellos (the newest at (num_nonces_ - 1) % size): the only
-  // ones a Welcome may echo. Emptied when a session starts or ends.
-  std::array<Nonce, kNumRecentHelloNonces> nonces_{};
-  std::size_t num_nonces_ = 0;
+  // The nonces of this attempt's last Hellos, the only ones a Welcome may echo (none: no Hello
+  // of this attempt sent yet). Emptied when a session starts or ends.
+  NonceRing<kNumRecentHelloNonces> nonces_;
   SequenceFilter filter_;
   RefuseReason last_refusal_ = RefuseReason::kNone;
+  std::uint64_t version1_at_session_start_ = 0;  // stats_'s kVersion1 count then
   LinkSessionStats stats_;
 };
 
@@ -261,8 +270,6 @@ class DeviceLinkSession {
   // The slot a Hello from `from` at now_ns takes: its own, a free one, or the oldest if it is
   // older than kPendingProtection_s; null if none.
   Pending* pendingSlotFor(const UdpEndpoint& from, std::int64_t now_ns) noexcept;
-  // True if nonce is among the last kNumSeenHelloNonces seen; else remembers it.
-  bool seenBefore(const Nonce& nonce) noexcept;
   std::size_t refuse(RefuseReason reason, std::uint64_t session, const Nonce& echo,
                      std::int64_t now_ns, std::uint8_t* reply, std::size_t capacity) noexcept;
 
@@ -279,8 +286,7 @@ class DeviceLinkSession {
   std::array<bool, kMaxRefuseReason + 1> refused_once_{};
   std::array<std::int64_t, kMaxRefuseReason + 1> last_refuse_ns_{};
   std::array<Pending, kMaxPendingSessions> pending_{};
-  std::array<Nonce, kNumSeenHelloNonces> seen_nonces_{};  // a ring, the next at num_seen_ % size
-  std::uint64_t num_seen_ = 0;
+  NonceRing<kNumSeenHelloNonces> seen_nonces_;  // with a key only (docs/protocol.md)
   SequenceFilter filter_;
   LinkSessionStats stats_;
 };

@@ -46,8 +46,8 @@ class UdpHapticDevice final : public HapticDevice {
   /// The most datagrams one poll() takes: the receive queue's capacity (UdpSocket).
   std::size_t getDrainBound() const { return drain_bound_; }
   /// Why no session came about, for the connect-timeout message (not real-time): the device's
-  /// last refusal and what to do about it, a version 1 peer, or "" if the device never
-  /// answered.
+  /// last refusal since the last session started and what to do about it, a version 1 peer
+  /// since then, or "" if neither (the device never answered, or its samples were not usable).
   std::string describeConnectFailure() const;
   /// Round trip from sending a setpoint to receiving a sample that echoes it (ns).
   const DurationHistogram& getRoundTrip() const { return round_trip_; }

@@ -133,7 +133,7 @@ class UdpSocket {
   /// bind() asked for kReceiveBufferRequest_bytes), and the drain bound for it
   /// (drainBoundFor): draining that many per cycle empties even a full queue.
   std::size_t getReceiveBufferSize() const noexcept { return rcvbuf_bytes_; }
-  std::size_t getReceiveQueueCapacity() const noexcept { return drainBoundFor(rcvbuf_bytes_); }
+  std::size_t getDrainBound() const noexcept { return drainBoundFor(rcvbuf_bytes_); }
   /// Datagrams the kernel dropped for this socket because its queue was full (SO_RXQ_OVFL, as
   /// of the last datagram receiveMany() took; 0 where the kernel does not report it).
   std::uint64_t getNumKernelDrops() const noexcept { return num_kernel_drops_; }
