@@ -345,6 +345,7 @@ TEST(LinkSession, ABusyHelloTheRateLimitSilencedIsNeitherCountedNorRefused) {
   EXPECT_EQ(silenced.reply_size, 0u);
   EXPECT_EQ(silenced.refusal, RefuseReason::kNone);
   EXPECT_EQ(link.device.getStats().hellos, hellos_bound + 1);
+  EXPECT_EQ(link.device.getStats().hellos_unanswered, 1u);  // taken, counted once
   EXPECT_EQ(link.device.getStats().refusals_rate_limited, 1u);
 }
 
@@ -372,6 +373,7 @@ TEST(LinkSession, StatsAddEveryCounter) {
   b.sessions_started = 11;
   b.sessions_ended = 13;
   b.hellos = 17;
+  b.hellos_unanswered = 31;
   b.reconnects = 19;  // left out by the device-sim's hand-written sum
   b.refusals_rate_limited = 23;
   b.refusals[static_cast<std::size_t>(RefuseReason::kBusy)] = 29;
@@ -384,6 +386,7 @@ TEST(LinkSession, StatsAddEveryCounter) {
   EXPECT_EQ(a.sessions_started, 22u);
   EXPECT_EQ(a.sessions_ended, 26u);
   EXPECT_EQ(a.hellos, 34u);
+  EXPECT_EQ(a.hellos_unanswered, 62u);
   EXPECT_EQ(a.reconnects, 38u);
   EXPECT_EQ(a.refusals_rate_limited, 46u);
   EXPECT_EQ(a.refusals[static_cast<std::size_t>(RefuseReason::kBusy)], 58u);

@@ -705,19 +705,20 @@ TEST_P(NodeLoopbackIntruder, HasNoEffectOnTheBoundSessionAndIsCountedByReason) {
   EXPECT_EQ(intruder_rows, 0u);
   EXPECT_LT(maxTrackingError(csv), kTrackingBound);
 
-  // The device: every datagram sent to it was used, answered (a Hello) or rejected by reason,
-  // or dropped by the kernel for its full queue (its count) or a full input backlog
-  // (machine-wide).
+  // The device: every datagram sent to it was used, answered or left unanswered (a Hello: a
+  // busy the rate limit silenced) or rejected by reason, or dropped by the kernel for its full
+  // queue (its count) or a full input backlog (machine-wide).
   const double used = countBefore(device_log, "setpoints used");
   const double rejected = countBefore(device_log, "rejected \\(");
   const double answered = countBefore(device_log, "hellos answered");
+  const double unanswered = countBefore(device_log, "unanswered");  // busy, rate-limited
   const double dropped = countBefore(device_log, "kernel drops");
   const double node_sent =
       jsonNumberIn(json, "link", "sent") + jsonNumberIn(json, "link", "hellos");
-  const double arrived = used + rejected + answered + dropped;
+  const double arrived = used + rejected + answered + unanswered + dropped;
   std::cout << "[ measured ] device: " << used << " used, " << rejected << " rejected, " << answered
-            << " hellos answered, " << dropped << " kernel drops; " << backlog_drops
-            << " backlog drops on the machine\n";
+            << " hellos answered, " << unanswered << " unanswered, " << dropped << " kernel drops; "
+            << backlog_drops << " backlog drops on the machine\n";
   EXPECT_LE(arrived, to_device + node_sent) << device_log;
   EXPECT_GE(arrived, to_device + node_sent - backlog_drops) << device_log;
   if (keyed) {
@@ -726,17 +727,17 @@ TEST_P(NodeLoopbackIntruder, HasNoEffectOnTheBoundSessionAndIsCountedByReason) {
     EXPECT_EQ(countBefore(device_log, "sessions bound"), 1);
   } else {
     EXPECT_GT(countBefore(device_log, "wrong session"), 0) << device_log;
-    // Every Hello was answered (Welcome, or busy unless rate-limited), none bound while the
-    // node was: two sessions, the previous one and the node's. Busy has its own budget, so each
-    // round's guessed-session setpoints (refused first) never silence it: the intruder is told
-    // why it cannot bind, at least once, and heard every busy the device sent.
+    // Every Hello was answered (Welcome, or busy) or left unanswered (busy, rate-limited), none
+    // bound while the node was: two sessions, the previous one and the node's. Busy has its own
+    // budget, so each round's guessed-session setpoints (refused first) never silence it: the
+    // intruder is told why it cannot bind, at least once, and heard every busy the device sent.
     const double busy = countBefore(device_log, "busy");
     EXPECT_GT(busy, 0) << device_log;
     EXPECT_EQ(heard[static_cast<std::size_t>(RefuseReason::kBusy)], busy) << device_log;
     const double hellos =
         static_cast<double>(intruder.hellos_sent) + jsonNumberIn(json, "link", "hellos");
-    EXPECT_LE(answered, hellos);
-    EXPECT_GE(answered, hellos - dropped);
+    EXPECT_LE(answered + unanswered, hellos);
+    EXPECT_GE(answered + unanswered, hellos - dropped);
     EXPECT_EQ(countBefore(device_log, "sessions bound"), 2)
         << "the previous session and the node's";
   }

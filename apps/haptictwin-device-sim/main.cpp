@@ -330,6 +330,7 @@ void printSummary(const Counts& n, const LinkSessionStats& link, const FaultyLin
   printRejects(std::cout, link.rejects);
   std::cout << "); " << link.sessions_started << " sessions bound, " << link.sessions_ended
             << " ended, " << n.restarts << " restarts; " << link.hellos << " hellos answered, "
+            << link.hellos_unanswered << " unanswered, "
             << link.refusals[static_cast<std::size_t>(RefuseReason::kBusy)] << " busy, "
             << link.refusals[static_cast<std::size_t>(RefuseReason::kUnknownSession)]
             << " unknown-session refusals (" << link.refusals_rate_limited << " rate-limited); "

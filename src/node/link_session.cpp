@@ -145,7 +145,7 @@ LinkRejectCounts& LinkRejectCounts::operator+=(const LinkRejectCounts& other) no
 
 LinkSessionStats& LinkSessionStats::operator+=(const LinkSessionStats& other) noexcept {
   static_assert(
-      sizeof(LinkSessionStats) == sizeof(rejects) + 7 * sizeof(std::uint64_t) + sizeof(refusals),
+      sizeof(LinkSessionStats) == sizeof(rejects) + 8 * sizeof(std::uint64_t) + sizeof(refusals),
       "a new counter: add it here");
   rejects += other.rejects;
   accepted += other.accepted;
@@ -153,6 +153,7 @@ LinkSessionStats& LinkSessionStats::operator+=(const LinkSessionStats& other) no
   sessions_started += other.sessions_started;
   sessions_ended += other.sessions_ended;
   hellos += other.hellos;
+  hellos_unanswered += other.hellos_unanswered;
   reconnects += other.reconnects;
   refusals_rate_limited += other.refusals_rate_limited;
   addEach(refusals, other.refusals);
@@ -362,6 +363,42 @@ DeviceLinkSession::Pending* DeviceLinkSession::pendingSlotFor(const UdpEndpoint&
   return elapsed_ns(now_ns, oldest->since_ns) >= kProtected_ns ? oldest : nullptr;
 }
 
+LinkResult DeviceLinkSession::answerHello(const HelloPacket& hello, const UdpEndpoint& from,
+                                          std::int64_t now_ns, std::uint8_t* reply,
+                                          std::size_t reply_capacity) noexcept {
+  LinkResult result = happened(LinkEvent::kHandshake);
+  if (bound_ && from != node_) {
+    result.reply_size =
+        refuse(RefuseReason::kBusy, 0, hello.node_nonce, now_ns, reply, reply_capacity);
+    // Not when the rate limit silenced it.
+    if (result.reply_size > 0) result.refusal = RefuseReason::kBusy;
+    return result;
+  }
+  if (reply == nullptr || reply_capacity < kMaxPacketSize) return result;
+  // One pending Welcome per node endpoint: its own slot, else a free one, else the oldest
+  // unless it is still protected.
+  Pending* slot = pendingSlotFor(from, now_ns);
+  if (slot == nullptr) return rejected(stats_, LinkReject::kHandshakesFull);
+  WelcomePacket welcome;
+  // A node's repeated Hello (its round trip exceeds its Hello interval) gets the session it
+  // was already offered: whichever Welcome it takes, its first Setpoint binds.
+  const bool repeated = slot->session != 0 && slot->node == from;
+  if (repeated) {
+    welcome.session = slot->session;
+  } else if (!newSessionId(welcome.session)) {
+    return result;  // no randomness, no session
+  }
+  welcome.sequence = ++reply_sequence_;
+  welcome.node_nonce = hello.node_nonce;
+  result.reply_size = encodeSealed(welcome, auth_, reply, reply_capacity);
+  if (result.reply_size > 0) {
+    slot->node = from;
+    slot->session = welcome.session;
+    slot->since_ns = now_ns;
+  }
+  return result;
+}
+
 LinkResult DeviceLinkSession::receive(const std::uint8_t* data, std::size_t len,
                                       const UdpEndpoint& from, std::int64_t now_ns,
                                       SetpointPacket& setpoint, std::uint8_t* reply,
@@ -411,38 +448,9 @@ LinkResult DeviceLinkSession::receive(const std::uint8_t* data, std::size_t len,
         }
         seen_nonces_.push(hello.node_nonce);
       }
-      LinkResult result = happened(LinkEvent::kHandshake);
-      if (bound_ && from != node_) {
-        result.reply_size =
-            refuse(RefuseReason::kBusy, 0, hello.node_nonce, now_ns, reply, reply_capacity);
-        if (result.reply_size > 0) {  // not when the rate limit silenced it
-          ++stats_.hellos;
-          result.refusal = RefuseReason::kBusy;
-        }
-        return result;
-      }
-      if (reply == nullptr || reply_capacity < kMaxPacketSize) return result;
-      // One pending Welcome per node endpoint: its own slot, else a free one, else the oldest
-      // unless it is still protected.
-      Pending* slot = pendingSlotFor(from, now_ns);
-      if (slot == nullptr) return rejected(stats_, LinkReject::kHandshakesFull);
-      WelcomePacket welcome;
-      // A node's repeated Hello (its round trip exceeds its Hello interval) gets the session it
-      // was already offered: whichever Welcome it takes, its first Setpoint binds.
-      const bool repeated = slot->session != 0 && slot->node == from;
-      if (repeated) {
-        welcome.session = slot->session;
-      } else if (!newSessionId(welcome.session)) {
-        return result;  // no randomness, no session
-      }
-      welcome.sequence = ++reply_sequence_;
-      welcome.node_nonce = hello.node_nonce;
-      result.reply_size = encodeSealed(welcome, auth_, reply, reply_capacity);
-      if (result.reply_size > 0) {
-        ++stats_.hellos;
-        slot->node = from;
-        slot->session = welcome.session;
-        slot->since_ns = now_ns;
+      LinkResult result = answerHello(hello, from, now_ns, reply, reply_capacity);
+      if (result.event == LinkEvent::kHandshake) {
+        ++(result.reply_size > 0 ? stats_.hellos : stats_.hellos_unanswered);
       }
       return result;
     }

@@ -79,6 +79,9 @@ struct LinkSessionStats {
   std::uint64_t sessions_started = 0;  ///< node: Welcomes taken; device: bindings made
   std::uint64_t sessions_ended = 0;    ///< node: by Refuse or reconnect(); device: by timeout
   std::uint64_t hellos = 0;  ///< node: sent; device: answered (a Welcome or busy Refuse written)
+  /// device: Hellos taken but not answered (a busy Refuse the rate limit silenced, no random
+  /// session id, no reply buffer); with hellos and rejects, every Hello is counted once.
+  std::uint64_t hellos_unanswered = 0;
   std::uint64_t reconnects = 0;             ///< node: sessions update() ended (no sample taken)
   std::uint64_t refusals_rate_limited = 0;  ///< device: Refuse replies not sent (rate limit)
   /// node: refusals received; device: refusals sent. Indexed by RefuseReason.
@@ -272,6 +275,10 @@ class DeviceLinkSession {
   Pending* pendingSlotFor(const UdpEndpoint& from, std::int64_t now_ns) noexcept;
   std::size_t refuse(RefuseReason reason, std::uint64_t session, const Nonce& echo,
                      std::int64_t now_ns, std::uint8_t* reply, std::size_t capacity) noexcept;
+  // A Hello that is no replay: busy, a Welcome, or unanswered (kHandshake, reply_size 0), or
+  // rejected kHandshakesFull. Counts nothing of the Hello itself (receive() does).
+  LinkResult answerHello(const HelloPacket& hello, const UdpEndpoint& from, std::int64_t now_ns,
+                         std::uint8_t* reply, std::size_t reply_capacity) noexcept;
 
   PacketAuthenticator* auth_;
   std::int64_t timeout_ns_;
