@@ -131,7 +131,9 @@ class UdpSocket {
 
   /// The receive buffer the kernel granted the socket (bytes, SO_RCVBUF as read back after
   /// bind() asked for kReceiveBufferRequest_bytes), and the drain bound for it
-  /// (drainBoundFor): draining that many per cycle empties even a full queue.
+  /// (drainBoundFor): draining that many per cycle empties a full queue whenever the kernel
+  /// granted at most twice the request (Linux doubles it exactly); a larger grant (the request
+  /// refused, a host default kept) is drained kMaxDrainPerPoll at a time, the rest next cycle.
   std::size_t getReceiveBufferSize() const noexcept { return rcvbuf_bytes_; }
   std::size_t getDrainBound() const noexcept { return drainBoundFor(rcvbuf_bytes_); }
   /// Datagrams the kernel dropped for this socket because its queue was full (SO_RXQ_OVFL, as
