@@ -718,6 +718,9 @@ TEST(WebViewServer, AnIdleConnectionIsClosedAfterTheTimeout) {
   RawConnection idle(server.getPort());
   ASSERT_TRUE(waitFor([&] { return server.getCounters().open_connections == 1; }));
   EXPECT_TRUE(idle.closedWithin(kCloseBound));
+  // Beast's timer closes the socket first and completes the read with the timeout after, on the
+  // server's thread: the client can see the close before the count.
+  EXPECT_TRUE(waitFor([&] { return server.getCounters().timed_out_requests >= 1; }));
   EXPECT_EQ(server.getCounters().timed_out_requests, 1u);
   EXPECT_TRUE(waitFor([&] { return server.getCounters().open_connections == 0; }));
 }
@@ -735,6 +738,7 @@ TEST(WebViewServer, AHeaderTrickledByteByByteIsClosedAfterTheTimeout) {
     closed = !slow.send("X-a: b\r\n") || slow.closedWithin(20ms);
   }
   EXPECT_TRUE(closed);
+  EXPECT_TRUE(waitFor([&] { return server.getCounters().timed_out_requests >= 1; }));
   EXPECT_EQ(server.getCounters().timed_out_requests, 1u);
 }
 
