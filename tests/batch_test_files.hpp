@@ -14,17 +14,9 @@
 #include "batch_job.hpp"
 #include "haptictwin/io/timed_csv.hpp"
 #include "haptictwin/sim/scripted_wrench.hpp"
+#include "test_support.hpp"
 
 namespace haptictwin::test {
-
-/// An empty directory of its own under the temporary directory (removed first if it exists).
-inline std::string tempDir(const std::string& name) {
-  const std::filesystem::path p = std::filesystem::temp_directory_path() /
-                                  ("haptictwin-batch-" + std::to_string(::getpid()) + "-" + name);
-  std::filesystem::remove_all(p);
-  std::filesystem::create_directories(p);
-  return p.string();
-}
 
 inline void writeText(const std::string& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;

@@ -259,10 +259,7 @@ TEST(FeltMass, TheSessionSummaryReportsTheStartAndTheSampledRange) {
 
 TEST(FeltMass, TheNodesWriterSamplesTheRecordedStatesOnItsOwnEngine) {
   namespace fs = std::filesystem;
-  const fs::path dir =
-      fs::temp_directory_path() / ("haptictwin_felt_mass_writer_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = test::tempDir("felt_mass_writer");
   auto model = builtin("panda");
   Twin twin(model, TwinParameters{}, TwinPlacement{}, home("panda", *model));
   SessionWriter writer(twin, (dir / "s.csv").string(), (dir / "s.wrench.csv").string(), 1e-3, 64);

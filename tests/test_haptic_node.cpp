@@ -419,16 +419,22 @@ INSTANTIATE_TEST_SUITE_P(
                                          Restart::kRotationJump)),
     restartCaseName);
 
-TEST(HapticNode, ARestartAfterRenderingWhoseDeviceComesBackInTimeResumesRendering) {
-  // A restart, then silence shorter than the connect timeout: the node waits, ramps and tares.
-  Rig rig;
+// Renders, then restarts the device (a new session) and silences it for silent_cycles: the
+// node is connecting when this returns.
+void restartRenderingThenSilence(Rig& rig, int silent_cycles) {
   rig.runUntil([&] { return rig.node.getState() == NodeState::kRendering; }, 10000);
   rig.link.restart(2, Eigen::Isometry3d::Identity());
   rig.run(1);
   ASSERT_EQ(rig.node.getState(), NodeState::kConnecting);
+  rig.device.setOutage(rig.device.getStation().getNumSteps(), silent_cycles);
+}
+
+TEST(HapticNode, ARestartAfterRenderingWhoseDeviceComesBackInTimeResumesRendering) {
+  // A restart, then silence shorter than the connect timeout: the node waits, ramps and tares.
+  Rig rig;
   const int silent_cycles =
       static_cast<int>(0.5 * rig.node.getParameters().connect_timeout_s / kDt);
-  rig.device.setOutage(rig.device.getStation().getNumSteps(), silent_cycles);
+  ASSERT_NO_FATAL_FAILURE(restartRenderingThenSilence(rig, silent_cycles));
   rig.runUntil([&] { return rig.node.getState() == NodeState::kRendering; }, 4 * silent_cycles);
   EXPECT_FALSE(rig.node.hasConnectTimedOut());
   EXPECT_EQ(rig.node.getState(), NodeState::kRendering);
@@ -439,11 +445,7 @@ TEST(HapticNode, ADeviceLostAfterRenderingEndsTheRunWithinTheConnectTimeout) {
   // connect_timeout_s after entering connecting (to the cycle), marked as a lost device, so the
   // app keeps the recording and fails the run.
   Rig rig;
-  rig.runUntil([&] { return rig.node.getState() == NodeState::kRendering; }, 10000);
-  rig.link.restart(2, Eigen::Isometry3d::Identity());
-  rig.run(1);
-  ASSERT_EQ(rig.node.getState(), NodeState::kConnecting);
-  rig.device.setOutage(rig.device.getStation().getNumSteps(), 1'000'000);
+  ASSERT_NO_FATAL_FAILURE(restartRenderingThenSilence(rig, 1'000'000));
   const int timeout_cycles = static_cast<int>(rig.node.getParameters().connect_timeout_s / kDt);
   rig.run(timeout_cycles - 1);
   EXPECT_FALSE(rig.node.hasConnectTimedOut()) << "timed out before connect_timeout_s";

@@ -2,6 +2,9 @@
 // FK reference composed straight from the URDF text (independent of urdfdom and our loader).
 #pragma once
 
+#include <unistd.h>
+
+#include <filesystem>
 #include <random>
 #include <string>
 #include <vector>
@@ -9,6 +12,16 @@
 #include "haptictwin/model/robot_model.hpp"
 
 namespace haptictwin::test {
+
+/// An empty directory of its own under the temporary directory, per process and name (removed
+/// first if it exists).
+inline std::string tempDir(const std::string& name) {
+  const std::filesystem::path p = std::filesystem::temp_directory_path() /
+                                  ("haptictwin-" + std::to_string(::getpid()) + "-" + name);
+  std::filesystem::remove_all(p);
+  std::filesystem::create_directories(p);
+  return p.string();
+}
 
 /// models/ in the source tree.
 std::string modelsDir();

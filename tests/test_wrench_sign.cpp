@@ -15,6 +15,7 @@
 #include "haptictwin/node/session_writer.hpp"
 #include "haptictwin/node/simulated_haptic_device.hpp"
 #include "haptictwin/util/allocation_counter.hpp"
+#include "test_support.hpp"
 
 namespace haptictwin {
 namespace {
@@ -140,10 +141,7 @@ TEST(WrenchSign, AReactionSensorWithTheOptionRendersExactlyAsAnAppliedOne) {
 
 TEST(WrenchSign, TheRecordedWrenchLogAndRawColumnAreInTheAppliedConvention) {
   namespace fs = std::filesystem;
-  const fs::path dir =
-      fs::temp_directory_path() / ("haptictwin_wrench_sign_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = test::tempDir("wrench_sign");
   const std::string csv = (dir / "push.csv").string(), log = (dir / "push.wrench.csv").string();
   Twin twin = makePandaTwin();
   PushDevice device(twin.getX_HF_setpoint(), SensorReports::kReaction, Vector6d::Zero());
