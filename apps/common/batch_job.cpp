@@ -1,5 +1,4 @@
 #include "batch_job.hpp"
-#include "sidecar.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -11,6 +10,7 @@
 #include <thread>
 
 #include "app_options.hpp"
+#include "batch_inputs.hpp"
 #include "batch_outputs.hpp"
 #include "failed_steps.hpp"
 #include "haptictwin/io/atomic_file.hpp"
@@ -19,9 +19,12 @@
 #include "haptictwin/io/text_lines.hpp"
 #include "haptictwin/io/timed_csv.hpp"
 #include "haptictwin/io/trajectory_csv.hpp"
-#include "haptictwin/sim/closed_loop.hpp"
 #include "haptictwin/util/sha256.hpp"
 #include "haptictwin/util/step_count.hpp"
+#include "job_recording.hpp"
+#include "job_sidecar.hpp"
+#include "job_statistics.hpp"
+#include "session_loop.hpp"
 
 namespace haptictwin::app {
 namespace {
@@ -193,119 +196,6 @@ std::vector<JobResult> runBatchJobs(
   return results;
 }
 
-std::vector<std::size_t> reduceWaypoints(const std::vector<double>& times,
-                                         const std::vector<std::vector<double>>& q,
-                                         double tolerance) {
-  const std::size_t num_joints = q.empty() ? 0 : q.front().size();
-  std::vector<double> flat;
-  flat.reserve(q.size() * num_joints);
-  for (const std::vector<double>& row : q) flat.insert(flat.end(), row.begin(), row.end());
-  return reduceWaypoints(times, flat, num_joints, tolerance);
-}
-
-std::vector<std::size_t> reduceWaypoints(const std::vector<double>& times,
-                                         const std::vector<double>& q, std::size_t num_joints,
-                                         double tolerance) {
-  const std::size_t n = times.size();
-  if (n <= 2) {
-    std::vector<std::size_t> all(n);
-    for (std::size_t i = 0; i < n; ++i) all[i] = i;
-    return all;
-  }
-  auto at = [&](std::size_t row, std::size_t j) { return q[row * num_joints + j]; };
-  std::vector<bool> keep(n, false);
-  keep.front() = keep.back() = true;
-  std::vector<std::pair<std::size_t, std::size_t>> stack = {{0, n - 1}};
-  while (!stack.empty()) {
-    const auto [a, b] = stack.back();
-    stack.pop_back();
-    double worst = 0.0;
-    std::size_t worst_i = a;
-    for (std::size_t i = a + 1; i < b; ++i) {
-      const double s = (times[i] - times[a]) / (times[b] - times[a]);
-      for (std::size_t j = 0; j < num_joints; ++j) {
-        const double d = std::abs(at(i, j) - ((1 - s) * at(a, j) + s * at(b, j)));
-        if (d > worst) {
-          worst = d;
-          worst_i = i;
-        }
-      }
-    }
-    if (worst > tolerance) {
-      keep[worst_i] = true;
-      stack.push_back({a, worst_i});
-      stack.push_back({worst_i, b});
-    }
-  }
-  std::vector<std::size_t> out;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (keep[i]) out.push_back(i);
-  }
-  return out;
-}
-
-namespace {
-
-// Rows recorded in memory before they are written to the staged CSV: the memory of a job does
-// not grow with its length (about 1.6 MB for a 7-joint arm).
-constexpr std::size_t kChunkRows = 4096;
-
-// Streams the recorded trajectory to the staged CSV, and keeps the q history that the waypoint
-// reduction needs (bounded by kMaxRecordingBytes), only when waypoints are written.
-class JobRecording {
- public:
-  JobRecording(const BatchJob& job, const Twin& twin, std::size_t rows, std::ostream& csv,
-               bool keep_q)
-      : twin_(twin),
-        n_(static_cast<std::size_t>(twin.getModel().getNumJoints())),
-        recorder_(twin.getModel(), std::min(rows, kChunkRows), job.kind == InputKind::kTargetPath),
-        csv_(csv),
-        keep_q_(keep_q) {
-    writeTrajectoryCsvHeader(csv_, recorder_);
-    if (keep_q_) {
-      checkRecordingSize(rows, n_ + 1, "waypoint-tolerance (the q of every step)");
-      times_.reserve(rows);
-      q_.reserve(rows * n_);
-    }
-  }
-
-  void record(const Vector6d& wrench_F_H, const Eigen::Isometry3d* X_HF_actual = nullptr) {
-    recorder_.record(twin_, wrench_F_H, X_HF_actual);
-    if (recorder_.isFull()) flush();
-    if (keep_q_) {
-      times_.push_back(twin_.getTime());
-      for (std::size_t i = 0; i < n_; ++i) q_.push_back(twin_.getQ()[static_cast<int>(i)]);
-    }
-  }
-
-  void flush() {
-    writeTrajectoryCsvRows(csv_, recorder_);
-    recorder_.clear();
-  }
-
-  void writeWaypoints(std::ostream& out, double tolerance) const {
-    out << "time_s";
-    for (const Joint& j : twin_.getModel().getJoints()) out << ",q_" << j.name;
-    out << "\n";
-    out.precision(17);
-    for (std::size_t row : reduceWaypoints(times_, q_, n_, tolerance)) {
-      out << times_[row];
-      for (std::size_t j = 0; j < n_; ++j) out << "," << q_[row * n_ + j];
-      out << "\n";
-    }
-  }
-
- private:
-  const Twin& twin_;
-  std::size_t n_;
-  TrajectoryRecorder recorder_;
-  std::ostream& csv_;
-  bool keep_q_;
-  std::vector<double> times_, q_;
-};
-
-}  // namespace
-
 JobResult runBatchJob(const BatchJob& job, std::atomic<std::uint64_t>* steps_done) noexcept {
   return runBatchJob(job, steps_done, {});
 }
@@ -341,7 +231,6 @@ JobResult runBatchJob(const BatchJob& job, std::atomic<std::uint64_t>* steps_don
 
     Twin twin =
         makeTwin(loaded, job.params, job.X_HR, job.X_EF, job.engine, job.dt_s, job.where + ": dt");
-    const TwinPlacement& placement = twin.getPlacement();
     // A wrench log's sample at t is applied in the step starting at t: the last one included.
     const std::size_t steps =
         countSteps(rows.back().time_s + (path_job ? job.settle_s : 0.0), job.dt_s,
@@ -361,95 +250,27 @@ JobResult runBatchJob(const BatchJob& job, std::atomic<std::uint64_t>* steps_don
     StagedFile& sidecar = *staged.back();
     StagedFile* waypoints = job.waypoint_tolerance > 0.0 ? staged[1].get() : nullptr;
 
-    JobRecording recording(job, twin, steps + 1, csv.stream(), waypoints != nullptr);
-    recording.record(Vector6d::Zero(), path_job ? &twin.getX_HF_setpoint() : nullptr);
+    JobRecording recording(twin, steps + 1, path_job, csv.stream(), waypoints != nullptr);
     SessionSummary summary(twin);
     FailedStepWatch failures(twin);
-
-    if (!path_job) {
-      std::size_t next = 0;  // first sample with time > t
-      for (std::size_t k = 0; k < steps; ++k) {
-        const double t = static_cast<double>(k) * job.dt_s;
-        while (next < rows.size() && rows[next].time_s <= t) ++next;
-        Vector6d w = Vector6d::Zero();  // before the first sample: no wrench
-        if (next > 0) {
-          const TimedRow& a = rows[next - 1];
-          for (int i = 0; i < 6; ++i) w[i] = a.values[static_cast<size_t>(i)];
-          if (job.interpolation == Interpolation::kLinear && next < rows.size()) {
-            const TimedRow& b = rows[next];
-            const double s = (t - a.time_s) / (b.time_s - a.time_s);
-            for (int i = 0; i < 6; ++i) {
-              w[i] =
-                  (1 - s) * a.values[static_cast<size_t>(i)] + s * b.values[static_cast<size_t>(i)];
-            }
-          }
-        }
-        twin.step(job.dt_s, w);
-        failures.afterStep(t);
-        summary.add(twin);
-        summary.sampleFeltMass(twin);
-        recording.record(w);
-        if (steps_done && (k % 1024) == 1023) steps_done->fetch_add(1024);
-      }
+    SessionLoopOptions loop_options;
+    loop_options.steps_done = steps_done;
+    SessionLoop loop(twin, summary, failures, loop_options);
+    if (path_job) {
+      followTargetPath(twin, rows, job.hand, job.robot, job.dt_s, steps, loop, recording);
     } else {
-      std::vector<TimedPose> poses;
-      for (const TimedRow& row : rows) {
-        const auto& v = row.values;
-        // The target of E in R, as a target of the handle F in H.
-        poses.push_back({row.time_s, placement.X_HR * makePose(v[0], v[1], v[2], v[3], v[4], v[5]) *
-                                         placement.X_EF});
-      }
-      SimulatedHapticRobot robot(job.robot, job.dt_s, twin.getX_HF_setpoint());
-      const SimulatedOperator hand(job.hand, OperatorTarget::waypoints(std::move(poses)));
-      ClosedLoop loop(twin, robot, hand, job.dt_s);
-      for (std::size_t k = 0; k < steps; ++k) {
-        const double t = twin.getTime();
-        loop.step();
-        failures.afterStep(t);
-        summary.add(twin);
-        summary.sampleFeltMass(twin);
-        recording.record(loop.getMeasuredWrench(), &robot.getX_HF());
-        if (steps_done && (k % 1024) == 1023) steps_done->fetch_add(1024);
-      }
+      replayWrenchLog(twin, rows, job.interpolation, job.dt_s, steps, loop, recording);
     }
-    if (steps_done) steps_done->fetch_add(steps % 1024);
     failures.check(job.input, steps);
+
     r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     summary.setWallTime(r.wall_s);
-    r.steps = summary.getNumSteps();
-    r.simulated_s = summary.getSimulatedTime();
-    r.refused_steps = twin.getNumRefusedSteps();
-    const RobotModel& model = *loaded.model;
-    std::string hits;
-    for (int i = 0; i < model.getNumJoints(); ++i) {
-      const JointStats& s = summary.getJointStats()[static_cast<size_t>(i)];
-      r.max_speed = std::max(r.max_speed, s.max_speed);
-      if (s.steps_at_lower) hits += (hits.empty() ? "" : ", ") + model.getJoint(i).name + " lower";
-      if (s.steps_at_upper) hits += (hits.empty() ? "" : ", ") + model.getJoint(i).name + " upper";
-    }
-    r.limits_hit = hits.empty() ? "-" : hits;
-    if (r.refused_steps) {
-      r.limits_hit += "; " + std::to_string(r.refused_steps) + " refused inputs (zero wrench)";
-    }
+    fillJobStatistics(summary, *loaded.model, twin.getNumRefusedSteps(), r);
 
     recording.flush();
     if (waypoints) recording.writeWaypoints(waypoints->stream(), job.waypoint_tolerance);
     csv.finish();
-    Sidecar info;
-    info.job = job.name;
-    info.defined_at = job.where;
-    info.model_file = model_file;
-    info.model_sha256 = model_sha;
-    info.input = job.input;
-    info.input_sha256 = input_sha;
-    info.input_kind = path_job ? "target-path" : "wrench-log";
-    info.interpolation = job.interpolation == Interpolation::kHold ? "hold" : "linear";
-    info.dt_s = job.dt_s;
-    info.q0 = loaded.q0;
-    info.params = job.params;
-    info.X_HR = job.X_HR;
-    info.X_EF = job.X_EF;
-    info.settings = job.settings;
+    Sidecar info = makeJobSidecar(job, loaded.q0, {model_file, model_sha, input_sha});
     for (const auto& f : staged) r.outputs.push_back(f->getPath());
     info.outputs.assign(r.outputs.begin(), r.outputs.end() - 1);  // those the sidecar vouches for
     info.output_sha256 = sha256HexOfFile(csv.getStagingPath());

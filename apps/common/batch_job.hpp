@@ -12,11 +12,12 @@
 #include "haptictwin/sim/simulated_haptic_robot.hpp"
 #include "haptictwin/sim/simulated_operator.hpp"
 #include "haptictwin/twin_parameters.hpp"
+#include "waypoints.hpp"
+#include "wrench_log_replay.hpp"
 
 namespace haptictwin::app {
 
 enum class InputKind { kWrenchLog, kTargetPath };
-enum class Interpolation { kHold, kLinear };
 
 struct BatchJob {
   std::string name;             ///< for reports (default: the output file name)
@@ -83,22 +84,10 @@ std::vector<JobResult> runBatchJobs(
     std::atomic<std::uint64_t>* steps_done,
     const std::function<void(std::size_t, const JobResult&)>& on_done);
 
-/// Joint-space waypoints within `tolerance` (max over joints of the distance to the
-/// piecewise-linear path through the kept points; Ramer-Douglas-Peucker). Returns the kept row
-/// indices, first and last always included.
-std::vector<std::size_t> reduceWaypoints(const std::vector<double>& times,
-                                         const std::vector<std::vector<double>>& q,
-                                         double tolerance);
-
 /// runBatchJob() with `after_publish` called with "" once the outputs are staged and finished,
 /// then with each output path just published (tests: a target changed before the publication,
 /// what a reader sees between the renames, or a process killed there).
 JobResult runBatchJob(const BatchJob& job, std::atomic<std::uint64_t>* steps_done,
                       const std::function<void(const std::string&)>& after_publish) noexcept;
-
-/// reduceWaypoints() on q stored row by row in one vector: q[row * num_joints + joint].
-std::vector<std::size_t> reduceWaypoints(const std::vector<double>& times,
-                                         const std::vector<double>& q, std::size_t num_joints,
-                                         double tolerance);
 
 }  // namespace haptictwin::app

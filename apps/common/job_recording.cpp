@@ -1,0 +1,50 @@
+#include "job_recording.hpp"
+
+#include <algorithm>
+
+#include "haptictwin/io/trajectory_csv.hpp"
+#include "waypoints.hpp"
+
+namespace haptictwin::app {
+namespace {
+
+// Rows recorded in memory before they are written to the staged CSV: the memory of a job does
+// not grow with its length (about 1.6 MB for a 7-joint arm).
+constexpr std::size_t kChunkRows = 4096;
+
+}  // namespace
+
+JobRecording::JobRecording(const Twin& twin, std::size_t rows, bool record_actual_pose,
+                           std::ostream& csv, bool keep_q)
+    : twin_(twin),
+      n_(static_cast<std::size_t>(twin.getModel().getNumJoints())),
+      recorder_(twin.getModel(), std::min(rows, kChunkRows), record_actual_pose),
+      csv_(csv),
+      keep_q_(keep_q) {
+  writeTrajectoryCsvHeader(csv_, recorder_);
+  if (keep_q_) {
+    checkRecordingSize(rows, n_ + 1, "waypoint-tolerance (the q of every step)");
+    times_.reserve(rows);
+    q_.reserve(rows * n_);
+  }
+}
+
+void JobRecording::record(const Vector6d& wrench_F_H, const Eigen::Isometry3d* X_HF_actual) {
+  recorder_.record(twin_, wrench_F_H, X_HF_actual);
+  if (recorder_.isFull()) flush();
+  if (keep_q_) {
+    times_.push_back(twin_.getTime());
+    for (std::size_t i = 0; i < n_; ++i) q_.push_back(twin_.getQ()[static_cast<int>(i)]);
+  }
+}
+
+void JobRecording::flush() {
+  writeTrajectoryCsvRows(csv_, recorder_);
+  recorder_.clear();
+}
+
+void JobRecording::writeWaypoints(std::ostream& out, double tolerance) const {
+  writeWaypointsCsv(out, twin_.getModel(), times_, q_, tolerance);
+}
+
+}  // namespace haptictwin::app

@@ -1,0 +1,42 @@
+// The recording of a batch job: the trajectory streamed to its staged CSV in chunks, and the q
+// history that the waypoint reduction needs, kept only when waypoints are written.
+#pragma once
+
+#include <cstddef>
+#include <ostream>
+#include <vector>
+
+#include "haptictwin/io/trajectory_recorder.hpp"
+#include "haptictwin/twin.hpp"
+
+namespace haptictwin::app {
+
+class JobRecording {
+ public:
+  /// Writes the CSV header to `csv` now. `rows`: the rows the job will record (its steps + 1);
+  /// `record_actual_pose`: the haptic robot's flange pose is a column (target paths).
+  /// `keep_q`: keep every step's q for writeWaypoints() (bounded by kMaxRecordingBytes: throws
+  /// std::invalid_argument beyond it).
+  JobRecording(const Twin& twin, std::size_t rows, bool record_actual_pose, std::ostream& csv,
+               bool keep_q);
+
+  /// Records the twin's state after a step that received wrench_F_H (N, N m), and the haptic
+  /// robot's flange pose in H when recorded. Writes a chunk to the CSV when one is full.
+  void record(const Vector6d& wrench_F_H, const Eigen::Isometry3d* X_HF_actual = nullptr);
+
+  /// Writes the rows not yet written.
+  void flush();
+
+  /// The waypoints of the kept q within `tolerance` (rad or m) as CSV (writeWaypointsCsv).
+  void writeWaypoints(std::ostream& out, double tolerance) const;
+
+ private:
+  const Twin& twin_;
+  std::size_t n_;
+  TrajectoryRecorder recorder_;
+  std::ostream& csv_;
+  bool keep_q_;
+  std::vector<double> times_, q_;
+};
+
+}  // namespace haptictwin::app
