@@ -10,7 +10,8 @@ target_include_directories(haptictwin_app_common PUBLIC ${CMAKE_CURRENT_SOURCE_D
 target_link_libraries(haptictwin_app_common PUBLIC haptictwin Boost::program_options)
 target_compile_options(haptictwin_app_common PRIVATE ${HAPTICTWIN_WARNINGS})
 
-add_executable(haptictwin-run haptictwin-run/main.cpp)
+add_executable(haptictwin-run haptictwin-run/main.cpp haptictwin-run/run_outputs.cpp
+  haptictwin-run/scripted_session.cpp)
 target_link_libraries(haptictwin-run PRIVATE haptictwin_app_common haptictwin_alloc_counter)
 target_compile_options(haptictwin-run PRIVATE ${HAPTICTWIN_WARNINGS})
 

@@ -9,18 +9,17 @@
 #include <thread>
 
 #include "app_options.hpp"
-#include "batch_outputs.hpp"
 #include "failed_steps.hpp"
 #include "haptictwin/errors.hpp"
-#include "haptictwin/io/atomic_file.hpp"
 #include "haptictwin/io/gnuplot_plots.hpp"
-#include "haptictwin/io/quote_input.hpp"
 #include "haptictwin/io/session_summary.hpp"
 #include "haptictwin/io/timed_csv.hpp"
-#include "haptictwin/io/trajectory_csv.hpp"
 #include "haptictwin/sim/scripted_wrench.hpp"
 #include "haptictwin/util/allocation_counter.hpp"
 #include "haptictwin/util/step_count.hpp"
+#include "run_outputs.hpp"
+#include "scripted_session.hpp"
+#include "session_loop.hpp"
 #include "view_options.hpp"
 
 namespace po = boost::program_options;
@@ -124,118 +123,42 @@ int run(int argc, char** argv) {
 
   // Every output is checked and staged before the session, so a bad path fails at once; they
   // are published only when the session is complete and right.
-  const std::string summary_path = r.summary.empty() ? app::stemOf(r.output) + ".json" : r.summary;
-  std::vector<std::string> outputs = {r.output, summary_path};
-  if (!r.wrench_log.empty()) outputs.push_back(r.wrench_log);
+  const app::RunOutputPaths paths = {
+      r.output, r.summary.empty() ? app::stemOf(r.output) + ".json" : r.summary, r.wrench_log};
   app::InputIndex inputs;  // the files the session reads, also under another name
   if (!m.urdf.empty()) inputs.add(m.urdf, "URDF", "--urdf");
   if (vm.count("config")) inputs.add(vm["config"].as<std::string>(), "config file", "--config");
-  for (std::size_t i = 0; i < outputs.size(); ++i) {
-    for (const std::string& gone : removeDeadPartials(outputs[i])) {
-      std::cerr << "haptictwin-run: removed " << gone
-                << ", left by a process that is no longer running\n";
-    }
-    checkOutputTarget(outputs[i]);
-    for (std::size_t j = 0; j < i; ++j) {
-      if (app::normalisedOutputPath(outputs[i]) == app::normalisedOutputPath(outputs[j])) {
-        throw std::invalid_argument(shownPath(outputs[i]) + " and " + shownPath(outputs[j]) +
-                                    " are the same file: -o, --summary and --wrench-log need "
-                                    "different paths");
-      }
-    }
-    if (const app::InputIndex::Input* in = inputs.find(outputs[i])) {
-      throw std::invalid_argument(shownPath(outputs[i]) + " is the " + in->role + " (" + in->where +
-                                  " " + shownPath(in->path) +
-                                  "): writing it would destroy that input; choose another output");
-    }
-  }
-  // Staged (created and held open) now, not when the session ends: an fd shortage during the
-  // session (e.g. clients of the browser view) cannot lose it.
-  StagedFile csv_file(r.output), summary_file(summary_path);
-  std::unique_ptr<StagedFile> wrench_file;
-  if (!r.wrench_log.empty()) wrench_file = std::make_unique<StagedFile>(r.wrench_log);
+  app::RunOutputs files = app::stageRunOutputs(paths, inputs, std::cerr);
 
   const app::LoadedModel loaded = app::loadModel(m);
   Twin twin = app::makeTwin(loaded, params, X_HR_text, X_EF_text, engine_name, r.dt_s, "--dt");
-
-  const std::string bound = "--duration " + app::formatDefault(r.duration_s) + " s at --dt " +
-                            app::formatDefault(r.dt_s) + " s, --record-every " +
-                            std::to_string(r.record_every);
-  std::unique_ptr<TrajectoryRecorder> recorder_storage;
-  try {
-    recorder_storage = std::make_unique<TrajectoryRecorder>(
-        *loaded.model, steps / static_cast<std::size_t>(r.record_every) + 2);
-    if (!r.wrench_log.empty()) {
-      checkRecordingSize(steps, sizeof(TimedRow) / sizeof(double), "the wrench log");
-    }
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(bound + ": " + e.what() +
-                                " (a larger --record-every records less)");
-  }
-  TrajectoryRecorder& recorder = *recorder_storage;
-  recorder.record(twin, Vector6d::Zero());  // the initial state, t = 0
+  const app::ScriptedSessionSettings settings = {r.duration_s, r.dt_s, steps, r.record_every,
+                                                 !r.wrench_log.empty()};
+  app::ScriptedSessionRecording recording =
+      app::makeScriptedSessionRecording(*loaded.model, settings);
   SessionSummary summary(twin);
   app::FailedStepWatch failures(twin);
 
   std::cerr << "haptictwin-run: " << loaded.model->getRobotName() << ", engine "
             << twin.getEngine().getName() << ", " << steps << " steps of " << r.dt_s
             << " s, profile " << toString(script.kind) << "\n";
-  std::vector<TimedRow> wrench_rows;
-  if (!r.wrench_log.empty()) wrench_rows.reserve(steps);
   // With a view open the session plays in real time, and the viewer thread's allocations would
   // spoil the per-step count: it is then not reported.
   std::unique_ptr<TwinViewer> viewer = app::openViewer(
       m, loaded.model, view, "haptictwin-run: " + loaded.model->getRobotName(), std::cerr);
-  ViewState frame;
-  const std::uint64_t alloc_before = getAllocationCount();
-  std::uint64_t sampling_allocations = 0;
-  const auto start = std::chrono::steady_clock::now();
-  for (std::size_t k = 0; k < steps; ++k) {
-    const double t = static_cast<double>(k) * r.dt_s;
-    const Vector6d wrench_F_H = script.calcWrench_F_H(t);
-    if (!r.wrench_log.empty()) {
-      TimedRow row;
-      row.time_s = t;
-      for (int i = 0; i < 6; ++i) row.values[static_cast<size_t>(i)] = wrench_F_H[i];
-      wrench_rows.push_back(row);  // reserved: no allocation
-    }
-    twin.step(r.dt_s, wrench_F_H);
-    failures.afterStep(t);
-    summary.add(twin);
-    // Sampling the felt mass allocates; it is not part of the step the per-step count is about.
-    const std::uint64_t before_sample = getAllocationCount();
-    summary.sampleFeltMass(twin);
-    sampling_allocations += getAllocationCount() - before_sample;
-    if ((k + 1) % static_cast<std::size_t>(r.record_every) == 0) {
-      recorder.record(twin, wrench_F_H);
-    }
-    if (viewer) {
-      fillViewState(twin, "simulation", frame);
-      viewer->publish(frame);
-      app::paceTo(start, static_cast<double>(k + 1) * r.dt_s);
-    }
-  }
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  summary.setWallTime(wall);
-  if (!viewer) {
-    summary.setAllocations(getAllocationCount() - alloc_before - sampling_allocations);
-  }
+  app::SessionLoopOptions loop_options;
+  loop_options.viewer = viewer.get();
+  loop_options.count_allocations = &getAllocationCount;
+  app::SessionLoop loop(twin, summary, failures, loop_options);
+  app::runScriptedSession(twin, script, settings, loop, recording);
+  if (!viewer) summary.setAllocations(loop.getStepAllocations());
 
   failures.check("the session", steps);  // nothing is published
-
-  writeTrajectoryCsv(csv_file.stream(), recorder);
-  summary.printJson(summary_file.stream());
-  std::vector<StagedFile*> data = {&csv_file};
-  if (wrench_file) {
-    writeWrenchLogCsv(wrench_file->stream(), wrench_rows);
-    data.push_back(wrench_file.get());
-  }
-  publishWithMarkerLast(data, summary_file);
+  app::publishRunOutputs(files, *recording.trajectory, summary, recording.wrench_log);
 
   summary.printText(std::cout);
-  std::cout << "wrote      " << r.output << " (" << recorder.getNumRows() << " rows), "
-            << summary_path << (r.wrench_log.empty() ? "" : ", " + r.wrench_log) << "\n";
+  std::cout << "wrote      " << r.output << " (" << recording.trajectory->getNumRows() << " rows), "
+            << paths.summary << (r.wrench_log.empty() ? "" : ", " + r.wrench_log) << "\n";
   if (r.plot) {
     const std::string png = app::stemOf(r.output) + ".png";
     std::string why;
