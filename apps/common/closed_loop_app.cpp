@@ -1,5 +1,6 @@
 #include "closed_loop_app.hpp"
 #include "failed_steps.hpp"
+#include "session_loop.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -148,33 +149,30 @@ SessionResult runSession(const ClosedLoopScenario& s, double max_force_N, double
   r.errors.translation_m.reserve(steps);
   r.errors.rotation_rad.reserve(steps);
   const Eigen::Vector3d p_start = twin.getX_RE().translation();
-  const auto start = std::chrono::steady_clock::now();
-  ViewState frame;
-  for (std::size_t k = 0; k < steps; ++k) {
-    const double t = twin.getTime();
-    loop.step();
-    failures.afterStep(t);
-    summary.add(twin);
-    summary.sampleFeltMass(twin);
-    if (viewer) {
-      fillViewState(twin, "simulation", frame);
-      viewer->publish(frame);
-      paceTo(start, static_cast<double>(k + 1) * s.dt_s);
-    }
-    if (write_files) recorder.record(twin, loop.getMeasuredWrench(), &robot.getX_HF());
-    r.errors.translation_m.push_back(loop.getTranslationError());
-    r.errors.rotation_rad.push_back(loop.getRotationError());
-    for (int i = 0; i < n; ++i) {
-      const Joint& j = model.getJoint(i);
-      r.max_speed = std::max(r.max_speed, std::abs(twin.getQd()[i]));
-      if (j.hasPositionLimits()) {
-        r.max_limit_violation =
-            std::max({r.max_limit_violation, twin.getQ()[i] - j.upper, j.lower - twin.getQ()[i]});
-      }
-    }
-  }
-  r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  summary.setWallTime(r.wall_time_s);
+  SessionLoopOptions loop_options;
+  loop_options.viewer = viewer;
+  SessionLoop session(twin, summary, failures, loop_options);
+  session.run(
+      steps, s.dt_s,
+      [&](std::size_t) {
+        const double t = twin.getTime();
+        loop.step();
+        return t;
+      },
+      [&](std::size_t) {
+        if (write_files) recorder.record(twin, loop.getMeasuredWrench(), &robot.getX_HF());
+        r.errors.translation_m.push_back(loop.getTranslationError());
+        r.errors.rotation_rad.push_back(loop.getRotationError());
+        for (int i = 0; i < n; ++i) {
+          const Joint& j = model.getJoint(i);
+          r.max_speed = std::max(r.max_speed, std::abs(twin.getQd()[i]));
+          if (j.hasPositionLimits()) {
+            r.max_limit_violation = std::max(
+                {r.max_limit_violation, twin.getQ()[i] - j.upper, j.lower - twin.getQ()[i]});
+          }
+        }
+      });
+  r.wall_time_s = session.getWallTime_s();
   r.steps = summary.getNumSteps();
   r.refused_steps = summary.getNumRefusedSteps();
   for (const JointStats& js : summary.getJointStats()) {
