@@ -4,7 +4,8 @@ find_package(Threads REQUIRED)
 add_library(haptictwin_app_common STATIC common/app_options.cpp common/closed_loop_app.cpp
   common/batch_job.cpp common/batch_inputs.cpp common/batch_manifest.cpp common/batch_outputs.cpp
   common/job_recording.cpp common/job_sidecar.cpp common/job_statistics.cpp
-  common/option_ranges.cpp common/simulation_options.cpp common/sidecar.cpp common/view_options.cpp
+  common/option_ranges.cpp common/simulation_options.cpp common/sidecar.cpp common/stop_signals.cpp
+  common/view_options.cpp
   common/waypoints.cpp common/wrench_log_replay.cpp)
 target_include_directories(haptictwin_app_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(haptictwin_app_common PUBLIC haptictwin Boost::program_options)
