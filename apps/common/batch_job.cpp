@@ -196,6 +196,51 @@ std::vector<JobResult> runBatchJobs(
   return results;
 }
 
+namespace {
+
+// A job's outputs, staged before its run (docs/batch.md, "Outputs"): the trajectory CSV, the
+// waypoints (with waypoint-tolerance > 0) and the sidecar, in publication order.
+struct JobOutputs {
+  std::vector<std::unique_ptr<StagedFile>> files;
+  StagedFile* waypoints = nullptr;
+  StagedFile& csv() { return *files.front(); }
+  StagedFile& sidecar() { return *files.back(); }
+};
+
+// Leftovers of dead processes at the outputs are removed and noted in `notes`.
+JobOutputs stageJobOutputs(const BatchJob& job, std::vector<std::string>& notes) {
+  JobOutputs out;
+  for (const JobOutputFile& f : jobOutputFiles(job)) {
+    for (const std::string& gone : removeDeadPartials(f.path)) {
+      notes.push_back("removed " + gone + ", left by a process that is no longer running");
+    }
+    out.files.push_back(std::make_unique<StagedFile>(f.path));
+  }
+  if (job.waypoint_tolerance > 0.0) out.waypoints = out.files[1].get();
+  return out;
+}
+
+// Writes the rest of the trajectory, the waypoints within `waypoint_tolerance` (rad or m) and
+// the sidecar `info` (completed with the outputs it vouches for and the CSV's sha256), then
+// publishes them, the sidecar last; `published` gets every output path.
+void publishJob(JobOutputs& out, JobRecording& recording, double waypoint_tolerance, Sidecar info,
+                const SessionSummary& summary,
+                const std::function<void(const std::string&)>& after_publish,
+                std::vector<std::string>& published) {
+  recording.flush();
+  if (out.waypoints) recording.writeWaypoints(out.waypoints->stream(), waypoint_tolerance);
+  out.csv().finish();
+  for (const auto& f : out.files) published.push_back(f->getPath());
+  info.outputs.assign(published.begin(), published.end() - 1);  // those the sidecar vouches for
+  info.output_sha256 = sha256HexOfFile(out.csv().getStagingPath());
+  writeSidecarJson(out.sidecar().stream(), info, summary);
+  std::vector<StagedFile*> data = {&out.csv()};
+  if (out.waypoints) data.push_back(out.waypoints);
+  publishWithMarkerLast(data, out.sidecar(), after_publish);
+}
+
+}  // namespace
+
 JobResult runBatchJob(const BatchJob& job, std::atomic<std::uint64_t>* steps_done) noexcept {
   return runBatchJob(job, steps_done, {});
 }
@@ -239,18 +284,8 @@ JobResult runBatchJob(const BatchJob& job, std::atomic<std::uint64_t>* steps_don
                    StepRounding::kThroughEnd);
 
     // Every output is staged now, so that a bad path fails before the run.
-    std::vector<std::unique_ptr<StagedFile>> staged;
-    for (const JobOutputFile& f : jobOutputFiles(job)) {
-      for (const std::string& gone : removeDeadPartials(f.path)) {
-        r.notes.push_back("removed " + gone + ", left by a process that is no longer running");
-      }
-      staged.push_back(std::make_unique<StagedFile>(f.path));
-    }
-    StagedFile& csv = *staged.front();
-    StagedFile& sidecar = *staged.back();
-    StagedFile* waypoints = job.waypoint_tolerance > 0.0 ? staged[1].get() : nullptr;
-
-    JobRecording recording(twin, steps + 1, path_job, csv.stream(), waypoints != nullptr);
+    JobOutputs out = stageJobOutputs(job, r.notes);
+    JobRecording recording(twin, steps + 1, path_job, out.csv().stream(), out.waypoints != nullptr);
     SessionSummary summary(twin);
     FailedStepWatch failures(twin);
     SessionLoopOptions loop_options;
@@ -267,17 +302,9 @@ JobResult runBatchJob(const BatchJob& job, std::atomic<std::uint64_t>* steps_don
     summary.setWallTime(r.wall_s);
     fillJobStatistics(summary, *loaded.model, twin.getNumRefusedSteps(), r);
 
-    recording.flush();
-    if (waypoints) recording.writeWaypoints(waypoints->stream(), job.waypoint_tolerance);
-    csv.finish();
-    Sidecar info = makeJobSidecar(job, loaded.q0, {model_file, model_sha, input_sha});
-    for (const auto& f : staged) r.outputs.push_back(f->getPath());
-    info.outputs.assign(r.outputs.begin(), r.outputs.end() - 1);  // those the sidecar vouches for
-    info.output_sha256 = sha256HexOfFile(csv.getStagingPath());
-    writeSidecarJson(sidecar.stream(), info, summary);
-    std::vector<StagedFile*> data = {&csv};
-    if (waypoints) data.push_back(waypoints);
-    publishWithMarkerLast(data, sidecar, after_publish);
+    publishJob(out, recording, job.waypoint_tolerance,
+               makeJobSidecar(job, loaded.q0, {model_file, model_sha, input_sha}), summary,
+               after_publish, r.outputs);
     r.ok = true;
   } catch (const std::exception& e) {
     r.error = e.what();  // the staged files remove themselves; published ones stay complete
