@@ -71,7 +71,7 @@ target_compile_options(haptictwin-solver-sweep PRIVATE ${HAPTICTWIN_WARNINGS})
 if(HAPTICTWIN_BUILD_APPS)
   foreach(name IN ITEMS test_closed_loop test_batch test_batch_outputs test_timed_csv
       test_batch_manifest test_option_ranges test_wrench_log_replay test_waypoints
-      test_stop_signals)
+      test_stop_signals test_session_loop)
     add_executable(${name} ${name}.cpp)
     target_link_libraries(${name} PRIVATE haptictwin_test_support haptictwin_app_common
       GTest::gtest_main)
@@ -79,6 +79,8 @@ if(HAPTICTWIN_BUILD_APPS)
     target_compile_definitions(${name} PRIVATE HAPTICTWIN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
   endforeach()
+  # The session loop's allocation count is checked with the process's allocation counter.
+  target_link_libraries(test_session_loop PRIVATE haptictwin_alloc_counter)
 endif()
 
 # cmake --install into a scratch prefix, then build and run a separate project against it with

@@ -1,0 +1,58 @@
+// The apps' session loop (session_loop.hpp): every step in order, its result recorded, progress
+// counted to the last step, and the felt-mass sampling kept out of the per-step allocation count
+// that haptictwin-run reports.
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <vector>
+
+#include "haptictwin/model/builtin_models.hpp"
+#include "haptictwin/util/allocation_counter.hpp"
+#include "session_loop.hpp"
+
+using namespace haptictwin;
+
+TEST(SessionLoop, StepsInOrderCountsProgressAndLeavesTheFeltMassOutOfTheAllocations) {
+  auto model = std::make_shared<const RobotModel>(loadBuiltinModel("scara"));
+  Twin twin(model, TwinParameters{}, TwinPlacement{},
+            getHomeConfiguration(getBuiltinModel("scara"), *model));
+  SessionSummary summary(twin);
+  app::FailedStepWatch failures(twin);
+  std::atomic<std::uint64_t> steps_done{0};
+  app::SessionLoopOptions options;
+  options.steps_done = &steps_done;
+  options.count_allocations = &getAllocationCount;
+  app::SessionLoop loop(twin, summary, failures, options);
+  const std::size_t steps = 2500;  // not a multiple of the progress stride (1024)
+  const double dt_s = 1e-3;
+  std::vector<std::size_t> stepped, recorded;
+  stepped.reserve(steps);
+  recorded.reserve(steps);
+  Vector6d push = Vector6d::Zero();
+  push[0] = 5.0;
+  loop.run(
+      steps, dt_s,
+      [&](std::size_t k) {
+        const double t = twin.getTime();
+        twin.step(dt_s, push);
+        stepped.push_back(k);
+        return t;
+      },
+      [&](std::size_t k) { recorded.push_back(k); });
+  ASSERT_EQ(stepped.size(), steps);
+  ASSERT_EQ(recorded.size(), steps);
+  for (std::size_t k = 0; k < steps; ++k) {
+    EXPECT_EQ(stepped[k], k);
+    EXPECT_EQ(recorded[k], k);
+  }
+  EXPECT_EQ(steps_done.load(), steps);
+  EXPECT_EQ(summary.getNumSteps(), steps);
+  // The felt mass was sampled (it allocates), and none of that is counted as the step's.
+  const std::uint64_t before = getAllocationCount();
+  SessionSummary probe(twin);
+  probe.add(twin);
+  probe.sampleFeltMass(twin);
+  EXPECT_GT(getAllocationCount() - before, 0u) << "sampling no longer allocates: test it otherwise";
+  EXPECT_EQ(loop.getStepAllocations(), 0u);
+  EXPECT_GE(loop.getWallTime_s(), 0.0);
+}
