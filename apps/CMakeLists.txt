@@ -6,7 +6,7 @@ add_library(haptictwin_app_common STATIC common/app_options.cpp common/closed_lo
   common/job_recording.cpp common/job_sidecar.cpp common/job_statistics.cpp
   common/option_ranges.cpp common/simulation_options.cpp common/sidecar.cpp common/stop_signals.cpp
   common/view_options.cpp
-  common/waypoints.cpp common/wrench_log_replay.cpp)
+  common/waypoints.cpp)
 target_include_directories(haptictwin_app_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(haptictwin_app_common PUBLIC haptictwin Boost::program_options)
 target_compile_options(haptictwin_app_common PRIVATE ${HAPTICTWIN_WARNINGS})

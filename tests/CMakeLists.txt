@@ -34,7 +34,8 @@ set(HAPTICTWIN_TESTS
   test_twin
   test_urdf_corpus
   test_urdf_errors
-  test_urdf_loader)
+  test_urdf_loader
+  test_wrench_log_replay)
 
 # Helpers shared by the tests (and the solver-sweep tool).
 add_library(haptictwin_test_support STATIC test_support.cpp impact_sweep.cpp)
@@ -70,7 +71,7 @@ target_compile_options(haptictwin-solver-sweep PRIVATE ${HAPTICTWIN_WARNINGS})
 # The closed loop with the apps' scenarios, and the batch jobs (need the apps' shared code).
 if(HAPTICTWIN_BUILD_APPS)
   foreach(name IN ITEMS test_closed_loop test_batch test_batch_outputs test_timed_csv
-      test_batch_manifest test_option_ranges test_wrench_log_replay test_waypoints
+      test_batch_manifest test_option_ranges test_waypoints
       test_stop_signals test_session_loop)
     add_executable(${name} ${name}.cpp)
     target_link_libraries(${name} PRIVATE haptictwin_test_support haptictwin_app_common

@@ -4,11 +4,11 @@
 
 #include <vector>
 
-#include "wrench_log_replay.hpp"
+#include "haptictwin/io/wrench_log_replay.hpp"
+#include "haptictwin/util/allocation_counter.hpp"
 
 using namespace haptictwin;
-using app::Interpolation;
-using app::WrenchLogReplay;
+using Interpolation = WrenchLogInterpolation;
 
 namespace {
 
@@ -50,4 +50,13 @@ TEST(WrenchLogReplay, AnEmptyLogIsNoWrench) {
   const std::vector<TimedRow> none;
   WrenchLogReplay replay(none, Interpolation::kLinear);
   EXPECT_EQ(replay.at(1.0), Vector6d::Zero());
+}
+
+TEST(WrenchLogReplay, AStepsWrenchAllocatesNothing) {
+  WrenchLogReplay replay(kLog, Interpolation::kLinear);
+  Vector6d sum = Vector6d::Zero();
+  const std::uint64_t before = getAllocationCount();
+  for (int k = 0; k < 10; ++k) sum += replay.at(k * 1e-3);
+  EXPECT_EQ(getAllocationCount() - before, 0u);
+  EXPECT_DOUBLE_EQ(sum[0], 1.0 + 2.0 + 3.0 * 6);  // 0.002, 0.003 (interpolated), 0.004..0.009
 }

@@ -7,8 +7,9 @@
 
 namespace haptictwin::app {
 
-void replayWrenchLog(Twin& twin, const std::vector<TimedRow>& log, Interpolation interpolation,
-                     double dt_s, std::size_t steps, SessionLoop& loop, JobRecording& recording) {
+void replayWrenchLog(Twin& twin, const std::vector<TimedRow>& log,
+                     WrenchLogInterpolation interpolation, double dt_s, std::size_t steps,
+                     SessionLoop& loop, JobRecording& recording) {
   recording.record(Vector6d::Zero());
   WrenchLogReplay replay(log, interpolation);
   Vector6d wrench_F_H = Vector6d::Zero();

@@ -9,15 +9,17 @@
 #include <string>
 #include <vector>
 
+#include "haptictwin/io/wrench_log_replay.hpp"
 #include "haptictwin/sim/simulated_haptic_robot.hpp"
 #include "haptictwin/sim/simulated_operator.hpp"
 #include "haptictwin/twin_parameters.hpp"
 #include "waypoints.hpp"
-#include "wrench_log_replay.hpp"
 
 namespace haptictwin::app {
 
 enum class InputKind { kWrenchLog, kTargetPath };
+/// The manifest key `interpolation`: how a wrench log's samples are held (hold, linear).
+using Interpolation = WrenchLogInterpolation;
 
 struct BatchJob {
   std::string name;             ///< for reports (default: the output file name)

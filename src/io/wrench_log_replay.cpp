@@ -1,6 +1,6 @@
-#include "wrench_log_replay.hpp"
+#include "haptictwin/io/wrench_log_replay.hpp"
 
-namespace haptictwin::app {
+namespace haptictwin {
 
 Vector6d WrenchLogReplay::at(double t_s) noexcept {
   while (next_ < rows_.size() && rows_[next_].time_s <= t_s) ++next_;
@@ -8,7 +8,7 @@ Vector6d WrenchLogReplay::at(double t_s) noexcept {
   if (next_ == 0) return w;
   const TimedRow& a = rows_[next_ - 1];
   for (int i = 0; i < 6; ++i) w[i] = a.values[static_cast<std::size_t>(i)];
-  if (interpolation_ == Interpolation::kLinear && next_ < rows_.size()) {
+  if (interpolation_ == WrenchLogInterpolation::kLinear && next_ < rows_.size()) {
     const TimedRow& b = rows_[next_];
     const double s = (t_s - a.time_s) / (b.time_s - a.time_s);
     for (int i = 0; i < 6; ++i) {
@@ -19,4 +19,4 @@ Vector6d WrenchLogReplay::at(double t_s) noexcept {
   return w;
 }
 
-}  // namespace haptictwin::app
+}  // namespace haptictwin

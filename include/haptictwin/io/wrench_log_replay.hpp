@@ -9,10 +9,10 @@
 #include "haptictwin/io/timed_csv.hpp"
 #include "haptictwin/types.hpp"
 
-namespace haptictwin::app {
+namespace haptictwin {
 
 /// How a wrench log's samples fill the time between them.
-enum class Interpolation {
+enum class WrenchLogInterpolation {
   kHold,   ///< the last sample at or before t, until the next one
   kLinear  ///< linear from the last sample at or before t to the next one (held after the last)
 };
@@ -21,7 +21,7 @@ class WrenchLogReplay {
  public:
   /// `rows` (time_s increasing, values f_F_H (N), m_F_H (N m), as readTimedCsv gives them) must
   /// outlive the replay.
-  WrenchLogReplay(const std::vector<TimedRow>& rows, Interpolation interpolation)
+  WrenchLogReplay(const std::vector<TimedRow>& rows, WrenchLogInterpolation interpolation)
       : rows_(rows), interpolation_(interpolation) {}
 
   /// The wrench at F in H (N, N m) for the step starting at t_s (s): zero before the first
@@ -31,8 +31,8 @@ class WrenchLogReplay {
 
  private:
   const std::vector<TimedRow>& rows_;
-  Interpolation interpolation_;
+  WrenchLogInterpolation interpolation_;
   std::size_t next_ = 0;  ///< the first sample with time > the last t_s
 };
 
-}  // namespace haptictwin::app
+}  // namespace haptictwin
