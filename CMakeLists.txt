@@ -70,6 +70,8 @@ pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 find_package(Boost 1.74 REQUIRED)
 # libcrypto: HMAC-SHA256 tags and random session ids of the node <-> device protocol.
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+# Every JSON we write and read (summaries, sidecars, the node's report, the browser view).
+find_package(nlohmann_json 3.10 REQUIRED)
 
 set(HAPTICTWIN_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 
@@ -148,7 +150,7 @@ target_include_directories(haptictwin PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 find_package(Threads REQUIRED)
 target_link_libraries(haptictwin
-  PUBLIC Eigen3::Eigen Threads::Threads
+  PUBLIC Eigen3::Eigen Threads::Threads nlohmann_json::nlohmann_json
   PRIVATE ${Simbody_LIBRARIES} PkgConfig::URDFDOM PkgConfig::TINYXML PkgConfig::CONSOLE_BRIDGE
           PkgConfig::KDL PkgConfig::ASSIMP Boost::headers OpenSSL::Crypto)
 # Where meshes and the built browser view are found without options: the source tree first,

@@ -12,6 +12,7 @@
 
 #include "batch_job.hpp"
 #include "batch_manifest.hpp"
+#include "haptictwin/io/json.hpp"
 #include "haptictwin/io/timed_csv.hpp"
 #include "haptictwin/model/builtin_models.hpp"
 #include "haptictwin/sim/scripted_wrench.hpp"
@@ -90,12 +91,14 @@ TEST(Batch, ReplayingARecordedSessionReproducesItsTrajectoryExactly) {
   EXPECT_FALSE(std::getline(in, line)) << "extra rows";
   EXPECT_EQ(r.steps, q_session.size());
   // Sidecar: model hash, parameters, limits, timing.
-  const std::string json = test::readFile(dir + "/replay.json");
-  EXPECT_NE(json.find(sha256Hex(getBuiltinModel("panda").urdf)), std::string::npos);
-  EXPECT_NE(json.find(sha256HexOfFile(dir + "/log.csv")), std::string::npos) << "input sha256";
-  EXPECT_NE(json.find("\"m_main_kg\": 30"), std::string::npos);
-  EXPECT_NE(json.find("\"wall_time_s\""), std::string::npos);
-  EXPECT_NE(json.find("\"steps_at_upper\""), std::string::npos);
+  const Json json = Json::parse(test::readFile(dir + "/replay.json"));
+  EXPECT_EQ(json.at("model_sha256"), sha256Hex(getBuiltinModel("panda").urdf));
+  EXPECT_EQ(json.at("input_sha256"), sha256HexOfFile(dir + "/log.csv"));
+  EXPECT_EQ(json.at("parameters").at("m_main_kg"), 30.0);
+  EXPECT_TRUE(json.at("summary").at("wall_time_s").is_number());
+  for (const Json& joint : json.at("summary").at("joints")) {
+    EXPECT_TRUE(joint.at("steps_at_upper").is_number_unsigned()) << joint;
+  }
 }
 
 TEST(Batch, ResultsAreBitIdenticalWhateverTheThreadCount) {

@@ -237,10 +237,12 @@ TEST(FeltMass, TheSessionSummaryReportsTheStartAndTheSampledRange) {
   summary.printJson(json);
   EXPECT_NE(text.str().find("felt mass  "), std::string::npos) << text.str();
   EXPECT_NE(text.str().find("over the session (4 samples)"), std::string::npos) << text.str();
-  EXPECT_NE(json.str().find("\"felt_mass\": {\"start\": {\"min_kg\": "), std::string::npos);
-  EXPECT_NE(json.str().find("\"samples\": 4}"), std::string::npos) << json.str();
-  EXPECT_EQ(json.str().find("nan"), std::string::npos);
-  EXPECT_EQ(json.str().find("inf"), std::string::npos);
+  const Json felt = Json::parse(json.str()).at("felt_mass");
+  EXPECT_EQ(felt.at("start").at("min_kg").get<double>(), start.min_kg);  // round-trips exactly
+  EXPECT_EQ(felt.at("start").at("along_R_kg").size(), 3u);
+  EXPECT_EQ(felt.at("session").at("min_kg").get<double>(), expected.min_kg);
+  EXPECT_EQ(felt.at("session").at("max_kg").get<double>(), expected.max_kg);
+  EXPECT_EQ(felt.at("session").at("samples"), 4);
 
   // A singular start is "unbounded" in both, never inf or NaN.
   auto scara = builtin("scara");
@@ -253,8 +255,11 @@ TEST(FeltMass, TheSessionSummaryReportsTheStartAndTheSampledRange) {
   singular.printJson(json2);
   EXPECT_NE(text2.str().find("to unbounded kg at the start pose"), std::string::npos)
       << text2.str();
-  EXPECT_NE(json2.str().find("\"max_kg\": \"unbounded\""), std::string::npos) << json2.str();
-  EXPECT_EQ(json2.str().find("inf"), std::string::npos);
+  // nlohmann would write an infinity as null; the summary says "unbounded" instead.
+  const Json start2 = Json::parse(json2.str()).at("felt_mass").at("start");
+  EXPECT_EQ(start2.at("max_kg"), "unbounded") << json2.str();
+  EXPECT_TRUE(start2.at("min_kg").is_number()) << json2.str();
+  EXPECT_EQ(json2.str().find("null"), std::string::npos) << json2.str();
 }
 
 TEST(FeltMass, TheNodesWriterSamplesTheRecordedStatesOnItsOwnEngine) {

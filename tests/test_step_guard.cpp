@@ -243,7 +243,7 @@ TEST_P(FailedTwinStep, IsReportedHeldAndCounted) {
   EXPECT_EQ(summary.getNumFailedEngineSteps(), 2u);
   std::ostringstream json, text;
   summary.printJson(json);
-  EXPECT_NE(json.str().find("\"engine_failures\": 2,"), std::string::npos) << json.str();
+  EXPECT_EQ(Json::parse(json.str()).at("engine_failures"), 2) << json.str();
   summary.printText(text);
   EXPECT_NE(text.str().find("engine failures 2 (FAILED"), std::string::npos) << text.str();
 }

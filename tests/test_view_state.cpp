@@ -2,9 +2,9 @@
 // the JSON frame of the browser view (docs/visual.md).
 #include <gtest/gtest.h>
 
-#include <regex>
 #include <thread>
 
+#include "haptictwin/io/json.hpp"
 #include "haptictwin/model/builtin_models.hpp"
 #include "haptictwin/util/allocation_counter.hpp"
 #include "haptictwin/visual/triple_buffer.hpp"
@@ -69,24 +69,23 @@ TEST(ViewState, JsonCarriesTheBodyPosesOfTheModel) {
   EXPECT_STREQ(view.state, "rendering");
   const std::string json = toViewJson(*model, view);
   const std::vector<Eigen::Isometry3d> X_RC = model->calcBodyPoses(twin.getQ());
+  const Json frame = Json::parse(json);
   // "bodies": the base (identity) then one pose per joint, p then quaternion.
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(json, m, std::regex("\"bodies\":\\[(.*)\\],\"X_RE\"")));
-  const std::string bodies = m[1];
-  std::vector<double> numbers;
-  const std::regex number("-?[0-9.]+(e-?[0-9]+)?");
-  for (auto it = std::sregex_iterator(bodies.begin(), bodies.end(), number);
-       it != std::sregex_iterator(); ++it) {
-    numbers.push_back(std::stod(it->str()));
-  }
-  ASSERT_EQ(numbers.size(), 7u * (1 + X_RC.size()));
+  const Json& bodies = frame.at("bodies");
+  ASSERT_EQ(bodies.size(), 1 + X_RC.size());
+  EXPECT_EQ(bodies[0], Json({0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0}));
   for (std::size_t i = 0; i < X_RC.size(); ++i) {
     for (int k = 0; k < 3; ++k) {
-      EXPECT_EQ(numbers[7 * (i + 1) + static_cast<std::size_t>(k)], X_RC[i].translation()[k]);
+      EXPECT_EQ(bodies[i + 1].at(static_cast<std::size_t>(k)).get<double>(),
+                X_RC[i].translation()[k]);
     }
   }
-  EXPECT_NE(json.find("\"state\":\"rendering\""), std::string::npos);
-  EXPECT_NE(json.find("\"wrench_E_R\":[5,"), std::string::npos) << json;
+  EXPECT_EQ(frame.at("state"), "rendering");
+  EXPECT_EQ(frame.at("t").get<double>(), twin.getTime());
+  EXPECT_EQ(frame.at("q").size(), static_cast<std::size_t>(model->getNumJoints()));
+  EXPECT_EQ(frame.at("wrench_E_R").at(0).get<double>(), 5.0) << json;
+  EXPECT_EQ(frame.at("X_RE").size(), 7u);
+  EXPECT_EQ(json.find(' '), std::string::npos) << "a frame is compact: " << json;
 }
 
 }  // namespace

@@ -2,7 +2,7 @@
 # Installs everything HapticTwin needs on Debian 12 (bookworm), idempotently.
 #
 #  1. Debian packages: toolchain, Eigen, urdfdom, assimp, Boost.Program_options, GoogleTest,
-#     Google Benchmark, KDL, gnuplot, MuJoCo (the benchmarks' yardstick).
+#     Google Benchmark, KDL, gnuplot, MuJoCo (the benchmarks' yardstick), nlohmann-json.
 #  2. The browser view's front-end (web/): npm ci and a vite build into web/dist, which the apps
 #     serve with --serve (docs/visual.md).
 #  3. Simbody 3.7 rebuilt in Release from Debian's own source package into $SIMBODY_PREFIX
@@ -44,6 +44,8 @@ PACKAGES=(
   libboost-dev xvfb x11-apps netpbm libgl1-mesa-dri chromium
   # libcrypto (OpenSSL): the protocol's HMAC-SHA256 tags and random session ids.
   libssl-dev
+  # nlohmann-json: every JSON we write and read (summaries, sidecars, the node's report, views).
+  nlohmann-json3-dev
 )
 
 missing_packages() {

@@ -13,13 +13,13 @@
 #include "haptictwin/io/host_port.hpp"
 #include "haptictwin/io/quote_input.hpp"
 #include "haptictwin/model/builtin_models.hpp"
-#include "haptictwin/node/link_report.hpp"
 #include "haptictwin/node/packet_auth.hpp"
 #include "haptictwin/node/periodic_clock.hpp"
 #include "haptictwin/node/session_writer.hpp"
 #include "haptictwin/node/simulated_haptic_device.hpp"
 #include "haptictwin/node/udp_haptic_device.hpp"
 #include "haptictwin/util/sha256.hpp"
+#include "node_report.hpp"
 #include "sidecar.hpp"
 
 namespace haptictwin::app {
@@ -284,7 +284,6 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
   CycleStats stats(static_cast<std::int64_t>(std::llround(1e9 * dt)));
 
   RealtimeStatus rt;
-  std::atomic<bool> loop_done{false};
   writer.start();
   // The loop runs on its own thread, so that only it gets SCHED_FIFO and locked memory.
   std::thread loop([&] {
@@ -294,7 +293,6 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
       if (!rt.warnings.empty()) std::cerr << "haptictwin-node: warning: " << rt.warnings;
     }
     runRealtime(node, stop, o.duration_s, stats);
-    loop_done = true;
   });
   loop.join();
   if (viewer) {
@@ -331,83 +329,10 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
     node.setWallTime(node.getElapsed_s() - node.getRenderingStart_s());
   }
 
-  std::ostringstream node_json;
-  const DeviceLinkStats& l = result.link;
-  const SensorConditioner& sc = node.getConditioner();
-  const SetpointLimiter& lim = node.getLimiter();
-  const NodeParameters& used = node.getParameters();  // the derived bounds resolved
-  node_json.precision(17);
-  node_json << "  \"node\": {\"device\": " << quoteJson(device->getName())
-            << ", \"rate_hz\": " << o.node.rate_hz
-            << ", \"sensor_reports\": " << quoteJson(toString(o.node.sensor.reports))
-            << ", \"max_tracking_lag_s\": " << used.max_tracking_lag_s
-            << ", \"max_pose_jump_m\": " << used.max_pose_jump_m
-            << ", \"max_pose_jump_rad\": " << used.max_pose_jump_rad
-            << ", \"reconnect_timeout_s\": " << used.reconnect_timeout_s
-            << ", \"device_lost\": " << (node.hasLostDevice() ? "true" : "false")
-            << ", \"sched_fifo\": " << (rt.fifo ? "true" : "false")
-            << ", \"mlockall\": " << (rt.locked ? "true" : "false") << ", \"cycles\": " << c.cycles
-            << ", \"rendering_cycles\": " << c.rendering_cycles
-            << ", \"rows_written\": " << result.rows_written
-            << ", \"records_dropped\": " << c.records_dropped
-            << ", \"connect_cycles\": " << c.connect_cycles
-            << ", \"ramp_cycles\": " << c.ramp_cycles << ", \"tare_cycles\": " << c.tare_cycles
-            << ", \"frozen_cycles\": " << c.frozen_cycles << ", \"freezes\": " << c.freezes
-            << ", \"startup_restarts\": " << c.startup_restarts
-            << ", \"device_restarts\": " << c.device_restarts
-            << ", \"pose_jumps\": " << c.pose_jumps << ", \"watchdog_trips\": " << c.watchdog_trips
-            << ", \"sensor_expired\": " << c.sensor_expired
-            << ", \"device_stops\": " << c.device_stops << ", \"engine_failures\": "
-            << c.engine_failures
-            // A freeze or a restart stopped the twin; a wrench log cannot express that.
-            << ", \"replay_exact\": "
-            << (c.freezes + c.device_restarts + c.pose_jumps == 0 ? "true" : "false")
-            << ", \"bias\": [";
-  for (int k = 0; k < 6; ++k) node_json << (k ? ", " : "") << sc.getBias()[k];
-  node_json << "], \"sensor\": {\"not_finite\": " << sc.getNumRejectedNotFinite()
-            << ", \"absurd\": " << sc.getNumRejectedAbsurd()
-            << ", \"saturated\": " << sc.getNumSaturated()
-            << ", \"tare_restarts\": " << sc.getNumTareRestarts()
-            << "}, \"setpoint_limits\": {\"step_limited\": " << lim.getNumStepLimited()
-            << ", \"speed_limited\": " << lim.getNumSpeedLimited()
-            << ", \"rejected\": " << lim.getNumRejected()
-            << "}, \"link\": {\"received\": " << l.received << ", \"rejected\": " << l.rejected
-            << ", \"duplicates\": " << l.duplicates << ", \"stale\": " << l.stale
-            << ", \"lost\": " << l.lost << ", \"foreign\": " << l.foreign
-            << ", \"sent\": " << l.sent << ", \"send_errors\": " << l.send_errors
-            << ", \"rejected_total\": " << l.rejects.total()
-            << ", \"sessions_started\": " << l.sessions_started
-            << ", \"sessions_ended\": " << l.sessions_ended << ", \"hellos\": " << l.hellos
-            << ", \"hello_send_errors\": " << l.hello_send_errors
-            << ", \"reconnects\": " << l.reconnects << ", \"drain_limited\": " << l.drain_limited
-            << ", \"kernel_drops\": " << l.kernel_drops
-            << ", \"receive_buffer_bytes\": " << l.receive_buffer_bytes
-            << ", \"drain_bound\": " << l.drain_bound << ", \"rejected_by_reason\": ";
-  // The flat numbers first (tools read them as a flat object), then the reasons.
-  printMalformedJson(node_json, l.rejects);
-  node_json << ", \"rejects\": ";
-  printRejectsJson(node_json, l.rejects);
-  node_json << ", \"refusals\": ";
-  printRefusalsJson(node_json, l.refusals);
-  std::ostringstream reasons;
-  printRejects(reasons, l.rejects);
-  reasons << "; refusals from the device: ";
-  printRefusals(reasons, l.refusals);
-  std::string round_trip;
-  if (const auto* udp = dynamic_cast<const UdpHapticDevice*>(device.get())) {
-    const DurationHistogram& rtt = udp->getRoundTrip();
-    node_json << ", \"round_trip\": {\"count\": " << rtt.getCount()
-              << ", \"p50_us\": " << static_cast<double>(rtt.calcPercentile_ns(0.5)) * 1e-3
-              << ", \"p99_us\": " << static_cast<double>(rtt.calcPercentile_ns(0.99)) * 1e-3
-              << ", \"max_us\": " << static_cast<double>(rtt.getMax_ns()) * 1e-3 << "}";
-    std::ostringstream text;
-    text << "; round trip p50 " << static_cast<double>(rtt.calcPercentile_ns(0.5)) * 1e-3
-         << " us, p99 " << static_cast<double>(rtt.calcPercentile_ns(0.99)) * 1e-3 << " us";
-    round_trip = text.str();
-  }
-  node_json << "}, \"timing\": ";
-  stats.printJson(node_json);
-  node_json << "}";
+  NodeReport report = makeNodeReport(node, *device, stats, rt, result.rows_written);
+  report.output = o.output;
+  report.wrench_log = wrench_log;
+  report.sidecar = sidecar;
 
   SessionSummary summary = node.getSummary();
   summary.mergeFeltMass(writer.getFeltMassRange());  // sampled by the writer thread
@@ -428,31 +353,12 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
   info.X_EF = o.X_EF;
   info.settings = o.settings;
   info.outputs = {o.output, wrench_log, sidecar};
-  writeFileAtomically(
-      sidecar, [&](std::ostream& s) { writeSidecarJson(s, info, summary, node_json.str()); });
+  writeFileAtomically(sidecar, [&](std::ostream& s) {
+    writeSidecarJson(s, info, summary, {{"node", report.toJson()}});
+  });
 
-  out << "haptictwin-node: " << device->getName() << ", " << c.rendering_cycles
-      << " twin steps recorded to " << o.output << " (" << result.rows_written
-      << " rows + the initial one), " << wrench_log << ", " << sidecar << "\n"
-      << "  states: " << c.connect_cycles << " connecting, " << c.ramp_cycles << " ramping, "
-      << c.tare_cycles << " taring, " << c.rendering_cycles << " rendering, " << c.frozen_cycles
-      << " frozen cycles; " << c.freezes << " freezes (" << c.watchdog_trips << " watchdog, "
-      << c.sensor_expired << " sensor, " << c.device_stops << " device, " << c.engine_failures
-      << " engine); " << c.startup_restarts << " start-up restarts, " << c.device_restarts
-      << " device restarts, " << c.pose_jumps << " pose jumps\n"
-      << "  sensor: bias [" << sc.getBias().transpose() << "], " << sc.getNumRejectedNotFinite()
-      << " not finite, " << sc.getNumRejectedAbsurd() << " absurd, " << sc.getNumSaturated()
-      << " saturated; setpoint limits acted " << lim.getNumStepLimited() << " (step) + "
-      << lim.getNumSpeedLimited() << " (speed) times\n"
-      << "  link: " << l.received << " samples, " << l.lost << " lost, " << l.sent
-      << " setpoints sent" << round_trip << "; " << l.sessions_started << " sessions, " << l.hellos
-      << " hellos (" << l.hello_send_errors << " not sent), " << l.reconnects
-      << " reconnects\n  rejected: " << reasons.str() << "; " << l.drain_limited
-      << " cycles at the drain bound (" << l.drain_bound << " datagrams, receive buffer "
-      << l.receive_buffer_bytes << " bytes), " << l.kernel_drops << " kernel drops\n  timing: ";
-  stats.printText(out);
-  out << "  real-time: SCHED_FIFO " << (rt.fifo ? "yes" : "no") << ", mlockall "
-      << (rt.locked ? "yes" : "no") << "\n  ";
+  report.printText(out);
+  out << "  ";
   summary.printFeltMassText(out);
   if (node.hasLostDevice()) {
     // The recording up to the loss is published and valid; the run still did not do what was

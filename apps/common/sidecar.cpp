@@ -1,61 +1,56 @@
 #include "sidecar.hpp"
 
 #include <fstream>
-#include <sstream>
 
 #include "haptictwin/util/sha256.hpp"
 
 namespace haptictwin::app {
 
-void writeSidecarJson(std::ostream& out, const Sidecar& s, const SessionSummary& summary,
-                      const std::string& extra) {
-  out.precision(17);
-  out << "{\n  \"job\": " << quoteJson(s.job) << ",\n  \"defined_at\": " << quoteJson(s.defined_at)
-      << ",\n  \"model_file\": " << quoteJson(s.model_file)
-      << ",\n  \"model_sha256\": " << quoteJson(s.model_sha256)
-      << ",\n  \"input\": " << quoteJson(s.input)
-      << ",\n  \"input_sha256\": " << quoteJson(s.input_sha256)
-      << ",\n  \"input_kind\": " << quoteJson(s.input_kind)
-      << ",\n  \"interpolation\": " << quoteJson(s.interpolation) << ",\n  \"dt_s\": " << s.dt_s
-      << ",\n  \"q0\": [";
-  for (int i = 0; i < s.q0.size(); ++i) out << (i ? ", " : "") << s.q0[i];
+Json toJson(const Sidecar& s, const SessionSummary& summary, const Json& extra) {
   const TwinParameters& p = s.params;
-  out << "],\n  \"parameters\": {\"m_main_kg\": " << p.m_main_kg
-      << ", \"I_main_kgm2\": " << p.I_main_kgm2 << ", \"m_other_kg\": " << p.m_other_kg
-      << ", \"I_other_kgm2\": " << p.I_other_kgm2 << ", \"d_joint\": " << p.d_joint
-      << ", \"d_cart_p_Nspm\": " << p.d_cart_p_Nspm
-      << ", \"d_cart_theta_Nmsprad\": " << p.d_cart_theta_Nmsprad
-      << ", \"X_HR\": " << quoteJson(s.X_HR) << ", \"X_EF\": " << quoteJson(s.X_EF)
-      << "},\n  \"settings\": {";
-  bool first = true;
-  for (const auto& [k, v] : s.settings) {
-    out << (first ? "" : ", ") << quoteJson(k) << ": " << quoteJson(v);
-    first = false;
-  }
-  out << "},\n  \"outputs\": [";
-  for (size_t i = 0; i < s.outputs.size(); ++i) {
-    out << (i ? ", " : "") << quoteJson(s.outputs[i]);
-  }
-  out << "],\n";
-  if (!s.output_sha256.empty())
-    out << "  \"output_sha256\": " << quoteJson(s.output_sha256) << ",\n";
-  if (!extra.empty()) out << extra << ",\n";
-  out << "  \"summary\": ";
-  summary.printJson(out);
-  out << "}\n";
+  Json j = {{"job", s.job},
+            {"defined_at", s.defined_at},
+            {"model_file", s.model_file},
+            {"model_sha256", s.model_sha256},
+            {"input", s.input},
+            {"input_sha256", s.input_sha256},
+            {"input_kind", s.input_kind},
+            {"interpolation", s.interpolation},
+            {"dt_s", s.dt_s},
+            {"q0", std::vector<double>(s.q0.data(), s.q0.data() + s.q0.size())},
+            {"parameters",
+             {{"m_main_kg", p.m_main_kg},
+              {"I_main_kgm2", p.I_main_kgm2},
+              {"m_other_kg", p.m_other_kg},
+              {"I_other_kgm2", p.I_other_kgm2},
+              {"d_joint", p.d_joint},
+              {"d_cart_p_Nspm", p.d_cart_p_Nspm},
+              {"d_cart_theta_Nmsprad", p.d_cart_theta_Nmsprad},
+              {"X_HR", s.X_HR},
+              {"X_EF", s.X_EF}}},
+            {"settings", s.settings},
+            {"outputs", s.outputs}};
+  if (!s.output_sha256.empty()) j["output_sha256"] = s.output_sha256;
+  j.update(extra);
+  j["summary"] = summary.toJson();
+  return j;
+}
+
+void writeSidecarJson(std::ostream& out, const Sidecar& s, const SessionSummary& summary,
+                      const Json& extra) {
+  writeJson(out, toJson(s, summary, extra));
 }
 
 bool sidecarVouchesFor(const std::string& sidecar_path, const std::string& csv_path) {
   std::ifstream in(sidecar_path, std::ios::binary);
   if (!in) return false;
-  std::ostringstream text;
-  text << in.rdbuf();
-  const std::string key = "\"output_sha256\": \"";
-  const std::string& json = text.str();
-  const auto at = json.find(key);
-  if (at == std::string::npos) return false;
+  // A torn or foreign file does not vouch: no exception, a discarded value.
+  const Json json = Json::parse(in, nullptr, false);
+  if (!json.is_object()) return false;
+  const auto at = json.find("output_sha256");
+  if (at == json.end() || !at->is_string()) return false;
   try {
-    return json.compare(at + key.size(), 64, sha256HexOfFile(csv_path)) == 0;
+    return at->get<std::string>() == sha256HexOfFile(csv_path);
   } catch (const std::exception&) {
     return false;  // no CSV
   }

@@ -29,10 +29,12 @@ struct Sidecar {
   std::string output_sha256;
 };
 
-/// Writes the sidecar object; `extra` (if not empty) is inserted verbatim as further
-/// `"key": value` members before the summary.
+/// The sidecar object (keys in docs/batch.md): `s`'s fields, then `extra`'s members (an object;
+/// the node's "node"), then "summary".
+Json toJson(const Sidecar& s, const SessionSummary& summary, const Json& extra = Json::object());
+/// toJson() written by writeJson().
 void writeSidecarJson(std::ostream& out, const Sidecar& s, const SessionSummary& summary,
-                      const std::string& extra = "");
+                      const Json& extra = Json::object());
 
 /// True when `sidecar_path` exists and records the sha256 of `csv_path` as it is now: the pair
 /// is one complete publication. False for a CSV without its sidecar, or beside an old one.

@@ -2,14 +2,18 @@
 
 namespace haptictwin {
 
-std::string quoteJson(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (static_cast<unsigned char>(c) < 0x20) continue;
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
+namespace {
+// Invalid UTF-8 in a string (a file name, a URDF name) is replaced, never a throw at the end of
+// a session.
+constexpr auto kInvalidUtf8 = Json::error_handler_t::replace;
+}  // namespace
+
+void writeJson(std::ostream& out, const Json& j) {
+  out << j.dump(2, ' ', false, kInvalidUtf8) << '\n';
+}
+
+std::string toCompactJson(const Json& j) {
+  return j.dump(-1, ' ', false, kInvalidUtf8);
 }
 
 }  // namespace haptictwin

@@ -73,21 +73,28 @@ const char* unitOf(const Joint& j) {
   return j.type == JointType::kPrismatic ? "m" : "rad";
 }
 
-// A felt mass (kg): the number, or "unbounded" for +infinity (a singular J_v); in JSON, where
-// infinity is not a number, the string "unbounded".
-void printMass(std::ostream& out, double kg, bool json) {
+constexpr const char* kUnbounded = "unbounded";
+
+// A felt mass (kg): the number, or "unbounded" for +infinity (a singular J_v).
+void printMass(std::ostream& out, double kg) {
   if (std::isinf(kg)) {
-    out << (json ? "\"unbounded\"" : "unbounded");
+    out << kUnbounded;
   } else {
     out << kg;
   }
 }
 // The felt mass along x, y, z of R, comma separated (kg).
-void printAlong(std::ostream& out, const Eigen::Vector3d& along_kg, bool json) {
+void printAlong(std::ostream& out, const Eigen::Vector3d& along_kg) {
   for (int k = 0; k < 3; ++k) {
     if (k) out << ", ";
-    printMass(out, along_kg[k], json);
+    printMass(out, along_kg[k]);
   }
+}
+// In JSON, where infinity is not a number (nlohmann would write null), the string "unbounded":
+// a reader can tell a singular pose from a missing value.
+Json massJson(double kg) {
+  if (std::isinf(kg)) return kUnbounded;
+  return kg;
 }
 }  // namespace
 
@@ -98,15 +105,15 @@ void SessionSummary::printFeltMassText(std::ostream& out) const {
     return;
   }
   const auto old = out.precision(3);
-  printMass(out, felt_start_.min_kg, false);
+  printMass(out, felt_start_.min_kg);
   out << " to ";
-  printMass(out, felt_start_.max_kg, false);
+  printMass(out, felt_start_.max_kg);
   out << " kg at the start pose (along x, y, z of R: ";
-  printAlong(out, felt_start_.along_R_kg, false);
+  printAlong(out, felt_start_.along_R_kg);
   out << " kg); ";
-  printMass(out, felt_range_.min_kg, false);
+  printMass(out, felt_range_.min_kg);
   out << " to ";
-  printMass(out, felt_range_.max_kg, false);
+  printMass(out, felt_range_.max_kg);
   out << " kg over the session (" << felt_range_.samples
       << " samples); translational, Lambda_v = (J_v H^-1 J_v^T)^-1\n";
   out.precision(old);
@@ -161,55 +168,58 @@ void SessionSummary::printText(std::ostream& out) const {
   out << std::setprecision(6);
 }
 
-void SessionSummary::printJson(std::ostream& out) const {
-  const auto str = quoteJson;
-  out << std::setprecision(17) << "{\n";
-  out << "  \"model\": " << str(model_->getRobotName()) << ",\n";
-  out << "  \"source\": " << str(model_->getSource()) << ",\n";
-  out << "  \"base_link\": " << str(model_->getBaseLink()) << ",\n";
-  out << "  \"tip_link\": " << str(model_->getTipLink()) << ",\n";
-  out << "  \"scale\": " << model_->getScale() << ",\n";
-  out << "  \"engine\": " << str(engine_) << ",\n";
-  out << "  \"steps\": " << steps_ << ",\n";
-  out << "  \"simulated_time_s\": " << getSimulatedTime() << ",\n";
-  out << "  \"wall_time_s\": " << wall_time_s_ << ",\n";
-  out << "  \"steps_per_s\": "
-      << (wall_time_s_ > 0 ? static_cast<double>(steps_) / wall_time_s_ : 0.0) << ",\n";
+Json SessionSummary::toJson() const {
+  Json j = {{"model", model_->getRobotName()},
+            {"source", model_->getSource()},
+            {"base_link", model_->getBaseLink()},
+            {"tip_link", model_->getTipLink()},
+            {"scale", model_->getScale()},
+            {"engine", engine_},
+            {"steps", steps_},
+            {"simulated_time_s", getSimulatedTime()},
+            {"wall_time_s", wall_time_s_},
+            {"steps_per_s", wall_time_s_ > 0 ? static_cast<double>(steps_) / wall_time_s_ : 0.0}};
   if (has_allocations_ && steps_ > 0) {
-    out << "  \"allocations_per_step\": "
-        << static_cast<double>(allocations_) / static_cast<double>(steps_) << ",\n";
+    j["allocations_per_step"] = static_cast<double>(allocations_) / static_cast<double>(steps_);
   }
-  out << "  \"refused_steps\": " << refused_ << ",\n";
-  out << "  \"engine_failures\": " << failed_engine_steps_ << ",\n";
+  j["refused_steps"] = refused_;
+  j["engine_failures"] = failed_engine_steps_;
   if (has_felt_start_) {
-    out << "  \"felt_mass\": {\"start\": {\"min_kg\": ";
-    printMass(out, felt_start_.min_kg, true);
-    out << ", \"max_kg\": ";
-    printMass(out, felt_start_.max_kg, true);
-    out << ", \"along_R_kg\": [";
-    printAlong(out, felt_start_.along_R_kg, true);
-    out << "]}, \"session\": {\"min_kg\": ";
-    printMass(out, felt_range_.min_kg, true);
-    out << ", \"max_kg\": ";
-    printMass(out, felt_range_.max_kg, true);
-    out << ", \"samples\": " << felt_range_.samples << "}},\n";
+    const FeltMass& m = felt_start_;
+    j["felt_mass"] = {
+        {"start",
+         {{"min_kg", massJson(m.min_kg)},
+          {"max_kg", massJson(m.max_kg)},
+          {"along_R_kg",
+           {massJson(m.along_R_kg[0]), massJson(m.along_R_kg[1]), massJson(m.along_R_kg[2])}}}},
+        {"session",
+         {{"min_kg", massJson(felt_range_.min_kg)},
+          {"max_kg", massJson(felt_range_.max_kg)},
+          {"samples", felt_range_.samples}}}};
   }
-  out << "  \"joints\": [\n";
+  Json& joints = j["joints"] = Json::array();
   for (size_t i = 0; i < joints_.size(); ++i) {
-    const Joint& j = model_->getJoint(static_cast<int>(i));
+    const Joint& joint = model_->getJoint(static_cast<int>(i));
     const JointStats& s = joints_[i];
-    out << "    {\"name\": " << str(j.name) << ", \"type\": " << str(toString(j.type));
-    if (j.hasPositionLimits()) {
-      out << ", \"lower\": " << j.lower << ", \"upper\": " << j.upper;
+    Json o = {{"name", joint.name}, {"type", toString(joint.type)}};
+    if (joint.hasPositionLimits()) {
+      o["lower"] = joint.lower;
+      o["upper"] = joint.upper;
     }
-    out << ", \"q_min\": " << s.q_min << ", \"q_max\": " << s.q_max
-        << ", \"max_speed\": " << s.max_speed << ", \"steps_at_lower\": " << s.steps_at_lower
-        << ", \"steps_at_upper\": " << s.steps_at_upper
-        << ", \"first_at_lower_s\": " << s.first_at_lower_s
-        << ", \"first_at_upper_s\": " << s.first_at_upper_s << "}"
-        << (i + 1 < joints_.size() ? "," : "") << "\n";
+    o.update({{"q_min", s.q_min},
+              {"q_max", s.q_max},
+              {"max_speed", s.max_speed},
+              {"steps_at_lower", s.steps_at_lower},
+              {"steps_at_upper", s.steps_at_upper},
+              {"first_at_lower_s", s.first_at_lower_s},
+              {"first_at_upper_s", s.first_at_upper_s}});
+    joints.push_back(std::move(o));
   }
-  out << "  ]\n}\n";
+  return j;
+}
+
+void SessionSummary::printJson(std::ostream& out) const {
+  writeJson(out, toJson());
 }
 
 }  // namespace haptictwin

@@ -71,12 +71,12 @@ void printHistogram(std::ostream& out, const char* name, const DurationHistogram
       << " us, max " << h.getMax_ns() * 1e-3 << " us";
 }
 
-void printHistogramJson(std::ostream& out, const DurationHistogram& h) {
-  out << "{\"p50_us\": " << h.calcPercentile_ns(0.5) * 1e-3
-      << ", \"p99_us\": " << h.calcPercentile_ns(0.99) * 1e-3
-      << ", \"p999_us\": " << h.calcPercentile_ns(0.999) * 1e-3
-      << ", \"max_us\": " << h.getMax_ns() * 1e-3 << ", \"mean_us\": " << h.calcMean_ns() * 1e-3
-      << "}";
+Json histogramJson(const DurationHistogram& h) {
+  return {{"p50_us", h.calcPercentile_ns(0.5) * 1e-3},
+          {"p99_us", h.calcPercentile_ns(0.99) * 1e-3},
+          {"p999_us", h.calcPercentile_ns(0.999) * 1e-3},
+          {"max_us", h.getMax_ns() * 1e-3},
+          {"mean_us", h.calcMean_ns() * 1e-3}};
 }
 
 }  // namespace
@@ -91,17 +91,14 @@ void CycleStats::printText(std::ostream& out) const {
   out << "\n  deadline misses " << misses_ << ", skipped cycles " << skipped_ << "\n";
 }
 
-void CycleStats::printJson(std::ostream& out) const {
-  out << "{\"cycles\": " << getNumCycles()
-      << ", \"rate_hz\": " << 1e9 / static_cast<double>(period_ns_)
-      << ", \"deadline_misses\": " << misses_ << ", \"skipped_cycles\": " << skipped_
-      << ", \"wake_latency\": ";
-  printHistogramJson(out, wake_latency_);
-  out << ", \"work\": ";
-  printHistogramJson(out, work_);
-  out << ", \"period_jitter\": ";
-  printHistogramJson(out, jitter_);
-  out << "}";
+Json CycleStats::toJson() const {
+  return {{"cycles", getNumCycles()},
+          {"rate_hz", 1e9 / static_cast<double>(period_ns_)},
+          {"deadline_misses", misses_},
+          {"skipped_cycles", skipped_},
+          {"wake_latency", histogramJson(wake_latency_)},
+          {"work", histogramJson(work_)},
+          {"period_jitter", histogramJson(jitter_)}};
 }
 
 }  // namespace haptictwin

@@ -8,17 +8,14 @@ namespace haptictwin {
 
 namespace {
 
-// Writes {"name": count, ...} for the non-zero counts; name(k) names index k.
+// {"name": count, ...} for the non-zero counts; name(k) names index k.
 template <class Counts, class Name>
-void printNonZeroJson(std::ostream& out, const Counts& counts, Name name) {
-  out << "{";
-  bool first = true;
+Json nonZeroJson(const Counts& counts, Name name) {
+  Json j = Json::object();
   for (std::size_t k = 1; k < counts.size(); ++k) {
-    if (counts[k] == 0) continue;
-    out << (first ? "" : ", ") << quoteJson(name(k)) << ": " << counts[k];
-    first = false;
+    if (counts[k] != 0) j[name(k)] = counts[k];
   }
-  out << "}";
+  return j;
 }
 
 }  // namespace
@@ -54,20 +51,19 @@ void printRefusals(std::ostream& out,
   if (first) out << "none";
 }
 
-void printRejectsJson(std::ostream& out, const LinkRejectCounts& rejects) {
-  printNonZeroJson(out, rejects.by_reason,
-                   [](std::size_t k) { return toString(static_cast<LinkReject>(k)); });
+Json rejectsJson(const LinkRejectCounts& rejects) {
+  return nonZeroJson(rejects.by_reason,
+                     [](std::size_t k) { return toString(static_cast<LinkReject>(k)); });
 }
 
-void printMalformedJson(std::ostream& out, const LinkRejectCounts& rejects) {
-  printNonZeroJson(out, rejects.malformed_by_status,
-                   [](std::size_t k) { return toString(static_cast<DecodeStatus>(k)); });
+Json malformedJson(const LinkRejectCounts& rejects) {
+  return nonZeroJson(rejects.malformed_by_status,
+                     [](std::size_t k) { return toString(static_cast<DecodeStatus>(k)); });
 }
 
-void printRefusalsJson(std::ostream& out,
-                       const std::array<std::uint64_t, kMaxRefuseReason + 1>& refusals) {
-  printNonZeroJson(out, refusals,
-                   [](std::size_t k) { return toString(static_cast<RefuseReason>(k)); });
+Json refusalsJson(const std::array<std::uint64_t, kMaxRefuseReason + 1>& refusals) {
+  return nonZeroJson(refusals,
+                     [](std::size_t k) { return toString(static_cast<RefuseReason>(k)); });
 }
 
 }  // namespace haptictwin

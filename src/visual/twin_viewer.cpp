@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -19,17 +18,6 @@
 #endif
 
 namespace haptictwin {
-namespace {
-
-std::string jsonLimit(double v) {
-  if (!std::isfinite(v)) return "null";
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
-
-}  // namespace
 
 std::string defaultWebDir() {
   std::vector<std::string> candidates;
@@ -45,22 +33,22 @@ std::string defaultWebDir() {
 }
 
 std::string makeViewModelJson(const RobotModel& model, const VisualModel& visuals) {
-  std::string out = "{\"name\": " + quoteJson(model.getRobotName()) + ", \"frame\": \"R\"";
-  out += ", \"scale\": " + jsonLimit(model.getScale()) + ", \"joints\": [";
+  Json joints = Json::array(), bodies = Json::array({"body_base"});
   for (int i = 0; i < model.getNumJoints(); ++i) {
     const Joint& j = model.getJoint(i);
-    out += std::string(i ? ", " : "") + "{\"name\": " + quoteJson(j.name) +
-           ", \"type\": " + quoteJson(toString(j.type)) + ", \"lower\": " + jsonLimit(j.lower) +
-           ", \"upper\": " + jsonLimit(j.upper) +
-           ", \"unit\": " + (j.type == JointType::kPrismatic ? "\"m\"" : "\"rad\"") + "}";
+    // A continuous joint's infinite limits are written as null (what web/src reads as "none").
+    joints.push_back({{"name", j.name},
+                      {"type", toString(j.type)},
+                      {"lower", j.lower},
+                      {"upper", j.upper},
+                      {"unit", j.type == JointType::kPrismatic ? "m" : "rad"}});
+    bodies.push_back("body_" + std::to_string(i));
   }
-  out += "], \"bodies\": [\"body_base\"";
-  for (int i = 0; i < model.getNumJoints(); ++i) out += ", \"body_" + std::to_string(i) + "\"";
-  out += "], \"mesh_url\": \"/api/model.glb\", \"warnings\": [";
-  for (std::size_t i = 0; i < visuals.warnings.size(); ++i) {
-    out += (i ? ", " : "") + quoteJson(visuals.warnings[i]);
-  }
-  return out + "]}";
+  const Json out = {{"name", model.getRobotName()}, {"frame", "R"},
+                    {"scale", model.getScale()},    {"joints", std::move(joints)},
+                    {"bodies", std::move(bodies)},  {"mesh_url", "/api/model.glb"},
+                    {"warnings", visuals.warnings}};
+  return toCompactJson(out);
 }
 
 TwinViewer::TwinViewer(std::shared_ptr<const RobotModel> model, const VisualModel& visuals,

@@ -1,39 +1,27 @@
 #include "haptictwin/visual/view_state.hpp"
 
-#include "haptictwin/io/pose_columns.hpp"
-
 #include <algorithm>
-#include <charconv>
+#include <array>
 #include <cstring>
+#include <vector>
+
+#include "haptictwin/io/json.hpp"
+#include "haptictwin/io/pose_columns.hpp"
 
 namespace haptictwin {
 namespace {
 
-void put(std::string& out, double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
-  out.append(buf, r.ptr);
+// The pose X as [p (m), quat w, x, y, z] (storePose's order).
+Json poseJson(const Eigen::Isometry3d& X) {
+  std::array<double, 7> v;
+  storePose(X, v.data());
+  return v;
 }
 
-void putPose(std::string& out, const Eigen::Isometry3d& X) {
-  double v[7];
-  storePose(X, v);
-  out += '[';
-  for (int k = 0; k < 7; ++k) {
-    if (k) out += ',';
-    put(out, v[k]);
-  }
-  out += ']';
-}
-
-template <class Array>
-void putArray(std::string& out, const Array& a, int n) {
-  out += '[';
-  for (int i = 0; i < n; ++i) {
-    if (i) out += ',';
-    put(out, static_cast<double>(a[static_cast<std::size_t>(i)]));
-  }
-  out += ']';
+// The first n entries of a (n <= its size), as numbers of type T.
+template <class T, class Array>
+Json firstJson(const Array& a, int n) {
+  return std::vector<T>(a.begin(), a.begin() + n);
 }
 
 }  // namespace
@@ -54,36 +42,25 @@ void fillViewState(const Twin& twin, const char* state, ViewState& view) noexcep
   view.state[sizeof(view.state) - 1] = '\0';
 }
 
+// The viewer thread calls this, never the loop thread (which only fills a ViewState and writes
+// the triple buffer): building a Json allocates, and here that is fine.
 std::string toViewJson(const RobotModel& model, const ViewState& view) {
   const int n = view.num_joints;
-  Eigen::VectorXd q(n);
-  for (int i = 0; i < n; ++i) q[i] = view.q[static_cast<std::size_t>(i)];
-  std::string out;
-  out.reserve(256 + 160 * static_cast<std::size_t>(n));
-  out += "{\"t\":";
-  put(out, view.t_s);
-  out += ",\"state\":\"";
-  out += view.state;
-  out += "\",\"q\":";
-  putArray(out, view.q, n);
-  out += ",\"qd\":";
-  putArray(out, view.qd, n);
-  out += ",\"limit\":";
-  putArray(out, view.limit, n);
-  out += ",\"bodies\":[";
-  putPose(out, Eigen::Isometry3d::Identity());
+  Json bodies = Json::array({poseJson(Eigen::Isometry3d::Identity())});
   if (n == model.getNumJoints()) {
-    for (const Eigen::Isometry3d& X : model.calcBodyPoses(q)) {
-      out += ',';
-      putPose(out, X);
-    }
+    Eigen::VectorXd q(n);
+    for (int i = 0; i < n; ++i) q[i] = view.q[static_cast<std::size_t>(i)];
+    for (const Eigen::Isometry3d& X : model.calcBodyPoses(q)) bodies.push_back(poseJson(X));
   }
-  out += "],\"X_RE\":";
-  putArray(out, view.X_RE, 7);
-  out += ",\"wrench_E_R\":";
-  putArray(out, view.wrench_E_R, 6);
-  out += '}';
-  return out;
+  const Json out = {{"t", view.t_s},
+                    {"state", static_cast<const char*>(view.state)},
+                    {"q", firstJson<double>(view.q, n)},
+                    {"qd", firstJson<double>(view.qd, n)},
+                    {"limit", firstJson<int>(view.limit, n)},
+                    {"bodies", std::move(bodies)},
+                    {"X_RE", view.X_RE},
+                    {"wrench_E_R", view.wrench_E_R}};
+  return toCompactJson(out);
 }
 
 }  // namespace haptictwin

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "haptictwin/felt_mass.hpp"
+#include "haptictwin/io/json.hpp"
 #include "haptictwin/twin.hpp"
 
 namespace haptictwin {
@@ -73,7 +74,10 @@ class SessionSummary {
   void printText(std::ostream& out) const;
   /// Its "felt mass" line alone (for tools that print their own report, like the node).
   void printFeltMassText(std::ostream& out) const;
-  /// The same as a JSON object (keys documented in docs/csv-schema.md).
+  /// The same as a JSON object (keys and units in docs/csv-schema.md; an infinite felt mass is
+  /// the string "unbounded"). Not real-time: allocates.
+  Json toJson() const;
+  /// toJson() written by writeJson().
   void printJson(std::ostream& out) const;
 
  private:

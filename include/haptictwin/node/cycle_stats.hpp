@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "haptictwin/io/json.hpp"
+
 namespace haptictwin {
 
 /// Histogram of durations with fixed bins of `bin_ns` nanoseconds up to `range_ns`; longer
@@ -60,8 +62,8 @@ class CycleStats {
 
   /// "wake latency p50 3.1 us, p99 ..., p99.9 ..., max ...; work ...; jitter ...; misses N".
   void printText(std::ostream& out) const;
-  /// The same as a JSON object (us).
-  void printJson(std::ostream& out) const;
+  /// The same as a JSON object (durations in us, rate in Hz). Not real-time: allocates.
+  Json toJson() const;
 
  private:
   std::int64_t period_ns_;

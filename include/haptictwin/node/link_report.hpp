@@ -5,6 +5,7 @@
 
 #include <ostream>
 
+#include "haptictwin/io/json.hpp"
 #include "haptictwin/node/link_session.hpp"
 
 namespace haptictwin {
@@ -19,13 +20,12 @@ void printRefusals(std::ostream& out,
                    const std::array<std::uint64_t, kMaxRefuseReason + 1>& refusals);
 
 /// {"foreign source": 12, "wrong session": 3, ...}: the non-zero reasons, named as toString().
-void printRejectsJson(std::ostream& out, const LinkRejectCounts& rejects);
+Json rejectsJson(const LinkRejectCounts& rejects);
 
 /// {"wrong size": 3, ...}: the malformed datagrams by DecodeStatus (non-zero ones).
-void printMalformedJson(std::ostream& out, const LinkRejectCounts& rejects);
+Json malformedJson(const LinkRejectCounts& rejects);
 
 /// {"busy": 1, ...}: refusals by RefuseReason (non-zero ones).
-void printRefusalsJson(std::ostream& out,
-                       const std::array<std::uint64_t, kMaxRefuseReason + 1>& refusals);
+Json refusalsJson(const std::array<std::uint64_t, kMaxRefuseReason + 1>& refusals);
 
 }  // namespace haptictwin

@@ -26,7 +26,8 @@ struct ViewState {
 void fillViewState(const Twin& twin, const char* state, ViewState& view) noexcept;
 
 /// The JSON message of docs/visual.md: t, state, q, qd, limit, bodies (X_R,body per body, the
-/// base first), X_RE, wrench_E_R.
+/// base first), X_RE, wrench_E_R; compact, a NaN or infinity as null. Allocates: the viewer
+/// thread's, not the loop's.
 std::string toViewJson(const RobotModel& model, const ViewState& view);
 
 }  // namespace haptictwin
