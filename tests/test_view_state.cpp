@@ -2,12 +2,14 @@
 // the JSON frame of the browser view (docs/visual.md).
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <thread>
 
 #include "haptictwin/io/json.hpp"
 #include "haptictwin/model/builtin_models.hpp"
 #include "haptictwin/util/allocation_counter.hpp"
 #include "haptictwin/visual/triple_buffer.hpp"
+#include "haptictwin/visual/twin_viewer.hpp"
 #include "haptictwin/visual/view_state.hpp"
 
 namespace haptictwin {
@@ -86,6 +88,43 @@ TEST(ViewState, JsonCarriesTheBodyPosesOfTheModel) {
   EXPECT_EQ(frame.at("wrench_E_R").at(0).get<double>(), 5.0) << json;
   EXPECT_EQ(frame.at("X_RE").size(), 7u);
   EXPECT_EQ(json.find(' '), std::string::npos) << "a frame is compact: " << json;
+}
+
+// The browser parses every frame with JSON.parse: a non-finite number is written as null (JSON
+// has no NaN; the web front-end shows null as no value), never as "nan".
+TEST(ViewState, ANonFiniteValueIsNullAndTheFrameStillParses) {
+  auto model = std::make_shared<const RobotModel>(loadBuiltinModel("scara"));
+  const Twin twin(model, TwinParameters{}, TwinPlacement{});
+  ViewState view;
+  fillViewState(twin, "rendering", view);
+  view.wrench_E_R[2] = std::numeric_limits<double>::quiet_NaN();
+  view.qd[0] = std::numeric_limits<double>::infinity();
+  const Json frame = Json::parse(toViewJson(*model, view));
+  EXPECT_TRUE(frame.at("wrench_E_R").at(2).is_null());
+  EXPECT_TRUE(frame.at("qd").at(0).is_null());
+  EXPECT_TRUE(frame.at("wrench_E_R").at(0).is_number());
+}
+
+// The model description: a continuous joint's limits (infinite) are null (docs/visual.md).
+TEST(ViewState, TheModelJsonHasNullLimitsForAContinuousJoint) {
+  const RobotModel model = loadBuiltinModel("excavator");
+  const Json j = Json::parse(makeViewModelJson(model, VisualModel{}));
+  ASSERT_EQ(j.at("joints").size(), static_cast<std::size_t>(model.getNumJoints()));
+  ASSERT_EQ(j.at("bodies").size(), static_cast<std::size_t>(model.getNumJoints()) + 1);
+  EXPECT_EQ(j.at("bodies").at(0), "body_base");
+  EXPECT_EQ(j.at("frame"), "R");
+  int continuous = 0;
+  for (int i = 0; i < model.getNumJoints(); ++i) {
+    const Json& joint = j.at("joints").at(static_cast<std::size_t>(i));
+    EXPECT_EQ(joint.at("name"), model.getJoint(i).name);
+    if (model.getJoint(i).hasPositionLimits()) {
+      EXPECT_EQ(joint.at("lower").get<double>(), model.getJoint(i).lower);
+    } else {
+      ++continuous;
+      EXPECT_TRUE(joint.at("lower").is_null() && joint.at("upper").is_null()) << joint;
+    }
+  }
+  EXPECT_EQ(continuous, 1) << "excavator_swing";
 }
 
 }  // namespace
