@@ -20,6 +20,7 @@
 #include <thread>
 #include <utility>
 
+#include "haptictwin/io/json.hpp"
 #include "haptictwin/node/haptic_device.hpp"
 #include "haptictwin/node/protocol.hpp"
 #include "haptictwin/node/udp_socket.hpp"
@@ -85,21 +86,35 @@ std::string readText(const std::string& path) {
   return s.str();
 }
 
-/// The number after "key": in a JSON text (the first occurrence); NaN when absent.
-double jsonNumber(const std::string& json, const std::string& key) {
-  std::smatch m;
-  if (!std::regex_search(json, m, std::regex("\"" + key + "\": (-?[0-9.eE+-]+)"))) return NAN;
-  return std::stod(m[1]);
+/// The first value named `key` in `j` or below it, in document order; null when there is none.
+const Json* findKey(const Json& j, const std::string& key) {
+  if (!j.is_structured()) return nullptr;
+  if (j.is_object() && j.contains(key)) return &j.at(key);
+  for (const Json& child : j) {
+    if (const Json* found = findKey(child, key)) return found;
+  }
+  return nullptr;
 }
 
-/// The number after "key": inside the JSON object named `object` (flat objects only).
+/// The node's sidecar "node" object; fails the test (parse_error) when the text is not JSON.
+Json nodeJson(const std::string& json) {
+  return Json::parse(json).at("node");
+}
+
+/// The number named `key` in the sidecar's "node" object (the first, at any depth); NaN when
+/// absent.
+double jsonNumber(const std::string& json, const std::string& key) {
+  const Json node = nodeJson(json);
+  const Json* v = findKey(node, key);
+  return v && v->is_number() ? v->get<double>() : NAN;
+}
+
+/// The number `key` of the (first) object named `object` in the sidecar's "node" object.
 double jsonNumberIn(const std::string& json, const std::string& object, const std::string& key) {
-  std::smatch m;
-  if (!std::regex_search(
-          json, m, std::regex("\"" + object + "\": \\{[^}]*\"" + key + "\": (-?[0-9.eE+-]+)"))) {
-    return NAN;
-  }
-  return std::stod(m[1]);
+  const Json node = nodeJson(json);
+  const Json* o = findKey(node, object);
+  if (!o || !o->is_object() || !o->contains(key) || !o->at(key).is_number()) return NAN;
+  return o->at(key).get<double>();
 }
 
 struct Csv {
@@ -175,7 +190,7 @@ NodeTiming readTiming(const std::string& json) {
   t.wake_latency_max = jsonNumberIn(json, "wake_latency", "max_us") * 1e-6;
   t.work_max = jsonNumberIn(json, "work", "max_us") * 1e-6;
   t.cycle_gap_max = kPeriod + jsonNumberIn(json, "period_jitter", "max_us") * 1e-6;
-  t.skipped = jsonNumber(json, "skipped_cycles");
+  t.skipped = jsonNumberIn(json, "timing", "skipped_cycles");
   return t;
 }
 
@@ -471,7 +486,7 @@ TEST_F(NodeLoopback, WatchdogFreezesTheTwinAndFreshDataResumesIt) {
   const double trips = jsonNumber(json, "watchdog_trips");
   EXPECT_GE(trips, 1);
   EXPECT_EQ(jsonNumber(json, "freezes"), trips);
-  EXPECT_NE(json.find("\"replay_exact\": false"), std::string::npos);
+  EXPECT_EQ(nodeJson(json).at("replay_exact"), false);
   // In the recording the twin advanced one step per row, also across a freeze; the frozen
   // cycles are the gaps in the cycle count, one gap per freeze. The outage's gap is the one
   // nearest to its twin time.
@@ -757,7 +772,7 @@ void expectOneRestartWithoutAJump(const std::string& json, const Csv& csv, doubl
   EXPECT_EQ(jsonNumber(json, "pose_jumps"), 0);
   EXPECT_EQ(jsonNumber(json, "startup_restarts"), 0);
   EXPECT_EQ(jsonNumberIn(json, "link", "sessions_started"), 2);
-  EXPECT_NE(json.find("\"replay_exact\": false"), std::string::npos);
+  EXPECT_EQ(nodeJson(json).at("replay_exact"), false);
   // Two tares: the first and the one after the restart.
   EXPECT_GE(jsonNumber(json, "tare_cycles"), 2 * 0.5 / kPeriod);
   ASSERT_EQ(static_cast<double>(csv.rows.size()), steps + 1);
@@ -826,7 +841,7 @@ TEST_F(NodeLoopback, ADeviceKilledForGoodEndsTheRunKeepingItsRecording) {
   const Csv csv = readCsv(path("run.csv"));
   EXPECT_GE(csv.rows.size(), 801u);  // every row recorded before the loss is published
   const std::string json = readText(path("run.json"));
-  EXPECT_NE(json.find("\"device_lost\": true"), std::string::npos) << json;
+  EXPECT_EQ(nodeJson(json).at("device_lost"), true) << json;
   EXPECT_TRUE(fs::exists(path("run.wrench.csv")));
 }
 
