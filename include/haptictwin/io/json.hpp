@@ -10,7 +10,7 @@ namespace haptictwin {
 
 /// A JSON value whose objects keep their keys in insertion order (the order docs list them).
 /// Numbers are written in the shortest form that reads back to the same double; a NaN or an
-/// infinity is written as null (docs/csv-schema.md, "JSON").
+/// infinity is written as null (docs/csv-schema.md, "JSON format").
 using Json = nlohmann::ordered_json;
 
 /// Writes `j` indented by two spaces per level, followed by a newline. Not real-time: building
