@@ -37,7 +37,7 @@ struct NodeReport {
   DeviceLinkStats link;
   bool has_round_trip = false;  ///< the UDP link only
   RoundTripReport round_trip;
-  CycleStats timing{1};
+  CycleStats timing{1};  ///< the loop's (makeNodeReport copies it; 1 ns: a placeholder period)
 
   /// The sidecar's "node" object (keys in docs/node.md). Not real-time: allocates.
   Json toJson() const;
