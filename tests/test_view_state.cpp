@@ -2,12 +2,14 @@
 // the JSON frame of the browser view (docs/visual.md).
 #include <gtest/gtest.h>
 
-#include <regex>
+#include <limits>
 #include <thread>
 
+#include "haptictwin/io/json.hpp"
 #include "haptictwin/model/builtin_models.hpp"
 #include "haptictwin/util/allocation_counter.hpp"
 #include "haptictwin/visual/triple_buffer.hpp"
+#include "haptictwin/visual/twin_viewer.hpp"
 #include "haptictwin/visual/view_state.hpp"
 
 namespace haptictwin {
@@ -69,24 +71,60 @@ TEST(ViewState, JsonCarriesTheBodyPosesOfTheModel) {
   EXPECT_STREQ(view.state, "rendering");
   const std::string json = toViewJson(*model, view);
   const std::vector<Eigen::Isometry3d> X_RC = model->calcBodyPoses(twin.getQ());
+  const Json frame = Json::parse(json);
   // "bodies": the base (identity) then one pose per joint, p then quaternion.
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(json, m, std::regex("\"bodies\":\\[(.*)\\],\"X_RE\"")));
-  const std::string bodies = m[1];
-  std::vector<double> numbers;
-  const std::regex number("-?[0-9.]+(e-?[0-9]+)?");
-  for (auto it = std::sregex_iterator(bodies.begin(), bodies.end(), number);
-       it != std::sregex_iterator(); ++it) {
-    numbers.push_back(std::stod(it->str()));
-  }
-  ASSERT_EQ(numbers.size(), 7u * (1 + X_RC.size()));
+  const Json& bodies = frame.at("bodies");
+  ASSERT_EQ(bodies.size(), 1 + X_RC.size());
+  EXPECT_EQ(bodies[0], Json({0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0}));
   for (std::size_t i = 0; i < X_RC.size(); ++i) {
     for (int k = 0; k < 3; ++k) {
-      EXPECT_EQ(numbers[7 * (i + 1) + static_cast<std::size_t>(k)], X_RC[i].translation()[k]);
+      EXPECT_EQ(bodies[i + 1].at(static_cast<std::size_t>(k)).get<double>(),
+                X_RC[i].translation()[k]);
     }
   }
-  EXPECT_NE(json.find("\"state\":\"rendering\""), std::string::npos);
-  EXPECT_NE(json.find("\"wrench_E_R\":[5,"), std::string::npos) << json;
+  EXPECT_EQ(frame.at("state"), "rendering");
+  EXPECT_EQ(frame.at("t").get<double>(), twin.getTime());
+  EXPECT_EQ(frame.at("q").size(), static_cast<std::size_t>(model->getNumJoints()));
+  EXPECT_EQ(frame.at("wrench_E_R").at(0).get<double>(), 5.0) << json;
+  EXPECT_EQ(frame.at("X_RE").size(), 7u);
+  EXPECT_EQ(json.find(' '), std::string::npos) << "a frame is compact: " << json;
+}
+
+// The browser parses every frame with JSON.parse: a non-finite number is written as null (JSON
+// has no NaN; the web front-end shows null as no value), never as "nan".
+TEST(ViewState, ANonFiniteValueIsNullAndTheFrameStillParses) {
+  auto model = std::make_shared<const RobotModel>(loadBuiltinModel("scara"));
+  const Twin twin(model, TwinParameters{}, TwinPlacement{});
+  ViewState view;
+  fillViewState(twin, "rendering", view);
+  view.wrench_E_R[2] = std::numeric_limits<double>::quiet_NaN();
+  view.qd[0] = std::numeric_limits<double>::infinity();
+  const Json frame = Json::parse(toViewJson(*model, view));
+  EXPECT_TRUE(frame.at("wrench_E_R").at(2).is_null());
+  EXPECT_TRUE(frame.at("qd").at(0).is_null());
+  EXPECT_TRUE(frame.at("wrench_E_R").at(0).is_number());
+}
+
+// The model description: a continuous joint's limits (infinite) are null (docs/visual.md).
+TEST(ViewState, TheModelJsonHasNullLimitsForAContinuousJoint) {
+  const RobotModel model = loadBuiltinModel("excavator");
+  const Json j = Json::parse(makeViewModelJson(model, VisualModel{}));
+  ASSERT_EQ(j.at("joints").size(), static_cast<std::size_t>(model.getNumJoints()));
+  ASSERT_EQ(j.at("bodies").size(), static_cast<std::size_t>(model.getNumJoints()) + 1);
+  EXPECT_EQ(j.at("bodies").at(0), "body_base");
+  EXPECT_EQ(j.at("frame"), "R");
+  int continuous = 0;
+  for (int i = 0; i < model.getNumJoints(); ++i) {
+    const Json& joint = j.at("joints").at(static_cast<std::size_t>(i));
+    EXPECT_EQ(joint.at("name"), model.getJoint(i).name);
+    if (model.getJoint(i).hasPositionLimits()) {
+      EXPECT_EQ(joint.at("lower").get<double>(), model.getJoint(i).lower);
+    } else {
+      ++continuous;
+      EXPECT_TRUE(joint.at("lower").is_null() && joint.at("upper").is_null()) << joint;
+    }
+  }
+  EXPECT_EQ(continuous, 1) << "excavator_swing";
 }
 
 }  // namespace
