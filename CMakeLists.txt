@@ -19,6 +19,13 @@ option(HAPTICTWIN_BUILD_BENCHMARKS "Build the Google Benchmark programs in bench
 option(HAPTICTWIN_SANITIZE "Build with -fsanitize=address,undefined (clang)" OFF)
 option(HAPTICTWIN_FUZZ "Build the libFuzzer targets in fuzz/ (clang; implies HAPTICTWIN_SANITIZE)"
        OFF)
+# HAPTICTWIN_INVARIANT checks of internal invariants (include/haptictwin/util/invariant.hpp) are
+# compiled in without NDEBUG; this option compiles them in any build type (for every target, so
+# the tests see the library's setting). tools/sanitize-and-fuzz.sh turns it on.
+option(HAPTICTWIN_CHECK_INVARIANTS "Compile in the internal invariant checks even with NDEBUG" OFF)
+if(HAPTICTWIN_CHECK_INVARIANTS)
+  add_compile_definitions(HAPTICTWIN_CHECK_INVARIANTS)
+endif()
 if(HAPTICTWIN_SANITIZE OR HAPTICTWIN_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "HAPTICTWIN_SANITIZE/HAPTICTWIN_FUZZ need clang "
@@ -88,6 +95,7 @@ add_library(haptictwin SHARED
   src/twin_parameters.cpp
   src/felt_mass.cpp
   src/wrench_sign.cpp
+  src/engine/engine_options.cpp
   src/engine/lcp_solver.cpp
   src/engine/reference_engine.cpp
   src/engine/simbody_engine.cpp

@@ -29,6 +29,8 @@
 
 #include "haptictwin/adapter.hpp"
 #include "haptictwin/engine/engine.hpp"
+#include "haptictwin/engine/reference_engine.hpp"
+#include "haptictwin/engine/simbody_engine.hpp"
 #include "haptictwin/model/builtin_models.hpp"
 #include "haptictwin/util/allocation_counter.hpp"
 #ifdef HAPTICTWIN_HAVE_MUJOCO
@@ -180,7 +182,7 @@ std::unique_ptr<CycleRunner> makeRunner(const std::string& engine, const ModelCa
   }
   if (engine == "simbody-stepper") {
     SimbodySolverOptions o;
-    o.stepper = SimbodySolverOptions::Stepper::kSimbody;
+    o.stepper = SimbodySolverOptions::Stepper::kSemiExplicitEuler;
     auto e = makeSimbodyEngine(c.model, TwinParameters{}, o);
     e->setState(0.0, c.home, Eigen::VectorXd::Zero(c.model->getNumJoints()));
     return std::make_unique<EngineRunner>(std::move(e));

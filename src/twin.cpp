@@ -7,26 +7,9 @@
 
 #include "haptictwin/adapter.hpp"
 #include "haptictwin/errors.hpp"
-#include "haptictwin/io/quote_input.hpp"
+#include "haptictwin/util/invariant.hpp"
 
 namespace haptictwin {
-
-const char* toString(EngineKind kind) {
-  switch (kind) {
-    case EngineKind::kSimbody:
-      return "simbody";
-    case EngineKind::kReference:
-      return "reference";
-  }
-  return "unknown";
-}
-
-EngineKind parseEngineKind(const std::string& name) {
-  if (name == "simbody") return EngineKind::kSimbody;
-  if (name == "reference") return EngineKind::kReference;
-  throw std::invalid_argument("unknown engine " + quoteInput(name) +
-                              " (known: simbody, reference)");
-}
 
 const char* toString(StepStatus status) {
   switch (status) {
@@ -44,26 +27,10 @@ const char* toString(StepStatus status) {
   return "unknown";
 }
 
-namespace {
-
-std::unique_ptr<Engine> makeEngine(EngineKind kind, std::shared_ptr<const RobotModel> model,
-                                   const TwinParameters& params) {
-  if (!model) throw std::invalid_argument("Twin: model is null");
-  switch (kind) {
-    case EngineKind::kSimbody:
-      return makeSimbodyEngine(std::move(model), params);
-    case EngineKind::kReference:
-      return makeReferenceEngine(std::move(model), params);
-  }
-  throw std::invalid_argument("unknown engine kind");
-}
-
-}  // namespace
-
 Twin::Twin(std::shared_ptr<const RobotModel> model, const TwinParameters& params,
            const TwinPlacement& placement, const Eigen::VectorXd& q0, OutOfLimits out_of_limits,
-           EngineKind engine)
-    : Twin(model, makeEngine(engine, model, params), placement, q0, out_of_limits) {}
+           const EngineOptions& engine)
+    : Twin(model, makeEngine(model, params, engine), placement, q0, out_of_limits) {}
 
 Twin::Twin(std::shared_ptr<const RobotModel> model, std::unique_ptr<Engine> engine,
            const TwinPlacement& placement, const Eigen::VectorXd& q0, OutOfLimits out_of_limits)
@@ -137,6 +104,9 @@ const Eigen::Isometry3d& Twin::step(double dt_s, const Vector6d& wrench_F_H) noe
   }
   if (last_status_ == StepStatus::kOk) {
     wrench_E_R_ = calcWrench_E_R(wrench_F_H, placement_.X_HR, engine_->getX_RE(), placement_.X_EF);
+    // Finite and bounded in, finite placement and pose (checked at construction, the engine's
+    // guard): finite out, as Engine::step requires.
+    HAPTICTWIN_INVARIANT(wrench_E_R_.allFinite(), "Twin: the adapter made a non-finite wrench");
   } else {
     wrench_E_R_.setZero();
     ++num_refused_;
@@ -144,7 +114,13 @@ const Eigen::Isometry3d& Twin::step(double dt_s, const Vector6d& wrench_F_H) noe
   const std::uint64_t failed_before = engine_->getNumFailedSteps();
   engine_->step(dt_s, wrench_E_R_);
   if (engine_->getNumFailedSteps() != failed_before) last_status_ = StepStatus::kEngineFailed;
+  HAPTICTWIN_INVARIANT(
+      engine_->getQ().size() == model_->getNumJoints() &&
+          engine_->getQd().size() == model_->getNumJoints() &&
+          engine_->getLimitStates().size() == static_cast<std::size_t>(model_->getNumJoints()),
+      "Twin: the engine's state is not sized for the twin's model");
   updateSetpoint();
+  HAPTICTWIN_INVARIANT(X_HF_setpoint_.matrix().allFinite(), "Twin: the setpoint is not finite");
   return X_HF_setpoint_;
 }
 

@@ -8,6 +8,7 @@ set(HAPTICTWIN_TESTS
   test_felt_mass
   test_engine_comparison
   test_impact_sweep
+  test_invariants
   test_joint_limits
   test_kinematics
   test_lcp_solver

@@ -1,9 +1,10 @@
-// A test double: a real engine whose next steps can be made to fail. It passes a NaN wrench to
-// the real engine (against Engine::step's contract), so the failure goes through that engine's
-// own step guard, reached through a Twin or a node as in a real run.
+// A test double: a real engine whose next steps can be made to fail. It passes an absurd but
+// finite wrench (kFailingWrench, within Engine::step's contract, which the invariant checks
+// enforce) to the real engine; the speeds it gives are far beyond the plausibility bound, so the
+// failure goes through that engine's own step guard, reached through a Twin or a node as in a
+// real run.
 #pragma once
 
-#include <limits>
 #include <memory>
 
 #include "haptictwin/engine/engine.hpp"
@@ -14,13 +15,16 @@ class FaultEngine final : public Engine {
  public:
   explicit FaultEngine(std::unique_ptr<Engine> inner) : inner_(std::move(inner)) {}
 
-  /// The next `steps` steps get a NaN wrench.
+  /// Each component (N or N m): the step's speeds overflow or exceed StepBounds::max_speed.
+  static constexpr double kFailingWrench = 1e200;
+
+  /// The next `steps` steps get the failing wrench.
   void failNextSteps(int steps) { fail_ = steps; }
 
   void step(double dt_s, const Vector6d& wrench_E_R) noexcept override {
     if (fail_ > 0) {
       --fail_;
-      inner_->step(dt_s, Vector6d::Constant(std::numeric_limits<double>::quiet_NaN()));
+      inner_->step(dt_s, Vector6d::Constant(kFailingWrench));
     } else {
       inner_->step(dt_s, wrench_E_R);
     }

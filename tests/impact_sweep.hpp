@@ -5,6 +5,7 @@
 #pragma once
 
 #include "haptictwin/engine/engine.hpp"
+#include "haptictwin/engine/simbody_engine.hpp"
 
 namespace haptictwin::test {
 

@@ -5,6 +5,8 @@
 
 #include "haptictwin/adapter.hpp"
 #include "haptictwin/engine/engine.hpp"
+#include "haptictwin/engine/reference_engine.hpp"
+#include "haptictwin/engine/simbody_engine.hpp"
 #include "haptictwin/io/trajectory_recorder.hpp"
 #include "haptictwin/model/builtin_models.hpp"
 #include "haptictwin/sim/scripted_wrench.hpp"

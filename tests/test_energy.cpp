@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "haptictwin/engine/engine.hpp"
+#include "haptictwin/engine/simbody_engine.hpp"
 #include "haptictwin/model/builtin_models.hpp"
 #include "test_support.hpp"
 

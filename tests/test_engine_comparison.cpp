@@ -7,6 +7,8 @@
 #include <iostream>
 
 #include "haptictwin/engine/engine.hpp"
+#include "haptictwin/engine/reference_engine.hpp"
+#include "haptictwin/engine/simbody_engine.hpp"
 #include "test_support.hpp"
 
 namespace haptictwin {

@@ -13,13 +13,13 @@ namespace {
 
 TEST(ImpactSweep, PgsLeavesNoJointMovingIntoItsStop) {
   SimbodySolverOptions plus;
-  plus.stepper = SimbodySolverOptions::Stepper::kSimbody;
+  plus.stepper = SimbodySolverOptions::Stepper::kSemiExplicitEuler;
   plus.solver = SimbodySolverOptions::Solver::kPlus;
   const test::SweepResult p = test::sweepImpacts(plus, 4000, 2024);
   std::cout << "[ sweep    ] PLUS: " << p.still_closing << " of " << p.states
             << " states end with a joint moving into its stop (worst " << p.worst << " rad/s)\n";
   SimbodySolverOptions pgs;
-  pgs.stepper = SimbodySolverOptions::Stepper::kSimbody;
+  pgs.stepper = SimbodySolverOptions::Stepper::kSemiExplicitEuler;
   const test::SweepResult g = test::sweepImpacts(pgs, 4000, 2024);
   std::cout << "[ sweep    ] PGS (defaults): " << g.still_closing << " of " << g.states
             << " (worst " << g.worst << " rad/s)\n";

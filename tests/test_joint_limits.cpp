@@ -13,6 +13,7 @@
 #include <iostream>
 
 #include "haptictwin/engine/engine.hpp"
+#include "haptictwin/engine/simbody_engine.hpp"
 #include "haptictwin/model/builtin_models.hpp"
 #include "test_support.hpp"
 

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "haptictwin/engine/engine.hpp"
+#include "haptictwin/engine/simbody_engine.hpp"
 #include "haptictwin/model/urdf_loader.hpp"
 #include "test_support.hpp"
 

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "haptictwin/engine/engine.hpp"
+#include "haptictwin/engine/reference_engine.hpp"
 #include "haptictwin/model/builtin_models.hpp"
 #include "haptictwin/util/allocation_counter.hpp"
 #include "mujoco_twin.hpp"

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "haptictwin/engine/engine.hpp"
+#include "haptictwin/engine/simbody_engine.hpp"
 
 namespace haptictwin {
 namespace {

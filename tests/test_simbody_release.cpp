@@ -17,6 +17,7 @@
 #include <iostream>
 
 #include "haptictwin/engine/engine.hpp"
+#include "haptictwin/engine/simbody_engine.hpp"
 #include "haptictwin/model/builtin_models.hpp"
 #include "test_support.hpp"
 
@@ -77,9 +78,10 @@ TEST(SimbodyRelease, EveryLoadedSimbodyLibraryWasCompiledWithNdebug) {
 // A joint pushed into its limit for 200 steps with stdout redirected to a file, which must stay
 // empty. Both steppers: kSimbody is the one Debian's build prints from.
 TEST(SimbodyRelease, SteppingAnEngagedStopWritesNothingToStdout) {
-  for (const auto stepper :
-       {SimbodySolverOptions::Stepper::kSimbody, SimbodySolverOptions::Stepper::kFixedStep}) {
-    SCOPED_TRACE(stepper == SimbodySolverOptions::Stepper::kSimbody ? "kSimbody" : "kFixedStep");
+  for (const auto stepper : {SimbodySolverOptions::Stepper::kSemiExplicitEuler,
+                             SimbodySolverOptions::Stepper::kStopStepper}) {
+    SCOPED_TRACE(stepper == SimbodySolverOptions::Stepper::kSemiExplicitEuler ? "kSemiExplicitEuler"
+                                                                              : "kStopStepper");
     auto model = std::make_shared<const RobotModel>(loadBuiltinModel("scara"));
     SimbodySolverOptions solver;
     solver.stepper = stepper;

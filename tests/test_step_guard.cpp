@@ -9,6 +9,8 @@
 #include <sstream>
 
 #include "fault_engine.hpp"
+#include "haptictwin/engine/reference_engine.hpp"
+#include "haptictwin/engine/simbody_engine.hpp"
 #include "haptictwin/engine/step_bounds.hpp"
 #include "haptictwin/errors.hpp"
 #include "haptictwin/io/session_summary.hpp"

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "haptictwin/engine/engine.hpp"
+#include "haptictwin/engine/simbody_engine.hpp"
 #include "haptictwin/model/builtin_models.hpp"
 #include "test_support.hpp"
 
@@ -14,7 +15,7 @@ namespace {
 
 SimbodySolverOptions simbodyStepper() {
   SimbodySolverOptions o;
-  o.stepper = SimbodySolverOptions::Stepper::kSimbody;
+  o.stepper = SimbodySolverOptions::Stepper::kSemiExplicitEuler;
   return o;
 }
 

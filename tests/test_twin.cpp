@@ -3,9 +3,12 @@
 #include <gtest/gtest.h>
 
 #include "haptictwin/adapter.hpp"
+#include "haptictwin/engine/simbody_engine.hpp"
+#include "haptictwin/errors.hpp"
 #include "haptictwin/model/builtin_models.hpp"
 #include "haptictwin/sim/scripted_wrench.hpp"
 #include "haptictwin/twin.hpp"
+#include "haptictwin/util/allocation_counter.hpp"
 
 namespace haptictwin {
 namespace {
@@ -149,6 +152,41 @@ TEST(Twin, RunsOnTheReferenceEngineAndAgreesWithSimbody) {
   EXPECT_LT((simbody.getX_HF_setpoint().translation() - reference.getX_HF_setpoint().translation())
                 .norm(),
             1e-3);
+}
+
+// EngineOptions carry the Simbody engine's settings through the Twin: with Simbody's own
+// SemiExplicitEulerTimeStepper the twin follows the same trajectory as with our StopStepper
+// (test_stop_stepper: 2e-10 rad), and it is Simbody's stepper that runs, since it allocates on
+// every step where ours never does.
+TEST(Twin, RunsSimbodysOwnStepperWhenTheEngineOptionsSaySo) {
+  auto model = panda();
+  EngineOptions semi_explicit_euler(EngineKind::kSimbody);
+  semi_explicit_euler.simbody.stepper = SimbodySolverOptions::Stepper::kSemiExplicitEuler;
+  Twin ours(model, TwinParameters{}, somePlacement(), pandaHome(*model));
+  Twin simbodys(model, TwinParameters{}, somePlacement(), pandaHome(*model), OutOfLimits::kReject,
+                semi_explicit_euler);
+  ScriptedWrench script;
+  std::uint64_t ours_allocations = 0, simbodys_allocations = 0;
+  for (int k = 0; k < 1000; ++k) {
+    const Vector6d w = script.calcWrench_F_H(k * 1e-3);
+    std::uint64_t before = getAllocationCount();
+    ours.step(1e-3, w);
+    ours_allocations += getAllocationCount() - before;
+    before = getAllocationCount();
+    simbodys.step(1e-3, w);
+    simbodys_allocations += getAllocationCount() - before;
+    ASSERT_EQ(simbodys.getLastStepStatus(), StepStatus::kOk) << "step " << k;
+  }
+  EXPECT_LT((ours.getQ() - simbodys.getQ()).lpNorm<Eigen::Infinity>(), 1e-9);
+  EXPECT_EQ(ours_allocations, 0u);
+  EXPECT_GE(simbodys_allocations, 1000u) << "Simbody's stepper allocates on every step";
+
+  // The settings reach makeSimbodyEngine, which checks them.
+  EngineOptions no_iterations;
+  no_iterations.simbody.pgs_max_iterations = 0;
+  EXPECT_THROW(Twin(model, TwinParameters{}, somePlacement(), pandaHome(*model),
+                    OutOfLimits::kReject, no_iterations),
+               ParameterError);
 }
 
 }  // namespace

@@ -2,7 +2,8 @@
 # The sanitizer build of the unit tests and the fuzz targets (docs/testing.md): CI runs this after
 # the README's test command. Stages, in order (default: all of them):
 #   deps   apt-get install clang and its sanitizer/libFuzzer runtimes (as root, else sudo)
-#   build  configure and build $BUILD_DIR with clang, ASan + UBSan (UB fatal) and libFuzzer
+#   build  configure and build $BUILD_DIR with clang, ASan + UBSan (UB fatal), libFuzzer and
+#          the invariant checks (HAPTICTWIN_CHECK_INVARIANTS)
 #   test   ctest in $BUILD_DIR, except the tests that cannot run there (EXCLUDED_TESTS)
 #   fuzz   each fuzz target for FUZZ_SECONDS with its seed corpora; any finding fails
 # Usage: tools/sanitize-and-fuzz.sh [STAGE...] [fuzz_TARGET...]
@@ -52,7 +53,8 @@ stage_deps() {
 
 stage_build() {
   cmake -S . -B "$BUILD_DIR" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DHAPTICTWIN_SANITIZE=ON -DHAPTICTWIN_FUZZ=ON -DHAPTICTWIN_BUILD_BENCHMARKS=OFF >/dev/null &&
+    -DHAPTICTWIN_SANITIZE=ON -DHAPTICTWIN_FUZZ=ON -DHAPTICTWIN_CHECK_INVARIANTS=ON \
+    -DHAPTICTWIN_BUILD_BENCHMARKS=OFF >/dev/null &&
     cmake --build "$BUILD_DIR" -j"$JOBS"
 }
 

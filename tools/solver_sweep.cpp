@@ -14,7 +14,7 @@ int main(int argc, char** argv) {
   std::printf("%-6s %-9s %-9s %-14s %s\n", "solver", "tol", "max_iter", "still_closing",
               "worst (rad/s)");
   SimbodySolverOptions plus;
-  plus.stepper = SimbodySolverOptions::Stepper::kSimbody;
+  plus.stepper = SimbodySolverOptions::Stepper::kSemiExplicitEuler;
   plus.solver = SimbodySolverOptions::Solver::kPlus;
   auto r = haptictwin::test::sweepImpacts(plus, states, seed);
   std::printf("%-6s %-9s %-9s %5d / %-6d %.3g\n", "PLUS", "-", "-", r.still_closing, r.states,
@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
   for (double tol : {1e-6, 1e-10, 1e-13}) {
     for (int iters : {100, 1000, 10000}) {
       SimbodySolverOptions o;
-      o.stepper = SimbodySolverOptions::Stepper::kSimbody;
+      o.stepper = SimbodySolverOptions::Stepper::kSemiExplicitEuler;
       o.pgs_convergence_tol = tol;
       o.pgs_max_iterations = iters;
       r = haptictwin::test::sweepImpacts(o, states, seed);

@@ -9,20 +9,11 @@
 #include <string>
 
 #include "haptictwin/engine/engine.hpp"
+#include "haptictwin/engine/engine_options.hpp"
 #include "haptictwin/model/robot_model.hpp"
 #include "haptictwin/twin_parameters.hpp"
 
 namespace haptictwin {
-
-enum class EngineKind {
-  kSimbody,    ///< the product engine (Simbody), the default
-  kReference,  ///< the paper's Algorithm 1 on KDL, for comparison
-};
-
-/// Returns "simbody" or "reference"; parseEngineKind() is its inverse (throws
-/// std::invalid_argument).
-const char* toString(EngineKind kind);
-EngineKind parseEngineKind(const std::string& name);
 
 /// Where the twin sits relative to the haptic robot (paper Fig. 2).
 struct TwinPlacement {
@@ -51,10 +42,11 @@ class Twin {
   /// configuration). A joint of q0 outside its limits throws ConfigurationError unless
   /// `out_of_limits` is kClamp, so the twin never starts with a jump. Throws ParameterError for
   /// invalid parameters or a non-finite placement, ModelError for a model whose mass matrix or
-  /// Jacobian is not finite (calcStepBounds).
+  /// Jacobian is not finite (calcStepBounds). `engine` chooses the engine and its settings (an
+  /// EngineKind alone: that engine with its defaults).
   Twin(std::shared_ptr<const RobotModel> model, const TwinParameters& params,
        const TwinPlacement& placement, const Eigen::VectorXd& q0 = Eigen::VectorXd(),
-       OutOfLimits out_of_limits = OutOfLimits::kReject, EngineKind engine = EngineKind::kSimbody);
+       OutOfLimits out_of_limits = OutOfLimits::kReject, const EngineOptions& engine = {});
   /// The same on an engine made elsewhere (other solver options, or a test double); its model
   /// must be `model` (std::invalid_argument otherwise) and its parameters become the twin's.
   Twin(std::shared_ptr<const RobotModel> model, std::unique_ptr<Engine> engine,

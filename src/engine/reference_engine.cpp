@@ -12,10 +12,12 @@
 #include <cmath>
 #include <limits>
 
-#include "step_guard.hpp"
+#include "clamp_to_limits.hpp"
+#include "engine_base.hpp"
+#include "limit_state.hpp"
 
-#include "haptictwin/engine/engine.hpp"
 #include "haptictwin/engine/lcp_solver.hpp"
+#include "haptictwin/engine/reference_engine.hpp"
 #include "haptictwin/errors.hpp"
 #include "haptictwin/io/quote_input.hpp"
 #include "haptictwin/model/artificial_inertia.hpp"
@@ -64,12 +66,10 @@ KDL::Chain buildChain(const RobotModel& model, const std::vector<BodyInertia>& i
   return chain;
 }
 
-class ReferenceEngine final : public Engine {
+class ReferenceEngine final : public detail::EngineBase {
  public:
   ReferenceEngine(std::shared_ptr<const RobotModel> model, const TwinParameters& params)
-      : model_(std::move(model)),
-        params_(params),
-        n_(model_->getNumJoints()),
+      : EngineBase(std::move(model), params),
         chain_(buildChain(*model_, calcArtificialInertia(*model_, params_))),
         dyn_(chain_, KDL::Vector::Zero()),
         jac_solver_(chain_),
@@ -80,16 +80,12 @@ class ReferenceEngine final : public Engine {
         kH_(static_cast<unsigned>(n_)),
         kJ_(static_cast<unsigned>(n_)),
         llt_(n_),
-        lcp_(countLimited()),
-        guard_(n_, std::numeric_limits<double>::infinity()) {
-    params_.validate();
-    q_.setZero(n_);
-    qd_.setZero(n_);
+        lcp_(countLimited()) {
     H_.setZero(n_, n_);
     J_.setZero(6, n_);
     c_.setZero(n_);
-    for (Eigen::VectorXd* v :
-         {&tau_hat_, &u_, &qdd_, &q_stage_, &qd_stage_, &k_qd_sum_, &k_qdd_sum_, &q0_, &qd0_}) {
+    for (Eigen::VectorXd* v : {&tau_hat_, &qdd_free_, &qdd_, &q_stage_, &qd_stage_, &k_qd_sum_,
+                               &k_qdd_sum_, &q0_, &qd0_}) {
       v->setZero(n_);
     }
     HinvF_.setZero(n_, n_);
@@ -98,7 +94,6 @@ class ReferenceEngine final : public Engine {
     x_.setZero(n_);
     contact_joint_.assign(static_cast<size_t>(n_), 0);
     contact_sign_.assign(static_cast<size_t>(n_), 0.0);
-    limit_states_.assign(static_cast<size_t>(n_), LimitState::kFree);
     damping_ << params_.d_cart_p_Nspm, params_.d_cart_p_Nspm, params_.d_cart_p_Nspm,
         params_.d_cart_theta_Nmsprad, params_.d_cart_theta_Nmsprad, params_.d_cart_theta_Nmsprad;
     setState(0.0, model_->getDefaultConfiguration(), Eigen::VectorXd::Zero(n_));
@@ -113,8 +108,6 @@ class ReferenceEngine final : public Engine {
   }
 
   const char* getName() const override { return "reference"; }
-  const RobotModel& getModel() const override { return *model_; }
-  const TwinParameters& getParameters() const override { return params_; }
 
   void setState(double time_s, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) override {
     model_->checkConfiguration(q);
@@ -122,15 +115,38 @@ class ReferenceEngine final : public Engine {
     guard_.checkStartSpeed(qd);
     q_ = q;
     qd_ = qd;
-    time_ = time_s;
-    time_compensation_ = 0.0;
+    clock_.reset(time_s);
     updateContacts();
     updatePose();
   }
 
+  void stopMotion() noexcept override { qd_.setZero(); }  // q, contacts and pose unchanged
+
+  Eigen::MatrixXd calcMassMatrix() const override {
+    calcMassMatrixAt(q_);
+    return H_;
+  }
+  Eigen::VectorXd calcBiasTorques() const override {
+    calcCoriolisAt(q_, qd_);
+    return c_;
+  }
+  Jacobian calcJacobian() const override {
+    calcJacobianAt(q_);
+    return J_;
+  }
+  double calcKineticEnergy() const override {
+    const Eigen::MatrixXd H = calcMassMatrix();
+    return 0.5 * qd_.dot(H * qd_);
+  }
+
+ private:
   // Algorithm 1 of the paper, one step.
-  void step(double dt, const Vector6d& wrench_E_R) noexcept override {
-    guard_.save(time_, time_compensation_, q_, qd_, X_RE_);
+  void takeStep(double dt, const Vector6d& wrench_E_R) noexcept override {
+    HAPTICTWIN_INVARIANT(q_stage_.size() == n_ && qd_stage_.size() == n_ && HinvF_.rows() == n_ &&
+                             HinvF_.cols() == n_ && A_.rows() == n_ && b_.size() == n_ &&
+                             contact_joint_.size() == static_cast<std::size_t>(n_),
+                         "reference engine: a workspace is not sized for the model");
+    guard_.save(clock_, q_, qd_, X_RE_);
     lcp_failed_ = false;
     // Lines 2-4: impact with the contacts found after the previous step (eq. 20-22).
     if (m_ > 0) {
@@ -139,7 +155,6 @@ class ReferenceEngine final : public Engine {
       calcHinvF();
       for (int i = 0; i < m_; ++i) b_[i] = sign(i) * qd_[joint(i)];
       if (!lcp_.solve(A_.topLeftCorner(m_, m_), b_.head(m_), x_.head(m_))) lcp_failed_ = true;
-      max_residual_ = std::max(max_residual_, lcp_.getResidual());
       qd_.noalias() += HinvF_.leftCols(m_) * x_.head(m_);
     }
     // Lines 5-12: constrained dynamics (eq. 12-19), integrated with RK4. The contact set F is
@@ -165,52 +180,18 @@ class ReferenceEngine final : public Engine {
     q_ = q0_ + (h / 6.0) * k_qd_sum_;
     qd_ = qd0_ + (h / 6.0) * k_qdd_sum_;
     // Lines 13-14: clamp to the limits, then the contact set for the next step (eq. 14, 16).
-    for (int i = 0; i < n_; ++i) {
-      const Joint& j = model_->getJoint(i);
-      if (j.hasPositionLimits()) q_[i] = std::min(std::max(q_[i], j.lower), j.upper);
-    }
-    advanceTime(dt);
+    for (int i = 0; i < n_; ++i) q_[i] = detail::clampToLimits(q_[i], model_->getJoint(i));
+    clock_.advance(dt);
     updateContacts();
     updatePose();
     // A failed complementarity solve (any of the up to five) or a diverged state fails the
     // whole step, once.
     if (lcp_failed_ || !guard_.accepts(q_, qd_, X_RE_)) {
-      guard_.restore(time_, time_compensation_, q_, qd_, X_RE_);
+      guard_.restore(clock_, q_, qd_, X_RE_);
       updateContacts();
     }
   }
 
-  void stopMotion() noexcept override { qd_.setZero(); }  // q, contacts and pose unchanged
-
-  double getTime() const override { return time_; }
-  const Eigen::VectorXd& getQ() const override { return q_; }
-  const Eigen::VectorXd& getQd() const override { return qd_; }
-  const Eigen::Isometry3d& getX_RE() const override { return X_RE_; }
-  const std::vector<LimitState>& getLimitStates() const override { return limit_states_; }
-  std::uint64_t getNumFailedSteps() const override { return guard_.getNumFailedSteps(); }
-  const StepBounds& getStepBounds() const override { return bounds_; }
-
-  Eigen::MatrixXd calcMassMatrix() const override {
-    calcMassMatrixAt(q_);
-    return H_;
-  }
-  Eigen::VectorXd calcBiasTorques() const override {
-    calcCoriolisAt(q_, qd_);
-    return c_;
-  }
-  Jacobian calcJacobian() const override {
-    calcJacobianAt(q_);
-    return J_;
-  }
-  double calcKineticEnergy() const override {
-    const Eigen::MatrixXd H = calcMassMatrix();
-    return 0.5 * qd_.dot(H * qd_);
-  }
-
-  /// Largest complementarity residual of any LCP solved so far.
-  double getMaxResidual() const { return max_residual_; }
-
- private:
   int countLimited() const {
     int m = 0;
     for (const Joint& j : model_->getJoints()) m += j.hasPositionLimits() ? 1 : 0;
@@ -273,14 +254,13 @@ class ReferenceEngine final : public Engine {
     tau_hat_.noalias() = J_.transpose() * cart_;
     tau_hat_ -= params_.d_joint * qd + c_;
     if (!mass_matrix_ready) llt_.compute(H_);
-    u_ = tau_hat_;
-    llt_.solveInPlace(u_);
-    qdd_ = u_;
+    qdd_free_ = tau_hat_;
+    llt_.solveInPlace(qdd_free_);
+    qdd_ = qdd_free_;
     if (m_ > 0) {
       calcHinvF();
-      for (int i = 0; i < m_; ++i) b_[i] = sign(i) * u_[joint(i)];
+      for (int i = 0; i < m_; ++i) b_[i] = sign(i) * qdd_free_[joint(i)];
       if (!lcp_.solve(A_.topLeftCorner(m_, m_), b_.head(m_), x_.head(m_))) lcp_failed_ = true;
-      max_residual_ = std::max(max_residual_, lcp_.getResidual());
       qdd_.noalias() += HinvF_.leftCols(m_) * x_.head(m_);
     }
   }
@@ -290,15 +270,7 @@ class ReferenceEngine final : public Engine {
     m_ = 0;
     const double tol = params_.limit_contact_tolerance;
     for (int i = 0; i < n_; ++i) {
-      const Joint& j = model_->getJoint(i);
-      LimitState ls = LimitState::kFree;
-      if (j.hasPositionLimits()) {
-        if (q_[i] >= j.upper - tol) {
-          ls = LimitState::kAtUpper;
-        } else if (q_[i] <= j.lower + tol) {
-          ls = LimitState::kAtLower;
-        }
-      }
+      const LimitState ls = detail::classifyLimit(model_->getJoint(i), q_[i], tol);
       limit_states_[static_cast<size_t>(i)] = ls;
       if (ls != LimitState::kFree) {
         contact_joint_[static_cast<size_t>(m_)] = i;
@@ -317,16 +289,6 @@ class ReferenceEngine final : public Engine {
     }
   }
 
-  void advanceTime(double dt) {  // Kahan summation, as in the Simbody engine
-    const double y = dt - time_compensation_;
-    const double t = time_ + y;
-    time_compensation_ = (t - time_) - y;
-    time_ = t;
-  }
-
-  std::shared_ptr<const RobotModel> model_;
-  TwinParameters params_;
-  int n_;
   KDL::Chain chain_;
   // KDL's solvers and our scratch buffers are not const; the analysis calls are, so they are
   // mutable (the state q_, qd_ is never touched by them).
@@ -340,11 +302,12 @@ class ReferenceEngine final : public Engine {
   Eigen::LLT<Eigen::MatrixXd> llt_;
   LcpSolver lcp_;
 
-  Eigen::VectorXd q_, qd_;
   mutable Eigen::MatrixXd H_;
   mutable Jacobian J_;
   mutable Eigen::VectorXd c_;
-  Eigen::VectorXd tau_hat_, u_, qdd_, q_stage_, qd_stage_, k_qd_sum_, k_qdd_sum_, q0_, qd0_;
+  // qdd_free_: H^-1 tau_hat, the acceleration without the limits (rad/s^2 or m/s^2); qdd_: with
+  // them.
+  Eigen::VectorXd tau_hat_, qdd_free_, qdd_, q_stage_, qd_stage_, k_qd_sum_, k_qdd_sum_, q0_, qd0_;
   Vector6d damping_, v_RE_, cart_;
   Eigen::MatrixXd HinvF_, A_;
   Eigen::VectorXd b_, x_;
@@ -352,13 +315,7 @@ class ReferenceEngine final : public Engine {
   std::vector<double> contact_sign_;
   int m_ = 0;
 
-  double time_ = 0.0, time_compensation_ = 0.0;
-  Eigen::Isometry3d X_RE_ = Eigen::Isometry3d::Identity();
-  std::vector<LimitState> limit_states_;
-  detail::StepGuard guard_;
-  StepBounds bounds_;
   bool lcp_failed_ = false;
-  double max_residual_ = 0.0;
 };
 
 }  // namespace

@@ -8,35 +8,22 @@
 #include <cmath>
 #include <limits>
 
-#include "step_guard.hpp"
+#include "clamp_to_limits.hpp"
+#include "engine_base.hpp"
+#include "limit_state.hpp"
+#include "simbody_conversions.hpp"
 #include "stop_stepper.hpp"
 
-#include "haptictwin/engine/engine.hpp"
+#include "haptictwin/engine/simbody_engine.hpp"
 #include "haptictwin/errors.hpp"
 #include "haptictwin/model/artificial_inertia.hpp"
 
 namespace haptictwin {
 namespace {
 
-SimTK::Vec3 toVec3(const Eigen::Vector3d& v) {
-  return SimTK::Vec3(v.x(), v.y(), v.z());
-}
-
-SimTK::Transform toTransform(const Eigen::Isometry3d& X) {
-  const Eigen::Matrix3d& R = X.linear();
-  SimTK::Mat33 m;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) m(r, c) = R(r, c);
-  return SimTK::Transform(SimTK::Rotation(m, true), toVec3(X.translation()));
-}
-
-void toIsometry(const SimTK::Transform& X, Eigen::Isometry3d& out) {
-  const SimTK::Mat33& R = X.R().asMat33();
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) out.linear()(r, c) = R(r, c);
-    out.translation()[r] = X.p()[r];
-  }
-}
+using detail::toIsometry;
+using detail::toTransform;
+using detail::toVec3;
 
 // A rotation whose `from` axis (z for Pin, x for Slider) is mapped onto the unit vector `axis`.
 Eigen::Isometry3d alignAxis(const Eigen::Vector3d& from, const Eigen::Vector3d& axis) {
@@ -87,22 +74,12 @@ class TwinForces : public SimTK::Force::Custom::Implementation {
   SimTK::Vec3 m_E_R_{0, 0, 0};
 };
 
-class SimbodyEngine final : public Engine {
+class SimbodyEngine final : public detail::EngineBase {
  public:
   SimbodyEngine(std::shared_ptr<const RobotModel> model, const TwinParameters& params,
                 const SimbodySolverOptions& solver)
-      : model_(std::move(model)),
-        params_(params),
-        solver_(solver),
-        matter_(system_),
-        forces_(system_),
-        n_(model_->getNumJoints()),
-        guard_(n_, std::numeric_limits<double>::infinity()) {
-    params_.validate();
+      : EngineBase(std::move(model), params), solver_(solver), matter_(system_), forces_(system_) {
     buildSystem();
-    q_.resize(n_);
-    qd_.resize(n_);
-    limit_states_.assign(static_cast<size_t>(n_), LimitState::kFree);
     setState(0.0, model_->getDefaultConfiguration(), Eigen::VectorXd::Zero(n_));
     // On a scratch State: setting q there costs a realization, a full setState() ten times more.
     bounds_ =
@@ -120,8 +97,6 @@ class SimbodyEngine final : public Engine {
   }
 
   const char* getName() const override { return "simbody"; }
-  const RobotModel& getModel() const override { return *model_; }
-  const TwinParameters& getParameters() const override { return params_; }
 
   void setState(double time_s, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) override {
     model_->checkConfiguration(q);
@@ -133,37 +108,14 @@ class SimbodyEngine final : public Engine {
       bodies_[static_cast<size_t>(i)].setOneQ(s, 0, q[i]);
       bodies_[static_cast<size_t>(i)].setOneU(s, 0, qd[i]);
     }
-    if (stepper_) {
-      stepper_->initialize(s);
+    if (simbody_stepper_) {
+      simbody_stepper_->initialize(s);
     } else {
       state_ = s;
       stop_stepper_->prepare(state_);
     }
-    time_ = time_s;
-    time_compensation_ = 0.0;
+    clock_.reset(time_s);
     readOutputs();
-  }
-
-  void step(double dt_s, const Vector6d& wrench_E_R) noexcept override {
-    guard_.save(time_, time_compensation_, q_, qd_, X_RE_);
-    try {
-      forces_impl_->setWrench_E_R(wrench_E_R);
-      SimTK::State& s = updState();
-      // Dynamics may be realized with the previous wrench; force a re-evaluation.
-      s.invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
-      if (stepper_) {
-        stepper_->stepTo(s.getTime() + dt_s);
-        clampToLimits(s);
-      } else if (!stop_stepper_->step(s, dt_s)) {  // clamps, too
-        restoreState();
-        return;
-      }
-      advanceTime(dt_s);
-      readOutputs();
-      if (!guard_.accepts(q_, qd_, X_RE_)) restoreState();
-    } catch (...) {
-      restoreState();
-    }
   }
 
   // In place, unlike setState(): the State keeps its cache entries, so nothing is allocated.
@@ -177,14 +129,6 @@ class SimbodyEngine final : public Engine {
       // Setting speeds and realizing Position at a q that was already realized does not throw.
     }
   }
-
-  double getTime() const override { return time_; }
-  const Eigen::VectorXd& getQ() const override { return q_; }
-  const Eigen::VectorXd& getQd() const override { return qd_; }
-  const Eigen::Isometry3d& getX_RE() const override { return X_RE_; }
-  const std::vector<LimitState>& getLimitStates() const override { return limit_states_; }
-  std::uint64_t getNumFailedSteps() const override { return guard_.getNumFailedSteps(); }
-  const StepBounds& getStepBounds() const override { return bounds_; }
 
   Eigen::MatrixXd calcMassMatrix() const override {
     return massMatrixAt(realized(SimTK::Stage::Position));
@@ -207,6 +151,28 @@ class SimbodyEngine final : public Engine {
   }
 
  private:
+  void takeStep(double dt_s, const Vector6d& wrench_E_R) noexcept override {
+    guard_.save(clock_, q_, qd_, X_RE_);
+    try {
+      forces_impl_->setWrench_E_R(wrench_E_R);
+      SimTK::State& s = updState();
+      // Dynamics may be realized with the previous wrench; force a re-evaluation.
+      s.invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
+      if (simbody_stepper_) {
+        simbody_stepper_->stepTo(s.getTime() + dt_s);
+        clampToLimits(s);
+      } else if (!stop_stepper_->step(s, dt_s)) {  // clamps, too
+        restoreState();
+        return;
+      }
+      clock_.advance(dt_s);
+      readOutputs();
+      if (!guard_.accepts(q_, qd_, X_RE_)) restoreState();
+    } catch (...) {
+      restoreState();
+    }
+  }
+
   // H(q) and J(q) at a State realized through Position.
   Eigen::MatrixXd massMatrixAt(const SimTK::State& s) const {
     SimTK::Matrix M;
@@ -286,7 +252,7 @@ class SimbodyEngine final : public Engine {
       coordinates.push_back({q_index_.back(), u_index_.back()});
     }
 
-    if (solver_.stepper == SimbodySolverOptions::Stepper::kFixedStep) {
+    if (solver_.stepper == SimbodySolverOptions::Stepper::kStopStepper) {
       std::vector<detail::JointStops> stops;
       for (const LimitedJoint& l : limited) {
         const size_t i = static_cast<size_t>(l.joint);
@@ -297,42 +263,41 @@ class SimbodyEngine final : public Engine {
           system_, std::move(coordinates), std::move(stops), params_.limit_contact_tolerance);
       return;
     }
-    stepper_ = std::make_unique<SimTK::SemiExplicitEulerTimeStepper>(system_);
-    stepper_->setConstraintTolerance(params_.limit_contact_tolerance);
-    stepper_->setRestitutionModel(SimTK::SemiExplicitEulerTimeStepper::NoRestitution);
-    stepper_->setInducedImpactModel(SimTK::SemiExplicitEulerTimeStepper::Simultaneous);
+    simbody_stepper_ = std::make_unique<SimTK::SemiExplicitEulerTimeStepper>(system_);
+    simbody_stepper_->setConstraintTolerance(params_.limit_contact_tolerance);
+    simbody_stepper_->setRestitutionModel(SimTK::SemiExplicitEulerTimeStepper::NoRestitution);
+    simbody_stepper_->setInducedImpactModel(SimTK::SemiExplicitEulerTimeStepper::Simultaneous);
     // We clamp q onto the limits after each step (paper Algorithm 1, line 14) instead.
-    stepper_->setPositionProjectionMethod(
+    simbody_stepper_->setPositionProjectionMethod(
         SimTK::SemiExplicitEulerTimeStepper::NoPositionProjection);
     // PGS at a tight tolerance: Simbody's default PLUS solver was seen to engage the wrong set
     // of stops when several are near at once (docs/simbody-engine.md).
     if (solver_.solver == SimbodySolverOptions::Solver::kPlus) {
-      stepper_->setImpulseSolverType(SimTK::SemiExplicitEulerTimeStepper::PLUS);
+      simbody_stepper_->setImpulseSolverType(SimTK::SemiExplicitEulerTimeStepper::PLUS);
       return;  // initialize() creates it with Simbody's defaults
     }
-    stepper_->setImpulseSolverType(SimTK::SemiExplicitEulerTimeStepper::PGS);
-    auto* pgs = new SimTK::PGSImpulseSolver(stepper_->getDefaultFrictionTransitionVelocityInUse());
+    simbody_stepper_->setImpulseSolverType(SimTK::SemiExplicitEulerTimeStepper::PGS);
+    auto* pgs =
+        new SimTK::PGSImpulseSolver(simbody_stepper_->getDefaultFrictionTransitionVelocityInUse());
     pgs->setConvergenceTol(solver_.pgs_convergence_tol);
     pgs->setMaxIterations(solver_.pgs_max_iterations);
-    stepper_->setImpulseSolver(pgs);  // the stepper owns it
+    simbody_stepper_->setImpulseSolver(pgs);  // the stepper owns it
   }
 
+  // Paper Algorithm 1, line 14, after Simbody's stepper (ours clamps in StopStepper::step).
   void clampToLimits(SimTK::State& s) const {
     for (int i = 0; i < n_; ++i) {
-      const Joint& j = model_->getJoint(i);
-      if (!j.hasPositionLimits()) continue;
       const SimTK::QIndex qx = q_index_[static_cast<size_t>(i)];
       const double q = s.getQ()[qx];
-      if (q > j.upper) {
-        s.updQ()[qx] = j.upper;
-      } else if (q < j.lower) {
-        s.updQ()[qx] = j.lower;
-      }
+      const double clamped = detail::clampToLimits(q, model_->getJoint(i));
+      if (clamped != q) s.updQ()[qx] = clamped;  // updQ() invalidates the realized cache
     }
   }
 
-  const SimTK::State& getState() const { return stepper_ ? stepper_->getState() : state_; }
-  SimTK::State& updState() { return stepper_ ? stepper_->updState() : state_; }
+  const SimTK::State& getState() const {
+    return simbody_stepper_ ? simbody_stepper_->getState() : state_;
+  }
+  SimTK::State& updState() { return simbody_stepper_ ? simbody_stepper_->updState() : state_; }
 
   // Copies the stepper state into our Eigen outputs (no allocation: sizes are fixed).
   void readOutputs() {
@@ -341,32 +306,15 @@ class SimbodyEngine final : public Engine {
     for (int i = 0; i < n_; ++i) {
       q_[i] = s.getQ()[q_index_[static_cast<size_t>(i)]];
       qd_[i] = s.getU()[u_index_[static_cast<size_t>(i)]];
-      const Joint& j = model_->getJoint(i);
-      LimitState ls = LimitState::kFree;
-      if (j.hasPositionLimits()) {
-        if (q_[i] >= j.upper - params_.limit_contact_tolerance) {
-          ls = LimitState::kAtUpper;
-        } else if (q_[i] <= j.lower + params_.limit_contact_tolerance) {
-          ls = LimitState::kAtLower;
-        }
-      }
-      limit_states_[static_cast<size_t>(i)] = ls;
+      limit_states_[static_cast<size_t>(i)] =
+          detail::classifyLimit(model_->getJoint(i), q_[i], params_.limit_contact_tolerance);
     }
     toIsometry(bodies_.back().getBodyTransform(s) * X_CE_, X_RE_);
   }
 
-  // Our clock, summed with Kahan compensation so that 10000 steps of 1 ms read 10 s (the forces
-  // do not depend on time, so Simbody's own clock only sets the step length).
-  void advanceTime(double dt_s) {
-    const double y = dt_s - time_compensation_;
-    const double t = time_ + y;
-    time_compensation_ = (t - time_) - y;
-    time_ = t;
-  }
-
   // A failed step: back to the state from before it (the guard's copies), counted once.
   void restoreState() noexcept {
-    guard_.restore(time_, time_compensation_, q_, qd_, X_RE_);
+    guard_.restore(clock_, q_, qd_, X_RE_);
     try {
       SimTK::State& s = updState();
       for (int i = 0; i < n_; ++i) {
@@ -385,13 +333,10 @@ class SimbodyEngine final : public Engine {
     return s;
   }
 
-  std::shared_ptr<const RobotModel> model_;
-  TwinParameters params_;
   SimbodySolverOptions solver_;
   SimTK::MultibodySystem system_;
   SimTK::SimbodyMatterSubsystem matter_;
   SimTK::GeneralForceSubsystem forces_;
-  int n_;
   std::vector<SimTK::MobilizedBody> bodies_;
   std::vector<SimTK::QIndex> q_index_;
   std::vector<SimTK::UIndex> u_index_;
@@ -401,15 +346,7 @@ class SimbodyEngine final : public Engine {
   // Exactly one of the two steps the state: ours (with state_) or Simbody's (owns its state).
   std::unique_ptr<detail::StopStepper> stop_stepper_;
   SimTK::State state_;
-  std::unique_ptr<SimTK::SemiExplicitEulerTimeStepper> stepper_;
-
-  double time_ = 0.0;
-  double time_compensation_ = 0.0;
-  Eigen::VectorXd q_, qd_;
-  Eigen::Isometry3d X_RE_ = Eigen::Isometry3d::Identity();
-  std::vector<LimitState> limit_states_;
-  detail::StepGuard guard_;
-  StepBounds bounds_;
+  std::unique_ptr<SimTK::SemiExplicitEulerTimeStepper> simbody_stepper_;
 };
 
 }  // namespace

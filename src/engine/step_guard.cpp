@@ -3,16 +3,18 @@
 #include <string>
 
 #include "haptictwin/errors.hpp"
+#include "haptictwin/util/invariant.hpp"
 
 namespace haptictwin::detail {
 
 StepGuard::StepGuard(int n, double max_speed)
     : max_speed_(max_speed), q_(Eigen::VectorXd::Zero(n)), qd_(Eigen::VectorXd::Zero(n)) {}
 
-void StepGuard::save(double time_s, double time_compensation_s, const Eigen::VectorXd& q,
-                     const Eigen::VectorXd& qd, const Eigen::Isometry3d& X_RE) noexcept {
-  time_s_ = time_s;
-  time_compensation_s_ = time_compensation_s;
+void StepGuard::save(const KahanClock& clock, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                     const Eigen::Isometry3d& X_RE) noexcept {
+  HAPTICTWIN_INVARIANT(q.size() == q_.size() && qd.size() == qd_.size(),
+                       "the step guard's copies are sized for another number of joints");
+  clock_ = clock;
   q_ = q;
   qd_ = qd;
   X_RE_ = X_RE;
@@ -25,10 +27,11 @@ bool StepGuard::accepts(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
   return q.allFinite() && qd.allFinite() && X_RE.matrix().allFinite() && qd.norm() <= max_speed_;
 }
 
-void StepGuard::restore(double& time_s, double& time_compensation_s, Eigen::VectorXd& q,
-                        Eigen::VectorXd& qd, Eigen::Isometry3d& X_RE) noexcept {
-  time_s = time_s_;
-  time_compensation_s = time_compensation_s_;
+void StepGuard::restore(KahanClock& clock, Eigen::VectorXd& q, Eigen::VectorXd& qd,
+                        Eigen::Isometry3d& X_RE) noexcept {
+  HAPTICTWIN_INVARIANT(q.size() == q_.size() && qd.size() == qd_.size(),
+                       "the step guard's copies are sized for another number of joints");
+  clock = clock_;
   q = q_;
   qd = qd_;
   X_RE = X_RE_;

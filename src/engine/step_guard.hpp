@@ -7,6 +7,8 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 
+#include "kahan_clock.hpp"
+
 namespace haptictwin::detail {
 
 class StepGuard {
@@ -15,17 +17,17 @@ class StepGuard {
   /// infinite. Not real-time.
   StepGuard(int n, double max_speed);
 
-  /// Keeps time (s), its summation compensation (s), q, qd and the pose X_RE from before a
-  /// step. Never allocates (the sizes are those of construction).
-  void save(double time_s, double time_compensation_s, const Eigen::VectorXd& q,
-            const Eigen::VectorXd& qd, const Eigen::Isometry3d& X_RE) noexcept;
+  /// Keeps the clock, q, qd and the pose X_RE from before a step. Never allocates (the sizes
+  /// are those of construction).
+  void save(const KahanClock& clock, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+            const Eigen::Isometry3d& X_RE) noexcept;
 
   /// Whether the state after a step is finite and plausible.
   bool accepts(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                const Eigen::Isometry3d& X_RE) const noexcept;
 
   /// Writes the saved state back and counts one failed step. Never allocates.
-  void restore(double& time_s, double& time_compensation_s, Eigen::VectorXd& q, Eigen::VectorXd& qd,
+  void restore(KahanClock& clock, Eigen::VectorXd& q, Eigen::VectorXd& qd,
                Eigen::Isometry3d& X_RE) noexcept;
 
   /// Throws ConfigurationError when a start speed is beyond the bound (a set-up call).
@@ -35,7 +37,7 @@ class StepGuard {
 
  private:
   double max_speed_;
-  double time_s_ = 0.0, time_compensation_s_ = 0.0;
+  KahanClock clock_;
   Eigen::VectorXd q_, qd_;
   Eigen::Isometry3d X_RE_ = Eigen::Isometry3d::Identity();
   std::uint64_t num_failed_ = 0;

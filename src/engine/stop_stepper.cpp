@@ -2,6 +2,10 @@
 
 #include <algorithm>
 
+#include "clamp_to_limits.hpp"
+
+#include "haptictwin/util/invariant.hpp"
+
 namespace haptictwin::detail {
 namespace {
 
@@ -20,12 +24,12 @@ StopStepper::StopStepper(const SimTK::MultibodySystem& system,
       matter_(system.getMatterSubsystem()),
       coordinates_(std::move(coordinates)),
       stops_(std::move(stops)),
-      tol_(contact_tol),
+      contact_tol_(contact_tol),
       nu_(system.getMatterSubsystem().getNumMobilities()),
       lcp_(maxProximal(stops_)) {
   const int m_max = maxProximal(stops_);
-  joint_.resize(static_cast<size_t>(m_max));
-  sign_.resize(static_cast<size_t>(m_max));
+  proximal_stop_.resize(static_cast<size_t>(m_max));
+  proximal_sign_.resize(static_cast<size_t>(m_max));
   unit_.resize(nu_);
   unit_ = 0.0;
   minv_col_.resize(nu_);
@@ -42,7 +46,7 @@ void StopStepper::prepare(SimTK::State& s) {
 }
 
 int StopStepper::collectProximal(const SimTK::State& s) {
-  const int m_max = static_cast<int>(joint_.size());
+  const int m_max = static_cast<int>(proximal_stop_.size());
   int m = 0;
   for (int k = 0; k < static_cast<int>(stops_.size()); ++k) {
     const JointStops& j = stops_[static_cast<size_t>(k)];
@@ -50,10 +54,10 @@ int StopStepper::collectProximal(const SimTK::State& s) {
     for (const SimTK::UnilateralContact* stop :
          {static_cast<const SimTK::UnilateralContact*>(j.lower),
           static_cast<const SimTK::UnilateralContact*>(j.upper)}) {
-      if (!stop->isProximal(s, tol_)) continue;
+      if (!stop->isProximal(s, contact_tol_)) continue;
       if (m == m_max) return -1;
-      joint_[static_cast<size_t>(m)] = k;
-      sign_[static_cast<size_t>(m)] = stop->getSignConvention();
+      proximal_stop_[static_cast<size_t>(m)] = k;
+      proximal_sign_[static_cast<size_t>(m)] = stop->getSignConvention();
       ++m;
     }
   }
@@ -62,18 +66,18 @@ int StopStepper::collectProximal(const SimTK::State& s) {
 
 // Columns M^-1 G^T (one articulated-body solve per proximal stop) and A = G M^-1 G^T.
 void StopStepper::calcContactCompliance(const SimTK::State& s) {
-  for (int a = 0; a < m_; ++a) {
-    const SimTK::UIndex ua = stops_[static_cast<size_t>(joint_[static_cast<size_t>(a)])].u;
+  for (int a = 0; a < num_proximal_; ++a) {
+    const SimTK::UIndex ua = proximalU(a);
     unit_[ua] = 1.0;
     matter_.multiplyByMInv(s, unit_, minv_col_);
     unit_[ua] = 0.0;
-    const double sa = sign_[static_cast<size_t>(a)];
+    const double sa = proximalSign(a);
     for (int r = 0; r < nu_; ++r) columns_(r, a) = sa * minv_col_[r];
   }
-  for (int a = 0; a < m_; ++a) {
-    const SimTK::UIndex ua = stops_[static_cast<size_t>(joint_[static_cast<size_t>(a)])].u;
-    for (int b = 0; b < m_; ++b)
-      A_(a, b) = sign_[static_cast<size_t>(a)] * columns_(static_cast<int>(ua), b);
+  for (int a = 0; a < num_proximal_; ++a) {
+    const SimTK::UIndex ua = proximalU(a);
+    for (int b = 0; b < num_proximal_; ++b)
+      A_(a, b) = proximalSign(a) * columns_(static_cast<int>(ua), b);
   }
 }
 
@@ -82,32 +86,41 @@ void StopStepper::addContactImpulse(SimTK::State& s, const Eigen::VectorXd& p) c
   SimTK::Vector& u = s.updU();
   for (int r = 0; r < nu_; ++r) {
     double du = 0.0;
-    for (int a = 0; a < m_; ++a) du += columns_(r, a) * p[a];
+    for (int a = 0; a < num_proximal_; ++a) du += columns_(r, a) * p[a];
     u[r] += du;
   }
 }
 
 bool StopStepper::step(SimTK::State& s, double h) {
+  HAPTICTWIN_INVARIANT(s.getNU() == nu_ && unit_.size() == nu_ && minv_col_.size() == nu_ &&
+                           udot_.size() == nu_ && columns_.rows() == nu_,
+                       "StopStepper: the State or a workspace does not match the chain's nu");
+  HAPTICTWIN_INVARIANT(columns_.cols() == static_cast<Eigen::Index>(proximal_stop_.size()) &&
+                           A_.rows() == columns_.cols() && v_.size() == columns_.cols() &&
+                           p_.size() == columns_.cols() &&
+                           proximal_sign_.size() == proximal_stop_.size(),
+                       "StopStepper: a workspace is not sized for the most proximal stops");
   system_.realize(s, SimTK::Stage::Position);
-  m_ = collectProximal(s);
-  if (m_ < 0) {
-    m_ = static_cast<int>(joint_.size());
+  num_proximal_ = collectProximal(s);
+  if (num_proximal_ < 0) {
+    num_proximal_ = static_cast<int>(proximal_stop_.size());
     return false;
   }
 
-  if (m_ > 0) {
+  if (num_proximal_ > 0) {
     calcContactCompliance(s);
     // Impact, compression phase only (no restitution), all proximal stops taking part.
     bool closing = false;
-    for (int a = 0; a < m_; ++a) {
-      const SimTK::UIndex ua = stops_[static_cast<size_t>(joint_[static_cast<size_t>(a)])].u;
-      v_[a] = sign_[static_cast<size_t>(a)] * s.getU()[ua];
-      closing = closing || v_[a] < -0.1 * tol_;
+    for (int a = 0; a < num_proximal_; ++a) {
+      const SimTK::UIndex ua = proximalU(a);
+      v_[a] = proximalSign(a) * s.getU()[ua];
+      closing = closing || v_[a] < -0.1 * contact_tol_;
     }
     if (closing) {
-      if (!lcp_.solve(A_, v_.head(m_), p_.head(m_))) return false;
+      if (!lcp_.solve(A_, v_.head(num_proximal_), p_.head(num_proximal_))) return false;
       addContactImpulse(s, p_);
-      v_.head(m_) += A_.topLeftCorner(m_, m_) * p_.head(m_);
+      v_.head(num_proximal_) +=
+          A_.topLeftCorner(num_proximal_, num_proximal_) * p_.head(num_proximal_);
     }
   }
 
@@ -117,25 +130,25 @@ bool StopStepper::step(SimTK::State& s, double h) {
   const SimTK::Vector& udot = s.getUDot();
   for (int r = 0; r < nu_; ++r) udot_[r] = udot[r];
 
-  if (m_ > 0) {
+  if (num_proximal_ > 0) {
     // The step's constraint impulse (lambda h): end-of-step contact velocities >= 0,
     // complementary to the impulses.
-    for (int a = 0; a < m_; ++a) {
-      const SimTK::UIndex ua = stops_[static_cast<size_t>(joint_[static_cast<size_t>(a)])].u;
-      v_[a] += h * sign_[static_cast<size_t>(a)] * udot_[static_cast<int>(ua)];
+    for (int a = 0; a < num_proximal_; ++a) {
+      const SimTK::UIndex ua = proximalU(a);
+      v_[a] += h * proximalSign(a) * udot_[static_cast<int>(ua)];
     }
-    if (!lcp_.solve(A_, v_.head(m_), p_.head(m_))) return false;
+    if (!lcp_.solve(A_, v_.head(num_proximal_), p_.head(num_proximal_))) return false;
   }
 
   SimTK::Vector& u = s.updU();
   for (int r = 0; r < nu_; ++r) u[r] += h * udot_[r];
-  if (m_ > 0) addContactImpulse(s, p_);
+  if (num_proximal_ > 0) addContactImpulse(s, p_);
 
   // Semi-explicit Euler: positions with the new velocities (Pin/Slider: qdot = u).
   const SimTK::Vector& u_new = s.getU();
   SimTK::Vector& q = s.updQ();
   for (const JointCoordinate& c : coordinates_) q[c.q] += h * u_new[c.u];
-  for (const JointStops& j : stops_) q[j.q] = std::clamp(q[j.q], j.lower_limit, j.upper_limit);
+  for (const JointStops& j : stops_) q[j.q] = clampToLimits(q[j.q], j.lower_limit, j.upper_limit);
   system_.realize(s, SimTK::Stage::Position);
   return true;
 }

@@ -13,19 +13,12 @@
 #include <mutex>
 #include <thread>
 
+#include "../engine/simbody_conversions.hpp"
+
 namespace haptictwin {
 namespace {
 
-SimTK::Transform toTransform(const Eigen::Isometry3d& X) {
-  const Eigen::Matrix3d& R = X.linear();
-  SimTK::Mat33 m;
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) m(r, c) = R(r, c);
-  }
-  return SimTK::Transform(
-      SimTK::Rotation(m, true),
-      SimTK::Vec3(X.translation().x(), X.translation().y(), X.translation().z()));
-}
+using detail::toTransform;
 
 SimTK::PolygonalMesh toPolygonalMesh(const VisualMesh& v) {
   SimTK::PolygonalMesh mesh;

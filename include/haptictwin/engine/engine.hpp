@@ -1,6 +1,7 @@
 // The engine interface: joint-space dynamics of the twin (paper eq. 5-22). The Simbody engine
-// implements it; the reference engine answers the same calls so both can be compared line by
-// line. Engines see only frames R and E; the adapter handles H and F.
+// (simbody_engine.hpp) implements it; the reference engine (reference_engine.hpp) answers the
+// same calls so both can be compared line by line. Engines see only frames R and E; the adapter
+// handles H and F. EngineOptions (engine_options.hpp) chooses one.
 #pragma once
 
 #include <cstdint>
@@ -66,41 +67,5 @@ class Engine {
   /// Kinetic energy 0.5 qd^T H qd (J).
   virtual double calcKineticEnergy() const = 0;
 };
-
-/// How the Simbody engine steps, and the settings of Simbody's impulse solver. The defaults are
-/// the product's; the alternatives exist so that the choice can be re-measured
-/// (tools/solver_sweep, bench/bench_engines, docs/simbody-engine.md, docs/performance.md).
-struct SimbodySolverOptions {
-  enum class Stepper { kFixedStep, kSimbody };
-  /// kFixedStep (default): our StopStepper, the physics of Simbody's
-  /// SemiExplicitEulerTimeStepper (semi-explicit Euler, impact then velocity-level
-  /// complementarity at the HardStops) with every workspace sized once: no heap allocation per
-  /// step, limits solved exactly. kSimbody: SemiExplicitEulerTimeStepper itself, with the
-  /// impulse solver below (allocates on every step).
-  Stepper stepper = Stepper::kFixedStep;
-  /// Impulse solver of the kSimbody stepper.
-  enum class Solver { kPgs, kPlus };
-  /// PGS (projected Gauss-Seidel) by default: Simbody's PLUS default was seen to engage the
-  /// wrong set of stops when several are near at once.
-  Solver solver = Solver::kPgs;
-  /// PGS convergence tolerance (dimensionless, on the constraint-space velocity error, m/s or
-  /// rad/s) and iteration cap.
-  double pgs_convergence_tol = 1e-13;
-  int pgs_max_iterations = 10000;
-};
-
-/// Creates the Simbody engine (Release Simbody, HardStopUpper/Lower joint stops, stepped by our
-/// fixed-step StopStepper or by SemiExplicitEulerTimeStepper; see docs/simbody-engine.md). Starts
-/// at q = default configuration, qd = 0, t = 0. Throws ParameterError for invalid parameters.
-std::unique_ptr<Engine> makeSimbodyEngine(std::shared_ptr<const RobotModel> model,
-                                          const TwinParameters& params,
-                                          const SimbodySolverOptions& solver = {});
-
-/// Creates the reference engine: the paper's Algorithm 1 on KDL (CRBA, RNE, Jacobian, FK),
-/// joint limits as exact complementarity problems (impact, then constraint torques), RK4
-/// integration and clamping; an independent check of the Simbody engine (docs/validation.md).
-/// Throws ParameterError for invalid parameters or more than 16 limited joints.
-std::unique_ptr<Engine> makeReferenceEngine(std::shared_ptr<const RobotModel> model,
-                                            const TwinParameters& params);
 
 }  // namespace haptictwin

@@ -30,10 +30,6 @@ BuiltinModel getBuiltinModel(const std::string& name);
 /// Loads built-in model `name` with its chain; `scale` > 0 overrides the recommended scale.
 RobotModel loadBuiltinModel(const std::string& name, double scale = 0.0);
 
-}  // namespace haptictwin
-
-namespace haptictwin {
-
 /// The built-in home configuration for `model` (loaded from `builtin`): prismatic entries scaled
 /// by the model's scale; the model's default configuration when the builtin has no home.
 Eigen::VectorXd getHomeConfiguration(const BuiltinModel& builtin, const RobotModel& model);

@@ -1,0 +1,38 @@
+// Which engine a twin runs on, with that engine's own settings: what Twin's constructor takes.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "haptictwin/engine/engine.hpp"
+#include "haptictwin/engine/simbody_engine.hpp"
+
+namespace haptictwin {
+
+enum class EngineKind {
+  kSimbody,    ///< the product engine (Simbody), the default
+  kReference,  ///< the paper's Algorithm 1 on KDL, for comparison
+};
+
+/// Returns "simbody" or "reference"; parseEngineKind() is its inverse (throws
+/// std::invalid_argument).
+const char* toString(EngineKind kind);
+EngineKind parseEngineKind(const std::string& name);
+
+struct EngineOptions {
+  /// Implicit, so that an EngineKind alone means that engine with its default settings.
+  EngineOptions(
+      EngineKind engine_kind = EngineKind::kSimbody)  // NOLINT(google-explicit-constructor)
+      : kind(engine_kind) {}
+
+  EngineKind kind;
+  /// Used by the Simbody engine only.
+  SimbodySolverOptions simbody;
+};
+
+/// Creates the engine `options` names. Throws std::invalid_argument for a null model,
+/// ParameterError for invalid parameters or settings (makeSimbodyEngine, makeReferenceEngine).
+std::unique_ptr<Engine> makeEngine(std::shared_ptr<const RobotModel> model,
+                                   const TwinParameters& params, const EngineOptions& options);
+
+}  // namespace haptictwin

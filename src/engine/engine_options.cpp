@@ -1,0 +1,40 @@
+#include "haptictwin/engine/engine_options.hpp"
+
+#include <stdexcept>
+
+#include "haptictwin/engine/reference_engine.hpp"
+#include "haptictwin/engine/simbody_engine.hpp"
+#include "haptictwin/io/quote_input.hpp"
+
+namespace haptictwin {
+
+const char* toString(EngineKind kind) {
+  switch (kind) {
+    case EngineKind::kSimbody:
+      return "simbody";
+    case EngineKind::kReference:
+      return "reference";
+  }
+  return "unknown";
+}
+
+EngineKind parseEngineKind(const std::string& name) {
+  if (name == "simbody") return EngineKind::kSimbody;
+  if (name == "reference") return EngineKind::kReference;
+  throw std::invalid_argument("unknown engine " + quoteInput(name) +
+                              " (known: simbody, reference)");
+}
+
+std::unique_ptr<Engine> makeEngine(std::shared_ptr<const RobotModel> model,
+                                   const TwinParameters& params, const EngineOptions& options) {
+  if (!model) throw std::invalid_argument("makeEngine: model is null");
+  switch (options.kind) {
+    case EngineKind::kSimbody:
+      return makeSimbodyEngine(std::move(model), params, options.simbody);
+    case EngineKind::kReference:
+      return makeReferenceEngine(std::move(model), params);
+  }
+  throw std::invalid_argument("unknown engine kind");
+}
+
+}  // namespace haptictwin
