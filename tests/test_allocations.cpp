@@ -48,7 +48,7 @@ TEST(Allocations, RefusedInputsAllocateNothing) {
   EXPECT_EQ(getAllocationCount() - before, 0u);
 }
 
-// The Simbody engine's step (our fixed-step stepper) allocates nothing, on every built-in
+// The Simbody engine's step (our StopStepper) allocates nothing, on every built-in
 // model: in free motion, at impacts and with stops engaged, through a whole session of pushes
 // that drive joints into their limits and pull them out again, from the first step on.
 class SimbodyStepAllocations : public ::testing::TestWithParam<std::string> {};

@@ -1,5 +1,5 @@
 // Evidence for the impulse-solver choice (docs/simbody-engine.md): with Simbody's stepper and our
-// PGS settings, and with our fixed-step stepper (exact complementarity), no random multi-stop
+// PGS settings, and with our StopStepper (exact complementarity), no random multi-stop
 // impact leaves a joint moving into its stop. Simbody's default PLUS solver is run on the same
 // 4000 states and its count printed beside.
 #include <gtest/gtest.h>
@@ -26,10 +26,10 @@ TEST(ImpactSweep, PgsLeavesNoJointMovingIntoItsStop) {
   EXPECT_EQ(g.still_closing, 0) << "worst " << g.worst << " rad/s";
 }
 
-TEST(ImpactSweep, FixedStepStepperLeavesNoJointMovingIntoItsStop) {
+TEST(ImpactSweep, StopStepperLeavesNoJointMovingIntoItsStop) {
   const test::SweepResult r = test::sweepImpacts(SimbodySolverOptions{}, 4000, 2024);
-  std::cout << "[ sweep    ] fixed-step stepper (exact LCP): " << r.still_closing << " of "
-            << r.states << " (worst " << r.worst << " rad/s)\n";
+  std::cout << "[ sweep    ] StopStepper (exact LCP): " << r.still_closing << " of " << r.states
+            << " (worst " << r.worst << " rad/s)\n";
   EXPECT_EQ(r.still_closing, 0) << "worst " << r.worst << " rad/s";
 }
 

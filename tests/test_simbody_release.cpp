@@ -76,7 +76,7 @@ TEST(SimbodyRelease, EveryLoadedSimbodyLibraryWasCompiledWithNdebug) {
 }
 
 // A joint pushed into its limit for 200 steps with stdout redirected to a file, which must stay
-// empty. Both steppers: kSimbody is the one Debian's build prints from.
+// empty. Both steppers: kSemiExplicitEuler is the one Debian's build prints from.
 TEST(SimbodyRelease, SteppingAnEngagedStopWritesNothingToStdout) {
   for (const auto stepper : {SimbodySolverOptions::Stepper::kSemiExplicitEuler,
                              SimbodySolverOptions::Stepper::kStopStepper}) {

@@ -195,10 +195,10 @@ INSTANTIATE_TEST_SUITE_P(BothEngines, DivergingEngine,
                            return std::string(toString(p.param));
                          });
 
-// A non-finite step reached through the twin, once in free motion (the guard catches the state)
-// and once with a stop engaged (the complementarity solve fails first): kEngineFailed, state and
-// setpoint held, counted once per step, reported by the session summary; the next good step goes
-// on.
+// A failing step (test::FaultEngine's absurd wrench) reached through the twin, once in free
+// motion and once with a stop engaged (the complementarity problems then take part):
+// kEngineFailed, state and setpoint held, counted once per step, reported by the session summary;
+// the next good step goes on.
 class FailedTwinStep : public ::testing::TestWithParam<EngineKind> {};
 
 int countEngaged(const Twin& twin) {

@@ -1,4 +1,4 @@
-// Our fixed-step StopStepper against Simbody's SemiExplicitEulerTimeStepper (PGS at 1e-13):
+// Our StopStepper against Simbody's SemiExplicitEulerTimeStepper (PGS at 1e-13):
 // the same physics, so the same trajectories, through free motion, impacts, held stops and
 // releases, on every built-in model and from random states pressed into several stops at once.
 #include <gtest/gtest.h>
@@ -13,7 +13,7 @@
 namespace haptictwin {
 namespace {
 
-SimbodySolverOptions simbodyStepper() {
+SimbodySolverOptions semiExplicitEuler() {
   SimbodySolverOptions o;
   o.stepper = SimbodySolverOptions::Stepper::kSemiExplicitEuler;
   return o;
@@ -25,7 +25,7 @@ TEST_P(StopStepperVsSimbody, SameTrajectoryThroughImpactsHoldsAndReleases) {
   auto model = std::make_shared<const RobotModel>(loadBuiltinModel(GetParam()));
   const int n = model->getNumJoints();
   auto ours = makeSimbodyEngine(model, TwinParameters{});
-  auto theirs = makeSimbodyEngine(model, TwinParameters{}, simbodyStepper());
+  auto theirs = makeSimbodyEngine(model, TwinParameters{}, semiExplicitEuler());
   const Eigen::VectorXd home = getHomeConfiguration(getBuiltinModel(GetParam()), *model);
   ours->setState(0.0, home, Eigen::VectorXd::Zero(n));
   theirs->setState(0.0, home, Eigen::VectorXd::Zero(n));
@@ -72,7 +72,7 @@ TEST(StopStepperVsSimbody, SameImpactsFromRandomMultiStopStates) {
   auto model = std::make_shared<const RobotModel>(loadBuiltinModel("panda"));
   const int n = model->getNumJoints();
   auto ours = makeSimbodyEngine(model, TwinParameters{});
-  auto theirs = makeSimbodyEngine(model, TwinParameters{}, simbodyStepper());
+  auto theirs = makeSimbodyEngine(model, TwinParameters{}, semiExplicitEuler());
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   double worst = 0.0;

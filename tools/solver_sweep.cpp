@@ -1,7 +1,7 @@
 // haptictwin-solver-sweep: re-measures the impulse-solver choice of docs/simbody-engine.md.
 // For PLUS and for PGS at several tolerances and iteration caps, counts the random multi-stop
 // Panda impacts (tests/impact_sweep.cpp) after which a joint still moves into its stop, with
-// Simbody's stepper; last, the product default (our fixed-step stepper, exact LCP).
+// Simbody's stepper; last, the product default (our StopStepper, exact LCP).
 #include <cstdio>
 #include <cstdlib>
 
