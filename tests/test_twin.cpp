@@ -2,6 +2,8 @@
 // robot, and damping that does not depend on the loop rate.
 #include <gtest/gtest.h>
 
+#include <iomanip>
+
 #include "haptictwin/adapter.hpp"
 #include "haptictwin/engine/simbody_engine.hpp"
 #include "haptictwin/errors.hpp"
@@ -152,6 +154,19 @@ TEST(Twin, RunsOnTheReferenceEngineAndAgreesWithSimbody) {
   EXPECT_LT((simbody.getX_HF_setpoint().translation() - reference.getX_HF_setpoint().translation())
                 .norm(),
             1e-3);
+}
+
+// Both engines' clock is Kahan-summed (src/engine/kahan_clock.hpp): 10000 steps of 1 ms read
+// 10 s exactly, where a plain sum of 1e-3 drifts by about 1e-12 s.
+TEST(Twin, TenThousandStepsOf1msRead10sExactlyOnBothEngines) {
+  auto model = panda();
+  for (EngineKind kind : {EngineKind::kSimbody, EngineKind::kReference}) {
+    Twin twin(model, TwinParameters{}, somePlacement(), pandaHome(*model), OutOfLimits::kReject,
+              kind);
+    for (int k = 0; k < 10000; ++k) twin.step(1e-3, Vector6d::Zero());
+    EXPECT_EQ(twin.getTime(), 10.0)
+        << toString(kind) << ": " << std::setprecision(17) << twin.getTime() << " s";
+  }
 }
 
 // EngineOptions carry the Simbody engine's settings through the Twin: with Simbody's own

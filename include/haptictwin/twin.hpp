@@ -47,8 +47,8 @@ class Twin {
   Twin(std::shared_ptr<const RobotModel> model, const TwinParameters& params,
        const TwinPlacement& placement, const Eigen::VectorXd& q0 = Eigen::VectorXd(),
        OutOfLimits out_of_limits = OutOfLimits::kReject, const EngineOptions& engine = {});
-  /// The same on an engine made elsewhere (other solver options, or a test double); its model
-  /// must be `model` (std::invalid_argument otherwise) and its parameters become the twin's.
+  /// The same on an engine made elsewhere (a test double, or one EngineOptions cannot make); its
+  /// model must be `model` (std::invalid_argument otherwise) and its parameters become the twin's.
   Twin(std::shared_ptr<const RobotModel> model, std::unique_ptr<Engine> engine,
        const TwinPlacement& placement, const Eigen::VectorXd& q0 = Eigen::VectorXd(),
        OutOfLimits out_of_limits = OutOfLimits::kReject);
