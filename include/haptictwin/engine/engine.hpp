@@ -33,7 +33,9 @@ class Engine {
   /// Advances exactly one step of dt_s seconds with the wrench wrench_E_R = [f (N); m (N m)]
   /// acting at E, expressed in R, held constant over the step: impact with the limits that are
   /// touched, constrained dynamics, integration, clamping to the limits. The caller guarantees
-  /// dt_s > 0 and finite inputs; the step is stable for dt_s <= getStepBounds().stable_dt_s.
+  /// dt_s > 0 and finite inputs (Twin::step refuses anything else first; with the invariant
+  /// checks compiled in, util/invariant.hpp, a violation aborts); the step is stable for
+  /// dt_s <= getStepBounds().stable_dt_s.
   /// A step whose solver fails, or whose q, qd or pose is not finite or whose |qd| exceeds
   /// getStepBounds().max_speed, is a failed step: the state (time, q, qd, pose) is put back to
   /// what it was before the step and getNumFailedSteps() counts it once. Real-time: never
