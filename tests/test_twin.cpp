@@ -2,10 +2,15 @@
 // robot, and damping that does not depend on the loop rate.
 #include <gtest/gtest.h>
 
+#include <iomanip>
+
 #include "haptictwin/adapter.hpp"
+#include "haptictwin/engine/simbody_engine.hpp"
+#include "haptictwin/errors.hpp"
 #include "haptictwin/model/builtin_models.hpp"
 #include "haptictwin/sim/scripted_wrench.hpp"
 #include "haptictwin/twin.hpp"
+#include "haptictwin/util/allocation_counter.hpp"
 
 namespace haptictwin {
 namespace {
@@ -149,6 +154,54 @@ TEST(Twin, RunsOnTheReferenceEngineAndAgreesWithSimbody) {
   EXPECT_LT((simbody.getX_HF_setpoint().translation() - reference.getX_HF_setpoint().translation())
                 .norm(),
             1e-3);
+}
+
+// Both engines' clock is Kahan-summed (src/engine/kahan_clock.hpp): 10000 steps of 1 ms read
+// 10 s exactly, where a plain sum of 1e-3 drifts by about 1e-12 s.
+TEST(Twin, TenThousandStepsOf1msRead10sExactlyOnBothEngines) {
+  auto model = panda();
+  for (EngineKind kind : {EngineKind::kSimbody, EngineKind::kReference}) {
+    Twin twin(model, TwinParameters{}, somePlacement(), pandaHome(*model), OutOfLimits::kReject,
+              kind);
+    for (int k = 0; k < 10000; ++k) twin.step(1e-3, Vector6d::Zero());
+    EXPECT_EQ(twin.getTime(), 10.0)
+        << toString(kind) << ": " << std::setprecision(17) << twin.getTime() << " s";
+  }
+}
+
+// EngineOptions carry the Simbody engine's settings through the Twin: with Simbody's own
+// SemiExplicitEulerTimeStepper the twin follows the same trajectory as with our StopStepper
+// (test_stop_stepper: 2e-10 rad), and it is Simbody's stepper that runs, since it allocates on
+// every step where ours never does.
+TEST(Twin, RunsSimbodysOwnStepperWhenTheEngineOptionsSaySo) {
+  auto model = panda();
+  EngineOptions semi_explicit_euler(EngineKind::kSimbody);
+  semi_explicit_euler.simbody.stepper = SimbodySolverOptions::Stepper::kSemiExplicitEuler;
+  Twin ours(model, TwinParameters{}, somePlacement(), pandaHome(*model));
+  Twin simbodys(model, TwinParameters{}, somePlacement(), pandaHome(*model), OutOfLimits::kReject,
+                semi_explicit_euler);
+  ScriptedWrench script;
+  std::uint64_t ours_allocations = 0, simbodys_allocations = 0;
+  for (int k = 0; k < 1000; ++k) {
+    const Vector6d w = script.calcWrench_F_H(k * 1e-3);
+    std::uint64_t before = getAllocationCount();
+    ours.step(1e-3, w);
+    ours_allocations += getAllocationCount() - before;
+    before = getAllocationCount();
+    simbodys.step(1e-3, w);
+    simbodys_allocations += getAllocationCount() - before;
+    ASSERT_EQ(simbodys.getLastStepStatus(), StepStatus::kOk) << "step " << k;
+  }
+  EXPECT_LT((ours.getQ() - simbodys.getQ()).lpNorm<Eigen::Infinity>(), 1e-9);
+  EXPECT_EQ(ours_allocations, 0u);
+  EXPECT_GE(simbodys_allocations, 1000u) << "Simbody's stepper allocates on every step";
+
+  // The settings reach makeSimbodyEngine, which checks them.
+  EngineOptions no_iterations;
+  no_iterations.simbody.pgs_max_iterations = 0;
+  EXPECT_THROW(Twin(model, TwinParameters{}, somePlacement(), pandaHome(*model),
+                    OutOfLimits::kReject, no_iterations),
+               ParameterError);
 }
 
 }  // namespace
