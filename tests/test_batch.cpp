@@ -109,8 +109,8 @@ TEST(Batch, ResultsAreBitIdenticalWhateverTheThreadCount) {
     for (const char* model : {"panda", "scara", "excavator", "ur16e", "panda"}) {
       BatchJob j =
           wrenchJob(dir, std::string(model) + std::to_string(jobs.size()), input_dir + "/log.csv");
-      j.model = model;
-      if (jobs.size() == 4) j.engine = "reference";
+      j.twin.model.builtin = model;
+      if (jobs.size() == 4) j.twin.engine = "reference";
       jobs.push_back(j);
     }
     const auto results = app::runBatchJobs(jobs, app::selectShard(jobs.size(), 0, 1),
@@ -215,21 +215,21 @@ TEST(BatchBadInput, UnknownLinkInitialQOutsideLimitsAndBadUrdf) {
   const std::string dir = tempDir("bad-model");
   writeWrenchLogCsv(dir + "/good.csv", tourLog(0.2));
   BatchJob tip = wrenchJob(dir, "tip", dir + "/good.csv");
-  tip.urdf = test::modelPath("panda");
-  tip.tip = "panda_link99";
+  tip.twin.model.urdf = test::modelPath("panda");
+  tip.twin.model.tip = "panda_link99";
   expectFailure(tip, {"panda.urdf", "tip link 'panda_link99'"});
 
   BatchJob q0 = wrenchJob(dir, "q0", dir + "/good.csv");
-  q0.q0 = "0,0,0,0.5,0,1,0";
+  q0.twin.model.q0 = "0,0,0,0.5,0,1,0";
   expectFailure(q0, {"panda_joint4", "0.5", "outside its limits"});
 
   writeText(dir + "/broken.urdf", "<robot name='x'><link name='a'></robot>");
   BatchJob urdf = wrenchJob(dir, "urdf", dir + "/good.csv");
-  urdf.urdf = dir + "/broken.urdf";
+  urdf.twin.model.urdf = dir + "/broken.urdf";
   expectFailure(urdf, {"broken.urdf:", "malformed XML"});
 
   BatchJob missing = wrenchJob(dir, "missing", dir + "/good.csv");
-  missing.urdf = dir + "/nope.urdf";
+  missing.twin.model.urdf = dir + "/nope.urdf";
   expectFailure(missing, {"nope.urdf", "cannot open"});
 }
 
@@ -256,8 +256,8 @@ TEST(BatchManifest, ParsesJobsAndNamesErrorsByLine) {
             "d-cart-p = 25\n\n[second]\ninput = b.csv\noutput = b_out.csv\nkind = target-path\n");
   const std::vector<BatchJob> jobs = app::readManifest(dir + "/jobs.ini");
   ASSERT_EQ(jobs.size(), 2u);
-  EXPECT_EQ(jobs[0].model, "scara");
-  EXPECT_DOUBLE_EQ(jobs[0].params.d_cart_p_Nspm, 25.0);
+  EXPECT_EQ(jobs[0].twin.model.builtin, "scara");
+  EXPECT_DOUBLE_EQ(jobs[0].twin.params.d_cart_p_Nspm, 25.0);
   EXPECT_EQ(jobs[1].kind, app::InputKind::kTargetPath);
   EXPECT_NE(jobs[1].where.find("jobs.ini:8"), std::string::npos) << jobs[1].where;
 

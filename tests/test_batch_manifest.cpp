@@ -43,7 +43,7 @@ TEST(BatchManifest, AHashInsideAValueIsPartOfTheValue) {
   ASSERT_EQ(jobs.size(), 1u);
   EXPECT_EQ(jobs[0].input, "logs/#2.csv");
   EXPECT_EQ(jobs[0].output, "runs/#3.csv");
-  EXPECT_EQ(jobs[0].scale, 0.05);
+  EXPECT_EQ(jobs[0].twin.model.scale, 0.05);
 }
 
 TEST(BatchManifest, ACommentAfterAPathIsRefusedNotCutSilently) {
@@ -139,7 +139,7 @@ TEST(BatchManifest, NumbersOutsideTheirRangeAreRefusedNamingKeyValueAndRange) {
   EXPECT_NE(e.find("jobs.ini:4: d-joint = nan: 'nan' is not a finite number"), std::string::npos)
       << e;
   e = errorFor("[j]\ninput = a.csv\noutput = a.out\nX_HR = 0,0,0,0,0,\x01\n");
-  EXPECT_NE(e.find("jobs.ini:4: X_HR = '0,0,0,0,0,\\x01': --X_HR: '\\x01' in '0,0,0,0,0,\\x01' "
+  EXPECT_NE(e.find("jobs.ini:4: X_HR = '0,0,0,0,0,\\x01': '\\x01' in '0,0,0,0,0,\\x01' "
                    "is not a finite number"),
             std::string::npos)
       << e;

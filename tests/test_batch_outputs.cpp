@@ -146,7 +146,7 @@ TEST(BatchOutputs, AJobFailingLateLeavesTheExistingResultUntouched) {
   ASSERT_TRUE(app::runBatchJob(j, nullptr).ok);
   const std::string old_csv = test::readFile(j.output),
                     old_json = test::readFile(dir + "/keep.json");
-  j.params.d_joint *= 2;  // another trajectory
+  j.twin.params.d_joint *= 2;  // another trajectory
   const std::string waypoints = dir + "/keep.waypoints.csv";
   const JobResult r = app::runBatchJob(j, nullptr, [&](const std::string& path) {
     if (!path.empty()) return;
@@ -247,8 +247,8 @@ TEST(BatchOutputs, AnOutputThatIsAnInputIsRefusedUnderAnyName) {
   }
   // Another job's input or URDF is refused too.
   BatchJob a = wrenchJob(dir, "a", log), b = wrenchJob(dir, "b", log);
-  b.urdf = test::modelPath("scara");
-  a.output = b.urdf;
+  b.twin.model.urdf = test::modelPath("scara");
+  a.output = b.twin.model.urdf;
   EXPECT_THROW(app::runBatchJobs({a, b}, {0}, 1, nullptr, nullptr), std::runtime_error);
   EXPECT_EQ(test::readFile(log), before);
   EXPECT_EQ(test::readFile(dir + "/alias.csv"), before);
@@ -283,7 +283,7 @@ TEST(BatchOutputs, APublicationCutBetweenTheRenamesIsRecognisableAsIncomplete) {
   BatchJob j = wrenchJob(dir, "cut", writeTourLog(dir + "/log.csv", 0.1));
   ASSERT_TRUE(app::runBatchJob(j, nullptr).ok);
   ASSERT_TRUE(app::sidecarVouchesFor(dir + "/cut.json", j.output));
-  j.params.d_joint *= 2;  // another trajectory
+  j.twin.params.d_joint *= 2;  // another trajectory
   std::vector<std::string> published;
   const JobResult cut = app::runBatchJob(j, nullptr, [&](const std::string& path) {
     if (path.empty()) return;  // before the publication
@@ -353,7 +353,7 @@ TEST(BatchTwinHealth, ADtBeyondTheStableStepIsRefusedBeforeRunningAndPublishesNo
   // (Twin::checkTimeStep) now refuses the job before its first step.
   const std::string dir = tempDir("unstable");
   BatchJob j = wrenchJob(dir, "unstable", writeTourLog(dir + "/log.csv", 2.0));
-  j.params.I_other_kgm2 = 1e-5;
+  j.twin.params.I_other_kgm2 = 1e-5;
   writeText(j.output, "old trajectory");
   const JobResult r = app::runBatchJob(j, nullptr);
   EXPECT_FALSE(r.ok);

@@ -121,15 +121,20 @@ TEST(ClosedLoop, TrackingErrorFallsWithTheForceLimit) {
   EXPECT_LT(mean(low.errors.rotation_rad), mean(high.errors.rotation_rad));
 }
 
+// Refused when the options are parsed (option_tables), before any session, naming the option.
 TEST(ClosedLoop, BadScenarioInputIsNamed) {
-  const app::ClosedLoopScenario dance = loadScenario("panda", {"--target", "dance"});
-  EXPECT_THROW(app::runSession(dance, 10.0, 1.0, "", nullptr), std::invalid_argument);
-  try {
-    app::runSession(loadScenario("excavator", {"--waypoint", "1,2,3"}), 10, 1, "", nullptr);
-    FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("waypoint"), std::string::npos) << e.what();
-  }
+  auto errorOf = [](const std::string& app, std::vector<std::string> args) -> std::string {
+    try {
+      loadScenario(app, std::move(args));
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(errorOf("panda", {"--target", "dance"}),
+            "--target: 'dance' (known: waypoints, random)");
+  EXPECT_EQ(errorOf("excavator", {"--waypoint", "1,2,3"}),
+            "--waypoint: expected 7 numbers, got 3 in '1,2,3'");
 }
 
 // Every session's outputs are staged before the first session (issue 14): a path that cannot be

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "app_options.hpp"
+#include "closed_loop_app.hpp"
 #include "haptictwin/errors.hpp"
 #include "haptictwin/sim/simulated_haptic_robot.hpp"
 #include "node_app.hpp"
@@ -34,18 +35,8 @@ std::vector<const char*> argvOf(const std::vector<std::string>& args) {
 // What parsing and notifying `args` against the twin, model, robot and hand options throws ("" if
 // nothing).
 std::string errorFor(const std::vector<std::string>& args) {
-  TwinParameters params;
-  app::ModelOptions model;
-  HapticRobotParameters robot;
-  OperatorParameters hand;
-  app::HandMotionOptions motion;
-  std::string X_HR, X_EF, engine, bias;
-  po::options_description desc;
-  app::addModelOptions(desc, model);
-  app::addTwinOptions(desc, params, X_HR, X_EF, engine);
-  app::addSimulatedRobotOptions(desc, robot, bias);
-  app::addHandOptions(desc, hand);
-  app::addHandMotionOptions(desc, motion);
+  app::ClosedLoopScenario s;  // the model, twin, robot, hand and motion tables
+  po::options_description desc = app::describeScenario(s);
   const std::vector<const char*> argv = argvOf(args);
   try {
     po::variables_map vm;
@@ -108,15 +99,16 @@ TEST(OptionRanges, NegativeNonFiniteAndHugeValuesAreRefusedNamingOptionAndRange)
   EXPECT_EQ(errorFor({"--m-main", "-1"}),
             "--m-main: -1 kg is outside the accepted range (0, 1e+06] kg");
   EXPECT_EQ(errorFor({"--I-other", "nan"}),
-            "--I-other: nan is not a finite number (accepted: (0, 1e+06] kg m^2)");
+            "--I-other: 'nan' is not a finite number (accepted: (0, 1e+06] kg m^2)");
   EXPECT_EQ(errorFor({"--d-joint", "inf"}),
-            "--d-joint: inf is not a finite number (accepted: [0, 1e+06] N m s/rad (N s/m))");
+            "--d-joint: 'inf' is not a finite number (accepted: [0, 1e+06] N m s/rad (N s/m))");
   EXPECT_EQ(errorFor({"--scale", "1e300"}),
             "--scale: 1e+300 is outside the accepted range [0.001, 1000] (or 0: the default)");
   EXPECT_EQ(errorFor({"--robot-delay", "-4"}),
             "--robot-delay: -4 ms is outside the accepted range [0, 1000] ms");
   EXPECT_EQ(errorFor({"--release", "-1"}),
-            "--release: -1 s is outside the accepted range [0, 1e+300] s");
+            "--release: -1 s is negative: give a time >= 0 s, never, or a percentage of the "
+            "duration such as 80%");
   EXPECT_EQ(errorFor({"--random-bandwidth", "0.05"}),
             "--random-bandwidth: 0.05 Hz is outside the accepted range (0.05, 1000] Hz");
   EXPECT_EQ(errorFor({"--seed", "-1"}),
@@ -208,15 +200,14 @@ TEST(OptionRanges, TheDefaultsAndValuesInRangeAreAccepted) {
 
 // A --config file read by parseAppOptions; returns the m-main it set or throws.
 double mMainFromConfig(const std::string& config_path) {
-  TwinParameters params;
-  std::string X_HR, X_EF, engine;
-  po::options_description desc;
-  app::addTwinOptions(desc, params, X_HR, X_EF, engine);
+  app::TwinOptions twin;
+  po::options_description desc, model;
+  app::addTwinOptions(model, desc, twin);
   const char* argv[] = {"test", "--config", config_path.c_str()};
   po::variables_map vm;
   std::ostringstream out;
   app::parseAppOptions(3, argv, desc, "config", "", "", "", vm, out);
-  return params.m_main_kg;
+  return twin.params.m_main_kg;
 }
 
 TEST(OptionRanges, ConfigFilesAreReadAsTextWithABomADirectoryIsNamed) {

@@ -8,6 +8,7 @@
 #include "haptictwin/errors.hpp"
 #include "haptictwin/io/quote_input.hpp"
 #include "haptictwin/io/text_lines.hpp"
+#include "option_tables.hpp"
 
 namespace po = boost::program_options;
 
@@ -17,22 +18,10 @@ std::vector<double> parseNumbers(const std::string& option, const std::string& t
                                  std::size_t expected) {
   // An empty `option`: the caller names it (setJobOption's "<where>: key = value: ").
   const std::string prefix = option.empty() ? "" : "--" + option + ": ";
-  std::string s = text;
-  for (char& c : s) {
-    if (c == ',') c = ' ';
-  }
-  std::istringstream in(s);
   std::vector<double> out;
-  std::string token;
-  while (in >> token) {
-    std::size_t used = 0;
+  for (const std::string& token : splitList(text)) {
     double v = 0.0;
-    try {
-      v = std::stod(token, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != token.size() || !std::isfinite(v)) {
+    if (!readFiniteNumber(token, v)) {
       throw std::invalid_argument(prefix + quoteInput(token) +
                                   (token == text ? "" : " in " + quoteInput(text)) +
                                   " is not a finite number");
@@ -47,9 +36,7 @@ std::vector<double> parseNumbers(const std::string& option, const std::string& t
 }
 
 std::string formatDefault(double value) {
-  std::ostringstream out;
-  out << value;  // default precision 6: 0.03, 0.006, 1e-10
-  return out.str();
+  return formatShortest(value);
 }
 
 Eigen::Isometry3d makePose(double x, double y, double z, double roll, double pitch, double yaw) {
@@ -125,50 +112,12 @@ bool parseAppOptions(int argc, const char* const* argv, const po::options_descri
   return true;
 }
 
-void addModelOptions(po::options_description& desc, ModelOptions& o) {
-  desc.add_options()("model", po::value(&o.builtin)->default_value(o.builtin),
-                     "built-in robot model (see --list-models)")(
-      "urdf", po::value(&o.urdf), "URDF file to load instead of a built-in model")(
-      "base", po::value(&o.base), "base link of the chain (frame R); default: the URDF root")(
-      "tip", po::value(&o.tip),
-      "tip link of the chain (frame E); default: the single leaf below the base")(
-      "scale", withRange(o.scale, "scale"),
-      "static scale of the robot (dimensionless; 0: the built-in model's recommendation, 1 "
-      "for a URDF file)")(
-      "q0", po::value(&o.q0),
-      "initial joint positions, comma separated, one per joint (rad or m after scaling); "
-      "default: the built-in home, else 0 or mid-range")(
-      "clamp-initial", po::bool_switch(&o.clamp_initial),
-      "move initial positions outside the limits onto the limits instead of failing");
-}
-
-void addTwinOptions(po::options_description& desc, TwinParameters& p, std::string& X_HR,
-                    std::string& X_EF, std::string& engine) {
-  desc.add_options()("engine", po::value(&engine)->default_value("simbody"),
-                     "dynamics engine: simbody (the product), or reference (the paper's Algorithm "
-                     "1 on KDL, for comparison)")("m-main", withRange(p.m_main_kg, "m-main"),
-                                                  "artificial mass at the end effector E (kg)")(
-      "I-main", withRange(p.I_main_kgm2, "I-main"),
-      "artificial isotropic rotational inertia at E (kg m^2)")(
-      "m-other", withRange(p.m_other_kg, "m-other"),
-      "artificial mass of every other moving body, at its frame origin (kg)")(
-      "I-other", withRange(p.I_other_kgm2, "I-other"),
-      "artificial isotropic rotational inertia of every other moving body (kg m^2)")(
-      "d-joint", withRange(p.d_joint, "d-joint"),
-      "viscous joint friction (N m s/rad, or N s/m for prismatic joints)")(
-      "d-cart-p", withRange(p.d_cart_p_Nspm, "d-cart-p"),
-      "isotropic translational Cartesian friction at E (N s/m)")(
-      "d-cart-theta", withRange(p.d_cart_theta_Nmsprad, "d-cart-theta"),
-      "isotropic rotational Cartesian friction at E (N m s/rad)")(
-      "max-force", withRange(p.max_force_N, "max-force"),
-      "a measured force above this is refused as absurd (N)")(
-      "max-moment", withRange(p.max_moment_Nm, "max-moment"),
-      "a measured moment above this is refused as absurd (N m)")(
-      "X_HR", po::value(&X_HR)->default_value("0,0,0,0,0,0"),
-      "pose of the twin base R in the haptic robot base H: x,y,z (m),roll,pitch,yaw (rad)")(
-      "X_EF", po::value(&X_EF)->default_value("0,0,0,0,0,0"),
-      "pose of the haptic robot flange F in the twin end effector E: x,y,z (m),roll,pitch,yaw "
-      "(rad)");
+void addTwinOptions(po::options_description& model, po::options_description& twin, TwinOptions& o) {
+  const OptionTable<TwinOptions>& all = twinOptionTable();
+  for (const OptionEntry<TwinOptions>& e : all) {
+    const bool of_model = findEntry(modelOptionTable(), e.key) != nullptr;
+    addEntry(of_model ? model : twin, e, o);
+  }
 }
 
 LoadedModel loadModel(const ModelOptions& o) {
@@ -197,20 +146,19 @@ LoadedModel loadModel(const ModelOptions& o) {
   return out;
 }
 
-Twin makeTwin(const LoadedModel& loaded, const TwinParameters& params, const std::string& X_HR,
-              const std::string& X_EF, const std::string& engine, double dt_s,
-              const std::string& dt_what) {
+BuiltTwin makeTwin(const TwinOptions& o, double dt_s, const std::string& dt_what) {
+  LoadedModel loaded = loadModel(o.model);
   TwinPlacement placement;
-  placement.X_HR = parsePose("X_HR", X_HR);
-  placement.X_EF = parsePose("X_EF", X_EF);
-  Twin twin(loaded.model, params, placement, loaded.q0, loaded.out_of_limits,
-            parseEngineKind(engine));
+  placement.X_HR = parsePose("X_HR", o.X_HR);
+  placement.X_EF = parsePose("X_EF", o.X_EF);
+  Twin twin(loaded.model, o.params, placement, loaded.q0, loaded.out_of_limits,
+            parseEngineKind(o.engine));
   try {
     twin.checkTimeStep(dt_s);  // beyond the stable step every step would be refused
   } catch (const ParameterError& e) {
     throw ParameterError(dt_what + ": " + e.what());
   }
-  return twin;
+  return BuiltTwin{std::move(loaded), std::move(twin)};
 }
 
 void printBuiltinModels(std::ostream& out) {

@@ -78,12 +78,19 @@ struct ModelOptions {
   bool clamp_initial = false;
 };
 
-/// Adds --model, --urdf, --base, --tip, --scale, --q0, --clamp-initial.
-void addModelOptions(boost::program_options::options_description& desc, ModelOptions& o);
-/// Adds the twin parameters (--m-main ... --d-cart-theta), the placement (--X_HR, --X_EF) and
-/// the engine (--engine simbody|reference).
-void addTwinOptions(boost::program_options::options_description& desc, TwinParameters& p,
-                    std::string& X_HR, std::string& X_EF, std::string& engine);
+/// Everything a twin is built from: the model, its parameters, its placement texts (x,y,z (m),
+/// roll,pitch,yaw (rad)) and the engine's name. Its options: twinOptionTable().
+struct TwinOptions {
+  ModelOptions model;
+  TwinParameters params;
+  std::string X_HR = "0,0,0,0,0,0", X_EF = "0,0,0,0,0,0";
+  std::string engine = "simbody";
+};
+
+/// Adds the model options (--model ... --clamp-initial) to `model` and the twin's parameters,
+/// placement and engine to `twin`, all from twinOptionTable().
+void addTwinOptions(boost::program_options::options_description& model,
+                    boost::program_options::options_description& twin, TwinOptions& o);
 
 struct LoadedModel {
   std::shared_ptr<const RobotModel> model;
@@ -95,13 +102,18 @@ struct LoadedModel {
 /// built-in home, else the model's default). Throws ModelError / std::invalid_argument.
 LoadedModel loadModel(const ModelOptions& o);
 
-/// The twin every app builds: the loaded model at its q0, placed by the X_HR and X_EF texts
-/// (x,y,z (m), roll,pitch,yaw (rad)), on the named engine. A control period dt_s (s) beyond the
-/// twin's stable time step is refused here, before any step (ParameterError "<dt_what>: time
-/// step ..."; dt_what names where dt came from: "--dt", "--rate", "jobs.ini:3 [a]: dt").
-Twin makeTwin(const LoadedModel& loaded, const TwinParameters& params, const std::string& X_HR,
-              const std::string& X_EF, const std::string& engine, double dt_s,
-              const std::string& dt_what);
+/// A twin built from options, with the model it was loaded from (its q0 and out-of-limits rule).
+struct BuiltTwin {
+  LoadedModel loaded;
+  Twin twin;
+};
+
+/// The one way the apps build a twin: loads the model, parses q0 and the poses, constructs the
+/// twin on the named engine. A control period dt_s (s) beyond the twin's stable time step is
+/// refused here, before any step (ParameterError "<dt_what>: time step ..."; dt_what names where
+/// dt came from: "--dt", "--rate", "jobs.ini:3 [a]: dt"). Throws ModelError /
+/// std::invalid_argument.
+BuiltTwin makeTwin(const TwinOptions& o, double dt_s, const std::string& dt_what);
 
 /// Prints the built-in models, one per line.
 void printBuiltinModels(std::ostream& out);

@@ -22,124 +22,85 @@
 #include "haptictwin/sim/closed_loop.hpp"
 #include "haptictwin/util/sha256.hpp"
 #include "haptictwin/util/step_count.hpp"
+#include "option_tables.hpp"
 
 namespace haptictwin::app {
 namespace {
 
-// `key` "" for a setter: setJobOption names the manifest key itself ("dt = fast: ...").
-double toNumber(const std::string& key, const std::string& value) {
-  return parseNumbers(key, value, 1)[0];
-}
-
-using Setter = std::function<void(BatchJob&, const std::string&)>;
-
-// A numeric field of a part of the job (job.params.d_joint, job.hand.max_force_N, ...).
-template <class Part>
-Setter numberIn(Part BatchJob::*part, double Part::*field) {
-  return [part, field](BatchJob& j, const std::string& v) { (j.*part).*field = toNumber("", v); };
-}
-
-const std::map<std::string, Setter>& jobSetters() {
-  auto number = [](double BatchJob::*field) -> Setter {
-    return [field](BatchJob& j, const std::string& v) { j.*field = toNumber("", v); };
+// An enum-valued key of the job: the text names, the values they stand for.
+template <class E>
+OptionEntry<BatchJob> choiceEntry(const char* key, E BatchJob::*m, const char* member,
+                                  const char* help,
+                                  std::vector<std::pair<std::string, E>> choices) {
+  OptionEntry<BatchJob> e = makeEntry<BatchJob>(key, member, kTextValue, help, OptionKind::kEnum);
+  for (const auto& c : choices) e.known.push_back(c.first);
+  e.set = [m, choices, known = e.known](BatchJob& j, const std::string& t) {
+    checkEnumOption(t, known);
+    for (const auto& c : choices) {
+      if (c.first == t) j.*m = c.second;
+    }
   };
-  static const std::map<std::string, Setter> setters = {
-      {"name", [](BatchJob& j, const std::string& v) { j.name = v; }},
-      {"model", [](BatchJob& j, const std::string& v) { j.model = v; }},
-      {"urdf", [](BatchJob& j, const std::string& v) { j.urdf = v; }},
-      {"base", [](BatchJob& j, const std::string& v) { j.base = v; }},
-      {"tip", [](BatchJob& j, const std::string& v) { j.tip = v; }},
-      {"scale", number(&BatchJob::scale)},
-      {"q0", [](BatchJob& j, const std::string& v) { j.q0 = v; }},
-      {"clamp-initial",
-       [](BatchJob& j, const std::string& v) {
-         if (v != "true" && v != "false") throw std::invalid_argument("expected true or false");
-         j.clamp_initial = v == "true";
-       }},
-      {"input", [](BatchJob& j, const std::string& v) { j.input = v; }},
-      {"kind",
-       [](BatchJob& j, const std::string& v) {
-         if (v == "wrench-log") {
-           j.kind = InputKind::kWrenchLog;
-         } else if (v == "target-path") {
-           j.kind = InputKind::kTargetPath;
-         } else {
-           throw std::invalid_argument(quoteInput(v) + " (known: wrench-log, target-path)");
-         }
-       }},
-      {"interpolation",
-       [](BatchJob& j, const std::string& v) {
-         if (v == "hold") {
-           j.interpolation = Interpolation::kHold;
-         } else if (v == "linear") {
-           j.interpolation = Interpolation::kLinear;
-         } else {
-           throw std::invalid_argument(quoteInput(v) + " (known: hold, linear)");
-         }
-       }},
-      {"output", [](BatchJob& j, const std::string& v) { j.output = v; }},
-      {"engine",
-       [](BatchJob& j, const std::string& v) {
-         parseEngineKind(v);
-         j.engine = v;
-       }},
-      {"dt", number(&BatchJob::dt_s)},
-      {"settle", number(&BatchJob::settle_s)},
-      {"waypoint-tolerance", number(&BatchJob::waypoint_tolerance)},
-      {"X_HR",
-       [](BatchJob& j, const std::string& v) {
-         parsePose("X_HR", v);
-         j.X_HR = v;
-       }},
-      {"X_EF",
-       [](BatchJob& j, const std::string& v) {
-         parsePose("X_EF", v);
-         j.X_EF = v;
-       }},
-      {"m-main", numberIn(&BatchJob::params, &TwinParameters::m_main_kg)},
-      {"I-main", numberIn(&BatchJob::params, &TwinParameters::I_main_kgm2)},
-      {"m-other", numberIn(&BatchJob::params, &TwinParameters::m_other_kg)},
-      {"I-other", numberIn(&BatchJob::params, &TwinParameters::I_other_kgm2)},
-      {"d-joint", numberIn(&BatchJob::params, &TwinParameters::d_joint)},
-      {"d-cart-p", numberIn(&BatchJob::params, &TwinParameters::d_cart_p_Nspm)},
-      {"d-cart-theta", numberIn(&BatchJob::params, &TwinParameters::d_cart_theta_Nmsprad)},
-      {"hand-stiffness", numberIn(&BatchJob::hand, &OperatorParameters::stiffness_Npm)},
-      {"hand-rot-stiffness", numberIn(&BatchJob::hand, &OperatorParameters::stiffness_Nmprad)},
-      {"hand-damping", numberIn(&BatchJob::hand, &OperatorParameters::damping_Nspm)},
-      {"hand-rot-damping", numberIn(&BatchJob::hand, &OperatorParameters::damping_Nmsprad)},
-      {"max-hand-force", numberIn(&BatchJob::hand, &OperatorParameters::max_force_N)},
-      {"max-hand-moment", numberIn(&BatchJob::hand, &OperatorParameters::max_moment_Nm)},
-      {"robot-frequency", numberIn(&BatchJob::robot, &HapticRobotParameters::natural_frequency_hz)},
-      {"robot-damping-ratio", numberIn(&BatchJob::robot, &HapticRobotParameters::damping_ratio)},
-      {"robot-delay", numberIn(&BatchJob::robot, &HapticRobotParameters::transport_delay_ms)},
+  e.get = [m, choices](const BatchJob& j) {
+    for (const auto& c : choices) {
+      if (c.second == j.*m) return c.first;
+    }
+    return std::string();
   };
-  return setters;
+  e.shown = e.get;
+  return e;
 }
 
 }  // namespace
 
+const OptionTable<BatchJob>& batchJobTable() {
+  using J = BatchJob;
+  static const OptionTable<J> table = [] {
+    OptionTable<J> own = {
+        textEntry<J>("name", &J::name, "name", "name of the job in reports (default: the output)"),
+        textEntry<J>("input", &J::input, "input", "the input file: a wrench log or a target path"),
+        choiceEntry<InputKind>(
+            "kind", &J::kind, "kind", "what the input is",
+            {{"wrench-log", InputKind::kWrenchLog}, {"target-path", InputKind::kTargetPath}}),
+        choiceEntry<Interpolation>(
+            "interpolation", &J::interpolation, "interpolation",
+            "wrench logs: how samples are held between rows",
+            {{"hold", Interpolation::kHold}, {"linear", Interpolation::kLinear}}),
+        textEntry<J>("output", &J::output, "output", "trajectory CSV; the sidecar is <stem>.json"),
+        numberEntry<J>("dt", &J::dt_s, "dt_s", "s", "control period"),
+        numberEntry<J>("settle", &J::settle_s, "settle_s", "s",
+                       "target paths: run on after the last target"),
+        numberEntry<J>("waypoint-tolerance", &J::waypoint_tolerance, "waypoint_tolerance",
+                       "rad or m", "> 0: also write <stem>.waypoints.csv"),
+    };
+    return concat(concat(concat(own, project(twinOptionTable(), &J::twin)),
+                         project(operatorTable(), &J::hand)),
+                  project(hapticRobotTable(), &J::robot));
+  }();
+  return table;
+}
+
 std::vector<std::string> jobOptionKeys() {
-  std::vector<std::string> keys;
-  for (const auto& [key, setter] : jobSetters()) keys.push_back(key);
-  return keys;
+  return tableKeys(batchJobTable());
+}
+
+boost::program_options::options_description describeBatchJobFlags() {
+  namespace po = boost::program_options;
+  po::options_description flags(
+      "One job from flags, or the keys of a manifest section (docs/batch.md); default in ()");
+  static const BatchJob defaults;
+  for (const OptionEntry<BatchJob>& e : batchJobTable()) {
+    const std::string shown = e.shown(defaults);
+    flags.add(boost::make_shared<po::option_description>(
+        e.key.c_str(), po::value<std::string>(),
+        (describeHelp(e.help, e.unit, e.kind, e.known) + (shown.empty() ? "" : " (" + shown + ")"))
+            .c_str()));
+  }
+  return flags;
 }
 
 void setJobOption(BatchJob& job, const std::string& key, const std::string& value,
                   const std::string& where) {
-  const std::map<std::string, Setter>& setters = jobSetters();
-  auto it = setters.find(key);
-  if (it == setters.end()) {
-    std::string known;
-    for (const auto& [k, s] : setters) known += (known.empty() ? "" : ", ") + k;
-    throw std::invalid_argument(where + ": unknown key " + quoteInput(key) + " (known: " + known +
-                                ")");
-  }
-  try {
-    it->second(job, value);
-    if (const OptionRange* range = findOptionRange(key)) checkInRange(*range, toNumber(key, value));
-  } catch (const std::exception& e) {
-    throw std::invalid_argument(where + ": " + key + " = " + shownInput(value) + ": " + e.what());
-  }
+  setOption(batchJobTable(), job, key, value, where);
   job.settings[key] = value;
 }
 
@@ -147,7 +108,7 @@ void checkJob(const BatchJob& job) {
   if (job.input.empty()) throw std::runtime_error(job.where + ": the job has no input");
   if (job.output.empty()) throw std::runtime_error(job.where + ": the job has no output");
   try {  // dt bounded below too (kMinControlPeriod_s), settle as a duration
-    checkControlPeriod(job.dt_s, job.params.max_dt_s, job.where);
+    checkControlPeriod(job.dt_s, job.twin.params.max_dt_s, job.where);
   } catch (const std::invalid_argument& e) {
     throw std::runtime_error(e.what());
   }
@@ -317,18 +278,13 @@ JobResult runBatchJob(const BatchJob& job, std::atomic<std::uint64_t>* steps_don
     checkJob(job);
     checkJobOutputs({job});
     const auto wall_start = std::chrono::steady_clock::now();
-    ModelOptions mo;
-    mo.builtin = job.model;
-    mo.urdf = job.urdf;
-    mo.base = job.base;
-    mo.tip = job.tip;
-    mo.scale = job.scale;
-    mo.q0 = job.q0;
-    mo.clamp_initial = job.clamp_initial;
-    const LoadedModel loaded = loadModel(mo);
-    const std::string model_file = job.urdf.empty() ? "builtin:" + job.model : job.urdf;
+    BuiltTwin built = makeTwin(job.twin, job.dt_s, job.where + ": dt");
+    const LoadedModel& loaded = built.loaded;
+    Twin& twin = built.twin;
+    const ModelOptions& mo = job.twin.model;
+    const std::string model_file = mo.urdf.empty() ? "builtin:" + mo.builtin : mo.urdf;
     const std::string model_sha =
-        job.urdf.empty() ? sha256Hex(getBuiltinModel(job.model).urdf) : sha256HexOfFile(job.urdf);
+        mo.urdf.empty() ? sha256Hex(getBuiltinModel(mo.builtin).urdf) : sha256HexOfFile(mo.urdf);
     const bool path_job = job.kind == InputKind::kTargetPath;
     // One open, one read: the sha256 recorded is of the bytes parsed.
     std::ifstream input_file =
@@ -339,8 +295,6 @@ JobResult runBatchJob(const BatchJob& job, std::atomic<std::uint64_t>* steps_don
         readTimedCsv(input, job.input, path_job ? posePathColumns() : wrenchLogColumns());
     const std::string input_sha = hashed.finishHex();
 
-    Twin twin =
-        makeTwin(loaded, job.params, job.X_HR, job.X_EF, job.engine, job.dt_s, job.where + ": dt");
     const TwinPlacement& placement = twin.getPlacement();
     // A wrench log's sample at t is applied in the step starting at t: the last one included.
     const std::size_t steps =
@@ -446,9 +400,9 @@ JobResult runBatchJob(const BatchJob& job, std::atomic<std::uint64_t>* steps_don
     info.interpolation = job.interpolation == Interpolation::kHold ? "hold" : "linear";
     info.dt_s = job.dt_s;
     info.q0 = loaded.q0;
-    info.params = job.params;
-    info.X_HR = job.X_HR;
-    info.X_EF = job.X_EF;
+    info.params = job.twin.params;
+    info.X_HR = job.twin.X_HR;
+    info.X_EF = job.twin.X_EF;
     info.settings = job.settings;
     for (const auto& f : staged) r.outputs.push_back(f->getPath());
     info.outputs.assign(r.outputs.begin(), r.outputs.end() - 1);  // those the sidecar vouches for

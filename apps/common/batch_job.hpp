@@ -9,9 +9,11 @@
 #include <string>
 #include <vector>
 
+#include "app_options.hpp"
 #include "haptictwin/sim/simulated_haptic_robot.hpp"
 #include "haptictwin/sim/simulated_operator.hpp"
 #include "haptictwin/twin_parameters.hpp"
+#include "option_table.hpp"
 
 namespace haptictwin::app {
 
@@ -19,30 +21,33 @@ enum class InputKind { kWrenchLog, kTargetPath };
 enum class Interpolation { kHold, kLinear };
 
 struct BatchJob {
-  std::string name;             ///< for reports (default: the output file name)
-  std::string where;            ///< "manifest.ini:12 [job name]" or "command line"
-  std::string model = "panda";  ///< built-in model (when no urdf is given)
-  std::string urdf, base, tip;  ///< URDF file and chain (empty: the URDF defaults)
-  double scale = 0.0;           ///< 0: the built-in recommendation, or 1 for a URDF
-  std::string q0;               ///< initial q, comma separated (rad or m); empty: home
-  bool clamp_initial = false;
+  std::string name;   ///< for reports (default: the output file name)
+  std::string where;  ///< "manifest.ini:12 [job name]" or "command line"
+  /// The model (twin.model.builtin, .urdf, ...), twin.params, twin.X_HR, twin.X_EF, twin.engine.
+  TwinOptions twin;
   std::string input;  ///< the input file
   InputKind kind = InputKind::kWrenchLog;
   Interpolation interpolation = Interpolation::kHold;  ///< wrench logs: how samples are held
-  std::string output;  ///< trajectory CSV; the sidecar is <stem>.json
-  std::string engine = "simbody";
+  std::string output;               ///< trajectory CSV; the sidecar is <stem>.json
   double dt_s = 1e-3;               ///< control period (s)
   double settle_s = 10.0;           ///< target paths: run on after the last target (s)
   double waypoint_tolerance = 0.0;  ///< > 0: also write <stem>.waypoints.csv (rad or m)
-  std::string X_HR = "0,0,0,0,0,0", X_EF = "0,0,0,0,0,0";
-  TwinParameters params;
   OperatorParameters hand;
   HapticRobotParameters robot;
   std::map<std::string, std::string> settings;  ///< every key = value given, for the sidecar
 };
 
+/// Every key of a job: its own (name, input, kind, interpolation, output, dt, settle,
+/// waypoint-tolerance), the twin's (twinOptionTable), the hand's (operatorTable) and the
+/// simulated robot's (hapticRobotTable): the manifest keys and the batch tool's flags.
+const OptionTable<BatchJob>& batchJobTable();
+
+/// The batch tool's job flags: one --key per batchJobTable() entry, each a text that
+/// setJobOption() reads (so a flag and a manifest line are parsed alike), with its unit in --help.
+boost::program_options::options_description describeBatchJobFlags();
+
 /// Sets one job option by its manifest/flag name (docs/batch.md lists them). Throws
-/// std::invalid_argument "<where>: <key>: ..." for unknown keys or bad values.
+/// std::invalid_argument "<where>: <key> = <value>: ..." for unknown keys or bad values.
 void setJobOption(BatchJob& job, const std::string& key, const std::string& value,
                   const std::string& where);
 

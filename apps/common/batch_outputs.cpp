@@ -70,7 +70,7 @@ void checkJobOutputs(const std::vector<BatchJob>& jobs) {
   InputIndex inputs;
   for (const BatchJob& job : jobs) {
     inputs.add(job.input, "input", job.where);
-    if (!job.urdf.empty()) inputs.add(job.urdf, "URDF", job.where);
+    if (!job.twin.model.urdf.empty()) inputs.add(job.twin.model.urdf, "URDF", job.where);
   }
   std::map<std::string, Seen> outputs;  // by normalised path
   for (const BatchJob& job : jobs) {

@@ -22,25 +22,6 @@ namespace po = boost::program_options;
 namespace haptictwin::app {
 namespace {
 
-std::vector<double> parseLimits(const std::string& option, const std::string& text) {
-  std::vector<double> out;
-  std::string s = text;
-  for (char& c : s) {
-    if (c == ',') c = ' ';
-  }
-  std::istringstream in(s);
-  std::string token;
-  while (in >> token) {
-    if (token == "inf" || token == "infinity") {
-      out.push_back(std::numeric_limits<double>::infinity());
-    } else {
-      out.push_back(parseNumbers(option, token, 1)[0]);
-    }
-  }
-  if (out.empty()) throw std::invalid_argument("--" + option + ": no value in " + quoteInput(text));
-  return out;
-}
-
 std::string formatLimit(double v, const char* unit) {
   if (std::isinf(v)) return "inf";
   std::ostringstream s;
@@ -49,6 +30,19 @@ std::string formatLimit(double v, const char* unit) {
 }
 
 }  // namespace
+
+const OptionTable<ClosedLoopScenario>& scenarioHandTable() {
+  using C = ClosedLoopScenario;
+  static const OptionTable<C> table = {
+      releaseEntry<C>(&C::release, "release", "time the hand lets go of the handle"),
+      limitListEntry<C>("max-hand-force", &C::max_forces, "max_forces", "N",
+                        "force limit F_max of the hand, or a list for one session each: "
+                        "10,20,40,inf"),
+      limitListEntry<C>("max-hand-moment", &C::max_moments, "max_moments", "N m",
+                        "moment limit M_max, one per F_max (or a single value for all)"),
+  };
+  return table;
+}
 
 po::options_description describeScenario(ClosedLoopScenario& s) {
   po::options_description all;
@@ -61,19 +55,16 @@ po::options_description describeScenario(ClosedLoopScenario& s) {
       "dt", withDefault(s.dt_s), "control period (s)")(
       "plots", po::value(&s.plots)->default_value(s.plots), "draw PNG plots with gnuplot");
   po::options_description model("Robot model");
-  addModelOptions(model, s.model);
   po::options_description twin("Twin parameters and placement");
-  addTwinOptions(twin, s.twin, s.X_HR, s.X_EF, s.engine);
+  addTwinOptions(model, twin, s.twin);
   po::options_description robot("Simulated haptic robot");
-  addSimulatedRobotOptions(robot, s.robot, s.sensor_bias);
+  addOptions(robot, hapticRobotTable(), s.robot);
   po::options_description hand("Simulated operator (hand-arm spring-damper)");
-  addHandOptions(hand, s.hand);
-  hand.add_options()("max-hand-force", po::value(&s.max_force)->default_value(s.max_force),
-                     "force limit F_max of the hand (N), or a list for one session each: "
-                     "10,20,40,inf")(
-      "max-hand-moment", po::value(&s.max_moment)->default_value(s.max_moment),
-      "moment limit M_max (N m), one per F_max (or a single value for all)");
-  addHandMotionOptions(hand, s.motion);
+  static const OptionTable<OperatorParameters> hand_table =
+      without(operatorTable(), {"max-hand-force", "max-hand-moment"});  // lists here
+  addOptions(hand, hand_table, s.hand);
+  addOptions(hand, scenarioHandTable(), s);
+  addOptions(hand, handMotionTable(), s.motion);
   po::options_description views("Views (docs/visual.md)");
   addViewOptions(views, s.view);
   all.add(session).add(model).add(twin).add(robot).add(hand).add(views);
@@ -92,9 +83,14 @@ bool parseScenario(int argc, const char* const* argv, const std::string& config_
     return false;
   }
   checkSessionDuration(s.duration_s);
-  checkControlPeriod(s.dt_s, s.twin.max_dt_s, "--dt");
+  checkControlPeriod(s.dt_s, s.twin.params.max_dt_s, "--dt");
   countSteps(s.duration_s, s.dt_s, "--duration");  // refused here, before any session
-  applySensorBias(s.sensor_bias, s.robot);
+  if (s.max_moments.size() == 1) s.max_moments.assign(s.max_forces.size(), s.max_moments.front());
+  if (s.max_moments.size() != s.max_forces.size()) {
+    throw std::invalid_argument("--max-hand-moment: " + std::to_string(s.max_moments.size()) +
+                                " values for " + std::to_string(s.max_forces.size()) +
+                                " force limits");
+  }
   return true;
 }
 
@@ -112,12 +108,14 @@ SessionFiles stageSessionFiles(const ClosedLoopScenario& s, const std::string& l
 SessionResult runSession(const ClosedLoopScenario& s, double max_force_N, double max_moment_Nm,
                          const std::string& label, SessionFiles* files, TwinViewer* viewer) {
   const bool write_files = files != nullptr;
-  const LoadedModel loaded = loadModel(s.model);
-  Twin twin = makeTwin(loaded, s.twin, s.X_HR, s.X_EF, s.engine, s.dt_s, "--dt");
+  BuiltTwin built = makeTwin(s.twin, s.dt_s, "--dt");
+  const LoadedModel& loaded = built.loaded;
+  Twin& twin = built.twin;
   SimulatedHapticRobot robot(s.robot, s.dt_s, twin.getX_HF_setpoint());
   OperatorParameters hand_params = s.hand;
   hand_params.max_force_N = max_force_N;
   hand_params.max_moment_Nm = max_moment_Nm;
+  hand_params.release_time_s = s.release.resolve(s.duration_s);
   const SimulatedOperator hand(hand_params, makeHandTarget(s.motion, twin.getX_HF_setpoint()));
   ClosedLoop loop(twin, robot, hand, s.dt_s);
 
@@ -215,13 +213,8 @@ int runClosedLoopApp(int argc, char** argv, const std::string& app_name,
                        "Usage: " + app_name + " [options]\n" + description)) {
       return 0;
     }
-    const std::vector<double> forces = parseLimits("max-hand-force", s.max_force);
-    std::vector<double> moments = parseLimits("max-hand-moment", s.max_moment);
-    if (moments.size() == 1) moments.assign(forces.size(), moments.front());
-    if (moments.size() != forces.size()) {
-      throw std::invalid_argument("--max-hand-moment: " + std::to_string(moments.size()) +
-                                  " values for " + std::to_string(forces.size()) + " force limits");
-    }
+    const std::vector<double>& forces = s.max_forces;
+    const std::vector<double>& moments = s.max_moments;
     std::vector<TrackingErrorSeries> series;
     std::cout << std::setprecision(4);
     // Every session's outputs are staged before the first session and before the views open
@@ -236,7 +229,7 @@ int runClosedLoopApp(int argc, char** argv, const std::string& app_name,
     }
     std::unique_ptr<TwinViewer> viewer;
     if (s.view.any())
-      viewer = openViewer(s.model, loadModel(s.model).model, s.view, app_name, std::cerr);
+      viewer = openViewer(s.twin.model, loadModel(s.twin.model).model, s.view, app_name, std::cerr);
     for (size_t k = 0; k < forces.size(); ++k) {
       const std::string& label = labels[k];
       std::cerr << app_name << ": session " << (k + 1) << "/" << forces.size() << ", F_max "

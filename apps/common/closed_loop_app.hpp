@@ -15,6 +15,7 @@
 #include "haptictwin/io/gnuplot_plots.hpp"
 #include "haptictwin/sim/simulated_haptic_robot.hpp"
 #include "haptictwin/sim/simulated_operator.hpp"
+#include "option_tables.hpp"
 #include "simulation_options.hpp"
 #include "view_options.hpp"
 
@@ -22,20 +23,24 @@ namespace haptictwin::app {
 
 struct ClosedLoopScenario {
   std::string name = "session";
-  ModelOptions model;
-  TwinParameters twin;
-  std::string X_HR = "0,0,0,0,0,0", X_EF = "0,0,0,0,0,0", engine = "simbody";
+  TwinOptions twin;
   HapticRobotParameters robot;
-  std::string sensor_bias = "0,0,0,0,0,0";
-  OperatorParameters hand;
-  /// Force and moment limits of the hand, one session per pair: "10,20,40,inf" (N, N m).
-  std::string max_force = "inf", max_moment = "inf";
+  OperatorParameters hand;  ///< its max_force_N and max_moment_Nm: from the lists below
+  /// Force and moment limits of the hand, one session per force: --max-hand-force 10,20,40,inf
+  /// (N); the moments (N m) one per force, or one for all.
+  std::vector<double> max_forces = {std::numeric_limits<double>::infinity()},
+                      max_moments = {std::numeric_limits<double>::infinity()};
+  ReleaseTime release = ReleaseTime::never();  ///< resolved with duration_s
   HandMotionOptions motion;
   ViewOptions view;
   double duration_s = 20.0, dt_s = 1e-3;
   std::string output_dir = ".";
   bool plots = true;
 };
+
+/// The scenario's own options beside the shared tables: --release and the lists of
+/// --max-hand-force and --max-hand-moment (each value read as operatorTable() reads one).
+const OptionTable<ClosedLoopScenario>& scenarioHandTable();
 
 /// Every scenario option, with units, for --help and config files.
 boost::program_options::options_description describeScenario(ClosedLoopScenario& s);

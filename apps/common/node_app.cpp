@@ -26,8 +26,6 @@ namespace haptictwin::app {
 
 namespace po = boost::program_options;
 
-namespace {
-
 po::options_description describeNode(NodeOptions& o) {
   po::options_description session("Session");
   session.add_options()("device", po::value(&o.device)->default_value(o.device),
@@ -53,9 +51,8 @@ po::options_description describeNode(NodeOptions& o) {
       "ring", countOption(o.ring_records, "ring", kMinRingRecords, kMaxRingRecords),
       "recording ring buffer between the loop and the writer (records)");
   po::options_description model("Robot model");
-  addModelOptions(model, o.model);
   po::options_description twin("Twin parameters and placement");
-  addTwinOptions(twin, o.twin, o.X_HR, o.X_EF, o.engine);
+  addTwinOptions(model, twin, o.twin);
   SensorConditioningParameters& s = o.node.sensor;
   po::options_description sensor("Sensor conditioning (before the twin)");
   sensor.add_options()("tare", withRange(s.tare_duration_s, "tare"),
@@ -110,9 +107,13 @@ po::options_description describeNode(NodeOptions& o) {
                    formatDefault(kReconnectWatchdogs) + " * watchdog")
                       .c_str());
   po::options_description sim("In-process simulated device (--device simulated)");
-  addSimulatedRobotOptions(sim, o.robot, o.sensor_bias);
-  addHandOptions(sim, o.hand);
-  addHandMotionOptions(sim, o.motion);
+  addOptions(sim, hapticRobotTable(), o.robot);
+  addOptions(sim, operatorTable(), o.hand);
+  using N = NodeOptions;
+  static const OptionTable<N> release = {
+      releaseEntry<N>(&N::release, "release", "time the hand lets go of the handle")};
+  addOptions(sim, release, o);
+  addOptions(sim, handMotionTable(), o.motion);
   sim.add_options()("sim-start-offset",
                     po::value(&o.sim_start_offset)->default_value(o.sim_start_offset),
                     "the simulated flange starts at the twin's pose plus x,y,z (m),roll,pitch,yaw "
@@ -123,8 +124,6 @@ po::options_description describeNode(NodeOptions& o) {
   all.add(session).add(model).add(twin).add(sensor).add(safety).add(sim).add(views);
   return all;
 }
-
-}  // namespace
 
 bool parseNodeOptions(int argc, const char* const* argv, NodeOptions& o, std::ostream& out) {
   po::options_description desc = describeNode(o);
@@ -154,7 +153,7 @@ bool parseNodeOptions(int argc, const char* const* argv, NodeOptions& o, std::os
   if (o.motion.target == "waypoints" && o.motion.waypoints.empty()) {
     o.motion.waypoints = defaultDeviceWaypoints();
   }
-  applySensorBias(o.sensor_bias, o.robot);
+  o.hand.release_time_s = releaseTimeIn(o.release, o.duration_s);
   o.robot.validate();
   o.hand.validate();
   try {
@@ -228,16 +227,17 @@ bool parseNodeOptions(int argc, const char* const* argv, NodeOptions& o, std::os
                                 quoteInput(out_dir.string(), kMaxQuotedPathBytes) +
                                 " does not exist");
   }
-  if (o.node.sensor.max_force_N > o.twin.max_force_N ||
-      o.node.sensor.max_moment_Nm > o.twin.max_moment_Nm) {
-    throw std::invalid_argument(
-        "--saturate-force/--saturate-moment (" + formatDefault(o.node.sensor.max_force_N) + " N, " +
-        formatDefault(o.node.sensor.max_moment_Nm) +
-        " N m) must not exceed the twin's --max-force/--max-moment (" +
-        formatDefault(o.twin.max_force_N) + " N, " + formatDefault(o.twin.max_moment_Nm) +
-        " N m): the twin would refuse what the conditioner passes");
+  if (o.node.sensor.max_force_N > o.twin.params.max_force_N ||
+      o.node.sensor.max_moment_Nm > o.twin.params.max_moment_Nm) {
+    throw std::invalid_argument("--saturate-force/--saturate-moment (" +
+                                formatDefault(o.node.sensor.max_force_N) + " N, " +
+                                formatDefault(o.node.sensor.max_moment_Nm) +
+                                " N m) must not exceed the twin's --max-force/--max-moment (" +
+                                formatDefault(o.twin.params.max_force_N) + " N, " +
+                                formatDefault(o.twin.params.max_moment_Nm) +
+                                " N m): the twin would refuse what the conditioner passes");
   }
-  if (1.0 / o.node.rate_hz > o.twin.max_dt_s) {
+  if (1.0 / o.node.rate_hz > o.twin.params.max_dt_s) {
     throw std::invalid_argument("--rate: " + formatDefault(o.node.rate_hz) +
                                 " Hz is a step longer than the twin's max_dt");
   }
@@ -246,9 +246,10 @@ bool parseNodeOptions(int argc, const char* const* argv, NodeOptions& o, std::os
 
 NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::ostream& out) {
   NodeRunResult result;
-  const LoadedModel loaded = loadModel(o.model);
   const double dt = 1.0 / o.node.rate_hz;
-  Twin twin = makeTwin(loaded, o.twin, o.X_HR, o.X_EF, o.engine, dt, "--rate");
+  BuiltTwin built = makeTwin(o.twin, dt, "--rate");
+  const LoadedModel& loaded = built.loaded;
+  Twin& twin = built.twin;
   countRealtimeSteps(o.duration_s, o.node.rate_hz);  // refused here, not in the loop's thread
 
   std::unique_ptr<HapticDevice> device;
@@ -276,10 +277,10 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
   const std::string stem = stemOf(o.output);
   const std::string wrench_log = stem + ".wrench.csv", sidecar = stem + ".json";
   SessionWriter writer(twin, o.output, wrench_log, dt, o.ring_records);
-  writer.sampleFeltMassWith(makeSimbodyEngine(loaded.model, o.twin));  // the same M and J
+  writer.sampleFeltMassWith(makeSimbodyEngine(loaded.model, o.twin.params));  // the same M and J
   HapticNode node(twin, *device, o.node, &writer.getRing());
   std::unique_ptr<TwinViewer> viewer = openViewer(
-      o.model, loaded.model, o.view, "haptictwin-node: " + loaded.model->getRobotName(), out);
+      o.twin.model, loaded.model, o.view, "haptictwin-node: " + loaded.model->getRobotName(), out);
   if (viewer) node.setViewOutput(&viewer->getBuffer());
   CycleStats stats(static_cast<std::int64_t>(std::llround(1e9 * dt)));
 
@@ -414,18 +415,19 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
   Sidecar info;
   info.job = stem;
   info.defined_at = "haptictwin-node command line";
-  info.model_file = o.model.urdf.empty() ? "builtin:" + o.model.builtin : o.model.urdf;
-  info.model_sha256 = o.model.urdf.empty() ? sha256Hex(getBuiltinModel(o.model.builtin).urdf)
-                                           : sha256HexOfFile(o.model.urdf);
+  const ModelOptions& mo = o.twin.model;
+  info.model_file = mo.urdf.empty() ? "builtin:" + mo.builtin : mo.urdf;
+  info.model_sha256 =
+      mo.urdf.empty() ? sha256Hex(getBuiltinModel(mo.builtin).urdf) : sha256HexOfFile(mo.urdf);
   info.input = wrench_log;
   info.input_sha256 = sha256HexOfFile(wrench_log);
   info.input_kind = "wrench-log";
   info.interpolation = "hold";
   info.dt_s = dt;
   info.q0 = loaded.q0;
-  info.params = o.twin;
-  info.X_HR = o.X_HR;
-  info.X_EF = o.X_EF;
+  info.params = o.twin.params;
+  info.X_HR = o.twin.X_HR;
+  info.X_EF = o.twin.X_EF;
   info.settings = o.settings;
   info.outputs = {o.output, wrench_log, sidecar};
   writeFileAtomically(

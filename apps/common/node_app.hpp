@@ -10,6 +10,7 @@
 
 #include "app_options.hpp"
 #include "haptictwin/node/haptic_node.hpp"
+#include "option_tables.hpp"
 #include "simulation_options.hpp"
 #include "view_options.hpp"
 
@@ -22,9 +23,7 @@ inline constexpr std::size_t kMinRingRecords = 1024;
 inline constexpr std::size_t kMaxRingRecords = std::size_t{1} << 19;
 
 struct NodeOptions {
-  ModelOptions model;
-  TwinParameters twin;
-  std::string X_HR = "0,0,0,0,0,0", X_EF = "0,0,0,0,0,0", engine = "simbody";
+  TwinOptions twin;
   NodeParameters node;
   /// "simulated" (in process) or "udp:HOST:PORT".
   std::string device = "simulated";
@@ -40,8 +39,8 @@ struct NodeOptions {
   std::size_t ring_records = 65536;  ///< recording ring between loop and writer (records)
   // The in-process simulated device.
   HapticRobotParameters robot;
-  std::string sensor_bias = "0,0,0,0,0,0";
-  OperatorParameters hand;
+  OperatorParameters hand;  ///< its release_time_s: from `release`, at parse
+  ReleaseTime release = ReleaseTime::never();
   HandMotionOptions motion;
   /// Where the simulated flange starts, relative to the twin's initial flange pose (offsets
   /// x,y,z in H (m), roll,pitch,yaw about H's axes (rad)): the ramp brings it there.
@@ -50,6 +49,9 @@ struct NodeOptions {
   /// Every option given (for the sidecar).
   std::map<std::string, std::string> settings;
 };
+
+/// Every option of the node, with units (for --help, config files and the option-table test).
+boost::program_options::options_description describeNode(NodeOptions& o);
 
 /// Parses the command line (and --config). Returns false when --help was printed.
 bool parseNodeOptions(int argc, const char* const* argv, NodeOptions& o, std::ostream& out);

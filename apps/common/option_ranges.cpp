@@ -21,12 +21,16 @@ std::string shortest(double v) {
   return s.str();
 }
 
-std::string describe(const OptionRange& r) {
+}  // namespace
+
+std::string describeRange(const OptionRange& r) {
   std::string text = (r.min_open ? "(" : "[") + shortest(r.min) + ", " + shortest(r.max) + "]";
   if (*r.unit) text += std::string(" ") + r.unit;
   if (r.zero_means_default) text += " (or 0: the default)";
   return text;
 }
+
+namespace {
 
 // Magnitudes far beyond any haptic device or robot twin, but far below overflow in the products
 // the twin forms (m * a, d * v): what they catch is a slip of the exponent, not a design choice.
@@ -134,31 +138,32 @@ void checkOptionValue(const std::string& option, double value) {
 void checkInRange(const OptionRange& r, double value) {
   if (!std::isfinite(value)) {
     throw std::invalid_argument(shortest(value) +
-                                " is not a finite number (accepted: " + describe(r) + ")");
+                                " is not a finite number (accepted: " + describeRange(r) + ")");
   }
   if (r.zero_means_default && value == 0.0) return;
   const bool above_min = r.min_open ? value > r.min : value >= r.min;
   if (!above_min || value > r.max) {
     throw std::invalid_argument(shortest(value) + (*r.unit ? std::string(" ") + r.unit : "") +
-                                " is outside the accepted range " + describe(r));
+                                " is outside the accepted range " + describeRange(r));
   }
 }
 
 unsigned long long parseCount(const std::string& option, const std::string& text,
                               unsigned long long min, unsigned long long max) {
   const std::string range = "[" + std::to_string(min) + ", " + std::to_string(max) + "]";
+  const std::string prefix = option.empty() ? "" : "--" + option + ": ";  // "": the caller names it
   unsigned long long v = 0;
   const char* b = text.data();
   const char* e = b + text.size();
   const auto res = std::from_chars(b, e, v);  // digits only: no sign, no point, no exponent
   if (text.empty() || res.ptr != e ||
       (res.ec != std::errc() && res.ec != std::errc::result_out_of_range)) {
-    throw std::invalid_argument("--" + option + ": " + quoteInput(text) +
+    throw std::invalid_argument(prefix + quoteInput(text) +
                                 " is not a whole number (accepted: " + range + ")");
   }
   if (res.ec == std::errc::result_out_of_range || v < min || v > max) {
-    throw std::invalid_argument("--" + option + ": " + quoteInput(text) +
-                                " is outside the accepted range " + range);
+    throw std::invalid_argument(prefix + quoteInput(text) + " is outside the accepted range " +
+                                range);
   }
   return v;
 }

@@ -21,6 +21,9 @@ struct OptionRange {
   const char* unit = "";
 };
 
+/// "(0, 1e+06] kg": the range as messages and docs show it.
+std::string describeRange(const OptionRange& range);
+
 /// The range of a numeric option by its name without "--" ("m-main"), or nullptr when the
 /// option has none in the table.
 const OptionRange* findOptionRange(const std::string& option);
@@ -34,7 +37,8 @@ void checkInRange(const OptionRange& range, double value);
 void checkOptionValue(const std::string& option, double value);
 
 /// A whole number in [min, max], written as decimal digits only: "-1", "+3", "1.5", "1e3",
-/// "4x" and values above max are refused. Throws std::invalid_argument naming `--option`.
+/// "4x" and values above max are refused. Throws std::invalid_argument naming `--option` (an
+/// empty `option`: the caller prefixes the message with where the value came from).
 unsigned long long parseCount(const std::string& option, const std::string& text,
                               unsigned long long min, unsigned long long max);
 

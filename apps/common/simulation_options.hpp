@@ -22,24 +22,13 @@ struct HandMotionOptions {
   unsigned seed = 1;
 };
 
-/// --robot-frequency, --robot-damping-ratio, --robot-delay, --sensor-noise-*, --sensor-bias
-/// (into `sensor_bias`, parse it with applySensorBias), --sensor-seed.
-void addSimulatedRobotOptions(boost::program_options::options_description& desc,
-                              HapticRobotParameters& robot, std::string& sensor_bias);
-/// Parses "fx,fy,fz,mx,my,mz" (N, N m) into robot.bias; throws naming --sensor-bias.
-void applySensorBias(const std::string& sensor_bias, HapticRobotParameters& robot);
-
 /// --sensor-reports applied|reaction (default applied) into `reports`: what the force/torque
 /// sensor reports (wrench_sign.hpp). The one definition for haptictwin-node and
 /// haptictwin-device-sim; an unknown value throws naming the option.
 void addSensorReportsOption(boost::program_options::options_description& desc,
                             SensorReports& reports);
 
-/// --hand-stiffness, --hand-rot-stiffness, --hand-damping, --hand-rot-damping, --release.
-void addHandOptions(boost::program_options::options_description& desc, OperatorParameters& hand);
-/// --target, --waypoint, --random-amplitude, --random-rot-amplitude, --random-bandwidth, --seed.
-void addHandMotionOptions(boost::program_options::options_description& desc,
-                          HandMotionOptions& motion);
+/// Their options: hapticRobotTable(), operatorTable(), handMotionTable() (option_tables.hpp).
 
 /// The hand motion of the node's simulated devices when no --waypoint is given: 10 cm along x
 /// in 3 s, 10 cm along y in the next 3 s, then back to the grip pose by 10 s.

@@ -60,30 +60,17 @@ int run(int argc, char** argv) {
       ("worker threads, 1 to " + std::to_string(kMaxThreads) + " (default: all cores)").c_str())(
       "shard", po::value(&shard)->default_value(shard),
       "run only jobs i, i+N, i+2N, ... of the manifest (i/N, 0 <= i < N), for job arrays");
-  po::options_description job_opts(
-      "One job from flags (the same keys as a manifest section; units in docs/batch.md)");
-  for (const std::string& key : jobOptionKeys()) {
-    job_opts.add_options()(key.c_str(), po::value<std::string>(), "");
-  }
+  po::options_description job_opts = describeBatchJobFlags();
   po::options_description all;
   all.add(general).add(job_opts);
   po::variables_map vm;
   po::store(po::parse_command_line(argc, argv, all), vm);
   po::notify(vm);
   if (vm.count("help")) {
-    std::cout
-        << "Usage: haptictwin-batch --manifest jobs.ini [--threads N] [--shard i/N]\n"
-           "       haptictwin-batch --input log.csv --output out.csv [job keys...]\n\n"
-        << general << "\nJob keys (manifest or --key value):\n"
-        << "  name, model (built-in) | urdf + base + tip, scale, q0 (rad or m), clamp-initial,\n"
-        << "  input, kind (wrench-log | target-path), interpolation (hold | linear),\n"
-        << "  output (trajectory CSV; sidecar <stem>.json), engine (simbody | reference),\n"
-        << "  dt (s), settle (s, target paths), waypoint-tolerance (rad or m),\n"
-        << "  X_HR, X_EF (x,y,z m, roll,pitch,yaw rad), m-main (kg), I-main (kg m^2),\n"
-        << "  m-other (kg), I-other (kg m^2), d-joint (N m s/rad), d-cart-p (N s/m),\n"
-        << "  d-cart-theta (N m s/rad), hand-stiffness (N/m), hand-rot-stiffness (N m/rad),\n"
-        << "  hand-damping (N s/m), hand-rot-damping (N m s/rad), max-hand-force (N),\n"
-        << "  max-hand-moment (N m), robot-frequency (Hz), robot-damping-ratio, robot-delay (ms)\n";
+    std::cout << "Usage: haptictwin-batch --manifest jobs.ini [--threads N] [--shard i/N]\n"
+                 "       haptictwin-batch --input log.csv --output out.csv [job keys...]\n\n"
+              << general << "\n"
+              << job_opts;
     return 0;
   }
   const Shard my_shard = parseShard(shard);

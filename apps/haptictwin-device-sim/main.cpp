@@ -29,6 +29,7 @@
 #include "haptictwin/node/protocol.hpp"
 #include "haptictwin/node/simulated_station.hpp"
 #include "haptictwin/node/udp_socket.hpp"
+#include "option_tables.hpp"
 #include "simulation_options.hpp"
 
 namespace po = boost::program_options;
@@ -52,13 +53,14 @@ struct Faults {
 
 struct Options {
   std::string listen = "127.0.0.1:47000", start_pose = "0.33,0.02,0.5,3.141592653589793,0,0";
-  std::string sensor_bias = "0,0,0,0,0,0", key_file;
-  double rate_hz = 1000.0, duration_s = 0.0, max_force = 1e300, max_moment = 1e300;
+  std::string key_file;
+  double rate_hz = 1000.0, duration_s = 0.0;
   double setpoint_timeout_s = 0.05;
   DeviceLinkConfig link;
   bool exit_on_stop = false, realtime = true;
   HapticRobotParameters robot;
-  OperatorParameters hand;
+  OperatorParameters hand;  ///< its release_time_s: from `release`
+  app::ReleaseTime release = app::ReleaseTime::never();
   app::HandMotionOptions motion;
   Faults faults;
   SensorReports sensor_reports = SensorReports::kApplied;  ///< what the simulated sensor reports
@@ -88,15 +90,16 @@ bool parseOptions(int argc, char** argv, Options& o) {
       "exit-on-stop", po::bool_switch(&o.exit_on_stop),
       "exit when the node reports that it is stopping")(
       "setpoint-timeout", app::withRange(o.setpoint_timeout_s, "setpoint-timeout"),
-      "no setpoint for this long (s): the robot holds still (a bridge's own safety)")(
-      "max-hand-force", app::withDefault(o.max_force), "force limit of the hand (N)")(
-      "max-hand-moment", app::withDefault(o.max_moment), "moment limit of the hand (N m)");
+      "no setpoint for this long (s): the robot holds still (a bridge's own safety)");
   po::options_description sim("Simulated haptic robot");
-  app::addSimulatedRobotOptions(sim, o.robot, o.sensor_bias);
+  app::addOptions(sim, app::hapticRobotTable(), o.robot);
   app::addSensorReportsOption(sim, o.sensor_reports);
   po::options_description op("Simulated operator: grips when the node starts rendering");
-  app::addHandOptions(op, o.hand);
-  app::addHandMotionOptions(op, o.motion);
+  app::addOptions(op, app::operatorTable(), o.hand);
+  static const app::OptionTable<Options> release = {app::releaseEntry<Options>(
+      &Options::release, "release", "time the hand lets go of the handle")};
+  app::addOptions(op, release, o);
+  app::addOptions(op, app::handMotionTable(), o.motion);
   Faults& f = o.faults;
   po::options_description fault("Fault injection (tests)");
   fault.add_options()("loss", app::withRange(f.loss, "loss"),
@@ -126,10 +129,8 @@ bool parseOptions(int argc, char** argv, Options& o) {
     return false;
   }
   po::notify(vm);
-  app::applySensorBias(o.sensor_bias, o.robot);
+  o.hand.release_time_s = app::releaseTimeIn(o.release, o.duration_s);
   o.robot.validate();
-  o.hand.max_force_N = o.max_force;
-  o.hand.max_moment_Nm = o.max_moment;
   o.hand.validate();
   if (o.motion.waypoints.empty() && o.motion.target == "waypoints") {
     o.motion.waypoints = app::defaultDeviceWaypoints();

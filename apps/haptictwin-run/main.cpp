@@ -21,6 +21,7 @@
 #include "haptictwin/sim/scripted_wrench.hpp"
 #include "haptictwin/util/allocation_counter.hpp"
 #include "haptictwin/util/step_count.hpp"
+#include "option_tables.hpp"
 #include "view_options.hpp"
 
 namespace po = boost::program_options;
@@ -35,7 +36,7 @@ struct RunOptions {
   double force_amplitude_N = 25.0;
   double moment_amplitude_Nm = 2.0;
   std::string push = "0,0,0,0,0,0";
-  double release_s = -1.0;
+  app::ReleaseTime release = app::ReleaseTime::atFraction(0.8);
   std::string output = "haptictwin-run.csv";
   std::string summary;
   unsigned record_every = 1;
@@ -45,10 +46,12 @@ struct RunOptions {
 
 int run(int argc, char** argv) {
   RunOptions r;
-  app::ModelOptions m;
+  app::TwinOptions t;
+  const app::ModelOptions& m = t.model;
+  const TwinParameters& params = t.params;
   app::ViewOptions view;
-  TwinParameters params;
-  std::string X_HR_text, X_EF_text, engine_name;
+  static const app::OptionTable<RunOptions> release_table = {app::releaseEntry<RunOptions>(
+      &RunOptions::release, "release", "time at which the operator lets go")};
 
   po::options_description session("Session");
   session.add_options()("duration", app::withDefault(r.duration_s), "simulated duration (s)")(
@@ -61,8 +64,6 @@ int run(int argc, char** argv) {
       "tour: amplitude of each moment component (N m)")(
       "push", po::value(&r.push)->default_value(r.push),
       "push: constant wrench at F in H, fx,fy,fz (N),mx,my,mz (N m)")(
-      "release", app::withDefault(r.release_s),
-      "time at which the operator lets go (s); negative: at 80 % of the duration")(
       "output,o", po::value(&r.output)->default_value(r.output),
       "trajectory CSV to write (docs/csv-schema.md)")(
       "summary", po::value(&r.summary),
@@ -74,10 +75,10 @@ int run(int argc, char** argv) {
       "which haptictwin-batch replays bit-exactly")(
       "plot", po::value(&r.plot)->default_value(r.plot),
       "draw the joint trajectories with their limits as <output>.png (needs gnuplot)");
+  app::addOptions(session, release_table, r);
   po::options_description model("Robot model");
-  app::addModelOptions(model, m);
   po::options_description twin_opts("Twin parameters and placement");
-  app::addTwinOptions(twin_opts, params, X_HR_text, X_EF_text, engine_name);
+  app::addTwinOptions(model, twin_opts, t);
   po::options_description views("Views (docs/visual.md)");
   app::addViewOptions(views, view);
   po::options_description all;
@@ -94,10 +95,6 @@ int run(int argc, char** argv) {
   }
 
   app::checkSessionDuration(r.duration_s);
-  if (std::isnan(r.release_s)) {
-    throw std::invalid_argument(
-        "--release: nan is not a time (s; negative: at 80 % of the duration)");
-  }
   ScriptedWrench script;  // its options are refused here, before any output is staged
   try {
     script.kind = parseWrenchProfileKind(r.profile);
@@ -109,7 +106,7 @@ int run(int argc, char** argv) {
   const std::vector<double> push = app::parseNumbers("push", r.push, 6);
   for (const double v : push) app::checkOptionValue("push", v);
   script.push = Eigen::Map<const Vector6d>(push.data());
-  script.release_time_s = r.release_s >= 0.0 ? r.release_s : 0.8 * r.duration_s;
+  script.release_time_s = r.release.resolve(r.duration_s);
   checkControlPeriod(r.dt_s, params.max_dt_s, "--dt");
   const std::size_t steps = countSteps(r.duration_s, r.dt_s, "--duration");
   if (!r.wrench_log.empty() && steps > kMaxTimedCsvRows) {
@@ -155,8 +152,9 @@ int run(int argc, char** argv) {
   std::unique_ptr<StagedFile> wrench_file;
   if (!r.wrench_log.empty()) wrench_file = std::make_unique<StagedFile>(r.wrench_log);
 
-  const app::LoadedModel loaded = app::loadModel(m);
-  Twin twin = app::makeTwin(loaded, params, X_HR_text, X_EF_text, engine_name, r.dt_s, "--dt");
+  app::BuiltTwin built = app::makeTwin(t, r.dt_s, "--dt");
+  const app::LoadedModel& loaded = built.loaded;
+  Twin& twin = built.twin;
 
   const std::string bound = "--duration " + app::formatDefault(r.duration_s) + " s at --dt " +
                             app::formatDefault(r.dt_s) + " s, --record-every " +

@@ -1,0 +1,111 @@
+#include "option_table.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "haptictwin/io/quote_input.hpp"
+
+namespace haptictwin::app {
+
+std::string formatShortest(double value) {
+  std::ostringstream out;
+  out << value;  // default precision 6: 0.03, 0.006, 1e-10
+  return out.str();
+}
+
+std::string shownOptionText(const std::string& text) {
+  return shownInput(text);
+}
+
+std::string exactText(double v) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[64];
+  const auto res = std::to_chars(buf, buf + sizeof(buf), v);  // shortest that reads back
+  return std::string(buf, res.ptr);
+}
+
+std::string exactText(const double* v, std::size_t n) {
+  std::string out;
+  for (std::size_t i = 0; i < n; ++i) out += (i ? "," : "") + exactText(v[i]);
+  return out;
+}
+
+bool readFiniteNumber(const std::string& text, double& v) {
+  std::size_t used = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    return false;
+  }
+  return !text.empty() && used == text.size() && std::isfinite(v);
+}
+
+std::vector<std::string> splitList(const std::string& text) {
+  std::string s = text;
+  for (char& c : s) {
+    if (c == ',') c = ' ';
+  }
+  std::istringstream in(s);
+  std::vector<std::string> out;
+  for (std::string token; in >> token;) out.push_back(token);
+  return out;
+}
+
+double parseNumberOption(const std::string& text, const OptionRange* range) {
+  double v = 0.0;
+  if (!readFiniteNumber(text, v)) {
+    throw std::invalid_argument(quoteInput(text) + " is not a finite number" +
+                                (range ? " (accepted: " + describeRange(*range) + ")" : ""));
+  }
+  if (range != nullptr) checkInRange(*range, v);
+  return v;
+}
+
+double parseLimitOption(const std::string& text, const OptionRange* range) {
+  if (text == "inf" || text == "infinity") return std::numeric_limits<double>::infinity();
+  try {
+    return parseNumberOption(text, range);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string(e.what()) + "; or inf for no limit");
+  }
+}
+
+bool parseFlagOption(const std::string& text) {
+  if (text != "true" && text != "false") {
+    throw std::invalid_argument(quoteInput(text) + ": expected true or false");
+  }
+  return text == "true";
+}
+
+void checkEnumOption(const std::string& text, const std::vector<std::string>& known) {
+  for (const std::string& k : known) {
+    if (text == k) return;
+  }
+  std::string list;
+  for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+  throw std::invalid_argument(quoteInput(text) + " (known: " + list + ")");
+}
+
+std::string describeHelp(const std::string& help, const std::string& unit, OptionKind kind,
+                         const std::vector<std::string>& known) {
+  std::string out = help;
+  if (kind == OptionKind::kEnum) {
+    std::string list;
+    for (const std::string& k : known) list += (list.empty() ? "" : " | ") + k;
+    out += " (" + list + ")";
+  }
+  if (unit != kDimensionless && unit != kTextValue && !unit.empty()) out += " (" + unit + ")";
+  return out;
+}
+
+void throwUnknownKey(const std::string& key, const std::vector<std::string>& known,
+                     const std::string& where) {
+  std::string list;
+  for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+  throw std::invalid_argument(where + ": unknown key " + quoteInput(key) + " (known: " + list +
+                              ")");
+}
+
+}  // namespace haptictwin::app
