@@ -13,7 +13,7 @@ const char* toString(SensorReports reports) {
 SensorReports parseSensorReports(const std::string& text, const std::string& what) {
   if (text == "applied") return SensorReports::kApplied;
   if (text == "reaction") return SensorReports::kReaction;
-  throw std::invalid_argument(what + ": " + quoteInput(text) +
+  throw std::invalid_argument((what.empty() ? "" : what + ": ") + quoteInput(text) +
                               " (known: applied, the wrench the operator applies to the handle; "
                               "reaction, its negative; docs/node.md \"Wrench sign\")");
 }

@@ -134,7 +134,7 @@ TEST(OptionRanges, TheNodesLoopOptionsAreRefusedNamingOptionValueAndRange) {
   EXPECT_EQ(nodeErrorFor({"--rate", "1e300"}),
             "--rate: 1e+300 Hz is outside the accepted range [1, 10000] Hz");
   EXPECT_EQ(nodeErrorFor({"--rate", "nan"}),
-            "--rate: nan is not a finite number (accepted: [1, 10000] Hz)");
+            "--rate: 'nan' is not a finite number (accepted: [1, 10000] Hz)");
   EXPECT_EQ(nodeErrorFor({"--duration", "inf"}),
             "--duration: inf is not a finite number (accepted: [0, 604800] s)");
   EXPECT_EQ(nodeErrorFor({"--duration", "-1"}),
@@ -169,14 +169,23 @@ TEST(OptionRanges, TheNodesSafetyAndSensorOptionsAreBounded) {
   EXPECT_EQ(nodeErrorFor({"--max-step", "1e300"}),
             "--max-step: 1e+300 m is outside the accepted range (0, 1] m");
   EXPECT_EQ(nodeErrorFor({"--max-speed-rot", "inf"}),
-            "--max-speed-rot: inf is not a finite number (accepted: (0, 100] rad/s)");
+            "--max-speed-rot: 'inf' is not a finite number (accepted: (0, 100] rad/s)");
   EXPECT_EQ(nodeErrorFor({"--max-hold", "1e6"}),
             "--max-hold: 1e+06 s is outside the accepted range [0, 60] s");
   EXPECT_EQ(nodeErrorFor({"--tare", "-1"}), "--tare: -1 s is outside the accepted range [0, 60] s");
   EXPECT_EQ(nodeErrorFor({"--reject-force", "1e300"}),
             "--reject-force: 1e+300 N is outside the accepted range (0, 1e+06] N");
-  // The relations stay the library's: a watchdog shorter than one cycle names --watchdog.
-  EXPECT_NE(nodeErrorFor({"--watchdog", "1e-4"}).find("(option --watchdog)"), std::string::npos);
+  // The relations stay the library's, which names each parameter by the option typed (the
+  // namer from the node's tables), with values as typed: no C++ field, no "1000.000000".
+  EXPECT_EQ(nodeErrorFor({"--watchdog", "1e-4"}),
+            "--watchdog 0.0001 s is shorter than one cycle (0.001 s at --rate 1000 Hz)");
+  EXPECT_EQ(nodeErrorFor({"--saturate-force", "3000"}),
+            "--reject-force 1000 N must be above --saturate-force 3000 N");
+  EXPECT_EQ(nodeErrorFor({"--deadband-moment", "50"}),
+            "--deadband-moment 50 N m must be below --saturate-moment 15 N m");
+  EXPECT_EQ(nodeErrorFor({"--reconnect-timeout", "0.01"}),
+            "--reconnect-timeout 0.01 s is shorter than --watchdog 0.02 s: the watchdog freezes "
+            "first, a reconnection only after it");
 }
 
 TEST(OptionRanges, TheRobotDelayRangeIsTheRobotsOwnBound) {

@@ -56,21 +56,22 @@ const OptionTable<BatchJob>& batchJobTable() {
   using J = BatchJob;
   static const OptionTable<J> table = [] {
     OptionTable<J> own = {
-        textEntry<J>("name", &J::name, "name", "name of the job in reports (default: the output)"),
-        textEntry<J>("input", &J::input, "input", "the input file: a wrench log or a target path"),
+        textEntry<J>("name", HT_MEMBER(J, name),
+                     "name of the job in reports (default: the output)"),
+        textEntry<J>("input", HT_MEMBER(J, input), "the input file: a wrench log or a target path"),
         choiceEntry<InputKind>(
-            "kind", &J::kind, "kind", "what the input is",
+            "kind", HT_MEMBER(J, kind), "what the input is",
             {{"wrench-log", InputKind::kWrenchLog}, {"target-path", InputKind::kTargetPath}}),
         choiceEntry<Interpolation>(
-            "interpolation", &J::interpolation, "interpolation",
+            "interpolation", HT_MEMBER(J, interpolation),
             "wrench logs: how samples are held between rows",
             {{"hold", Interpolation::kHold}, {"linear", Interpolation::kLinear}}),
-        textEntry<J>("output", &J::output, "output", "trajectory CSV; the sidecar is <stem>.json"),
-        numberEntry<J>("dt", &J::dt_s, "dt_s", "s", "control period"),
-        numberEntry<J>("settle", &J::settle_s, "settle_s", "s",
+        textEntry<J>("output", HT_MEMBER(J, output), "trajectory CSV; the sidecar is <stem>.json"),
+        numberEntry<J>("dt", HT_MEMBER(J, dt_s), "s", "control period"),
+        numberEntry<J>("settle", HT_MEMBER(J, settle_s), "s",
                        "target paths: run on after the last target"),
-        numberEntry<J>("waypoint-tolerance", &J::waypoint_tolerance, "waypoint_tolerance",
-                       "rad or m", "> 0: also write <stem>.waypoints.csv"),
+        numberEntry<J>("waypoint-tolerance", HT_MEMBER(J, waypoint_tolerance), "rad or m",
+                       "> 0: also write <stem>.waypoints.csv"),
     };
     return concat(concat(concat(own, project(twinOptionTable(), &J::twin)),
                          project(operatorTable(), &J::hand)),

@@ -34,11 +34,11 @@ std::string formatLimit(double v, const char* unit) {
 const OptionTable<ClosedLoopScenario>& scenarioHandTable() {
   using C = ClosedLoopScenario;
   static const OptionTable<C> table = {
-      releaseEntry<C>(&C::release, "release", "time the hand lets go of the handle"),
-      limitListEntry<C>("max-hand-force", &C::max_forces, "max_forces", "N",
+      releaseEntry<C>(HT_MEMBER(C, release), "time the hand lets go of the handle"),
+      limitListEntry<C>("max-hand-force", HT_MEMBER(C, max_forces), "N",
                         "force limit F_max of the hand, or a list for one session each: "
                         "10,20,40,inf"),
-      limitListEntry<C>("max-hand-moment", &C::max_moments, "max_moments", "N m",
+      limitListEntry<C>("max-hand-moment", HT_MEMBER(C, max_moments), "N m",
                         "moment limit M_max, one per F_max (or a single value for all)"),
   };
   return table;

@@ -1,6 +1,5 @@
 #include "node_app.hpp"
 
-#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -20,6 +19,7 @@
 #include "haptictwin/node/simulated_haptic_device.hpp"
 #include "haptictwin/node/udp_haptic_device.hpp"
 #include "haptictwin/util/sha256.hpp"
+#include "option_tables_node.hpp"
 #include "sidecar.hpp"
 
 namespace haptictwin::app {
@@ -37,8 +37,6 @@ po::options_description describeNode(NodeOptions& o) {
           .c_str())(
       "bind", po::value(&o.bind)->default_value(o.bind),
       "the node's UDP address HOST:PORT; loopback unless given (docs/node.md, \"The link\")")(
-      "rate", withRange(o.node.rate_hz, "rate"),
-      "loop rate (Hz); the twin steps 1/rate s per cycle")(
       "duration", withRange(o.duration_s, "duration"),
       "stop after this much twin time (s): duration * rate twin steps; 0: run until SIGINT or "
       "SIGTERM")("output", po::value(&o.output)->default_value(o.output),
@@ -46,66 +44,16 @@ po::options_description describeNode(NodeOptions& o) {
       "realtime", po::value(&o.realtime)->default_value(o.realtime),
       "ask for SCHED_FIFO and mlockall (a warning when refused)")(
       "priority", countOption(o.priority, "priority", 1, 99), "SCHED_FIFO priority")(
-      "spin", withRange(o.node.spin_s, "spin"),
-      "busy-wait this long before each deadline instead of sleeping (s); 0: sleep only")(
       "ring", countOption(o.ring_records, "ring", kMinRingRecords, kMaxRingRecords),
       "recording ring buffer between the loop and the writer (records)");
   po::options_description model("Robot model");
   po::options_description twin("Twin parameters and placement");
   addTwinOptions(model, twin, o.twin);
-  SensorConditioningParameters& s = o.node.sensor;
+  addOptions(session, nodeLoopTable(), o.node);
   po::options_description sensor("Sensor conditioning (before the twin)");
-  sensor.add_options()("tare", withRange(s.tare_duration_s, "tare"),
-                       "bias estimation window at the initial pose (s); 0: no tare")(
-      "tare-max-spread-force", withRange(s.tare_max_spread_N, "tare-max-spread-force"),
-      "tare restarts if a force component varies more than this (N)")(
-      "tare-max-spread-moment", withRange(s.tare_max_spread_Nm, "tare-max-spread-moment"),
-      "tare restarts if a moment component varies more than this (N m)")(
-      "cutoff", withRange(s.cutoff_hz, "cutoff"), "first-order low-pass cutoff (Hz); 0: off")(
-      "deadband-force", withRange(s.deadband_N, "deadband-force"), "force deadband (N)")(
-      "deadband-moment", withRange(s.deadband_Nm, "deadband-moment"), "moment deadband (N m)")(
-      "saturate-force", withRange(s.max_force_N, "saturate-force"), "force saturation (N)")(
-      "saturate-moment", withRange(s.max_moment_Nm, "saturate-moment"), "moment saturation (N m)")(
-      "reject-force", withRange(s.reject_force_N, "reject-force"),
-      "a reading beyond this force is absurd: rejected (N)")(
-      "reject-moment", withRange(s.reject_moment_Nm, "reject-moment"),
-      "a reading beyond this moment is absurd: rejected (N m)")(
-      "max-hold", withRange(s.max_hold_s, "max-hold"),
-      "after rejected readings, the last good one is held at most this long (s)");
-  addSensorReportsOption(sensor, s.reports);
+  addOptions(sensor, nodeSensorTable(), o.node);
   po::options_description safety("Safety");
-  safety.add_options()("watchdog", withRange(o.node.watchdog_timeout_s, "watchdog"),
-                       "no fresh sensor data for this long: the twin freezes (s)")(
-      "connect-timeout", withRange(o.node.connect_timeout_s, "connect-timeout"),
-      "no usable sample within this time while connecting, at start or after losing the device: "
-      "the run ends (s; a session that rendered keeps its recording and fails)")(
-      "max-step", withRange(o.node.limits.max_step_m, "max-step"),
-      "setpoint step limit per cycle (m)")(
-      "max-step-rot", withRange(o.node.limits.max_step_rad, "max-step-rot"),
-      "rotation step limit (rad)")("max-speed", withRange(o.node.limits.max_speed_mps, "max-speed"),
-                                   "setpoint speed limit (m/s)")(
-      "max-speed-rot", withRange(o.node.limits.max_speed_radps, "max-speed-rot"),
-      "setpoint angular speed limit (rad/s)")("ramp-speed",
-                                              withRange(o.node.ramp.speed_mps, "ramp-speed"),
-                                              "start-up ramp: peak speed (m/s)")(
-      "ramp-speed-rot", withRange(o.node.ramp.speed_radps, "ramp-speed-rot"),
-      "start-up ramp: peak angular speed (rad/s)")(
-      "ramp-tolerance", withRange(o.node.ramp.tolerance_m, "ramp-tolerance"),
-      "rendering starts when the robot is this close to the twin's pose (m)")(
-      "ramp-tolerance-rot", withRange(o.node.ramp.tolerance_rad, "ramp-tolerance-rot"),
-      "... and this close (rad)")(
-      "max-tracking-lag", withRange(o.node.max_tracking_lag_s, "max-tracking-lag"),
-      "the robot may trail its setpoint by this much: its pose is checked against every "
-      "setpoint sent in this time (s)")(
-      "max-pose-jump", withRange(o.node.max_pose_jump_m, "max-pose-jump"),
-      "the robot farther than this from each setpoint of that recent path: start over with a "
-      "ramp and tare (m); 0: min(max-step * rate, max-speed) * watchdog")(
-      "max-pose-jump-rot", withRange(o.node.max_pose_jump_rad, "max-pose-jump-rot"),
-      "... or turned farther than this (rad); 0: min(max-step-rot * rate, max-speed-rot) * "
-      "watchdog")("reconnect-timeout", withRange(o.node.reconnect_timeout_s, "reconnect-timeout"),
-                  ("UDP: no sample taken for this long, a new handshake, ramp and tare (s); 0: " +
-                   formatDefault(kReconnectWatchdogs) + " * watchdog")
-                      .c_str());
+  addOptions(safety, nodeSafetyTable(), o.node);
   po::options_description sim("In-process simulated device (--device simulated)");
   addOptions(sim, hapticRobotTable(), o.robot);
   addOptions(sim, operatorTable(), o.hand);
@@ -156,56 +104,7 @@ bool parseNodeOptions(int argc, const char* const* argv, NodeOptions& o, std::os
   o.hand.release_time_s = releaseTimeIn(o.release, o.duration_s);
   o.robot.validate();
   o.hand.validate();
-  try {
-    o.node.validate();
-  } catch (const ParameterError& e) {
-    // The library names its fields; say which option sets the one at fault.
-    static const std::pair<const char*, const char*> kOptions[] = {
-        {"rate_hz", "--rate"},
-        {"watchdog_timeout_s", "--watchdog"},
-        {"connect_timeout_s", "--connect-timeout"},
-        {"spin_s", "--spin"},
-        {"tare_duration_s", "--tare"},
-        {"tare_max_spread_N", "--tare-max-spread-force"},
-        {"tare_max_spread_Nm", "--tare-max-spread-moment"},
-        {"cutoff_hz", "--cutoff"},
-        {"deadband_N", "--deadband-force"},
-        {"deadband_Nm", "--deadband-moment"},
-        {"max_force_N", "--saturate-force"},
-        {"max_moment_Nm", "--saturate-moment"},
-        {"reject_force_N", "--reject-force"},
-        {"reject_moment_Nm", "--reject-moment"},
-        {"max_hold_s", "--max-hold"},
-        {"max_step_m", "--max-step"},
-        {"max_step_rad", "--max-step-rot"},
-        {"max_speed_mps", "--max-speed"},
-        {"max_speed_radps", "--max-speed-rot"},
-        {"speed_mps", "--ramp-speed"},
-        {"speed_radps", "--ramp-speed-rot"},
-        {"tolerance_m", "--ramp-tolerance"},
-        {"tolerance_rad", "--ramp-tolerance-rot"},
-        {"max_pose_jump_m", "--max-pose-jump"},
-        {"max_pose_jump_rad", "--max-pose-jump-rot"},
-        {"max_tracking_lag_s", "--max-tracking-lag"},
-        {"reconnect_timeout_s", "--reconnect-timeout"},
-    };
-    std::string options;
-    const std::string what = e.what();
-    for (const auto& [field, option] : kOptions) {
-      // Whole field names only ("speed_mps" must not match inside "max_speed_mps").
-      auto word = [&](std::size_t i) {
-        return i < what.size() &&
-               (std::isalnum(static_cast<unsigned char>(what[i])) || what[i] == '_');
-      };
-      for (auto at = what.find(field); at != std::string::npos; at = what.find(field, at + 1)) {
-        if ((at == 0 || !word(at - 1)) && !word(at + std::string(field).size())) {
-          options += std::string(options.empty() ? "" : ", ") + option;
-          break;
-        }
-      }
-    }
-    throw std::invalid_argument(what + (options.empty() ? "" : " (option " + options + ")"));
-  }
+  o.node.validate(optionNamer(nodeParameterTable()));  // errors name the options typed
   if (o.device != "simulated" && o.device.rfind("udp:", 0) != 0) {
     throw std::invalid_argument("--device: " + quoteInput(o.device) +
                                 " (known: simulated, udp:HOST:PORT)");

@@ -204,6 +204,10 @@ std::string exactText(double v);
 /// Exact text of n numbers, comma separated.
 std::string exactText(const double* v, std::size_t n);
 
+/// A member's address and its C++ name, written once: numberEntry<P>("m-main",
+/// HT_MEMBER(P, m_main_kg), ...).
+#define HT_MEMBER(S, m) &S::m, #m
+
 template <class S>
 OptionEntry<S> makeEntry(std::string key, std::string member, std::string unit, std::string help,
                          OptionKind kind) {

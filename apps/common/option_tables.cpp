@@ -7,9 +7,6 @@
 
 namespace haptictwin::app {
 
-// The member's address and its C++ name, once.
-#define HT_MEMBER(S, m) &S::m, #m
-
 namespace {
 
 void checkPose(const std::string& text) {
@@ -216,7 +213,5 @@ std::string exactText(const std::vector<double>& limits) {
   for (const double v : limits) out += (out.empty() ? "" : ",") + exactText(v);
   return out;
 }
-
-#undef HT_MEMBER
 
 }  // namespace haptictwin::app

@@ -2,6 +2,9 @@
 // joint, value). Nothing in a per-cycle path throws; these come from set-up calls only.
 #pragma once
 
+#include <functional>
+#include <limits>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -26,5 +29,31 @@ class ParameterError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+/// How a validate() names a parameter in its errors. Empty (the default, for library users): the
+/// field's C++ name ("reject_force_N"); the apps pass one that names the option a user typed
+/// ("--reject-force"), so that no error shows a C++ field.
+using ParameterNamer = std::function<std::string(const std::string& field)>;
+
+/// "reject_force_N 1000 N" (or "--reject-force 1000 N" through `name`): a parameter and its value
+/// (shortest form, as typed: 1000, not 1000.000000) with its unit ("" for none).
+inline std::string describeParameter(const ParameterNamer& name, const std::string& field,
+                                     double value, const std::string& unit) {
+  std::ostringstream out;
+  out << (name ? name(field) : field) << " " << value << (unit.empty() ? "" : " " + unit);
+  return out.str();
+}
+
+/// Throws ParameterError "<kind> <field> <value> <unit>: must be positive and finite" (without
+/// `kind` when `name` names it for a user: "--ramp-speed -1 m/s: must be ...") unless it is.
+inline void requirePositiveParameter(const ParameterNamer& name, const char* kind,
+                                     const std::string& field, double value,
+                                     const std::string& unit) {
+  if (!(value > 0.0 && value <= std::numeric_limits<double>::max())) {
+    throw ParameterError((name ? std::string() : std::string(kind) + " ") +
+                         describeParameter(name, field, value, unit) +
+                         ": must be positive and finite");
+  }
+}
 
 }  // namespace haptictwin

@@ -28,7 +28,8 @@ enum class SensorReports : std::uint8_t {
 
 /// "applied" or "reaction".
 const char* toString(SensorReports reports);
-/// Inverse of toString(). Throws std::invalid_argument naming `what` (e.g. "--sensor-reports"),
+/// Inverse of toString(). Throws std::invalid_argument naming `what` (e.g. "--sensor-reports"; ""
+/// when the caller names it),
 /// the value (shortened, escaped) and the known values.
 SensorReports parseSensorReports(const std::string& text, const std::string& what);
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <string>
 
 #include "haptictwin/errors.hpp"
@@ -28,48 +29,51 @@ const char* toString(NodeState state) {
   return "unknown";
 }
 
-void NodeParameters::validate() const {
-  auto positive = [](const char* name, double v) {
-    if (!(v > 0.0) || !std::isfinite(v)) {
-      throw ParameterError(std::string("node parameter ") + name +
-                           " must be positive and finite, got " + std::to_string(v));
-    }
+void NodeParameters::validate(const ParameterNamer& name) const {
+  const std::string what = name ? "" : "node parameter ";
+  auto show = [&](const char* field, double v, const char* unit) {
+    return describeParameter(name, field, v, unit);
   };
-  positive("rate_hz", rate_hz);
-  positive("watchdog_timeout_s", watchdog_timeout_s);
-  positive("connect_timeout_s", connect_timeout_s);
+  auto positive = [&](const char* field, double v, const char* unit) {
+    requirePositiveParameter(name, "node parameter", field, v, unit);
+  };
+  positive("rate_hz", rate_hz, "Hz");
+  positive("watchdog_timeout_s", watchdog_timeout_s, "s");
+  positive("connect_timeout_s", connect_timeout_s, "s");
+  std::ostringstream cycle;
+  cycle << 1.0 / rate_hz << " s at " << show("rate_hz", rate_hz, "Hz");
   if (watchdog_timeout_s < 1.0 / rate_hz) {
-    throw ParameterError("node parameter watchdog_timeout_s (" +
-                         std::to_string(watchdog_timeout_s) + " s) is shorter than one cycle (" +
-                         std::to_string(1.0 / rate_hz) + " s)");
+    throw ParameterError(what + show("watchdog_timeout_s", watchdog_timeout_s, "s") +
+                         " is shorter than one cycle (" + cycle.str() + ")");
   }
   if (!(spin_s >= 0.0) || spin_s >= 1.0 / rate_hz) {
-    throw ParameterError("node parameter spin_s must be in [0, one cycle = " +
-                         std::to_string(1.0 / rate_hz) + " s), got " + std::to_string(spin_s));
+    throw ParameterError(what + show("spin_s", spin_s, "s") +
+                         " must be in [0, one cycle = " + cycle.str() + ")");
   }
-  sensor.validate();
-  limits.validate();
-  ramp.validate();
+  sensor.validate(name);
+  limits.validate(name);
+  ramp.validate(name);
   if (!(max_tracking_lag_s >= 0.0) || !std::isfinite(max_tracking_lag_s) ||
       max_tracking_lag_s * rate_hz + 1.0 > static_cast<double>(kMaxTrackingPathPoses)) {
-    throw ParameterError("node parameter max_tracking_lag_s (" +
-                         std::to_string(max_tracking_lag_s) + " s) must be in [0, " +
-                         std::to_string(static_cast<double>(kMaxTrackingPathPoses - 1) / rate_hz) +
-                         "] s at " + std::to_string(rate_hz) + " Hz (at most " +
+    std::ostringstream bound;
+    bound << static_cast<double>(kMaxTrackingPathPoses - 1) / rate_hz;
+    throw ParameterError(what + show("max_tracking_lag_s", max_tracking_lag_s, "s") +
+                         " must be in [0, " + bound.str() + "] s at " +
+                         show("rate_hz", rate_hz, "Hz") + " (at most " +
                          std::to_string(kMaxTrackingPathPoses) + " setpoints are kept)");
   }
   // 0 (derived) or a bound of its own; a robot one cycle behind its setpoint is normal tracking,
   // never a jump.
-  auto derivedOrAtLeastOneStep = [&](const char* name, double v, double step, double speed,
+  auto derivedOrAtLeastOneStep = [&](const char* field, double v, double step, double speed,
                                      const char* unit) {
     if (v == 0.0) return;
-    positive(name, v);
+    positive(field, v, unit);
     const double one_cycle = std::min(step, speed / rate_hz);
     if (v < one_cycle) {
-      throw ParameterError(std::string("node parameter ") + name + " (" + std::to_string(v) + " " +
-                           unit + ") is below one cycle's setpoint step (" +
-                           std::to_string(one_cycle) + " " + unit +
-                           "): normal tracking would count as a pose jump");
+      std::ostringstream step_text;
+      step_text << one_cycle << " " << unit;
+      throw ParameterError(what + show(field, v, unit) + " is below one cycle's setpoint step (" +
+                           step_text.str() + "): normal tracking would count as a pose jump");
     }
   };
   derivedOrAtLeastOneStep("max_pose_jump_m", max_pose_jump_m, limits.max_step_m,
@@ -77,12 +81,12 @@ void NodeParameters::validate() const {
   derivedOrAtLeastOneStep("max_pose_jump_rad", max_pose_jump_rad, limits.max_step_rad,
                           limits.max_speed_radps, "rad");
   if (reconnect_timeout_s != 0.0) {
-    positive("reconnect_timeout_s", reconnect_timeout_s);
+    positive("reconnect_timeout_s", reconnect_timeout_s, "s");
     if (reconnect_timeout_s < watchdog_timeout_s) {
-      throw ParameterError(
-          "node parameter reconnect_timeout_s (" + std::to_string(reconnect_timeout_s) +
-          " s) is shorter than watchdog_timeout_s (" + std::to_string(watchdog_timeout_s) +
-          " s): the watchdog freezes first, a reconnection only after it");
+      throw ParameterError(what + show("reconnect_timeout_s", reconnect_timeout_s, "s") +
+                           " is shorter than " +
+                           show("watchdog_timeout_s", watchdog_timeout_s, "s") +
+                           ": the watchdog freezes first, a reconnection only after it");
     }
   }
 }

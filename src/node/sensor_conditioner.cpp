@@ -9,13 +9,6 @@
 namespace haptictwin {
 namespace {
 
-void require(bool ok, const char* name, double value, const char* rule) {
-  if (!ok) {
-    throw ParameterError(std::string("sensor conditioning parameter ") + name + " = " +
-                         std::to_string(value) + ": must be " + rule);
-  }
-}
-
 bool isNonNegative(double v) {
   return std::isfinite(v) && v >= 0.0;
 }
@@ -41,26 +34,46 @@ bool saturate(Eigen::Ref<Eigen::Vector3d> v, double max) noexcept {
 
 }  // namespace
 
-void SensorConditioningParameters::validate() const {
-  require(isNonNegative(tare_duration_s), "tare_duration_s", tare_duration_s,
+void SensorConditioningParameters::validate(const ParameterNamer& name) const {
+  const std::string what = name ? "" : "sensor conditioning parameter ";
+  auto show = [&](const char* field, double v, const char* unit) {
+    return describeParameter(name, field, v, unit);
+  };
+  auto require = [&](bool ok, const char* field, double v, const char* unit, const char* rule) {
+    if (!ok) throw ParameterError(what + show(field, v, unit) + ": must be " + rule);
+  };
+  // A relation names both parameters: "--reject-force 1000 N must be above --saturate-force
+  // 3000 N".
+  auto relation = [&](bool ok, const char* field, double v, const char* rule, const char* other,
+                      double w, const char* unit) {
+    if (!ok) {
+      throw ParameterError(what + show(field, v, unit) + " must be " + rule + " " +
+                           show(other, w, unit));
+    }
+  };
+  require(isNonNegative(tare_duration_s), "tare_duration_s", tare_duration_s, "s",
           "non-negative and finite");
-  require(isPositive(tare_max_spread_N), "tare_max_spread_N", tare_max_spread_N,
+  require(isPositive(tare_max_spread_N), "tare_max_spread_N", tare_max_spread_N, "N",
           "positive and finite");
-  require(isPositive(tare_max_spread_Nm), "tare_max_spread_Nm", tare_max_spread_Nm,
+  require(isPositive(tare_max_spread_Nm), "tare_max_spread_Nm", tare_max_spread_Nm, "N m",
           "positive and finite");
-  require(isNonNegative(cutoff_hz), "cutoff_hz", cutoff_hz, "non-negative and finite");
-  require(isNonNegative(deadband_N), "deadband_N", deadband_N, "non-negative and finite");
-  require(isNonNegative(deadband_Nm), "deadband_Nm", deadband_Nm, "non-negative and finite");
-  require(isPositive(max_force_N), "max_force_N", max_force_N, "positive and finite");
-  require(isPositive(max_moment_Nm), "max_moment_Nm", max_moment_Nm, "positive and finite");
+  require(isNonNegative(cutoff_hz), "cutoff_hz", cutoff_hz, "Hz", "non-negative and finite");
+  require(isNonNegative(deadband_N), "deadband_N", deadband_N, "N", "non-negative and finite");
+  require(isNonNegative(deadband_Nm), "deadband_Nm", deadband_Nm, "N m", "non-negative and finite");
+  require(isPositive(max_force_N), "max_force_N", max_force_N, "N", "positive and finite");
+  require(isPositive(max_moment_Nm), "max_moment_Nm", max_moment_Nm, "N m", "positive and finite");
   // A deadband at or above the saturation would zero every reading.
-  require(deadband_N < max_force_N, "deadband_N", deadband_N, "below max_force_N");
-  require(deadband_Nm < max_moment_Nm, "deadband_Nm", deadband_Nm, "below max_moment_Nm");
-  require(std::isfinite(reject_force_N) && reject_force_N > max_force_N, "reject_force_N",
-          reject_force_N, "finite and above max_force_N");
-  require(std::isfinite(reject_moment_Nm) && reject_moment_Nm > max_moment_Nm, "reject_moment_Nm",
-          reject_moment_Nm, "finite and above max_moment_Nm");
-  require(isNonNegative(max_hold_s), "max_hold_s", max_hold_s, "non-negative and finite");
+  relation(deadband_N < max_force_N, "deadband_N", deadband_N, "below", "max_force_N", max_force_N,
+           "N");
+  relation(deadband_Nm < max_moment_Nm, "deadband_Nm", deadband_Nm, "below", "max_moment_Nm",
+           max_moment_Nm, "N m");
+  require(std::isfinite(reject_force_N), "reject_force_N", reject_force_N, "N", "finite");
+  relation(reject_force_N > max_force_N, "reject_force_N", reject_force_N, "above", "max_force_N",
+           max_force_N, "N");
+  require(std::isfinite(reject_moment_Nm), "reject_moment_Nm", reject_moment_Nm, "N m", "finite");
+  relation(reject_moment_Nm > max_moment_Nm, "reject_moment_Nm", reject_moment_Nm, "above",
+           "max_moment_Nm", max_moment_Nm, "N m");
+  require(isNonNegative(max_hold_s), "max_hold_s", max_hold_s, "s", "non-negative and finite");
 }
 
 const char* toString(SensorStatus status) {

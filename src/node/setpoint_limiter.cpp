@@ -8,13 +8,6 @@
 namespace haptictwin {
 namespace {
 
-void require(double value, const char* name) {
-  if (!(std::isfinite(value) && value > 0.0)) {
-    throw ParameterError(std::string("setpoint limit ") + name + " = " + std::to_string(value) +
-                         ": must be positive and finite");
-  }
-}
-
 enum class Bound { kNone, kStep, kSpeed };
 
 // The bound that applies to a motion of `distance` this cycle, and the allowed amount.
@@ -29,11 +22,14 @@ Bound selectBound(double distance, double max_step, double max_speed, double dt_
 
 }  // namespace
 
-void SetpointLimits::validate() const {
-  require(max_step_m, "max_step_m");
-  require(max_step_rad, "max_step_rad");
-  require(max_speed_mps, "max_speed_mps");
-  require(max_speed_radps, "max_speed_radps");
+void SetpointLimits::validate(const ParameterNamer& name) const {
+  auto require = [&](double value, const char* field, const char* unit) {
+    requirePositiveParameter(name, "setpoint limit", field, value, unit);
+  };
+  require(max_step_m, "max_step_m", "m");
+  require(max_step_rad, "max_step_rad", "rad");
+  require(max_speed_mps, "max_speed_mps", "m/s");
+  require(max_speed_radps, "max_speed_radps", "rad/s");
 }
 
 SetpointLimiter::SetpointLimiter(const SetpointLimits& limits, const Eigen::Isometry3d& X_HF_start)

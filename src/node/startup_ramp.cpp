@@ -9,23 +9,16 @@
 namespace haptictwin {
 namespace {
 
-void require(double value, const char* name) {
-  if (!(std::isfinite(value) && value > 0.0)) {
-    throw ParameterError(std::string("ramp parameter ") + name + " = " + std::to_string(value) +
-                         ": must be positive and finite");
-  }
-}
-
 // Peak of ds/dtau of the minimum-jerk profile (at tau = 1/2).
 constexpr double kMinJerkPeakRate = 1.875;
 
 }  // namespace
 
-void RampParameters::validate() const {
-  require(speed_mps, "speed_mps");
-  require(speed_radps, "speed_radps");
-  require(tolerance_m, "tolerance_m");
-  require(tolerance_rad, "tolerance_rad");
+void RampParameters::validate(const ParameterNamer& name) const {
+  requirePositiveParameter(name, "ramp parameter", "speed_mps", speed_mps, "m/s");
+  requirePositiveParameter(name, "ramp parameter", "speed_radps", speed_radps, "rad/s");
+  requirePositiveParameter(name, "ramp parameter", "tolerance_m", tolerance_m, "m");
+  requirePositiveParameter(name, "ramp parameter", "tolerance_rad", tolerance_rad, "rad");
 }
 
 StartupRamp::StartupRamp(const RampParameters& params) : params_(params) {

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdint>
+#include "haptictwin/errors.hpp"
 
 #include "haptictwin/io/session_summary.hpp"
 #include "haptictwin/node/cycle_stats.hpp"
@@ -61,7 +62,7 @@ struct NodeParameters {
   double reconnect_timeout_s = 0.0;
   RampParameters ramp;
   /// Throws ParameterError naming the field.
-  void validate() const;
+  void validate(const ParameterNamer& name = {}) const;
   /// A copy with every derived field (0: derived) computed from the others, as the node uses it.
   NodeParameters resolved() const;
   /// The poses of the recent path: rate_hz * max_tracking_lag_s (rounded up) + 1.

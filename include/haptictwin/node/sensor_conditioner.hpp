@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstdint>
+#include "haptictwin/errors.hpp"
 
 #include "haptictwin/types.hpp"
 #include "haptictwin/wrench_sign.hpp"
@@ -50,7 +51,7 @@ struct SensorConditioningParameters {
   /// Throws ParameterError naming the field and its value: a negative or non-finite value, a
   /// zero spread or saturation, a deadband not below its saturation, a rejection threshold not
   /// above its saturation.
-  void validate() const;
+  void validate(const ParameterNamer& name = {}) const;
 };
 
 enum class SensorStatus : std::uint8_t {

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include "haptictwin/errors.hpp"
 
 #include "haptictwin/types.hpp"
 
@@ -22,7 +23,7 @@ struct SetpointLimits {
 
   /// Throws ParameterError naming the field and its value unless every bound is positive and
   /// finite.
-  void validate() const;
+  void validate(const ParameterNamer& name = {}) const;
 };
 
 class SetpointLimiter {

@@ -4,6 +4,7 @@
 // actually arrived.
 #pragma once
 
+#include "haptictwin/errors.hpp"
 #include "haptictwin/types.hpp"
 
 namespace haptictwin {
@@ -20,7 +21,7 @@ struct RampParameters {
 
   /// Throws ParameterError naming the field and its value unless every value is positive and
   /// finite.
-  void validate() const;
+  void validate(const ParameterNamer& name = {}) const;
 };
 
 class StartupRamp {
