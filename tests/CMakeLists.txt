@@ -70,7 +70,7 @@ target_compile_options(haptictwin-solver-sweep PRIVATE ${HAPTICTWIN_WARNINGS})
 # The closed loop with the apps' scenarios, and the batch jobs (need the apps' shared code).
 if(HAPTICTWIN_BUILD_APPS)
   foreach(name IN ITEMS test_closed_loop test_batch test_batch_outputs test_timed_csv
-      test_batch_manifest test_option_ranges)
+      test_batch_manifest test_option_ranges test_option_tables)
     add_executable(${name} ${name}.cpp)
     target_link_libraries(${name} PRIVATE haptictwin_test_support haptictwin_app_common
       GTest::gtest_main)

@@ -266,7 +266,8 @@ TEST(BatchManifest, ParsesJobsAndNamesErrorsByLine) {
     app::readManifest(dir + "/bad_key.ini");
     FAIL();
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("bad_key.ini:3: unknown key 'speed'"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("bad_key.ini:3 [j]: unknown key 'speed'"),
+              std::string::npos)
         << e.what();
   }
   writeText(dir + "/no_output.ini", "[j]\ninput = a.csv\n");
@@ -276,7 +277,7 @@ TEST(BatchManifest, ParsesJobsAndNamesErrorsByLine) {
     app::readManifest(dir + "/bad_value.ini");
     FAIL();
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("bad_value.ini:4: dt = fast"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("bad_value.ini:4 [j]: dt = fast"), std::string::npos)
         << e.what();
   }
 }

@@ -128,18 +128,21 @@ TEST(BatchManifest, ADirectoryIsNamedAsADirectory) {
 
 TEST(BatchManifest, NumbersOutsideTheirRangeAreRefusedNamingKeyValueAndRange) {
   std::string e = errorFor("[j]\ninput = a.csv\noutput = a.out\nm-main = -1\n");
-  EXPECT_NE(e.find("jobs.ini:4: m-main = -1: -1 kg is outside the accepted range (0, 1e+06] kg"),
-            std::string::npos)
+  EXPECT_NE(
+      e.find("jobs.ini:4 [j]: m-main = -1: -1 kg is outside the accepted range (0, 1e+06] kg"),
+      std::string::npos)
       << e;
   e = errorFor("[j]\ninput = a.csv\noutput = a.out\nscale = 1e300\n");
-  EXPECT_NE(e.find("jobs.ini:4: scale = 1e300: 1e+300 is outside the accepted range [0.001, 1000]"),
-            std::string::npos)
+  EXPECT_NE(
+      e.find("jobs.ini:4 [j]: scale = 1e300: 1e+300 is outside the accepted range [0.001, 1000]"),
+      std::string::npos)
       << e;
   e = errorFor("[j]\ninput = a.csv\noutput = a.out\nd-joint = nan\n");
-  EXPECT_NE(e.find("jobs.ini:4: d-joint = nan: 'nan' is not a finite number"), std::string::npos)
+  EXPECT_NE(e.find("jobs.ini:4 [j]: d-joint = nan: 'nan' is not a finite number"),
+            std::string::npos)
       << e;
   e = errorFor("[j]\ninput = a.csv\noutput = a.out\nX_HR = 0,0,0,0,0,\x01\n");
-  EXPECT_NE(e.find("jobs.ini:4: X_HR = '0,0,0,0,0,\\x01': '\\x01' in '0,0,0,0,0,\\x01' "
+  EXPECT_NE(e.find("jobs.ini:4 [j]: X_HR = '0,0,0,0,0,\\x01': '\\x01' in '0,0,0,0,0,\\x01' "
                    "is not a finite number"),
             std::string::npos)
       << e;
@@ -152,7 +155,7 @@ TEST(BatchManifest, ABadNumberIsNamedByItsManifestKeyOnly) {
   for (const char* key : {"dt", "settle", "scale", "waypoint-tolerance", "m-main"}) {
     const std::string e =
         errorFor(std::string("[j]\ninput = a.csv\noutput = a.out\n") + key + " = fast\n");
-    EXPECT_NE(e.find(std::string("jobs.ini:4: ") + key + " = fast: 'fast' is not a"),
+    EXPECT_NE(e.find(std::string("jobs.ini:4 [j]: ") + key + " = fast: 'fast' is not a"),
               std::string::npos)
         << e;
     EXPECT_EQ(e.find("--"), std::string::npos) << e;

@@ -26,11 +26,12 @@ std::string stripComment(const std::string& line, bool& cut) {
   return t;
 }
 
-// Keys whose value is a path or a name: a " #" there may be part of it ("runs/take #3.csv"),
-// so a comment after them is refused rather than silently cutting the value.
+// Keys whose value is a path or a name (text entries of the job's table): a " #" there may be
+// part of it ("runs/take #3.csv"), so a comment after them is refused rather than silently
+// cutting the value.
 bool takesAPathOrName(const std::string& key) {
-  return key == "input" || key == "output" || key == "urdf" || key == "name" || key == "base" ||
-         key == "tip" || key == "model";
+  const OptionEntry<BatchJob>* e = findEntry(batchJobTable(), key);
+  return e != nullptr && e->kind == OptionKind::kText && e->unit == kTextValue;
 }
 
 }  // namespace
@@ -81,7 +82,9 @@ std::vector<BatchJob> readManifest(std::istream& in, const std::string& raw_sour
           key + " that contains \" #\" cannot be given)");
     }
     try {
-      setJobOption(jobs.back(), key, trimBlanks(t.substr(eq + 1)), where);
+      // "jobs.ini:3 [a]: m-main = 0: ...": the line, the job and the key.
+      setJobOption(jobs.back(), key, trimBlanks(t.substr(eq + 1)),
+                   where + " [" + shownInput(jobs.back().name) + "]");
     } catch (const std::invalid_argument& e) {
       throw std::runtime_error(e.what());
     }

@@ -1,0 +1,172 @@
+// The option tables (apps/common/option_table*.hpp) are the one source of every option: each tool
+// accepts every key of the tables of the structs it uses, the batch manifest accepts every key a
+// job uses, each default reads back to itself, each key has a unit (or is marked dimensionless
+// or text), a key means the same thing wherever it appears, and the docs name every key.
+#include <gtest/gtest.h>
+
+#include <boost/program_options.hpp>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "batch_job.hpp"
+#include "closed_loop_app.hpp"
+#include "node_app.hpp"
+#include "option_tables.hpp"
+#include "option_tables_node.hpp"
+
+namespace haptictwin {
+namespace {
+
+namespace po = boost::program_options;
+
+// The keys of a table with the facts that must agree wherever the key appears.
+struct KeyFacts {
+  std::string unit;
+  const app::OptionRange* range = nullptr;
+};
+template <class S>
+std::map<std::string, KeyFacts> factsOf(const app::OptionTable<S>& table) {
+  std::map<std::string, KeyFacts> out;
+  for (const app::OptionEntry<S>& e : table) out[e.key] = {e.unit, e.range};
+  return out;
+}
+
+std::map<std::string, KeyFacts> sharedKeys() {
+  std::map<std::string, KeyFacts> all;
+  for (const auto& part : {factsOf(app::twinOptionTable()), factsOf(app::hapticRobotTable()),
+                           factsOf(app::operatorTable()), factsOf(app::handMotionTable()),
+                           factsOf(app::nodeParameterTable())}) {
+    all.insert(part.begin(), part.end());
+  }
+  return all;
+}
+
+template <class S>
+std::vector<std::string> keysOf(const app::OptionTable<S>& table) {
+  return app::tableKeys(table);
+}
+
+void expectAccepts(const po::options_description& desc, const std::vector<std::string>& keys,
+                   const std::string& tool) {
+  for (const std::string& key : keys) {
+    EXPECT_NE(desc.find_nothrow(key, false), nullptr) << tool << " lacks --" << key;
+  }
+}
+
+std::vector<std::string> twinRobotHandKeys() {
+  std::vector<std::string> keys = keysOf(app::twinOptionTable());
+  for (const auto& more : {keysOf(app::hapticRobotTable()), keysOf(app::operatorTable())}) {
+    keys.insert(keys.end(), more.begin(), more.end());
+  }
+  return keys;
+}
+
+TEST(OptionTables, EachToolAcceptsEveryKeyOfTheTablesItUses) {
+  std::vector<std::string> simulated = twinRobotHandKeys();
+  for (const std::string& k : keysOf(app::handMotionTable())) simulated.push_back(k);
+  simulated.push_back("release");
+  app::ClosedLoopScenario scenario;
+  expectAccepts(app::describeScenario(scenario), simulated, "the closed-loop apps");
+  app::NodeOptions node;
+  const po::options_description node_desc = app::describeNode(node);
+  expectAccepts(node_desc, simulated, "haptictwin-node");
+  expectAccepts(node_desc, keysOf(app::nodeParameterTable()), "haptictwin-node");
+  // The batch job uses the twin, the hand and the simulated robot: flags and manifest alike.
+  expectAccepts(app::describeBatchJobFlags(), twinRobotHandKeys(), "haptictwin-batch");
+  const std::vector<std::string> job_keys = app::jobOptionKeys();
+  for (const std::string& key : twinRobotHandKeys()) {
+    EXPECT_NE(std::find(job_keys.begin(), job_keys.end(), key), job_keys.end())
+        << "the batch manifest lacks " << key;
+  }
+}
+
+TEST(OptionTables, TheManifestAcceptsEveryKeyAtItsDefault) {
+  const app::BatchJob defaults;
+  for (const app::OptionEntry<app::BatchJob>& e : app::batchJobTable()) {
+    const std::string text = e.get(defaults);
+    if (text.empty()) continue;  // no default (a path): any text is taken
+    app::BatchJob job;
+    EXPECT_NO_THROW(app::setJobOption(job, e.key, text, "jobs.ini:3 [a]"))
+        << e.key << " = " << text;
+    EXPECT_EQ(e.get(job), text) << e.key;  // the default reads back to itself
+  }
+  app::BatchJob job;
+  app::setJobOption(job, "max-force", "500", "jobs.ini:3 [a]");  // new in the batch tool
+  EXPECT_EQ(job.twin.params.max_force_N, 500.0);
+  app::setJobOption(job, "max-hand-force", "inf", "jobs.ini:3 [a]");  // as the closed loop reads
+  EXPECT_TRUE(std::isinf(job.hand.max_force_N));
+}
+
+TEST(OptionTables, EveryKeyHasAUnitAndOneMeaning) {
+  auto check = [](const auto& table, const std::string& name) {
+    for (const auto& e : table) {
+      EXPECT_FALSE(e.unit.empty()) << name << ": --" << e.key << " has no unit";
+      EXPECT_FALSE(e.help.empty()) << name << ": --" << e.key << " has no help";
+      EXPECT_FALSE(e.member.empty()) << name << ": --" << e.key << " names no member";
+      if (e.kind == app::OptionKind::kNumber) {
+        EXPECT_NE(e.unit, app::kTextValue) << name << ": --" << e.key;
+      }
+    }
+  };
+  check(app::twinOptionTable(), "twin");
+  check(app::hapticRobotTable(), "robot");
+  check(app::operatorTable(), "hand");
+  check(app::handMotionTable(), "motion");
+  check(app::nodeParameterTable(), "node");
+  check(app::batchJobTable(), "batch");
+  check(app::scenarioHandTable(), "closed loop");
+  // A key the batch job or the closed loop shares with the tables has the same unit and range.
+  const std::map<std::string, KeyFacts> shared = sharedKeys();
+  for (const auto& [key, facts] : factsOf(app::batchJobTable())) {
+    const auto it = shared.find(key);
+    if (it == shared.end()) continue;
+    EXPECT_EQ(facts.unit, it->second.unit) << key;
+    EXPECT_EQ(facts.range, it->second.range) << key;
+  }
+  for (const auto& [key, facts] : factsOf(app::scenarioHandTable())) {
+    const auto it = shared.find(key);
+    if (it == shared.end()) continue;  // release: a ReleaseTime of the session
+    EXPECT_EQ(facts.unit, it->second.unit) << key;
+    EXPECT_EQ(facts.range, it->second.range) << key;
+  }
+}
+
+TEST(OptionTables, ReleaseHasOneParser) {
+  EXPECT_TRUE(std::isinf(app::parseReleaseTime("never").resolve(10.0)));
+  EXPECT_EQ(app::parseReleaseTime("80%").resolve(10.0), 8.0);
+  EXPECT_EQ(app::parseReleaseTime("2.5").resolve(10.0), 2.5);
+  for (const char* bad : {"-1", "nan", "120%", "soon", ""}) {
+    EXPECT_THROW(app::parseReleaseTime(bad), std::invalid_argument) << bad;
+  }
+  EXPECT_EQ(app::releaseText(app::parseReleaseTime("80%")), "80%");
+}
+
+std::string readDoc(const std::string& name) {
+  std::ifstream in(std::string(HAPTICTWIN_SOURCE_DIR) + "/docs/" + name);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(OptionTables, TheDocsNameEveryKey) {
+  const std::string batch = readDoc("batch.md"), limits = readDoc("limits.md");
+  ASSERT_FALSE(batch.empty());
+  for (const std::string& key : app::jobOptionKeys()) {
+    EXPECT_NE(batch.find("`" + key + "`"), std::string::npos) << "docs/batch.md lacks " << key;
+  }
+  auto ranged = [&](const auto& table) {
+    for (const auto& e : table) {
+      if (e.range == nullptr) continue;
+      EXPECT_NE(limits.find("`" + e.key + "`"), std::string::npos)
+          << "docs/limits.md lacks the range of " << e.key;
+    }
+  };
+  ranged(app::batchJobTable());
+  ranged(app::handMotionTable());
+  ranged(app::nodeParameterTable());
+  ranged(app::scenarioHandTable());
+}
+
+}  // namespace
+}  // namespace haptictwin
