@@ -2,7 +2,7 @@ find_package(Threads REQUIRED)
 
 # Option handling, the closed-loop runner and the batch jobs shared by the apps.
 add_library(haptictwin_app_common STATIC common/app_options.cpp common/closed_loop_app.cpp
-  common/batch_job.cpp common/batch_manifest.cpp common/batch_outputs.cpp common/option_ranges.cpp common/option_table.cpp common/option_tables.cpp common/option_tables_node.cpp
+  common/batch_job.cpp common/batch_manifest.cpp common/batch_outputs.cpp common/option_ranges.cpp common/option_table.cpp common/option_tables.cpp common/option_tables_node.cpp common/run_options.cpp
   common/simulation_options.cpp common/sidecar.cpp common/view_options.cpp)
 target_include_directories(haptictwin_app_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(haptictwin_app_common PUBLIC haptictwin Boost::program_options)

@@ -14,6 +14,7 @@
 #include "node_app.hpp"
 #include "option_tables.hpp"
 #include "option_tables_node.hpp"
+#include "run_options.hpp"
 
 namespace haptictwin {
 namespace {
@@ -72,6 +73,11 @@ TEST(OptionTables, EachToolAcceptsEveryKeyOfTheTablesItUses) {
   const po::options_description node_desc = app::describeNode(node);
   expectAccepts(node_desc, simulated, "haptictwin-node");
   expectAccepts(node_desc, keysOf(app::nodeParameterTable()), "haptictwin-node");
+  // haptictwin-run: the twin and the scripted operator's release.
+  app::RunOptions run;
+  std::vector<std::string> run_keys = keysOf(app::twinOptionTable());
+  run_keys.push_back("release");
+  expectAccepts(app::describeRun(run), run_keys, "haptictwin-run");
   // The batch job uses the twin, the hand and the simulated robot: flags and manifest alike.
   expectAccepts(app::describeBatchJobFlags(), twinRobotHandKeys(), "haptictwin-batch");
   const std::vector<std::string> job_keys = app::jobOptionKeys();

@@ -22,6 +22,7 @@
 #include "haptictwin/util/allocation_counter.hpp"
 #include "haptictwin/util/step_count.hpp"
 #include "option_tables.hpp"
+#include "run_options.hpp"
 #include "view_options.hpp"
 
 namespace po = boost::program_options;
@@ -29,60 +30,13 @@ using namespace haptictwin;
 
 namespace {
 
-struct RunOptions {
-  double duration_s = 10.0;
-  double dt_s = 1e-3;
-  std::string profile = "tour";
-  double force_amplitude_N = 25.0;
-  double moment_amplitude_Nm = 2.0;
-  std::string push = "0,0,0,0,0,0";
-  app::ReleaseTime release = app::ReleaseTime::atFraction(0.8);
-  std::string output = "haptictwin-run.csv";
-  std::string summary;
-  unsigned record_every = 1;
-  bool plot = true;
-  std::string wrench_log;
-};
-
 int run(int argc, char** argv) {
-  RunOptions r;
-  app::TwinOptions t;
+  app::RunOptions r;
+  const app::TwinOptions& t = r.twin;
   const app::ModelOptions& m = t.model;
   const TwinParameters& params = t.params;
-  app::ViewOptions view;
-  static const app::OptionTable<RunOptions> release_table = {app::releaseEntry<RunOptions>(
-      &RunOptions::release, "release", "time at which the operator lets go")};
-
-  po::options_description session("Session");
-  session.add_options()("duration", app::withDefault(r.duration_s), "simulated duration (s)")(
-      "dt", app::withDefault(r.dt_s), "control period, one twin step (s)")(
-      "profile", po::value(&r.profile)->default_value(r.profile),
-      "scripted operator wrench: tour (sinusoids), push (constant --push), zero")(
-      "force-amplitude", app::withRange(r.force_amplitude_N, "force-amplitude"),
-      "tour: amplitude of each force component (N)")(
-      "moment-amplitude", app::withRange(r.moment_amplitude_Nm, "moment-amplitude"),
-      "tour: amplitude of each moment component (N m)")(
-      "push", po::value(&r.push)->default_value(r.push),
-      "push: constant wrench at F in H, fx,fy,fz (N),mx,my,mz (N m)")(
-      "output,o", po::value(&r.output)->default_value(r.output),
-      "trajectory CSV to write (docs/csv-schema.md)")(
-      "summary", po::value(&r.summary),
-      "JSON summary to write (default: the output path with .json)")(
-      "record-every", app::countOption(r.record_every, "record-every", 1, kMaxSteps),
-      "record every N-th step (1: all)")(
-      "wrench-log", po::value(&r.wrench_log),
-      "also write the wrench applied in each step as a wrench log (time_s and f_F_H/m_F_H), "
-      "which haptictwin-batch replays bit-exactly")(
-      "plot", po::value(&r.plot)->default_value(r.plot),
-      "draw the joint trajectories with their limits as <output>.png (needs gnuplot)");
-  app::addOptions(session, release_table, r);
-  po::options_description model("Robot model");
-  po::options_description twin_opts("Twin parameters and placement");
-  app::addTwinOptions(model, twin_opts, t);
-  po::options_description views("Views (docs/visual.md)");
-  app::addViewOptions(views, view);
-  po::options_description all;
-  all.add(session).add(model).add(twin_opts).add(views);
+  const app::ViewOptions& view = r.view;
+  const po::options_description all = app::describeRun(r);
 
   po::variables_map vm;
   if (!app::parseAppOptions(argc, argv, all,
