@@ -87,13 +87,13 @@ std::vector<std::string> jobOptionKeys() {
 boost::program_options::options_description describeBatchJobFlags() {
   namespace po = boost::program_options;
   po::options_description flags(
-      "One job from flags, or the keys of a manifest section (docs/batch.md); default in ()");
+      "One job from flags, or the keys of a manifest section (docs/batch.md); default in []");
   static const BatchJob defaults;
   for (const OptionEntry<BatchJob>& e : batchJobTable()) {
     const std::string shown = e.shown(defaults);
     flags.add(boost::make_shared<po::option_description>(
         e.key.c_str(), po::value<std::string>(),
-        (describeHelp(e.help, e.unit, e.kind, e.known) + (shown.empty() ? "" : " (" + shown + ")"))
+        (describeHelp(e.help, e.unit, e.kind, e.known) + (shown.empty() ? "" : " [" + shown + "]"))
             .c_str()));
   }
   return flags;
