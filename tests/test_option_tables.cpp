@@ -11,6 +11,7 @@
 
 #include "batch_job.hpp"
 #include "closed_loop_app.hpp"
+#include "haptictwin/errors.hpp"
 #include "node_app.hpp"
 #include "option_tables.hpp"
 #include "option_tables_node.hpp"
@@ -135,6 +136,24 @@ TEST(OptionTables, EveryKeyHasAUnitAndOneMeaning) {
     if (it == shared.end()) continue;  // release: a ReleaseTime of the session
     EXPECT_EQ(facts.unit, it->second.unit) << key;
     EXPECT_EQ(facts.range, it->second.range) << key;
+  }
+}
+
+TEST(OptionTables, MakeTwinNamesAParameterByItsOption) {
+  app::TwinOptions o;
+  o.params.m_main_kg = -1.0;  // set past the option's range check, as an API user could
+  try {
+    app::makeTwin(o, 1e-3, "--dt");
+    FAIL();
+  } catch (const ParameterError& e) {
+    EXPECT_EQ(std::string(e.what()), "--m-main -1 kg: must be positive and finite");
+  }
+  EXPECT_THROW(app::makeTwin(o, 1e-3, "--dt"), ParameterError);
+  try {
+    o.params.validate();  // a library user sees the field
+    FAIL();
+  } catch (const ParameterError& e) {
+    EXPECT_EQ(std::string(e.what()), "twin parameter m_main_kg -1 kg: must be positive and finite");
   }
 }
 

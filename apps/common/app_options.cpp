@@ -147,6 +147,7 @@ LoadedModel loadModel(const ModelOptions& o) {
 }
 
 BuiltTwin makeTwin(const TwinOptions& o, double dt_s, const std::string& dt_what) {
+  o.params.validate(optionNamer(twinParameterTable()));  // errors name the options
   LoadedModel loaded = loadModel(o.model);
   TwinPlacement placement;
   placement.X_HR = parsePose("X_HR", o.X_HR);

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "haptictwin/errors.hpp"
 #include "option_ranges.hpp"
 
 namespace haptictwin::app {
@@ -99,6 +100,18 @@ const OptionEntry<S>* findEntry(const OptionTable<S>& table, const std::string& 
     if (e.key == key) return &e;
   }
   return nullptr;
+}
+
+/// A ParameterNamer (errors.hpp) that names each field of `table` by its option: "--" + key.
+/// A field the table does not have keeps its C++ name.
+template <class S>
+ParameterNamer optionNamer(const OptionTable<S>& table) {
+  return [&table](const std::string& field) {
+    for (const OptionEntry<S>& e : table) {
+      if (e.member == field) return "--" + e.key;
+    }
+    return field;
+  };
 }
 
 /// The entry's help text with its unit and accepted values, as --help shows it.

@@ -36,16 +36,4 @@ OptionEntry<S> sensorReportsEntry(SensorReports S::*m, const char* member) {
   return e;
 }
 
-/// A ParameterNamer (errors.hpp) that names each field of `table` by its option: "--" + key.
-/// A field the table does not have keeps its C++ name.
-template <class S>
-ParameterNamer optionNamer(const OptionTable<S>& table) {
-  return [&table](const std::string& field) {
-    for (const OptionEntry<S>& e : table) {
-      if (e.member == field) return "--" + e.key;
-    }
-    return field;
-  };
-}
-
 }  // namespace haptictwin::app

@@ -1,6 +1,8 @@
 // Physical parameters of the digital twin (paper IV-B). Defaults are the paper's values.
 #pragma once
 
+#include "haptictwin/errors.hpp"
+
 namespace haptictwin {
 
 struct TwinParameters {
@@ -37,8 +39,9 @@ struct TwinParameters {
   double limit_contact_tolerance = 1e-10;
 
   /// Throws ParameterError naming the first parameter that is negative, zero where it must be
-  /// positive, or not finite.
-  void validate() const;
+  /// positive, or not finite; `name` names it (default: the field, "m_main_kg"; the apps: the
+  /// option, "--m-main").
+  void validate(const ParameterNamer& name = {}) const;
 };
 
 }  // namespace haptictwin
