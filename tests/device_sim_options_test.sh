@@ -30,6 +30,11 @@ expect "--fault-seed: '-1' is not a whole number (accepted: [0, 4294967295])" --
 expect "--session-timeout: 0 s is outside the accepted range (0, 3600] s" --session-timeout 0
 expect "--restart-at: nan is not a finite number" --restart-at nan
 expect "--robot-delay: 2000 ms is outside the accepted range [0, 1000] ms" --robot-delay 2000
+# The hand's options come from the same tables as the closed-loop apps' and the node's.
+expect "--max-hand-force: 'x0' is not a finite number" --max-hand-force x0
+expect "--max-hand-force: 0 N is outside the accepted range (0, 1e+06] N" --max-hand-force 0
+expect "--release: -1 s is negative: give a time >= 0 s, never, or a percentage" --release -1
+expect "--release 80%: a percentage of the duration needs a --duration" --release 80%
 # A key file others may read is refused, saying how to fix it (docs/protocol.md, "Key").
 KEY=$(mktemp)
 trap 'rm -f "$ERR" "$KEY"' EXIT
