@@ -79,6 +79,11 @@ TEST(OptionTables, EachToolAcceptsEveryKeyOfTheTablesItUses) {
   std::vector<std::string> run_keys = keysOf(app::twinOptionTable());
   run_keys.push_back("release");
   expectAccepts(app::describeRun(run), run_keys, "haptictwin-run");
+  // The views, in every tool that opens them.
+  const std::vector<std::string> view_keys = keysOf(app::viewOptionTable());
+  expectAccepts(app::describeRun(run), view_keys, "haptictwin-run");
+  expectAccepts(app::describeScenario(scenario), view_keys, "the closed-loop apps");
+  expectAccepts(node_desc, view_keys, "haptictwin-node");
   // The batch job uses the twin, the hand and the simulated robot: flags and manifest alike.
   expectAccepts(app::describeBatchJobFlags(), twinRobotHandKeys(), "haptictwin-batch");
   const std::vector<std::string> job_keys = app::jobOptionKeys();
@@ -123,6 +128,7 @@ TEST(OptionTables, EveryKeyHasAUnitAndOneMeaning) {
   check(app::nodeParameterTable(), "node");
   check(app::batchJobTable(), "batch");
   check(app::scenarioHandTable(), "closed loop");
+  check(app::viewOptionTable(), "views");
   // A key the batch job or the closed loop shares with the tables has the same unit and range.
   const std::map<std::string, KeyFacts> shared = sharedKeys();
   for (const auto& [key, facts] : factsOf(app::batchJobTable())) {
@@ -183,14 +189,16 @@ TEST(OptionTables, TheDocsNameEveryKey) {
   auto ranged = [&](const auto& table) {
     for (const auto& e : table) {
       if (e.range == nullptr) continue;
-      EXPECT_NE(limits.find("`" + e.key + "`"), std::string::npos)
-          << "docs/limits.md lacks the range of " << e.key;
+      const bool named = limits.find("`" + e.key + "`") != std::string::npos ||
+                         limits.find("`--" + e.key + "`") != std::string::npos;
+      EXPECT_TRUE(named) << "docs/limits.md lacks the range of " << e.key;
     }
   };
   ranged(app::batchJobTable());
   ranged(app::handMotionTable());
   ranged(app::nodeParameterTable());
   ranged(app::scenarioHandTable());
+  ranged(app::viewOptionTable());
 }
 
 }  // namespace

@@ -11,25 +11,43 @@ namespace haptictwin::app {
 
 namespace po = boost::program_options;
 
+const OptionTable<ViewOptions>& viewOptionTable() {
+  using V = ViewOptions;
+  using L = WebViewLimits;
+  static const OptionTable<V> table = concat(
+      OptionTable<V>{
+          flagEntry<V>("visualize", HT_MEMBER(V, visualize),
+                       "show the twin in Simbody's visualizer window (needs a display); a "
+                       "simulated session then runs in real time"),
+          textEntry<V>("serve", HT_MEMBER(V, serve),
+                       "serve the browser view (three.js, VR/AR) on [ADDRESS:]PORT, e.g. 8080 "
+                       "(127.0.0.1 only) or 0.0.0.0:8080 (every interface); a simulated session "
+                       "then runs in real time"),
+          textEntry<V>("mesh-path", HT_MEMBER(V, mesh_path),
+                       "extra directories for package:// and relative mesh URIs, ':' separated "
+                       "(also HAPTICTWIN_MESH_PATH)"),
+          textEntry<V>("web-dir", HT_MEMBER(V, web_dir),
+                       "the built browser view (default: web/dist of the build)"),
+          numberEntry<V>("hold", HT_MEMBER(V, hold_s), "s",
+                         "keep the views open this long after the session"),
+      },
+      project(
+          OptionTable<L>{
+              countEntry<L>("web-max-connections", HT_MEMBER(L, max_connections), kDimensionless,
+                            "most browser-view connections open at once, HTTP and WebSocket "
+                            "together; more are closed at accept (0: a quarter of the "
+                            "descriptor limit `ulimit -n`, at most 256)",
+                            0, kMaxWebConnections),
+              numberEntry<L>("web-idle-timeout", HT_MEMBER(L, idle_timeout_s), "s",
+                             "an HTTP connection of the browser view that sends no complete "
+                             "request for this long is closed"),
+          },
+          &V::web_limits));
+  return table;
+}
+
 void addViewOptions(po::options_description& desc, ViewOptions& v) {
-  desc.add_options()("visualize", po::bool_switch(&v.visualize),
-                     "show the twin in Simbody's visualizer window (needs a display); a "
-                     "simulated session then runs in real time")(
-      "serve", po::value(&v.serve),
-      "serve the browser view (three.js, VR/AR) on [ADDRESS:]PORT, e.g. 8080 (127.0.0.1 "
-      "only) or 0.0.0.0:8080 (every interface); a simulated session then runs in real time")(
-      "mesh-path", po::value(&v.mesh_path),
-      "extra directories for package:// and relative mesh URIs, ':' separated (also "
-      "HAPTICTWIN_MESH_PATH)")("web-dir", po::value(&v.web_dir),
-                               "the built browser view (default: web/dist of the build)")(
-      "hold", withRange(v.hold_s, "hold"), "keep the views open this long after the session (s)")(
-      "web-max-connections",
-      countOption(v.web_limits.max_connections, "web-max-connections", 0, kMaxWebConnections),
-      "most browser-view connections open at once, HTTP and WebSocket together; more are "
-      "closed at accept (0: a quarter of the descriptor limit `ulimit -n`, at most 256)")(
-      "web-idle-timeout", withRange(v.web_limits.idle_timeout_s, "web-idle-timeout"),
-      "an HTTP connection of the browser view that sends no complete request for this long "
-      "is closed (s)");
+  addOptions(desc, viewOptionTable(), v);
 }
 
 std::unique_ptr<TwinViewer> openViewer(const ModelOptions& mo,

@@ -12,6 +12,7 @@
 #include "app_options.hpp"
 #include "haptictwin/visual/twin_viewer.hpp"
 #include "haptictwin/visual/web_view_server.hpp"
+#include "option_table.hpp"
 
 namespace haptictwin::app {
 
@@ -27,6 +28,9 @@ struct ViewOptions {
   bool any() const { return visualize || !serve.empty(); }
 };
 
+/// --visualize, --serve, --mesh-path, --web-dir, --hold, --web-max-connections,
+/// --web-idle-timeout.
+const OptionTable<ViewOptions>& viewOptionTable();
 void addViewOptions(boost::program_options::options_description& desc, ViewOptions& v);
 
 /// Loads the model's visuals (warnings to `log`) and opens the requested views; null when none
