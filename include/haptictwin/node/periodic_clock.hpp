@@ -25,10 +25,9 @@ RealtimeStatus enableRealtime(int priority, bool lock_memory);
 class PeriodicClock {
  public:
   /// period_ns > 0; when the loop is more than `max_catch_up` periods late, the schedule is
-  /// re-anchored (same phase, the missed deadlines dropped) instead of running the missed cycles
-  /// back to back. The last `spin_ns` (ns, in [0, period)) before each deadline are busy-waited
-  /// instead of slept: waking an idle CPU (or a virtual CPU) from a timer can take hundreds of
-  /// microseconds, spinning does not.
+  /// re-anchored (same phase, the missed deadlines dropped) instead of running the missed cycles back to back. The last `spin_ns`
+  /// (ns, in [0, period)) before each deadline are busy-waited instead of slept: waking an idle
+  /// CPU (or a virtual CPU) from a timer can take hundreds of microseconds, spinning does not.
   explicit PeriodicClock(std::int64_t period_ns, int max_catch_up = 10, std::int64_t spin_ns = 0);
 
   /// Anchors the first deadline at now + one period.
