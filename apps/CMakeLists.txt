@@ -4,7 +4,9 @@ find_package(Threads REQUIRED)
 add_library(haptictwin_app_common STATIC common/app_options.cpp common/closed_loop_app.cpp
   common/batch_job.cpp common/batch_inputs.cpp common/batch_manifest.cpp common/batch_outputs.cpp
   common/job_recording.cpp common/job_sidecar.cpp common/job_statistics.cpp
-  common/option_ranges.cpp common/simulation_options.cpp common/sidecar.cpp common/stop_signals.cpp
+  common/option_ranges.cpp common/option_table.cpp common/option_tables.cpp
+  common/option_tables_node.cpp common/run_options.cpp
+  common/simulation_options.cpp common/sidecar.cpp common/stop_signals.cpp
   common/view_options.cpp
   common/waypoints.cpp)
 target_include_directories(haptictwin_app_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)

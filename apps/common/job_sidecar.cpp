@@ -14,9 +14,9 @@ Sidecar makeJobSidecar(const BatchJob& job, const Eigen::VectorXd& q0, const Job
   info.interpolation = job.interpolation == Interpolation::kHold ? "hold" : "linear";
   info.dt_s = job.dt_s;
   info.q0 = q0;
-  info.params = job.params;
-  info.X_HR = job.X_HR;
-  info.X_EF = job.X_EF;
+  info.params = job.twin.params;
+  info.X_HR = job.twin.X_HR;
+  info.X_EF = job.twin.X_EF;
   info.settings = job.settings;
   return info;
 }

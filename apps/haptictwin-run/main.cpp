@@ -17,6 +17,8 @@
 #include "haptictwin/sim/scripted_wrench.hpp"
 #include "haptictwin/util/allocation_counter.hpp"
 #include "haptictwin/util/step_count.hpp"
+#include "option_tables.hpp"
+#include "run_options.hpp"
 #include "run_outputs.hpp"
 #include "scripted_session.hpp"
 #include "session_loop.hpp"
@@ -27,60 +29,13 @@ using namespace haptictwin;
 
 namespace {
 
-struct RunOptions {
-  double duration_s = 10.0;
-  double dt_s = 1e-3;
-  std::string profile = "tour";
-  double force_amplitude_N = 25.0;
-  double moment_amplitude_Nm = 2.0;
-  std::string push = "0,0,0,0,0,0";
-  double release_s = -1.0;
-  std::string output = "haptictwin-run.csv";
-  std::string summary;
-  unsigned record_every = 1;
-  bool plot = true;
-  std::string wrench_log;
-};
-
 int run(int argc, char** argv) {
-  RunOptions r;
-  app::ModelOptions m;
-  app::ViewOptions view;
-  TwinParameters params;
-  std::string X_HR_text, X_EF_text, engine_name;
-
-  po::options_description session("Session");
-  session.add_options()("duration", app::withDefault(r.duration_s), "simulated duration (s)")(
-      "dt", app::withDefault(r.dt_s), "control period, one twin step (s)")(
-      "profile", po::value(&r.profile)->default_value(r.profile),
-      "scripted operator wrench: tour (sinusoids), push (constant --push), zero")(
-      "force-amplitude", app::withRange(r.force_amplitude_N, "force-amplitude"),
-      "tour: amplitude of each force component (N)")(
-      "moment-amplitude", app::withRange(r.moment_amplitude_Nm, "moment-amplitude"),
-      "tour: amplitude of each moment component (N m)")(
-      "push", po::value(&r.push)->default_value(r.push),
-      "push: constant wrench at F in H, fx,fy,fz (N),mx,my,mz (N m)")(
-      "release", app::withDefault(r.release_s),
-      "time at which the operator lets go (s); negative: at 80 % of the duration")(
-      "output,o", po::value(&r.output)->default_value(r.output),
-      "trajectory CSV to write (docs/csv-schema.md)")(
-      "summary", po::value(&r.summary),
-      "JSON summary to write (default: the output path with .json)")(
-      "record-every", app::countOption(r.record_every, "record-every", 1, kMaxSteps),
-      "record every N-th step (1: all)")(
-      "wrench-log", po::value(&r.wrench_log),
-      "also write the wrench applied in each step as a wrench log (time_s and f_F_H/m_F_H), "
-      "which haptictwin-batch replays bit-exactly")(
-      "plot", po::value(&r.plot)->default_value(r.plot),
-      "draw the joint trajectories with their limits as <output>.png (needs gnuplot)");
-  po::options_description model("Robot model");
-  app::addModelOptions(model, m);
-  po::options_description twin_opts("Twin parameters and placement");
-  app::addTwinOptions(twin_opts, params, X_HR_text, X_EF_text, engine_name);
-  po::options_description views("Views (docs/visual.md)");
-  app::addViewOptions(views, view);
-  po::options_description all;
-  all.add(session).add(model).add(twin_opts).add(views);
+  app::RunOptions r;
+  const app::TwinOptions& t = r.twin;
+  const app::ModelOptions& m = t.model;
+  const TwinParameters& params = t.params;
+  const app::ViewOptions& view = r.view;
+  const po::options_description all = app::describeRun(r);
 
   po::variables_map vm;
   if (!app::parseAppOptions(argc, argv, all,
@@ -93,10 +48,6 @@ int run(int argc, char** argv) {
   }
 
   app::checkSessionDuration(r.duration_s);
-  if (std::isnan(r.release_s)) {
-    throw std::invalid_argument(
-        "--release: nan is not a time (s; negative: at 80 % of the duration)");
-  }
   ScriptedWrench script;  // its options are refused here, before any output is staged
   try {
     script.kind = parseWrenchProfileKind(r.profile);
@@ -108,7 +59,7 @@ int run(int argc, char** argv) {
   const std::vector<double> push = app::parseNumbers("push", r.push, 6);
   for (const double v : push) app::checkOptionValue("push", v);
   script.push = Eigen::Map<const Vector6d>(push.data());
-  script.release_time_s = r.release_s >= 0.0 ? r.release_s : 0.8 * r.duration_s;
+  script.release_time_s = r.release.resolve(r.duration_s);
   checkControlPeriod(r.dt_s, params.max_dt_s, "--dt");
   const std::size_t steps = countSteps(r.duration_s, r.dt_s, "--duration");
   if (!r.wrench_log.empty() && steps > kMaxTimedCsvRows) {
@@ -130,8 +81,9 @@ int run(int argc, char** argv) {
   if (vm.count("config")) inputs.add(vm["config"].as<std::string>(), "config file", "--config");
   app::RunOutputs files = app::stageRunOutputs(paths, inputs, std::cerr);
 
-  const app::LoadedModel loaded = app::loadModel(m);
-  Twin twin = app::makeTwin(loaded, params, X_HR_text, X_EF_text, engine_name, r.dt_s, "--dt");
+  app::BuiltTwin built = app::makeTwin(t, r.dt_s, "--dt");
+  const app::LoadedModel& loaded = built.loaded;
+  Twin& twin = built.twin;
   const app::ScriptedSessionSettings settings = {r.duration_s, r.dt_s, steps, r.record_every,
                                                  !r.wrench_log.empty()};
   app::ScriptedSessionRecording recording =
