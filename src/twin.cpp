@@ -43,6 +43,17 @@ Twin::Twin(std::shared_ptr<const RobotModel> model, std::unique_ptr<Engine> engi
   if (!placement_.X_HR.matrix().allFinite() || !placement_.X_EF.matrix().allFinite()) {
     throw ParameterError("twin placement: X_HR or X_EF is not finite");
   }
+  for (const auto& [name, X] :
+       {std::pair<const char*, const Eigen::Isometry3d&>{"X_HR", placement_.X_HR},
+        {"X_EF", placement_.X_EF}}) {
+    if (X.translation().norm() > kMaxPlacementTranslation_m) {
+      std::ostringstream msg;
+      msg << "twin placement: " << name << " is " << X.translation().norm()
+          << " m from its origin, beyond " << kMaxPlacementTranslation_m
+          << " m (kMaxPlacementTranslation_m): x, y, z are in m";
+      throw ParameterError(msg.str());
+    }
+  }
   reset(q0.size() == 0 ? model_->getDefaultConfiguration() : q0, out_of_limits);
 }
 
@@ -104,8 +115,9 @@ const Eigen::Isometry3d& Twin::step(double dt_s, const Vector6d& wrench_F_H) noe
   }
   if (last_status_ == StepStatus::kOk) {
     wrench_E_R_ = calcWrench_E_R(wrench_F_H, placement_.X_HR, engine_->getX_RE(), placement_.X_EF);
-    // Finite and bounded in, finite placement and pose (checked at construction, the engine's
-    // guard): finite out, as Engine::step requires.
+    // Finite out, as Engine::step requires: |f| passed the norm check above, whose square
+    // overflows to inf (refused) beyond 1.3e154 N, and the moment arm is at most
+    // kMaxPlacementTranslation_m (checked at construction), so |r x f| < 1e161 N m.
     HAPTICTWIN_INVARIANT(wrench_E_R_.allFinite(), "Twin: the adapter made a non-finite wrench");
   } else {
     wrench_E_R_.setZero();

@@ -109,6 +109,43 @@ TEST(Twin, RefusesNonFiniteAndAbsurdWrenchesAndBadTimeSteps) {
   EXPECT_EQ(twin.getLastStepStatus(), StepStatus::kOk);
 }
 
+TEST(Twin, RefusesAPlacementBeyondItsBoundNamingIt) {
+  auto model = panda();
+  TwinPlacement far;
+  far.X_EF.translation() << 0, 2 * kMaxPlacementTranslation_m, 0;
+  try {
+    Twin twin(model, TwinParameters{}, far, pandaHome(*model));
+    FAIL() << "a placement 2e6 m away was accepted";
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("X_EF is 2e+06 m from its origin"), std::string::npos)
+        << e.what();
+  }
+  far.X_EF.translation() << 0, kMaxPlacementTranslation_m, 0;  // the bound itself is accepted
+  EXPECT_NO_THROW(Twin(model, TwinParameters{}, far, pandaHome(*model)));
+}
+
+// The largest force whose norm is finite, on the longest moment arm a Twin accepts: the wrench
+// at E stays finite (the invariant before Engine::step holds; in a checking build a violation
+// aborts). Beyond it the norm overflows and the force is refused as absurd.
+TEST(Twin, TheLargestForceOnTheLongestArmStaysFiniteAtE) {
+  auto model = panda();
+  TwinParameters params;
+  params.max_force_N = 1e308;
+  TwinPlacement arm;
+  arm.X_EF.translation() << 0, 0, kMaxPlacementTranslation_m;
+  Twin twin(model, params, arm, pandaHome(*model));
+  Vector6d huge = Vector6d::Zero();
+  huge[0] = 1e154;  // |f|^2 = 1e308, finite
+  twin.step(1e-3, huge);
+  EXPECT_NE(twin.getLastStepStatus(), StepStatus::kWrenchAbsurd);
+  EXPECT_TRUE(twin.getWrench_E_R().allFinite()) << twin.getWrench_E_R().transpose();
+  Twin fresh(model, params, arm, pandaHome(*model));
+  huge[0] = 1e155;  // |f|^2 overflows: refused
+  fresh.step(1e-3, huge);
+  EXPECT_EQ(fresh.getLastStepStatus(), StepStatus::kWrenchAbsurd);
+  EXPECT_TRUE(fresh.getQ().allFinite());
+}
+
 TEST(Twin, TrajectoryDoesNotDependOnTheLoopRate) {
   // Damping is per second: at 1 kHz and 4 kHz the same operator wrench gives the same motion,
   // up to the stepper's first-order error.

@@ -24,6 +24,11 @@ struct TwinPlacement {
   Eigen::Isometry3d X_EF = Eigen::Isometry3d::Identity();
 };
 
+/// Farthest translation of X_HR or X_EF (m) a Twin accepts: far beyond any work cell, and small
+/// enough that the wrench shift and the setpoint of eq. 4 and 23 stay finite (a moment arm of
+/// 1e6 m times any force whose norm is finite).
+inline constexpr double kMaxPlacementTranslation_m = 1e6;
+
 /// How the last step() treated its input.
 enum class StepStatus : std::uint8_t {
   kOk = 0,
