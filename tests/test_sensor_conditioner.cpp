@@ -416,3 +416,25 @@ TEST(SensorConditioner, ValidationNamesTheField) {
 
 }  // namespace
 }  // namespace haptictwin
+
+namespace haptictwin {
+namespace {
+
+// A relation error shows both values as given: rounded to 6 digits, "1000.0001 must be above
+// 1000.0004" read "1000 must be above 1000", which contradicts itself.
+TEST(SensorConditioningParameters, ARelationErrorShowsBothValuesExactly) {
+  SensorConditioningParameters p;
+  p.max_force_N = 1000.0004;
+  p.reject_force_N = 1000.0001;
+  try {
+    p.validate();
+    FAIL() << "reject below saturation was accepted";
+  } catch (const ParameterError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("1000.0001 N"), std::string::npos) << what;
+    EXPECT_NE(what.find("1000.0004 N"), std::string::npos) << what;
+  }
+}
+
+}  // namespace
+}  // namespace haptictwin

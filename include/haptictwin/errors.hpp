@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "haptictwin/util/number_text.hpp"
+
 namespace haptictwin {
 
 /// A robot description that cannot become a twin: malformed or invalid URDF, unknown link,
@@ -39,9 +41,8 @@ using ParameterNamer = std::function<std::string(const std::string& field)>;
 /// (shortest form, as typed: 1000, not 1000.000000) with its unit ("" for none).
 inline std::string describeParameter(const ParameterNamer& name, const std::string& field,
                                      double value, const std::string& unit) {
-  std::ostringstream out;
-  out << (name ? name(field) : field) << " " << value << (unit.empty() ? "" : " " + unit);
-  return out.str();
+  return (name ? name(field) : field) + " " + shortestText(value) +
+         (unit.empty() ? "" : " " + unit);
 }
 
 /// Throws ParameterError "<kind> <field> <value> <unit>: must be positive and finite" (without

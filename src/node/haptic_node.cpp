@@ -40,27 +40,26 @@ void NodeParameters::validate(const ParameterNamer& name) const {
   positive("rate_hz", rate_hz, "Hz");
   positive("watchdog_timeout_s", watchdog_timeout_s, "s");
   positive("connect_timeout_s", connect_timeout_s, "s");
-  std::ostringstream cycle;
-  cycle << 1.0 / rate_hz << " s at " << show("rate_hz", rate_hz, "Hz");
+  const std::string cycle = shortestText(1.0 / rate_hz) + " s at " + show("rate_hz", rate_hz, "Hz");
   if (watchdog_timeout_s < 1.0 / rate_hz) {
     throw ParameterError(what + show("watchdog_timeout_s", watchdog_timeout_s, "s") +
-                         " is shorter than one cycle (" + cycle.str() + ")");
+                         " is shorter than one cycle (" + cycle + ")");
   }
   if (!(spin_s >= 0.0) || spin_s >= 1.0 / rate_hz) {
     throw ParameterError(what + show("spin_s", spin_s, "s") +
-                         " must be in [0, one cycle = " + cycle.str() + ")");
+                         " must be in [0, one cycle = " + cycle + ")");
   }
   sensor.validate(name);
   limits.validate(name);
   ramp.validate(name);
   if (!(max_tracking_lag_s >= 0.0) || !std::isfinite(max_tracking_lag_s) ||
       max_tracking_lag_s * rate_hz + 1.0 > static_cast<double>(kMaxTrackingPathPoses)) {
-    std::ostringstream bound;
-    bound << static_cast<double>(kMaxTrackingPathPoses - 1) / rate_hz;
+    const std::string bound =
+        shortestText(static_cast<double>(kMaxTrackingPathPoses - 1) / rate_hz);
     throw ParameterError(what + show("max_tracking_lag_s", max_tracking_lag_s, "s") +
-                         " must be in [0, " + bound.str() + "] s at " +
-                         show("rate_hz", rate_hz, "Hz") + " (at most " +
-                         std::to_string(kMaxTrackingPathPoses) + " setpoints are kept)");
+                         " must be in [0, " + bound + "] s at " + show("rate_hz", rate_hz, "Hz") +
+                         " (at most " + std::to_string(kMaxTrackingPathPoses) +
+                         " setpoints are kept)");
   }
   // 0 (derived) or a bound of its own; a robot one cycle behind its setpoint is normal tracking,
   // never a jump.
@@ -70,10 +69,9 @@ void NodeParameters::validate(const ParameterNamer& name) const {
     positive(field, v, unit);
     const double one_cycle = std::min(step, speed / rate_hz);
     if (v < one_cycle) {
-      std::ostringstream step_text;
-      step_text << one_cycle << " " << unit;
       throw ParameterError(what + show(field, v, unit) + " is below one cycle's setpoint step (" +
-                           step_text.str() + "): normal tracking would count as a pose jump");
+                           shortestText(one_cycle) + " " + unit +
+                           "): normal tracking would count as a pose jump");
     }
   };
   derivedOrAtLeastOneStep("max_pose_jump_m", max_pose_jump_m, limits.max_step_m,
