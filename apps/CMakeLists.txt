@@ -46,7 +46,7 @@ target_link_libraries(haptictwin-node PRIVATE haptictwin_app_common Threads::Thr
 target_compile_options(haptictwin-node PRIVATE ${HAPTICTWIN_WARNINGS})
 add_executable(haptictwin-device-sim haptictwin-device-sim/main.cpp
   haptictwin-device-sim/bridge_loop.cpp haptictwin-device-sim/simulated_robot.cpp
-  haptictwin-device-sim/fault_injection.cpp)
+  haptictwin-device-sim/fault_injection.cpp haptictwin-device-sim/device_sim_options.cpp)
 target_link_libraries(haptictwin-device-sim PRIVATE haptictwin_app_common)
 target_compile_options(haptictwin-device-sim PRIVATE ${HAPTICTWIN_WARNINGS})
 install(TARGETS haptictwin-node haptictwin-device-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

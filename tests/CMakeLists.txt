@@ -83,6 +83,11 @@ if(HAPTICTWIN_BUILD_APPS)
   endforeach()
   # The session loop's allocation count is checked with the process's allocation counter.
   target_link_libraries(test_session_loop PRIVATE haptictwin_alloc_counter)
+  # The option-table test checks haptictwin-device-sim's options too.
+  target_sources(test_option_tables PRIVATE
+    ${CMAKE_SOURCE_DIR}/apps/haptictwin-device-sim/device_sim_options.cpp)
+  target_include_directories(test_option_tables PRIVATE
+    ${CMAKE_SOURCE_DIR}/apps/haptictwin-device-sim)
 endif()
 
 # cmake --install into a scratch prefix, then build and run a separate project against it with

@@ -17,18 +17,18 @@ expect() {
   grep -qF -- "$needle" "$ERR" || fail "'$needle' not in the message for $*"
 }
 expect "--rate: 1e+300 Hz is outside the accepted range [1, 10000] Hz" --rate 1e300
-expect "--rate: nan is not a finite number" --rate nan
+expect "--rate: 'nan' is not a finite number" --rate nan
 expect "--duration: -1 s is outside the accepted range [0, 604800] s" --duration -1
 expect "--setpoint-timeout: 0 s is outside the accepted range (0, 60] s" --setpoint-timeout 0
 expect "--loss: 1.5 is outside the accepted range [0, 1]" --loss 1.5
-expect "--duplicate: nan is not a finite number" --duplicate nan
+expect "--duplicate: 'nan' is not a finite number" --duplicate nan
 expect "--reorder: -0.1 is outside the accepted range [0, 1]" --reorder -0.1
-expect "--malformed: inf is not a finite number" --malformed inf
-expect "--outage-at: nan is not a finite number" --outage-at nan
+expect "--malformed: 'inf' is not a finite number" --malformed inf
+expect "--outage-at: 'nan' is not a finite number" --outage-at nan
 expect "--outage-for: -1 s is outside the accepted range" --outage-for -1
 expect "--fault-seed: '-1' is not a whole number (accepted: [0, 4294967295])" --fault-seed -1
 expect "--session-timeout: 0 s is outside the accepted range (0, 3600] s" --session-timeout 0
-expect "--restart-at: nan is not a finite number" --restart-at nan
+expect "--restart-at: 'nan' is not a finite number" --restart-at nan
 expect "--robot-delay: 2000 ms is outside the accepted range [0, 1000] ms" --robot-delay 2000
 # The hand's options come from the same tables as the closed-loop apps' and the node's.
 expect "--max-hand-force: 'x0' is not a finite number" --max-hand-force x0

@@ -11,6 +11,7 @@
 
 #include "batch_job.hpp"
 #include "closed_loop_app.hpp"
+#include "device_sim_options.hpp"
 #include "haptictwin/errors.hpp"
 #include "node_app.hpp"
 #include "option_tables.hpp"
@@ -84,6 +85,18 @@ TEST(OptionTables, EachToolAcceptsEveryKeyOfTheTablesItUses) {
   expectAccepts(app::describeRun(run), view_keys, "haptictwin-run");
   expectAccepts(app::describeScenario(scenario), view_keys, "the closed-loop apps");
   expectAccepts(node_desc, view_keys, "haptictwin-node");
+  // haptictwin-device-sim: the robot, the hand, its motion and release, the sensor reports, its
+  // own options and the faults.
+  app::DeviceSimOptions device;
+  const po::options_description device_desc = app::describeDeviceSim(device);
+  std::vector<std::string> device_keys = keysOf(app::hapticRobotTable());
+  for (const auto& more : {keysOf(app::operatorTable()), keysOf(app::handMotionTable()),
+                           keysOf(app::deviceSimTable()), keysOf(app::faultTable())}) {
+    device_keys.insert(device_keys.end(), more.begin(), more.end());
+  }
+  device_keys.push_back("release");
+  device_keys.push_back("sensor-reports");
+  expectAccepts(device_desc, device_keys, "haptictwin-device-sim");
   // The batch job uses the twin, the hand and the simulated robot: flags and manifest alike.
   expectAccepts(app::describeBatchJobFlags(), twinRobotHandKeys(), "haptictwin-batch");
   const std::vector<std::string> job_keys = app::jobOptionKeys();
@@ -129,9 +142,17 @@ TEST(OptionTables, EveryKeyHasAUnitAndOneMeaning) {
   check(app::batchJobTable(), "batch");
   check(app::scenarioHandTable(), "closed loop");
   check(app::viewOptionTable(), "views");
+  check(app::deviceSimTable(), "device-sim");
+  check(app::faultTable(), "faults");
   // A key the batch job or the closed loop shares with the tables has the same unit and range.
   const std::map<std::string, KeyFacts> shared = sharedKeys();
   for (const auto& [key, facts] : factsOf(app::batchJobTable())) {
+    const auto it = shared.find(key);
+    if (it == shared.end()) continue;
+    EXPECT_EQ(facts.unit, it->second.unit) << key;
+    EXPECT_EQ(facts.range, it->second.range) << key;
+  }
+  for (const auto& [key, facts] : factsOf(app::deviceSimTable())) {  // rate: as the node's
     const auto it = shared.find(key);
     if (it == shared.end()) continue;
     EXPECT_EQ(facts.unit, it->second.unit) << key;
@@ -199,6 +220,8 @@ TEST(OptionTables, TheDocsNameEveryKey) {
   ranged(app::nodeParameterTable());
   ranged(app::scenarioHandTable());
   ranged(app::viewOptionTable());
+  ranged(app::deviceSimTable());
+  ranged(app::faultTable());
 }
 
 }  // namespace

@@ -5,20 +5,6 @@
 
 namespace haptictwin::app {
 
-namespace po = boost::program_options;
-
-void addSensorReportsOption(po::options_description& desc, SensorReports& reports) {
-  desc.add_options()(
-      "sensor-reports",
-      po::value<std::string>()
-          ->default_value(toString(reports))
-          ->notifier([&reports](const std::string& text) {
-            reports = parseSensorReports(text, "--sensor-reports");
-          }),
-      "what the force/torque sensor reports: applied (the wrench the operator applies to the "
-      "handle, at F in H) or reaction (its negative, negated by the node on arrival); the "
-      "simulated sensor then reports it too (docs/node.md \"Wrench sign\")");
-}
 
 std::vector<std::string> defaultDeviceWaypoints() {
   return {"0,0,0,0,0,0,0", "3,0.1,0,0,0,0,0", "6,0.1,0.1,0,0,0,0", "10,0,0,0,0,0,0"};

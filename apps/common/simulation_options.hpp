@@ -22,12 +22,6 @@ struct HandMotionOptions {
   unsigned seed = 1;
 };
 
-/// --sensor-reports applied|reaction (default applied) into `reports`: what the force/torque
-/// sensor reports (wrench_sign.hpp). The one definition for haptictwin-node and
-/// haptictwin-device-sim; an unknown value throws naming the option.
-void addSensorReportsOption(boost::program_options::options_description& desc,
-                            SensorReports& reports);
-
 /// Their options: hapticRobotTable(), operatorTable(), handMotionTable() (option_tables.hpp).
 
 /// The hand motion of the node's simulated devices when no --waypoint is given: 10 cm along x
