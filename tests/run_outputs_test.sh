@@ -40,7 +40,7 @@ expect "are the same file" --duration 1 -o "$WORK/a.csv" --summary "$WORK/a.csv"
 O=(-o "$WORK/opt.csv")
 expect "--record-every: '-1' is not a whole number (accepted: [1, 100000000])" --record-every -1 "${O[@]}"
 expect "--record-every: '0' is outside the accepted range" --record-every 0 "${O[@]}"
-expect "--force-amplitude: nan is not a finite number" --force-amplitude nan "${O[@]}"
+expect "--force-amplitude: 'nan' is not a finite number" --force-amplitude nan "${O[@]}"
 expect "--moment-amplitude: -2 N m is outside the accepted range [0, 1e+06] N m" \
   --moment-amplitude -2 "${O[@]}"
 expect "--push: 1e+300 N or N m is outside the accepted range" --profile push --push 0,0,1e300,0,0,0 "${O[@]}"
@@ -48,7 +48,8 @@ expect "--profile: unknown wrench profile 'p\\x01' (known: tour, push, zero)" --
 expect "--release: 'nan' is not a finite number" --release nan "${O[@]}"
 expect "--release: -1 s is negative: give a time >= 0 s, never, or a percentage of the duration such as 80%" --release -1 "${O[@]}"
 expect "--hold: 1e+300 s is outside the accepted range [0, 86400] s" --hold 1e300 "${O[@]}"
-expect "--duration: nan s: must be > 0 s" --duration nan "${O[@]}"
+expect "--duration: 'nan' is not a finite number" --duration nan "${O[@]}"
+expect "--duration: 0 s: must be > 0 s" --duration 0 "${O[@]}"
 expect "is a directory, not a file" --config "$WORK" "${O[@]}"
 printf 'record-every = -1\n' >"$WORK/bad.ini"
 expect "--record-every: '-1' is not a whole number" --config "$WORK/bad.ini" "${O[@]}"

@@ -144,6 +144,7 @@ TEST(OptionTables, EveryKeyHasAUnitAndOneMeaning) {
   check(app::viewOptionTable(), "views");
   check(app::deviceSimTable(), "device-sim");
   check(app::faultTable(), "faults");
+  check(app::runSessionTable(), "run");
   // A key the batch job or the closed loop shares with the tables has the same unit and range.
   const std::map<std::string, KeyFacts> shared = sharedKeys();
   for (const auto& [key, facts] : factsOf(app::batchJobTable())) {
@@ -194,6 +195,20 @@ TEST(OptionTables, ReleaseHasOneParser) {
   EXPECT_EQ(app::releaseText(app::parseReleaseTime("80%")), "80%");
 }
 
+TEST(OptionTables, ABoolWithAValueReadsWhatBoostRead) {
+  // --plot and --realtime were Boost bool values: every spelling that worked still does.
+  for (const char* yes : {"true", "1", "yes", "on"}) EXPECT_TRUE(app::parseBoolValueOption(yes));
+  for (const char* no : {"false", "0", "no", "off"}) EXPECT_FALSE(app::parseBoolValueOption(no));
+  EXPECT_THROW(app::parseBoolValueOption("maybe"), std::invalid_argument);
+  app::RunOptions run;
+  po::variables_map vm;
+  const char* argv[] = {"haptictwin-run", "--plot", "0", "-o", "x.csv"};
+  po::store(po::parse_command_line(5, argv, app::describeRun(run)), vm);
+  po::notify(vm);
+  EXPECT_FALSE(run.plot);
+  EXPECT_EQ(run.output, "x.csv");  // -o: the short name of --output
+}
+
 std::string readDoc(const std::string& name) {
   std::ifstream in(std::string(HAPTICTWIN_SOURCE_DIR) + "/docs/" + name);
   std::stringstream s;
@@ -222,6 +237,7 @@ TEST(OptionTables, TheDocsNameEveryKey) {
   ranged(app::viewOptionTable());
   ranged(app::deviceSimTable());
   ranged(app::faultTable());
+  ranged(app::runSessionTable());
 }
 
 }  // namespace

@@ -79,6 +79,16 @@ bool parseFlagOption(const std::string& text) {
   return text == "true";
 }
 
+bool parseBoolValueOption(const std::string& text) {
+  for (const char* yes : {"true", "1", "yes", "on"}) {
+    if (text == yes) return true;
+  }
+  for (const char* no : {"false", "0", "no", "off"}) {
+    if (text == no) return false;
+  }
+  throw std::invalid_argument(quoteInput(text) + ": expected true or false");
+}
+
 void checkEnumOption(const std::string& text, const std::vector<std::string>& known) {
   for (const std::string& k : known) {
     if (text == k) return;

@@ -59,6 +59,8 @@ struct OptionEntry {
   std::function<std::string(const S&)> shown;
   /// kList: empties the member before the values given are appended by `set`.
   std::function<void(S&)> clear;
+  /// A one-letter alias on the command line ('o' for --output), or 0 for none.
+  char short_name = 0;
 };
 
 template <class S>
@@ -81,6 +83,7 @@ OptionTable<Outer> project(const OptionTable<S>& table, S Outer::*part) {
     p.get = [f = e.get, part](const Outer& o) { return f(o.*part); };
     p.shown = [f = e.shown, part](const Outer& o) { return f(o.*part); };
     if (e.clear) p.clear = [f = e.clear, part](Outer& o) { f(o.*part); };
+    p.short_name = e.short_name;
     out.push_back(std::move(p));
   }
   return out;
@@ -162,8 +165,9 @@ boost::program_options::value_semantic* makeValueSemantic(const OptionEntry<S>& 
 template <class S>
 void addEntry(boost::program_options::options_description& desc, const OptionEntry<S>& e,
               S& target) {
+  const std::string name = e.short_name ? e.key + "," + e.short_name : e.key;
   desc.add(boost::make_shared<boost::program_options::option_description>(
-      e.key.c_str(), makeValueSemantic(e, target),
+      name.c_str(), makeValueSemantic(e, target),
       describeHelp(e.help, e.unit, e.kind, e.known).c_str()));
 }
 template <class S>
@@ -296,6 +300,19 @@ OptionEntry<S> flagEntry(const char* key, bool S::*m, const char* member, const 
   e.set = [m](S& s, const std::string& t) { s.*m = parseFlagOption(t); };
   e.get = [m](const S& s) { return std::string(s.*m ? "true" : "false"); };
   e.shown = e.get;
+  return e;
+}
+
+/// A bool that takes a value on the command line too ("--plot false"): for a default of true,
+/// which a switch (flagEntry) could not turn off. Reads what Boost's bool value read (true, 1,
+/// yes, on / false, 0, no, off), so no command line that worked is refused.
+bool parseBoolValueOption(const std::string& text);
+template <class S>
+OptionEntry<S> boolEntry(const char* key, bool S::*m, const char* member, const char* help) {
+  OptionEntry<S> e = flagEntry<S>(key, m, member, help);
+  e.kind = OptionKind::kEnum;
+  e.known = {"true", "false"};
+  e.set = [m](S& s, const std::string& t) { s.*m = parseBoolValueOption(t); };
   return e;
 }
 

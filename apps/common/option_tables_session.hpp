@@ -27,11 +27,8 @@ OptionEntry<S> keyFileEntry(std::string S::*m, const char* member) {
 /// --realtime true|false: ask for SCHED_FIFO and mlockall (a warning when refused).
 template <class S>
 OptionEntry<S> realtimeEntry(bool S::*m, const char* member) {
-  OptionEntry<S> e = flagEntry<S>("realtime", m, member,
-                                  "ask for SCHED_FIFO and mlockall (a warning when refused)");
-  e.kind = OptionKind::kEnum;  // a value on the command line too: its default is true
-  e.known = {"true", "false"};
-  return e;
+  return boolEntry<S>("realtime", m, member,
+                      "ask for SCHED_FIFO and mlockall (a warning when refused)");
 }
 
 /// --duration of a served session (s; the node, the device process): 0 runs until SIGINT or
@@ -43,11 +40,14 @@ OptionEntry<S> servedDurationEntry(double S::*m, const char* member, const char*
       (std::string("stop after this long") + what + "; 0: run until SIGINT or SIGTERM").c_str());
 }
 
-/// --duration of a scripted session (s; haptictwin-run, the closed loop): simulated, > 0
-/// (checkSessionDuration).
+/// --duration of a scripted session (s; haptictwin-run, the closed loop): simulated, > 0, checked
+/// by checkSessionDuration after the parse (no range: the served duration's is not its).
 template <class S>
 OptionEntry<S> sessionDurationEntry(double S::*m, const char* member, const char* help) {
-  return numberEntry<S>("duration", m, member, "s", help);
+  OptionEntry<S> e = numberEntry<S>("duration", m, member, "s", help);
+  e.range = nullptr;
+  e.set = [m](S& s, const std::string& t) { s.*m = parseNumberOption(t, nullptr); };
+  return e;
 }
 
 /// --dt: the control period, one twin step (s).

@@ -33,7 +33,6 @@ int run(int argc, char** argv) {
   app::RunOptions r;
   const app::TwinOptions& t = r.twin;
   const app::ModelOptions& m = t.model;
-  const TwinParameters& params = t.params;
   const app::ViewOptions& view = r.view;
   const po::options_description all = app::describeRun(r);
 
@@ -47,30 +46,8 @@ int run(int argc, char** argv) {
     return 0;
   }
 
-  app::checkSessionDuration(r.duration_s);
-  ScriptedWrench script;  // its options are refused here, before any output is staged
-  try {
-    script.kind = parseWrenchProfileKind(r.profile);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string("--profile: ") + e.what());
-  }
-  script.force_amplitude_N = r.force_amplitude_N;
-  script.moment_amplitude_Nm = r.moment_amplitude_Nm;
-  const std::vector<double> push = app::parseNumbers("push", r.push, 6);
-  for (const double v : push) app::checkOptionValue("push", v);
-  script.push = Eigen::Map<const Vector6d>(push.data());
-  script.release_time_s = r.release.resolve(r.duration_s);
-  checkControlPeriod(r.dt_s, params.max_dt_s, "--dt");
-  const std::size_t steps = countSteps(r.duration_s, r.dt_s, "--duration");
-  if (!r.wrench_log.empty() && steps > kMaxTimedCsvRows) {
-    // One bound: a wrench log is written only if haptictwin-batch can replay it.
-    throw std::invalid_argument(
-        "--wrench-log: --duration " + app::formatDefault(r.duration_s) + " s at --dt " +
-        app::formatDefault(r.dt_s) + " s is " + std::to_string(steps) + " rows, more than the " +
-        std::to_string(kMaxTimedCsvRows) +
-        " data rows a wrench log may have (kMaxTimedCsvRows, what haptictwin-batch reads): "
-        "shorten --duration or record the session in parts");
-  }
+  const ScriptedWrench script = app::makeScript(r);  // refused here, before any output is staged
+  const std::size_t steps = app::countRunSteps(r);
 
   // Every output is checked and staged before the session, so a bad path fails at once; they
   // are published only when the session is complete and right.
