@@ -55,7 +55,7 @@ INSTANTIATE_TEST_SUITE_P(EveryApp, AppScenario, ::testing::Values("excavator", "
 // The closed-loop apps and haptictwin-run refuse a bad --duration with one message (they said
 // "--duration must be > 0 s" and "--duration: nan s: must be > 0 s").
 TEST(ClosedLoop, ABadDurationIsRefusedWithTheSessionDurationMessage) {
-  for (const char* duration : {"nan", "0", "-1"}) {
+  for (const char* duration : {"0", "-1"}) {
     std::string expected;
     try {
       app::checkSessionDuration(std::stod(duration));
@@ -72,6 +72,16 @@ TEST(ClosedLoop, ABadDurationIsRefusedWithTheSessionDurationMessage) {
     } catch (const std::invalid_argument& e) {
       EXPECT_EQ(std::string(e.what()), expected);
     }
+  }
+  // Not a number: refused by the one number parser, as haptictwin-run refuses it.
+  const std::vector<const char*> argv = {"test", "--duration", "nan"};
+  app::ClosedLoopScenario s;
+  std::ostringstream out;
+  try {
+    app::parseScenario(3, argv.data(), "", s, out, "");
+    ADD_FAILURE() << "--duration nan was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "--duration: 'nan' is not a finite number");
   }
 }
 

@@ -18,6 +18,7 @@
 #include "haptictwin/sim/simulated_haptic_robot.hpp"
 #include "node_app.hpp"
 #include "option_ranges.hpp"
+#include "option_tables_node.hpp"
 #include "simulation_options.hpp"
 
 namespace haptictwin {
@@ -136,7 +137,7 @@ TEST(OptionRanges, TheNodesLoopOptionsAreRefusedNamingOptionValueAndRange) {
   EXPECT_EQ(nodeErrorFor({"--rate", "nan"}),
             "--rate: 'nan' is not a finite number (accepted: [1, 10000] Hz)");
   EXPECT_EQ(nodeErrorFor({"--duration", "inf"}),
-            "--duration: inf is not a finite number (accepted: [0, 604800] s)");
+            "--duration: 'inf' is not a finite number (accepted: [0, 604800] s)");
   EXPECT_EQ(nodeErrorFor({"--duration", "-1"}),
             "--duration: -1 s is outside the accepted range [0, 604800] s");
   EXPECT_EQ(nodeErrorFor({"--ring", "-1"}),
@@ -307,14 +308,18 @@ TEST(OptionRanges, SensorReportsIsAppliedOrReactionOnTheNodeAndTheDeviceSim) {
   EXPECT_EQ(app::NodeOptions{}.node.sensor.reports, SensorReports::kApplied);
   const std::string error = nodeErrorFor({"--sensor-reports", "Reaction"});
   EXPECT_EQ(error.rfind("--sensor-reports: 'Reaction' (known: applied", 0), 0u) << error;
-  // The device sim registers the same definition.
-  SensorReports reports = SensorReports::kApplied;
+  // The device sim registers the same entry (test_option_tables checks that it takes the key).
+  struct Device {
+    SensorReports reports = SensorReports::kApplied;
+  } device;
+  static const app::OptionTable<Device> table = {
+      app::sensorReportsEntry<Device>(&Device::reports, "reports")};
   po::options_description desc;
-  app::addSensorReportsOption(desc, reports);
+  app::addOptions(desc, table, device);
   po::variables_map vm;
   po::store(po::parse_command_line(static_cast<int>(argv.size()), argv.data(), desc), vm);
   po::notify(vm);
-  EXPECT_EQ(reports, SensorReports::kReaction);
+  EXPECT_EQ(device.reports, SensorReports::kReaction);
 }
 
 }  // namespace

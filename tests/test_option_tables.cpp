@@ -97,6 +97,11 @@ TEST(OptionTables, EachToolAcceptsEveryKeyOfTheTablesItUses) {
   device_keys.push_back("release");
   device_keys.push_back("sensor-reports");
   expectAccepts(device_desc, device_keys, "haptictwin-device-sim");
+  // Each tool's own session options.
+  expectAccepts(app::describeScenario(scenario), keysOf(app::scenarioSessionTable()),
+                "the closed-loop apps");
+  expectAccepts(node_desc, keysOf(app::nodeSessionTable()), "haptictwin-node");
+  expectAccepts(app::describeRun(run), keysOf(app::runSessionTable()), "haptictwin-run");
   // The batch job uses the twin, the hand and the simulated robot: flags and manifest alike.
   expectAccepts(app::describeBatchJobFlags(), twinRobotHandKeys(), "haptictwin-batch");
   const std::vector<std::string> job_keys = app::jobOptionKeys();
@@ -145,6 +150,8 @@ TEST(OptionTables, EveryKeyHasAUnitAndOneMeaning) {
   check(app::deviceSimTable(), "device-sim");
   check(app::faultTable(), "faults");
   check(app::runSessionTable(), "run");
+  check(app::scenarioSessionTable(), "closed-loop session");
+  check(app::nodeSessionTable(), "node session");
   // A key the batch job or the closed loop shares with the tables has the same unit and range.
   const std::map<std::string, KeyFacts> shared = sharedKeys();
   for (const auto& [key, facts] : factsOf(app::batchJobTable())) {
@@ -209,6 +216,46 @@ TEST(OptionTables, ABoolWithAValueReadsWhatBoostRead) {
   EXPECT_EQ(run.output, "x.csv");  // -o: the short name of --output
 }
 
+template <class S>
+const app::OptionEntry<S>& entryOf(const app::OptionTable<S>& table, const std::string& key) {
+  const app::OptionEntry<S>* e = app::findEntry(table, key);
+  if (e == nullptr) throw std::logic_error("no entry " + key);
+  return *e;
+}
+
+TEST(OptionTables, ASessionKeyHasOneEntryPerMeaning) {
+  // key-file, realtime and the served duration: one entry for the node and the device process.
+  for (const char* key : {"key-file", "realtime", "duration"}) {
+    const auto& node = entryOf(app::nodeSessionTable(), key);
+    const auto& device = entryOf(app::deviceSimTable(), key);
+    EXPECT_EQ(node.unit, device.unit) << key;
+    EXPECT_EQ(node.range, device.range) << key;
+    EXPECT_EQ(node.kind, device.kind) << key;
+  }
+  EXPECT_EQ(entryOf(app::nodeSessionTable(), "key-file").help,
+            entryOf(app::deviceSimTable(), "key-file").help);
+  // dt and the scripted session's duration: one entry for haptictwin-run and the closed loop.
+  for (const char* key : {"dt", "duration"}) {
+    const auto& run = entryOf(app::runSessionTable(), key);
+    const auto& loop = entryOf(app::scenarioSessionTable(), key);
+    EXPECT_EQ(run.unit, loop.unit) << key;
+    EXPECT_EQ(run.range, loop.range) << key;
+  }
+  EXPECT_EQ(entryOf(app::runSessionTable(), "dt").help,
+            entryOf(app::scenarioSessionTable(), "dt").help);
+  // `duration` means two things: 0 runs until a signal in a served session and is refused (> 0)
+  // in a scripted one; each entry's help says which.
+  app::NodeOptions node;
+  EXPECT_NO_THROW(entryOf(app::nodeSessionTable(), "duration").set(node, "0"));
+  EXPECT_NE(entryOf(app::nodeSessionTable(), "duration").help.find("0: run until SIGINT"),
+            std::string::npos);
+  EXPECT_NE(entryOf(app::runSessionTable(), "duration").help.find("> 0"), std::string::npos);
+  app::RunOptions run;
+  entryOf(app::runSessionTable(), "duration").set(run, "0");
+  EXPECT_THROW(app::makeScript(run), std::invalid_argument);
+  EXPECT_THROW(entryOf(app::nodeSessionTable(), "duration").set(node, "-1"), std::invalid_argument);
+}
+
 std::string readDoc(const std::string& name) {
   std::ifstream in(std::string(HAPTICTWIN_SOURCE_DIR) + "/docs/" + name);
   std::stringstream s;
@@ -238,6 +285,8 @@ TEST(OptionTables, TheDocsNameEveryKey) {
   ranged(app::deviceSimTable());
   ranged(app::faultTable());
   ranged(app::runSessionTable());
+  ranged(app::scenarioSessionTable());
+  ranged(app::nodeSessionTable());
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 #include "haptictwin/io/trajectory_csv.hpp"
 #include "haptictwin/sim/closed_loop.hpp"
 #include "haptictwin/util/step_count.hpp"
+#include "option_tables_session.hpp"
 
 namespace po = boost::program_options;
 
@@ -45,16 +46,23 @@ const OptionTable<ClosedLoopScenario>& scenarioHandTable() {
   return table;
 }
 
+const OptionTable<ClosedLoopScenario>& scenarioSessionTable() {
+  using C = ClosedLoopScenario;
+  static const OptionTable<C> table = {
+      textEntry<C>("name", HT_MEMBER(C, name), "name of the output files"),
+      textEntry<C>("output-dir", HT_MEMBER(C, output_dir),
+                   "directory for the CSV, JSON and PNG files (created if missing)"),
+      sessionDurationEntry<C>(HT_MEMBER(C, duration_s), "simulated duration of each session (> 0)"),
+      dtEntry<C>(HT_MEMBER(C, dt_s)),
+      boolEntry<C>("plots", HT_MEMBER(C, plots), "draw PNG plots with gnuplot"),
+  };
+  return table;
+}
+
 po::options_description describeScenario(ClosedLoopScenario& s) {
   po::options_description all;
   po::options_description session("Session");
-  session.add_options()("name", po::value(&s.name)->default_value(s.name),
-                        "name of the output files")(
-      "output-dir", po::value(&s.output_dir)->default_value(s.output_dir),
-      "directory for the CSV, JSON and PNG files (created if missing)")(
-      "duration", withDefault(s.duration_s), "simulated duration of each session (s)")(
-      "dt", withDefault(s.dt_s), "control period (s)")(
-      "plots", po::value(&s.plots)->default_value(s.plots), "draw PNG plots with gnuplot");
+  addOptions(session, scenarioSessionTable(), s);
   po::options_description model("Robot model");
   po::options_description twin("Twin parameters and placement");
   addTwinOptions(model, twin, s.twin);

@@ -42,6 +42,9 @@ struct ClosedLoopScenario {
 /// --max-hand-force and --max-hand-moment (each value read as operatorTable() reads one).
 const OptionTable<ClosedLoopScenario>& scenarioHandTable();
 
+/// --name, --output-dir, --duration (a scripted session's: > 0), --dt, --plots.
+const OptionTable<ClosedLoopScenario>& scenarioSessionTable();
+
 /// Every scenario option, with units, for --help and config files.
 boost::program_options::options_description describeScenario(ClosedLoopScenario& s);
 

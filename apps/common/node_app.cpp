@@ -20,32 +20,39 @@
 #include "haptictwin/util/sha256.hpp"
 #include "node_report.hpp"
 #include "option_tables_node.hpp"
+#include "option_tables_session.hpp"
 #include "sidecar.hpp"
 
 namespace haptictwin::app {
 
 namespace po = boost::program_options;
 
+const OptionTable<NodeOptions>& nodeSessionTable() {
+  using N = NodeOptions;
+  static const OptionTable<N> table = {
+      textEntry<N>("device", HT_MEMBER(N, device),
+                   "the haptic robot: simulated (in process) or udp:HOST:PORT (a device "
+                   "process, docs/protocol.md)"),
+      keyFileEntry<N>(HT_MEMBER(N, key_file)),
+      textEntry<N>("bind", HT_MEMBER(N, bind),
+                   "the node's UDP address HOST:PORT; loopback unless given (docs/node.md, "
+                   "\"The link\")"),
+      servedDurationEntry<N>(HT_MEMBER(N, duration_s), " of twin time: duration * rate twin steps"),
+      textEntry<N>("output", HT_MEMBER(N, output),
+                   "trajectory CSV; <stem>.json and <stem>.wrench.csv are written beside it"),
+      realtimeEntry<N>(HT_MEMBER(N, realtime)),
+      countEntry<N, int>("priority", HT_MEMBER(N, priority), kDimensionless, "SCHED_FIFO priority",
+                         1, 99),
+      countEntry<N, std::size_t>("ring", HT_MEMBER(N, ring_records), "records",
+                                 "recording ring buffer between the loop and the writer",
+                                 kMinRingRecords, kMaxRingRecords),
+  };
+  return table;
+}
+
 po::options_description describeNode(NodeOptions& o) {
   po::options_description session("Session");
-  session.add_options()("device", po::value(&o.device)->default_value(o.device),
-                        "the haptic robot: simulated (in process) or udp:HOST:PORT (a device "
-                        "process, docs/protocol.md)")(
-      "key-file", po::value(&o.key_file),
-      (std::string("pre-shared key file (hex, mode 600; make one with ") + kMakeKeyCommand +
-       "): authenticate every datagram; the device needs the same (docs/protocol.md)")
-          .c_str())(
-      "bind", po::value(&o.bind)->default_value(o.bind),
-      "the node's UDP address HOST:PORT; loopback unless given (docs/node.md, \"The link\")")(
-      "duration", withRange(o.duration_s, "duration"),
-      "stop after this much twin time (s): duration * rate twin steps; 0: run until SIGINT or "
-      "SIGTERM")("output", po::value(&o.output)->default_value(o.output),
-                 "trajectory CSV; <stem>.json and <stem>.wrench.csv are written beside it")(
-      "realtime", po::value(&o.realtime)->default_value(o.realtime),
-      "ask for SCHED_FIFO and mlockall (a warning when refused)")(
-      "priority", countOption(o.priority, "priority", 1, 99), "SCHED_FIFO priority")(
-      "ring", countOption(o.ring_records, "ring", kMinRingRecords, kMaxRingRecords),
-      "recording ring buffer between the loop and the writer (records)");
+  addOptions(session, nodeSessionTable(), o);
   po::options_description model("Robot model");
   po::options_description twin("Twin parameters and placement");
   addTwinOptions(model, twin, o.twin);
@@ -62,10 +69,10 @@ po::options_description describeNode(NodeOptions& o) {
       releaseEntry<N>(&N::release, "release", "time the hand lets go of the handle")};
   addOptions(sim, release, o);
   addOptions(sim, handMotionTable(), o.motion);
-  sim.add_options()("sim-start-offset",
-                    po::value(&o.sim_start_offset)->default_value(o.sim_start_offset),
-                    "the simulated flange starts at the twin's pose plus x,y,z (m),roll,pitch,yaw "
-                    "(rad)");
+  static const OptionTable<N> start = {textEntry<N>(
+      "sim-start-offset", HT_MEMBER(N, sim_start_offset),
+      "the simulated flange starts at the twin's pose plus x,y,z (m),roll,pitch,yaw (rad)")};
+  addOptions(sim, start, o);
   po::options_description views("Views (docs/visual.md)");
   addViewOptions(views, o.view);
   po::options_description all;

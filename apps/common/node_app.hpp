@@ -50,6 +50,10 @@ struct NodeOptions {
   std::map<std::string, std::string> settings;
 };
 
+/// --device, --key-file, --bind, --duration (a served session's: 0 until a signal), --output,
+/// --realtime, --priority, --ring.
+const OptionTable<NodeOptions>& nodeSessionTable();
+
 /// Every option of the node, with units (for --help, config files and the option-table test).
 boost::program_options::options_description describeNode(NodeOptions& o);
 
