@@ -32,7 +32,7 @@ void BM_BatchJobPandaLimitsEngaged(benchmark::State& state, const char* engine) 
   job.name = "bench";
   job.where = "bench";
   job.input = pushLog();
-  job.twin.engine = engine;
+  job.twin.engine = haptictwin::parseEngineKind(engine);
   job.output = (std::filesystem::temp_directory_path() /
                 ("haptictwin-bench-out-" + std::to_string(::getpid()) + "-" +
                  std::to_string(state.thread_index()) + ".csv"))

@@ -113,7 +113,7 @@ TEST(Batch, ResultsAreBitIdenticalWhateverTheThreadCount) {
       BatchJob j =
           wrenchJob(dir, std::string(model) + std::to_string(jobs.size()), input_dir + "/log.csv");
       j.twin.model.builtin = model;
-      if (jobs.size() == 4) j.twin.engine = "reference";
+      if (jobs.size() == 4) j.twin.engine = EngineKind::kReference;
       jobs.push_back(j);
     }
     const auto results = app::runBatchJobs(jobs, app::selectShard(jobs.size(), 0, 1),

@@ -192,6 +192,19 @@ TEST(OptionTables, MakeTwinNamesAParameterByItsOption) {
   }
 }
 
+TEST(OptionTables, TheEngineKeySetsTheKindAndMakeTwinPassesTheEngineOptions) {
+  app::TwinOptions o;
+  EXPECT_EQ(o.engine.kind, EngineKind::kSimbody);
+  app::setOption(app::twinOptionTable(), o, "engine", "reference", "jobs.ini:3 [a]");
+  EXPECT_EQ(o.engine.kind, EngineKind::kReference);
+  EXPECT_STREQ(app::makeTwin(o, 1e-3, "--dt").twin.getEngine().getName(), "reference");
+  app::TwinOptions simbody;
+  simbody.engine.simbody.pgs_max_iterations = 0;  // the Simbody settings reach the engine
+  EXPECT_THROW(app::makeTwin(simbody, 1e-3, "--dt"), ParameterError);
+  EXPECT_THROW(app::setOption(app::twinOptionTable(), o, "engine", "ode", "x"),
+               std::invalid_argument);
+}
+
 TEST(OptionTables, ReleaseHasOneParser) {
   EXPECT_TRUE(std::isinf(app::parseReleaseTime("never").resolve(10.0)));
   EXPECT_EQ(app::parseReleaseTime("80%").resolve(10.0), 8.0);

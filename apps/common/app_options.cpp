@@ -152,8 +152,7 @@ BuiltTwin makeTwin(const TwinOptions& o, double dt_s, const std::string& dt_what
   TwinPlacement placement;
   placement.X_HR = parsePose("X_HR", o.X_HR);
   placement.X_EF = parsePose("X_EF", o.X_EF);
-  Twin twin(loaded.model, o.params, placement, loaded.q0, loaded.out_of_limits,
-            parseEngineKind(o.engine));
+  Twin twin(loaded.model, o.params, placement, loaded.q0, loaded.out_of_limits, o.engine);
   try {
     twin.checkTimeStep(dt_s);  // beyond the stable step every step would be refused
   } catch (const ParameterError& e) {

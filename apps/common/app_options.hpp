@@ -79,12 +79,14 @@ struct ModelOptions {
 };
 
 /// Everything a twin is built from: the model, its parameters, its placement texts (x,y,z (m),
-/// roll,pitch,yaw (rad)) and the engine's name. Its options: twinOptionTable().
+/// roll,pitch,yaw (rad)) and the engine with its settings. Its options: twinOptionTable() (the
+/// `engine` key sets engine.kind; the Simbody settings have no option: the other stepper
+/// allocates per step and is for measurements, tools/solver_sweep).
 struct TwinOptions {
   ModelOptions model;
   TwinParameters params;
   std::string X_HR = "0,0,0,0,0,0", X_EF = "0,0,0,0,0,0";
-  std::string engine = "simbody";
+  EngineOptions engine;
 };
 
 /// Adds the model options (--model ... --clamp-initial) to `model` and the twin's parameters,

@@ -62,14 +62,32 @@ const OptionTable<TwinParameters>& twinParameterTable() {
   return table;
 }
 
+namespace {
+
+/// --engine: sets the kind of TwinOptions::engine (its settings keep their defaults).
+OptionEntry<TwinOptions> engineKindEntry() {
+  OptionEntry<TwinOptions> e = makeEntry<TwinOptions>(
+      "engine", "engine.kind", kTextValue,
+      "dynamics engine: simbody is the product, reference the paper's Algorithm 1 on KDL, for "
+      "comparison",
+      OptionKind::kEnum);
+  e.known = {toString(EngineKind::kSimbody), toString(EngineKind::kReference)};
+  e.set = [known = e.known](TwinOptions& o, const std::string& t) {
+    checkEnumOption(t, known);
+    o.engine.kind = parseEngineKind(t);
+  };
+  e.get = [](const TwinOptions& o) { return std::string(toString(o.engine.kind)); };
+  e.shown = e.get;
+  return e;
+}
+
+}  // namespace
+
 const OptionTable<TwinOptions>& twinOptionTable() {
   using T = TwinOptions;
   static const OptionTable<T> table = [] {
     const OptionTable<T> engine = {
-        enumEntry<T>("engine", HT_MEMBER(T, engine),
-                     "dynamics engine: simbody is the product, reference the paper's Algorithm 1 "
-                     "on KDL, for comparison",
-                     {"simbody", "reference"}),
+        engineKindEntry(),
     };
     const OptionTable<T> placement = {
         textEntry<T>("X_HR", HT_MEMBER(T, X_HR),
