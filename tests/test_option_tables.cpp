@@ -290,6 +290,19 @@ TEST(OptionTables, TheDocsNameEveryKey) {
       EXPECT_TRUE(named) << "docs/limits.md lacks the range of " << e.key;
     }
   };
+  // The session tables: every key, ranged or not.
+  auto every = [&](const auto& table) {
+    for (const auto& e : table) {
+      const bool named = limits.find("`" + e.key + "`") != std::string::npos ||
+                         limits.find("`--" + e.key + "`") != std::string::npos;
+      EXPECT_TRUE(named) << "docs/limits.md does not name " << e.key;
+    }
+  };
+  every(app::runSessionTable());
+  every(app::scenarioSessionTable());
+  every(app::nodeSessionTable());
+  every(app::deviceSimTable());
+  every(app::faultTable());
   ranged(app::batchJobTable());
   ranged(app::handMotionTable());
   ranged(app::nodeParameterTable());
