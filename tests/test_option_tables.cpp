@@ -11,6 +11,7 @@
 
 #include "batch_job.hpp"
 #include "closed_loop_app.hpp"
+#include "device_sim_options.hpp"
 #include "haptictwin/errors.hpp"
 #include "node_app.hpp"
 #include "option_tables.hpp"
@@ -84,6 +85,23 @@ TEST(OptionTables, EachToolAcceptsEveryKeyOfTheTablesItUses) {
   expectAccepts(app::describeRun(run), view_keys, "haptictwin-run");
   expectAccepts(app::describeScenario(scenario), view_keys, "the closed-loop apps");
   expectAccepts(node_desc, view_keys, "haptictwin-node");
+  // haptictwin-device-sim: the robot, the hand, its motion and release, the sensor reports, its
+  // own options and the faults.
+  app::DeviceSimOptions device;
+  const po::options_description device_desc = app::describeDeviceSim(device);
+  std::vector<std::string> device_keys = keysOf(app::hapticRobotTable());
+  for (const auto& more : {keysOf(app::operatorTable()), keysOf(app::handMotionTable()),
+                           keysOf(app::deviceSimTable()), keysOf(app::faultTable())}) {
+    device_keys.insert(device_keys.end(), more.begin(), more.end());
+  }
+  device_keys.push_back("release");
+  device_keys.push_back("sensor-reports");
+  expectAccepts(device_desc, device_keys, "haptictwin-device-sim");
+  // Each tool's own session options.
+  expectAccepts(app::describeScenario(scenario), keysOf(app::scenarioSessionTable()),
+                "the closed-loop apps");
+  expectAccepts(node_desc, keysOf(app::nodeSessionTable()), "haptictwin-node");
+  expectAccepts(app::describeRun(run), keysOf(app::runSessionTable()), "haptictwin-run");
   // The batch job uses the twin, the hand and the simulated robot: flags and manifest alike.
   expectAccepts(app::describeBatchJobFlags(), twinRobotHandKeys(), "haptictwin-batch");
   const std::vector<std::string> job_keys = app::jobOptionKeys();
@@ -129,9 +147,20 @@ TEST(OptionTables, EveryKeyHasAUnitAndOneMeaning) {
   check(app::batchJobTable(), "batch");
   check(app::scenarioHandTable(), "closed loop");
   check(app::viewOptionTable(), "views");
+  check(app::deviceSimTable(), "device-sim");
+  check(app::faultTable(), "faults");
+  check(app::runSessionTable(), "run");
+  check(app::scenarioSessionTable(), "closed-loop session");
+  check(app::nodeSessionTable(), "node session");
   // A key the batch job or the closed loop shares with the tables has the same unit and range.
   const std::map<std::string, KeyFacts> shared = sharedKeys();
   for (const auto& [key, facts] : factsOf(app::batchJobTable())) {
+    const auto it = shared.find(key);
+    if (it == shared.end()) continue;
+    EXPECT_EQ(facts.unit, it->second.unit) << key;
+    EXPECT_EQ(facts.range, it->second.range) << key;
+  }
+  for (const auto& [key, facts] : factsOf(app::deviceSimTable())) {  // rate: as the node's
     const auto it = shared.find(key);
     if (it == shared.end()) continue;
     EXPECT_EQ(facts.unit, it->second.unit) << key;
@@ -163,6 +192,19 @@ TEST(OptionTables, MakeTwinNamesAParameterByItsOption) {
   }
 }
 
+TEST(OptionTables, TheEngineKeySetsTheKindAndMakeTwinPassesTheEngineOptions) {
+  app::TwinOptions o;
+  EXPECT_EQ(o.engine.kind, EngineKind::kSimbody);
+  app::setOption(app::twinOptionTable(), o, "engine", "reference", "jobs.ini:3 [a]");
+  EXPECT_EQ(o.engine.kind, EngineKind::kReference);
+  EXPECT_STREQ(app::makeTwin(o, 1e-3, "--dt").twin.getEngine().getName(), "reference");
+  app::TwinOptions simbody;
+  simbody.engine.simbody.pgs_max_iterations = 0;  // the Simbody settings reach the engine
+  EXPECT_THROW(app::makeTwin(simbody, 1e-3, "--dt"), ParameterError);
+  EXPECT_THROW(app::setOption(app::twinOptionTable(), o, "engine", "ode", "x"),
+               std::invalid_argument);
+}
+
 TEST(OptionTables, ReleaseHasOneParser) {
   EXPECT_TRUE(std::isinf(app::parseReleaseTime("never").resolve(10.0)));
   EXPECT_EQ(app::parseReleaseTime("80%").resolve(10.0), 8.0);
@@ -171,6 +213,60 @@ TEST(OptionTables, ReleaseHasOneParser) {
     EXPECT_THROW(app::parseReleaseTime(bad), std::invalid_argument) << bad;
   }
   EXPECT_EQ(app::releaseText(app::parseReleaseTime("80%")), "80%");
+}
+
+TEST(OptionTables, ABoolWithAValueReadsWhatBoostRead) {
+  // --plot and --realtime were Boost bool values: every spelling that worked still does.
+  for (const char* yes : {"true", "1", "yes", "on"}) EXPECT_TRUE(app::parseBoolValueOption(yes));
+  for (const char* no : {"false", "0", "no", "off"}) EXPECT_FALSE(app::parseBoolValueOption(no));
+  EXPECT_THROW(app::parseBoolValueOption("maybe"), std::invalid_argument);
+  app::RunOptions run;
+  po::variables_map vm;
+  const char* argv[] = {"haptictwin-run", "--plot", "0", "-o", "x.csv"};
+  po::store(po::parse_command_line(5, argv, app::describeRun(run)), vm);
+  po::notify(vm);
+  EXPECT_FALSE(run.plot);
+  EXPECT_EQ(run.output, "x.csv");  // -o: the short name of --output
+}
+
+template <class S>
+const app::OptionEntry<S>& entryOf(const app::OptionTable<S>& table, const std::string& key) {
+  const app::OptionEntry<S>* e = app::findEntry(table, key);
+  if (e == nullptr) throw std::logic_error("no entry " + key);
+  return *e;
+}
+
+TEST(OptionTables, ASessionKeyHasOneEntryPerMeaning) {
+  // key-file, realtime and the served duration: one entry for the node and the device process.
+  for (const char* key : {"key-file", "realtime", "duration"}) {
+    const auto& node = entryOf(app::nodeSessionTable(), key);
+    const auto& device = entryOf(app::deviceSimTable(), key);
+    EXPECT_EQ(node.unit, device.unit) << key;
+    EXPECT_EQ(node.range, device.range) << key;
+    EXPECT_EQ(node.kind, device.kind) << key;
+  }
+  EXPECT_EQ(entryOf(app::nodeSessionTable(), "key-file").help,
+            entryOf(app::deviceSimTable(), "key-file").help);
+  // dt and the scripted session's duration: one entry for haptictwin-run and the closed loop.
+  for (const char* key : {"dt", "duration"}) {
+    const auto& run = entryOf(app::runSessionTable(), key);
+    const auto& loop = entryOf(app::scenarioSessionTable(), key);
+    EXPECT_EQ(run.unit, loop.unit) << key;
+    EXPECT_EQ(run.range, loop.range) << key;
+  }
+  EXPECT_EQ(entryOf(app::runSessionTable(), "dt").help,
+            entryOf(app::scenarioSessionTable(), "dt").help);
+  // `duration` means two things: 0 runs until a signal in a served session and is refused (> 0)
+  // in a scripted one; each entry's help says which.
+  app::NodeOptions node;
+  EXPECT_NO_THROW(entryOf(app::nodeSessionTable(), "duration").set(node, "0"));
+  EXPECT_NE(entryOf(app::nodeSessionTable(), "duration").help.find("0: run until SIGINT"),
+            std::string::npos);
+  EXPECT_NE(entryOf(app::runSessionTable(), "duration").help.find("> 0"), std::string::npos);
+  app::RunOptions run;
+  entryOf(app::runSessionTable(), "duration").set(run, "0");
+  EXPECT_THROW(app::makeScript(run), std::invalid_argument);
+  EXPECT_THROW(entryOf(app::nodeSessionTable(), "duration").set(node, "-1"), std::invalid_argument);
 }
 
 std::string readDoc(const std::string& name) {
@@ -194,11 +290,29 @@ TEST(OptionTables, TheDocsNameEveryKey) {
       EXPECT_TRUE(named) << "docs/limits.md lacks the range of " << e.key;
     }
   };
+  // The session tables: every key, ranged or not.
+  auto every = [&](const auto& table) {
+    for (const auto& e : table) {
+      const bool named = limits.find("`" + e.key + "`") != std::string::npos ||
+                         limits.find("`--" + e.key + "`") != std::string::npos;
+      EXPECT_TRUE(named) << "docs/limits.md does not name " << e.key;
+    }
+  };
+  every(app::runSessionTable());
+  every(app::scenarioSessionTable());
+  every(app::nodeSessionTable());
+  every(app::deviceSimTable());
+  every(app::faultTable());
   ranged(app::batchJobTable());
   ranged(app::handMotionTable());
   ranged(app::nodeParameterTable());
   ranged(app::scenarioHandTable());
   ranged(app::viewOptionTable());
+  ranged(app::deviceSimTable());
+  ranged(app::faultTable());
+  ranged(app::runSessionTable());
+  ranged(app::scenarioSessionTable());
+  ranged(app::nodeSessionTable());
 }
 
 }  // namespace
