@@ -46,9 +46,9 @@ Twin::Twin(std::shared_ptr<const RobotModel> model, std::unique_ptr<Engine> engi
   for (const auto& [name, X] :
        {std::pair<const char*, const Eigen::Isometry3d&>{"X_HR", placement_.X_HR},
         {"X_EF", placement_.X_EF}}) {
-    if (X.translation().norm() > kMaxPlacementTranslation_m) {
+    if (X.translation().stableNorm() > kMaxPlacementTranslation_m) {
       std::ostringstream msg;
-      msg << "twin placement: " << name << " is " << X.translation().norm()
+      msg << "twin placement: " << name << " is " << X.translation().stableNorm()
           << " m from its origin, beyond " << kMaxPlacementTranslation_m
           << " m (kMaxPlacementTranslation_m): x, y, z are in m";
       throw ParameterError(msg.str());

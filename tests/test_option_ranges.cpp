@@ -105,6 +105,10 @@ TEST(OptionRanges, NegativeNonFiniteAndHugeValuesAreRefusedNamingOptionAndRange)
             "--d-joint: 'inf' is not a finite number (accepted: [0, 1e+06] N m s/rad (N s/m))");
   EXPECT_EQ(errorFor({"--scale", "1e300"}),
             "--scale: 1e+300 is outside the accepted range [0.001, 1000] (or 0: the default)");
+  EXPECT_EQ(errorFor({"--X_HR", "0,2e6,0,0,0,0"}),
+            "--X_HR: x, y, z is 2e+06 m from the origin, beyond 1e+06 m");
+  EXPECT_EQ(errorFor({"--X_EF", "1e306,0,0,0,0,0"}),
+            "--X_EF: x, y, z is 1e+306 m from the origin, beyond 1e+06 m");
   EXPECT_EQ(errorFor({"--robot-delay", "-4"}),
             "--robot-delay: -4 ms is outside the accepted range [0, 1000] ms");
   EXPECT_EQ(errorFor({"--release", "-1"}),
@@ -116,6 +120,18 @@ TEST(OptionRanges, NegativeNonFiniteAndHugeValuesAreRefusedNamingOptionAndRange)
             "--seed: '-1' is not a whole number (accepted: [0, 4294967295])");
   EXPECT_EQ(errorFor({"--sensor-seed", "4294967296"}),
             "--sensor-seed: '4294967296' is outside the accepted range [0, 4294967295]");
+}
+
+// One number parser for every table option, as strict as Boost's was on the command line: the
+// whole text in decimal or scientific notation; hexadecimal, blanks and signs doubled refused.
+TEST(OptionRanges, ANumberIsTheWholeTextInDecimalOrScientificNotation) {
+  for (const char* bad : {"0x1e", " 30", "30 ", "30kg", "+-30", "++30", "", "1e", "."}) {
+    EXPECT_NE(errorFor({"--m-main", bad}).find("is not a finite number"), std::string::npos)
+        << "'" << bad << "': " << errorFor({"--m-main", bad});
+  }
+  for (const char* good : {"30", "+30", "30.", "3e1", "3E+1", ".5e2", "0030"}) {
+    EXPECT_EQ(errorFor({"--m-main", good}), "") << good;
+  }
 }
 
 // What parseNodeOptions throws for `args` ("" if nothing).
@@ -292,7 +308,7 @@ TEST(OptionRanges, TheReconnectTimeoutsHelpStatesTheDerivedValueFromItsConstant)
     const bool space = std::isspace(static_cast<unsigned char>(c)) != 0;
     if (!space || (!help.empty() && help.back() != ' ')) help += space ? ' ' : c;
   }
-  const std::string derived = "0: " + app::formatDefault(kReconnectWatchdogs) + " * watchdog";
+  const std::string derived = "0: " + shortestText(kReconnectWatchdogs) + " * watchdog";
   EXPECT_NE(help.find(derived), std::string::npos) << help;
 }
 

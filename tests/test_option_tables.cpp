@@ -7,6 +7,7 @@
 #include <boost/program_options.hpp>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "batch_job.hpp"
@@ -35,12 +36,19 @@ std::map<std::string, KeyFacts> factsOf(const app::OptionTable<S>& table) {
   return out;
 }
 
+// The keys of the shared tables; a key in two of them must have the same unit and range there.
 std::map<std::string, KeyFacts> sharedKeys() {
   std::map<std::string, KeyFacts> all;
   for (const auto& part : {factsOf(app::twinOptionTable()), factsOf(app::hapticRobotTable()),
                            factsOf(app::operatorTable()), factsOf(app::handMotionTable()),
                            factsOf(app::nodeParameterTable())}) {
-    all.insert(part.begin(), part.end());
+    for (const auto& [key, facts] : part) {
+      const auto [it, inserted] = all.emplace(key, facts);
+      if (!inserted) {
+        EXPECT_EQ(facts.unit, it->second.unit) << key << " has two units";
+        EXPECT_EQ(facts.range, it->second.range) << key << " has two ranges";
+      }
+    }
   }
   return all;
 }
@@ -134,8 +142,15 @@ TEST(OptionTables, EveryKeyHasAUnitAndOneMeaning) {
       EXPECT_FALSE(e.unit.empty()) << name << ": --" << e.key << " has no unit";
       EXPECT_FALSE(e.help.empty()) << name << ": --" << e.key << " has no help";
       EXPECT_FALSE(e.member.empty()) << name << ": --" << e.key << " names no member";
-      if (e.kind == app::OptionKind::kNumber) {
+      if (e.kind == app::OptionKind::kNumber || e.kind == app::OptionKind::kLimit) {
         EXPECT_NE(e.unit, app::kTextValue) << name << ": --" << e.key;
+        // A number without a range in option_ranges would take any finite value, unless a check
+        // after the parse bounds it: dt (checkControlPeriod: [kMinControlPeriod_s, max_dt]),
+        // a session's duration (checkSessionDuration, countSteps) and settle (checkJob).
+        static const std::set<std::string> kCheckedAfterTheParse = {"dt", "duration", "settle"};
+        if (!kCheckedAfterTheParse.count(e.key)) {
+          EXPECT_NE(e.range, nullptr) << name << ": --" << e.key << " has no accepted range";
+        }
       }
     }
   };
@@ -203,6 +218,10 @@ TEST(OptionTables, TheEngineKeySetsTheKindAndMakeTwinPassesTheEngineOptions) {
   EXPECT_THROW(app::makeTwin(simbody, 1e-3, "--dt"), ParameterError);
   EXPECT_THROW(app::setOption(app::twinOptionTable(), o, "engine", "ode", "x"),
                std::invalid_argument);
+  for (const EngineKind kind : kEngineKinds) {  // every kind the library has, by its name
+    app::setOption(app::twinOptionTable(), o, "engine", toString(kind), "x");
+    EXPECT_EQ(o.engine.kind, kind) << toString(kind);
+  }
 }
 
 TEST(OptionTables, ReleaseHasOneParser) {

@@ -48,9 +48,10 @@ TEST(SessionLoop, StepsInOrderCountsProgressAndLeavesTheFeltMassOutOfTheAllocati
   EXPECT_EQ(steps_done.load(), steps);
   EXPECT_EQ(summary.getNumSteps(), steps);
   // The felt mass was sampled (it allocates), and none of that is counted as the step's.
+  SessionSummary probe(twin);  // constructed first: its own allocations are not the sampling's
+  for (std::uint64_t k = 0; k < SessionSummary::kFeltMassSampleSteps; ++k)
+    probe.add(twin);  // a sampled step
   const std::uint64_t before = getAllocationCount();
-  SessionSummary probe(twin);
-  probe.add(twin);
   probe.sampleFeltMass(twin);
   EXPECT_GT(getAllocationCount() - before, 0u) << "sampling no longer allocates: test it otherwise";
   EXPECT_EQ(loop.getStepAllocations(), 0u);

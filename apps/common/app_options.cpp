@@ -35,10 +35,6 @@ std::vector<double> parseNumbers(const std::string& option, const std::string& t
   return out;
 }
 
-std::string formatDefault(double value) {
-  return formatShortest(value);
-}
-
 Eigen::Isometry3d makePose(double x, double y, double z, double roll, double pitch, double yaw) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.translation() << x, y, z;
@@ -56,7 +52,7 @@ Eigen::Isometry3d parsePose(const std::string& option, const std::string& text) 
 
 void checkSessionDuration(double duration_s) {
   if (!(duration_s > 0.0)) {
-    throw std::invalid_argument("--duration: " + formatDefault(duration_s) + " s: must be > 0 s");
+    throw std::invalid_argument("--duration: " + shortestText(duration_s) + " s: must be > 0 s");
   }
 }
 

@@ -15,13 +15,10 @@
 
 namespace haptictwin::app {
 
-/// A number as --help shows a default: shortest form ("0.03", not "0.029999999999999999").
-std::string formatDefault(double value);
-
 /// po::value(&v) with v's current value as its default, shown in --help in shortest form.
 template <class T>
 boost::program_options::typed_value<T>* withDefault(T& v) {
-  return boost::program_options::value(&v)->default_value(v, formatDefault(static_cast<double>(v)));
+  return boost::program_options::value(&v)->default_value(v, shortestText(static_cast<double>(v)));
 }
 
 /// withDefault(v), checked at notify against the range of `option` (its name without "--") in

@@ -25,6 +25,7 @@
 #include "job_sidecar.hpp"
 #include "job_statistics.hpp"
 #include "option_tables.hpp"
+#include "option_tables_session.hpp"
 #include "session_loop.hpp"
 
 namespace haptictwin::app {
@@ -70,7 +71,7 @@ const OptionTable<BatchJob>& batchJobTable() {
             "wrench logs: how samples are held between rows",
             {{"hold", Interpolation::kHold}, {"linear", Interpolation::kLinear}}),
         textEntry<J>("output", HT_MEMBER(J, output), "trajectory CSV; the sidecar is <stem>.json"),
-        numberEntry<J>("dt", HT_MEMBER(J, dt_s), "s", "control period"),
+        dtEntry<J>(HT_MEMBER(J, dt_s)),
         numberEntry<J>("settle", HT_MEMBER(J, settle_s), "s",
                        "target paths: run on after the last target"),
         numberEntry<J>("waypoint-tolerance", HT_MEMBER(J, waypoint_tolerance), "rad or m",
@@ -117,7 +118,7 @@ void checkJob(const BatchJob& job) {
     throw std::runtime_error(e.what());
   }
   if (!std::isfinite(job.settle_s) || job.settle_s < 0.0) {
-    throw std::runtime_error(job.where + ": settle = " + formatDefault(job.settle_s) +
+    throw std::runtime_error(job.where + ": settle = " + shortestText(job.settle_s) +
                              " s: expected a finite duration >= 0 s");
   }
 }

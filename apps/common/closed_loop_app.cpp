@@ -138,8 +138,8 @@ SessionResult runSession(const ClosedLoopScenario& s, double max_force_N, double
     recorder_storage =
         std::make_unique<TrajectoryRecorder>(model, write_files ? steps + 1 : 1, true);
   } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument("--duration " + formatDefault(s.duration_s) + " s at --dt " +
-                                formatDefault(s.dt_s) + " s: " + e.what());
+    throw std::invalid_argument("--duration " + shortestText(s.duration_s) + " s at --dt " +
+                                shortestText(s.dt_s) + " s: " + e.what());
   }
   TrajectoryRecorder& recorder = *recorder_storage;
   SessionResult r;
@@ -230,7 +230,7 @@ int runClosedLoopApp(int argc, char** argv, const std::string& app_name,
     std::vector<SessionFiles> files;
     for (const double f : forces) {
       labels.push_back(
-          forces.size() == 1 ? "" : "F" + (std::isinf(f) ? std::string("inf") : formatDefault(f)));
+          forces.size() == 1 ? "" : "F" + (std::isinf(f) ? std::string("inf") : shortestText(f)));
       files.push_back(stageSessionFiles(s, labels.back()));
     }
     std::unique_ptr<TwinViewer> viewer;

@@ -1,5 +1,7 @@
 #include "job_sidecar.hpp"
 
+#include "option_table.hpp"
+
 namespace haptictwin::app {
 
 Sidecar makeJobSidecar(const BatchJob& job, const Eigen::VectorXd& q0, const JobSources& sources) {
@@ -10,8 +12,9 @@ Sidecar makeJobSidecar(const BatchJob& job, const Eigen::VectorXd& q0, const Job
   info.model_sha256 = sources.model_sha256;
   info.input = job.input;
   info.input_sha256 = sources.input_sha256;
-  info.input_kind = job.kind == InputKind::kTargetPath ? "target-path" : "wrench-log";
-  info.interpolation = job.interpolation == Interpolation::kHold ? "hold" : "linear";
+  // The names as the manifest spells them, from the one table that reads them.
+  info.input_kind = findEntry(batchJobTable(), "kind")->get(job);
+  info.interpolation = findEntry(batchJobTable(), "interpolation")->get(job);
   info.dt_s = job.dt_s;
   info.q0 = q0;
   info.params = job.twin.params;

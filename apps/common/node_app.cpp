@@ -97,7 +97,7 @@ bool parseNodeOptions(int argc, const char* const* argv, NodeOptions& o, std::os
     if (const auto* s = boost::any_cast<std::string>(&value.value())) {
       text << *s;
     } else if (const auto* d = boost::any_cast<double>(&value.value())) {
-      text << formatDefault(*d);
+      text << shortestText(*d);
     } else if (const auto* v = boost::any_cast<std::vector<std::string>>(&value.value())) {
       for (std::size_t i = 0; i < v->size(); ++i) text << (i ? "; " : "") << (*v)[i];
     } else {
@@ -136,15 +136,15 @@ bool parseNodeOptions(int argc, const char* const* argv, NodeOptions& o, std::os
   if (o.node.sensor.max_force_N > o.twin.params.max_force_N ||
       o.node.sensor.max_moment_Nm > o.twin.params.max_moment_Nm) {
     throw std::invalid_argument("--saturate-force/--saturate-moment (" +
-                                formatDefault(o.node.sensor.max_force_N) + " N, " +
-                                formatDefault(o.node.sensor.max_moment_Nm) +
+                                shortestText(o.node.sensor.max_force_N) + " N, " +
+                                shortestText(o.node.sensor.max_moment_Nm) +
                                 " N m) must not exceed the twin's --max-force/--max-moment (" +
-                                formatDefault(o.twin.params.max_force_N) + " N, " +
-                                formatDefault(o.twin.params.max_moment_Nm) +
+                                shortestText(o.twin.params.max_force_N) + " N, " +
+                                shortestText(o.twin.params.max_moment_Nm) +
                                 " N m): the twin would refuse what the conditioner passes");
   }
   if (1.0 / o.node.rate_hz > o.twin.params.max_dt_s) {
-    throw std::invalid_argument("--rate: " + formatDefault(o.node.rate_hz) +
+    throw std::invalid_argument("--rate: " + shortestText(o.node.rate_hz) +
                                 " Hz is a step longer than the twin's max_dt");
   }
   return true;
@@ -218,7 +218,7 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
   std::string connect_failure;  // why no usable sample came within the connect timeout
   if (node.hasConnectTimedOut()) {
     connect_failure = "no usable sample from " + std::string(device->getName()) + " within " +
-                      formatDefault(o.node.connect_timeout_s) + " s (--connect-timeout)";
+                      shortestText(o.node.connect_timeout_s) + " s (--connect-timeout)";
     if (const auto* udp = dynamic_cast<const UdpHapticDevice*>(device.get())) {
       const std::string why = udp->describeConnectFailure();
       if (!why.empty()) connect_failure += ": " + why;

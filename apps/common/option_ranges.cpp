@@ -13,18 +13,11 @@
 #include "haptictwin/visual/web_view_server.hpp"
 
 namespace haptictwin::app {
-namespace {
-
-std::string shortest(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
-}  // namespace
+namespace {}  // namespace
 
 std::string describeRange(const OptionRange& r) {
-  std::string text = (r.min_open ? "(" : "[") + shortest(r.min) + ", " + shortest(r.max) + "]";
+  std::string text =
+      (r.min_open ? "(" : "[") + shortestText(r.min) + ", " + shortestText(r.max) + "]";
   if (*r.unit) text += std::string(" ") + r.unit;
   if (r.zero_means_default) text += " (or 0: the default)";
   return text;
@@ -137,13 +130,13 @@ void checkOptionValue(const std::string& option, double value) {
 
 void checkInRange(const OptionRange& r, double value) {
   if (!std::isfinite(value)) {
-    throw std::invalid_argument(shortest(value) +
+    throw std::invalid_argument(shortestText(value) +
                                 " is not a finite number (accepted: " + describeRange(r) + ")");
   }
   if (r.zero_means_default && value == 0.0) return;
   const bool above_min = r.min_open ? value > r.min : value >= r.min;
   if (!above_min || value > r.max) {
-    throw std::invalid_argument(shortest(value) + (*r.unit ? std::string(" ") + r.unit : "") +
+    throw std::invalid_argument(shortestText(value) + (*r.unit ? std::string(" ") + r.unit : "") +
                                 " is outside the accepted range " + describeRange(r));
   }
 }

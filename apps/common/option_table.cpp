@@ -9,37 +9,27 @@
 
 namespace haptictwin::app {
 
-std::string formatShortest(double value) {
-  std::ostringstream out;
-  out << value;  // default precision 6: 0.03, 0.006, 1e-10
-  return out.str();
-}
-
 std::string shownOptionText(const std::string& text) {
   return shownInput(text);
 }
 
-std::string exactText(double v) {
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof(buf), v);  // shortest that reads back
-  return std::string(buf, res.ptr);
-}
-
 std::string exactText(const double* v, std::size_t n) {
   std::string out;
-  for (std::size_t i = 0; i < n; ++i) out += (i ? "," : "") + exactText(v[i]);
+  for (std::size_t i = 0; i < n; ++i) out += (i ? "," : "") + shortestText(v[i]);
   return out;
 }
 
 bool readFiniteNumber(const std::string& text, double& v) {
-  std::size_t used = 0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    return false;
-  }
-  return !text.empty() && used == text.size() && std::isfinite(v);
+  // std::from_chars, not std::stod: the whole text in decimal or scientific notation, as Boost
+  // read a double before the tables; no leading blanks, no hexadecimal ("0x1e" is a slip, not
+  // 30), no locale. A leading '+' is taken, as Boost took it.
+  const char* b = text.data();
+  const char* e = b + text.size();
+  const bool plus = b != e && *b == '+';
+  if (plus) ++b;
+  if (b == e || (plus && (*b == '+' || *b == '-'))) return false;
+  const auto res = std::from_chars(b, e, v, std::chars_format::general);
+  return res.ec == std::errc() && res.ptr == e && std::isfinite(v);
 }
 
 std::vector<std::string> splitList(const std::string& text) {

@@ -36,8 +36,6 @@ enum class OptionKind {
 inline constexpr const char* kDimensionless = "dimensionless";
 inline constexpr const char* kTextValue = "text";
 
-/// A number as --help shows a default: shortest form ("0.03", not "0.029999999999999999").
-std::string formatShortest(double value);
 /// `text` as an error message shows a value the user gave (quoted when it needs to be).
 std::string shownOptionText(const std::string& text);
 
@@ -216,8 +214,6 @@ double parseLimitOption(const std::string& text, const OptionRange* range);
 bool parseFlagOption(const std::string& text);
 /// One of `known`; throws "'x' (known: a, b)".
 void checkEnumOption(const std::string& text, const std::vector<std::string>& known);
-/// Exact text of a double (shortest round trip: it is read back to the same value).
-std::string exactText(double v);
 /// Exact text of n numbers, comma separated.
 std::string exactText(const double* v, std::size_t n);
 
@@ -243,8 +239,8 @@ OptionEntry<S> numberEntry(const char* key, double S::*m, const char* member, co
   OptionEntry<S> e = makeEntry<S>(key, member, unit, help, OptionKind::kNumber);
   e.range = findOptionRange(key);
   e.set = [m, r = e.range](S& s, const std::string& t) { s.*m = parseNumberOption(t, r); };
-  e.get = [m](const S& s) { return exactText(s.*m); };
-  e.shown = [m](const S& s) { return formatShortest(s.*m); };
+  e.get = [m](const S& s) { return shortestText(s.*m); };  // reads back exactly
+  e.shown = e.get;
   return e;
 }
 

@@ -9,8 +9,16 @@ namespace haptictwin::app {
 
 namespace {
 
+// Six finite numbers whose translation a Twin accepts (kMaxPlacementTranslation_m): refused at
+// the parse, naming the option, not when the twin is built.
 void checkPose(const std::string& text) {
-  parseNumbers("", text, 6);
+  const std::vector<double> v = parseNumbers("", text, 6);
+  const double distance_m = Eigen::Vector3d(v[0], v[1], v[2]).stableNorm();
+  if (distance_m > kMaxPlacementTranslation_m) {
+    throw std::invalid_argument("x, y, z is " + shortestText(distance_m) +
+                                " m from the origin, beyond " +
+                                shortestText(kMaxPlacementTranslation_m) + " m");
+  }
 }
 
 }  // namespace
@@ -71,7 +79,7 @@ OptionEntry<TwinOptions> engineKindEntry() {
       "dynamics engine: simbody is the product, reference the paper's Algorithm 1 on KDL, for "
       "comparison",
       OptionKind::kEnum);
-  e.known = {toString(EngineKind::kSimbody), toString(EngineKind::kReference)};
+  for (const EngineKind kind : kEngineKinds) e.known.push_back(toString(kind));
   e.set = [known = e.known](TwinOptions& o, const std::string& t) {
     checkEnumOption(t, known);
     o.engine.kind = parseEngineKind(t);
@@ -195,7 +203,7 @@ ReleaseTime parseReleaseTime(const std::string& text) {
   }
   const double t = parseNumberOption(text, nullptr);
   if (t < 0.0) {
-    throw std::invalid_argument(formatShortest(t) +
+    throw std::invalid_argument(shortestText(t) +
                                 " s is negative: give a time >= 0 s, never, or a percentage of "
                                 "the duration such as 80%");
   }
@@ -214,9 +222,9 @@ double releaseTimeIn(const ReleaseTime& r, double duration_s) {
 }
 
 std::string releaseText(const ReleaseTime& r) {
-  if (r.fraction >= 0.0) return formatShortest(r.fraction * 100.0) + "%";
+  if (r.fraction >= 0.0) return shortestText(r.fraction * 100.0) + "%";
   if (std::isinf(r.time_s)) return "never";
-  return exactText(r.time_s);
+  return shortestText(r.time_s);
 }
 
 std::vector<double> parseLimitList(const std::string& text, const OptionRange* range) {
@@ -228,7 +236,7 @@ std::vector<double> parseLimitList(const std::string& text, const OptionRange* r
 
 std::string exactText(const std::vector<double>& limits) {
   std::string out;
-  for (const double v : limits) out += (out.empty() ? "" : ",") + exactText(v);
+  for (const double v : limits) out += (out.empty() ? "" : ",") + shortestText(v);
   return out;
 }
 

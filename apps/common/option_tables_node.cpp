@@ -1,4 +1,5 @@
 #include "option_tables_node.hpp"
+#include "option_tables_session.hpp"
 
 #include "app_options.hpp"
 
@@ -73,7 +74,7 @@ OptionTable<N> safetyPart() {
                      "max-speed-rot) * watchdog"),
       numberEntry<N>("reconnect-timeout", HT_MEMBER(N, reconnect_timeout_s), "s",
                      ("UDP: no sample taken for this long, a new handshake, ramp and tare; 0: " +
-                      formatDefault(kReconnectWatchdogs) + " * watchdog")
+                      shortestText(kReconnectWatchdogs) + " * watchdog")
                          .c_str()),
   };
   return concat(concat(concat(watch, project(limits, &N::limits)), project(ramp, &N::ramp)), path);
@@ -83,8 +84,7 @@ OptionTable<N> safetyPart() {
 
 const OptionTable<N>& nodeLoopTable() {
   static const OptionTable<N> table = {
-      numberEntry<N>("rate", HT_MEMBER(N, rate_hz), "Hz",
-                     "loop rate; the twin steps 1/rate s per cycle"),
+      rateEntry<N>(HT_MEMBER(N, rate_hz), "the twin steps 1/rate s per cycle"),
       numberEntry<N>("spin", HT_MEMBER(N, spin_s), "s",
                      "busy-wait this long before each deadline instead of sleeping; 0: sleep only"),
   };

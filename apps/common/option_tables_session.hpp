@@ -50,6 +50,13 @@ OptionEntry<S> sessionDurationEntry(double S::*m, const char* member, const char
   return e;
 }
 
+/// --rate: a real-time loop's rate (Hz; the node, haptictwin-device-sim), one range; `what`
+/// says what one cycle does in that tool.
+template <class S>
+OptionEntry<S> rateEntry(double S::*m, const char* member, const char* what) {
+  return numberEntry<S>("rate", m, member, "Hz", (std::string("loop rate; ") + what).c_str());
+}
+
 /// --dt: the control period, one twin step (s).
 template <class S>
 OptionEntry<S> dtEntry(double S::*m, const char* member) {

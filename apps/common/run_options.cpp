@@ -86,8 +86,8 @@ std::size_t countRunSteps(const RunOptions& r) {
   if (!r.wrench_log.empty() && steps > kMaxTimedCsvRows) {
     // One bound: a wrench log is written only if haptictwin-batch can replay it.
     throw std::invalid_argument(
-        "--wrench-log: --duration " + formatDefault(r.duration_s) + " s at --dt " +
-        formatDefault(r.dt_s) + " s is " + std::to_string(steps) + " rows, more than the " +
+        "--wrench-log: --duration " + shortestText(r.duration_s) + " s at --dt " +
+        shortestText(r.dt_s) + " s is " + std::to_string(steps) + " rows, more than the " +
         std::to_string(kMaxTimedCsvRows) +
         " data rows a wrench log may have (kMaxTimedCsvRows, what haptictwin-batch reads): "
         "shorten --duration or record the session in parts");

@@ -18,8 +18,9 @@
 
 namespace haptictwin::app {
 
-/// Optional parts of a session. Nothing here allocates per step (the loop is a template: the
-/// callables are inlined, not held in std::function).
+/// Optional parts of a session. The loop itself allocates nothing per step (a template: the
+/// callables are inlined, not held in std::function); the felt-mass sampling it runs each step
+/// allocates and is counted apart from the step (getStepAllocations).
 struct SessionLoopOptions {
   TwinViewer* viewer = nullptr;  ///< shown each step and played at 1x (paced) when set
   std::atomic<std::uint64_t>* steps_done = nullptr;  ///< advanced every 1024 steps and at the end

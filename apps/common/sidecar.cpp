@@ -26,6 +26,8 @@ Json toJson(const Sidecar& s, const SessionSummary& summary, const Json& extra) 
               {"d_joint", p.d_joint},
               {"d_cart_p_Nspm", p.d_cart_p_Nspm},
               {"d_cart_theta_Nmsprad", p.d_cart_theta_Nmsprad},
+              {"max_force_N", p.max_force_N},
+              {"max_moment_Nm", p.max_moment_Nm},
               {"X_HR", s.X_HR},
               {"X_EF", s.X_EF}}},
             {"settings", s.settings},

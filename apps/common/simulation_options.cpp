@@ -5,7 +5,6 @@
 
 namespace haptictwin::app {
 
-
 std::vector<std::string> defaultDeviceWaypoints() {
   return {"0,0,0,0,0,0,0", "3,0.1,0,0,0,0,0", "6,0.1,0.1,0,0,0,0", "10,0,0,0,0,0,0"};
 }

@@ -30,7 +30,7 @@ OptionTable<D> makeDeviceSimTable() {
   };
   t = concat(t, project(link, &D::link));
   const OptionTable<D> more = {
-      numberEntry<D>("rate", HT_MEMBER(D, rate_hz), "Hz", "sensor sample rate and robot step rate"),
+      rateEntry<D>(HT_MEMBER(D, rate_hz), "one sensor sample and one robot step per cycle"),
       textEntry<D>("start-pose", HT_MEMBER(D, start_pose),
                    "the flange's pose in H at start: x,y,z (m),roll,pitch,yaw (rad); the default "
                    "is 3.3 cm from the built-in Panda twin's home flange pose",

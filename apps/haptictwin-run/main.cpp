@@ -3,21 +3,15 @@
 // (docs/csv-schema.md), a JSON summary, and a summary on stdout.
 #include <boost/program_options.hpp>
 #include <chrono>
-#include <cmath>
-#include <fstream>
 #include <iostream>
 #include <thread>
 
 #include "app_options.hpp"
 #include "failed_steps.hpp"
-#include "haptictwin/errors.hpp"
 #include "haptictwin/io/gnuplot_plots.hpp"
 #include "haptictwin/io/session_summary.hpp"
-#include "haptictwin/io/timed_csv.hpp"
 #include "haptictwin/sim/scripted_wrench.hpp"
 #include "haptictwin/util/allocation_counter.hpp"
-#include "haptictwin/util/step_count.hpp"
-#include "option_tables.hpp"
 #include "run_options.hpp"
 #include "run_outputs.hpp"
 #include "scripted_session.hpp"

@@ -17,8 +17,8 @@ ScriptedSessionRecording makeScriptedSessionRecording(const RobotModel& model,
       checkRecordingSize(settings.steps, sizeof(TimedRow) / sizeof(double), "the wrench log");
     }
   } catch (const std::invalid_argument& e) {
-    const std::string bound = "--duration " + formatDefault(settings.duration_s) + " s at --dt " +
-                              formatDefault(settings.dt_s) + " s, --record-every " +
+    const std::string bound = "--duration " + shortestText(settings.duration_s) + " s at --dt " +
+                              shortestText(settings.dt_s) + " s, --record-every " +
                               std::to_string(settings.record_every);
     throw std::invalid_argument(bound + ": " + e.what() +
                                 " (a larger --record-every records less)");

@@ -19,10 +19,12 @@ const char* toString(EngineKind kind) {
 }
 
 EngineKind parseEngineKind(const std::string& name) {
-  if (name == "simbody") return EngineKind::kSimbody;
-  if (name == "reference") return EngineKind::kReference;
-  throw std::invalid_argument("unknown engine " + quoteInput(name) +
-                              " (known: simbody, reference)");
+  std::string known;
+  for (const EngineKind kind : kEngineKinds) {
+    if (name == toString(kind)) return kind;
+    known += (known.empty() ? "" : ", ") + std::string(toString(kind));
+  }
+  throw std::invalid_argument("unknown engine " + quoteInput(name) + " (known: " + known + ")");
 }
 
 std::unique_ptr<Engine> makeEngine(std::shared_ptr<const RobotModel> model,

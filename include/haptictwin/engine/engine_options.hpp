@@ -14,8 +14,12 @@ enum class EngineKind {
   kReference,  ///< the paper's Algorithm 1 on KDL, for comparison
 };
 
+/// Every engine kind, in the order --help lists them: what parseEngineKind() and the --engine
+/// option accept is built from this list (a new kind is added here, in toString and makeEngine).
+inline constexpr EngineKind kEngineKinds[] = {EngineKind::kSimbody, EngineKind::kReference};
+
 /// Returns "simbody" or "reference"; parseEngineKind() is its inverse (throws
-/// std::invalid_argument).
+/// std::invalid_argument naming the known kinds).
 const char* toString(EngineKind kind);
 EngineKind parseEngineKind(const std::string& name);
 
