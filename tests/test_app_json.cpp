@@ -85,7 +85,10 @@ void expectSidecarKeys(const Json& sidecar, const std::string& file) {
         "interpolation", "dt_s", "q0", "parameters", "settings", "outputs", "summary"}) {
     EXPECT_TRUE(sidecar.contains(k)) << file << " has no '" << k << "'";
   }
-  EXPECT_EQ(sidecar.at("parameters").size(), 9u) << "the 7 twin parameters, X_HR and X_EF";
+  EXPECT_EQ(sidecar.at("parameters").size(), 11u)
+      << "the 7 parameters of the feel, max_force_N, max_moment_Nm, X_HR and X_EF";
+  EXPECT_TRUE(sidecar.at("parameters").contains("max_force_N")) << file;
+  EXPECT_TRUE(sidecar.at("parameters").contains("max_moment_Nm")) << file;
   expectDocumentedSummary(sidecar.at("summary"), file);
 }
 

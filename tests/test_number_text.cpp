@@ -1,5 +1,5 @@
 // shortestText: the one way numbers are written in messages and in option text read back.
-#include "haptictwin/util/number_text.hpp"
+#include "haptictwin/io/number_text.hpp"
 
 #include <gtest/gtest.h>
 

@@ -8,7 +8,7 @@
 #include <boost/program_options.hpp>
 #include <string>
 
-#include "haptictwin/util/number_text.hpp"
+#include "haptictwin/io/number_text.hpp"
 #include "haptictwin/util/step_count.hpp"
 
 namespace haptictwin::app {

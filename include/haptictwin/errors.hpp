@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "haptictwin/util/number_text.hpp"
+#include "haptictwin/io/number_text.hpp"
 
 namespace haptictwin {
 
