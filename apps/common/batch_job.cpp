@@ -218,10 +218,7 @@ JobResult runBatchJob(const BatchJob& job, std::atomic<std::uint64_t>* steps_don
     BuiltTwin built = makeTwin(job.twin, job.dt_s, job.where + ": dt");
     const LoadedModel& loaded = built.loaded;
     Twin& twin = built.twin;
-    const ModelOptions& mo = job.twin.model;
-    const std::string model_file = mo.urdf.empty() ? "builtin:" + mo.builtin : mo.urdf;
-    const std::string model_sha =
-        mo.urdf.empty() ? sha256Hex(getBuiltinModel(mo.builtin).urdf) : sha256HexOfFile(mo.urdf);
+    Sidecar info = makeJobSidecar(job, loaded.q0);  // the model named and hashed
     const bool path_job = job.kind == InputKind::kTargetPath;
     // One open, one read: the sha256 recorded is of the bytes parsed.
     std::ifstream input_file =
@@ -230,7 +227,7 @@ JobResult runBatchJob(const BatchJob& job, std::atomic<std::uint64_t>* steps_don
     std::istream input(&hashed);
     const std::vector<TimedRow> rows =
         readTimedCsv(input, job.input, path_job ? posePathColumns() : wrenchLogColumns());
-    const std::string input_sha = hashed.finishHex();
+    info.input_sha256 = hashed.finishHex();
 
     // A wrench log's sample at t is applied in the step starting at t: the last one included.
     const std::size_t steps =
@@ -258,9 +255,7 @@ JobResult runBatchJob(const BatchJob& job, std::atomic<std::uint64_t>* steps_don
     summary.setWallTime(r.wall_s);
     fillJobStatistics(summary, *loaded.model, twin.getNumRefusedSteps(), r);
 
-    publishJob(out, recording, job.waypoint_tolerance,
-               makeJobSidecar(job, loaded.q0, {model_file, model_sha, input_sha}), summary,
-               after_publish, r.outputs);
+    publishJob(out, recording, job.waypoint_tolerance, info, summary, after_publish, r.outputs);
     r.ok = true;
   } catch (const std::exception& e) {
     r.error = e.what();  // the staged files remove themselves; published ones stay complete

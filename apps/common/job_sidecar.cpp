@@ -4,14 +4,12 @@
 
 namespace haptictwin::app {
 
-Sidecar makeJobSidecar(const BatchJob& job, const Eigen::VectorXd& q0, const JobSources& sources) {
+Sidecar makeJobSidecar(const BatchJob& job, const Eigen::VectorXd& q0) {
   Sidecar info;
   info.job = job.name;
   info.defined_at = job.where;
-  info.model_file = sources.model_file;
-  info.model_sha256 = sources.model_sha256;
+  setModelSource(info, job.twin.model);
   info.input = job.input;
-  info.input_sha256 = sources.input_sha256;
   // The names as the manifest spells them, from the one table that reads them.
   info.input_kind = findEntry(batchJobTable(), "kind")->get(job);
   info.interpolation = findEntry(batchJobTable(), "interpolation")->get(job);

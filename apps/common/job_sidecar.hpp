@@ -9,14 +9,9 @@
 
 namespace haptictwin::app {
 
-/// Where a job's model and input came from: the files and the sha256 of the bytes parsed.
-struct JobSources {
-  std::string model_file;  ///< the URDF path, or "builtin:<name>"
-  std::string model_sha256, input_sha256;
-};
-
-/// The sidecar of `job` run from q0 (rad or m); its outputs and output_sha256 are left to the
-/// publication (runBatchJob), which knows them last.
-Sidecar makeJobSidecar(const BatchJob& job, const Eigen::VectorXd& q0, const JobSources& sources);
+/// The sidecar of `job` run from q0 (rad or m), its model named and hashed (setModelSource); the
+/// input's sha256 is left to the reader of the input (the bytes parsed), its outputs and
+/// output_sha256 to the publication (runBatchJob), which knows them last.
+Sidecar makeJobSidecar(const BatchJob& job, const Eigen::VectorXd& q0);
 
 }  // namespace haptictwin::app

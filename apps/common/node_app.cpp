@@ -246,10 +246,7 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
   Sidecar info;
   info.job = stem;
   info.defined_at = "haptictwin-node command line";
-  const ModelOptions& mo = o.twin.model;
-  info.model_file = mo.urdf.empty() ? "builtin:" + mo.builtin : mo.urdf;
-  info.model_sha256 =
-      mo.urdf.empty() ? sha256Hex(getBuiltinModel(mo.builtin).urdf) : sha256HexOfFile(mo.urdf);
+  setModelSource(info, o.twin.model);
   info.input = wrench_log;
   info.input_sha256 = sha256HexOfFile(wrench_log);
   info.input_kind = "wrench-log";

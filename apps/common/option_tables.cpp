@@ -235,9 +235,7 @@ std::vector<double> parseLimitList(const std::string& text, const OptionRange* r
 }
 
 std::string exactText(const std::vector<double>& limits) {
-  std::string out;
-  for (const double v : limits) out += (out.empty() ? "" : ",") + shortestText(v);
-  return out;
+  return exactText(limits.data(), limits.size());
 }
 
 }  // namespace haptictwin::app

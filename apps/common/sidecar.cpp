@@ -43,6 +43,13 @@ void writeSidecarJson(std::ostream& out, const Sidecar& s, const SessionSummary&
   writeJson(out, toJson(s, summary, extra));
 }
 
+void setModelSource(Sidecar& s, const ModelOptions& model) {
+  const bool builtin = model.urdf.empty();
+  s.model_file = builtin ? "builtin:" + model.builtin : model.urdf;
+  s.model_sha256 =
+      builtin ? sha256Hex(getBuiltinModel(model.builtin).urdf) : sha256HexOfFile(model.urdf);
+}
+
 bool sidecarVouchesFor(const std::string& sidecar_path, const std::string& csv_path) {
   std::ifstream in(sidecar_path, std::ios::binary);
   if (!in) return false;

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "app_options.hpp"
 #include "haptictwin/io/json.hpp"
 #include "haptictwin/io/session_summary.hpp"
 #include "haptictwin/twin_parameters.hpp"
@@ -28,6 +29,10 @@ struct Sidecar {
   /// job, published last (docs/batch.md). Empty: not written.
   std::string output_sha256;
 };
+
+/// Sets s.model_file (the URDF path, or "builtin:<name>") and s.model_sha256 (of the URDF text)
+/// from the options that loaded the model: the one place a sidecar names its model.
+void setModelSource(Sidecar& s, const ModelOptions& model);
 
 /// The sidecar object (keys in docs/batch.md): `s`'s fields, then `extra`'s members (an object;
 /// the node's "node"), then "summary".
