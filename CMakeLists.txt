@@ -130,6 +130,7 @@ add_library(haptictwin SHARED
   src/io/host_port.cpp
   src/io/json.cpp
   src/io/pose_columns.cpp
+  src/io/closest_names.cpp
   src/node/cycle_stats.cpp
   src/node/haptic_node.cpp
   src/node/link_report.cpp

@@ -37,7 +37,8 @@ set(HAPTICTWIN_TESTS
   test_urdf_errors
   test_urdf_loader
   test_wrench_log_replay
-  test_number_text)
+  test_number_text
+  test_closest_names)
 
 # Helpers shared by the tests (and the solver-sweep tool).
 add_library(haptictwin_test_support STATIC test_support.cpp impact_sweep.cpp)
