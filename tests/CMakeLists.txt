@@ -75,7 +75,7 @@ target_compile_options(haptictwin-solver-sweep PRIVATE ${HAPTICTWIN_WARNINGS})
 if(HAPTICTWIN_BUILD_APPS)
   foreach(name IN ITEMS test_closed_loop test_batch test_batch_outputs test_timed_csv
       test_batch_manifest test_option_ranges test_waypoints
-      test_stop_signals test_session_loop test_app_json test_option_tables)
+      test_stop_signals test_session_loop test_app_json test_option_tables test_command_line)
     add_executable(${name} ${name}.cpp)
     target_link_libraries(${name} PRIVATE haptictwin_test_support haptictwin_app_common
       GTest::gtest_main)
@@ -86,10 +86,11 @@ if(HAPTICTWIN_BUILD_APPS)
   # The session loop's allocation count is checked with the process's allocation counter.
   target_link_libraries(test_session_loop PRIVATE haptictwin_alloc_counter)
   # The option-table test checks haptictwin-device-sim's options too.
-  target_sources(test_option_tables PRIVATE
-    ${CMAKE_SOURCE_DIR}/apps/haptictwin-device-sim/device_sim_options.cpp)
-  target_include_directories(test_option_tables PRIVATE
-    ${CMAKE_SOURCE_DIR}/apps/haptictwin-device-sim)
+  foreach(name IN ITEMS test_option_tables test_command_line)
+    target_sources(${name} PRIVATE
+      ${CMAKE_SOURCE_DIR}/apps/haptictwin-device-sim/device_sim_options.cpp)
+    target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/apps/haptictwin-device-sim)
+  endforeach()
 endif()
 
 # cmake --install into a scratch prefix, then build and run a separate project against it with

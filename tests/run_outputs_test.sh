@@ -44,7 +44,7 @@ expect "--force-amplitude: 'nan' is not a finite number" --force-amplitude nan "
 expect "--moment-amplitude: -2 N m is outside the accepted range [0, 1e+06] N m" \
   --moment-amplitude -2 "${O[@]}"
 expect "--push: 1e+300 N or N m is outside the accepted range" --profile push --push 0,0,1e300,0,0,0 "${O[@]}"
-expect "--profile: unknown wrench profile 'p\\x01' (known: tour, push, zero)" --profile $'p\x01' "${O[@]}"
+expect "--profile: 'p\\x01' (known: tour, push, zero) (see --help)" --profile $'p\x01' "${O[@]}"
 expect "--release: 'nan' is not a finite number" --release nan "${O[@]}"
 expect "--release: -1 s is negative: give a time >= 0 s, never, or a percentage of the duration such as 80%" --release -1 "${O[@]}"
 expect "--hold: 1e+300 s is outside the accepted range [0, 86400] s" --hold 1e300 "${O[@]}"
@@ -52,7 +52,7 @@ expect "--duration: 'nan' is not a finite number" --duration nan "${O[@]}"
 expect "--duration: 0 s: must be > 0 s" --duration 0 "${O[@]}"
 expect "is a directory, not a file" --config "$WORK" "${O[@]}"
 printf 'record-every = -1\n' >"$WORK/bad.ini"
-expect "--record-every: '-1' is not a whole number" --config "$WORK/bad.ini" "${O[@]}"
+expect "bad.ini:1: record-every = -1: '-1' is not a whole number" --config "$WORK/bad.ini" "${O[@]}"
 grep -q "steps of" "$WORK/err" && fail "a session ran with a refused option"
 # I_other = 1e-5 kg m^2 at 1 kHz diverged before issue 13: refused at start now
 # (Twin::checkTimeStep, docs/twin-parameters.md).

@@ -20,18 +20,14 @@
 #include "option_ranges.hpp"
 #include "option_tables_node.hpp"
 #include "simulation_options.hpp"
+#include "test_support.hpp"
 
 namespace haptictwin {
 namespace {
 
 namespace po = boost::program_options;
 
-// argv of a program called "test" with `args` (which must outlive it).
-std::vector<const char*> argvOf(const std::vector<std::string>& args) {
-  std::vector<const char*> argv = {"test"};
-  for (const std::string& a : args) argv.push_back(a.c_str());
-  return argv;
-}
+using test::argvOf;
 
 // What parsing and notifying `args` against the twin, model, robot and hand options throws ("" if
 // nothing).

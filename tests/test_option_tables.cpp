@@ -282,8 +282,11 @@ TEST(OptionTables, ASessionKeyHasOneEntryPerMeaning) {
   EXPECT_NE(entryOf(app::nodeSessionTable(), "duration").help.find("0: run until SIGINT"),
             std::string::npos);
   EXPECT_NE(entryOf(app::runSessionTable(), "duration").help.find("> 0"), std::string::npos);
+  // The scripted duration is refused by its entry (so a config line is named with it) and
+  // again by makeScript.
   app::RunOptions run;
-  entryOf(app::runSessionTable(), "duration").set(run, "0");
+  EXPECT_THROW(entryOf(app::runSessionTable(), "duration").set(run, "0"), std::invalid_argument);
+  run.duration_s = 0.0;
   EXPECT_THROW(app::makeScript(run), std::invalid_argument);
   EXPECT_THROW(entryOf(app::nodeSessionTable(), "duration").set(node, "-1"), std::invalid_argument);
 }

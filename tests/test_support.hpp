@@ -13,6 +13,13 @@
 
 namespace haptictwin::test {
 
+/// argv of a program called "test" with `args` (which must outlive it).
+inline std::vector<const char*> argvOf(const std::vector<std::string>& args) {
+  std::vector<const char*> argv = {"test"};
+  for (const std::string& a : args) argv.push_back(a.c_str());
+  return argv;
+}
+
 /// An empty directory of its own under the temporary directory, per process and name (removed
 /// first if it exists).
 inline std::string tempDir(const std::string& name) {

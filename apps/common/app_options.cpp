@@ -50,10 +50,13 @@ Eigen::Isometry3d parsePose(const std::string& option, const std::string& text) 
   return makePose(v[0], v[1], v[2], v[3], v[4], v[5]);
 }
 
+std::string sessionDurationProblem(double duration_s) {
+  return duration_s > 0.0 ? "" : shortestText(duration_s) + " s: must be > 0 s";
+}
+
 void checkSessionDuration(double duration_s) {
-  if (!(duration_s > 0.0)) {
-    throw std::invalid_argument("--duration: " + shortestText(duration_s) + " s: must be > 0 s");
-  }
+  const std::string problem = sessionDurationProblem(duration_s);
+  if (!problem.empty()) throw std::invalid_argument("--duration: " + problem);
 }
 
 std::string stemOf(const std::string& path) {
@@ -61,31 +64,19 @@ std::string stemOf(const std::string& path) {
                                                                    : path;
 }
 
-std::string readConfigText(const std::string& path) {
-  std::ifstream file = openTextInput(path, "a --config file (key = value lines)");
-  TextLineReader reader(file, shownPath(path), kMaxKeyValueLineBytes);
-  std::string text, line;
-  while (reader.next(line)) {
-    if (reader.lineNumber() > kMaxConfigLines) {
-      throw std::runtime_error(reader.where() + "more than " + std::to_string(kMaxConfigLines) +
-                               " lines (the limit of a --config file)");
-    }
-    text += line + "\n";
-  }
-  return text;
-}
-
 bool parseAppOptions(int argc, const char* const* argv, const po::options_description& desc,
                      const std::string& config_help, const std::string& help_header,
                      const std::string& help_footer, const std::string& builtin_config,
-                     po::variables_map& vm, std::ostream& out) {
+                     po::variables_map& vm, std::ostream& out, OptionOrigins* origins) {
   po::options_description general("General");
   general.add_options()("help,h", "print this help")("list-models", "list the built-in models")(
       "config", po::value<std::string>(), config_help.c_str());
   po::options_description all;
   all.add(general).add(desc);
-  // First stored wins in Boost.Program_options: command line, then --config, then built-ins.
-  po::store(po::parse_command_line(argc, argv, all), vm);
+  OptionOrigins own;
+  OptionOrigins& from = origins ? *origins : own;
+  // The first layer stored wins: command line, then --config, then the built-in config.
+  parseCommandLine(argc, argv, all, vm, from);
   if (vm.count("help")) {
     out << help_header << "\n" << all << "\nBuilt-in models:\n";
     printBuiltinModels(out);
@@ -96,15 +87,12 @@ bool parseAppOptions(int argc, const char* const* argv, const po::options_descri
     printBuiltinModels(out);
     return false;
   }
-  if (vm.count("config")) {
-    std::istringstream in(readConfigText(vm["config"].as<std::string>()));
-    po::store(po::parse_config_file(in, desc), vm);
-  }
+  if (vm.count("config")) storeConfigFile(vm["config"].as<std::string>(), 1, desc, vm, from);
   if (!builtin_config.empty()) {
     std::istringstream defaults(builtin_config);
-    po::store(po::parse_config_file(defaults, desc), vm);
+    storeConfig(defaults, "<built-in scenario>", 2, desc, vm, from);
   }
-  po::notify(vm);
+  notifyOptions(all, vm, from);
   return true;
 }
 

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "command_line.hpp"
 #include "haptictwin/io/text_fields.hpp"
 #include "haptictwin/model/builtin_models.hpp"
 #include "haptictwin/twin.hpp"
@@ -44,28 +45,26 @@ Eigen::Isometry3d parsePose(const std::string& option, const std::string& text);
 /// Throws std::invalid_argument "--duration: <value> s: must be > 0 s" unless duration_s (s) is
 /// positive: the one check of a session's --duration (haptictwin-run, the closed-loop apps).
 void checkSessionDuration(double duration_s);
+/// "" when duration_s (s) is a session's duration, else what is wrong ("-3 s: must be > 0 s").
+std::string sessionDurationProblem(double duration_s);
 
 /// `path` without a trailing ".csv" (the stem that sidecars and plots are named after).
 std::string stemOf(const std::string& path);
 
-/// Most lines of a --config file (INI, key = value; each at most kMaxKeyValueLineBytes).
-inline constexpr std::uint64_t kMaxConfigLines = 100'000;
-
-/// The text of a --config file, read as every text input is (TextLineReader: a byte-order mark
-/// skipped, a NUL byte, an over-long line or too many lines refused naming file:line, a directory
-/// or a device named as such) for po::parse_config_file. Throws std::runtime_error.
-std::string readConfigText(const std::string& path);
-
-/// The common parse of the closed-loop apps and the node: --help, --list-models and --config
-/// beside `desc`. The command line wins over the --config file, which wins over
-/// `builtin_config` (INI text, may be empty). --help prints `help_header`, the options, the
-/// built-in models and `help_footer`; --help and --list-models return false. Otherwise `vm` is
-/// stored and notified and true is returned. Throws for an unreadable --config file.
+/// The common parse of haptictwin-run, the closed-loop apps and the node (command_line.hpp):
+/// --help, --list-models and --config beside `desc`. The command line wins over the --config
+/// file, which wins over `builtin_config` (key = value text, may be empty). --help prints
+/// `help_header`, the options, the built-in models and `help_footer`; --help and --list-models
+/// return false. Otherwise `vm` is stored and notified and true is returned; `origins`
+/// (optional) tells where each value came from (layer 0 the command line, 1 --config, 2 the
+/// built-in config). Throws CommandLineError for what the user typed, std::runtime_error for
+/// an unreadable --config file.
 bool parseAppOptions(int argc, const char* const* argv,
                      const boost::program_options::options_description& desc,
                      const std::string& config_help, const std::string& help_header,
                      const std::string& help_footer, const std::string& builtin_config,
-                     boost::program_options::variables_map& vm, std::ostream& out);
+                     boost::program_options::variables_map& vm, std::ostream& out,
+                     OptionOrigins* origins = nullptr);
 
 struct ModelOptions {
   std::string builtin = kDefaultBuiltinModel;

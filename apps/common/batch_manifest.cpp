@@ -1,37 +1,23 @@
 #include "batch_manifest.hpp"
 
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <stdexcept>
 
 #include "haptictwin/io/quote_input.hpp"
 #include "haptictwin/io/text_fields.hpp"
 #include "haptictwin/io/text_lines.hpp"
+#include "key_value_lines.hpp"
 
 namespace haptictwin::app {
 namespace {
 
-// The line without its comment: whole-line '#' or ';', or '#' after a blank (space or tab).
-// `cut` tells whether a comment was cut from the end of a key = value line.
-std::string stripComment(const std::string& line, bool& cut) {
-  cut = false;
-  const std::string t = trimBlanks(line);
-  if (t.empty() || t.front() == '#' || t.front() == ';') return "";
-  for (std::size_t i = 1; i < t.size(); ++i) {
-    if (t[i] == '#' && (t[i - 1] == ' ' || t[i - 1] == '\t')) {
-      cut = true;
-      return trimBlanks(t.substr(0, i));
-    }
-  }
-  return t;
-}
-
-// Keys whose value is a path or a name (text entries of the job's table): a " #" there may be
-// part of it ("runs/take #3.csv"), so a comment after them is refused rather than silently
-// cutting the value.
+// Keys whose value is a path or a name (text entries of the job's table): a " #" may be part of
+// it ("runs/take #3.csv"), so a comment after them is refused rather than silently cutting it.
 bool takesAPathOrName(const std::string& key) {
   const OptionEntry<BatchJob>* e = findEntry(batchJobTable(), key);
-  return e != nullptr && e->kind == OptionKind::kText && e->unit == kTextValue;
+  return e != nullptr && takesPathOrName(*e);
 }
 
 }  // namespace
@@ -39,51 +25,34 @@ bool takesAPathOrName(const std::string& key) {
 std::vector<BatchJob> readManifest(std::istream& in, const std::string& raw_source,
                                    std::size_t max_jobs) {
   const std::string source = shownPath(raw_source);  // a path may be binary
-  TextLineReader reader(in, source, kMaxKeyValueLineBytes);
+  // No line bound of its own: the job bound (max_jobs) and the line length bound it.
+  KeyValueReader reader(in, source, std::numeric_limits<std::uint64_t>::max());
   std::vector<BatchJob> jobs;
   std::map<std::string, std::uint64_t> key_lines;  // the keys of the current job, at their line
-  std::string line;
-  while (reader.next(line)) {
-    const std::string where = source + ":" + std::to_string(reader.lineNumber());
-    bool comment_cut = false;
-    const std::string t = stripComment(line, comment_cut);
-    if (t.empty()) continue;
-    if (t.front() == '[') {
-      if (t.back() != ']' || t.size() < 3) {
-        throw std::runtime_error(where + ": a section header is [job name], got " + quoteInput(t));
-      }
+  for (KeyValueLine kv; reader.next(kv);) {
+    const std::string where = reader.where();
+    if (kv.is_section) {
       if (jobs.size() == max_jobs) {
         throw std::runtime_error(where + ": more than " + std::to_string(max_jobs) +
                                  " jobs (the limit); split the manifest");
       }
       jobs.emplace_back();
-      jobs.back().name = trimBlanks(t.substr(1, t.size() - 2));
+      jobs.back().name = kv.section;
       jobs.back().where = where + " [" + shownInput(jobs.back().name) + "]";
       key_lines.clear();
       continue;
     }
-    const auto eq = t.find('=');
-    if (eq == std::string::npos) {
-      throw std::runtime_error(where + ": expected key = value, got " + quoteInput(t));
-    }
     if (jobs.empty()) throw std::runtime_error(where + ": key before the first [job] section");
-    const std::string key = trimBlanks(t.substr(0, eq));
-    const auto [it, inserted] = key_lines.emplace(key, reader.lineNumber());
+    const auto [it, inserted] = key_lines.emplace(kv.key, kv.line);
     if (!inserted) {
-      throw std::runtime_error(where + ": " + quoteInput(key) + " is already set at line " +
+      throw std::runtime_error(where + ": " + quoteInput(kv.key) + " is already set at line " +
                                std::to_string(it->second) + " in " + jobs.back().where +
                                "; a key may appear once per job");
     }
-    if (comment_cut && takesAPathOrName(key)) {
-      throw std::runtime_error(
-          where + ": " + quoteInput(key) + " = " + quoteInput(trimBlanks(t.substr(eq + 1))) +
-          " is followed by a '#' after a blank, which would be cut as a comment: write the "
-          "comment on a line of its own (a " +
-          key + " that contains \" #\" cannot be given)");
-    }
+    if (takesAPathOrName(kv.key)) refuseCommentAfterText(where, kv);
     try {
       // "jobs.ini:3 [a]: m-main = 0: ...": the line, the job and the key.
-      setJobOption(jobs.back(), key, trimBlanks(t.substr(eq + 1)),
+      setJobOption(jobs.back(), kv.key, kv.value,
                    where + " [" + shownInput(jobs.back().name) + "]");
     } catch (const std::invalid_argument& e) {
       throw std::runtime_error(e.what());

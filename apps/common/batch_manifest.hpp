@@ -1,7 +1,6 @@
-// The batch manifest (docs/batch.md): INI style, one [job name] section per job, key = value
-// lines. Comments: a line whose first non-blank character is '#' or ';', and the rest of a line
-// from a '#' that follows a blank ("scale = 0.05  # note"). A '#' inside a value ("runs/#3.csv")
-// is part of the value. Bounds in docs/limits.md.
+// The batch manifest (docs/batch.md): one [job name] section per job, key = value lines in the
+// grammar of key_value_lines.hpp (shared with --config files): comments, a '#' after a blank,
+// a path or a name refusing a trailing comment. Bounds in docs/limits.md.
 #pragma once
 
 #include <cstddef>

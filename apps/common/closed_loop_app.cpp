@@ -31,6 +31,34 @@ std::string formatLimit(double v, const char* unit) {
   return s.str();
 }
 
+// The hand's moment limits pair with its force limits, one per force or one for all. The forces
+// decide the sessions: moments from a lower layer than the forces (the built-in scenario under
+// a --max-hand-force typed on the command line) that do not pair with them are dropped for
+// their default (one value, inf). What still does not pair is refused saying what to give.
+void pairHandLimits(ClosedLoopScenario& s, const OptionOrigins& origins) {
+  const auto origin = [&](const char* key) {
+    const auto it = origins.find(key);
+    return it == origins.end() ? OptionOrigin{std::numeric_limits<int>::max(), "the default"}
+                               : it->second;
+  };
+  const OptionOrigin forces = origin("max-hand-force"), moments = origin("max-hand-moment");
+  const auto pairs = [&] {
+    return s.max_moments.size() == 1 || s.max_moments.size() == s.max_forces.size();
+  };
+  if (!pairs() && moments.layer > forces.layer) s.max_moments = ClosedLoopScenario().max_moments;
+  if (s.max_moments.size() == 1) s.max_moments.assign(s.max_forces.size(), s.max_moments.front());
+  if (s.max_moments.size() != s.max_forces.size()) {
+    const auto from = [](const OptionOrigin& o) {
+      return o.layer == 0 ? std::string("the command line") : o.where;
+    };
+    throw CommandLineError(
+        "--max-hand-moment: " + std::to_string(s.max_moments.size()) + " values (from " +
+        from(moments) + ") for " + std::to_string(s.max_forces.size()) +
+        " force limits (--max-hand-force, from " + from(forces) + "): give " +
+        std::to_string(s.max_forces.size()) + " moment limits, one per force limit, or 1 for all");
+  }
+}
+
 }  // namespace
 
 const OptionTable<ClosedLoopScenario>& scenarioHandTable() {
@@ -84,22 +112,20 @@ bool parseScenario(int argc, const char* const* argv, const std::string& config_
                    ClosedLoopScenario& s, std::ostream& out, const std::string& usage) {
   po::options_description desc = describeScenario(s);
   po::variables_map vm;
+  OptionOrigins origins;
   if (!parseAppOptions(argc, argv, desc,
                        "INI-style config file (key = value, as the long options); overrides the "
                        "app's built-in scenario, the command line overrides both",
                        usage, "\nThe app's built-in scenario (a config file):\n" + config_text,
-                       config_text, vm, out)) {
+                       config_text, vm, out, &origins)) {
     return false;
   }
-  checkSessionDuration(s.duration_s);
-  checkControlPeriod(s.dt_s, s.twin.params.max_dt_s, "--dt");
-  countSteps(s.duration_s, s.dt_s, "--duration");  // refused here, before any session
-  if (s.max_moments.size() == 1) s.max_moments.assign(s.max_forces.size(), s.max_moments.front());
-  if (s.max_moments.size() != s.max_forces.size()) {
-    throw std::invalid_argument("--max-hand-moment: " + std::to_string(s.max_moments.size()) +
-                                " values for " + std::to_string(s.max_forces.size()) +
-                                " force limits");
-  }
+  checkOptions([&] {
+    checkSessionDuration(s.duration_s);
+    checkControlPeriod(s.dt_s, s.twin.params.max_dt_s, "--dt");
+    countSteps(s.duration_s, s.dt_s, "--duration");  // refused here, before any session
+    pairHandLimits(s, origins);
+  });
   return true;
 }
 
@@ -276,10 +302,8 @@ int runClosedLoopApp(int argc, char** argv, const std::string& app_name,
       printWebViewCounters(*viewer, std::cout);
     }
     return 0;
-  } catch (const po::error& e) {
-    std::cerr << app_name << ": " << e.what() << " (see --help)\n";
   } catch (const std::exception& e) {
-    std::cerr << app_name << ": " << e.what() << "\n";
+    std::cerr << app_name << ": " << describeFailure(e) << "\n";
   }
   return 2;
 }

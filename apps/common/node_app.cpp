@@ -80,31 +80,12 @@ po::options_description describeNode(NodeOptions& o) {
   return all;
 }
 
-bool parseNodeOptions(int argc, const char* const* argv, NodeOptions& o, std::ostream& out) {
-  po::options_description desc = describeNode(o);
-  po::variables_map vm;
-  if (!parseAppOptions(argc, argv, desc,
-                       "INI-style config file (key = value, as the long options); the command "
-                       "line wins",
-                       "haptictwin-node: the twin in real time against a haptic robot "
-                       "(docs/node.md)\n",
-                       "", "", vm, out)) {
-    return false;
-  }
-  for (const auto& [key, value] : vm) {
-    if (value.defaulted() || key == "help") continue;
-    std::ostringstream text;
-    if (const auto* s = boost::any_cast<std::string>(&value.value())) {
-      text << *s;
-    } else if (const auto* d = boost::any_cast<double>(&value.value())) {
-      text << shortestText(*d);
-    } else if (const auto* v = boost::any_cast<std::vector<std::string>>(&value.value())) {
-      for (std::size_t i = 0; i < v->size(); ++i) text << (i ? "; " : "") << (*v)[i];
-    } else {
-      text << "(set)";
-    }
-    o.settings[key] = text.str();
-  }
+namespace {
+
+// The checks of the node's options after the parse (one value against another, the device's
+// address, the output's directory), with the defaults that depend on other options. Throws
+// std::invalid_argument or ParameterError.
+void checkNodeOptions(NodeOptions& o) {
   if (o.motion.target == "waypoints" && o.motion.waypoints.empty()) {
     o.motion.waypoints = defaultDeviceWaypoints();
   }
@@ -147,6 +128,36 @@ bool parseNodeOptions(int argc, const char* const* argv, NodeOptions& o, std::os
     throw std::invalid_argument("--rate: " + shortestText(o.node.rate_hz) +
                                 " Hz is a step longer than the twin's max_dt");
   }
+}
+
+}  // namespace
+
+bool parseNodeOptions(int argc, const char* const* argv, NodeOptions& o, std::ostream& out) {
+  po::options_description desc = describeNode(o);
+  po::variables_map vm;
+  if (!parseAppOptions(argc, argv, desc,
+                       "INI-style config file (key = value, as the long options); the command "
+                       "line wins",
+                       "haptictwin-node: the twin in real time against a haptic robot "
+                       "(docs/node.md)\n",
+                       "", "", vm, out)) {
+    return false;
+  }
+  for (const auto& [key, value] : vm) {
+    if (value.defaulted() || key == "help") continue;
+    std::ostringstream text;
+    if (const auto* s = boost::any_cast<std::string>(&value.value())) {
+      text << *s;
+    } else if (const auto* d = boost::any_cast<double>(&value.value())) {
+      text << shortestText(*d);
+    } else if (const auto* v = boost::any_cast<std::vector<std::string>>(&value.value())) {
+      for (std::size_t i = 0; i < v->size(); ++i) text << (i ? "; " : "") << (*v)[i];
+    } else {
+      text << "(set)";
+    }
+    o.settings[key] = text.str();
+  }
+  checkOptions([&] { checkNodeOptions(o); });
   return true;
 }
 

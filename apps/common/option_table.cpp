@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "haptictwin/io/closest_names.hpp"
 #include "haptictwin/io/quote_input.hpp"
 
 namespace haptictwin::app {
@@ -85,7 +86,13 @@ void checkEnumOption(const std::string& text, const std::vector<std::string>& kn
   }
   std::string list;
   for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
-  throw std::invalid_argument(quoteInput(text) + " (known: " + list + ")");
+  const std::string hint = didYouMean(text, known);
+  throw std::invalid_argument(quoteInput(text) + " (known: " + list + ")" +
+                              (hint.empty() ? "" : "; " + hint));
+}
+
+bool isTextValue(const boost::program_options::option_description& d) {
+  return dynamic_cast<const TextValue*>(d.semantic().get()) != nullptr;
 }
 
 std::string describeHelp(const std::string& help, const std::string& unit, OptionKind kind,
@@ -104,8 +111,9 @@ void throwUnknownKey(const std::string& key, const std::vector<std::string>& kno
                      const std::string& where) {
   std::string list;
   for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
-  throw std::invalid_argument(where + ": unknown key " + quoteInput(key) + " (known: " + list +
-                              ")");
+  const std::string hint = didYouMean(key, known);
+  throw std::invalid_argument(where + ": unknown key " + quoteInput(key) +
+                              (hint.empty() ? " (known: " + list + ")" : "; " + hint));
 }
 
 }  // namespace haptictwin::app

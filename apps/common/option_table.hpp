@@ -119,6 +119,21 @@ ParameterNamer optionNamer(const OptionTable<S>& table) {
 std::string describeHelp(const std::string& help, const std::string& unit, OptionKind kind,
                          const std::vector<std::string>& known);
 
+/// An entry whose value is a path or a name (free text): a " #" may be part of it, so a comment
+/// after it on a key = value line is refused (key_value_lines.hpp) rather than cut.
+template <class S>
+bool takesPathOrName(const OptionEntry<S>& e) {
+  return e.kind == OptionKind::kText && e.unit == kTextValue;
+}
+
+/// The Boost value of an entry that takesPathOrName(), so that a config file's reader, which
+/// sees only the options_description, can tell (isTextValue).
+class TextValue : public boost::program_options::typed_value<std::string> {
+ public:
+  TextValue() : boost::program_options::typed_value<std::string>(nullptr) {}
+};
+bool isTextValue(const boost::program_options::option_description& d);
+
 /// e.set(target, text), an error prefixed "<where>: " (e.g. "--m-main: " or "jobs.ini:3 [a]:
 /// m-main = 0: ").
 template <class S>
@@ -148,7 +163,7 @@ boost::program_options::value_semantic* makeValueSemantic(const OptionEntry<S>& 
           for (const std::string& v : values) setEntry(e, target, v, where);
         });
   }
-  auto* v = po::value<std::string>();
+  po::typed_value<std::string>* v = takesPathOrName(e) ? new TextValue : po::value<std::string>();
   const std::string current = e.get(target);
   if (!current.empty()) {
     setEntry(e, target, current, where + " (its default)");  // the default itself is accepted
@@ -183,7 +198,8 @@ std::vector<std::string> tableKeys(const OptionTable<S>& table) {
   return keys;
 }
 
-/// Throws std::invalid_argument "<where>: unknown key 'k' (known: a, b, ...)".
+/// Throws std::invalid_argument "<where>: unknown key 'modle'; did you mean 'model'?", or
+/// "<where>: unknown key 'k' (known: a, b, ...)" when no known key is close.
 [[noreturn]] void throwUnknownKey(const std::string& key, const std::vector<std::string>& known,
                                   const std::string& where);
 
@@ -212,7 +228,7 @@ double parseNumberOption(const std::string& text, const OptionRange* range);
 double parseLimitOption(const std::string& text, const OptionRange* range);
 /// true or false.
 bool parseFlagOption(const std::string& text);
-/// One of `known`; throws "'x' (known: a, b)".
+/// One of `known`; throws "'pus' (known: tour, push, zero); did you mean 'push'?".
 void checkEnumOption(const std::string& text, const std::vector<std::string>& known);
 /// Exact text of n numbers, comma separated.
 std::string exactText(const double* v, std::size_t n);

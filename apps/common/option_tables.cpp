@@ -26,7 +26,8 @@ void checkPose(const std::string& text) {
 const OptionTable<ModelOptions>& modelOptionTable() {
   using M = ModelOptions;
   static const OptionTable<M> table = {
-      textEntry<M>("model", HT_MEMBER(M, builtin), "built-in robot model (see --list-models)"),
+      enumEntry<M>("model", HT_MEMBER(M, builtin), "built-in robot model (see --list-models)",
+                   listBuiltinModels()),
       textEntry<M>("urdf", HT_MEMBER(M, urdf), "URDF file to load instead of a built-in model"),
       textEntry<M>("base", HT_MEMBER(M, base),
                    "base link of the chain (frame R); default: the URDF root"),

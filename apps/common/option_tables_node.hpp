@@ -30,7 +30,10 @@ OptionEntry<S> sensorReportsEntry(SensorReports S::*m, const char* member) {
       "simulated sensor then reports it too (docs/node.md \"Wrench sign\")",
       OptionKind::kEnum);
   e.known = {"applied", "reaction"};
-  e.set = [m](S& s, const std::string& t) { s.*m = parseSensorReports(t, ""); };
+  e.set = [m, known = e.known](S& s, const std::string& t) {
+    checkEnumOption(t, known);  // names the closest value
+    s.*m = parseSensorReports(t, "");
+  };
   e.get = [m](const S& s) { return std::string(toString(s.*m)); };
   e.shown = e.get;
   return e;

@@ -8,6 +8,7 @@
 
 #include <string>
 
+#include "app_options.hpp"
 #include "haptictwin/node/packet_auth.hpp"
 #include "option_table.hpp"
 
@@ -40,13 +41,18 @@ OptionEntry<S> servedDurationEntry(double S::*m, const char* member, const char*
       (std::string("stop after this long") + what + "; 0: run until SIGINT or SIGTERM").c_str());
 }
 
-/// --duration of a scripted session (s; haptictwin-run, the closed loop): simulated, > 0, checked
-/// by checkSessionDuration after the parse (no range: the served duration's is not its).
+/// --duration of a scripted session (s; haptictwin-run, the closed loop): simulated, > 0
+/// (sessionDurationProblem; no range: the served duration's is not its).
 template <class S>
 OptionEntry<S> sessionDurationEntry(double S::*m, const char* member, const char* help) {
   OptionEntry<S> e = numberEntry<S>("duration", m, member, "s", help);
   e.range = nullptr;
-  e.set = [m](S& s, const std::string& t) { s.*m = parseNumberOption(t, nullptr); };
+  e.set = [m](S& s, const std::string& t) {
+    const double v = parseNumberOption(t, nullptr);
+    const std::string problem = sessionDurationProblem(v);
+    if (!problem.empty()) throw std::invalid_argument(problem);
+    s.*m = v;
+  };
   return e;
 }
 

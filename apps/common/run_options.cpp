@@ -16,8 +16,10 @@ OptionTable<R> makeRunSessionTable() {
   OptionTable<R> t = {
       sessionDurationEntry<R>(HT_MEMBER(R, duration_s), "simulated duration (> 0)"),
       dtEntry<R>(HT_MEMBER(R, dt_s)),
-      textEntry<R>("profile", HT_MEMBER(R, profile),
-                   "scripted operator wrench: tour (sinusoids), push (constant --push), zero"),
+      enumEntry<R>("profile", HT_MEMBER(R, profile),
+                   "scripted operator wrench: tour (sinusoids), push (constant --push), zero",
+                   {toString(WrenchProfileKind::kTour), toString(WrenchProfileKind::kPush),
+                    toString(WrenchProfileKind::kZero)}),
       numberEntry<R>("force-amplitude", HT_MEMBER(R, force_amplitude_N), "N",
                      "tour: amplitude of each force component"),
       numberEntry<R>("moment-amplitude", HT_MEMBER(R, moment_amplitude_Nm), "N m",

@@ -15,6 +15,7 @@
 #include "batch_job.hpp"
 #include "batch_manifest.hpp"
 #include "batch_outputs.hpp"
+#include "command_line.hpp"
 #include "haptictwin/io/quote_input.hpp"
 #include "option_ranges.hpp"
 
@@ -64,8 +65,8 @@ int run(int argc, char** argv) {
   po::options_description all;
   all.add(general).add(job_opts);
   po::variables_map vm;
-  po::store(po::parse_command_line(argc, argv, all), vm);
-  po::notify(vm);
+  parseCommandLine(argc, argv, all, vm);
+  notifyOptions(all, vm, {});
   if (vm.count("help")) {
     std::cout << "Usage: haptictwin-batch --manifest jobs.ini [--threads N] [--shard i/N]\n"
                  "       haptictwin-batch --input log.csv --output out.csv [job keys...]\n\n"
@@ -160,10 +161,8 @@ int run(int argc, char** argv) {
 int main(int argc, char** argv) {
   try {
     return run(argc, argv);
-  } catch (const po::error& e) {
-    std::cerr << "haptictwin-batch: " << e.what() << " (see --help)\n";
   } catch (const std::exception& e) {
-    std::cerr << "haptictwin-batch: " << e.what() << "\n";
+    std::cerr << "haptictwin-batch: " << describeFailure(e) << "\n";
   }
   return 2;
 }

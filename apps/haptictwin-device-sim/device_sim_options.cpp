@@ -1,6 +1,7 @@
 #include "device_sim_options.hpp"
 
 #include "app_options.hpp"
+#include "command_line.hpp"
 #include "option_tables_node.hpp"
 #include "option_tables_session.hpp"
 
@@ -104,6 +105,20 @@ po::options_description describeDeviceSim(DeviceSimOptions& o) {
   po::options_description all;
   all.add(general).add(sim).add(op).add(fault);
   return all;
+}
+
+bool parseDeviceSimOptions(int argc, const char* const* argv, DeviceSimOptions& o,
+                           std::ostream& out) {
+  const po::options_description all = describeDeviceSim(o);
+  po::variables_map vm;
+  parseCommandLine(argc, argv, all, vm);
+  if (vm.count("help")) {
+    out << all << "\n";
+    return false;
+  }
+  notifyOptions(all, vm, {});
+  checkOptions([&] { finishDeviceSimOptions(o); });
+  return true;
 }
 
 void finishDeviceSimOptions(DeviceSimOptions& o) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <boost/program_options.hpp>
+#include <ostream>
 #include <string>
 
 #include "fault_injection.hpp"
@@ -41,6 +42,11 @@ const OptionTable<Faults>& faultTable();
 
 /// Every option of haptictwin-device-sim, writing into `o` (which must outlive the parse).
 boost::program_options::options_description describeDeviceSim(DeviceSimOptions& o);
+
+/// The parse (command_line.hpp): returns false when --help was printed to `out`. Throws
+/// CommandLineError for a bad option (main reports it, exit 2).
+bool parseDeviceSimOptions(int argc, const char* const* argv, DeviceSimOptions& o,
+                           std::ostream& out);
 
 /// After the parse: resolves the release in the duration, validates the robot and the hand,
 /// gives the default waypoints, and parses the restart offset now (not at the restart inside the

@@ -28,20 +28,6 @@ using namespace haptictwin;
 
 namespace {
 
-// Returns false when --help was printed. Throws on bad options (main reports them, exit 2).
-bool parseOptions(int argc, char** argv, app::DeviceSimOptions& o) {
-  const po::options_description all = app::describeDeviceSim(o);
-  po::variables_map vm;
-  po::store(po::parse_command_line(argc, argv, all), vm);
-  if (vm.count("help")) {
-    std::cout << all << "\n";
-    return false;
-  }
-  po::notify(vm);
-  app::finishDeviceSimOptions(o);
-  return true;
-}
-
 void printSummary(const BridgeRun& run, const FaultCounts& n, const LinkSessionStats& link,
                   const FaultInjector& faults, std::uint64_t kernel_drops) {
   std::cout << "haptictwin-device-sim: " << run.samples_sent << " samples sent (" << n.lost
@@ -70,7 +56,7 @@ void printSummary(const BridgeRun& run, const FaultCounts& n, const LinkSessionS
 int main(int argc, char** argv) {
   try {
     app::DeviceSimOptions o;
-    if (!parseOptions(argc, argv, o)) return 0;
+    if (!app::parseDeviceSimOptions(argc, argv, o, std::cout)) return 0;
     const HostPort at = parseHostPort("listen", o.listen);
     UdpSocket socket = UdpSocket::bind(at.host, at.port);
     // The key is read once, before anything is served; without one, tagged datagrams are refused.
@@ -105,7 +91,7 @@ int main(int argc, char** argv) {
     printSummary(run, faults.getCounts(), total, faults, socket.getNumKernelDrops());
     return 0;
   } catch (const std::exception& e) {
-    std::cerr << "haptictwin-device-sim: " << e.what() << "\n";
+    std::cerr << "haptictwin-device-sim: " << app::describeFailure(e) << "\n";
     return 2;
   }
 }

@@ -2,6 +2,7 @@
 // SIGTERM stops it cleanly: the last cycle tells the device to hold, the recording is flushed.
 #include <iostream>
 
+#include "command_line.hpp"
 #include "node_app.hpp"
 #include "stop_signals.hpp"
 
@@ -12,7 +13,7 @@ int main(int argc, char** argv) {
     const std::atomic<bool>& stop = haptictwin::app::installStopSignals();
     return haptictwin::app::runNode(options, stop, std::cout).exit_code;
   } catch (const std::exception& e) {
-    std::cerr << "haptictwin-node: " << e.what() << "\n";
+    std::cerr << "haptictwin-node: " << haptictwin::app::describeFailure(e) << "\n";
     return 2;
   }
 }

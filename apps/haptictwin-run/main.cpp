@@ -40,8 +40,13 @@ int run(int argc, char** argv) {
     return 0;
   }
 
-  const ScriptedWrench script = app::makeScript(r);  // refused here, before any output is staged
-  const std::size_t steps = app::countRunSteps(r);
+  // Refused here, before any output is staged.
+  ScriptedWrench script;
+  std::size_t steps = 0;
+  app::checkOptions([&] {
+    script = app::makeScript(r);
+    steps = app::countRunSteps(r);
+  });
 
   // Every output is checked and staged before the session, so a bad path fails at once; they
   // are published only when the session is complete and right.
@@ -108,10 +113,8 @@ int run(int argc, char** argv) {
 int main(int argc, char** argv) {
   try {
     return run(argc, argv);
-  } catch (const po::error& e) {
-    std::cerr << "haptictwin-run: " << e.what() << " (see --help)\n";
   } catch (const std::exception& e) {
-    std::cerr << "haptictwin-run: " << e.what() << "\n";
+    std::cerr << "haptictwin-run: " << app::describeFailure(e) << "\n";
   }
   return 2;
 }

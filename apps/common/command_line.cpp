@@ -1,0 +1,161 @@
+#include "command_line.hpp"
+
+#include <fstream>
+#include <vector>
+
+#include "haptictwin/errors.hpp"
+#include "haptictwin/io/closest_names.hpp"
+#include "haptictwin/io/quote_input.hpp"
+#include "haptictwin/io/text_lines.hpp"
+#include "key_value_lines.hpp"
+#include "option_table.hpp"
+
+namespace po = boost::program_options;
+
+namespace haptictwin::app {
+namespace {
+
+std::vector<std::string> longNames(const po::options_description& desc) {
+  std::vector<std::string> names;
+  for (const auto& d : desc.options()) {
+    if (!d->long_name().empty()) names.push_back(d->long_name());
+  }
+  return names;
+}
+
+// "; did you mean '--duration'?" for "--duraton=5", or "".
+std::string suggestOption(const std::string& typed, const po::options_description& desc) {
+  std::string name = typed.substr(0, typed.find('='));
+  name.erase(0, name.find_first_not_of('-'));
+  const std::string hint = didYouMean(name, longNames(desc), "--");
+  return hint.empty() ? "" : "; " + hint;
+}
+
+bool isRepeatable(const po::option_description& d) {
+  return dynamic_cast<const po::typed_value<std::vector<std::string>>*>(d.semantic().get()) !=
+         nullptr;
+}
+
+}  // namespace
+
+std::string describeFailure(const std::exception& e) {
+  const bool about_options = dynamic_cast<const CommandLineError*>(&e) != nullptr ||
+                             dynamic_cast<const po::error*>(&e) != nullptr;
+  return std::string(e.what()) + (about_options ? " (see --help)" : "");
+}
+
+void checkOptions(const std::function<void()>& check) {
+  try {
+    check();
+  } catch (const std::invalid_argument& e) {
+    throw CommandLineError(e.what());
+  } catch (const ParameterError& e) {
+    throw CommandLineError(e.what());
+  }
+}
+
+void parseCommandLine(int argc, const char* const* argv, const po::options_description& desc,
+                      po::variables_map& vm, OptionOrigins& origins) {
+  namespace style = po::command_line_style;
+  po::parsed_options parsed(&desc);
+  try {
+    parsed = po::command_line_parser(argc, argv)
+                 .options(desc)
+                 .style(style::default_style & ~style::allow_guessing)
+                 .run();
+    po::store(parsed, vm);
+  } catch (const po::unknown_option& e) {
+    throw CommandLineError(e.what() + suggestOption(e.get_option_name(), desc));
+  } catch (const po::error& e) {
+    throw CommandLineError(e.what());
+  }
+  for (const po::option& o : parsed.options) origins.emplace(o.string_key, OptionOrigin{0, ""});
+}
+
+void parseCommandLine(int argc, const char* const* argv, const po::options_description& desc,
+                      po::variables_map& vm) {
+  OptionOrigins origins;
+  parseCommandLine(argc, argv, desc, vm, origins);
+}
+
+void storeConfig(std::istream& in, const std::string& source, int layer,
+                 const po::options_description& desc, po::variables_map& vm,
+                 OptionOrigins& origins) {
+  KeyValueReader reader(in, source, kMaxConfigLines);
+  po::parsed_options parsed(&desc);
+  std::map<std::string, std::string> lines;  // key -> its lines, "3" or "3,5,9"
+  std::map<std::string, std::string> first_value;
+  for (KeyValueLine kv; reader.next(kv);) {
+    const std::string where = reader.where();
+    if (kv.is_section) {
+      throw CommandLineError(where + ": a config file has no sections, got [" +
+                             shownInput(kv.section) + "]: write the options as key = value lines");
+    }
+    const po::option_description* d = desc.find_nothrow(kv.key, false);
+    if (d == nullptr) {
+      const std::string hint = didYouMean(kv.key, longNames(desc));
+      throw CommandLineError(where + ": unknown key " + quoteInput(kv.key) +
+                             (hint.empty() ? "; the keys are the long options" : "; " + hint));
+    }
+    const std::string line = std::to_string(kv.line);
+    const auto [at, first] = lines.emplace(kv.key, line);
+    if (!first && !isRepeatable(*d)) {
+      throw CommandLineError(where + ": " + quoteInput(kv.key) + " is already set at line " +
+                             at->second + "; a key may appear once (remove one of the lines)");
+    }
+    if (!first) at->second += "," + line;
+    if (isTextValue(*d)) {
+      try {
+        refuseCommentAfterText(where, kv);
+      } catch (const std::runtime_error& e) {
+        throw CommandLineError(e.what());
+      }
+    }
+    try {
+      boost::any scratch;  // the option's own type refuses a bad value here, naming the line
+      d->semantic()->parse(scratch, {kv.value}, true);
+    } catch (const po::error& e) {
+      throw CommandLineError(where + ": " + kv.key + " = " + shownOptionText(kv.value) + ": " +
+                             e.what());
+    }
+    first_value.emplace(kv.key, kv.value);
+    po::option o;
+    o.string_key = kv.key;
+    o.value.push_back(kv.value);
+    o.original_tokens = {kv.key, kv.value};
+    parsed.options.push_back(std::move(o));
+  }
+  po::store(parsed, vm);
+  for (const auto& [key, at] : lines) {
+    const bool once = at.find(',') == std::string::npos;
+    origins.emplace(
+        key, OptionOrigin{layer, source + ":" + at + ": " + key +
+                                     (once ? " = " + shownOptionText(first_value[key]) : "")});
+  }
+}
+
+void storeConfigFile(const std::string& path, int layer, const po::options_description& desc,
+                     po::variables_map& vm, OptionOrigins& origins) {
+  std::ifstream file = openTextInput(path, "a --config file (key = value lines)");
+  storeConfig(file, shownPath(path), layer, desc, vm, origins);
+}
+
+void notifyOptions(const po::options_description& desc, po::variables_map& vm,
+                   const OptionOrigins& origins) {
+  for (auto& [key, value] : vm) {
+    const po::option_description* d = desc.find_nothrow(key, false);
+    if (d == nullptr) continue;  // not an option (a value a caller stored)
+    try {
+      d->semantic()->notify(value.value());
+    } catch (const std::invalid_argument& e) {
+      const auto origin = origins.find(key);
+      std::string what = e.what();
+      if (origin == origins.end() || origin->second.where.empty()) throw CommandLineError(what);
+      const std::string named = "--" + key + ": ";
+      if (what.compare(0, named.size(), named) == 0) what.erase(0, named.size());
+      throw CommandLineError(origin->second.where + ": " + what);
+    }
+  }
+}
+
+}  // namespace haptictwin::app

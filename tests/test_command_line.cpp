@@ -1,0 +1,287 @@
+// The one parse of every tool's options (command_line.hpp), driven with argv arrays and config
+// texts: no abbreviation, "did you mean" for options, keys and enumerated values, config files
+// named by file:line, the layers' precedence, the closed-loop apps' paired limit lists, and
+// "(see --help)" on what the user typed.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "batch_job.hpp"
+#include "batch_manifest.hpp"
+#include "closed_loop_app.hpp"
+#include "command_line.hpp"
+#include "device_sim_options.hpp"
+#include "node_app.hpp"
+#include "run_options.hpp"
+#include "test_support.hpp"
+
+namespace haptictwin {
+namespace {
+
+namespace po = boost::program_options;
+
+using test::argvOf;
+
+// What `parse` throws as a CommandLineError ("" when nothing); another exception fails.
+template <class F>
+std::string commandLineError(F parse) {
+  try {
+    parse();
+  } catch (const app::CommandLineError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// haptictwin-run's parse (parseAppOptions with describeRun); `run` receives the options.
+std::string runError(const std::vector<std::string>& args, app::RunOptions& run) {
+  const po::options_description desc = app::describeRun(run);
+  const std::vector<const char*> argv = argvOf(args);
+  return commandLineError([&] {
+    po::variables_map vm;
+    std::ostringstream out;
+    app::parseAppOptions(static_cast<int>(argv.size()), argv.data(), desc, "config", "", "", "", vm,
+                         out);
+  });
+}
+std::string runError(const std::vector<std::string>& args) {
+  app::RunOptions run;
+  return runError(args, run);
+}
+
+// A closed-loop app's parse (parseScenario) with `builtin` as its built-in scenario.
+std::string scenarioError(const std::vector<std::string>& args, const std::string& builtin,
+                          app::ClosedLoopScenario& s) {
+  const std::vector<const char*> argv = argvOf(args);
+  return commandLineError([&] {
+    std::ostringstream out;
+    app::parseScenario(static_cast<int>(argv.size()), argv.data(), builtin, s, out, "");
+  });
+}
+
+std::string nodeError(const std::vector<std::string>& args) {
+  const std::vector<const char*> argv = argvOf(args);
+  return commandLineError([&] {
+    app::NodeOptions o;
+    std::ostringstream out;
+    app::parseNodeOptions(static_cast<int>(argv.size()), argv.data(), o, out);
+  });
+}
+
+std::string deviceSimError(const std::vector<std::string>& args) {
+  const std::vector<const char*> argv = argvOf(args);
+  return commandLineError([&] {
+    app::DeviceSimOptions o;
+    std::ostringstream out;
+    app::parseDeviceSimOptions(static_cast<int>(argv.size()), argv.data(), o, out);
+  });
+}
+
+// haptictwin-batch's job flags through the shared parse.
+std::string batchError(const std::vector<std::string>& args) {
+  const po::options_description desc = app::describeBatchJobFlags();
+  const std::vector<const char*> argv = argvOf(args);
+  return commandLineError([&] {
+    po::variables_map vm;
+    app::parseCommandLine(static_cast<int>(argv.size()), argv.data(), desc, vm);
+  });
+}
+
+std::string writeFile(const std::string& dir, const std::string& name, const std::string& text) {
+  const std::string path = dir + "/" + name;
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
+std::string readPanda() {
+  return test::readFile(std::string(HAPTICTWIN_SOURCE_DIR) + "/apps/panda/panda.ini");
+}
+
+TEST(CommandLine, AnAbbreviationIsRefusedNamingTheOptionItLooksLike) {
+  // Boost's default style took --dur for --duration.
+  EXPECT_EQ(runError({"--dur", "5"}), "unrecognised option '--dur'; did you mean '--duration'?");
+  EXPECT_EQ(runError({"--duration", "5"}), "");
+}
+
+TEST(CommandLine, EveryToolNamesTheClosestOptionToATypo) {
+  const std::string hint = "unrecognised option '--duraton'; did you mean '--duration'?";
+  EXPECT_EQ(runError({"--duraton", "5"}), hint);
+  EXPECT_EQ(runError({"--duraton=5"}),
+            "unrecognised option '--duraton=5'; did you mean "
+            "'--duration'?");
+  app::ClosedLoopScenario s;
+  EXPECT_EQ(scenarioError({"--duraton", "5"}, "", s), hint);
+  EXPECT_EQ(nodeError({"--duraton", "5"}), hint);
+  EXPECT_EQ(deviceSimError({"--duraton", "5"}), hint);
+  EXPECT_EQ(batchError({"--modle", "panda"}),
+            "unrecognised option '--modle'; did you mean '--model'?");
+  // Nothing close: the message alone.
+  EXPECT_EQ(runError({"--zzzzzzzz"}), "unrecognised option '--zzzzzzzz'");
+}
+
+TEST(CommandLine, ACommandLineErrorPointsToHelpOtherErrorsKeepTheirText) {
+  EXPECT_EQ(app::describeFailure(app::CommandLineError("--x: bad")), "--x: bad (see --help)");
+  EXPECT_EQ(app::describeFailure(po::unknown_option("--x")),
+            "unrecognised option '--x' (see --help)");
+  EXPECT_EQ(app::describeFailure(std::runtime_error("robot.urdf: no such file")),
+            "robot.urdf: no such file");
+  // A value refused by its option and a check after the parse are command-line errors too.
+  EXPECT_EQ(nodeError({"--rate", "0"}).rfind("--rate: ", 0), 0u);
+  EXPECT_EQ(nodeError({"--device", "tcp:1"}),
+            "--device: 'tcp:1' (known: simulated, udp:HOST:PORT)");
+  EXPECT_NE(deviceSimError({"--release", "50%"}).find("--release 50%"), std::string::npos);
+}
+
+TEST(CommandLine, AnEnumeratedValueNamesTheClosestAllowedOne) {
+  EXPECT_EQ(runError({"--profile", "pus"}),
+            "--profile: 'pus' (known: tour, push, zero); did you mean 'push'?");
+  EXPECT_EQ(runError({"--model", "pandaa"}),
+            "--model: 'pandaa' (known: excavator, panda, scara, ur16e); did you mean 'panda'?");
+  EXPECT_NE(runError({"--engine", "simbdy"}).find("did you mean 'simbody'?"), std::string::npos);
+  app::ClosedLoopScenario s;
+  EXPECT_NE(scenarioError({"--target", "randon"}, "", s).find("did you mean 'random'?"),
+            std::string::npos);
+  EXPECT_NE(deviceSimError({"--sensor-reports", "aplied"}).find("did you mean 'applied'?"),
+            std::string::npos);
+  app::BatchJob job;
+  try {
+    app::setJobOption(job, "interpolation", "lineer", "jobs.ini:2 [a]");
+    ADD_FAILURE() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("did you mean 'linear'?"), std::string::npos) << e.what();
+  }
+}
+
+TEST(CommandLine, AConfigFileTypoNamesTheFileTheLineAndTheClosestKey) {
+  const std::string dir = test::tempDir("config-typo");
+  const std::string ini = writeFile(dir, "session.ini", "model = scara\nduraton = 3\n");
+  EXPECT_EQ(runError({"--config", ini}),
+            dir + "/session.ini:2: unknown key 'duraton'; did you mean 'duration'?");
+  // A bad value: file:line, the key and the value, then what is accepted.
+  const std::string bad = writeFile(dir, "bad.ini", "# comment\nm-main = -1\n");
+  EXPECT_EQ(runError({"--config", bad}).rfind(dir + "/bad.ini:2: m-main = -1: -1 kg is outside", 0),
+            0u)
+      << runError({"--config", bad});
+  const std::string zero = writeFile(dir, "zero.ini", "duration = 0\n");
+  EXPECT_EQ(runError({"--config", zero}), dir + "/zero.ini:1: duration = 0: 0 s: must be > 0 s");
+  // A value Boost's own type refuses (a switch): named as well.
+  const std::string flag = writeFile(dir, "flag.ini", "clamp-initial = maybe\n");
+  EXPECT_EQ(runError({"--config", flag}).rfind(dir + "/flag.ini:1: clamp-initial = maybe: ", 0), 0u)
+      << runError({"--config", flag});
+  // The same on the command line names the option as typed.
+  EXPECT_EQ(runError({"--m-main", "-1"}).rfind("--m-main: -1 kg is outside", 0), 0u);
+}
+
+TEST(CommandLine, AConfigKeyGivenTwiceIsRefusedNamingBothLinesARepeatableOneIsNot) {
+  const std::string dir = test::tempDir("config-twice");
+  const std::string ini = writeFile(dir, "twice.ini", "duration = 3\n\nduration = 4\n");
+  EXPECT_EQ(runError({"--config", ini}), dir +
+                                             "/twice.ini:3: 'duration' is already set at line 1; "
+                                             "a key may appear once (remove one of the lines)");
+  app::ClosedLoopScenario s;
+  const std::string waypoints =
+      writeFile(dir, "waypoints.ini", "waypoint = 0,0,0,0,0,0,0\nwaypoint = 1,0.1,0,0,0,0,0\n");
+  EXPECT_EQ(scenarioError({"--config", waypoints}, "", s), "");
+  EXPECT_EQ(s.motion.waypoints.size(), 2u);
+  // A bad one of them names its lines and the value.
+  const std::string bad = writeFile(dir, "badwp.ini", "waypoint = 0,0,0,0,0,0,0\nwaypoint = 1,2\n");
+  app::ClosedLoopScenario t;
+  const std::string error = scenarioError({"--config", bad}, "", t);
+  EXPECT_EQ(error.rfind(dir + "/badwp.ini:1,2: waypoint: ", 0), 0u) << error;
+  EXPECT_NE(error.find("'1,2'"), std::string::npos) << error;
+}
+
+TEST(CommandLine, AConfigFileHasTheManifestsGrammar) {
+  const std::string dir = test::tempDir("config-grammar");
+  app::RunOptions run;
+  // A comment after a number is cut; a '#' inside a value (no blank before it) is kept.
+  const std::string ok = writeFile(
+      dir, "ok.ini", "\xEF\xBB\xBF; comment\r\nduration = 1.5 # s\r\noutput = runs/#3.csv\r\n");
+  EXPECT_EQ(runError({"--config", ok}, run), "");
+  EXPECT_EQ(run.duration_s, 1.5);
+  EXPECT_EQ(run.output, "runs/#3.csv");
+  // After a path, a comment is refused rather than cut (the manifest's rule).
+  const std::string path = writeFile(dir, "path.ini", "output = take #3.csv\n");
+  EXPECT_NE(runError({"--config", path}).find("path.ini:1: 'output' = 'take' is followed by a '#'"),
+            std::string::npos)
+      << runError({"--config", path});
+  const std::string section = writeFile(dir, "section.ini", "[run]\nduration = 1\n");
+  EXPECT_EQ(runError({"--config", section})
+                .rfind(dir + "/section.ini:1: a config file has no "
+                             "sections",
+                       0),
+            0u);
+  const std::string noeq = writeFile(dir, "noeq.ini", "duration 1\n");
+  EXPECT_EQ(commandLineError([&] {
+              try {
+                runError({"--config", noeq});
+              } catch (const std::runtime_error& e) {
+                throw app::CommandLineError(e.what());
+              }
+            }),
+            dir + "/noeq.ini:1: expected key = value, got 'duration 1'");
+}
+
+TEST(CommandLine, TheCommandLineWinsOverTheConfigWhichWinsOverTheBuiltInScenario) {
+  const std::string dir = test::tempDir("config-layers");
+  const std::string builtin = "name = built\nduration = 9\nseed = 3\n";
+  const std::string ini = writeFile(dir, "my.ini", "duration = 4\nseed = 5\n");
+  app::ClosedLoopScenario s;
+  EXPECT_EQ(scenarioError({"--config", ini, "--seed", "6"}, builtin, s), "");
+  EXPECT_EQ(s.name, "built");
+  EXPECT_EQ(s.duration_s, 4.0);
+  EXPECT_EQ(s.motion.seed, 6u);
+}
+
+TEST(CommandLine, AForceListOnAHigherLayerReplacesTheBuiltInMomentsItCannotPairWith) {
+  // README: single options override the scenario; panda.ini lists 4 forces and 4 moments.
+  app::ClosedLoopScenario s;
+  EXPECT_EQ(scenarioError({"--max-hand-force", "15"}, readPanda(), s), "");
+  EXPECT_EQ(s.max_forces, std::vector<double>{15.0});
+  EXPECT_EQ(s.max_moments, std::vector<double>{std::numeric_limits<double>::infinity()});
+  // Both on the command line: both taken.
+  app::ClosedLoopScenario both;
+  EXPECT_EQ(
+      scenarioError({"--max-hand-force", "15", "--max-hand-moment", "1.5"}, readPanda(), both), "");
+  EXPECT_EQ(both.max_moments, std::vector<double>{1.5});
+  // Moments that pair are kept (one for all, as the excavator's scenario gives).
+  app::ClosedLoopScenario kept;
+  EXPECT_EQ(scenarioError({"--max-hand-force", "10,20"},
+                          "max-hand-force = 40\nmax-hand-moment = 5\n", kept),
+            "");
+  EXPECT_EQ(kept.max_moments, (std::vector<double>{5.0, 5.0}));
+  // From a --config file over the built-in scenario: the same rule.
+  const std::string dir = test::tempDir("config-limits");
+  app::ClosedLoopScenario config;
+  EXPECT_EQ(scenarioError({"--config", writeFile(dir, "f.ini", "max-hand-force = 15, 30\n")},
+                          readPanda(), config),
+            "");
+  EXPECT_EQ(config.max_moments.size(), 2u);
+}
+
+TEST(CommandLine, LimitListsThatCannotPairSayWhatToType) {
+  app::ClosedLoopScenario s;
+  EXPECT_EQ(scenarioError({"--max-hand-moment", "1,2"}, readPanda(), s),
+            "--max-hand-moment: 2 values (from the command line) for 4 force limits "
+            "(--max-hand-force, from <built-in scenario>:13: max-hand-force = 10, 20, 40, inf): "
+            "give 4 moment limits, one per force limit, or 1 for all");
+  app::ClosedLoopScenario t;
+  EXPECT_NE(scenarioError({"--max-hand-force", "1,2,3", "--max-hand-moment", "1,2"}, "", t)
+                .find("give 3 moment limits"),
+            std::string::npos);
+}
+
+TEST(CommandLine, AManifestKeyTypoNamesTheClosestKey) {
+  std::istringstream in("[a]\ninput = x.csv\nmodle = panda\n");
+  try {
+    app::readManifest(in, "jobs.ini");
+    ADD_FAILURE() << "accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), "jobs.ini:3 [a]: unknown key 'modle'; did you mean 'model'?");
+  }
+}
+
+}  // namespace
+}  // namespace haptictwin
