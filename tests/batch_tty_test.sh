@@ -34,4 +34,18 @@ printf '[x\033[2Jy]\nmodel = panda\ninput = %s/log.csv\noutput = %s/esc.csv\n' "
 "$BATCH" --manifest "$WORK/esc.ini" >"$WORK/err" 2>&1 || fail "the escaped-name job failed"
 grep -qF $'\033[2J' "$WORK/err" && fail "a job name was printed raw"
 grep -qF 'x\x1b[2Jy' "$WORK/err" || fail "the job name is not shown escaped"
+# Its flags go through the one parse (command_line.hpp): an error names the option as typed and
+# points to --help.
+batch_error() {
+  local needle=$1; shift
+  "$BATCH" "$@" >"$WORK/err" 2>&1
+  local rc=$?
+  [ "$rc" = 2 ] || fail "exit $rc for $*"
+  grep -qF -- "$needle" "$WORK/err" || fail "'$needle' not in the message for $*"
+}
+batch_error "unrecognised option '--modle'; did you mean '--model'? (see --help)" --modle panda
+batch_error "--dt: dt = 0 s is not a control period" --input "$WORK/log.csv" --output "$WORK/o.csv" --dt 0
+grep -qF "(see --help)" "$WORK/err" || fail "--dt 0 does not point to --help"
+batch_error "--kind: 'target' (known: wrench-log, target-path); did you mean 'target-path'? (see --help)" \
+  --input "$WORK/log.csv" --output "$WORK/o.csv" --kind target
 echo "batch tty ok"

@@ -41,6 +41,14 @@ trap 'rm -f "$ERR" "$KEY"' EXIT
 echo 00112233445566778899aabbccddeeff > "$KEY"
 chmod 644 "$KEY"
 expect "run: chmod 600 $KEY" --key-file "$KEY"
+# One parse for every tool (command_line.hpp): a typo or an abbreviation names the option meant,
+# and a command-line error points to --help.
+expect "unrecognised option '--lisen'; did you mean '--listen'? (see --help)" --lisen x
+expect "unrecognised option '--dur'; did you mean '--duration'? (see --help)" --dur 1
+timeout 20 "$SIM" --realtime false --listen nohost >/dev/null 2>"$ERR"
+[ $? = 2 ] || fail "--listen nohost did not exit 2"
+grep -qF -- "--listen: expected HOST:PORT with a port in 0..65535, got 'nohost' (see --help)" "$ERR" ||
+  fail "--listen nohost: $(cat "$ERR")"
 # Loopback unless another address is given (issue 14): the default is the loopback address.
 HELP=$("$SIM" --help)
 grep -qF -- "--listen arg (=127.0.0.1:47000)" <<<"$HELP" || fail "--listen's default is not 127.0.0.1:47000"

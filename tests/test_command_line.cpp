@@ -283,5 +283,47 @@ TEST(CommandLine, AManifestKeyTypoNamesTheClosestKey) {
   }
 }
 
+TEST(CommandLine, AddressesAndPosesAreRefusedAtTheParseNamingTheOption) {
+  // They were parsed when the session started, so the message did not point to --help.
+  EXPECT_EQ(nodeError({"--device", "udp:nohost"}),
+            "--device: expected HOST:PORT with a port in 0..65535, got 'nohost'");
+  EXPECT_EQ(nodeError({"--device", "udp:127.0.0.1:1", "--bind", "5"}),
+            "--bind: expected HOST:PORT with a port in 0..65535, got '5'");
+  EXPECT_EQ(nodeError({"--sim-start-offset", "1,2"}),
+            "--sim-start-offset: expected 6 numbers, got 2 in '1,2'");
+  EXPECT_EQ(deviceSimError({"--listen", "nohost"}),
+            "--listen: expected HOST:PORT with a port in 0..65535, got 'nohost'");
+  // Limits name the options, never a C++ field.
+  EXPECT_EQ(nodeError({"--saturate-force", "3000"}),
+            "--reject-force 1000 N must be above --saturate-force 3000 N");
+  // A batch flag is named as typed, not as a manifest line.
+  app::BatchJob job;
+  try {
+    app::setJobOption(job, "kind", "target", "--kind");
+    ADD_FAILURE() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "--kind: 'target' (known: wrench-log, target-path); did you mean 'target-path'?");
+  }
+}
+
+TEST(CommandLine, TheNodeDocsConfigExampleParsesAsWritten) {
+  // docs/node.md's node.ini, with its trailing comments.
+  const std::string doc = test::readFile(std::string(HAPTICTWIN_SOURCE_DIR) + "/docs/node.md");
+  const std::size_t begin = doc.find("# node.ini\n");
+  ASSERT_NE(begin, std::string::npos);
+  const std::string ini = doc.substr(begin, doc.find("```", begin) - begin);
+  const std::string path = writeFile(test::tempDir("node-doc"), "node.ini", ini);
+  const std::vector<std::string> args = {"--config", path};
+  const std::vector<const char*> argv = argvOf(args);
+  app::NodeOptions o;
+  std::ostringstream out;
+  ASSERT_TRUE(app::parseNodeOptions(static_cast<int>(argv.size()), argv.data(), o, out));
+  EXPECT_EQ(o.node.rate_hz, 500.0);
+  EXPECT_EQ(o.device, "udp:192.168.1.20:47000");
+  EXPECT_EQ(o.settings.at("cutoff"), "20");
+  EXPECT_EQ(o.settings.at("max-speed"), "0.5");
+}
+
 }  // namespace
 }  // namespace haptictwin

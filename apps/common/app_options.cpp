@@ -50,6 +50,10 @@ Eigen::Isometry3d parsePose(const std::string& option, const std::string& text) 
   return makePose(v[0], v[1], v[2], v[3], v[4], v[5]);
 }
 
+void checkPoseText(const std::string& text) {
+  parsePose("", text);
+}
+
 std::string sessionDurationProblem(double duration_s) {
   return duration_s > 0.0 ? "" : shortestText(duration_s) + " s: must be > 0 s";
 }

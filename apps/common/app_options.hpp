@@ -42,6 +42,10 @@ Eigen::Isometry3d makePose(double x, double y, double z, double roll, double pit
 /// Parses "x,y,z,roll,pitch,yaw" (m, rad; roll-pitch-yaw as URDF) into a pose.
 Eigen::Isometry3d parsePose(const std::string& option, const std::string& text);
 
+/// Refuses (std::invalid_argument, without naming the option: setEntry does) a text that is not
+/// a pose x,y,z (m),roll,pitch,yaw (rad): an option's check at the parse.
+void checkPoseText(const std::string& text);
+
 /// Throws std::invalid_argument "--duration: <value> s: must be > 0 s" unless duration_s (s) is
 /// positive: the one check of a session's --duration (haptictwin-run, the closed-loop apps).
 void checkSessionDuration(double duration_s);

@@ -55,7 +55,10 @@ void pairHandLimits(ClosedLoopScenario& s, const OptionOrigins& origins) {
         "--max-hand-moment: " + std::to_string(s.max_moments.size()) + " values (from " +
         from(moments) + ") for " + std::to_string(s.max_forces.size()) +
         " force limits (--max-hand-force, from " + from(forces) + "): give " +
-        std::to_string(s.max_forces.size()) + " moment limits, one per force limit, or 1 for all");
+        (s.max_forces.size() == 1
+             ? std::string("1 moment limit")
+             : std::to_string(s.max_forces.size()) + " moment limits, one per force limit, or 1 "
+                                                     "for all"));
   }
 }
 

@@ -71,7 +71,8 @@ po::options_description describeNode(NodeOptions& o) {
   addOptions(sim, handMotionTable(), o.motion);
   static const OptionTable<N> start = {textEntry<N>(
       "sim-start-offset", HT_MEMBER(N, sim_start_offset),
-      "the simulated flange starts at the twin's pose plus x,y,z (m),roll,pitch,yaw (rad)")};
+      "the simulated flange starts at the twin's pose plus x,y,z (m),roll,pitch,yaw (rad)",
+      checkPoseText)};
   addOptions(sim, start, o);
   po::options_description views("Views (docs/visual.md)");
   addViewOptions(views, o.view);
@@ -96,6 +97,10 @@ void checkNodeOptions(NodeOptions& o) {
   if (o.device != "simulated" && o.device.rfind("udp:", 0) != 0) {
     throw std::invalid_argument("--device: " + quoteInput(o.device) +
                                 " (known: simulated, udp:HOST:PORT)");
+  }
+  if (o.device != "simulated") {  // the addresses' text now; they are resolved at the bind
+    parseHostPort("device", o.device.substr(4));
+    parseHostPort("bind", o.bind);
   }
   if (!o.key_file.empty() && o.device == "simulated") {
     throw std::invalid_argument(

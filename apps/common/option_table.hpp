@@ -203,8 +203,9 @@ std::vector<std::string> tableKeys(const OptionTable<S>& table) {
 [[noreturn]] void throwUnknownKey(const std::string& key, const std::vector<std::string>& known,
                                   const std::string& where);
 
-/// Sets `key` of `target` from `text` (a manifest line); an unknown key is refused listing the
-/// known ones. Errors are prefixed "<where>: <key> = <value>: ".
+/// Sets `key` of `target` from `text` (a manifest line); an unknown key is refused naming the
+/// closest ones. Errors are prefixed "<where>: <key> = <value>: ", or "--key: " when `where` is
+/// the option itself (a flag on the command line).
 template <class S>
 void setOption(const OptionTable<S>& table, S& target, const std::string& key,
                const std::string& text, const std::string& where) {
@@ -213,7 +214,8 @@ void setOption(const OptionTable<S>& table, S& target, const std::string& key,
   if (e->kind == OptionKind::kList) {
     throw std::invalid_argument(where + ": " + key + " is repeatable on the command line only");
   }
-  setEntry(*e, target, text, where + ": " + key + " = " + shownOptionText(text));
+  setEntry(*e, target, text,
+           where == "--" + key ? where : where + ": " + key + " = " + shownOptionText(text));
 }
 
 // --- Entry builders: the parsers are defined once (option_table.cpp). ---------------------------

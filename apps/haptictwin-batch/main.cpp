@@ -83,9 +83,12 @@ int run(int argc, char** argv) {
   } else {
     BatchJob job;
     job.where = "command line";
-    for (const std::string& key : jobOptionKeys()) {
-      if (vm.count(key)) setJobOption(job, key, vm[key].as<std::string>(), "--" + key);
-    }
+    checkOptions([&] {
+      for (const std::string& key : jobOptionKeys()) {
+        if (vm.count(key)) setJobOption(job, key, vm[key].as<std::string>(), "--" + key);
+      }
+      haptictwin::checkControlPeriod(job.dt_s, job.twin.params.max_dt_s, "--dt");  // as typed
+    });
     if (job.name.empty()) job.name = job.output;
     checkJob(job);
     jobs.push_back(job);

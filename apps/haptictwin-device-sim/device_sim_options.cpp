@@ -2,6 +2,7 @@
 
 #include "app_options.hpp"
 #include "command_line.hpp"
+#include "haptictwin/io/host_port.hpp"
 #include "option_tables_node.hpp"
 #include "option_tables_session.hpp"
 
@@ -12,12 +13,6 @@ namespace po = boost::program_options;
 namespace {
 
 using D = DeviceSimOptions;
-
-/// A pose's text (x,y,z,roll,pitch,yaw), refused at parse when it is not one; setEntry names
-/// the option.
-void checkPose(const std::string& text) {
-  parsePose("", text);
-}
 
 OptionTable<D> makeDeviceSimTable() {
   const OptionTable<DeviceLinkConfig> link = {numberEntry<DeviceLinkConfig>(
@@ -35,7 +30,7 @@ OptionTable<D> makeDeviceSimTable() {
       textEntry<D>("start-pose", HT_MEMBER(D, start_pose),
                    "the flange's pose in H at start: x,y,z (m),roll,pitch,yaw (rad); the default "
                    "is 3.3 cm from the built-in Panda twin's home flange pose",
-                   checkPose),
+                   checkPoseText),
       servedDurationEntry<D>(HT_MEMBER(D, duration_s), ""),
       realtimeEntry<D>(HT_MEMBER(D, realtime)),
       flagEntry<D>("exit-on-stop", HT_MEMBER(D, exit_on_stop),
@@ -67,7 +62,7 @@ OptionTable<Faults> makeFaultTable() {
       textEntry<F>("restart-offset", HT_MEMBER(F, restart_offset),
                    "the robot's pose after the restart, relative to where it was: x,y,z (m), "
                    "roll,pitch,yaw (rad) in H",
-                   checkPose),
+                   checkPoseText),
       countEntry<F, unsigned>("fault-seed", HT_MEMBER(F, seed), kDimensionless,
                               "seed of the faults", 0, ~0u),
   };
@@ -122,6 +117,7 @@ bool parseDeviceSimOptions(int argc, const char* const* argv, DeviceSimOptions& 
 }
 
 void finishDeviceSimOptions(DeviceSimOptions& o) {
+  parseHostPort("listen", o.listen);  // the text now; the address is resolved at the bind
   o.hand.release_time_s = releaseTimeIn(o.release, o.duration_s);
   o.robot.validate();
   o.hand.validate();
