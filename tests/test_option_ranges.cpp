@@ -36,9 +36,9 @@ std::string errorFor(const std::vector<std::string>& args) {
   po::options_description desc = app::describeScenario(s);
   const std::vector<const char*> argv = argvOf(args);
   try {
-    po::variables_map vm;
-    po::store(po::parse_command_line(static_cast<int>(argv.size()), argv.data(), desc), vm);
-    po::notify(vm);
+    po::variables_map vm;  // the tools' own parse (command_line.hpp)
+    app::parseCommandLine(static_cast<int>(argv.size()), argv.data(), desc, vm);
+    app::notifyOptions(desc, vm, {});
   } catch (const std::exception& e) {
     return e.what();
   }
