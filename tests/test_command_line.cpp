@@ -207,6 +207,9 @@ TEST(CommandLine, AConfigFileHasTheManifestsGrammar) {
   EXPECT_NE(runError({"--config", path}).find("path.ini:1: 'output' = 'take' is followed by a '#'"),
             std::string::npos)
       << runError({"--config", path});
+  EXPECT_NE(
+      runError({"--config", path}).find("(a value of output that contains \" #\" cannot be given)"),
+      std::string::npos);
   const std::string section = writeFile(dir, "section.ini", "[run]\nduration = 1\n");
   EXPECT_EQ(runError({"--config", section})
                 .rfind(dir + "/section.ini:1: a config file has no "
@@ -293,6 +296,10 @@ TEST(CommandLine, AddressesAndPosesAreRefusedAtTheParseNamingTheOption) {
             "--sim-start-offset: expected 6 numbers, got 2 in '1,2'");
   EXPECT_EQ(deviceSimError({"--listen", "nohost"}),
             "--listen: expected HOST:PORT with a port in 0..65535, got 'nohost'");
+  // A rate below the twin's longest step says what to give, not a C++ field (max_dt).
+  EXPECT_EQ(nodeError({"--rate", "5", "--watchdog", "1"}),
+            "--rate: 5 Hz is a step of 0.2 s, longer than the twin's longest step (0.1 s): give "
+            "--rate 10 Hz or more");
   // Limits name the options, never a C++ field.
   EXPECT_EQ(nodeError({"--saturate-force", "3000"}),
             "--reject-force 1000 N must be above --saturate-force 3000 N");

@@ -68,7 +68,7 @@ void refuseCommentAfterText(const std::string& where, const KeyValueLine& kv) {
   if (!kv.comment_cut) return;
   throw std::runtime_error(where + ": " + quoteInput(kv.key) + " = " + quoteInput(kv.value) +
                            " is followed by a '#' after a blank, which would be cut as a "
-                           "comment: write the comment on a line of its own (a " +
+                           "comment: write the comment on a line of its own (a value of " +
                            kv.key + " that contains \" #\" cannot be given)");
 }
 

@@ -130,8 +130,11 @@ void checkNodeOptions(NodeOptions& o) {
                                 " N m): the twin would refuse what the conditioner passes");
   }
   if (1.0 / o.node.rate_hz > o.twin.params.max_dt_s) {
-    throw std::invalid_argument("--rate: " + shortestText(o.node.rate_hz) +
-                                " Hz is a step longer than the twin's max_dt");
+    throw std::invalid_argument("--rate: " + shortestText(o.node.rate_hz) + " Hz is a step of " +
+                                shortestText(1.0 / o.node.rate_hz) +
+                                " s, longer than the twin's longest step (" +
+                                shortestText(o.twin.params.max_dt_s) + " s): give --rate " +
+                                shortestText(1.0 / o.twin.params.max_dt_s) + " Hz or more");
   }
 }
 
