@@ -19,15 +19,24 @@ expect() {
   [ "$rc" = 2 ] || fail "exit $rc for $*"
   grep -qF -- "$needle" "$WORK/err" || fail "'$needle' not in the message for $*"
 }
-expect "/nonexistent-dir/x.csv: cannot create file" --duration 30 -o /nonexistent-dir/x.csv
+# A missing directory is created (issue 22); one that cannot be (under a regular file) fails
+# before the session, naming the output, the directory and the reason.
+printf 'a file\n' >"$WORK/file"
+expect "$WORK/file/x.csv: cannot create its directory $WORK/file (Not a directory)" \
+  --duration 30 -o "$WORK/file/x.csv"
 grep -q "steps of" "$WORK/err" && fail "the session ran before -o was checked"
 # Every output is staged at start, --wrench-log too (issue 14: it was created at the end, where
 # a descriptor shortage lost the whole session).
-expect "/nonexistent-dir/w.csv: cannot create file" --duration 30 -o "$WORK/w.csv" \
-  --wrench-log /nonexistent-dir/w.csv
+expect "$WORK/file/w.csv: cannot create its directory" --duration 30 -o "$WORK/w.csv" \
+  --wrench-log "$WORK/file/w.csv"
 grep -q "steps of" "$WORK/err" && fail "the session ran before --wrench-log was staged"
 # A path with control bytes is echoed escaped, not raw to the terminal.
-expect "'/nonexistent-dir/\\x1b[2J.csv': cannot create file" --duration 1 -o $'/nonexistent-dir/\x1b[2J.csv'
+expect "'$WORK/file/\\x1b[2J.csv': cannot create its directory" --duration 1 \
+  -o "$WORK/file/"$'\x1b[2J.csv'
+"$RUN" --plot false --duration 0.01 -o "$WORK/new/dir/x.csv" --wrench-log "$WORK/new/w/w.csv" \
+  >"$WORK/out" 2>"$WORK/err" || fail "missing output directories were not created"
+[ -f "$WORK/new/dir/x.csv" ] && [ -f "$WORK/new/dir/x.json" ] && [ -f "$WORK/new/w/w.csv" ] ||
+  fail "the outputs are not in the created directories"
 echo kept >"$WORK/kept.csv"
 ln -s "$WORK/kept.csv" "$WORK/link.csv"
 expect "refusing to write the output over a symbolic link" --duration 1 -o "$WORK/link.csv"

@@ -239,8 +239,10 @@ TEST(BatchBadInput, UnknownLinkInitialQOutsideLimitsAndBadUrdf) {
 TEST(BatchBadInput, UnwritableOutputDirectoryLeavesNothing) {
   const std::string dir = tempDir("unwritable");
   writeWrenchLogCsv(dir + "/good.csv", tourLog(0.2));
-  BatchJob job = wrenchJob("/nonexistent-dir/sub", "out", dir + "/good.csv");
-  expectFailure(job, {"/nonexistent-dir/sub/out.csv", "cannot create"});
+  // A missing directory is created (issue 22): one under a regular file cannot be.
+  writeText(dir + "/file", "a file\n");
+  BatchJob job = wrenchJob(dir + "/file/sub", "out", dir + "/good.csv");
+  expectFailure(job, {dir + "/file/sub/out.csv", "cannot create its directory", "Not a directory"});
 }
 
 TEST(BatchBadInput, AFailedJobLeavesAnExistingOutputUntouched) {

@@ -10,6 +10,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "batch_job.hpp"
 #include "batch_manifest.hpp"
@@ -23,6 +24,7 @@
 #include "haptictwin/model/builtin_models.hpp"
 #include "haptictwin/sim/scripted_wrench.hpp"
 #include "haptictwin/util/step_count.hpp"
+#include "node_app.hpp"
 #include "sidecar.hpp"
 #include "test_support.hpp"
 
@@ -399,6 +401,85 @@ TEST(BatchTwinHealth, RefusedInputsAreCountedAndReported) {
   ASSERT_TRUE(r.ok) << r.error;
   EXPECT_EQ(r.refused_steps, 10u);  // the steps from t = 0.01 s to 0.019 s hold that sample
   EXPECT_NE(r.limits_hit.find("10 refused inputs"), std::string::npos) << r.limits_hit;
+}
+
+// docs/batch.md's manifest writes out/...: the missing directories are created by the up-front
+// check, once every output passed it, so a job never fails after simulating for want of one.
+TEST(OutputDirectories, MissingOutputDirectoriesAreCreatedBeforeAnyJobRuns) {
+  const std::string dir = tempDir("mkdirs");
+  const std::string log = writeTourLog(dir + "/log.csv", 0.05);
+  BatchJob a = wrenchJob(dir + "/out/deep", "a", log), b = wrenchJob(dir + "/out", "b", log);
+  b.waypoint_tolerance = 0.01;
+  const std::vector<JobResult> r = app::runBatchJobs({a, b}, {0, 1}, 1, nullptr, nullptr);
+  for (const JobResult& one : r) EXPECT_TRUE(one.ok) << one.error;
+  EXPECT_TRUE(fs::is_regular_file(a.output));
+  EXPECT_TRUE(fs::is_regular_file(dir + "/out/b.waypoints.csv"));
+  // A refused manifest creates nothing: the check of every output comes first.
+  BatchJob c = wrenchJob(dir + "/never", "c", log), d = wrenchJob(dir + "/never", "c", log);
+  EXPECT_THROW(app::checkJobOutputs({c, d}), std::runtime_error);
+  EXPECT_FALSE(fs::exists(dir + "/never"));
+}
+
+// A directory that cannot be created stops the run before any job, naming the job, the output,
+// the directory and the reason; the other jobs' outputs are not written.
+TEST(OutputDirectories, AnOutputDirectoryThatCannotBeCreatedIsRefusedBeforeAnyJobRuns) {
+  const std::string dir = tempDir("nomkdir");
+  const std::string log = writeTourLog(dir + "/log.csv", 0.05);
+  writeText(dir + "/file", "a regular file where a directory is expected\n");
+  fs::create_symlink("loop", dir + "/loop");  // a symbolic link to itself
+  struct Case {
+    std::string parent, reason;
+  };
+  std::vector<Case> cases = {{dir + "/file/sub", "Not a directory"},
+                             {dir + "/loop/sub", "Too many levels of symbolic links"}};
+  if (::geteuid() != 0) {  // root may write anywhere: no permission can be refused to it
+    fs::create_directories(dir + "/locked");
+    fs::permissions(dir + "/locked", fs::perms::owner_read | fs::perms::owner_exec);
+    cases.push_back({dir + "/locked/sub", "Permission denied"});
+  }
+  for (const Case& c : cases) {
+    const BatchJob good = wrenchJob(dir, "good", log), bad = wrenchJob(c.parent, "bad", log);
+    try {
+      app::runBatchJobs({good, bad}, {0, 1}, 1, nullptr, nullptr);
+      ADD_FAILURE() << c.parent << ": not refused";
+    } catch (const std::runtime_error& e) {
+      const std::string msg = e.what();
+      for (const std::string& needle : {bad.where + ": trajectory: " + bad.output,
+                                        "cannot create its directory " + c.parent, c.reason}) {
+        EXPECT_NE(msg.find(needle), std::string::npos) << needle << " not in: " << msg;
+      }
+    }
+    EXPECT_FALSE(fs::exists(good.output)) << "a job ran before the check";
+  }
+  std::error_code absent;  // created only when not root
+  fs::permissions(dir + "/locked", fs::perms::owner_all, fs::perm_options::add, absent);
+}
+
+// The node creates its --output's directory, after its other checks passed, and refuses one
+// that cannot be created naming the option.
+TEST(OutputDirectories, TheNodeCreatesItsOutputDirectoryOrNamesTheOption) {
+  const std::string dir = tempDir("nodemkdir");
+  writeText(dir + "/file", "x\n");
+  const auto parse = [](const std::vector<std::string>& args) {
+    std::vector<const char*> argv = {"haptictwin-node"};
+    for (const std::string& a : args) argv.push_back(a.c_str());
+    app::NodeOptions o;
+    std::ostringstream out;
+    return app::parseNodeOptions(static_cast<int>(argv.size()), argv.data(), o, out);
+  };
+  EXPECT_TRUE(parse({"--output", dir + "/sessions/live.csv"}));
+  EXPECT_TRUE(fs::is_directory(dir + "/sessions"));
+  EXPECT_ANY_THROW(parse({"--output", dir + "/refused/live.csv", "--rate", "10"}));
+  EXPECT_FALSE(fs::exists(dir + "/refused")) << "created for refused options";
+  try {
+    parse({"--output", dir + "/file/live.csv"});
+    ADD_FAILURE() << "a directory under a file was not refused";
+  } catch (const std::invalid_argument& e) {
+    const std::string msg = e.what();
+    EXPECT_EQ(msg.rfind("--output: " + dir + "/file/live.csv: cannot create its directory", 0), 0u)
+        << msg;
+    EXPECT_NE(msg.find("Not a directory"), std::string::npos) << msg;
+  }
 }
 
 }  // namespace

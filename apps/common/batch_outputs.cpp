@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <map>
+#include <set>
 #include <stdexcept>
 
 #include "app_options.hpp"
@@ -57,6 +58,18 @@ std::string normalisedOutputPath(const std::string& path) {
   return (fs::weakly_canonical(p.parent_path(), ec) / p.filename()).string();
 }
 
+void createOutputDirectory(const std::string& output) {
+  const fs::path dir = fs::path(output).parent_path();
+  if (dir.empty()) return;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) {
+    throw std::runtime_error(shownPath(output) + ": cannot create its directory " +
+                             shownPath(dir.string()) + " (" + ec.message() +
+                             "): create it yourself, or choose an output in another directory");
+  }
+}
+
 std::vector<JobOutputFile> jobOutputFiles(const BatchJob& job) {
   const std::string stem = stemOf(job.output);
   std::vector<JobOutputFile> files = {{job.output, "trajectory"}};
@@ -94,6 +107,17 @@ void checkJobOutputs(const std::vector<BatchJob>& jobs) {
                                  " (" + shownPath(in->path) +
                                  "): writing it would destroy that input; choose another output");
       }
+    }
+  }
+  // Every output of a job shares the trajectory's directory; each directory is created once
+  // (a look-up per job at the limit of 100,000 jobs, not a system call).
+  std::set<std::string> made;
+  for (const BatchJob& job : jobs) {
+    if (!made.insert(fs::path(job.output).parent_path().string()).second) continue;
+    try {
+      createOutputDirectory(job.output);
+    } catch (const std::exception& e) {
+      throw std::runtime_error(job.where + ": trajectory: " + e.what());
     }
   }
 }

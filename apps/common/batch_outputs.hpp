@@ -50,10 +50,18 @@ class InputIndex {
 /// waypoint-tolerance > 0), and the sidecar <stem>.json, which is published last.
 std::vector<JobOutputFile> jobOutputFiles(const BatchJob& job);
 
+/// Creates the missing directories above `output` (as the closed-loop apps' --output-dir does), so
+/// that a run never fails after its simulation for want of a directory. Throws std::runtime_error
+/// naming the output, the directory and the reason (a parent that is a file, a loop of symbolic
+/// links, no permission) when they cannot be created. The one rule of batch, run and the node.
+void createOutputDirectory(const std::string& output);
+
 /// Throws std::runtime_error naming both jobs (where they are defined) and both paths when two
 /// outputs of `jobs` are the same file (same real directory, same name), when an output is a
 /// job's input or URDF (also under another name: same device and inode), or when an output
-/// exists and is not a regular file.
+/// exists and is not a regular file. When all pass, creates the outputs' missing directories
+/// (createOutputDirectory; its error names the job), so that nothing is created for a refused
+/// manifest and no job simulates towards a directory that cannot exist.
 void checkJobOutputs(const std::vector<BatchJob>& jobs);
 
 }  // namespace haptictwin::app

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <thread>
 
+#include "batch_outputs.hpp"
 #include "haptictwin/errors.hpp"
 #include "haptictwin/io/atomic_file.hpp"
 #include "haptictwin/io/host_port.hpp"
@@ -127,12 +128,6 @@ bool parseNodeOptions(int argc, const char* const* argv, NodeOptions& o, std::os
     throw std::invalid_argument("--output: " + quoteInput(o.output, kMaxQuotedPathBytes) +
                                 " must name a CSV file, not a directory");
   }
-  const std::filesystem::path out_dir = out_path.has_parent_path() ? out_path.parent_path() : ".";
-  if (!std::filesystem::is_directory(out_dir)) {
-    throw std::invalid_argument("--output: directory " +
-                                quoteInput(out_dir.string(), kMaxQuotedPathBytes) +
-                                " does not exist");
-  }
   if (o.node.sensor.max_force_N > o.twin.params.max_force_N ||
       o.node.sensor.max_moment_Nm > o.twin.params.max_moment_Nm) {
     throw std::invalid_argument("--saturate-force/--saturate-moment (" +
@@ -146,6 +141,11 @@ bool parseNodeOptions(int argc, const char* const* argv, NodeOptions& o, std::os
   if (1.0 / o.node.rate_hz > o.twin.params.max_dt_s) {
     throw std::invalid_argument("--rate: " + shortestText(o.node.rate_hz) +
                                 " Hz is a step longer than the twin's max_dt");
+  }
+  try {  // last: nothing is created for options refused above
+    createOutputDirectory(o.output);
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(std::string("--output: ") + e.what());
   }
   return true;
 }

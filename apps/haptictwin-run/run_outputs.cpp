@@ -30,6 +30,7 @@ RunOutputs stageRunOutputs(const RunOutputPaths& paths, const InputIndex& inputs
                                   "): writing it would destroy that input; choose another output");
     }
   }
+  for (const std::string& output : outputs) createOutputDirectory(output);  // all checks passed
   RunOutputs files;
   files.trajectory = std::make_unique<StagedFile>(paths.trajectory);
   files.summary = std::make_unique<StagedFile>(paths.summary);

@@ -28,7 +28,8 @@ struct RunOutputs {
 };
 
 /// Checks every output (a refused target, two outputs on the same file, an output that is one
-/// of `inputs`; throws std::invalid_argument naming the paths and the options) and stages them.
+/// of `inputs`; throws std::invalid_argument naming the paths and the options), creates their
+/// missing directories (createOutputDirectory) and stages them.
 /// Leftovers of dead processes are removed and reported on `log`.
 RunOutputs stageRunOutputs(const RunOutputPaths& paths, const InputIndex& inputs,
                            std::ostream& log);
