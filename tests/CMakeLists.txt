@@ -182,3 +182,14 @@ if(HAPTICTWIN_BUILD_APPS)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/batch_tty_test.sh $<TARGET_FILE:haptictwin-batch>)
   set_tests_properties(BatchTerminal PROPERTIES TIMEOUT 60 PASS_REGULAR_EXPRESSION "batch tty ok")
 endif()
+
+# README's and docs' example commands as written, in a temporary directory laid out like a
+# checkout (issue 22; the rules for commands that cannot run unattended are in the script).
+# The docs use ports 8080 and 47000: alone.
+if(HAPTICTWIN_BUILD_APPS AND HT_PYTHON3)
+  add_test(NAME DocsExamples
+    COMMAND ${HT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/docs_examples_test.py ${CMAKE_SOURCE_DIR}
+            ${CMAKE_BINARY_DIR})
+  set_tests_properties(DocsExamples PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE LABELS docs
+    PASS_REGULAR_EXPRESSION "docs examples ok")
+endif()

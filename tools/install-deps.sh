@@ -46,6 +46,8 @@ PACKAGES=(
   libssl-dev
   # nlohmann-json: every JSON we write and read (summaries, sidecars, the node's report, views).
   nlohmann-json3-dev
+  # Python 3: the test that runs the docs' example commands (tests/docs_examples_test.py).
+  python3
 )
 
 missing_packages() {

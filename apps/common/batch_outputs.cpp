@@ -66,7 +66,8 @@ void createOutputDirectory(const std::string& output) {
   if (ec) {
     throw std::runtime_error(shownPath(output) + ": cannot create its directory " +
                              shownPath(dir.string()) + " (" + ec.message() +
-                             "): create it yourself, or choose an output in another directory");
+                             "): make it a directory you can write to, or choose an output in "
+                             "another directory");
   }
 }
 
