@@ -34,7 +34,8 @@ CTRL_C_AFTER_S = 5   # a session interrupted as a user would: ramp and tare take
 RULES = {
     "setup": "the set-up and test commands are what CI runs (.ci/run); not run from a test",
     "shared": "needs ../shared (the paper's URDF corpus), absent here",
-    "bench": "a benchmark, built only with -DHAPTICTWIN_BUILD_BENCHMARKS=ON",
+    "bench": "a benchmark: a timing measurement of a minute or more on a quiet machine, run by "
+             "hand (docs/performance.md), not by this test",
     "help": "--help: exit 0 and a non-empty listing",
     "background": "'&': started in the background; it must exit 0 after the next command "
                   "(--exit-on-stop)",
@@ -296,10 +297,13 @@ class Runner:
             return self.fail(where, "(Slurm script)", "expected --array, --cpus-per-task and "
                              "one srun line")
         count = int(array.group(2)) - int(array.group(1)) + 1
-        self.env.update(SLURM_CPUS_PER_TASK=cpus.group(1), SLURM_ARRAY_TASK_ID=array.group(1),
-                        SLURM_ARRAY_TASK_COUNT=str(count))
+        slurm = dict(SLURM_CPUS_PER_TASK=cpus.group(1), SLURM_ARRAY_TASK_ID=array.group(1),
+                     SLURM_ARRAY_TASK_COUNT=str(count))
         print("%s: %s" % (where, RULES["slurm"]))
+        self.env.update(slurm)
         self.run(where, srun[0][len("srun "):])
+        for name in slurm:  # for this script only
+            del self.env[name]
 
 
 def shutil_which(name):
