@@ -39,5 +39,16 @@ TEST(BuiltinModels, ScaleOverrideAndUnknownName) {
   }
 }
 
+TEST(BuiltinModels, AMistypedNameGetsTheClosestBuiltIn) {
+  try {
+    getBuiltinModel("scarra");
+    FAIL();
+  } catch (const ModelError& e) {
+    EXPECT_NE(std::string(e.what()).find("no built-in model 'scarra'; did you mean 'scara'?"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace haptictwin

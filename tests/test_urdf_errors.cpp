@@ -114,9 +114,51 @@ TEST(UrdfErrors, MimicJointInTheChainIsRejected) {
   expectModelError(path, {}, {path + ":5:", "joint 'j2'", "mimic"});
 }
 
-TEST(UrdfErrors, UnknownTipLinkIsNamedAndTheLinksListed) {
-  expectModelError(test::modelPath("panda"), {"", "no_such_link", 1.0},
-                   {"panda.urdf", "tip link 'no_such_link'", "panda_link0"});
+TEST(UrdfErrors, UnknownTipLinkIsNamedWithTheClosestAndTheLeaves) {
+  // panda_link8 is a leaf; panda_link0 is the root, no leaf, and not close to the typo.
+  expectModelError(test::modelPath("panda"), {"", "panda_lnk8", 1.0},
+                   {"panda.urdf: tip link 'panda_lnk8' is not in the URDF: closest 'panda_link8'",
+                    "the tree's leaves (tips of chains): ", "'panda_link8'", "links in the URDF"});
+  expectModelError(test::modelPath("panda"), {"", "zzz", 1.0},
+                   {"tip link 'zzz' is not in the URDF: no link has a similar name"});
+}
+
+TEST(UrdfErrors, UnknownBaseLinkIsNamedWithTheClosestAndTheRoot) {
+  expectModelError(test::modelPath("panda"), {"panda_link_0", "", 1.0},
+                   {"base link 'panda_link_0' is not in the URDF: closest 'panda_link0'",
+                    "the tree's root (the usual base): 'panda_link0'"});
+}
+
+// A tree of n + 1 links, the smallest text per link: root r and its children x0..x(n-1), each
+// a leaf, through fixed joints.
+std::string star(int n) {
+  std::string xml = "<robot name=\"r\"><link name=\"r\"/>\n";
+  for (int i = 0; i < n; ++i) {
+    const std::string x = std::to_string(i);
+    xml += "<link name=\"x" + x + "\"/><joint name=\"" + x +
+           "\" type=\"fixed\"><parent link=\"r\"/><child link=\"x" + x + "\"/></joint>\n";
+  }
+  return xml + "</robot>\n";
+}
+
+// 80,000 links is about the most that kMaxUrdfBytes admits (a larger text is refused unparsed).
+TEST(UrdfErrors, AMissingTipInAHugeTreeGivesABoundedMessage) {
+  const std::string msg =
+      expectTextError(star(80000),
+                      {"tip link 'x700000' is not in the URDF: closest 'x70000'",
+                       "(80000 in all); 80001 links in the URDF"},
+                      {"", "x700000", 1.0});
+  EXPECT_LT(msg.size(), 400u) << msg.substr(0, 400);
+  // The leaves are listed, not the root (a joint's parent).
+  EXPECT_EQ(msg.find("'r'"), std::string::npos) << msg;
+}
+
+TEST(UrdfErrors, TheLeavesOfPr2AreListedForAMissingTip) {
+  const std::string pr2 = test::sharedDir();
+  if (pr2.empty()) GTEST_SKIP() << "../shared is not present";
+  expectModelError(pr2 + "/urdf-corpus/pr2.urdf", {"", "r_gripper", 1.0},
+                   {"tip link 'r_gripper' is not in the URDF: closest 'r_gripper_",
+                    "the tree's leaves (tips of chains): 'r_gripper_", "82 links in the URDF"});
 }
 
 TEST(UrdfErrors, TipNotBelowBaseIsAnError) {

@@ -5,6 +5,7 @@
 
 #include "builtin_model_data.hpp"
 #include "haptictwin/errors.hpp"
+#include "haptictwin/io/closest_names.hpp"
 #include "haptictwin/io/quote_input.hpp"
 
 namespace haptictwin {
@@ -62,9 +63,12 @@ BuiltinModel getBuiltinModel(const std::string& name) {
     }
     return out;
   }
+  const std::vector<std::string> names = listBuiltinModels();
   std::string known;
-  for (const std::string& n : listBuiltinModels()) known += (known.empty() ? "" : ", ") + n;
-  throw ModelError("no built-in model " + quoteInput(name) + " (built-in: " + known + ")");
+  for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
+  const std::string hint = didYouMean(name, names);
+  throw ModelError("no built-in model " + quoteInput(name) + (hint.empty() ? "" : "; " + hint) +
+                   " (built-in: " + known + ")");
 }
 
 RobotModel loadBuiltinModel(const std::string& name, double scale) {

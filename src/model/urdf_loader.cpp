@@ -7,6 +7,7 @@
 #include <map>
 
 #include "haptictwin/errors.hpp"
+#include "haptictwin/io/closest_names.hpp"
 #include "haptictwin/io/quote_input.hpp"
 #include "haptictwin/model/model_limits.hpp"
 #include "urdf_parse.hpp"
@@ -21,9 +22,10 @@ std::string at(const std::string& source, const std::map<std::string, int>& line
   return it == lines.end() ? source : source + ":" + std::to_string(it->second);
 }
 
-std::string listNames(std::vector<std::string> names) {
+// `names` sorted, at most `max_names` of them (then "... (N in all)").
+std::string listNames(std::vector<std::string> names, std::size_t max_names = 12) {
   std::sort(names.begin(), names.end());
-  return detail::quoteList(names);
+  return detail::quoteList(names, max_names);
 }
 
 // The leaves of the tree below `base`, depth first with an explicit stack (a chain of 100,000
@@ -50,14 +52,48 @@ std::vector<std::string> allLinkNames(const urdf::ModelInterface& model) {
   return names;
 }
 
+// Most leaves (or other names) listed after the closest names when a link is not found.
+constexpr std::size_t kMaxListedLinks = 8;
+
+// `names` with those sharing the longest prefix with `typed` first ('r_gripper' lists the
+// right gripper's leaves before the casters'), then by name.
+std::vector<std::string> byCommonPrefix(const std::string& typed, std::vector<std::string> names) {
+  const auto common = [&typed](const std::string& n) {
+    return std::mismatch(typed.begin(), typed.end(), n.begin(), n.end()).first - typed.begin();
+  };
+  std::sort(names.begin(), names.end(), [&common](const std::string& a, const std::string& b) {
+    const auto ca = common(a), cb = common(b);
+    return ca != cb ? ca > cb : a < b;
+  });
+  return names;
+}
+
+// "closest 'a', 'b'" or "no link has a similar name".
+std::string closestLinks(const std::string& name, const std::vector<std::string>& links) {
+  const std::vector<std::string> closest = closestNames(name, links);
+  return closest.empty() ? "no link has a similar name" : "closest " + detail::quoteList(closest);
+}
+
+// A base or tip link that is not in the URDF: the closest names, then the links a user
+// usually means (a tip: the leaves, the links that are no joint's parent; a base: the root),
+// each list bounded so that a URDF of 100,000 links gives a short message.
 urdf::LinkConstSharedPtr findLink(const urdf::ModelInterface& model, const std::string& name,
                                   const std::string& role, const std::string& source) {
   urdf::LinkConstSharedPtr link = model.getLink(name);
-  if (!link) {
-    throw ModelError(source + ": " + role + " link " + quoteInput(name) +
-                     " is not in the URDF; links are: " + listNames(allLinkNames(model)));
+  if (link) return link;
+  const std::vector<std::string> links = allLinkNames(model);
+  const std::string count = std::to_string(links.size()) + " links in the URDF";
+  std::string usual = count;
+  if (role == "tip" && model.getRoot()) {
+    usual =
+        "the tree's leaves (tips of chains): " +
+        detail::quoteList(byCommonPrefix(name, collectLeaves(model.getRoot())), kMaxListedLinks) +
+        "; " + count;
+  } else if (model.getRoot()) {
+    usual = "the tree's root (the usual base): " + quoteInput(model.getRoot()->name) + "; " + count;
   }
-  return link;
+  throw ModelError(source + ": " + role + " link " + quoteInput(name) +
+                   " is not in the URDF: " + closestLinks(name, links) + "; " + usual);
 }
 
 }  // namespace
