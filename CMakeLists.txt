@@ -131,6 +131,7 @@ add_library(haptictwin SHARED
   src/io/json.cpp
   src/io/pose_columns.cpp
   src/io/closest_names.cpp
+  src/io/input_file.cpp
   src/node/cycle_stats.cpp
   src/node/haptic_node.cpp
   src/node/link_report.cpp

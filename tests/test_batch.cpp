@@ -233,7 +233,7 @@ TEST(BatchBadInput, UnknownLinkInitialQOutsideLimitsAndBadUrdf) {
 
   BatchJob missing = wrenchJob(dir, "missing", dir + "/good.csv");
   missing.twin.model.urdf = dir + "/nope.urdf";
-  expectFailure(missing, {"nope.urdf", "cannot open"});
+  expectFailure(missing, {"nope.urdf: no such file (expected a URDF file)"});
 }
 
 TEST(BatchBadInput, UnwritableOutputDirectoryLeavesNothing) {

@@ -3,6 +3,7 @@
 // refusal names the source and the line; input is echoed escaped and shortened.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -105,6 +106,51 @@ TEST(TimedCsv, ADirectoryIsNamedAsADirectory) {
     EXPECT_NE(what.find(dir.string() + ": is a directory"), std::string::npos) << what;
     EXPECT_EQ(what.find("empty"), std::string::npos) << what;
   }
+  fs::remove_all(dir);
+}
+
+// The error a path gives as a wrench log.
+std::string errorReading(const std::string& path) {
+  try {
+    readTimedCsv(path, wrenchLogColumns());
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+// Before: a dangling link was "no such file", an unopenable file "cannot open the file" (no
+// reason), and every FIFO, socket or device "not a regular file (a device, FIFO or socket)".
+TEST(TimedCsv, ADanglingLinkAFifoAndADeviceAreNamed) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("haptictwin-csv-kinds-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string fifo = (dir / "log_fifo.csv").string(), link = (dir / "log_link.csv").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  fs::create_symlink(dir / "gone.csv", link);
+  EXPECT_EQ(errorReading(fifo).rfind(fifo + ": is a FIFO (named pipe), not a regular file", 0), 0u)
+      << errorReading(fifo);
+  EXPECT_EQ(errorReading(link).rfind(link + ": is a symbolic link to '" +
+                                         (dir / "gone.csv").string() + "', which does not exist",
+                                     0),
+            0u)
+      << errorReading(link);
+  EXPECT_EQ(errorReading("/dev/null").rfind("/dev/null: is a character device", 0), 0u)
+      << errorReading("/dev/null");
+  fs::remove_all(dir);
+}
+
+// Root reads any file: this runs only as another user (setpriv --reuid nobody ...).
+TEST(TimedCsv, AnUnreadableFileSaysPermissionDenied) {
+  if (::geteuid() == 0) GTEST_SKIP() << "root is not denied; run as another user";
+  const fs::path dir =
+      fs::temp_directory_path() / ("haptictwin-csv-perm-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string path = (dir / "log.csv").string();
+  std::ofstream(path) << kHeader;
+  fs::permissions(path, fs::perms::none);
+  EXPECT_EQ(errorReading(path).rfind(path + ": cannot open it: Permission denied (expected", 0), 0u)
+      << errorReading(path);
   fs::remove_all(dir);
 }
 

@@ -5,6 +5,9 @@
 #include <filesystem>
 #include <fstream>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include "haptictwin/errors.hpp"
 #include "haptictwin/model/builtin_models.hpp"
 #include "haptictwin/model/urdf_loader.hpp"
@@ -167,7 +170,8 @@ TEST(UrdfErrors, TipNotBelowBaseIsAnError) {
 }
 
 TEST(UrdfErrors, MissingAndEmptyFiles) {
-  expectModelError("/nonexistent/robot.urdf", {}, {"/nonexistent/robot.urdf", "cannot open"});
+  expectModelError("/nonexistent/robot.urdf", {},
+                   {"/nonexistent/robot.urdf: no such file (expected a URDF file)"});
   expectModelError(test::writeTempFile("empty.urdf", "  \n"), {}, {"empty.urdf", "empty"});
 }
 
@@ -410,10 +414,36 @@ TEST(UrdfErrors, ABinaryPathIsEscapedInTheLoadersMessages) {
 TEST(UrdfErrors, DirectoryAndUnreadablePathsSayWhy) {
   const std::string dir =
       std::filesystem::path(test::writeTempFile("in_dir.urdf", "")).parent_path();
-  expectModelError(dir, {}, {dir, "is a directory"});
-  expectModelError("/nonexistent/robot.urdf", {}, {"cannot open", "No such file or directory"});
+  expectModelError(dir, {}, {dir + ": is a directory, not a file (expected a URDF file)"});
   const std::string file = test::writeTempFile("not_a_dir.urdf", "x");
-  expectModelError(file + "/robot.urdf", {}, {"cannot open", "Not a directory"});
+  expectModelError(file + "/robot.urdf", {}, {"cannot open it: Not a directory"});
+}
+
+// Before: a FIFO blocked the loader until something wrote to it, a dangling link read as a
+// missing file.
+TEST(UrdfErrors, AFifoAndADanglingLinkAreNamed) {
+  const std::string dir =
+      std::filesystem::path(test::writeTempFile("in_dir.urdf", "")).parent_path();
+  const std::string fifo = dir + "/robot_fifo.urdf", link = dir + "/robot_link.urdf";
+  std::filesystem::remove(fifo);
+  std::filesystem::remove(link);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::filesystem::create_symlink(dir + "/gone.urdf", link);
+  expectModelError(fifo, {}, {fifo + ": is a FIFO (named pipe), not a regular file"});
+  expectModelError(
+      link, {},
+      {link + ": is a symbolic link to '" + dir + "/gone.urdf" + "', which does not exist"});
+  std::filesystem::remove(fifo);
+  std::filesystem::remove(link);
+}
+
+// Root reads any file: this runs only as another user (setpriv --reuid nobody ...).
+TEST(UrdfErrors, AnUnreadableFileSaysPermissionDenied) {
+  if (::geteuid() == 0) GTEST_SKIP() << "root is not denied; run as another user";
+  const std::string path = test::writeTempFile("unreadable.urdf", "<robot/>");
+  std::filesystem::permissions(path, std::filesystem::perms::none);
+  expectModelError(path, {}, {path + ": cannot open it: Permission denied (expected a URDF file)"});
+  std::filesystem::remove(path);
 }
 
 TEST(StartConfiguration, OutsideLimitsIsAnErrorNamingJointAndValue) {

@@ -4,12 +4,12 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <memory>
 #include <sstream>
 #include <vector>
 
 #include "haptictwin/errors.hpp"
+#include "haptictwin/io/input_file.hpp"
 
 namespace haptictwin::detail {
 namespace {
@@ -166,17 +166,13 @@ std::string quoteList(const std::vector<std::string>& names, std::size_t max_nam
 }
 
 std::string readUrdfFile(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    throw ModelError(shownPath(path) +
-                     ": is a directory, not a URDF file (give the path of a .urdf file)");
-  }
+  const std::string expected = " (expected a URDF file)";
+  const std::string problem = inputFileProblem(path);
+  if (!problem.empty()) throw ModelError(shownPath(path) + ": " + problem + expected);
   errno = 0;
   const std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"),
                                                              &std::fclose);
-  if (!file) {
-    throw ModelError(shownPath(path) + ": cannot open the URDF file: " + std::strerror(errno));
-  }
+  if (!file) throw ModelError(shownPath(path) + ": " + openFailure(errno) + expected);
   std::string text;
   std::vector<char> buffer(std::size_t{1} << 16);
   std::size_t n = 0;

@@ -4,6 +4,7 @@
 // is not text, and a directory or a device is named as such instead of reading as empty.
 #pragma once
 
+#include <cerrno>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -11,9 +12,9 @@
 #include <istream>
 #include <stdexcept>
 #include <string>
-#include <system_error>
 #include <utility>
 
+#include "haptictwin/io/input_file.hpp"
 #include "haptictwin/io/quote_input.hpp"
 
 namespace haptictwin {
@@ -66,26 +67,16 @@ class TextLineReader {
 };
 
 /// Opens `path` for reading `what` ("a wrench log", "the manifest"). Throws std::runtime_error
-/// "path: ..." when it does not exist, is a directory or another non-regular file (a FIFO would
-/// block and is read twice for the sidecar's checksum), or cannot be opened.
+/// "path: <inputFileProblem> (expected <what>)" when it does not exist, is a dangling link, a
+/// directory or another non-regular file (a FIFO would block and is read twice for the
+/// sidecar's checksum), or cannot be opened (errno's reason).
 inline std::ifstream openTextInput(const std::string& path, const std::string& what) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const fs::file_status st = fs::status(path, ec);
-  if (st.type() == fs::file_type::not_found) {
-    throw std::runtime_error(shownPath(path) + ": no such file (expected " + what + ")");
-  }
-  if (st.type() == fs::file_type::directory) {
-    throw std::runtime_error(shownPath(path) + ": is a directory, not a file (expected " + what +
-                             ")");
-  }
-  if (!ec && st.type() != fs::file_type::regular) {
-    throw std::runtime_error(
-        shownPath(path) + ": not a regular file (a device, FIFO or socket; expected " + what + ")");
-  }
+  const std::string expected = " (expected " + what + ")";
+  const std::string problem = inputFileProblem(path);
+  if (!problem.empty()) throw std::runtime_error(shownPath(path) + ": " + problem + expected);
+  errno = 0;
   std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw std::runtime_error(shownPath(path) + ": cannot open the file (expected " + what + ")");
+  if (!in) throw std::runtime_error(shownPath(path) + ": " + openFailure(errno) + expected);
   return in;
 }
 
