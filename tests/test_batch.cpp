@@ -224,7 +224,9 @@ TEST(BatchBadInput, UnknownLinkInitialQOutsideLimitsAndBadUrdf) {
 
   BatchJob q0 = wrenchJob(dir, "q0", dir + "/good.csv");
   q0.twin.model.q0 = "0,0,0,0.5,0,1,0";
-  expectFailure(q0, {"panda_joint4", "0.5", "outside its limits"});
+  expectFailure(q0, {"joint 'panda_joint4': initial position 0.5 is outside its limits [-3.0718, "
+                     "-0.0698]: give a --q0 inside the limits, or add --clamp-initial to start on "
+                     "the nearest limit (in a --config file or a manifest: clamp-initial = true)"});
 
   writeText(dir + "/broken.urdf", "<robot name='x'><link name='a'></robot>");
   BatchJob urdf = wrenchJob(dir, "urdf", dir + "/good.csv");

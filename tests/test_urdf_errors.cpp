@@ -453,11 +453,16 @@ TEST(StartConfiguration, OutsideLimitsIsAnErrorNamingJointAndValue) {
   try {
     Twin twin(model, TwinParameters{}, TwinPlacement{}, q);
     FAIL() << "expected ConfigurationError";
-  } catch (const ConfigurationError& e) {
+  } catch (const OutOfLimitsError& e) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find("panda_joint4"), std::string::npos) << msg;
     EXPECT_NE(msg.find("0.5"), std::string::npos) << msg;
     EXPECT_NE(msg.find("-0.0698"), std::string::npos) << msg;
+    // The library names its own fix, no app's option; problem() is the message without it.
+    EXPECT_EQ(msg, e.problem() +
+                       ": give a position inside the limits, or clamp it onto the nearest limit "
+                       "(OutOfLimits::kClamp)");
+    EXPECT_EQ(e.problem().find("clamp"), std::string::npos) << e.problem();
   }
 }
 

@@ -142,13 +142,33 @@ LoadedModel loadModel(const ModelOptions& o) {
   return out;
 }
 
+namespace {
+
+// What an app user types instead of a q0 outside the limits: the option names of
+// modelOptionTable() on the command line, its keys in a --config file or a manifest.
+std::string outOfLimitsFix() {
+  const ParameterNamer option = optionNamer(modelOptionTable());
+  const std::string clamp = option("clamp_initial");
+  return "give a " + option("q0") + " inside the limits, or add " + clamp +
+         " to start on the nearest limit (in a --config file or a manifest: " + clamp.substr(2) +
+         " = true)";
+}
+
+}  // namespace
+
 BuiltTwin makeTwin(const TwinOptions& o, double dt_s, const std::string& dt_what) {
   o.params.validate(optionNamer(twinParameterTable()));  // errors name the options
   LoadedModel loaded = loadModel(o.model);
   TwinPlacement placement;
   placement.X_HR = parsePose("X_HR", o.X_HR);
   placement.X_EF = parsePose("X_EF", o.X_EF);
-  Twin twin(loaded.model, o.params, placement, loaded.q0, loaded.out_of_limits, o.engine);
+  Twin twin = [&] {
+    try {
+      return Twin(loaded.model, o.params, placement, loaded.q0, loaded.out_of_limits, o.engine);
+    } catch (const OutOfLimitsError& e) {
+      throw ConfigurationError(e.problem() + ": " + outOfLimitsFix());
+    }
+  }();
   try {
     twin.checkTimeStep(dt_s);  // beyond the stable step every step would be refused
   } catch (const ParameterError& e) {

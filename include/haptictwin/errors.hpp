@@ -26,6 +26,23 @@ class ConfigurationError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A joint of an initial configuration outside its limits, clamping not requested. what() is
+/// problem() and the library's fix ("give a position inside the limits, or clamp it:
+/// OutOfLimits::kClamp"); an app puts its own option names after problem() instead.
+class OutOfLimitsError : public ConfigurationError {
+ public:
+  explicit OutOfLimitsError(const std::string& problem)
+      : ConfigurationError(problem +
+                           ": give a position inside the limits, or clamp it onto the nearest "
+                           "limit (OutOfLimits::kClamp)"),
+        problem_(problem) {}
+  /// "source: joint 'j': initial position 5 is outside its limits [-1, 1]", without a fix.
+  const std::string& problem() const { return problem_; }
+
+ private:
+  std::string problem_;
+};
+
 /// Invalid twin parameters (negative mass, non-finite damping, ...).
 class ParameterError : public std::runtime_error {
  public:

@@ -95,10 +95,10 @@ Eigen::VectorXd RobotModel::checkConfiguration(const Eigen::VectorXd& q, OutOfLi
       if (policy == OutOfLimits::kClamp) {
         out[i] = std::min(std::max(q[i], lower_[i]), upper_[i]);
       } else {
-        throw ConfigurationError(source_ + ": joint " + quoteInput(j.name) + ": initial position " +
-                                 detail::formatValue(q[i]) + " is outside its limits [" +
-                                 detail::formatValue(lower_[i]) + ", " +
-                                 detail::formatValue(upper_[i]) + "] (clamping was not requested)");
+        throw OutOfLimitsError(source_ + ": joint " + quoteInput(j.name) + ": initial position " +
+                               detail::formatValue(q[i]) + " is outside its limits [" +
+                               detail::formatValue(lower_[i]) + ", " +
+                               detail::formatValue(upper_[i]) + "]");
       }
     }
   }
