@@ -238,6 +238,21 @@ TEST(BatchBadInput, UnknownLinkInitialQOutsideLimitsAndBadUrdf) {
   expectFailure(missing, {"nope.urdf: no such file (expected a URDF file)"});
 }
 
+// The app names its option and manifest key (the library only the kinds).
+TEST(BatchBadInput, AnInputOfTheOtherKindSaysWhichKindToGive) {
+  const std::string dir = tempDir("kind");
+  writeText(dir + "/path.csv", "time_s,x,y,z,roll,pitch,yaw\n0,0.3,0,0.5,0,0,0\n");
+  expectFailure(wrenchJob(dir, "as_log", dir + "/path.csv"),
+                {dir + "/path.csv:1: this is a target path (time_s,x,y,z,roll,pitch,yaw), read as "
+                       "a wrench log: add --kind target-path (manifest: kind = target-path)"});
+  writeWrenchLogCsv(dir + "/log.csv", tourLog(0.2));
+  BatchJob as_path = wrenchJob(dir, "as_path", dir + "/log.csv");
+  as_path.kind = app::InputKind::kTargetPath;
+  expectFailure(as_path, {"log.csv:1: this is a wrench log (",
+                          "), read as a target path: use --kind wrench-log, the default "
+                          "(manifest: kind = wrench-log)"});
+}
+
 TEST(BatchBadInput, UnwritableOutputDirectoryLeavesNothing) {
   const std::string dir = tempDir("unwritable");
   writeWrenchLogCsv(dir + "/good.csv", tourLog(0.2));

@@ -94,6 +94,35 @@ TEST(TimedCsv, AByteOrderMarkBeforeTheHeaderIsAccepted) {
   EXPECT_EQ(rows[0].line, 2);
 }
 
+// Before: "column 2 is 'x', expected 'f_F_H_x'", which does not say the file is the other kind.
+TEST(TimedCsv, AFileOfTheOtherKindIsNamedAsSuch) {
+  const std::string path_text = "time_s,x,y,z,roll,pitch,yaw\n0,0.1,0,0.5,0,0,0\n";
+  try {
+    read(path_text);
+    FAIL() << "a target path was read as a wrench log";
+  } catch (const TimedCsvKindError& e) {
+    EXPECT_EQ(
+        e.problem(),
+        "log.csv:1: this is a target path (time_s,x,y,z,roll,pitch,yaw), read as a wrench log");
+    EXPECT_EQ(std::string(e.what()), e.problem() + ": read it as a target path");
+    EXPECT_EQ(e.found(), posePathColumns());
+  }
+  std::istringstream log(kHeader + "0,1,2,3,4,5,6\n");
+  try {
+    readTimedCsv(log, "w.csv", posePathColumns());
+    FAIL() << "a wrench log was read as a target path";
+  } catch (const TimedCsvKindError& e) {
+    EXPECT_EQ(e.problem(),
+              "w.csv:1: this is a wrench log (time_s,f_F_H_x,f_F_H_y,f_F_H_z,m_F_H_x,m_F_H_y,"
+              "m_F_H_z), read as a target path");
+    EXPECT_EQ(e.found(), wrenchLogColumns());
+  }
+  // A header that is neither keeps the column message.
+  EXPECT_EQ(errorFor("time_s,x,y,z,roll,pitch,yawn\n0,0,0,0,0,0,0\n"),
+            "log.csv:1: column 2 is 'x', expected 'f_F_H_x' (expected "
+            "time_s,f_F_H_x,f_F_H_y,f_F_H_z,m_F_H_x,m_F_H_y,m_F_H_z)");
+}
+
 TEST(TimedCsv, ADirectoryIsNamedAsADirectory) {
   const fs::path dir =
       fs::temp_directory_path() / ("haptictwin-csv-dir-" + std::to_string(::getpid()));

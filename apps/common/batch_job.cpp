@@ -54,6 +54,19 @@ OptionEntry<BatchJob> choiceEntry(const char* key, E BatchJob::*m, const char* m
   return e;
 }
 
+// What to type for an input of the other kind: "add --kind target-path (manifest: kind =
+// target-path)" or "use --kind wrench-log, the default (...)", the key and its values from
+// batchJobTable().
+std::string inputKindFix(const std::vector<std::string>& found_columns) {
+  const OptionEntry<BatchJob>& kind = *findEntry(batchJobTable(), "kind");
+  BatchJob j;
+  j.kind = found_columns == posePathColumns() ? InputKind::kTargetPath : InputKind::kWrenchLog;
+  const std::string value = kind.get(j);
+  const bool is_default = j.kind == BatchJob{}.kind;  // then the user gave the other one
+  return (is_default ? "use --" : "add --") + kind.key + " " + value +
+         (is_default ? ", the default" : "") + " (manifest: " + kind.key + " = " + value + ")";
+}
+
 }  // namespace
 
 const OptionTable<BatchJob>& batchJobTable() {
@@ -225,8 +238,13 @@ JobResult runBatchJob(const BatchJob& job, std::atomic<std::uint64_t>* steps_don
         openTextInput(job.input, path_job ? "a target path CSV" : "a wrench log CSV");
     HashingInput hashed(*input_file.rdbuf());
     std::istream input(&hashed);
-    const std::vector<TimedRow> rows =
-        readTimedCsv(input, job.input, path_job ? posePathColumns() : wrenchLogColumns());
+    const std::vector<TimedRow> rows = [&] {
+      try {
+        return readTimedCsv(input, job.input, path_job ? posePathColumns() : wrenchLogColumns());
+      } catch (const TimedCsvKindError& e) {
+        throw std::runtime_error(e.problem() + ": " + inputKindFix(e.found()));
+      }
+    }();
     info.input_sha256 = hashed.finishHex();
 
     // A wrench log's sample at t is applied in the step starting at t: the last one included.

@@ -56,6 +56,13 @@ void checkHeader(const TextLineReader& reader, const std::string& line,
   const std::size_t fields = countFields(line);
   const std::vector<std::string> header = splitCsv(line, std::min(fields, columns.size() + 1));
   const std::string where = reader.where();
+  for (const std::vector<std::string>* other : {&wrenchLogColumns(), &posePathColumns()}) {
+    if (*other != columns && header == *other) {
+      throw TimedCsvKindError(where + "this is " + timedCsvKindName(*other) + " (" +
+                                  headerOf(*other) + "), read as " + timedCsvKindName(columns),
+                              *other);
+    }
+  }
   for (std::size_t i = 0; i < header.size(); ++i) {
     if (i >= columns.size()) {
       throw std::runtime_error(where + "unexpected column " + quoteInput(header[i]) +
@@ -106,6 +113,12 @@ const std::vector<std::string>& wrenchLogColumns() {
 const std::vector<std::string>& posePathColumns() {
   static const std::vector<std::string> c = {"time_s", "x", "y", "z", "roll", "pitch", "yaw"};
   return c;
+}
+
+std::string timedCsvKindName(const std::vector<std::string>& columns) {
+  if (columns == wrenchLogColumns()) return "a wrench log";
+  if (columns == posePathColumns()) return "a target path";
+  return "";
 }
 
 std::vector<TimedRow> readTimedCsv(std::istream& in, const std::string& raw_source,
