@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "haptictwin/io/atomic_file.hpp"
+#include "haptictwin/io/gnuplot_plots.hpp"
 #include "haptictwin/io/trajectory_csv.hpp"
 #include "haptictwin/model/builtin_models.hpp"
 #include "haptictwin/sim/scripted_wrench.hpp"
@@ -163,6 +164,55 @@ TEST(AtomicFile, ANonRegularTargetIsRefusedAndKept) {
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir),
                           std::filesystem::directory_iterator()),
             3);  // no staging file left
+}
+
+// Before: the y-range was gnuplot's autoscale, which ended exactly at SCARA joint3's limits
+// [0, 0.2] m (the data touch both), so both dashed limit lines lay on the frame.
+TEST(JointPlots, EveryLimitLineIsInsideThePanel) {
+  const RobotModel scara = loadBuiltinModel("scara");
+  const Joint& quill = scara.getJoint(2);
+  ASSERT_EQ(quill.lower, 0.0);
+  ASSERT_EQ(quill.upper, 0.2);
+  const auto [lo, hi] = jointPlotYRange(0.0, 0.2, quill);
+  EXPECT_DOUBLE_EQ(lo, -kPlotRangePadding * 0.2);
+  EXPECT_DOUBLE_EQ(hi, 0.2 + kPlotRangePadding * 0.2);
+  // Data beyond a limit (a twin pressed into a stop) widen the range; the limits stay inside.
+  const auto [lo2, hi2] = jointPlotYRange(-0.1, 0.05, quill);
+  EXPECT_DOUBLE_EQ(lo2, -0.1 - kPlotRangePadding * 0.3);
+  EXPECT_DOUBLE_EQ(hi2, 0.2 + kPlotRangePadding * 0.3);
+  // A continuous joint has no limit lines: the data alone, and a constant is padded too.
+  Joint wheel = quill;
+  wheel.type = JointType::kContinuous;
+  const auto [lo3, hi3] = jointPlotYRange(2.0, 2.0, wheel);
+  EXPECT_DOUBLE_EQ(lo3, 2.0 - kPlotRangePadding * 2.0);
+  EXPECT_DOUBLE_EQ(hi3, 2.0 + kPlotRangePadding * 2.0);
+}
+
+// The script drawn from a CSV sets each panel's range from that panel's data and limits.
+TEST(JointPlots, TheScriptSetsEachPanelsRangeFromItsDataAndLimits) {
+  const RobotModel scara = loadBuiltinModel("scara");
+  std::string header = "time_s", row0 = "0", row1 = "0.001";
+  for (int i = 0; i < scara.getNumJoints(); ++i) {
+    header += ",q_" + scara.getJoint(i).name + ",limit_" + scara.getJoint(i).name;
+    row0 += i == 2 ? ",0,-1" : ",0.5,0";
+    row1 += i == 2 ? ",0.2,1" : ",0.5,0";
+  }
+  const std::string csv =
+      test::writeTempFile("plot.csv", header + "\n" + row0 + "\n" + row1 + "\n");
+  const std::string png = csv + ".png";
+  std::string why;
+  plotJointTrajectories(csv, png, scara, "t", &why);  // gnuplot may be absent: the script stays
+  const std::string script = test::readFile(png + ".gp");
+  std::ostringstream quill;
+  quill.precision(17);
+  const auto [lo, hi] = jointPlotYRange(0.0, 0.2, scara.getJoint(2));
+  quill << "set yrange [" << lo << ":" << hi << "]";
+  EXPECT_NE(script.find(quill.str()), std::string::npos) << script;
+  std::ostringstream shoulder;
+  shoulder.precision(17);
+  const auto [lo1, hi1] = jointPlotYRange(0.5, 0.5, scara.getJoint(0));
+  shoulder << "set yrange [" << lo1 << ":" << hi1 << "]";
+  EXPECT_NE(script.find(shoulder.str()), std::string::npos) << script;
 }
 
 }  // namespace

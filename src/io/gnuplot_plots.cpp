@@ -44,7 +44,41 @@ int columnOf(const std::vector<std::string>& cols, const std::string& name) {
   return it == cols.end() ? -1 : static_cast<int>(it - cols.begin()) + 1;  // gnuplot: 1-based
 }
 
+// The smallest and largest finite value of 1-based `column` below the header, or
+// (+inf, -inf) when there is none.
+std::pair<double, double> columnRange(const std::string& csv, int column) {
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);  // the header
+  double lo = HUGE_VAL, hi = -HUGE_VAL;
+  while (std::getline(in, line)) {
+    std::size_t begin = 0;
+    for (int c = 1; c < column && begin != std::string::npos; ++c) {
+      begin = line.find(',', begin);
+      if (begin != std::string::npos) ++begin;
+    }
+    if (begin == std::string::npos) continue;
+    const double v = std::strtod(line.c_str() + begin, nullptr);
+    if (std::isfinite(v)) {
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  }
+  return {lo, hi};
+}
+
 }  // namespace
+
+std::pair<double, double> jointPlotYRange(double q_min, double q_max, const Joint& joint) {
+  double lo = q_min, hi = q_max;
+  if (joint.hasPositionLimits()) {
+    lo = std::min(lo, joint.lower);
+    hi = std::max(hi, joint.upper);
+  }
+  if (!(lo <= hi)) lo = hi = 0.0;  // no data and no limits
+  const double span = hi - lo > 0.0 ? hi - lo : std::max({std::abs(lo), std::abs(hi), 1.0});
+  return {lo - kPlotRangePadding * span, hi + kPlotRangePadding * span};
+}
 
 bool plotJointTrajectories(const std::string& csv, const std::string& png, const RobotModel& model,
                            const std::string& title, std::string* why) {
@@ -64,7 +98,10 @@ bool plotJointTrajectories(const std::string& csv, const std::string& png, const
       if (why) *why = csv + ": no q_/limit_ column for joint " + quoteInput(j.name);
       return false;
     }
-    gp << "set ylabel '" << quotePath(j.name) << " ("
+    const auto [q_min, q_max] = columnRange(csv, qc);
+    const auto [y_lo, y_hi] = jointPlotYRange(q_min, q_max, j);
+    gp << "set yrange [" << y_lo << ":" << y_hi << "]\n"
+       << "set ylabel '" << quotePath(j.name) << " ("
        << (j.type == JointType::kPrismatic ? "m" : "rad") << ")' noenhanced\n"
        << "set xlabel '" << (i + 1 == n ? "t (s)" : "") << "'\n"
        << "plot '" << quotePath(csv) << "' every ::1 using 1:" << qc
