@@ -5,6 +5,7 @@
 
 #include "haptictwin/errors.hpp"
 #include "haptictwin/sim/rotation_math.hpp"
+#include "haptictwin/sim/scripted_wrench.hpp"
 #include "haptictwin/sim/simulated_haptic_robot.hpp"
 #include "haptictwin/sim/simulated_operator.hpp"
 #include "haptictwin/util/allocation_counter.hpp"
@@ -99,6 +100,21 @@ TEST(SimulatedOperator, SpringDamperSaturatesAtTheLimits) {
   const Vector6d w2 = soft.calcWrench_F_H(0.0, X, v);
   EXPECT_NEAR(w2[0], -free.stiffness_Npm * 0.01, 1e-12);
   EXPECT_NEAR(w2[1], -free.damping_Nspm * 0.1, 1e-12);
+}
+
+// README and --help describe `push` so: not a constant wrench, but faded in over 0.5 s (half
+// at 0.25 s) and released at release_time_s.
+TEST(ScriptedWrench, PushFadesInOverHalfASecondAndEndsAtTheRelease) {
+  ScriptedWrench push;
+  push.kind = WrenchProfileKind::kPush;
+  push.push << 0, 30, 0, 0, 0, 3;
+  push.release_time_s = 1.6;
+  EXPECT_EQ(push.calcWrench_F_H(0.0).norm(), 0.0);
+  EXPECT_NEAR(push.calcWrench_F_H(0.25)[1], 15.0, 1e-12);
+  EXPECT_LT(push.calcWrench_F_H(0.4)[1], 30.0);
+  EXPECT_EQ(push.calcWrench_F_H(0.5), push.push);
+  EXPECT_EQ(push.calcWrench_F_H(1.599), push.push);
+  EXPECT_EQ(push.calcWrench_F_H(1.6).norm(), 0.0);
 }
 
 TEST(SimulatedOperator, WaypointsInterpolateAndReleaseStopsTheHand) {

@@ -17,13 +17,15 @@ OptionTable<R> makeRunSessionTable() {
       sessionDurationEntry<R>(HT_MEMBER(R, duration_s), "simulated duration (> 0)"),
       dtEntry<R>(HT_MEMBER(R, dt_s)),
       textEntry<R>("profile", HT_MEMBER(R, profile),
-                   "scripted operator wrench: tour (sinusoids), push (constant --push), zero"),
+                   "scripted operator wrench: tour (sinusoids), push (--push), zero; tour and push "
+                   "fade in over 0.5 s and end at --release"),
       numberEntry<R>("force-amplitude", HT_MEMBER(R, force_amplitude_N), "N",
                      "tour: amplitude of each force component"),
       numberEntry<R>("moment-amplitude", HT_MEMBER(R, moment_amplitude_Nm), "N m",
                      "tour: amplitude of each moment component"),
       textEntry<R>("push", HT_MEMBER(R, push),
-                   "push: constant wrench at F in H, fx,fy,fz (N),mx,my,mz (N m)"),
+                   "push: wrench at F in H, fx,fy,fz (N),mx,my,mz (N m), faded in over 0.5 s, "
+                   "held until --release"),
       textEntry<R>("output", HT_MEMBER(R, output), "trajectory CSV to write (docs/csv-schema.md)"),
       textEntry<R>("summary", HT_MEMBER(R, summary),
                    "JSON summary to write (default: the output path with .json)"),

@@ -14,7 +14,8 @@ enum class WrenchProfileKind {
   /// the amplitudes, faded in over the first 0.5 s. Periods are incommensurate, so the end
   /// effector wanders over the workspace and runs into joint limits from varying directions.
   kTour,
-  /// The constant wrench `push`, faded in over the first 0.5 s: drives the arm into limits.
+  /// The wrench `push`, faded in over the first 0.5 s, then constant until release_time_s:
+  /// drives the arm into limits.
   kPush,
   /// No wrench at all: the twin stays at rest.
   kZero,
@@ -30,7 +31,7 @@ struct ScriptedWrench {
   double force_amplitude_N = 25.0;
   /// Amplitude of each moment component of the tour (N m).
   double moment_amplitude_Nm = 2.0;
-  /// The constant wrench of kPush, [f (N); m (N m)] at F in H.
+  /// The wrench of kPush once faded in, [f (N); m (N m)] at F in H.
   Vector6d push = Vector6d::Zero();
   /// From this time on (s) the operator lets go: zero wrench. Infinity: never.
   double release_time_s = 1e300;
