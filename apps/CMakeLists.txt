@@ -10,12 +10,15 @@ add_library(haptictwin_app_common STATIC common/app_options.cpp common/closed_lo
   common/view_options.cpp
   common/waypoints.cpp)
 target_include_directories(haptictwin_app_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
-target_link_libraries(haptictwin_app_common PUBLIC haptictwin Boost::program_options)
+# The session loop and the node count the allocations of the thread that steps the twin
+# (getThreadAllocationCount): every app counts operator new.
+target_link_libraries(haptictwin_app_common PUBLIC haptictwin Boost::program_options
+  haptictwin_alloc_counter)
 target_compile_options(haptictwin_app_common PRIVATE ${HAPTICTWIN_WARNINGS})
 
 add_executable(haptictwin-run haptictwin-run/main.cpp haptictwin-run/run_outputs.cpp
   haptictwin-run/scripted_session.cpp)
-target_link_libraries(haptictwin-run PRIVATE haptictwin_app_common haptictwin_alloc_counter)
+target_link_libraries(haptictwin-run PRIVATE haptictwin_app_common)
 target_compile_options(haptictwin-run PRIVATE ${HAPTICTWIN_WARNINGS})
 
 # One closed-loop app per robot model, each with its scenario compiled in.

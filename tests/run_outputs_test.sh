@@ -75,4 +75,10 @@ cmp -s "$URDF" "$WORK/robot.urdf" || fail "the URDF was overwritten"
 printf 'duration = 1\n' >"$WORK/run.ini"
 expect "is the config file (--config" --config "$WORK/run.ini" -o "$WORK/run.ini"
 [ "$(cat "$WORK/run.ini")" = "duration = 1" ] || fail "the config file was overwritten"
+# A session writes its steps' allocations, as a number, and prints the heap line.
+"$RUN" --plot false --urdf "$URDF" --duration 0.2 -o "$WORK/ok.csv" >"$WORK/out" 2>"$WORK/err" ||
+  fail "a 0.2 s session failed"
+grep -qE '"allocations_per_step": 0(\.0)?,' "$WORK/ok.json" ||
+  fail "allocations_per_step: $(grep allocations "$WORK/ok.json")"
+grep -qF "heap       0 heap allocations per step" "$WORK/out" || fail "no heap line"
 echo "run outputs ok"

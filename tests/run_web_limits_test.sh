@@ -91,6 +91,10 @@ for f in s.csv s.json s.wrench.csv; do
   [ -s "$WORK/$f" ] || fail "$f was not written"
 done
 ls -A "$WORK" | grep -q haptictwin-partial && fail "staging files left behind"
+# Under --serve the steps' allocations are counted on the stepping thread (the server's threads
+# apart): a number, never absent (it was before issue 22).
+grep -qE '"allocations_per_step": 0(\.0)?,' "$WORK/s.json" ||
+  fail "allocations_per_step under --serve: $(grep allocations "$WORK/s.json")"
 # Every idle connection above the cap was refused (the symlink requests had closed by then).
 grep -qF "browser    at most $CAP connections: $((IDLE - CAP)) refused at the cap" "$WORK/out" ||
   fail "the cap's counters: $(grep '^browser' "$WORK/out")"

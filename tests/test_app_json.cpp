@@ -73,9 +73,15 @@ void expectDocumentedSummary(const Json& summary, const std::string& file) {
   const std::vector<std::string> keys = documentedSummaryKeys();
   ASSERT_GT(keys.size(), 25u) << "the table of docs/csv-schema.md was not found";
   for (const std::string& k : keys) {
-    if (k == "allocations_per_step") continue;  // only when measured (haptictwin-run)
+    if (k == "allocations_not_measured") continue;  // only when not measured
     EXPECT_TRUE(hasPath(summary, k)) << file << " has no '" << k << "': " << summary.dump(2);
   }
+  // Every tool counts the allocations of the thread that steps, around its steps (issue 22:
+  // only haptictwin-run without a view did); the loop allocates nothing, so 0.
+  ASSERT_TRUE(summary.contains("allocations_per_step")) << file;
+  EXPECT_TRUE(summary.at("allocations_per_step").is_number()) << file << ": " << summary.dump(2);
+  EXPECT_EQ(summary.at("allocations_per_step"), 0.0) << file;
+  EXPECT_FALSE(summary.contains("allocations_not_measured")) << file;
 }
 
 // The keys of the sidecar that docs/batch.md names ("The sidecar records").

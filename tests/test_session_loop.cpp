@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <memory>
+#include <sstream>
+#include <thread>
 #include <vector>
 
 #include "haptictwin/model/builtin_models.hpp"
@@ -56,4 +58,48 @@ TEST(SessionLoop, StepsInOrderCountsProgressAndLeavesTheFeltMassOutOfTheAllocati
   EXPECT_GT(getAllocationCount() - before, 0u) << "sampling no longer allocates: test it otherwise";
   EXPECT_EQ(loop.getStepAllocations(), 0u);
   EXPECT_GE(loop.getWallTime_s(), 0.0);
+}
+
+// The count is of the steps alone and of the stepping thread: a step that allocates is counted
+// (so a 0 elsewhere is measured, not a default), the recording's allocations and another
+// thread's are not; the summary writes the figure, or null with the reason.
+TEST(SessionLoop, CountsTheAllocationsOfTheStepsOnTheSteppingThreadOnly) {
+  auto model = std::make_shared<const RobotModel>(loadBuiltinModel("scara"));
+  Twin twin(model, TwinParameters{}, TwinPlacement{},
+            getHomeConfiguration(getBuiltinModel("scara"), *model));
+  SessionSummary summary(twin);
+  app::FailedStepWatch failures(twin);
+  app::SessionLoop loop(twin, summary, failures);  // the default: this thread's counter
+  const std::size_t steps = 200;
+  std::vector<std::unique_ptr<int>> held;
+  held.reserve(2 * steps);
+  std::vector<std::unique_ptr<int>> others;  // what another thread allocates in each step
+  others.reserve(steps);
+  loop.run(
+      steps, 1e-3,
+      [&](std::size_t k) {
+        const double t = twin.getTime();
+        twin.step(1e-3, Vector6d::Zero());
+        if (k % 2 == 0) held.push_back(std::make_unique<int>(1));  // one in every other step
+        std::thread([&] { others.push_back(std::make_unique<int>(2)); }).join();  // not ours
+        return t;
+      },
+      [&](std::size_t) { held.push_back(std::make_unique<int>(3)); });  // the recording's
+  // std::thread allocates its state on this thread: one allocation per step besides ours.
+  EXPECT_EQ(loop.getStepAllocations(), steps / 2 + steps);
+  const Json j = summary.toJson();
+  EXPECT_DOUBLE_EQ(j.at("allocations_per_step").get<double>(), 1.5);
+  EXPECT_FALSE(j.contains("allocations_not_measured"));
+
+  SessionSummary unmeasured(twin);
+  unmeasured.add(twin);
+  unmeasured.setAllocationsNotMeasured("a test");
+  const Json u = unmeasured.toJson();
+  EXPECT_TRUE(u.at("allocations_per_step").is_null());
+  EXPECT_EQ(u.at("allocations_not_measured"), "a test");
+  std::ostringstream text;
+  unmeasured.printAllocationText(text);
+  EXPECT_EQ(text.str(), "heap       allocations per step not measured: a test\n");
+  EXPECT_EQ(SessionSummary(twin).toJson().at("allocations_not_measured"),
+            SessionSummary::kAllocationsNotCounted);
 }

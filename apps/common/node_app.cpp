@@ -17,6 +17,7 @@
 #include "haptictwin/node/session_writer.hpp"
 #include "haptictwin/node/simulated_haptic_device.hpp"
 #include "haptictwin/node/udp_haptic_device.hpp"
+#include "haptictwin/util/allocation_counter.hpp"
 #include "haptictwin/util/sha256.hpp"
 #include "node_report.hpp"
 #include "option_tables_node.hpp"
@@ -156,7 +157,8 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
   BuiltTwin built = makeTwin(o.twin, dt, "--rate");
   const LoadedModel& loaded = built.loaded;
   Twin& twin = built.twin;
-  countRealtimeSteps(o.duration_s, o.node.rate_hz);  // refused here, not in the loop's thread
+  // Refused here, not in the loop's thread.
+  const std::uint64_t steps = countRealtimeSteps(o.duration_s, o.node.rate_hz);
 
   std::unique_ptr<HapticDevice> device;
   if (o.device == "simulated") {
@@ -192,14 +194,19 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
 
   RealtimeStatus rt;
   writer.start();
-  // The loop runs on its own thread, so that only it gets SCHED_FIFO and locked memory.
+  // The loop runs on its own thread, so that only it gets SCHED_FIFO and locked memory. Its
+  // allocations are counted over all its cycles (every state, not only the steps: none may
+  // allocate), apart from the writer's and the view's threads, and per twin step.
+  std::uint64_t loop_allocations = 0;
   std::thread loop([&] {
     if (o.realtime) {
       rt = enableRealtime(o.priority, true);
       // Said now, before the loop starts, not when the session ends.
       if (!rt.warnings.empty()) std::cerr << "haptictwin-node: warning: " << rt.warnings;
     }
-    runRealtime(node, stop, o.duration_s, stats);
+    const std::uint64_t before = getThreadAllocationCount();
+    runRealtimeCycles(node, stop, steps, stats);
+    loop_allocations = getThreadAllocationCount() - before;
   });
   loop.join();
   if (viewer) {
@@ -243,6 +250,7 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
 
   SessionSummary summary = node.getSummary();
   summary.mergeFeltMass(writer.getFeltMassRange());  // sampled by the writer thread
+  summary.setAllocations(loop_allocations);
   Sidecar info;
   info.job = stem;
   info.defined_at = "haptictwin-node command line";
@@ -265,6 +273,8 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
   report.printText(out);
   out << "  ";
   summary.printFeltMassText(out);
+  out << "  ";
+  summary.printAllocationText(out);
   if (node.hasLostDevice()) {
     // The recording up to the loss is published and valid; the run still did not do what was
     // asked, so it fails.

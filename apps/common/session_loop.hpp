@@ -12,6 +12,7 @@
 #include "failed_steps.hpp"
 #include "haptictwin/io/session_summary.hpp"
 #include "haptictwin/twin.hpp"
+#include "haptictwin/util/allocation_counter.hpp"
 #include "haptictwin/visual/twin_viewer.hpp"
 #include "haptictwin/visual/view_state.hpp"
 #include "view_options.hpp"
@@ -19,15 +20,16 @@
 namespace haptictwin::app {
 
 /// Optional parts of a session. The loop itself allocates nothing per step (a template: the
-/// callables are inlined, not held in std::function); the felt-mass sampling it runs each step
-/// allocates and is counted apart from the step (getStepAllocations).
+/// callables are inlined, not held in std::function); its per-step allocation count is taken
+/// around each step alone (getStepAllocations), not around the felt-mass sampling, the
+/// recording or the view, which allocate or run on other threads.
 struct SessionLoopOptions {
   TwinViewer* viewer = nullptr;  ///< shown each step and played at 1x (paced) when set
   std::atomic<std::uint64_t>* steps_done = nullptr;  ///< advanced every 1024 steps and at the end
-  /// The process's allocation counter (getAllocationCount, only in apps that link
-  /// haptictwin_alloc_counter): the allocations of the felt-mass sampling are then counted
-  /// apart, so that getStepAllocations() is the count of the step alone.
-  std::uint64_t (*count_allocations)() noexcept = nullptr;
+  /// The allocation counter read around each step: by default the calling thread's (the one
+  /// that steps the twin), so other threads' allocations (a view, other batch jobs) are not
+  /// counted. Tests pass their own.
+  std::uint64_t (*count_allocations)() noexcept = &getThreadAllocationCount;
 };
 
 class SessionLoop {
@@ -41,17 +43,15 @@ class SessionLoop {
   template <class Step, class Record>
   void run(std::size_t steps, double dt_s, Step&& step, Record&& record) {
     ViewState frame;
-    const std::uint64_t allocations_before = countAllocations();
-    std::uint64_t sampling_allocations = 0;
+    step_allocations_ = 0;
     const auto start = std::chrono::steady_clock::now();
     for (std::size_t k = 0; k < steps; ++k) {
+      const std::uint64_t before_step = countAllocations();
       const double t_start_s = step(k);
+      step_allocations_ += countAllocations() - before_step;
       failures_.afterStep(t_start_s);
       summary_.add(twin_);
-      // Sampling the felt mass allocates; it is not part of the step the per-step count is about.
-      const std::uint64_t before_sample = countAllocations();
-      summary_.sampleFeltMass(twin_);
-      sampling_allocations += countAllocations() - before_sample;
+      summary_.sampleFeltMass(twin_);  // allocates, outside the count: not part of the step
       record(k);
       if (options_.viewer) {
         fillViewState(twin_, "simulation", frame);
@@ -61,14 +61,14 @@ class SessionLoop {
       if (options_.steps_done && (k % 1024) == 1023) options_.steps_done->fetch_add(1024);
     }
     wall_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    step_allocations_ = countAllocations() - allocations_before - sampling_allocations;
     if (options_.steps_done) options_.steps_done->fetch_add(steps % 1024);
     summary_.setWallTime(wall_s_);
+    if (options_.count_allocations) summary_.setAllocations(step_allocations_);
   }
 
   /// Wall time of the last run() (s).
   double getWallTime_s() const { return wall_s_; }
-  /// Allocations in the last run() besides the felt-mass sampling (0 without count_allocations).
+  /// Allocations counted around the steps of the last run() (also given to the summary).
   std::uint64_t getStepAllocations() const { return step_allocations_; }
 
  private:

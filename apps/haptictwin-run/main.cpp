@@ -11,7 +11,6 @@
 #include "haptictwin/io/gnuplot_plots.hpp"
 #include "haptictwin/io/session_summary.hpp"
 #include "haptictwin/sim/scripted_wrench.hpp"
-#include "haptictwin/util/allocation_counter.hpp"
 #include "run_options.hpp"
 #include "run_outputs.hpp"
 #include "scripted_session.hpp"
@@ -65,16 +64,14 @@ int run(int argc, char** argv) {
   std::cerr << "haptictwin-run: " << loaded.model->getRobotName() << ", engine "
             << twin.getEngine().getName() << ", " << steps << " steps of " << r.dt_s
             << " s, profile " << toString(script.kind) << "\n";
-  // With a view open the session plays in real time, and the viewer thread's allocations would
-  // spoil the per-step count: it is then not reported.
+  // The per-step allocation count is of this thread around each step: a view's threads
+  // (desktop, --serve) allocate apart and are not counted.
   std::unique_ptr<TwinViewer> viewer = app::openViewer(
       m, loaded.model, view, "haptictwin-run: " + loaded.model->getRobotName(), std::cerr);
   app::SessionLoopOptions loop_options;
   loop_options.viewer = viewer.get();
-  loop_options.count_allocations = &getAllocationCount;
   app::SessionLoop loop(twin, summary, failures, loop_options);
   app::runScriptedSession(twin, script, settings, loop, recording);
-  if (!viewer) summary.setAllocations(loop.getStepAllocations());
 
   failures.check("the session", steps);  // nothing is published
   app::publishRunOutputs(files, *recording.trajectory, summary, recording.wrench_log);

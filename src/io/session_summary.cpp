@@ -132,11 +132,7 @@ void SessionSummary::printText(std::ostream& out) const {
         << "x real time)";
   }
   out << "\n";
-  if (has_allocations_ && steps_ > 0) {
-    out << "heap       " << static_cast<double>(allocations_) / static_cast<double>(steps_)
-        << " heap allocations per step (neither engine allocates per step, so anything "
-           "counted here is a regression)\n";
-  }
+  printAllocationText(out);
   out << "refused    " << refused_ << " steps with invalid input; engine failures "
       << failed_engine_steps_;
   if (failed_engine_steps_ > 0) out << " (FAILED: steps the engine could not take, state held)";
@@ -168,6 +164,21 @@ void SessionSummary::printText(std::ostream& out) const {
   out << std::setprecision(6);
 }
 
+std::string SessionSummary::getAllocationsNotMeasured() const {
+  if (hasAllocationsPerStep()) return "";
+  return has_allocations_ ? "no steps" : allocations_not_measured_;
+}
+
+void SessionSummary::printAllocationText(std::ostream& out) const {
+  if (hasAllocationsPerStep()) {
+    out << "heap       " << getAllocationsPerStep()
+        << " heap allocations per step (neither engine allocates per step, so anything "
+           "counted here is a regression)\n";
+  } else {
+    out << "heap       allocations per step not measured: " << getAllocationsNotMeasured() << "\n";
+  }
+}
+
 Json SessionSummary::toJson() const {
   Json j = {{"model", model_->getRobotName()},
             {"source", model_->getSource()},
@@ -179,8 +190,11 @@ Json SessionSummary::toJson() const {
             {"simulated_time_s", getSimulatedTime()},
             {"wall_time_s", wall_time_s_},
             {"steps_per_s", wall_time_s_ > 0 ? static_cast<double>(steps_) / wall_time_s_ : 0.0}};
-  if (has_allocations_ && steps_ > 0) {
-    j["allocations_per_step"] = static_cast<double>(allocations_) / static_cast<double>(steps_);
+  if (hasAllocationsPerStep()) {
+    j["allocations_per_step"] = getAllocationsPerStep();
+  } else {
+    j["allocations_per_step"] = nullptr;
+    j["allocations_not_measured"] = getAllocationsNotMeasured();
   }
   j["refused_steps"] = refused_;
   j["engine_failures"] = failed_engine_steps_;

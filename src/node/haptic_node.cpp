@@ -340,7 +340,12 @@ void runRealtime(HapticNode& node, const std::atomic<bool>& stop, double duratio
                  CycleStats& stats) {
   // The duration counts twin steps, so a session of d seconds is exactly d * rate steps however
   // long the twin was frozen or the machine stalled. Refused here, before the first cycle.
-  const std::uint64_t steps = countRealtimeSteps(duration_s, node.getParameters().rate_hz);
+  runRealtimeCycles(node, stop, countRealtimeSteps(duration_s, node.getParameters().rate_hz),
+                    stats);
+}
+
+void runRealtimeCycles(HapticNode& node, const std::atomic<bool>& stop, std::uint64_t steps,
+                       CycleStats& stats) {
   PeriodicClock clock(stats.getPeriod_ns(), 10,
                       static_cast<std::int64_t>(node.getParameters().spin_s * 1e9));
   clock.start();

@@ -7,16 +7,23 @@
 
 namespace {
 std::atomic<std::uint64_t> g_allocations{0};
+// Constant-initialised, so reading or raising it never allocates (no TLS constructor).
+thread_local std::uint64_t t_allocations = 0;
+
+void count() noexcept {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  ++t_allocations;
+}
 
 void* countedAlloc(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  count();
   void* p = std::malloc(size == 0 ? 1 : size);
   if (p == nullptr) throw std::bad_alloc();
   return p;
 }
 
 void* countedAlignedAlloc(std::size_t size, std::size_t alignment) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  count();
   void* p = nullptr;
   if (posix_memalign(&p, alignment < sizeof(void*) ? sizeof(void*) : alignment,
                      size == 0 ? 1 : size) != 0) {
@@ -29,6 +36,9 @@ void* countedAlignedAlloc(std::size_t size, std::size_t alignment) {
 namespace haptictwin {
 std::uint64_t getAllocationCount() noexcept {
   return g_allocations.load(std::memory_order_relaxed);
+}
+std::uint64_t getThreadAllocationCount() noexcept {
+  return t_allocations;
 }
 }  // namespace haptictwin
 

@@ -48,11 +48,29 @@ class SessionSummary {
 
   /// Sets the wall-clock time spent stepping (s), for the steps/s figure.
   void setWallTime(double seconds) { wall_time_s_ = seconds; }
-  /// Sets the heap allocations counted while stepping (for the per-step figure), if measured.
+  /// Sets the heap allocations counted around the steps, on the thread that took them (for the
+  /// per-step figure, "allocations_per_step").
   void setAllocations(std::uint64_t count) {
     allocations_ = count;
     has_allocations_ = true;
   }
+  /// Says why the allocations could not be counted: "allocations_per_step" is then null and
+  /// "allocations_not_measured" is `reason`. Without either call the reason is
+  /// kAllocationsNotCounted.
+  void setAllocationsNotMeasured(std::string reason) {
+    has_allocations_ = false;
+    allocations_not_measured_ = std::move(reason);
+  }
+  /// The reason written when no one counted (a library user who did not call setAllocations).
+  static constexpr const char* kAllocationsNotCounted = "not counted by the tool that stepped";
+  /// The allocations per step, when counted over at least one step.
+  bool hasAllocationsPerStep() const { return has_allocations_ && steps_ > 0; }
+  double getAllocationsPerStep() const {
+    return hasAllocationsPerStep() ? static_cast<double>(allocations_) / static_cast<double>(steps_)
+                                   : 0.0;
+  }
+  /// Why there is no per-step figure ("" when there is one).
+  std::string getAllocationsNotMeasured() const;
 
   std::uint64_t getNumSteps() const { return steps_; }
   double getSimulatedTime() const { return t_end_ - t_start_; }
@@ -74,6 +92,8 @@ class SessionSummary {
   void printText(std::ostream& out) const;
   /// Its "felt mass" line alone (for tools that print their own report, like the node).
   void printFeltMassText(std::ostream& out) const;
+  /// Its "heap" line alone: allocations per step, or why they were not measured.
+  void printAllocationText(std::ostream& out) const;
   /// The same as a JSON object (keys and units in docs/csv-schema.md; an infinite felt mass is
   /// the string "unbounded"). Not real-time: allocates.
   Json toJson() const;
@@ -88,6 +108,7 @@ class SessionSummary {
   double t_start_ = 0.0, t_end_ = 0.0, wall_time_s_ = 0.0;
   std::uint64_t allocations_ = 0;
   bool has_allocations_ = false;
+  std::string allocations_not_measured_ = kAllocationsNotCounted;
   FeltMass felt_start_;
   bool has_felt_start_ = false;
   FeltMassRange felt_range_;

@@ -174,6 +174,12 @@ class HapticNode {
 void runRealtime(HapticNode& node, const std::atomic<bool>& stop, double duration_s,
                  CycleStats& stats);
 
+/// The cycles of runRealtime() alone, for `steps` twin steps (countRealtimeSteps; 0: no limit):
+/// nothing in it allocates per cycle (its allocations are the loop's: a caller counts them).
+/// Throws std::invalid_argument for a bad spin time (PeriodicClock) before the first cycle.
+void runRealtimeCycles(HapticNode& node, const std::atomic<bool>& stop, std::uint64_t steps,
+                       CycleStats& stats);
+
 /// The twin steps of a run of `duration_s` (s) at `rate_hz` (Hz): 0 (until stopped) for a finite
 /// duration <= 0, else countSteps with dt = 1 / rate_hz, at most kMaxRealtimeSteps. Throws
 /// std::invalid_argument naming the value for a non-finite or too long duration, or a rate whose

@@ -10,4 +10,8 @@ namespace haptictwin {
 /// Number of calls to any global operator new (and malloc-backed array forms) so far.
 std::uint64_t getAllocationCount() noexcept;
 
+/// The same, made by the calling thread only: what a loop counts around its own steps while
+/// other threads (a view, a writer, other batch jobs) allocate as they like.
+std::uint64_t getThreadAllocationCount() noexcept;
+
 }  // namespace haptictwin
