@@ -14,10 +14,18 @@
 
 using namespace haptictwin;
 
-TEST(SessionLoop, StepsInOrderCountsProgressAndLeavesTheFeltMassOutOfTheAllocations) {
+namespace {
+
+Twin scaraAtHome() {
   auto model = std::make_shared<const RobotModel>(loadBuiltinModel("scara"));
-  Twin twin(model, TwinParameters{}, TwinPlacement{},
-            getHomeConfiguration(getBuiltinModel("scara"), *model));
+  return Twin(model, TwinParameters{}, TwinPlacement{},
+              getHomeConfiguration(getBuiltinModel("scara"), *model));
+}
+
+}  // namespace
+
+TEST(SessionLoop, StepsInOrderCountsProgressAndLeavesTheFeltMassOutOfTheAllocations) {
+  Twin twin = scaraAtHome();
   SessionSummary summary(twin);
   app::FailedStepWatch failures(twin);
   std::atomic<std::uint64_t> steps_done{0};
@@ -64,9 +72,7 @@ TEST(SessionLoop, StepsInOrderCountsProgressAndLeavesTheFeltMassOutOfTheAllocati
 // (so a 0 elsewhere is measured, not a default), the recording's allocations and another
 // thread's are not; the summary writes the figure, or null with the reason.
 TEST(SessionLoop, CountsTheAllocationsOfTheStepsOnTheSteppingThreadOnly) {
-  auto model = std::make_shared<const RobotModel>(loadBuiltinModel("scara"));
-  Twin twin(model, TwinParameters{}, TwinPlacement{},
-            getHomeConfiguration(getBuiltinModel("scara"), *model));
+  Twin twin = scaraAtHome();
   SessionSummary summary(twin);
   app::FailedStepWatch failures(twin);
   app::SessionLoop loop(twin, summary, failures);  // the default: this thread's counter
