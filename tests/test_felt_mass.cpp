@@ -259,7 +259,11 @@ TEST(FeltMass, TheSessionSummaryReportsTheStartAndTheSampledRange) {
   const Json start2 = Json::parse(json2.str()).at("felt_mass").at("start");
   EXPECT_EQ(start2.at("max_kg"), "unbounded") << json2.str();
   EXPECT_TRUE(start2.at("min_kg").is_number()) << json2.str();
-  EXPECT_EQ(json2.str().find("null"), std::string::npos) << json2.str();
+  // The one null is the documented unmeasured allocations_per_step (no steps here).
+  Json all2 = Json::parse(json2.str());
+  EXPECT_TRUE(all2.at("allocations_per_step").is_null()) << json2.str();
+  all2.erase("allocations_per_step");
+  EXPECT_EQ(all2.dump().find("null"), std::string::npos) << json2.str();
 }
 
 TEST(FeltMass, TheNodesWriterSamplesTheRecordedStatesOnItsOwnEngine) {
