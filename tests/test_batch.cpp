@@ -224,7 +224,9 @@ TEST(BatchBadInput, UnknownLinkInitialQOutsideLimitsAndBadUrdf) {
 
   BatchJob q0 = wrenchJob(dir, "q0", dir + "/good.csv");
   q0.twin.model.q0 = "0,0,0,0.5,0,1,0";
-  expectFailure(q0, {"panda_joint4", "0.5", "outside its limits"});
+  expectFailure(q0, {"joint 'panda_joint4': initial position 0.5 is outside its limits [-3.0718, "
+                     "-0.0698]: give a --q0 inside the limits, or add --clamp-initial to start on "
+                     "the nearest limit (in a --config file or a manifest: clamp-initial = true)"});
 
   writeText(dir + "/broken.urdf", "<robot name='x'><link name='a'></robot>");
   BatchJob urdf = wrenchJob(dir, "urdf", dir + "/good.csv");
@@ -233,7 +235,22 @@ TEST(BatchBadInput, UnknownLinkInitialQOutsideLimitsAndBadUrdf) {
 
   BatchJob missing = wrenchJob(dir, "missing", dir + "/good.csv");
   missing.twin.model.urdf = dir + "/nope.urdf";
-  expectFailure(missing, {"nope.urdf", "cannot open"});
+  expectFailure(missing, {"nope.urdf: no such file (expected a URDF file)"});
+}
+
+// The app names its option and manifest key (the library only the kinds).
+TEST(BatchBadInput, AnInputOfTheOtherKindSaysWhichKindToGive) {
+  const std::string dir = tempDir("kind");
+  writeText(dir + "/path.csv", "time_s,x,y,z,roll,pitch,yaw\n0,0.3,0,0.5,0,0,0\n");
+  expectFailure(wrenchJob(dir, "as_log", dir + "/path.csv"),
+                {dir + "/path.csv:1: this is a target path (time_s,x,y,z,roll,pitch,yaw), read as "
+                       "a wrench log: add --kind target-path (manifest: kind = target-path)"});
+  writeWrenchLogCsv(dir + "/log.csv", tourLog(0.2));
+  BatchJob as_path = wrenchJob(dir, "as_path", dir + "/log.csv");
+  as_path.kind = app::InputKind::kTargetPath;
+  expectFailure(as_path, {"log.csv:1: this is a wrench log (",
+                          "), read as a target path: use --kind wrench-log, the default "
+                          "(manifest: kind = wrench-log)"});
 }
 
 TEST(BatchBadInput, UnwritableOutputDirectoryLeavesNothing) {

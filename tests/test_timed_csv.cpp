@@ -3,6 +3,7 @@
 // refusal names the source and the line; input is echoed escaped and shortened.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -93,6 +94,35 @@ TEST(TimedCsv, AByteOrderMarkBeforeTheHeaderIsAccepted) {
   EXPECT_EQ(rows[0].line, 2);
 }
 
+// Before: "column 2 is 'x', expected 'f_F_H_x'", which does not say the file is the other kind.
+TEST(TimedCsv, AFileOfTheOtherKindIsNamedAsSuch) {
+  const std::string path_text = "time_s,x,y,z,roll,pitch,yaw\n0,0.1,0,0.5,0,0,0\n";
+  try {
+    read(path_text);
+    FAIL() << "a target path was read as a wrench log";
+  } catch (const TimedCsvKindError& e) {
+    EXPECT_EQ(
+        e.problem(),
+        "log.csv:1: this is a target path (time_s,x,y,z,roll,pitch,yaw), read as a wrench log");
+    EXPECT_EQ(std::string(e.what()), e.problem() + ": read it as a target path");
+    EXPECT_EQ(e.found(), posePathColumns());
+  }
+  std::istringstream log(kHeader + "0,1,2,3,4,5,6\n");
+  try {
+    readTimedCsv(log, "w.csv", posePathColumns());
+    FAIL() << "a wrench log was read as a target path";
+  } catch (const TimedCsvKindError& e) {
+    EXPECT_EQ(e.problem(),
+              "w.csv:1: this is a wrench log (time_s,f_F_H_x,f_F_H_y,f_F_H_z,m_F_H_x,m_F_H_y,"
+              "m_F_H_z), read as a target path");
+    EXPECT_EQ(e.found(), wrenchLogColumns());
+  }
+  // A header that is neither keeps the column message.
+  EXPECT_EQ(errorFor("time_s,x,y,z,roll,pitch,yawn\n0,0,0,0,0,0,0\n"),
+            "log.csv:1: column 2 is 'x', expected 'f_F_H_x' (expected "
+            "time_s,f_F_H_x,f_F_H_y,f_F_H_z,m_F_H_x,m_F_H_y,m_F_H_z)");
+}
+
 TEST(TimedCsv, ADirectoryIsNamedAsADirectory) {
   const fs::path dir =
       fs::temp_directory_path() / ("haptictwin-csv-dir-" + std::to_string(::getpid()));
@@ -105,6 +135,51 @@ TEST(TimedCsv, ADirectoryIsNamedAsADirectory) {
     EXPECT_NE(what.find(dir.string() + ": is a directory"), std::string::npos) << what;
     EXPECT_EQ(what.find("empty"), std::string::npos) << what;
   }
+  fs::remove_all(dir);
+}
+
+// The error a path gives as a wrench log.
+std::string errorReading(const std::string& path) {
+  try {
+    readTimedCsv(path, wrenchLogColumns());
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+// Before: a dangling link was "no such file", an unopenable file "cannot open the file" (no
+// reason), and every FIFO, socket or device "not a regular file (a device, FIFO or socket)".
+TEST(TimedCsv, ADanglingLinkAFifoAndADeviceAreNamed) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("haptictwin-csv-kinds-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string fifo = (dir / "log_fifo.csv").string(), link = (dir / "log_link.csv").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  fs::create_symlink(dir / "gone.csv", link);
+  EXPECT_EQ(errorReading(fifo).rfind(fifo + ": is a FIFO (named pipe), not a regular file", 0), 0u)
+      << errorReading(fifo);
+  EXPECT_EQ(errorReading(link).rfind(link + ": is a symbolic link to '" +
+                                         (dir / "gone.csv").string() + "', which does not exist",
+                                     0),
+            0u)
+      << errorReading(link);
+  EXPECT_EQ(errorReading("/dev/null").rfind("/dev/null: is a character device", 0), 0u)
+      << errorReading("/dev/null");
+  fs::remove_all(dir);
+}
+
+// Root reads any file: this runs only as another user (setpriv --reuid nobody ...).
+TEST(TimedCsv, AnUnreadableFileSaysPermissionDenied) {
+  if (::geteuid() == 0) GTEST_SKIP() << "root is not denied; run as another user";
+  const fs::path dir =
+      fs::temp_directory_path() / ("haptictwin-csv-perm-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string path = (dir / "log.csv").string();
+  std::ofstream(path) << kHeader;
+  fs::permissions(path, fs::perms::none);
+  EXPECT_EQ(errorReading(path).rfind(path + ": cannot open it: Permission denied (expected", 0), 0u)
+      << errorReading(path);
   fs::remove_all(dir);
 }
 

@@ -5,6 +5,9 @@
 #include <filesystem>
 #include <fstream>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include "haptictwin/errors.hpp"
 #include "haptictwin/model/builtin_models.hpp"
 #include "haptictwin/model/urdf_loader.hpp"
@@ -114,9 +117,51 @@ TEST(UrdfErrors, MimicJointInTheChainIsRejected) {
   expectModelError(path, {}, {path + ":5:", "joint 'j2'", "mimic"});
 }
 
-TEST(UrdfErrors, UnknownTipLinkIsNamedAndTheLinksListed) {
-  expectModelError(test::modelPath("panda"), {"", "no_such_link", 1.0},
-                   {"panda.urdf", "tip link 'no_such_link'", "panda_link0"});
+TEST(UrdfErrors, UnknownTipLinkIsNamedWithTheClosestAndTheLeaves) {
+  // panda_link8 is a leaf; panda_link0 is the root, no leaf, and not close to the typo.
+  expectModelError(test::modelPath("panda"), {"", "panda_lnk8", 1.0},
+                   {"panda.urdf: tip link 'panda_lnk8' is not in the URDF: closest 'panda_link8'",
+                    "the tree's leaves (tips of chains): ", "'panda_link8'", "links in the URDF"});
+  expectModelError(test::modelPath("panda"), {"", "zzz", 1.0},
+                   {"tip link 'zzz' is not in the URDF: no link has a similar name"});
+}
+
+TEST(UrdfErrors, UnknownBaseLinkIsNamedWithTheClosestAndTheRoot) {
+  expectModelError(test::modelPath("panda"), {"panda_link_0", "", 1.0},
+                   {"base link 'panda_link_0' is not in the URDF: closest 'panda_link0'",
+                    "the tree's root (the usual base): 'panda_link0'"});
+}
+
+// A tree of n + 1 links, the smallest text per link: root r and its children x0..x(n-1), each
+// a leaf, through fixed joints.
+std::string star(int n) {
+  std::string xml = "<robot name=\"r\"><link name=\"r\"/>\n";
+  for (int i = 0; i < n; ++i) {
+    const std::string x = std::to_string(i);
+    xml += "<link name=\"x" + x + "\"/><joint name=\"" + x +
+           "\" type=\"fixed\"><parent link=\"r\"/><child link=\"x" + x + "\"/></joint>\n";
+  }
+  return xml + "</robot>\n";
+}
+
+// 80,000 links is about the most that kMaxUrdfBytes admits (a larger text is refused unparsed).
+TEST(UrdfErrors, AMissingTipInAHugeTreeGivesABoundedMessage) {
+  const std::string msg =
+      expectTextError(star(80000),
+                      {"tip link 'x700000' is not in the URDF: closest 'x70000'",
+                       "(80000 in all); 80001 links in the URDF"},
+                      {"", "x700000", 1.0});
+  EXPECT_LT(msg.size(), 400u) << msg.substr(0, 400);
+  // The leaves are listed, not the root (a joint's parent).
+  EXPECT_EQ(msg.find("'r'"), std::string::npos) << msg;
+}
+
+TEST(UrdfErrors, TheLeavesOfPr2AreListedForAMissingTip) {
+  const std::string pr2 = test::sharedDir();
+  if (pr2.empty()) GTEST_SKIP() << "../shared is not present";
+  expectModelError(pr2 + "/urdf-corpus/pr2.urdf", {"", "r_gripper", 1.0},
+                   {"tip link 'r_gripper' is not in the URDF: closest 'r_gripper_",
+                    "the tree's leaves (tips of chains): 'r_gripper_", "82 links in the URDF"});
 }
 
 TEST(UrdfErrors, TipNotBelowBaseIsAnError) {
@@ -125,7 +170,8 @@ TEST(UrdfErrors, TipNotBelowBaseIsAnError) {
 }
 
 TEST(UrdfErrors, MissingAndEmptyFiles) {
-  expectModelError("/nonexistent/robot.urdf", {}, {"/nonexistent/robot.urdf", "cannot open"});
+  expectModelError("/nonexistent/robot.urdf", {},
+                   {"/nonexistent/robot.urdf: no such file (expected a URDF file)"});
   expectModelError(test::writeTempFile("empty.urdf", "  \n"), {}, {"empty.urdf", "empty"});
 }
 
@@ -368,10 +414,36 @@ TEST(UrdfErrors, ABinaryPathIsEscapedInTheLoadersMessages) {
 TEST(UrdfErrors, DirectoryAndUnreadablePathsSayWhy) {
   const std::string dir =
       std::filesystem::path(test::writeTempFile("in_dir.urdf", "")).parent_path();
-  expectModelError(dir, {}, {dir, "is a directory"});
-  expectModelError("/nonexistent/robot.urdf", {}, {"cannot open", "No such file or directory"});
+  expectModelError(dir, {}, {dir + ": is a directory, not a file (expected a URDF file)"});
   const std::string file = test::writeTempFile("not_a_dir.urdf", "x");
-  expectModelError(file + "/robot.urdf", {}, {"cannot open", "Not a directory"});
+  expectModelError(file + "/robot.urdf", {}, {"cannot open it: Not a directory"});
+}
+
+// Before: a FIFO blocked the loader until something wrote to it, a dangling link read as a
+// missing file.
+TEST(UrdfErrors, AFifoAndADanglingLinkAreNamed) {
+  const std::string dir =
+      std::filesystem::path(test::writeTempFile("in_dir.urdf", "")).parent_path();
+  const std::string fifo = dir + "/robot_fifo.urdf", link = dir + "/robot_link.urdf";
+  std::filesystem::remove(fifo);
+  std::filesystem::remove(link);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::filesystem::create_symlink(dir + "/gone.urdf", link);
+  expectModelError(fifo, {}, {fifo + ": is a FIFO (named pipe), not a regular file"});
+  expectModelError(
+      link, {},
+      {link + ": is a symbolic link to '" + dir + "/gone.urdf" + "', which does not exist"});
+  std::filesystem::remove(fifo);
+  std::filesystem::remove(link);
+}
+
+// Root reads any file: this runs only as another user (setpriv --reuid nobody ...).
+TEST(UrdfErrors, AnUnreadableFileSaysPermissionDenied) {
+  if (::geteuid() == 0) GTEST_SKIP() << "root is not denied; run as another user";
+  const std::string path = test::writeTempFile("unreadable.urdf", "<robot/>");
+  std::filesystem::permissions(path, std::filesystem::perms::none);
+  expectModelError(path, {}, {path + ": cannot open it: Permission denied (expected a URDF file)"});
+  std::filesystem::remove(path);
 }
 
 TEST(StartConfiguration, OutsideLimitsIsAnErrorNamingJointAndValue) {
@@ -381,11 +453,16 @@ TEST(StartConfiguration, OutsideLimitsIsAnErrorNamingJointAndValue) {
   try {
     Twin twin(model, TwinParameters{}, TwinPlacement{}, q);
     FAIL() << "expected ConfigurationError";
-  } catch (const ConfigurationError& e) {
+  } catch (const OutOfLimitsError& e) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find("panda_joint4"), std::string::npos) << msg;
     EXPECT_NE(msg.find("0.5"), std::string::npos) << msg;
     EXPECT_NE(msg.find("-0.0698"), std::string::npos) << msg;
+    // The library names its own fix, no app's option; problem() is the message without it.
+    EXPECT_EQ(msg, e.problem() +
+                       ": give a position inside the limits, or clamp it onto the nearest limit "
+                       "(OutOfLimits::kClamp)");
+    EXPECT_EQ(e.problem().find("clamp"), std::string::npos) << e.problem();
   }
 }
 
