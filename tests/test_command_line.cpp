@@ -6,6 +6,8 @@
 
 #include <fstream>
 #include <limits>
+#include <map>
+#include <set>
 #include <sstream>
 
 #include "batch_job.hpp"
@@ -225,6 +227,104 @@ TEST(CommandLine, AConfigFileHasTheManifestsGrammar) {
               }
             }),
             dir + "/noeq.ini:1: expected key = value, got 'duration 1'");
+}
+
+// Every tool's option descriptions, each named, for the tests that check every option.
+struct ToolOptions {
+  app::RunOptions run;
+  app::ClosedLoopScenario scenario;
+  app::NodeOptions node;
+  app::DeviceSimOptions device;
+  std::vector<std::pair<std::string, po::options_description>> descs() {
+    return {{"haptictwin-run", app::describeRun(run)},
+            {"the closed-loop apps", app::describeScenario(scenario)},
+            {"haptictwin-node", app::describeNode(node)},
+            {"haptictwin-device-sim", app::describeDeviceSim(device)},
+            {"haptictwin-batch", app::describeBatchJobFlags()}};
+  }
+};
+
+// The text of `key` in vm ("" when absent or not text).
+std::string storedText(const po::variables_map& vm, const std::string& key) {
+  if (!vm.count(key)) return "";
+  const std::string* text = boost::any_cast<std::string>(&vm[key].value());
+  return text ? *text : "";
+}
+
+TEST(CommandLine, ABoolOptionAloneMeansTrueInEveryTool) {
+  ToolOptions tools;
+  std::set<std::string> bools;
+  for (auto& [tool, desc] : tools.descs()) {
+    for (const auto& d : desc.options()) {
+      if (!app::isBoolValue(*d)) continue;
+      const std::string key = d->long_name();
+      bools.insert(key);
+      for (const auto& [args, value] :
+           std::vector<std::pair<std::vector<std::string>, std::string>>{
+               {{"--" + key}, "true"},
+               {{"--" + key, "false"}, "false"},
+               {{"--" + key, "true"}, "true"},
+               {{"--" + key + "=false"}, "false"}}) {
+        const std::vector<std::string>& all = args;
+        const std::vector<const char*> argv = argvOf(all);
+        po::variables_map vm;
+        EXPECT_NO_THROW(app::parseCommandLine(static_cast<int>(argv.size()), argv.data(), desc, vm))
+            << tool << ": " << all.back();
+        EXPECT_EQ(storedText(vm, key), value) << tool << ": " << all.back();
+      }
+    }
+  }
+  // Every bool option of the tables is one (a switch or a bool with a value).
+  for (const char* key : {"clamp-initial", "plot", "plots", "realtime"}) {
+    EXPECT_TRUE(bools.count(key)) << "--" << key << " is not a bool option";
+  }
+  // The q0 hint's fix, as typed.
+  EXPECT_EQ(batchError({"--input", "sw.csv", "--clamp-initial"}), "");
+  app::RunOptions run;
+  EXPECT_EQ(runError({"--clamp-initial", "--duration", "1"}, run), "");
+  EXPECT_EQ(runError({"--clamp-initial", "false", "--duration", "1"}, run), "");
+}
+
+TEST(CommandLine, ACommentAfterAValueIsCutUnlessTheValueIsAPathOrAName) {
+  // A value for each key without a default (the others are given their default).
+  const std::map<std::string, std::string> kSample = {{"q0", "0"},
+                                                      {"serve", "8080"},
+                                                      {"bind", "127.0.0.1:0"},
+                                                      {"listen", "127.0.0.1:0"},
+                                                      {"waypoint", "0,0,0,0,0,0,0"},
+                                                      {"config", "a.ini"}};
+  const std::set<std::string> kPathsAndNames = {
+      "input", "output",     "summary",  "wrench-log", "urdf",    "base",  "tip",
+      "name",  "output-dir", "key-file", "mesh-path",  "web-dir", "config"};
+  ToolOptions tools;
+  for (auto& [tool, desc] : tools.descs()) {
+    po::variables_map defaults;
+    po::store(po::parsed_options(&desc), defaults);
+    for (const auto& d : desc.options()) {
+      const std::string key = d->long_name();
+      if (key == "help") continue;
+      std::string value = storedText(defaults, key);
+      if (value.empty() && kSample.count(key)) value = kSample.at(key);
+      if (value.empty() && app::isBoolValue(*d)) value = "true";
+      if (value.empty()) value = "x";  // a path or a name (no default)
+      std::istringstream in(key + " = " + value + "  # a comment\n");
+      po::variables_map vm;
+      app::OptionOrigins origins;
+      const std::string error = commandLineError([&] {
+        app::storeConfig(in, "c.ini", 1, desc, vm, origins);
+        if (key != "config") app::notifyOptions(desc, vm, origins);
+      });
+      if (kPathsAndNames.count(key) && key != "config") {
+        EXPECT_NE(error.find("is followed by a '#'"), std::string::npos)
+            << tool << ": " << key << ": " << error;
+      } else {
+        EXPECT_EQ(error, "") << tool << ": " << key << " = " << value;
+        if (vm.count(key) && storedText(vm, key) != "") {
+          EXPECT_EQ(storedText(vm, key), value) << tool << ": " << key;
+        }
+      }
+    }
+  }
 }
 
 TEST(CommandLine, TheCommandLineWinsOverTheConfigWhichWinsOverTheBuiltInScenario) {

@@ -73,9 +73,10 @@ const OptionTable<BatchJob>& batchJobTable() {
   using J = BatchJob;
   static const OptionTable<J> table = [] {
     OptionTable<J> own = {
-        textEntry<J>("name", HT_MEMBER(J, name),
-                     "name of the job in reports (default: the output)"),
-        textEntry<J>("input", HT_MEMBER(J, input), "the input file: a wrench log or a target path"),
+        pathOrNameEntry<J>("name", HT_MEMBER(J, name),
+                           "name of the job in reports (default: the output)"),
+        pathOrNameEntry<J>("input", HT_MEMBER(J, input),
+                           "the input file: a wrench log or a target path"),
         choiceEntry<InputKind>(
             "kind", HT_MEMBER(J, kind), "what the input is",
             {{"wrench-log", InputKind::kWrenchLog}, {"target-path", InputKind::kTargetPath}}),
@@ -83,7 +84,8 @@ const OptionTable<BatchJob>& batchJobTable() {
             "interpolation", HT_MEMBER(J, interpolation),
             "wrench logs: how samples are held between rows",
             {{"hold", Interpolation::kHold}, {"linear", Interpolation::kLinear}}),
-        textEntry<J>("output", HT_MEMBER(J, output), "trajectory CSV; the sidecar is <stem>.json"),
+        pathOrNameEntry<J>("output", HT_MEMBER(J, output),
+                           "trajectory CSV; the sidecar is <stem>.json"),
         dtEntry<J>(HT_MEMBER(J, dt_s)),
         numberEntry<J>("settle", HT_MEMBER(J, settle_s), "s",
                        "target paths: run on after the last target"),
@@ -109,7 +111,7 @@ boost::program_options::options_description describeBatchJobFlags() {
   for (const OptionEntry<BatchJob>& e : batchJobTable()) {
     const std::string shown = e.shown(defaults);
     flags.add(boost::make_shared<po::option_description>(
-        e.key.c_str(), po::value<std::string>(),
+        e.key.c_str(), textSemantic(e),
         (describeHelp(e.help, e.unit, e.kind, e.known) + (shown.empty() ? "" : " [" + shown + "]"))
             .c_str()));
   }

@@ -80,9 +80,9 @@ const OptionTable<ClosedLoopScenario>& scenarioHandTable() {
 const OptionTable<ClosedLoopScenario>& scenarioSessionTable() {
   using C = ClosedLoopScenario;
   static const OptionTable<C> table = {
-      textEntry<C>("name", HT_MEMBER(C, name), "name of the output files"),
-      textEntry<C>("output-dir", HT_MEMBER(C, output_dir),
-                   "directory for the CSV, JSON and PNG files (created if missing)"),
+      pathOrNameEntry<C>("name", HT_MEMBER(C, name), "name of the output files"),
+      pathOrNameEntry<C>("output-dir", HT_MEMBER(C, output_dir),
+                         "directory for the CSV, JSON and PNG files (created if missing)"),
       sessionDurationEntry<C>(HT_MEMBER(C, duration_s), "simulated duration of each session (> 0)"),
       dtEntry<C>(HT_MEMBER(C, dt_s)),
       boolEntry<C>("plots", HT_MEMBER(C, plots), "draw PNG plots with gnuplot"),

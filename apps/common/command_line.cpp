@@ -1,5 +1,6 @@
 #include "command_line.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <vector>
 
@@ -36,6 +37,32 @@ bool isRepeatable(const po::option_description& d) {
          nullptr;
 }
 
+// argv after argv[0], each "--bool true" joined into "--bool=true": Boost takes no token after
+// an option with an implicit value (BoolValue), so a bare "--plots" means true and a bool word
+// after it is its value.
+std::vector<std::string> joinBoolValues(int argc, const char* const* argv,
+                                        const po::options_description& desc) {
+  std::vector<std::string> args(argv + std::min(argc, 1), argv + argc);
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    const po::option_description* d =
+        a.size() > 2 && a.compare(0, 2, "--") == 0 && a.find('=') == std::string::npos
+            ? desc.find_nothrow(a.substr(2), false)
+            : nullptr;
+    bool word = false;
+    if (d != nullptr && isBoolValue(*d) && i + 1 < args.size()) {
+      try {
+        parseBoolValueOption(args[i + 1]);
+        word = true;
+      } catch (const std::invalid_argument&) {
+      }
+    }
+    out.push_back(word ? a + "=" + args[++i] : a);
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string describeFailure(const std::exception& e) {
@@ -59,7 +86,7 @@ void parseCommandLine(int argc, const char* const* argv, const po::options_descr
   namespace style = po::command_line_style;
   po::parsed_options parsed(&desc);
   try {
-    parsed = po::command_line_parser(argc, argv)
+    parsed = po::command_line_parser(joinBoolValues(argc, argv, desc))
                  .options(desc)
                  .style(style::default_style & ~style::allow_guessing)
                  .run();

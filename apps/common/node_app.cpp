@@ -40,8 +40,8 @@ const OptionTable<NodeOptions>& nodeSessionTable() {
                    "the node's UDP address HOST:PORT; loopback unless given (docs/node.md, "
                    "\"The link\")"),
       servedDurationEntry<N>(HT_MEMBER(N, duration_s), " of twin time: duration * rate twin steps"),
-      textEntry<N>("output", HT_MEMBER(N, output),
-                   "trajectory CSV; <stem>.json and <stem>.wrench.csv are written beside it"),
+      pathOrNameEntry<N>("output", HT_MEMBER(N, output),
+                         "trajectory CSV; <stem>.json and <stem>.wrench.csv are written beside it"),
       realtimeEntry<N>(HT_MEMBER(N, realtime)),
       countEntry<N, int>("priority", HT_MEMBER(N, priority), kDimensionless, "SCHED_FIFO priority",
                          1, 99),

@@ -95,6 +95,10 @@ bool isTextValue(const boost::program_options::option_description& d) {
   return dynamic_cast<const TextValue*>(d.semantic().get()) != nullptr;
 }
 
+bool isBoolValue(const boost::program_options::option_description& d) {
+  return dynamic_cast<const BoolValue*>(d.semantic().get()) != nullptr;
+}
+
 std::string describeHelp(const std::string& help, const std::string& unit, OptionKind kind,
                          const std::vector<std::string>& known) {
   std::string out = help;

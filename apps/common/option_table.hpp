@@ -59,6 +59,10 @@ struct OptionEntry {
   std::function<void(S&)> clear;
   /// A one-letter alias on the command line ('o' for --output), or 0 for none.
   char short_name = 0;
+  /// A path or a free-form name (pathOrNameEntry): a " #" may be part of it (takesPathOrName).
+  bool path_or_name = false;
+  /// A bool (flagEntry, boolEntry): bare on the command line it means true (BoolValue).
+  bool boolean = false;
 };
 
 template <class S>
@@ -82,6 +86,8 @@ OptionTable<Outer> project(const OptionTable<S>& table, S Outer::*part) {
     p.shown = [f = e.shown, part](const Outer& o) { return f(o.*part); };
     if (e.clear) p.clear = [f = e.clear, part](Outer& o) { f(o.*part); };
     p.short_name = e.short_name;
+    p.path_or_name = e.path_or_name;
+    p.boolean = e.boolean;
     out.push_back(std::move(p));
   }
   return out;
@@ -119,11 +125,12 @@ ParameterNamer optionNamer(const OptionTable<S>& table) {
 std::string describeHelp(const std::string& help, const std::string& unit, OptionKind kind,
                          const std::vector<std::string>& known);
 
-/// An entry whose value is a path or a name (free text): a " #" may be part of it, so a comment
-/// after it on a key = value line is refused (key_value_lines.hpp) rather than cut.
+/// An entry whose value is a path or a name (pathOrNameEntry): a " #" may be part of it, so a
+/// comment after it on a key = value line is refused (key_value_lines.hpp) rather than cut.
+/// Every other value (a number, an address, a pose, a wrench) has its comment cut.
 template <class S>
 bool takesPathOrName(const OptionEntry<S>& e) {
-  return e.kind == OptionKind::kText && e.unit == kTextValue;
+  return e.path_or_name;
 }
 
 /// The Boost value of an entry that takesPathOrName(), so that a config file's reader, which
@@ -133,6 +140,24 @@ class TextValue : public boost::program_options::typed_value<std::string> {
   TextValue() : boost::program_options::typed_value<std::string>(nullptr) {}
 };
 bool isTextValue(const boost::program_options::option_description& d);
+
+/// The Boost value of a bool entry (OptionEntry::boolean): "--plots" alone means true, and
+/// "--plots false" / "--plots=false" give the value (parseCommandLine joins a bool word that
+/// follows it, since Boost does not take a token after an implicit value).
+class BoolValue : public boost::program_options::typed_value<std::string> {
+ public:
+  BoolValue() : boost::program_options::typed_value<std::string>(nullptr) {
+    implicit_value("true");
+  }
+};
+bool isBoolValue(const boost::program_options::option_description& d);
+/// The value semantic of `e` for a parse that only stores text (batch's job flags).
+template <class S>
+boost::program_options::typed_value<std::string>* textSemantic(const OptionEntry<S>& e) {
+  if (e.boolean) return new BoolValue;
+  if (takesPathOrName(e)) return new TextValue;
+  return boost::program_options::value<std::string>();
+}
 
 /// e.set(target, text), an error prefixed "<where>: " (e.g. "--m-main: " or "jobs.ini:3 [a]:
 /// m-main = 0: ").
@@ -151,11 +176,6 @@ template <class S>
 boost::program_options::value_semantic* makeValueSemantic(const OptionEntry<S>& e, S& target) {
   namespace po = boost::program_options;
   const std::string where = "--" + e.key;
-  if (e.kind == OptionKind::kFlag) {
-    return po::bool_switch()->notifier([&e, &target, where](bool on) {
-      if (on) setEntry(e, target, "true", where);
-    });
-  }
   if (e.kind == OptionKind::kList) {
     return po::value<std::vector<std::string>>()->notifier(
         [&e, &target, where](const std::vector<std::string>& values) {
@@ -163,9 +183,9 @@ boost::program_options::value_semantic* makeValueSemantic(const OptionEntry<S>& 
           for (const std::string& v : values) setEntry(e, target, v, where);
         });
   }
-  po::typed_value<std::string>* v = takesPathOrName(e) ? new TextValue : po::value<std::string>();
+  po::typed_value<std::string>* v = textSemantic(e);
   const std::string current = e.get(target);
-  if (!current.empty()) {
+  if (!current.empty() && e.kind != OptionKind::kFlag) {     // a switch shows no default
     setEntry(e, target, current, where + " (its default)");  // the default itself is accepted
     v->default_value(current, e.shown(target));
   }
@@ -298,6 +318,16 @@ OptionEntry<S> textEntry(const char* key, std::string S::*m, const char* member,
   return e;
 }
 
+/// A path or a free-form name (a file, a directory, a link, a job's name): a comment after it on
+/// a key = value line is refused rather than cut (takesPathOrName).
+template <class S>
+OptionEntry<S> pathOrNameEntry(const char* key, std::string S::*m, const char* member,
+                               const char* help) {
+  OptionEntry<S> e = textEntry<S>(key, m, member, help);
+  e.path_or_name = true;
+  return e;
+}
+
 template <class S>
 OptionEntry<S> enumEntry(const char* key, std::string S::*m, const char* member, const char* help,
                          std::vector<std::string> known) {
@@ -311,6 +341,7 @@ OptionEntry<S> enumEntry(const char* key, std::string S::*m, const char* member,
 template <class S>
 OptionEntry<S> flagEntry(const char* key, bool S::*m, const char* member, const char* help) {
   OptionEntry<S> e = makeEntry<S>(key, member, kDimensionless, help, OptionKind::kFlag);
+  e.boolean = true;
   e.set = [m](S& s, const std::string& t) { s.*m = parseFlagOption(t); };
   e.get = [m](const S& s) { return std::string(s.*m ? "true" : "false"); };
   e.shown = e.get;

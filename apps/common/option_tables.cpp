@@ -28,11 +28,13 @@ const OptionTable<ModelOptions>& modelOptionTable() {
   static const OptionTable<M> table = {
       enumEntry<M>("model", HT_MEMBER(M, builtin), "built-in robot model (see --list-models)",
                    listBuiltinModels()),
-      textEntry<M>("urdf", HT_MEMBER(M, urdf), "URDF file to load instead of a built-in model"),
-      textEntry<M>("base", HT_MEMBER(M, base),
-                   "base link of the chain (frame R); default: the URDF root"),
-      textEntry<M>("tip", HT_MEMBER(M, tip),
-                   "tip link of the chain (frame E); default: the single leaf below the base"),
+      pathOrNameEntry<M>("urdf", HT_MEMBER(M, urdf),
+                         "URDF file to load instead of a built-in model"),
+      pathOrNameEntry<M>("base", HT_MEMBER(M, base),
+                         "base link of the chain (frame R); default: the URDF root"),
+      pathOrNameEntry<M>(
+          "tip", HT_MEMBER(M, tip),
+          "tip link of the chain (frame E); default: the single leaf below the base"),
       numberEntry<M>("scale", HT_MEMBER(M, scale), kDimensionless,
                      "static scale of the robot (dimensionless; 0: the built-in model's "
                      "recommendation, 1 for a URDF file)"),

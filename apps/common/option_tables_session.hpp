@@ -17,7 +17,7 @@ namespace haptictwin::app {
 /// --key-file: the pre-shared key both ends of the UDP link need (docs/protocol.md).
 template <class S>
 OptionEntry<S> keyFileEntry(std::string S::*m, const char* member) {
-  return textEntry<S>(
+  return pathOrNameEntry<S>(
       "key-file", m, member,
       (std::string("pre-shared key file (hex, mode 600; make one with ") + kMakeKeyCommand +
        "): authenticate every datagram; the other end of the link needs the "

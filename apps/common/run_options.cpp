@@ -28,14 +28,15 @@ OptionTable<R> makeRunSessionTable() {
       textEntry<R>("push", HT_MEMBER(R, push),
                    "push: wrench at F in H, fx,fy,fz (N),mx,my,mz (N m), faded in over 0.5 s, "
                    "held until --release"),
-      textEntry<R>("output", HT_MEMBER(R, output), "trajectory CSV to write (docs/csv-schema.md)"),
-      textEntry<R>("summary", HT_MEMBER(R, summary),
-                   "JSON summary to write (default: the output path with .json)"),
+      pathOrNameEntry<R>("output", HT_MEMBER(R, output),
+                         "trajectory CSV to write (docs/csv-schema.md)"),
+      pathOrNameEntry<R>("summary", HT_MEMBER(R, summary),
+                         "JSON summary to write (default: the output path with .json)"),
       countEntry<R, unsigned>("record-every", HT_MEMBER(R, record_every), kDimensionless,
                               "record every N-th step (1: all)", 1, kMaxSteps),
-      textEntry<R>("wrench-log", HT_MEMBER(R, wrench_log),
-                   "also write the wrench applied in each step as a wrench log (time_s and "
-                   "f_F_H/m_F_H), which haptictwin-batch replays bit-exactly"),
+      pathOrNameEntry<R>("wrench-log", HT_MEMBER(R, wrench_log),
+                         "also write the wrench applied in each step as a wrench log (time_s and "
+                         "f_F_H/m_F_H), which haptictwin-batch replays bit-exactly"),
       boolEntry<R>("plot", HT_MEMBER(R, plot),
                    "draw the joint trajectories with their limits as <output>.png (needs "
                    "gnuplot)"),

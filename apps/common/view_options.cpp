@@ -23,11 +23,12 @@ const OptionTable<ViewOptions>& viewOptionTable() {
                        "serve the browser view (three.js, VR/AR) on [ADDRESS:]PORT, e.g. 8080 "
                        "(127.0.0.1 only) or 0.0.0.0:8080 (every interface); a simulated session "
                        "then runs in real time"),
-          textEntry<V>("mesh-path", HT_MEMBER(V, mesh_path),
-                       "extra directories for package:// and relative mesh URIs, ':' separated "
-                       "(also HAPTICTWIN_MESH_PATH)"),
-          textEntry<V>("web-dir", HT_MEMBER(V, web_dir),
-                       "the built browser view (default: web/dist of the build)"),
+          pathOrNameEntry<V>(
+              "mesh-path", HT_MEMBER(V, mesh_path),
+              "extra directories for package:// and relative mesh URIs, ':' separated "
+              "(also HAPTICTWIN_MESH_PATH)"),
+          pathOrNameEntry<V>("web-dir", HT_MEMBER(V, web_dir),
+                             "the built browser view (default: web/dist of the build)"),
           numberEntry<V>("hold", HT_MEMBER(V, hold_s), "s",
                          "keep the views open this long after the session"),
       },
