@@ -35,11 +35,14 @@ function(_haptictwin_write_if_changed path body)
 endfunction()
 
 # haptictwin_embed_text(<out.cpp> <symbol> <file>): a C++ source defining
-# `extern const char <symbol>[]` with the file's text (the apps' built-in scenarios).
+# `extern const char <symbol>[]` with the file's text (the apps' built-in scenarios), and
+# `<symbol>Source[]` with its path in the source tree, which messages cite ("apps/panda/panda.ini").
 function(haptictwin_embed_text out_cpp symbol file)
   file(READ "${file}" text)
+  file(RELATIVE_PATH source "${CMAKE_SOURCE_DIR}" "${file}")
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${file}")
   set(body "// Generated from ${file} by cmake/EmbedModels.cmake. Do not edit.\n")
   string(APPEND body "extern const char ${symbol}[];\nconst char ${symbol}[] = R\"haptictwin_text(${text})haptictwin_text\";\n")
+  string(APPEND body "extern const char ${symbol}Source[];\nconst char ${symbol}Source[] = \"${source}\";\n")
   _haptictwin_write_if_changed("${out_cpp}" "${body}")
 endfunction()

@@ -55,11 +55,12 @@ std::string runError(const std::vector<std::string>& args) {
 
 // A closed-loop app's parse (parseScenario) with `builtin` as its built-in scenario.
 std::string scenarioError(const std::vector<std::string>& args, const std::string& builtin,
-                          app::ClosedLoopScenario& s) {
+                          app::ClosedLoopScenario& s,
+                          const std::string& source = app::kBuiltinConfigSource) {
   const std::vector<const char*> argv = argvOf(args);
   return commandLineError([&] {
     std::ostringstream out;
-    app::parseScenario(static_cast<int>(argv.size()), argv.data(), builtin, s, out, "");
+    app::parseScenario(static_cast<int>(argv.size()), argv.data(), builtin, s, out, "", source);
   });
 }
 
@@ -338,7 +339,7 @@ TEST(CommandLine, TheCommandLineWinsOverTheConfigWhichWinsOverTheBuiltInScenario
   EXPECT_EQ(s.motion.seed, 6u);
 }
 
-TEST(CommandLine, AForceListOnAHigherLayerReplacesTheBuiltInMomentsItCannotPairWith) {
+TEST(CommandLine, AForceListOnAHigherLayerReplacesTheMomentsOfEveryLowerLayer) {
   // README: single options override the scenario; panda.ini lists 4 forces and 4 moments.
   app::ClosedLoopScenario s;
   EXPECT_EQ(scenarioError({"--max-hand-force", "15"}, readPanda(), s), "");
@@ -349,12 +350,24 @@ TEST(CommandLine, AForceListOnAHigherLayerReplacesTheBuiltInMomentsItCannotPairW
   EXPECT_EQ(
       scenarioError({"--max-hand-force", "15", "--max-hand-moment", "1.5"}, readPanda(), both), "");
   EXPECT_EQ(both.max_moments, std::vector<double>{1.5});
-  // Moments that pair are kept (one for all, as the excavator's scenario gives).
-  app::ClosedLoopScenario kept;
+  // Moments of a lower layer are replaced even when they could pair: one for all, as the
+  // excavator's scenario gives, and 4 for 4 forces on the Panda (not the built-in 1,2,4,inf).
+  const double inf = std::numeric_limits<double>::infinity();
+  app::ClosedLoopScenario one;
   EXPECT_EQ(scenarioError({"--max-hand-force", "10,20"},
-                          "max-hand-force = 40\nmax-hand-moment = 5\n", kept),
+                          "max-hand-force = 40\nmax-hand-moment = 5\n", one),
             "");
-  EXPECT_EQ(kept.max_moments, (std::vector<double>{5.0, 5.0}));
+  EXPECT_EQ(one.max_moments, (std::vector<double>{inf, inf}));
+  app::ClosedLoopScenario four;
+  EXPECT_EQ(scenarioError({"--max-hand-force", "5,10,15,20"}, readPanda(), four), "");
+  EXPECT_EQ(four.max_moments, (std::vector<double>{inf, inf, inf, inf}));
+  app::ClosedLoopScenario three;
+  EXPECT_EQ(scenarioError({"--max-hand-force", "5,10,15"}, readPanda(), three), "");
+  EXPECT_EQ(three.max_moments, (std::vector<double>{inf, inf, inf}));
+  // On the same layer, the moments are kept.
+  app::ClosedLoopScenario same;
+  EXPECT_EQ(scenarioError({}, "max-hand-force = 40, 50\nmax-hand-moment = 5\n", same), "");
+  EXPECT_EQ(same.max_moments, (std::vector<double>{5.0, 5.0}));
   // From a --config file over the built-in scenario: the same rule.
   const std::string dir = test::tempDir("config-limits");
   app::ClosedLoopScenario config;
@@ -366,9 +379,10 @@ TEST(CommandLine, AForceListOnAHigherLayerReplacesTheBuiltInMomentsItCannotPairW
 
 TEST(CommandLine, LimitListsThatCannotPairSayWhatToType) {
   app::ClosedLoopScenario s;
-  EXPECT_EQ(scenarioError({"--max-hand-moment", "1,2"}, readPanda(), s),
+  // The built-in scenario is cited by its file, which the user can open.
+  EXPECT_EQ(scenarioError({"--max-hand-moment", "1,2"}, readPanda(), s, "apps/panda/panda.ini"),
             "--max-hand-moment: 2 values (from the command line) for 4 force limits "
-            "(--max-hand-force, from <built-in scenario>:13: max-hand-force = 10, 20, 40, inf): "
+            "(--max-hand-force, from apps/panda/panda.ini:13: max-hand-force = 10, 20, 40, inf): "
             "give 4 moment limits, one per force limit, or 1 for all");
   app::ClosedLoopScenario t;
   EXPECT_NE(scenarioError({"--max-hand-force", "1,2,3", "--max-hand-moment", "1,2"}, "", t)

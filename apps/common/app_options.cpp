@@ -71,7 +71,8 @@ std::string stemOf(const std::string& path) {
 bool parseAppOptions(int argc, const char* const* argv, const po::options_description& desc,
                      const std::string& config_help, const std::string& help_header,
                      const std::string& help_footer, const std::string& builtin_config,
-                     po::variables_map& vm, std::ostream& out, OptionOrigins* origins) {
+                     po::variables_map& vm, std::ostream& out, OptionOrigins* origins,
+                     const std::string& builtin_source) {
   po::options_description general("General");
   general.add_options()("help,h", "print this help")("list-models", "list the built-in models")(
       "config", po::value<std::string>(), config_help.c_str());
@@ -94,7 +95,7 @@ bool parseAppOptions(int argc, const char* const* argv, const po::options_descri
   if (vm.count("config")) storeConfigFile(vm["config"].as<std::string>(), 1, desc, vm, from);
   if (!builtin_config.empty()) {
     std::istringstream defaults(builtin_config);
-    storeConfig(defaults, "<built-in scenario>", 2, desc, vm, from);
+    storeConfig(defaults, builtin_source, 2, desc, vm, from);
   }
   notifyOptions(all, vm, from);
   return true;

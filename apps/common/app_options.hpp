@@ -55,20 +55,25 @@ std::string sessionDurationProblem(double duration_s);
 /// `path` without a trailing ".csv" (the stem that sidecars and plots are named after).
 std::string stemOf(const std::string& path);
 
+/// How messages name a built-in config whose source file is not given.
+inline constexpr const char* kBuiltinConfigSource = "<built-in scenario>";
+
 /// The common parse of haptictwin-run, the closed-loop apps and the node (command_line.hpp):
 /// --help, --list-models and --config beside `desc`. The command line wins over the --config
 /// file, which wins over `builtin_config` (key = value text, may be empty). --help prints
 /// `help_header`, the options, the built-in models and `help_footer`; --help and --list-models
 /// return false. Otherwise `vm` is stored and notified and true is returned; `origins`
 /// (optional) tells where each value came from (layer 0 the command line, 1 --config, 2 the
-/// built-in config). Throws CommandLineError for what the user typed, std::runtime_error for
+/// built-in config, named `builtin_source` in messages: its file in the source tree,
+/// "apps/panda/panda.ini"). Throws CommandLineError for what the user typed, std::runtime_error for
 /// an unreadable --config file.
 bool parseAppOptions(int argc, const char* const* argv,
                      const boost::program_options::options_description& desc,
                      const std::string& config_help, const std::string& help_header,
                      const std::string& help_footer, const std::string& builtin_config,
                      boost::program_options::variables_map& vm, std::ostream& out,
-                     OptionOrigins* origins = nullptr);
+                     OptionOrigins* origins = nullptr,
+                     const std::string& builtin_source = kBuiltinConfigSource);
 
 struct ModelOptions {
   std::string builtin = kDefaultBuiltinModel;

@@ -32,9 +32,10 @@ std::string formatLimit(double v, const char* unit) {
 }
 
 // The hand's moment limits pair with its force limits, one per force or one for all. The forces
-// decide the sessions: moments from a lower layer than the forces (the built-in scenario under
-// a --max-hand-force typed on the command line) that do not pair with them are dropped for
-// their default (one value, inf). What still does not pair is refused saying what to give.
+// decide the sessions and replace the moments of every lower layer (the built-in scenario under
+// a --max-hand-force typed on the command line): those become their default (one value, inf),
+// whatever their count, so a new force list never pairs with moments chosen for another. What
+// still does not pair is refused saying what to give.
 void pairHandLimits(ClosedLoopScenario& s, const OptionOrigins& origins) {
   const auto origin = [&](const char* key) {
     const auto it = origins.find(key);
@@ -42,10 +43,7 @@ void pairHandLimits(ClosedLoopScenario& s, const OptionOrigins& origins) {
                                : it->second;
   };
   const OptionOrigin forces = origin("max-hand-force"), moments = origin("max-hand-moment");
-  const auto pairs = [&] {
-    return s.max_moments.size() == 1 || s.max_moments.size() == s.max_forces.size();
-  };
-  if (!pairs() && moments.layer > forces.layer) s.max_moments = ClosedLoopScenario().max_moments;
+  if (moments.layer > forces.layer) s.max_moments = ClosedLoopScenario().max_moments;
   if (s.max_moments.size() == 1) s.max_moments.assign(s.max_forces.size(), s.max_moments.front());
   if (s.max_moments.size() != s.max_forces.size()) {
     const auto from = [](const OptionOrigin& o) {
@@ -112,7 +110,8 @@ po::options_description describeScenario(ClosedLoopScenario& s) {
 }
 
 bool parseScenario(int argc, const char* const* argv, const std::string& config_text,
-                   ClosedLoopScenario& s, std::ostream& out, const std::string& usage) {
+                   ClosedLoopScenario& s, std::ostream& out, const std::string& usage,
+                   const std::string& config_source) {
   po::options_description desc = describeScenario(s);
   po::variables_map vm;
   OptionOrigins origins;
@@ -120,7 +119,7 @@ bool parseScenario(int argc, const char* const* argv, const std::string& config_
                        "INI-style config file (key = value, as the long options); overrides the "
                        "app's built-in scenario, the command line overrides both",
                        usage, "\nThe app's built-in scenario (a config file):\n" + config_text,
-                       config_text, vm, out, &origins)) {
+                       config_text, vm, out, &origins, config_source)) {
     return false;
   }
   checkOptions([&] {
@@ -241,11 +240,13 @@ SessionResult runSession(const ClosedLoopScenario& s, double max_force_N, double
 }
 
 int runClosedLoopApp(int argc, char** argv, const std::string& app_name,
-                     const std::string& description, const std::string& default_config) {
+                     const std::string& description, const std::string& default_config,
+                     const std::string& default_config_source) {
   try {
     ClosedLoopScenario s;
     if (!parseScenario(argc, argv, default_config, s, std::cout,
-                       "Usage: " + app_name + " [options]\n" + description)) {
+                       "Usage: " + app_name + " [options]\n" + description,
+                       default_config_source)) {
       return 0;
     }
     const std::vector<double>& forces = s.max_forces;

@@ -50,8 +50,10 @@ boost::program_options::options_description describeScenario(ClosedLoopScenario&
 
 /// Parses the scenario: defaults, then `config_text` (INI), then the --config file if given,
 /// then the command line (which wins). Returns false when --help was asked (printed to out).
+/// Messages cite a line of `config_text` as `config_source`:line ("apps/panda/panda.ini:13").
 bool parseScenario(int argc, const char* const* argv, const std::string& config_text,
-                   ClosedLoopScenario& s, std::ostream& out, const std::string& usage);
+                   ClosedLoopScenario& s, std::ostream& out, const std::string& usage,
+                   const std::string& config_source = kBuiltinConfigSource);
 
 /// One closed-loop session at one force/moment limit.
 struct SessionResult {
@@ -88,7 +90,9 @@ SessionResult runSession(const ClosedLoopScenario& s, double max_force_N, double
                          TwinViewer* viewer = nullptr);
 
 /// The whole app: parse, run one session per force limit, write plots, print a summary.
+/// `default_config_source` names the built-in scenario's file in messages (parseScenario).
 int runClosedLoopApp(int argc, char** argv, const std::string& app_name,
-                     const std::string& description, const std::string& default_config);
+                     const std::string& description, const std::string& default_config,
+                     const std::string& default_config_source = kBuiltinConfigSource);
 
 }  // namespace haptictwin::app

@@ -4,11 +4,12 @@
 #include "closed_loop_app.hpp"
 
 extern const char kExcavatorScenario[];
+extern const char kExcavatorScenarioSource[];  // "apps/excavator/excavator.ini"
 
 int main(int argc, char** argv) {
   return haptictwin::app::runClosedLoopApp(
       argc, argv, "haptictwin-excavator",
       "Closed loop on the excavator twin: joint limits, several at once, and the impulse at the "
       "boom's limit (paper Fig. 5).",
-      kExcavatorScenario);
+      kExcavatorScenario, kExcavatorScenarioSource);
 }

@@ -3,11 +3,12 @@
 #include "closed_loop_app.hpp"
 
 extern const char kPandaScenario[];
+extern const char kPandaScenarioSource[];  // "apps/panda/panda.ini"
 
 int main(int argc, char** argv) {
   return haptictwin::app::runClosedLoopApp(
       argc, argv, "haptictwin-panda",
       "Closed loop on the Panda twin: random motion at F_max = 10, 20, 40 N and unlimited; the "
       "tracking error between the haptic robot's setpoint and its pose (paper Fig. 7).",
-      kPandaScenario);
+      kPandaScenario, kPandaScenarioSource);
 }

@@ -3,11 +3,12 @@
 #include "closed_loop_app.hpp"
 
 extern const char kScaraScenario[];
+extern const char kScaraScenarioSource[];  // "apps/scara/scara.ini"
 
 int main(int argc, char** argv) {
   return haptictwin::app::runClosedLoopApp(
       argc, argv, "haptictwin-scara",
       "Closed loop on the SCARA twin: through the stretched-arm singularity and back (paper "
       "Fig. 6).",
-      kScaraScenario);
+      kScaraScenario, kScaraScenarioSource);
 }
