@@ -61,9 +61,10 @@ TEST(BatchManifest, ACommentAfterAPathIsRefusedNotCutSilently) {
 
 TEST(BatchManifest, AKeyGivenTwiceInOneJobIsRefusedNamingBothLines) {
   const std::string e = errorFor("[j]\ninput = a.csv\noutput = first.csv\noutput = second.csv\n");
-  EXPECT_NE(e.find("jobs.ini:4: 'output' is already set at line 3 in jobs.ini:1 [j]"),
-            std::string::npos)
-      << e;
+  // The message of a key given twice in a --config file (keyGivenTwice), with the job.
+  EXPECT_EQ(e,
+            "jobs.ini:4: 'output' is already set at line 3 in jobs.ini:1 [j]; a key may appear "
+            "once (remove one of the lines)");
   // The same key in two jobs is fine.
   EXPECT_EQ(read("[a]\ninput = a.csv\noutput = a.out\n[b]\ninput = a.csv\noutput = b.out\n").size(),
             2u);

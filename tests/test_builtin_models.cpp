@@ -44,7 +44,9 @@ TEST(BuiltinModels, AMistypedNameGetsTheClosestBuiltIn) {
     getBuiltinModel("scarra");
     FAIL();
   } catch (const ModelError& e) {
-    EXPECT_NE(std::string(e.what()).find("no built-in model 'scarra'; did you mean 'scara'?"),
+    EXPECT_NE(std::string(e.what()).find(
+                  "no built-in model 'scarra' (built-in: excavator, panda, scara, ur16e); did you "
+                  "mean 'scara'?"),
               std::string::npos)
         << e.what();
   }

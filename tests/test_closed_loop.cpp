@@ -56,13 +56,7 @@ INSTANTIATE_TEST_SUITE_P(EveryApp, AppScenario, ::testing::Values("excavator", "
 // "--duration must be > 0 s" and "--duration: nan s: must be > 0 s").
 TEST(ClosedLoop, ABadDurationIsRefusedWithTheSessionDurationMessage) {
   for (const char* duration : {"0", "-1"}) {
-    std::string expected;
-    try {
-      app::checkSessionDuration(std::stod(duration));
-    } catch (const std::invalid_argument& e) {
-      expected = e.what();
-    }
-    ASSERT_EQ(expected.rfind("--duration: ", 0), 0u) << duration << ": " << expected;
+    const std::string expected = "--duration: " + app::sessionDurationProblem(std::stod(duration));
     const std::vector<const char*> argv = {"test", "--duration", duration};
     app::ClosedLoopScenario s;
     std::ostringstream out;

@@ -146,7 +146,7 @@ TEST(OptionTables, EveryKeyHasAUnitAndOneMeaning) {
         EXPECT_NE(e.unit, app::kTextValue) << name << ": --" << e.key;
         // A number without a range in option_ranges would take any finite value, unless a check
         // after the parse bounds it: dt (checkControlPeriod: [kMinControlPeriod_s, max_dt]),
-        // a session's duration (checkSessionDuration, countSteps) and settle (checkJob).
+        // a session's duration (sessionDurationEntry, countSteps) and settle (checkJob).
         static const std::set<std::string> kCheckedAfterTheParse = {"dt", "duration", "settle"};
         if (!kCheckedAfterTheParse.count(e.key)) {
           EXPECT_NE(e.range, nullptr) << name << ": --" << e.key << " has no accepted range";
@@ -282,12 +282,10 @@ TEST(OptionTables, ASessionKeyHasOneEntryPerMeaning) {
   EXPECT_NE(entryOf(app::nodeSessionTable(), "duration").help.find("0: run until SIGINT"),
             std::string::npos);
   EXPECT_NE(entryOf(app::runSessionTable(), "duration").help.find("> 0"), std::string::npos);
-  // The scripted duration is refused by its entry (so a config line is named with it) and
-  // again by makeScript.
+  // The scripted duration is refused by its entry, the one check (so a config line is named
+  // with it).
   app::RunOptions run;
   EXPECT_THROW(entryOf(app::runSessionTable(), "duration").set(run, "0"), std::invalid_argument);
-  run.duration_s = 0.0;
-  EXPECT_THROW(app::makeScript(run), std::invalid_argument);
   EXPECT_THROW(entryOf(app::nodeSessionTable(), "duration").set(node, "-1"), std::invalid_argument);
 }
 

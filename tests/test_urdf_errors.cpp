@@ -156,6 +156,16 @@ TEST(UrdfErrors, AMissingTipInAHugeTreeGivesABoundedMessage) {
   EXPECT_EQ(msg.find("'r'"), std::string::npos) << msg;
 }
 
+// Without a tip, the leaves to choose among are listed as after a missing tip: one bound.
+TEST(UrdfErrors, TheLeavesToChooseATipAmongHaveTheMissingTipsBound) {
+  expectTextError(star(20), {"has 20 leaves; choose the tip link among: 'x0', 'x1', 'x10', "
+                             "'x11', 'x12', 'x13', 'x14', 'x15', ... (20 in all)"});
+  expectTextError(star(20),
+                  {"the tree's leaves (tips of chains): 'x0', 'x1', 'x10', 'x11', "
+                   "'x12', 'x13', 'x14', 'x15', ... (20 in all)"},
+                  {"", "y", 1.0});
+}
+
 TEST(UrdfErrors, TheLeavesOfPr2AreListedForAMissingTip) {
   const std::string pr2 = test::sharedDir();
   if (pr2.empty()) GTEST_SKIP() << "../shared is not present";

@@ -58,11 +58,6 @@ std::string sessionDurationProblem(double duration_s) {
   return duration_s > 0.0 ? "" : shortestText(duration_s) + " s: must be > 0 s";
 }
 
-void checkSessionDuration(double duration_s) {
-  const std::string problem = sessionDurationProblem(duration_s);
-  if (!problem.empty()) throw std::invalid_argument("--duration: " + problem);
-}
-
 std::string stemOf(const std::string& path) {
   return path.size() > 4 && path.substr(path.size() - 4) == ".csv" ? path.substr(0, path.size() - 4)
                                                                    : path;

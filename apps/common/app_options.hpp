@@ -46,10 +46,8 @@ Eigen::Isometry3d parsePose(const std::string& option, const std::string& text);
 /// a pose x,y,z (m),roll,pitch,yaw (rad): an option's check at the parse.
 void checkPoseText(const std::string& text);
 
-/// Throws std::invalid_argument "--duration: <value> s: must be > 0 s" unless duration_s (s) is
-/// positive: the one check of a session's --duration (haptictwin-run, the closed-loop apps).
-void checkSessionDuration(double duration_s);
-/// "" when duration_s (s) is a session's duration, else what is wrong ("-3 s: must be > 0 s").
+/// "" when duration_s (s) is a session's duration, else what is wrong ("-3 s: must be > 0 s"):
+/// the one check of a scripted session's --duration, at the parse (sessionDurationEntry).
 std::string sessionDurationProblem(double duration_s);
 
 /// `path` without a trailing ".csv" (the stem that sidecars and plots are named after).

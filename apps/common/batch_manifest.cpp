@@ -45,9 +45,8 @@ std::vector<BatchJob> readManifest(std::istream& in, const std::string& raw_sour
     if (jobs.empty()) throw std::runtime_error(where + ": key before the first [job] section");
     const auto [it, inserted] = key_lines.emplace(kv.key, kv.line);
     if (!inserted) {
-      throw std::runtime_error(where + ": " + quoteInput(kv.key) + " is already set at line " +
-                               std::to_string(it->second) + " in " + jobs.back().where +
-                               "; a key may appear once per job");
+      throw std::runtime_error(
+          keyGivenTwice(where, kv.key, std::to_string(it->second), jobs.back().where));
     }
     if (takesAPathOrName(kv.key)) refuseCommentAfterText(where, kv);
     try {

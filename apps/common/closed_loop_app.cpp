@@ -123,7 +123,6 @@ bool parseScenario(int argc, const char* const* argv, const std::string& config_
     return false;
   }
   checkOptions([&] {
-    checkSessionDuration(s.duration_s);
     checkControlPeriod(s.dt_s, s.twin.params.max_dt_s, "--dt");
     countSteps(s.duration_s, s.dt_s, "--duration");  // refused here, before any session
     pairHandLimits(s, origins);

@@ -127,8 +127,7 @@ void storeConfig(std::istream& in, const std::string& source, int layer,
     const std::string line = std::to_string(kv.line);
     const auto [at, first] = lines.emplace(kv.key, line);
     if (!first && !isRepeatable(*d)) {
-      throw CommandLineError(where + ": " + quoteInput(kv.key) + " is already set at line " +
-                             at->second + "; a key may appear once (remove one of the lines)");
+      throw CommandLineError(keyGivenTwice(where, kv.key, at->second));
     }
     if (!first) at->second += "," + line;
     if (isTextValue(*d)) {

@@ -64,6 +64,13 @@ bool KeyValueReader::next(KeyValueLine& out) {
   return false;
 }
 
+std::string keyGivenTwice(const std::string& where, const std::string& key,
+                          const std::string& first_lines, const std::string& scope) {
+  return where + ": " + quoteInput(key) + " is already set at line " + first_lines +
+         (scope.empty() ? "" : " in " + scope) +
+         "; a key may appear once (remove one of the lines)";
+}
+
 void refuseCommentAfterText(const std::string& where, const KeyValueLine& kv) {
   if (!kv.comment_cut) return;
   throw std::runtime_error(where + ": " + quoteInput(kv.key) + " = " + quoteInput(kv.value) +

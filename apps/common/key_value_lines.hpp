@@ -44,6 +44,12 @@ class KeyValueReader {
   std::uint64_t max_lines_;
 };
 
+/// "<where>: 'key' is already set at line <first_lines>[ in <scope>]; a key may appear once
+/// (remove one of the lines)": the one message of a key given twice in a --config file or in a
+/// manifest's job (`scope`, "jobs.ini:1 [a]"; "" for a config file).
+std::string keyGivenTwice(const std::string& where, const std::string& key,
+                          const std::string& first_lines, const std::string& scope = "");
+
 /// Throws std::runtime_error "<where>: 'key' = 'value' is followed by a '#' after a blank ..."
 /// when a comment was cut from the value of a key whose value is a path or a name (a " #" may
 /// be part of it: "runs/take #3.csv"), rather than silently cutting the value.

@@ -84,11 +84,7 @@ void checkEnumOption(const std::string& text, const std::vector<std::string>& kn
   for (const std::string& k : known) {
     if (text == k) return;
   }
-  std::string list;
-  for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
-  const std::string hint = didYouMean(text, known);
-  throw std::invalid_argument(quoteInput(text) + " (known: " + list + ")" +
-                              (hint.empty() ? "" : "; " + hint));
+  throw std::invalid_argument(quoteInput(text) + knownAndClosest(text, known));
 }
 
 bool isTextValue(const boost::program_options::option_description& d) {

@@ -69,7 +69,6 @@ po::options_description describeRun(RunOptions& r) {
 }
 
 ScriptedWrench makeScript(const RunOptions& r) {
-  checkSessionDuration(r.duration_s);
   ScriptedWrench script;
   try {
     script.kind = parseWrenchProfileKind(r.profile);

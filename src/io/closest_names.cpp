@@ -80,4 +80,12 @@ std::string didYouMean(const std::string& typed, const std::vector<std::string>&
   return out + "?";
 }
 
+std::string knownAndClosest(const std::string& typed, const std::vector<std::string>& known,
+                            const std::string& label) {
+  std::string list;
+  for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+  const std::string hint = didYouMean(typed, known);
+  return " (" + label + ": " + list + ")" + (hint.empty() ? "" : "; " + hint);
+}
+
 }  // namespace haptictwin

@@ -63,12 +63,8 @@ BuiltinModel getBuiltinModel(const std::string& name) {
     }
     return out;
   }
-  const std::vector<std::string> names = listBuiltinModels();
-  std::string known;
-  for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
-  const std::string hint = didYouMean(name, names);
-  throw ModelError("no built-in model " + quoteInput(name) + (hint.empty() ? "" : "; " + hint) +
-                   " (built-in: " + known + ")");
+  throw ModelError("no built-in model " + quoteInput(name) +
+                   knownAndClosest(name, listBuiltinModels(), "built-in"));
 }
 
 RobotModel loadBuiltinModel(const std::string& name, double scale) {

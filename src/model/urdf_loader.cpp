@@ -22,10 +22,14 @@ std::string at(const std::string& source, const std::map<std::string, int>& line
   return it == lines.end() ? source : source + ":" + std::to_string(it->second);
 }
 
-// `names` sorted, at most `max_names` of them (then "... (N in all)").
-std::string listNames(std::vector<std::string> names, std::size_t max_names = 12) {
+// Most link names an error lists (the leaves of a tree, after the closest names when a link is
+// not found, or to choose a tip among); then "... (N in all)".
+constexpr std::size_t kMaxListedLinks = 8;
+
+// `names` sorted, at most kMaxListedLinks of them.
+std::string listNames(std::vector<std::string> names) {
   std::sort(names.begin(), names.end());
-  return detail::quoteList(names, max_names);
+  return detail::quoteList(names, kMaxListedLinks);
 }
 
 // The leaves of the tree below `base`, depth first with an explicit stack (a chain of 100,000
@@ -51,9 +55,6 @@ std::vector<std::string> allLinkNames(const urdf::ModelInterface& model) {
   for (const auto& l : links) names.push_back(l->name);
   return names;
 }
-
-// Most leaves (or other names) listed after the closest names when a link is not found.
-constexpr std::size_t kMaxListedLinks = 8;
 
 // `names` with those sharing the longest prefix with `typed` first ('r_gripper' lists the
 // right gripper's leaves before the casters'), then by name.

@@ -31,4 +31,9 @@ inline constexpr std::size_t kMaxComparedNameBytes = 128;
 std::string didYouMean(const std::string& typed, const std::vector<std::string>& candidates,
                        const std::string& prefix = "");
 
+/// " (known: a, b, c); did you mean 'b'?" (without the hint when none is close): every value
+/// refused for not being one of `known` ends so, the list first (`label`: "known", "built-in").
+std::string knownAndClosest(const std::string& typed, const std::vector<std::string>& known,
+                            const std::string& label = "known");
+
 }  // namespace haptictwin
