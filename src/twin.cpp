@@ -78,24 +78,47 @@ double Twin::getMaxTimeStep() const {
   return std::min(params_.max_dt_s, getStableTimeStep());
 }
 
-void Twin::checkTimeStep(double dt_s) const {
+namespace {
+
+// `v` (> 0) to 3 significant digits, rounded down (`up`: up), as text a user can type: the dt
+// shown is then accepted, the rate shown enough.
+std::string typeable(double v, bool up) {
+  const double unit = std::pow(10.0, std::floor(std::log10(v)) - 2.0);
+  std::ostringstream s;
+  s.precision(3);
+  s << (up ? std::ceil(v / unit) : std::floor(v / unit)) * unit;
+  return s.str();
+}
+
+}  // namespace
+
+void Twin::checkTimeStep(double dt_s, const ParameterNamer& name) const {
   if (dt_s > 0.0 && dt_s <= getMaxTimeStep()) return;
+  const auto named = [&name](const std::string& field) { return name ? name(field) : field; };
   std::ostringstream msg;
   msg << "time step dt = " << dt_s << " s";
   if (!(dt_s > 0.0) || !std::isfinite(dt_s)) {
     msg << ": must be positive and finite";
   } else if (params_.max_dt_s <= getStableTimeStep()) {  // max_dt_s is the tighter bound
-    msg << " exceeds max_dt_s = " << params_.max_dt_s << " s: use a shorter time step";
+    msg << " exceeds " << named("max_dt_s") << " = " << params_.max_dt_s
+        << " s: use a shorter time step";
   } else {
     const StepBounds& b = engine_->getStepBounds();
+    const std::string damping = b.limiting_damping;
+    const double damping_value = damping == "d_cart_p_Nspm"          ? params_.d_cart_p_Nspm
+                                 : damping == "d_cart_theta_Nmsprad" ? params_.d_cart_theta_Nmsprad
+                                                                     : params_.d_joint;
     msg << " exceeds the stable time step " << b.stable_dt_s << " s of the twin of '"
         << model_->getRobotName() << "' (half the explicit bound 2 / lambda_max(M^-1 D); its "
         << "fastest mode is at joint '" << model_->getJoint(b.limiting_joint).name
-        << "', damped mostly by " << b.limiting_damping << "): use dt <= " << b.stable_dt_s
-        << " s (a rate >= " << 1.0 / b.stable_dt_s
-        << " Hz), or raise the artificial inertia (I_main_kgm2 = " << params_.I_main_kgm2
-        << ", I_other_kgm2 = " << params_.I_other_kgm2 << ", m_main_kg, m_other_kg), or lower "
-        << b.limiting_damping;
+        << "', damped mostly by " << named(damping) << "): use " << named("dt") << " "
+        << typeable(b.stable_dt_s, false) << " s or less (a rate of "
+        << typeable(1.0 / b.stable_dt_s, true) << " Hz or more), or raise the artificial inertia ("
+        << describeParameter(name, "I_main_kgm2", params_.I_main_kgm2, "kg m^2") << ", "
+        << describeParameter(name, "I_other_kgm2", params_.I_other_kgm2, "kg m^2") << ", "
+        << describeParameter(name, "m_main_kg", params_.m_main_kg, "kg") << ", "
+        << describeParameter(name, "m_other_kg", params_.m_other_kg, "kg") << "), or lower "
+        << describeParameter(name, damping, damping_value, "");
   }
   throw ParameterError(msg.str());
 }

@@ -359,7 +359,15 @@ TEST(BatchTwinHealth, ADtBeyondTheStableStepIsRefusedBeforeRunningAndPublishesNo
   writeText(j.output, "old trajectory");
   const JobResult r = app::runBatchJob(j, nullptr);
   EXPECT_FALSE(r.ok);
-  EXPECT_EQ(r.error.rfind(j.where, 0), 0u) << r.error;
+  // The report prefixes the job's where (haptictwin-batch printed it twice); the options to
+  // change are the manifest's keys.
+  EXPECT_EQ(r.error.rfind("dt: time step dt = ", 0), 0u) << r.error;
+  EXPECT_EQ(r.error.find(j.where), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find("use dt "), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find("raise the artificial inertia (I-main 0.03 kg m^2, I-other 1e-05 kg m^2, "
+                         "m-main 30 kg, m-other 6 kg)"),
+            std::string::npos)
+      << r.error;
   EXPECT_NE(r.error.find("exceeds the stable time step"), std::string::npos) << r.error;
   EXPECT_EQ(r.steps, 0u);
   EXPECT_TRUE(test::readFile(j.output) == "old trajectory") << "the old result was replaced";

@@ -207,6 +207,32 @@ TEST(OptionTables, MakeTwinNamesAParameterByItsOption) {
   }
 }
 
+TEST(OptionTables, MakeTwinNamesTheOptionsThatMakeAStepStable) {
+  const app::TwinOptions o;  // the Panda, paper parameters: stable up to about 7 ms
+  const auto refusal = [&o](double dt, const std::string& what, const std::string& prefix) {
+    try {
+      app::makeTwin(o, dt, what, prefix);
+    } catch (const ParameterError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string inertia =
+      "or raise the artificial inertia (--I-main 0.03 kg m^2, --I-other 0.006 kg m^2, --m-main "
+      "30 kg, --m-other 6 kg), or lower --d-joint 0.8";
+  const std::string run = refusal(0.05, "--dt", "--");
+  EXPECT_EQ(run.rfind("--dt: time step dt = 0.05 s exceeds the stable time step", 0), 0u) << run;
+  EXPECT_NE(run.find("damped mostly by --d-joint): use --dt "), std::string::npos) << run;
+  EXPECT_NE(run.find(" s or less (a rate of "), std::string::npos) << run;
+  EXPECT_NE(run.find(inertia), std::string::npos) << run;
+  EXPECT_EQ(run.find("_kg"), std::string::npos) << run;  // no C++ field
+  // The node's dt is 1 / --rate; a manifest names its keys.
+  EXPECT_NE(refusal(0.01, "--rate", "--").find("use dt (1 / --rate) "), std::string::npos);
+  const std::string job = refusal(0.05, "dt", "");
+  EXPECT_NE(job.find("use dt "), std::string::npos) << job;
+  EXPECT_NE(job.find("(I-main 0.03 kg m^2, I-other"), std::string::npos) << job;
+}
+
 TEST(OptionTables, TheEngineKeySetsTheKindAndMakeTwinPassesTheEngineOptions) {
   app::TwinOptions o;
   EXPECT_EQ(o.engine.kind, EngineKind::kSimbody);

@@ -75,7 +75,12 @@ TEST(StableTimeStep, PaperParametersOnThePandaRefuse50msAndNameTheBound) {
   const std::string msg = expectThrowMessage(twin, 0.05);
   EXPECT_NE(msg.find("dt = 0.05 s"), std::string::npos) << msg;
   EXPECT_NE(msg.find("stable time step " + bound_text.str() + " s"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("I_main_kgm2"), std::string::npos) << msg;
+  // Without a namer the library names its fields (the apps name their options).
+  EXPECT_NE(msg.find("(I_main_kgm2 0.03 kg m^2, I_other_kgm2 0.006 kg m^2, m_main_kg 30 kg, "
+                     "m_other_kg 6 kg), or lower d_joint 0.8"),
+            std::string::npos)
+      << msg;
+  EXPECT_NE(msg.find("use dt "), std::string::npos) << msg;
   // The message names the tighter of the two bounds, and a dt that is no time step at all.
   EXPECT_NE(expectThrowMessage(twin, 1.0).find("stable time step"), std::string::npos);
   EXPECT_NE(expectThrowMessage(twin, std::nan("")).find("must be positive and finite"),
@@ -144,7 +149,12 @@ TEST(StableTimeStep, TinyOtherInertiaAt1kHzIsRefusedByTheTwin) {
   Twin twin(panda(), p, TwinPlacement{}, pandaHome());
   EXPECT_LT(twin.getStableTimeStep(), 1e-3);
   const std::string msg = expectThrowMessage(twin, 1e-3);
-  EXPECT_NE(msg.find("I_other_kgm2 = 1e-05"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("I_other_kgm2 1e-05 kg m^2"), std::string::npos) << msg;
+  // The dt to type is below the bound, 3 digits: accepted as typed.
+  EXPECT_NE(msg.find("use dt 1.24e-05 s or less (a rate of 8.01e+04 Hz or more)"),
+            std::string::npos)
+      << msg;
+  EXPECT_NO_THROW(twin.checkTimeStep(1.24e-05));
   for (int k = 0; k < 100; ++k) {
     twin.step(1e-3, push());
     ASSERT_EQ(twin.getLastStepStatus(), StepStatus::kBadTimeStep);

@@ -115,10 +115,13 @@ struct BuiltTwin {
 
 /// The one way the apps build a twin: loads the model, parses q0 and the poses, constructs the
 /// twin on the named engine. A control period dt_s (s) beyond the twin's stable time step is
-/// refused here, before any step (ParameterError "<dt_what>: time step ..."; dt_what names where
-/// dt came from: "--dt", "--rate", "jobs.ini:3 [a]: dt"). Throws ModelError /
+/// refused here, before any step (ParameterError "<dt_what>: time step ...: use --dt ... or
+/// less, ..., or raise --I-main ..."; dt_what names where dt came from: "--dt", "--rate", "dt"
+/// in a manifest's job, whose report adds the job). The twin's parameters are named as options
+/// with `option_prefix` ("--"; "" for a manifest's keys). Throws ModelError /
 /// std::invalid_argument.
-BuiltTwin makeTwin(const TwinOptions& o, double dt_s, const std::string& dt_what);
+BuiltTwin makeTwin(const TwinOptions& o, double dt_s, const std::string& dt_what,
+                   const std::string& option_prefix = "--");
 
 /// Prints the built-in models, one per line.
 void printBuiltinModels(std::ostream& out);

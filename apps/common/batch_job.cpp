@@ -230,7 +230,8 @@ JobResult runBatchJob(const BatchJob& job, std::atomic<std::uint64_t>* steps_don
     checkJob(job);
     checkJobOutputs({job});
     const auto wall_start = std::chrono::steady_clock::now();
-    BuiltTwin built = makeTwin(job.twin, job.dt_s, job.where + ": dt");
+    // Named as the manifest's keys; the job's where is the report's prefix (main).
+    BuiltTwin built = makeTwin(job.twin, job.dt_s, "dt", "");
     const LoadedModel& loaded = built.loaded;
     Twin& twin = built.twin;
     Sidecar info = makeJobSidecar(job, loaded.q0);  // the model named and hashed

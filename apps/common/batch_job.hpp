@@ -62,7 +62,8 @@ void checkJob(const BatchJob& job);
 
 struct JobResult {
   bool ok = false;
-  std::string error;  ///< the failure, naming file:line where it applies
+  /// The failure, naming file:line where it applies; the report prefixes the job's where.
+  std::string error;
   std::uint64_t steps = 0;
   double simulated_s = 0.0, wall_s = 0.0, max_speed = 0.0;
   std::string limits_hit;  ///< "boom lower, stick upper" or "-"

@@ -99,8 +99,9 @@ class Twin {
   /// The longest time step step() accepts: min(max_dt_s, getStableTimeStep()) (s).
   double getMaxTimeStep() const;
   /// Throws ParameterError when step() would refuse dt_s, naming dt, the bound and what to
-  /// change. For apps, before the first step.
-  void checkTimeStep(double dt_s) const;
+  /// change. For apps, before the first step. `name` names dt ("dt") and the parameters
+  /// ("I_main_kgm2") as a user types them ("--dt", "--I-main"); empty: those neutral names.
+  void checkTimeStep(double dt_s, const ParameterNamer& name = {}) const;
 
  private:
   void updateSetpoint();
