@@ -37,6 +37,13 @@ expect "'$WORK/file/\\x1b[2J.csv': cannot create its directory" --duration 1 \
   >"$WORK/out" 2>"$WORK/err" || fail "missing output directories were not created"
 [ -f "$WORK/new/dir/x.csv" ] && [ -f "$WORK/new/dir/x.json" ] && [ -f "$WORK/new/w/w.csv" ] ||
   fail "the outputs are not in the created directories"
+# A run the twin refuses (a URDF that is not there, a --dt beyond its stable step, a --q0 outside
+# the limits) creates no directory: they are created only once every check passed.
+for refused in "--urdf $WORK/nope.urdf" "--dt 0.05" "--q0 9,9,9,9,9,9,9"; do
+  # shellcheck disable=SC2086  # each case is an option and its value
+  expect "" $refused -o "$WORK/refused/x.csv"
+  [ -e "$WORK/refused" ] && fail "$refused left the directory of its -o behind"
+done
 echo kept >"$WORK/kept.csv"
 ln -s "$WORK/kept.csv" "$WORK/link.csv"
 expect "refusing to write the output over a symbolic link" --duration 1 -o "$WORK/link.csv"

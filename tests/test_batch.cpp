@@ -260,6 +260,21 @@ TEST(BatchBadInput, UnwritableOutputDirectoryLeavesNothing) {
   writeText(dir + "/file", "a file\n");
   BatchJob job = wrenchJob(dir + "/file/sub", "out", dir + "/good.csv");
   expectFailure(job, {dir + "/file/sub/out.csv", "cannot create its directory", "Not a directory"});
+  // Before: a dangling link on the way read "cannot create its directory ... (File exists)".
+  fs::create_symlink(dir + "/gone", dir + "/dangl");
+  job = wrenchJob(dir + "/dangl/sub", "out", dir + "/good.csv");
+  expectFailure(job, {dir + "/dangl/sub/out.csv: cannot create its directory " + dir +
+                      "/dangl/sub: its directory " + dir + "/dangl is a symbolic link to '" + dir +
+                      "/gone', which does not exist (a dangling link): create its target"});
+}
+
+// A missing wrench log says how to make one (the README's batch example replays one).
+TEST(BatchBadInput, AMissingWrenchLogSaysHowToRecordOne) {
+  const std::string dir = tempDir("nolog");
+  expectFailure(wrenchJob(dir, "a", dir + "/session_wrench.csv"),
+                {dir + "/session_wrench.csv: no such file (expected a wrench log CSV): record one "
+                       "with haptictwin-run --wrench-log FILE (or use the node's "
+                       "<stem>.wrench.csv)"});
 }
 
 TEST(BatchBadInput, AFailedJobLeavesAnExistingOutputUntouched) {

@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -455,31 +456,41 @@ TEST(OutputDirectories, AnOutputDirectoryThatCannotBeCreatedIsRefusedBeforeAnyJo
   fs::permissions(dir + "/locked", fs::perms::owner_all, fs::perm_options::add, absent);
 }
 
-// The node creates its --output's directory, after its other checks passed, and refuses one
-// that cannot be created naming the option.
+// The node creates its --output's directory once its options and its twin passed, and refuses
+// one that cannot be created naming the option. Before: parseNodeOptions created it, so a twin
+// refused by runNode (--rate below the twin's step, a --q0 outside the limits) left it behind.
 TEST(OutputDirectories, TheNodeCreatesItsOutputDirectoryOrNamesTheOption) {
   const std::string dir = tempDir("nodemkdir");
   writeText(dir + "/file", "x\n");
-  const auto parse = [](const std::vector<std::string>& args) {
-    std::vector<const char*> argv = {"haptictwin-node"};
-    for (const std::string& a : args) argv.push_back(a.c_str());
+  // The node's session for `args` (a 0.02 s simulated one): its exit code, or what it threw.
+  const auto run = [](const std::vector<std::string>& args) -> std::string {
+    std::vector<std::string> all = {"haptictwin-node", "--duration", "0.02", "--realtime", "false"};
+    all.insert(all.end(), args.begin(), args.end());
+    std::vector<const char*> argv;
+    for (const std::string& a : all) argv.push_back(a.c_str());
     app::NodeOptions o;
     std::ostringstream out;
-    return app::parseNodeOptions(static_cast<int>(argv.size()), argv.data(), o, out);
+    try {
+      if (!app::parseNodeOptions(static_cast<int>(argv.size()), argv.data(), o, out)) return "help";
+      const std::atomic<bool> stop{false};
+      return "exit " + std::to_string(app::runNode(o, stop, out).exit_code);
+    } catch (const std::exception& e) {
+      return e.what();
+    }
   };
-  EXPECT_TRUE(parse({"--output", dir + "/sessions/live.csv"}));
-  EXPECT_TRUE(fs::is_directory(dir + "/sessions"));
-  EXPECT_ANY_THROW(parse({"--output", dir + "/refused/live.csv", "--rate", "10"}));
-  EXPECT_FALSE(fs::exists(dir + "/refused")) << "created for refused options";
-  try {
-    parse({"--output", dir + "/file/live.csv"});
-    ADD_FAILURE() << "a directory under a file was not refused";
-  } catch (const std::invalid_argument& e) {
-    const std::string msg = e.what();
-    EXPECT_EQ(msg.rfind("--output: " + dir + "/file/live.csv: cannot create its directory", 0), 0u)
-        << msg;
-    EXPECT_NE(msg.find("Not a directory"), std::string::npos) << msg;
+  EXPECT_EQ(run({"--output", dir + "/sessions/live.csv"}), "exit 0");
+  EXPECT_TRUE(fs::is_regular_file(dir + "/sessions/live.csv"));
+  for (const auto& refused : std::vector<std::vector<std::string>>{
+           {"--rate", "10"}, {"--rate", "100"}, {"--q0", "9,0,0,-1,0,1,0"}}) {
+    std::vector<std::string> args = refused;
+    args.insert(args.end(), {"--output", dir + "/refused/live.csv"});
+    EXPECT_NE(run(args).rfind("exit", 0), 0u) << refused[0] << " " << refused[1] << ": ran";
+    EXPECT_FALSE(fs::exists(dir + "/refused")) << "created for a refused " << refused[0];
   }
+  const std::string msg = run({"--output", dir + "/file/live.csv"});
+  EXPECT_EQ(msg.rfind("--output: " + dir + "/file/live.csv: cannot create its directory", 0), 0u)
+      << msg;
+  EXPECT_NE(msg.find("Not a directory"), std::string::npos) << msg;
 }
 
 }  // namespace

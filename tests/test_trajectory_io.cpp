@@ -8,6 +8,7 @@
 
 #include "haptictwin/io/atomic_file.hpp"
 #include "haptictwin/io/gnuplot_plots.hpp"
+#include "haptictwin/io/number_text.hpp"
 #include "haptictwin/io/trajectory_csv.hpp"
 #include "haptictwin/model/builtin_models.hpp"
 #include "haptictwin/sim/scripted_wrench.hpp"
@@ -203,16 +204,14 @@ TEST(JointPlots, TheScriptSetsEachPanelsRangeFromItsDataAndLimits) {
   std::string why;
   plotJointTrajectories(csv, png, scara, "t", &why);  // gnuplot may be absent: the script stays
   const std::string script = test::readFile(png + ".gp");
-  std::ostringstream quill;
-  quill.precision(17);
+  // In shortest round-trip form (before: 17 digits, "0.20000000000000001" for the limit 0.2).
+  EXPECT_NE(script.find(", 0.2 with lines dt 2"), std::string::npos) << script;
   const auto [lo, hi] = jointPlotYRange(0.0, 0.2, scara.getJoint(2));
-  quill << "set yrange [" << lo << ":" << hi << "]";
-  EXPECT_NE(script.find(quill.str()), std::string::npos) << script;
-  std::ostringstream shoulder;
-  shoulder.precision(17);
+  const std::string quill = "set yrange [" + shortestText(lo) + ":" + shortestText(hi) + "]";
+  EXPECT_NE(script.find(quill), std::string::npos) << script;
   const auto [lo1, hi1] = jointPlotYRange(0.5, 0.5, scara.getJoint(0));
-  shoulder << "set yrange [" << lo1 << ":" << hi1 << "]";
-  EXPECT_NE(script.find(shoulder.str()), std::string::npos) << script;
+  const std::string shoulder = "set yrange [" + shortestText(lo1) + ":" + shortestText(hi1) + "]";
+  EXPECT_NE(script.find(shoulder), std::string::npos) << script;
 }
 
 }  // namespace

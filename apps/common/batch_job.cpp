@@ -31,6 +31,10 @@
 namespace haptictwin::app {
 namespace {
 
+// How a new user gets the wrench log that the README's batch example replays.
+const char* const kHowToRecordAWrenchLog =
+    "record one with haptictwin-run --wrench-log FILE (or use the node's <stem>.wrench.csv)";
+
 // An enum-valued key of the job: the text names, the values they stand for.
 template <class E>
 OptionEntry<BatchJob> choiceEntry(const char* key, E BatchJob::*m, const char* member,
@@ -235,7 +239,8 @@ JobResult runBatchJob(const BatchJob& job, std::atomic<std::uint64_t>* steps_don
     const bool path_job = job.kind == InputKind::kTargetPath;
     // One open, one read: the sha256 recorded is of the bytes parsed.
     std::ifstream input_file =
-        openTextInput(job.input, path_job ? "a target path CSV" : "a wrench log CSV");
+        path_job ? openTextInput(job.input, "a target path CSV")
+                 : openTextInput(job.input, "a wrench log CSV", kHowToRecordAWrenchLog);
     HashingInput hashed(*input_file.rdbuf());
     std::istream input(&hashed);
     const std::vector<TimedRow> rows = [&] {

@@ -9,6 +9,7 @@
 
 #include "app_options.hpp"
 #include "haptictwin/io/atomic_file.hpp"
+#include "haptictwin/io/input_file.hpp"
 #include "haptictwin/io/quote_input.hpp"
 
 namespace haptictwin::app {
@@ -64,6 +65,18 @@ void createOutputDirectory(const std::string& output) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) {
+    // create_directories says only "File exists" for a dangling link on the way: name it.
+    for (fs::path p = dir; !p.empty() && p != p.parent_path(); p = p.parent_path()) {
+      std::error_code e;
+      if (fs::is_symlink(fs::symlink_status(p, e)) && !fs::exists(p, e)) {
+        const std::string on_the_way =
+            p == dir ? "" : "cannot create its directory " + shownPath(dir.string()) + ": ";
+        throw std::runtime_error(shownPath(output) + ": " + on_the_way + "its directory " +
+                                 shownPath(p.string()) + " " + inputFileProblem(p.string()) +
+                                 ": create its target, remove the link, or choose an output in "
+                                 "another directory");
+      }
+    }
     throw std::runtime_error(shownPath(output) + ": cannot create its directory " +
                              shownPath(dir.string()) + " (" + ec.message() +
                              "): make it a directory you can write to, or choose an output in "

@@ -162,11 +162,6 @@ bool parseNodeOptions(int argc, const char* const* argv, NodeOptions& o, std::os
     o.settings[key] = text.str();
   }
   checkOptions([&] { checkNodeOptions(o); });
-  try {  // last: nothing is created for options refused above
-    createOutputDirectory(o.output);
-  } catch (const std::exception& e) {
-    throw std::invalid_argument(std::string("--output: ") + e.what());
-  }
   return true;
 }
 
@@ -178,6 +173,11 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
   Twin& twin = built.twin;
   // Refused here, not in the loop's thread.
   const std::uint64_t steps = countRealtimeSteps(o.duration_s, o.node.rate_hz);
+  try {  // once the options and the twin passed: nothing is created for a refused run
+    createOutputDirectory(o.output);
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(std::string("--output: ") + e.what());
+  }
 
   std::unique_ptr<HapticDevice> device;
   if (o.device == "simulated") {

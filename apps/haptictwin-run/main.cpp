@@ -47,8 +47,13 @@ int run(int argc, char** argv) {
     steps = app::countRunSteps(r);
   });
 
-  // Every output is checked and staged before the session, so a bad path fails at once; they
-  // are published only when the session is complete and right.
+  // The twin is built first: a model, --dt or --q0 it refuses leaves no directory behind.
+  app::BuiltTwin built = app::makeTwin(t, r.dt_s, "--dt");
+  const app::LoadedModel& loaded = built.loaded;
+  Twin& twin = built.twin;
+
+  // Every output is checked and staged before the session, so a bad path fails before any step;
+  // they are published only when the session is complete and right.
   const app::RunOutputPaths paths = {
       r.output, r.summary.empty() ? app::stemOf(r.output) + ".json" : r.summary, r.wrench_log};
   app::InputIndex inputs;  // the files the session reads, also under another name
@@ -56,9 +61,6 @@ int run(int argc, char** argv) {
   if (vm.count("config")) inputs.add(vm["config"].as<std::string>(), "config file", "--config");
   app::RunOutputs files = app::stageRunOutputs(paths, inputs, std::cerr);
 
-  app::BuiltTwin built = app::makeTwin(t, r.dt_s, "--dt");
-  const app::LoadedModel& loaded = built.loaded;
-  Twin& twin = built.twin;
   const app::ScriptedSessionSettings settings = {r.duration_s, r.dt_s, steps, r.record_every,
                                                  !r.wrench_log.empty()};
   app::ScriptedSessionRecording recording =

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "haptictwin/io/atomic_file.hpp"
+#include "haptictwin/io/number_text.hpp"
 #include "haptictwin/io/quote_input.hpp"
 
 namespace haptictwin {
@@ -44,27 +45,34 @@ int columnOf(const std::vector<std::string>& cols, const std::string& name) {
   return it == cols.end() ? -1 : static_cast<int>(it - cols.begin()) + 1;  // gnuplot: 1-based
 }
 
-// The smallest and largest finite value of 1-based `column` below the header, or
-// (+inf, -inf) when there is none.
-std::pair<double, double> columnRange(const std::string& csv, int column) {
+// The smallest and largest finite value of each 1-based column of `columns` below the header,
+// or (+inf, -inf) for a column with none. One pass over the file for all of them: a 300 s
+// trajectory is read once, not once per joint.
+std::vector<std::pair<double, double>> columnRanges(const std::string& csv,
+                                                    const std::vector<int>& columns) {
+  std::vector<std::pair<double, double>> ranges(columns.size(), {HUGE_VAL, -HUGE_VAL});
+  const int last = columns.empty() ? 0 : *std::max_element(columns.begin(), columns.end());
+  std::vector<double> fields;  // 1-based column c at fields[c - 1]
   std::ifstream in(csv);
   std::string line;
   std::getline(in, line);  // the header
-  double lo = HUGE_VAL, hi = -HUGE_VAL;
   while (std::getline(in, line)) {
+    fields.assign(static_cast<std::size_t>(last), NAN);
     std::size_t begin = 0;
-    for (int c = 1; c < column && begin != std::string::npos; ++c) {
+    for (int c = 1; c <= last && begin != std::string::npos; ++c) {
+      fields[static_cast<std::size_t>(c - 1)] = std::strtod(line.c_str() + begin, nullptr);
       begin = line.find(',', begin);
       if (begin != std::string::npos) ++begin;
     }
-    if (begin == std::string::npos) continue;
-    const double v = std::strtod(line.c_str() + begin, nullptr);
-    if (std::isfinite(v)) {
-      lo = std::min(lo, v);
-      hi = std::max(hi, v);
+    for (std::size_t k = 0; k < columns.size(); ++k) {
+      const double v = fields[static_cast<std::size_t>(columns[k] - 1)];
+      if (std::isfinite(v)) {
+        ranges[k].first = std::min(ranges[k].first, v);
+        ranges[k].second = std::max(ranges[k].second, v);
+      }
     }
   }
-  return {lo, hi};
+  return ranges;
 }
 
 }  // namespace
@@ -84,8 +92,18 @@ bool plotJointTrajectories(const std::string& csv, const std::string& png, const
                            const std::string& title, std::string* why) {
   const std::vector<std::string> cols = readHeader(csv);
   const int n = model.getNumJoints();
-  std::ostringstream gp;
-  gp.precision(17);
+  std::vector<int> q_columns, limit_columns;
+  for (int i = 0; i < n; ++i) {
+    const Joint& j = model.getJoint(i);
+    q_columns.push_back(columnOf(cols, "q_" + j.name));
+    limit_columns.push_back(columnOf(cols, "limit_" + j.name));
+    if (q_columns.back() < 0 || limit_columns.back() < 0) {
+      if (why) *why = csv + ": no q_/limit_ column for joint " + quoteInput(j.name);
+      return false;
+    }
+  }
+  const std::vector<std::pair<double, double>> q_ranges = columnRanges(csv, q_columns);
+  std::ostringstream gp;  // every number in shortest round-trip form (shortestText)
   gp << "set terminal pngcairo size 1000," << (170 * n + 70) << " font ',9'\n"
      << "set output '" << quotePath(png) << "'\n"
      << "set datafile separator ','\n"
@@ -93,14 +111,11 @@ bool plotJointTrajectories(const std::string& csv, const std::string& png, const
      << "set grid\nset key off\nset lmargin 12\n";
   for (int i = 0; i < n; ++i) {
     const Joint& j = model.getJoint(i);
-    const int qc = columnOf(cols, "q_" + j.name), lc = columnOf(cols, "limit_" + j.name);
-    if (qc < 0 || lc < 0) {
-      if (why) *why = csv + ": no q_/limit_ column for joint " + quoteInput(j.name);
-      return false;
-    }
-    const auto [q_min, q_max] = columnRange(csv, qc);
+    const int qc = q_columns[static_cast<std::size_t>(i)];
+    const int lc = limit_columns[static_cast<std::size_t>(i)];
+    const auto [q_min, q_max] = q_ranges[static_cast<std::size_t>(i)];
     const auto [y_lo, y_hi] = jointPlotYRange(q_min, q_max, j);
-    gp << "set yrange [" << y_lo << ":" << y_hi << "]\n"
+    gp << "set yrange [" << shortestText(y_lo) << ":" << shortestText(y_hi) << "]\n"
        << "set ylabel '" << quotePath(j.name) << " ("
        << (j.type == JointType::kPrismatic ? "m" : "rad") << ")' noenhanced\n"
        << "set xlabel '" << (i + 1 == n ? "t (s)" : "") << "'\n"
@@ -108,8 +123,8 @@ bool plotJointTrajectories(const std::string& csv, const std::string& png, const
        << " with lines lw 1.5 lc rgb '#1f77b4', '' every ::1 using 1:($" << lc << " != 0 ? $" << qc
        << " : 1/0) with points pt 7 ps 0.25 lc rgb '#d62728'";
     if (j.hasPositionLimits()) {
-      gp << ", " << j.lower << " with lines dt 2 lc rgb 'black', " << j.upper
-         << " with lines dt 2 lc rgb 'black'";
+      gp << ", " << shortestText(j.lower) << " with lines dt 2 lc rgb 'black', "
+         << shortestText(j.upper) << " with lines dt 2 lc rgb 'black'";
     }
     gp << "\n";
   }

@@ -69,11 +69,17 @@ class TextLineReader {
 /// Opens `path` for reading `what` ("a wrench log", "the manifest"). Throws std::runtime_error
 /// "path: <inputFileProblem> (expected <what>)" when it does not exist, is a dangling link, a
 /// directory or another non-regular file (a FIFO would block and is read twice for the
-/// sidecar's checksum), or cannot be opened (errno's reason).
-inline std::ifstream openTextInput(const std::string& path, const std::string& what) {
+/// sidecar's checksum), or cannot be opened (errno's reason). A `how_to_make` ("record one with
+/// ...") follows "; " when there is no such file.
+inline std::ifstream openTextInput(const std::string& path, const std::string& what,
+                                   const std::string& how_to_make = "") {
   const std::string expected = " (expected " + what + ")";
   const std::string problem = inputFileProblem(path);
-  if (!problem.empty()) throw std::runtime_error(shownPath(path) + ": " + problem + expected);
+  if (!problem.empty()) {
+    const bool missing = problem == "no such file" && !how_to_make.empty();
+    throw std::runtime_error(shownPath(path) + ": " + problem + expected +
+                             (missing ? ": " + how_to_make : ""));
+  }
   errno = 0;
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(shownPath(path) + ": " + openFailure(errno) + expected);
