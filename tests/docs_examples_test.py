@@ -3,10 +3,14 @@
 
 The commands are the lines of the ```sh blocks of each document, taken from the markdown
 itself, so this test cannot drift from the docs. They run in document order, README first, in
-a temporary directory laid out like a checkout (build/ and every source entry symlinked,
-../shared linked where it exists), so that later commands use earlier outputs as a user's
-would. Each must exit 0 and leave the outputs it names (-o, --output, --output-dir,
---wrench-log, a manifest's outputs). An ```ini block whose first line is '# examples/NAME'
+a temporary directory laid out like a checkout (build/ and the tracked top-level source entries
+symlinked, never an untracked or ignored one such as a user's outputs or link.key; ../shared
+linked where it exists), so that later commands use earlier outputs as a user's would. A
+command that would write through a link into the source fails. On Ctrl-C or SIGTERM every
+started process group is killed and the temporary directory removed; a fixed port that a
+command binds (--serve PORT, the device process's UDP port) must be free before it starts.
+Each must exit 0 and leave the outputs it names (-o, --output, --output-dir, --wrench-log, a
+manifest's outputs). An ```ini block whose first line is '# examples/NAME'
 must be the text of that shipped file.
 
 A command that cannot run unattended follows one of the RULES below, printed when it applies.
@@ -16,7 +20,9 @@ Usage: docs_examples_test.py <source dir> <build dir> [document...]
 import os
 import re
 import shlex
+import shutil
 import signal
+import socket
 import subprocess
 import sys
 import tempfile
@@ -30,6 +36,13 @@ TIMEOUT_S = 300      # one command; the whole test takes about 3 minutes on 2 bu
 BACKGROUND_EXIT_S = 30  # a background device process (--exit-on-stop) after its node stopped
 STARTUP_S = 60       # until an interrupted command's first output, or a served page answers
 CTRL_C_AFTER_S = 5   # a session interrupted as a user would: ramp and tare take about 2 s
+DEVICE_PORT = 47000  # haptictwin-device-sim's UDP port without --listen (docs/node.md)
+# The top-level entries of a checkout, when the source is not a git checkout (a tarball): the
+# test checks this list against `git ls-files` whenever it can.
+TRACKED_TOP = [".ci", ".clang-format", ".gitignore", "CMakeLists.txt", "README.md", "apps",
+               "bench", "cmake", "docs", "examples", "fuzz", "include", "meshes", "models",
+               "src", "tests", "tools", "web"]
+STARTED = []         # every Process, killed by process group on any exit (kill_started)
 
 RULES = {
     "setup": "the set-up and test commands are what CI runs (.ci/run); not run from a test",
@@ -117,6 +130,7 @@ class Process:
         self.popen = subprocess.Popen(argv, cwd=cwd, env=env, stdout=subprocess.PIPE,
                                       stderr=subprocess.STDOUT, text=True, errors="replace",
                                       start_new_session=True)
+        STARTED.append(self)
         self.lines = []
         self.reader = threading.Thread(target=self._read, daemon=True)
         self.reader.start()
@@ -146,6 +160,53 @@ class Process:
 
     def tail(self):
         return "".join(self.lines[-15:])
+
+
+def kill_started():
+    """Kills the process group of every started command still running (a device process holding
+    its port, a --serve app), so that no child outlives the test."""
+    for process in STARTED:
+        if process.popen.poll() is None:
+            try:
+                os.killpg(process.popen.pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+            process.popen.wait()
+
+
+def bound_ports(words):
+    """(port, "TCP" or "UDP") of each fixed port that the command binds."""
+    ports = []
+    for flag, value in zip(words, words[1:]):
+        if flag == "--serve" and value.rsplit(":", 1)[-1] not in ("", "0"):
+            ports.append((int(value.rsplit(":", 1)[-1]), "TCP"))
+        if flag == "--listen":
+            ports.append((int(value.rsplit(":", 1)[-1]), "UDP"))
+    if any(w.endswith("haptictwin-device-sim") for w in words) and "--listen" not in words:
+        ports.append((DEVICE_PORT, "UDP"))
+    return ports
+
+
+def port_problem(port, kind):
+    """"" when 127.0.0.1:port is free for `kind`; otherwise what holds it, and how to free it."""
+    sock = socket.socket(socket.AF_INET, socket.SOCK_STREAM if kind == "TCP" else socket.SOCK_DGRAM)
+    try:
+        if kind == "TCP":
+            sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)  # as the apps do
+        sock.bind(("127.0.0.1", port))
+        return ""
+    except OSError as e:
+        holder = "another process"
+        if shutil.which("ss"):
+            listing = subprocess.run(["ss", "-Hlnp" + ("t" if kind == "TCP" else "u"),
+                                      "sport = :%d" % port], capture_output=True, text=True)
+            users = re.findall(r"users:\(\((.*?)\)\)", listing.stdout)
+            if users:
+                holder = "; ".join(users)
+        return ("%s port %d is in use (%s) by %s: the docs' command needs it; stop that process "
+                "and run the test again" % (kind, port, e.strerror, holder))
+    finally:
+        sock.close()
 
 
 def fetch(port, seconds):
@@ -188,12 +249,20 @@ class Runner:
         bare, comment = split_comment(command)
         words = shlex.split(bare)
         key = " ".join(words)
+        inside = self.outputs_in_source(words)
+        if inside:
+            return self.fail(where, command, "its output %s is in the source tree (a link to %s "
+                             "in this checkout): the docs' outputs belong in the user's "
+                             "directory" % (inside[0], self.source))
         if "tools/install-deps.sh" in bare:
             return self.skip(where, command, "setup")
         if "../shared" in bare and not self.has_shared:
             return self.skip(where, command, "shared")
         if re.search(r"\./build/bin/bench_", bare):
             return self.skip(where, command, "bench")
+        busy = [port_problem(port, kind) for port, kind in bound_ports(words)]
+        if any(busy):
+            return self.fail(where, command, "; ".join(b for b in busy if b))
         if bare.endswith("&"):  # a device process serves each node that follows it: always
             self.say(where, command, "started: " + RULES["background"])
             self.background.append((where, command,
@@ -260,6 +329,19 @@ class Runner:
             verdict += "; " + "; ".join(RULES[r] for r in rules)
         self.say(where, command, verdict)
         self.reap()
+
+    def outputs_in_source(self, words):
+        """The named outputs that would be written through a link into the source tree."""
+        try:
+            outputs = named_outputs(words, self.cwd)
+        except OSError:
+            return []  # a manifest not there yet: the command itself says so
+        linked = []
+        for path in outputs:
+            real = os.path.realpath(os.path.join(self.cwd, path))
+            if real == self.source or real.startswith(self.source + os.sep):
+                linked.append(path)
+        return linked
 
     def display(self):
         """A virtual X display, started at the first --visualize; "" without Xvfb."""
@@ -328,11 +410,27 @@ def check_shipped_files(source, document, text, failures):
                                                              named.group(1)))
 
 
+def tracked_top_entries(source):
+    """The top-level entries of the repository: git's tracked files when the source is a git
+    checkout (then TRACKED_TOP must match them), TRACKED_TOP otherwise. Never an untracked or
+    ignored entry: a user's outputs (haptictwin-run.csv, out/) or secrets (link.key)."""
+    try:
+        listing = subprocess.run(["git", "-C", source, "ls-files", "-z"], capture_output=True,
+                                 check=True).stdout.decode("utf-8", "replace")
+    except (OSError, subprocess.CalledProcessError):
+        return [e for e in TRACKED_TOP if os.path.lexists(os.path.join(source, e))]
+    tracked = sorted({path.split("/", 1)[0] for path in listing.split("\0") if path})
+    if tracked and tracked != sorted(TRACKED_TOP):
+        raise SystemExit("TRACKED_TOP in %s differs from git ls-files' top-level entries %s: "
+                         "update it" % (__file__, tracked))
+    return tracked or [e for e in TRACKED_TOP if os.path.lexists(os.path.join(source, e))]
+
+
 def make_checkout(source, build, root):
     checkout = os.path.join(root, "haptictwin")
     os.mkdir(checkout)
-    for entry in os.listdir(source):
-        if entry not in (".git", "build"):
+    for entry in tracked_top_entries(source):
+        if entry != "build":
             os.symlink(os.path.join(source, entry), os.path.join(checkout, entry))
     os.symlink(build, os.path.join(checkout, "build"))
     shared = os.path.join(source, "..", "shared")
@@ -341,11 +439,31 @@ def make_checkout(source, build, root):
     return checkout
 
 
+def stop_on_signal(number, frame):
+    # Unwinds main: run_documents' finally kills the started process groups, then main's
+    # with-block removes the temporary directory.
+    raise SystemExit("interrupted by %s" % signal.Signals(number).name)
+
+
 def main():
     source, build = os.path.realpath(sys.argv[1]), os.path.realpath(sys.argv[2])
     documents = sys.argv[3:] or DOCUMENTS
+    signal.signal(signal.SIGINT, stop_on_signal)
+    signal.signal(signal.SIGTERM, stop_on_signal)
     with tempfile.TemporaryDirectory(prefix="haptictwin-docs-") as root:
-        runner = Runner(source, make_checkout(source, build, root), dict(os.environ))
+        runner = run_documents(source, build, root, documents)
+    print("\n%d commands run, %d skipped (each with its rule above)" % (runner.ran,
+                                                                      runner.skipped))
+    if runner.failures:
+        print("FAILED:\n  " + "\n  ".join(runner.failures))
+        return 1
+    print("docs examples ok")
+    return 0
+
+
+def run_documents(source, build, root, documents):
+    runner = Runner(source, make_checkout(source, build, root), dict(os.environ))
+    try:
         for document in documents:
             with open(os.path.join(source, document), encoding="utf-8") as f:
                 text = f.read()
@@ -358,14 +476,10 @@ def main():
                 for at, command in commands(start, lines):
                     runner.run("%s:%d" % (document, at), command)
             runner.reap()
+    finally:
+        kill_started()  # after an interruption; at the end every command has ended already
         runner.close()
-    print("\n%d commands run, %d skipped (each with its rule above)" % (runner.ran,
-                                                                      runner.skipped))
-    if runner.failures:
-        print("FAILED:\n  " + "\n  ".join(runner.failures))
-        return 1
-    print("docs examples ok")
-    return 0
+    return runner
 
 
 if __name__ == "__main__":
