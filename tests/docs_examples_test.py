@@ -260,10 +260,10 @@ class Runner:
             return self.skip(where, command, "shared")
         if re.search(r"\./build/bin/bench_", bare):
             return self.skip(where, command, "bench")
-        busy = [port_problem(port, kind) for port, kind in bound_ports(words)]
-        if any(busy):
-            return self.fail(where, command, "; ".join(b for b in busy if b))
+        busy = "; ".join(filter(None, (port_problem(p, k) for p, k in bound_ports(words))))
         if bare.endswith("&"):  # a device process serves each node that follows it: always
+            if busy:
+                return self.fail(where, command, busy)
             self.say(where, command, "started: " + RULES["background"])
             self.background.append((where, command,
                                     Process(self.argv(bare[:-1]), self.cwd, self.env)))
@@ -280,6 +280,8 @@ class Runner:
             return self.skip(where, command, "no-web")
         if visualize and not self.display():
             return self.skip(where, command, "no-display")
+        if busy:  # checked last: a skipped command binds nothing
+            return self.fail(where, command, busy)
         self.ran += 1
         env = dict(self.env, DISPLAY=self.display()) if visualize else self.env
         process = Process(self.argv(bare), self.cwd, env)
