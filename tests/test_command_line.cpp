@@ -298,7 +298,8 @@ TEST(CommandLine, ACommentAfterAValueIsCutUnlessTheValueIsAPathOrAName) {
       "input", "output",     "summary",  "wrench-log", "urdf",    "base",  "tip",
       "name",  "output-dir", "key-file", "mesh-path",  "web-dir", "config"};
   ToolOptions tools;
-  for (auto& [tool, desc] : tools.descs()) {
+  for (auto& [tool, tool_desc] : tools.descs()) {
+    auto& desc = tool_desc;  // a lambda below refers to it: C++17 cannot capture a binding
     po::variables_map defaults;
     po::store(po::parsed_options(&desc), defaults);
     for (const auto& d : desc.options()) {
