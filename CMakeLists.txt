@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.20)
-project(HapticTwin VERSION 0.1.0 LANGUAGES CXX)
+project(HapticTwin VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -79,6 +79,8 @@ find_package(Boost 1.74 REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 # Every JSON we write and read (summaries, sidecars, the node's report, the browser view).
 find_package(nlohmann_json 3.10 REQUIRED)
+# Eclipse Cyclone DDS (Debian's cyclonedds-dev, idlc from cyclonedds-tools): the ROS 2 interface.
+find_package(CycloneDDS 0.10 REQUIRED)
 
 set(HAPTICTWIN_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 
@@ -179,6 +181,9 @@ set_target_properties(haptictwin PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION
 add_library(haptictwin_alloc_counter STATIC src/util/allocation_counter.cpp)
 target_include_directories(haptictwin_alloc_counter PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_compile_options(haptictwin_alloc_counter PRIVATE ${HAPTICTWIN_WARNINGS})
+
+# The ROS 2 messages' C types (ros2/): the ROS 2 device and its test peer.
+add_subdirectory(ros2)
 
 if(HAPTICTWIN_BUILD_APPS)
   find_package(Boost 1.74 REQUIRED COMPONENTS program_options)

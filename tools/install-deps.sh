@@ -2,7 +2,8 @@
 # Installs everything HapticTwin needs on Debian 12 (bookworm), idempotently.
 #
 #  1. Debian packages: toolchain, Eigen, urdfdom, assimp, Boost.Program_options, GoogleTest,
-#     Google Benchmark, KDL, gnuplot, MuJoCo (the benchmarks' yardstick), nlohmann-json.
+#     Google Benchmark, KDL, gnuplot, MuJoCo (the benchmarks' yardstick), nlohmann-json,
+#     Cyclone DDS with idlc, tshark.
 #  2. The browser view's front-end (web/): npm ci and a vite build into web/dist, which the apps
 #     serve with --serve (docs/visual.md).
 #  3. Simbody 3.7 rebuilt in Release from Debian's own source package into $SIMBODY_PREFIX
@@ -48,6 +49,9 @@ PACKAGES=(
   nlohmann-json3-dev
   # Python 3: the test that runs the docs' example commands (tests/docs_examples_test.py).
   python3
+  # The ROS 2 interface (docs/ros2.md): Eclipse Cyclone DDS and its IDL compiler idlc; tshark
+  # decodes the RTPS discovery traffic in the test of the names on the wire.
+  cyclonedds-dev cyclonedds-tools tshark
 )
 
 missing_packages() {
