@@ -2,6 +2,7 @@
 # tests/dds_test_domain.hpp does for a test process) and exports it as ROS_DOMAIN_ID, with
 # CYCLONEDDS_URI set to the loopback configuration. The lock lasts until the shell exits.
 # Usage: . tests/dds_test_domain.sh  (needs flock, from util-linux)
+unset ROS_DOMAIN_ID
 haptictwin_dds_here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 export CYCLONEDDS_URI="file://$haptictwin_dds_here/cyclonedds-loopback.xml"
 for haptictwin_dds_d in $(seq 100 199); do
