@@ -85,6 +85,13 @@ struct DeviceLinkStats {
   /// The receive buffer the kernel granted (bytes, SO_RCVBUF; kReceiveBufferRequest_bytes
   /// asked) and the drain bound it gives (datagrams per poll). UDP only.
   std::uint64_t receive_buffer_bytes = 0, drain_bound = 0;
+  /// ROS 2 only (docs/ros2.md): flange pose samples taken (JointState or PoseStamped); samples
+  /// refused for their header.frame_id (a wrench not from the sensor frame, a pose not in the base
+  /// frame); JointStates lacking a joint of the haptic robot's model; samples with a non-finite
+  /// value or a quaternion far from unit length. Each refusal also counts in `rejected`.
+  std::uint64_t poses_received = 0, wrong_frame = 0, missing_joints = 0, non_finite = 0;
+  /// ROS 2 only: the twin's JointState and /tf messages published for viewers.
+  std::uint64_t viewer_published = 0;
 };
 
 class HapticDevice {

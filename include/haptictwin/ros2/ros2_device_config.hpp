@@ -15,6 +15,8 @@ enum class FlangePoseSource {
 };
 /// "joint-states" or "pose".
 const char* toString(FlangePoseSource source);
+/// The inverse of toString; throws std::invalid_argument naming the known words.
+FlangePoseSource parseFlangePoseSource(const std::string& text);
 
 /// The axes the wrench's components are expressed in (the reference point is always the flange F).
 enum class WrenchAxes {
@@ -23,6 +25,7 @@ enum class WrenchAxes {
 };
 /// "flange" or "base".
 const char* toString(WrenchAxes axes);
+WrenchAxes parseWrenchAxes(const std::string& text);
 
 /// DDS reliability of a subscription (the publications' are fixed: docs/ros2.md).
 enum class Ros2Reliability {
@@ -31,6 +34,7 @@ enum class Ros2Reliability {
 };
 /// "best-effort" or "reliable".
 const char* toString(Ros2Reliability reliability);
+Ros2Reliability parseRos2Reliability(const std::string& text);
 
 struct Ros2DeviceConfig {
   /// DDS domain (0..232); -1: ROS_DOMAIN_ID from the environment, 0 when unset (as ROS 2 does).
@@ -55,6 +59,9 @@ struct Ros2DeviceConfig {
   /// link (H) and flange link (F); empty links: the model's defaults.
   std::string robot_model = "ur16e";
   std::string robot_base_link, robot_flange_link;
+  /// A wrench sample counts as fresh only while the newest pose sample is at most this old (s):
+  /// a pose stream that stops freezes the twin (the node's watchdog), as a silent sensor does.
+  double max_pose_age_s = 0.05;
 
   // --- Published ----------------------------------------------------------------------------
   /// The haptic robot's base frame H: frame_id of the target, and of every PoseStamped taken.

@@ -34,6 +34,9 @@ class Ros2HapticDevice final : public HapticDevice {
   /// Hands the command to the I/O thread. Never allocates, blocks or throws.
   void send(std::int64_t now_ns, const DeviceCommand& command) noexcept override;
   DeviceLinkStats getLinkStats() const override;
+  /// Why no usable sample came (for the connect-timeout message; not real-time): which topics
+  /// had no publisher or no valid sample, with the DDS names and what to check ("" if none).
+  std::string describeConnectFailure() const;
 
  private:
   struct Impl;
