@@ -409,6 +409,9 @@ TEST(CommandLine, AddressesAndPosesAreRefusedAtTheParseNamingTheOption) {
             "--bind: expected HOST:PORT with a port in 0..65535, got '5'");
   EXPECT_EQ(nodeError({"--sim-start-offset", "1,2"}),
             "--sim-start-offset: expected 6 numbers, got 2 in '1,2'");
+  // An offset or a start pose has the placements' bound: one check of every pose option.
+  EXPECT_EQ(nodeError({"--sim-start-offset", "3e6,0,0,0,0,0"}),
+            "--sim-start-offset: x, y, z is 3e+06 m from the origin, beyond 1e+06 m");
   EXPECT_EQ(deviceSimError({"--listen", "nohost"}),
             "--listen: expected HOST:PORT with a port in 0..65535, got 'nohost'");
   // A rate below the twin's longest step says what to give, not a C++ field (max_dt).

@@ -51,7 +51,13 @@ Eigen::Isometry3d parsePose(const std::string& option, const std::string& text) 
 }
 
 void checkPoseText(const std::string& text) {
-  parsePose("", text);
+  const std::vector<double> v = parseNumbers("", text, 6);
+  const double distance_m = Eigen::Vector3d(v[0], v[1], v[2]).stableNorm();
+  if (distance_m > kMaxPlacementTranslation_m) {
+    throw std::invalid_argument("x, y, z is " + shortestText(distance_m) +
+                                " m from the origin, beyond " +
+                                shortestText(kMaxPlacementTranslation_m) + " m");
+  }
 }
 
 std::string sessionDurationProblem(double duration_s) {

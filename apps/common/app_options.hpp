@@ -43,7 +43,9 @@ Eigen::Isometry3d makePose(double x, double y, double z, double roll, double pit
 Eigen::Isometry3d parsePose(const std::string& option, const std::string& text);
 
 /// Refuses (std::invalid_argument, without naming the option: setEntry does) a text that is not
-/// a pose x,y,z (m),roll,pitch,yaw (rad): an option's check at the parse.
+/// a pose x,y,z (m),roll,pitch,yaw (rad) of six finite numbers, or whose translation is beyond
+/// kMaxPlacementTranslation_m (what a Twin accepts as a placement; an offset that far is as
+/// absurd): the one check of every pose option (--X_HR, --X_EF, offsets, start poses) at the parse.
 void checkPoseText(const std::string& text);
 
 /// "" when duration_s (s) is a session's duration, else what is wrong ("-3 s: must be > 0 s"):

@@ -7,22 +7,6 @@
 
 namespace haptictwin::app {
 
-namespace {
-
-// Six finite numbers whose translation a Twin accepts (kMaxPlacementTranslation_m): refused at
-// the parse, naming the option, not when the twin is built.
-void checkPose(const std::string& text) {
-  const std::vector<double> v = parseNumbers("", text, 6);
-  const double distance_m = Eigen::Vector3d(v[0], v[1], v[2]).stableNorm();
-  if (distance_m > kMaxPlacementTranslation_m) {
-    throw std::invalid_argument("x, y, z is " + shortestText(distance_m) +
-                                " m from the origin, beyond " +
-                                shortestText(kMaxPlacementTranslation_m) + " m");
-  }
-}
-
-}  // namespace
-
 const OptionTable<ModelOptions>& modelOptionTable() {
   using M = ModelOptions;
   static const OptionTable<M> table = {
@@ -103,11 +87,11 @@ const OptionTable<TwinOptions>& twinOptionTable() {
     const OptionTable<T> placement = {
         textEntry<T>("X_HR", HT_MEMBER(T, X_HR),
                      "pose of the twin base R in the haptic robot base H: x,y,z,roll,pitch,yaw",
-                     checkPose, "m, rad"),
+                     checkPoseText, "m, rad"),
         textEntry<T>("X_EF", HT_MEMBER(T, X_EF),
                      "pose of the haptic robot flange F in the twin end effector E: "
                      "x,y,z,roll,pitch,yaw",
-                     checkPose, "m, rad"),
+                     checkPoseText, "m, rad"),
     };
     return concat(concat(concat(project(modelOptionTable(), &T::model), engine),
                          project(twinParameterTable(), &T::params)),
