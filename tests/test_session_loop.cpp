@@ -97,15 +97,13 @@ TEST(SessionLoop, CountsTheAllocationsOfTheStepsOnTheSteppingThreadOnly) {
   EXPECT_DOUBLE_EQ(j.at("allocations_per_step").get<double>(), 1.5);
   EXPECT_FALSE(j.contains("allocations_not_measured"));
 
-  SessionSummary unmeasured(twin);
+  SessionSummary unmeasured(twin);  // no one counted
   unmeasured.add(twin);
-  unmeasured.setAllocationsNotMeasured("a test");
   const Json u = unmeasured.toJson();
   EXPECT_TRUE(u.at("allocations_per_step").is_null());
-  EXPECT_EQ(u.at("allocations_not_measured"), "a test");
+  EXPECT_EQ(u.at("allocations_not_measured"), SessionSummary::kAllocationsNotCounted);
   std::ostringstream text;
   unmeasured.printAllocationText(text);
-  EXPECT_EQ(text.str(), "heap       allocations per step not measured: a test\n");
-  EXPECT_EQ(SessionSummary(twin).toJson().at("allocations_not_measured"),
-            SessionSummary::kAllocationsNotCounted);
+  EXPECT_EQ(text.str(), std::string("heap       allocations per step not measured: ") +
+                            SessionSummary::kAllocationsNotCounted + "\n");
 }

@@ -166,7 +166,7 @@ void SessionSummary::printText(std::ostream& out) const {
 
 std::string SessionSummary::getAllocationsNotMeasured() const {
   if (hasAllocationsPerStep()) return "";
-  return has_allocations_ ? "no steps" : allocations_not_measured_;
+  return has_allocations_ ? "no steps" : kAllocationsNotCounted;
 }
 
 void SessionSummary::printAllocationText(std::ostream& out) const {

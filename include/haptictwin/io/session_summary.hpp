@@ -54,14 +54,8 @@ class SessionSummary {
     allocations_ = count;
     has_allocations_ = true;
   }
-  /// Says why the allocations could not be counted: "allocations_per_step" is then null and
-  /// "allocations_not_measured" is `reason`. Without either call the reason is
-  /// kAllocationsNotCounted.
-  void setAllocationsNotMeasured(std::string reason) {
-    has_allocations_ = false;
-    allocations_not_measured_ = std::move(reason);
-  }
-  /// The reason written when no one counted (a library user who did not call setAllocations).
+  /// Without setAllocations, "allocations_per_step" is null and "allocations_not_measured" says
+  /// this (a library user who did not count; every tool counts).
   static constexpr const char* kAllocationsNotCounted = "not counted by the tool that stepped";
   /// The allocations per step, when counted over at least one step.
   bool hasAllocationsPerStep() const { return has_allocations_ && steps_ > 0; }
@@ -108,7 +102,6 @@ class SessionSummary {
   double t_start_ = 0.0, t_end_ = 0.0, wall_time_s_ = 0.0;
   std::uint64_t allocations_ = 0;
   bool has_allocations_ = false;
-  std::string allocations_not_measured_ = kAllocationsNotCounted;
   FeltMass felt_start_;
   bool has_felt_start_ = false;
   FeltMassRange felt_range_;
