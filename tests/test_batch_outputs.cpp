@@ -489,7 +489,9 @@ TEST(OutputDirectories, TheNodeCreatesItsOutputDirectoryOrNamesTheOption) {
   EXPECT_EQ(run({"--output", dir + "/sessions/live.csv"}), "exit 0");
   EXPECT_TRUE(fs::is_regular_file(dir + "/sessions/live.csv"));
   for (const auto& refused : std::vector<std::vector<std::string>>{
-           {"--rate", "10"}, {"--rate", "100"}, {"--q0", "9,0,0,-1,0,1,0"}}) {
+           {"--rate", "10", "--cutoff", "0"},  // runNode's refusal, not the filter's
+           {"--rate", "100", "--cutoff", "0"},
+           {"--q0", "9,0,0,-1,0,1,0"}}) {
     std::vector<std::string> args = refused;
     args.insert(args.end(), {"--output", dir + "/refused/live.csv"});
     EXPECT_NE(run(args).rfind("exit", 0), 0u) << refused[0] << " " << refused[1] << ": ran";

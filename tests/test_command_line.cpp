@@ -415,9 +415,16 @@ TEST(CommandLine, AddressesAndPosesAreRefusedAtTheParseNamingTheOption) {
   EXPECT_EQ(deviceSimError({"--listen", "nohost"}),
             "--listen: expected HOST:PORT with a port in 0..65535, got 'nohost'");
   // A rate below the twin's longest step says what to give, not a C++ field (max_dt).
-  EXPECT_EQ(nodeError({"--rate", "5", "--watchdog", "1"}),
+  EXPECT_EQ(nodeError({"--rate", "5", "--watchdog", "1", "--cutoff", "1"}),
             "--rate: 5 Hz is a step of 0.2 s, longer than the twin's longest step (0.1 s): give "
             "--rate 10 Hz or more");
+  // A low-pass cutoff the loop cannot represent (at or above its Nyquist frequency).
+  EXPECT_EQ(nodeError({"--cutoff", "600"}),
+            "--cutoff 600 Hz must be below half the loop rate (500 Hz at --rate 1000 Hz); 0 "
+            "turns the low-pass off");
+  EXPECT_EQ(nodeError({"--cutoff", "200", "--rate", "400"}),
+            "--cutoff 200 Hz must be below half the loop rate (200 Hz at --rate 400 Hz); 0 "
+            "turns the low-pass off");
   // Limits name the options, never a C++ field.
   EXPECT_EQ(nodeError({"--saturate-force", "3000"}),
             "--reject-force 1000 N must be above --saturate-force 3000 N");

@@ -19,7 +19,7 @@ OptionTable<N> sensorPart() {
       numberEntry<C>("tare-max-spread-moment", HT_MEMBER(C, tare_max_spread_Nm), "N m",
                      "tare restarts if a moment component varies more than this"),
       numberEntry<C>("cutoff", HT_MEMBER(C, cutoff_hz), "Hz",
-                     "first-order low-pass cutoff; 0: off"),
+                     "first-order low-pass cutoff, below half the loop rate; 0: off"),
       numberEntry<C>("deadband-force", HT_MEMBER(C, deadband_N), "N", "force deadband"),
       numberEntry<C>("deadband-moment", HT_MEMBER(C, deadband_Nm), "N m", "moment deadband"),
       numberEntry<C>("saturate-force", HT_MEMBER(C, max_force_N), "N", "force saturation"),

@@ -50,6 +50,14 @@ void NodeParameters::validate(const ParameterNamer& name) const {
                          " must be in [0, one cycle = " + cycle + ")");
   }
   sensor.validate(name);
+  // The filter runs once per cycle: a cutoff at or above the loop's Nyquist frequency does not
+  // low-pass anything the loop can see (alpha ~ 1), so it is a mistake, not a setting.
+  if (sensor.cutoff_hz >= 0.5 * rate_hz) {
+    throw ParameterError(what + show("cutoff_hz", sensor.cutoff_hz, "Hz") +
+                         " must be below half the loop rate (" + shortestText(0.5 * rate_hz) +
+                         " Hz at " + show("rate_hz", rate_hz, "Hz") +
+                         "); 0 turns the low-pass off");
+  }
   limits.validate(name);
   ramp.validate(name);
   if (!(max_tracking_lag_s >= 0.0) || !std::isfinite(max_tracking_lag_s) ||
