@@ -18,11 +18,17 @@ set_target_properties(haptictwin_ros2_msgs PROPERTIES POSITION_INDEPENDENT_CODE 
 # The ROS 2 haptic device (include/haptictwin/ros2/, docs/ros2.md): HapticTwin's library plus the
 # DDS participant; the message types stay private (callers see only the device's interface).
 add_library(haptictwin_ros2 STATIC
+  ${CMAKE_SOURCE_DIR}/src/ros2/dds_entity.cpp
+  ${CMAKE_SOURCE_DIR}/src/ros2/haptic_robot_kinematics.cpp
   ${CMAKE_SOURCE_DIR}/src/ros2/ros2_device_config.cpp
   ${CMAKE_SOURCE_DIR}/src/ros2/ros2_domain.cpp
   ${CMAKE_SOURCE_DIR}/src/ros2/ros2_haptic_device.cpp
   ${CMAKE_SOURCE_DIR}/src/ros2/ros2_names.cpp
-  ${CMAKE_SOURCE_DIR}/src/ros2/ros2_robot_description.cpp)
-target_link_libraries(haptictwin_ros2 PUBLIC haptictwin PRIVATE haptictwin_ros2_msgs)
+  ${CMAKE_SOURCE_DIR}/src/ros2/ros2_robot_description.cpp
+  ${CMAKE_SOURCE_DIR}/src/ros2/twin_viewer_messages.cpp)
+target_link_libraries(haptictwin_ros2 PUBLIC haptictwin
+  PRIVATE haptictwin_ros2_msgs PkgConfig::URDFDOM PkgConfig::TINYXML)
+# The model code's internal URDF parse (src/model/urdf_parse.hpp), shared with the description.
+target_include_directories(haptictwin_ros2 PRIVATE ${CMAKE_SOURCE_DIR}/src/model)
 target_compile_options(haptictwin_ros2 PRIVATE ${HAPTICTWIN_WARNINGS})
 set_target_properties(haptictwin_ros2 PROPERTIES POSITION_INDEPENDENT_CODE ON)

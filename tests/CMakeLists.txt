@@ -61,6 +61,19 @@ target_link_libraries(test_packet_auth PRIVATE OpenSSL::Crypto)
 target_link_libraries(test_link_session PRIVATE OpenSSL::Crypto)
 target_link_libraries(test_udp_haptic_device PRIVATE OpenSSL::Crypto)
 
+# The ROS 2 device (ros2/, docs/ros2.md). Each test process takes a DDS domain of its own
+# (dds_test_domain.hpp) on the loopback configuration; the ROS side in test_ros2_device is a
+# second participant written with the plain C API and the generated types.
+foreach(name IN ITEMS test_ros2_config test_ros2_device)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE haptictwin_ros2 haptictwin_ros2_msgs
+    haptictwin_test_support haptictwin_alloc_counter GTest::gtest_main PkgConfig::URDFDOM)
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src/ros2)
+  target_compile_options(${name} PRIVATE ${HAPTICTWIN_WARNINGS})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60
+    ENVIRONMENT "CYCLONEDDS_URI=file://${CMAKE_SOURCE_DIR}/tests/cyclonedds-loopback.xml")
+endforeach()
+
 # Checks at run time that the loaded Simbody libraries are the NDEBUG build under this prefix.
 target_compile_definitions(test_simbody_release PRIVATE
   HAPTICTWIN_SIMBODY_PREFIX="${HAPTICTWIN_SIMBODY_PREFIX}")

@@ -313,7 +313,8 @@ struct Placement {
 // first links. The chain's movable joints separate the bodies; every other joint (fixed, or a
 // movable joint off the chain, at q = 0) is rigid.
 std::vector<std::pair<urdf::LinkConstSharedPtr, Placement>> placeLinks(
-    const RobotModel& model, const urdf::ModelInterface& urdf, const std::string& source) {
+    const RobotModel& model, const urdf::ModelInterface& urdf, const std::string& source,
+    double scale) {
   std::set<std::string> chain_joints;
   std::deque<urdf::LinkConstSharedPtr> queue;
   std::map<std::string, Placement> placed;
@@ -339,7 +340,6 @@ std::vector<std::pair<urdf::LinkConstSharedPtr, Placement>> placeLinks(
     }
     queue.push_back(child);
   }
-  const double scale = model.getScale();
   std::vector<std::pair<urdf::LinkConstSharedPtr, Placement>> out;
   while (!queue.empty()) {
     const urdf::LinkConstSharedPtr link = queue.front();
@@ -375,6 +375,17 @@ std::vector<std::string> defaultMeshSearchPath() {
   return out;
 }
 
+std::vector<LinkPlacement> placeUrdfLinks(const RobotModel& model, const std::string& urdf_text,
+                                          double length_scale) {
+  const std::string source = shownPath(model.getSource());
+  const urdf::ModelInterfaceSharedPtr urdf = detail::parseUrdfText(urdf_text, source);
+  std::vector<LinkPlacement> out;
+  for (const auto& [link, placement] : placeLinks(model, *urdf, source, length_scale)) {
+    out.push_back(LinkPlacement{link->name, placement.body, placement.X_BL});
+  }
+  return out;
+}
+
 VisualModel loadVisualModel(const RobotModel& model, const std::string& urdf_text,
                             const VisualOptions& options) {
   const std::string source = shownPath(model.getSource());
@@ -383,7 +394,7 @@ VisualModel loadVisualModel(const RobotModel& model, const std::string& urdf_tex
   VisualModel out;
   out.num_bodies = model.getNumJoints();
   const double scale = model.getScale();
-  for (const auto& [link, placement] : placeLinks(model, *urdf, source)) {
+  for (const auto& [link, placement] : placeLinks(model, *urdf, source, scale)) {
     std::vector<urdf::VisualSharedPtr> visuals = link->visual_array;
     if (visuals.empty() && link->visual) visuals.push_back(link->visual);
     for (const urdf::VisualSharedPtr& visual : visuals) {

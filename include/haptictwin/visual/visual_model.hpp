@@ -87,6 +87,20 @@ struct VisualOptions {
 VisualModel loadVisualModel(const RobotModel& model, const std::string& urdf_text,
                             const VisualOptions& options);
 
+/// Where one URDF link sits on the twin's bodies (the assignment of the file comment).
+struct LinkPlacement {
+  std::string link;
+  int body = -1;  ///< -1: the fixed base R; i: the moving body C_i
+  /// Pose of the link frame L in the body frame (C_i, or R for body -1); translation scaled, m.
+  Eigen::Isometry3d X_BL = Eigen::Isometry3d::Identity();
+};
+
+/// Every link of `urdf_text`'s tree with its body, breadth-first from the bodies' first links,
+/// as loadVisualModel attaches the visuals (it passes model.getScale() as `length_scale`; pass 1
+/// for a URDF whose lengths are already scaled: makeRobotDescription). Throws as loadVisualModel.
+std::vector<LinkPlacement> placeUrdfLinks(const RobotModel& model, const std::string& urdf_text,
+                                          double length_scale);
+
 /// The default mesh search path: the directories listed in the environment variable
 /// HAPTICTWIN_MESH_PATH (colon separated), then those of the compile-time list
 /// HAPTICTWIN_DEFAULT_MESH_PATH (colon separated; empty when the macro is not defined). Empty

@@ -1,0 +1,43 @@
+// The haptic robot's actual flange pose X_HF from its joint positions, as a ROS 2 driver
+// publishes them (sensor_msgs/JointState): joints matched to the haptic robot's model by name,
+// forward kinematics from its base link H to its flange link F with the existing model code.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "haptictwin/model/robot_model.hpp"
+#include "haptictwin/ros2/ros2_device_config.hpp"
+
+namespace haptictwin {
+
+/// The haptic robot's model for config.pose_source kJointState: config.robot_model is a built-in
+/// model's name (loadBuiltinModel's URDF) or else a URDF file; robot_base_link and
+/// robot_flange_link (empty: the model's own) are its base and tip; scale 1 (a real robot).
+/// Throws ModelError naming the model, file or link.
+RobotModel loadHapticRobotModel(const Ros2DeviceConfig& config);
+
+/// Joint positions by name -> X_HF. Not real-time (the device's I/O thread calls it).
+class HapticRobotKinematics {
+ public:
+  explicit HapticRobotKinematics(std::shared_ptr<const RobotModel> model);
+
+  /// What one JointState gave.
+  enum class Result { kOk, kMissingJoint, kNonFinite };
+
+  /// `names[i]` has position `positions[i]` (i < count; a name without a position counts as
+  /// absent). Every joint of the model must be present (any order; other names are ignored)
+  /// with a finite position (rad or m). kOk: X_HF is the flange pose in the base frame (m);
+  /// otherwise X_HF is untouched and `missing` names the first joint lacking (kMissingJoint).
+  Result calcX_HF(const char* const* names, std::size_t name_count, const double* positions,
+                  std::size_t position_count, Eigen::Isometry3d& X_HF, std::string* missing);
+
+  const RobotModel& getModel() const { return *model_; }
+
+ private:
+  std::shared_ptr<const RobotModel> model_;
+  Eigen::VectorXd q_;
+};
+
+}  // namespace haptictwin

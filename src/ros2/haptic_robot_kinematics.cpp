@@ -1,0 +1,52 @@
+#include "haptictwin/ros2/haptic_robot_kinematics.hpp"
+
+#include <cmath>
+#include <cstring>
+
+#include "haptictwin/model/builtin_models.hpp"
+#include "haptictwin/model/urdf_loader.hpp"
+
+namespace haptictwin {
+
+RobotModel loadHapticRobotModel(const Ros2DeviceConfig& config) {
+  ChainSpec chain;
+  std::string urdf, source;
+  for (const std::string& name : listBuiltinModels()) {
+    if (name != config.robot_model) continue;
+    const BuiltinModel builtin = getBuiltinModel(name);
+    chain = builtin.chain;
+    urdf = builtin.urdf;
+    source = "builtin:" + name;
+  }
+  if (!config.robot_base_link.empty()) chain.base_link = config.robot_base_link;
+  if (!config.robot_flange_link.empty()) chain.tip_link = config.robot_flange_link;
+  chain.scale = 1.0;  // the haptic robot itself, never scaled
+  if (source.empty()) return loadRobotModel(config.robot_model, chain);
+  return loadRobotModelFromString(urdf, source, chain);
+}
+
+HapticRobotKinematics::HapticRobotKinematics(std::shared_ptr<const RobotModel> model)
+    : model_(std::move(model)), q_(Eigen::VectorXd::Zero(model_->getNumJoints())) {}
+
+HapticRobotKinematics::Result HapticRobotKinematics::calcX_HF(
+    const char* const* names, std::size_t name_count, const double* positions,
+    std::size_t position_count, Eigen::Isometry3d& X_HF, std::string* missing) {
+  const std::size_t known = std::min(name_count, position_count);
+  bool finite = true;
+  for (int j = 0; j < model_->getNumJoints(); ++j) {
+    const std::string& joint = model_->getJoint(j).name;
+    std::size_t i = 0;
+    while (i < known && (names[i] == nullptr || joint != names[i])) ++i;
+    if (i == known) {
+      if (missing != nullptr) *missing = joint;
+      return Result::kMissingJoint;
+    }
+    q_[j] = positions[i];
+    finite = finite && std::isfinite(positions[i]);
+  }
+  if (!finite) return Result::kNonFinite;
+  X_HF = model_->calcX_RE(q_);
+  return Result::kOk;
+}
+
+}  // namespace haptictwin
