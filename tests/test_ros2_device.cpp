@@ -289,11 +289,14 @@ TEST_F(Ros2DeviceTest, PoseInAnotherFrameOrNotAUnitQuaternionIsRefused) {
   const std::string why = device->describeConnectFailure();
   EXPECT_NE(why.find("'world'"), std::string::npos) << why;
   EXPECT_NE(why.find("'base_link'"), std::string::npos) << why;
-  // |q|^2 = 1.1^2: refused; 1.001^2: normalised and taken.
-  writePose(pose, kPosition, Eigen::Quaterniond(1.1, 0, 0, 0), "base_link");
+  // |q|^2 - 1 twice the tolerance: refused; half of it: normalised and taken.
+  const double tolerance = Ros2HapticDevice::kMaxQuaternionNormSquaredError;
+  writePose(pose, kPosition, Eigen::Quaterniond(std::sqrt(1 + 2 * tolerance), 0, 0, 0),
+            "base_link");
   ASSERT_TRUE(waitFor([&] { return device->getLinkStats().non_finite == 1; }));
   EXPECT_EQ(device->getLinkStats().poses_received, 0u);
-  writePose(pose, kPosition, Eigen::Quaterniond(1.001, 0, 0, 0), "base_link");
+  writePose(pose, kPosition, Eigen::Quaterniond(std::sqrt(1 + tolerance / 2), 0, 0, 0),
+            "base_link");
   ASSERT_TRUE(waitFor([&] { return device->getLinkStats().poses_received == 1; }));
   EXPECT_EQ(device->getLinkStats().rejected, 2u);
 }

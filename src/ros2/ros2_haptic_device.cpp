@@ -42,12 +42,6 @@ namespace {
 
 using detail::DdsEntity;
 
-/// Commands the loop can hand over before the publisher thread takes them (1 kHz: 0.25 s).
-constexpr std::size_t kCommandRingCapacity = 256;
-/// A quaternion q is refused when | |q|^2 - 1 | exceeds this (the tolerance tf2 uses to call a
-/// quaternion denormalised); within it, it is normalised.
-constexpr double kMaxQuaternionNormSquaredError = 0.01;
-
 // What the receive thread hands to poll(): plain data (TripleBuffer copies it).
 struct Snapshot {
   std::array<double, 6> wrench_F_H{};           // [N; N m], in H
@@ -112,7 +106,7 @@ struct Ros2HapticDevice::Impl {
   Snapshot latest;
   std::uint64_t polled_wrench_count = 0;
   builtin_interfaces_msg_dds__Time_ handed_stamp{};
-  SpscRing<CommandRecord> commands{kCommandRingCapacity};
+  SpscRing<CommandRecord> commands{Ros2HapticDevice::kCommandRingCapacity};
 
   // Publisher thread only.
   std::unique_ptr<detail::TwinViewerMessages> viewer;
@@ -235,7 +229,8 @@ struct Ros2HapticDevice::Impl {
     const Eigen::Quaterniond q = detail::toQuaternion(msg.pose_.orientation_);
     const Eigen::Vector3d p(msg.pose_.position_.x_, msg.pose_.position_.y_, msg.pose_.position_.z_);
     const bool finite = p.allFinite() && q.coeffs().allFinite();
-    if (!finite || std::abs(q.squaredNorm() - 1.0) > kMaxQuaternionNormSquaredError) {
+    if (!finite ||
+        std::abs(q.squaredNorm() - 1.0) > Ros2HapticDevice::kMaxQuaternionNormSquaredError) {
       return refuse(non_finite, pose_health);
     }
     acceptPose(detail::toIsometry(msg.pose_), now_ns);
