@@ -7,6 +7,8 @@
 #include "haptictwin/ros2/ros2_haptic_device.hpp"
 
 #include <poll.h>
+#include <pthread.h>
+#include <signal.h>
 #include <sys/eventfd.h>
 #include <unistd.h>
 
@@ -70,6 +72,15 @@ std::string cycloneUri() {
 
 const char* frameOf(const std_msgs_msg_dds__Header_& header) {
   return header.frame_id_ == nullptr ? "" : header.frame_id_;
+}
+
+// Names the calling I/O thread (top, gdb) and blocks every signal in it, so that a SIGTERM or
+// SIGINT meant for the node is handled by the node's own threads, as without this device.
+void prepareIoThread(const char* name) {
+  pthread_setname_np(pthread_self(), name);
+  sigset_t all;
+  sigfillset(&all);
+  pthread_sigmask(SIG_BLOCK, &all, nullptr);
 }
 
 // One subscription's health, for describeConnectFailure().
@@ -453,8 +464,14 @@ Ros2HapticDevice::Ros2HapticDevice(const Ros2DeviceConfig& config,
                    "dds_waitset_attach");
   d.event_fd = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
   if (d.event_fd < 0) throw std::system_error(errno, std::generic_category(), "eventfd");
-  d.receiver = std::thread([&d] { d.receiveLoop(); });
-  d.publisher = std::thread([&d] { d.publishLoop(); });
+  d.receiver = std::thread([&d] {
+    prepareIoThread("ht-ros2-recv");
+    d.receiveLoop();
+  });
+  d.publisher = std::thread([&d] {
+    prepareIoThread("ht-ros2-pub");
+    d.publishLoop();
+  });
 }
 
 Ros2HapticDevice::~Ros2HapticDevice() = default;
