@@ -445,7 +445,7 @@ TEST_F(Ros2DeviceTest, TargetsCarryTheBaseFrameTheCommandsPoseAndTheWrenchStamp)
     EXPECT_EQ(sent.translation(), X.translation());
     EXPECT_LE((sent.linear() - X.linear()).cwiseAbs().maxCoeff(), 8 * kEps);
   }
-  EXPECT_EQ(device->getLinkStats().sent, 5u);
+  ASSERT_TRUE(waitFor([&] { return device->getLinkStats().sent == 5; }));
   EXPECT_EQ(device->getLinkStats().send_errors, 0u);
 }
 
@@ -521,7 +521,8 @@ TEST_F(Ros2DeviceTest, TwinJointStatesAndTfPlaceEveryLinkInTheBaseFrame) {
   const Eigen::Isometry3d X_H_tip = X_HR * twin->calcX_RE(q_twin);
   const Eigen::Isometry3d& X_tip = frames.at(config.tf_prefix + twin->getTipLink());
   EXPECT_LE((X_tip.matrix() - X_H_tip.matrix()).cwiseAbs().maxCoeff(), 1e-12);
-  EXPECT_EQ(device->getLinkStats().viewer_published, 2u);
+  // The counter follows the write that delivered the sample.
+  ASSERT_TRUE(waitFor([&] { return device->getLinkStats().viewer_published == 2; }));
   EXPECT_EQ(device->getLinkStats().sent, 0u);  // connecting: no target
 }
 

@@ -160,16 +160,20 @@ struct Ros2HapticDevice::Impl {
             ")");
   }
 
+  // Counts a refusal: the reason's counter last (sequentially consistent), so that whoever sees
+  // it also sees the totals and the diagnostics recorded before it.
   void refuse(std::atomic<std::uint64_t>& reason, SubscriptionHealth& health) {
-    reason.fetch_add(1, std::memory_order_relaxed);
-    rejected.fetch_add(1, std::memory_order_relaxed);
-    health.refused.fetch_add(1, std::memory_order_relaxed);
+    health.refused.fetch_add(1);
+    rejected.fetch_add(1);
+    reason.fetch_add(1);
   }
 
   void refuseFrame(SubscriptionHealth& health, const char* frame) {
+    {
+      std::lock_guard<std::mutex> lock(health.mutex);
+      if (health.last_wrong_frame != frame) health.last_wrong_frame = frame;
+    }
     refuse(wrong_frame, health);
-    std::lock_guard<std::mutex> lock(health.mutex);
-    if (health.last_wrong_frame != frame) health.last_wrong_frame = frame;
   }
 
   // ---- Receive thread ---------------------------------------------------------------------
@@ -202,8 +206,8 @@ struct Ros2HapticDevice::Impl {
     building.wrench_stamp = msg.header_.stamp_;
     building.session_id = info.publication_handle;
     building.has_wrench = true;
-    received.fetch_add(1, std::memory_order_relaxed);
-    wrench_health.accepted.fetch_add(1, std::memory_order_relaxed);
+    wrench_health.accepted.fetch_add(1);
+    received.fetch_add(1);
     publishSnapshot();
   }
 
@@ -211,8 +215,8 @@ struct Ros2HapticDevice::Impl {
     X_HF = pose;
     building.pose_t_ns = now_ns;
     building.has_pose = true;
-    poses_received.fetch_add(1, std::memory_order_relaxed);
-    pose_health.accepted.fetch_add(1, std::memory_order_relaxed);
+    pose_health.accepted.fetch_add(1);
+    poses_received.fetch_add(1);
     publishSnapshot();
   }
 
@@ -224,10 +228,11 @@ struct Ros2HapticDevice::Impl {
       case HapticRobotKinematics::Result::kOk:
         return acceptPose(pose, now_ns);
       case HapticRobotKinematics::Result::kMissingJoint: {
-        refuse(missing_joints, pose_health);
-        std::lock_guard<std::mutex> lock(missing_mutex);
-        last_missing_joint = missing;
-        return;
+        {
+          std::lock_guard<std::mutex> lock(missing_mutex);
+          last_missing_joint = missing;
+        }
+        return refuse(missing_joints, pose_health);
       }
       case HapticRobotKinematics::Result::kNonFinite:
         return refuse(non_finite, pose_health);
@@ -279,7 +284,7 @@ struct Ros2HapticDevice::Impl {
   // ---- Publisher thread -------------------------------------------------------------------
 
   void countWrite(dds_return_t rc, std::atomic<std::uint64_t>& ok) {
-    (rc == DDS_RETCODE_OK ? ok : send_errors).fetch_add(1, std::memory_order_relaxed);
+    (rc == DDS_RETCODE_OK ? ok : send_errors).fetch_add(1);
   }
 
   void publish(const CommandRecord& record) {
@@ -508,7 +513,7 @@ void Ros2HapticDevice::send(std::int64_t now_ns, const DeviceCommand& command) n
   record.qd = command.qd;
   record.stamp = d.handed_stamp;
   if (!d.commands.push(record)) {
-    d.send_errors.fetch_add(1, std::memory_order_relaxed);
+    d.send_errors.fetch_add(1);
     return;
   }
   d.wake();
