@@ -43,8 +43,11 @@ target_compile_options(haptictwin-batch PRIVATE ${HAPTICTWIN_WARNINGS})
 
 install(TARGETS haptictwin-run haptictwin-batch RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-# The real-time node and the reference device process of its UDP bridge (docs/node.md).
-target_sources(haptictwin_app_common PRIVATE common/node_app.cpp common/node_report.cpp)
+# The real-time node and the reference device process of its UDP bridge (docs/node.md). The
+# node's ROS 2 device (docs/ros2.md) is a Cyclone DDS participant: the tools share one library.
+target_sources(haptictwin_app_common PRIVATE common/node_app.cpp common/node_report.cpp
+  common/option_tables_ros2.cpp)
+target_link_libraries(haptictwin_app_common PUBLIC haptictwin_ros2)
 add_executable(haptictwin-node haptictwin-node/main.cpp)
 target_link_libraries(haptictwin-node PRIVATE haptictwin_app_common Threads::Threads)
 target_compile_options(haptictwin-node PRIVATE ${HAPTICTWIN_WARNINGS})

@@ -130,6 +130,15 @@ LoadedModel loadModel(const ModelOptions& o) {
   return out;
 }
 
+std::string readModelUrdf(const ModelOptions& o) {
+  if (o.urdf.empty()) return getBuiltinModel(o.builtin).urdf;
+  std::ifstream in(o.urdf, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  if (!in) throw std::runtime_error(o.urdf + ": cannot read the URDF file");
+  return s.str();
+}
+
 namespace {
 
 // What an app user types instead of a q0 outside the limits: the option names of

@@ -107,6 +107,11 @@ struct LoadedModel {
 /// built-in home, else the model's default). Throws ModelError / std::invalid_argument.
 LoadedModel loadModel(const ModelOptions& o);
 
+/// The URDF text of the model the options name: the built-in model's, or the file's (unscaled,
+/// as written). For the views and the ROS 2 robot description. Throws std::runtime_error naming
+/// a file that cannot be read.
+std::string readModelUrdf(const ModelOptions& o);
+
 /// A twin built from options, with the model it was loaded from (its q0 and out-of-limits rule).
 struct BuiltTwin {
   LoadedModel loaded;

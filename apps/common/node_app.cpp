@@ -18,10 +18,13 @@
 #include "haptictwin/node/session_writer.hpp"
 #include "haptictwin/node/simulated_haptic_device.hpp"
 #include "haptictwin/node/udp_haptic_device.hpp"
+#include "haptictwin/ros2/ros2_haptic_device.hpp"
+#include "haptictwin/ros2/ros2_robot_description.hpp"
 #include "haptictwin/util/allocation_counter.hpp"
 #include "haptictwin/util/sha256.hpp"
 #include "node_report.hpp"
 #include "option_tables_node.hpp"
+#include "option_tables_ros2.hpp"
 #include "option_tables_session.hpp"
 #include "sidecar.hpp"
 
@@ -33,8 +36,12 @@ const OptionTable<NodeOptions>& nodeSessionTable() {
   using N = NodeOptions;
   static const OptionTable<N> table = {
       textEntry<N>("device", HT_MEMBER(N, device),
-                   "the haptic robot: simulated (in process) or udp:HOST:PORT (a device "
-                   "process, docs/protocol.md)"),
+                   (std::string("the haptic robot: simulated (in process), udp:HOST:PORT (a "
+                                "device process, docs/protocol.md) or ") +
+                    kRos2Device +
+                    " (a ROS 2 participant over DDS, the --ros2-* options, "
+                    "docs/ros2.md)")
+                       .c_str()),
       keyFileEntry<N>(HT_MEMBER(N, key_file)),
       textEntry<N>("bind", HT_MEMBER(N, bind),
                    "the node's UDP address HOST:PORT; loopback unless given (docs/node.md, "
@@ -52,34 +59,67 @@ const OptionTable<NodeOptions>& nodeSessionTable() {
   return table;
 }
 
-po::options_description describeNode(NodeOptions& o) {
-  po::options_description session("Session");
-  addOptions(session, nodeSessionTable(), o);
-  po::options_description model("Robot model");
-  po::options_description twin("Twin parameters and placement");
-  addTwinOptions(model, twin, o.twin);
-  addOptions(session, nodeLoopTable(), o.node);
-  po::options_description sensor("Sensor conditioning (before the twin)");
-  addOptions(sensor, nodeSensorTable(), o.node);
-  po::options_description safety("Safety");
-  addOptions(safety, nodeSafetyTable(), o.node);
-  po::options_description sim("In-process simulated device (--device simulated)");
-  addOptions(sim, hapticRobotTable(), o.robot);
-  addOptions(sim, operatorTable(), o.hand);
+namespace {
+
+/// One --help group of the node's options, its entries writing into NodeOptions.
+struct NodeOptionGroup {
+  const char* caption;
+  OptionTable<NodeOptions> table;
+};
+
+// Every option of the node by --help group, in --help's order: one list, so that --help, the
+// config files and the settings' read-back (nodeOptionTable) cannot disagree.
+const std::vector<NodeOptionGroup>& nodeOptionGroups() {
   using N = NodeOptions;
-  static const OptionTable<N> release = {
-      releaseEntry<N>(&N::release, "release", "time the hand lets go of the handle")};
-  addOptions(sim, release, o);
-  addOptions(sim, handMotionTable(), o.motion);
-  static const OptionTable<N> start = {textEntry<N>(
-      "sim-start-offset", HT_MEMBER(N, sim_start_offset),
-      "the simulated flange starts at the twin's pose plus x,y,z (m),roll,pitch,yaw (rad)",
-      checkPoseText)};
-  addOptions(sim, start, o);
-  po::options_description views("Views (docs/visual.md)");
-  addViewOptions(views, o.view);
+  static const std::vector<NodeOptionGroup> groups = [] {
+    const OptionTable<N> twin = project(twinOptionTable(), &N::twin);
+    OptionTable<N> model, placement;
+    for (const OptionEntry<N>& e : twin) {
+      (findEntry(modelOptionTable(), e.key) ? model : placement).push_back(e);
+    }
+    const OptionTable<N> release = {
+        releaseEntry<N>(&N::release, "release", "time the hand lets go of the handle")};
+    const OptionTable<N> start = {textEntry<N>(
+        "sim-start-offset", HT_MEMBER(N, sim_start_offset),
+        "the simulated flange starts at the twin's pose plus x,y,z (m),roll,pitch,yaw (rad)",
+        checkPoseText)};
+    const OptionTable<N> sim = concat(concat(concat(concat(project(hapticRobotTable(), &N::robot),
+                                                           project(operatorTable(), &N::hand)),
+                                                    release),
+                                             project(handMotionTable(), &N::motion)),
+                                      start);
+    return std::vector<NodeOptionGroup>{
+        {"Session", concat(nodeSessionTable(), project(nodeLoopTable(), &N::node))},
+        {"Robot model", model},
+        {"Twin parameters and placement", placement},
+        {"Sensor conditioning (before the twin)", project(nodeSensorTable(), &N::node)},
+        {"Safety", project(nodeSafetyTable(), &N::node)},
+        {"In-process simulated device (--device simulated)", sim},
+        {"ROS 2 device (--device ros2)", project(ros2DeviceTable(), &N::ros2)},
+        {"Views (docs/visual.md)", project(viewOptionTable(), &N::view)},
+    };
+  }();
+  return groups;
+}
+
+}  // namespace
+
+const OptionTable<NodeOptions>& nodeOptionTable() {
+  static const OptionTable<NodeOptions> table = [] {
+    OptionTable<NodeOptions> all;
+    for (const NodeOptionGroup& g : nodeOptionGroups()) all = concat(all, g.table);
+    return all;
+  }();
+  return table;
+}
+
+po::options_description describeNode(NodeOptions& o) {
   po::options_description all;
-  all.add(session).add(model).add(twin).add(sensor).add(safety).add(sim).add(views);
+  for (const NodeOptionGroup& g : nodeOptionGroups()) {
+    po::options_description group(g.caption);
+    addOptions(group, g.table, o);
+    all.add(group);
+  }
   return all;
 }
 
@@ -96,18 +136,33 @@ void checkNodeOptions(NodeOptions& o) {
   o.robot.validate();
   o.hand.validate();
   o.node.validate(optionNamer(nodeParameterTable()));  // errors name the options typed
-  if (o.device != "simulated" && o.device.rfind("udp:", 0) != 0) {
+  const bool udp = o.device.rfind("udp:", 0) == 0, ros2 = o.device == kRos2Device;
+  if (o.device != "simulated" && !udp && !ros2) {
     throw std::invalid_argument("--device: " + quoteInput(o.device) +
-                                " (known: simulated, udp:HOST:PORT)");
+                                " (known: simulated, udp:HOST:PORT, " + kRos2Device + ")");
   }
-  if (o.device != "simulated") {  // the addresses' text now; they are resolved at the bind
+  if (udp) {  // the addresses' text now; they are resolved at the bind
     parseHostPort("device", o.device.substr(4));
     parseHostPort("bind", o.bind);
   }
-  if (!o.key_file.empty() && o.device == "simulated") {
+  if (!o.key_file.empty() && !udp) {
     throw std::invalid_argument(
-        "--key-file authenticates the UDP link: give --device "
-        "udp:HOST:PORT, or leave the key out");
+        ros2 ? "--key-file authenticates the UDP link, and DDS security is not HapticTwin's: "
+               "leave the key out with --device ros2 and secure the ROS 2 network itself "
+               "(docs/ros2.md)"
+             : "--key-file authenticates the UDP link: give --device udp:HOST:PORT, or leave the "
+               "key out");
+  }
+  if (ros2) {
+    validateRos2Options(o.ros2);  // errors name the options
+  } else {
+    for (const OptionEntry<Ros2DeviceConfig>& e : ros2DeviceTable()) {
+      if (o.settings.count(e.key) != 0) {
+        throw std::invalid_argument("--" + e.key + " configures the ROS 2 device: give --device " +
+                                    kRos2Device + ", or leave it out (--device is " +
+                                    quoteInput(o.device) + ")");
+      }
+    }
   }
   // Checked before the session, so a bad path never costs a ramp, a tare and a session.
   const std::filesystem::path out_path(o.output);
@@ -147,19 +202,25 @@ bool parseNodeOptions(int argc, const char* const* argv, NodeOptions& o, std::os
                        "", "", vm, out)) {
     return false;
   }
-  for (const auto& [key, value] : vm) {
-    if (value.defaulted() || key == "help") continue;
-    std::ostringstream text;
-    if (const auto* s = boost::any_cast<std::string>(&value.value())) {
-      text << *s;
-    } else if (const auto* d = boost::any_cast<double>(&value.value())) {
-      text << shortestText(*d);
-    } else if (const auto* v = boost::any_cast<std::vector<std::string>>(&value.value())) {
-      for (std::size_t i = 0; i < v->size(); ++i) text << (i ? "; " : "") << (*v)[i];
-    } else {
-      text << "(set)";
+  // Each option given, as its table reads it back (one formatter of option values).
+  const OptionTable<NodeOptions>& table = nodeOptionTable();
+  for (const auto& given : vm) {
+    const std::string& key = given.first;
+    if (given.second.defaulted()) continue;
+    const OptionEntry<NodeOptions>* e = findEntry(table, key);
+    if (e == nullptr) {
+      if (key == "config") o.settings[key] = given.second.as<std::string>();  // a path
+      continue;  // --help, --list-models: no setting
     }
-    o.settings[key] = text.str();
+    if (e->kind == OptionKind::kList) {  // repeatable: each value as given, in order
+      std::string text;
+      for (const std::string& v : given.second.as<std::vector<std::string>>()) {
+        text += (text.empty() ? "" : "; ") + v;
+      }
+      o.settings[key] = text;
+    } else {
+      o.settings[key] = e->get(o);
+    }
   }
   checkOptions([&] { checkNodeOptions(o); });
   return true;
@@ -189,6 +250,12 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
         o.robot, o.hand, makeHandTarget(o.motion, Eigen::Isometry3d::Identity()), dt, X_HF_start));
     sim->setSensorReports(o.node.sensor.reports);
     device = std::move(sim);
+  } else if (o.device == kRos2Device) {
+    // The twin for viewers: its URDF scaled as the twin's chain is, its links placed in H.
+    device = std::make_unique<Ros2HapticDevice>(
+        o.ros2, loaded.model,
+        makeRobotDescription(readModelUrdf(o.twin.model), loaded.model->getScale()),
+        twin.getPlacement().X_HR);
   } else {
     const HostPort device_at = parseHostPort("device", o.device.substr(4));
     const HostPort bind_at = parseHostPort("bind", o.bind);
@@ -245,10 +312,13 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
   if (node.hasConnectTimedOut()) {
     connect_failure = "no usable sample from " + std::string(device->getName()) + " within " +
                       shortestText(o.node.connect_timeout_s) + " s (--connect-timeout)";
+    std::string why;
     if (const auto* udp = dynamic_cast<const UdpHapticDevice*>(device.get())) {
-      const std::string why = udp->describeConnectFailure();
-      if (!why.empty()) connect_failure += ": " + why;
+      why = udp->describeConnectFailure();
+    } else if (const auto* ros2 = dynamic_cast<const Ros2HapticDevice*>(device.get())) {
+      why = ros2->describeConnectFailure();
     }
+    if (!why.empty()) connect_failure += ": " + why;
   }
   if (node.hasConnectTimedOut() && !node.hasLostDevice()) {
     writer.abandon();  // nothing rendered: nothing worth keeping
@@ -266,6 +336,7 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
   report.output = o.output;
   report.wrench_log = wrench_log;
   report.sidecar = sidecar;
+  if (o.device == kRos2Device) report.ros2 = makeRos2Report(o.ros2.domain_id);
 
   SessionSummary summary = node.getSummary();
   summary.mergeFeltMass(writer.getFeltMassRange());  // sampled by the writer thread

@@ -1,6 +1,7 @@
 // haptictwin-node (docs/node.md): the twin in real time against a haptic robot, in process
-// (simulated) or over the UDP bridge (docs/protocol.md). Records the session as the batch tool
-// does: <stem>.csv, <stem>.json, and <stem>.wrench.csv for a replay with haptictwin-batch.
+// (simulated), over the UDP bridge (docs/protocol.md) or as a ROS 2 participant (docs/ros2.md).
+// Records the session as the batch tool does: <stem>.csv, <stem>.json, and <stem>.wrench.csv for a
+// replay with haptictwin-batch.
 #pragma once
 
 #include <atomic>
@@ -10,6 +11,8 @@
 
 #include "app_options.hpp"
 #include "haptictwin/node/haptic_node.hpp"
+#include "haptictwin/ros2/ros2_device_config.hpp"
+#include "option_table.hpp"
 #include "option_tables.hpp"
 #include "simulation_options.hpp"
 #include "view_options.hpp"
@@ -22,10 +25,13 @@ namespace haptictwin::app {
 inline constexpr std::size_t kMinRingRecords = 1024;
 inline constexpr std::size_t kMaxRingRecords = std::size_t{1} << 19;
 
+/// --device's word for the ROS 2 device (docs/ros2.md).
+inline constexpr const char* kRos2Device = "ros2";
+
 struct NodeOptions {
   TwinOptions twin;
   NodeParameters node;
-  /// "simulated" (in process) or "udp:HOST:PORT".
+  /// "simulated" (in process), "udp:HOST:PORT" or "ros2".
   std::string device = "simulated";
   /// The node's UDP address (port 0: any). Loopback unless given: a node on a LAN interface
   /// is reachable by every host there (docs/node.md, "The link").
@@ -45,14 +51,21 @@ struct NodeOptions {
   /// Where the simulated flange starts, relative to the twin's initial flange pose (offsets
   /// x,y,z in H (m), roll,pitch,yaw about H's axes (rad)): the ramp brings it there.
   std::string sim_start_offset = "0.02,-0.02,0.03,0,0,0.05";
+  /// The ROS 2 device (--device ros2): its --ros2-* options.
+  Ros2DeviceConfig ros2;
   ViewOptions view;
-  /// Every option given (for the sidecar).
+  /// Every option given (command line or --config), as its table reads it back: for the
+  /// sidecar, and to tell which options were given.
   std::map<std::string, std::string> settings;
 };
 
 /// --device, --key-file, --bind, --duration (a served session's: 0 until a signal), --output,
 /// --realtime, --priority, --ring.
 const OptionTable<NodeOptions>& nodeSessionTable();
+
+/// Every option of the node, as entries of NodeOptions (--help's groups in order): what
+/// describeNode adds and what the sidecar's settings are read back with.
+const OptionTable<NodeOptions>& nodeOptionTable();
 
 /// Every option of the node, with units (for --help, config files and the option-table test).
 boost::program_options::options_description describeNode(NodeOptions& o);

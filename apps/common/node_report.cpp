@@ -1,9 +1,51 @@
 #include "node_report.hpp"
 
+#include <cstdlib>
+
 #include "haptictwin/node/link_report.hpp"
 #include "haptictwin/node/udp_haptic_device.hpp"
+#include "haptictwin/ros2/ros2_domain.hpp"
 
 namespace haptictwin::app {
+
+namespace {
+
+// The link and rejected lines (without the last newline) of a DDS participant: no sessions,
+// hellos or datagrams.
+void printRos2Link(std::ostream& out, const Ros2Report& ros2, const DeviceLinkStats& l) {
+  out << "ROS 2 domain " << ros2.domain_id << " (CYCLONEDDS_URI "
+      << (ros2.cyclonedds_uri ? *ros2.cyclonedds_uri : std::string("unset")) << "): " << l.received
+      << " wrench samples, " << l.poses_received << " poses received, " << l.sent
+      << " targets sent, " << l.viewer_published
+      << " viewer messages published\n  rejected: " << l.rejected << " (" << l.wrong_frame
+      << " wrong frame_id, " << l.missing_joints << " missing joints, " << l.non_finite
+      << " not finite)";
+}
+
+// The link and rejected lines of the UDP link (and the simulated device's, all zero).
+void printUdpLink(std::ostream& out, const DeviceLinkStats& l, const RoundTripReport* round_trip) {
+  out << l.received << " samples, " << l.lost << " lost, " << l.sent << " setpoints sent";
+  if (round_trip) {
+    out << "; round trip p50 " << round_trip->p50_us << " us, p99 " << round_trip->p99_us << " us";
+  }
+  out << "; " << l.sessions_started << " sessions, " << l.hellos << " hellos ("
+      << l.hello_send_errors << " not sent), " << l.reconnects << " reconnects\n  rejected: ";
+  printRejects(out, l.rejects);
+  out << "; refusals from the device: ";
+  printRefusals(out, l.refusals);
+  out << "; " << l.drain_limited << " cycles at the drain bound (" << l.drain_bound
+      << " datagrams, receive buffer " << l.receive_buffer_bytes << " bytes), " << l.kernel_drops
+      << " kernel drops";
+}
+
+}  // namespace
+
+Ros2Report makeRos2Report(int domain_id) {
+  Ros2Report r;
+  r.domain_id = resolveRos2DomainId(domain_id);  // as the device resolved it
+  if (const char* uri = std::getenv("CYCLONEDDS_URI")) r.cyclonedds_uri = uri;
+  return r;
+}
 
 NodeReport makeNodeReport(const HapticNode& node, const HapticDevice& device,
                           const CycleStats& stats, const RealtimeStatus& realtime,
@@ -100,6 +142,13 @@ Json NodeReport::toJson() const {
                     {"rejected_by_reason", malformedJson(l.rejects)},
                     {"rejects", rejectsJson(l.rejects)},
                     {"refusals", refusalsJson(l.refusals)}};
+  if (ros2) {
+    link_json["poses_received"] = l.poses_received;
+    link_json["wrong_frame"] = l.wrong_frame;
+    link_json["missing_joints"] = l.missing_joints;
+    link_json["non_finite"] = l.non_finite;
+    link_json["viewer_published"] = l.viewer_published;
+  }
   if (has_round_trip) {
     link_json["round_trip"] = {{"count", round_trip.count},
                                {"p50_us", round_trip.p50_us},
@@ -107,6 +156,10 @@ Json NodeReport::toJson() const {
                                {"max_us", round_trip.max_us}};
   }
   j["link"] = std::move(link_json);
+  if (ros2) {
+    j["ros2"] = {{"domain_id", ros2->domain_id},
+                 {"cyclonedds_uri", ros2->cyclonedds_uri ? Json(*ros2->cyclonedds_uri) : Json()}};
+  }
   j["timing"] = timing.toJson();
   return j;
 }
@@ -126,19 +179,13 @@ void NodeReport::printText(std::ostream& out) const {
       << "  sensor: bias [" << bias_F_H.transpose() << "], " << sensor_not_finite << " not finite, "
       << sensor_absurd << " absurd, " << sensor_saturated << " saturated; setpoint limits acted "
       << step_limited << " (step) + " << speed_limited << " (speed) times\n"
-      << "  link: " << l.received << " samples, " << l.lost << " lost, " << l.sent
-      << " setpoints sent";
-  if (has_round_trip) {
-    out << "; round trip p50 " << round_trip.p50_us << " us, p99 " << round_trip.p99_us << " us";
+      << "  link: ";
+  if (ros2) {
+    printRos2Link(out, *ros2, l);
+  } else {
+    printUdpLink(out, l, has_round_trip ? &round_trip : nullptr);
   }
-  out << "; " << l.sessions_started << " sessions, " << l.hellos << " hellos ("
-      << l.hello_send_errors << " not sent), " << l.reconnects << " reconnects\n  rejected: ";
-  printRejects(out, l.rejects);
-  out << "; refusals from the device: ";
-  printRefusals(out, l.refusals);
-  out << "; " << l.drain_limited << " cycles at the drain bound (" << l.drain_bound
-      << " datagrams, receive buffer " << l.receive_buffer_bytes << " bytes), " << l.kernel_drops
-      << " kernel drops\n  timing: ";
+  out << "\n  timing: ";
   timing.printText(out);
   out << "  real-time: SCHED_FIFO " << (realtime.fifo ? "yes" : "no") << ", mlockall "
       << (realtime.locked ? "yes" : "no") << "\n";

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <ostream>
 #include <string>
 
@@ -20,8 +21,19 @@ struct RoundTripReport {
   double p50_us = 0.0, p99_us = 0.0, max_us = 0.0;
 };
 
+/// How the ROS 2 device joined the ROS 2 graph (docs/ros2.md, "Domain and CYCLONEDDS_URI").
+struct Ros2Report {
+  int domain_id = 0;  ///< the DDS domain actually used (--ros2-domain, else ROS_DOMAIN_ID, else 0)
+  /// CYCLONEDDS_URI as given in the environment (Cyclone DDS reads it); none when unset.
+  std::optional<std::string> cyclonedds_uri;
+};
+
+/// The domain that `domain_id` (-1: ROS_DOMAIN_ID) resolves to, and CYCLONEDDS_URI, from the
+/// environment now. Throws std::invalid_argument for a bad ROS_DOMAIN_ID.
+Ros2Report makeRos2Report(int domain_id);
+
 struct NodeReport {
-  std::string device;  ///< "simulated" or "udp:HOST:PORT"
+  std::string device;  ///< "simulated", "udp:HOST:PORT" or "ros2:<domain>"
   /// The files of the session: trajectory CSV, wrench log, sidecar.
   std::string output, wrench_log, sidecar;
   /// The node's parameters as it used them (derived bounds resolved).
@@ -37,6 +49,9 @@ struct NodeReport {
   DeviceLinkStats link;
   bool has_round_trip = false;  ///< the UDP link only
   RoundTripReport round_trip;
+  /// The ROS 2 device only: its domain and CYCLONEDDS_URI, and with it the ROS 2 counters of
+  /// `link` (poses_received ... viewer_published) in the JSON and the text.
+  std::optional<Ros2Report> ros2;
   CycleStats timing{1};  ///< the loop's (makeNodeReport copies it; 1 ns: a placeholder period)
 
   /// The sidecar's "node" object (keys in docs/node.md). Not real-time: allocates.

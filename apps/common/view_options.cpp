@@ -1,7 +1,6 @@
 #include "view_options.hpp"
 
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <thread>
 
@@ -65,16 +64,8 @@ std::unique_ptr<TwinViewer> openViewer(const ModelOptions& mo,
     }
   }
   VisualOptions vo;
-  std::string urdf_text;
-  if (mo.urdf.empty()) {
-    urdf_text = getBuiltinModel(mo.builtin).urdf;
-  } else {
-    std::ifstream in(mo.urdf);
-    std::stringstream s;
-    s << in.rdbuf();
-    urdf_text = s.str();
-    vo.urdf_dir = std::filesystem::path(mo.urdf).parent_path().string();
-  }
+  const std::string urdf_text = readModelUrdf(mo);
+  if (!mo.urdf.empty()) vo.urdf_dir = std::filesystem::path(mo.urdf).parent_path().string();
   std::stringstream extra(v.mesh_path);
   for (std::string dir; std::getline(extra, dir, ':');) {
     if (!dir.empty()) vo.search_path.push_back(dir);

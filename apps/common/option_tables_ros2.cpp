@@ -1,0 +1,145 @@
+#include "option_tables_ros2.hpp"
+
+#include <cctype>
+#include <initializer_list>
+
+#include "haptictwin/ros2/ros2_domain.hpp"
+
+namespace haptictwin::app {
+
+namespace {
+
+using C = Ros2DeviceConfig;
+
+/// One of the words toString gives for `values`, parsed by `parse` (the contract's, which also
+/// reads it back). A wrong word is refused with the list and the closest one.
+template <class E>
+OptionEntry<C> choiceEntry(const char* key, E C::*m, const char* member, const char* help,
+                           std::initializer_list<E> values, E (*parse)(const std::string&)) {
+  OptionEntry<C> e = makeEntry<C>(key, member, kTextValue, help, OptionKind::kEnum);
+  for (const E v : values) e.known.push_back(toString(v));
+  e.set = [m, parse, known = e.known](C& c, const std::string& t) {
+    checkEnumOption(t, known);  // names the closest word
+    c.*m = parse(t);
+  };
+  e.get = [m](const C& c) { return std::string(toString(c.*m)); };
+  e.shown = e.get;
+  return e;
+}
+
+/// --ros2-domain: 0 to kMaxRos2DomainId; its default, -1, takes ROS_DOMAIN_ID as ROS 2 does,
+/// and reads back as no value (no default in --help: the help says it).
+OptionEntry<C> domainEntry() {
+  OptionEntry<C> e = makeEntry<C>(
+      "ros2-domain", "domain_id", kDimensionless,
+      "DDS domain of the ROS 2 graph (0 to " + std::to_string(kMaxRos2DomainId) +
+          "); default: ROS_DOMAIN_ID from the environment, 0 when it is unset (as ROS 2 does)",
+      OptionKind::kCount);
+  e.set = [](C& c, const std::string& t) {
+    c.domain_id = static_cast<int>(parseCount("", t, 0, kMaxRos2DomainId));
+  };
+  e.get = [](const C& c) { return c.domain_id < 0 ? std::string() : std::to_string(c.domain_id); };
+  e.shown = e.get;
+  return e;
+}
+
+constexpr std::initializer_list<Ros2Reliability> kReliabilities = {Ros2Reliability::kBestEffort,
+                                                                   Ros2Reliability::kReliable};
+
+bool isNameChar(char c) {
+  return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_';
+}
+
+}  // namespace
+
+const OptionTable<C>& ros2DeviceTable() {
+  static const OptionTable<C> table = {
+      domainEntry(),
+      textEntry<C>("ros2-wrench-topic", HT_MEMBER(C, wrench_topic),
+                   "subscribed: geometry_msgs/WrenchStamped of the force/torque sensor, the wrench "
+                   "at the flange F (N, N m; a ROS name, on the wire rt/<name>)"),
+      choiceEntry("ros2-wrench-reliability", HT_MEMBER(C, wrench_reliability),
+                  "QoS of the wrench's subscription: best-effort matches best-effort (sensor "
+                  "data) and reliable publishers, reliable only reliable ones",
+                  kReliabilities, parseRos2Reliability),
+      textEntry<C>("ros2-sensor-frame", HT_MEMBER(C, sensor_frame),
+                   "every wrench's header.frame_id must be this; others are refused and counted "
+                   "(wrong_frame)"),
+      choiceEntry("ros2-wrench-axes", HT_MEMBER(C, wrench_axes),
+                  "the axes the wrench is expressed in (its point is the flange F): flange "
+                  "(F's axes, a wrist sensor: rotated into H) or base (H's axes)",
+                  {WrenchAxes::kFlange, WrenchAxes::kBase}, parseWrenchAxes),
+      choiceEntry("ros2-pose-source", HT_MEMBER(C, pose_source),
+                  "where the actual flange pose X_HF comes from: joint-states (the haptic "
+                  "robot's sensor_msgs/JointState and its model's forward kinematics) or pose "
+                  "(a geometry_msgs/PoseStamped of the flange in --ros2-base-frame)",
+                  {FlangePoseSource::kJointState, FlangePoseSource::kPoseStamped},
+                  parseFlangePoseSource),
+      textEntry<C>("ros2-joint-state-topic", HT_MEMBER(C, joint_state_topic),
+                   "subscribed (--ros2-pose-source joint-states): sensor_msgs/JointState of the "
+                   "haptic robot (rad or m)"),
+      textEntry<C>("ros2-pose-topic", HT_MEMBER(C, pose_topic),
+                   "subscribed (--ros2-pose-source pose): geometry_msgs/PoseStamped of the flange "
+                   "F in --ros2-base-frame (m)"),
+      choiceEntry("ros2-pose-reliability", HT_MEMBER(C, pose_reliability),
+                  "QoS of the pose's subscription (JointState or PoseStamped), as "
+                  "--ros2-wrench-reliability",
+                  kReliabilities, parseRos2Reliability),
+      pathOrNameEntry<C>("ros2-robot-model", HT_MEMBER(C, robot_model),
+                         "the haptic robot's model for --ros2-pose-source joint-states: a "
+                         "built-in model's name (see --list-models) or a URDF file"),
+      pathOrNameEntry<C>("ros2-robot-base-link", HT_MEMBER(C, robot_base_link),
+                         "base link (frame H) of the haptic robot's model; default: the model's"),
+      pathOrNameEntry<C>("ros2-robot-flange-link", HT_MEMBER(C, robot_flange_link),
+                         "flange link (frame F) of the haptic robot's model; default: the model's"),
+      numberEntry<C>("ros2-max-pose-age", HT_MEMBER(C, max_pose_age_s), "s",
+                     "a wrench sample counts as fresh only while the newest pose sample is at "
+                     "most this old: a pose stream that stops freezes the twin"),
+      textEntry<C>("ros2-base-frame", HT_MEMBER(C, base_frame),
+                   "the haptic robot's base frame H: frame_id of the target and of every "
+                   "PoseStamped taken"),
+      textEntry<C>("ros2-target-topic", HT_MEMBER(C, target_topic),
+                   "published: geometry_msgs/PoseStamped flange target X_HF* in "
+                   "--ros2-base-frame (m), reliable, every cycle"),
+      textEntry<C>("ros2-twin-joint-state-topic", HT_MEMBER(C, twin_joint_state_topic),
+                   "published: sensor_msgs/JointState of the twin, for viewers (rad or m)"),
+      textEntry<C>("ros2-tf-topic", HT_MEMBER(C, tf_topic),
+                   "published: tf2_msgs/TFMessage of the twin's links, placed in "
+                   "--ros2-base-frame through --X_HR (m)"),
+      textEntry<C>("ros2-description-topic", HT_MEMBER(C, description_topic),
+                   "published: std_msgs/String, the twin's URDF (reliable, transient-local, as "
+                   "robot_state_publisher does)"),
+      textEntry<C>("ros2-tf-prefix", HT_MEMBER(C, tf_prefix),
+                   "prefix of the twin's link frames on /tf, apart from the haptic robot's own "
+                   "(RViz2's RobotModel display: TF Prefix)"),
+      numberEntry<C>("ros2-viewer-rate", HT_MEMBER(C, viewer_rate_hz), "Hz",
+                     "the twin's JointState and /tf at most this often; 0: every cycle"),
+  };
+  return table;
+}
+
+void validateRos2Options(const Ros2DeviceConfig& config) {
+  try {
+    config.validate();
+  } catch (const std::invalid_argument& e) {
+    std::string message = e.what();
+    for (const OptionEntry<C>& entry : ros2DeviceTable()) {
+      const std::string option = "--" + entry.key;
+      for (std::size_t at = message.find(entry.member); at != std::string::npos;
+           at = message.find(entry.member, at)) {
+        const std::size_t end = at + entry.member.size();
+        const bool whole = (at == 0 || !isNameChar(message[at - 1])) &&
+                           (end == message.size() || !isNameChar(message[end]));
+        if (whole) {
+          message.replace(at, entry.member.size(), option);
+          at += option.size();
+        } else {
+          at = end;
+        }
+      }
+    }
+    throw std::invalid_argument(message);
+  }
+}
+
+}  // namespace haptictwin::app

@@ -1,0 +1,19 @@
+// The option table of the ROS 2 device (Ros2DeviceConfig, docs/ros2.md): one --ros2-* option per
+// field, for haptictwin-node's command line and config files alike.
+#pragma once
+
+#include "haptictwin/ros2/ros2_device_config.hpp"
+#include "option_table.hpp"
+
+namespace haptictwin::app {
+
+/// --ros2-domain, the subscriptions' topics, QoS and frames, the pose source and the haptic
+/// robot's model, the publications' topics, --ros2-tf-prefix and --ros2-viewer-rate.
+const OptionTable<Ros2DeviceConfig>& ros2DeviceTable();
+
+/// config.validate(), its error (which names a field by its C++ name, "wrench_topic") rethrown
+/// naming the option instead ("--ros2-wrench-topic"), so that no message shows a C++ field.
+/// Throws std::invalid_argument.
+void validateRos2Options(const Ros2DeviceConfig& config);
+
+}  // namespace haptictwin::app
