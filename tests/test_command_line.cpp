@@ -133,7 +133,7 @@ TEST(CommandLine, ACommandLineErrorPointsToHelpOtherErrorsKeepTheirText) {
   // A value refused by its option and a check after the parse are command-line errors too.
   EXPECT_EQ(nodeError({"--rate", "0"}).rfind("--rate: ", 0), 0u);
   EXPECT_EQ(nodeError({"--device", "tcp:1"}),
-            "--device: 'tcp:1' (known: simulated, udp:HOST:PORT)");
+            "--device: 'tcp:1' (known: simulated, udp:HOST:PORT, ros2)");
   EXPECT_NE(deviceSimError({"--release", "50%"}).find("--release 50%"), std::string::npos);
 }
 
@@ -293,10 +293,13 @@ TEST(CommandLine, ACommentAfterAValueIsCutUnlessTheValueIsAPathOrAName) {
                                                       {"bind", "127.0.0.1:0"},
                                                       {"listen", "127.0.0.1:0"},
                                                       {"waypoint", "0,0,0,0,0,0,0"},
-                                                      {"config", "a.ini"}};
-  const std::set<std::string> kPathsAndNames = {
+                                                      {"config", "a.ini"},
+                                                      {"ros2-domain", "7"}};
+  std::set<std::string> kPathsAndNames = {
       "input", "output",     "summary",  "wrench-log", "urdf",    "base",  "tip",
       "name",  "output-dir", "key-file", "mesh-path",  "web-dir", "config"};
+  // The ROS 2 device's haptic robot: a model and links, as --urdf, --base and --tip.
+  kPathsAndNames.insert({"ros2-robot-model", "ros2-robot-base-link", "ros2-robot-flange-link"});
   ToolOptions tools;
   for (auto& [tool, tool_desc] : tools.descs()) {
     auto& desc = tool_desc;  // a lambda below refers to it: C++17 cannot capture a binding

@@ -17,6 +17,7 @@
 #include "node_app.hpp"
 #include "option_tables.hpp"
 #include "option_tables_node.hpp"
+#include "option_tables_ros2.hpp"
 #include "run_options.hpp"
 
 namespace haptictwin {
@@ -83,6 +84,7 @@ TEST(OptionTables, EachToolAcceptsEveryKeyOfTheTablesItUses) {
   const po::options_description node_desc = app::describeNode(node);
   expectAccepts(node_desc, simulated, "haptictwin-node");
   expectAccepts(node_desc, keysOf(app::nodeParameterTable()), "haptictwin-node");
+  expectAccepts(node_desc, keysOf(app::ros2DeviceTable()), "haptictwin-node");
   // haptictwin-run: the twin and the scripted operator's release.
   app::RunOptions run;
   std::vector<std::string> run_keys = keysOf(app::twinOptionTable());

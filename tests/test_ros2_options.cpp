@@ -1,0 +1,298 @@
+// haptictwin-node's ROS 2 device options (option_tables_ros2.hpp): each --ros2-* option sets its
+// Ros2DeviceConfig field, on the command line and in a config file; a bad value is refused
+// naming the option; they are refused with another device, and --key-file with ros2. The
+// sidecar's settings are the tables' read-back. The report's ROS 2 keys (node_report.hpp).
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <functional>
+#include <sstream>
+
+#include "node_app.hpp"
+#include "node_report.hpp"
+#include "option_tables_ros2.hpp"
+#include "test_support.hpp"
+
+namespace haptictwin {
+namespace {
+
+using test::argvOf;
+
+app::NodeOptions parseNode(const std::vector<std::string>& args) {
+  const std::vector<const char*> argv = argvOf(args);
+  app::NodeOptions o;
+  std::ostringstream out;
+  EXPECT_TRUE(app::parseNodeOptions(static_cast<int>(argv.size()), argv.data(), o, out));
+  return o;
+}
+
+std::string nodeErrorFor(const std::vector<std::string>& args) {
+  const std::vector<const char*> argv = argvOf(args);
+  app::NodeOptions o;
+  std::ostringstream out;
+  try {
+    app::parseNodeOptions(static_cast<int>(argv.size()), argv.data(), o, out);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+// One value per option, none of them the default, and how to read the field it must set.
+struct OptionCase {
+  std::string key, value;
+  std::function<bool(const Ros2DeviceConfig&)> holds;
+};
+std::vector<OptionCase> everyOption() {
+  using C = Ros2DeviceConfig;
+  return {
+      {"ros2-domain", "42", [](const C& c) { return c.domain_id == 42; }},
+      {"ros2-wrench-topic", "/ft/wrench",
+       [](const C& c) { return c.wrench_topic == "/ft/wrench"; }},
+      {"ros2-wrench-reliability", "reliable",
+       [](const C& c) { return c.wrench_reliability == Ros2Reliability::kReliable; }},
+      {"ros2-sensor-frame", "ft_frame", [](const C& c) { return c.sensor_frame == "ft_frame"; }},
+      {"ros2-wrench-axes", "base", [](const C& c) { return c.wrench_axes == WrenchAxes::kBase; }},
+      {"ros2-pose-source", "pose",
+       [](const C& c) { return c.pose_source == FlangePoseSource::kPoseStamped; }},
+      {"ros2-joint-state-topic", "/ur/joint_states",
+       [](const C& c) { return c.joint_state_topic == "/ur/joint_states"; }},
+      {"ros2-pose-topic", "/ur/pose", [](const C& c) { return c.pose_topic == "/ur/pose"; }},
+      {"ros2-pose-reliability", "reliable",
+       [](const C& c) { return c.pose_reliability == Ros2Reliability::kReliable; }},
+      {"ros2-robot-model", "panda", [](const C& c) { return c.robot_model == "panda"; }},
+      {"ros2-robot-base-link", "base", [](const C& c) { return c.robot_base_link == "base"; }},
+      {"ros2-robot-flange-link", "flange",
+       [](const C& c) { return c.robot_flange_link == "flange"; }},
+      {"ros2-max-pose-age", "0.2", [](const C& c) { return c.max_pose_age_s == 0.2; }},
+      {"ros2-base-frame", "world", [](const C& c) { return c.base_frame == "world"; }},
+      {"ros2-target-topic", "/target", [](const C& c) { return c.target_topic == "/target"; }},
+      {"ros2-twin-joint-state-topic", "/twin/joints",
+       [](const C& c) { return c.twin_joint_state_topic == "/twin/joints"; }},
+      {"ros2-tf-topic", "/tf_twin", [](const C& c) { return c.tf_topic == "/tf_twin"; }},
+      {"ros2-description-topic", "/twin/description",
+       [](const C& c) { return c.description_topic == "/twin/description"; }},
+      {"ros2-tf-prefix", "twin/", [](const C& c) { return c.tf_prefix == "twin/"; }},
+      {"ros2-viewer-rate", "30", [](const C& c) { return c.viewer_rate_hz == 30.0; }},
+  };
+}
+
+TEST(Ros2Options, EachOptionSetsItsFieldOnTheCommandLineAndInAConfigFile) {
+  const std::vector<OptionCase> cases = everyOption();
+  // One case per entry of the table, each entry once.
+  ASSERT_EQ(cases.size(), app::ros2DeviceTable().size());
+  std::string ini = "device = ros2\n";
+  for (const OptionCase& c : cases) {
+    ASSERT_NE(app::findEntry(app::ros2DeviceTable(), c.key), nullptr) << c.key;
+    EXPECT_FALSE(c.holds(Ros2DeviceConfig{})) << c.key << ": the case's value is the default";
+    const app::NodeOptions o = parseNode({"--device", "ros2", "--" + c.key, c.value});
+    EXPECT_TRUE(c.holds(o.ros2)) << "--" << c.key << " " << c.value;
+    ini += c.key + " = " + c.value + "\n";
+  }
+  // All of them at once from a config file (a valid combination: the pose source is "pose").
+  const std::string path = test::writeTempFile("ros2-node.ini", ini);
+  const app::NodeOptions o = parseNode({"--config", path});
+  for (const OptionCase& c : cases) EXPECT_TRUE(c.holds(o.ros2)) << c.key << " from " << path;
+}
+
+TEST(Ros2Options, ABadValueIsRefusedNamingTheOption) {
+  EXPECT_EQ(nodeErrorFor({"--device", "ros2", "--ros2-max-pose-age", "soon"}),
+            "--ros2-max-pose-age: 'soon' is not a finite number");
+  EXPECT_EQ(nodeErrorFor({"--device", "ros2", "--ros2-domain", "233"}),
+            "--ros2-domain: '233' is outside the accepted range [0, 232]");
+  EXPECT_EQ(nodeErrorFor({"--device", "ros2", "--ros2-domain", "-1"}).rfind("--ros2-domain: ", 0),
+            0u);
+  // Enums: the known words and the closest one.
+  EXPECT_EQ(nodeErrorFor({"--device", "ros2", "--ros2-pose-source", "joint-state"}),
+            "--ros2-pose-source: 'joint-state' (known: joint-states, pose); did you mean "
+            "'joint-states'?");
+  EXPECT_EQ(nodeErrorFor({"--device", "ros2", "--ros2-wrench-reliability", "best_effort"}),
+            "--ros2-wrench-reliability: 'best_effort' (known: best-effort, reliable); did you "
+            "mean 'best-effort'?");
+  EXPECT_EQ(nodeErrorFor({"--device", "ros2", "--ros2-wrench-axes", "flang"}),
+            "--ros2-wrench-axes: 'flang' (known: flange, base); did you mean 'flange'?");
+  // validate()'s checks name the option, never the C++ field.
+  for (const auto& [key, value] :
+       std::vector<std::pair<std::string, std::string>>{{"ros2-wrench-topic", "ft wrench"},
+                                                        {"ros2-twin-joint-state-topic", "/a//b"},
+                                                        {"ros2-sensor-frame", ""},
+                                                        {"ros2-max-pose-age", "0"},
+                                                        {"ros2-viewer-rate", "-1"}}) {
+    const std::string error = nodeErrorFor({"--device", "ros2", "--" + key, value});
+    EXPECT_EQ(error.rfind("--" + key + " ", 0), 0u) << error;
+    EXPECT_FALSE(contains(error, "_topic") || contains(error, "_frame") || contains(error, "_s ") ||
+                 contains(error, "_hz"))
+        << error;
+  }
+  // A field named inside another's name is not renamed there.
+  const std::string twin = nodeErrorFor({"--device", "ros2", "--ros2-twin-joint-state-topic", "x"});
+  EXPECT_FALSE(contains(twin, "--ros2-joint-state-topic")) << twin;
+}
+
+TEST(Ros2Options, TheyAreRefusedWithAnotherDeviceAndTheKeyFileWithRos2) {
+  EXPECT_EQ(nodeErrorFor({"--device", "udp:127.0.0.1:47000", "--ros2-wrench-topic", "/ft"}),
+            "--ros2-wrench-topic configures the ROS 2 device: give --device ros2, or leave it out "
+            "(--device is 'udp:127.0.0.1:47000')");
+  EXPECT_EQ(nodeErrorFor({"--ros2-viewer-rate", "10"}),
+            "--ros2-viewer-rate configures the ROS 2 device: give --device ros2, or leave it out "
+            "(--device is 'simulated')");
+  // From a config file too; a default never counts as given.
+  const std::string path = test::writeTempFile("ros2-udp.ini", "ros2-domain = 7\n");
+  EXPECT_TRUE(contains(nodeErrorFor({"--config", path}), "--ros2-domain configures"));
+  EXPECT_EQ(nodeErrorFor({"--device", "udp:127.0.0.1:47000"}), "");
+  const std::string key = nodeErrorFor({"--device", "ros2", "--key-file", "link.key"});
+  EXPECT_EQ(key.rfind("--key-file authenticates the UDP link, and DDS security is not", 0), 0u)
+      << key;
+  EXPECT_TRUE(
+      contains(nodeErrorFor({"--device", "ros"}), "(known: simulated, udp:HOST:PORT, ros2)"));
+}
+
+TEST(Ros2Options, TheDeviceHelpNamesRos2AndTheOptionsHaveTheirGroup) {
+  const std::vector<std::string> args = {"--help"};
+  const std::vector<const char*> argv = argvOf(args);
+  app::NodeOptions o;
+  std::ostringstream out;
+  EXPECT_FALSE(app::parseNodeOptions(static_cast<int>(argv.size()), argv.data(), o, out));
+  const std::string help = out.str();
+  const std::size_t group = help.find("ROS 2 device (--device ros2):");
+  ASSERT_NE(group, std::string::npos) << help;
+  for (const auto& e : app::ros2DeviceTable()) {
+    EXPECT_GT(help.find("--" + e.key + " "), group) << e.key << " outside its group";
+  }
+  const app::OptionEntry<app::NodeOptions>* device =
+      app::findEntry(app::nodeSessionTable(), "device");
+  ASSERT_NE(device, nullptr);
+  EXPECT_TRUE(contains(device->help, "udp:HOST:PORT")) << device->help;
+  EXPECT_TRUE(contains(device->help, " or ros2 (")) << device->help;
+}
+
+TEST(Ros2Options, TheSettingsAreTheTablesReadBack) {
+  const std::string ini = test::writeTempFile("settings.ini", "cutoff = 2e1\n");
+  const app::NodeOptions o = parseNode(
+      {"--device", "ros2", "--rate", "1e3", "--ros2-viewer-rate", "5e1", "--ros2-domain", "007",
+       "--clamp-initial", "--realtime", "off", "--waypoint", "1,0,0,0,0,0,0", "--waypoint",
+       "2,0.01,0,0,0,0,0", "--ros2-wrench-reliability", "reliable", "--config", ini});
+  // Each as its table shows it: numbers in shortest form, counts in digits, flags as words.
+  const std::map<std::string, std::string> expected = {
+      {"device", "ros2"},
+      {"rate", "1000"},
+      {"ros2-viewer-rate", "50"},
+      {"ros2-domain", "7"},
+      {"clamp-initial", "true"},
+      {"realtime", "false"},
+      {"cutoff", "20"},
+      {"waypoint", "1,0,0,0,0,0,0; 2,0.01,0,0,0,0,0"},
+      {"ros2-wrench-reliability", "reliable"},
+      {"config", ini},
+  };
+  for (const auto& [key, text] : expected) {
+    ASSERT_EQ(o.settings.count(key), 1u) << key;
+    EXPECT_EQ(o.settings.at(key), text) << key;
+  }
+  // Only what was given.
+  EXPECT_EQ(o.settings.count("ros2-tf-prefix"), 0u);
+  EXPECT_EQ(o.settings.count("duration"), 0u);
+}
+
+TEST(Ros2Options, TheNodeTableHasEveryOptionOfDescribeNode) {
+  app::NodeOptions o;
+  const boost::program_options::options_description desc = app::describeNode(o);
+  EXPECT_EQ(desc.options().size(), app::nodeOptionTable().size());
+  for (const auto& d : desc.options()) {
+    EXPECT_NE(app::findEntry(app::nodeOptionTable(), d->long_name()), nullptr) << d->long_name();
+  }
+}
+
+TEST(Ros2Options, TheDocsNameEveryOption) {
+  const std::string doc = test::readFile(std::string(HAPTICTWIN_SOURCE_DIR) + "/docs/ros2.md");
+  for (const auto& e : app::ros2DeviceTable()) {
+    EXPECT_TRUE(contains(doc, "`--" + e.key + "`")) << "docs/ros2.md lacks --" << e.key;
+  }
+}
+
+// --- The report --------------------------------------------------------------------------------
+
+app::NodeReport reportWithLink() {
+  app::NodeReport r;
+  r.device = "ros2:7";
+  r.link.received = 11;
+  r.link.rejected = 9;
+  r.link.sent = 13;
+  r.link.poses_received = 17;
+  r.link.wrong_frame = 2;
+  r.link.missing_joints = 3;
+  r.link.non_finite = 4;
+  r.link.viewer_published = 19;
+  return r;
+}
+
+TEST(Ros2Report, TheRos2DeviceAddsItsCountersDomainAndUri) {
+  app::NodeReport r = reportWithLink();
+  r.ros2 = app::Ros2Report{7, std::string("file:///etc/cyclone.xml")};
+  const Json j = r.toJson();
+  const Json& link = j.at("link");
+  EXPECT_EQ(link.at("received"), 11u);
+  EXPECT_EQ(link.at("rejected"), 9u);
+  EXPECT_EQ(link.at("sent"), 13u);
+  EXPECT_EQ(link.at("poses_received"), 17u);
+  EXPECT_EQ(link.at("wrong_frame"), 2u);
+  EXPECT_EQ(link.at("missing_joints"), 3u);
+  EXPECT_EQ(link.at("non_finite"), 4u);
+  EXPECT_EQ(link.at("viewer_published"), 19u);
+  EXPECT_EQ(j.at("ros2").at("domain_id"), 7);
+  EXPECT_EQ(j.at("ros2").at("cyclonedds_uri"), "file:///etc/cyclone.xml");
+  r.ros2->cyclonedds_uri.reset();
+  EXPECT_TRUE(r.toJson().at("ros2").at("cyclonedds_uri").is_null());
+  std::ostringstream text;
+  r.printText(text);
+  EXPECT_TRUE(contains(text.str(),
+                       "  link: ROS 2 domain 7 (CYCLONEDDS_URI unset): 11 wrench samples, 17 poses "
+                       "received, 13 targets sent, 19 viewer messages published\n"
+                       "  rejected: 9 (2 wrong frame_id, 3 missing joints, 4 not finite)\n"))
+      << text.str();
+}
+
+TEST(Ros2Report, AnotherDeviceHasNoRos2Keys) {
+  const app::NodeReport r = reportWithLink();
+  const Json j = r.toJson();
+  EXPECT_FALSE(j.contains("ros2"));
+  for (const char* key :
+       {"poses_received", "wrong_frame", "missing_joints", "non_finite", "viewer_published"}) {
+    EXPECT_FALSE(j.at("link").contains(key)) << key;
+  }
+  std::ostringstream text;
+  r.printText(text);
+  EXPECT_TRUE(contains(text.str(), "  link: 11 samples, 0 lost, 13 setpoints sent; "))
+      << text.str();
+  EXPECT_FALSE(contains(text.str(), "ROS 2")) << text.str();
+}
+
+TEST(Ros2Report, TheDomainAndUriComeFromTheEnvironmentAsTheDeviceReadsThem) {
+  // No DDS here: the environment only (restored after).
+  const char* uri_before = std::getenv("CYCLONEDDS_URI");
+  const char* domain_before = std::getenv("ROS_DOMAIN_ID");
+  const std::string uri_saved = uri_before ? uri_before : "";
+  const std::string domain_saved = domain_before ? domain_before : "";
+  ::setenv("ROS_DOMAIN_ID", "23", 1);
+  ::unsetenv("CYCLONEDDS_URI");
+  EXPECT_EQ(app::makeRos2Report(-1).domain_id, 23);
+  EXPECT_EQ(app::makeRos2Report(5).domain_id, 5);  // the option wins
+  EXPECT_FALSE(app::makeRos2Report(-1).cyclonedds_uri.has_value());
+  ::setenv("CYCLONEDDS_URI", "<CycloneDDS/>", 1);
+  EXPECT_EQ(app::makeRos2Report(-1).cyclonedds_uri.value_or(""), "<CycloneDDS/>");
+  ::unsetenv("ROS_DOMAIN_ID");
+  EXPECT_EQ(app::makeRos2Report(-1).domain_id, 0);
+  if (uri_before) {
+    ::setenv("CYCLONEDDS_URI", uri_saved.c_str(), 1);
+  } else {
+    ::unsetenv("CYCLONEDDS_URI");
+  }
+  if (domain_before) ::setenv("ROS_DOMAIN_ID", domain_saved.c_str(), 1);
+}
+
+}  // namespace
+}  // namespace haptictwin
