@@ -169,6 +169,7 @@ TEST(OptionTables, EveryKeyHasAUnitAndOneMeaning) {
   check(app::runSessionTable(), "run");
   check(app::scenarioSessionTable(), "closed-loop session");
   check(app::nodeSessionTable(), "node session");
+  check(app::ros2DeviceTable(), "ROS 2 device");
   // A key the batch job or the closed loop shares with the tables has the same unit and range.
   const std::map<std::string, KeyFacts> shared = sharedKeys();
   for (const auto& [key, facts] : factsOf(app::batchJobTable())) {
@@ -361,6 +362,7 @@ TEST(OptionTables, TheDocsNameEveryKey) {
   ranged(app::runSessionTable());
   ranged(app::scenarioSessionTable());
   ranged(app::nodeSessionTable());
+  ranged(app::ros2DeviceTable());
 }
 
 }  // namespace

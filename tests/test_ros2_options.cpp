@@ -101,7 +101,7 @@ TEST(Ros2Options, EachOptionSetsItsFieldOnTheCommandLineAndInAConfigFile) {
 
 TEST(Ros2Options, ABadValueIsRefusedNamingTheOption) {
   EXPECT_EQ(nodeErrorFor({"--device", "ros2", "--ros2-max-pose-age", "soon"}),
-            "--ros2-max-pose-age: 'soon' is not a finite number");
+            "--ros2-max-pose-age: 'soon' is not a finite number (accepted: (0, 10] s)");
   EXPECT_EQ(nodeErrorFor({"--device", "ros2", "--ros2-domain", "233"}),
             "--ros2-domain: '233' is outside the accepted range [0, 232]");
   EXPECT_EQ(nodeErrorFor({"--device", "ros2", "--ros2-domain", "-1"}).rfind("--ros2-domain: ", 0),
@@ -115,13 +115,18 @@ TEST(Ros2Options, ABadValueIsRefusedNamingTheOption) {
             "mean 'best-effort'?");
   EXPECT_EQ(nodeErrorFor({"--device", "ros2", "--ros2-wrench-axes", "flang"}),
             "--ros2-wrench-axes: 'flang' (known: flange, base); did you mean 'flange'?");
+  // The numbers' ranges (option_ranges).
+  EXPECT_EQ(nodeErrorFor({"--device", "ros2", "--ros2-max-pose-age", "0"}),
+            "--ros2-max-pose-age: 0 s is outside the accepted range (0, 10] s");
+  EXPECT_EQ(nodeErrorFor({"--device", "ros2", "--ros2-viewer-rate", "-1"}),
+            "--ros2-viewer-rate: -1 Hz is outside the accepted range [0, 10000] Hz");
   // validate()'s checks name the option, never the C++ field.
   for (const auto& [key, value] :
        std::vector<std::pair<std::string, std::string>>{{"ros2-wrench-topic", "ft wrench"},
                                                         {"ros2-twin-joint-state-topic", "/a//b"},
+                                                        {"ros2-tf-topic", "tf"},
                                                         {"ros2-sensor-frame", ""},
-                                                        {"ros2-max-pose-age", "0"},
-                                                        {"ros2-viewer-rate", "-1"}}) {
+                                                        {"ros2-base-frame", ""}}) {
     const std::string error = nodeErrorFor({"--device", "ros2", "--" + key, value});
     EXPECT_EQ(error.rfind("--" + key + " ", 0), 0u) << error;
     EXPECT_FALSE(contains(error, "_topic") || contains(error, "_frame") || contains(error, "_s ") ||

@@ -104,6 +104,10 @@ const std::map<std::string, OptionRange>& ranges() {
       {"max-pose-jump", {0.0, 1.0, true, true, "m"}},
       {"max-pose-jump-rot", {0.0, M_PI, true, true, "rad"}},
       {"reconnect-timeout", {0.0, kMaxReconnectTimeout_s, true, true, "s"}},
+      // the node's ROS 2 device: the pose's age bounded as the watchdog; the viewers' rate as
+      // the loop's (0: every cycle)
+      {"ros2-max-pose-age", {0.0, 10.0, true, false, "s"}},
+      {"ros2-viewer-rate", {0.0, kMaxRealtimeRate_hz, false, false, "Hz"}},
       // the views: how long they stay open after a session
       {"hold", {0.0, 86400.0, false, false, "s"}},
       {"web-idle-timeout", {0.0, kMaxWebTimeout_s, true, false, "s"}},
