@@ -6,6 +6,7 @@
 
 #include <cstdlib>
 #include <functional>
+#include <optional>
 #include <sstream>
 
 #include "node_app.hpp"
@@ -156,6 +157,41 @@ TEST(Ros2Options, TheyAreRefusedWithAnotherDeviceAndTheKeyFileWithRos2) {
       contains(nodeErrorFor({"--device", "ros"}), "(known: simulated, udp:HOST:PORT, ros2)"));
 }
 
+// Sets an environment variable for the scope (restored after; no DDS here, the environment only).
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const char* value) : name_(name) {
+    if (const char* before = std::getenv(name)) before_ = before;
+    if (value) {
+      ::setenv(name, value, 1);
+    } else {
+      ::unsetenv(name);
+    }
+  }
+  ~ScopedEnv() {
+    if (before_) {
+      ::setenv(name_, before_->c_str(), 1);
+    } else {
+      ::unsetenv(name_);
+    }
+  }
+  ScopedEnv(const ScopedEnv&) = delete;
+  ScopedEnv& operator=(const ScopedEnv&) = delete;
+
+ private:
+  const char* name_;
+  std::optional<std::string> before_;
+};
+
+TEST(Ros2Options, ABadRosDomainIdIsRefusedAtTheParseUnlessTheOptionGivesTheDomain) {
+  const ScopedEnv domain("ROS_DOMAIN_ID", "seven");
+  EXPECT_EQ(nodeErrorFor({"--device", "ros2"}),
+            "ROS_DOMAIN_ID 'seven' is not a DDS domain: set it to an integer from 0 to 232 (the "
+            "domain of the ROS 2 robot), or unset it for 0; or give --ros2-domain");
+  EXPECT_EQ(nodeErrorFor({"--device", "ros2", "--ros2-domain", "7"}), "");
+  EXPECT_EQ(nodeErrorFor({}), "");  // another device does not read it
+}
+
 TEST(Ros2Options, TheDeviceHelpNamesRos2AndTheOptionsHaveTheirGroup) {
   const std::vector<std::string> args = {"--help"};
   const std::vector<const char*> argv = argvOf(args);
@@ -277,26 +313,15 @@ TEST(Ros2Report, AnotherDeviceHasNoRos2Keys) {
 }
 
 TEST(Ros2Report, TheDomainAndUriComeFromTheEnvironmentAsTheDeviceReadsThem) {
-  // No DDS here: the environment only (restored after).
-  const char* uri_before = std::getenv("CYCLONEDDS_URI");
-  const char* domain_before = std::getenv("ROS_DOMAIN_ID");
-  const std::string uri_saved = uri_before ? uri_before : "";
-  const std::string domain_saved = domain_before ? domain_before : "";
-  ::setenv("ROS_DOMAIN_ID", "23", 1);
-  ::unsetenv("CYCLONEDDS_URI");
-  EXPECT_EQ(app::makeRos2Report(-1).domain_id, 23);
-  EXPECT_EQ(app::makeRos2Report(5).domain_id, 5);  // the option wins
-  EXPECT_FALSE(app::makeRos2Report(-1).cyclonedds_uri.has_value());
-  ::setenv("CYCLONEDDS_URI", "<CycloneDDS/>", 1);
-  EXPECT_EQ(app::makeRos2Report(-1).cyclonedds_uri.value_or(""), "<CycloneDDS/>");
-  ::unsetenv("ROS_DOMAIN_ID");
-  EXPECT_EQ(app::makeRos2Report(-1).domain_id, 0);
-  if (uri_before) {
-    ::setenv("CYCLONEDDS_URI", uri_saved.c_str(), 1);
-  } else {
-    ::unsetenv("CYCLONEDDS_URI");
+  {
+    const ScopedEnv domain("ROS_DOMAIN_ID", "23"), uri("CYCLONEDDS_URI", nullptr);
+    EXPECT_EQ(app::makeRos2Report(-1).domain_id, 23);
+    EXPECT_EQ(app::makeRos2Report(5).domain_id, 5);  // the option wins
+    EXPECT_FALSE(app::makeRos2Report(-1).cyclonedds_uri.has_value());
   }
-  if (domain_before) ::setenv("ROS_DOMAIN_ID", domain_saved.c_str(), 1);
+  const ScopedEnv domain("ROS_DOMAIN_ID", nullptr), uri("CYCLONEDDS_URI", "<CycloneDDS/>");
+  EXPECT_EQ(app::makeRos2Report(-1).cyclonedds_uri.value_or(""), "<CycloneDDS/>");
+  EXPECT_EQ(app::makeRos2Report(-1).domain_id, 0);
 }
 
 }  // namespace

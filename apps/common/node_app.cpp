@@ -18,6 +18,7 @@
 #include "haptictwin/node/session_writer.hpp"
 #include "haptictwin/node/simulated_haptic_device.hpp"
 #include "haptictwin/node/udp_haptic_device.hpp"
+#include "haptictwin/ros2/ros2_domain.hpp"
 #include "haptictwin/ros2/ros2_haptic_device.hpp"
 #include "haptictwin/ros2/ros2_robot_description.hpp"
 #include "haptictwin/util/allocation_counter.hpp"
@@ -155,6 +156,12 @@ void checkNodeOptions(NodeOptions& o) {
   }
   if (ros2) {
     validateRos2Options(o.ros2);  // errors name the options
+    // A bad ROS_DOMAIN_ID is refused now, naming it and --ros2-domain, before any file exists.
+    try {
+      resolveRos2DomainId(o.ros2.domain_id);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string(e.what()) + "; or give --ros2-domain");
+    }
   } else {
     for (const OptionEntry<Ros2DeviceConfig>& e : ros2DeviceTable()) {
       if (o.settings.count(e.key) != 0) {
