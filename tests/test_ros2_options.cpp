@@ -263,6 +263,7 @@ app::NodeReport reportWithLink() {
   r.link.received = 11;
   r.link.rejected = 9;
   r.link.sent = 13;
+  r.link.send_errors = 5;
   r.link.poses_received = 17;
   r.link.wrong_frame = 2;
   r.link.missing_joints = 3;
@@ -292,7 +293,7 @@ TEST(Ros2Report, TheRos2DeviceAddsItsCountersDomainAndUri) {
   r.printText(text);
   EXPECT_TRUE(contains(text.str(),
                        "  link: ROS 2 domain 7 (CYCLONEDDS_URI unset): 11 wrench samples, 17 poses "
-                       "received, 13 targets sent, 19 viewer messages published\n"
+                       "received, 13 targets sent (5 not sent), 19 viewer messages published\n"
                        "  rejected: 9 (2 wrong frame_id, 3 missing joints, 4 not finite)\n"))
       << text.str();
 }

@@ -16,7 +16,7 @@ void printRos2Link(std::ostream& out, const Ros2Report& ros2, const DeviceLinkSt
   out << "ROS 2 domain " << ros2.domain_id << " (CYCLONEDDS_URI "
       << (ros2.cyclonedds_uri ? *ros2.cyclonedds_uri : std::string("unset")) << "): " << l.received
       << " wrench samples, " << l.poses_received << " poses received, " << l.sent
-      << " targets sent, " << l.viewer_published
+      << " targets sent (" << l.send_errors << " not sent), " << l.viewer_published
       << " viewer messages published\n  rejected: " << l.rejected << " (" << l.wrong_frame
       << " wrong frame_id, " << l.missing_joints << " missing joints, " << l.non_finite
       << " not finite)";
