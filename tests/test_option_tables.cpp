@@ -17,6 +17,7 @@
 #include "node_app.hpp"
 #include "option_tables.hpp"
 #include "option_tables_node.hpp"
+#include "option_tables_ros2.hpp"
 #include "run_options.hpp"
 
 namespace haptictwin {
@@ -83,6 +84,7 @@ TEST(OptionTables, EachToolAcceptsEveryKeyOfTheTablesItUses) {
   const po::options_description node_desc = app::describeNode(node);
   expectAccepts(node_desc, simulated, "haptictwin-node");
   expectAccepts(node_desc, keysOf(app::nodeParameterTable()), "haptictwin-node");
+  expectAccepts(node_desc, keysOf(app::ros2DeviceTable()), "haptictwin-node");
   // haptictwin-run: the twin and the scripted operator's release.
   app::RunOptions run;
   std::vector<std::string> run_keys = keysOf(app::twinOptionTable());
@@ -167,6 +169,7 @@ TEST(OptionTables, EveryKeyHasAUnitAndOneMeaning) {
   check(app::runSessionTable(), "run");
   check(app::scenarioSessionTable(), "closed-loop session");
   check(app::nodeSessionTable(), "node session");
+  check(app::ros2DeviceTable(), "ROS 2 device");
   // A key the batch job or the closed loop shares with the tables has the same unit and range.
   const std::map<std::string, KeyFacts> shared = sharedKeys();
   for (const auto& [key, facts] : factsOf(app::batchJobTable())) {
@@ -359,6 +362,7 @@ TEST(OptionTables, TheDocsNameEveryKey) {
   ranged(app::runSessionTable());
   ranged(app::scenarioSessionTable());
   ranged(app::nodeSessionTable());
+  ranged(app::ros2DeviceTable());
 }
 
 }  // namespace
