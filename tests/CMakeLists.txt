@@ -194,3 +194,13 @@ if(HAPTICTWIN_BUILD_APPS AND HT_PYTHON3)
   set_tests_properties(DocsExamples PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE LABELS docs
     PASS_REGULAR_EXPRESSION "docs examples ok")
 endif()
+
+# The ROS 2 side for the tests of --device ros2 (tests/ros2_peer, docs/ros2.md): plain Cyclone
+# DDS with the generated types, the simulated station; not installed.
+if(HAPTICTWIN_BUILD_APPS)
+  add_executable(haptictwin-ros2-peer
+    ros2_peer/main.cpp ros2_peer/peer_options.cpp ros2_peer/peer_dds.cpp
+    ros2_peer/damped_ik.cpp ros2_peer/twin_checks.cpp ros2_peer/latency_stats.cpp)
+  target_link_libraries(haptictwin-ros2-peer PRIVATE haptictwin_app_common haptictwin_ros2_msgs)
+  target_compile_options(haptictwin-ros2-peer PRIVATE ${HAPTICTWIN_WARNINGS})
+endif()
