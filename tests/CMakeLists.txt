@@ -197,10 +197,21 @@ endif()
 
 # The ROS 2 side for the tests of --device ros2 (tests/ros2_peer, docs/ros2.md): plain Cyclone
 # DDS with the generated types, the simulated station; not installed.
+# Its checks, IK and latency statistics are a library of their own, tested alone.
+add_library(haptictwin_ros2_peer_checks STATIC
+  ros2_peer/damped_ik.cpp ros2_peer/twin_checks.cpp ros2_peer/latency_stats.cpp)
+target_link_libraries(haptictwin_ros2_peer_checks PUBLIC haptictwin haptictwin_ros2_msgs)
+target_include_directories(haptictwin_ros2_peer_checks PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/ros2_peer)
+target_compile_options(haptictwin_ros2_peer_checks PRIVATE ${HAPTICTWIN_WARNINGS})
+add_executable(ros2_peer_checks_test ros2_peer_checks_test.cpp)
+target_link_libraries(ros2_peer_checks_test PRIVATE haptictwin_ros2_peer_checks GTest::gtest_main)
+target_compile_options(ros2_peer_checks_test PRIVATE ${HAPTICTWIN_WARNINGS})
+gtest_discover_tests(ros2_peer_checks_test DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 60 LABELS ros2)
 if(HAPTICTWIN_BUILD_APPS)
   add_executable(haptictwin-ros2-peer
-    ros2_peer/main.cpp ros2_peer/peer_options.cpp ros2_peer/peer_dds.cpp
-    ros2_peer/damped_ik.cpp ros2_peer/twin_checks.cpp ros2_peer/latency_stats.cpp)
-  target_link_libraries(haptictwin-ros2-peer PRIVATE haptictwin_app_common haptictwin_ros2_msgs)
+    ros2_peer/main.cpp ros2_peer/peer_options.cpp ros2_peer/peer_dds.cpp)
+  target_link_libraries(haptictwin-ros2-peer PRIVATE haptictwin_app_common
+    haptictwin_ros2_peer_checks)
   target_compile_options(haptictwin-ros2-peer PRIVATE ${HAPTICTWIN_WARNINGS})
 endif()
