@@ -215,3 +215,21 @@ if(HAPTICTWIN_BUILD_APPS)
     haptictwin_ros2_peer_checks)
   target_compile_options(haptictwin-ros2-peer PRIVATE ${HAPTICTWIN_WARNINGS})
 endif()
+
+# haptictwin-node --device ros2 against the peer (tests/ros2_end_to_end_test.py), each in a DDS
+# domain of its own (dds_test_domain.sh), so they may run at once; the 10 s closed loop and the
+# SIGTERM run alone, as they need real time (a freeze would change the replay). Registered once
+# the node has the ROS 2 device (apps/common/option_tables_ros2.cpp).
+if(HAPTICTWIN_BUILD_APPS AND HT_PYTHON3 AND EXISTS ${CMAKE_SOURCE_DIR}/apps/common/option_tables_ros2.cpp)
+  foreach(scenario IN ITEMS closed-loop reliable best-effort-pose silent-sensor wrong-frame sigterm
+      wire-names)
+    add_test(NAME Ros2.${scenario}
+      COMMAND bash -c ". '${CMAKE_CURRENT_SOURCE_DIR}/dds_test_domain.sh' && exec \"$@\"" _
+              ${HT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/ros2_end_to_end_test.py ${scenario}
+              --node $<TARGET_FILE:haptictwin-node> --peer $<TARGET_FILE:haptictwin-ros2-peer>
+              --batch $<TARGET_FILE:haptictwin-batch>)
+    set_tests_properties(Ros2.${scenario} PROPERTIES TIMEOUT 180 LABELS ros2
+      PASS_REGULAR_EXPRESSION "ros2 ${scenario} ok" SKIP_RETURN_CODE 77)
+  endforeach()
+  set_tests_properties(Ros2.closed-loop Ros2.sigterm PROPERTIES RUN_SERIAL TRUE)
+endif()

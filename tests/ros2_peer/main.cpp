@@ -318,6 +318,8 @@ int main(int argc, char** argv) {
         if (!grip && (now - still_since_ns) * 1e-9 >= o.grip_after_still_s) {
           grip = true;
           grip_ns = now;
+          std::cout << "haptictwin-ros2-peer: gripped at " << (now - t0) * 1e-9 << " s after "
+                    << targets_used << " targets" << std::endl;  // the SIGTERM test waits for it
         }
         // No target for the timeout: hold still (a controller's own safety), as the bridge does.
         command.state = silence_s > o.setpoint_timeout_s
