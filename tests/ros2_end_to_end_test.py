@@ -152,11 +152,12 @@ def check_session_whole(run, summary):
     check(node["rows_written"] == steps, f"rows_written {node['rows_written']}, steps {steps}")
     check(node["records_dropped"] == 0, f"records_dropped {node['records_dropped']}")
     _, log_rows = read_csv(run.path("run.wrench.csv"))
-    check(len(log_rows) == steps + 1, f"{len(log_rows)} wrench log rows for {steps} steps")
+    check(len(log_rows) == steps, f"{len(log_rows)} wrench log rows for {steps} steps (one each)")
     with open(run.path("run.wrench.csv"), "rb") as f:
         digest = hashlib.sha256(f.read()).hexdigest()
     check(summary["input_sha256"] == digest, "the sidecar's input_sha256 is not the wrench log's")
-    check(sorted(summary["outputs"]) == sorted(["run.csv", "run.wrench.csv", "run.json"]),
+    check(sorted(summary["outputs"]) == sorted(run.path(f) for f in
+                                               ("run.csv", "run.wrench.csv", "run.json")),
           f"outputs {summary['outputs']}")
 
 
@@ -286,11 +287,12 @@ def wire_names(run):
     renamed = []
     for option in ("wrench-topic", "joint-state-topic", "target-topic", "twin-joint-state-topic",
                    "tf-topic", "description-topic"):
-        renamed += [f"--{option}", f"/wiretest/{option}"]
+        renamed += [f"--{option}", "/wiretest/" + option.replace("-", "_")]
     peer = run.peer(renamed + ["--expect-twin", "false", "--exit-after-silence", "0"], 6)
     node = run.node(["--duration", "1", "--connect-timeout", "3"])
     run.wait(node, 30, "haptictwin-node")  # fails to connect (no sample): its exit code is 1
-    run.wait(peer, 20, "haptictwin-ros2-peer")
+    rc = run.wait(peer, 20, "haptictwin-ros2-peer")
+    check(rc == 0, f"haptictwin-ros2-peer exited {rc}:\n{run.log(peer)}")
     run.wait(tshark, 30, "tshark")
     out = subprocess.run(["tshark", "-r", capture, "-Y", "rtps", "-T", "fields", "-e",
                           "rtps.param.topicName", "-e", "rtps.param.typeName"],
@@ -331,6 +333,8 @@ def main():
     ap.add_argument("--batch", required=True)
     ap.add_argument("--keep", help="keep the run's files in this directory")
     args = ap.parse_args()
+    for tool in ("node", "peer", "batch"):  # the processes run in the work directory
+        setattr(args, tool, os.path.abspath(getattr(args, tool)))
     domain = os.environ.get("ROS_DOMAIN_ID", "")
     if not domain.isdigit() or not 100 <= int(domain) < 200 or "CYCLONEDDS_URI" not in os.environ:
         print("run under tests/dds_test_domain.sh: a test domain in [100, 200) of this process's "
