@@ -32,3 +32,11 @@ if(MUJOCO_INCLUDE_DIR AND MUJOCO_LIBRARY)
 else()
   message(STATUS "MuJoCo yardstick: libmujoco-dev not found, bench_engines runs without it")
 endif()
+
+# The ROS 2 link's latency, node against the test peer (a script: cmake --build build --target
+# bench_ros2_latency, or bench/bench_ros2_latency.sh; docs/ros2.md "Latency").
+if(TARGET haptictwin-node)
+  add_custom_target(bench_ros2_latency
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_ros2_latency.sh $<TARGET_FILE_DIR:haptictwin-node>
+    DEPENDS haptictwin-node haptictwin-ros2-peer USES_TERMINAL)
+endif()
