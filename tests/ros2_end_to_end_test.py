@@ -271,6 +271,8 @@ def wire_names(run):
     domain = int(os.environ["ROS_DOMAIN_ID"])
     first_port = 7400 + 250 * domain  # RTPS: PB + DG * domain, every port of it below + 250
     capture = run.path("discovery.pcapng")
+    if shutil.which("tshark") is None:
+        raise Failure("tshark is not installed (tools/install-deps.sh installs it)")
     tshark = run.spawn(["tshark", "-i", "lo", "-f",
                         f"udp portrange {first_port}-{first_port + 249}", "-a", "duration:12",
                         "-w", capture], "tshark.log")
