@@ -147,7 +147,7 @@ struct Sent {
 class Publisher {
  public:
   Publisher(const PeerOptions& o, PeerDds& dds, const RobotModel& ur16e, Eigen::VectorXd q_home)
-      : o_(o), dds_(dds), ur16e_(ur16e), ik_(ur16e, std::move(q_home)) {
+      : o_(o), dds_(dds), ik_(ur16e, std::move(q_home)) {
     for (const Joint& j : ur16e.getJoints()) names_.push_back(text(j.name));
     q_.resize(names_.size());
   }
@@ -232,7 +232,6 @@ class Publisher {
 
   const PeerOptions& o_;
   PeerDds& dds_;
-  const RobotModel& ur16e_;
   DampedIk ik_;
   std::vector<char*> names_;
   std::vector<double> q_;
