@@ -148,6 +148,16 @@ TEST_F(PeerChecks, TheDescriptionMustBeTheTwinsUrdf) {
   checks.onDescription({other.data()});
   checks.onDescription({garbage.data()});
   EXPECT_EQ(checks.description().failed, 2u);
+  // The twin's links, but a joint named otherwise: loads, and is not the twin.
+  std::string renamed = urdf;
+  for (std::size_t at; (at = renamed.find("\"panda_joint4\"")) != std::string::npos;) {
+    renamed.replace(at, 14, "\"panda_jointX\"");
+  }
+  TwinChecks fresh(twin, someX_HR(), "base_link", "haptictwin/");
+  fresh.onDescription({renamed.data()});
+  EXPECT_EQ(fresh.description().failed, 1u);
+  EXPECT_NE(fresh.description().first_failure.find("'panda_jointX'"), std::string::npos)
+      << fresh.description().first_failure;
 }
 
 TEST(PeerIk, ReachesAPoseOfTheUr16eFromHomeAndReportsTheResidualOfOneOutOfReach) {
