@@ -7,6 +7,8 @@
 #include "haptictwin/ros2/ros2_haptic_device.hpp"
 
 #include <poll.h>
+#include <pthread.h>
+#include <signal.h>
 #include <sys/eventfd.h>
 #include <unistd.h>
 
@@ -70,6 +72,15 @@ std::string cycloneUri() {
 
 const char* frameOf(const std_msgs_msg_dds__Header_& header) {
   return header.frame_id_ == nullptr ? "" : header.frame_id_;
+}
+
+// Names the calling I/O thread (top, gdb) and blocks every signal in it, so that a SIGTERM or
+// SIGINT meant for the node is handled by the node's own threads, as without this device.
+void prepareIoThread(const char* name) {
+  pthread_setname_np(pthread_self(), name);
+  sigset_t all;
+  sigfillset(&all);
+  pthread_sigmask(SIG_BLOCK, &all, nullptr);
 }
 
 // One subscription's health, for describeConnectFailure().
@@ -149,16 +160,20 @@ struct Ros2HapticDevice::Impl {
             ")");
   }
 
+  // Counts a refusal: the reason's counter last (sequentially consistent), so that whoever sees
+  // it also sees the totals and the diagnostics recorded before it.
   void refuse(std::atomic<std::uint64_t>& reason, SubscriptionHealth& health) {
-    reason.fetch_add(1, std::memory_order_relaxed);
-    rejected.fetch_add(1, std::memory_order_relaxed);
-    health.refused.fetch_add(1, std::memory_order_relaxed);
+    health.refused.fetch_add(1);
+    rejected.fetch_add(1);
+    reason.fetch_add(1);
   }
 
   void refuseFrame(SubscriptionHealth& health, const char* frame) {
+    {
+      std::lock_guard<std::mutex> lock(health.mutex);
+      if (health.last_wrong_frame != frame) health.last_wrong_frame = frame;
+    }
     refuse(wrong_frame, health);
-    std::lock_guard<std::mutex> lock(health.mutex);
-    if (health.last_wrong_frame != frame) health.last_wrong_frame = frame;
   }
 
   // ---- Receive thread ---------------------------------------------------------------------
@@ -191,8 +206,8 @@ struct Ros2HapticDevice::Impl {
     building.wrench_stamp = msg.header_.stamp_;
     building.session_id = info.publication_handle;
     building.has_wrench = true;
-    received.fetch_add(1, std::memory_order_relaxed);
-    wrench_health.accepted.fetch_add(1, std::memory_order_relaxed);
+    wrench_health.accepted.fetch_add(1);
+    received.fetch_add(1);
     publishSnapshot();
   }
 
@@ -200,8 +215,8 @@ struct Ros2HapticDevice::Impl {
     X_HF = pose;
     building.pose_t_ns = now_ns;
     building.has_pose = true;
-    poses_received.fetch_add(1, std::memory_order_relaxed);
-    pose_health.accepted.fetch_add(1, std::memory_order_relaxed);
+    pose_health.accepted.fetch_add(1);
+    poses_received.fetch_add(1);
     publishSnapshot();
   }
 
@@ -213,10 +228,11 @@ struct Ros2HapticDevice::Impl {
       case HapticRobotKinematics::Result::kOk:
         return acceptPose(pose, now_ns);
       case HapticRobotKinematics::Result::kMissingJoint: {
-        refuse(missing_joints, pose_health);
-        std::lock_guard<std::mutex> lock(missing_mutex);
-        last_missing_joint = missing;
-        return;
+        {
+          std::lock_guard<std::mutex> lock(missing_mutex);
+          last_missing_joint = missing;
+        }
+        return refuse(missing_joints, pose_health);
       }
       case HapticRobotKinematics::Result::kNonFinite:
         return refuse(non_finite, pose_health);
@@ -268,7 +284,7 @@ struct Ros2HapticDevice::Impl {
   // ---- Publisher thread -------------------------------------------------------------------
 
   void countWrite(dds_return_t rc, std::atomic<std::uint64_t>& ok) {
-    (rc == DDS_RETCODE_OK ? ok : send_errors).fetch_add(1, std::memory_order_relaxed);
+    (rc == DDS_RETCODE_OK ? ok : send_errors).fetch_add(1);
   }
 
   void publish(const CommandRecord& record) {
@@ -453,8 +469,14 @@ Ros2HapticDevice::Ros2HapticDevice(const Ros2DeviceConfig& config,
                    "dds_waitset_attach");
   d.event_fd = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
   if (d.event_fd < 0) throw std::system_error(errno, std::generic_category(), "eventfd");
-  d.receiver = std::thread([&d] { d.receiveLoop(); });
-  d.publisher = std::thread([&d] { d.publishLoop(); });
+  d.receiver = std::thread([&d] {
+    prepareIoThread("ht-ros2-recv");
+    d.receiveLoop();
+  });
+  d.publisher = std::thread([&d] {
+    prepareIoThread("ht-ros2-pub");
+    d.publishLoop();
+  });
 }
 
 Ros2HapticDevice::~Ros2HapticDevice() = default;
@@ -491,7 +513,7 @@ void Ros2HapticDevice::send(std::int64_t now_ns, const DeviceCommand& command) n
   record.qd = command.qd;
   record.stamp = d.handed_stamp;
   if (!d.commands.push(record)) {
-    d.send_errors.fetch_add(1, std::memory_order_relaxed);
+    d.send_errors.fetch_add(1);
     return;
   }
   d.wake();
