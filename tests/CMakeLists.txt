@@ -232,9 +232,8 @@ endif()
 
 # haptictwin-node --device ros2 against the peer (tests/ros2_end_to_end_test.py), each in a DDS
 # domain of its own (dds_test_domain.sh), so they may run at once; the 10 s closed loop and the
-# SIGTERM run alone, as they need real time (a freeze would change the replay). Registered once
-# the node has the ROS 2 device (apps/common/option_tables_ros2.cpp).
-if(HAPTICTWIN_BUILD_APPS AND HT_PYTHON3 AND EXISTS ${CMAKE_SOURCE_DIR}/apps/common/option_tables_ros2.cpp)
+# SIGTERM run alone, as they need real time (a freeze would change the replay).
+if(HAPTICTWIN_BUILD_APPS AND HT_PYTHON3)
   foreach(scenario IN ITEMS closed-loop reliable best-effort-pose silent-sensor wrong-frame sigterm
       wire-names)
     add_test(NAME Ros2.${scenario}
