@@ -134,7 +134,7 @@ class Ros2DeviceTest : public ::testing::Test {
     const dds_entity_t wrench =
         writer(geometry_msgs_msg_dds__WrenchStamped__desc, config.wrench_topic);
     EXPECT_TRUE(waitFor([&] { return matched(pose) && matched(wrench); }));
-    writePose(pose, kPosition, kRotation, "base_link");
+    writePose(pose, kPosition, kRotation, "base");
     EXPECT_TRUE(waitFor([&] { return device->getLinkStats().poses_received == 1; }));
     return wrench;
   }
@@ -186,7 +186,7 @@ TEST_F(Ros2DeviceTest, WrenchArrivesRotatedByThePose) {
   device->poll(monotonicNow_ns(), reading);
   EXPECT_FALSE(reading.valid);
   EXPECT_EQ(reading.flags, 0u);
-  writePose(pose, kPosition, kRotation, "base_link");
+  writePose(pose, kPosition, kRotation, "base");
   ASSERT_TRUE(waitFor([&] { return device->getLinkStats().poses_received == 1; }));
   const std::int64_t before_ns = monotonicNow_ns();
   writeWrench(wrench, kWrench, "tool0");
@@ -288,15 +288,15 @@ TEST_F(Ros2DeviceTest, PoseInAnotherFrameOrNotAUnitQuaternionIsRefused) {
   ASSERT_TRUE(waitFor([&] { return device->getLinkStats().wrong_frame == 1; }));
   const std::string why = device->describeConnectFailure();
   EXPECT_NE(why.find("'world'"), std::string::npos) << why;
-  EXPECT_NE(why.find("'base_link'"), std::string::npos) << why;
+  EXPECT_NE(why.find("'base'"), std::string::npos) << why;
   // |q|^2 - 1 twice the tolerance: refused; half of it: normalised and taken.
   const double tolerance = Ros2HapticDevice::kMaxQuaternionNormSquaredError;
   writePose(pose, kPosition, Eigen::Quaterniond(std::sqrt(1 + 2 * tolerance), 0, 0, 0),
-            "base_link");
+            "base");
   ASSERT_TRUE(waitFor([&] { return device->getLinkStats().non_finite == 1; }));
   EXPECT_EQ(device->getLinkStats().poses_received, 0u);
   writePose(pose, kPosition, Eigen::Quaterniond(std::sqrt(1 + tolerance / 2), 0, 0, 0),
-            "base_link");
+            "base");
   ASSERT_TRUE(waitFor([&] { return device->getLinkStats().poses_received == 1; }));
   EXPECT_EQ(device->getLinkStats().rejected, 2u);
 }
@@ -358,7 +358,7 @@ TEST_F(Ros2DeviceTest, BestEffortReaderTakesBothReliableAndBestEffortPublishers)
   const dds_entity_t reliable = writer(geometry_msgs_msg_dds__WrenchStamped__desc,
                                        config.wrench_topic, {Ros2Reliability::kReliable});
   ASSERT_TRUE(waitFor([&] { return matched(pose) && matched(best_effort) && matched(reliable); }));
-  writePose(pose, kPosition, kRotation, "base_link");
+  writePose(pose, kPosition, kRotation, "base");
   ASSERT_TRUE(waitFor([&] { return device->getLinkStats().poses_received == 1; }));
   DeviceReading reading;
   writeWrench(best_effort, kWrench, "tool0");
@@ -438,7 +438,7 @@ TEST_F(Ros2DeviceTest, TargetsCarryTheBaseFrameTheCommandsPoseAndTheWrenchStamp)
   }));
   ASSERT_EQ(got.size(), 5u);  // none while connecting
   for (std::size_t i = 0; i < got.size(); ++i) {
-    EXPECT_EQ(frames[i], "base_link");
+    EXPECT_EQ(frames[i], "base");
     EXPECT_EQ(got[i].header_.stamp_.sec_, 17);
     EXPECT_EQ(got[i].header_.stamp_.nanosec_, 123456789u);
     const Eigen::Isometry3d sent = detail::toIsometry(got[i].pose_);
@@ -549,7 +549,7 @@ TEST_F(Ros2DeviceTest, PollAndSendAllocateNothing) {
   std::atomic<bool> done{false};
   std::thread sensor([&] {
     while (!done.load()) {
-      writePose(pose, kPosition, kRotation, "base_link");
+      writePose(pose, kPosition, kRotation, "base");
       writeWrench(wrench, kWrench, "tool0");
       std::this_thread::sleep_for(std::chrono::microseconds(500));
     }

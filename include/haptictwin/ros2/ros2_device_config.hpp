@@ -65,7 +65,10 @@ struct Ros2DeviceConfig {
 
   // --- Published ----------------------------------------------------------------------------
   /// The haptic robot's base frame H: frame_id of the target, and of every PoseStamped taken.
-  std::string base_frame = "base_link";
+  /// "base": the built-in UR16e's base_link is UR's DH base, which ur_description names `base`
+  /// (its `base_link` is yawed by pi), and ur_robot_driver's tcp_pose_broadcaster publishes in
+  /// `base`: so H is one frame for the model's FK, the pose topic and the controller.
+  std::string base_frame = "base";
   /// geometry_msgs/PoseStamped flange target X_HF*, reliable, every cycle.
   std::string target_topic = "/cartesian_motion_controller/target_frame";
   /// The twin for viewers: sensor_msgs/JointState, tf2_msgs/TFMessage on /tf, and its URDF as
