@@ -202,9 +202,12 @@ endif()
 # checkout (issue 22; the rules for commands that cannot run unattended are in the script).
 # The docs use ports 8080 and 47000: alone.
 if(HAPTICTWIN_BUILD_APPS AND HT_PYTHON3)
+  # In a DDS domain of its own on the loopback (dds_test_domain.sh; the lock's descriptor
+  # survives the exec), so the ROS 2 examples of docs/ros2.md meet only each other.
   add_test(NAME DocsExamples
-    COMMAND ${HT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/docs_examples_test.py ${CMAKE_SOURCE_DIR}
-            ${CMAKE_BINARY_DIR})
+    COMMAND bash -c ". '${CMAKE_CURRENT_SOURCE_DIR}/dds_test_domain.sh' && exec '${HT_PYTHON3}' \
+            '${CMAKE_CURRENT_SOURCE_DIR}/docs_examples_test.py' '${CMAKE_SOURCE_DIR}' \
+            '${CMAKE_BINARY_DIR}'")
   set_tests_properties(DocsExamples PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE LABELS docs
     PASS_REGULAR_EXPRESSION "docs examples ok")
 endif()

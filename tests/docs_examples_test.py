@@ -31,7 +31,7 @@ import time
 import urllib.request
 
 DOCUMENTS = ["README.md", "docs/batch.md", "docs/experiments.md", "docs/node.md",
-             "docs/visual.md"]
+             "docs/ros2.md", "docs/visual.md"]
 TIMEOUT_S = 300      # one command; the whole test takes about 3 minutes on 2 busy cores
 BACKGROUND_EXIT_S = 30  # a background device process (--exit-on-stop) after its node stopped
 STARTUP_S = 60       # until an interrupted command's first output, or a served page answers
@@ -41,7 +41,7 @@ DEVICE_PORT = 47000  # haptictwin-device-sim's UDP port without --listen (docs/n
 # test checks this list against `git ls-files` whenever it can.
 TRACKED_TOP = [".ci", ".clang-format", ".gitignore", "CMakeLists.txt", "README.md", "apps",
                "bench", "cmake", "docs", "examples", "fuzz", "include", "meshes", "models",
-               "src", "tests", "tools", "web"]
+               "ros2", "src", "tests", "tools", "web"]
 STARTED = []         # every Process, killed by process group on any exit (kill_started)
 
 RULES = {
@@ -258,7 +258,7 @@ class Runner:
             return self.skip(where, command, "setup")
         if "../shared" in bare and not self.has_shared:
             return self.skip(where, command, "shared")
-        if re.search(r"\./build/bin/bench_", bare):
+        if re.search(r"\./build/bin/bench_|(^|[ ;&])(\./)?bench/bench_", bare):
             return self.skip(where, command, "bench")
         busy = "; ".join(filter(None, (port_problem(p, k) for p, k in bound_ports(words))))
         if bare.endswith("&"):  # a device process serves each node that follows it: always
