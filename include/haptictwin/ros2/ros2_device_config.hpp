@@ -62,6 +62,11 @@ struct Ros2DeviceConfig {
   /// A wrench sample counts as fresh only while the newest pose sample is at most this old (s):
   /// a pose stream that stops freezes the twin (the node's watchdog), as a silent sensor does.
   double max_pose_age_s = 0.05;
+  /// No wrench sample for this long (s): the device reports no session (DeviceReading::session_id
+  /// 0, not valid), so the node goes back to connecting and, after --connect-timeout, ends the run
+  /// as a lost device, as over UDP; the next sample starts a new ramp and tare. The node sets it
+  /// from --reconnect-timeout (NodeParameters::resolved()).
+  double reconnect_timeout_s = 1.0;
 
   // --- Published ----------------------------------------------------------------------------
   /// The haptic robot's base frame H: frame_id of the target, and of every PoseStamped taken.
