@@ -27,9 +27,11 @@ if(HAPTICTWIN_CHECK_INVARIANTS)
   add_compile_definitions(HAPTICTWIN_CHECK_INVARIANTS)
 endif()
 if(HAPTICTWIN_SANITIZE OR HAPTICTWIN_FUZZ)
-  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-    message(FATAL_ERROR "HAPTICTWIN_SANITIZE/HAPTICTWIN_FUZZ need clang "
-                        "(-DCMAKE_CXX_COMPILER=clang++), not ${CMAKE_CXX_COMPILER_ID}")
+  # Both languages: the ROS 2 messages' generated C (ros2/) is instrumented too.
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang" OR NOT CMAKE_C_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "HAPTICTWIN_SANITIZE/HAPTICTWIN_FUZZ need clang for C and C++ "
+                        "(-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++), not "
+                        "${CMAKE_C_COMPILER_ID} and ${CMAKE_CXX_COMPILER_ID}")
   endif()
   set(_ht_sanitizers -fsanitize=address,undefined -fno-sanitize-recover=undefined)
   add_compile_options(${_ht_sanitizers} -fno-omit-frame-pointer -O1 -g)

@@ -52,7 +52,8 @@ stage_deps() {
 }
 
 stage_build() {
-  cmake -S . -B "$BUILD_DIR" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  cmake -S . -B "$BUILD_DIR" -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DHAPTICTWIN_SANITIZE=ON -DHAPTICTWIN_FUZZ=ON -DHAPTICTWIN_CHECK_INVARIANTS=ON \
     -DHAPTICTWIN_BUILD_BENCHMARKS=OFF >/dev/null &&
     cmake --build "$BUILD_DIR" -j"$JOBS"
