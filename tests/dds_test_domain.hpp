@@ -7,6 +7,7 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <stdexcept>
@@ -25,6 +26,7 @@ inline int acquireTestDomain() {
       const std::string path = "/tmp/haptictwin-dds-domain-" + std::to_string(d) + ".lock";
       const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
       if (fd < 0) continue;
+      ::fchmod(fd, 0666);  // shareable with other users whatever the umask (fails if not ours)
       if (::flock(fd, LOCK_EX | LOCK_NB) == 0) return d;  // fd stays open: the lock is held
       ::close(fd);
     }

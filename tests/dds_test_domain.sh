@@ -6,7 +6,11 @@ unset ROS_DOMAIN_ID
 haptictwin_dds_here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 export CYCLONEDDS_URI="file://$haptictwin_dds_here/cyclonedds-loopback.xml"
 for haptictwin_dds_d in $(seq 100 199); do
-  exec {haptictwin_dds_fd}>>"/tmp/haptictwin-dds-domain-$haptictwin_dds_d.lock"
+  haptictwin_dds_lock="/tmp/haptictwin-dds-domain-$haptictwin_dds_d.lock"
+  # Created shareable (0666, whatever the umask) so that another user's tests can lock it too; one
+  # that cannot be opened (another user's, made before) is skipped.
+  [ -e "$haptictwin_dds_lock" ] || (umask 000 && : >>"$haptictwin_dds_lock") 2>/dev/null
+  { exec {haptictwin_dds_fd}>>"$haptictwin_dds_lock"; } 2>/dev/null || continue
   if flock -n "$haptictwin_dds_fd"; then
     export ROS_DOMAIN_ID=$haptictwin_dds_d
     break
