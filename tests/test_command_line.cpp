@@ -423,11 +423,15 @@ TEST(CommandLine, AddressesAndPosesAreRefusedAtTheParseNamingTheOption) {
             "--rate 10 Hz or more");
   // A low-pass cutoff the loop cannot represent (at or above its Nyquist frequency).
   EXPECT_EQ(nodeError({"--cutoff", "600"}),
-            "--cutoff 600 Hz must be below half the loop rate (500 Hz at --rate 1000 Hz); 0 "
-            "turns the low-pass off");
+            "--cutoff 600 Hz must be below half the loop rate (500 Hz at --rate 1000 Hz): give "
+            "--cutoff below 500 Hz, or 0 to turn the low-pass off");
   EXPECT_EQ(nodeError({"--cutoff", "200", "--rate", "400"}),
-            "--cutoff 200 Hz must be below half the loop rate (200 Hz at --rate 400 Hz); 0 "
-            "turns the low-pass off");
+            "--cutoff 200 Hz must be below half the loop rate (200 Hz at --rate 400 Hz): give "
+            "--cutoff below 200 Hz, or 0 to turn the low-pass off");
+  // The default cutoff (50 Hz) at a rate of 100 Hz or less: the message says what to type.
+  EXPECT_EQ(nodeError({"--rate", "100"}),
+            "--cutoff 50 Hz must be below half the loop rate (50 Hz at --rate 100 Hz): give "
+            "--cutoff below 50 Hz, or 0 to turn the low-pass off");
   // Limits name the options, never a C++ field.
   EXPECT_EQ(nodeError({"--saturate-force", "3000"}),
             "--reject-force 1000 N must be above --saturate-force 3000 N");

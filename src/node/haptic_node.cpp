@@ -55,8 +55,9 @@ void NodeParameters::validate(const ParameterNamer& name) const {
   if (sensor.cutoff_hz >= 0.5 * rate_hz) {
     throw ParameterError(what + show("cutoff_hz", sensor.cutoff_hz, "Hz") +
                          " must be below half the loop rate (" + shortestText(0.5 * rate_hz) +
-                         " Hz at " + show("rate_hz", rate_hz, "Hz") +
-                         "); 0 turns the low-pass off");
+                         " Hz at " + show("rate_hz", rate_hz, "Hz") + "): give " +
+                         (name ? name("cutoff_hz") : std::string("cutoff_hz")) + " below " +
+                         shortestText(0.5 * rate_hz) + " Hz, or 0 to turn the low-pass off");
   }
   limits.validate(name);
   ramp.validate(name);
