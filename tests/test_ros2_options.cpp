@@ -285,6 +285,15 @@ TEST(Ros2Report, TheRos2DeviceAddsItsCountersDomainAndUri) {
   EXPECT_EQ(link.at("missing_joints"), 3u);
   EXPECT_EQ(link.at("non_finite"), 4u);
   EXPECT_EQ(link.at("viewer_published"), 19u);
+  // The totals agree: every rejected sample is in rejected_total.
+  EXPECT_EQ(link.at("rejected_total"), 9u);
+  // No UDP-only key: a zero there would read as measured over DDS.
+  for (const char* key :
+       {"duplicates", "stale", "lost", "foreign", "sessions_started", "sessions_ended", "hellos",
+        "hello_send_errors", "reconnects", "drain_limited", "kernel_drops", "receive_buffer_bytes",
+        "drain_bound", "rejected_by_reason", "rejects", "refusals"}) {
+    EXPECT_FALSE(link.contains(key)) << key;
+  }
   EXPECT_EQ(j.at("ros2").at("domain_id"), 7);
   EXPECT_EQ(j.at("ros2").at("cyclonedds_uri"), "file:///etc/cyclone.xml");
   r.ros2->cyclonedds_uri.reset();
@@ -306,11 +315,35 @@ TEST(Ros2Report, AnotherDeviceHasNoRos2Keys) {
        {"poses_received", "wrong_frame", "missing_joints", "non_finite", "viewer_published"}) {
     EXPECT_FALSE(j.at("link").contains(key)) << key;
   }
+  for (const char* key : {"hellos", "sessions_started", "kernel_drops", "rejects", "refusals"}) {
+    EXPECT_TRUE(j.at("link").contains(key)) << key;
+  }
   std::ostringstream text;
   r.printText(text);
   EXPECT_TRUE(contains(text.str(), "  link: 11 samples, 0 lost, 13 setpoints sent; "))
       << text.str();
   EXPECT_FALSE(contains(text.str(), "ROS 2")) << text.str();
+}
+
+// The connect-timeout message says what the node counted when samples came but it never
+// started, for every device.
+TEST(NodeReport, AConnectTimeoutNamesWhatKeptTheNodeFromStarting) {
+  NodeCounters c;
+  EXPECT_EQ(app::describeStartFailures(c), "");
+  c.connect_cycles = 5000;  // waiting alone is not a failure to start
+  EXPECT_EQ(app::describeStartFailures(c), "");
+  c.pose_jumps = 12;
+  c.startup_restarts = 3;
+  const std::string m = app::describeStartFailures(c);
+  EXPECT_EQ(m.rfind(" after 12 pose jumps, 3 start-up restarts (pose jumps: the haptic robot does "
+                    "not follow the flange targets",
+                    0),
+            0u)
+      << m;
+  EXPECT_TRUE(contains(m, "; start-up restarts: the samples went stale")) << m;
+  c = NodeCounters{};
+  c.device_restarts = 2;
+  EXPECT_EQ(app::describeStartFailures(c), " after 2 device restarts");
 }
 
 TEST(Ros2Report, TheDomainAndUriComeFromTheEnvironmentAsTheDeviceReadsThem) {

@@ -40,6 +40,23 @@ void printUdpLink(std::ostream& out, const DeviceLinkStats& l, const RoundTripRe
 
 }  // namespace
 
+std::string describeStartFailures(const NodeCounters& c) {
+  std::string counts, hints;
+  auto add = [&](std::uint64_t n, const char* what, const char* hint) {
+    if (n == 0) return;
+    counts += (counts.empty() ? " after " : ", ") + std::to_string(n) + " " + what;
+    if (*hint != '\0') hints += std::string(hints.empty() ? " (" : "; ") + hint;
+  };
+  add(c.pose_jumps, "pose jumps",
+      "pose jumps: the haptic robot does not follow the flange targets; check that its "
+      "controller is active and takes them, and that the twin's start pose is within its reach");
+  add(c.startup_restarts, "start-up restarts",
+      "start-up restarts: the samples went stale or the device reported a fault during the ramp "
+      "or the tare");
+  add(c.device_restarts, "device restarts", "");
+  return hints.empty() ? counts : counts + hints + ")";
+}
+
 Ros2Report makeRos2Report(int domain_id) {
   Ros2Report r;
   r.domain_id = resolveRos2DomainId(domain_id);  // as the device resolved it
@@ -120,34 +137,38 @@ Json NodeReport::toJson() const {
              {{"step_limited", step_limited},
               {"speed_limited", speed_limited},
               {"rejected", setpoints_rejected}}}};
-  // The flat numbers first (tools read them as a flat object), then the reasons.
+  // The flat numbers first (tools read them as a flat object), then the reasons. The keys of
+  // one device only (UDP's sessions, hellos, datagrams; DDS's poses and frame_id checks) are in
+  // its report only: a zero there would read as measured. rejected_total is every sample
+  // rejected, whatever the device counts it by.
   Json link_json = {{"received", l.received},
                     {"rejected", l.rejected},
-                    {"duplicates", l.duplicates},
-                    {"stale", l.stale},
-                    {"lost", l.lost},
-                    {"foreign", l.foreign},
                     {"sent", l.sent},
                     {"send_errors", l.send_errors},
-                    {"rejected_total", l.rejects.total()},
-                    {"sessions_started", l.sessions_started},
-                    {"sessions_ended", l.sessions_ended},
-                    {"hellos", l.hellos},
-                    {"hello_send_errors", l.hello_send_errors},
-                    {"reconnects", l.reconnects},
-                    {"drain_limited", l.drain_limited},
-                    {"kernel_drops", l.kernel_drops},
-                    {"receive_buffer_bytes", l.receive_buffer_bytes},
-                    {"drain_bound", l.drain_bound},
-                    {"rejected_by_reason", malformedJson(l.rejects)},
-                    {"rejects", rejectsJson(l.rejects)},
-                    {"refusals", refusalsJson(l.refusals)}};
+                    {"rejected_total", ros2 ? l.rejected : l.rejects.total()}};
   if (ros2) {
     link_json["poses_received"] = l.poses_received;
     link_json["wrong_frame"] = l.wrong_frame;
     link_json["missing_joints"] = l.missing_joints;
     link_json["non_finite"] = l.non_finite;
     link_json["viewer_published"] = l.viewer_published;
+  } else {
+    link_json.update(Json{{"duplicates", l.duplicates},
+                          {"stale", l.stale},
+                          {"lost", l.lost},
+                          {"foreign", l.foreign},
+                          {"sessions_started", l.sessions_started},
+                          {"sessions_ended", l.sessions_ended},
+                          {"hellos", l.hellos},
+                          {"hello_send_errors", l.hello_send_errors},
+                          {"reconnects", l.reconnects},
+                          {"drain_limited", l.drain_limited},
+                          {"kernel_drops", l.kernel_drops},
+                          {"receive_buffer_bytes", l.receive_buffer_bytes},
+                          {"drain_bound", l.drain_bound},
+                          {"rejected_by_reason", malformedJson(l.rejects)},
+                          {"rejects", rejectsJson(l.rejects)},
+                          {"refusals", refusalsJson(l.refusals)}});
   }
   if (has_round_trip) {
     link_json["round_trip"] = {{"count", round_trip.count},

@@ -68,4 +68,9 @@ NodeReport makeNodeReport(const HapticNode& node, const HapticDevice& device,
                           const CycleStats& stats, const RealtimeStatus& realtime,
                           std::uint64_t rows_written);
 
+/// What kept the node from starting although samples came, for the connect-timeout message: ""
+/// when none of these counters is non-zero, else " after 12 pose jumps, 3 start-up restarts"
+/// with the fix where one is clear ("pose jumps: the haptic robot does not follow ...").
+std::string describeStartFailures(const NodeCounters& c);
+
 }  // namespace haptictwin::app
