@@ -4,6 +4,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -16,6 +17,7 @@
 #include "haptictwin/ros2/ros2_domain.hpp"
 #include "haptictwin/ros2/ros2_names.hpp"
 #include "haptictwin/ros2/ros2_robot_description.hpp"
+#include "haptictwin/visual/visual_model.hpp"
 
 namespace haptictwin {
 namespace {
@@ -339,6 +341,58 @@ TEST(Ros2RobotDescription, PrimitivesAndPrismaticLimits) {
   EXPECT_EQ(scaled->joints_.at("j")->limits->lower, 0.3 * -0.2);
   EXPECT_EQ(scaled->joints_.at("j")->limits->velocity, 0.3 * 0.5);
   EXPECT_EQ(scaled->joints_.at("j")->limits->effort, 10.0);
+}
+
+// Every mesh filename of a description, in order.
+std::vector<std::string> meshFilenames(const std::string& urdf_text) {
+  std::vector<std::string> out;
+  const urdf::ModelInterfaceSharedPtr model = parse(urdf_text);
+  for (const auto& [name, link] : model->links_) {
+    for (const auto& visual : link->visual_array) {
+      if (const auto* mesh = dynamic_cast<const urdf::Mesh*>(visual->geometry.get())) {
+        out.push_back(mesh->filename);
+      }
+    }
+    for (const auto& collision : link->collision_array) {
+      if (const auto* mesh = dynamic_cast<const urdf::Mesh*>(collision->geometry.get())) {
+        out.push_back(mesh->filename);
+      }
+    }
+  }
+  return out;
+}
+
+// RViz2 resolves package:// and file:// URIs only, never a path relative to the URDF it never
+// read: the built-in Panda's relative meshes become absolute file:// URIs of existing files.
+TEST(Ros2RobotDescription, MeshPathsBecomeAbsoluteFileUris) {
+  const VisualOptions meshes{"", defaultMeshSearchPath()};
+  for (double scale : {1.0, 2.5}) {
+    const RobotDescription d = makeRobotDescription(getBuiltinModel("panda").urdf, scale, meshes);
+    EXPECT_TRUE(d.warnings.empty()) << d.warnings.front();
+    const std::vector<std::string> files = meshFilenames(d.urdf);
+    ASSERT_FALSE(files.empty());
+    for (const std::string& uri : files) {
+      ASSERT_EQ(uri.rfind("file:///", 0), 0u) << uri;
+      EXPECT_TRUE(std::filesystem::is_regular_file(uri.substr(7))) << uri;
+    }
+  }
+}
+
+TEST(Ros2RobotDescription, UrisAreKeptAndAMeshNotFoundIsNamed) {
+  const std::string urdf = R"(<robot name="r">
+  <link name="a"><visual><geometry><mesh filename="package://pkg/meshes/a.stl"/></geometry></visual>
+    <visual><geometry><mesh filename="https://example.org/b.stl"/></geometry></visual>
+    <collision><geometry><mesh filename="no/such/mesh.stl"/></geometry></collision></link>
+</robot>)";
+  const RobotDescription d = makeRobotDescription(urdf, 1.0, VisualOptions{"", {}});
+  EXPECT_EQ(d.urdf, urdf);  // nothing rewritten, nothing scaled: the text itself
+  ASSERT_EQ(d.warnings.size(), 1u);
+  EXPECT_NE(d.warnings[0].find("'no/such/mesh.stl' of link 'a' (collision)"), std::string::npos)
+      << d.warnings[0];
+  const RobotDescription scaled = makeRobotDescription(urdf, 2.0, VisualOptions{"", {}});
+  EXPECT_EQ(meshFilenames(scaled.urdf),
+            (std::vector<std::string>{"package://pkg/meshes/a.stl", "https://example.org/b.stl",
+                                      "no/such/mesh.stl"}));
 }
 
 TEST(Ros2RobotDescription, RefusesNonUrdfAndBadScales) {

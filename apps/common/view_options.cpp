@@ -50,6 +50,17 @@ void addViewOptions(po::options_description& desc, ViewOptions& v) {
   addOptions(desc, viewOptionTable(), v);
 }
 
+VisualOptions meshLookup(const ModelOptions& mo, const ViewOptions& v) {
+  VisualOptions vo;
+  if (!mo.urdf.empty()) vo.urdf_dir = std::filesystem::path(mo.urdf).parent_path().string();
+  std::stringstream extra(v.mesh_path);
+  for (std::string dir; std::getline(extra, dir, ':');) {
+    if (!dir.empty()) vo.search_path.push_back(dir);
+  }
+  for (const std::string& dir : defaultMeshSearchPath()) vo.search_path.push_back(dir);
+  return vo;
+}
+
 std::unique_ptr<TwinViewer> openViewer(const ModelOptions& mo,
                                        std::shared_ptr<const RobotModel> model,
                                        const ViewOptions& v, const std::string& title,
@@ -63,14 +74,8 @@ std::unique_ptr<TwinViewer> openViewer(const ModelOptions& mo,
       throw std::invalid_argument(std::string("--web-max-connections: ") + e.what());
     }
   }
-  VisualOptions vo;
+  const VisualOptions vo = meshLookup(mo, v);
   const std::string urdf_text = readModelUrdf(mo);
-  if (!mo.urdf.empty()) vo.urdf_dir = std::filesystem::path(mo.urdf).parent_path().string();
-  std::stringstream extra(v.mesh_path);
-  for (std::string dir; std::getline(extra, dir, ':');) {
-    if (!dir.empty()) vo.search_path.push_back(dir);
-  }
-  for (const std::string& dir : defaultMeshSearchPath()) vo.search_path.push_back(dir);
   const VisualModel visuals = loadVisualModel(*model, urdf_text, vo);
   for (const std::string& w : visuals.warnings) log << "warning: " << w << "\n";
   ViewerOptions options;

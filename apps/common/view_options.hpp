@@ -33,6 +33,10 @@ struct ViewOptions {
 const OptionTable<ViewOptions>& viewOptionTable();
 void addViewOptions(boost::program_options::options_description& desc, ViewOptions& v);
 
+/// Where the model's meshes are looked up: the URDF file's directory (none for a built-in model),
+/// then --mesh-path, then defaultMeshSearchPath().
+VisualOptions meshLookup(const ModelOptions& model_options, const ViewOptions& v);
+
 /// Loads the model's visuals (warnings to `log`) and opens the requested views; null when none
 /// was asked for. Prints the browser view's URL.
 std::unique_ptr<TwinViewer> openViewer(const ModelOptions& model_options,

@@ -2,9 +2,11 @@
 
 #include <tinyxml.h>
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -56,21 +58,95 @@ void scaleGeometry(TiXmlElement* geometry, double scale) {
   }
 }
 
-}  // namespace
-
-std::string makeRobotDescription(const std::string& urdf_text, double scale) {
-  if (!std::isfinite(scale) || scale <= 0.0) {
-    throw std::invalid_argument("robot description: the scale " + std::to_string(scale) +
-                                " must be finite and > 0");
+bool hasScheme(const std::string& uri, const char* scheme) {
+  const size_t n = std::strlen(scheme);
+  if (uri.size() < n) return false;
+  for (size_t i = 0; i < n; ++i) {
+    if (std::tolower(static_cast<unsigned char>(uri[i])) != scheme[i]) return false;
   }
-  detail::parseUrdfText(urdf_text, kSource);  // refuses what is not URDF, as the loader does
-  if (scale == 1.0) return urdf_text;
-  TiXmlDocument doc;
+  return true;
+}
+
+// A URI RViz2's resource retriever reads as it is.
+bool isPortableUri(const std::string& uri) {
+  for (const char* scheme : {"package://", "file://", "http://", "https://"}) {
+    if (hasScheme(uri, scheme)) return true;
+  }
+  return false;
+}
+
+// Every mesh filename of `robot` that is a path rewritten to the file:// URI of the file it
+// names. Returns whether one was.
+bool makeMeshUrisAbsolute(TiXmlElement* robot, const VisualOptions& meshes,
+                          std::vector<std::string>& warnings) {
+  bool changed = false;
+  for (TiXmlElement* link = robot->FirstChildElement("link"); link != nullptr;
+       link = link->NextSiblingElement("link")) {
+    for (const char* part : {"visual", "collision"}) {
+      for (TiXmlElement* e = link->FirstChildElement(part); e != nullptr;
+           e = e->NextSiblingElement(part)) {
+        TiXmlElement* geometry = e->FirstChildElement("geometry");
+        TiXmlElement* mesh = geometry ? geometry->FirstChildElement("mesh") : nullptr;
+        const char* filename = mesh ? mesh->Attribute("filename") : nullptr;
+        if (filename == nullptr || isPortableUri(filename)) continue;
+        const std::string path = resolveMeshFile(filename, meshes);
+        if (path.empty()) {
+          warnings.push_back(std::string(kSource) + ": the mesh '" + filename + "' of link '" +
+                             link->Attribute("name") + "' (" + part +
+                             ") is no file (give its directory with --mesh-path); a viewer "
+                             "will not find it either");
+          continue;
+        }
+        std::error_code ec;
+        const std::filesystem::path absolute = std::filesystem::absolute(path, ec);
+        mesh->SetAttribute("filename",
+                           "file://" + (ec ? path : absolute.lexically_normal().string()));
+        changed = true;
+      }
+    }
+  }
+  return changed;
+}
+
+TiXmlElement* parseRobot(TiXmlDocument& doc, const std::string& urdf_text) {
   doc.Parse(urdf_text.c_str());
   TiXmlElement* robot = doc.RootElement();
   if (doc.Error() || robot == nullptr) {
     throw ModelError(std::string(kSource) + ": " + doc.ErrorDesc());
   }
+  return robot;
+}
+
+void checkScale(double scale) {
+  if (!std::isfinite(scale) || scale <= 0.0) {
+    throw std::invalid_argument("robot description: the scale " + std::to_string(scale) +
+                                " must be finite and > 0");
+  }
+}
+
+std::string print(const TiXmlDocument& doc) {
+  TiXmlPrinter printer;
+  doc.Accept(&printer);
+  return printer.CStr();
+}
+
+}  // namespace
+
+RobotDescription makeRobotDescription(const std::string& urdf_text, double scale,
+                                      const VisualOptions& meshes) {
+  RobotDescription d;
+  d.urdf = makeRobotDescription(urdf_text, scale);
+  TiXmlDocument doc;
+  if (makeMeshUrisAbsolute(parseRobot(doc, d.urdf), meshes, d.warnings)) d.urdf = print(doc);
+  return d;
+}
+
+std::string makeRobotDescription(const std::string& urdf_text, double scale) {
+  checkScale(scale);
+  detail::parseUrdfText(urdf_text, kSource);  // refuses what is not URDF, as the loader does
+  if (scale == 1.0) return urdf_text;
+  TiXmlDocument doc;
+  TiXmlElement* robot = parseRobot(doc, urdf_text);
   for (TiXmlElement* joint = robot->FirstChildElement("joint"); joint != nullptr;
        joint = joint->NextSiblingElement("joint")) {
     scaleOrigin(joint, scale);
@@ -92,9 +168,7 @@ std::string makeRobotDescription(const std::string& urdf_text, double scale) {
       }
     }
   }
-  TiXmlPrinter printer;
-  doc.Accept(&printer);
-  return printer.CStr();
+  return print(doc);
 }
 
 }  // namespace haptictwin

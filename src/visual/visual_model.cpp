@@ -386,6 +386,10 @@ std::vector<LinkPlacement> placeUrdfLinks(const RobotModel& model, const std::st
   return out;
 }
 
+std::string resolveMeshFile(const std::string& uri, const VisualOptions& options) {
+  return resolveUri(uri, options).path;
+}
+
 VisualModel loadVisualModel(const RobotModel& model, const std::string& urdf_text,
                             const VisualOptions& options) {
   const std::string source = shownPath(model.getSource());

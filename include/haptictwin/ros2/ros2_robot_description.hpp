@@ -4,6 +4,9 @@
 #pragma once
 
 #include <string>
+#include <vector>
+
+#include "haptictwin/visual/visual_model.hpp"
 
 namespace haptictwin {
 
@@ -13,5 +16,21 @@ namespace haptictwin {
 /// Throws ModelError when the text is not URDF, std::invalid_argument for a scale that is not
 /// finite and > 0.
 std::string makeRobotDescription(const std::string& urdf_text, double scale);
+
+/// The twin's robot description and what could not be made portable in it.
+struct RobotDescription {
+  std::string urdf;
+  /// One line per mesh filename left as it was because it resolves to no file.
+  std::vector<std::string> warnings;
+};
+
+/// makeRobotDescription(urdf_text, scale) with every mesh filename that is not a package://,
+/// file:// or http(s):// URI (a relative or absolute path) rewritten to the absolute file:// URI
+/// of the file it names, resolved as the visual model resolves meshes (resolveMeshFile with
+/// `meshes`: the URDF file's directory, the mesh search path): RViz2's resource retriever cannot
+/// resolve a path relative to a URDF it never read. Text unchanged when nothing is scaled or
+/// rewritten. Throws as makeRobotDescription.
+RobotDescription makeRobotDescription(const std::string& urdf_text, double scale,
+                                      const VisualOptions& meshes);
 
 }  // namespace haptictwin

@@ -79,6 +79,12 @@ struct VisualOptions {
   std::vector<std::string> search_path;
 };
 
+/// The file that a URDF mesh filename `uri` names, resolved exactly as loadVisualModel resolves
+/// it (package://, model://, file://, absolute or relative paths against `options`): an existing
+/// file's path (absolute when the URDF directory or search path is), or "" when no candidate
+/// exists or the URI cannot be resolved (malformed, unsupported scheme).
+std::string resolveMeshFile(const std::string& uri, const VisualOptions& options);
+
 /// Loads every visual of `urdf_text` (the URDF `model` was loaded from, with the same chain) and
 /// attaches it to the model's bodies. Throws ModelError only when the URDF does not parse or a
 /// link or joint of the model's chain is not in it (a programming error: the text is not the
