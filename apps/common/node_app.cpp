@@ -259,10 +259,16 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
     device = std::move(sim);
   } else if (o.device == kRos2Device) {
     // The twin for viewers: its URDF scaled as the twin's chain is, its links placed in H.
-    device = std::make_unique<Ros2HapticDevice>(
-        o.ros2, loaded.model,
-        makeRobotDescription(readModelUrdf(o.twin.model), loaded.model->getScale()),
-        twin.getPlacement().X_HR);
+    Ros2DeviceConfig ros2 = o.ros2;
+    ros2.reconnect_timeout_s = o.node.resolved().reconnect_timeout_s;  // as the UDP link's
+    // Its meshes as file:// URIs, found where the views find them (RViz2 cannot resolve a
+    // path relative to a URDF file it never read).
+    const RobotDescription description = makeRobotDescription(
+        readModelUrdf(o.twin.model), loaded.model->getScale(), meshLookup(o.twin.model, o.view));
+    for (const std::string& w : description.warnings)
+      out << "haptictwin-node: warning: " << w << "\n";
+    device = std::make_unique<Ros2HapticDevice>(ros2, loaded.model, description.urdf,
+                                                twin.getPlacement().X_HR);
   } else {
     const HostPort device_at = parseHostPort("device", o.device.substr(4));
     const HostPort bind_at = parseHostPort("bind", o.bind);
@@ -318,7 +324,8 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
   std::string connect_failure;  // why no usable sample came within the connect timeout
   if (node.hasConnectTimedOut()) {
     connect_failure = "no usable sample from " + std::string(device->getName()) + " within " +
-                      shortestText(o.node.connect_timeout_s) + " s (--connect-timeout)";
+                      shortestText(o.node.connect_timeout_s) + " s (--connect-timeout)" +
+                      describeStartFailures(node.getCounters());
     std::string why;
     if (const auto* udp = dynamic_cast<const UdpHapticDevice*>(device.get())) {
       why = udp->describeConnectFailure();

@@ -72,10 +72,12 @@ OptionTable<N> safetyPart() {
       numberEntry<N>("max-pose-jump-rot", HT_MEMBER(N, max_pose_jump_rad), "rad",
                      "... or turned farther than this; 0: min(max-step-rot * rate, "
                      "max-speed-rot) * watchdog"),
-      numberEntry<N>("reconnect-timeout", HT_MEMBER(N, reconnect_timeout_s), "s",
-                     ("UDP: no sample taken for this long, a new handshake, ramp and tare; 0: " +
-                      shortestText(kReconnectWatchdogs) + " * watchdog")
-                         .c_str()),
+      numberEntry<N>(
+          "reconnect-timeout", HT_MEMBER(N, reconnect_timeout_s), "s",
+          ("UDP: no sample taken for this long, a new handshake, ramp and tare; ROS 2: no "
+           "wrench for this long ends the session (device lost); 0: " +
+           shortestText(kReconnectWatchdogs) + " * watchdog")
+              .c_str()),
   };
   return concat(concat(concat(watch, project(limits, &N::limits)), project(ramp, &N::ramp)), path);
 }
