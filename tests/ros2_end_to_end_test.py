@@ -3,7 +3,7 @@
 
 Usage: ros2_end_to_end_test.py SCENARIO --node NODE --peer PEER --batch BATCH
 Scenarios: closed-loop (10 s, replayed bit for bit in batch), reliable, best-effort-pose,
-silent-sensor, wrong-frame, sigterm, wire-names (tshark). Run under tests/dds_test_domain.sh
+silent-sensor, wrong-frame, sigterm, driver-lost, wire-names (tshark). Run under tests/dds_test_domain.sh
 (ROS_DOMAIN_ID of this process's own, CYCLONEDDS_URI = the loopback configuration); prints
 "ros2 <scenario> ok" on success, exits 77 when a capture is not permitted (ctest: skipped).
 Every wait is bounded; nothing is asserted about how fast anything was.
@@ -134,9 +134,13 @@ def check_replay(run, summary):
     h, rows = read_csv(run.path("run.csv"))
     hr, replay = read_csv(run.path("replay.csv"))
     check(len(replay) == len(rows), f"replay has {len(replay)} rows, the node's CSV {len(rows)}")
-    q_columns = [c for c in h if c.startswith("q_") or c.startswith("qd_")]
-    check(len(q_columns) == 14, f"joint columns: {q_columns}")
-    for name in q_columns:
+    # Every column both write, by name: the joints and every other state the replay recomputes.
+    shared = [c for c in h if c in hr]
+    q_columns = [c for c in shared if c.startswith("q_") or c.startswith("qd_")]
+    check(len(q_columns) == 14, f"joint columns shared: {q_columns}")
+    check(len(shared) == len(hr), f"replay columns not in the node's CSV: "
+                                  f"{[c for c in hr if c not in h]}")
+    for name in shared:
         a, b = column(h, rows, name), column(hr, replay, name)
         differing = sum(x != y for x, y in zip(a, b))
         check(differing == 0, f"{name}: {differing} rows differ between the node and the replay")
@@ -255,6 +259,25 @@ def sigterm(run):
     check_replay(run, summary)
 
 
+def driver_lost(run):
+    """A driver that dies after some rendering: the device ends its session after
+    --reconnect-timeout with no wrench, the node ends by itself at --connect-timeout with exit 1,
+    "device_lost" in its JSON, and the recording up to the loss kept."""
+    peer = run.peer(["--setpoint-timeout", HANG_TIMEOUT], bound_s=8)
+    node = run.node(["--duration", "0", "--connect-timeout", "2"])
+    run.wait_for_line(peer, "gripped", 60)
+    rc = run.wait(peer, 20, "haptictwin-ros2-peer")
+    check(rc == 0, f"the peer's checks failed (exit {rc}):\n{run.log(peer)}")
+    # Bound: the peer is gone, so reconnect (1 s) + connect (2 s) timeouts, plus this VM's stalls.
+    rc = run.wait(node, 30, "haptictwin-node after the driver died")
+    check(rc == 1, f"haptictwin-node exited {rc}, not 1:\n{run.log(node)}")
+    check("the device was lost after" in run.log(node), f"no loss said:\n{run.log(node)}")
+    summary = load_json(run.path("run.json"))
+    check(summary["node"]["device_lost"] is True, "the node's JSON says device_lost false")
+    check(summary["node"]["rendering_cycles"] > 0, "nothing rendered before the loss")
+    check_session_whole(run, summary)
+
+
 # What ROS 2 expects on the wire (rmw_cyclonedds): topic "rt/<name>", type
 # "<pkg>::msg::dds_::<Type>_".
 EXPECTED_WIRE = {
@@ -322,6 +345,7 @@ SCENARIOS = {
     "silent-sensor": silent_sensor,
     "wrong-frame": wrong_frame,
     "sigterm": sigterm,
+    "driver-lost": driver_lost,
     "wire-names": wire_names,
 }
 

@@ -292,47 +292,53 @@ int main(int argc, char** argv) {
     bool grip = false;
     const auto decimation = static_cast<std::uint64_t>(std::lround(o.rate_hz / o.publish_rate_hz));
     PeriodicClock clock(static_cast<std::int64_t>(std::llround(1e9 * period_s)));
-    clock.start();
     const std::int64_t t0 = monotonicNow_ns();
-    for (;;) {
-      clock.waitNext();
-      const std::int64_t now = monotonicNow_ns();
-      if (stop.load() || (now - t0) * 1e-9 > o.duration_s) break;
-      {
-        std::lock_guard<std::mutex> lock(box.mutex);
-        if (box.count != targets_used) {
-          targets_used = box.count;
-          command.X_HF_setpoint = box.X_HF;
-          last_target_ns = now;
+    // A failure in the loop still stops and joins the receiver and writes the report.
+    std::string loop_error;
+    try {
+      clock.start();
+      for (;;) {
+        clock.waitNext();
+        const std::int64_t now = monotonicNow_ns();
+        if (stop.load() || (now - t0) * 1e-9 > o.duration_s) break;
+        {
+          std::lock_guard<std::mutex> lock(box.mutex);
+          if (box.count != targets_used) {
+            targets_used = box.count;
+            command.X_HF_setpoint = box.X_HF;
+            last_target_ns = now;
+          }
         }
+        if (last_target_ns >= 0) {
+          const double silence_s = (now - last_target_ns) * 1e-9;
+          if (o.exit_after_silence_s > 0.0 && silence_s > o.exit_after_silence_s) break;
+          // A person waits for the robot to come to rest (the ramp's end and the tare) to grip.
+          if (still_since_ns < 0 || !isStill(command.X_HF_setpoint, still_ref)) {
+            still_ref = command.X_HF_setpoint;
+            still_since_ns = now;
+          }
+          if (!grip && (now - still_since_ns) * 1e-9 >= o.grip_after_still_s) {
+            grip = true;
+            grip_ns = now;
+            std::cout << "haptictwin-ros2-peer: gripped at " << (now - t0) * 1e-9 << " s after "
+                      << targets_used << " targets" << std::endl;  // the SIGTERM test waits for it
+          }
+          // No target for the timeout: hold still (a controller's own safety), as the bridge does.
+          command.state = silence_s > o.setpoint_timeout_s
+                              ? NodeState::kConnecting
+                              : (grip ? NodeState::kRendering : NodeState::kRamping);
+          station.applyCommand(command);
+        }
+        station.step();
+        if (steps++ % decimation == 0) publisher.publish(station, sent);
       }
-      if (last_target_ns >= 0) {
-        const double silence_s = (now - last_target_ns) * 1e-9;
-        if (o.exit_after_silence_s > 0.0 && silence_s > o.exit_after_silence_s) break;
-        // A person waits for the robot to come to rest (the ramp's end and the tare) to grip.
-        if (still_since_ns < 0 || !isStill(command.X_HF_setpoint, still_ref)) {
-          still_ref = command.X_HF_setpoint;
-          still_since_ns = now;
-        }
-        if (!grip && (now - still_since_ns) * 1e-9 >= o.grip_after_still_s) {
-          grip = true;
-          grip_ns = now;
-          std::cout << "haptictwin-ros2-peer: gripped at " << (now - t0) * 1e-9 << " s after "
-                    << targets_used << " targets" << std::endl;  // the SIGTERM test waits for it
-        }
-        // No target for the timeout: hold still (a controller's own safety), as the bridge does.
-        command.state = silence_s > o.setpoint_timeout_s
-                            ? NodeState::kConnecting
-                            : (grip ? NodeState::kRendering : NodeState::kRamping);
-        station.applyCommand(command);
-      }
-      station.step();
-      if (steps++ % decimation == 0) publisher.publish(station, sent);
+    } catch (const std::exception& e) {
+      loop_error = app::describeFailure(e);
     }
     done = true;
     receiver.join();
 
-    bool ok = true;
+    bool ok = loop_error.empty();
     nlohmann::json report;
     report["domain"] = dds.domain;
     report["sent"] = {{"wrenches", sent.wrenches},
@@ -360,6 +366,7 @@ int main(int argc, char** argv) {
                          {"gripped", station.isGripped()},
                          {"grip_at_s", grip_ns < 0 ? -1.0 : (grip_ns - t0) * 1e-9},
                          {"hand_time_s", station.getHandTime_s()}};
+    if (!loop_error.empty()) report["error"] = loop_error;
     report["ok"] = ok;
     if (!o.report.empty()) {
       std::ofstream out(o.report);
@@ -370,6 +377,10 @@ int main(int argc, char** argv) {
               << " poses sent, " << received.targets.passed + received.targets.failed
               << " targets received; checks " << (ok ? "passed" : "FAILED") << std::endl;
     if (!ok) std::cerr << "haptictwin-ros2-peer: " << report["checks"].dump() << "\n";
+    if (!loop_error.empty()) {
+      std::cerr << "haptictwin-ros2-peer: " << loop_error << "\n";
+      return 2;
+    }
     return ok ? 0 : 1;
   } catch (const std::exception& e) {
     std::cerr << "haptictwin-ros2-peer: " << app::describeFailure(e) << "\n";

@@ -22,7 +22,8 @@ struct PeerOptions {
   std::string pose_source = "joint-states";        ///< "joint-states" or "pose"
   std::string joint_state_topic = "/joint_states";
   std::string pose_topic = "/tcp_pose_broadcaster/pose";
-  std::string base_frame = "base";  ///< H (ur_description's base): the pose's frame_id, the target's expected one
+  std::string base_frame =
+      "base";  ///< H (ur_description's base): the pose's frame_id, the target's expected one
   std::string target_topic = "/cartesian_motion_controller/target_frame";
   std::string twin_joint_state_topic = "/haptictwin/joint_states";
   std::string tf_topic = "/tf";
