@@ -70,7 +70,7 @@ foreach(name IN ITEMS test_ros2_config test_ros2_device)
     haptictwin_test_support haptictwin_alloc_counter GTest::gtest_main PkgConfig::URDFDOM)
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src/ros2)
   target_compile_options(${name} PRIVATE ${HAPTICTWIN_WARNINGS})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60 LABELS ros2
     ENVIRONMENT "CYCLONEDDS_URI=file://${CMAKE_SOURCE_DIR}/tests/cyclonedds-loopback.xml")
 endforeach()
 

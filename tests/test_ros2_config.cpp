@@ -150,6 +150,13 @@ TEST(Ros2DeviceConfig, ValidateNamesTheField) {
             std::string::npos);
   EXPECT_NE(refusal([](Ros2DeviceConfig& c) { c.max_pose_age_s = 0.0; }).find("max_pose_age_s"),
             std::string::npos);
+  EXPECT_NE(
+      refusal([](Ros2DeviceConfig& c) { c.reconnect_timeout_s = 0.0; }).find("reconnect_timeout_s"),
+      std::string::npos);
+  EXPECT_NE(refusal([](Ros2DeviceConfig& c) {
+              c.reconnect_timeout_s = std::numeric_limits<double>::quiet_NaN();
+            }).find("reconnect_timeout_s"),
+            std::string::npos);
 }
 
 // ---- The haptic robot's forward kinematics from a JointState --------------------------------
@@ -214,6 +221,18 @@ TEST_F(HapticRobotKinematicsTest, MissingJointAndNonFiniteAreRefused) {
   EXPECT_EQ(kinematics.calcX_HF(names.data(), 6, positions.data(), 6, X_HF, &missing),
             HapticRobotKinematics::Result::kNonFinite);
   EXPECT_TRUE(X_HF.isApprox(Eigen::Isometry3d::Identity()));  // untouched
+}
+
+TEST(HapticRobotModel, RosBaseFrameIsUrDescriptionsBaseForTheBuiltinUr16eElseTheBaseLink) {
+  Ros2DeviceConfig config;
+  EXPECT_EQ(rosBaseFrameName(loadHapticRobotModel(config)), "base");
+  config.robot_model = "scara";
+  const RobotModel scara = loadHapticRobotModel(config);
+  EXPECT_EQ(rosBaseFrameName(scara), scara.getBaseLink());
+  // The ur16e from another source, or from another base link, is not the DH base.
+  config.robot_model = "ur16e";
+  config.robot_base_link = "shoulder_link";
+  EXPECT_EQ(rosBaseFrameName(loadHapticRobotModel(config)), "shoulder_link");
 }
 
 TEST(HapticRobotModel, LinksAndFileFromTheConfig) {

@@ -6,10 +6,16 @@
 #include <gtest/gtest.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <pthread.h>
+#include <signal.h>
+
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <limits>
 #include <map>
@@ -83,6 +89,16 @@ class Ros2DeviceTest : public ::testing::Test {
     device = std::make_unique<Ros2HapticDevice>(config, twin, twin_urdf, X_HR);
   }
 
+  // What makeDevice() throws as std::invalid_argument ("" when it throws nothing).
+  std::string makeDeviceRefusal() {
+    try {
+      makeDevice();
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "";
+  }
+
   dds_entity_t topic(const dds_topic_descriptor_t& descriptor, const std::string& ros_topic) {
     const dds_entity_t t = dds_create_topic(ros.get(), &descriptor,
                                             toDdsTopicName(ros_topic).c_str(), nullptr, nullptr);
@@ -128,14 +144,15 @@ class Ros2DeviceTest : public ::testing::Test {
   }
 
   // Pose and wrench writers (reliable), matched, and one pose (kPosition, kRotation) taken by
-  // the device; returns the wrench writer.
-  dds_entity_t startPoseAndWrench() {
+  // the device; returns the wrench writer (and the pose writer in `pose_writer`, if given).
+  dds_entity_t startPoseAndWrench(dds_entity_t* pose_writer = nullptr) {
     const dds_entity_t pose = writer(geometry_msgs_msg_dds__PoseStamped__desc, config.pose_topic);
     const dds_entity_t wrench =
         writer(geometry_msgs_msg_dds__WrenchStamped__desc, config.wrench_topic);
     EXPECT_TRUE(waitFor([&] { return matched(pose) && matched(wrench); }));
     writePose(pose, kPosition, kRotation, "base");
     EXPECT_TRUE(waitFor([&] { return device->getLinkStats().poses_received == 1; }));
+    if (pose_writer != nullptr) *pose_writer = pose;
     return wrench;
   }
 
@@ -254,6 +271,10 @@ TEST_F(Ros2DeviceTest, WrongWrenchFrameIsRefusedCountedAndNeverPolled) {
   EXPECT_NE(why.find("'tool0'"), std::string::npos) << why;
   EXPECT_NE(why.find("rt" + config.wrench_topic), std::string::npos) << why;
   EXPECT_NE(why.find("geometry_msgs::msg::dds_::WrenchStamped_"), std::string::npos) << why;
+  // The option to set, and that the frame must be F whatever its name.
+  EXPECT_NE(why.find("'tool0' (--ros2-sensor-frame) is expected"), std::string::npos) << why;
+  EXPECT_NE(why.find("must be the flange F"), std::string::npos) << why;
+  EXPECT_EQ(why.find("frame option"), std::string::npos) << why;
 
   // A good wrench, then a wrong-frame one with other values: the reading keeps the good one.
   writeWrench(wrench, kWrench, "tool0");
@@ -288,15 +309,14 @@ TEST_F(Ros2DeviceTest, PoseInAnotherFrameOrNotAUnitQuaternionIsRefused) {
   ASSERT_TRUE(waitFor([&] { return device->getLinkStats().wrong_frame == 1; }));
   const std::string why = device->describeConnectFailure();
   EXPECT_NE(why.find("'world'"), std::string::npos) << why;
-  EXPECT_NE(why.find("'base'"), std::string::npos) << why;
+  EXPECT_NE(why.find("'base' (--ros2-base-frame) is expected"), std::string::npos) << why;
+  EXPECT_NE(why.find("base frame H"), std::string::npos) << why;
   // |q|^2 - 1 twice the tolerance: refused; half of it: normalised and taken.
   const double tolerance = Ros2HapticDevice::kMaxQuaternionNormSquaredError;
-  writePose(pose, kPosition, Eigen::Quaterniond(std::sqrt(1 + 2 * tolerance), 0, 0, 0),
-            "base");
+  writePose(pose, kPosition, Eigen::Quaterniond(std::sqrt(1 + 2 * tolerance), 0, 0, 0), "base");
   ASSERT_TRUE(waitFor([&] { return device->getLinkStats().non_finite == 1; }));
   EXPECT_EQ(device->getLinkStats().poses_received, 0u);
-  writePose(pose, kPosition, Eigen::Quaterniond(std::sqrt(1 + tolerance / 2), 0, 0, 0),
-            "base");
+  writePose(pose, kPosition, Eigen::Quaterniond(std::sqrt(1 + tolerance / 2), 0, 0, 0), "base");
   ASSERT_TRUE(waitFor([&] { return device->getLinkStats().poses_received == 1; }));
   EXPECT_EQ(device->getLinkStats().rejected, 2u);
 }
@@ -355,15 +375,19 @@ TEST_F(Ros2DeviceTest, BestEffortReaderTakesBothReliableAndBestEffortPublishers)
   const dds_entity_t pose = writer(geometry_msgs_msg_dds__PoseStamped__desc, config.pose_topic);
   const dds_entity_t best_effort = writer(geometry_msgs_msg_dds__WrenchStamped__desc,
                                           config.wrench_topic, {Ros2Reliability::kBestEffort});
-  const dds_entity_t reliable = writer(geometry_msgs_msg_dds__WrenchStamped__desc,
-                                       config.wrench_topic, {Ros2Reliability::kReliable});
-  ASSERT_TRUE(waitFor([&] { return matched(pose) && matched(best_effort) && matched(reliable); }));
+  ASSERT_TRUE(waitFor([&] { return matched(pose) && matched(best_effort); }));
   writePose(pose, kPosition, kRotation, "base");
   ASSERT_TRUE(waitFor([&] { return device->getLinkStats().poses_received == 1; }));
   DeviceReading reading;
   writeWrench(best_effort, kWrench, "tool0");
   ASSERT_TRUE(pollFresh(reading));
   const std::uint64_t first_session = reading.session_id;
+  // The driver restarts as a reliable publisher (one publisher at a time: see below). Local
+  // entities are unmatched by the deletion itself.
+  ASSERT_EQ(dds_delete(best_effort), DDS_RETCODE_OK);
+  const dds_entity_t reliable = writer(geometry_msgs_msg_dds__WrenchStamped__desc,
+                                       config.wrench_topic, {Ros2Reliability::kReliable});
+  ASSERT_TRUE(waitFor([&] { return matched(reliable); }));
   writeWrench(reliable, kWrench, "tool0");
   ASSERT_TRUE(pollFresh(reading));
   EXPECT_EQ(device->getLinkStats().received, 2u);
@@ -373,6 +397,161 @@ TEST_F(Ros2DeviceTest, BestEffortReaderTakesBothReliableAndBestEffortPublishers)
   writeWrench(reliable, kWrench, "tool0");
   ASSERT_TRUE(pollFresh(reading));
   EXPECT_EQ(device->getLinkStats().received, 3u);
+  EXPECT_EQ(device->getLinkStats().multiple_publishers, 0u);
+}
+
+TEST_F(Ros2DeviceTest, TwoWrenchPublishersAreASensorFaultAndSaySo) {
+  makeDevice();
+  const dds_entity_t pose = writer(geometry_msgs_msg_dds__PoseStamped__desc, config.pose_topic);
+  const dds_entity_t driver = writer(geometry_msgs_msg_dds__WrenchStamped__desc,
+                                     config.wrench_topic, {Ros2Reliability::kBestEffort});
+  const dds_entity_t idle = writer(geometry_msgs_msg_dds__WrenchStamped__desc, config.wrench_topic,
+                                   {Ros2Reliability::kBestEffort});
+  ASSERT_TRUE(waitFor([&] { return matched(pose) && matched(driver) && matched(idle); }));
+  writePose(pose, kPosition, kRotation, "base");
+  ASSERT_TRUE(waitFor([&] { return device->getLinkStats().poses_received == 1; }));
+  // One at a time (the reader keeps the last sample only).
+  writeWrench(driver, kWrench, "tool0");
+  ASSERT_TRUE(waitFor([&] { return device->getLinkStats().multiple_publishers == 1; }));
+  writeWrench(idle, Vector6d::Zero(), "tool0");
+  ASSERT_TRUE(waitFor([&] { return device->getLinkStats().multiple_publishers == 2; }));
+  DeviceReading reading;
+  device->poll(monotonicNow_ns(), reading);
+  EXPECT_FALSE(reading.fresh);
+  EXPECT_NE(reading.flags & kSensorFault, 0u);
+  EXPECT_EQ(reading.session_id, 0u);  // neither sample was taken
+  DeviceLinkStats stats = device->getLinkStats();
+  EXPECT_EQ(stats.received, 0u);
+  EXPECT_EQ(stats.rejected, 2u);
+  const std::string why = device->describeConnectFailure();
+  EXPECT_NE(why.find("2 publishers on " + config.wrench_topic), std::string::npos) << why;
+  EXPECT_NE(why.find("exactly one sensor must publish"), std::string::npos) << why;
+  // The idle one goes: the next sample is taken and the fault clears.
+  ASSERT_EQ(dds_delete(idle), DDS_RETCODE_OK);
+  writeWrench(driver, kWrench, "tool0");
+  ASSERT_TRUE(pollFresh(reading));
+  EXPECT_EQ(reading.flags, std::uint32_t{kDeviceReady});
+  EXPECT_NE(reading.session_id, 0u);
+  EXPECT_EQ(device->getLinkStats().received, 1u);
+  EXPECT_EQ(device->describeConnectFailure(), "");
+}
+
+TEST_F(Ros2DeviceTest, PollWritesTheReadingOnlyWithANewWrench) {
+  makeDevice();
+  dds_entity_t pose = 0;
+  const dds_entity_t wrench = startPoseAndWrench(&pose);
+  writeWrench(wrench, kWrench, "tool0");
+  ASSERT_TRUE(waitFor([&] { return device->getLinkStats().received == 1; }));
+  // A newer pose after the wrench: the wrench stays rotated by, and paired with, the pose
+  // newest at its arrival.
+  const Eigen::Quaterniond turned(Eigen::AngleAxisd(1.2, Eigen::Vector3d::UnitZ()));
+  writePose(pose, -kPosition, turned, "base");
+  ASSERT_TRUE(waitFor([&] { return device->getLinkStats().poses_received == 2; }));
+  DeviceReading reading;
+  device->poll(monotonicNow_ns(), reading);
+  ASSERT_TRUE(reading.fresh);
+  const Eigen::Matrix3d R_HF = kRotation.toRotationMatrix();
+  EXPECT_EQ(reading.X_HF.translation(), kPosition);
+  Vector6d expected;
+  expected << R_HF * kWrench.head<3>(), R_HF * kWrench.tail<3>();
+  EXPECT_LE((reading.wrench_F_H - expected).cwiseAbs().maxCoeff(), 16 * kEps * 3.0);
+  // Polled again with no new wrench (a third pose meanwhile): the reading is left as it is.
+  writePose(pose, kPosition, turned, "base");
+  ASSERT_TRUE(waitFor([&] { return device->getLinkStats().poses_received == 3; }));
+  const Vector6d sentinel = Vector6d::Constant(-123.0);
+  const Eigen::Isometry3d X_sentinel(Eigen::Translation3d(7.0, 8.0, 9.0));
+  reading.wrench_F_H = sentinel;
+  reading.X_HF = X_sentinel;
+  reading.t_ns = -5;
+  device->poll(monotonicNow_ns(), reading);
+  EXPECT_FALSE(reading.fresh);
+  EXPECT_TRUE(reading.valid);
+  EXPECT_EQ(reading.wrench_F_H, sentinel);
+  EXPECT_EQ(reading.X_HF.matrix(), X_sentinel.matrix());
+  EXPECT_EQ(reading.t_ns, -5);
+}
+
+TEST_F(Ros2DeviceTest, ADriverSilentForTheReconnectTimeoutEndsItsSession) {
+  config.reconnect_timeout_s = 0.5;
+  makeDevice();
+  const dds_entity_t wrench = startPoseAndWrench();
+  writeWrench(wrench, kWrench, "tool0");
+  DeviceReading reading;
+  ASSERT_TRUE(pollFresh(reading));
+  const std::uint64_t session = reading.session_id;
+  ASSERT_NE(session, 0u);
+  const std::int64_t arrived_ns = reading.t_ns;
+  const auto timeout_ns = static_cast<std::int64_t>(config.reconnect_timeout_s * 1e9);
+  // The loop's clock (simulated): at the timeout the session holds; past it, it ended.
+  device->poll(arrived_ns + timeout_ns, reading);
+  EXPECT_EQ(reading.session_id, session);
+  device->poll(arrived_ns + timeout_ns + 1, reading);
+  EXPECT_EQ(reading.session_id, 0u);
+  EXPECT_FALSE(reading.fresh);
+  EXPECT_TRUE(reading.valid);  // as over UDP: the node sees the session change and starts over
+  // The driver speaks again: its session again, a fresh sample.
+  writeWrench(wrench, kWrench, "tool0");
+  ASSERT_TRUE(pollFresh(reading));
+  EXPECT_EQ(reading.session_id, session);
+}
+
+TEST_F(Ros2DeviceTest, JointStatesRefuseABaseFrameThatIsNotTheModelsBase) {
+  config.pose_source = FlangePoseSource::kJointState;
+  config.base_frame = "base_link";  // ur_description's base_link: yawed by pi from the DH base
+  std::string why = makeDeviceRefusal();
+  EXPECT_NE(why.find("base_frame 'base_link'"), std::string::npos) << why;
+  EXPECT_NE(why.find("set base_frame to 'base'"), std::string::npos) << why;
+  // A URDF file: its base link's name.
+  const std::string file = ::testing::TempDir() + "haptictwin_ros2_scara.urdf";
+  {
+    std::ofstream out(file);
+    out << getBuiltinModel("scara").urdf;
+  }
+  config.robot_model = file;
+  config.base_frame = "base";
+  const std::string scara_base = loadHapticRobotModel(config).getBaseLink();
+  ASSERT_NE(scara_base, "base");
+  why = makeDeviceRefusal();
+  EXPECT_NE(why.find("base_frame 'base'"), std::string::npos) << why;
+  EXPECT_NE(why.find("set base_frame to '" + scara_base + "'"), std::string::npos) << why;
+  config.base_frame = scara_base;
+  EXPECT_NO_THROW(makeDevice());
+  std::remove(file.c_str());
+}
+
+// Whether signal `signal` is blocked in the thread `tid` of this process (/proc: SigBlk).
+bool blockedIn(const std::string& tid, int signal) {
+  std::ifstream status("/proc/self/task/" + tid + "/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("SigBlk:", 0) == 0) {
+      const unsigned long long mask = std::stoull(line.substr(7), nullptr, 16);
+      return (mask >> (signal - 1)) & 1u;
+    }
+  }
+  return false;
+}
+
+TEST_F(Ros2DeviceTest, IoThreadsBlockSignalsAndTheCallersMaskIsKept) {
+  sigset_t before, after;
+  pthread_sigmask(SIG_SETMASK, nullptr, &before);
+  makeDevice();
+  pthread_sigmask(SIG_SETMASK, nullptr, &after);
+  for (const int signal : {SIGTERM, SIGINT, SIGHUP}) {
+    EXPECT_EQ(sigismember(&after, signal), sigismember(&before, signal)) << signal;
+  }
+  int io_threads = 0;
+  for (const auto& task : std::filesystem::directory_iterator("/proc/self/task")) {
+    std::ifstream comm(task.path() / "comm");
+    std::string name;
+    std::getline(comm, name);
+    if (name != "ht-ros2-recv" && name != "ht-ros2-pub") continue;
+    ++io_threads;
+    const std::string tid = task.path().filename().string();
+    EXPECT_TRUE(blockedIn(tid, SIGTERM)) << name;
+    EXPECT_TRUE(blockedIn(tid, SIGINT)) << name;
+  }
+  EXPECT_EQ(io_threads, 2);
 }
 
 TEST_F(Ros2DeviceTest, ReliableReaderMatchesNoBestEffortPublisherAndSaysSo) {

@@ -7,6 +7,9 @@
 #include "haptictwin/model/urdf_loader.hpp"
 
 namespace haptictwin {
+namespace {
+constexpr const char* kBuiltinSource = "builtin:";  // + the name: a built-in model's source
+}  // namespace
 
 RobotModel loadHapticRobotModel(const Ros2DeviceConfig& config) {
   ChainSpec chain;
@@ -16,13 +19,20 @@ RobotModel loadHapticRobotModel(const Ros2DeviceConfig& config) {
     const BuiltinModel builtin = getBuiltinModel(name);
     chain = builtin.chain;
     urdf = builtin.urdf;
-    source = "builtin:" + name;
+    source = kBuiltinSource + name;
   }
   if (!config.robot_base_link.empty()) chain.base_link = config.robot_base_link;
   if (!config.robot_flange_link.empty()) chain.tip_link = config.robot_flange_link;
   chain.scale = 1.0;  // the haptic robot itself, never scaled
   if (source.empty()) return loadRobotModel(config.robot_model, chain);
   return loadRobotModelFromString(urdf, source, chain);
+}
+
+std::string rosBaseFrameName(const RobotModel& model) {
+  // The built-in ur16e is UR's DH model: its base_link is ur_description's `base`.
+  const bool ur16e_dh_base = model.getSource() == kBuiltinSource + std::string("ur16e") &&
+                             model.getBaseLink() == "base_link";
+  return ur16e_dh_base ? std::string("base") : model.getBaseLink();
 }
 
 HapticRobotKinematics::HapticRobotKinematics(std::shared_ptr<const RobotModel> model)

@@ -86,6 +86,10 @@ void Ros2DeviceConfig::validate() const {
     throw std::invalid_argument("max_pose_age_s " + std::to_string(max_pose_age_s) +
                                 " must be a positive number of seconds (e.g. 0.05)");
   }
+  if (!std::isfinite(reconnect_timeout_s) || reconnect_timeout_s <= 0.0) {
+    throw std::invalid_argument("reconnect_timeout_s " + std::to_string(reconnect_timeout_s) +
+                                " must be a positive number of seconds (e.g. 1)");
+  }
   if (!std::isfinite(viewer_rate_hz) || viewer_rate_hz < 0.0) {
     throw std::invalid_argument("viewer_rate_hz " + std::to_string(viewer_rate_hz) +
                                 " must be finite and >= 0 Hz (0: every cycle)");

@@ -23,6 +23,7 @@
 #include <string>
 #include <system_error>
 #include <thread>
+#include <utility>
 
 #include "dds_entity.hpp"
 #include "geometry_msgs/msg/dds_/PoseStamped_.h"
@@ -46,6 +47,8 @@ using detail::DdsEntity;
 
 // What the receive thread hands to poll(): plain data (TripleBuffer copies it).
 struct Snapshot {
+  // The newest accepted wrench, rotated once at its arrival with the pose newest then, and that
+  // pose: the sample poll() hands over (a newer pose never re-rotates an older wrench).
   std::array<double, 6> wrench_F_H{};           // [N; N m], in H
   std::array<double, 16> X_HF{};                // column-major 4x4 (m)
   std::uint64_t wrench_count = 0;               // wrench samples accepted so far
@@ -53,6 +56,8 @@ struct Snapshot {
   builtin_interfaces_msg_dds__Time_ wrench_stamp{};
   std::uint64_t session_id = 0;  // the wrench publisher's instance handle
   bool has_wrench = false, has_pose = false;
+  bool wrench_posed = false;         // a pose had been accepted when the newest wrench arrived
+  bool multiple_publishers = false;  // more than one publisher matched on the wrench topic
 };
 
 // What send() hands to the publisher thread.
@@ -74,13 +79,18 @@ const char* frameOf(const std_msgs_msg_dds__Header_& header) {
   return header.frame_id_ == nullptr ? "" : header.frame_id_;
 }
 
-// Names the calling I/O thread (top, gdb) and blocks every signal in it, so that a SIGTERM or
-// SIGINT meant for the node is handled by the node's own threads, as without this device.
-void prepareIoThread(const char* name) {
-  pthread_setname_np(pthread_self(), name);
-  sigset_t all;
+// Starts an I/O thread named `name` (top, gdb) with every signal blocked from its first
+// instruction: the mask is set around the creation (a new thread inherits it) and restored
+// after, so that a SIGTERM or SIGINT meant for the node never lands on it.
+template <typename Body>
+std::thread startIoThread(const char* name, Body body) {
+  sigset_t all, previous;
   sigfillset(&all);
-  pthread_sigmask(SIG_BLOCK, &all, nullptr);
+  pthread_sigmask(SIG_BLOCK, &all, &previous);
+  std::thread thread(std::move(body));
+  pthread_sigmask(SIG_SETMASK, &previous, nullptr);
+  pthread_setname_np(thread.native_handle(), name);
+  return thread;
 }
 
 // One subscription's health, for describeConnectFailure().
@@ -108,12 +118,11 @@ struct Ros2HapticDevice::Impl {
 
   // Receive thread only.
   Snapshot building;
-  Vector6d wrench_sensor = Vector6d::Zero();  // as received, in the sensor's axes
   Eigen::Isometry3d X_HF = Eigen::Isometry3d::Identity();
   TripleBuffer<Snapshot> snapshots;
 
   // Loop thread only.
-  std::int64_t max_pose_age_ns = 0;
+  std::int64_t max_pose_age_ns = 0, reconnect_timeout_ns = 0;
   Snapshot latest;
   std::uint64_t polled_wrench_count = 0;
   builtin_interfaces_msg_dds__Time_ handed_stamp{};
@@ -128,7 +137,8 @@ struct Ros2HapticDevice::Impl {
   std::thread receiver, publisher;
 
   std::atomic<std::uint64_t> received{0}, rejected{0}, poses_received{0}, wrong_frame{0},
-      missing_joints{0}, non_finite{0}, viewer_published{0}, sent{0}, send_errors{0};
+      missing_joints{0}, non_finite{0}, multiple_publishers{0}, viewer_published{0}, sent{0},
+      send_errors{0};
   SubscriptionHealth wrench_health, pose_health;
   mutable std::mutex missing_mutex;
   std::string last_missing_joint;
@@ -178,13 +188,18 @@ struct Ros2HapticDevice::Impl {
 
   // ---- Receive thread ---------------------------------------------------------------------
 
-  void publishSnapshot() {
-    const Vector6d wrench_F_H = config.wrench_axes == WrenchAxes::kFlange
-                                    ? rotateWrench(X_HF.linear(), wrench_sensor)
-                                    : wrench_sensor;
-    std::copy(wrench_F_H.data(), wrench_F_H.data() + 6, building.wrench_F_H.begin());
-    std::copy(X_HF.data(), X_HF.data() + 16, building.X_HF.begin());
-    snapshots.write(building);
+  void publishSnapshot() { snapshots.write(building); }
+
+  // Whether more than one publisher is matched on the wrench topic now; hands a change to poll().
+  bool updateMultiplePublishers() {
+    dds_subscription_matched_status_t matched{};
+    dds_get_subscription_matched_status(wrench_reader, &matched);
+    const bool multiple = matched.current_count > 1;
+    if (multiple != building.multiple_publishers) {
+      building.multiple_publishers = multiple;
+      publishSnapshot();
+    }
+    return multiple;
   }
 
   static Vector6d rotateWrench(const Eigen::Matrix3d& R_HF, const Vector6d& wrench_F_F) {
@@ -196,11 +211,17 @@ struct Ros2HapticDevice::Impl {
 
   void takeWrench(const geometry_msgs_msg_dds__WrenchStamped_& msg, const dds_sample_info_t& info,
                   std::int64_t now_ns) {
+    // Two sensors would alternate the session (the node restarting on every sample): none taken.
+    if (updateMultiplePublishers()) return refuse(multiple_publishers, wrench_health);
     const char* frame = frameOf(msg.header_);
     if (config.sensor_frame != frame) return refuseFrame(wrench_health, frame);
     const Vector6d wrench = detail::toVector6d(msg.wrench_);
     if (!wrench.allFinite()) return refuse(non_finite, wrench_health);
-    wrench_sensor = wrench;
+    const Vector6d wrench_F_H =
+        config.wrench_axes == WrenchAxes::kFlange ? rotateWrench(X_HF.linear(), wrench) : wrench;
+    std::copy(wrench_F_H.data(), wrench_F_H.data() + 6, building.wrench_F_H.begin());
+    std::copy(X_HF.data(), X_HF.data() + 16, building.X_HF.begin());
+    building.wrench_posed = building.has_pose;
     building.wrench_count++;
     building.wrench_t_ns = now_ns;
     building.wrench_stamp = msg.header_.stamp_;
@@ -268,6 +289,7 @@ struct Ros2HapticDevice::Impl {
     while (!stopping.load()) {
       dds_waitset_wait(waitset.get(), nullptr, 0, DDS_INFINITY);
       if (stopping.load()) break;
+      updateMultiplePublishers();  // also when a publisher left or came without a sample
       drain(wrench_reader, [this](void* s, const dds_sample_info_t& info, std::int64_t t) {
         takeWrench(*static_cast<const geometry_msgs_msg_dds__WrenchStamped_*>(s), info, t);
       });
@@ -326,13 +348,21 @@ struct Ros2HapticDevice::Impl {
   std::string describeSubscription(const char* what, dds_entity_t reader,
                                    const std::string& ros_topic, const std::string& type,
                                    Ros2Reliability reliability, const SubscriptionHealth& health,
-                                   const std::string& expected_frame) const {
-    if (health.accepted.load() > 0) return "";
+                                   const std::string& expected_frame, const char* frame_option,
+                                   const char* frame_hint, bool one_publisher) const {
     dds_subscription_matched_status_t matched{};
     dds_get_subscription_matched_status(reader, &matched);
+    const bool too_many = one_publisher && matched.current_count > 1;
+    if (health.accepted.load() > 0 && !too_many) return "";
     std::string out = std::string(what) + " on ROS topic '" + ros_topic + "' (DDS topic '" +
                       toDdsTopicName(ros_topic) + "', type '" + type + "', domain " +
                       std::to_string(domain) + "): ";
+    if (too_many) {
+      return out + std::to_string(matched.current_count) + " publishers on " + ros_topic +
+             ": exactly one sensor must publish (" + std::to_string(multiple_publishers.load()) +
+             " samples refused meanwhile); stop the others (ros2 topic info -v " + ros_topic +
+             " lists them).";
+    }
     if (matched.current_count == 0) {
       out +=
           "no publisher matched; check that the publisher runs, that it publishes this topic, "
@@ -350,11 +380,9 @@ struct Ros2HapticDevice::Impl {
     if (refused > 0) {
       out += " (" + std::to_string(refused) + " refused";
       std::lock_guard<std::mutex> lock(health.mutex);
-      if (!health.last_wrong_frame.empty() || !expected_frame.empty()) {
-        if (!health.last_wrong_frame.empty()) {
-          out += "; frame_id " + quoteInput(health.last_wrong_frame) + " seen where '" +
-                 expected_frame + "' is expected: set the frame option to it or fix the publisher";
-        }
+      if (!health.last_wrong_frame.empty()) {
+        out += "; frame_id " + quoteInput(health.last_wrong_frame) + " seen where '" +
+               expected_frame + "' (" + frame_option + ") is expected: " + frame_hint;
       }
       out += ")";
     }
@@ -397,10 +425,23 @@ Ros2HapticDevice::Ros2HapticDevice(const Ros2DeviceConfig& config,
   if (config.pose_source == FlangePoseSource::kJointState) {
     d.kinematics = std::make_unique<HapticRobotKinematics>(
         std::make_shared<const RobotModel>(loadHapticRobotModel(config)));
+    // The FK gives X_HF in the model's base link: the targets must name that frame, or a
+    // controller would place them in another one (ur_description's base_link: yawed by pi).
+    const std::string model_base = rosBaseFrameName(d.kinematics->getModel());
+    if (config.base_frame != model_base) {
+      throw std::invalid_argument(
+          "base_frame " + quoteInput(config.base_frame) +
+          " is not the base of the haptic robot's model " + quoteInput(config.robot_model) +
+          " (base link '" + d.kinematics->getModel().getBaseLink() + "', ROS frame '" + model_base +
+          "'): the joint-states pose source gives the flange pose in '" + model_base +
+          "'; set base_frame to '" + model_base +
+          "' (or robot_base_link to the link base_frame names)");
+    }
   }
   d.viewer = std::make_unique<detail::TwinViewerMessages>(d.twin, twin_urdf, X_HR,
                                                           config.base_frame, config.tf_prefix);
   d.max_pose_age_ns = static_cast<std::int64_t>(config.max_pose_age_s * 1e9);
+  d.reconnect_timeout_ns = static_cast<std::int64_t>(config.reconnect_timeout_s * 1e9);
   d.viewer_period_ns =
       config.viewer_rate_hz > 0.0 ? static_cast<std::int64_t>(1e9 / config.viewer_rate_hz) : 0;
 
@@ -469,14 +510,8 @@ Ros2HapticDevice::Ros2HapticDevice(const Ros2DeviceConfig& config,
                    "dds_waitset_attach");
   d.event_fd = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
   if (d.event_fd < 0) throw std::system_error(errno, std::generic_category(), "eventfd");
-  d.receiver = std::thread([&d] {
-    prepareIoThread("ht-ros2-recv");
-    d.receiveLoop();
-  });
-  d.publisher = std::thread([&d] {
-    prepareIoThread("ht-ros2-pub");
-    d.publishLoop();
-  });
+  d.receiver = startIoThread("ht-ros2-recv", [&d] { d.receiveLoop(); });
+  d.publisher = startIoThread("ht-ros2-pub", [&d] { d.publishLoop(); });
 }
 
 Ros2HapticDevice::~Ros2HapticDevice() = default;
@@ -492,10 +527,15 @@ void Ros2HapticDevice::poll(std::int64_t now_ns, DeviceReading& reading) noexcep
   const bool new_wrench = s.wrench_count != d.polled_wrench_count;
   d.polled_wrench_count = s.wrench_count;
   reading.valid = s.has_wrench && s.has_pose;
-  reading.fresh = reading.valid && new_wrench && now_ns - s.pose_t_ns <= d.max_pose_age_ns;
-  reading.flags = reading.valid ? kDeviceReady : 0u;
-  reading.session_id = s.session_id;
-  if (!s.has_wrench) return;
+  reading.fresh =
+      reading.valid && new_wrench && s.wrench_posed && now_ns - s.pose_t_ns <= d.max_pose_age_ns;
+  reading.flags = (reading.valid ? kDeviceReady : 0u) | (s.multiple_publishers ? kSensorFault : 0u);
+  // A driver silent for the reconnect timeout ended its session, as a UDP link's does: the node
+  // starts over (the reading stays valid so that it sees the session change, as over UDP).
+  const bool silent = s.has_wrench && now_ns - s.wrench_t_ns > d.reconnect_timeout_ns;
+  reading.session_id = silent ? 0u : s.session_id;
+  // The reading is a sample (as over UDP): written only with a new one.
+  if (!new_wrench) return;
   reading.t_ns = s.wrench_t_ns;
   reading.wrench_F_H = Eigen::Map<const Vector6d>(s.wrench_F_H.data());
   reading.X_HF.matrix() = Eigen::Map<const Eigen::Matrix4d>(s.X_HF.data());
@@ -528,6 +568,7 @@ DeviceLinkStats Ros2HapticDevice::getLinkStats() const {
   stats.wrong_frame = d.wrong_frame.load();
   stats.missing_joints = d.missing_joints.load();
   stats.non_finite = d.non_finite.load();
+  stats.multiple_publishers = d.multiple_publishers.load();
   stats.viewer_published = d.viewer_published.load();
   stats.sent = d.sent.load();
   stats.send_errors = d.send_errors.load();
@@ -537,13 +578,21 @@ DeviceLinkStats Ros2HapticDevice::getLinkStats() const {
 std::string Ros2HapticDevice::describeConnectFailure() const {
   const Impl& d = *impl_;
   const bool joints = d.config.pose_source == FlangePoseSource::kJointState;
-  std::string out =
-      d.describeSubscription("the wrench", d.wrench_reader, d.config.wrench_topic, d.wrench_type,
-                             d.config.wrench_reliability, d.wrench_health, d.config.sensor_frame);
+  // Option names written here: the node rewrites field names only in validate()'s messages.
+  std::string out = d.describeSubscription(
+      "the wrench", d.wrench_reader, d.config.wrench_topic, d.wrench_type,
+      d.config.wrench_reliability, d.wrench_health, d.config.sensor_frame, "--ros2-sensor-frame",
+      "the frame must be the flange F (the wrench at F); only if the publisher's frame is F "
+      "under another name, set --ros2-sensor-frame to it, else fix the publisher",
+      true);
   std::string pose = d.describeSubscription(
       joints ? "the joint states" : "the flange pose", d.pose_reader,
       joints ? d.config.joint_state_topic : d.config.pose_topic, d.pose_type,
-      d.config.pose_reliability, d.pose_health, joints ? "" : d.config.base_frame);
+      d.config.pose_reliability, d.pose_health, joints ? "" : d.config.base_frame,
+      "--ros2-base-frame",
+      "the pose must be in the haptic robot's base frame H; only if the publisher's frame is H "
+      "under another name, set --ros2-base-frame to it, else fix the publisher",
+      false);
   if (joints && !pose.empty() && d.missing_joints.load() > 0) {
     std::lock_guard<std::mutex> lock(d.missing_mutex);
     pose += " JointStates lacked joint '" + d.last_missing_joint +

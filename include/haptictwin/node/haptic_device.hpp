@@ -90,6 +90,9 @@ struct DeviceLinkStats {
   /// frame); JointStates lacking a joint of the haptic robot's model; samples with a non-finite
   /// value or a quaternion far from unit length. Each refusal also counts in `rejected`.
   std::uint64_t poses_received = 0, wrong_frame = 0, missing_joints = 0, non_finite = 0;
+  /// ROS 2 only: wrench samples refused while more than one publisher was matched on the wrench
+  /// topic (also counted in `rejected`; the readings meanwhile carry kSensorFault).
+  std::uint64_t multiple_publishers = 0;
   /// ROS 2 only: the twin's JointState and /tf messages published for viewers.
   std::uint64_t viewer_published = 0;
 };

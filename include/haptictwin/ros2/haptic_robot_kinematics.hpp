@@ -18,6 +18,13 @@ namespace haptictwin {
 /// Throws ModelError naming the model, file or link.
 RobotModel loadHapticRobotModel(const Ros2DeviceConfig& config);
 
+/// The TF frame name a ROS 2 driver gives the base link H of `model` (as loadHapticRobotModel
+/// loads it): the link's own name, except for the built-in ur16e's base_link. That link is UR's
+/// DH base, which ur_description names `base` (its `base_link` is yawed by pi from it, so a pose
+/// or target in `base_link` would be turned half a revolution): the name is "base". The device
+/// refuses a config.base_frame other than this name (the pi-yaw hazard).
+std::string rosBaseFrameName(const RobotModel& model);
+
 /// Joint positions by name -> X_HF. Not real-time (the device's I/O thread calls it).
 class HapticRobotKinematics {
  public:

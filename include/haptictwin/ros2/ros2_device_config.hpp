@@ -45,7 +45,10 @@ struct Ros2DeviceConfig {
   /// geometry_msgs/WrenchStamped from the force/torque sensor: the wrench at the flange F.
   std::string wrench_topic = "/force_torque_sensor_broadcaster/wrench";
   Ros2Reliability wrench_reliability = Ros2Reliability::kBestEffort;
-  /// Every wrench's header.frame_id must be this; others are refused and counted.
+  /// Every wrench's header.frame_id must be this; others are refused and counted. The check is
+  /// of the name only: the frame it names must be the flange F (the wrench measured at F, in F's
+  /// axes or H's: wrench_axes), as ur_robot_driver's `tool0` is; a sensor publishing at another
+  /// point needs its wrench moved to F by its driver, not another name here.
   std::string sensor_frame = "tool0";
   WrenchAxes wrench_axes = WrenchAxes::kFlange;
 
@@ -62,10 +65,11 @@ struct Ros2DeviceConfig {
   /// A wrench sample counts as fresh only while the newest pose sample is at most this old (s):
   /// a pose stream that stops freezes the twin (the node's watchdog), as a silent sensor does.
   double max_pose_age_s = 0.05;
-  /// No wrench sample for this long (s): the device reports no session (DeviceReading::session_id
-  /// 0, not valid), so the node goes back to connecting and, after --connect-timeout, ends the run
-  /// as a lost device, as over UDP; the next sample starts a new ramp and tare. The node sets it
-  /// from --reconnect-timeout (NodeParameters::resolved()).
+  /// No wrench sample for this long (s, > 0, finite): the device reports no session
+  /// (DeviceReading::session_id 0; valid stays true, as over UDP, so that the node sees the
+  /// session change), so the node goes back to connecting and, after --connect-timeout, ends the
+  /// run as a lost device, as over UDP; the next sample starts a new ramp and tare. The node sets
+  /// it from --reconnect-timeout (NodeParameters::resolved()).
   double reconnect_timeout_s = 1.0;
 
   // --- Published ----------------------------------------------------------------------------

@@ -13,13 +13,18 @@
 //  - fresh: a wrench sample was accepted since the previous poll AND the newest flange pose
 //    arrived at most config.max_pose_age_s before now_ns (both CLOCK_MONOTONIC, the node's clock);
 //  - t_ns: when the newest accepted wrench arrived; wrench_F_H: it, in H (kFlange: rotated by the
-//    newest pose's R_HF); X_HF: the newest accepted pose;
+//    R_HF of the pose newest at its arrival, once); X_HF: that pose. The three are written only
+//    when a new wrench was accepted since the previous poll (the reading is a sample, as over
+//    UDP); a wrench that arrived before any pose is never fresh;
 //  - valid and flags kDeviceReady: a wrench and a pose have both been accepted at least once;
 //  - session_id: the DDS instance handle of the publisher of the newest accepted wrench (0 before
 //    the first): constant while one sensor driver publishes, new when another writer (a
 //    restarted driver) takes over, so the node starts over with a new ramp and tare, as after a
-//    UDP device restart. Two drivers publishing the wrench at once make it alternate: one
-//    publisher per wrench topic.
+//    UDP device restart. 0 while the newest wrench is older than config.reconnect_timeout_s (a
+//    dead driver ends the session); the next wrench gives the publisher's handle again;
+//  - flags kSensorFault while more than one publisher is matched on the wrench topic: every
+//    wrench is then refused (counted as multiple_publishers), so the node never starts or
+//    freezes; exactly one sensor must publish.
 // What send() publishes: the target PoseStamped (frame_id base_frame) for every command whose
 // state is not kConnecting (ramping, rendering: the setpoint; frozen, stopping, taring: the held
 // setpoint, exactly as the command carries it), with header.stamp = the header.stamp of the
@@ -27,7 +32,8 @@
 // answers (the test peer measures sensor -> target latency with it). The twin's JointState
 // (stamp CLOCK_REALTIME) and /tf go at most config.viewer_rate_hz, by the commands' now_ns.
 // Link counters (getLinkStats): received = wrench samples accepted, rejected = every refusal
-// (also counted by reason: wrong_frame, missing_joints, non_finite), poses_received, sent =
+// (also counted by reason: wrong_frame, missing_joints, non_finite, multiple_publishers),
+// poses_received, sent =
 // targets written, send_errors = targets or viewer messages dds_write refused plus commands
 // dropped for a full hand-off ring (the publisher thread kCommandRingCapacity commands behind),
 // viewer_published = JointState and TFMessage messages written.
@@ -79,7 +85,8 @@ class Ros2HapticDevice final : public HapticDevice {
   /// Per subscription (wrench, then pose), one line: the ROS topic, the DDS topic and type, the
   /// domain; "no publisher matched" with ROS_DOMAIN_ID, CYCLONEDDS_URI (and the reliability for a
   /// reliable reader) to check, or the publishers matched and the refusals (the frame_id seen,
-  /// the joint missing).
+  /// the joint missing, with the option to set: --ros2-sensor-frame or --ros2-base-frame); for
+  /// the wrench, also after samples were taken, more than one publisher matched.
   std::string describeConnectFailure() const;
 
  private:
