@@ -268,6 +268,7 @@ app::NodeReport reportWithLink() {
   r.link.wrong_frame = 2;
   r.link.missing_joints = 3;
   r.link.non_finite = 4;
+  r.link.multiple_publishers = 6;
   r.link.viewer_published = 19;
   return r;
 }
@@ -284,6 +285,7 @@ TEST(Ros2Report, TheRos2DeviceAddsItsCountersDomainAndUri) {
   EXPECT_EQ(link.at("wrong_frame"), 2u);
   EXPECT_EQ(link.at("missing_joints"), 3u);
   EXPECT_EQ(link.at("non_finite"), 4u);
+  EXPECT_EQ(link.at("multiple_publishers"), 6u);
   EXPECT_EQ(link.at("viewer_published"), 19u);
   // The totals agree: every rejected sample is in rejected_total.
   EXPECT_EQ(link.at("rejected_total"), 9u);
@@ -300,10 +302,12 @@ TEST(Ros2Report, TheRos2DeviceAddsItsCountersDomainAndUri) {
   EXPECT_TRUE(r.toJson().at("ros2").at("cyclonedds_uri").is_null());
   std::ostringstream text;
   r.printText(text);
-  EXPECT_TRUE(contains(text.str(),
-                       "  link: ROS 2 domain 7 (CYCLONEDDS_URI unset): 11 wrench samples, 17 poses "
-                       "received, 13 targets sent (5 not sent), 19 viewer messages published\n"
-                       "  rejected: 9 (2 wrong frame_id, 3 missing joints, 4 not finite)\n"))
+  EXPECT_TRUE(
+      contains(text.str(),
+               "  link: ROS 2 domain 7 (CYCLONEDDS_URI unset): 11 wrench samples, 17 poses "
+               "received, 13 targets sent (5 not sent), 19 viewer messages published\n"
+               "  rejected: 9 (2 wrong frame_id, 3 missing joints, 4 not finite, 6 while several "
+               "wrench publishers matched)\n"))
       << text.str();
 }
 
@@ -311,8 +315,8 @@ TEST(Ros2Report, AnotherDeviceHasNoRos2Keys) {
   const app::NodeReport r = reportWithLink();
   const Json j = r.toJson();
   EXPECT_FALSE(j.contains("ros2"));
-  for (const char* key :
-       {"poses_received", "wrong_frame", "missing_joints", "non_finite", "viewer_published"}) {
+  for (const char* key : {"poses_received", "wrong_frame", "missing_joints", "non_finite",
+                          "multiple_publishers", "viewer_published"}) {
     EXPECT_FALSE(j.at("link").contains(key)) << key;
   }
   for (const char* key : {"hellos", "sessions_started", "kernel_drops", "rejects", "refusals"}) {

@@ -19,7 +19,7 @@ void printRos2Link(std::ostream& out, const Ros2Report& ros2, const DeviceLinkSt
       << " targets sent (" << l.send_errors << " not sent), " << l.viewer_published
       << " viewer messages published\n  rejected: " << l.rejected << " (" << l.wrong_frame
       << " wrong frame_id, " << l.missing_joints << " missing joints, " << l.non_finite
-      << " not finite)";
+      << " not finite, " << l.multiple_publishers << " while several wrench publishers matched)";
 }
 
 // The link and rejected lines of the UDP link (and the simulated device's, all zero).
@@ -151,6 +151,7 @@ Json NodeReport::toJson() const {
     link_json["wrong_frame"] = l.wrong_frame;
     link_json["missing_joints"] = l.missing_joints;
     link_json["non_finite"] = l.non_finite;
+    link_json["multiple_publishers"] = l.multiple_publishers;
     link_json["viewer_published"] = l.viewer_published;
   } else {
     link_json.update(Json{{"duplicates", l.duplicates},
