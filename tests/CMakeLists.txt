@@ -238,7 +238,7 @@ endif()
 # SIGTERM run alone, as they need real time (a freeze would change the replay).
 if(HAPTICTWIN_BUILD_APPS AND HT_PYTHON3)
   foreach(scenario IN ITEMS closed-loop reliable best-effort-pose silent-sensor wrong-frame sigterm
-      driver-lost wire-names)
+      driver-lost unreachable wire-names)
     add_test(NAME Ros2.${scenario}
       COMMAND bash -c ". '${CMAKE_CURRENT_SOURCE_DIR}/dds_test_domain.sh' && exec \"$@\"" _
               ${HT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/ros2_end_to_end_test.py ${scenario}

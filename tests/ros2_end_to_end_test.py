@@ -3,7 +3,7 @@
 
 Usage: ros2_end_to_end_test.py SCENARIO --node NODE --peer PEER --batch BATCH
 Scenarios: closed-loop (10 s, replayed bit for bit in batch), reliable, best-effort-pose,
-silent-sensor, wrong-frame, sigterm, driver-lost, wire-names (tshark). Run under tests/dds_test_domain.sh
+silent-sensor, wrong-frame, sigterm, driver-lost, unreachable, wire-names (tshark). Run under tests/dds_test_domain.sh
 (ROS_DOMAIN_ID of this process's own, CYCLONEDDS_URI = the loopback configuration); prints
 "ros2 <scenario> ok" on success, exits 77 when a capture is not permitted (ctest: skipped).
 Every wait is bounded; nothing is asserted about how fast anything was.
@@ -278,6 +278,28 @@ def driver_lost(run):
     check_session_whole(run, summary)
 
 
+def unreachable(run):
+    """A twin placed where the UR16e cannot reach its flange target (docs/ros2.md): the peer's IK
+    fails, the robot does not follow, and the node's connect-timeout message counts the pose
+    jumps or restarts and says why. (While the peer publishes, each pose jump starts a new connect; the run
+    ends --connect-timeout after the peer stopped, so the peer runs 8 s only.)"""
+    X_HR_far = "0.6,0,0.3,0,0,3.1416"
+    run.spawn([run.a.peer, "--report", run.path("peer.json"), "--twin-model", "excavator",
+               "--X_HR", X_HR_far, "--duration", "8"], "peer.log")
+    node = run.spawn([run.a.node, "--device", "ros2", "--output", run.path("run.csv"),
+                      "--model", "excavator", "--X_HR", X_HR_far, "--duration", "1"],
+                     "node.log")
+    rc = run.wait(node, 60, "haptictwin-node with an unreachable twin")
+    log = run.log(node)
+    check(rc == 1, f"haptictwin-node exited {rc}, not 1:\n{log}")
+    # What the node counted depends on how far it got in 8 s (a start-up restart, pose jumps):
+    # each one named comes with its fix.
+    check("(--connect-timeout) after " in log, f"no counter said:\n{log}")
+    for counted, fix in ((" pose jumps", "the haptic robot does not follow the flange targets"),
+                         (" start-up restarts", "start-up restarts: the samples went stale")):
+        check(counted not in log or fix in log, f"{counted} without its fix:\n{log}")
+
+
 # What ROS 2 expects on the wire (rmw_cyclonedds): topic "rt/<name>", type
 # "<pkg>::msg::dds_::<Type>_".
 EXPECTED_WIRE = {
@@ -346,6 +368,7 @@ SCENARIOS = {
     "wrong-frame": wrong_frame,
     "sigterm": sigterm,
     "driver-lost": driver_lost,
+    "unreachable": unreachable,
     "wire-names": wire_names,
 }
 
