@@ -70,7 +70,7 @@ foreach(name IN ITEMS test_ros2_config test_ros2_device)
     haptictwin_test_support haptictwin_alloc_counter GTest::gtest_main PkgConfig::URDFDOM)
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src/ros2)
   target_compile_options(${name} PRIVATE ${HAPTICTWIN_WARNINGS})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60 LABELS ros2
     ENVIRONMENT "CYCLONEDDS_URI=file://${CMAKE_SOURCE_DIR}/tests/cyclonedds-loopback.xml")
 endforeach()
 
@@ -238,7 +238,7 @@ endif()
 # SIGTERM run alone, as they need real time (a freeze would change the replay).
 if(HAPTICTWIN_BUILD_APPS AND HT_PYTHON3)
   foreach(scenario IN ITEMS closed-loop reliable best-effort-pose silent-sensor wrong-frame sigterm
-      wire-names)
+      driver-lost unreachable wire-names)
     add_test(NAME Ros2.${scenario}
       COMMAND bash -c ". '${CMAKE_CURRENT_SOURCE_DIR}/dds_test_domain.sh' && exec \"$@\"" _
               ${HT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/ros2_end_to_end_test.py ${scenario}
