@@ -471,6 +471,26 @@ TEST_F(Ros2DeviceTest, PollWritesTheReadingOnlyWithANewWrench) {
   EXPECT_EQ(reading.t_ns, -5);
 }
 
+TEST_F(Ros2DeviceTest, AWrenchBeforeAnyPoseIsNeverFresh) {
+  makeDevice();
+  const dds_entity_t pose = writer(geometry_msgs_msg_dds__PoseStamped__desc, config.pose_topic);
+  const dds_entity_t wrench =
+      writer(geometry_msgs_msg_dds__WrenchStamped__desc, config.wrench_topic);
+  ASSERT_TRUE(waitFor([&] { return matched(pose) && matched(wrench); }));
+  writeWrench(wrench, kWrench, "tool0");
+  ASSERT_TRUE(waitFor([&] { return device->getLinkStats().received == 1; }));
+  writePose(pose, kPosition, kRotation, "base");
+  ASSERT_TRUE(waitFor([&] { return device->getLinkStats().poses_received == 1; }));
+  // Valid now, but the wrench was not rotated by any pose: not a sample to render.
+  DeviceReading reading;
+  device->poll(monotonicNow_ns(), reading);
+  EXPECT_TRUE(reading.valid);
+  EXPECT_FALSE(reading.fresh);
+  writeWrench(wrench, kWrench, "tool0");
+  ASSERT_TRUE(pollFresh(reading));
+  EXPECT_EQ(reading.X_HF.translation(), kPosition);
+}
+
 TEST_F(Ros2DeviceTest, ADriverSilentForTheReconnectTimeoutEndsItsSession) {
   config.reconnect_timeout_s = 0.5;
   makeDevice();
