@@ -318,8 +318,11 @@ def wire_names(run):
     capture = run.path("discovery.pcapng")
     if shutil.which("tshark") is None:
         raise Failure("tshark is not installed (tools/install-deps.sh installs it)")
+    # Stopped by SIGINT once both processes ended, so the capture covers their whole session
+    # however slowly a busy machine starts them (a fixed -a duration once ended it too early);
+    # -a duration bounds it if this script dies.
     tshark = run.spawn(["tshark", "-i", "lo", "-f",
-                        f"udp portrange {first_port}-{first_port + 249}", "-a", "duration:12",
+                        f"udp portrange {first_port}-{first_port + 249}", "-a", "duration:120",
                         "-w", capture], "tshark.log")
     deadline = time.monotonic() + 10
     while "Capturing on" not in run.log(tshark):
@@ -340,6 +343,7 @@ def wire_names(run):
     run.wait(node, 30, "haptictwin-node")  # fails to connect (no sample): its exit code is 1
     rc = run.wait(peer, 20, "haptictwin-ros2-peer")
     check(rc == 0, f"haptictwin-ros2-peer exited {rc}:\n{run.log(peer)}")
+    tshark.send_signal(signal.SIGINT)  # flushes and closes the capture file
     run.wait(tshark, 30, "tshark")
     out = subprocess.run(["tshark", "-r", capture, "-Y", "rtps", "-T", "fields", "-e",
                           "rtps.param.topicName", "-e", "rtps.param.typeName"],

@@ -90,7 +90,11 @@ TEST(Ros2Options, EachOptionSetsItsFieldOnTheCommandLineAndInAConfigFile) {
   for (const OptionCase& c : cases) {
     ASSERT_NE(app::findEntry(app::ros2DeviceTable(), c.key), nullptr) << c.key;
     EXPECT_FALSE(c.holds(Ros2DeviceConfig{})) << c.key << ": the case's value is the default";
-    const app::NodeOptions o = parseNode({"--device", "ros2", "--" + c.key, c.value});
+    // With the pose source "pose": the joint-states source loads the haptic robot's model and
+    // checks its links and base frame at the parse, which these values are not meant to satisfy.
+    std::vector<std::string> args = {"--device", "ros2", "--" + c.key, c.value};
+    if (c.key != "ros2-pose-source") args.insert(args.end(), {"--ros2-pose-source", "pose"});
+    const app::NodeOptions o = parseNode(args);
     EXPECT_TRUE(c.holds(o.ros2)) << "--" << c.key << " " << c.value;
     ini += c.key + " = " + c.value + "\n";
   }
@@ -134,6 +138,15 @@ TEST(Ros2Options, ABadValueIsRefusedNamingTheOption) {
                  contains(error, "_hz"))
         << error;
   }
+  // The pi-yaw hazard is refused at the parse, naming the option (the device refuses it too).
+  const std::string yaw = nodeErrorFor({"--device", "ros2", "--ros2-base-frame", "base_link"});
+  EXPECT_EQ(
+      yaw.rfind("--ros2-base-frame 'base_link' is not the base of the haptic robot's model", 0), 0u)
+      << yaw;
+  EXPECT_TRUE(contains(yaw, "set --ros2-base-frame to 'base'")) << yaw;
+  EXPECT_EQ(nodeErrorFor({"--device", "ros2", "--ros2-base-frame", "base_link",
+                          "--ros2-pose-source", "pose"}),
+            "");  // a PoseStamped names its own frame: checked per sample
   // A field named inside another's name is not renamed there.
   const std::string twin = nodeErrorFor({"--device", "ros2", "--ros2-twin-joint-state-topic", "x"});
   EXPECT_FALSE(contains(twin, "--ros2-joint-state-topic")) << twin;

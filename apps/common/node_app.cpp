@@ -267,8 +267,12 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
         readModelUrdf(o.twin.model), loaded.model->getScale(), meshLookup(o.twin.model, o.view));
     for (const std::string& w : description.warnings)
       out << "haptictwin-node: warning: " << w << "\n";
-    device = std::make_unique<Ros2HapticDevice>(ros2, loaded.model, description.urdf,
-                                                twin.getPlacement().X_HR);
+    try {
+      device = std::make_unique<Ros2HapticDevice>(ros2, loaded.model, description.urdf,
+                                                  twin.getPlacement().X_HR);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(nameRos2Options(e.what()));  // the options, not the fields
+    }
   } else {
     const HostPort device_at = parseHostPort("device", o.device.substr(4));
     const HostPort bind_at = parseHostPort("bind", o.bind);

@@ -3,6 +3,7 @@
 #include <cctype>
 #include <initializer_list>
 
+#include "haptictwin/ros2/haptic_robot_kinematics.hpp"
 #include "haptictwin/ros2/ros2_domain.hpp"
 
 namespace haptictwin::app {
@@ -118,27 +119,33 @@ const OptionTable<C>& ros2DeviceTable() {
   return table;
 }
 
+std::string nameRos2Options(std::string message) {
+  for (const OptionEntry<C>& entry : ros2DeviceTable()) {
+    const std::string option = "--" + entry.key;
+    for (std::size_t at = message.find(entry.member); at != std::string::npos;
+         at = message.find(entry.member, at)) {
+      const std::size_t end = at + entry.member.size();
+      const bool whole = (at == 0 || !isNameChar(message[at - 1])) &&
+                         (end == message.size() || !isNameChar(message[end]));
+      if (whole) {
+        message.replace(at, entry.member.size(), option);
+        at += option.size();
+      } else {
+        at = end;
+      }
+    }
+  }
+  return message;
+}
+
 void validateRos2Options(const Ros2DeviceConfig& config) {
   try {
     config.validate();
-  } catch (const std::invalid_argument& e) {
-    std::string message = e.what();
-    for (const OptionEntry<C>& entry : ros2DeviceTable()) {
-      const std::string option = "--" + entry.key;
-      for (std::size_t at = message.find(entry.member); at != std::string::npos;
-           at = message.find(entry.member, at)) {
-        const std::size_t end = at + entry.member.size();
-        const bool whole = (at == 0 || !isNameChar(message[at - 1])) &&
-                           (end == message.size() || !isNameChar(message[end]));
-        if (whole) {
-          message.replace(at, entry.member.size(), option);
-          at += option.size();
-        } else {
-          at = end;
-        }
-      }
+    if (config.pose_source == FlangePoseSource::kJointState) {
+      checkBaseFrame(config, loadHapticRobotModel(config));  // here, before any file
     }
-    throw std::invalid_argument(message);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(nameRos2Options(e.what()));
   }
 }
 

@@ -11,9 +11,14 @@ namespace haptictwin::app {
 /// robot's model, the publications' topics, --ros2-tf-prefix and --ros2-viewer-rate.
 const OptionTable<Ros2DeviceConfig>& ros2DeviceTable();
 
-/// config.validate(), its error (which names a field by its C++ name, "wrench_topic") rethrown
-/// naming the option instead ("--ros2-wrench-topic"), so that no message shows a C++ field.
-/// Throws std::invalid_argument.
+/// config.validate() and, for the joint-states pose source, the haptic robot's model loaded and
+/// checkBaseFrame(): at the parse, before any file. An error (which names a field by its C++ name,
+/// "wrench_topic") is rethrown naming the option instead ("--ros2-wrench-topic"), so that no
+/// message shows a C++ field. Throws std::invalid_argument, ModelError (a bad --ros2-robot-model).
 void validateRos2Options(const Ros2DeviceConfig& config);
+
+/// `message` with every Ros2DeviceConfig field name in it replaced by its option
+/// ("base_frame" -> "--ros2-base-frame"): for the device's own refusals too.
+std::string nameRos2Options(std::string message);
 
 }  // namespace haptictwin::app

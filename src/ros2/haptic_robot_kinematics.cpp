@@ -2,7 +2,9 @@
 
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
 
+#include "haptictwin/io/quote_input.hpp"
 #include "haptictwin/model/builtin_models.hpp"
 #include "haptictwin/model/urdf_loader.hpp"
 
@@ -33,6 +35,18 @@ std::string rosBaseFrameName(const RobotModel& model) {
   const bool ur16e_dh_base = model.getSource() == kBuiltinSource + std::string("ur16e") &&
                              model.getBaseLink() == "base_link";
   return ur16e_dh_base ? std::string("base") : model.getBaseLink();
+}
+
+void checkBaseFrame(const Ros2DeviceConfig& config, const RobotModel& model) {
+  const std::string model_base = rosBaseFrameName(model);
+  if (config.base_frame == model_base) return;
+  throw std::invalid_argument("base_frame " + quoteInput(config.base_frame) +
+                              " is not the base of the haptic robot's model " +
+                              quoteInput(config.robot_model) + " (base link '" +
+                              model.getBaseLink() + "', ROS frame '" + model_base +
+                              "'): the joint-states pose source gives the flange pose in '" +
+                              model_base + "'; set base_frame to '" + model_base +
+                              "' (or robot_base_link to the link base_frame names)");
 }
 
 HapticRobotKinematics::HapticRobotKinematics(std::shared_ptr<const RobotModel> model)

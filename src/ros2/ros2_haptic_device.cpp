@@ -425,18 +425,7 @@ Ros2HapticDevice::Ros2HapticDevice(const Ros2DeviceConfig& config,
   if (config.pose_source == FlangePoseSource::kJointState) {
     d.kinematics = std::make_unique<HapticRobotKinematics>(
         std::make_shared<const RobotModel>(loadHapticRobotModel(config)));
-    // The FK gives X_HF in the model's base link: the targets must name that frame, or a
-    // controller would place them in another one (ur_description's base_link: yawed by pi).
-    const std::string model_base = rosBaseFrameName(d.kinematics->getModel());
-    if (config.base_frame != model_base) {
-      throw std::invalid_argument(
-          "base_frame " + quoteInput(config.base_frame) +
-          " is not the base of the haptic robot's model " + quoteInput(config.robot_model) +
-          " (base link '" + d.kinematics->getModel().getBaseLink() + "', ROS frame '" + model_base +
-          "'): the joint-states pose source gives the flange pose in '" + model_base +
-          "'; set base_frame to '" + model_base +
-          "' (or robot_base_link to the link base_frame names)");
-    }
+    checkBaseFrame(config, d.kinematics->getModel());
   }
   d.viewer = std::make_unique<detail::TwinViewerMessages>(d.twin, twin_urdf, X_HR,
                                                           config.base_frame, config.tf_prefix);

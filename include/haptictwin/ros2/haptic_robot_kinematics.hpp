@@ -25,6 +25,12 @@ RobotModel loadHapticRobotModel(const Ros2DeviceConfig& config);
 /// refuses a config.base_frame other than this name (the pi-yaw hazard).
 std::string rosBaseFrameName(const RobotModel& model);
 
+/// With the joint-states pose source the FK gives X_HF in `model`'s base, so the targets must name
+/// that frame, or a controller would place them in another one (ur_description's base_link: yawed
+/// by pi). Throws std::invalid_argument naming base_frame, both frames and the fix when
+/// config.base_frame is not rosBaseFrameName(model). The device and the node's parse call it.
+void checkBaseFrame(const Ros2DeviceConfig& config, const RobotModel& model);
+
 /// Joint positions by name -> X_HF. Not real-time (the device's I/O thread calls it).
 class HapticRobotKinematics {
  public:
