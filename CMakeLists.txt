@@ -83,6 +83,8 @@ find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(nlohmann_json 3.10 REQUIRED)
 # Eclipse Cyclone DDS (Debian's cyclonedds-dev, idlc from cyclonedds-tools): the ROS 2 interface.
 find_package(CycloneDDS 0.10 REQUIRED)
+# yaml-cpp (Debian's libyaml-cpp-dev): joint_limits YAML and JointTrajectory YAML (src/program).
+find_package(yaml-cpp 0.7 REQUIRED)
 
 set(HAPTICTWIN_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 
@@ -136,6 +138,16 @@ add_library(haptictwin SHARED
   src/io/pose_columns.cpp
   src/io/closest_names.cpp
   src/io/input_file.cpp
+  src/program/joint_limits.cpp
+  src/program/joint_limits_yaml.cpp
+  src/program/joint_program.cpp
+  src/program/joint_samples.cpp
+  src/program/joint_trajectory_yaml.cpp
+  src/program/limit_check.cpp
+  src/program/program_csv.cpp
+  src/program/retiming.cpp
+  src/program/velocity_plot.cpp
+  src/program/waypoint_reduction.cpp
   src/node/cycle_stats.cpp
   src/node/haptic_node.cpp
   src/node/link_report.cpp
@@ -167,7 +179,7 @@ find_package(Threads REQUIRED)
 target_link_libraries(haptictwin
   PUBLIC Eigen3::Eigen Threads::Threads nlohmann_json::nlohmann_json
   PRIVATE ${Simbody_LIBRARIES} PkgConfig::URDFDOM PkgConfig::TINYXML PkgConfig::CONSOLE_BRIDGE
-          PkgConfig::KDL PkgConfig::ASSIMP Boost::headers OpenSSL::Crypto)
+          PkgConfig::KDL PkgConfig::ASSIMP Boost::headers OpenSSL::Crypto yaml-cpp)
 # Where meshes and the built browser view are found without options: the source tree first,
 # then the install prefix.
 set_property(SOURCE src/visual/visual_model.cpp APPEND PROPERTY COMPILE_DEFINITIONS

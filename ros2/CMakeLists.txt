@@ -20,6 +20,7 @@ set_target_properties(haptictwin_ros2_msgs PROPERTIES POSITION_INDEPENDENT_CODE 
 add_library(haptictwin_ros2 STATIC
   ${CMAKE_SOURCE_DIR}/src/ros2/dds_entity.cpp
   ${CMAKE_SOURCE_DIR}/src/ros2/haptic_robot_kinematics.cpp
+  ${CMAKE_SOURCE_DIR}/src/ros2/joint_trajectory_publisher.cpp
   ${CMAKE_SOURCE_DIR}/src/ros2/ros2_device_config.cpp
   ${CMAKE_SOURCE_DIR}/src/ros2/ros2_domain.cpp
   ${CMAKE_SOURCE_DIR}/src/ros2/ros2_haptic_device.cpp

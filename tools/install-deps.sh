@@ -52,6 +52,8 @@ PACKAGES=(
   # The ROS 2 interface (docs/ros2.md): Eclipse Cyclone DDS and its IDL compiler idlc; tshark
   # decodes the RTPS discovery traffic in the test of the names on the wire.
   cyclonedds-dev cyclonedds-tools tshark
+  # yaml-cpp: ROS joint_limits YAML in and trajectory_msgs/JointTrajectory YAML out (haptictwin-program).
+  libyaml-cpp-dev
 )
 
 missing_packages() {

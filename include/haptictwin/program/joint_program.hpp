@@ -1,0 +1,57 @@
+// A robot program: joint-space waypoints with their times, executed by linear interpolation in
+// joint space between them (what ros2_controllers' joint trajectory controller does with
+// position-only points). The path is the polyline through the waypoints; retiming changes only
+// the times. Times are integer nanoseconds, as builtin_interfaces/Duration carries them, so the
+// CSV, the YAML and the DDS message hold the same times and the checks are made on those.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "haptictwin/program/joint_samples.hpp"
+
+namespace haptictwin {
+
+struct JointProgram {
+  std::vector<std::string> joint_names;  ///< chain order (URDF names)
+  std::vector<std::int64_t> time_ns;  ///< ns from the program's start, time_ns[0] = 0, increasing
+  std::vector<double> q;              ///< rad or m: q[point * numJoints() + joint]
+  std::vector<double> source_time_s;  ///< s: the time of each waypoint in the recording
+  std::vector<std::uint64_t> source_line;  ///< the recording's line of each waypoint
+
+  std::size_t numJoints() const { return joint_names.size(); }
+  std::size_t numPoints() const { return time_ns.size(); }
+  std::size_t numSegments() const { return time_ns.empty() ? 0 : time_ns.size() - 1; }
+  double at(std::size_t point, std::size_t joint) const { return q[point * numJoints() + joint]; }
+  /// Duration of segment k (from point k to k + 1), s.
+  double segmentDuration_s(std::size_t k) const {
+    return static_cast<double>(time_ns[k + 1] - time_ns[k]) * 1e-9;
+  }
+  /// Velocity of joint j on segment k (rad/s or m/s): constant along the segment. The one
+  /// definition that the check, the retiming and the plot use.
+  double segmentVelocity(std::size_t k, std::size_t j) const {
+    return (at(k + 1, j) - at(k, j)) / segmentDuration_s(k);
+  }
+  /// Acceleration of joint j at point k (rad/s^2 or m/s^2): the velocity step there over the mean
+  /// of the two adjacent durations, i.e. a parabolic blend over the adjacent half-segments. The
+  /// program starts and ends at rest: before point 0 and after the last point the velocity is 0
+  /// and the missing duration is 0.
+  double pointAcceleration(std::size_t k, std::size_t j) const {
+    const double v_before = k == 0 ? 0.0 : segmentVelocity(k - 1, j);
+    const double v_after = k + 1 >= numPoints() ? 0.0 : segmentVelocity(k, j);
+    const double t_before = k == 0 ? 0.0 : segmentDuration_s(k - 1);
+    const double t_after = k + 1 >= numPoints() ? 0.0 : segmentDuration_s(k);
+    return (v_after - v_before) / (0.5 * (t_before + t_after));
+  }
+  double duration_s() const { return time_ns.empty() ? 0.0 : time_ns.back() * 1e-9; }
+};
+
+/// The waypoints of `samples` within `tolerance` (rad or m, >= 0; waypoint_reduction.hpp), as a
+/// program with the recording's times (rounded to ns, the first at 0: a recording that does not
+/// start at 0 s is shifted). Throws std::runtime_error naming both lines when two kept rows are
+/// less than 1 ns apart.
+JointProgram makeJointProgram(const JointSamples& samples, double tolerance);
+
+}  // namespace haptictwin

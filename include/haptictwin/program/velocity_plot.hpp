@@ -1,0 +1,29 @@
+// One PNG that shows what retiming did: a panel per joint, its velocity before (over the
+// recording's time) and after retiming (over the program's time) as steps, the limit +-max as
+// dashed lines, the retimed segments marked. Drawn by gnuplot as the other plots are
+// (gnuplot_plots.hpp); the script and data are written beside it for re-drawing.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "haptictwin/program/joint_limits.hpp"
+#include "haptictwin/program/retiming.hpp"
+
+namespace haptictwin {
+
+/// The plot's files, all staged and published by the caller with the other outputs: the PNG's
+/// bytes are gnuplot's standard output, so nothing is written at `png_path` by gnuplot itself.
+struct VelocityPlotFiles {
+  std::string png;     ///< the PNG bytes
+  std::string script;  ///< the gnuplot script (<png>.gp), reading `data` from <png>.dat
+  std::string data;    ///< the data the script reads
+};
+
+/// Renders the plot of `before` and `retimed`, for `png_path` (the script names
+/// <png_path>.dat). Returns false with the reason in *why when gnuplot is missing or fails.
+bool renderVelocityPlot(const JointProgram& before, const RetimedProgram& retimed,
+                        const std::vector<ProgramJointLimit>& limits, const std::string& png_path,
+                        const std::string& title, VelocityPlotFiles* files, std::string* why);
+
+}  // namespace haptictwin

@@ -1,0 +1,3 @@
+#include "haptictwin/program/joint_limits.hpp"
+
+// To be written (issue 17).

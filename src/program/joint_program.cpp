@@ -1,0 +1,3 @@
+#include "haptictwin/program/joint_program.hpp"
+
+// To be written (issue 17).

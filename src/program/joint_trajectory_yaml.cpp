@@ -1,0 +1,3 @@
+#include "haptictwin/program/joint_trajectory_yaml.hpp"
+
+// To be written (issue 17).

@@ -1,0 +1,3 @@
+#include "haptictwin/program/limit_check.hpp"
+
+// To be written (issue 17).

@@ -1,0 +1,3 @@
+#include "haptictwin/program/program_csv.hpp"
+
+// To be written (issue 17).

@@ -1,0 +1,3 @@
+#include "haptictwin/program/retiming.hpp"
+
+// To be written (issue 17).

@@ -1,0 +1,3 @@
+#include "haptictwin/program/velocity_plot.hpp"
+
+// To be written (issue 17).

@@ -1,0 +1,3 @@
+#include "haptictwin/program/waypoint_reduction.hpp"
+
+// To be written (issue 17).
