@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 
+#include "app_test_support.hpp"
 #include "batch_job.hpp"
 #include "batch_manifest.hpp"
 #include "closed_loop_app.hpp"
@@ -25,17 +26,8 @@ namespace {
 namespace po = boost::program_options;
 
 using test::argvOf;
-
-// What `parse` throws as a CommandLineError ("" when nothing); another exception fails.
-template <class F>
-std::string commandLineError(F parse) {
-  try {
-    parse();
-  } catch (const app::CommandLineError& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::commandLineError;
+using test::nodeErrorFor;
 
 // haptictwin-run's parse (parseAppOptions with describeRun); `run` receives the options.
 std::string runError(const std::vector<std::string>& args, app::RunOptions& run) {
@@ -61,15 +53,6 @@ std::string scenarioError(const std::vector<std::string>& args, const std::strin
   return commandLineError([&] {
     std::ostringstream out;
     app::parseScenario(static_cast<int>(argv.size()), argv.data(), builtin, s, out, "", source);
-  });
-}
-
-std::string nodeError(const std::vector<std::string>& args) {
-  const std::vector<const char*> argv = argvOf(args);
-  return commandLineError([&] {
-    app::NodeOptions o;
-    std::ostringstream out;
-    app::parseNodeOptions(static_cast<int>(argv.size()), argv.data(), o, out);
   });
 }
 
@@ -116,7 +99,7 @@ TEST(CommandLine, EveryToolNamesTheClosestOptionToATypo) {
             "'--duration'?");
   app::ClosedLoopScenario s;
   EXPECT_EQ(scenarioError({"--duraton", "5"}, "", s), hint);
-  EXPECT_EQ(nodeError({"--duraton", "5"}), hint);
+  EXPECT_EQ(nodeErrorFor({"--duraton", "5"}), hint);
   EXPECT_EQ(deviceSimError({"--duraton", "5"}), hint);
   EXPECT_EQ(batchError({"--modle", "panda"}),
             "unrecognised option '--modle'; did you mean '--model'?");
@@ -131,8 +114,8 @@ TEST(CommandLine, ACommandLineErrorPointsToHelpOtherErrorsKeepTheirText) {
   EXPECT_EQ(app::describeFailure(std::runtime_error("robot.urdf: no such file")),
             "robot.urdf: no such file");
   // A value refused by its option and a check after the parse are command-line errors too.
-  EXPECT_EQ(nodeError({"--rate", "0"}).rfind("--rate: ", 0), 0u);
-  EXPECT_EQ(nodeError({"--device", "tcp:1"}),
+  EXPECT_EQ(nodeErrorFor({"--rate", "0"}).rfind("--rate: ", 0), 0u);
+  EXPECT_EQ(nodeErrorFor({"--device", "tcp:1"}),
             "--device: 'tcp:1' (known: simulated, udp:HOST:PORT, ros2)");
   EXPECT_NE(deviceSimError({"--release", "50%"}).find("--release 50%"), std::string::npos);
 }
@@ -406,34 +389,34 @@ TEST(CommandLine, AManifestKeyTypoNamesTheClosestKey) {
 
 TEST(CommandLine, AddressesAndPosesAreRefusedAtTheParseNamingTheOption) {
   // They were parsed when the session started, so the message did not point to --help.
-  EXPECT_EQ(nodeError({"--device", "udp:nohost"}),
+  EXPECT_EQ(nodeErrorFor({"--device", "udp:nohost"}),
             "--device: expected HOST:PORT with a port in 0..65535, got 'nohost'");
-  EXPECT_EQ(nodeError({"--device", "udp:127.0.0.1:1", "--bind", "5"}),
+  EXPECT_EQ(nodeErrorFor({"--device", "udp:127.0.0.1:1", "--bind", "5"}),
             "--bind: expected HOST:PORT with a port in 0..65535, got '5'");
-  EXPECT_EQ(nodeError({"--sim-start-offset", "1,2"}),
+  EXPECT_EQ(nodeErrorFor({"--sim-start-offset", "1,2"}),
             "--sim-start-offset: expected 6 numbers, got 2 in '1,2'");
   // An offset or a start pose has the placements' bound: one check of every pose option.
-  EXPECT_EQ(nodeError({"--sim-start-offset", "3e6,0,0,0,0,0"}),
+  EXPECT_EQ(nodeErrorFor({"--sim-start-offset", "3e6,0,0,0,0,0"}),
             "--sim-start-offset: x, y, z is 3e+06 m from the origin, beyond 1e+06 m");
   EXPECT_EQ(deviceSimError({"--listen", "nohost"}),
             "--listen: expected HOST:PORT with a port in 0..65535, got 'nohost'");
   // A rate below the twin's longest step says what to give, not a C++ field (max_dt).
-  EXPECT_EQ(nodeError({"--rate", "5", "--watchdog", "1", "--cutoff", "1"}),
+  EXPECT_EQ(nodeErrorFor({"--rate", "5", "--watchdog", "1", "--cutoff", "1"}),
             "--rate: 5 Hz is a step of 0.2 s, longer than the twin's longest step (0.1 s): give "
             "--rate 10 Hz or more");
   // A low-pass cutoff the loop cannot represent (at or above its Nyquist frequency).
-  EXPECT_EQ(nodeError({"--cutoff", "600"}),
+  EXPECT_EQ(nodeErrorFor({"--cutoff", "600"}),
             "--cutoff 600 Hz must be below half the loop rate (500 Hz at --rate 1000 Hz): give "
             "--cutoff below 500 Hz, or 0 to turn the low-pass off");
-  EXPECT_EQ(nodeError({"--cutoff", "200", "--rate", "400"}),
+  EXPECT_EQ(nodeErrorFor({"--cutoff", "200", "--rate", "400"}),
             "--cutoff 200 Hz must be below half the loop rate (200 Hz at --rate 400 Hz): give "
             "--cutoff below 200 Hz, or 0 to turn the low-pass off");
   // The default cutoff (50 Hz) at a rate of 100 Hz or less: the message says what to type.
-  EXPECT_EQ(nodeError({"--rate", "100"}),
+  EXPECT_EQ(nodeErrorFor({"--rate", "100"}),
             "--cutoff 50 Hz must be below half the loop rate (50 Hz at --rate 100 Hz): give "
             "--cutoff below 50 Hz, or 0 to turn the low-pass off");
   // Limits name the options, never a C++ field.
-  EXPECT_EQ(nodeError({"--saturate-force", "3000"}),
+  EXPECT_EQ(nodeErrorFor({"--saturate-force", "3000"}),
             "--reject-force 1000 N must be above --saturate-force 3000 N");
   // A batch flag is named as typed, not as a manifest line.
   app::BatchJob job;

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "app_options.hpp"
+#include "app_test_support.hpp"
 #include "closed_loop_app.hpp"
 #include "haptictwin/errors.hpp"
 #include "haptictwin/sim/simulated_haptic_robot.hpp"
@@ -28,6 +29,7 @@ namespace {
 namespace po = boost::program_options;
 
 using test::argvOf;
+using test::nodeErrorFor;
 
 // What parsing and notifying `args` against the twin, model, robot and hand options throws ("" if
 // nothing).
@@ -128,19 +130,6 @@ TEST(OptionRanges, ANumberIsTheWholeTextInDecimalOrScientificNotation) {
   for (const char* good : {"30", "+30", "30.", "3e1", "3E+1", ".5e2", "0030"}) {
     EXPECT_EQ(errorFor({"--m-main", good}), "") << good;
   }
-}
-
-// What parseNodeOptions throws for `args` ("" if nothing).
-std::string nodeErrorFor(const std::vector<std::string>& args) {
-  const std::vector<const char*> argv = argvOf(args);
-  app::NodeOptions o;
-  std::ostringstream out;
-  try {
-    app::parseNodeOptions(static_cast<int>(argv.size()), argv.data(), o, out);
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
 }
 
 TEST(OptionRanges, TheNodesLoopOptionsAreRefusedNamingOptionValueAndRange) {

@@ -194,6 +194,7 @@ class Ros2DeviceTest : public ::testing::Test {
 TEST_F(Ros2DeviceTest, WrenchArrivesRotatedByThePose) {
   makeDevice();
   EXPECT_EQ(std::string(device->getName()), "ros2:" + std::to_string(config.domain_id));
+  EXPECT_EQ(device->getDomainId(), config.domain_id);
   const dds_entity_t pose = writer(geometry_msgs_msg_dds__PoseStamped__desc, config.pose_topic,
                                    {Ros2Reliability::kBestEffort});
   const dds_entity_t wrench = writer(geometry_msgs_msg_dds__WrenchStamped__desc,
@@ -776,6 +777,18 @@ TEST_F(Ros2DeviceTest, PollAndSendAllocateNothing) {
     return stats.sent + stats.send_errors == cycles;
   }));
   EXPECT_GT(device->getLinkStats().sent, 0u);
+}
+
+// No --ros2-domain: the device takes ROS_DOMAIN_ID, and getDomainId() (the report's) says which.
+TEST_F(Ros2DeviceTest, WithoutADomainTheDeviceTakesRosDomainId) {
+  const int domain = config.domain_id;
+  ASSERT_EQ(setenv("ROS_DOMAIN_ID", std::to_string(domain).c_str(), 1), 0);
+  config.domain_id = -1;
+  const std::string refusal = makeDeviceRefusal();
+  unsetenv("ROS_DOMAIN_ID");
+  ASSERT_EQ(refusal, "");
+  EXPECT_EQ(device->getDomainId(), domain);
+  EXPECT_EQ(std::string(device->getName()), "ros2:" + std::to_string(domain));
 }
 
 TEST(Ros2DeviceDomain, AParticipantThatCannotBeCreatedNamesTheDomainAndCycloneUri) {

@@ -9,6 +9,7 @@
 #include <optional>
 #include <sstream>
 
+#include "app_test_support.hpp"
 #include "node_app.hpp"
 #include "node_report.hpp"
 #include "option_tables_ros2.hpp"
@@ -18,6 +19,7 @@ namespace haptictwin {
 namespace {
 
 using test::argvOf;
+using test::nodeErrorFor;
 
 app::NodeOptions parseNode(const std::vector<std::string>& args) {
   const std::vector<const char*> argv = argvOf(args);
@@ -25,18 +27,6 @@ app::NodeOptions parseNode(const std::vector<std::string>& args) {
   std::ostringstream out;
   EXPECT_TRUE(app::parseNodeOptions(static_cast<int>(argv.size()), argv.data(), o, out));
   return o;
-}
-
-std::string nodeErrorFor(const std::vector<std::string>& args) {
-  const std::vector<const char*> argv = argvOf(args);
-  app::NodeOptions o;
-  std::ostringstream out;
-  try {
-    app::parseNodeOptions(static_cast<int>(argv.size()), argv.data(), o, out);
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
 }
 
 bool contains(const std::string& text, const std::string& part) {
@@ -363,16 +353,17 @@ TEST(NodeReport, AConnectTimeoutNamesWhatKeptTheNodeFromStarting) {
   EXPECT_EQ(app::describeStartFailures(c), " after 2 device restarts");
 }
 
-TEST(Ros2Report, TheDomainAndUriComeFromTheEnvironmentAsTheDeviceReadsThem) {
+// The domain is the device's (Ros2HapticDevice::getDomainId), not resolved again from
+// ROS_DOMAIN_ID; CYCLONEDDS_URI is read from the environment.
+TEST(Ros2Report, TheDomainIsTheDevicesAndTheUriComesFromTheEnvironment) {
   {
     const ScopedEnv domain("ROS_DOMAIN_ID", "23"), uri("CYCLONEDDS_URI", nullptr);
-    EXPECT_EQ(app::makeRos2Report(-1).domain_id, 23);
-    EXPECT_EQ(app::makeRos2Report(5).domain_id, 5);  // the option wins
-    EXPECT_FALSE(app::makeRos2Report(-1).cyclonedds_uri.has_value());
+    EXPECT_EQ(app::makeRos2Report(5).domain_id, 5);
+    EXPECT_EQ(app::makeRos2Report(0).domain_id, 0);
+    EXPECT_FALSE(app::makeRos2Report(5).cyclonedds_uri.has_value());
   }
   const ScopedEnv domain("ROS_DOMAIN_ID", nullptr), uri("CYCLONEDDS_URI", "<CycloneDDS/>");
-  EXPECT_EQ(app::makeRos2Report(-1).cyclonedds_uri.value_or(""), "<CycloneDDS/>");
-  EXPECT_EQ(app::makeRos2Report(-1).domain_id, 0);
+  EXPECT_EQ(app::makeRos2Report(0).cyclonedds_uri.value_or(""), "<CycloneDDS/>");
 }
 
 }  // namespace

@@ -354,7 +354,9 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
   report.output = o.output;
   report.wrench_log = wrench_log;
   report.sidecar = sidecar;
-  if (o.device == kRos2Device) report.ros2 = makeRos2Report(o.ros2.domain_id);
+  if (const auto* ros2 = dynamic_cast<const Ros2HapticDevice*>(device.get())) {
+    report.ros2 = makeRos2Report(ros2->getDomainId());  // the domain its participant is on
+  }
 
   SessionSummary summary = node.getSummary();
   summary.mergeFeltMass(writer.getFeltMassRange());  // sampled by the writer thread

@@ -4,7 +4,6 @@
 
 #include "haptictwin/node/link_report.hpp"
 #include "haptictwin/node/udp_haptic_device.hpp"
-#include "haptictwin/ros2/ros2_domain.hpp"
 
 namespace haptictwin::app {
 
@@ -59,7 +58,7 @@ std::string describeStartFailures(const NodeCounters& c) {
 
 Ros2Report makeRos2Report(int domain_id) {
   Ros2Report r;
-  r.domain_id = resolveRos2DomainId(domain_id);  // as the device resolved it
+  r.domain_id = domain_id;
   if (const char* uri = std::getenv("CYCLONEDDS_URI")) r.cyclonedds_uri = uri;
   return r;
 }

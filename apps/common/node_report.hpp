@@ -28,8 +28,9 @@ struct Ros2Report {
   std::optional<std::string> cyclonedds_uri;
 };
 
-/// The domain that `domain_id` (-1: ROS_DOMAIN_ID) resolves to, and CYCLONEDDS_URI, from the
-/// environment now. Throws std::invalid_argument for a bad ROS_DOMAIN_ID.
+/// The report of a participant on `domain_id`, the domain the device resolved and created it on
+/// (Ros2HapticDevice::getDomainId(): not resolved again here), and CYCLONEDDS_URI from the
+/// environment now.
 Ros2Report makeRos2Report(int domain_id);
 
 struct NodeReport {

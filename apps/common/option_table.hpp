@@ -10,6 +10,7 @@
 #include <boost/make_shared.hpp>
 #include <boost/program_options.hpp>
 #include <functional>
+#include <initializer_list>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -335,6 +336,23 @@ OptionEntry<S> enumEntry(const char* key, std::string S::*m, const char* member,
       textEntry(key, m, member, help, [known](const std::string& t) { checkEnumOption(t, known); });
   e.kind = OptionKind::kEnum;
   e.known = std::move(known);
+  return e;
+}
+
+/// One of a fixed set of an enum's values, each named by its toString(v): those words are the
+/// accepted values (in --help, and in the error for another word, with the closest one); `parse`
+/// reads a word into the member (it is only given one of them), toString reads it back.
+template <class S, class E, class Parse>
+OptionEntry<S> enumValueEntry(const char* key, E S::*m, const char* member, const char* help,
+                              std::initializer_list<E> values, Parse parse) {
+  OptionEntry<S> e = makeEntry<S>(key, member, kTextValue, help, OptionKind::kEnum);
+  for (const E v : values) e.known.push_back(toString(v));
+  e.set = [m, parse, known = e.known](S& s, const std::string& t) {
+    checkEnumOption(t, known);  // names the closest word
+    s.*m = parse(t);
+  };
+  e.get = [m](const S& s) { return std::string(toString(s.*m)); };
+  e.shown = e.get;
   return e;
 }
 

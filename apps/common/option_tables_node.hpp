@@ -23,20 +23,13 @@ const OptionTable<NodeParameters>& nodeParameterTable();
 /// the one entry of haptictwin-node and haptictwin-device-sim.
 template <class S>
 OptionEntry<S> sensorReportsEntry(SensorReports S::*m, const char* member) {
-  OptionEntry<S> e = makeEntry<S>(
-      "sensor-reports", member, kTextValue,
+  return enumValueEntry(
+      "sensor-reports", m, member,
       "what the force/torque sensor reports: applied (the wrench the operator applies to the "
       "handle, at F in H) or reaction (its negative, negated by the node on arrival); the "
       "simulated sensor then reports it too (docs/node.md \"Wrench sign\")",
-      OptionKind::kEnum);
-  e.known = {"applied", "reaction"};
-  e.set = [m, known = e.known](S& s, const std::string& t) {
-    checkEnumOption(t, known);  // names the closest value
-    s.*m = parseSensorReports(t, "");
-  };
-  e.get = [m](const S& s) { return std::string(toString(s.*m)); };
-  e.shown = e.get;
-  return e;
+      {SensorReports::kApplied, SensorReports::kReaction},
+      [](const std::string& t) { return parseSensorReports(t, ""); });
 }
 
 }  // namespace haptictwin::app

@@ -12,22 +12,6 @@ namespace {
 
 using C = Ros2DeviceConfig;
 
-/// One of the words toString gives for `values`, parsed by `parse` (the contract's, which also
-/// reads it back). A wrong word is refused with the list and the closest one.
-template <class E>
-OptionEntry<C> choiceEntry(const char* key, E C::*m, const char* member, const char* help,
-                           std::initializer_list<E> values, E (*parse)(const std::string&)) {
-  OptionEntry<C> e = makeEntry<C>(key, member, kTextValue, help, OptionKind::kEnum);
-  for (const E v : values) e.known.push_back(toString(v));
-  e.set = [m, parse, known = e.known](C& c, const std::string& t) {
-    checkEnumOption(t, known);  // names the closest word
-    c.*m = parse(t);
-  };
-  e.get = [m](const C& c) { return std::string(toString(c.*m)); };
-  e.shown = e.get;
-  return e;
-}
-
 /// --ros2-domain: 0 to kMaxRos2DomainId; its default, -1, takes ROS_DOMAIN_ID as ROS 2 does,
 /// and reads back as no value (no default in --help: the help says it).
 OptionEntry<C> domainEntry() {
@@ -59,33 +43,33 @@ const OptionTable<C>& ros2DeviceTable() {
       textEntry<C>("ros2-wrench-topic", HT_MEMBER(C, wrench_topic),
                    "subscribed: geometry_msgs/WrenchStamped of the force/torque sensor, the wrench "
                    "at the flange F (N, N m; a ROS name, on the wire rt/<name>)"),
-      choiceEntry("ros2-wrench-reliability", HT_MEMBER(C, wrench_reliability),
-                  "QoS of the wrench's subscription: best-effort matches best-effort (sensor "
-                  "data) and reliable publishers, reliable only reliable ones",
-                  kReliabilities, parseRos2Reliability),
+      enumValueEntry("ros2-wrench-reliability", HT_MEMBER(C, wrench_reliability),
+                     "QoS of the wrench's subscription: best-effort matches best-effort (sensor "
+                     "data) and reliable publishers, reliable only reliable ones",
+                     kReliabilities, parseRos2Reliability),
       textEntry<C>("ros2-sensor-frame", HT_MEMBER(C, sensor_frame),
                    "every wrench's header.frame_id must be this; others are refused and counted "
                    "(wrong_frame)"),
-      choiceEntry("ros2-wrench-axes", HT_MEMBER(C, wrench_axes),
-                  "the axes the wrench is expressed in (its point is the flange F): flange "
-                  "(F's axes, a wrist sensor: rotated into H) or base (H's axes)",
-                  {WrenchAxes::kFlange, WrenchAxes::kBase}, parseWrenchAxes),
-      choiceEntry("ros2-pose-source", HT_MEMBER(C, pose_source),
-                  "where the actual flange pose X_HF comes from: joint-states (the haptic "
-                  "robot's sensor_msgs/JointState and its model's forward kinematics) or pose "
-                  "(a geometry_msgs/PoseStamped of the flange in --ros2-base-frame)",
-                  {FlangePoseSource::kJointState, FlangePoseSource::kPoseStamped},
-                  parseFlangePoseSource),
+      enumValueEntry("ros2-wrench-axes", HT_MEMBER(C, wrench_axes),
+                     "the axes the wrench is expressed in (its point is the flange F): flange "
+                     "(F's axes, a wrist sensor: rotated into H) or base (H's axes)",
+                     {WrenchAxes::kFlange, WrenchAxes::kBase}, parseWrenchAxes),
+      enumValueEntry("ros2-pose-source", HT_MEMBER(C, pose_source),
+                     "where the actual flange pose X_HF comes from: joint-states (the haptic "
+                     "robot's sensor_msgs/JointState and its model's forward kinematics) or pose "
+                     "(a geometry_msgs/PoseStamped of the flange in --ros2-base-frame)",
+                     {FlangePoseSource::kJointState, FlangePoseSource::kPoseStamped},
+                     parseFlangePoseSource),
       textEntry<C>("ros2-joint-state-topic", HT_MEMBER(C, joint_state_topic),
                    "subscribed (--ros2-pose-source joint-states): sensor_msgs/JointState of the "
                    "haptic robot (rad or m)"),
       textEntry<C>("ros2-pose-topic", HT_MEMBER(C, pose_topic),
                    "subscribed (--ros2-pose-source pose): geometry_msgs/PoseStamped of the flange "
                    "F in --ros2-base-frame (m)"),
-      choiceEntry("ros2-pose-reliability", HT_MEMBER(C, pose_reliability),
-                  "QoS of the pose's subscription (JointState or PoseStamped), as "
-                  "--ros2-wrench-reliability",
-                  kReliabilities, parseRos2Reliability),
+      enumValueEntry("ros2-pose-reliability", HT_MEMBER(C, pose_reliability),
+                     "QoS of the pose's subscription (JointState or PoseStamped), as "
+                     "--ros2-wrench-reliability",
+                     kReliabilities, parseRos2Reliability),
       pathOrNameEntry<C>("ros2-robot-model", HT_MEMBER(C, robot_model),
                          "the haptic robot's model for --ros2-pose-source joint-states: a "
                          "built-in model's name (see --list-models) or a URDF file"),

@@ -509,6 +509,10 @@ const char* Ros2HapticDevice::getName() const {
   return impl_->name.c_str();
 }
 
+int Ros2HapticDevice::getDomainId() const {
+  return impl_->domain;
+}
+
 void Ros2HapticDevice::poll(std::int64_t now_ns, DeviceReading& reading) noexcept {
   Impl& d = *impl_;
   d.snapshots.read(d.latest);

@@ -65,7 +65,7 @@ class Ros2HapticDevice final : public HapticDevice {
   /// base R in H (m). Throws std::invalid_argument for a bad config, std::runtime_error naming
   /// the DDS call that failed (e.g. a domain that cannot be created: CYCLONEDDS_URI),
   /// ModelError for a haptic robot model that cannot be loaded. The domain: config.domain_id,
-  /// else ROS_DOMAIN_ID (resolveRos2DomainId, ros2_domain.hpp).
+  /// else ROS_DOMAIN_ID (resolveRos2DomainId, ros2_domain.hpp): getDomainId().
   Ros2HapticDevice(const Ros2DeviceConfig& config, std::shared_ptr<const RobotModel> twin,
                    const std::string& twin_urdf, const Eigen::Isometry3d& X_HR);
   /// Stops both threads and deletes the participant (and every entity in it).
@@ -75,6 +75,9 @@ class Ros2HapticDevice final : public HapticDevice {
 
   /// "ros2:<domain>".
   const char* getName() const override;
+  /// The DDS domain the participant was created on: config.domain_id, else ROS_DOMAIN_ID, else
+  /// 0, resolved once when the device was made (resolveRos2DomainId, ros2_domain.hpp).
+  int getDomainId() const;
   /// The newest sample the I/O thread assembled (wrench + pose). Never allocates, blocks or throws.
   void poll(std::int64_t now_ns, DeviceReading& reading) noexcept override;
   /// Hands the command to the I/O thread. Never allocates, blocks or throws.
