@@ -57,3 +57,13 @@ add_executable(haptictwin-device-sim haptictwin-device-sim/main.cpp
 target_link_libraries(haptictwin-device-sim PRIVATE haptictwin_app_common)
 target_compile_options(haptictwin-device-sim PRIVATE ${HAPTICTWIN_WARNINGS})
 install(TARGETS haptictwin-node haptictwin-device-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The robot program of a recorded session and its ROS 2 delivery (docs/program.md).
+target_sources(haptictwin_app_common PRIVATE common/program_app.cpp common/program_options.cpp
+  common/program_outputs.cpp common/program_sidecar.cpp common/session_model.cpp)
+set_source_files_properties(common/program_sidecar.cpp PROPERTIES
+  COMPILE_DEFINITIONS HAPTICTWIN_VERSION="${PROJECT_VERSION}")
+add_executable(haptictwin-program haptictwin-program/main.cpp)
+target_link_libraries(haptictwin-program PRIVATE haptictwin_app_common)
+target_compile_options(haptictwin-program PRIVATE ${HAPTICTWIN_WARNINGS})
+install(TARGETS haptictwin-program RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -171,6 +171,16 @@ if(HAPTICTWIN_BUILD_APPS)
     PASS_REGULAR_EXPRESSION "device sim options ok")
 endif()
 
+# haptictwin-program from the command line: sessions of haptictwin-run, batch and a node-style
+# CSV through it, every bad input of issue 17 refused with nothing published (docs/program.md).
+if(HAPTICTWIN_BUILD_APPS AND HT_PYTHON3)
+  add_test(NAME ProgramApp
+    COMMAND ${HT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/program_app_test.py app
+            --program $<TARGET_FILE:haptictwin-program> --run $<TARGET_FILE:haptictwin-run>
+            --batch $<TARGET_FILE:haptictwin-batch> --models ${CMAKE_SOURCE_DIR}/models)
+  set_tests_properties(ProgramApp PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION "program app ok")
+endif()
+
 # The glTF round trip re-imports with assimp.
 target_link_libraries(test_visual_model PRIVATE PkgConfig::ASSIMP)
 

@@ -31,7 +31,7 @@ import time
 import urllib.request
 
 DOCUMENTS = ["README.md", "docs/batch.md", "docs/experiments.md", "docs/node.md",
-             "docs/ros2.md", "docs/visual.md"]
+             "docs/program.md", "docs/ros2.md", "docs/visual.md"]
 TIMEOUT_S = 300      # one command; the whole test takes about 3 minutes on 2 busy cores
 BACKGROUND_EXIT_S = 30  # a background device process (--exit-on-stop) after its node stopped
 STARTUP_S = 60       # until an interrupted command's first output, or a served page answers
@@ -114,9 +114,11 @@ def split_comment(command):
 def named_outputs(words, cwd):
     """The files and directories a command says it writes."""
     outputs = []
+    # haptictwin-program's -o is a stem: its sidecar, <stem>.json, is the file it ends with.
+    stem_suffix = ".json" if words and words[0].endswith("haptictwin-program") else ""
     for flag, value in zip(words, words[1:]):
         if flag in ("-o", "--output", "--output-dir", "--wrench-log"):
-            outputs.append(value)
+            outputs.append(value + (stem_suffix if flag in ("-o", "--output") else ""))
         if flag == "--manifest" and "--shard" not in words:
             with open(os.path.join(cwd, value), encoding="utf-8") as manifest:
                 outputs += re.findall(r"^output\s*=\s*(\S+)", manifest.read(), re.M)

@@ -73,7 +73,8 @@ bool parseAppOptions(int argc, const char* const* argv, const po::options_descri
                      const std::string& config_help, const std::string& help_header,
                      const std::string& help_footer, const std::string& builtin_config,
                      po::variables_map& vm, std::ostream& out, OptionOrigins* origins,
-                     const std::string& builtin_source) {
+                     const std::string& builtin_source,
+                     const po::positional_options_description* positional) {
   po::options_description general("General");
   general.add_options()("help,h", "print this help")("list-models", "list the built-in models")(
       "config", po::value<std::string>(), config_help.c_str());
@@ -82,7 +83,7 @@ bool parseAppOptions(int argc, const char* const* argv, const po::options_descri
   OptionOrigins own;
   OptionOrigins& from = origins ? *origins : own;
   // The first layer stored wins: command line, then --config, then the built-in config.
-  parseCommandLine(argc, argv, all, vm, from);
+  parseCommandLine(argc, argv, all, vm, from, positional);
   if (vm.count("help")) {
     out << help_header << "\n" << all << "\nBuilt-in models:\n";
     printBuiltinModels(out);

@@ -65,15 +65,15 @@ inline constexpr const char* kBuiltinConfigSource = "<built-in scenario>";
 /// return false. Otherwise `vm` is stored and notified and true is returned; `origins`
 /// (optional) tells where each value came from (layer 0 the command line, 1 --config, 2 the
 /// built-in config, named `builtin_source` in messages: its file in the source tree,
-/// "apps/panda/panda.ini"). Throws CommandLineError for what the user typed, std::runtime_error for
+/// "apps/panda/panda.ini"). `positional` (optional): the options bare words fill
+/// (parseCommandLine). Throws CommandLineError for what the user typed, std::runtime_error for
 /// an unreadable --config file.
-bool parseAppOptions(int argc, const char* const* argv,
-                     const boost::program_options::options_description& desc,
-                     const std::string& config_help, const std::string& help_header,
-                     const std::string& help_footer, const std::string& builtin_config,
-                     boost::program_options::variables_map& vm, std::ostream& out,
-                     OptionOrigins* origins = nullptr,
-                     const std::string& builtin_source = kBuiltinConfigSource);
+bool parseAppOptions(
+    int argc, const char* const* argv, const boost::program_options::options_description& desc,
+    const std::string& config_help, const std::string& help_header, const std::string& help_footer,
+    const std::string& builtin_config, boost::program_options::variables_map& vm, std::ostream& out,
+    OptionOrigins* origins = nullptr, const std::string& builtin_source = kBuiltinConfigSource,
+    const boost::program_options::positional_options_description* positional = nullptr);
 
 struct ModelOptions {
   std::string builtin = kDefaultBuiltinModel;

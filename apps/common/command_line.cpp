@@ -82,14 +82,15 @@ void checkOptions(const std::function<void()>& check) {
 }
 
 void parseCommandLine(int argc, const char* const* argv, const po::options_description& desc,
-                      po::variables_map& vm, OptionOrigins& origins) {
+                      po::variables_map& vm, OptionOrigins& origins,
+                      const po::positional_options_description* positional) {
   namespace style = po::command_line_style;
   po::parsed_options parsed(&desc);
   try {
-    parsed = po::command_line_parser(joinBoolValues(argc, argv, desc))
-                 .options(desc)
-                 .style(style::default_style & ~style::allow_guessing)
-                 .run();
+    po::command_line_parser parser(joinBoolValues(argc, argv, desc));
+    parser.options(desc).style(style::default_style & ~style::allow_guessing);
+    if (positional != nullptr) parser.positional(*positional);
+    parsed = parser.run();
     po::store(parsed, vm);
   } catch (const po::unknown_option& e) {
     throw CommandLineError(e.what() + suggestOption(e.get_option_name(), desc));

@@ -46,9 +46,11 @@ using OptionOrigins = std::map<std::string, OptionOrigin>;
 /// Stores argv (after argv[0]) into `vm`, options spelled in full (no abbreviation). Throws
 /// CommandLineError "unrecognised option '--duraton'; did you mean '--duration'?" or Boost's
 /// own message (a missing value, a value for a switch). Records each option given at layer 0.
-void parseCommandLine(int argc, const char* const* argv,
-                      const boost::program_options::options_description& desc,
-                      boost::program_options::variables_map& vm, OptionOrigins& origins);
+/// `positional` (optional) names the options that bare words fill (haptictwin-program's input).
+void parseCommandLine(
+    int argc, const char* const* argv, const boost::program_options::options_description& desc,
+    boost::program_options::variables_map& vm, OptionOrigins& origins,
+    const boost::program_options::positional_options_description* positional = nullptr);
 void parseCommandLine(int argc, const char* const* argv,
                       const boost::program_options::options_description& desc,
                       boost::program_options::variables_map& vm);

@@ -57,6 +57,15 @@ const std::map<std::string, OptionRange>& ranges() {
       {"random-rot-amplitude", {0.0, M_PI, false, false, "rad"}},
       {"random-bandwidth", {0.05, 1e3, true, false, "Hz"}},
       {"waypoint-tolerance", {0.0, kBig, false, false, "rad or m"}},
+      // haptictwin-program (docs/program.md): the start time and the waits bounded so that
+      // every time stays far inside int64 ns (an hour is 3.6e12 ns)
+      {"tolerance", {0.0, kBig, false, false, "rad or m"}},
+      {"max-velocity", {0.0, 1e6, true, true, "rad/s or m/s"}},
+      {"velocity-scale", {0.0, 1.0, true, false, ""}},
+      {"acceleration-scale", {0.0, 1.0, true, false, ""}},
+      {"start-time", {0.0, 3600.0, false, false, "s"}},
+      {"ros2-match-timeout", {0.0, 3600.0, true, false, "s"}},
+      {"ros2-ack-timeout", {0.0, 3600.0, true, false, "s"}},
       // haptictwin-run's scripted wrench
       {"force-amplitude", {0.0, kBig, false, false, "N"}},
       {"moment-amplitude", {0.0, kBig, false, false, "N m"}},

@@ -28,22 +28,6 @@ OptionEntry<C> choiceEntry(const char* key, E C::*m, const char* member, const c
   return e;
 }
 
-/// --ros2-domain: 0 to kMaxRos2DomainId; its default, -1, takes ROS_DOMAIN_ID as ROS 2 does,
-/// and reads back as no value (no default in --help: the help says it).
-OptionEntry<C> domainEntry() {
-  OptionEntry<C> e = makeEntry<C>(
-      "ros2-domain", "domain_id", kDimensionless,
-      "DDS domain of the ROS 2 graph (0 to " + std::to_string(kMaxRos2DomainId) +
-          "); default: ROS_DOMAIN_ID from the environment, 0 when it is unset (as ROS 2 does)",
-      OptionKind::kCount);
-  e.set = [](C& c, const std::string& t) {
-    c.domain_id = static_cast<int>(parseCount("", t, 0, kMaxRos2DomainId));
-  };
-  e.get = [](const C& c) { return c.domain_id < 0 ? std::string() : std::to_string(c.domain_id); };
-  e.shown = e.get;
-  return e;
-}
-
 constexpr std::initializer_list<Ros2Reliability> kReliabilities = {Ros2Reliability::kBestEffort,
                                                                    Ros2Reliability::kReliable};
 
@@ -55,7 +39,7 @@ bool isNameChar(char c) {
 
 const OptionTable<C>& ros2DeviceTable() {
   static const OptionTable<C> table = {
-      domainEntry(),
+      ros2DomainEntry<C>(HT_MEMBER(C, domain_id)),
       textEntry<C>("ros2-wrench-topic", HT_MEMBER(C, wrench_topic),
                    "subscribed: geometry_msgs/WrenchStamped of the force/torque sensor, the wrench "
                    "at the flange F (N, N m; a ROS name, on the wire rt/<name>)"),

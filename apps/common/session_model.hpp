@@ -1,0 +1,27 @@
+// The model of a recorded session when haptictwin-program is given none: the one the session's
+// own JSON beside the CSV names (haptictwin-run's summary <stem>.json: source, base_link,
+// tip_link, scale; a batch job's or the node's sidecar: model_file, model_sha256 and the same
+// under "summary"). A URDF whose sha256 no longer matches is refused (docs/program.md, "Model").
+#pragma once
+
+#include <string>
+
+#include "app_options.hpp"
+
+namespace haptictwin::app {
+
+/// The model options to load and where they came from ("--model panda", "session.json").
+struct SessionModel {
+  ModelOptions options;
+  std::string origin;
+};
+
+/// The JSON beside a session CSV: <stem>.json.
+std::string sessionJsonPath(const std::string& csv);
+
+/// The model of `csv` from its JSON. Throws std::runtime_error naming the JSON and the fix
+/// (--model or --urdf) when it is missing, not JSON, names no model, or names a URDF that is
+/// missing or whose sha256 differs from the recorded one.
+SessionModel modelFromSessionJson(const std::string& csv);
+
+}  // namespace haptictwin::app

@@ -1,0 +1,284 @@
+#!/usr/bin/env python3
+"""haptictwin-program from the command line (docs/program.md).
+
+Records sessions with haptictwin-run and haptictwin-batch, makes their programs and checks the
+outputs against their sidecar (every sha256, the numbers of the report), then every bad input
+of issue 17: each exits 2, names the file, line or joint, and publishes nothing (no output, no
+staging file). With `ros2`, delivers a program to the DDS test peer (haptictwin-ros2-peer
+--expect-trajectory) and checks that the peer got the program CSV's names, positions and times.
+
+Usage: program_app_test.py app --program P --run R --batch B --models DIR
+       program_app_test.py ros2 --program P --run R --models DIR --peer PEER
+"""
+import argparse
+import csv
+import glob
+import hashlib
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+
+TIMEOUT_S = 60  # one command; each takes well under a second here
+STEM_FILES = [".csv", ".yaml", ".goal.yaml", ".png", ".png.gp", ".png.dat", ".json"]
+FAILED = []
+
+
+def check(cond, what):
+    if not cond:
+        FAILED.append(what)
+        print("FAIL: " + what)
+
+
+def run(cmd, cwd, expect=0):
+    p = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=TIMEOUT_S)
+    if expect is not None and p.returncode != expect:
+        print("$ " + " ".join(cmd) + "\n" + p.stdout + p.stderr)
+        check(False, "%s exited %d, expected %d" % (" ".join(cmd), p.returncode, expect))
+    return p
+
+
+def sha256(path):
+    with open(path, "rb") as f:
+        return hashlib.sha256(f.read()).hexdigest()
+
+
+def partials(d):
+    return glob.glob(os.path.join(d, "**", ".*haptictwin-partial*"), recursive=True)
+
+
+def check_program(d, stem, report, plot=True):
+    """The outputs of `stem` exist, match their sidecar, and the report shows its numbers."""
+    sidecar = json.load(open(os.path.join(d, stem + ".json")))
+    outputs = sidecar["outputs"]
+    roles = {"csv", "yaml", "goal_yaml"} | ({"png", "png_gp", "png_dat"} if plot else set())
+    check(set(outputs) == roles, "%s: outputs %s" % (stem, sorted(outputs)))
+    for role, f in outputs.items():
+        path = os.path.join(d, f["path"])
+        check(os.path.isfile(path), "%s missing" % path)
+        check(os.path.isfile(path) and sha256(path) == f["sha256"], "%s: sha256" % path)
+    check(sha256(os.path.join(d, sidecar["source"]["path"])) == sidecar["source"]["sha256"],
+          "%s: the source's sha256" % stem)
+    m = re.search(r"waypoints  (\d+) of (\d+) rows", report)
+    check(m is not None and int(m.group(1)) == sidecar["waypoints"] and
+          int(m.group(2)) == sidecar["source"]["rows"], "%s: report's waypoints" % stem)
+    m = re.search(r"duration   (\S+) s before, (\S+) s after", report)
+    check(m is not None and float(m.group(1)) == float("%.9g" % sidecar["duration_before_s"]) and
+          float(m.group(2)) == float("%.9g" % sidecar["duration_after_s"]),
+          "%s: report's durations" % stem)
+    m = re.search(r"retimed    (\d+) of (\d+) segments", report)
+    factors = sidecar["segment_factor"]
+    check(m is not None and int(m.group(1)) == sum(1 for f in factors if f != 1.0) and
+          int(m.group(2)) == len(factors), "%s: report's retimed segments" % stem)
+    check(len(factors) == sidecar["waypoints"] - 1 and all(f >= 1.0 for f in factors),
+          "%s: a factor >= 1 per segment" % stem)
+    for joint, c in sidecar["check_after"].items():
+        check(c["velocity"]["count"] == 0 and c["acceleration"]["count"] == 0,
+              "%s: %s above a limit after retiming" % (stem, joint))
+    for joint, c in sidecar["check_before"].items():
+        v = c["velocity"]
+        if v["count"]:
+            check(("%d segments above" % v["count"]) in report and
+                  (":%d)" % v["source_line"]) in report, "%s: report of %s" % (stem, joint))
+    with open(os.path.join(d, stem + ".csv")) as f:
+        rows = list(csv.DictReader(f))
+    check(len(rows) == sidecar["waypoints"], "%s: CSV rows" % stem)
+    check("check after: within every limit" in report, "%s: report's check after" % stem)
+    check(not partials(d), "staging files left: %s" % partials(d))
+    return sidecar
+
+
+def refused(d, cmd, stem, *needles, code=2):
+    """`cmd` exits `code`, its message holds every needle, and nothing of `stem` exists."""
+    p = run(cmd, d, expect=code)
+    for n in needles:
+        check(n in p.stderr, "%s: message lacks %r: %s" % (" ".join(cmd), n, p.stderr.strip()))
+    for ext in STEM_FILES:
+        check(not os.path.exists(os.path.join(d, stem + ext)), "%s%s was written" % (stem, ext))
+    check(not partials(d), "staging files left: %s" % partials(d))
+    return p
+
+
+def rewrite_csv(src, dst, edit):
+    with open(src) as f:
+        lines = f.read().splitlines()
+    lines = edit(lines)
+    with open(dst, "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
+def app_tests(a, d):
+    prog = [a.program]
+    # A haptictwin-run default session (with its wrench log, for batch), model from its JSON.
+    run([a.run, "--plot", "false", "--wrench-log", "wrench.csv"], d)
+    p = run(prog + ["haptictwin-run.csv"], d)
+    check("model      panda (builtin:panda)" in p.stdout and "from haptictwin-run.json" in p.stdout,
+          "model from the session's JSON: " + p.stdout[:300])
+    sidecar = check_program(d, "haptictwin-run.program", p.stdout)
+    check(sidecar["model"]["model_file"] == "builtin:panda", "sidecar model")
+    check(sidecar["tolerance"] == 1e-3 and sidecar["start_time_s"] == 2.0, "sidecar defaults")
+
+    # A batch output: its sidecar names the model (builtin:scara).
+    run([a.batch, "--model", "scara", "--input", "wrench.csv", "--output", "scara.csv"], d)
+    p = run(prog + ["scara.csv", "-o", "out/scara", "--plot", "false"], d)
+    check("model      scara (builtin:scara)" in p.stdout and "from scara.json" in p.stdout,
+          "batch: model from its sidecar")
+    check_program(os.path.join(d, "out"), "scara", p.stdout, plot=False)
+
+    # A node-style CSV: the node's columns appended (a text column among them) and a sidecar as
+    # the node writes it (model_file, model_sha256, "summary", "node").
+    rewrite_csv(os.path.join(d, "haptictwin-run.csv"), os.path.join(d, "node.csv"),
+                lambda ls: [ls[0] + ",wall_time_s,cycle,node_state"] +
+                [l + ",%d.5,%d,running" % (i, i) for i, l in enumerate(ls[1:])])
+    run_json = json.load(open(os.path.join(d, "haptictwin-run.json")))
+    json.dump({"model_file": "builtin:panda", "model_sha256": sidecar["model"]["model_sha256"],
+               "settings": {}, "summary": run_json, "node": {"cycles": 1}},
+              open(os.path.join(d, "node.json"), "w"))
+    p = run(prog + ["--input", "node.csv", "--plot", "false"], d)
+    check_program(d, "node.program", p.stdout, plot=False)
+
+    # A URDF session: a joint without <limit velocity> is refused naming it and --max-velocity.
+    with open(os.path.join(a.models, "scara.urdf")) as f:
+        urdf = f.read()
+    nolimit = urdf.replace('effort="80" velocity="7"', 'effort="80"')
+    check(nolimit != urdf, "the URDF edit applies")
+    open(os.path.join(d, "nolimit.urdf"), "w").write(nolimit)
+    run([a.run, "--urdf", "nolimit.urdf", "--duration", "2", "--plot", "false", "-o", "u.csv"], d)
+    refused(d, prog + ["u.csv"], "u.program", "scara_joint2", "--max-velocity")
+    p = run(prog + ["u.csv", "--max-velocity", "1.5", "--plot", "false"], d)
+    check(re.search(r"scara_joint2 +max velocity 1.5 rad/s \(--max-velocity\)", p.stdout) is not None,
+          "--max-velocity used: " + p.stdout)
+    check_program(d, "u.program", p.stdout, plot=False)
+    os.remove(os.path.join(d, "u.program.json"))
+    # The URDF changed since the recording: refused naming it.
+    with open(os.path.join(d, "nolimit.urdf"), "a") as f:
+        f.write("<!-- edited -->\n")
+    refused(d, prog + ["u.csv", "--max-velocity", "1.5"], "u.program", "nolimit.urdf",
+            "has changed", "--urdf")
+
+    # Bad session CSVs (model given): each names the file, line, column or joint.
+    src = os.path.join(d, "haptictwin-run.csv")
+    header = open(src).readline().rstrip("\n").split(",")
+    j3 = header.index("q_panda_joint3")
+
+    def drop_column(ls):
+        return [",".join(f for i, f in enumerate(l.split(",")) if i != j3) for l in ls]
+
+    rewrite_csv(src, os.path.join(d, "missing.csv"), drop_column)
+    refused(d, prog + ["missing.csv", "--model", "panda"], "missing.program", "missing.csv:1",
+            "q_panda_joint3")
+
+    def backwards(ls):
+        ls[5], ls[6] = ls[6], ls[5]
+        return ls
+
+    rewrite_csv(src, os.path.join(d, "backwards.csv"), backwards)
+    refused(d, prog + ["backwards.csv", "--model", "panda"], "backwards.program",
+            "backwards.csv:6", "7")
+
+    def nan(ls):
+        f = ls[10].split(",")
+        f[2] = "nan"
+        ls[10] = ",".join(f)
+        return ls
+
+    rewrite_csv(src, os.path.join(d, "nan.csv"), nan)
+    refused(d, prog + ["nan.csv", "--model", "panda"], "nan.program", "nan.csv:11",
+            "q_panda_joint2")
+
+    def foreign(ls):
+        ls[0] = ls[0].replace("q_panda_joint1,", "q_panda_jiont1,")
+        return ls
+
+    rewrite_csv(src, os.path.join(d, "foreign.csv"), foreign)
+    refused(d, prog + ["foreign.csv", "--model", "panda"], "foreign.program", "foreign.csv:1",
+            "q_panda_jiont1", "q_panda_joint1")
+
+    # No model given and no JSON beside the CSV.
+    shutil.copy(src, os.path.join(d, "alone.csv"))
+    refused(d, prog + ["alone.csv"], "alone.program", "alone.json", "--model")
+
+    # A bad joint_limits YAML: named with its line.
+    open(os.path.join(d, "bad.yaml"), "w").write(
+        "joint_limits:\n  panda_joint1:\n    has_velocity_limits: true\n"
+        "    max_velocity: [1\n")
+    refused(d, prog + ["haptictwin-run.csv", "--joint-limits", "bad.yaml", "-o", "y"], "y",
+            "bad.yaml:")
+    open(os.path.join(d, "limits.yaml"), "w").write(
+        "joint_limits:\n  panda_joint1:\n    has_velocity_limits: true\n"
+        "    max_velocity: 0.5\n    has_acceleration_limits: true\n    max_acceleration: 2\n")
+    p = run(prog + ["haptictwin-run.csv", "--joint-limits", "limits.yaml", "-o", "lim"], d)
+    check(re.search(r"panda_joint1 +max velocity 0.5 rad/s \(limits.yaml:\d+\), max acceleration "
+                    r"2 rad/s\^2 \(limits.yaml:\d+\)", p.stdout) is not None,
+          "limits from the YAML: " + p.stdout)
+    s = check_program(d, "lim", p.stdout)
+    check(s["duration_after_s"] > s["duration_before_s"], "slower limits lengthen the program")
+
+    # An output that is an input: refused before any work, the input untouched.
+    before = sha256(src)
+    refused(d, prog + ["haptictwin-run.csv", "-o", "haptictwin-run"], "no-such-stem",
+            "haptictwin-run.csv", "destroy")
+    check(sha256(src) == before, "the input is untouched")
+    # A bad option value names the option and its range.
+    refused(d, prog + ["haptictwin-run.csv", "--velocity-scale", "1.5", "-o", "v"], "v",
+            "--velocity-scale", "(0, 1]")
+
+
+def ros2_tests(a, d):
+    run([a.run, "--duration", "3", "--plot", "false"], d)
+    run([a.program, "haptictwin-run.csv", "--plot", "false", "--start-time", "1.5",
+         "--ros2-match-timeout", "3", "-o", "nobody"], d, expect=1)
+    check(os.path.isfile(os.path.join(d, "nobody.json")),
+          "a failed delivery leaves the program on disk")
+    peer = subprocess.Popen([a.peer, "--expect-trajectory", "--duration", "30",
+                             "--report", "peer.json"], cwd=d, stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True)
+    try:
+        p = run([a.program, "haptictwin-run.csv", "--plot", "false", "--start-time", "1.5",
+                 "--ros2-publish", "--ros2-match-timeout", "20", "--ros2-ack-timeout", "10"], d)
+        check("acknowledged" in p.stdout and "1 subscriber" in p.stdout, "report: " + p.stdout)
+        out, _ = peer.communicate(timeout=TIMEOUT_S)
+    finally:
+        if peer.poll() is None:
+            peer.kill()
+    got = json.load(open(os.path.join(d, "peer.json")))["trajectory"]
+    with open(os.path.join(d, "haptictwin-run.program.csv")) as f:
+        rows = list(csv.reader(f))
+    names = [c[2:] for c in rows[0] if c.startswith("q_")]
+    check(got["joint_names"] == names, "joint names %s" % got["joint_names"])
+    points = got["points"]
+    check(len(points) == len(rows) - 1, "%d points" % len(points))
+    for k, (pt, row) in enumerate(zip(points, rows[1:])):
+        t_ns = 1500000000 + round(float(row[0]) * 1e9)  # the program's ns, exact as doubles
+        check(pt["time_from_start_ns"] == t_ns, "point %d: time %s" % (k, pt["time_from_start_ns"]))
+        check(pt["positions"] == [float(x) for x in row[1:1 + len(names)]], "point %d" % k)
+        if FAILED:
+            break
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("scenario", choices=["app", "ros2"])
+    ap.add_argument("--program", required=True)
+    ap.add_argument("--run", required=True)
+    ap.add_argument("--batch")
+    ap.add_argument("--models", required=True)
+    ap.add_argument("--peer")
+    a = ap.parse_args()
+    d = tempfile.mkdtemp(prefix="program-test-")
+    try:
+        (app_tests if a.scenario == "app" else ros2_tests)(a, d)
+    finally:
+        shutil.rmtree(d, ignore_errors=True)
+    if FAILED:
+        print("%d failed" % len(FAILED))
+        return 1
+    print("program %s ok" % a.scenario)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
