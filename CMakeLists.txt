@@ -114,6 +114,7 @@ add_library(haptictwin SHARED
   src/io/trajectory_csv.cpp
   src/io/session_summary.cpp
   src/io/timed_csv.cpp
+  src/io/csv_cells.cpp
   src/io/wrench_log_replay.cpp
   src/util/sha256.cpp
   src/util/step_count.cpp

@@ -15,6 +15,7 @@
 #include "haptictwin/io/json.hpp"
 #include "haptictwin/io/timed_csv.hpp"
 #include "haptictwin/model/builtin_models.hpp"
+#include "haptictwin/program/waypoint_reduction.hpp"
 #include "haptictwin/sim/scripted_wrench.hpp"
 #include "haptictwin/twin.hpp"
 #include "haptictwin/util/sha256.hpp"
@@ -136,11 +137,13 @@ TEST(Batch, ShardsSplitTheJobsRoundRobin) {
 TEST(Batch, WaypointsStayWithinTheTolerance) {
   std::vector<double> t;
   std::vector<std::vector<double>> q;
+  std::vector<double> q_flat;
   for (int k = 0; k <= 1000; ++k) {
     t.push_back(k * 1e-3);
     q.push_back({std::sin(6.0 * k * 1e-3), 0.5 * k * 1e-3});
+    q_flat.insert(q_flat.end(), q.back().begin(), q.back().end());
   }
-  const std::vector<std::size_t> kept = app::reduceWaypoints(t, q, 1e-3);
+  const std::vector<std::size_t> kept = reduceWaypoints(t, q_flat, 2, 1e-3);
   ASSERT_GE(kept.size(), 3u);
   EXPECT_LT(kept.size(), 100u);
   EXPECT_EQ(kept.front(), 0u);

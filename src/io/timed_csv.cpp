@@ -8,35 +8,14 @@
 #include <stdexcept>
 
 #include "haptictwin/io/atomic_file.hpp"
+#include "haptictwin/io/csv_cells.hpp"
 #include "haptictwin/io/quote_input.hpp"
-#include "haptictwin/io/text_fields.hpp"
 #include "haptictwin/io/text_lines.hpp"
 
 namespace haptictwin {
 namespace {
 
 static_assert(sizeof(TimedRow) == 64, "docs/limits.md states the memory a row costs");
-
-// Splits a line known to hold exactly `count` comma-separated cells, trimmed.
-std::vector<std::string> splitCsv(const std::string& line, std::size_t count) {
-  std::vector<std::string> out;
-  out.reserve(count);
-  std::size_t begin = 0;
-  for (std::size_t i = 0; i < count; ++i) {
-    const std::size_t comma = std::min(line.find(',', begin), line.size());
-    out.push_back(trimBlanks(std::string_view(line).substr(begin, comma - begin)));
-    begin = comma + 1;
-  }
-  return out;
-}
-
-std::size_t countFields(const std::string& line) {
-  return static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1;
-}
-
-bool isBlank(const std::string& line) {
-  return line.find_first_not_of(" \t\r") == std::string::npos;
-}
 
 std::string headerOf(const std::vector<std::string>& columns) {
   std::string h;
@@ -53,8 +32,8 @@ std::string fmt(double v) {
 
 void checkHeader(const TextLineReader& reader, const std::string& line,
                  const std::vector<std::string>& columns, const std::string& expected) {
-  const std::size_t fields = countFields(line);
-  const std::vector<std::string> header = splitCsv(line, std::min(fields, columns.size() + 1));
+  const std::size_t fields = countCsvFields(line);
+  const std::vector<std::string> header = splitCsvCells(line, std::min(fields, columns.size() + 1));
   const std::string where = reader.where();
   for (const std::vector<std::string>* other : {&wrenchLogColumns(), &posePathColumns()}) {
     if (*other != columns && header == *other) {
@@ -78,28 +57,6 @@ void checkHeader(const TextLineReader& reader, const std::string& line,
     throw std::runtime_error(where + "missing column '" + columns[header.size()] + "' (expected " +
                              expected + ")");
   }
-}
-
-double parseCell(const std::string& cell, const std::string& where, const std::string& column) {
-  double v = 0.0;
-  const char* b = cell.data();
-  const char* e = b + cell.size();
-  const auto res = std::from_chars(b, e, v);
-  // from_chars also reads "nan" and "inf": refused below as not finite, not as not a number.
-  if (cell.empty() || res.ptr != e ||
-      (res.ec != std::errc() && res.ec != std::errc::result_out_of_range)) {
-    throw std::runtime_error(where + "column '" + column + "': " + quoteInput(cell) +
-                             " is not a number");
-  }
-  if (res.ec == std::errc::result_out_of_range) {
-    throw std::runtime_error(where + "column '" + column + "': " + quoteInput(cell) +
-                             " is outside the range of a double");
-  }
-  if (!std::isfinite(v)) {
-    throw std::runtime_error(where + "column '" + column + "': " + quoteInput(cell) +
-                             " is not finite");
-  }
-  return v;
 }
 
 }  // namespace
@@ -127,15 +84,15 @@ std::vector<TimedRow> readTimedCsv(std::istream& in, const std::string& raw_sour
   TextLineReader reader(in, source, kMaxTimedCsvLineBytes);
   std::string line;
   const std::string expected = headerOf(columns);
-  if (!reader.next(line) || isBlank(line)) {
+  if (!reader.next(line) || isBlankLine(line)) {
     throw std::runtime_error(source + ": empty file (expected the header " + expected + ")");
   }
   checkHeader(reader, line, columns, expected);
   std::vector<TimedRow> rows;
   while (reader.next(line)) {
-    if (isBlank(line)) continue;
+    if (isBlankLine(line)) continue;
     const std::string where = reader.where();
-    const std::size_t fields = countFields(line);
+    const std::size_t fields = countCsvFields(line);
     if (fields != columns.size()) {
       throw std::runtime_error(where + std::to_string(fields) + " fields, expected " +
                                std::to_string(columns.size()));
@@ -145,12 +102,12 @@ std::vector<TimedRow> readTimedCsv(std::istream& in, const std::string& raw_sour
                                " data rows (the limit, 64 bytes each in memory); split the "
                                "input into several jobs");
     }
-    const std::vector<std::string> cells = splitCsv(line, fields);
+    const std::vector<std::string> cells = splitCsvCells(line, fields);
     TimedRow row;
     row.line = reader.lineNumber();
-    row.time_s = parseCell(cells[0], where, columns[0]);
+    row.time_s = parseCsvNumber(cells[0], where, columns[0]);
     for (std::size_t c = 1; c < cells.size(); ++c) {
-      row.values[c - 1] = parseCell(cells[c], where, columns[c]);
+      row.values[c - 1] = parseCsvNumber(cells[c], where, columns[c]);
     }
     if (row.time_s < 0.0) {
       throw std::runtime_error(where + "time " + fmt(row.time_s) +

@@ -48,10 +48,16 @@ struct JointProgram {
   double duration_s() const { return time_ns.empty() ? 0.0 : time_ns.back() * 1e-9; }
 };
 
+/// Longest program (s): the recording's span, and a retimed program's duration, are refused
+/// above it, so every time in ns (<= 1e15) and every sum of durations fits an int64 (9.2e18)
+/// with a wide margin. 1e6 s is 11.6 days; a session CSV holds at most 2 h at 1 kHz.
+inline constexpr double kMaxProgramDuration_s = 1e6;
+
 /// The waypoints of `samples` within `tolerance` (rad or m, >= 0; waypoint_reduction.hpp), as a
 /// program with the recording's times (rounded to ns, the first at 0: a recording that does not
 /// start at 0 s is shifted). Throws std::runtime_error naming both lines when two kept rows are
-/// less than 1 ns apart.
+/// less than 1 ns apart, and names the line of a row more than kMaxProgramDuration_s after the
+/// first. std::invalid_argument for a tolerance that is negative or not finite.
 JointProgram makeJointProgram(const JointSamples& samples, double tolerance);
 
 }  // namespace haptictwin
