@@ -1,6 +1,9 @@
 include(GoogleTest)
 
 set(HAPTICTWIN_TESTS
+  test_joint_limits_yaml
+  test_joint_samples
+  test_retiming
   test_adapter
   test_allocations
   test_builtin_models
@@ -87,7 +90,7 @@ target_compile_options(haptictwin-solver-sweep PRIVATE ${HAPTICTWIN_WARNINGS})
 # The closed loop with the apps' scenarios, and the batch jobs (need the apps' shared code).
 if(HAPTICTWIN_BUILD_APPS)
   foreach(name IN ITEMS test_closed_loop test_batch test_batch_outputs test_timed_csv
-      test_batch_manifest test_option_ranges test_waypoints
+      test_batch_manifest test_option_ranges test_waypoints test_program_sessions
       test_stop_signals test_session_loop test_app_json test_option_tables test_command_line
       test_ros2_options)
     add_executable(${name} ${name}.cpp)

@@ -1,0 +1,187 @@
+// Retiming a program to its joints' limits (retiming.hpp) and the check that reports where a
+// program exceeds them (limit_check.hpp), on synthetic programs whose excess is known.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "haptictwin/program/limit_check.hpp"
+#include "haptictwin/program/retiming.hpp"
+
+namespace haptictwin {
+namespace {
+
+constexpr double kEps = std::numeric_limits<double>::epsilon();
+constexpr std::int64_t kSegment_ns = 100'000'000;  // 0.1 s
+
+// A program of `segments` segments of 0.1 s on `joints` joints, q from `q_of(point, joint)`.
+template <class F>
+JointProgram makeProgram(std::size_t joints, std::size_t segments, F q_of) {
+  JointProgram p;
+  for (std::size_t j = 0; j < joints; ++j) p.joint_names.push_back("j" + std::to_string(j));
+  for (std::size_t k = 0; k <= segments; ++k) {
+    p.time_ns.push_back(static_cast<std::int64_t>(k) * kSegment_ns);
+    for (std::size_t j = 0; j < joints; ++j) p.q.push_back(q_of(k, j));
+    p.source_time_s.push_back(0.5 + static_cast<double>(k) * 0.1);
+    p.source_line.push_back(2 + 10 * k);
+  }
+  return p;
+}
+
+std::vector<ProgramJointLimit> limits(std::size_t joints, double vmax, double amax = 0.0) {
+  std::vector<ProgramJointLimit> l(joints);
+  for (std::size_t j = 0; j < joints; ++j) {
+    l[j].joint = "j" + std::to_string(j);
+    l[j].max_velocity = vmax;
+    l[j].max_acceleration = amax;
+  }
+  return l;
+}
+
+// 3 joints, 10 segments at 0.4 rad/s each, except joint 1 on segment 4: 2.5 x the 1 rad/s limit.
+constexpr double kFactor = 2.5;
+constexpr std::size_t kFast = 4, kFastJoint = 1;
+JointProgram oneFastSegment() {
+  return makeProgram(3, 10, [](std::size_t k, std::size_t j) {
+    double q = 0.1 * static_cast<double>(j);
+    for (std::size_t s = 0; s < k; ++s) {
+      q += (s == kFast && j == kFastJoint) ? kFactor * 0.1 : 0.04 * (j == 2 ? -1.0 : 1.0);
+    }
+    return q;
+  });
+}
+
+TEST(Retiming, OneSegmentAboveAVelocityLimitByAKnownFactorIsSlowedToExactlyTheLimit) {
+  const JointProgram before = oneFastSegment();
+  const std::vector<ProgramJointLimit> lim = limits(3, 1.0);
+  const RetimedProgram r = retimeProgram(before, lim);
+  const JointProgram& after = r.program;
+
+  // The path: every waypoint's q bit for bit.
+  ASSERT_EQ(after.q.size(), before.q.size());
+  for (std::size_t i = 0; i < before.q.size(); ++i) EXPECT_EQ(after.q[i], before.q[i]) << i;
+  EXPECT_EQ(after.source_line, before.source_line);
+  // Every other segment's duration is identical.
+  for (std::size_t k = 0; k < before.numSegments(); ++k) {
+    const std::int64_t d0 = before.time_ns[k + 1] - before.time_ns[k];
+    const std::int64_t d1 = after.time_ns[k + 1] - after.time_ns[k];
+    if (k == kFast) continue;
+    EXPECT_EQ(d1, d0) << "segment " << k;
+    EXPECT_EQ(r.segment_factor[k], 1.0);
+  }
+  // The new duration is T' = ceil(|dq| / vmax) ns, so T' is in [|dq|/vmax, |dq|/vmax + 1 ns):
+  // the velocity |dq| / T' is at most the limit and below it by less than 1 ns / T' (relative),
+  // plus the rounding of the division and of T' * 1e-9 (2 ulps).
+  const double v = after.segmentVelocity(kFast, kFastJoint);
+  const double T = after.segmentDuration_s(kFast);
+  EXPECT_LE(v, lim[kFastJoint].max_velocity);
+  EXPECT_LE((lim[kFastJoint].max_velocity - v) / lim[kFastJoint].max_velocity, 1e-9 / T + 2 * kEps);
+  // The program is longer by (factor - 1) x that segment, to 1 ns.
+  const double expected_ns = static_cast<double>(before.time_ns.back()) +
+                             (kFactor - 1.0) * static_cast<double>(kSegment_ns);
+  EXPECT_LE(std::abs(static_cast<double>(after.time_ns.back()) - expected_ns), 1.0);
+  EXPECT_EQ(r.velocity_segments, 1u);
+  EXPECT_EQ(r.acceleration_passes, 0u);
+  EXPECT_NEAR(r.segment_factor[kFast], kFactor, 1e-9 / 0.1);  // 1 ns over the old 0.1 s
+  EXPECT_EQ(r.duration_before_s, before.duration_s());
+  EXPECT_EQ(r.duration_after_s, after.duration_s());
+  EXPECT_TRUE(withinLimits(checkProgramLimits(after, lim)));
+}
+
+TEST(Retiming, AProgramWithinItsLimitsIsReturnedUnchanged) {
+  const JointProgram before = oneFastSegment();
+  const std::vector<ProgramJointLimit> lim = limits(3, 2.6, 1e3);
+  ASSERT_TRUE(withinLimits(checkProgramLimits(before, lim)));
+  const RetimedProgram r = retimeProgram(before, lim);
+  EXPECT_EQ(r.program.time_ns, before.time_ns);
+  EXPECT_EQ(r.program.q, before.q);
+  EXPECT_EQ(r.segment_factor, std::vector<double>(before.numSegments(), 1.0));
+  EXPECT_EQ(r.velocity_segments, 0u);
+  EXPECT_EQ(r.acceleration_passes, 0u);
+}
+
+TEST(LimitCheck, ReportsCountWorstRatioIndexLineAndTimeOfAKnownExcess) {
+  const JointProgram p = oneFastSegment();
+  const std::vector<JointLimitCheck> c = checkProgramLimits(p, limits(3, 1.0));
+  ASSERT_EQ(c.size(), 3u);
+  EXPECT_FALSE(withinLimits(c));
+  EXPECT_EQ(c[1].joint, "j1");
+  EXPECT_EQ(c[1].velocity.count, 1u);
+  EXPECT_EQ(c[1].velocity.worst_index, kFast);
+  EXPECT_EQ(c[1].velocity.worst_value, p.segmentVelocity(kFast, kFastJoint));
+  EXPECT_NEAR(c[1].velocity.worst_ratio, kFactor, 8 * kEps * kFactor);  // a few roundings of q
+  EXPECT_EQ(c[1].velocity.worst_source_line, p.source_line[kFast]);
+  EXPECT_EQ(c[1].velocity.worst_source_time_s, p.source_time_s[kFast]);
+  for (std::size_t j : {0u, 2u}) {  // 0.4 of the limit: the margin, no excess
+    EXPECT_EQ(c[j].velocity.count, 0u);
+    EXPECT_NEAR(c[j].velocity.worst_ratio, 0.4, 1e-12);
+    EXPECT_EQ(c[j].acceleration.count, 0u);  // no acceleration limit: all zero
+    EXPECT_EQ(c[j].acceleration.worst_ratio, 0.0);
+  }
+}
+
+// Joint 0 rests, steps 0.1 rad on segment 5 (1 rad/s), rests again: 10 rad/s^2 at points 5 and
+// 6. At 2.5 rad/s^2 (r = 4) the segments 4, 5, 6 are slowed by 2 and nothing else changes.
+TEST(Retiming, AnAccelerationExcessSlowsTheAdjacentSegmentsOnly) {
+  const JointProgram before =
+      makeProgram(2, 12, [](std::size_t k, std::size_t j) { return j == 0 && k > 5 ? 0.1 : 0.0; });
+  const std::vector<ProgramJointLimit> lim = limits(2, 2.0, 2.5);
+  const std::vector<JointLimitCheck> c = checkProgramLimits(before, lim);
+  EXPECT_EQ(c[0].acceleration.count, 2u);
+  EXPECT_NEAR(c[0].acceleration.worst_ratio, 4.0, 1e-12);
+  const RetimedProgram r = retimeProgram(before, lim);
+  EXPECT_TRUE(withinLimits(checkProgramLimits(r.program, lim)));
+  EXPECT_EQ(r.program.q, before.q);
+  for (std::size_t k = 0; k < before.numSegments(); ++k) {
+    const std::int64_t d0 = before.time_ns[k + 1] - before.time_ns[k];
+    const std::int64_t d1 = r.program.time_ns[k + 1] - r.program.time_ns[k];
+    if (k >= 4 && k <= 6) {
+      EXPECT_NEAR(static_cast<double>(d1), 2.0 * static_cast<double>(d0), 1.0) << k;  // ceil
+    } else {
+      EXPECT_EQ(d1, d0) << k;
+    }
+  }
+  EXPECT_EQ(r.acceleration_passes, 1u);
+}
+
+// A plateau of 1 rad/s over segments 4..8 between rests: slowing next to its ends raises the
+// velocity step one point further in, so the pass iterates; it ends within every limit, with
+// the segments far from the plateau untouched and the path identical.
+TEST(Retiming, TheAccelerationPassIteratesUntilNoPointExceedsAndKeepsVelocities) {
+  const JointProgram before = makeProgram(2, 14, [](std::size_t k, std::size_t j) {
+    const double steps =
+        static_cast<double>(std::min<std::size_t>(std::max<std::size_t>(k, 4), 9) - 4);
+    return j == 0 ? 0.1 * steps : 0.01 * static_cast<double>(k);
+  });
+  const std::vector<ProgramJointLimit> lim = limits(2, 1.5, 3.0);
+  ASSERT_TRUE(withinLimits({checkProgramLimits(before, lim)[1]}));
+  ASSERT_GT(checkProgramLimits(before, lim)[0].acceleration.count, 0u);
+  const RetimedProgram r = retimeProgram(before, lim);
+  const std::vector<JointLimitCheck> c = checkProgramLimits(r.program, lim);
+  EXPECT_TRUE(withinLimits(c));
+  EXPECT_LE(c[0].velocity.worst_ratio, 1.0);
+  EXPECT_GT(r.acceleration_passes, 1u);
+  EXPECT_EQ(r.program.q, before.q);
+  for (std::size_t k : {0u, 1u, 12u, 13u}) {
+    EXPECT_EQ(r.program.time_ns[k + 1] - r.program.time_ns[k], kSegment_ns) << k;
+  }
+  for (double f : r.segment_factor) EXPECT_GE(f, 1.0);
+}
+
+TEST(Retiming, AProgramThatWouldBecomeLongerThanTheBoundIsRefusedNamingTheJoint) {
+  const JointProgram p = oneFastSegment();
+  std::vector<ProgramJointLimit> lim = limits(3, 1.0);
+  lim[kFastJoint].max_velocity = 1e-12;  // 0.25 rad at 1e-12 rad/s: 2.5e11 s
+  try {
+    retimeProgram(p, lim);
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("joint j1 (velocity limit 1e-12"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("longer than 1e+06 s"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace haptictwin
