@@ -133,6 +133,7 @@ add_library(haptictwin SHARED
   src/sim/simulated_haptic_robot.cpp
   src/sim/simulated_operator.cpp
   src/io/gnuplot_plots.cpp
+  src/io/gnuplot_run.cpp
   src/io/host_port.cpp
   src/io/json.cpp
   src/io/pose_columns.cpp

@@ -38,7 +38,8 @@ set(HAPTICTWIN_TESTS
   test_urdf_loader
   test_wrench_log_replay
   test_number_text
-  test_closest_names)
+  test_closest_names
+  test_program_outputs)
 
 # Helpers shared by the tests (and the solver-sweep tool).
 add_library(haptictwin_test_support STATIC test_support.cpp impact_sweep.cpp)
@@ -55,6 +56,9 @@ foreach(name IN LISTS HAPTICTWIN_TESTS)
   target_compile_options(${name} PRIVATE ${HAPTICTWIN_WARNINGS})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
+
+# The JointTrajectory YAML is read back with yaml-cpp.
+target_link_libraries(test_program_outputs PRIVATE yaml-cpp)
 
 # The tag tests compare with libcrypto's EVP_MAC and count libcrypto's own allocations.
 target_link_libraries(test_packet_auth PRIVATE OpenSSL::Crypto)

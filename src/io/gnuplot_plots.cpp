@@ -7,27 +7,12 @@
 #include <sstream>
 
 #include "haptictwin/io/atomic_file.hpp"
+#include "haptictwin/io/gnuplot_run.hpp"
 #include "haptictwin/io/number_text.hpp"
 #include "haptictwin/io/quote_input.hpp"
 
 namespace haptictwin {
 namespace {
-
-std::string quotePath(const std::string& s) {
-  std::string out;
-  for (char c : s) out += (c == '\'' ? std::string("''") : std::string(1, c));
-  return out;
-}
-
-bool runGnuplot(const std::string& script_path, std::string* why) {
-  const std::string cmd = "gnuplot '" + script_path + "' 2>&1";
-  const int rc = std::system(cmd.c_str());
-  if (rc != 0) {
-    if (why) *why = "gnuplot failed (exit " + std::to_string(rc) + ") on " + script_path;
-    return false;
-  }
-  return true;
-}
 
 std::vector<std::string> readHeader(const std::string& csv) {
   std::ifstream in(csv);
@@ -105,9 +90,9 @@ bool plotJointTrajectories(const std::string& csv, const std::string& png, const
   const std::vector<std::pair<double, double>> q_ranges = columnRanges(csv, q_columns);
   std::ostringstream gp;  // every number in shortest round-trip form (shortestText)
   gp << "set terminal pngcairo size 1000," << (170 * n + 70) << " font ',9'\n"
-     << "set output '" << quotePath(png) << "'\n"
+     << "set output '" << gnuplotQuoted(png) << "'\n"
      << "set datafile separator ','\n"
-     << "set multiplot layout " << n << ",1 title '" << quotePath(title) << "' noenhanced\n"
+     << "set multiplot layout " << n << ",1 title '" << gnuplotQuoted(title) << "' noenhanced\n"
      << "set grid\nset key off\nset lmargin 12\n";
   for (int i = 0; i < n; ++i) {
     const Joint& j = model.getJoint(i);
@@ -116,10 +101,10 @@ bool plotJointTrajectories(const std::string& csv, const std::string& png, const
     const auto [q_min, q_max] = q_ranges[static_cast<std::size_t>(i)];
     const auto [y_lo, y_hi] = jointPlotYRange(q_min, q_max, j);
     gp << "set yrange [" << shortestText(y_lo) << ":" << shortestText(y_hi) << "]\n"
-       << "set ylabel '" << quotePath(j.name) << " ("
+       << "set ylabel '" << gnuplotQuoted(j.name) << " ("
        << (j.type == JointType::kPrismatic ? "m" : "rad") << ")' noenhanced\n"
        << "set xlabel '" << (i + 1 == n ? "t (s)" : "") << "'\n"
-       << "plot '" << quotePath(csv) << "' every ::1 using 1:" << qc
+       << "plot '" << gnuplotQuoted(csv) << "' every ::1 using 1:" << qc
        << " with lines lw 1.5 lc rgb '#1f77b4', '' every ::1 using 1:($" << lc << " != 0 ? $" << qc
        << " : 1/0) with points pt 7 ps 0.25 lc rgb '#d62728'";
     if (j.hasPositionLimits()) {
@@ -173,8 +158,8 @@ bool plotTrackingErrors(const std::vector<TrackingErrorSeries>& series, const st
   writeFileAtomically(data_path, [&](std::ostream& out) { out << data.str(); });
   std::ostringstream gp;
   gp << "set terminal pngcairo size 1100,420 font ',10'\n"
-     << "set output '" << quotePath(png) << "'\n"
-     << "set multiplot layout 1,2 title '" << quotePath(title) << "' noenhanced\n"
+     << "set output '" << gnuplotQuoted(png) << "'\n"
+     << "set multiplot layout 1,2 title '" << gnuplotQuoted(title) << "' noenhanced\n"
      << "set grid\nset key top right\nset style data lines\n";
   for (int panel = 0; panel < 2; ++panel) {
     gp << "set xlabel '"
@@ -182,8 +167,9 @@ bool plotTrackingErrors(const std::vector<TrackingErrorSeries>& series, const st
        << "'\nset ylabel 'probability density (1/" << (panel == 0 ? "mm" : "deg") << ")'\n"
        << "plot ";
     for (size_t k = 0; k < series.size(); ++k) {
-      gp << (k ? ", " : "") << "'" << quotePath(data_path) << "' using " << (panel + 1) << ":"
-         << (3 + 2 * k + panel) << " lw 2 title '" << quotePath(series[k].label) << "' noenhanced";
+      gp << (k ? ", " : "") << "'" << gnuplotQuoted(data_path) << "' using " << (panel + 1) << ":"
+         << (3 + 2 * k + panel) << " lw 2 title '" << gnuplotQuoted(series[k].label)
+         << "' noenhanced";
     }
     gp << "\n";
   }

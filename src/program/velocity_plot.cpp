@@ -1,3 +1,136 @@
 #include "haptictwin/program/velocity_plot.hpp"
 
-// To be written (issue 17).
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "haptictwin/io/gnuplot_plots.hpp"
+#include "haptictwin/io/gnuplot_run.hpp"
+#include "haptictwin/io/number_text.hpp"
+
+namespace haptictwin {
+namespace {
+
+constexpr int kWidth_px = 1000, kPanelHeight_px = 190, kTitleHeight_px = 70;
+
+std::string velocityUnit(const RobotModel* model, const std::string& joint) {
+  if (model == nullptr) return "rad/s or m/s";
+  const std::optional<int> i = model->findJointIndex(joint);
+  if (!i) return "rad/s or m/s";
+  return model->getJoint(*i).type == JointType::kPrismatic ? "m/s" : "rad/s";
+}
+
+// Joint j's velocity over `program`'s segments as gnuplot steps (`t_s v`): each segment's start
+// and velocity, then the last point holding the last segment's velocity. Returns max |v|.
+double writeSteps(std::ostream& data, const JointProgram& program, std::size_t j) {
+  double max_abs = 0.0;
+  for (std::size_t k = 0; k < program.numSegments(); ++k) {
+    const double v = program.segmentVelocity(k, j);
+    max_abs = std::max(max_abs, std::abs(v));
+    data << shortestText(program.time_s(k)) << ' ' << shortestText(v) << '\n';
+  }
+  const std::size_t last = program.numSegments() - 1;
+  data << shortestText(program.time_s(last + 1)) << ' '
+       << shortestText(program.segmentVelocity(last, j)) << '\n';
+  return max_abs;
+}
+
+const ProgramJointLimit& limitOf(const std::vector<ProgramJointLimit>& limits,
+                                 const std::string& joint) {
+  for (const ProgramJointLimit& limit : limits) {
+    if (limit.joint == joint) return limit;
+  }
+  throw std::invalid_argument("renderVelocityPlot: no limit for joint " + joint);
+}
+
+}  // namespace
+
+bool renderVelocityPlot(const JointProgram& before, const RetimedProgram& retimed,
+                        const std::vector<ProgramJointLimit>& limits, const std::string& png_path,
+                        const std::string& title, VelocityPlotFiles* files, std::string* why,
+                        const RobotModel* model) {
+  const JointProgram& after = retimed.program;
+  const std::size_t n = before.numJoints();
+  if (after.joint_names != before.joint_names || after.numPoints() != before.numPoints() ||
+      retimed.segment_factor.size() != before.numSegments()) {
+    throw std::invalid_argument(
+        "renderVelocityPlot: the retimed program does not hold the program's joints and points");
+  }
+  if (before.numPoints() < 2 || n == 0) {
+    if (why) *why = "the program has fewer than 2 points or no joint: no velocity to plot";
+    return false;
+  }
+  // The data: index 2j the joint's steps before retiming, 2j + 1 after, 2n the retimed segments
+  // (program time), written only when there are some.
+  std::ostringstream data;
+  std::vector<double> y_max(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    data << (j ? "\n\n" : "") << "# " << before.joint_names[j] << " before retiming: t_s v\n";
+    const double max_before = writeSteps(data, before, j);
+    data << "\n\n# " << before.joint_names[j] << " after retiming: t_s v\n";
+    const double max_after = writeSteps(data, after, j);
+    y_max[j] =
+        std::max({max_before, max_after, limitOf(limits, before.joint_names[j]).max_velocity});
+  }
+  bool any_retimed = false;
+  for (std::size_t k = 0; k < after.numSegments(); ++k) {
+    if (retimed.segment_factor[k] <= 1.0) continue;
+    if (!any_retimed) data << "\n\n# retimed segments: t_start_s t_end_s factor\n";
+    any_retimed = true;
+    data << shortestText(after.time_s(k)) << ' ' << shortestText(after.time_s(k + 1)) << ' '
+         << shortestText(retimed.segment_factor[k]) << '\n';
+  }
+  const double t_end =
+      std::max(before.time_s(before.numPoints() - 1), after.time_s(after.numPoints() - 1));
+
+  // The script after its terminal and output lines, reading the data from `source`.
+  auto body = [&](const std::string& source) {
+    std::ostringstream gp;
+    gp << "set multiplot layout " << n << ",1 title '" << gnuplotQuoted(title) << "' noenhanced\n"
+       << "set grid\nset lmargin 12\nset rmargin 30\nset xrange [0:" << shortestText(t_end)
+       << "]\nset style fill transparent solid 0.25 noborder\n";
+    for (std::size_t j = 0; j < n; ++j) {
+      const double limit = limitOf(limits, before.joint_names[j]).max_velocity;
+      const double y = y_max[j] * (1.0 + 2.0 * kPlotRangePadding);
+      gp << "set yrange [" << shortestText(-y) << ":" << shortestText(y) << "]\n"
+         << "set ylabel '" << gnuplotQuoted(before.joint_names[j]) << " velocity ("
+         << velocityUnit(model, before.joint_names[j]) << ")' noenhanced\n"
+         << "set xlabel '"
+         << (j + 1 == n ? gnuplotQuoted("program time t (s); before retiming: the recording's "
+                                        "time from its first waypoint")
+                        : "")
+         << "'\n"
+         << (j == 0 ? "set key outside right top box\n" : "set key off\n") << "plot ";
+      if (any_retimed) {
+        gp << source << " index " << 2 * n << " using (($1+$2)/2):(0):(($2-$1)/2):("
+           << shortestText(y) << ") with boxxyerror lc rgb '#ff7f0e' title 'retimed segments', ";
+      }
+      gp << source << " index " << 2 * j
+         << " using 1:2 with steps lw 1.5 lc rgb '#7f7f7f' title 'before retiming', " << source
+         << " index " << 2 * j + 1
+         << " using 1:2 with steps lw 2 lc rgb '#1f77b4' title 'after retiming', "
+         << shortestText(limit) << " with lines dt 2 lw 1.5 lc rgb 'black' title '+-max velocity', "
+         << shortestText(-limit) << " with lines dt 2 lw 1.5 lc rgb 'black' notitle\n";
+    }
+    gp << "unset multiplot\n";
+    return gp.str();
+  };
+  const std::string terminal =
+      "set terminal pngcairo size " + std::to_string(kWidth_px) + "," +
+      std::to_string(kPanelHeight_px * static_cast<int>(n) + kTitleHeight_px) + " font ',9'\n";
+  const std::string data_path = png_path + ".dat";
+  std::string png;
+  // Rendered from an inline copy of the data (nothing is written at the paths), to stdout.
+  if (!runGnuplotCapturing(terminal + "$data << EOD\n" + data.str() + "EOD\n" + body("$data"), &png,
+                           why)) {
+    return false;
+  }
+  files->png = std::move(png);
+  files->script = terminal + "set output '" + gnuplotQuoted(png_path) + "'\n" +
+                  body("'" + gnuplotQuoted(data_path) + "'");
+  files->data = data.str();
+  return true;
+}
+
+}  // namespace haptictwin

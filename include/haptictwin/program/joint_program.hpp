@@ -45,6 +45,9 @@ struct JointProgram {
     const double t_after = k + 1 >= numPoints() ? 0.0 : segmentDuration_s(k);
     return (v_after - v_before) / (0.5 * (t_before + t_after));
   }
+  /// Time of point k from the program's start, s: its ns as a double. The one conversion the
+  /// CSV's time_s and the plot use.
+  double time_s(std::size_t k) const { return static_cast<double>(time_ns[k]) * 1e-9; }
   double duration_s() const { return time_ns.empty() ? 0.0 : time_ns.back() * 1e-9; }
 };
 

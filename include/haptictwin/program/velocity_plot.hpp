@@ -21,9 +21,13 @@ struct VelocityPlotFiles {
 };
 
 /// Renders the plot of `before` and `retimed`, for `png_path` (the script names
-/// <png_path>.dat). Returns false with the reason in *why when gnuplot is missing or fails.
+/// <png_path>.dat). `model`, when given, names each panel's unit (rad/s or m/s by joint type;
+/// without it "rad/s or m/s"). Returns false with the reason in *why when gnuplot is missing or
+/// fails, or a program has fewer than 2 points. Throws std::invalid_argument when `retimed` does
+/// not hold `before`'s joints and points, or a joint has no entry in `limits`.
 bool renderVelocityPlot(const JointProgram& before, const RetimedProgram& retimed,
                         const std::vector<ProgramJointLimit>& limits, const std::string& png_path,
-                        const std::string& title, VelocityPlotFiles* files, std::string* why);
+                        const std::string& title, VelocityPlotFiles* files, std::string* why,
+                        const RobotModel* model = nullptr);
 
 }  // namespace haptictwin
