@@ -225,9 +225,26 @@ target_link_libraries(ros2_peer_checks_test PRIVATE haptictwin_ros2_peer_checks 
 target_compile_options(ros2_peer_checks_test PRIVATE ${HAPTICTWIN_WARNINGS})
 gtest_discover_tests(ros2_peer_checks_test DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 60 LABELS ros2)
+# joint_trajectory_controller's side for publishJointTrajectory (ros2_peer/trajectory_peer.cpp):
+# plain Cyclone DDS, nothing of the publisher's code; not installed.
+add_executable(ros2_trajectory_peer ros2_peer/trajectory_peer.cpp ros2_peer/peer_wire.cpp)
+target_link_libraries(ros2_trajectory_peer PRIVATE haptictwin_ros2_msgs nlohmann_json::nlohmann_json)
+target_compile_options(ros2_trajectory_peer PRIVATE ${HAPTICTWIN_WARNINGS})
+# publishJointTrajectory against it: a DDS domain of its own (acquireTestDomain, passed to the
+# peer as ROS_DOMAIN_ID) on the loopback configuration.
+add_executable(test_joint_trajectory_publisher test_joint_trajectory_publisher.cpp)
+target_link_libraries(test_joint_trajectory_publisher PRIVATE haptictwin_ros2 haptictwin_ros2_msgs
+  nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_options(test_joint_trajectory_publisher PRIVATE ${HAPTICTWIN_WARNINGS})
+target_compile_definitions(test_joint_trajectory_publisher PRIVATE
+  HAPTICTWIN_TRAJECTORY_PEER="$<TARGET_FILE:ros2_trajectory_peer>")
+add_dependencies(test_joint_trajectory_publisher ros2_trajectory_peer)
+gtest_discover_tests(test_joint_trajectory_publisher DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 60 LABELS ros2
+  ENVIRONMENT "CYCLONEDDS_URI=file://${CMAKE_SOURCE_DIR}/tests/cyclonedds-loopback.xml")
 if(HAPTICTWIN_BUILD_APPS)
   add_executable(haptictwin-ros2-peer
-    ros2_peer/main.cpp ros2_peer/peer_options.cpp ros2_peer/peer_dds.cpp)
+    ros2_peer/main.cpp ros2_peer/peer_options.cpp ros2_peer/peer_dds.cpp ros2_peer/peer_wire.cpp)
   target_link_libraries(haptictwin-ros2-peer PRIVATE haptictwin_app_common
     haptictwin_ros2_peer_checks)
   target_compile_options(haptictwin-ros2-peer PRIVATE ${HAPTICTWIN_WARNINGS})

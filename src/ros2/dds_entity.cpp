@@ -1,6 +1,9 @@
 #include "dds_entity.hpp"
 
+#include <cstdlib>
 #include <stdexcept>
+
+#include "haptictwin/io/quote_input.hpp"
 
 namespace haptictwin::detail {
 namespace {
@@ -22,6 +25,11 @@ dds_qos_t* makeQos(const DdsQos& qos) {
 }
 
 }  // namespace
+
+std::string cycloneUri() {
+  const char* uri = std::getenv("CYCLONEDDS_URI");
+  return uri == nullptr ? std::string("unset") : quoteInput(uri);
+}
 
 dds_entity_t checkDdsEntity(dds_entity_t result, const std::string& what) {
   if (result <= 0) {

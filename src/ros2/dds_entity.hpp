@@ -37,6 +37,9 @@ class DdsEntity {
   dds_entity_t entity_ = 0;
 };
 
+/// CYCLONEDDS_URI as error messages show it: quoted (quoteInput), or "unset".
+std::string cycloneUri();
+
 /// `result` when > 0; else throws std::runtime_error "<what>: <dds_strretcode>".
 dds_entity_t checkDdsEntity(dds_entity_t result, const std::string& what);
 

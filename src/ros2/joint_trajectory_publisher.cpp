@@ -1,3 +1,231 @@
+// publishJointTrajectory: one JointTrajectory written with Cyclone DDS's C API, in memory owned
+// here (std::vector storage the sample's sequences point into; nothing is allocated by Cyclone on
+// the write path, nothing to free by hand).
 #include "haptictwin/ros2/joint_trajectory_publisher.hpp"
 
-// To be written (issue 17).
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "dds_entity.hpp"
+#include "dds_sequence.hpp"
+#include "haptictwin/io/number_text.hpp"
+#include "haptictwin/program/joint_trajectory_yaml.hpp"
+#include "haptictwin/ros2/ros2_domain.hpp"
+#include "haptictwin/ros2/ros2_names.hpp"
+#include "trajectory_msgs/msg/dds_/JointTrajectory_.h"
+
+namespace haptictwin {
+namespace {
+
+using detail::DdsEntity;
+
+// At most 1e6 points: a 1 kHz recording of 2 h (7.2e6 rows) reduced at tolerance 0 keeps only
+// the rows where the motion bends, and a hand-guided session of that length stays below 1e6 at any
+// useful tolerance. At most 64 joints (a URDF chain; the device publishes 16). The serialized
+// message (XCDR1) is then at most 1e6 * (4 * 4 sequence lengths + 4 padding + 8 * 64 positions +
+// 8 time) + 64 names (< 1 MB) ~= 540 MB, below Cyclone's default Internal/MaxSampleSize
+// (2147483647 B) and its 32-bit sequence lengths; a 7-joint arm's 1e6 points are 88 MB.
+constexpr std::size_t kMaxPoints = 1'000'000;
+constexpr std::size_t kMaxJoints = 64;
+constexpr std::size_t kMaxJointNameLength = 256;
+constexpr std::uint64_t kMaxSerializedBytes =
+    kMaxPoints * (4 * 4 + 4 + 8 * kMaxJoints + 8) + kMaxJoints * (4 + kMaxJointNameLength + 1);
+static_assert(kMaxSerializedBytes < 2147483647ull, "Cyclone's default MaxSampleSize");
+
+// builtin_interfaces/Duration's sec is an int32: the latest time_from_start it carries (ns).
+constexpr std::int64_t kMaxTimeFromStart_ns = 2147483647LL * 1'000'000'000LL + 999'999'999LL;
+
+// The longest wait accepted (s): an hour bounds the conversion to DDS's int64 ns.
+constexpr double kMaxTimeout_s = 3600.0;
+
+// A volatile reader that has not yet discovered this writer drops what it is sent and, at the
+// writer's first heartbeat, takes everything up to it as history it never gets (Cyclone starts a
+// volatile reader there): the writer sees only its own side of discovery, so it waits this long
+// after the match (SEDP reaches the reader within one network round trip, ms) before writing.
+constexpr dds_duration_t kReaderDiscoverySettle = DDS_MSECS(250);
+
+std::string describeTopic(const std::string& ros_topic, int domain) {
+  return "ROS topic '" + ros_topic + "' (DDS topic '" + toDdsTopicName(ros_topic) + "', type '" +
+         trajectory_msgs_msg_dds__JointTrajectory__desc.m_typename + "', domain " +
+         std::to_string(domain) + ", CYCLONEDDS_URI " + detail::cycloneUri() + ")";
+}
+
+dds_duration_t checkTimeout(const char* field, double timeout_s) {
+  if (!(timeout_s > 0.0 && timeout_s <= kMaxTimeout_s)) {
+    throw std::invalid_argument("publishJointTrajectory: " + std::string(field) + " " +
+                                shortestText(timeout_s) + " s is not a wait: give one in (0, " +
+                                shortestText(kMaxTimeout_s) + "] s");
+  }
+  return static_cast<dds_duration_t>(std::llround(timeout_s * 1e9));
+}
+
+void checkProgram(const JointProgram& program, std::int64_t start_offset_ns) {
+  const std::string what = "publishJointTrajectory: ";
+  const std::size_t joints = program.numJoints(), points = program.numPoints();
+  if (joints == 0 || points == 0) {
+    throw std::invalid_argument(what + "the program has " + std::to_string(joints) +
+                                " joints and " + std::to_string(points) +
+                                " points: the controller refuses an empty trajectory");
+  }
+  if (joints > kMaxJoints || points > kMaxPoints) {
+    throw std::invalid_argument(what + "the program has " + std::to_string(points) + " points of " +
+                                std::to_string(joints) + " joints: at most " +
+                                std::to_string(kMaxPoints) + " points of " +
+                                std::to_string(kMaxJoints) +
+                                " joints are sent (reduce it with a larger waypoint tolerance)");
+  }
+  if (program.q.size() != points * joints) {
+    throw std::invalid_argument(what + "the program holds " + std::to_string(program.q.size()) +
+                                " positions for " + std::to_string(points) + " points of " +
+                                std::to_string(joints) + " joints");
+  }
+  for (const std::string& name : program.joint_names) {
+    if (name.empty() || name.size() > kMaxJointNameLength) {
+      throw std::invalid_argument(what + "joint name '" + name + "' is empty or longer than " +
+                                  std::to_string(kMaxJointNameLength) + " characters");
+    }
+  }
+  if (start_offset_ns < 0 || start_offset_ns > kMaxTimeFromStart_ns) {
+    throw std::invalid_argument(what + "start offset " + std::to_string(start_offset_ns) +
+                                " ns is outside [0, " + std::to_string(kMaxTimeFromStart_ns) +
+                                "] ns (builtin_interfaces/Duration's int32 seconds)");
+  }
+  // Bounded before timeFromStart_ns adds them: no int64 overflow.
+  for (std::size_t k = 0; k < points; ++k) {
+    const std::int64_t t = program.time_ns[k];
+    if (t < 0 || t > kMaxTimeFromStart_ns - start_offset_ns) {
+      throw std::invalid_argument(
+          what + "point " + std::to_string(k) + " is at " + std::to_string(t) +
+          " ns: with the start offset of " + std::to_string(start_offset_ns) +
+          " ns its time_from_start exceeds builtin_interfaces/Duration's int32 seconds");
+    }
+    if (k > 0 && t <= program.time_ns[k - 1]) {
+      throw std::invalid_argument(what + "point " + std::to_string(k) + " at " + std::to_string(t) +
+                                  " ns is not after point " + std::to_string(k - 1) + " at " +
+                                  std::to_string(program.time_ns[k - 1]) +
+                                  " ns: the controller refuses times that do not increase");
+    }
+    for (std::size_t j = 0; j < joints; ++j) {
+      if (!std::isfinite(program.at(k, j))) {
+        throw std::invalid_argument(what + "point " + std::to_string(k) + ", joint '" +
+                                    program.joint_names[j] + "' has position " +
+                                    shortestText(program.at(k, j)));
+      }
+    }
+  }
+}
+
+// The sample and the storage its sequences point into.
+struct TrajectorySample {
+  std::vector<std::string> names;
+  std::vector<char*> name_pointers;
+  std::vector<double> positions;  // a copy of program.q: the sequences need non-const buffers
+  std::vector<trajectory_msgs_msg_dds__JointTrajectoryPoint_> points;
+  trajectory_msgs_msg_dds__JointTrajectory_ message{};
+
+  TrajectorySample(const JointProgram& program, std::int64_t start_offset_ns)
+      : names(program.joint_names), positions(program.q), points(program.numPoints()) {
+    for (std::string& name : names) name_pointers.push_back(name.data());
+    const std::size_t n = program.numJoints();
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      trajectory_msgs_msg_dds__JointTrajectoryPoint_& p = points[k];
+      p.positions_._maximum = p.positions_._length = static_cast<std::uint32_t>(n);
+      p.positions_._buffer = positions.data() + k * n;
+      p.positions_._release = false;  // velocities, accelerations, effort: {} is empty
+      const std::int64_t t = timeFromStart_ns(program, k, start_offset_ns);  // checkProgram
+      p.time_from_start_.sec_ = static_cast<std::int32_t>(t / 1'000'000'000);
+      p.time_from_start_.nanosec_ = static_cast<std::uint32_t>(t % 1'000'000'000);
+    }
+    message.header_.frame_id_ = const_cast<char*>("");  // stamp {0, 0}: start on arrival
+    detail::pointSequence(message.joint_names_, name_pointers);
+    detail::pointSequence(message.points_, points);
+  }
+  TrajectorySample(const TrajectorySample&) = delete;
+  TrajectorySample& operator=(const TrajectorySample&) = delete;
+};
+
+// Waits until at least one reader matched `writer` or `deadline` passed; the matched count.
+int waitForSubscriber(dds_entity_t participant, dds_entity_t writer, dds_time_t deadline) {
+  detail::checkDds(dds_set_status_mask(writer, DDS_PUBLICATION_MATCHED_STATUS),
+                   "dds_set_status_mask (publication matched)");
+  const DdsEntity waitset(
+      detail::checkDdsEntity(dds_create_waitset(participant), "dds_create_waitset"));
+  detail::checkDds(dds_waitset_attach(waitset.get(), writer, writer), "dds_waitset_attach");
+  for (;;) {
+    dds_publication_matched_status_t matched{};
+    detail::checkDds(dds_get_publication_matched_status(writer, &matched),
+                     "dds_get_publication_matched_status");
+    if (matched.current_count > 0) return static_cast<int>(matched.current_count);
+    if (dds_time() >= deadline) return 0;
+    const dds_return_t rc = dds_waitset_wait_until(waitset.get(), nullptr, 0, deadline);
+    if (rc < 0) detail::checkDds(rc, "dds_waitset_wait_until");
+  }
+}
+
+}  // namespace
+
+using detail::checkDds;
+
+JointTrajectoryPublishResult publishJointTrajectory(const JointProgram& program,
+                                                    const JointTrajectoryPublishConfig& config) {
+  checkRos2TopicName("topic", config.topic);
+  if (config.domain_id < -1 || config.domain_id > kMaxRos2DomainId) {
+    throw std::invalid_argument("publishJointTrajectory: domain " +
+                                std::to_string(config.domain_id) + " is outside 0.." +
+                                std::to_string(kMaxRos2DomainId) + " (-1: ROS_DOMAIN_ID)");
+  }
+  const dds_duration_t match_timeout = checkTimeout("match_timeout_s", config.match_timeout_s);
+  const dds_duration_t ack_timeout = checkTimeout("ack_timeout_s", config.ack_timeout_s);
+  checkProgram(program, config.start_offset_ns);
+  const TrajectorySample sample(program, config.start_offset_ns);
+
+  JointTrajectoryPublishResult result;
+  result.domain_id = resolveRos2DomainId(config.domain_id);
+  result.dds_topic = toDdsTopicName(config.topic);
+  result.dds_type = trajectory_msgs_msg_dds__JointTrajectory__desc.m_typename;
+  const std::string where = describeTopic(config.topic, result.domain_id);
+
+  const DdsEntity participant(detail::checkDdsEntity(
+      dds_create_participant(static_cast<dds_domainid_t>(result.domain_id), nullptr, nullptr),
+      "creating a DDS participant for " + where + " (check CYCLONEDDS_URI)"));
+  const dds_entity_t topic = detail::checkDdsEntity(
+      dds_create_topic(participant.get(), &trajectory_msgs_msg_dds__JointTrajectory__desc,
+                       result.dds_topic.c_str(), nullptr, nullptr),
+      "creating the DDS topic of " + where);
+  // Reliable, keep-last 1, volatile: what JointTrajectoryController's subscription asks for
+  // (rclcpp::SystemDefaultsQoS: reliable, volatile). A transient-local writer would match it
+  // too (offered >= requested) but would hand this program to any transient-local reader that
+  // joins later, which would then execute a stale motion: the program is for whoever listens now.
+  const dds_entity_t writer =
+      detail::createWriter(participant.get(), topic, {Ros2Reliability::kReliable, false, 1},
+                           "creating the writer of " + where);
+
+  result.subscribers = waitForSubscriber(participant.get(), writer, dds_time() + match_timeout);
+  if (result.subscribers == 0) {
+    throw std::runtime_error(
+        "no subscriber of " + where + " matched within " + shortestText(config.match_timeout_s) +
+        " s: is joint_trajectory_controller active? `ros2 control list_controllers`; is "
+        "ROS_DOMAIN_ID the robot's? is the topic the controller's (`ros2 topic list`) and does "
+        "CYCLONEDDS_URI let this machine reach the robot's?");
+  }
+  dds_sleepfor(kReaderDiscoverySettle);
+  checkDds(dds_write(writer, &sample.message), "writing the program on " + where);
+  const dds_return_t acked = dds_wait_for_acks(writer, ack_timeout);
+  if (acked == DDS_RETCODE_TIMEOUT) {
+    throw std::runtime_error(std::to_string(result.subscribers) + " subscriber(s) of " + where +
+                             " matched but did not acknowledge the program within " +
+                             shortestText(config.ack_timeout_s) +
+                             " s: is the robot's network reachable both ways (a firewall, "
+                             "CYCLONEDDS_URI's interfaces)? raise the acknowledgement timeout "
+                             "for a large program");
+  }
+  checkDds(acked, "waiting for the acknowledgement of the program on " + where);
+  result.acknowledged = true;
+  return result;
+}
+
+}  // namespace haptictwin

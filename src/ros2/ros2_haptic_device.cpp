@@ -70,11 +70,6 @@ struct CommandRecord {
   builtin_interfaces_msg_dds__Time_ stamp{};  // of the newest wrench handed to the loop
 };
 
-std::string cycloneUri() {
-  const char* uri = std::getenv("CYCLONEDDS_URI");
-  return uri == nullptr ? std::string("unset") : quoteInput(uri);
-}
-
 const char* frameOf(const std_msgs_msg_dds__Header_& header) {
   return header.frame_id_ == nullptr ? "" : header.frame_id_;
 }
@@ -420,7 +415,7 @@ Ros2HapticDevice::Ros2HapticDevice(const Ros2DeviceConfig& config,
   d.config = config;
   d.domain = resolveRos2DomainId(config.domain_id);
   d.name = "ros2:" + std::to_string(d.domain);
-  d.uri = cycloneUri();
+  d.uri = detail::cycloneUri();
   d.twin = std::move(twin);
   if (config.pose_source == FlangePoseSource::kJointState) {
     d.kinematics = std::make_unique<HapticRobotKinematics>(

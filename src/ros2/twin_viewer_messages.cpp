@@ -1,19 +1,9 @@
 #include "twin_viewer_messages.hpp"
 
+#include "dds_sequence.hpp"
 #include "ros2_messages.hpp"
 
 namespace haptictwin::detail {
-namespace {
-
-// A sequence that points into storage we own (never freed by Cyclone: _release false).
-template <typename Sequence, typename T>
-void pointSequence(Sequence& seq, std::vector<T>& storage) {
-  seq._maximum = seq._length = static_cast<std::uint32_t>(storage.size());
-  seq._buffer = storage.data();
-  seq._release = false;
-}
-
-}  // namespace
 
 TwinViewerMessages::TwinViewerMessages(std::shared_ptr<const RobotModel> twin,
                                        const std::string& twin_urdf, const Eigen::Isometry3d& X_HR,

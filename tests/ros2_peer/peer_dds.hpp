@@ -10,21 +10,9 @@
 #include <string>
 
 #include "peer_options.hpp"
+#include "peer_wire.hpp"
 
 namespace haptictwin::peer {
-
-/// CLOCK_REALTIME now (ns): the clock of ROS 2 header stamps.
-std::int64_t realtimeNow_ns();
-
-/// The DDS topic of a ROS name ("/a/b" -> "rt/a/b").
-std::string wireTopic(const std::string& ros_name);
-
-/// ROS_DOMAIN_ID from the environment (0 when unset, as ROS 2 does); throws
-/// std::invalid_argument naming the variable for a value outside 0..232.
-int rosDomainId();
-
-/// Throws std::runtime_error "<what>: <Cyclone's text>" when rc < 0; returns rc.
-dds_return_t checkDds(dds_return_t rc, const char* what);
 
 /// The participant, the topics and the readers and writers of the peer. The readers' read
 /// conditions are attached to one waitset (the receiver thread waits on it).
