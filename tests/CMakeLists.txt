@@ -186,6 +186,15 @@ if(HAPTICTWIN_BUILD_APPS AND HT_PYTHON3)
             --program $<TARGET_FILE:haptictwin-program> --run $<TARGET_FILE:haptictwin-run>
             --batch $<TARGET_FILE:haptictwin-batch> --models ${CMAKE_SOURCE_DIR}/models)
   set_tests_properties(ProgramApp PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION "program app ok")
+  # --ros2-publish to joint_trajectory_controller's side (ros2_trajectory_peer), in a DDS domain
+  # of its own (dds_test_domain.sh).
+  add_test(NAME ProgramRos2
+    COMMAND bash -c ". '${CMAKE_CURRENT_SOURCE_DIR}/dds_test_domain.sh' && exec \"$@\"" _
+            ${HT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/program_app_test.py ros2
+            --program $<TARGET_FILE:haptictwin-program> --run $<TARGET_FILE:haptictwin-run>
+            --models ${CMAKE_SOURCE_DIR}/models --peer $<TARGET_FILE:ros2_trajectory_peer>)
+  set_tests_properties(ProgramRos2 PROPERTIES TIMEOUT 120 LABELS ros2
+    PASS_REGULAR_EXPRESSION "program ros2 ok")
 endif()
 
 # The glTF round trip re-imports with assimp.

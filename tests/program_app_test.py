@@ -4,11 +4,12 @@
 Records sessions with haptictwin-run and haptictwin-batch, makes their programs and checks the
 outputs against their sidecar (every sha256, the numbers of the report), then every bad input
 of issue 17: each exits 2, names the file, line or joint, and publishes nothing (no output, no
-staging file). With `ros2`, delivers a program to the DDS test peer (haptictwin-ros2-peer
---expect-trajectory) and checks that the peer got the program CSV's names, positions and times.
+staging file). With `ros2`, delivers a program to the DDS test peer (ros2_trajectory_peer)
+and checks that the peer got the program CSV's names, positions and times.
 
 Usage: program_app_test.py app --program P --run R --batch B --models DIR
-       program_app_test.py ros2 --program P --run R --models DIR --peer PEER
+       program_app_test.py ros2 --program P --run R --models DIR --peer ros2_trajectory_peer
+       (ros2: in a DDS test domain, tests/dds_test_domain.sh)
 """
 import argparse
 import csv
@@ -126,7 +127,7 @@ def app_tests(a, d):
     p = run(prog + ["scara.csv", "-o", "out/scara", "--plot", "false"], d)
     check("model      scara (builtin:scara)" in p.stdout and "from scara.json" in p.stdout,
           "batch: model from its sidecar")
-    check_program(os.path.join(d, "out"), "scara", p.stdout, plot=False)
+    check_program(d, "out/scara", p.stdout, plot=False)
 
     # A node-style CSV: the node's columns appended (a text column among them) and a sidecar as
     # the node writes it (model_file, model_sha256, "summary", "node").
@@ -140,19 +141,25 @@ def app_tests(a, d):
     p = run(prog + ["--input", "node.csv", "--plot", "false"], d)
     check_program(d, "node.program", p.stdout, plot=False)
 
-    # A URDF session: a joint without <limit velocity> is refused naming it and --max-velocity.
+    # A URDF session: a joint without <limit velocity> (a continuous joint without <limit>) is
+    # refused naming it and --max-velocity.
     with open(os.path.join(a.models, "scara.urdf")) as f:
         urdf = f.read()
-    nolimit = urdf.replace('effort="80" velocity="7"', 'effort="80"')
-    check(nolimit != urdf, "the URDF edit applies")
+    nolimit = urdf.replace('<joint name="scara_joint4" type="revolute">',
+                           '<joint name="scara_joint4" type="continuous">').replace(
+        '<limit lower="-3.14" upper="3.14" effort="10" velocity="25"/>', '')
+    check(nolimit.count("velocity=") == urdf.count("velocity=") - 1, "the URDF edit applies")
     open(os.path.join(d, "nolimit.urdf"), "w").write(nolimit)
-    run([a.run, "--urdf", "nolimit.urdf", "--duration", "2", "--plot", "false", "-o", "u.csv"], d)
-    refused(d, prog + ["u.csv"], "u.program", "scara_joint2", "--max-velocity")
+    # Recorded by batch on the URDF: its sidecar has the URDF's sha256.
+    run([a.batch, "--urdf", "nolimit.urdf", "--input", "wrench.csv", "--output", "u.csv"], d)
+    refused(d, prog + ["u.csv"], "u.program", "scara_joint4", "nolimit.urdf", "--max-velocity")
     p = run(prog + ["u.csv", "--max-velocity", "1.5", "--plot", "false"], d)
-    check(re.search(r"scara_joint2 +max velocity 1.5 rad/s \(--max-velocity\)", p.stdout) is not None,
+    check("from u.json" in p.stdout, "the URDF from the batch sidecar")
+    check(re.search(r"scara_joint4 +max velocity 1.5 rad/s \(--max-velocity\)", p.stdout) is not None,
           "--max-velocity used: " + p.stdout)
     check_program(d, "u.program", p.stdout, plot=False)
-    os.remove(os.path.join(d, "u.program.json"))
+    for f in glob.glob(os.path.join(d, "u.program.*")):
+        os.remove(f)
     # The URDF changed since the recording: refused naming it.
     with open(os.path.join(d, "nolimit.urdf"), "a") as f:
         f.write("<!-- edited -->\n")
@@ -177,7 +184,7 @@ def app_tests(a, d):
 
     rewrite_csv(src, os.path.join(d, "backwards.csv"), backwards)
     refused(d, prog + ["backwards.csv", "--model", "panda"], "backwards.program",
-            "backwards.csv:6", "7")
+            "backwards.csv:7", "does not increase (line 6")
 
     def nan(ls):
         f = ls[10].split(",")
@@ -229,32 +236,42 @@ def app_tests(a, d):
 
 def ros2_tests(a, d):
     run([a.run, "--duration", "3", "--plot", "false"], d)
-    run([a.program, "haptictwin-run.csv", "--plot", "false", "--start-time", "1.5",
-         "--ros2-match-timeout", "3", "-o", "nobody"], d, expect=1)
+    # No subscriber: the delivery fails (exit 1) after the files are written.
+    run([a.program, "haptictwin-run.csv", "--plot", "false", "--ros2-publish",
+         "--ros2-match-timeout", "1", "-o", "nobody"], d, expect=1)
     check(os.path.isfile(os.path.join(d, "nobody.json")),
           "a failed delivery leaves the program on disk")
-    peer = subprocess.Popen([a.peer, "--expect-trajectory", "--duration", "30",
-                             "--report", "peer.json"], cwd=d, stdout=subprocess.PIPE,
-                            stderr=subprocess.STDOUT, text=True)
+    topic = "/joint_trajectory_controller/joint_trajectory"
+    peer = subprocess.Popen([a.peer, "--topic", topic, "--output", "got.json", "--timeout", "60"],
+                            cwd=d, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     try:
+        check(peer.stdout.readline().strip() == "ready", "the peer is ready")
         p = run([a.program, "haptictwin-run.csv", "--plot", "false", "--start-time", "1.5",
-                 "--ros2-publish", "--ros2-match-timeout", "20", "--ros2-ack-timeout", "10"], d)
-        check("acknowledged" in p.stdout and "1 subscriber" in p.stdout, "report: " + p.stdout)
-        out, _ = peer.communicate(timeout=TIMEOUT_S)
+                 "--ros2-publish", "--ros2-match-timeout", "30", "--ros2-ack-timeout", "30"], d)
+        check(re.search(r"ros2 +%s \(DDS rt%s, .*\), domain %s: 1 subscriber, acknowledged" %
+                        (topic, topic, os.environ.get("ROS_DOMAIN_ID", "")), p.stdout) is not None,
+              "report: " + p.stdout)
+        peer.communicate(timeout=TIMEOUT_S)
+        check(peer.returncode == 0, "the peer exited %s" % peer.returncode)
     finally:
         if peer.poll() is None:
             peer.kill()
-    got = json.load(open(os.path.join(d, "peer.json")))["trajectory"]
+            peer.wait()
+    got = json.load(open(os.path.join(d, "got.json")))
     with open(os.path.join(d, "haptictwin-run.program.csv")) as f:
         rows = list(csv.reader(f))
     names = [c[2:] for c in rows[0] if c.startswith("q_")]
     check(got["joint_names"] == names, "joint names %s" % got["joint_names"])
     points = got["points"]
-    check(len(points) == len(rows) - 1, "%d points" % len(points))
+    check(len(points) == len(rows) - 1, "%d points for %d rows" % (len(points), len(rows) - 1))
     for k, (pt, row) in enumerate(zip(points, rows[1:])):
-        t_ns = 1500000000 + round(float(row[0]) * 1e9)  # the program's ns, exact as doubles
-        check(pt["time_from_start_ns"] == t_ns, "point %d: time %s" % (k, pt["time_from_start_ns"]))
-        check(pt["positions"] == [float(x) for x in row[1:1 + len(names)]], "point %d" % k)
+        # time_s is the program's whole ns as a double (shortest round trip): exact back to ns.
+        t_ns = 1500000000 + round(float(row[0]) * 1e9)
+        got_ns = pt["time_from_start"]["sec"] * 1000000000 + pt["time_from_start"]["nanosec"]
+        check(got_ns == t_ns, "point %d: time_from_start %d ns, the CSV's %d" % (k, got_ns, t_ns))
+        check(pt["positions"] == [float(x) for x in row[1:1 + len(names)]],
+              "point %d: positions" % k)
+        check(pt["velocities"] == [] and pt["accelerations"] == [], "point %d: position-only" % k)
         if FAILED:
             break
 
