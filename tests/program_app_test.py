@@ -82,7 +82,7 @@ def check_program(d, stem, report, plot=True):
     for joint, c in sidecar["check_before"].items():
         v = c["velocity"]
         if v["count"]:
-            check(("%d segments above" % v["count"]) in report and
+            check(("%d segment%s above" % (v["count"], "" if v["count"] == 1 else "s")) in report and
                   (":%d)" % v["source_line"]) in report, "%s: report of %s" % (stem, joint))
     with open(os.path.join(d, stem + ".csv")) as f:
         rows = list(csv.DictReader(f))

@@ -41,7 +41,7 @@ void printExcess(std::ostream& out, const ProgramRecord& r, const char* what, co
     out << "within (worst " << std::setprecision(4) << e.worst_ratio << " of the limit)\n";
     return;
   }
-  out << e.count << " " << items << " above, worst " << std::setprecision(4) << e.worst_ratio
+  out << e.count << " " << items << (e.count == 1 ? "" : "s") << " above, worst " << std::setprecision(4) << e.worst_ratio
       << " x the limit (" << e.worst_value << " " << unit << ") at " << where(r, e) << "\n";
 }
 
@@ -53,9 +53,9 @@ void printCheck(std::ostream& out, const ProgramRecord& r, const RobotModel& mod
   for (std::size_t j = 0; j < check.size(); ++j) {
     const std::string unit = unitOf(model, check[j].joint);
     out << "  " << check[j].joint << "\n";
-    printExcess(out, r, "velocity", "segments", check[j].velocity, unit + "/s");
+    printExcess(out, r, "velocity", "segment", check[j].velocity, unit + "/s");
     if (r.limits[j].max_acceleration > 0.0) {
-      printExcess(out, r, "acceleration", "points", check[j].acceleration, unit + "/s^2");
+      printExcess(out, r, "acceleration", "point", check[j].acceleration, unit + "/s^2");
     }
   }
 }
