@@ -229,6 +229,11 @@ def app_tests(a, d):
     refused(d, prog + ["haptictwin-run.csv", "-o", "haptictwin-run"], "no-such-stem",
             "haptictwin-run.csv", "destroy")
     check(sha256(src) == before, "the input is untouched")
+    # --config as for the other apps: tolerance 0 keeps every row.
+    open(os.path.join(d, "program.ini"), "w").write("tolerance = 0\nplot = false\n")
+    p = run(prog + ["scara.csv", "--config", "program.ini", "-o", "every"], d)
+    s = check_program(d, "every", p.stdout, plot=False)
+    check(s["waypoints"] == s["source"]["rows"] and s["tolerance"] == 0, "tolerance 0: every row")
     # A bad option value names the option and its range.
     refused(d, prog + ["haptictwin-run.csv", "--velocity-scale", "1.5", "-o", "v"], "v",
             "--velocity-scale", "(0, 1]")

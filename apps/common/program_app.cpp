@@ -1,5 +1,6 @@
 #include "program_app.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <iomanip>
@@ -41,8 +42,9 @@ void printExcess(std::ostream& out, const ProgramRecord& r, const char* what, co
     out << "within (worst " << std::setprecision(4) << e.worst_ratio << " of the limit)\n";
     return;
   }
-  out << e.count << " " << items << (e.count == 1 ? "" : "s") << " above, worst " << std::setprecision(4) << e.worst_ratio
-      << " x the limit (" << e.worst_value << " " << unit << ") at " << where(r, e) << "\n";
+  out << e.count << " " << items << (e.count == 1 ? "" : "s") << " above, worst "
+      << std::setprecision(4) << e.worst_ratio << " x the limit (" << e.worst_value << " " << unit
+      << ") at " << where(r, e) << "\n";
 }
 
 // Every joint's margins, or (`brief`) one line when every limit is met.
@@ -172,7 +174,9 @@ int runProgramApp(int argc, const char* const* argv, std::ostream& out, std::ost
       }
     } else {
       err << "haptictwin-program: warning: no plot: " << why << "\n";
-      files.resize(3);  // the CSV and the two YAMLs
+      files.erase(std::remove_if(files.begin(), files.end(),
+                                 [](const ProgramFile& f) { return f.role.rfind("png", 0) == 0; }),
+                  files.end());
     }
   }
   const std::string sidecar =
