@@ -229,6 +229,11 @@ def app_tests(a, d):
     refused(d, prog + ["haptictwin-run.csv", "-o", "haptictwin-run"], "no-such-stem",
             "haptictwin-run.csv", "destroy")
     check(sha256(src) == before, "the input is untouched")
+    # A target that is not a regular file (a directory where the YAML goes): refused before any
+    # work, naming it; a missing output directory is created (out/ above).
+    os.mkdir(os.path.join(d, "dir.yaml"))
+    refused(d, prog + ["haptictwin-run.csv", "-o", "dir"], "dir-none", "dir.yaml", "directory")
+    check(not os.path.exists(os.path.join(d, "dir.csv")), "nothing beside the refused target")
     # --config as for the other apps: tolerance 0 keeps every row.
     open(os.path.join(d, "program.ini"), "w").write("tolerance = 0\nplot = false\n")
     p = run(prog + ["scara.csv", "--config", "program.ini", "-o", "every"], d)
