@@ -2,6 +2,7 @@
 // CSV round-trips, and every bad input is refused naming file:line, the column and the joint.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -9,6 +10,7 @@
 #include "haptictwin/io/trajectory_csv.hpp"
 #include "haptictwin/io/trajectory_recorder.hpp"
 #include "haptictwin/model/builtin_models.hpp"
+#include "haptictwin/program/joint_program.hpp"
 #include "haptictwin/program/joint_samples.hpp"
 #include "haptictwin/sim/scripted_wrench.hpp"
 #include "haptictwin/twin.hpp"
@@ -138,6 +140,37 @@ TEST(JointSamples, AMissingFileIsNamed) {
   } catch (const std::runtime_error& e) {
     EXPECT_HAS(e.what(), "none.csv: no such file");
   }
+}
+
+// The program of a recording: its waypoints, times in ns from the first row, the source lines.
+TEST(JointProgram, StartsAtZeroInNanosecondsAndKeepsTheSourceRows) {
+  const JointSamples s =
+      read(header() + row("1.5", "0") + row("1.75", "0.25") + row("2", "0.5") + row("2.5", "0.1"));
+  const JointProgram p = makeJointProgram(s, 1e-6);
+  EXPECT_EQ(p.time_ns, (std::vector<std::int64_t>{0, 500'000'000, 1'000'000'000}));
+  EXPECT_EQ(p.source_time_s, (std::vector<double>{1.5, 2, 2.5}));
+  EXPECT_EQ(p.source_line, (std::vector<std::uint64_t>{2, 4, 5}));
+  EXPECT_EQ(p.at(1, 3), 0.5);
+  EXPECT_EQ(p.joint_names, s.joint_names);
+}
+
+TEST(JointProgram, RowsLessThanOneNanosecondApartOrTooLateAreRefusedNamingTheLines) {
+  auto error = [](const JointSamples& s) {
+    try {
+      makeJointProgram(s, 0.0);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    ADD_FAILURE() << "accepted";
+    return std::string();
+  };
+  EXPECT_HAS(error(read(header() + row("0") + row("1e-10", "1"))),
+             "s.csv:3: waypoints less than 1 ns apart (line 2 at 0 s, this line at 1e-10 s)");
+  EXPECT_HAS(error(read(header() + row("1") + row("1000001.5", "1"))),
+             "s.csv:3: time_s 1000001.5 s is 1000000.5 s after the first row (line 2), above the "
+             "longest program, 1e+06 s");
+  EXPECT_THROW(makeJointProgram(read(header() + row("0") + row("1")), -1.0), std::invalid_argument);
+  EXPECT_THROW(makeJointProgram(read(header() + row("0") + row("1")), NAN), std::invalid_argument);
 }
 
 }  // namespace
