@@ -89,6 +89,21 @@ TEST(Retiming, OneSegmentAboveAVelocityLimitByAKnownFactorIsSlowedToExactlyTheLi
   EXPECT_TRUE(withinLimits(checkProgramLimits(after, lim)));
 }
 
+// ceil(|dq| / vmax) ns can leave the velocity 1 ulp above the limit as segmentVelocity()
+// computes it (this pair was found by searching): the segment then gets 1 ns more.
+TEST(Retiming, AVelocityOneUlpAboveTheLimitAfterRoundingGetsOneNanosecondMore) {
+  const double dq = 0.18100475801976362, vmax = 0.9659279062837386;
+  const std::int64_t ceil_ns = 187389511;  // ceil(dq / vmax * 1e9)
+  ASSERT_EQ(std::ceil(dq / vmax * 1e9), static_cast<double>(ceil_ns));
+  JointProgram p = makeProgram(1, 1, [&](std::size_t k, std::size_t) { return k == 1 ? dq : 0.0; });
+  p.time_ns[1] = ceil_ns;
+  ASSERT_GT(p.segmentVelocity(0, 0), vmax);  // the rounding case is real
+  p.time_ns[1] = kSegment_ns;
+  const RetimedProgram r = retimeProgram(p, limits(1, vmax));
+  EXPECT_EQ(r.program.time_ns[1], ceil_ns + 1);
+  EXPECT_LE(r.program.segmentVelocity(0, 0), vmax);
+}
+
 TEST(Retiming, AProgramWithinItsLimitsIsReturnedUnchanged) {
   const JointProgram before = oneFastSegment();
   const std::vector<ProgramJointLimit> lim = limits(3, 2.6, 1e3);
