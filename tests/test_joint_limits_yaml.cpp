@@ -126,6 +126,9 @@ TEST(JointLimitsYaml, EveryBadFileIsNamedWithItsLine) {
   EXPECT_HAS(errorOfYaml("joint_limts:\n  arm_j1: {}\n"),
              "no map 'joint_limits:' ('joint_limts'?)");
   EXPECT_HAS(errorOfYaml("joint_limits:\n  arm_j1: 3\n"), ":2: joint 'arm_j1': expected a map");
+  EXPECT_HAS(errorOfYaml("joint_limits:\n  arm_j1: {}\n  arm_j1: {}\n"),
+             ":3: joint 'arm_j1' again (first on line 2)");
+  EXPECT_HAS(errorOfYaml(""), ":1: no map 'joint_limits:'");
 }
 
 TEST(ProgramLimits, YamlOverridesTheUrdfAndTheFallbackServesOnlyAJointWithout) {

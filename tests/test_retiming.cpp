@@ -184,6 +184,19 @@ TEST(Retiming, TheAccelerationPassIteratesUntilNoPointExceedsAndKeepsVelocities)
   for (double f : r.segment_factor) EXPECT_GE(f, 1.0);
 }
 
+TEST(LimitCheck, LimitsThatAreNotPositiveAndFiniteOrDoNotFitTheProgramAreRefused) {
+  const JointProgram p = oneFastSegment();
+  for (double bad : {0.0, -1.0, double(INFINITY), double(NAN)}) {
+    std::vector<ProgramJointLimit> l = limits(3, 1.0);
+    l[2].max_velocity = bad;
+    EXPECT_THROW(checkProgramLimits(p, l), std::invalid_argument) << bad;
+    EXPECT_THROW(retimeProgram(p, l), std::invalid_argument) << bad;
+    l = limits(3, 1.0, bad);
+    if (bad != 0.0) EXPECT_THROW(retimeProgram(p, l), std::invalid_argument) << bad;
+  }
+  EXPECT_THROW(retimeProgram(p, limits(2, 1.0)), std::invalid_argument);
+}
+
 TEST(Retiming, AProgramThatWouldBecomeLongerThanTheBoundIsRefusedNamingTheJoint) {
   const JointProgram p = oneFastSegment();
   std::vector<ProgramJointLimit> lim = limits(3, 1.0);

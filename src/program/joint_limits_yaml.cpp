@@ -157,7 +157,7 @@ JointLimitsYaml readJointLimitsYaml(const std::string& path) {
       }
     }
     throw std::runtime_error(out.source + ":" +
-                             std::to_string((limits ? limits : root).Mark().line + 1) +
+                             std::to_string(std::max(1, (limits ? limits : root).Mark().line + 1)) +
                              ": no map 'joint_limits:'" + hint +
                              " (expected joint_limits: <joint>: {has_velocity_limits: true, "
                              "max_velocity: ...}, MoveIt's joint_limits.yaml)");
@@ -171,7 +171,12 @@ JointLimitsYaml readJointLimitsYaml(const std::string& path) {
       throw std::runtime_error(at(out.source, it->first) + "a joint's name must be a string");
     }
     const std::string joint = it->first.Scalar();
-    out.joints[joint] = readJoint(out.source, joint, it->first, it->second);
+    const auto [entry, inserted] =
+        out.joints.emplace(joint, readJoint(out.source, joint, it->first, it->second));
+    if (!inserted) {
+      throw std::runtime_error(at(out.source, it->first) + "joint " + quoteInput(joint) +
+                               " again (first on line " + std::to_string(entry->second.line) + ")");
+    }
   }
   return out;
 }

@@ -28,6 +28,14 @@ std::vector<JointLimitCheck> checkProgramLimits(const JointProgram& program,
     throw std::invalid_argument("checkProgramLimits: " + std::to_string(limits.size()) +
                                 " limits for " + std::to_string(program.numJoints()) + " joints");
   }
+  for (const ProgramJointLimit& l : limits) {
+    if (!(l.max_velocity > 0.0) || !std::isfinite(l.max_velocity) || !(l.max_acceleration >= 0.0) ||
+        !std::isfinite(l.max_acceleration)) {
+      throw std::invalid_argument("joint " + l.joint +
+                                  ": limits must be finite, velocity > 0 and "
+                                  "acceleration >= 0 (0: none)");
+    }
+  }
   std::vector<JointLimitCheck> out(limits.size());
   for (std::size_t j = 0; j < limits.size(); ++j) {
     out[j].joint = program.joint_names[j];

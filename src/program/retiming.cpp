@@ -46,10 +46,7 @@ std::int64_t grow(std::int64_t duration, double wanted, std::int64_t& total,
 
 RetimedProgram retimeProgram(const JointProgram& program,
                              const std::vector<ProgramJointLimit>& limits) {
-  if (limits.size() != program.numJoints()) {
-    throw std::invalid_argument("retimeProgram: " + std::to_string(limits.size()) + " limits for " +
-                                std::to_string(program.numJoints()) + " joints");
-  }
+  checkProgramLimits(program, limits);  // refuses limits that do not fit the program
   RetimedProgram r;
   r.program = program;
   JointProgram& p = r.program;
