@@ -89,6 +89,21 @@ TEST(Retiming, OneSegmentAboveAVelocityLimitByAKnownFactorIsSlowedToExactlyTheLi
   EXPECT_TRUE(withinLimits(checkProgramLimits(after, lim)));
 }
 
+// ceil(|dq| / vmax) ns can leave the velocity 1 ulp above the limit as segmentVelocity()
+// computes it (this pair was found by searching): the segment then gets 1 ns more.
+TEST(Retiming, AVelocityOneUlpAboveTheLimitAfterRoundingGetsOneNanosecondMore) {
+  const double dq = 0.18100475801976362, vmax = 0.9659279062837386;
+  const std::int64_t ceil_ns = 187389511;  // ceil(dq / vmax * 1e9)
+  ASSERT_EQ(std::ceil(dq / vmax * 1e9), static_cast<double>(ceil_ns));
+  JointProgram p = makeProgram(1, 1, [&](std::size_t k, std::size_t) { return k == 1 ? dq : 0.0; });
+  p.time_ns[1] = ceil_ns;
+  ASSERT_GT(p.segmentVelocity(0, 0), vmax);  // the rounding case is real
+  p.time_ns[1] = kSegment_ns;
+  const RetimedProgram r = retimeProgram(p, limits(1, vmax));
+  EXPECT_EQ(r.program.time_ns[1], ceil_ns + 1);
+  EXPECT_LE(r.program.segmentVelocity(0, 0), vmax);
+}
+
 TEST(Retiming, AProgramWithinItsLimitsIsReturnedUnchanged) {
   const JointProgram before = oneFastSegment();
   const std::vector<ProgramJointLimit> lim = limits(3, 2.6, 1e3);
@@ -167,6 +182,19 @@ TEST(Retiming, TheAccelerationPassIteratesUntilNoPointExceedsAndKeepsVelocities)
     EXPECT_EQ(r.program.time_ns[k + 1] - r.program.time_ns[k], kSegment_ns) << k;
   }
   for (double f : r.segment_factor) EXPECT_GE(f, 1.0);
+}
+
+TEST(LimitCheck, LimitsThatAreNotPositiveAndFiniteOrDoNotFitTheProgramAreRefused) {
+  const JointProgram p = oneFastSegment();
+  for (double bad : {0.0, -1.0, double(INFINITY), double(NAN)}) {
+    std::vector<ProgramJointLimit> l = limits(3, 1.0);
+    l[2].max_velocity = bad;
+    EXPECT_THROW(checkProgramLimits(p, l), std::invalid_argument) << bad;
+    EXPECT_THROW(retimeProgram(p, l), std::invalid_argument) << bad;
+    l = limits(3, 1.0, bad);
+    if (bad != 0.0) EXPECT_THROW(retimeProgram(p, l), std::invalid_argument) << bad;
+  }
+  EXPECT_THROW(retimeProgram(p, limits(2, 1.0)), std::invalid_argument);
 }
 
 TEST(Retiming, AProgramThatWouldBecomeLongerThanTheBoundIsRefusedNamingTheJoint) {
