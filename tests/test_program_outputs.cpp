@@ -28,14 +28,15 @@ std::uint64_t bitsOf(double v) {
 }
 
 // Numbers that break naive writers: 1/3 and 0.1 + 0.2 need 17 digits, 1e-300 an exponent, -0.0
-// its sign, 2^53 + 1 (as a double: 2^53) 16 integer digits, 1.0 a '.' to stay a YAML float.
+// its sign, 2^53 + 1 (as a double: 2^53) 16 integer digits, 1.0 a '.' to stay a YAML float;
+// 3 ns, whose 3 * 1e-9 is not 3 / 1e9 (the CSV's time is the one conversion, time_s()).
 JointProgram awkwardProgram() {
   JointProgram p;
   p.joint_names = {"shoulder", "yes"};  // `yes` is a bool to YAML 1.1 unless quoted
-  p.time_ns = {0, 1, 999'999'999, 1'000'000'001, 3'600'000'000'123};
+  p.time_ns = {0, 3, 999'999'999, 1'000'000'001, 3'600'000'000'123};
   p.q = {1.0 / 3.0,          1e-300, -0.0,      9007199254740993.0, 0.1 + 0.2, 1.0, -2.5e-7,
          123456.78901234567, 1e6,    -1.0 / 7.0};
-  p.source_time_s = {10.0, 10.000000001, 10.999999999, 11.000000001, 3610.000000000123};
+  p.source_time_s = {10.0, 10.000000003, 10.999999999, 11.000000001, 3610.000000000123};
   p.source_line = {2, 3, 4, 5, 6};
   return p;
 }
