@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "haptictwin/io/gnuplot_run.hpp"
 #include "haptictwin/program/joint_trajectory_yaml.hpp"
 #include "haptictwin/program/program_csv.hpp"
 #include "haptictwin/program/velocity_plot.hpp"
@@ -268,6 +269,26 @@ TEST(VelocityPlot, RendersThePngAndTheRetimedSegmentsData) {
   EXPECT_EQ(blocks[0][0][1], 2.0);  // joint a before: twice its limit
   EXPECT_EQ(blocks[1][0][1], 1.0);  // after: at it
   EXPECT_EQ(blocks[4], (std::vector<std::vector<double>>{{0.0, 2.0, 2.0}}));
+}
+
+TEST(GnuplotCapture, OutputAboveTheBoundIsRefused) {
+  if (!haveGnuplot()) GTEST_SKIP() << "gnuplot is not on PATH (tools/install-deps.sh installs it)";
+  const std::string script = "set terminal pngcairo size 200,100\nplot x\n";
+  std::string png, why;
+  ASSERT_TRUE(runGnuplotCapturing(script, &png, &why)) << why;
+  ASSERT_GT(png.size(), 1u);
+  // One byte less than the plot takes: refused, nothing kept.
+  EXPECT_FALSE(runGnuplotCapturing(script, &png, &why, png.size() - 1));
+  EXPECT_TRUE(png.empty());
+  EXPECT_NE(why.find("more than"), std::string::npos) << why;
+}
+
+TEST(GnuplotCapture, AFailingScriptGivesGnuplotsMessage) {
+  if (!haveGnuplot()) GTEST_SKIP() << "gnuplot is not on PATH (tools/install-deps.sh installs it)";
+  std::string out, why;
+  EXPECT_FALSE(runGnuplotCapturing("plot no_such_function(x)\n", &out, &why));
+  EXPECT_NE(why.find("gnuplot failed (exit 1)"), std::string::npos) << why;
+  EXPECT_NE(why.find("no_such_function"), std::string::npos) << why;
 }
 
 TEST(VelocityPlot, MissingGnuplotIsAReasonNamingIt) {
