@@ -1,6 +1,7 @@
 // The robot program's output formats (issue 17): the program CSV, the JointTrajectory and
 // FollowJointTrajectory goal YAML (read back with yaml-cpp), the velocity plot (gnuplot).
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -281,6 +282,26 @@ TEST(GnuplotCapture, OutputAboveTheBoundIsRefused) {
   EXPECT_FALSE(runGnuplotCapturing(script, &png, &why, png.size() - 1));
   EXPECT_TRUE(png.empty());
   EXPECT_NE(why.find("more than"), std::string::npos) << why;
+}
+
+TEST(GnuplotCapture, ATemporaryDirectoryWithAQuoteInItsName) {
+  if (!haveGnuplot()) GTEST_SKIP() << "gnuplot is not on PATH (tools/install-deps.sh installs it)";
+  std::string dir = ::testing::TempDir() + "ht'quote-XXXXXX";
+  ASSERT_NE(::mkdtemp(&dir[0]), nullptr);
+  const char* tmpdir = std::getenv("TMPDIR");
+  const std::string saved = tmpdir ? tmpdir : "";
+  ::setenv("TMPDIR", dir.c_str(), 1);
+  std::string png, why;
+  const bool drawn =
+      runGnuplotCapturing("set terminal pngcairo size 200,100\nplot x\n", &png, &why);
+  if (tmpdir) {
+    ::setenv("TMPDIR", saved.c_str(), 1);
+  } else {
+    ::unsetenv("TMPDIR");
+  }
+  EXPECT_TRUE(drawn) << why;
+  EXPECT_EQ(::rmdir(dir.c_str()), 0) << "the run left files in " << dir;
+  EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
 }
 
 TEST(GnuplotCapture, AFailingScriptGivesGnuplotsMessage) {

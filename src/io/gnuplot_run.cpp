@@ -26,6 +26,13 @@ std::string gnuplotFailure(int status, const std::string& what) {
   return "gnuplot failed (status " + std::to_string(status) + ") on " + what;
 }
 
+// `s` as one word for /bin/sh: single-quoted, a ' written '\'' (a path may hold any byte).
+std::string shellQuoted(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += (c == '\'' ? std::string("'\\''") : std::string(1, c));
+  return out + "'";
+}
+
 // The first bytes of a file (gnuplot's error messages), "" when it cannot be read.
 std::string readHead(const std::string& path, std::size_t max_bytes) {
   std::ifstream in(path, std::ios::binary);
@@ -68,7 +75,7 @@ std::string gnuplotQuoted(const std::string& s) {
 }
 
 bool runGnuplot(const std::string& script_path, std::string* why) {
-  const std::string cmd = "gnuplot '" + script_path + "' 2>&1";
+  const std::string cmd = "gnuplot " + shellQuoted(script_path) + " 2>&1";
   const int rc = std::system(cmd.c_str());
   if (rc != 0) {
     if (why) *why = gnuplotFailure(rc, script_path);
@@ -95,8 +102,7 @@ bool runGnuplotCapturing(const std::string& script, std::string* output, std::st
     out << script;
     if (!out.flush()) return fail("cannot write the gnuplot script " + script_path);
   }
-  // Paths from mkdtemp hold no quote: the pattern is ours and its Xs become [A-Za-z0-9].
-  const std::string cmd = "gnuplot '" + script_path + "' 2>'" + err_path + "'";
+  const std::string cmd = "gnuplot " + shellQuoted(script_path) + " 2>" + shellQuoted(err_path);
   FILE* pipe = ::popen(cmd.c_str(), "r");
   if (pipe == nullptr) return fail(gnuplotFailure(-1, "the plot script"));
   char buf[1 << 16];

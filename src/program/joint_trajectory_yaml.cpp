@@ -49,6 +49,11 @@ std::string yamlFloatText(double v) {
 
 void emitTrajectory(YAML::Emitter& e, const JointProgram& program, std::int64_t start_offset_ns) {
   const std::size_t n = program.numJoints();
+  if (program.q.size() != program.numPoints() * n) {
+    throw std::logic_error("JointTrajectory YAML: the program's q does not hold " +
+                           std::to_string(program.numPoints()) + " points of " + std::to_string(n) +
+                           " joints");
+  }
   e << YAML::BeginMap;
   e << YAML::Key << "header" << YAML::Value << YAML::BeginMap;  // stamp 0: start on arrival
   e << YAML::Key << "stamp" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "sec"
