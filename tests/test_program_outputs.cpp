@@ -1,6 +1,7 @@
 // The robot program's output formats (issue 17): the program CSV, the JointTrajectory and
 // FollowJointTrajectory goal YAML (read back with yaml-cpp), the velocity plot (gnuplot).
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -13,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "haptictwin/io/gnuplot_run.hpp"
 #include "haptictwin/program/joint_trajectory_yaml.hpp"
 #include "haptictwin/program/program_csv.hpp"
 #include "haptictwin/program/velocity_plot.hpp"
@@ -28,14 +30,15 @@ std::uint64_t bitsOf(double v) {
 }
 
 // Numbers that break naive writers: 1/3 and 0.1 + 0.2 need 17 digits, 1e-300 an exponent, -0.0
-// its sign, 2^53 + 1 (as a double: 2^53) 16 integer digits, 1.0 a '.' to stay a YAML float.
+// its sign, 2^53 + 1 (as a double: 2^53) 16 integer digits, 1.0 a '.' to stay a YAML float;
+// 3 ns, whose 3 * 1e-9 is not 3 / 1e9 (the CSV's time is the one conversion, time_s()).
 JointProgram awkwardProgram() {
   JointProgram p;
   p.joint_names = {"shoulder", "yes"};  // `yes` is a bool to YAML 1.1 unless quoted
-  p.time_ns = {0, 1, 999'999'999, 1'000'000'001, 3'600'000'000'123};
+  p.time_ns = {0, 3, 999'999'999, 1'000'000'001, 3'600'000'000'123};
   p.q = {1.0 / 3.0,          1e-300, -0.0,      9007199254740993.0, 0.1 + 0.2, 1.0, -2.5e-7,
          123456.78901234567, 1e6,    -1.0 / 7.0};
-  p.source_time_s = {10.0, 10.000000001, 10.999999999, 11.000000001, 3610.000000000123};
+  p.source_time_s = {10.0, 10.000000003, 10.999999999, 11.000000001, 3610.000000000123};
   p.source_line = {2, 3, 4, 5, 6};
   return p;
 }
@@ -267,6 +270,46 @@ TEST(VelocityPlot, RendersThePngAndTheRetimedSegmentsData) {
   EXPECT_EQ(blocks[0][0][1], 2.0);  // joint a before: twice its limit
   EXPECT_EQ(blocks[1][0][1], 1.0);  // after: at it
   EXPECT_EQ(blocks[4], (std::vector<std::vector<double>>{{0.0, 2.0, 2.0}}));
+}
+
+TEST(GnuplotCapture, OutputAboveTheBoundIsRefused) {
+  if (!haveGnuplot()) GTEST_SKIP() << "gnuplot is not on PATH (tools/install-deps.sh installs it)";
+  const std::string script = "set terminal pngcairo size 200,100\nplot x\n";
+  std::string png, why;
+  ASSERT_TRUE(runGnuplotCapturing(script, &png, &why)) << why;
+  ASSERT_GT(png.size(), 1u);
+  // One byte less than the plot takes: refused, nothing kept.
+  EXPECT_FALSE(runGnuplotCapturing(script, &png, &why, png.size() - 1));
+  EXPECT_TRUE(png.empty());
+  EXPECT_NE(why.find("more than"), std::string::npos) << why;
+}
+
+TEST(GnuplotCapture, ATemporaryDirectoryWithAQuoteInItsName) {
+  if (!haveGnuplot()) GTEST_SKIP() << "gnuplot is not on PATH (tools/install-deps.sh installs it)";
+  std::string dir = ::testing::TempDir() + "ht'quote-XXXXXX";
+  ASSERT_NE(::mkdtemp(&dir[0]), nullptr);
+  const char* tmpdir = std::getenv("TMPDIR");
+  const std::string saved = tmpdir ? tmpdir : "";
+  ::setenv("TMPDIR", dir.c_str(), 1);
+  std::string png, why;
+  const bool drawn =
+      runGnuplotCapturing("set terminal pngcairo size 200,100\nplot x\n", &png, &why);
+  if (tmpdir) {
+    ::setenv("TMPDIR", saved.c_str(), 1);
+  } else {
+    ::unsetenv("TMPDIR");
+  }
+  EXPECT_TRUE(drawn) << why;
+  EXPECT_EQ(::rmdir(dir.c_str()), 0) << "the run left files in " << dir;
+  EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+}
+
+TEST(GnuplotCapture, AFailingScriptGivesGnuplotsMessage) {
+  if (!haveGnuplot()) GTEST_SKIP() << "gnuplot is not on PATH (tools/install-deps.sh installs it)";
+  std::string out, why;
+  EXPECT_FALSE(runGnuplotCapturing("plot no_such_function(x)\n", &out, &why));
+  EXPECT_NE(why.find("gnuplot failed (exit 1)"), std::string::npos) << why;
+  EXPECT_NE(why.find("no_such_function"), std::string::npos) << why;
 }
 
 TEST(VelocityPlot, MissingGnuplotIsAReasonNamingIt) {
