@@ -214,6 +214,10 @@ JointTrajectoryPublishResult publishJointTrajectory(const JointProgram& program,
   }
   dds_sleepfor(kReaderDiscoverySettle);
   checkDds(dds_write(writer, &sample.message), "writing the program on " + where);
+  dds_publication_matched_status_t matched{};
+  checkDds(dds_get_publication_matched_status(writer, &matched),
+           "dds_get_publication_matched_status");
+  result.subscribers = static_cast<int>(matched.current_count);  // when the sample was written
   const dds_return_t acked = dds_wait_for_acks(writer, ack_timeout);
   if (acked == DDS_RETCODE_TIMEOUT) {
     throw std::runtime_error(std::to_string(result.subscribers) + " subscriber(s) of " + where +
