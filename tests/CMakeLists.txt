@@ -228,7 +228,8 @@ gtest_discover_tests(ros2_peer_checks_test DISCOVERY_TIMEOUT 60
 # joint_trajectory_controller's side for publishJointTrajectory (ros2_peer/trajectory_peer.cpp):
 # plain Cyclone DDS, nothing of the publisher's code; not installed.
 add_executable(ros2_trajectory_peer ros2_peer/trajectory_peer.cpp ros2_peer/peer_wire.cpp)
-target_link_libraries(ros2_trajectory_peer PRIVATE haptictwin_ros2_msgs nlohmann_json::nlohmann_json)
+target_link_libraries(ros2_trajectory_peer PRIVATE haptictwin_ros2_msgs
+  nlohmann_json::nlohmann_json)
 target_compile_options(ros2_trajectory_peer PRIVATE ${HAPTICTWIN_WARNINGS})
 # publishJointTrajectory against it: a DDS domain of its own (acquireTestDomain, passed to the
 # peer as ROS_DOMAIN_ID) on the loopback configuration.

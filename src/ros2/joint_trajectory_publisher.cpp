@@ -7,7 +7,6 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "dds_entity.hpp"
@@ -23,12 +22,13 @@ namespace {
 
 using detail::DdsEntity;
 
-// At most 1e6 points: a 1 kHz recording of 2 h (7.2e6 rows) reduced at tolerance 0 keeps only
-// the rows where the motion bends, and a hand-guided session of that length stays below 1e6 at any
-// useful tolerance. At most 64 joints (a URDF chain; the device publishes 16). The serialized
-// message (XCDR1) is then at most 1e6 * (4 * 4 sequence lengths + 4 padding + 8 * 64 positions +
-// 8 time) + 64 names (< 1 MB) ~= 540 MB, below Cyclone's default Internal/MaxSampleSize
-// (2147483647 B) and its 32-bit sequence lengths; a 7-joint arm's 1e6 points are 88 MB.
+// At most 1e6 points: 17 min of a 1 kHz recording kept whole (tolerance 0 on a motion that bends
+// at every row), or a 2 h one (7.2e6 rows) reduced to one row in seven; a larger program is
+// refused (a larger waypoint tolerance reduces it). At most 64 joints (a URDF chain; the device
+// publishes 16). The serialized message (XCDR1) is then at most 1e6 * (4 * 4 sequence lengths + 4
+// padding + 8 * 64 positions + 8 time) + 64 names (< 1 MB) ~= 540 MB, below Cyclone's default
+// Internal/MaxSampleSize (2147483647 B) and its 32-bit sequence lengths; a 7-joint arm's 1e6 points
+// are about 85 MB.
 constexpr std::size_t kMaxPoints = 1'000'000;
 constexpr std::size_t kMaxJoints = 64;
 constexpr std::size_t kMaxJointNameLength = 256;

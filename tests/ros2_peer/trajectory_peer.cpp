@@ -41,9 +41,9 @@ Options parse(int argc, char** argv) {
     } else if (name == "--output") {
       o.output = value;
     } else if (name == "--timeout") {
-      std::size_t used = 0;
-      o.timeout_s = std::stod(value, &used);
-      if (used != value.size() || !(o.timeout_s > 0.0 && o.timeout_s <= kMaxTimeout_s)) {
+      char* end = nullptr;
+      o.timeout_s = std::strtod(value.c_str(), &end);
+      if (*end != '\0' || !(o.timeout_s > 0.0 && o.timeout_s <= kMaxTimeout_s)) {
         throw std::invalid_argument("--timeout '" + value + "': give seconds in (0, 600]");
       }
     } else {
