@@ -1,6 +1,9 @@
 include(GoogleTest)
 
 set(HAPTICTWIN_TESTS
+  test_joint_limits_yaml
+  test_joint_samples
+  test_retiming
   test_adapter
   test_allocations
   test_builtin_models
@@ -38,7 +41,8 @@ set(HAPTICTWIN_TESTS
   test_urdf_loader
   test_wrench_log_replay
   test_number_text
-  test_closest_names)
+  test_closest_names
+  test_program_outputs)
 
 # Helpers shared by the tests (and the solver-sweep tool).
 add_library(haptictwin_test_support STATIC test_support.cpp impact_sweep.cpp)
@@ -55,6 +59,9 @@ foreach(name IN LISTS HAPTICTWIN_TESTS)
   target_compile_options(${name} PRIVATE ${HAPTICTWIN_WARNINGS})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
+
+# The JointTrajectory YAML is read back with yaml-cpp.
+target_link_libraries(test_program_outputs PRIVATE yaml-cpp)
 
 # The tag tests compare with libcrypto's EVP_MAC and count libcrypto's own allocations.
 target_link_libraries(test_packet_auth PRIVATE OpenSSL::Crypto)
@@ -87,7 +94,7 @@ target_compile_options(haptictwin-solver-sweep PRIVATE ${HAPTICTWIN_WARNINGS})
 # The closed loop with the apps' scenarios, and the batch jobs (need the apps' shared code).
 if(HAPTICTWIN_BUILD_APPS)
   foreach(name IN ITEMS test_closed_loop test_batch test_batch_outputs test_timed_csv
-      test_batch_manifest test_option_ranges test_waypoints
+      test_batch_manifest test_option_ranges test_waypoints test_program_sessions
       test_stop_signals test_session_loop test_app_json test_option_tables test_command_line
       test_ros2_options)
     add_executable(${name} ${name}.cpp)
@@ -171,6 +178,25 @@ if(HAPTICTWIN_BUILD_APPS)
     PASS_REGULAR_EXPRESSION "device sim options ok")
 endif()
 
+# haptictwin-program from the command line: sessions of haptictwin-run, batch and a node-style
+# CSV through it, every bad input of issue 17 refused with nothing published (docs/program.md).
+if(HAPTICTWIN_BUILD_APPS AND HT_PYTHON3)
+  add_test(NAME ProgramApp
+    COMMAND ${HT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/program_app_test.py app
+            --program $<TARGET_FILE:haptictwin-program> --run $<TARGET_FILE:haptictwin-run>
+            --batch $<TARGET_FILE:haptictwin-batch> --models ${CMAKE_SOURCE_DIR}/models)
+  set_tests_properties(ProgramApp PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION "program app ok")
+  # --ros2-publish to joint_trajectory_controller's side (ros2_trajectory_peer), in a DDS domain
+  # of its own (dds_test_domain.sh).
+  add_test(NAME ProgramRos2
+    COMMAND bash -c ". '${CMAKE_CURRENT_SOURCE_DIR}/dds_test_domain.sh' && exec \"$@\"" _
+            ${HT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/program_app_test.py ros2
+            --program $<TARGET_FILE:haptictwin-program> --run $<TARGET_FILE:haptictwin-run>
+            --models ${CMAKE_SOURCE_DIR}/models --peer $<TARGET_FILE:ros2_trajectory_peer>)
+  set_tests_properties(ProgramRos2 PROPERTIES TIMEOUT 120 LABELS ros2
+    PASS_REGULAR_EXPRESSION "program ros2 ok")
+endif()
+
 # The glTF round trip re-imports with assimp.
 target_link_libraries(test_visual_model PRIVATE PkgConfig::ASSIMP)
 
@@ -225,9 +251,27 @@ target_link_libraries(ros2_peer_checks_test PRIVATE haptictwin_ros2_peer_checks 
 target_compile_options(ros2_peer_checks_test PRIVATE ${HAPTICTWIN_WARNINGS})
 gtest_discover_tests(ros2_peer_checks_test DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 60 LABELS ros2)
+# joint_trajectory_controller's side for publishJointTrajectory (ros2_peer/trajectory_peer.cpp):
+# plain Cyclone DDS, nothing of the publisher's code; not installed.
+add_executable(ros2_trajectory_peer ros2_peer/trajectory_peer.cpp ros2_peer/peer_wire.cpp)
+target_link_libraries(ros2_trajectory_peer PRIVATE haptictwin_ros2_msgs
+  nlohmann_json::nlohmann_json)
+target_compile_options(ros2_trajectory_peer PRIVATE ${HAPTICTWIN_WARNINGS})
+# publishJointTrajectory against it: a DDS domain of its own (acquireTestDomain, passed to the
+# peer as ROS_DOMAIN_ID) on the loopback configuration.
+add_executable(test_joint_trajectory_publisher test_joint_trajectory_publisher.cpp)
+target_link_libraries(test_joint_trajectory_publisher PRIVATE haptictwin_ros2 haptictwin_ros2_msgs
+  nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_options(test_joint_trajectory_publisher PRIVATE ${HAPTICTWIN_WARNINGS})
+target_compile_definitions(test_joint_trajectory_publisher PRIVATE
+  HAPTICTWIN_TRAJECTORY_PEER="$<TARGET_FILE:ros2_trajectory_peer>")
+add_dependencies(test_joint_trajectory_publisher ros2_trajectory_peer)
+gtest_discover_tests(test_joint_trajectory_publisher DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 60 LABELS ros2
+  ENVIRONMENT "CYCLONEDDS_URI=file://${CMAKE_SOURCE_DIR}/tests/cyclonedds-loopback.xml")
 if(HAPTICTWIN_BUILD_APPS)
   add_executable(haptictwin-ros2-peer
-    ros2_peer/main.cpp ros2_peer/peer_options.cpp ros2_peer/peer_dds.cpp)
+    ros2_peer/main.cpp ros2_peer/peer_options.cpp ros2_peer/peer_dds.cpp ros2_peer/peer_wire.cpp)
   target_link_libraries(haptictwin-ros2-peer PRIVATE haptictwin_app_common
     haptictwin_ros2_peer_checks)
   target_compile_options(haptictwin-ros2-peer PRIVATE ${HAPTICTWIN_WARNINGS})
