@@ -6,8 +6,11 @@
 #include <limits>
 #include <stdexcept>
 
+#include "haptictwin/model/builtin_models.hpp"
+#include "haptictwin/program/joint_samples.hpp"
 #include "haptictwin/program/limit_check.hpp"
 #include "haptictwin/program/retiming.hpp"
+#include "test_support.hpp"
 
 namespace haptictwin {
 namespace {
@@ -136,9 +139,12 @@ TEST(LimitCheck, ReportsCountWorstRatioIndexLineAndTimeOfAKnownExcess) {
   }
 }
 
-// Joint 0 rests, steps 0.1 rad on segment 5 (1 rad/s), rests again: 10 rad/s^2 at points 5 and
-// 6. At 2.5 rad/s^2 (r = 4) the segments 4, 5, 6 are slowed by 2 and nothing else changes.
-TEST(Retiming, AnAccelerationExcessSlowsTheAdjacentSegmentsOnly) {
+// Joint 0 rests, steps 0.1 rad on segment 5 (1 rad/s over 0.1 s), rests again: 10 rad/s^2 at
+// points 5 and 6. At 2.5 rad/s^2 (r = 4) both points are fixed on their fast side, segment 5:
+// with it f times longer, a = (1 / f) / (0.1 (1 + f) / 2) = 20 / (f (1 + f)) rad/s^2, at the
+// limit less the slack for f (1 + f) = 8 (1 + slack)^2. Slowing segments 4..6 by sqrt(4) = 2
+// instead would add 0.3 s, not 0.137 s; nothing else changes.
+TEST(Retiming, AnAccelerationExcessIsFixedOnItsFastSideOnly) {
   const JointProgram before =
       makeProgram(2, 12, [](std::size_t k, std::size_t j) { return j == 0 && k > 5 ? 0.1 : 0.0; });
   const std::vector<ProgramJointLimit> lim = limits(2, 2.0, 2.5);
@@ -148,11 +154,14 @@ TEST(Retiming, AnAccelerationExcessSlowsTheAdjacentSegmentsOnly) {
   const RetimedProgram r = retimeProgram(before, lim);
   EXPECT_TRUE(withinLimits(checkProgramLimits(r.program, lim)));
   EXPECT_EQ(r.program.q, before.q);
+  const double s2 = (1.0 + kAccelerationSlack) * (1.0 + kAccelerationSlack);
+  const double f = (-1.0 + std::sqrt(1.0 + 32.0 * s2)) / 2.0;
   for (std::size_t k = 0; k < before.numSegments(); ++k) {
     const std::int64_t d0 = before.time_ns[k + 1] - before.time_ns[k];
     const std::int64_t d1 = r.program.time_ns[k + 1] - r.program.time_ns[k];
-    if (k >= 4 && k <= 6) {
-      EXPECT_NEAR(static_cast<double>(d1), 2.0 * static_cast<double>(d0), 1.0) << k;  // ceil
+    if (k == 5) {
+      // The smallest whole ns at or below the target: within 1 ns of f d0.
+      EXPECT_NEAR(static_cast<double>(d1), f * static_cast<double>(d0), 1.0) << k;
     } else {
       EXPECT_EQ(d1, d0) << k;
     }
@@ -192,7 +201,9 @@ TEST(LimitCheck, LimitsThatAreNotPositiveAndFiniteOrDoNotFitTheProgramAreRefused
     EXPECT_THROW(checkProgramLimits(p, l), std::invalid_argument) << bad;
     EXPECT_THROW(retimeProgram(p, l), std::invalid_argument) << bad;
     l = limits(3, 1.0, bad);
-    if (bad != 0.0) EXPECT_THROW(retimeProgram(p, l), std::invalid_argument) << bad;
+    if (bad != 0.0) {
+      EXPECT_THROW(retimeProgram(p, l), std::invalid_argument) << bad;
+    }
   }
   EXPECT_THROW(retimeProgram(p, limits(2, 1.0)), std::invalid_argument);
 }
@@ -209,6 +220,54 @@ TEST(Retiming, AProgramThatWouldBecomeLongerThanTheBoundIsRefusedNamingTheJoint)
         << e.what();
     EXPECT_NE(std::string(e.what()).find("longer than 1e+06 s"), std::string::npos) << e.what();
   }
+}
+
+// A run of 2000 segments of 1 ms at 1 rad/s from rest to rest (2000 rad/s^2 at both ends),
+// limited to 10 rad/s^2: the start and the stop each need a ramp over many segments. Fixing a
+// ramp on its fast side keeps the rest of the run at speed: the program lasts about what a
+// 10 rad/s^2 trapezoid at 1 rad/s over 2 rad needs (2 + 1/10 s), far from the 52 s that
+// slowing both sides gave (each fix made the slow side slower, so the ramp crawled). The
+// alternating sweeps carry a ramp along the run within one sweep: few sweeps.
+TEST(Retiming, ARunFromRestToRestIsRampedOnItsFastSides) {
+  constexpr std::size_t kSegments = 2000;
+  JointProgram p;
+  p.joint_names = {"j0"};
+  for (std::size_t k = 0; k <= kSegments; ++k) {
+    p.time_ns.push_back(static_cast<std::int64_t>(k) * 1'000'000);
+    p.q.push_back(1e-3 * static_cast<double>(k));
+    p.source_time_s.push_back(1e-3 * static_cast<double>(k));
+    p.source_line.push_back(k + 2);
+  }
+  const std::vector<ProgramJointLimit> lim = limits(1, 2.0, 10.0);
+  ASSERT_GT(checkProgramLimits(p, lim)[0].acceleration.count, 0u);
+  const RetimedProgram r = retimeProgram(p, lim);
+  EXPECT_TRUE(withinLimits(checkProgramLimits(r.program, lim)));
+  EXPECT_EQ(r.program.q, p.q);
+  // The trapezoid's 2.1 s; the discrete ramps are coarser than a continuous one: allow 10 %.
+  EXPECT_LT(r.duration_after_s, 1.1 * (2.0 + 1.0 / 10.0));
+  EXPECT_LE(r.acceleration_passes, kJacobiSweeps + 4);
+}
+
+// A SCARA replay's waypoints (haptictwin-batch, waypoint-tolerance 1e-3, of the recorded
+// session) whose acceleration pass, aiming exactly at the limit, crept at 1 + 5e-8 of it for
+// kMaxAccelerationPasses sweeps: two neighbouring points re-raised each other by a few ns per
+// sweep. With kAccelerationSlack it ends within every limit in a few sweeps.
+TEST(Retiming, NeighbouringPointsAtTheirLimitsDoNotCreep) {
+  const RobotModel model = loadBuiltinModel("scara");
+  const JointSamples samples =
+      readJointSamples(test::testDataPath("scara_replay_waypoints.csv"), model);
+  const JointProgram p = makeJointProgram(samples, 0.0);
+  ASSERT_EQ(p.numPoints(), samples.numRows());
+  std::vector<ProgramJointLimit> lim;
+  const double amax[] = {20.0, 30.0, 5.0, 100.0};  // rad/s^2, m/s^2 for scara_joint3
+  for (std::size_t j = 0; j < model.getJoints().size(); ++j) {
+    lim.push_back({model.getJoints()[j].name, j == 0 ? 3.0 : model.getJoints()[j].velocity_limit,
+                   amax[j], "test", "test"});
+  }
+  ASSERT_GT(checkProgramLimits(p, lim)[1].acceleration.count, 0u);
+  const RetimedProgram r = retimeProgram(p, lim);
+  EXPECT_TRUE(withinLimits(checkProgramLimits(r.program, lim)));
+  EXPECT_LE(r.acceleration_passes, kJacobiSweeps);
 }
 
 }  // namespace

@@ -25,6 +25,10 @@ std::string sharedDir() {
   return fs::is_directory(p) ? fs::canonical(p).string() : std::string();
 }
 
+std::string testDataPath(const std::string& name) {
+  return std::string(HAPTICTWIN_SOURCE_DIR) + "/tests/data/" + name;
+}
+
 std::string modelPath(const std::string& name) {
   return modelsDir() + "/" + name + ".urdf";
 }

@@ -34,6 +34,9 @@ inline std::string tempDir(const std::string& name) {
 std::string modelsDir();
 /// ../shared next to the project root, or "" when it is not there.
 std::string sharedDir();
+
+/// tests/data/<name> in the source tree: recorded inputs the tests replay.
+std::string testDataPath(const std::string& name);
 /// models/<name>.urdf
 std::string modelPath(const std::string& name);
 /// Names of the models in models/ (file names without .urdf).

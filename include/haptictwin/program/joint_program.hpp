@@ -14,6 +14,21 @@
 
 namespace haptictwin {
 
+/// A joint's velocity over a segment (rad/s or m/s): its step dq (rad or m) over its duration
+/// (ns). The one formula of JointProgram::segmentVelocity and of the retiming's pass.
+inline double segmentVelocityOver(double dq, std::int64_t duration_ns) {
+  return dq / (static_cast<double>(duration_ns) * 1e-9);
+}
+
+/// A joint's acceleration at a point (rad/s^2 or m/s^2): the velocity step from v_before to
+/// v_after (rad/s or m/s) over the mean of the adjacent durations (ns; 0 for none at an end).
+/// The one formula of JointProgram::pointAcceleration and of the retiming's pass.
+inline double pointAccelerationOver(double v_before, double v_after, std::int64_t before_ns,
+                                    std::int64_t after_ns) {
+  return (v_after - v_before) /
+         (0.5 * (static_cast<double>(before_ns) + static_cast<double>(after_ns)) * 1e-9);
+}
+
 struct JointProgram {
   std::vector<std::string> joint_names;  ///< chain order (URDF names)
   std::vector<std::int64_t> time_ns;  ///< ns from the program's start, time_ns[0] = 0, increasing
@@ -32,7 +47,7 @@ struct JointProgram {
   /// Velocity of joint j on segment k (rad/s or m/s): constant along the segment. The one
   /// definition that the check, the retiming and the plot use.
   double segmentVelocity(std::size_t k, std::size_t j) const {
-    return (at(k + 1, j) - at(k, j)) / segmentDuration_s(k);
+    return segmentVelocityOver(at(k + 1, j) - at(k, j), time_ns[k + 1] - time_ns[k]);
   }
   /// Acceleration of joint j at point k (rad/s^2 or m/s^2): the velocity step there over the mean
   /// of the two adjacent durations, i.e. a parabolic blend over the adjacent half-segments. The
@@ -41,9 +56,9 @@ struct JointProgram {
   double pointAcceleration(std::size_t k, std::size_t j) const {
     const double v_before = k == 0 ? 0.0 : segmentVelocity(k - 1, j);
     const double v_after = k + 1 >= numPoints() ? 0.0 : segmentVelocity(k, j);
-    const double t_before = k == 0 ? 0.0 : segmentDuration_s(k - 1);
-    const double t_after = k + 1 >= numPoints() ? 0.0 : segmentDuration_s(k);
-    return (v_after - v_before) / (0.5 * (t_before + t_after));
+    const std::int64_t before_ns = k == 0 ? 0 : time_ns[k] - time_ns[k - 1];
+    const std::int64_t after_ns = k + 1 >= numPoints() ? 0 : time_ns[k + 1] - time_ns[k];
+    return pointAccelerationOver(v_before, v_after, before_ns, after_ns);
   }
   double duration_s() const { return time_ns.empty() ? 0.0 : time_ns.back() * 1e-9; }
 };
