@@ -166,7 +166,7 @@ int runProgramApp(int argc, const char* const* argv, std::ostream& out, std::ost
     if (renderVelocityPlot(r.before, r.retimed, r.limits, png_path,
                            model.getRobotName() + ": joint velocities before and after retiming, "
                                                   "limits dashed",
-                           &plot, &why)) {
+                           &plot, &why, &model)) {
       for (ProgramFile& f : files) {
         if (f.role == "png") f.bytes = plot.png;
         if (f.role == "png_gp") f.bytes = plot.script;

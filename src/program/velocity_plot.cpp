@@ -94,7 +94,7 @@ bool renderVelocityPlot(const JointProgram& before, const RetimedProgram& retime
       const double limit = limitOf(limits, before.joint_names[j]).max_velocity;
       const double y = y_max[j] * (1.0 + 2.0 * kPlotRangePadding);
       gp << "set yrange [" << shortestText(-y) << ":" << shortestText(y) << "]\n"
-         << "set ylabel '" << gnuplotQuoted(before.joint_names[j]) << " velocity ("
+         << "set ylabel '" << gnuplotQuoted(before.joint_names[j]) << " ("
          << velocityUnit(model, before.joint_names[j]) << ")' noenhanced\n"
          << "set xlabel '"
          << (j + 1 == n ? gnuplotQuoted("program time t (s); before retiming: the recording's "
