@@ -23,7 +23,14 @@ import subprocess
 import sys
 import tempfile
 
+import yaml  # PyYAML (python3-yaml): what `ros2 topic pub` parses a message's YAML with
+
 TIMEOUT_S = 60  # one command; each takes well under a second here
+MAX_ARG_BYTES = 128 * 1024  # Linux's MAX_ARG_STRLEN: one command-line argument
+# Python recomputing a velocity or acceleration with the same IEEE operations as the program
+# (docs/program.md, "The check") gets the same double; a different order of at most 4 rounded
+# operations moves it by at most 4 half-ulps (relative 4 * 2^-53): the bound allowed below.
+RECOMPUTE_REL = 4 * 2.0 ** -53
 STEM_FILES = [".csv", ".yaml", ".goal.yaml", ".png", ".png.gp", ".png.dat", ".json"]
 FAILED = []
 
@@ -90,6 +97,48 @@ def check_program(d, stem, report, plot=True):
     check("check after: within every limit" in report, "%s: report's check after" % stem)
     check(not partials(d), "staging files left: %s" % partials(d))
     return sidecar
+
+
+def check_yaml_oracle(d, stem):
+    """An oracle independent of the program's code: STEM.yaml parsed with PyYAML, every segment's
+    velocity and every point's acceleration recomputed from its positions and {sec, nanosec} with
+    docs/program.md's definitions, each within the limit the sidecar records."""
+    sidecar = json.load(open(os.path.join(d, stem + ".json")))
+    path = os.path.join(d, stem + ".yaml")
+    text = open(path).read()
+    check(("$(cat %s.yaml)" % stem) in text.splitlines()[0], "%s: the comment names the file" % path)
+    msg = yaml.safe_load(text)
+    names = msg["joint_names"]
+    check(names == sidecar["joint_names"] and all(type(n) is str for n in names),
+          "%s: joint names %r" % (path, names))
+    start_ns = round(sidecar["start_time_s"] * 1e9)
+    t_ns, q = [], []
+    for k, pt in enumerate(msg["points"]):
+        ok = all(type(x) is float for x in pt["positions"]) and len(pt["positions"]) == len(names)
+        check(ok, "%s: point %d: positions %r not all floats" % (path, k, pt["positions"]))
+        d_ = pt["time_from_start"]
+        t_ns.append(d_["sec"] * 1000000000 + d_["nanosec"] - start_ns)
+        q.append(pt["positions"])
+    check(len(q) == sidecar["waypoints"] and t_ns[0] == 0, "%s: points" % path)
+    checked = 0
+    for j, name in enumerate(names):
+        lim = sidecar["limits"][name]
+        vmax, amax = lim["max_velocity"], lim["max_acceleration"]
+        v = [(q[k + 1][j] - q[k][j]) / ((t_ns[k + 1] - t_ns[k]) * 1e-9) for k in range(len(q) - 1)]
+        for k, vk in enumerate(v):
+            check(abs(vk) <= vmax * (1 + RECOMPUTE_REL),
+                  "%s: %s segment %d at %r, above %r" % (path, name, k, vk, vmax))
+            checked += 1
+        if amax <= 0:
+            continue
+        vv = [0.0] + v + [0.0]  # at rest before the first and after the last point
+        dur = [0] + [t_ns[k + 1] - t_ns[k] for k in range(len(q) - 1)] + [0]
+        for k in range(len(q)):
+            a_k = (vv[k + 1] - vv[k]) / (0.5 * (dur[k] + dur[k + 1]) * 1e-9)
+            check(abs(a_k) <= amax * (1 + RECOMPUTE_REL),
+                  "%s: %s point %d at %r, above %r" % (path, name, k, a_k, amax))
+            checked += 1
+    return checked
 
 
 def refused(d, cmd, stem, *needles, code=2):
@@ -242,6 +291,75 @@ def app_tests(a, d):
     # A bad option value names the option and its range.
     refused(d, prog + ["haptictwin-run.csv", "--velocity-scale", "1.5", "-o", "v"], "v",
             "--velocity-scale", "(0, 1]")
+
+    # The YAML's comment names its file; a YAML above one argument's 128 KiB is warned of.
+    first = open(os.path.join(d, "haptictwin-run.program.goal.yaml")).readline()
+    check("$(cat haptictwin-run.program.goal.yaml)" in first, "goal YAML comment: " + first)
+    p = run(prog + ["haptictwin-run.csv", "--tolerance", "0", "--plot", "false", "-o", "big"], d)
+    for ext in (".yaml", ".goal.yaml"):
+        size = os.path.getsize(os.path.join(d, "big" + ext))
+        check(size > MAX_ARG_BYTES, "big%s is %d bytes, not above 128 KiB" % (ext, size))
+        check(("warning    big%s is %d bytes" % (ext, size)) in p.stdout and
+              "--ros2-publish" in p.stdout, "no warning for big%s: %s" % (ext, p.stdout))
+    small = run(prog + ["scara.csv", "--plot", "false", "-o", "small"], d)
+    check(os.path.getsize(os.path.join(d, "small.yaml")) <= MAX_ARG_BYTES and
+          "warning" not in small.stdout, "a warning for a small YAML: " + small.stdout)
+
+    # --scale, --base or --tip without --model/--urdf: refused (it would drop the session's model).
+    for opt, val in (("--scale", "2"), ("--base", "panda_link0"), ("--tip", "panda_link7")):
+        refused(d, prog + ["haptictwin-run.csv", opt, val, "-o", "mo"], "mo", opt,
+                "give --model or --urdf too, or leave them out to use the session's model")
+    p = run(prog + ["haptictwin-run.csv", "--model", "panda", "--scale", "2", "-o", "mo"], d)
+    check("scale 2" in p.stdout, "--scale with --model: " + p.stdout[:300])
+
+    # The hint about the session's model only on a column error, not on a NaN or a time.
+    for name in ("missing", "foreign", "nan", "backwards"):
+        shutil.copy(os.path.join(d, "haptictwin-run.json"), os.path.join(d, name + ".json"))
+        p = refused(d, prog + [name + ".csv"], name + ".program", name + ".csv:")
+        hinted = "the model panda is from %s.json" % name in p.stderr
+        check(hinted == (name in ("missing", "foreign")),
+              "%s: the model hint %s: %s" % (name, "missing" if not hinted else "wrong",
+                                            p.stderr.strip()))
+
+    # Chaining: a program's CSV, and a batch job's waypoints CSV, without --model.
+    p = run(prog + ["haptictwin-run.program.csv", "--plot", "false", "-o", "chain"], d)
+    check("model      panda (builtin:panda)" in p.stdout and
+          "from haptictwin-run.program.json" in p.stdout, "chained program: " + p.stdout[:300])
+    if p.returncode == 0:
+        check_program(d, "chain", p.stdout, plot=False)
+    run([a.batch, "--model", "scara", "--input", "wrench.csv", "--output", "wp.csv",
+         "--waypoint-tolerance", "0.001"], d)
+    p = run(prog + ["wp.waypoints.csv", "--plot", "false"], d)
+    check("model      scara (builtin:scara)" in p.stdout and "from wp.json" in p.stdout,
+          "batch waypoints: " + p.stdout[:300])
+    if p.returncode == 0:
+        check_program(d, "wp.waypoints.program", p.stdout, plot=False)
+
+    # A relative URDF: beside the session's JSON first; a different same-named one in the
+    # working directory is refused naming both.
+    os.mkdir(os.path.join(d, "sub"))
+    shutil.copy(os.path.join(a.models, "scara.urdf"), os.path.join(d, "sub", "robot.urdf"))
+    run([a.batch, "--urdf", "robot.urdf", "--input", "../wrench.csv", "--output", "s.csv"],
+        os.path.join(d, "sub"))
+    open(os.path.join(d, "robot.urdf"), "w").write(nolimit)
+    refused(d, prog + ["sub/s.csv", "-o", "rel"], "rel", "sub/robot.urdf",
+            "working directory (robot.urdf)", "--urdf sub/robot.urdf")
+    p = run(prog + ["sub/s.csv", "--urdf", "sub/robot.urdf", "-o", "rel", "--plot", "false"], d)
+    check("(sub/robot.urdf)" in p.stdout, "--urdf: " + p.stdout[:300])
+    for f in glob.glob(os.path.join(d, "rel.*")):
+        os.remove(f)
+    os.remove(os.path.join(d, "robot.urdf"))
+    p = run(prog + ["sub/s.csv", "-o", "rel", "--plot", "false"], d)
+    check("model      scara (sub/robot.urdf)" in p.stdout and "from sub/s.json" in p.stdout,
+          "the URDF beside the JSON: " + p.stdout[:300])
+
+    # The independent oracle on docs/program.md's worked example.
+    run([a.run, "--duration", "10", "-o", "session.csv", "--plot", "false"], d)
+    p = run(prog + ["session.csv", "--joint-limits",
+                    os.path.join(a.models, "..", "examples", "panda_joint_limits.yaml"),
+                    "--acceleration-scale", "0.5", "-o", "session.program", "--plot", "false"], d)
+    n = check_yaml_oracle(d, "session.program")
+    check(n > 1000, "the oracle checked %d values" % n)
 
 
 def ros2_tests(a, d):

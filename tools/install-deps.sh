@@ -49,6 +49,9 @@ PACKAGES=(
   nlohmann-json3-dev
   # Python 3: the test that runs the docs' example commands (tests/docs_examples_test.py).
   python3
+  # PyYAML: tests/program_app_test.py parses the program's JointTrajectory YAML with it, as
+  # `ros2 topic pub` does.
+  python3-yaml
   # The ROS 2 interface (docs/ros2.md): Eclipse Cyclone DDS and its IDL compiler idlc; tshark
   # decodes the RTPS discovery traffic in the test of the names on the wire.
   cyclonedds-dev cyclonedds-tools tshark

@@ -25,6 +25,9 @@ namespace haptictwin::app {
 
 namespace {
 
+/// Linux's MAX_ARG_STRLEN: the most bytes of one command-line argument (with its NUL).
+constexpr std::size_t kMaxArgBytes = 128 * 1024;
+
 std::string unitOf(const RobotModel& model, const std::string& joint) {
   const std::optional<int> i = model.findJointIndex(joint);
   return i && model.getJoint(*i).type == JointType::kPrismatic ? "m" : "rad";
@@ -122,7 +125,9 @@ int runProgramApp(int argc, const char* const* argv, std::ostream& out, std::ost
   try {
     samples = readJointSamples(o.input, model);
   } catch (const std::runtime_error& e) {
-    if (o.model_given) throw;
+    // The hint only for the columns (the header, line 1): a NaN or a time is no model matter.
+    const std::string header = shownPath(o.input) + ":1:";
+    if (o.model_given || std::string(e.what()).find(header) == std::string::npos) throw;
     throw std::runtime_error(std::string(e.what()) + " (the model " + model.getRobotName() +
                              " is from " + chosen.origin +
                              "; give --model or --urdf if the "
@@ -150,12 +155,12 @@ int runProgramApp(int argc, const char* const* argv, std::ostream& out, std::ost
   for (ProgramFile& f : files) {
     if (f.role == "csv") f.bytes = toText([&](std::ostream& s) { writeProgramCsv(s, program); });
     if (f.role == "yaml") {
-      f.bytes =
-          toText([&](std::ostream& s) { writeJointTrajectoryYaml(s, program, start_offset_ns); });
+      f.bytes = toText(
+          [&](std::ostream& s) { writeJointTrajectoryYaml(s, program, start_offset_ns, f.path); });
     }
     if (f.role == "goal_yaml") {
       f.bytes = toText([&](std::ostream& s) {
-        writeFollowJointTrajectoryGoalYaml(s, program, start_offset_ns);
+        writeFollowJointTrajectoryGoalYaml(s, program, start_offset_ns, f.path);
       });
     }
   }
@@ -209,6 +214,14 @@ int runProgramApp(int argc, const char* const* argv, std::ostream& out, std::ost
   out << "wrote      ";
   for (const ProgramFile& f : files) out << f.path << ", ";
   out << sidecar_path << "\n";
+  for (const ProgramFile& f : files) {
+    if ((f.role == "yaml" || f.role == "goal_yaml") && f.bytes.size() > kMaxArgBytes) {
+      out << "warning    " << f.path << " is " << f.bytes.size()
+          << " bytes, above the 131072 (128 KiB) of one command-line argument on Linux "
+             "(MAX_ARG_STRLEN): `ros2 topic pub \"$(cat "
+          << f.path << ")\"` fails; deliver it with --ros2-publish instead\n";
+    }
+  }
 
   if (!o.ros2_publish) return 0;
   JointTrajectoryPublishConfig config;

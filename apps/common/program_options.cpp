@@ -94,6 +94,16 @@ bool parseProgramOptions(int argc, const char* const* argv, ProgramOptions& o, s
     if (vm.count(e.key) && !vm[e.key].defaulted()) o.model_given = true;
   }
   checkOptions([&] {
+    const auto given = [&](const char* key) { return vm.count(key) && !vm[key].defaulted(); };
+    if (!given("model") && !given("urdf")) {
+      for (const char* key : {"scale", "base", "tip"}) {
+        if (given(key)) {
+          throw std::invalid_argument(std::string("--") + key +
+                                      " without --model or --urdf: give --model or --urdf too, "
+                                      "or leave them out to use the session's model");
+        }
+      }
+    }
     if (o.input.empty()) {
       throw std::invalid_argument("no session CSV: give it as the first argument or --input");
     }

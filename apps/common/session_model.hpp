@@ -16,12 +16,15 @@ struct SessionModel {
   std::string origin;
 };
 
-/// The JSON beside a session CSV: <stem>.json.
+/// The JSON beside a session CSV: <stem>.json (for a batch job's <stem>.waypoints.csv without
+/// a <stem>.waypoints.json, the job's <stem>.json). A program's <stem>.program.csv has its
+/// sidecar <stem>.program.json, whose nested "model" is read.
 std::string sessionJsonPath(const std::string& csv);
 
 /// The model of `csv` from its JSON. Throws std::runtime_error naming the JSON and the fix
 /// (--model or --urdf) when it is missing, not JSON, names no model, or names a URDF that is
-/// missing or whose sha256 differs from the recorded one.
+/// missing or whose sha256 differs from the recorded one. A relative URDF is looked up beside
+/// the JSON, then in the working directory; both existing as different files is refused.
 SessionModel modelFromSessionJson(const std::string& csv);
 
 }  // namespace haptictwin::app
