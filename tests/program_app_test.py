@@ -358,6 +358,9 @@ def app_tests(a, d):
     p = run(prog + ["session.csv", "--joint-limits",
                     os.path.join(a.models, "..", "examples", "panda_joint_limits.yaml"),
                     "--acceleration-scale", "0.5", "-o", "session.program", "--plot", "false"], d)
+    check("not the acceleration commanded" in
+          json.load(open(os.path.join(d, "session.program.json")))["acceleration_model"],
+          "the sidecar's acceleration_model")
     n = check_yaml_oracle(d, "session.program")
     check(n > 1000, "the oracle checked %d values" % n)
 

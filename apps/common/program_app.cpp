@@ -218,8 +218,9 @@ int runProgramApp(int argc, const char* const* argv, std::ostream& out, std::ost
     if ((f.role == "yaml" || f.role == "goal_yaml") && f.bytes.size() > kMaxArgBytes) {
       out << "warning    " << f.path << " is " << f.bytes.size()
           << " bytes, above the 131072 (128 KiB) of one command-line argument on Linux "
-             "(MAX_ARG_STRLEN): `ros2 topic pub \"$(cat "
-          << f.path << ")\"` fails; deliver it with --ros2-publish instead\n";
+             "(MAX_ARG_STRLEN): `ros2 "
+          << (f.role == "yaml" ? "topic pub" : "action send_goal") << " ... \"$(cat " << f.path
+          << ")\"` fails; deliver it with --ros2-publish instead\n";
     }
   }
 

@@ -9,6 +9,13 @@ namespace haptictwin::app {
 
 namespace {
 
+// What the acceleration check bounds (docs/program.md, "The check"), for whoever reads the
+// sidecar without the docs.
+constexpr const char* kAccelerationModel =
+    "position-only points: the controller's reference velocity steps at each waypoint within "
+    "one control cycle; max_acceleration bounds each step over the mean of the two adjacent "
+    "durations (a parabolic blend over the half-segments), not the acceleration commanded";
+
 Json toJson(const LimitExcess& e) {
   return {{"count", e.count},
           {"worst_ratio", e.worst_ratio},
@@ -62,6 +69,7 @@ Json programSidecarJson(const ProgramRecord& r, const std::vector<ProgramFile>& 
           {"waypoints", after.numPoints()},
           {"duration_before_s", r.retimed.duration_before_s},
           {"duration_after_s", r.retimed.duration_after_s},
+          {"acceleration_model", kAccelerationModel},
           {"segments_retimed",
            std::count_if(r.retimed.segment_factor.begin(), r.retimed.segment_factor.end(),
                          [](double f) { return f != 1.0; })},
