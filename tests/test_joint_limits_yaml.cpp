@@ -3,9 +3,11 @@
 // fallback, the scales, and every bad file named with its line.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
+#include "haptictwin/model/builtin_models.hpp"
 #include "haptictwin/model/urdf_loader.hpp"
 #include "haptictwin/program/joint_limits.hpp"
 #include "test_support.hpp"
@@ -208,6 +210,125 @@ TEST(ProgramLimits, AYamlJointCloseToAChainJointIsRefusedAndBadScalesToo) {
     s.velocity_scale = bad;
     EXPECT_THROW(resolveProgramLimits(arm(), s), std::invalid_argument) << bad;
   }
+}
+
+// ur_description's config/ur16e/joint_limits.yaml's form: every value `!degrees` (xacro's
+// load_yaml converts them to radians).
+std::string urJointLimits() {
+  std::string y = "joint_limits:\n";
+  const char* joints[] = {"shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint",
+                          "wrist_1_joint",      "wrist_2_joint",       "wrist_3_joint"};
+  const char* speed[] = {"120.0", "120.0", "180.0", "180.0", "180.0", "180.0"};
+  const char* range[] = {"360.0", "360.0", "180.0", "360.0", "360.0", "360.0"};
+  for (int i = 0; i < 6; ++i) {
+    y += std::string("  ") + joints[i] +
+         ":\n"
+         "    # acceleration limits are not publicly available\n"
+         "    has_acceleration_limits: false\n"
+         "    has_effort_limits: true\n"
+         "    has_position_limits: true\n"
+         "    has_velocity_limits: true\n"
+         "    max_effort: 150.0\n"
+         "    max_position: !degrees  " +
+         range[i] + "\n    max_velocity: !degrees  " + speed[i] + "\n    min_position: !degrees -" +
+         range[i] + "\n";
+  }
+  return y;
+}
+
+TEST(JointLimitsYaml, UrsDegreesTagIsConvertedToRadians) {
+  const RobotModel ur = loadBuiltinModel("ur16e");
+  ProgramLimitOptions o;
+  o.joint_limits_yaml = yamlFile(urJointLimits());
+  const std::vector<ProgramJointLimit> l = resolveProgramLimits(ur, o);
+  ASSERT_EQ(l.size(), 6u);
+  for (std::size_t i = 0; i < 6; ++i) {
+    const double degrees = i < 2 ? 120.0 : 180.0;
+    // x pi/180 as the reader computes it: exact. Untagged, it would be 120 or 180 (rad/s).
+    EXPECT_EQ(l[i].max_velocity, degrees * (M_PI / 180.0)) << l[i].joint;
+    // Below the URDF's rounded 2.0944 / 3.1416 rad/s: the YAML's is used.
+    EXPECT_EQ(l[i].velocity_source, o.joint_limits_yaml + ":" + std::to_string(2 + 10 * i))
+        << l[i].joint;
+    EXPECT_EQ(l[i].note, "");
+  }
+  // !radians, !!float and !!int are taken as written.
+  const JointLimitsYaml y = readJointLimitsYaml(yamlFile(
+      "joint_limits:\n  arm_j1:\n    has_velocity_limits: true\n    max_velocity: !radians 1.25\n"
+      "    has_acceleration_limits: !!bool true\n    max_acceleration: !!int 3\n"
+      "  arm_j3:\n    has_velocity_limits: true\n    max_velocity: !!float 0.5\n"));
+  EXPECT_EQ(y.joints.at("arm_j1").max_velocity, 1.25);
+  EXPECT_EQ(y.joints.at("arm_j1").max_acceleration, 3.0);
+  EXPECT_EQ(y.joints.at("arm_j3").max_velocity, 0.5);
+}
+
+TEST(JointLimitsYaml, OtherTagsQuotedNumbersAndDegreesOnAPrismaticJointAreRefused) {
+  const std::string head = "joint_limits:\n  arm_j1:\n    has_velocity_limits: true\n";
+  EXPECT_HAS(errorOfYaml(head + "    max_velocity: !grad 100\n"),
+             ":4: joint 'arm_j1', max_velocity: tag '!grad' is not understood");
+  EXPECT_HAS(errorOfYaml(head + "    max_velocity: !!bool 1\n"), "tag '!!bool'");
+  EXPECT_HAS(errorOfYaml(head + "    max_velocity: \"1.5\"\n"),
+             ":4: joint 'arm_j1', max_velocity: '1.5' is a string");
+  EXPECT_HAS(errorOfYaml(head + "    max_velocity: !!str 1.0\n"),
+             ":4: joint 'arm_j1', max_velocity: '1.0' is a string");
+  EXPECT_HAS(errorOfYaml("joint_limits:\n  arm_j1:\n    has_velocity_limits: \"true\"\n"),
+             ":3: joint 'arm_j1', has_velocity_limits: 'true' is quoted, not true or false");
+  ProgramLimitOptions o;
+  o.max_velocity = 1.0;
+  o.joint_limits_yaml = yamlFile(
+      "joint_limits:\n  arm_j3:\n    has_velocity_limits: true\n"
+      "    max_velocity: !degrees 10\n");
+  try {
+    resolveProgramLimits(arm(), o);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_HAS(e.what(), ":4: joint 'arm_j3', max_velocity: !degrees on a prismatic joint");
+  }
+}
+
+TEST(ProgramLimits, AYamlLimitAboveTheUrdfsIsNotUsedAndTheNoteSaysSo) {
+  ProgramLimitOptions o;
+  o.max_velocity = 1.0;
+  o.joint_limits_yaml = yamlFile(
+      "joint_limits:\n  arm_j1:\n    has_velocity_limits: true\n    max_velocity: 3.5\n"
+      "  arm_j3:\n    has_velocity_limits: true\n    max_velocity: 0.3\n");
+  const std::vector<ProgramJointLimit> l = resolveProgramLimits(arm(), o);
+  EXPECT_EQ(l[0].max_velocity, 2.0);  // the URDF's rating, not the YAML's 3.5
+  EXPECT_EQ(l[0].velocity_source, "URDF");
+  EXPECT_EQ(l[0].note, "the YAML's 3.5 rad/s (" + o.joint_limits_yaml +
+                           ":4) is above the URDF's 2 rad/s: the URDF's is used");
+  EXPECT_EQ(l[2].max_velocity, 0.3);  // lower than the URDF's 0.5: replaces it
+  EXPECT_EQ(l[2].velocity_source, o.joint_limits_yaml + ":5");
+  EXPECT_EQ(l[2].note, "");
+}
+
+TEST(ProgramLimits, AYamlWithNoJointOfTheChainIsTheWrongRobotsFile) {
+  ProgramLimitOptions o;
+  o.max_velocity = 1.0;
+  o.joint_limits_yaml = yamlFile(urJointLimits());
+  try {
+    resolveProgramLimits(arm(), o);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_HAS(e.what(), o.joint_limits_yaml +
+                             ": none of its joints ('elbow_joint', "
+                             "'shoulder_lift_joint', 'shoulder_pan_joint', "
+                             "'wrist_1_joint', ... (6))");
+    EXPECT_HAS(e.what(), "is in the chain of arm.urdf ('arm_j1', 'arm_j2', 'arm_j3')");
+    EXPECT_HAS(e.what(), "is this the file for 'arm'?");
+  }
+}
+
+TEST(JointLimitsYaml, RepeatedKeysAreRefusedWithBothLinesAndSoftLimitsAccepted) {
+  EXPECT_HAS(errorOfYaml("joint_limits:\n  arm_j1:\n    has_velocity_limits: true\n"
+                         "    max_velocity: 1\n    max_velocity: 5\n"),
+             ":5: joint 'arm_j1': key 'max_velocity' again (first on line 4)");
+  EXPECT_HAS(errorOfYaml("joint_limits:\n  arm_j1: {}\njoint_limits:\n  arm_j2: {}\n"),
+             ":3: top-level key 'joint_limits' again (first on line 1)");
+  const JointLimitsYaml y = readJointLimitsYaml(
+      yamlFile("joint_limits:\n  arm_j1:\n    has_velocity_limits: true\n    max_velocity: 1\n"
+               "    has_soft_limits: true\n    k_position: 100.0\n    k_velocity: 20.0\n"
+               "    soft_lower_limit: -0.9\n    soft_upper_limit: 0.9\n"));
+  EXPECT_EQ(y.joints.at("arm_j1").max_velocity, 1.0);
 }
 
 }  // namespace

@@ -34,6 +34,14 @@ std::vector<ProgramJointLimit> resolveProgramLimits(const RobotModel& model,
   if (!options.joint_limits_yaml.empty()) yaml = readJointLimitsYaml(options.joint_limits_yaml);
   std::vector<std::string> chain;
   for (const Joint& j : model.getJoints()) chain.push_back(j.name);
+  const auto list = [](const std::vector<std::string>& names) {
+    std::string s;
+    for (std::size_t i = 0; i < names.size() && i < 4; ++i) {
+      s += (i ? ", " : "") + quoteInput(names[i]);
+    }
+    if (names.size() > 4) s += ", ... (" + std::to_string(names.size()) + ")";
+    return s;
+  };
   for (const auto& [name, entry] : yaml.joints) {
     if (model.findJointIndex(name)) continue;
     const std::string hint = didYouMean(name, chain);
@@ -44,6 +52,21 @@ std::vector<ProgramJointLimit> resolveProgramLimits(const RobotModel& model,
     }
     if (ignored != nullptr) ignored->push_back(name);
   }
+  // A close name was refused above: a file with none of the chain's joints is another robot's.
+  if (!yaml.joints.empty()) {
+    std::vector<std::string> named;
+    bool any = false;
+    for (const auto& entry : yaml.joints) {
+      named.push_back(entry.first);
+      if (model.findJointIndex(entry.first)) any = true;
+    }
+    if (!any) {
+      throw std::runtime_error(yaml.source + ": none of its joints (" + list(named) +
+                               ") is in the chain of " + shownPath(model.getSource()) + " (" +
+                               list(chain) + "): is this the file for " +
+                               quoteInput(model.getRobotName()) + "?");
+    }
+  }
   std::vector<ProgramJointLimit> out;
   for (const Joint& j : model.getJoints()) {
     // Every limit given by the user is in the URDF's units: prismatic ones scale as the URDF's.
@@ -53,9 +76,28 @@ std::vector<ProgramJointLimit> resolveProgramLimits(const RobotModel& model,
     const auto it = yaml.joints.find(j.name);
     const JointLimitsYamlEntry* entry = it == yaml.joints.end() ? nullptr : &it->second;
     const std::string at = entry ? yaml.source + ":" + std::to_string(entry->line) : "";
-    if (entry && entry->max_velocity) {
+    const char* unit = j.type == JointType::kPrismatic ? "m/s" : "rad/s";
+    if (entry && j.type == JointType::kPrismatic &&
+        (entry->max_velocity_in_degrees || entry->max_acceleration_in_degrees)) {
+      const bool v = entry->max_velocity_in_degrees;
+      throw std::runtime_error(
+          yaml.source + ":" +
+          std::to_string(v ? entry->max_velocity_line : entry->max_acceleration_line) + ": joint " +
+          quoteInput(j.name) + ", " + (v ? "max_velocity" : "max_acceleration") +
+          ": !degrees on a prismatic joint (its limits are in m/s, m/s^2): remove the tag");
+    }
+    const bool yaml_above_urdf = entry && entry->max_velocity && j.velocity_limit > 0.0 &&
+                                 scale * *entry->max_velocity > j.velocity_limit;
+    if (entry && entry->max_velocity && !yaml_above_urdf) {
       l.max_velocity = scale * *entry->max_velocity;
       l.velocity_source = at;
+    } else if (yaml_above_urdf) {
+      l.max_velocity = j.velocity_limit;
+      l.velocity_source = "URDF";
+      l.note = "the YAML's " + shortestText(scale * *entry->max_velocity) + " " + unit + " (" +
+               yaml.source + ":" + std::to_string(entry->max_velocity_line) +
+               ") is above the URDF's " + shortestText(j.velocity_limit) + " " + unit +
+               ": the URDF's is used";
     } else if (j.velocity_limit > 0.0) {
       l.max_velocity = j.velocity_limit;  // the loader scaled it
       l.velocity_source = "URDF";

@@ -27,13 +27,15 @@ const std::vector<std::string>& flagKeys() {
                                              "has_deceleration_limits",
                                              "has_jerk_limits",
                                              "has_effort_limits",
-                                             "angle_wraps"};
+                                             "angle_wraps",
+                                             "has_soft_limits"};
   return k;
 }
 const std::vector<std::string>& valueKeys() {
   static const std::vector<std::string> k = {"min_position",     "max_position",     "max_velocity",
                                              "max_acceleration", "max_deceleration", "max_jerk",
-                                             "max_effort"};
+                                             "max_effort",       "k_position",       "k_velocity",
+                                             "soft_lower_limit", "soft_upper_limit"};
   return k;
 }
 
@@ -45,6 +47,53 @@ std::string text(const YAML::Node& node) {
   return node.IsScalar() ? quoteInput(node.Scalar()) : std::string("a YAML map or list");
 }
 
+// yaml-cpp's Tag(): "?" for a plain scalar, "!" for a quoted one, the expanded URI for `!!x`.
+const char* const kPlain = "?";
+const char* const kQuoted = "!";
+const std::string kCoreTag = "tag:yaml.org,2002:";
+
+/// The tag as written (`!!float` for the core's, `!degrees` for a local one).
+std::string shownTag(const std::string& tag) {
+  if (tag.rfind(kCoreTag, 0) == 0) return "!!" + tag.substr(kCoreTag.size());
+  return tag;
+}
+
+/// How a number's tag converts it to the value's unit: 1 (none, !radians, !!float, !!int), or
+/// pi/180 (!degrees, xacro's load_yaml convention). Throws for a quoted string or another tag.
+double tagFactor(const std::string& where, const std::string& name, const YAML::Node& v,
+                 bool* degrees) {
+  const std::string& tag = v.Tag();
+  *degrees = false;
+  if (tag == kPlain || tag == "!radians" || tag == kCoreTag + "float" || tag == kCoreTag + "int") {
+    return 1.0;
+  }
+  if (tag == "!degrees") {
+    *degrees = true;
+    return M_PI / 180.0;
+  }
+  if (tag == kQuoted || tag == kCoreTag + "str") {
+    throw std::runtime_error(where + name + ": " + text(v) +
+                             " is a string (quoted or !!str), not a number: write it unquoted");
+  }
+  throw std::runtime_error(where + name + ": tag " + quoteInput(shownTag(tag)) +
+                           " is not understood (accepted: !degrees, !radians, !!float, !!int, "
+                           "or none)");
+}
+
+/// Throws when `map` has a key twice (yaml-cpp keeps both, in order), naming both lines.
+void refuseRepeatedKeys(const std::string& source, const YAML::Node& map, const std::string& what) {
+  std::map<std::string, int> seen;
+  for (auto it = map.begin(); it != map.end(); ++it) {
+    if (!it->first.IsScalar()) continue;
+    const auto [first, inserted] = seen.emplace(it->first.Scalar(), it->first.Mark().line + 1);
+    if (!inserted) {
+      throw std::runtime_error(at(source, it->first) + what + "key " +
+                               quoteInput(it->first.Scalar()) + " again (first on line " +
+                               std::to_string(first->second) + "): keep one");
+    }
+  }
+}
+
 JointLimitsYamlEntry readJoint(const std::string& source, const std::string& joint,
                                const YAML::Node& key, const YAML::Node& map) {
   if (!map.IsMap()) {
@@ -54,8 +103,10 @@ JointLimitsYamlEntry readJoint(const std::string& source, const std::string& joi
   }
   std::vector<std::string> known = flagKeys();
   known.insert(known.end(), valueKeys().begin(), valueKeys().end());
+  refuseRepeatedKeys(source, map, "joint " + quoteInput(joint) + ": ");
   std::map<std::string, bool> flags;
   std::map<std::string, std::pair<double, YAML::Node>> values;
+  std::map<std::string, bool> in_degrees;
   for (auto it = map.begin(); it != map.end(); ++it) {
     const std::string name = it->first.Scalar();
     const std::string where = at(source, it->first) + "joint " + quoteInput(joint) + ", ";
@@ -69,16 +120,25 @@ JointLimitsYamlEntry readJoint(const std::string& source, const std::string& joi
     }
     if (is_flag) {
       bool b = false;
+      if (v.IsScalar() && v.Tag() != kPlain && v.Tag() != kCoreTag + "bool") {
+        throw std::runtime_error(where + name + ": " + text(v) + " is " +
+                                 (v.Tag() == kQuoted ? std::string("quoted")
+                                                     : "tagged " + quoteInput(shownTag(v.Tag()))) +
+                                 ", not true or false: write true or false unquoted, untagged");
+      }
       if (!v.IsScalar() || !YAML::convert<bool>::decode(v, b)) {
         throw std::runtime_error(where + name + ": " + text(v) + " is not true or false");
       }
       flags[name] = b;
     } else {
       double d = 0.0;
+      bool degrees = false;
+      const double factor = v.IsScalar() ? tagFactor(where, name, v, &degrees) : 1.0;
       if (!v.IsScalar() || !YAML::convert<double>::decode(v, d) || !std::isfinite(d)) {
         throw std::runtime_error(where + name + ": " + text(v) + " is not a finite number");
       }
-      values.emplace(name, std::make_pair(d, v));
+      values.emplace(name, std::make_pair(d * factor, v));
+      in_degrees[name] = degrees;
     }
   }
   JointLimitsYamlEntry e;
@@ -108,6 +168,10 @@ JointLimitsYamlEntry readJoint(const std::string& source, const std::string& joi
                                ", " + max + ": " + shortestText(value->second.first) +
                                " is not > 0 (" + unit + ")");
     }
+    (max == "max_velocity" ? e.max_velocity_line : e.max_acceleration_line) =
+        value->second.second.Mark().line + 1;
+    (max == "max_velocity" ? e.max_velocity_in_degrees : e.max_acceleration_in_degrees) =
+        in_degrees[max];
     return value->second.first;
   };
   e.max_velocity = limit("has_velocity_limits", "max_velocity", "rad/s or m/s");
@@ -140,8 +204,11 @@ JointLimitsYaml readJointLimitsYaml(const std::string& path) {
   }
   YAML::Node limits;
   if (root.IsMap()) {
+    refuseRepeatedKeys(out.source, root, "top-level ");
     limits = root["joint_limits"];
     if (!limits && root["robot_description_planning"].IsMap()) {
+      refuseRepeatedKeys(out.source, root["robot_description_planning"],
+                         "robot_description_planning: ");
       limits = root["robot_description_planning"]["joint_limits"];
     }
   }
