@@ -180,6 +180,7 @@ TEST(JointTrajectoryPublisher, TheSubscriberReceivesNamesPositionsAndTimesAsSent
   const JointTrajectoryPublishResult result = publishJointTrajectory(program, config);
   EXPECT_EQ(result.subscribers, 1);
   EXPECT_TRUE(result.acknowledged);
+  EXPECT_TRUE(result.reader_reliable);  // the peer's reader is reliable: the ack means it has it
   EXPECT_EQ(result.domain_id, config.domain_id);
   EXPECT_EQ(result.dds_topic, "rt/joint_trajectory_controller/joint_trajectory");
   EXPECT_EQ(result.dds_type, kType);
@@ -267,20 +268,23 @@ TEST(JointTrajectoryPublisher, ProgramsTheControllerWouldRefuseAreRefusedNamingT
 }
 
 TEST(JointTrajectoryPublisher, TimesBeyondDurationsInt32SecondsAreRefusedNamingThePoint) {
-  // The latest time_from_start: INT32_MAX s + 999999999 ns.
-  constexpr std::int64_t kLatest_ns = 2147483647LL * 1'000'000'000LL + 999'999'999LL;
+  // The latest time_from_start: INT32_MAX s + 999999999 ns (the YAML's bound, one source).
+  constexpr std::int64_t kLatest_ns = kMaxTimeFromStart_ns;
+  static_assert(kLatest_ns == 2147483647LL * 1'000'000'000LL + 999'999'999LL);
   JointTrajectoryPublishConfig config = testConfig();
   JointProgram late = awkwardProgram();
   late.time_ns[3] = kLatest_ns + 1;
-  EXPECT_NE(errorOf(late, config).find("point 3 is at"), std::string::npos)
+  EXPECT_NE(errorOf(late, config).find("point 3 (recording line 5, t = 4 s): time_from_start"),
+            std::string::npos)
       << errorOf(late, config);
   // The offset pushes a time that fits alone past the bound (and would overflow int64 unchecked).
   late.time_ns[3] = kLatest_ns;
   config.start_offset_ns = 1;
-  EXPECT_NE(errorOf(late, config).find("point 3 is at"), std::string::npos)
+  EXPECT_NE(errorOf(late, config).find("point 3 (recording line 5, t = 4 s): time_from_start"),
+            std::string::npos)
       << errorOf(late, config);
   config.start_offset_ns = -1;
-  EXPECT_NE(errorOf(awkwardProgram(), config).find("start offset -1 ns"), std::string::npos);
+  EXPECT_NE(errorOf(awkwardProgram(), config).find("start time -"), std::string::npos);
 }
 
 TEST(JointTrajectoryPublisher, AProgramAboveTheMessageBoundIsRefused) {

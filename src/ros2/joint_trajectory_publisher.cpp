@@ -36,9 +36,6 @@ constexpr std::uint64_t kMaxSerializedBytes =
     kMaxPoints * (4 * 4 + 4 + 8 * kMaxJoints + 8) + kMaxJoints * (4 + kMaxJointNameLength + 1);
 static_assert(kMaxSerializedBytes < 2147483647ull, "Cyclone's default MaxSampleSize");
 
-// builtin_interfaces/Duration's sec is an int32: the latest time_from_start it carries (ns).
-constexpr std::int64_t kMaxTimeFromStart_ns = 2147483647LL * 1'000'000'000LL + 999'999'999LL;
-
 // The longest wait accepted (s): an hour bounds the conversion to DDS's int64 ns.
 constexpr double kMaxTimeout_s = 3600.0;
 
@@ -89,19 +86,12 @@ void checkProgram(const JointProgram& program, std::int64_t start_offset_ns) {
                                   std::to_string(kMaxJointNameLength) + " characters");
     }
   }
-  if (start_offset_ns < 0 || start_offset_ns > kMaxTimeFromStart_ns) {
-    throw std::invalid_argument(what + "start offset " + std::to_string(start_offset_ns) +
-                                " ns is outside [0, " + std::to_string(kMaxTimeFromStart_ns) +
-                                "] ns (builtin_interfaces/Duration's int32 seconds)");
-  }
-  // Bounded before timeFromStart_ns adds them: no int64 overflow.
   for (std::size_t k = 0; k < points; ++k) {
     const std::int64_t t = program.time_ns[k];
-    if (t < 0 || t > kMaxTimeFromStart_ns - start_offset_ns) {
-      throw std::invalid_argument(
-          what + "point " + std::to_string(k) + " is at " + std::to_string(t) +
-          " ns: with the start offset of " + std::to_string(start_offset_ns) +
-          " ns its time_from_start exceeds builtin_interfaces/Duration's int32 seconds");
+    try {
+      timeFromStartDuration(program, k, start_offset_ns);  // the YAML's bounds and messages
+    } catch (const std::runtime_error& e) {
+      throw std::invalid_argument(what + e.what());
     }
     if (k > 0 && t <= program.time_ns[k - 1]) {
       throw std::invalid_argument(what + "point " + std::to_string(k) + " at " + std::to_string(t) +
@@ -136,9 +126,9 @@ struct TrajectorySample {
       p.positions_._maximum = p.positions_._length = static_cast<std::uint32_t>(n);
       p.positions_._buffer = positions.data() + k * n;
       p.positions_._release = false;  // velocities, accelerations, effort: {} is empty
-      const std::int64_t t = timeFromStart_ns(program, k, start_offset_ns);  // checkProgram
-      p.time_from_start_.sec_ = static_cast<std::int32_t>(t / 1'000'000'000);
-      p.time_from_start_.nanosec_ = static_cast<std::uint32_t>(t % 1'000'000'000);
+      const RosDuration t = timeFromStartDuration(program, k, start_offset_ns);  // checkProgram
+      p.time_from_start_.sec_ = t.sec;
+      p.time_from_start_.nanosec_ = t.nanosec;
     }
     message.header_.frame_id_ = const_cast<char*>("");  // stamp {0, 0}: start on arrival
     detail::pointSequence(message.joint_names_, name_pointers);
@@ -164,6 +154,31 @@ int waitForSubscriber(dds_entity_t participant, dds_entity_t writer, dds_time_t 
     const dds_return_t rc = dds_waitset_wait_until(waitset.get(), nullptr, 0, deadline);
     if (rc < 0) detail::checkDds(rc, "dds_waitset_wait_until");
   }
+}
+
+// Whether every reader matched by `writer` asked for reliable delivery (false when none is
+// matched): only a reliable reader's acknowledgement says it holds the sample.
+bool matchedReadersReliable(dds_entity_t writer) {
+  std::vector<dds_instance_handle_t> handles(8);
+  dds_return_t n = 0;
+  for (;;) {  // the set may grow between the two calls
+    n = dds_get_matched_subscriptions(writer, handles.data(), handles.size());
+    if (n < 0) detail::checkDds(n, "dds_get_matched_subscriptions");
+    if (static_cast<std::size_t>(n) <= handles.size()) break;
+    handles.resize(static_cast<std::size_t>(n));
+  }
+  int seen = 0;
+  for (dds_return_t i = 0; i < n; ++i) {
+    dds_builtintopic_endpoint_t* reader = dds_get_matched_subscription_data(writer, handles[i]);
+    if (reader == nullptr) continue;  // unmatched since: not a reader of the program
+    dds_reliability_kind_t kind = DDS_RELIABILITY_BEST_EFFORT;  // a reader's default
+    dds_duration_t max_blocking = 0;
+    if (reader->qos != nullptr) dds_qget_reliability(reader->qos, &kind, &max_blocking);
+    dds_builtintopic_free_endpoint(reader);
+    if (kind != DDS_RELIABILITY_RELIABLE) return false;
+    ++seen;
+  }
+  return seen > 0;
 }
 
 }  // namespace
@@ -218,6 +233,7 @@ JointTrajectoryPublishResult publishJointTrajectory(const JointProgram& program,
   checkDds(dds_get_publication_matched_status(writer, &matched),
            "dds_get_publication_matched_status");
   result.subscribers = static_cast<int>(matched.current_count);  // when the sample was written
+  result.reader_reliable = matchedReadersReliable(writer);
   const dds_return_t acked = dds_wait_for_acks(writer, ack_timeout);
   if (acked == DDS_RETCODE_TIMEOUT) {
     throw std::runtime_error(std::to_string(result.subscribers) + " subscriber(s) of " + where +

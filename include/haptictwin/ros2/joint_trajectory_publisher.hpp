@@ -33,6 +33,9 @@ struct JointTrajectoryPublishResult {
   int domain_id = 0;
   int subscribers = 0;        ///< matched when the sample was written
   bool acknowledged = false;  ///< every matched reader acknowledged it within ack_timeout_s
+  /// Every reader matched when the sample was written is reliable. A best-effort reader's
+  /// "acknowledged" proves nothing (it acknowledges nothing and may have dropped the sample).
+  bool reader_reliable = false;
 };
 
 /// Publishes `program` once: joint names, position-only points, time_from_start
