@@ -189,7 +189,7 @@ PlotCase plotCase() {
   c.before.joint_names = {"a", "b"};
   c.before.time_ns = {0, 1'000'000'000, 2'000'000'000};
   c.before.q = {0.0, 0.0, 2.0, 0.25, 2.5, 0.5};
-  c.before.source_time_s = {0.0, 1.0, 2.0};
+  c.before.source_time_s = {5.0, 6.0, 7.0};  // the plot's x: 0, 1, 2 s from the first
   c.before.source_line = {2, 3, 4};
   c.retimed.program = c.before;
   c.retimed.program.time_ns = {0, 2'000'000'000, 3'000'000'000};
@@ -261,15 +261,23 @@ TEST(VelocityPlot, RendersThePngAndTheRetimedSegmentsData) {
       const auto& steps = blocks[2 * j + b];
       ASSERT_EQ(steps.size(), p.numPoints());
       for (std::size_t k = 0; k < p.numPoints(); ++k) {
-        EXPECT_EQ(steps[k], (std::vector<double>{
-                                p.time_s(k), p.segmentVelocity(std::min<std::size_t>(k, 1), j)}))
+        // Both over the recording's time from the first waypoint (0, 1, 2 s), not the program's.
+        EXPECT_EQ(steps[k],
+                  (std::vector<double>{c.before.source_time_s[k] - 5.0,
+                                       p.segmentVelocity(std::min<std::size_t>(k, 1), j)}))
             << "joint " << j << (b ? " after" : " before") << " point " << k;
       }
     }
   }
   EXPECT_EQ(blocks[0][0][1], 2.0);  // joint a before: twice its limit
   EXPECT_EQ(blocks[1][0][1], 1.0);  // after: at it
-  EXPECT_EQ(blocks[4], (std::vector<std::vector<double>>{{0.0, 2.0, 2.0}}));
+  // The retimed segment 0 shaded at its recording times [0, 1] s, factor 2.
+  EXPECT_EQ(blocks[4], (std::vector<std::vector<double>>{{0.0, 1.0, 2.0}}));
+  EXPECT_NE(files.script.find("velocities: test (program duration 2.000 s -> 3.000 s retimed)"),
+            std::string::npos)
+      << files.script;
+  EXPECT_NE(files.script.find("set xrange [0:2]"), std::string::npos) << files.script;
+  EXPECT_NE(files.script.find("recording time of the path (s)"), std::string::npos);
 }
 
 TEST(GnuplotCapture, OutputAboveTheBoundIsRefused) {

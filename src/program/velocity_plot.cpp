@@ -21,18 +21,31 @@ std::string velocityUnit(const RobotModel* model, const std::string& joint) {
   return model->getJoint(*i).type == JointType::kPrismatic ? "m/s" : "rad/s";
 }
 
-// Joint j's velocity over `program`'s segments as gnuplot steps (`t_s v`): each segment's start
-// and velocity, then the last point holding the last segment's velocity. Returns max |v|.
-double writeSteps(std::ostream& data, const JointProgram& program, std::size_t j) {
+// The plot's x of each point (s): the recording's time of the waypoint from the first one
+// (source_time_s), the same for both programs so that the curves are aligned on the path; the
+// program's own time when the program does not carry its recording times.
+std::vector<double> pathTimes(const JointProgram& program) {
+  std::vector<double> x(program.numPoints());
+  const bool recorded = program.source_time_s.size() == program.numPoints();
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    x[k] = recorded ? program.source_time_s[k] - program.source_time_s[0] : program.time_s(k);
+  }
+  return x;
+}
+
+// Joint j's velocity over `program`'s segments as gnuplot steps (`x_s v`): each segment's start
+// (x[k]) and velocity, then the last point holding the last segment's velocity. Returns max |v|.
+double writeSteps(std::ostream& data, const JointProgram& program, std::size_t j,
+                  const std::vector<double>& x) {
   double max_abs = 0.0;
   for (std::size_t k = 0; k < program.numSegments(); ++k) {
     const double v = program.segmentVelocity(k, j);
     max_abs = std::max(max_abs, std::abs(v));
-    data << shortestText(program.time_s(k)) << ' ' << shortestText(v) << '\n';
+    data << shortestText(x[k]) << ' ' << shortestText(v) << '\n';
   }
   const std::size_t last = program.numSegments() - 1;
-  data << shortestText(program.time_s(last + 1)) << ' '
-       << shortestText(program.segmentVelocity(last, j)) << '\n';
+  data << shortestText(x[last + 1]) << ' ' << shortestText(program.segmentVelocity(last, j))
+       << '\n';
   return max_abs;
 }
 
@@ -62,33 +75,46 @@ bool renderVelocityPlot(const JointProgram& before, const RetimedProgram& retime
     return false;
   }
   // The data: index 2j the joint's steps before retiming, 2j + 1 after, 2n the retimed segments
-  // (program time), written only when there are some.
+  // (their recording times), written only when there are some; all over the recording's time.
+  const std::vector<double> x = pathTimes(before);
   std::ostringstream data;
   std::vector<double> y_max(n);
   for (std::size_t j = 0; j < n; ++j) {
-    data << (j ? "\n\n" : "") << "# " << before.joint_names[j] << " before retiming: t_s v\n";
-    const double max_before = writeSteps(data, before, j);
-    data << "\n\n# " << before.joint_names[j] << " after retiming: t_s v\n";
-    const double max_after = writeSteps(data, after, j);
+    data << (j ? "\n\n" : "") << "# " << before.joint_names[j]
+         << " before retiming: recording_time_s v\n";
+    const double max_before = writeSteps(data, before, j, x);
+    data << "\n\n# " << before.joint_names[j] << " after retiming: recording_time_s v\n";
+    const double max_after = writeSteps(data, after, j, x);
     y_max[j] =
         std::max({max_before, max_after, limitOf(limits, before.joint_names[j]).max_velocity});
   }
   bool any_retimed = false;
   for (std::size_t k = 0; k < after.numSegments(); ++k) {
     if (retimed.segment_factor[k] <= 1.0) continue;
-    if (!any_retimed) data << "\n\n# retimed segments: t_start_s t_end_s factor\n";
+    if (!any_retimed) {
+      data << "\n\n# retimed segments: recording_time_start_s recording_time_end_s factor\n";
+    }
     any_retimed = true;
-    data << shortestText(after.time_s(k)) << ' ' << shortestText(after.time_s(k + 1)) << ' '
+    data << shortestText(x[k]) << ' ' << shortestText(x[k + 1]) << ' '
          << shortestText(retimed.segment_factor[k]) << '\n';
   }
-  const double t_end =
-      std::max(before.time_s(before.numPoints() - 1), after.time_s(after.numPoints() - 1));
+  const double x_end = x.back();
+  const auto ms = [](double t_s) {  // the durations to the ms: a title, not the record
+    std::ostringstream o;
+    o.setf(std::ios::fixed);
+    o.precision(3);
+    o << t_s << " s";
+    return o.str();
+  };
+  const std::string full_title = title + " (program duration " + ms(retimed.duration_before_s) +
+                                 " -> " + ms(retimed.duration_after_s) + " retimed)";
 
   // The script after its terminal and output lines, reading the data from `source`.
   auto body = [&](const std::string& source) {
     std::ostringstream gp;
-    gp << "set multiplot layout " << n << ",1 title '" << gnuplotQuoted(title) << "' noenhanced\n"
-       << "set grid\nset lmargin 12\nset rmargin 30\nset xrange [0:" << shortestText(t_end)
+    gp << "set multiplot layout " << n << ",1 title '" << gnuplotQuoted(full_title)
+       << "' noenhanced\n"
+       << "set grid\nset lmargin 12\nset rmargin 30\nset xrange [0:" << shortestText(x_end)
        << "]\nset style fill transparent solid 0.25 noborder\n";
     for (std::size_t j = 0; j < n; ++j) {
       const double limit = limitOf(limits, before.joint_names[j]).max_velocity;
@@ -97,10 +123,7 @@ bool renderVelocityPlot(const JointProgram& before, const RetimedProgram& retime
          << "set ylabel '" << gnuplotQuoted(before.joint_names[j]) << " ("
          << velocityUnit(model, before.joint_names[j]) << ")' noenhanced\n"
          << "set xlabel '"
-         << (j + 1 == n ? gnuplotQuoted("program time t (s); before retiming: the recording's "
-                                        "time from its first waypoint")
-                        : "")
-         << "'\n"
+         << (j + 1 == n ? "recording time of the path (s), from its first waypoint" : "") << "'\n"
          << (j == 0 ? "set key outside right top box\n" : "set key off\n") << "plot ";
       if (any_retimed) {
         gp << source << " index " << 2 * n << " using (($1+$2)/2):(0):(($2-$1)/2):("

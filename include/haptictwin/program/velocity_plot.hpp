@@ -1,6 +1,8 @@
-// One PNG that shows what retiming did: a panel per joint, its velocity before (over the
-// recording's time) and after retiming (over the program's time) as steps, the limit +-max as
-// dashed lines, the retimed segments marked. Drawn by gnuplot as the other plots are
+// One PNG that shows what retiming did: a panel per joint, its velocity before and after retiming
+// as steps over the same x, the recording's time of each waypoint from the first (s), so that
+// both curves are aligned on the path and the reduction shows where it happens; the limit +-max
+// as dashed lines, the retimed segments shaded at their recording times, the program's duration
+// before -> after in the title. Drawn by gnuplot as the other plots are
 // (gnuplot_plots.hpp); the script and data are written beside it for re-drawing.
 #pragma once
 
