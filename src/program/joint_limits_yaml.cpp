@@ -110,7 +110,7 @@ JointLimitsYamlEntry readJoint(const std::string& source, const std::string& joi
   for (auto it = map.begin(); it != map.end(); ++it) {
     const std::string name = it->first.Scalar();
     const std::string where = at(source, it->first) + "joint " + quoteInput(joint) + ", ";
-    const YAML::Node& v = it->second;
+    const YAML::Node v = it->second;  // a copy: it->second is a member of a temporary proxy
     const bool is_flag = std::find(flagKeys().begin(), flagKeys().end(), name) != flagKeys().end();
     const bool is_value =
         std::find(valueKeys().begin(), valueKeys().end(), name) != valueKeys().end();
