@@ -272,6 +272,16 @@ def app_tests(a, d):
           "limits from the YAML: " + p.stdout)
     s = check_program(d, "lim", p.stdout)
     check(s["duration_after_s"] > s["duration_before_s"], "slower limits lengthen the program")
+    # A YAML velocity above the URDF's (2.175 rad/s) is not used: the report's note says so.
+    open(os.path.join(d, "fast.yaml"), "w").write(
+        "joint_limits:\n  panda_joint1:\n    has_velocity_limits: true\n    max_velocity: 5\n")
+    p = run(prog + ["haptictwin-run.csv", "--joint-limits", "fast.yaml", "-o", "fastlim",
+                    "--plot", "false"], d)
+    s = json.load(open(os.path.join(d, "fastlim.json")))
+    note = s["limits"]["panda_joint1"]["note"]
+    check(note != "" and ("note       panda_joint1: " + note) in p.stdout and
+          "fast.yaml" in note and s["limits"]["panda_joint1"]["max_velocity"] == 2.175,
+          "the note of a YAML limit above the URDF's: %r, %s" % (note, p.stdout[:600]))
 
     # An output that is an input: refused before any work, the input untouched.
     before = sha256(src)

@@ -79,6 +79,9 @@ void printLimits(std::ostream& out, const RobotModel& model,
       out << "none\n";
     }
   }
+  for (const ProgramJointLimit& l : limits) {
+    if (!l.note.empty()) out << "note       " << l.joint << ": " << l.note << "\n";
+  }
 }
 
 std::string toText(const std::function<void(std::ostream&)>& write) {
@@ -236,7 +239,10 @@ int runProgramApp(int argc, const char* const* argv, std::ostream& out, std::ost
     out << "ros2       " << o.ros2_topic << " (DDS " << sent.dds_topic << ", " << sent.dds_type
         << "), domain " << sent.domain_id << ": " << sent.subscribers << " subscriber"
         << (sent.subscribers == 1 ? "" : "s") << ", "
-        << (sent.acknowledged ? "acknowledged" : "NOT acknowledged") << "\n";
+        << (sent.acknowledged ? "acknowledged" : "NOT acknowledged")
+        << (sent.reader_reliable ? ""
+                                 : " (a best-effort reader: its acknowledgement proves nothing)")
+        << "\n";
     if (!sent.acknowledged) {
       err << "haptictwin-program: the program was published but not acknowledged; the files "
              "are written\n";

@@ -22,7 +22,7 @@ OptionTable<P> makeProgramTable() {
                      "(0 keeps every row)"),
       pathOrNameEntry<P>("joint-limits", HT_MEMBER(P, joint_limits),
                          "ROS joint_limits YAML (max_velocity, max_acceleration per joint; "
-                         "replaces the URDF's velocity limits it gives)"),
+                         "lowers the URDF's velocity limits it gives; a higher one is not used)"),
       numberEntry<P>("max-velocity", HT_MEMBER(P, max_velocity), "rad/s or m/s",
                      "velocity limit of the joints that have none in the URDF or the YAML only "
                      "(0: none, such a joint is refused)"),

@@ -43,7 +43,8 @@ Json programSidecarJson(const ProgramRecord& r, const std::vector<ProgramFile>& 
     limits[l.joint] = {{"max_velocity", l.max_velocity},
                        {"velocity_source", l.velocity_source},
                        {"max_acceleration", l.max_acceleration},
-                       {"acceleration_source", l.acceleration_source}};
+                       {"acceleration_source", l.acceleration_source},
+                       {"note", l.note}};
   }
   Json files = Json::object();
   for (const ProgramFile& f : outputs) {
