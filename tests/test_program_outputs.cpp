@@ -197,7 +197,7 @@ PlotCase plotCase() {
   c.retimed.duration_before_s = 2.0;
   c.retimed.duration_after_s = 3.0;
   c.retimed.velocity_segments = 1;
-  c.limits = {{"a", 1.0, 0.0, "URDF", ""}, {"b", 0.5, 0.0, "URDF", ""}};
+  c.limits = {{"a", 1.0, 0.0, "URDF", "", ""}, {"b", 0.5, 0.0, "URDF", "", ""}};
   return c;
 }
 

@@ -262,7 +262,7 @@ TEST(Retiming, NeighbouringPointsAtTheirLimitsDoNotCreep) {
   const double amax[] = {20.0, 30.0, 5.0, 100.0};  // rad/s^2, m/s^2 for scara_joint3
   for (std::size_t j = 0; j < model.getJoints().size(); ++j) {
     lim.push_back({model.getJoints()[j].name, j == 0 ? 3.0 : model.getJoints()[j].velocity_limit,
-                   amax[j], "test", "test"});
+                   amax[j], "test", "test", ""});
   }
   ASSERT_GT(checkProgramLimits(p, lim)[1].acceleration.count, 0u);
   const RetimedProgram r = retimeProgram(p, lim);
