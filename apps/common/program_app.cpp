@@ -205,11 +205,9 @@ int runProgramApp(int argc, const char* const* argv, std::ostream& out, std::ost
   out << "waypoints  " << r.before.numPoints() << " of " << r.rows << " rows (tolerance "
       << shortestText(o.tolerance) << " rad or m)\n";
   printCheck(out, r, model, "check before", r.check_before, false);
-  std::size_t retimed_segments = 0;
-  for (const double f : r.retimed.segment_factor) retimed_segments += f != 1.0;
-  out << "retimed    " << retimed_segments << " of " << program.numSegments() << " segments ("
-      << r.retimed.velocity_segments << " for velocity, " << r.retimed.acceleration_passes
-      << " acceleration passes)\n";
+  out << "retimed    " << r.retimed.numRetimedSegments() << " of " << program.numSegments()
+      << " segments (" << r.retimed.velocity_segments << " for velocity, "
+      << r.retimed.acceleration_passes << " acceleration passes)\n";
   out << "duration   " << std::setprecision(9) << r.retimed.duration_before_s << " s before, "
       << r.retimed.duration_after_s << " s after; the first point at start time "
       << shortestText(o.start_time_s) << " s\n";

@@ -1,7 +1,5 @@
 #include "program_sidecar.hpp"
 
-#include <algorithm>
-
 #include "haptictwin/util/sha256.hpp"
 #include "sidecar.hpp"
 
@@ -71,9 +69,7 @@ Json programSidecarJson(const ProgramRecord& r, const std::vector<ProgramFile>& 
           {"duration_before_s", r.retimed.duration_before_s},
           {"duration_after_s", r.retimed.duration_after_s},
           {"acceleration_model", kAccelerationModel},
-          {"segments_retimed",
-           std::count_if(r.retimed.segment_factor.begin(), r.retimed.segment_factor.end(),
-                         [](double f) { return f != 1.0; })},
+          {"segments_retimed", r.retimed.numRetimedSegments()},
           {"segment_factor", r.retimed.segment_factor},
           {"check_before", toJson(r.check_before)},
           {"check_after", toJson(r.check_after)},

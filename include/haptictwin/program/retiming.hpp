@@ -17,6 +17,14 @@ struct RetimedProgram {
   double duration_before_s = 0.0, duration_after_s = 0.0;
   std::size_t velocity_segments = 0;    ///< segments slowed for a velocity limit
   std::size_t acceleration_passes = 0;  ///< sweeps of the acceleration pass until none exceeds
+
+  /// How many segments retiming slowed: those whose segment_factor is not exactly 1 (the
+  /// report's "retimed" line and the sidecar's segments_retimed).
+  std::size_t numRetimedSegments() const {
+    std::size_t n = 0;
+    for (const double f : segment_factor) n += f != 1.0;
+    return n;
+  }
 };
 
 /// Most sweeps of the acceleration pass before it gives up (std::runtime_error naming the point
