@@ -30,7 +30,7 @@ constexpr std::size_t kMaxArgBytes = 128 * 1024;
 
 std::string unitOf(const RobotModel& model, const std::string& joint) {
   const std::optional<int> i = model.findJointIndex(joint);
-  return i && model.getJoint(*i).type == JointType::kPrismatic ? "m" : "rad";
+  return i ? positionUnit(model.getJoint(*i).type) : "rad";
 }
 
 std::string where(const ProgramRecord& r, const LimitExcess& e) {

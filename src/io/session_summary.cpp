@@ -69,10 +69,6 @@ int SessionSummary::getFastestJoint() const {
 }
 
 namespace {
-const char* unitOf(const Joint& j) {
-  return j.type == JointType::kPrismatic ? "m" : "rad";
-}
-
 constexpr const char* kUnbounded = "unbounded";
 
 // A felt mass (kg): the number, or "unbounded" for +infinity (a singular J_v).
@@ -140,19 +136,21 @@ void SessionSummary::printText(std::ostream& out) const {
   const int fastest = getFastestJoint();
   printFeltMassText(out);
   out << "max speed  " << joints_[static_cast<size_t>(fastest)].max_speed << " "
-      << unitOf(model_->getJoint(fastest)) << "/s at " << model_->getJoint(fastest).name << "\n";
+      << velocityUnit(model_->getJoint(fastest).type) << " at " << model_->getJoint(fastest).name
+      << "\n";
   out << "joints     (range visited; limits; max speed; time at limits)\n";
   for (size_t i = 0; i < joints_.size(); ++i) {
     const Joint& j = model_->getJoint(static_cast<int>(i));
     const JointStats& s = joints_[i];
     out << "  " << std::left << std::setw(24) << j.name << std::right << " [" << std::setw(9)
-        << std::setprecision(4) << s.q_min << ", " << std::setw(9) << s.q_max << "] " << unitOf(j);
+        << std::setprecision(4) << s.q_min << ", " << std::setw(9) << s.q_max << "] "
+        << positionUnit(j.type);
     if (j.hasPositionLimits()) {
       out << "  limits [" << j.lower << ", " << j.upper << "]";
     } else {
       out << "  continuous";
     }
-    out << "  max " << s.max_speed << " " << unitOf(j) << "/s";
+    out << "  max " << s.max_speed << " " << velocityUnit(j.type);
     if (s.steps_at_lower > 0) {
       out << "  LOWER " << s.steps_at_lower << " steps from t=" << s.first_at_lower_s << " s";
     }

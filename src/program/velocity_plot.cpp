@@ -14,11 +14,10 @@ namespace {
 
 constexpr int kWidth_px = 1000, kPanelHeight_px = 190, kTitleHeight_px = 70;
 
-std::string velocityUnit(const RobotModel* model, const std::string& joint) {
-  if (model == nullptr) return "rad/s or m/s";
-  const std::optional<int> i = model->findJointIndex(joint);
-  if (!i) return "rad/s or m/s";
-  return model->getJoint(*i).type == JointType::kPrismatic ? "m/s" : "rad/s";
+// Joint `joint`'s velocity unit; both when there is no model or it has no such joint.
+std::string velocityUnitOf(const RobotModel* model, const std::string& joint) {
+  const std::optional<int> i = model ? model->findJointIndex(joint) : std::nullopt;
+  return i ? velocityUnit(model->getJoint(*i).type) : "rad/s or m/s";
 }
 
 // The plot's x of each point (s): the recording's time of the waypoint from the first one
@@ -121,7 +120,7 @@ bool renderVelocityPlot(const JointProgram& before, const RetimedProgram& retime
       const double y = y_max[j] * (1.0 + 2.0 * kPlotRangePadding);
       gp << "set yrange [" << shortestText(-y) << ":" << shortestText(y) << "]\n"
          << "set ylabel '" << gnuplotQuoted(before.joint_names[j]) << " ("
-         << velocityUnit(model, before.joint_names[j]) << ")' noenhanced\n"
+         << velocityUnitOf(model, before.joint_names[j]) << ")' noenhanced\n"
          << "set xlabel '"
          << (j + 1 == n ? "recording time of the path (s), from its first waypoint" : "") << "'\n"
          << (j == 0 ? "set key outside right top box\n" : "set key off\n") << "plot ";

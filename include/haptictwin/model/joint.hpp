@@ -17,6 +17,17 @@ enum class JointType {
 /// Returns "revolute", "continuous" or "prismatic".
 const char* toString(JointType type);
 
+/// The unit of a joint's position: "m" for a prismatic joint, "rad" for a revolute or continuous
+/// one (a rate appends "/s", an acceleration "/s^2").
+inline const char* positionUnit(JointType type) {
+  return type == JointType::kPrismatic ? "m" : "rad";
+}
+
+/// The unit of a joint's velocity: "m/s" for a prismatic joint, "rad/s" otherwise.
+inline const char* velocityUnit(JointType type) {
+  return type == JointType::kPrismatic ? "m/s" : "rad/s";
+}
+
 /// A movable joint i of the chain. Its frame J_i is the URDF joint frame (= the child link frame
 /// at q_i = 0). The chain composes as X_R,J1 * M1(q1) * X_C1,J2 * M2(q2) * ... * X_Cn,E, where
 /// M_i is the joint motion and C_i = J_i * M_i(q_i) is the frame of moving body i.
