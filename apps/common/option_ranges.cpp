@@ -9,6 +9,7 @@
 #include "haptictwin/io/quote_input.hpp"
 #include "haptictwin/model/model_limits.hpp"
 #include "haptictwin/node/link_session.hpp"
+#include "haptictwin/ros2/joint_trajectory_publisher.hpp"
 #include "haptictwin/sim/simulated_haptic_robot.hpp"
 #include "haptictwin/visual/web_view_server.hpp"
 
@@ -64,8 +65,9 @@ const std::map<std::string, OptionRange>& ranges() {
       {"velocity-scale", {0.0, 1.0, true, false, ""}},
       {"acceleration-scale", {0.0, 1.0, true, false, ""}},
       {"start-time", {0.0, 3600.0, false, false, "s"}},
-      {"ros2-match-timeout", {0.0, 3600.0, true, false, "s"}},
-      {"ros2-ack-timeout", {0.0, 3600.0, true, false, "s"}},
+      // the waits: publishJointTrajectory's own bound
+      {"ros2-match-timeout", {0.0, kMaxRos2Timeout_s, true, false, "s"}},
+      {"ros2-ack-timeout", {0.0, kMaxRos2Timeout_s, true, false, "s"}},
       // haptictwin-run's scripted wrench
       {"force-amplitude", {0.0, kBig, false, false, "N"}},
       {"moment-amplitude", {0.0, kBig, false, false, "N m"}},

@@ -36,9 +36,6 @@ constexpr std::uint64_t kMaxSerializedBytes =
     kMaxPoints * (4 * 4 + 4 + 8 * kMaxJoints + 8) + kMaxJoints * (4 + kMaxJointNameLength + 1);
 static_assert(kMaxSerializedBytes < 2147483647ull, "Cyclone's default MaxSampleSize");
 
-// The longest wait accepted (s): an hour bounds the conversion to DDS's int64 ns.
-constexpr double kMaxTimeout_s = 3600.0;
-
 // A volatile reader that has not yet discovered this writer drops what it is sent and, at the
 // writer's first heartbeat, takes everything up to it as history it never gets (Cyclone starts a
 // volatile reader there): the writer sees only its own side of discovery, so it waits this long
@@ -52,10 +49,10 @@ std::string describeTopic(const std::string& ros_topic, int domain) {
 }
 
 dds_duration_t checkTimeout(const char* field, double timeout_s) {
-  if (!(timeout_s > 0.0 && timeout_s <= kMaxTimeout_s)) {
+  if (!(timeout_s > 0.0 && timeout_s <= kMaxRos2Timeout_s)) {
     throw std::invalid_argument("publishJointTrajectory: " + std::string(field) + " " +
                                 shortestText(timeout_s) + " s is not a wait: give one in (0, " +
-                                shortestText(kMaxTimeout_s) + "] s");
+                                shortestText(kMaxRos2Timeout_s) + "] s");
   }
   return static_cast<dds_duration_t>(std::llround(timeout_s * 1e9));
 }

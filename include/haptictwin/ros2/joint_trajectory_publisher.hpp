@@ -18,11 +18,16 @@ namespace haptictwin {
 inline constexpr const char* kDefaultJointTrajectoryTopic =
     "/joint_trajectory_controller/joint_trajectory";
 
+/// The longest wait publishJointTrajectory accepts for a subscriber or an acknowledgement (s):
+/// an hour keeps its conversion to DDS's int64 ns far in range (3.6e12 ns). haptictwin-program's
+/// --ros2-match-timeout and --ros2-ack-timeout are bounded by it.
+inline constexpr double kMaxRos2Timeout_s = 3600.0;
+
 struct JointTrajectoryPublishConfig {
   std::string topic = kDefaultJointTrajectoryTopic;  ///< ROS 2 name (checkRos2TopicName)
   int domain_id = -1;                ///< 0..232; -1: ROS_DOMAIN_ID (resolveRos2DomainId)
-  double match_timeout_s = 10.0;     ///< s: how long to wait for a subscriber (> 0)
-  double ack_timeout_s = 10.0;       ///< s: how long to wait for its acknowledgement (> 0)
+  double match_timeout_s = 10.0;     ///< s: wait for a subscriber, (0, kMaxRos2Timeout_s]
+  double ack_timeout_s = 10.0;       ///< s: wait for its acknowledgement, (0, kMaxRos2Timeout_s]
   std::int64_t start_offset_ns = 0;  ///< time_from_start of the first point (timeFromStart_ns)
 };
 
