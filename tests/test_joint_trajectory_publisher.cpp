@@ -245,7 +245,8 @@ TEST(JointTrajectoryPublisher, BadTimeoutsAndDomainsAreRefusedNamingThem) {
   }
   JointTrajectoryPublishConfig config = testConfig();
   config.domain_id = 233;
-  EXPECT_NE(errorOf(awkwardProgram(), config).find("domain 233"), std::string::npos);
+  EXPECT_NE(errorOf(awkwardProgram(), config).find("domain_id 233 is not a DDS domain"),
+            std::string::npos);
 }
 
 TEST(JointTrajectoryPublisher, ProgramsTheControllerWouldRefuseAreRefusedNamingThePoint) {

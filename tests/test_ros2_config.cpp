@@ -75,6 +75,21 @@ TEST(Ros2Domain, ConfiguredThenEnvironmentThenZero) {
   EXPECT_EQ(resolveRos2DomainId(-1, ""), 0);
 }
 
+// The range of a configured domain is checked where it is resolved, with one message for the
+// device's and the publisher's config alike, before ROS_DOMAIN_ID is looked at.
+TEST(Ros2Domain, RefusesAConfiguredDomainOutsideTheRangeWhateverRosDomainIdSays) {
+  EXPECT_EQ(resolveRos2DomainId(232, "abc"), 232);
+  EXPECT_EQ(resolveRos2DomainId(0, "abc"), 0);
+  for (const int bad :
+       {233, -2, std::numeric_limits<int>::max(), std::numeric_limits<int>::min()}) {
+    for (const char* env : {static_cast<const char*>(nullptr), "12", "abc"}) {
+      EXPECT_EQ(thrown<std::invalid_argument>([&] { resolveRos2DomainId(bad, env); }),
+                "domain_id " + std::to_string(bad) +
+                    " is not a DDS domain: give 0 to 232, or -1 for ROS_DOMAIN_ID");
+    }
+  }
+}
+
 TEST(Ros2Domain, RefusesBadRosDomainIdNamingItAndItsValue) {
   for (const char* bad : {"233", "-1", "abc", "1.5", " 3", "4x", "99999999999"}) {
     const std::string message =

@@ -185,18 +185,14 @@ using detail::checkDds;
 JointTrajectoryPublishResult publishJointTrajectory(const JointProgram& program,
                                                     const JointTrajectoryPublishConfig& config) {
   checkRos2TopicName("topic", config.topic);
-  if (config.domain_id < -1 || config.domain_id > kMaxRos2DomainId) {
-    throw std::invalid_argument("publishJointTrajectory: domain " +
-                                std::to_string(config.domain_id) + " is outside 0.." +
-                                std::to_string(kMaxRos2DomainId) + " (-1: ROS_DOMAIN_ID)");
-  }
+  const int domain_id = resolveRos2DomainId(config.domain_id);  // refuses one outside 0..232
   const dds_duration_t match_timeout = checkTimeout("match_timeout_s", config.match_timeout_s);
   const dds_duration_t ack_timeout = checkTimeout("ack_timeout_s", config.ack_timeout_s);
   checkProgram(program, config.start_offset_ns);
   const TrajectorySample sample(program, config.start_offset_ns);
 
   JointTrajectoryPublishResult result;
-  result.domain_id = resolveRos2DomainId(config.domain_id);
+  result.domain_id = domain_id;
   result.dds_topic = toDdsTopicName(config.topic);
   result.dds_type = trajectory_msgs_msg_dds__JointTrajectory__desc.m_typename;
   const std::string where = describeTopic(config.topic, result.domain_id);

@@ -60,11 +60,8 @@ Ros2Reliability parseRos2Reliability(const std::string& text) {
 }
 
 void Ros2DeviceConfig::validate() const {
-  if (domain_id < -1 || domain_id > kMaxRos2DomainId) {
-    throw std::invalid_argument("domain_id " + std::to_string(domain_id) +
-                                " is not a DDS domain: give 0 to " +
-                                std::to_string(kMaxRos2DomainId) + ", or -1 for ROS_DOMAIN_ID");
-  }
+  // The range check only (nullptr: ROS_DOMAIN_ID is read when the device is made).
+  resolveRos2DomainId(domain_id, nullptr);
   checkRos2TopicName("wrench_topic", wrench_topic);
   checkRos2TopicName("target_topic", target_topic);
   checkRos2TopicName("twin_joint_state_topic", twin_joint_state_topic);

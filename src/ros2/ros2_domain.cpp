@@ -9,6 +9,11 @@
 namespace haptictwin {
 
 int resolveRos2DomainId(int configured, const char* env_value) {
+  if (configured < -1 || configured > kMaxRos2DomainId) {
+    throw std::invalid_argument("domain_id " + std::to_string(configured) +
+                                " is not a DDS domain: give 0 to " +
+                                std::to_string(kMaxRos2DomainId) + ", or -1 for ROS_DOMAIN_ID");
+  }
   if (configured >= 0) return configured;
   if (env_value == nullptr || *env_value == '\0') return 0;
   const std::string text = env_value;

@@ -47,8 +47,9 @@ struct JointTrajectoryPublishResult {
 /// (timeFromStart_ns), header.stamp 0 and frame_id "". Throws std::runtime_error naming the
 /// topic (ROS and DDS names), type, domain and CYCLONEDDS_URI when no subscriber appears within
 /// match_timeout_s ("is the controller active? ros2 control list_controllers"), or when the
-/// acknowledgement does not come within ack_timeout_s; std::invalid_argument for a bad topic name
-/// or timeout. Waits block the calling thread, bounded by the two timeouts.
+/// acknowledgement does not come within ack_timeout_s; std::invalid_argument for a bad topic name,
+/// timeout or domain (resolveRos2DomainId's message). Waits block the calling thread, bounded
+/// by the two timeouts.
 JointTrajectoryPublishResult publishJointTrajectory(const JointProgram& program,
                                                     const JointTrajectoryPublishConfig& config);
 
