@@ -18,11 +18,16 @@ namespace haptictwin {
 inline constexpr const char* kDefaultJointTrajectoryTopic =
     "/joint_trajectory_controller/joint_trajectory";
 
+/// The longest wait publishJointTrajectory accepts for a subscriber or an acknowledgement (s):
+/// an hour keeps its conversion to DDS's int64 ns far in range (3.6e12 ns). haptictwin-program's
+/// --ros2-match-timeout and --ros2-ack-timeout are bounded by it.
+inline constexpr double kMaxRos2Timeout_s = 3600.0;
+
 struct JointTrajectoryPublishConfig {
   std::string topic = kDefaultJointTrajectoryTopic;  ///< ROS 2 name (checkRos2TopicName)
   int domain_id = -1;                ///< 0..232; -1: ROS_DOMAIN_ID (resolveRos2DomainId)
-  double match_timeout_s = 10.0;     ///< s: how long to wait for a subscriber (> 0)
-  double ack_timeout_s = 10.0;       ///< s: how long to wait for its acknowledgement (> 0)
+  double match_timeout_s = 10.0;     ///< s: wait for a subscriber, (0, kMaxRos2Timeout_s]
+  double ack_timeout_s = 10.0;       ///< s: wait for its acknowledgement, (0, kMaxRos2Timeout_s]
   std::int64_t start_offset_ns = 0;  ///< time_from_start of the first point (timeFromStart_ns)
 };
 
@@ -42,8 +47,9 @@ struct JointTrajectoryPublishResult {
 /// (timeFromStart_ns), header.stamp 0 and frame_id "". Throws std::runtime_error naming the
 /// topic (ROS and DDS names), type, domain and CYCLONEDDS_URI when no subscriber appears within
 /// match_timeout_s ("is the controller active? ros2 control list_controllers"), or when the
-/// acknowledgement does not come within ack_timeout_s; std::invalid_argument for a bad topic name
-/// or timeout. Waits block the calling thread, bounded by the two timeouts.
+/// acknowledgement does not come within ack_timeout_s; std::invalid_argument for a bad topic name,
+/// timeout or domain (resolveRos2DomainId's message). Waits block the calling thread, bounded
+/// by the two timeouts.
 JointTrajectoryPublishResult publishJointTrajectory(const JointProgram& program,
                                                     const JointTrajectoryPublishConfig& config);
 
