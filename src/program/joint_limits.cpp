@@ -76,7 +76,7 @@ std::vector<ProgramJointLimit> resolveProgramLimits(const RobotModel& model,
     const auto it = yaml.joints.find(j.name);
     const JointLimitsYamlEntry* entry = it == yaml.joints.end() ? nullptr : &it->second;
     const std::string at = entry ? yaml.source + ":" + std::to_string(entry->line) : "";
-    const char* unit = j.type == JointType::kPrismatic ? "m/s" : "rad/s";
+    const char* unit = velocityUnit(j.type);
     if (entry && j.type == JointType::kPrismatic &&
         (entry->max_velocity_in_degrees || entry->max_acceleration_in_degrees)) {
       const bool v = entry->max_velocity_in_degrees;
