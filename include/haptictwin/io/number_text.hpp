@@ -4,6 +4,7 @@
 #pragma once
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -30,6 +31,25 @@ inline std::string shortestText(double v) {
   }
   std::snprintf(buf, sizeof(buf), "%.*g", digits, v);
   return buf;
+}
+
+/// Longest text csvNumber() writes: std::to_chars' shortest form of a double is at most 24
+/// characters ("-2.2250738585072014e-308").
+inline constexpr std::size_t kMaxCsvNumberChars = 24;
+
+/// Writes exactly what std::to_chars(first, last, v) writes (shortest round trip: replays are
+/// bit-exact) and returns the end; [first, last) must hold kMaxCsvNumberChars. Whole numbers
+/// below 10000 in magnitude (limit states, step statuses, zeros: a fifth of a trajectory's cells)
+/// skip the general algorithm: their fixed form is their shortest, as to_chars would choose.
+inline char* csvNumber(char* first, char* last, double v) noexcept {
+  if (v > -1e4 && v < 1e4) {  // false for NaN
+    const int whole = static_cast<int>(v);
+    // -0.0 equals 0 but is written "-0": the general path keeps it.
+    if (static_cast<double>(whole) == v && (whole != 0 || !std::signbit(v))) {
+      return std::to_chars(first, last, whole).ptr;
+    }
+  }
+  return std::to_chars(first, last, v).ptr;
 }
 
 }  // namespace haptictwin
