@@ -95,6 +95,10 @@ const OptionTable<BatchJob>& batchJobTable() {
                        "target paths: run on after the last target"),
         numberEntry<J>("waypoint-tolerance", HT_MEMBER(J, waypoint_tolerance), "rad or m",
                        "> 0: also write <stem>.waypoints.csv"),
+        countEntry<J, std::size_t>("output-every", HT_MEMBER(J, output_every), "steps",
+                                   "trajectory CSV: every N-th step and the last (the twin "
+                                   "still steps every dt)",
+                                   1, kMaxOutputEvery),
     };
     return concat(concat(concat(own, project(twinOptionTable(), &J::twin)),
                          project(operatorTable(), &J::hand)),
@@ -264,7 +268,8 @@ JobResult runBatchJob(const BatchJob& job, std::atomic<std::uint64_t>* steps_don
 
     // Every output is staged now, so that a bad path fails before the run.
     JobOutputs out = stageJobOutputs(job, r.notes);
-    JobRecording recording(twin, steps + 1, path_job, out.csv().stream(), out.waypoints != nullptr);
+    JobRecording recording(twin, steps + 1, path_job, out.csv().stream(), out.waypoints != nullptr,
+                           job.output_every);
     SessionSummary summary(twin);
     FailedStepWatch failures(twin);
     SessionLoopOptions loop_options;

@@ -20,6 +20,11 @@
 namespace haptictwin::app {
 
 enum class InputKind { kWrenchLog, kTargetPath };
+
+/// Largest output-every (steps): 1e6 steps is 17 min at 1 kHz, longer than a CSV whose rows are
+/// that far apart is useful for; a larger value is far more likely a slip of the keyboard. Any N
+/// at or above a job's steps already keeps only its first and last rows.
+inline constexpr std::size_t kMaxOutputEvery = 1000000;
 /// The manifest key `interpolation`: how a wrench log's samples are held (hold, linear).
 using Interpolation = WrenchLogInterpolation;
 
@@ -35,6 +40,9 @@ struct BatchJob {
   double dt_s = 1e-3;               ///< control period (s)
   double settle_s = 10.0;           ///< target paths: run on after the last target (s)
   double waypoint_tolerance = 0.0;  ///< > 0: also write <stem>.waypoints.csv (rad or m)
+  /// The trajectory CSV keeps every N-th step and the last (docs/batch.md, "--output-every"); the
+  /// twin still steps every dt, and the summary and the waypoints still see every step.
+  std::size_t output_every = 1;
   OperatorParameters hand;
   HapticRobotParameters robot;
   std::map<std::string, std::string> settings;  ///< every key = value given, for the sidecar

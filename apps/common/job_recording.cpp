@@ -15,12 +15,14 @@ constexpr std::size_t kChunkRows = 4096;
 }  // namespace
 
 JobRecording::JobRecording(const Twin& twin, std::size_t rows, bool record_actual_pose,
-                           std::ostream& csv, bool keep_q)
+                           std::ostream& csv, bool keep_q, std::size_t every)
     : twin_(twin),
       n_(static_cast<std::size_t>(twin.getModel().getNumJoints())),
       recorder_(twin.getModel(), std::min(rows, kChunkRows), record_actual_pose),
       csv_(csv),
-      keep_q_(keep_q) {
+      keep_q_(keep_q),
+      every_(std::max<std::size_t>(every, 1)),
+      last_row_(rows == 0 ? 0 : rows - 1) {
   writeTrajectoryCsvHeader(csv_, recorder_);
   if (keep_q_) {
     checkRecordingSize(rows, n_ + 1, "waypoint-tolerance (the q of every step)");
@@ -30,8 +32,11 @@ JobRecording::JobRecording(const Twin& twin, std::size_t rows, bool record_actua
 }
 
 void JobRecording::record(const Vector6d& wrench_F_H, const Eigen::Isometry3d* X_HF_actual) {
-  recorder_.record(twin_, wrench_F_H, X_HF_actual);
-  if (recorder_.isFull()) flush();
+  const std::size_t row = next_row_++;
+  if (row % every_ == 0 || row == last_row_) {  // the last: the final state is always kept
+    recorder_.record(twin_, wrench_F_H, X_HF_actual);
+    if (recorder_.isFull()) flush();
+  }
   if (keep_q_) {
     times_.push_back(twin_.getTime());
     for (std::size_t i = 0; i < n_; ++i) q_.push_back(twin_.getQ()[static_cast<int>(i)]);

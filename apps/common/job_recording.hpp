@@ -16,12 +16,14 @@ class JobRecording {
   /// Writes the CSV header to `csv` now. `rows`: the rows the job will record (its steps + 1);
   /// `record_actual_pose`: the haptic robot's flange pose is a column (target paths).
   /// `keep_q`: keep every step's q for writeWaypoints() (bounded by kMaxRecordingBytes: throws
-  /// std::invalid_argument beyond it).
+  /// std::invalid_argument beyond it). `every` (>= 1): the CSV keeps rows 0, every, 2 every, ...
+  /// and the last of the `rows` (--output-every); the kept q are every row's.
   JobRecording(const Twin& twin, std::size_t rows, bool record_actual_pose, std::ostream& csv,
-               bool keep_q);
+               bool keep_q, std::size_t every = 1);
 
   /// Records the twin's state after a step that received wrench_F_H (N, N m), and the haptic
-  /// robot's flange pose in H when recorded. Writes a chunk to the CSV when one is full.
+  /// robot's flange pose in H when recorded: the CSV row only when it is one the CSV keeps.
+  /// Writes a chunk to the CSV when one is full.
   void record(const Vector6d& wrench_F_H, const Eigen::Isometry3d* X_HF_actual = nullptr);
 
   /// Writes the rows not yet written.
@@ -36,6 +38,7 @@ class JobRecording {
   TrajectoryRecorder recorder_;
   std::ostream& csv_;
   bool keep_q_;
+  std::size_t every_, last_row_, next_row_ = 0;
   std::vector<double> times_, q_;
 };
 
