@@ -40,3 +40,8 @@ if(TARGET haptictwin-node)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_ros2_latency.sh $<TARGET_FILE_DIR:haptictwin-node>
     DEPENDS haptictwin-node haptictwin-ros2-peer USES_TERMINAL)
 endif()
+
+# The cycle under callgrind, stage by stage (bench/profile_cycle.sh; docs/performance.md).
+add_executable(haptictwin-profile-cycle profile_cycle.cpp)
+target_link_libraries(haptictwin-profile-cycle PRIVATE haptictwin)
+target_compile_options(haptictwin-profile-cycle PRIVATE ${HAPTICTWIN_WARNINGS})
