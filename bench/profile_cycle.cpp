@@ -4,14 +4,17 @@
 // prints instructions per step, inclusive, per stage (docs/performance.md, "profile").
 //
 // Usage: haptictwin-profile-cycle MODEL free|limits [STEPS]
-// Free: the bench's zero-mean wrench (5 N, 0.2 N m, period 2 s). Limits: after 3 s of the push
-// (40, 0, -40, 0, 3, 0) N, N m (the UR16e: 10 N m about z, its wrist onto 2 pi), every measured
-// cycle keeps pushing; the program fails if no stop is held at the end.
+// Free: the bench's zero-mean wrench (5 N, 0.2 N m, period 2 s) from the home configuration.
+// Limits: as bench_engines, the first of its pushes that holds a stop from 3 s to 4 s, pushing on
+// from the state at 3 s. Either goes back to its start state every 1000 cycles (not counted) and
+// fails unless every 1000 end with no stop held (free) or with a stop held (limits).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "haptictwin/adapter.hpp"
 #include "haptictwin/engine/simbody_engine.hpp"
@@ -38,6 +41,22 @@ void cycle(Engine& e, const Vector6d& wrench_F_H, Eigen::Isometry3d& X_HF) {
   X_HF = calcX_HF_setpoint(I, e.getX_RE(), I);
 }
 
+// bench_engines' pushes (N, N m), in its order.
+std::vector<Vector6d> candidatePushes() {
+  std::vector<Vector6d> c(4);
+  c[0] << 40, 0, -40, 0, 3, 0;
+  c[1] << 0, 0, 0, 0, 0, 10;
+  c[2] << 0, 0, 0, 0, 10, 10;
+  c[3] << 60, 60, 60, 5, 5, 5;
+  return c;
+}
+
+int countHeld(const Engine& e) {
+  int n = 0;
+  for (LimitState s : e.getLimitStates()) n += s != LimitState::kFree;
+  return n;
+}
+
 // The measured cycles (the callgrind toggle); noinline keeps the symbol.
 __attribute__((noinline)) void runCycles(Engine& e, bool free, const Vector6d& push, int steps,
                                          Eigen::Isometry3d& X_HF) {
@@ -58,20 +77,37 @@ int main(int argc, char** argv) {
   auto engine = makeSimbodyEngine(model, TwinParameters{});
   engine->setState(0.0, getHomeConfiguration(getBuiltinModel(name), *model),
                    Eigen::VectorXd::Zero(model->getNumJoints()));
-  Vector6d push;
-  if (name == "ur16e") {
-    push << 0, 0, 0, 0, 0, 10;
-  } else {
-    push << 40, 0, -40, 0, 3, 0;
-  }
+  const double t0 = engine->getTime();
+  const Eigen::VectorXd q0 = engine->getQ(), qd0 = engine->getQd();
   Eigen::Isometry3d X_HF = Eigen::Isometry3d::Identity();
+  Vector6d push = Vector6d::Zero();
   if (!free) {
-    for (int k = 0; k < 3000; ++k) cycle(*engine, push, X_HF);
+    bool found = false;
+    for (const Vector6d& p : candidatePushes()) {
+      engine->setState(t0, q0, qd0);
+      for (int k = 0; k < 3000; ++k) cycle(*engine, p, X_HF);
+      const double t = engine->getTime();
+      const Eigen::VectorXd q = engine->getQ(), qd = engine->getQd();
+      for (int k = 0; k < 1000; ++k) cycle(*engine, p, X_HF);
+      if (countHeld(*engine) > 0) {
+        engine->setState(t, q, qd);
+        push = p;
+        found = true;
+        break;
+      }
+    }
+    if (!found) return 1;
   }
-  runCycles(*engine, free, push, steps, X_HF);
-  int held = 0;
-  for (LimitState s : engine->getLimitStates()) held += s != LimitState::kFree;
+  const double t = engine->getTime();
+  const Eigen::VectorXd q = engine->getQ(), qd = engine->getQd();
+  bool held_throughout = true;
+  for (int done = 0; done < steps; done += 1000) {
+    if (done > 0) engine->setState(t, q, qd);
+    runCycles(*engine, free, push, std::min(1000, steps - done), X_HF);
+    held_throughout = held_throughout && (countHeld(*engine) > 0) != free;
+  }
+  const int held = countHeld(*engine);
   std::printf("%s %s: %d steps, stops held at the end: %d, q0 %.17g, x_HF %.17g\n", name.c_str(),
               free ? "free" : "limits", steps, held, engine->getQ()[0], X_HF.translation().x());
-  return (free ? held == 0 : held > 0) ? 0 : 1;
+  return held_throughout ? 0 : 1;
 }

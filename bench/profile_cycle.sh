@@ -3,7 +3,7 @@
 # callgrind (exact and independent of the machine's load; docs/performance.md, "profile").
 # Usage: bench/profile_cycle.sh [BIN_DIR [STEPS [MODEL...]]]
 #   BIN_DIR: where haptictwin-profile-cycle is (default build/bin); STEPS: cycles counted
-#   (default 2000); MODELs: default all four built-in models, each free and with a stop held.
+#   (default 2000, in runs of 1000 from the same start); MODELs: default all four built-in models, each free and with a stop held.
 set -euo pipefail
 bin=${1:-build/bin}
 steps=${2:-2000}
