@@ -22,7 +22,7 @@ parts=(
   "  realize Position|MultibodySystemRep::realizePositionImpl("
   "  realize Velocity|MultibodySystemRep::realizeVelocityImpl("
   "  realize Dynamics|MultibodySystemRep::realizeDynamicsImpl("
-  "    TwinForces::calcForce|TwinForces::calcForce("
+  "    the twin's forces|Rep::realizeSubsystemDynamicsImpl("
   "  realize Acceleration|MultibodySystemRep::realizeAccelerationImpl("
   "multiplyByMInv|SimbodyMatterSubsystem::multiplyByMInv("
 )

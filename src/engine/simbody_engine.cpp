@@ -13,6 +13,7 @@
 #include "limit_state.hpp"
 #include "simbody_conversions.hpp"
 #include "stop_stepper.hpp"
+#include "twin_force_subsystem.hpp"
 
 #include "haptictwin/engine/simbody_engine.hpp"
 #include "haptictwin/errors.hpp"
@@ -32,53 +33,11 @@ Eigen::Isometry3d alignAxis(const Eigen::Vector3d& from, const Eigen::Vector3d& 
   return X;
 }
 
-// Everything the twin applies besides the limits, in one force element: viscous joint friction
-// (eq. 9), isotropic Cartesian friction at E (eq. 10-11, as a force and torque on the end body,
-// which is exactly J^T D J qd) and the driving wrench at E (eq. 7, as a force at E and a torque).
-class TwinForces : public SimTK::Force::Custom::Implementation {
- public:
-  TwinForces(std::vector<SimTK::MobilizedBody> bodies, const SimTK::Vec3& p_CE,
-             const TwinParameters& params)
-      : bodies_(std::move(bodies)),
-        p_CE_(p_CE),
-        d_joint_(params.d_joint),
-        d_p_(params.d_cart_p_Nspm),
-        d_theta_(params.d_cart_theta_Nmsprad) {}
-
-  void setWrench_E_R(const Vector6d& w) {
-    f_E_R_ = SimTK::Vec3(w[0], w[1], w[2]);
-    m_E_R_ = SimTK::Vec3(w[3], w[4], w[5]);
-  }
-
-  void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
-                 SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector& mobilityForces) const override {
-    for (const SimTK::MobilizedBody& b : bodies_) {
-      b.applyOneMobilityForce(s, SimTK::MobilizerUIndex(0), -d_joint_ * b.getOneU(s, 0),
-                              mobilityForces);
-    }
-    const SimTK::MobilizedBody& end = bodies_.back();
-    const SimTK::Vec3 v_RE = end.findStationVelocityInGround(s, p_CE_);
-    const SimTK::Vec3 w_RE = end.getBodyAngularVelocity(s);
-    end.applyForceToBodyPoint(s, p_CE_, f_E_R_ - d_p_ * v_RE, bodyForces);
-    end.applyBodyTorque(s, m_E_R_ - d_theta_ * w_RE, bodyForces);
-  }
-
-  SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
-  bool dependsOnlyOnPositions() const override { return false; }
-
- private:
-  std::vector<SimTK::MobilizedBody> bodies_;
-  SimTK::Vec3 p_CE_;
-  double d_joint_, d_p_, d_theta_;
-  SimTK::Vec3 f_E_R_{0, 0, 0};
-  SimTK::Vec3 m_E_R_{0, 0, 0};
-};
-
 class SimbodyEngine final : public detail::EngineBase {
  public:
   SimbodyEngine(std::shared_ptr<const RobotModel> model, const TwinParameters& params,
                 const SimbodySolverOptions& solver)
-      : EngineBase(std::move(model), params), solver_(solver), matter_(system_), forces_(system_) {
+      : EngineBase(std::move(model), params), solver_(solver), matter_(system_) {
     buildSystem();
     setState(0.0, model_->getDefaultConfiguration(), Eigen::VectorXd::Zero(n_));
     // On a scratch State: setting q there costs a realization, a full setState() ten times more.
@@ -154,7 +113,8 @@ class SimbodyEngine final : public detail::EngineBase {
   void takeStep(double dt_s, const Vector6d& wrench_E_R) noexcept override {
     guard_.save(clock_, q_, qd_, X_RE_);
     try {
-      forces_impl_->setWrench_E_R(wrench_E_R);
+      forces_->setWrench_E_R(SimTK::Vec3(wrench_E_R[0], wrench_E_R[1], wrench_E_R[2]),
+                             SimTK::Vec3(wrench_E_R[3], wrench_E_R[4], wrench_E_R[5]));
       SimTK::State& s = updState();
       // Dynamics may be realized with the previous wrench; force a re-evaluation.
       s.invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
@@ -239,8 +199,7 @@ class SimbodyEngine final : public detail::EngineBase {
     }
     p_CE_ = toVec3(model_->getX_CE().translation());
     X_CE_ = toTransform(model_->getX_CE());
-    forces_impl_ = new TwinForces(bodies_, p_CE_, params_);
-    SimTK::Force::Custom(forces_, forces_impl_);  // the subsystem owns it
+    forces_ = std::make_unique<detail::TwinForceSubsystem>(system_, bodies_, p_CE_, params_);
     system_.realizeTopology();
 
     SimTK::State s = system_.getDefaultState();
@@ -336,13 +295,12 @@ class SimbodyEngine final : public detail::EngineBase {
   SimbodySolverOptions solver_;
   SimTK::MultibodySystem system_;
   SimTK::SimbodyMatterSubsystem matter_;
-  SimTK::GeneralForceSubsystem forces_;
+  std::unique_ptr<detail::TwinForceSubsystem> forces_;  // a handle: system_ owns the subsystem
   std::vector<SimTK::MobilizedBody> bodies_;
   std::vector<SimTK::QIndex> q_index_;
   std::vector<SimTK::UIndex> u_index_;
   SimTK::Vec3 p_CE_;
   SimTK::Transform X_CE_;
-  TwinForces* forces_impl_ = nullptr;
   // Exactly one of the two steps the state: ours (with state_) or Simbody's (owns its state).
   std::unique_ptr<detail::StopStepper> stop_stepper_;
   SimTK::State state_;
