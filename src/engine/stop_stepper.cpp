@@ -1,6 +1,7 @@
 #include "stop_stepper.hpp"
 
 #include <algorithm>
+#include <utility>
 
 #include "clamp_to_limits.hpp"
 
@@ -48,16 +49,21 @@ void StopStepper::prepare(SimTK::State& s) {
 int StopStepper::collectProximal(const SimTK::State& s) {
   const int m_max = static_cast<int>(proximal_stop_.size());
   int m = 0;
+  const SimTK::Vector& q = s.getQ();
   for (int k = 0; k < static_cast<int>(stops_.size()); ++k) {
     const JointStops& j = stops_[static_cast<size_t>(k)];
     // Both sides can be proximal only for a range within 2 tol; Simbody takes both then, too.
-    for (const SimTK::UnilateralContact* stop :
-         {static_cast<const SimTK::UnilateralContact*>(j.lower),
-          static_cast<const SimTK::UnilateralContact*>(j.upper)}) {
-      if (!stop->isProximal(s, contact_tol_)) continue;
+    // UnilateralContact::isProximal's test, sign * (q - position) <= tol, on the same doubles:
+    // the stops were built at these limits and nothing moves them. Asking the stops costs
+    // two MobilizedBody look-ups per stop (about 2300 instructions per cycle on the Panda).
+    const std::pair<const SimTK::UnilateralContact*, double> sides[] = {{j.lower, j.lower_limit},
+                                                                        {j.upper, j.upper_limit}};
+    for (const auto& [stop, limit] : sides) {
+      const double sign = stop->getSignConvention();
+      if (!(sign * (q[j.q] - limit) <= contact_tol_)) continue;
       if (m == m_max) return -1;
       proximal_stop_[static_cast<size_t>(m)] = k;
-      proximal_sign_[static_cast<size_t>(m)] = stop->getSignConvention();
+      proximal_sign_[static_cast<size_t>(m)] = sign;
       ++m;
     }
   }
