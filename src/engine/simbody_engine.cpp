@@ -1,8 +1,8 @@
 // The Simbody engine: the chain as a SimTK::MultibodySystem of Pin/Slider mobilizers carrying
-// the artificial inertia, joint limits as HardStopUpper/HardStopLower unilateral contacts, one
-// fixed step per control cycle, taken by our allocation-free StopStepper (the physics of
-// Simbody's SemiExplicitEulerTimeStepper, which remains selectable). See
-// docs/simbody-engine.md.
+// the artificial inertia, joint limits with the physics of HardStopUpper/HardStopLower unilateral
+// contacts, one fixed step per control cycle, taken by our allocation-free StopStepper (the
+// physics of Simbody's SemiExplicitEulerTimeStepper, which remains selectable and is the only
+// one that needs the HardStops in the system). See docs/simbody-engine.md.
 #include <Simbody.h>
 
 #include <cmath>
@@ -158,12 +158,8 @@ class SimbodyEngine final : public detail::EngineBase {
 
   void buildSystem() {
     const std::vector<BodyInertia> inertia = calcArtificialInertia(*model_, params_);
-    struct LimitedJoint {
-      int joint;
-      const SimTK::HardStopLower* lower;
-      const SimTK::HardStopUpper* upper;
-    };
-    std::vector<LimitedJoint> limited;  // the subsystem owns the stops
+    const bool stop_stepper = solver_.stepper == SimbodySolverOptions::Stepper::kStopStepper;
+    std::vector<int> limited;  // joints with position limits
     SimTK::MobilizedBody parent = matter_.Ground();
     for (int i = 0; i < n_; ++i) {
       const Joint& j = model_->getJoint(i);
@@ -186,13 +182,15 @@ class SimbodyEngine final : public detail::EngineBase {
       SimTK::MobilizedBody mobod =
           prismatic ? SimTK::MobilizedBody(SimTK::MobilizedBody::Slider(parent, X_PF, body, X_BM))
                     : SimTK::MobilizedBody(SimTK::MobilizedBody::Pin(parent, X_PF, body, X_BM));
-      if (j.hasPositionLimits()) {
+      if (j.hasPositionLimits()) limited.push_back(i);
+      // Simbody's stepper needs the limits as HardStops. Ours treats them itself, and their
+      // (never enabled) constraints would cost Simbody's constraint loops in every stage.
+      if (j.hasPositionLimits() && !stop_stepper) {
         // Restitution 0: the compression phase only, no rebound (paper eq. 20-22).
-        auto* upper = new SimTK::HardStopUpper(mobod, SimTK::MobilizerQIndex(0), j.upper, 0.0);
-        auto* lower = new SimTK::HardStopLower(mobod, SimTK::MobilizerQIndex(0), j.lower, 0.0);
-        matter_.adoptUnilateralContact(upper);  // the subsystem owns them
-        matter_.adoptUnilateralContact(lower);
-        limited.push_back({i, lower, upper});
+        matter_.adoptUnilateralContact(  // the subsystem owns them
+            new SimTK::HardStopUpper(mobod, SimTK::MobilizerQIndex(0), j.upper, 0.0));
+        matter_.adoptUnilateralContact(
+            new SimTK::HardStopLower(mobod, SimTK::MobilizerQIndex(0), j.lower, 0.0));
       }
       bodies_.push_back(mobod);
       parent = mobod;
@@ -211,12 +209,12 @@ class SimbodyEngine final : public detail::EngineBase {
       coordinates.push_back({q_index_.back(), u_index_.back()});
     }
 
-    if (solver_.stepper == SimbodySolverOptions::Stepper::kStopStepper) {
+    if (stop_stepper) {
       std::vector<detail::JointStops> stops;
-      for (const LimitedJoint& l : limited) {
-        const size_t i = static_cast<size_t>(l.joint);
-        const Joint& j = model_->getJoint(l.joint);
-        stops.push_back({q_index_[i], u_index_[i], l.lower, l.upper, j.lower, j.upper});
+      for (const int i : limited) {
+        const Joint& j = model_->getJoint(i);
+        stops.push_back(
+            {q_index_[static_cast<size_t>(i)], u_index_[static_cast<size_t>(i)], j.lower, j.upper});
       }
       stop_stepper_ = std::make_unique<detail::StopStepper>(
           system_, std::move(coordinates), std::move(stops), params_.limit_contact_tolerance);

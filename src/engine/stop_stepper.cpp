@@ -53,13 +53,9 @@ int StopStepper::collectProximal(const SimTK::State& s) {
   for (int k = 0; k < static_cast<int>(stops_.size()); ++k) {
     const JointStops& j = stops_[static_cast<size_t>(k)];
     // Both sides can be proximal only for a range within 2 tol; Simbody takes both then, too.
-    // UnilateralContact::isProximal's test, sign * (q - position) <= tol, on the same doubles:
-    // the stops were built at these limits and nothing moves them. Asking the stops costs
-    // two MobilizedBody look-ups per stop (about 2300 instructions per cycle on the Panda).
-    const std::pair<const SimTK::UnilateralContact*, double> sides[] = {{j.lower, j.lower_limit},
-                                                                        {j.upper, j.upper_limit}};
-    for (const auto& [stop, limit] : sides) {
-      const double sign = stop->getSignConvention();
+    // HardStopLower/Upper's isProximal: sign convention * (q - position) <= tol.
+    const std::pair<double, double> sides[] = {{1.0, j.lower_limit}, {-1.0, j.upper_limit}};
+    for (const auto& [sign, limit] : sides) {
       if (!(sign * (q[j.q] - limit) <= contact_tol_)) continue;
       if (m == m_max) return -1;
       proximal_stop_[static_cast<size_t>(m)] = k;

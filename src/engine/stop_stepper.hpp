@@ -7,10 +7,11 @@
 // Simbody's impulse solvers allocate their own work arrays). Here everything is sized once:
 //  - Simbody realizes the chain (Position, Velocity, Acceleration: forces, the articulated-body
 //    forward dynamics) and applies M^-1 (multiplyByMInv) into preallocated Vectors;
-//  - the HardStops say which stops are proximal (isProximal at the constraint tolerance) and
-//    give the sign convention; their constraints are never enabled: for a stop on a one-dof
-//    mobilizer the constraint row G is the unit row of its u, so G M^-1 G^T is read off the
-//    columns of M^-1 at the proximal joints;
+//  - a stop is proximal by HardStopLower/Upper's test (UnilateralContact::isProximal at the
+//    constraint tolerance: s (q - limit) <= tol, s = +1 lower, -1 upper), taken here: the system
+//    holds no HardStops, whose constraints Simbody would loop over in every stage although they
+//    are never enabled. For a stop on a one-dof mobilizer the constraint row G is the unit row
+//    of its u, so G M^-1 G^T is read off the columns of M^-1 at the proximal joints;
 //  - the velocity-level complementarity problems (impact, then the step's constraint impulse)
 //    are solved exactly by LcpSolver, the reference engine's allocation-free solver.
 // Per step of length h, with the proximal stops P (sign s = +1 lower, -1 upper), G their
@@ -38,13 +39,10 @@ struct JointCoordinate {
   SimTK::UIndex u;
 };
 
-/// One limited joint: its coordinate and speed in the State and its two HardStops (owned by the
-/// matter subsystem).
+/// One limited joint: its coordinate and speed in the State and its two stops.
 struct JointStops {
   SimTK::QIndex q;
   SimTK::UIndex u;
-  const SimTK::HardStopLower* lower = nullptr;
-  const SimTK::HardStopUpper* upper = nullptr;
   double lower_limit = 0.0, upper_limit = 0.0;  // rad or m, the stops' positions
 };
 
