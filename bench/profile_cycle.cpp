@@ -107,7 +107,10 @@ int main(int argc, char** argv) {
     held_throughout = held_throughout && (countHeld(*engine) > 0) != free;
   }
   const int held = countHeld(*engine);
-  std::printf("%s %s: %d steps, stops held at the end: %d, q0 %.17g, x_HF %.17g\n", name.c_str(),
-              free ? "free" : "limits", steps, held, engine->getQ()[0], X_HF.translation().x());
+  std::printf(
+      "%s %s: %d steps, stops held at the end: %d, failed steps %llu, q0 %.17g, x_HF %.17g\n",
+      name.c_str(), free ? "free" : "limits", steps, held,
+      static_cast<unsigned long long>(engine->getNumFailedSteps()), engine->getQ()[0],
+      X_HF.translation().x());
   return held_throughout ? 0 : 1;
 }
