@@ -1,6 +1,7 @@
 #include "stop_stepper.hpp"
 
 #include <algorithm>
+#include <utility>
 
 #include "clamp_to_limits.hpp"
 
@@ -48,16 +49,17 @@ void StopStepper::prepare(SimTK::State& s) {
 int StopStepper::collectProximal(const SimTK::State& s) {
   const int m_max = static_cast<int>(proximal_stop_.size());
   int m = 0;
+  const SimTK::Vector& q = s.getQ();
   for (int k = 0; k < static_cast<int>(stops_.size()); ++k) {
     const JointStops& j = stops_[static_cast<size_t>(k)];
     // Both sides can be proximal only for a range within 2 tol; Simbody takes both then, too.
-    for (const SimTK::UnilateralContact* stop :
-         {static_cast<const SimTK::UnilateralContact*>(j.lower),
-          static_cast<const SimTK::UnilateralContact*>(j.upper)}) {
-      if (!stop->isProximal(s, contact_tol_)) continue;
+    // HardStopLower/Upper's isProximal: sign convention * (q - position) <= tol.
+    const std::pair<double, double> sides[] = {{1.0, j.lower_limit}, {-1.0, j.upper_limit}};
+    for (const auto& [sign, limit] : sides) {
+      if (!(sign * (q[j.q] - limit) <= contact_tol_)) continue;
       if (m == m_max) return -1;
       proximal_stop_[static_cast<size_t>(m)] = k;
-      proximal_sign_[static_cast<size_t>(m)] = stop->getSignConvention();
+      proximal_sign_[static_cast<size_t>(m)] = sign;
       ++m;
     }
   }
@@ -140,14 +142,15 @@ bool StopStepper::step(SimTK::State& s, double h) {
     if (!lcp_.solve(A_, v_.head(num_proximal_), p_.head(num_proximal_))) return false;
   }
 
+  // q first: its invalidation (back to Time) covers u's, which then costs nothing; u first
+  // would pop every subsystem's cache twice (about 1400 instructions per cycle on the Panda).
+  SimTK::Vector& q = s.updQ();
   SimTK::Vector& u = s.updU();
   for (int r = 0; r < nu_; ++r) u[r] += h * udot_[r];
   if (num_proximal_ > 0) addContactImpulse(s, p_);
 
   // Semi-explicit Euler: positions with the new velocities (Pin/Slider: qdot = u).
-  const SimTK::Vector& u_new = s.getU();
-  SimTK::Vector& q = s.updQ();
-  for (const JointCoordinate& c : coordinates_) q[c.q] += h * u_new[c.u];
+  for (const JointCoordinate& c : coordinates_) q[c.q] += h * u[c.u];
   for (const JointStops& j : stops_) q[j.q] = clampToLimits(q[j.q], j.lower_limit, j.upper_limit);
   system_.realize(s, SimTK::Stage::Position);
   return true;
