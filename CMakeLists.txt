@@ -66,6 +66,20 @@ foreach(_ht_dir IN ITEMS "${Simbody_INCLUDE_DIR}" "${Simbody_LIB_DIR}")
   endif()
 endforeach()
 message(STATUS "Simbody (Release build): ${Simbody_LIB_DIR}")
+# How libhaptictwin links Simbody (docs/perf-levers.md). install-deps builds static libraries
+# (PIC; with GCC, -flto -ffat-lto-objects): linked into libhaptictwin with their symbols kept
+# out of its interface, so the linker and optimiser may treat Simbody's code as ours. With
+# HAPTICTWIN_SIMBODY_LTO, the TUs that call Simbody are compiled with -flto and the library is
+# linked with LTO: Simbody's code is inlined into our engine. The fat objects also carry plain
+# code, so clang (tools/sanitize-and-fuzz.sh) and HAPTICTWIN_SIMBODY_LTO=OFF link them as usual.
+# A prefix with shared libraries only is linked as before.
+set(HAPTICTWIN_SIMBODY_LTO_DEFAULT OFF)
+if(Simbody_STATIC_LIBRARIES AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set(HAPTICTWIN_SIMBODY_LTO_DEFAULT ON)
+endif()
+option(HAPTICTWIN_SIMBODY_LTO "Link-time optimisation across Simbody and our engine (GCC)"
+       ${HAPTICTWIN_SIMBODY_LTO_DEFAULT})
+set(HAPTICTWIN_SIMBODY_EXPORTED OFF CACHE BOOL "Measurement only: keep static Simbody's symbols in libhaptictwin's interface")
 
 # --- Other dependencies (Debian packages) --------------------------------------------------------
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -97,6 +111,11 @@ haptictwin_embed_models("${HAPTICTWIN_BUILTIN_CPP}" ${HAPTICTWIN_MODEL_FILES})
 # --- Library -------------------------------------------------------------------------------------
 # Installed binaries find our own library and the Release Simbody without LD_LIBRARY_PATH.
 set(CMAKE_INSTALL_RPATH "$ORIGIN;$ORIGIN/../${CMAKE_INSTALL_LIBDIR};${Simbody_LIB_DIR}")
+if(Simbody_STATIC_LIBRARIES)
+  set(HAPTICTWIN_SIMBODY_LINK ${Simbody_STATIC_LIBRARIES})
+else()
+  set(HAPTICTWIN_SIMBODY_LINK ${Simbody_LIBRARIES})
+endif()
 add_library(haptictwin SHARED
   src/adapter.cpp
   src/twin.cpp
@@ -180,7 +199,7 @@ target_include_directories(haptictwin PUBLIC
 find_package(Threads REQUIRED)
 target_link_libraries(haptictwin
   PUBLIC Eigen3::Eigen Threads::Threads nlohmann_json::nlohmann_json
-  PRIVATE ${Simbody_LIBRARIES} PkgConfig::URDFDOM PkgConfig::TINYXML PkgConfig::CONSOLE_BRIDGE
+  PRIVATE ${HAPTICTWIN_SIMBODY_LINK} PkgConfig::URDFDOM PkgConfig::TINYXML PkgConfig::CONSOLE_BRIDGE
           PkgConfig::KDL PkgConfig::ASSIMP Boost::headers OpenSSL::Crypto yaml-cpp)
 # Where meshes and the built browser view are found without options: the source tree first,
 # then the install prefix.
@@ -189,6 +208,21 @@ set_property(SOURCE src/visual/visual_model.cpp APPEND PROPERTY COMPILE_DEFINITI
 set_property(SOURCE src/visual/twin_viewer.cpp APPEND PROPERTY COMPILE_DEFINITIONS
   HAPTICTWIN_DEFAULT_WEB_DIRS="${CMAKE_SOURCE_DIR}/web/dist:${CMAKE_INSTALL_FULL_DATADIR}/haptictwin/web")
 target_include_directories(haptictwin SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
+if(Simbody_STATIC_LIBRARIES)
+  if(NOT HAPTICTWIN_SIMBODY_EXPORTED)
+    target_link_options(haptictwin PRIVATE
+      "LINKER:--exclude-libs,libSimTKcommon.a:libSimTKmath.a:libSimTKsimbody.a")
+  endif()
+  if(HAPTICTWIN_SIMBODY_LTO)
+    if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      message(FATAL_ERROR "HAPTICTWIN_SIMBODY_LTO needs GCC: install-deps' objects carry GCC's "
+                          "LTO bytecode (configure with -DHAPTICTWIN_SIMBODY_LTO=OFF)")
+    endif()
+    set_property(SOURCE src/engine/simbody_engine.cpp src/engine/stop_stepper.cpp APPEND PROPERTY
+      COMPILE_OPTIONS -flto=auto -fno-fat-lto-objects)
+    target_link_options(haptictwin PRIVATE -flto=auto)
+  endif()
+endif()
 target_include_directories(haptictwin PRIVATE ${CMAKE_SOURCE_DIR}/src/model)
 target_compile_options(haptictwin PRIVATE ${HAPTICTWIN_WARNINGS})
 set_target_properties(haptictwin PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)

@@ -40,3 +40,8 @@ if(TARGET haptictwin-node)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_ros2_latency.sh $<TARGET_FILE_DIR:haptictwin-node>
     DEPENDS haptictwin-node haptictwin-ros2-peer USES_TERMINAL)
 endif()
+
+# A fixed run of Simbody engine steps for callgrind's instruction counts (docs/performance.md).
+add_executable(haptictwin-step-profile step_profile.cpp)
+target_link_libraries(haptictwin-step-profile PRIVATE haptictwin)
+target_compile_options(haptictwin-step-profile PRIVATE ${HAPTICTWIN_WARNINGS})

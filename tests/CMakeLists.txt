@@ -85,6 +85,10 @@ endforeach()
 target_compile_definitions(test_simbody_release PRIVATE
   HAPTICTWIN_SIMBODY_PREFIX="${HAPTICTWIN_SIMBODY_PREFIX}")
 target_link_libraries(test_simbody_release PRIVATE ${CMAKE_DL_LIBS})
+if(Simbody_STATIC_LIBRARIES)
+  target_compile_definitions(test_simbody_release PRIVATE HAPTICTWIN_SIMBODY_STATIC)
+  target_link_libraries(test_simbody_release PRIVATE ${Simbody_STATIC_LIBRARIES})
+endif()
 
 # Re-measures the impulse-solver table of docs/simbody-engine.md (not a test: it only reports).
 add_executable(haptictwin-solver-sweep ${CMAKE_SOURCE_DIR}/tools/solver_sweep.cpp)

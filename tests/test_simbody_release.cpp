@@ -7,8 +7,13 @@
 //   never runs that code, so the stdout check steps with Simbody's own stepper.
 // A third check says where the libraries were loaded from: a copy under the configured prefix,
 // which carries tools/install-deps.sh's marker, and not e.g. a system copy via LD_LIBRARY_PATH.
+// With Simbody's static libraries (HAPTICTWIN_SIMBODY_STATIC), libhaptictwin holds Simbody's code
+// with its symbols hidden: this test then links the same archives (whose paths CMake checked to
+// be under the prefix), asks their About functions, and checks that no Simbody shared library
+// is loaded.
 #include <dlfcn.h>
 #include <gtest/gtest.h>
+#include <link.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -54,6 +59,32 @@ std::string captureStdout(const Run& run) {
   return test::readFile(path);
 }
 
+#ifdef HAPTICTWIN_SIMBODY_STATIC
+extern "C" {
+void SimTK_about_SimTKcommon(const char* key, int maxlen, char* value);
+void SimTK_about_simmath(const char* key, int maxlen, char* value);
+void SimTK_about_simbody(const char* key, int maxlen, char* value);
+}
+
+TEST(SimbodyRelease, TheLinkedSimbodyArchivesWereCompiledWithNdebug) {
+  EXPECT_TRUE(fs::exists(fs::canonical(HAPTICTWIN_SIMBODY_PREFIX) / ".haptictwin-release-build"));
+  for (const AboutFunction about :
+       {&SimTK_about_SimTKcommon, &SimTK_about_simmath, &SimTK_about_simbody}) {
+    char debug[32] = {};
+    about("debug", sizeof(debug), debug);
+    EXPECT_STREQ(debug, "release");
+  }
+  std::string loaded;
+  ::dl_iterate_phdr(
+      [](dl_phdr_info* info, size_t, void* names) {
+        const std::string name = info->dlpi_name;
+        if (name.find("libSimTK") != std::string::npos) *static_cast<std::string*>(names) += name;
+        return 0;
+      },
+      &loaded);
+  EXPECT_EQ(loaded, "") << "a Simbody shared library is loaded beside the static one";
+}
+#else
 TEST(SimbodyRelease, EveryLoadedSimbodyLibraryWasCompiledWithNdebug) {
   // libhaptictwin links the three libraries, so they are loaded before main(). Ask them before
   // building any engine: code compiled with NDEBUG crashes against Debian's build (Simbody's
@@ -74,6 +105,8 @@ TEST(SimbodyRelease, EveryLoadedSimbodyLibraryWasCompiledWithNdebug) {
     EXPECT_TRUE(end == prefix.end()) << name << " comes from " << library << ", outside " << prefix;
   }
 }
+
+#endif
 
 // A joint pushed into its limit for 200 steps with stdout redirected to a file, which must stay
 // empty. Both steppers: kSemiExplicitEuler is the one Debian's build prints from.
