@@ -79,7 +79,6 @@ if(Simbody_STATIC_LIBRARIES AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
 endif()
 option(HAPTICTWIN_SIMBODY_LTO "Link-time optimisation across Simbody and our engine (GCC)"
        ${HAPTICTWIN_SIMBODY_LTO_DEFAULT})
-set(HAPTICTWIN_SIMBODY_EXPORTED OFF CACHE BOOL "Measurement only: keep static Simbody's symbols in libhaptictwin's interface")
 
 # --- Other dependencies (Debian packages) --------------------------------------------------------
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -209,10 +208,9 @@ set_property(SOURCE src/visual/twin_viewer.cpp APPEND PROPERTY COMPILE_DEFINITIO
   HAPTICTWIN_DEFAULT_WEB_DIRS="${CMAKE_SOURCE_DIR}/web/dist:${CMAKE_INSTALL_FULL_DATADIR}/haptictwin/web")
 target_include_directories(haptictwin SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
 if(Simbody_STATIC_LIBRARIES)
-  if(NOT HAPTICTWIN_SIMBODY_EXPORTED)
-    target_link_options(haptictwin PRIVATE
-      "LINKER:--exclude-libs,libSimTKcommon.a:libSimTKmath.a:libSimTKsimbody.a")
-  endif()
+  # Simbody's archives are the only static libraries in libhaptictwin: none of their symbols
+  # is exported (calls stay direct, and LTO sees the whole of what it may optimise).
+  target_link_options(haptictwin PRIVATE "LINKER:--exclude-libs,ALL")
   if(HAPTICTWIN_SIMBODY_LTO)
     if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
       message(FATAL_ERROR "HAPTICTWIN_SIMBODY_LTO needs GCC: install-deps' objects carry GCC's "

@@ -2,9 +2,11 @@
 // (docs/performance.md, "Profile"): instructions per step are exact and load-independent, where
 // bench_engines' wall-clock ratios are not.
 //
-//   valgrind --tool=callgrind --toggle-collect='*SimbodyEngine::step*' \
+//   valgrind --tool=callgrind --toggle-collect='*EngineBase::step*'
 //     build/bin/haptictwin-step-profile panda limits 8000
 //
+// (EngineBase::step: the engine's step with its finite-state guard, the one call per cycle that
+// no link-time optimisation can inline into this program.)//
 // prints the steps taken and the final state; callgrind's collected instructions / steps =
 // instructions per step. Scenarios as in bench_engines: "free" is its zero-mean wrench at the
 // flange (5 N, 0.2 N m, period 2 s), "limits" the constant push (40, 0, -40, 0, 3, 0) that holds a
