@@ -67,12 +67,13 @@ foreach(_ht_dir IN ITEMS "${Simbody_INCLUDE_DIR}" "${Simbody_LIB_DIR}")
 endforeach()
 message(STATUS "Simbody (Release build): ${Simbody_LIB_DIR}")
 # How libhaptictwin links Simbody (docs/perf-levers.md). install-deps builds static libraries
-# (PIC; with GCC, -flto -ffat-lto-objects): linked into libhaptictwin with their symbols kept
-# out of its interface, so the linker and optimiser may treat Simbody's code as ours. With
-# HAPTICTWIN_SIMBODY_LTO, the TUs that call Simbody are compiled with -flto and the library is
-# linked with LTO: Simbody's code is inlined into our engine. The fat objects also carry plain
-# code, so clang (tools/sanitize-and-fuzz.sh) and HAPTICTWIN_SIMBODY_LTO=OFF link them as usual.
-# A prefix with shared libraries only is linked as before.
+# (PIC; the cycle's sources also as GCC LTO bytecode, patch 0004): linked into libhaptictwin with
+# their symbols kept out of its interface, so the linker and optimiser may treat Simbody's code
+# as ours. With HAPTICTWIN_SIMBODY_LTO, our two engine TUs are compiled with -flto and the library
+# is linked with LTO: Simbody's code is inlined into our engine (about a minute of CPU per link of
+# libhaptictwin; OFF for a faster edit-build loop). The fat objects also carry plain code, so
+# clang (tools/sanitize-and-fuzz.sh) and HAPTICTWIN_SIMBODY_LTO=OFF link them as usual. A prefix
+# with shared libraries only is linked as before.
 set(HAPTICTWIN_SIMBODY_LTO_DEFAULT OFF)
 if(Simbody_STATIC_LIBRARIES AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   set(HAPTICTWIN_SIMBODY_LTO_DEFAULT ON)

@@ -105,14 +105,15 @@ fi
 # --- 3. Simbody 3.7 Release build ---------------------------------------------------------------
 # Our patches to Simbody's source (tools/simbody-patches/, docs/performance.md): 0001 removes
 # the heap allocations of the calls our stepper makes each cycle, 0002 builds Release at -O3.
-# Static libraries only, position-independent (they go into our shared libhaptictwin), compiled
-# with GCC's -flto -ffat-lto-objects: our CMake links them with link-time optimisation across
-# Simbody and our engine, and clang (tools/sanitize-and-fuzz.sh) links their plain code
+# 0004 compiles the sources of a control cycle's work with GCC's -flto -ffat-lto-objects. Static
+# libraries only, position-independent (they go into our shared libhaptictwin); gcc-ar and
+# gcc-ranlib index the LTO objects. Our CMake links them with link-time optimisation across
+# Simbody and our engine; clang (tools/sanitize-and-fuzz.sh) links their plain code
 # (docs/perf-levers.md).
 PATCH_DIR="$REPO_DIR/tools/simbody-patches"
 PATCHES_SHA=$(cat "$PATCH_DIR"/*.patch | sha256sum | cut -c1-16)
 # Bump when the way we build Simbody changes, so existing prefixes are rebuilt.
-SIMBODY_RECIPE="simbody-3.7 Release, static PIC -flto -ffat-lto-objects, recipe 4, patches $PATCHES_SHA"
+SIMBODY_RECIPE="simbody-3.7 Release, static PIC, gcc-ar, recipe 4, patches $PATCHES_SHA"
 
 simbody_ok() {
   grep -qxF "$SIMBODY_RECIPE" "$SIMBODY_PREFIX/.haptictwin-release-build" 2>/dev/null &&
@@ -180,7 +181,6 @@ cmake -S "$SRC_DIR" -B "$BUILD_ROOT/build" \
   -DBUILD_EXAMPLES=OFF -DBUILD_TESTING=OFF -DBUILD_TESTS_AND_EXAMPLES_STATIC=OFF \
   -DBUILD_TESTS_AND_EXAMPLES_SHARED=OFF -DBUILD_STATIC_LIBRARIES=ON \
   -DBUILD_DYNAMIC_LIBRARIES=OFF -DCMAKE_POSITION_INDEPENDENT_CODE=ON \
-  -DCMAKE_C_FLAGS="-flto=auto -ffat-lto-objects" -DCMAKE_CXX_FLAGS="-flto=auto -ffat-lto-objects" \
   -DCMAKE_AR="$(command -v gcc-ar)" -DCMAKE_RANLIB="$(command -v gcc-ranlib)" \
   -DBUILD_VISUALIZER=ON -DINSTALL_DOCS=OFF >"$BUILD_ROOT/configure.log" 2>&1 || {
   tail -n 40 "$BUILD_ROOT/configure.log" >&2
