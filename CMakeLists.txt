@@ -66,13 +66,13 @@ foreach(_ht_dir IN ITEMS "${Simbody_INCLUDE_DIR}" "${Simbody_LIB_DIR}")
   endif()
 endforeach()
 message(STATUS "Simbody (Release build): ${Simbody_LIB_DIR}")
-# How libhaptictwin links Simbody (docs/perf-levers.md). install-deps builds static libraries
+# How libhaptictwin links Simbody (docs/performance.md, "Build and link"). install-deps builds static libraries
 # (PIC; the cycle's sources also as GCC LTO bytecode, patch 0004): linked into libhaptictwin with
 # their symbols kept out of its interface, so the linker and optimiser may treat Simbody's code
 # as ours. With HAPTICTWIN_SIMBODY_LTO, our two engine TUs are compiled with -flto and the library
 # is linked with LTO: Simbody's code is inlined into our engine (about a minute of CPU per link of
-# libhaptictwin; OFF for a faster edit-build loop). The fat objects also carry plain code, so
-# clang (tools/sanitize-and-fuzz.sh) and HAPTICTWIN_SIMBODY_LTO=OFF link them as usual. A prefix
+# libhaptictwin; OFF, which links with -fno-lto, for a faster edit-build loop). The fat objects
+# also carry plain code, so clang (tools/sanitize-and-fuzz.sh) and OFF link them as usual. A prefix
 # with shared libraries only is linked as before.
 set(HAPTICTWIN_SIMBODY_LTO_DEFAULT OFF)
 if(Simbody_STATIC_LIBRARIES AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
@@ -110,10 +110,12 @@ haptictwin_embed_models("${HAPTICTWIN_BUILTIN_CPP}" ${HAPTICTWIN_MODEL_FILES})
 
 # --- Library -------------------------------------------------------------------------------------
 # Installed binaries find our own library and the Release Simbody without LD_LIBRARY_PATH.
-set(CMAKE_INSTALL_RPATH "$ORIGIN;$ORIGIN/../${CMAKE_INSTALL_LIBDIR};${Simbody_LIB_DIR}")
+# (A static Simbody is inside libhaptictwin: its lib dir has nothing to load.)
 if(Simbody_STATIC_LIBRARIES)
+  set(CMAKE_INSTALL_RPATH "$ORIGIN;$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
   set(HAPTICTWIN_SIMBODY_LINK ${Simbody_STATIC_LIBRARIES})
 else()
+  set(CMAKE_INSTALL_RPATH "$ORIGIN;$ORIGIN/../${CMAKE_INSTALL_LIBDIR};${Simbody_LIB_DIR}")
   set(HAPTICTWIN_SIMBODY_LINK ${Simbody_LIBRARIES})
 endif()
 add_library(haptictwin SHARED
@@ -220,6 +222,9 @@ if(Simbody_STATIC_LIBRARIES)
     set_property(SOURCE src/engine/simbody_engine.cpp src/engine/stop_stepper.cpp APPEND PROPERTY
       COMPILE_OPTIONS -flto=auto -fno-fat-lto-objects)
     target_link_options(haptictwin PRIVATE -flto=auto)
+  elseif(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC runs its LTO step on any linked object carrying bytecode, fat or not, unless told.
+    target_link_options(haptictwin PRIVATE -fno-lto)
   endif()
 endif()
 target_include_directories(haptictwin PRIVATE ${CMAKE_SOURCE_DIR}/src/model)

@@ -88,6 +88,11 @@ target_link_libraries(test_simbody_release PRIVATE ${CMAKE_DL_LIBS})
 if(Simbody_STATIC_LIBRARIES)
   target_compile_definitions(test_simbody_release PRIVATE HAPTICTWIN_SIMBODY_STATIC)
   target_link_libraries(test_simbody_release PRIVATE ${Simbody_STATIC_LIBRARIES})
+  # It only asks the archives' About functions: no LTO step over their bytecode (GCC would run
+  # one on every fat object it links, unasked).
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_link_options(test_simbody_release PRIVATE -fno-lto)
+  endif()
 endif()
 
 # Re-measures the impulse-solver table of docs/simbody-engine.md (not a test: it only reports).

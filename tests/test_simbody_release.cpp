@@ -8,7 +8,8 @@
 // A third check says where the libraries were loaded from: a copy under the configured prefix,
 // which carries tools/install-deps.sh's marker, and not e.g. a system copy via LD_LIBRARY_PATH.
 // With Simbody's static libraries (HAPTICTWIN_SIMBODY_STATIC), libhaptictwin holds Simbody's code
-// with its symbols hidden: this test then links the same archives (whose paths CMake checked to
+// with its symbols hidden: this test then links its own copy of the same archives (the same
+// objects; their paths CMake checked to
 // be under the prefix), asks their About functions, and checks that no Simbody shared library
 // is loaded.
 #include <dlfcn.h>
@@ -34,8 +35,6 @@ namespace fs = std::filesystem;
 // extern "C" in every Simbody library: void SimTK_about_<lib>(const char* key, int maxlen,
 // char* value).
 using AboutFunction = void (*)(const char*, int, char*);
-constexpr const char* kAboutFunctions[] = {"SimTK_about_SimTKcommon", "SimTK_about_simmath",
-                                           "SimTK_about_simbody"};
 
 /// Everything `run` writes to stdout (the file descriptor, so printf and std::cout alike).
 template <class Run>
@@ -85,6 +84,9 @@ TEST(SimbodyRelease, TheLinkedSimbodyArchivesWereCompiledWithNdebug) {
   EXPECT_EQ(loaded, "") << "a Simbody shared library is loaded beside the static one";
 }
 #else
+constexpr const char* kAboutFunctions[] = {"SimTK_about_SimTKcommon", "SimTK_about_simmath",
+                                           "SimTK_about_simbody"};
+
 TEST(SimbodyRelease, EveryLoadedSimbodyLibraryWasCompiledWithNdebug) {
   // libhaptictwin links the three libraries, so they are loaded before main(). Ask them before
   // building any engine: code compiled with NDEBUG crashes against Debian's build (Simbody's

@@ -105,15 +105,16 @@ fi
 # --- 3. Simbody 3.7 Release build ---------------------------------------------------------------
 # Our patches to Simbody's source (tools/simbody-patches/, docs/performance.md): 0001 removes
 # the heap allocations of the calls our stepper makes each cycle, 0002 builds Release at -O3.
-# 0004 compiles the sources of a control cycle's work with GCC's -flto -ffat-lto-objects. Static
+# 0003 compiles the sources of a control cycle's work with GCC's -flto -ffat-lto-objects. Static
 # libraries only, position-independent (they go into our shared libhaptictwin); gcc-ar and
 # gcc-ranlib index the LTO objects. Our CMake links them with link-time optimisation across
 # Simbody and our engine; clang (tools/sanitize-and-fuzz.sh) links their plain code
-# (docs/perf-levers.md).
+# (docs/performance.md).
 PATCH_DIR="$REPO_DIR/tools/simbody-patches"
 PATCHES_SHA=$(cat "$PATCH_DIR"/*.patch | sha256sum | cut -c1-16)
 # Bump when the way we build Simbody changes, so existing prefixes are rebuilt.
-SIMBODY_RECIPE="simbody-3.7 Release, static PIC, gcc-ar, recipe 4, patches $PATCHES_SHA"
+# GCC's LTO bytecode is readable only by the GCC major version that wrote it: it is in the stamp.
+SIMBODY_RECIPE="simbody-3.7 Release, static PIC, gcc-ar, gcc $(gcc -dumpversion), recipe 4, patches $PATCHES_SHA"
 
 simbody_ok() {
   grep -qxF "$SIMBODY_RECIPE" "$SIMBODY_PREFIX/.haptictwin-release-build" 2>/dev/null &&
@@ -181,6 +182,7 @@ cmake -S "$SRC_DIR" -B "$BUILD_ROOT/build" \
   -DBUILD_EXAMPLES=OFF -DBUILD_TESTING=OFF -DBUILD_TESTS_AND_EXAMPLES_STATIC=OFF \
   -DBUILD_TESTS_AND_EXAMPLES_SHARED=OFF -DBUILD_STATIC_LIBRARIES=ON \
   -DBUILD_DYNAMIC_LIBRARIES=OFF -DCMAKE_POSITION_INDEPENDENT_CODE=ON \
+  -DCMAKE_C_COMPILER=gcc -DCMAKE_CXX_COMPILER=g++ \
   -DCMAKE_AR="$(command -v gcc-ar)" -DCMAKE_RANLIB="$(command -v gcc-ranlib)" \
   -DBUILD_VISUALIZER=ON -DINSTALL_DOCS=OFF >"$BUILD_ROOT/configure.log" 2>&1 || {
   tail -n 40 "$BUILD_ROOT/configure.log" >&2
@@ -192,6 +194,16 @@ cmake --build "$BUILD_ROOT/build" -j "$JOBS" >"$BUILD_ROOT/build.log" 2>&1 || {
   tail -n 40 "$BUILD_ROOT/build.log" >&2
   exit 1
 }
+# A prefix of ours from an older recipe may hold files this one does not install (recipe 3's
+# shared libSimTK*.so would still be found by a loader or by a CMake that looks for them): remove
+# Simbody's files there first. Only where our marker says we made the prefix.
+if [ -f "$SIMBODY_PREFIX/.haptictwin-release-build" ]; then
+  log "removing the previous Simbody build's files from $SIMBODY_PREFIX"
+  $SUDO rm -rf "$SIMBODY_PREFIX"/lib/libSimTK* "$SIMBODY_PREFIX"/lib/cmake/simbody \
+    "$SIMBODY_PREFIX"/lib/pkgconfig/simbody.pc "$SIMBODY_PREFIX"/include/simbody \
+    "$SIMBODY_PREFIX"/libexec/simbody "$SIMBODY_PREFIX"/share/doc/simbody \
+    "$SIMBODY_PREFIX/.haptictwin-release-build"
+fi
 $SUDO cmake --install "$BUILD_ROOT/build" >"$BUILD_ROOT/install.log" 2>&1 || {
   tail -n 40 "$BUILD_ROOT/install.log" >&2
   exit 1
