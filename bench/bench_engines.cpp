@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_scenarios.hpp"
 #include "haptictwin/adapter.hpp"
 #include "haptictwin/engine/engine.hpp"
 #include "haptictwin/engine/reference_engine.hpp"
@@ -42,7 +43,7 @@ namespace {
 using namespace haptictwin;
 using Clock = std::chrono::steady_clock;
 
-constexpr double kDt = 1e-3;  // s
+constexpr double kDt = bench::kBenchDt;  // s
 
 enum class Scenario { kFree, kLimits };
 const char* toString(Scenario s) {
@@ -69,11 +70,7 @@ class EngineRunner final : public CycleRunner {
     engine_->step(kDt, wrench_E_R);
     X_HF_ = calcX_HF_setpoint(X_HR_, engine_->getX_RE(), X_EF_);
   }
-  int countStopsEngaged() const override {
-    int n = 0;
-    for (LimitState s : engine_->getLimitStates()) n += s != LimitState::kFree;
-    return n;
-  }
+  int countStopsEngaged() const override { return bench::countStopsHeld(*engine_); }
   double getQ0() const override { return engine_->getQ()[0] + X_HF_.translation().x(); }
   void saveState() override {
     q_ = engine_->getQ();
@@ -122,17 +119,7 @@ struct ModelCase {
   Vector6d push;  // holds at least one joint on a limit (chosen below)
 };
 
-// Pushes tried in order; the first that, on the Simbody engine, holds a stop from 3 s to 4 s
-// is used.
-std::vector<Vector6d> candidatePushes() {
-  std::vector<Vector6d> c(4);
-  c[0] << 40, 0, -40, 0, 3, 0;
-  c[1] << 0, 0, 0, 0, 0, 10;  // the UR16e's wrist 3 onto its stop at 2 pi
-  c[2] << 0, 0, 0, 0, 10, 10;
-  c[3] << 60, 60, 60, 5, 5, 5;
-  return c;
-}
-
+// The push (bench_scenarios.hpp) that holds a stop from 3 s to 4 s on the Simbody engine.
 const ModelCase& getCase(const std::string& name) {
   static std::map<std::string, ModelCase> cases;
   auto it = cases.find(name);
@@ -140,35 +127,16 @@ const ModelCase& getCase(const std::string& name) {
   ModelCase c;
   c.model = std::make_shared<const RobotModel>(loadBuiltinModel(name));
   c.home = getHomeConfiguration(getBuiltinModel(name), *c.model);
-  c.push = candidatePushes().back();
-  for (const Vector6d& p : candidatePushes()) {
-    auto e = makeSimbodyEngine(c.model, TwinParameters{});
-    e->setState(0.0, c.home, Eigen::VectorXd::Zero(c.model->getNumJoints()));
-    EngineRunner r(std::move(e));
-    for (int k = 0; k < 3000; ++k) r.cycle(p);
-    bool held = true;
-    for (int k = 0; k < 1000 && held; ++k) {
-      r.cycle(p);
-      held = r.countStopsEngaged() > 0;
-    }
-    if (held) {
-      c.push = p;
-      break;
-    }
-  }
+  c.push = bench::findHoldingPush(c.model, c.home);
   return cases.emplace(name, c).first->second;
 }
 
-// Free motion: a zero-mean wrench (5 N, 0.2 N m, period 2 s) that moves every model around its
-// home configuration without reaching a limit.
+// Free motion (bench_scenarios.hpp), one period of the wrench, precomputed.
 const std::vector<Vector6d>& freeScript() {
   static const std::vector<Vector6d> script = [] {
-    std::vector<Vector6d> s(2000);
-    for (size_t k = 0; k < s.size(); ++k) {
-      const double a = std::sin(2.0 * M_PI * static_cast<double>(k) / 2000.0);
-      const double b = std::cos(2.0 * M_PI * static_cast<double>(k) / 2000.0);
-      s[k] << 5.0 * a, 5.0 * b, 3.0 * a, 0.2 * b, 0.2 * a, 0.2 * b;
-    }
+    std::vector<Vector6d> s(bench::kFreePeriodSteps);
+    for (int k = 0; k < bench::kFreePeriodSteps; ++k)
+      s[static_cast<size_t>(k)] = bench::freeWrench_F_H(k);
     return s;
   }();
   return script;

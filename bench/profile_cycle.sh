@@ -13,7 +13,7 @@ models=("$@")
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 
-# label|pattern of the demangled function (inclusive cost, matched at the end of its name)
+# label|a unique substring of the demangled function name (its inclusive cost; 0 if inlined away)
 parts=(
   "cycle (adapter + step)|runCycles("
   "Engine::step|EngineBase::step("
@@ -22,7 +22,7 @@ parts=(
   "  realize Position|MultibodySystemRep::realizePositionImpl("
   "  realize Velocity|MultibodySystemRep::realizeVelocityImpl("
   "  realize Dynamics|MultibodySystemRep::realizeDynamicsImpl("
-  "    the twin's forces|Rep::realizeSubsystemDynamicsImpl("
+  "    the twin's forces|TwinForceSubsystem::Rep::realizeSubsystemDynamicsImpl("
   "  realize Acceleration|MultibodySystemRep::realizeAccelerationImpl("
   "multiplyByMInv|SimbodyMatterSubsystem::multiplyByMInv("
 )
