@@ -11,6 +11,8 @@
 #include "batch_manifest.hpp"
 #include "haptictwin/io/json.hpp"
 #include "haptictwin/io/timed_csv.hpp"
+#include "haptictwin/model/builtin_models.hpp"
+#include "job_recording.hpp"
 #include "test_support.hpp"
 
 #include "batch_test_files.hpp"  // after the others: merges with other branches
@@ -119,6 +121,26 @@ TEST(BatchOutputEvery, ABadNIsRefusedNamingTheKey) {
     EXPECT_NE(std::string(e.what()).find("jobs.ini:4 [j]: output-every = 0"), std::string::npos)
         << e.what();
   }
+}
+
+// The last kept row is the final state only if the job records exactly the rows it announced:
+// finish() refuses otherwise, and every = 0 is refused at construction.
+TEST(JobRecording, FinishRefusesFewerOrMoreRowsThanAnnouncedAndEveryZeroIsRefused) {
+  auto model = std::make_shared<const RobotModel>(loadBuiltinModel("scara"));
+  const Twin twin(model, TwinParameters{}, TwinPlacement{});
+  for (const int recorded : {4, 5, 6}) {
+    std::ostringstream csv;
+    app::JobRecording recording(twin, 5, false, csv, false, 2);
+    for (int k = 0; k < recorded; ++k) recording.record(Vector6d::Zero());
+    if (recorded == 5) {
+      EXPECT_NO_THROW(recording.finish());
+      EXPECT_EQ(lines(csv.str()).size(), 1u + 3u) << "header and rows 0, 2, 4";
+    } else {
+      EXPECT_THROW(recording.finish(), std::logic_error) << recorded << " rows of 5";
+    }
+  }
+  std::ostringstream csv;
+  EXPECT_THROW(app::JobRecording(twin, 5, false, csv, false, 0), std::invalid_argument);
 }
 
 }  // namespace

@@ -213,7 +213,7 @@ void publishJob(JobOutputs& out, JobRecording& recording, double waypoint_tolera
                 const SessionSummary& summary,
                 const std::function<void(const std::string&)>& after_publish,
                 std::vector<std::string>& published) {
-  recording.flush();
+  recording.finish();
   if (out.waypoints) recording.writeWaypoints(out.waypoints->stream(), waypoint_tolerance);
   out.csv().finish();
   for (const auto& f : out.files) published.push_back(f->getPath());

@@ -1,6 +1,8 @@
 #include "job_recording.hpp"
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 
 #include "haptictwin/io/trajectory_csv.hpp"
 #include "waypoints.hpp"
@@ -21,8 +23,9 @@ JobRecording::JobRecording(const Twin& twin, std::size_t rows, bool record_actua
       recorder_(twin.getModel(), std::min(rows, kChunkRows), record_actual_pose),
       csv_(csv),
       keep_q_(keep_q),
-      every_(std::max<std::size_t>(every, 1)),
+      every_(every),
       last_row_(rows == 0 ? 0 : rows - 1) {
+  if (every_ == 0) throw std::invalid_argument("JobRecording: every must be >= 1 (--output-every)");
   writeTrajectoryCsvHeader(csv_, recorder_);
   if (keep_q_) {
     checkRecordingSize(rows, n_ + 1, "waypoint-tolerance (the q of every step)");
@@ -46,6 +49,15 @@ void JobRecording::record(const Vector6d& wrench_F_H, const Eigen::Isometry3d* X
 void JobRecording::flush() {
   writeTrajectoryCsvRows(csv_, recorder_);
   recorder_.clear();
+}
+
+void JobRecording::finish() {
+  // The last kept row is the final state only if the job recorded exactly the rows it announced.
+  if (next_row_ != last_row_ + 1) {
+    throw std::logic_error("JobRecording: " + std::to_string(next_row_) + " rows recorded, " +
+                           std::to_string(last_row_ + 1) + " announced");
+  }
+  flush();
 }
 
 void JobRecording::writeWaypoints(std::ostream& out, double tolerance) const {

@@ -16,8 +16,9 @@ class JobRecording {
   /// Writes the CSV header to `csv` now. `rows`: the rows the job will record (its steps + 1);
   /// `record_actual_pose`: the haptic robot's flange pose is a column (target paths).
   /// `keep_q`: keep every step's q for writeWaypoints() (bounded by kMaxRecordingBytes: throws
-  /// std::invalid_argument beyond it). `every` (>= 1): the CSV keeps rows 0, every, 2 every, ...
-  /// and the last of the `rows` (--output-every); the kept q are every row's.
+  /// std::invalid_argument beyond it). `every` (>= 1, else std::invalid_argument): the CSV keeps
+  /// rows 0, every, 2 every, ... and the last of the `rows` (--output-every); the kept q are every
+  /// row's.
   JobRecording(const Twin& twin, std::size_t rows, bool record_actual_pose, std::ostream& csv,
                bool keep_q, std::size_t every = 1);
 
@@ -26,13 +27,17 @@ class JobRecording {
   /// Writes a chunk to the CSV when one is full.
   void record(const Vector6d& wrench_F_H, const Eigen::Isometry3d* X_HF_actual = nullptr);
 
-  /// Writes the rows not yet written.
-  void flush();
+  /// Writes the rows not yet written, after the last record(). Throws std::logic_error unless
+  /// exactly the announced `rows` were recorded (else the CSV's last row would not be the final
+  /// state).
+  void finish();
 
   /// The waypoints of the kept q within `tolerance` (rad or m) as CSV (writeWaypointsCsv).
   void writeWaypoints(std::ostream& out, double tolerance) const;
 
  private:
+  void flush();
+
   const Twin& twin_;
   std::size_t n_;
   TrajectoryRecorder recorder_;

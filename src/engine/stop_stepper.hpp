@@ -1,6 +1,7 @@
-// StopStepper, our fixed-step stepper for a Simbody chain with HardStop joint limits: the same
-// physics as SimTK::SemiExplicitEulerTimeStepper with NoRestitution, Simultaneous induced impacts
-// and NoPositionProjection (docs/simbody-engine.md), without its heap allocations.
+// StopStepper, our fixed-step stepper for a Simbody chain with joint stops (the physics of
+// HardStop limits; no HardStops in the system): the same physics as
+// SimTK::SemiExplicitEulerTimeStepper with NoRestitution, Simultaneous induced impacts and
+// NoPositionProjection (docs/simbody-engine.md), without its heap allocations.
 //
 // Why not the stepper itself: it allocates on every step (Vector temporaries, deep copies,
 // enabling and disabling the stops' constraints re-realizes Instance and reassigns multipliers;

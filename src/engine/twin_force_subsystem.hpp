@@ -31,9 +31,7 @@ class TwinForceSubsystem : public SimTK::ForceSubsystem {
 
   /// The driving wrench at E in R, [f (N); m (N m)], for the next Dynamics realization.
   void setWrench_E_R(const SimTK::Vec3& f, const SimTK::Vec3& m) {
-    Rep& g = static_cast<Rep&>(updRep());
-    g.f_E_R = f;
-    g.m_E_R = m;
+    static_cast<Rep&>(updRep()).setWrench_E_R(f, m);
   }
 
  private:
@@ -48,8 +46,10 @@ class TwinForceSubsystem : public SimTK::ForceSubsystem {
           d_p_(params.d_cart_p_Nspm),
           d_theta_(params.d_cart_theta_Nmsprad) {}
 
-    SimTK::Vec3 f_E_R{0, 0, 0};  // N
-    SimTK::Vec3 m_E_R{0, 0, 0};  // N m
+    void setWrench_E_R(const SimTK::Vec3& f, const SimTK::Vec3& m) {
+      f_E_R_ = f;
+      m_E_R_ = m;
+    }
 
     SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
 
@@ -67,14 +67,16 @@ class TwinForceSubsystem : public SimTK::ForceSubsystem {
       const SimTK::MobilizedBody& end = bodies_.back();
       const SimTK::Vec3 v_RE = end.findStationVelocityInGround(s, p_CE_);
       const SimTK::Vec3 w_RE = end.getBodyAngularVelocity(s);
-      end.applyForceToBodyPoint(s, p_CE_, f_E_R - d_p_ * v_RE, body);
-      end.applyBodyTorque(s, m_E_R - d_theta_ * w_RE, body);
+      end.applyForceToBodyPoint(s, p_CE_, f_E_R_ - d_p_ * v_RE, body);
+      end.applyBodyTorque(s, m_E_R_ - d_theta_ * w_RE, body);
       return 0;
     }
 
     std::vector<SimTK::MobilizedBody> bodies_;
     SimTK::Vec3 p_CE_;
     double d_joint_, d_p_, d_theta_;  // N m s/rad or N s/m; N s/m; N m s/rad
+    SimTK::Vec3 f_E_R_{0, 0, 0};      // N
+    SimTK::Vec3 m_E_R_{0, 0, 0};      // N m
   };
 };
 

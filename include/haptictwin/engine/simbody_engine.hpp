@@ -14,7 +14,8 @@ namespace haptictwin {
 /// (tools/solver_sweep, bench/bench_engines, docs/simbody-engine.md, docs/performance.md).
 struct SimbodySolverOptions {
   /// Both take one fixed step of the control cycle's dt with the same physics (semi-explicit
-  /// Euler, impact then velocity-level complementarity at the HardStops).
+  /// Euler, impact then velocity-level complementarity at the joint stops, with the physics of
+  /// Simbody's HardStops; only kSemiExplicitEuler puts HardStops in the system).
   enum class Stepper {
     /// Our StopStepper (default): every workspace sized once, no heap allocation per step,
     /// limits solved exactly.
@@ -35,7 +36,7 @@ struct SimbodySolverOptions {
   int pgs_max_iterations = 10000;
 };
 
-/// Creates the Simbody engine (Release Simbody, HardStopUpper/Lower joint stops, stepped as
+/// Creates the Simbody engine (Release Simbody, joint stops as HardStopUpper/Lower, stepped as
 /// `solver` says; see docs/simbody-engine.md). Starts at q = default configuration, qd = 0,
 /// t = 0. Throws ParameterError for invalid parameters or solver settings.
 std::unique_ptr<Engine> makeSimbodyEngine(std::shared_ptr<const RobotModel> model,
