@@ -131,17 +131,6 @@ const ModelCase& getCase(const std::string& name) {
   return cases.emplace(name, c).first->second;
 }
 
-// Free motion (bench_scenarios.hpp), one period of the wrench, precomputed.
-const std::vector<Vector6d>& freeScript() {
-  static const std::vector<Vector6d> script = [] {
-    std::vector<Vector6d> s(bench::kFreePeriodSteps);
-    for (int k = 0; k < bench::kFreePeriodSteps; ++k)
-      s[static_cast<size_t>(k)] = bench::freeWrench_F_H(k);
-    return s;
-  }();
-  return script;
-}
-
 std::unique_ptr<CycleRunner> makeRunner(const std::string& engine, const ModelCase& c) {
   if (engine == "simbody") {
     auto e = makeSimbodyEngine(c.model, TwinParameters{});
@@ -197,7 +186,6 @@ void BM_Cycle(benchmark::State& state, const std::string& engine, const std::str
   }
   std::unique_ptr<CycleRunner> yardstick =
       engine == "mujoco" ? nullptr : makeRunner("mujoco", c);  // null without MuJoCo
-  const std::vector<Vector6d>& script = freeScript();
   // With limits: 3 s of the push put a stop on; every 1 s of cycles go back to that state, so
   // every cycle measured has the stop held (a constant push need not hold it for minutes).
   if (scenario == Scenario::kLimits) {
@@ -215,7 +203,10 @@ void BM_Cycle(benchmark::State& state, const std::string& engine, const std::str
   std::uint64_t allocations = 0;
   size_t k = 0;
   for (auto _ : state) {
-    const Vector6d& w = scenario == Scenario::kFree ? script[k % script.size()] : c.push;
+    // Computed outside the timed region, as the push is.
+    const Vector6d w = scenario == Scenario::kFree
+                           ? bench::freeWrench_F_H(static_cast<int>(k % bench::kFreePeriodSteps))
+                           : c.push;
     if (scenario == Scenario::kLimits && k % 1000 == 999) {
       stops_min = std::min(stops_min, runner->countStopsEngaged());
       runner->restoreState();

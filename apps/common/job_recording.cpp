@@ -22,6 +22,7 @@ JobRecording::JobRecording(const Twin& twin, std::size_t rows, bool record_actua
       n_(static_cast<std::size_t>(twin.getModel().getNumJoints())),
       recorder_(twin.getModel(), std::min(rows, kChunkRows), record_actual_pose),
       csv_(csv),
+      rows_(csv),
       keep_q_(keep_q),
       every_(every),
       last_row_(rows == 0 ? 0 : rows - 1) {
@@ -47,7 +48,8 @@ void JobRecording::record(const Vector6d& wrench_F_H, const Eigen::Isometry3d* X
 }
 
 void JobRecording::flush() {
-  writeTrajectoryCsvRows(csv_, recorder_);
+  writeTrajectoryCsvRows(rows_, recorder_);
+  rows_.flush();
   recorder_.clear();
 }
 

@@ -6,6 +6,7 @@
 #include <ostream>
 #include <vector>
 
+#include "haptictwin/io/csv_block_writer.hpp"
 #include "haptictwin/io/trajectory_recorder.hpp"
 #include "haptictwin/twin.hpp"
 
@@ -42,6 +43,7 @@ class JobRecording {
   std::size_t n_;
   TrajectoryRecorder recorder_;
   std::ostream& csv_;
+  CsvBlockWriter rows_;  ///< the block of csv_, allocated once per job
   bool keep_q_;
   std::size_t every_, last_row_, next_row_ = 0;
   std::vector<double> times_, q_;

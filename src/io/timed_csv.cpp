@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "haptictwin/io/atomic_file.hpp"
+#include "haptictwin/io/csv_block_writer.hpp"
 #include "haptictwin/io/csv_cells.hpp"
 #include "haptictwin/io/quote_input.hpp"
 #include "haptictwin/io/text_lines.hpp"
@@ -139,17 +140,13 @@ void writeWrenchLogCsv(std::ostream& out, const std::vector<TimedRow>& rows) {
   const auto& cols = wrenchLogColumns();
   for (size_t c = 0; c < cols.size(); ++c) out << (c ? "," : "") << cols[c];
   out << '\n';
-  char buf[64];
+  CsvBlockWriter cells(out);
   for (const TimedRow& r : rows) {
-    auto res = std::to_chars(buf, buf + sizeof(buf), r.time_s);
-    out.write(buf, res.ptr - buf);
-    for (double v : r.values) {
-      res = std::to_chars(buf, buf + sizeof(buf), v);
-      out << ',';
-      out.write(buf, res.ptr - buf);
-    }
-    out << '\n';
+    cells.cell(r.time_s, false);
+    for (std::size_t c = 0; c < r.values.size(); ++c)
+      cells.cell(r.values[c], c + 1 == r.values.size());
   }
+  cells.flush();
 }
 
 void writeWrenchLogCsv(const std::string& path, const std::vector<TimedRow>& rows) {

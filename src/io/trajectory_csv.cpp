@@ -15,30 +15,16 @@ void writeTrajectoryCsvHeader(std::ostream& out, const TrajectoryRecorder& recor
 
 void writeTrajectoryCsv(std::ostream& out, const TrajectoryRecorder& recorder) {
   writeTrajectoryCsvHeader(out, recorder);
-  writeTrajectoryCsvRows(out, recorder);
+  CsvBlockWriter rows(out);
+  writeTrajectoryCsvRows(rows, recorder);
+  rows.flush();
 }
 
-void writeTrajectoryCsvRows(std::ostream& out, const TrajectoryRecorder& recorder) {
-  // The rows are formatted into one block and handed to the stream a block at a time: the
-  // stream's per-call cost (a sentry per cell and separator) was a third of the formatting.
-  constexpr std::size_t kBlockBytes = std::size_t{1} << 16;
-  constexpr std::size_t kMaxCellBytes = kMaxCsvNumberChars + 1;  // the number and ',' or '\n'
-  char block[kBlockBytes];
-  char* const end = block + kBlockBytes;
-  char* p = block;
+void writeTrajectoryCsvRows(CsvBlockWriter& out, const TrajectoryRecorder& recorder) {
   const int cols = recorder.getNumColumns();
   for (std::size_t r = 0; r < recorder.getNumRows(); ++r) {
-    for (int c = 0; c < cols; ++c) {
-      if (static_cast<std::size_t>(end - p) < kMaxCellBytes) {
-        out.write(block, p - block);
-        p = block;
-      }
-      // Shortest form that reads back to the same double: replays are bit-exact.
-      p = csvNumber(p, end, recorder.get(r, c));
-      *p++ = c + 1 < cols ? ',' : '\n';
-    }
+    for (int c = 0; c < cols; ++c) out.cell(recorder.get(r, c), c + 1 == cols);
   }
-  out.write(block, p - block);
 }
 
 void writeTrajectoryCsvFile(const std::string& path, const TrajectoryRecorder& recorder) {

@@ -5,6 +5,7 @@
 #include <ostream>
 #include <string>
 
+#include "haptictwin/io/csv_block_writer.hpp"
 #include "haptictwin/io/trajectory_recorder.hpp"
 
 namespace haptictwin {
@@ -13,9 +14,9 @@ namespace haptictwin {
 void writeTrajectoryCsv(std::ostream& out, const TrajectoryRecorder& recorder);
 
 /// The header line alone, and the rows alone: a streamed recording writes the header once and
-/// then each chunk of rows.
+/// then each chunk of rows through its own writer (flushed by the caller).
 void writeTrajectoryCsvHeader(std::ostream& out, const TrajectoryRecorder& recorder);
-void writeTrajectoryCsvRows(std::ostream& out, const TrajectoryRecorder& recorder);
+void writeTrajectoryCsvRows(CsvBlockWriter& out, const TrajectoryRecorder& recorder);
 
 /// Writes the CSV file atomically (temporary file, then rename). Throws std::runtime_error
 /// naming the path when it cannot be written; an existing file is then left untouched.
