@@ -212,13 +212,13 @@ JobOutputs stageJobOutputs(const BatchJob& job, std::vector<std::string>& notes)
 void publishJob(JobOutputs& out, JobRecording& recording, double waypoint_tolerance, Sidecar info,
                 const SessionSummary& summary,
                 const std::function<void(const std::string&)>& after_publish,
-                std::vector<std::string>& published) {
+                std::vector<std::string>& published, std::string& output_sha256) {
   recording.finish();
   if (out.waypoints) recording.writeWaypoints(out.waypoints->stream(), waypoint_tolerance);
   out.csv().finish();
   for (const auto& f : out.files) published.push_back(f->getPath());
   info.outputs.assign(published.begin(), published.end() - 1);  // those the sidecar vouches for
-  info.output_sha256 = sha256HexOfFile(out.csv().getStagingPath());
+  info.output_sha256 = output_sha256 = sha256HexOfFile(out.csv().getStagingPath());
   writeSidecarJson(out.sidecar().stream(), info, summary);
   std::vector<StagedFile*> data = {&out.csv()};
   if (out.waypoints) data.push_back(out.waypoints);
@@ -286,14 +286,17 @@ JobResult runBatchJob(const BatchJob& job, std::atomic<std::uint64_t>* steps_don
     summary.setWallTime(r.wall_s);
     fillJobStatistics(summary, *loaded.model, twin.getNumRefusedSteps(), r);
 
-    publishJob(out, recording, job.waypoint_tolerance, info, summary, after_publish, r.outputs);
+    publishJob(out, recording, job.waypoint_tolerance, info, summary, after_publish, r.outputs,
+               r.output_sha256);
     r.ok = true;
   } catch (const std::exception& e) {
     r.error = e.what();  // the staged files remove themselves; published ones stay complete
     r.outputs.clear();
+    r.output_sha256.clear();
   } catch (...) {
     r.error = "unknown error";
     r.outputs.clear();
+    r.output_sha256.clear();
   }
   return r;
 }

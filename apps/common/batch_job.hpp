@@ -74,8 +74,11 @@ struct JobResult {
   std::string error;
   std::uint64_t steps = 0;
   double simulated_s = 0.0, wall_s = 0.0, max_speed = 0.0;
-  std::string limits_hit;  ///< "boom lower, stick upper" or "-"
-  std::vector<std::string> outputs;
+  std::string limits_hit;            ///< "boom lower, stick upper" or "-"
+  std::vector<std::string> outputs;  ///< every output published, the sidecar last
+  std::string output_sha256;         ///< the trajectory CSV's sha256, as its sidecar records it
+  /// Not run: --skip-done found it complete (job_done.hpp); the figures are its sidecar's.
+  bool done = false;
   std::uint64_t refused_steps = 0;  ///< steps whose input the twin refused (zero wrench applied)
   std::vector<std::string> notes;   ///< e.g. leftovers of dead processes removed
 };

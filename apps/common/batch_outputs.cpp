@@ -92,13 +92,53 @@ std::vector<JobOutputFile> jobOutputFiles(const BatchJob& job) {
   return files;
 }
 
-void checkJobOutputs(const std::vector<BatchJob>& jobs) {
-  // Keyed, not compared pairwise: n log n for the allowed 100,000 jobs (docs/limits.md).
+namespace {
+
+// Every job's inputs and URDFs.
+InputIndex jobInputs(const std::vector<BatchJob>& jobs) {
   InputIndex inputs;
   for (const BatchJob& job : jobs) {
     inputs.add(job.input, "input", job.where);
     if (!job.twin.model.urdf.empty()) inputs.add(job.twin.model.urdf, "URDF", job.where);
   }
+  return inputs;
+}
+
+}  // namespace
+
+void checkRunOutput(const std::string& flag, const std::string& path,
+                    const std::vector<BatchJob>& jobs,
+                    const std::vector<std::pair<std::string, std::string>>& inputs) {
+  const std::string named = flag + " " + shownPath(path);
+  try {
+    checkOutputTarget(path);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(flag + ": " + e.what());
+  }
+  InputIndex read = jobInputs(jobs);
+  for (const auto& [in, role] : inputs) {
+    if (!in.empty()) read.add(in, role, "this run");  // "": no manifest (a job from flags)
+  }
+  if (const InputIndex::Input* in = read.find(path)) {
+    throw std::runtime_error(named + " is the " + in->role + " of " + in->where + " (" +
+                             shownPath(in->path) +
+                             "): writing it would destroy that input; choose another path");
+  }
+  const std::string key = normalisedOutputPath(path);
+  for (const BatchJob& job : jobs) {
+    for (const JobOutputFile& file : jobOutputFiles(job)) {
+      if (normalisedOutputPath(file.path) == key) {
+        throw std::runtime_error(named + " is the " + file.role + " of " + job.where + " (" +
+                                 shownPath(file.path) + "): choose another path");
+      }
+    }
+  }
+  createOutputDirectory(path);
+}
+
+void checkJobOutputs(const std::vector<BatchJob>& jobs, OutputDirectories directories) {
+  // Keyed, not compared pairwise: n log n for the allowed 100,000 jobs (docs/limits.md).
+  const InputIndex inputs = jobInputs(jobs);
   std::map<std::string, Seen> outputs;  // by normalised path
   for (const BatchJob& job : jobs) {
     for (const JobOutputFile& file : jobOutputFiles(job)) {
@@ -123,6 +163,7 @@ void checkJobOutputs(const std::vector<BatchJob>& jobs) {
       }
     }
   }
+  if (directories == OutputDirectories::kLeave) return;
   // Every output of a job shares the trajectory's directory; each directory is created once
   // (a look-up per job at the limit of 100,000 jobs, not a system call).
   std::set<std::string> made;

@@ -61,7 +61,18 @@ void createOutputDirectory(const std::string& output);
 /// job's input or URDF (also under another name: same device and inode), or when an output
 /// exists and is not a regular file. When all pass, creates the outputs' missing directories
 /// (createOutputDirectory; its error names the job), so that nothing is created for a refused
-/// manifest and no job simulates towards a directory that cannot exist.
-void checkJobOutputs(const std::vector<BatchJob>& jobs);
+/// manifest and no job simulates towards a directory that cannot exist. kLeave (--list) checks
+/// alike and creates nothing.
+enum class OutputDirectories { kCreate, kLeave };
+void checkJobOutputs(const std::vector<BatchJob>& jobs,
+                     OutputDirectories directories = OutputDirectories::kCreate);
+
+/// Checks a file the run writes besides the jobs' outputs (`flag`, "--report") as checkJobOutputs
+/// checks an output: throws std::runtime_error "<flag> <path>: ..." when it exists and is not a
+/// regular file, is any job's input, URDF or output, or is one of `inputs` (path and role: the
+/// manifest, a report merged); then creates its missing directories.
+void checkRunOutput(const std::string& flag, const std::string& path,
+                    const std::vector<BatchJob>& jobs,
+                    const std::vector<std::pair<std::string, std::string>>& inputs);
 
 }  // namespace haptictwin::app

@@ -17,10 +17,13 @@ void fillJobStatistics(const SessionSummary& summary, const RobotModel& model,
     if (s.steps_at_lower) hits += (hits.empty() ? "" : ", ") + model.getJoint(i).name + " lower";
     if (s.steps_at_upper) hits += (hits.empty() ? "" : ", ") + model.getJoint(i).name + " upper";
   }
-  r.limits_hit = hits.empty() ? "-" : hits;
-  if (r.refused_steps) {
-    r.limits_hit += "; " + std::to_string(r.refused_steps) + " refused inputs (zero wrench)";
-  }
+  r.limits_hit = limitsHitText(hits, r.refused_steps);
+}
+
+std::string limitsHitText(const std::string& hits, std::uint64_t refused_steps) {
+  std::string text = hits.empty() ? "-" : hits;
+  if (refused_steps) text += "; " + std::to_string(refused_steps) + " refused inputs (zero wrench)";
+  return text;
 }
 
 }  // namespace haptictwin::app

@@ -1,6 +1,8 @@
 // haptictwin-batch: offline trajectory generation for many jobs at once (docs/batch.md). Jobs come
 // from a manifest (--manifest) or from flags (one job); they run on N threads, or a shard of them
 // (--shard i/N) for a cluster job array. Exit code 1 when any job failed, each failure named.
+// --list prints the jobs, --report writes a run's report, --skip-done resumes, --merge-reports
+// merges the shards' reports (docs/batch.md, "Reports, merging and resuming").
 #include <unistd.h>
 
 #include <algorithm>
@@ -9,14 +11,20 @@
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <thread>
 
 #include "batch_job.hpp"
 #include "batch_manifest.hpp"
+#include "batch_merge.hpp"
 #include "batch_outputs.hpp"
+#include "batch_report.hpp"
+#include "batch_table.hpp"
 #include "command_line.hpp"
+#include "haptictwin/io/atomic_file.hpp"
 #include "haptictwin/io/quote_input.hpp"
+#include "job_done.hpp"
 #include "option_ranges.hpp"
 
 namespace po = boost::program_options;
@@ -50,8 +58,19 @@ class ScopedThread {
   std::thread thread_;
 };
 
+// --merge-reports and --list take no option that would do nothing with them.
+void refuseWith(const po::variables_map& vm, const std::string& mode,
+                const std::vector<std::string>& keys) {
+  for (const std::string& key : keys) {
+    if (vm.count(key) && !vm[key].defaulted()) {
+      throw CommandLineError("--" + key + " does nothing with --" + mode + ": drop one of them");
+    }
+  }
+}
+
 int run(int argc, char** argv) {
-  std::string manifest, shard = "0/1";
+  std::string manifest, shard = "0/1", report;
+  std::vector<std::string> merge_dirs;
   unsigned threads = std::clamp(std::thread::hardware_concurrency(), 1u, kMaxThreads);
   po::options_description general("Batch");
   general.add_options()("help,h", "print this help")(
@@ -60,7 +79,15 @@ int run(int argc, char** argv) {
       "threads,j", countOption(threads, "threads", 1, kMaxThreads),
       ("worker threads, 1 to " + std::to_string(kMaxThreads) + " (default: all cores)").c_str())(
       "shard", po::value(&shard)->default_value(shard),
-      "run only jobs i, i+N, i+2N, ... of the manifest (i/N, 0 <= i < N), for job arrays");
+      "run only jobs i, i+N, i+2N, ... of the manifest (i/N, 0 <= i < N), for job arrays")(
+      "list", "print the jobs (of the shard) without running them: index, name, output, where")(
+      "report", po::value(&report),
+      "write the run's report (JSON: every job of the shard, its status and figures) to FILE")(
+      "skip-done",
+      "do not run a job whose published outputs are complete and describe it (its sidecar)")(
+      "merge-reports", po::value(&merge_dirs)->multitoken(),
+      "merge the --report files in DIR... (with --manifest, the one the shards ran): a table "
+      "and, with --report, one merged report; runs no job");
   po::options_description job_opts = describeBatchJobFlags();
   po::options_description all;
   all.add(general).add(job_opts);
@@ -69,11 +96,26 @@ int run(int argc, char** argv) {
   notifyOptions(all, vm, {});
   if (vm.count("help")) {
     std::cout << "Usage: haptictwin-batch --manifest jobs.ini [--threads N] [--shard i/N]\n"
-                 "       haptictwin-batch --input log.csv --output out.csv [job keys...]\n\n"
+                 "                        [--report FILE] [--skip-done] [--list]\n"
+                 "       haptictwin-batch --input log.csv --output out.csv [job keys...]\n"
+                 "       haptictwin-batch --manifest jobs.ini --merge-reports DIR... "
+                 "[--report FILE]\n\n"
               << general << "\n"
               << job_opts;
     return 0;
   }
+  const bool skip_done = vm.count("skip-done") > 0, list = vm.count("list") > 0;
+  if (vm.count("merge-reports")) {
+    if (manifest.empty()) {
+      throw CommandLineError("--merge-reports needs --manifest M, the manifest the shards ran");
+    }
+    std::vector<std::string> refused = {"list", "skip-done", "shard", "threads"};
+    const std::vector<std::string> keys = jobOptionKeys();
+    refused.insert(refused.end(), keys.begin(), keys.end());
+    refuseWith(vm, "merge-reports", refused);
+    return mergeCommand(manifest, merge_dirs, report, std::cout, std::cerr);
+  }
+  if (list) refuseWith(vm, "list", {"report", "skip-done", "threads"});
   const Shard my_shard = parseShard(shard);
   const unsigned shard_i = my_shard.index, shard_n = my_shard.count;
 
@@ -94,9 +136,14 @@ int run(int argc, char** argv) {
     jobs.push_back(job);
   }
   const std::vector<std::size_t> mine = selectShard(jobs.size(), shard_i, shard_n);
+  if (list) {  // the same checks as a run, nothing created
+    checkJobOutputs(jobs, OutputDirectories::kLeave);
+    printJobList(std::cout, jobs, mine);
+    return 0;
+  }
+  ShardReport shard_report = reportHeader(manifest, jobs);
   std::atomic<std::size_t> done{0};
   std::atomic<std::uint64_t> steps{0};
-  std::vector<JobResult> results;
   const bool tty = ::isatty(2);
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] {
@@ -104,17 +151,26 @@ int run(int argc, char** argv) {
   };
   // Refused before the progress thread starts (runBatchJobs checks again, cheaply).
   checkJobOutputs(jobs);
+  // The report is staged now: an unwritable path fails before any job runs.
+  std::unique_ptr<haptictwin::StagedFile> staged_report;
+  if (!report.empty()) {
+    checkRunOutput("--report", report, jobs, {{manifest, "manifest"}});
+    staged_report = std::make_unique<haptictwin::StagedFile>(report);
+  }
+  std::vector<JobResult> results(jobs.size());
+  const std::vector<std::size_t> to_run =
+      skip_done ? jobsNotDone(jobs, mine, results, std::cerr) : mine;
   // Progress: a bar redrawn on a terminal, one plain line per finished job otherwise.
   std::optional<ScopedThread> progress;
   if (tty) {
     progress.emplace([&](const std::atomic<bool>& stop) {
-      while (!stop.load() && done.load() < mine.size()) {
+      while (!stop.load() && done.load() < to_run.size()) {
         std::this_thread::sleep_for(std::chrono::milliseconds(200));
-        const double t = elapsed(), frac = static_cast<double>(done.load()) / mine.size();
+        const double t = elapsed(), frac = static_cast<double>(done.load()) / to_run.size();
         const int width = 30, filled = static_cast<int>(frac * width);
         std::cerr << "\r[" << std::string(static_cast<size_t>(filled), '#')
                   << std::string(static_cast<size_t>(width - filled), '.') << "] " << done.load()
-                  << "/" << mine.size() << " jobs, " << std::fixed << std::setprecision(0)
+                  << "/" << to_run.size() << " jobs, " << std::fixed << std::setprecision(0)
                   << static_cast<double>(steps.load()) / std::max(t, 1e-9) << " steps/s, ETA "
                   << (frac > 0 ? formatDuration(t / frac - t) : std::string("--:--")) << "   "
                   << std::flush;
@@ -122,33 +178,39 @@ int run(int argc, char** argv) {
       std::cerr << "\n";
     });
   }
-  results = runBatchJobs(jobs, mine, threads, &steps, [&](std::size_t j, const JobResult& r) {
-    const std::size_t d = ++done;
-    if (!tty) {
-      std::cerr << "[" << d << "/" << mine.size() << "] " << haptictwin::shownInput(jobs[j].name)
-                << ": " << (r.ok ? "ok" : "FAILED: " + r.error) << "\n";
-    }
-  });
+  std::vector<JobResult> ran =
+      runBatchJobs(jobs, to_run, threads, &steps, [&](std::size_t j, const JobResult& r) {
+        const std::size_t d = ++done;
+        if (!tty) {
+          std::cerr << "[" << d << "/" << to_run.size() << "] "
+                    << haptictwin::shownInput(jobs[j].name) << ": "
+                    << (r.ok ? "ok" : "FAILED: " + r.error) << "\n";
+        }
+      });
   if (progress) progress->join();
+  for (const std::size_t j : to_run) results[j] = std::move(ran[j]);
 
   // Summary table.
-  int failures = 0;
-  std::cout << std::left << std::setw(24) << "job" << std::setw(8) << "status" << std::right
-            << std::setw(10) << "steps" << std::setw(10) << "sim s" << std::setw(9) << "wall s"
-            << "  limits hit / error\n";
-  std::cout << std::fixed;
+  std::size_t failures = 0;
+  std::vector<TableRow> rows;
   for (std::size_t j : mine) {
-    const JobResult& r = results[j];
-    failures += !r.ok;
-    std::cout << std::left << std::setw(24) << haptictwin::shownInput(jobs[j].name, 23)
-              << std::setw(8) << (r.ok ? "ok" : "FAILED") << std::right << std::setw(10) << r.steps
-              << std::setw(10) << std::setprecision(2) << r.simulated_s << std::setw(9)
-              << std::setprecision(2) << r.wall_s << "  " << (r.ok ? r.limits_hit : r.error)
-              << "\n";
+    failures += !results[j].ok;
+    rows.push_back(tableRow(jobs[j], results[j]));
   }
-  std::cout << std::defaultfloat << mine.size() - failures << " of " << mine.size()
-            << " jobs ok (shard " << shard_i << "/" << shard_n << ", " << threads << " threads), "
+  printJobTable(std::cout, rows);
+  std::cout << mine.size() - failures << " of " << mine.size() << " jobs ok";
+  if (skip_done) std::cout << ", " << mine.size() - to_run.size() << " of them done before";
+  std::cout << " (shard " << shard_i << "/" << shard_n << ", " << threads << " threads), "
             << std::setprecision(3) << elapsed() << " s\n";
+  if (staged_report) {
+    shard_report.shard_index = shard_i;
+    shard_report.shard_count = shard_n;
+    shard_report.threads = threads;
+    shard_report.skip_done = skip_done;
+    shard_report.wall_s = elapsed();
+    for (std::size_t j : mine) shard_report.results.push_back(reportResult(j, jobs[j], results[j]));
+    publishReport(*staged_report, toJson(shard_report));
+  }
   for (std::size_t j : mine) {
     for (const std::string& note : results[j].notes) {
       std::cerr << "note: " << jobs[j].where << ": " << note << "\n";

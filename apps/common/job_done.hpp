@@ -1,0 +1,45 @@
+// --skip-done (docs/batch.md, "Reports, merging and resuming"): is a job's published result
+// already the result this job would write? Decided from its sidecar and the files as they are
+// now, without building its model or running it.
+#pragma once
+
+#include <map>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "batch_job.hpp"
+
+namespace haptictwin::app {
+
+/// The sha256 of files, each read once however many jobs ask (a shared input, a URDF).
+class FileHashes {
+ public:
+  /// Throws std::runtime_error naming the path when it cannot be read.
+  const std::string& of(const std::string& path);
+
+ private:
+  std::map<std::string, std::string> by_path_;
+};
+
+struct DoneCheck {
+  bool done = false;
+  /// Why the job runs again, when not done: "no sidecar", "its sidecar records d-cart-p = 30,
+  /// the manifest 25", "the CSV does not match its sidecar's sha256", ...
+  std::string why;
+  JobResult result;  ///< when done: ok, done, and the figures of its sidecar's summary
+};
+
+/// Done when the job's sidecar exists and vouches for its CSV (the recorded output_sha256),
+/// every other output it lists exists, and it describes this job: the same settings, the same
+/// input_sha256 as the input now and the same model_sha256 as the model now (a built-in's text,
+/// a URDF's file). Never throws: a file that cannot be read makes the job run again.
+DoneCheck checkJobDone(const BatchJob& job, FileHashes& hashes);
+
+/// --skip-done over the jobs `which`: sets results[j] of each done job, writes "note: <where>:
+/// re-running: <why>" on `notes` for each other, and returns those (to run), in order.
+std::vector<std::size_t> jobsNotDone(const std::vector<BatchJob>& jobs,
+                                     const std::vector<std::size_t>& which,
+                                     std::vector<JobResult>& results, std::ostream& notes);
+
+}  // namespace haptictwin::app
