@@ -123,6 +123,19 @@ if(HAPTICTWIN_BUILD_APPS)
   endforeach()
 endif()
 
+# haptictwin-batch's reports, merges and --skip-done, through the binary as a user runs it.
+if(HAPTICTWIN_BUILD_APPS)
+  foreach(name IN ITEMS test_batch_report test_batch_merge test_batch_skip_done)
+    add_executable(${name} ${name}.cpp)
+    target_link_libraries(${name} PRIVATE haptictwin_test_support haptictwin_app_common
+      GTest::gtest_main)
+    target_compile_options(${name} PRIVATE ${HAPTICTWIN_WARNINGS})
+    target_compile_definitions(${name} PRIVATE HAPTICTWIN_BATCH="$<TARGET_FILE:haptictwin-batch>")
+    add_dependencies(${name} haptictwin-batch)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  endforeach()
+endif()
+
 # cmake --install into a scratch prefix, then build and run a separate project against it with
 # find_package(HapticTwin).
 set(HT_INSTALL_TEST_DIR ${CMAKE_BINARY_DIR}/install-test)

@@ -133,7 +133,11 @@ void checkRunOutput(const std::string& flag, const std::string& path,
       }
     }
   }
-  createOutputDirectory(path);
+  try {
+    createOutputDirectory(path);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(flag + ": " + e.what());
+  }
 }
 
 void checkJobOutputs(const std::vector<BatchJob>& jobs, OutputDirectories directories) {

@@ -48,10 +48,10 @@ void printJobList(std::ostream& out, const std::vector<BatchJob>& jobs,
                   const std::vector<std::size_t>& which) {
   out << "index\tname\toutput\tdefined_at\n";
   for (const std::size_t j : which) {
-    // shownInput quotes a text with a tab or another control byte, so no field holds a tab.
+    // shownInput escapes a tab or another control byte, so no field holds a tab; `where` is
+    // made of shown names already (the manifest's path, the job's name).
     out << j << "\t" << shownInput(jobs[j].name, kMaxQuotedPathBytes) << "\t"
-        << shownPath(jobs[j].output) << "\t" << shownInput(jobs[j].where, kMaxQuotedPathBytes)
-        << "\n";
+        << shownPath(jobs[j].output) << "\t" << jobs[j].where << "\n";
   }
 }
 
