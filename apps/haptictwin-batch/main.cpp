@@ -166,7 +166,8 @@ int run(int argc, char** argv) {
     progress.emplace([&](const std::atomic<bool>& stop) {
       while (!stop.load() && done.load() < to_run.size()) {
         std::this_thread::sleep_for(std::chrono::milliseconds(200));
-        const double t = elapsed(), frac = static_cast<double>(done.load()) / to_run.size();
+        const double t = elapsed(),
+                     frac = static_cast<double>(done.load()) / static_cast<double>(to_run.size());
         const int width = 30, filled = static_cast<int>(frac * width);
         std::cerr << "\r[" << std::string(static_cast<size_t>(filled), '#')
                   << std::string(static_cast<size_t>(width - filled), '.') << "] " << done.load()
