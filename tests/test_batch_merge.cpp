@@ -94,6 +94,11 @@ TEST_F(BatchMerge, MissingReportLeavesExactlyItsShardsJobsUnreported) {
   EXPECT_NE(r.err.find("--shard 1/3 --skip-done"), std::string::npos) << r.err;
   EXPECT_EQ(statuses(),
             std::vector<std::string>({"ok", "unreported", "ok", "ok", "unreported", "ok", "ok"}));
+  const Json unreported = readJson(path("merged.json"))["results"][4];
+  EXPECT_EQ(unreported["name"], "j4");
+  EXPECT_EQ(unreported["defined_at"], "jobs.ini:21 [j4]");
+  EXPECT_EQ(unreported["reason"], "shard 1/3 has no report");
+  EXPECT_EQ(readJson(path("merged.json"))["shards"]["missing"], Json::array({1}));
 }
 
 TEST_F(BatchMerge, FailedJobIsFailedWithItsReason) {

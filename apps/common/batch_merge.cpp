@@ -190,7 +190,7 @@ MergeResult mergeReports(const std::string& manifest, const std::vector<BatchJob
   return m;
 }
 
-Json toJson(const MergeResult& m) {
+Json toJson(const MergeResult& m, const std::vector<BatchJob>& jobs) {
   Json counts = Json::object();
   for (const char* s : kStatuses) counts[s] = m.counts.at(s);
   Json results = Json::array();
@@ -201,7 +201,10 @@ Json toJson(const MergeResult& m) {
       r = toJson(job.result);
       r["status"] = job.status;
     } else {
-      r = {{"index", j}, {"status", job.status}};
+      r = {{"index", j},
+           {"name", jobs[j].name},
+           {"defined_at", jobs[j].where},
+           {"status", job.status}};
     }
     if (!job.reason.empty()) r["reason"] = job.reason;
     results.push_back(std::move(r));
@@ -273,7 +276,7 @@ int mergeCommand(const std::string& manifest, const std::vector<std::string>& di
   }
   const MergeResult merge = mergeReports(manifest, jobs, files);
   printMerge(merge, jobs, out, err);
-  if (staged) publishReport(*staged, toJson(merge));
+  if (staged) publishReport(*staged, toJson(merge, jobs));
   return merge.complete ? 0 : 1;
 }
 

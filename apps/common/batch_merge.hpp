@@ -49,8 +49,8 @@ std::vector<std::string> reportFilesIn(const std::vector<std::string>& dirs);
 MergeResult mergeReports(const std::string& manifest, const std::vector<BatchJob>& jobs,
                          const std::vector<std::string>& files);
 
-/// The merged report (format kMergedReportFormat).
-Json toJson(const MergeResult& merge);
+/// The merged report (format kMergedReportFormat) of `jobs`.
+Json toJson(const MergeResult& merge, const std::vector<BatchJob>& jobs);
 
 /// Prints the job table and "12 of 16 jobs ok; 3 of 4 shards reported (missing: 2)" on `out`;
 /// on `err`, each missing shard and each job not ok (where it is defined, its status, why) and
