@@ -152,10 +152,11 @@ MergeResult mergeReports(const std::string& manifest, const std::vector<BatchJob
                                  shownInput(jobs[r.results[k].index].name));
       }
     }
-    const auto [at, fresh] = by_shard.emplace(r.shard_index, std::make_pair(file, r));
+    const unsigned index = r.shard_index;
+    const auto [at, fresh] = by_shard.emplace(index, std::make_pair(file, std::move(r)));
     if (!fresh) {
       throw std::runtime_error(shownPath(at->second.first) + " and " + named +
-                               " both report shard " + shardText(r.shard_index, r.shard_count) +
+                               " both report shard " + shardText(index, m.shard_count) +
                                ": keep one of them (the later run's)");
     }
   }
