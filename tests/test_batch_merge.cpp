@@ -9,6 +9,7 @@
 #include <string>
 
 #include "batch_report.hpp"
+#include "json_file.hpp"
 
 #include "batch_tool_run.hpp"  // after the others: merges with other branches
 
@@ -270,6 +271,38 @@ TEST_F(BatchMerge, MalformedReportsAreRefusedNamingTheField) {
             std::string::npos);
   EXPECT_NE(runBatchTool(dir_, {"--merge-reports", "rep"}).err.find("needs --manifest"),
             std::string::npos);
+}
+
+TEST_F(BatchMerge, MergedReportNeverReplacesAReportItReads) {
+  runShards();
+  const std::string shard0 = test::readFile(path("rep/shard-0.json"));
+  const test::ToolRun over = merge({"--report", "rep/shard-0.json"});
+  EXPECT_EQ(over.exit_code, 2);
+  EXPECT_NE(over.err.find("--report rep/shard-0.json is the report merged of this run"),
+            std::string::npos)
+      << over.err;
+  EXPECT_EQ(test::readFile(path("rep/shard-0.json")), shard0);
+  // Written beside the shards' reports, it is refused by the next merge, naming it.
+  ASSERT_EQ(merge({"--report", "rep/merged.json"}).exit_code, 0);
+  const test::ToolRun again = merge();
+  EXPECT_EQ(again.exit_code, 2);
+  EXPECT_NE(again.err.find("rep/merged.json: a merged report, not a shard's"), std::string::npos)
+      << again.err;
+}
+
+TEST(BatchJsonFile, FileOverItsBoundIsRefusedNamingIt) {
+  const std::string dir = test::tempDir("batch-json-file");
+  writeText(dir + "/r.json", R"({"format": "haptictwin-batch-report", "pad": "0123456789"})");
+  EXPECT_NO_THROW(app::readJsonFile(dir + "/r.json", 100, "a batch report"));
+  try {
+    app::readJsonFile(dir + "/r.json", 20, "a batch report");
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("r.json: larger than 20 bytes, the most read as a batch "
+                                         "report"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace
