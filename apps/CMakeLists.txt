@@ -8,6 +8,7 @@ add_library(haptictwin_app_common STATIC common/app_options.cpp common/closed_lo
   common/option_ranges.cpp common/option_table.cpp common/option_tables.cpp
   common/option_tables_node.cpp common/run_options.cpp
   common/simulation_options.cpp common/sidecar.cpp common/stop_signals.cpp
+  common/sweep_expand.cpp common/sweep_glob.cpp common/sweep_section.cpp common/sweep_template.cpp
   common/view_options.cpp
   common/waypoints.cpp)
 target_include_directories(haptictwin_app_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)

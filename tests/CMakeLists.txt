@@ -105,7 +105,7 @@ if(HAPTICTWIN_BUILD_APPS)
   foreach(name IN ITEMS test_closed_loop test_batch test_batch_outputs test_timed_csv
       test_batch_manifest test_option_ranges test_waypoints test_program_sessions
       test_stop_signals test_session_loop test_app_json test_option_tables test_command_line
-      test_ros2_options test_batch_output_every)
+      test_ros2_options test_batch_output_every test_batch_sweep)
     add_executable(${name} ${name}.cpp)
     target_link_libraries(${name} PRIVATE haptictwin_test_support haptictwin_app_common
       GTest::gtest_main)

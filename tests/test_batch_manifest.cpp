@@ -10,6 +10,7 @@
 
 #include "batch_manifest.hpp"
 #include "haptictwin/io/text_fields.hpp"
+#include "manifest_text.hpp"
 
 namespace haptictwin {
 namespace {
@@ -18,17 +19,11 @@ namespace fs = std::filesystem;
 using app::BatchJob;
 
 std::vector<BatchJob> read(const std::string& text, std::size_t max_jobs = app::kMaxManifestJobs) {
-  std::istringstream in(text);
-  return app::readManifest(in, "jobs.ini", max_jobs);
+  return test::readManifestText(text, max_jobs);
 }
 
 std::string errorFor(const std::string& text, std::size_t max_jobs = app::kMaxManifestJobs) {
-  try {
-    read(text, max_jobs);
-  } catch (const std::runtime_error& e) {
-    return e.what();
-  }
-  return "";
+  return test::manifestError(text, max_jobs);
 }
 
 TEST(BatchManifest, AHashInsideAValueIsPartOfTheValue) {

@@ -9,6 +9,8 @@
 #include "haptictwin/io/text_fields.hpp"
 #include "haptictwin/io/text_lines.hpp"
 #include "key_value_lines.hpp"
+#include "sweep_expand.hpp"
+#include "sweep_section.hpp"
 
 namespace haptictwin::app {
 namespace {
@@ -20,6 +22,46 @@ bool takesAPathOrName(const std::string& key) {
   return e != nullptr && takesPathOrName(*e);
 }
 
+// A [job] or [sweep NAME] section, in file order: an index in the jobs or in the sweeps.
+struct Section {
+  bool is_sweep = false;
+  std::size_t index = 0;
+  bool open = true;  ///< still being read
+};
+
+// The manifest's jobs in file order, each sweep expanded, checked (checkJob) and with unique
+// names. `jobs` are moved from.
+std::vector<BatchJob> expandManifest(const std::vector<Section>& order, std::vector<BatchJob>& jobs,
+                                     const std::vector<SweepSection>& sweeps,
+                                     const std::map<std::string, RobotSection>& robots) {
+  std::vector<BatchJob> all;
+  std::vector<bool> from_sweep;
+  for (const Section& s : order) {
+    if (s.is_sweep) {
+      expandSweep(sweeps[s.index], robots, all);
+    } else {
+      all.push_back(std::move(jobs[s.index]));
+    }
+    from_sweep.resize(all.size(), s.is_sweep);
+  }
+  std::map<std::string, std::size_t> first_with_name;  // job name -> its index
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const BatchJob& j = all[i];
+    const auto [it, inserted] = first_with_name.emplace(j.name, i);
+    if (!inserted) {
+      const bool sweep = from_sweep[i] || from_sweep[it->second];
+      throw std::runtime_error(
+          j.where + ": the job name " + quoteInput(j.name) + " is already used by " +
+          all[it->second].where + "; job names must be unique" +
+          (sweep ? ": add a placeholder of a varied key ({KEY} or {KEY.index}) to the sweep's "
+                   "name template (or to its output template, when it has no name template)"
+                 : ""));
+    }
+    checkJob(j);
+  }
+  return all;
+}
+
 }  // namespace
 
 std::vector<BatchJob> readManifest(std::istream& in, const std::string& raw_source,
@@ -27,22 +69,70 @@ std::vector<BatchJob> readManifest(std::istream& in, const std::string& raw_sour
   const std::string source = shownPath(raw_source);  // a path may be binary
   // No line bound of its own: the job bound (max_jobs) and the line length bound it.
   KeyValueReader reader(in, source, std::numeric_limits<std::uint64_t>::max());
-  std::vector<BatchJob> jobs;
+  std::vector<BatchJob> jobs;  // the [job] sections
+  std::vector<SweepSection> sweeps;
+  std::map<std::string, RobotSection> robots;
+  std::vector<Section> order;                      // the [job] and [sweep] sections in file order
+  std::size_t planned = 0;                         // the jobs they expand to
+  RobotSection* robot = nullptr;                   // the section being read, if a robot
   std::map<std::string, std::uint64_t> key_lines;  // the keys of the current job, at their line
+  const auto finishSection = [&] {
+    if (!order.empty() && order.back().is_sweep && order.back().open) {
+      finishSweep(sweeps.back());
+      planned += sweepJobCount(sweeps.back(), planned, max_jobs);
+    }
+    if (!order.empty()) order.back().open = false;
+    if (robot != nullptr) finishRobot(*robot);
+    robot = nullptr;
+  };
   for (KeyValueLine kv; reader.next(kv);) {
     const std::string where = reader.where();
     if (kv.is_section) {
-      if (jobs.size() == max_jobs) {
+      finishSection();
+      std::string name;
+      const std::string kind = sectionKind(kv.section, name);
+      if (kind == "robot") {
+        RobotSection r{name, where + " [robot " + shownInput(name) + "]", {}};
+        const auto [it, inserted] = robots.emplace(name, r);
+        if (!inserted) {
+          throw std::runtime_error(r.where + ": the robot name " + quoteInput(name) +
+                                   " is already used by " + it->second.where +
+                                   "; robot names must be unique");
+        }
+        robot = &it->second;
+        continue;
+      }
+      if (kind == "sweep") {
+        sweeps.emplace_back();
+        sweeps.back().name = name;
+        sweeps.back().source = source;
+        sweeps.back().line = kv.line;
+        order.push_back({true, sweeps.size() - 1});
+        continue;
+      }
+      if (planned == max_jobs) {
         throw std::runtime_error(where + ": more than " + std::to_string(max_jobs) +
                                  " jobs (the limit); split the manifest");
       }
+      ++planned;
       jobs.emplace_back();
       jobs.back().name = kv.section;
       jobs.back().where = where + " [" + shownInput(jobs.back().name) + "]";
+      order.push_back({false, jobs.size() - 1});
       key_lines.clear();
       continue;
     }
-    if (jobs.empty()) throw std::runtime_error(where + ": key before the first [job] section");
+    if (robot != nullptr) {
+      addRobotLine(*robot, kv, where);
+      continue;
+    }
+    if (order.empty()) {
+      throw std::runtime_error(where + ": key before the first [job] or [sweep NAME] section");
+    }
+    if (order.back().is_sweep) {
+      addSweepLine(sweeps.back(), kv, where, max_jobs);
+      continue;
+    }
     const auto [it, inserted] = key_lines.emplace(kv.key, kv.line);
     if (!inserted) {
       throw std::runtime_error(
@@ -57,17 +147,11 @@ std::vector<BatchJob> readManifest(std::istream& in, const std::string& raw_sour
       throw std::runtime_error(e.what());
     }
   }
-  if (jobs.empty()) throw std::runtime_error(source + ": the manifest has no [job] section");
-  std::map<std::string, std::string> first_with_name;  // job name -> where it was defined
-  for (const BatchJob& j : jobs) {
-    const auto [it, inserted] = first_with_name.emplace(j.name, j.where);
-    if (!inserted) {
-      throw std::runtime_error(j.where + ": the job name " + quoteInput(j.name) +
-                               " is already used by " + it->second + "; job names must be unique");
-    }
-    checkJob(j);
+  finishSection();
+  if (order.empty()) {
+    throw std::runtime_error(source + ": the manifest has no [job] or [sweep NAME] section");
   }
-  return jobs;
+  return expandManifest(order, jobs, sweeps, robots);
 }
 
 std::vector<BatchJob> readManifest(const std::string& path) {
