@@ -77,6 +77,17 @@ TEST(BatchSweep, TheProductInOrderTheLastVaryLineFastest) {
   EXPECT_EQ(jobs[0].settings.at("model"), "panda");
 }
 
+TEST(BatchSweep, TheShippedExampleIsSixJobsOfThreeRobotsAtTwoScales) {
+  const std::vector<BatchJob> jobs =
+      app::readManifest(std::string(HAPTICTWIN_SOURCE_DIR) + "/examples/sweep.ini");
+  EXPECT_EQ(names(jobs),
+            (std::vector<std::string>{"panda-x0.5", "panda-x1", "scara-x0.5", "scara-x1",
+                                      "ur16e-tool-x0.5", "ur16e-tool-x1"}));
+  ASSERT_EQ(jobs.size(), 6u);
+  EXPECT_EQ(jobs[5].output, "out/sweep/ur16e-tool/session_wrench-x1.csv");
+  EXPECT_EQ(jobs[5].twin.model.urdf, "models/ur16e.urdf");
+}
+
 TEST(BatchSweep, BracesStemsAndTheDefaultName) {
   const std::vector<BatchJob> jobs = readManifestText(
       "[sweep s]\nvary input = a/b.c/take | x.y.csv\nvary dt = 0.001 | 0.002\n"
