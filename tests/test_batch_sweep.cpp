@@ -116,6 +116,22 @@ TEST(BatchSweep, AGlobExpandsToTheRegularFilesItMatchesSorted) {
   const std::vector<BatchJob> jobs =
       readManifestText("[sweep s]\nvary input = " + d + "/*.csv | " + d +
                        "/x.txt\noutput = o/{input.index}-{input.stem}.csv\n");
+  // Matches count as items, bounded by the job bound (here 2) before any job is built.
+  EXPECT_CONTAINS(manifestError("[sweep s]\ninput = a.csv\noutput = o{input.index}\nvary input "
+                                "= " +
+                                    d + "/*.csv\n",
+                                2),
+                  "jobs.ini:4 [sweep s] item 1: the pattern '" + d +
+                      "/*.csv' matches more than 2 "
+                      "files");
+  EXPECT_CONTAINS(
+      manifestError("[sweep s]\noutput = o{input.index}\nvary input = x.csv | " + d + "/*.csv\n",
+                    3),
+      "item 2: the pattern '" + d + "/*.csv' matches more than 2 files");
+  EXPECT_CONTAINS(manifestError("[sweep s]\ninput = a.csv\noutput = o{scale}\nvary scale = 1 | 2 "
+                                "| 3\n",
+                                2),
+                  "jobs.ini:4 [sweep s] item 3: vary scale has more than 2 items");
   fs::remove_all(dir);
   ASSERT_EQ(jobs.size(), 4u);
   EXPECT_EQ(jobs[0].input, d + "/B.csv");  // bytewise: 'B' < 'a'

@@ -30,9 +30,10 @@ std::vector<std::string> globRegularFiles(const std::string& pattern, const std:
     struct stat st {};
     if (::stat(g.gl_pathv[i], &st) != 0 || !S_ISREG(st.st_mode)) continue;
     if (files.size() == max_matches) {
-      throw std::runtime_error(where + ": the pattern " + quoteInput(pattern) +
-                               " matches more than " + std::to_string(max_matches) +
-                               " files (the limit of jobs in a manifest); narrow it");
+      throw std::runtime_error(
+          where + ": the pattern " + quoteInput(pattern) + " matches more than " +
+          std::to_string(max_matches) +
+          " files (what is left of the limit of jobs in a manifest); narrow it");
     }
     files.emplace_back(g.gl_pathv[i]);
   }

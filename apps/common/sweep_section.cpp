@@ -167,6 +167,11 @@ void addSweepLine(SweepSection& sweep, const KeyValueLine& kv, const std::string
   const bool globs = k.key == "input" || k.key == "urdf";
   for (std::size_t i = 0; i < listed.size(); ++i) {
     const std::string at = k.where + " item " + std::to_string(i + 1);
+    if (k.items.size() == max_items) {  // this item would be one too many
+      throw std::runtime_error(at + ": vary " + k.key + " has more than " +
+                               std::to_string(max_items) +
+                               " items (the limit of jobs in a manifest); split the manifest");
+    }
     if (globs && isGlobPattern(listed[i])) {
       for (std::string& f : globRegularFiles(listed[i], at, max_items - k.items.size())) {
         k.items.push_back(std::move(f));
@@ -174,11 +179,6 @@ void addSweepLine(SweepSection& sweep, const KeyValueLine& kv, const std::string
     } else {
       if (k.key != kSweepRobotKey) checkValue(k.key, listed[i], at);
       k.items.push_back(listed[i]);
-    }
-    if (k.items.size() > max_items) {
-      throw std::runtime_error(at + ": vary " + k.key + " has more than " +
-                               std::to_string(max_items) +
-                               " items (the limit of jobs in a manifest); split the manifest");
     }
   }
   sweep.keys.push_back(std::move(k));
