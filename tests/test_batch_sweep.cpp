@@ -117,13 +117,9 @@ TEST(BatchSweep, AGlobExpandsToTheRegularFilesItMatchesSorted) {
       readManifestText("[sweep s]\nvary input = " + d + "/*.csv | " + d +
                        "/x.txt\noutput = o/{input.index}-{input.stem}.csv\n");
   // Matches count as items, bounded by the job bound (here 2) before any job is built.
-  EXPECT_CONTAINS(manifestError("[sweep s]\ninput = a.csv\noutput = o{input.index}\nvary input "
-                                "= " +
-                                    d + "/*.csv\n",
-                                2),
-                  "jobs.ini:4 [sweep s] item 1: the pattern '" + d +
-                      "/*.csv' matches more than 2 "
-                      "files");
+  EXPECT_CONTAINS(
+      manifestError("[sweep s]\noutput = o{input.index}\nvary input = " + d + "/*.csv\n", 2),
+      "jobs.ini:3 [sweep s] item 1: the pattern '" + d + "/*.csv' matches more than 2 files");
   EXPECT_CONTAINS(
       manifestError("[sweep s]\noutput = o{input.index}\nvary input = x.csv | " + d + "/*.csv\n",
                     3),
