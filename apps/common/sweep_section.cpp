@@ -67,6 +67,52 @@ std::string joined(const std::vector<std::string>& names) {
   return out;
 }
 
+// The items of a vary line: each checked by its key's parser, or a glob's matches (input,
+// urdf), at most `max_items`.
+std::vector<std::string> varyItems(const SweepKey& k, const std::string& value,
+                                   std::size_t max_items) {
+  std::vector<std::string> items;
+  const std::vector<std::string> listed = splitItems(value, k.where, k.key);
+  const bool globs = k.key == "input" || k.key == "urdf";
+  for (std::size_t i = 0; i < listed.size(); ++i) {
+    const std::string at = k.where + " item " + std::to_string(i + 1);
+    if (items.size() == max_items) {  // this item would be one too many
+      throw std::runtime_error(at + ": vary " + k.key + " has more than " +
+                               std::to_string(max_items) +
+                               " items (the limit of jobs in a manifest); split the manifest");
+    }
+    if (globs && isGlobPattern(listed[i])) {
+      for (std::string& f : globRegularFiles(listed[i], at, max_items - items.size())) {
+        items.push_back(std::move(f));
+      }
+    } else {
+      if (k.key != kSweepRobotKey) checkValue(k.key, listed[i], at);
+      items.push_back(listed[i]);
+    }
+  }
+  return items;
+}
+
+// A robot chooses the model: beside vary robot, model/urdf/base/tip would contradict it.
+void refuseModelBesideRobot(const SweepSection& sweep, const SweepKey& k) {
+  const auto clash = [&k](const std::string& model_key, std::uint64_t model_line,
+                          std::uint64_t vary_line) {
+    throw std::runtime_error(k.where + ": " + model_key + " (line " + std::to_string(model_line) +
+                             ") and vary robot (line " + std::to_string(vary_line) +
+                             ") both choose the model: set model, urdf, base and tip in the "
+                             "[robot NAME] sections that vary robot names, or vary " +
+                             model_key + " instead");
+  };
+  if (k.key == kSweepRobotKey) {
+    for (const SweepKey& other : sweep.keys) {
+      if (choosesTheModel(other.key)) clash(other.key, other.line, k.line);
+    }
+  } else if (const std::uint64_t robot_line = lineOf(sweep.keys, kSweepRobotKey);
+             robot_line != 0 && choosesTheModel(k.key)) {
+    clash(k.key, k.line, robot_line);
+  }
+}
+
 }  // namespace
 
 std::string sectionKind(const std::string& header, std::string& name) {
@@ -134,23 +180,7 @@ void addSweepLine(SweepSection& sweep, const KeyValueLine& kv, const std::string
   if (first != 0) {
     throw std::runtime_error(keyGivenTwice(where, k.key, std::to_string(first), sweep.where()));
   }
-  // A robot chooses the model: beside vary robot, model/urdf/base/tip would contradict it.
-  const auto clash = [&k](const std::string& model_key, std::uint64_t model_line,
-                          std::uint64_t vary_line) {
-    throw std::runtime_error(k.where + ": " + model_key + " (line " + std::to_string(model_line) +
-                             ") and vary robot (line " + std::to_string(vary_line) +
-                             ") both choose the model: set model, urdf, base and tip in the "
-                             "[robot NAME] sections that vary robot names, or vary " +
-                             model_key + " instead");
-  };
-  if (k.key == kSweepRobotKey) {
-    for (const SweepKey& other : sweep.keys) {
-      if (choosesTheModel(other.key)) clash(other.key, other.line, k.line);
-    }
-  } else if (const std::uint64_t robot_line = lineOf(sweep.keys, kSweepRobotKey);
-             robot_line != 0 && choosesTheModel(k.key)) {
-    clash(k.key, k.line, robot_line);
-  }
+  refuseModelBesideRobot(sweep, k);
 
   if (is_template) {
     k.items = {kv.value};
@@ -163,24 +193,7 @@ void addSweepLine(SweepSection& sweep, const KeyValueLine& kv, const std::string
     sweep.keys.push_back(k);
     return;
   }
-  const std::vector<std::string> listed = splitItems(kv.value, k.where, k.key);
-  const bool globs = k.key == "input" || k.key == "urdf";
-  for (std::size_t i = 0; i < listed.size(); ++i) {
-    const std::string at = k.where + " item " + std::to_string(i + 1);
-    if (k.items.size() == max_items) {  // this item would be one too many
-      throw std::runtime_error(at + ": vary " + k.key + " has more than " +
-                               std::to_string(max_items) +
-                               " items (the limit of jobs in a manifest); split the manifest");
-    }
-    if (globs && isGlobPattern(listed[i])) {
-      for (std::string& f : globRegularFiles(listed[i], at, max_items - k.items.size())) {
-        k.items.push_back(std::move(f));
-      }
-    } else {
-      if (k.key != kSweepRobotKey) checkValue(k.key, listed[i], at);
-      k.items.push_back(listed[i]);
-    }
-  }
+  k.items = varyItems(k, kv.value, max_items);
   sweep.keys.push_back(std::move(k));
 }
 
