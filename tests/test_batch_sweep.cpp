@@ -222,6 +222,14 @@ TEST(BatchSweep, VaryLinesAreCheckedAtReadTimeNamingTheLineAndTheItem) {
                   "jobs.ini:4: 'output' is already set at line 3 in jobs.ini:1 [sweep s]");
   EXPECT_CONTAINS(manifestError(head + "vary input = logs/take #3.csv | b.csv\n"),
                   "jobs.ini:4: 'vary input' = 'logs/take' is followed by a '#' after a blank");
+  EXPECT_CONTAINS(manifestError(head + "vary = 1 | 2\n"),
+                  "jobs.ini:4 [sweep s]: 'vary' needs a key: vary KEY = a | b | c");
+  EXPECT_CONTAINS(manifestError(head + "vary robot = panda | scara  # two\n"),
+                  "jobs.ini:4: 'vary robot' = 'panda | scara' is followed by a '#' after a blank");
+  EXPECT_CONTAINS(manifestError("vary scale = 1 | 2\n[sweep s]\n"),
+                  "jobs.ini:1: key before the first [job] or [sweep NAME] section");
+  EXPECT_CONTAINS(manifestError("[robot r]\nmodel = scara\n"),
+                  "jobs.ini: the manifest has no [job] or [sweep NAME] section");
   EXPECT_CONTAINS(manifestError(head + "robot = panda\n"),
                   "jobs.ini:4 [sweep s]: 'robot' is given as vary robot = a | b");
 }
