@@ -1,8 +1,15 @@
 // libFuzzer target: the batch manifest parser (app::readManifest) on arbitrary bytes, through an
 // in-memory file. A std::runtime_error with a clean message is a pass; a crash, hang, other
 // exception, bad message, or a returned job that checkJob() refuses is a finding.
+// It explores the parser, not the file system: it runs in an empty working directory, with a
+// job bound of kFuzzMaxJobs, and skips inputs whose sweep globs name another directory.
+#include <unistd.h>
+
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -24,12 +31,38 @@ void checkJobs(const std::vector<haptictwin::app::BatchJob>& jobs) {
   }
 }
 
+// A manifest of this many jobs exercises every bound check; the real bound's (100,000) are
+// tested in test_batch_sweep without expanding, and would cost a second per input here.
+constexpr std::size_t kFuzzMaxJobs = 1000;
+
+// True when a line is a `vary input` or `vary urdf` line with a '/' in it: a glob such as
+// /*/*/*/* would walk the machine's file system (slow, and not the parser's behaviour).
+bool globsElsewhere(const std::uint8_t* data, std::size_t size) {
+  std::istringstream lines(std::string(reinterpret_cast<const char*>(data), size));
+  for (std::string line; std::getline(lines, line);) {
+    std::istringstream words(line);
+    std::string vary, key;
+    words >> vary >> key;
+    const bool path_key = key.rfind("input", 0) == 0 || key.rfind("urdf", 0) == 0;
+    if (vary == "vary" && path_key && line.find('/') != std::string::npos) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  char dir[] = "/tmp/haptictwin-fuzz-manifest-XXXXXX";
+  if (::mkdtemp(dir) == nullptr || ::chdir(dir) != 0) std::abort();
+  return 0;
+}
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  if (globsElsewhere(data, size)) return 0;
   const std::string& path = haptictwin::fuzz::writeInputFile(data, size);
   try {
-    checkJobs(haptictwin::app::readManifest(path));
+    std::ifstream in(path, std::ios::binary);
+    checkJobs(haptictwin::app::readManifest(in, path, kFuzzMaxJobs));
   } catch (const std::runtime_error& e) {
     haptictwin::fuzz::checkMessage(e.what());
   }
