@@ -10,8 +10,10 @@ command that would write through a link into the source fails. On Ctrl-C or SIGT
 started process group is killed and the temporary directory removed; a fixed port that a
 command binds (--serve PORT, the device process's UDP port) must be free before it starts.
 Each must exit 0 and leave the outputs it names (-o, --output, --output-dir, --wrench-log, a
-manifest's outputs). An ```ini block whose first line is '# examples/NAME'
-must be the text of that shipped file.
+manifest's outputs). An ```ini or ```bash block whose first line is '# examples/NAME' (a
+script's second, after its '#!' line) must be the text of that shipped file; ```bash blocks are
+not run (the Slurm script and its submissions: tests/slurm_array_test.py runs them on a real
+Slurm).
 
 A command that cannot run unattended follows one of the RULES below, printed when it applies.
 
@@ -63,8 +65,6 @@ RULES = {
                  "then interrupted with SIGINT (the node stops cleanly, exit 0; the other apps "
                  "end by it)",
     "no-display": "--visualize needs a display, and Xvfb is not installed",
-    "slurm": "a Slurm array script: its srun line runs here as array task 0 of its --array, "
-             "without srun",
     "repeat": "the same command ran already",
 }
 
@@ -374,44 +374,32 @@ class Runner:
                 self.fail(where, command, "background process: exit %s" % rc, process.tail())
         self.background = []
 
-    def slurm(self, where, lines):
-        script = "\n".join(lines)
-        array = re.search(r"#SBATCH --array=(\d+)-(\d+)", script)
-        cpus = re.search(r"#SBATCH --cpus-per-task=(\d+)", script)
-        srun = [c for _, c in commands(0, lines) if c.startswith("srun ")]
-        if not (array and cpus and len(srun) == 1):
-            return self.fail(where, "(Slurm script)", "expected --array, --cpus-per-task and "
-                             "one srun line")
-        count = int(array.group(2)) - int(array.group(1)) + 1
-        slurm = dict(SLURM_CPUS_PER_TASK=cpus.group(1), SLURM_ARRAY_TASK_ID=array.group(1),
-                     SLURM_ARRAY_TASK_COUNT=str(count))
-        print("%s: %s" % (where, RULES["slurm"]))
-        self.env.update(slurm)
-        self.run(where, srun[0][len("srun "):])
-        for name in slurm:  # for this script only
-            del self.env[name]
-
 
 def shutil_which(name):
     return any(os.access(os.path.join(d, name), os.X_OK)
                for d in os.environ.get("PATH", "").split(os.pathsep))
 
 
+def shipped_file(lines):
+    """The shipped file that a block names: its first line is '# examples/NAME...', or its second
+    after a '#!' line (a script, which must start with its interpreter); None otherwise."""
+    header = lines[1:2] if lines and lines[0].startswith("#!") else lines[:1]
+    named = re.match(r"# (examples/[\w.-]+)", header[0]) if header else None
+    return named.group(1) if named else None
+
+
 def check_shipped_files(source, document, text, failures):
-    """An ```ini block that names a shipped file (first line '# examples/NAME...') is its text."""
-    for start, lines in blocks(text, "ini"):
-        named = re.match(r"# (examples/[\w.-]+)", lines[0]) if lines else None
-        if not named:
+    """An ```ini or ```bash block that names a shipped file (shipped_file) is its text."""
+    for start, lines in blocks(text, "ini") + blocks(text, "bash"):
+        name = shipped_file(lines)
+        if not name:
             continue
-        with open(os.path.join(source, named.group(1)), encoding="utf-8") as shipped:
+        with open(os.path.join(source, name), encoding="utf-8") as shipped:
             if shipped.read() != "\n".join(lines) + "\n":
-                failures.append("%s:%d: the block is not the text of %s" %
-                                (document, start, named.group(1)))
-                print("%s:%d: FAIL: the block is not the text of %s" %
-                      (document, start, named.group(1)))
+                failures.append("%s:%d: the block is not the text of %s" % (document, start, name))
+                print("%s:%d: FAIL: the block is not the text of %s" % (document, start, name))
             else:
-                print("%s:%d: the block is the text of %s" % (document, start,
-                                                             named.group(1)))
+                print("%s:%d: the block is the text of %s" % (document, start, name))
 
 
 def tracked_top_entries(source):
@@ -473,10 +461,6 @@ def run_documents(source, build, root, documents):
                 text = f.read()
             check_shipped_files(source, document, text, runner.failures)
             for start, lines in blocks(text, "sh"):
-                where = "%s:%d" % (document, start)
-                if lines and lines[0].strip().startswith("#!"):
-                    runner.slurm(where, [l.strip() for l in lines])
-                    continue
                 for at, command in commands(start, lines):
                     runner.run("%s:%d" % (document, at), command)
             runner.reap()

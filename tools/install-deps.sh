@@ -57,6 +57,9 @@ PACKAGES=(
   cyclonedds-dev cyclonedds-tools tshark
   # yaml-cpp: ROS joint_limits YAML in and trajectory_msgs/JointTrajectory YAML out (haptictwin-program).
   libyaml-cpp-dev
+  # Slurm and munge: tests/slurm_array_test.py runs examples/haptictwin-batch.sbatch on a real
+  # one-node Slurm that it starts itself (docs/batch.md, "On a Slurm cluster").
+  slurm-wlm munge
 )
 
 missing_packages() {

@@ -24,7 +24,9 @@ WORK="$BUILD_DIR/fuzz-work"
 #     views' pixels, not memory safety, and run in the normal build.
 #   InstallAndFindPackage: builds a consumer with the default compiler and no sanitizer runtime
 #     against our instrumented library, which cannot link.
-EXCLUDED_TESTS='^(BrowserView|DesktopViewScreenshot|InstallAndFindPackage)$'
+#   SlurmArray: tests the sbatch script on a real Slurm; its jobs run haptictwin-batch, whose
+#     code the unit tests and fuzzers cover here.
+EXCLUDED_TESTS='^(BrowserView|DesktopViewScreenshot|InstallAndFindPackage|SlurmArray)$'
 
 # Per fuzz target: -max_len (bytes; above every seed, and large enough for the known hostile
 # shapes: deep nesting, many attributes, long lines) and its seed directories. The per-input
