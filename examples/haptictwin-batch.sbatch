@@ -30,16 +30,18 @@ if [ -n "${HAPTICTWIN_SHARDS:-}" ]; then
 elif [ -n "${SLURM_ARRAY_TASK_ID:-}" ]; then
   # Shard i/N must be task i of the tasks 0..N-1; another array (1-4, 0,2) needs the count.
   shards=$SLURM_ARRAY_TASK_COUNT
-  [ "$SLURM_ARRAY_TASK_MIN" = 0 ] && [ "$SLURM_ARRAY_TASK_MAX" = $((shards - 1)) ] ||
-    fail "the array's tasks are $SLURM_ARRAY_TASK_MIN-$SLURM_ARRAY_TASK_MAX, not 0-$((shards - 1)):" \
-      "submit --array=0-K, or set the shard count: --export=ALL,HAPTICTWIN_SHARDS=N"
+  first=$SLURM_ARRAY_TASK_MIN last=$SLURM_ARRAY_TASK_MAX
+  if [ "$first" != 0 ] || [ "$last" != $((shards - 1)) ]; then
+    fail "the array's tasks are $first-$last, not 0-$((shards - 1)): submit --array=0-K," \
+      "or set the shard count: --export=ALL,HAPTICTWIN_SHARDS=N"
+  fi
 else
   shards=1
 fi
 
 batch=${HAPTICTWIN_BIN:-build/bin}/haptictwin-batch
-[ -x "$batch" ] || fail "$batch: not found or not executable (run sbatch in the directory of" \
-  "build/bin, or set HAPTICTWIN_BIN to the directory of haptictwin-batch)"
+[ -x "$batch" ] || fail "$batch: not found or not executable: run sbatch in the directory that" \
+  "holds build/bin, or set HAPTICTWIN_BIN to the directory of haptictwin-batch"
 
 run=()
 if [ -n "${SLURM_JOB_ID:-}" ] && command -v srun >/dev/null; then

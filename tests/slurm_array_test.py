@@ -44,7 +44,12 @@ CORES = os.cpu_count() or 1
 # A whole array (or the single-process run): its CPU time spread over the cores, 10 times over
 # for a busy machine, plus Slurm's own latencies (scheduling each task, starting its step).
 WAIT_S = 10 * CPU_S / min(CORES, SHARDS) + 60
-COMMAND_S = 60        # one command that runs no job (haptictwin-run of the log, a merge, --list)
+COMMAND_S = 30        # one command that runs no job (haptictwin-run of the log, a merge, --list)
+# The whole test at most: 6 waits for an array or a run (the reference, part 1, part 2's first
+# publication, its cancelled array, its re-run and the task alone), 13 commands, the cluster's
+# start and stop. CMake's TIMEOUT for SlurmArray is above it.
+BOUND_S = (6 * WAIT_S + 13 * COMMAND_S + slurm_local.IDLE_WITHIN_S + 10 +
+           slurm_local.STOP_WITHIN_S * 4 + slurm_local.KILL_WAIT_S + 15)
 WALL_TIME_KEYS = {"wall_time_s", "steps_per_s"}  # in a sidecar's summary: differ run to run
 KILLED = 1            # the task cancelled in part 2
 
@@ -353,6 +358,7 @@ def main():
     signal.signal(signal.SIGTERM, stop_on_signal)
     signal.signal(signal.SIGINT, stop_on_signal)
     start = time.monotonic()
+    say("every step is bounded in time; the whole test takes at most %d s" % BOUND_S)
     with tempfile.TemporaryDirectory(prefix="haptictwin-slurm-") as root:
         test = Test(source, build, root)
         try:
