@@ -258,6 +258,10 @@ if(HAPTICTWIN_BUILD_APPS AND HT_PYTHON3)
             ${CMAKE_BINARY_DIR})
   set_tests_properties(SlurmArray PROPERTIES TIMEOUT 1500 RUN_SERIAL TRUE LABELS slurm
     SKIP_RETURN_CODE 77 PASS_REGULAR_EXPRESSION "slurm array ok")
+  if(CMAKE_VERSION VERSION_GREATER_EQUAL 3.27)  # SIGTERM first: the test cancels and stops
+    set_tests_properties(SlurmArray PROPERTIES TIMEOUT_SIGNAL_NAME SIGTERM
+      TIMEOUT_SIGNAL_GRACE_PERIOD 60)
+  endif()
 endif()
 
 # The ROS 2 side for the tests of --device ros2 (tests/ros2_peer, docs/ros2.md): plain Cyclone

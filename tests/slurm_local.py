@@ -4,8 +4,10 @@ munged, slurmctld and slurmd run as this user (root: slurmd must start the jobs)
 configuration, key, state, spool, logs, pid files and sockets under one directory, on 127.0.0.1
 and ports chosen free. Every Slurm command must run with `env` (SLURM_CONF). No systemd or
 cgroups are needed (proctrack/linuxproc, task/none), so it runs in a container. stop() cancels
-every job and stops the daemons by their pids, whatever state the cluster is in.
+every job and stops the daemons by their pids, whatever state the cluster is in; a daemon also
+dies with the test process (PR_SET_PDEATHSIG).
 """
+import ctypes
 import os
 import re
 import shutil
@@ -131,7 +133,7 @@ class LocalSlurm:
         out = open(os.path.join(self.dirs["log"], name + ".out"), "w")
         self.started[name] = subprocess.Popen(argv, env=self.env, stdout=out,
                                               stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
-                                              start_new_session=True)
+                                              start_new_session=True, preexec_fn=die_with_parent)
         out.close()
         self.pids[name] = self.started[name].pid
 
@@ -210,6 +212,14 @@ class LocalSlurm:
             except subprocess.TimeoutExpired:
                 process.kill()
                 process.wait()
+
+
+def die_with_parent():
+    """In a daemon before its exec: killed when the test process ends, even by SIGKILL (ctest's
+    timeout before CMake 3.27), so that no daemon outlives the test."""
+    libc = ctypes.CDLL(None, use_errno=True)
+    PR_SET_PDEATHSIG = 1
+    libc.prctl(PR_SET_PDEATHSIG, signal.SIGKILL)
 
 
 def user_name():
