@@ -360,6 +360,7 @@ def main():
     start = time.monotonic()
     say("every step is bounded in time; the whole test takes at most %d s" % BOUND_S)
     with tempfile.TemporaryDirectory(prefix="haptictwin-slurm-") as root:
+        os.chmod(root, 0o711)  # searchable by all, as munged wants the path to its socket
         test = Test(source, build, root)
         try:
             test.usage_errors()

@@ -44,10 +44,10 @@ def program(name):
 class LocalSlurm:
     def __init__(self, root, say=print):
         self.root, self.say = root, say
-        self.dirs = {d: os.path.join(root, d) for d in ("etc", "munge", "state", "spool", "log",
-                                                        "run")}
+        self.dirs = {d: os.path.join(root, d) for d in ("etc", "munge", "socket", "state",
+                                                        "spool", "log", "run")}
         self.conf = os.path.join(self.dirs["etc"], "slurm.conf")
-        self.munge_socket = os.path.join(self.dirs["munge"], "munge.socket")
+        self.munge_socket = os.path.join(self.dirs["socket"], "munge.socket")
         self.jobcomp = os.path.join(self.dirs["log"], "jobcomp.txt")
         self.pids = {}      # daemon name -> pid (from its pid file, or the started process)
         self.started = {}   # daemon name -> Popen
@@ -57,13 +57,21 @@ class LocalSlurm:
 
     # --- up -------------------------------------------------------------------------------------
     def start(self):
+        # munged refuses a key that others could read and directories that others could write,
+        # and wants every directory down to its socket searchable by all (any user's client
+        # connects): 0700 for the key's directory, 0711 (search only) for the socket's and ours.
+        os.makedirs(self.root, mode=0o711, exist_ok=True)
+        os.chmod(self.root, 0o711)
         for d in self.dirs.values():
-            os.makedirs(d, mode=0o700, exist_ok=True)
-        # munged refuses a key or a socket directory that others could write, and a key that
-        # others could read: 0700 directories, a 0600 key (mungekey writes it so).
+            os.makedirs(d, mode=0o711 if d == self.dirs["socket"] else 0o700, exist_ok=True)
+        closed = [d for d in ancestors(self.root) if not os.stat(d).st_mode & 0o001]
+        if closed:
+            raise RuntimeError("munged needs every directory down to its socket searchable by "
+                               "all, and %s is not (chmod o+x, or use another temporary "
+                               "directory)" % closed[0])
         key = os.path.join(self.dirs["munge"], "munge.key")
         self.check_call([program("mungekey"), "--create", "--keyfile", key])
-        self.launch("munged", [program("munged"), "--foreground", "--force",
+        self.launch("munged", [program("munged"), "--foreground",
                                "--socket", self.munge_socket, "--key-file", key,
                                "--pid-file", os.path.join(self.dirs["run"], "munged.pid"),
                                "--log-file", os.path.join(self.dirs["log"], "munged.log"),
@@ -212,6 +220,16 @@ class LocalSlurm:
             except subprocess.TimeoutExpired:
                 process.kill()
                 process.wait()
+
+
+def ancestors(path):
+    """The directories above `path`, from / down."""
+    parts, path = [], os.path.dirname(os.path.abspath(path))
+    while True:
+        parts.append(path)
+        if path == os.path.dirname(path):
+            return parts[::-1]
+        path = os.path.dirname(path)
 
 
 def die_with_parent():
