@@ -250,13 +250,13 @@ endif()
 # examples/haptictwin-batch.sbatch on a real one-node Slurm started by the test (munged,
 # slurmctld, slurmd in a temporary directory; needs root). About 1 min here: 16 jobs of about
 # 1 s of CPU run about 3 times over (reference, array, cancelled array and its --skip-done).
-# The TIMEOUT is above the sum of the test's own bounds (slurm_array_test.py prints them), so
+# The TIMEOUT is above the sum of the test's own bounds (BOUND_S, 1570 s, printed first), so
 # the test names the step that overran.
 if(HAPTICTWIN_BUILD_APPS AND HT_PYTHON3)
   add_test(NAME SlurmArray
     COMMAND ${HT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/slurm_array_test.py ${CMAKE_SOURCE_DIR}
             ${CMAKE_BINARY_DIR})
-  set_tests_properties(SlurmArray PROPERTIES TIMEOUT 1500 RUN_SERIAL TRUE LABELS slurm
+  set_tests_properties(SlurmArray PROPERTIES TIMEOUT 1800 RUN_SERIAL TRUE LABELS slurm
     SKIP_RETURN_CODE 77 PASS_REGULAR_EXPRESSION "slurm array ok")
   if(CMAKE_VERSION VERSION_GREATER_EQUAL 3.27)  # SIGTERM first: the test cancels and stops
     set_tests_properties(SlurmArray PROPERTIES TIMEOUT_SIGNAL_NAME SIGTERM

@@ -11,7 +11,8 @@ Starts munged, slurmctld and slurmd for one local node in a temporary directory
      published its first job; the merge must name that shard missing (exit 1). Re-submitted with
      --skip-done, only that shard's unpublished jobs run (the others are `done`, their files
      untouched: same inode and mtime) and the merge is complete; re-running that one task alone
-     (HAPTICTWIN_SHARDS) finds all of its jobs done.
+     (HAPTICTWIN_SHARDS) finds all of its jobs done, and so does the script submitted without
+     --array (the whole manifest, shard 0/1, on 2 threads).
 The script's usage errors are checked first, without Slurm. Exit 77 (skipped) only when Slurm or
 munge is not installed. The daemons are stopped on every path, SIGTERM and SIGINT included.
 
@@ -45,10 +46,10 @@ CORES = os.cpu_count() or 1
 # for a busy machine, plus Slurm's own latencies (scheduling each task, starting its step).
 WAIT_S = 10 * CPU_S / min(CORES, SHARDS) + 60
 COMMAND_S = 30        # one command that runs no job (haptictwin-run of the log, a merge, --list)
-# The whole test at most: 6 waits for an array or a run (the reference, part 1, part 2's first
-# publication, its cancelled array, its re-run and the task alone), 13 commands, the cluster's
-# start and stop. CMake's TIMEOUT for SlurmArray is above it.
-BOUND_S = (6 * WAIT_S + 13 * COMMAND_S + slurm_local.IDLE_WITHIN_S + 10 +
+# The whole test at most: 7 waits for an array or a run (the reference, part 1, part 2's first
+# publication, its cancelled array, its re-run, the task alone, the plain job), 14 commands,
+# the cluster's start and stop. CMake's TIMEOUT for SlurmArray is above it.
+BOUND_S = (7 * WAIT_S + 14 * COMMAND_S + slurm_local.IDLE_WITHIN_S + 10 +
            slurm_local.STOP_WITHIN_S * 4 + slurm_local.KILL_WAIT_S + 15)
 WALL_TIME_KEYS = {"wall_time_s", "steps_per_s"}  # in a sidecar's summary: differ run to run
 KILLED = 1            # the task cancelled in part 2
@@ -180,14 +181,19 @@ class Test:
         return list(range(shard, JOBS, SHARDS))
 
     # --- Slurm ----------------------------------------------------------------------------------
-    def submit(self, work, options=(), args=(), array="0-%d" % (SHARDS - 1)):
-        """Submits the shipped script as a user would; returns the array's job id."""
-        argv = ["sbatch", "--parsable", "--array=" + array, "--cpus-per-task=1",
-                "--chdir=" + work, "--output=" + os.path.join(work, "slurm-%A_%a.out")]
-        argv += list(options) + [self.script, self.manifest, "reports"] + list(args)
+    def submit(self, work, options=(), args=(), array="0-%d" % (SHARDS - 1), cpus=1,
+               reports="reports"):
+        """Submits the shipped script as a user would (array None: a plain job); returns the
+        job id."""
+        argv = ["sbatch", "--parsable", "--cpus-per-task=%d" % cpus, "--chdir=" + work]
+        if array is None:
+            argv += ["--output=" + os.path.join(work, "slurm-%j.out")]
+        else:
+            argv += ["--array=" + array, "--output=" + os.path.join(work, "slurm-%A_%a.out")]
+        argv += list(options) + [self.script, self.manifest, reports] + list(args)
         say("$ " + " ".join(argv))
         job = run(argv, work, self.env).stdout.strip().split(";")[0]
-        say("submitted array job %s" % job)
+        say("submitted %sjob %s" % ("" if array is None else "array ", job))
         return job
 
     def wait_tasks(self, job, tasks, work):
@@ -196,8 +202,9 @@ class Test:
         while time.monotonic() < end:
             finished = self.cluster.finished_tasks(job)
             if all(t in finished for t in tasks):
-                say("array job %s: %s" % (job, ", ".join("task %d %s (exit %s)" % (
-                    t, finished[t][0], finished[t][1]) for t in sorted(finished))))
+                say("job %s: %s" % (job, ", ".join("task %s %s (exit %s)" % (
+                    "-" if t is None else t, finished[t][0], finished[t][1])
+                    for t in sorted(finished, key=lambda t: -1 if t is None else t))))
                 return finished
             time.sleep(0.2)
         raise Failure("array job %s: tasks %s not finished within %d s (finished: %s)\n%s" % (
@@ -333,6 +340,22 @@ class Test:
                 KILLED, statuses, self.shard_jobs(KILLED)))
         say("task %d alone: its jobs %s all done" % (KILLED, sorted(statuses)))
 
+        cpus = min(2, CORES)
+        say("the whole manifest as one plain job (no --array) on %d CPUs, with --skip-done" %
+            cpus)
+        job = self.submit(work, args=["--skip-done"], array=None, cpus=cpus,
+                          reports="whole")
+        self.expect_completed(job, [None], work)
+        with open(os.path.join(work, "whole", "shard-0.json")) as f:
+            whole = json.load(f)
+        statuses = {r["index"]: r["status"] for r in whole["results"]}
+        if whole["shard"] != {"index": 0, "count": 1} or whole["threads"] != cpus or \
+                statuses != {i: "done" for i in range(JOBS)}:
+            raise Failure("the plain job's report: shard %s, %s threads, statuses %s; expected "
+                          "shard 0/1, %d threads, all %d jobs done" % (
+                              whole["shard"], whole["threads"], statuses, cpus, JOBS))
+        say("the plain job ran shard 0/1 on %d threads: all %d jobs done" % (cpus, JOBS))
+
 
 def stamp(directory, path):
     info = os.stat(os.path.join(directory, path))
@@ -355,6 +378,10 @@ def main():
         say("skipped: %s not installed; install them with tools/install-deps.sh (Debian: "
             "apt-get install slurm-wlm munge)" % ", ".join(missing))
         return 77
+    if os.geteuid() != 0:
+        say("FAIL: the local Slurm needs root (slurmd starts each job as its user): run ctest "
+            "-L slurm as root, as CI does")
+        return 1
     signal.signal(signal.SIGTERM, stop_on_signal)
     signal.signal(signal.SIGINT, stop_on_signal)
     start = time.monotonic()

@@ -175,8 +175,9 @@ class LocalSlurm:
         return result.stdout
 
     def finished_tasks(self, job_id):
-        """{array task id: (JobState, ExitCode)} of the finished tasks of array job `job_id`,
-        from the job completion log (written when each task ends)."""
+        """{array task id: (JobState, ExitCode)} of the finished tasks of array job `job_id`
+        ({None: ...} once a job that is not an array has finished), from the job completion log
+        (written when each job or task ends)."""
         tasks = {}
         try:
             with open(self.jobcomp) as f:
@@ -185,9 +186,11 @@ class LocalSlurm:
             return tasks
         for record in records:
             fields = dict(re.findall(r"(\w+)=(\S*)", record))
+            state = (fields.get("JobState"), fields.get("ExitCode"))
             if fields.get("ArrayJobId") == str(job_id) and "ArrayTaskId" in fields:
-                tasks[int(fields["ArrayTaskId"])] = (fields.get("JobState"),
-                                                     fields.get("ExitCode"))
+                tasks[int(fields["ArrayTaskId"])] = state
+            elif fields.get("JobId") == str(job_id) and "ArrayTaskId" not in fields:
+                tasks[None] = state
         return tasks
 
     def logs(self):
