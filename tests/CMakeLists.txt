@@ -105,7 +105,7 @@ if(HAPTICTWIN_BUILD_APPS)
   foreach(name IN ITEMS test_closed_loop test_batch test_batch_outputs test_timed_csv
       test_batch_manifest test_option_ranges test_waypoints test_program_sessions
       test_stop_signals test_session_loop test_app_json test_option_tables test_command_line
-      test_ros2_options test_batch_output_every)
+      test_ros2_options test_batch_output_every test_batch_sweep)
     add_executable(${name} ${name}.cpp)
     target_link_libraries(${name} PRIVATE haptictwin_test_support haptictwin_app_common
       GTest::gtest_main)
@@ -120,6 +120,19 @@ if(HAPTICTWIN_BUILD_APPS)
     target_sources(${name} PRIVATE
       ${CMAKE_SOURCE_DIR}/apps/haptictwin-device-sim/device_sim_options.cpp)
     target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/apps/haptictwin-device-sim)
+  endforeach()
+endif()
+
+# haptictwin-batch's reports, merges and --skip-done, through the binary as a user runs it.
+if(HAPTICTWIN_BUILD_APPS)
+  foreach(name IN ITEMS test_batch_report test_batch_merge test_batch_skip_done)
+    add_executable(${name} ${name}.cpp)
+    target_link_libraries(${name} PRIVATE haptictwin_test_support haptictwin_app_common
+      GTest::gtest_main)
+    target_compile_options(${name} PRIVATE ${HAPTICTWIN_WARNINGS})
+    target_compile_definitions(${name} PRIVATE HAPTICTWIN_BATCH="$<TARGET_FILE:haptictwin-batch>")
+    add_dependencies(${name} haptictwin-batch)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
   endforeach()
 endif()
 
