@@ -22,7 +22,6 @@ import filecmp
 import hashlib
 import json
 import os
-import re
 import signal
 import subprocess
 import sys
@@ -37,7 +36,7 @@ JOBS = 16  # the sweep below: 4 robots x 2 d-cart-p x 2 waypoint tolerances
 # One job should take about 1 s of CPU, long enough to cancel a task between its jobs. A job
 # replays DURATION_S of wrench log; docs/performance.md measures about 100 simulated s per CPU
 # s for a Panda writing every row, more with output-every (140 at 10): so 100 s is about 1 s
-# (0.7 to 1 s; the SCARA and the excavator are a little faster).
+# (measured here with output-every 50: 1.15 s for the Panda, 1.0 s for the UR16e).
 DURATION_S = 100
 SIM_S_PER_CPU_S = 100
 CPU_S = JOBS * DURATION_S / SIM_S_PER_CPU_S  # the whole sweep, once
@@ -157,6 +156,7 @@ class Test:
         self.manifest = os.path.join(root, "jobs.ini")
         self.cluster = slurm_local.LocalSlurm(os.path.join(root, "slurm"), say)
         self.env = dict(self.cluster.env, HAPTICTWIN_BIN=self.bin)
+        self.env.pop("HAPTICTWIN_SHARDS", None)  # the script's default unless a step sets it
 
     # --- inputs ---------------------------------------------------------------------------------
     def make_inputs(self):
@@ -207,14 +207,14 @@ class Test:
                     for t in sorted(finished, key=lambda t: -1 if t is None else t))))
                 return finished
             time.sleep(0.2)
-        raise Failure("array job %s: tasks %s not finished within %d s (finished: %s)\n%s" % (
+        raise Failure("job %s: tasks %s not finished within %d s (finished: %s)\n%s" % (
             job, tasks, WAIT_S, self.cluster.finished_tasks(job), task_outputs(work)))
 
     def expect_completed(self, job, tasks, work):
         finished = self.wait_tasks(job, tasks, work)
         bad = {t: s for t, s in finished.items() if t in tasks and s != ("COMPLETED", "0:0")}
         if bad:
-            raise Failure("array job %s: tasks not COMPLETED with exit 0: %s\n%s" % (
+            raise Failure("job %s: tasks not COMPLETED with exit 0: %s\n%s" % (
                 job, bad, task_outputs(work)))
 
     def merge(self, work, expect):
@@ -222,7 +222,8 @@ class Test:
                       "--report", "merged.json"], work, timeout=COMMAND_S, expect=(expect,))
         with open(os.path.join(work, "merged.json")) as f:
             merged = json.load(f)
-        say("merge: exit %d: %s" % (result.returncode, result.stdout.strip().splitlines()[-1]))
+        say("merge: exit %d: %s" % (result.returncode,
+                                    (result.stdout.strip().splitlines() or [""])[-1]))
         return result, merged
 
     def report(self, work, shard):
@@ -235,7 +236,8 @@ class Test:
         env = dict(os.environ, HAPTICTWIN_BIN=self.bin, SLURM_ARRAY_TASK_ID="1",
                    SLURM_ARRAY_TASK_COUNT="2", SLURM_ARRAY_TASK_MIN="1",
                    SLURM_ARRAY_TASK_MAX="2")
-        env.pop("SLURM_JOB_ID", None)
+        for name in ("SLURM_JOB_ID", "HAPTICTWIN_SHARDS"):
+            env.pop(name, None)
         cases = [
             ([], env, "usage: sbatch"),
             ([self.manifest, "reports"], env, "the array's tasks are 1-2, not 0-1"),
@@ -396,7 +398,8 @@ def main():
             test.cluster.start()
             test.whole_array(reference)
             test.killed_task(reference)
-        except (Failure, RuntimeError, subprocess.SubprocessError, OSError) as e:
+        except (Failure, RuntimeError, subprocess.SubprocessError, OSError, KeyError,
+                ValueError) as e:  # a report or a listing not as expected included
             say("FAIL: %s" % e)
             say("the daemons' logs:\n" + test.cluster.logs())
             return 1
