@@ -77,6 +77,17 @@ TEST(BatchSweep, TheProductInOrderTheLastVaryLineFastest) {
   EXPECT_EQ(jobs[0].settings.at("model"), "panda");
 }
 
+TEST(BatchSweep, TheShippedExampleIsSixJobsOfThreeRobotsAtTwoScales) {
+  const std::vector<BatchJob> jobs =
+      app::readManifest(std::string(HAPTICTWIN_SOURCE_DIR) + "/examples/sweep.ini");
+  EXPECT_EQ(names(jobs),
+            (std::vector<std::string>{"panda-x0.5", "panda-x1", "scara-x0.5", "scara-x1",
+                                      "ur16e-tool-x0.5", "ur16e-tool-x1"}));
+  ASSERT_EQ(jobs.size(), 6u);
+  EXPECT_EQ(jobs[5].output, "out/sweep/ur16e-tool/session_wrench-x1.csv");
+  EXPECT_EQ(jobs[5].twin.model.urdf, "models/ur16e.urdf");
+}
+
 TEST(BatchSweep, BracesStemsAndTheDefaultName) {
   const std::vector<BatchJob> jobs = readManifestText(
       "[sweep s]\nvary input = a/b.c/take | x.y.csv\nvary dt = 0.001 | 0.002\n"
@@ -105,6 +116,18 @@ TEST(BatchSweep, AGlobExpandsToTheRegularFilesItMatchesSorted) {
   const std::vector<BatchJob> jobs =
       readManifestText("[sweep s]\nvary input = " + d + "/*.csv | " + d +
                        "/x.txt\noutput = o/{input.index}-{input.stem}.csv\n");
+  // Matches count as items, bounded by the job bound (here 2) before any job is built.
+  EXPECT_CONTAINS(
+      manifestError("[sweep s]\noutput = o{input.index}\nvary input = " + d + "/*.csv\n", 2),
+      "jobs.ini:3 [sweep s] item 1: the pattern '" + d + "/*.csv' matches more than 2 files");
+  EXPECT_CONTAINS(
+      manifestError("[sweep s]\noutput = o{input.index}\nvary input = x.csv | " + d + "/*.csv\n",
+                    3),
+      "item 2: the pattern '" + d + "/*.csv' matches more than 2 files");
+  EXPECT_CONTAINS(manifestError("[sweep s]\ninput = a.csv\noutput = o{scale}\nvary scale = 1 | 2 "
+                                "| 3\n",
+                                2),
+                  "jobs.ini:4 [sweep s] item 3: vary scale has more than 2 items");
   fs::remove_all(dir);
   ASSERT_EQ(jobs.size(), 4u);
   EXPECT_EQ(jobs[0].input, d + "/B.csv");  // bytewise: 'B' < 'a'
