@@ -49,5 +49,6 @@ if [ -n "${SLURM_JOB_ID:-}" ] && command -v srun >/dev/null; then
   # --cpus-per-task from the allocation, so it is passed on.
   run=(srun --ntasks=1 --cpus-per-task="${SLURM_CPUS_PER_TASK:-1}")
 fi
-exec "${run[@]}" "$batch" --manifest "$manifest" --threads "${SLURM_CPUS_PER_TASK:-1}" \
+# ${run[@]+...}: bash before 4.4 (RHEL 7) calls an empty array unbound under set -u.
+exec ${run[@]+"${run[@]}"} "$batch" --manifest "$manifest" --threads "${SLURM_CPUS_PER_TASK:-1}" \
   --shard "$task/$shards" --report "$reports/shard-$task.json" "$@"
