@@ -129,8 +129,7 @@ TEST_F(BatchMerge, DeletedCsvIsAbsentAndAChangedOneIsAMismatch) {
   EXPECT_NE(r.err.find("absent: jobs.ini:16 [j3]: its trajectory out/j3.csv is not there"),
             std::string::npos)
       << r.err;
-  EXPECT_NE(r.err.find("mismatch: jobs.ini:21 [j4]: the sha256 of out/j4.csv is not the one its "
-                       "sidecar records"),
+  EXPECT_NE(r.err.find("mismatch: jobs.ini:21 [j4]: the CSV does not match its sidecar's sha256"),
             std::string::npos)
       << r.err;
   EXPECT_NE(r.err.find("absent: jobs.ini:31 [j6]: its sidecar out/j6.json is not there"),
@@ -138,6 +137,63 @@ TEST_F(BatchMerge, DeletedCsvIsAbsentAndAChangedOneIsAMismatch) {
       << r.err;
   EXPECT_EQ(statuses(),
             std::vector<std::string>({"ok", "ok", "ok", "absent", "mismatch", "ok", "absent"}));
+}
+
+TEST_F(BatchMerge, OutputsReplacedByAnotherRunAreAMismatch) {
+  runShards();
+  // j0 (the SCARA's) overwritten by a flags run on another model: a complete, consistent pair
+  // that does not describe j0.
+  const test::ToolRun flags =
+      runBatchTool(dir_, {"--input", "log.csv", "--output", "out/j0.csv", "--model", "panda"});
+  ASSERT_EQ(flags.exit_code, 0) << flags.err;
+  // j2's CSV is not the one its shard's report ran (as if its outputs were replaced since).
+  Json shard2 = readJson(path("rep/shard-2.json"));
+  ASSERT_EQ(shard2["results"][0]["index"], 2);
+  shard2["results"][0]["output_sha256"] = std::string(64, '0');
+  writeText(path("rep/shard-2.json"), shard2.dump(2));
+  const test::ToolRun r = merge();
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("mismatch: jobs.ini:1 [j0]: its sidecar records "), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("mismatch: jobs.ini:11 [j2]: its CSV out/j2.csv is not the one this report "
+                       "ran"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.out.find("5 of 7 jobs ok; 3 of 3 shards reported\n"), std::string::npos) << r.out;
+  EXPECT_EQ(statuses(),
+            std::vector<std::string>({"mismatch", "ok", "mismatch", "ok", "ok", "ok", "ok"}));
+}
+
+TEST_F(BatchMerge, InputEditedAfterTheRunIsAMismatch) {
+  runShards();
+  test::writeTinyLog(path("log.csv"), 2.0);
+  const test::ToolRun r = merge();
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("mismatch: jobs.ini:6 [j1]: its input log.csv changed since"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(statuses(), std::vector<std::string>(7, "mismatch"));
+}
+
+TEST_F(BatchMerge, TruncatedWaypointsAreAMismatchAndDeletedOnesAbsent) {
+  writeManifest(test::tinyManifest(7) + "waypoint-tolerance = 0.001\n");  // j6's
+  runShards();
+  ASSERT_EQ(merge().exit_code, 0);
+  fs::resize_file(path("out/j6.waypoints.csv"), fs::file_size(path("out/j6.waypoints.csv")) / 2);
+  const test::ToolRun truncated = merge();
+  EXPECT_EQ(truncated.exit_code, 1);
+  EXPECT_NE(truncated.err.find("mismatch: jobs.ini:31 [j6]: its waypoints out/j6.waypoints.csv do "
+                               "not match its sidecar's waypoints_sha256"),
+            std::string::npos)
+      << truncated.err;
+  fs::remove(path("out/j6.waypoints.csv"));
+  const test::ToolRun deleted = merge();
+  EXPECT_EQ(deleted.exit_code, 1);
+  EXPECT_NE(deleted.err.find("absent: jobs.ini:31 [j6]: its waypoints out/j6.waypoints.csv is not "
+                             "there"),
+            std::string::npos)
+      << deleted.err;
+  EXPECT_EQ(statuses(), std::vector<std::string>({"ok", "ok", "ok", "ok", "ok", "ok", "absent"}));
 }
 
 TEST_F(BatchMerge, ReportOfAnotherManifestIsRefusedNamingIt) {

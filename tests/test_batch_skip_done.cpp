@@ -5,9 +5,13 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <functional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "batch_manifest.hpp"
+#include "haptictwin/util/sha256.hpp"
 #include "job_done.hpp"
 
 #include "batch_tool_run.hpp"  // after the others: merges with other branches
@@ -165,6 +169,73 @@ TEST_F(BatchSkipDone, ChangedUrdfRunsItsJob) {
   fs::current_path(cwd);
   EXPECT_FALSE(c.done);
   EXPECT_NE(c.why.find("its model scara.urdf changed since"), std::string::npos) << c.why;
+}
+
+TEST_F(BatchSkipDone, EditedSidecarFieldRunsAgainNamingTheKey) {
+  // What the sidecar records beyond the settings (a changed default, a numerics change), and the
+  // engine of its summary; each edit re-runs j0 only, which writes its sidecar anew.
+  const std::vector<std::pair<std::function<void(Json&)>, std::string>> edits = {
+      {[](Json& j) { j["dt_s"] = 0.125; }, "its sidecar records dt_s = 0.125, this job 0.001"},
+      {[](Json& j) { j["parameters"]["d_joint"] = 123.5; },
+       "its sidecar records parameters.d_joint = 123.5, this job "},
+      {[](Json& j) { j["interpolation"] = "cubic"; },
+       "its sidecar records interpolation = cubic, this job "},
+      {[](Json& j) { j["q0"] = "home"; }, "its sidecar's q0 is not a list of numbers"},
+      {[](Json& j) { j["summary"]["engine"] = "reference"; },
+       "its sidecar records engine = reference, this job simbody"},
+      {[](Json& j) { j.erase("input_kind"); }, "its sidecar records no input_kind, this job"},
+  };
+  for (const auto& [edit, why] : edits) {
+    Json sidecar = readJson(path("out/j0.json"));
+    edit(sidecar);
+    writeText(path("out/j0.json"), sidecar.dump(2));
+    const test::ToolRun r = skipDone();
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.err.find("note: jobs.ini:1 [j0]: re-running: " + why), std::string::npos) << r.err;
+    EXPECT_EQ(reportStatuses(), std::vector<std::string>({"ok", "done", "done", "done"})) << why;
+  }
+}
+
+TEST_F(BatchSkipDone, MovedOrRenamedJobIsStillDone) {
+  // defined_at and the job's name are where it is written, not what it computes.
+  writeText(path("jobs.ini"), "# a comment line moves every job\n\n" +
+                                  test::tinyManifest(4, {"a.csv", "a.csv", "a.csv", "b.csv"}));
+  std::string text = test::readFile(path("jobs.ini"));
+  text.replace(text.find("[j2]"), 4, "[renamed]");
+  writeText(path("jobs.ini"), text);
+  const test::ToolRun r = skipDone();
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_EQ(rewritten(), std::vector<int>{});
+  EXPECT_EQ(reportStatuses(), std::vector<std::string>(4, "done"));
+}
+
+TEST_F(BatchSkipDone, TruncatedOrDeletedWaypointsRunAgain) {
+  writeText(path("jobs.ini"), test::tinyManifest(4, {"a.csv", "a.csv", "a.csv", "b.csv"}) +
+                                  "waypoint-tolerance = 0.001\n");  // j3's
+  ASSERT_EQ(runBatchTool(dir_, {"--manifest", "jobs.ini"}).exit_code, 0);
+  const Json sidecar = readJson(path("out/j3.json"));
+  ASSERT_TRUE(sidecar.contains("waypoints_sha256")) << sidecar.dump(2);
+  EXPECT_EQ(sidecar["waypoints_sha256"], sha256HexOfFile(path("out/j3.waypoints.csv")));
+  EXPECT_FALSE(readJson(path("out/j2.json")).contains("waypoints_sha256"));
+  ASSERT_EQ(skipDone().err, "");
+
+  fs::resize_file(path("out/j3.waypoints.csv"), fs::file_size(path("out/j3.waypoints.csv")) / 2);
+  const test::ToolRun truncated = skipDone();
+  EXPECT_NE(truncated.err.find("[j3]: re-running: its waypoints out/j3.waypoints.csv do not match "
+                               "its sidecar's waypoints_sha256"),
+            std::string::npos)
+      << truncated.err;
+  EXPECT_EQ(reportStatuses(), std::vector<std::string>({"done", "done", "done", "ok"}));
+
+  fs::remove(path("out/j3.waypoints.csv"));
+  const test::ToolRun deleted = skipDone();
+  EXPECT_NE(deleted.err.find("[j3]: re-running: its output out/j3.waypoints.csv listed in its "
+                             "sidecar is not there"),
+            std::string::npos)
+      << deleted.err;
+  EXPECT_EQ(reportStatuses(), std::vector<std::string>({"done", "done", "done", "ok"}));
+  EXPECT_TRUE(fs::exists(path("out/j3.waypoints.csv")));
 }
 
 }  // namespace

@@ -207,8 +207,8 @@ JobOutputs stageJobOutputs(const BatchJob& job, std::vector<std::string>& notes)
 }
 
 // Writes the rest of the trajectory, the waypoints within `waypoint_tolerance` (rad or m) and
-// the sidecar `info` (completed with the outputs it vouches for and the CSV's sha256), then
-// publishes them, the sidecar last; `published` gets every output path.
+// the sidecar `info` (completed with the outputs it vouches for and the CSV's and waypoints'
+// sha256), then publishes them, the sidecar last; `published` gets every output path.
 void publishJob(JobOutputs& out, JobRecording& recording, double waypoint_tolerance, Sidecar info,
                 const SessionSummary& summary,
                 const std::function<void(const std::string&)>& after_publish,
@@ -219,6 +219,10 @@ void publishJob(JobOutputs& out, JobRecording& recording, double waypoint_tolera
   for (const auto& f : out.files) published.push_back(f->getPath());
   info.outputs.assign(published.begin(), published.end() - 1);  // those the sidecar vouches for
   info.output_sha256 = output_sha256 = sha256HexOfFile(out.csv().getStagingPath());
+  if (out.waypoints) {
+    out.waypoints->finish();
+    info.waypoints_sha256 = sha256HexOfFile(out.waypoints->getStagingPath());
+  }
   writeSidecarJson(out.sidecar().stream(), info, summary);
   std::vector<StagedFile*> data = {&out.csv()};
   if (out.waypoints) data.push_back(out.waypoints);

@@ -11,8 +11,7 @@
 #include "batch_table.hpp"
 #include "haptictwin/io/atomic_file.hpp"
 #include "haptictwin/io/quote_input.hpp"
-#include "haptictwin/util/sha256.hpp"
-#include "json_file.hpp"
+#include "job_done.hpp"
 
 namespace haptictwin::app {
 namespace {
@@ -21,15 +20,15 @@ namespace fs = std::filesystem;
 
 const char* const kStatuses[] = {"ok", "failed", "unreported", "absent", "mismatch"};
 
-/// Largest sidecar read (bytes), as --skip-done reads them.
-constexpr std::size_t kMaxSidecarBytes = std::size_t{16} << 20;
-
 std::string shardText(unsigned i, unsigned n) {
   return std::to_string(i) + "/" + std::to_string(n);
 }
 
-// The status of a job reported ok or done, from its outputs as they are now.
-void checkOutputsNow(const BatchJob& job, MergedJob& m) {
+// The status of a job reported ok or done, from its outputs as they are now: ok when they are
+// complete and describe it (checkJobDone, as --skip-done decides) and its CSV is the one the
+// report names (output_sha256).
+void checkOutputsNow(const BatchJob& job, const ReportResult& reported, FileHashes& hashes,
+                     MergedJob& m) {
   std::error_code ec;
   for (const JobOutputFile& f : jobOutputFiles(job)) {
     if (!fs::is_regular_file(fs::symlink_status(f.path, ec))) {
@@ -38,25 +37,16 @@ void checkOutputsNow(const BatchJob& job, MergedJob& m) {
       return;
     }
   }
-  std::string recorded, now;
-  try {
-    const Json sidecar =
-        readJsonFile(jobOutputFiles(job).back().path, kMaxSidecarBytes, "a sidecar");
-    if (sidecar.is_object() && sidecar.contains("output_sha256") &&
-        sidecar["output_sha256"].is_string()) {
-      recorded = sidecar["output_sha256"].get<std::string>();
-    }
-    now = sha256HexOfFile(job.output);
-  } catch (const std::exception& e) {
-    m.status = "mismatch";
-    m.reason = e.what();
+  const DoneCheck now = checkJobDone(job, hashes);
+  if (!now.done) {
+    m.status = now.absent ? "absent" : "mismatch";
+    m.reason = now.why;
     return;
   }
-  if (recorded != now) {
+  if (now.result.output_sha256 != reported.output_sha256) {
     m.status = "mismatch";
-    m.reason = "the sha256 of " + shownPath(job.output) +
-               " is not the one its sidecar records (changed since its run, or a publication cut "
-               "short)";
+    m.reason = "its CSV " + shownPath(job.output) +
+               " is not the one this report ran (its sha256 is not the report's output_sha256)";
     return;
   }
   m.status = "ok";
@@ -165,6 +155,7 @@ MergeResult mergeReports(const std::string& manifest, const std::vector<BatchJob
   }
   for (const char* s : kStatuses) m.counts[s] = 0;
   m.jobs.resize(jobs.size());
+  FileHashes hashes;
   for (const auto& [shard, entry] : by_shard) {
     for (const ReportResult& r : entry.second.results) {
       MergedJob& job = m.jobs[r.index];
@@ -174,7 +165,7 @@ MergeResult mergeReports(const std::string& manifest, const std::vector<BatchJob
         job.status = "failed";
         job.reason = r.error;
       } else {
-        checkOutputsNow(jobs[r.index], job);
+        checkOutputsNow(jobs[r.index], r, hashes, job);
       }
     }
   }

@@ -19,8 +19,8 @@ inline constexpr std::size_t kMaxReportFiles = 100'000;
 
 struct MergedJob {
   /// "ok", "failed", "unreported" (its shard has no report), "absent" (reported ok or done, but
-  /// its CSV, its sidecar or an output is not there) or "mismatch" (its sidecar's output_sha256
-  /// is not its CSV's sha256 now).
+  /// its CSV, its sidecar or an output is not there) or "mismatch" (its outputs do not describe
+  /// it now, as --skip-done decides, or its CSV is not the one the report's output_sha256 names).
   std::string status;
   std::string reason;  ///< why it is not ok ("" when ok)
   bool reported = false;

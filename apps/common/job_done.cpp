@@ -5,10 +5,11 @@
 #include <stdexcept>
 
 #include "batch_outputs.hpp"
+#include "haptictwin/engine/engine_options.hpp"
 #include "haptictwin/io/quote_input.hpp"
 #include "haptictwin/util/sha256.hpp"
+#include "job_sidecar.hpp"
 #include "job_statistics.hpp"
-#include "json_file.hpp"
 #include "sidecar.hpp"
 
 namespace haptictwin::app {
@@ -16,8 +17,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// Largest sidecar read (bytes): a job's sidecar is a few KB (a joint's summary is ~300 bytes).
-constexpr std::size_t kMaxSidecarBytes = std::size_t{16} << 20;
+/// The sidecar keys that are not what the job computes, or are checked against the files
+/// (hashes, outputs): a moved line or a renamed job (defined_at, job) runs nothing again.
+const char* const kNotCompared[] = {"job",          "defined_at",    "settings",
+                                    "outputs",      "output_sha256", "waypoints_sha256",
+                                    "input_sha256", "model_sha256",  "summary"};
 
 // A string member, "" when absent or not a string.
 std::string textOf(const Json& object, const char* key) {
@@ -57,6 +61,68 @@ std::string settingsDifference(const Json& recorded, const BatchJob& job) {
   return "";
 }
 
+std::string shownValue(const Json& v) {
+  return v.is_string() ? shownInput(v.get<std::string>()) : shownInput(v.dump());
+}
+
+// "its sidecar records KEY = A, this job B" for the first key (in `now`'s order, nested objects
+// named a.b) whose value differs between `then` (recorded) and `now`, "" when none does.
+std::string fieldDifference(const Json& then, const Json& now, const std::string& prefix) {
+  for (const auto& [key, value] : now.items()) {
+    if (prefix.empty() &&
+        std::find(std::begin(kNotCompared), std::end(kNotCompared), key) != std::end(kNotCompared))
+      continue;
+    const std::string name = prefix + shownInput(key);
+    const auto at = then.find(key);
+    if (at == then.end()) {
+      return "its sidecar records no " + name + ", this job " + name + " = " + shownValue(value);
+    }
+    if (value.is_object() && at->is_object()) {
+      const std::string inner = fieldDifference(*at, value, name + ".");
+      if (!inner.empty()) return inner;
+    } else if (*at != value) {
+      return "its sidecar records " + name + " = " + shownValue(*at) + ", this job " +
+             shownValue(value);
+    }
+  }
+  return "";
+}
+
+// The recorded start configuration (rad or m); throws naming the key when it is not a list of
+// numbers.
+Eigen::VectorXd recordedQ0(const Json& sidecar) {
+  const auto at = sidecar.find("q0");
+  if (at == sidecar.end() || !at->is_array() || at->size() > 4096) {
+    throw std::runtime_error("its sidecar's q0 is not a list of numbers");
+  }
+  Eigen::VectorXd q0(static_cast<Eigen::Index>(at->size()));
+  for (std::size_t i = 0; i < at->size(); ++i) {
+    if (!(*at)[i].is_number())
+      throw std::runtime_error("its sidecar's q0 is not a list of numbers");
+    q0[static_cast<Eigen::Index>(i)] = (*at)[i].get<double>();
+  }
+  return q0;
+}
+
+// The first difference between what `sidecar` records and what `job` would record now (its
+// settings, then every field, then the engine), "" when none: no file is read.
+std::string recordDifference(const Json& sidecar, const BatchJob& job) {
+  const std::string changed = settingsDifference(sidecar.value("settings", Json()), job);
+  if (!changed.empty()) return changed;
+  // q0 as recorded: a q0 the job sets is in its settings, else it is its model's home, and the
+  // model's sha256 is compared.
+  const std::string field =
+      fieldDifference(sidecar, sidecarFields(describeJob(job, recordedQ0(sidecar))), "");
+  if (!field.empty()) return field;
+  const Json summary = sidecar.value("summary", Json::object());
+  const std::string engine = summary.is_object() ? textOf(summary, "engine") : "";
+  const std::string expected = toString(job.twin.engine.kind);
+  if (engine != expected) {
+    return "its sidecar records engine = " + shownInput(engine) + ", this job " + expected;
+  }
+  return "";
+}
+
 // The row of a done job, from its sidecar's summary.
 JobResult resultOf(const Json& sidecar, const BatchJob& job, const std::string& output_sha256) {
   JobResult r;
@@ -89,9 +155,10 @@ JobResult resultOf(const Json& sidecar, const BatchJob& job, const std::string& 
   return r;
 }
 
-DoneCheck runAgain(std::string why) {
+DoneCheck runAgain(std::string why, bool absent = false) {
   DoneCheck c;
   c.why = std::move(why);
+  c.absent = absent;
   return c;
 }
 
@@ -108,40 +175,62 @@ DoneCheck checkJobDone(const BatchJob& job, FileHashes& hashes) {
     const std::vector<JobOutputFile> files = jobOutputFiles(job);
     const std::string& sidecar_path = files.back().path;
     std::error_code ec;
-    if (!fs::exists(fs::symlink_status(sidecar_path, ec))) return runAgain("no sidecar");
+    if (!fs::exists(fs::symlink_status(sidecar_path, ec))) return runAgain("no sidecar", true);
     Json sidecar;
     try {
-      sidecar = readJsonFile(sidecar_path, kMaxSidecarBytes, "a sidecar");
+      sidecar = readSidecarFile(sidecar_path);
     } catch (const std::exception& e) {
       return runAgain(std::string("its sidecar cannot be read: ") + e.what());
     }
     if (!sidecar.is_object())
       return runAgain("its sidecar " + shownPath(sidecar_path) +
                       " is not a sidecar (not a JSON object)");
-    if (!fs::exists(fs::symlink_status(job.output, ec))) {
-      return runAgain("its CSV " + shownPath(job.output) + " is not there");
+    // What it records first, from its text alone; then the files, each hashed once.
+    try {
+      const std::string changed = recordDifference(sidecar, job);
+      if (!changed.empty()) return runAgain(changed);
+    } catch (const std::exception& e) {
+      return runAgain(e.what());
     }
-    const std::string recorded = textOf(sidecar, "output_sha256");
+    if (!fs::exists(fs::symlink_status(job.output, ec))) {
+      return runAgain("its CSV " + shownPath(job.output) + " is not there", true);
+    }
+    for (const Json& o : sidecar.value("outputs", Json::array())) {
+      const std::string path = o.is_string() ? o.get<std::string>() : "";
+      if (path.empty() || !fs::is_regular_file(fs::symlink_status(path, ec))) {
+        return runAgain("its output " + (path.empty() ? o.dump() : shownPath(path)) +
+                            " listed in its sidecar is not there",
+                        true);
+      }
+    }
     std::string csv_sha256;
     try {
       csv_sha256 = sha256HexOfFile(job.output);
     } catch (const std::exception& e) {
       return runAgain(std::string("its CSV cannot be read: ") + e.what());
     }
-    if (recorded.empty() || recorded != csv_sha256) {
+    if (!sidecarVouchesFor(sidecar, csv_sha256)) {
       return runAgain(
           "the CSV does not match its sidecar's sha256 (a publication cut short, or "
           "a CSV changed since)");
     }
-    for (const Json& o : sidecar.value("outputs", Json::array())) {
-      const std::string path = o.is_string() ? o.get<std::string>() : "";
-      if (path.empty() || !fs::is_regular_file(fs::symlink_status(path, ec))) {
-        return runAgain("its output " + (path.empty() ? o.dump() : shownPath(path)) +
-                        " listed in its sidecar is not there");
+    if (files.size() == 3) {  // the waypoints, between the CSV and the sidecar
+      const std::string& waypoints = files[1].path;
+      if (!fs::is_regular_file(fs::symlink_status(waypoints, ec))) {
+        return runAgain("its waypoints " + shownPath(waypoints) + " are not there", true);
+      }
+      std::string now;
+      try {
+        now = sha256HexOfFile(waypoints);
+      } catch (const std::exception& e) {
+        return runAgain(std::string("its waypoints cannot be read: ") + e.what());
+      }
+      if (textOf(sidecar, "waypoints_sha256") != now) {
+        return runAgain("its waypoints " + shownPath(waypoints) +
+                        " do not match its sidecar's waypoints_sha256 (changed since, or a "
+                        "sidecar written before it was recorded)");
       }
     }
-    const std::string changed = settingsDifference(sidecar.value("settings", Json()), job);
-    if (!changed.empty()) return runAgain(changed);
     std::string input_sha256;
     try {
       input_sha256 = hashes.of(job.input);

@@ -27,13 +27,19 @@ struct DoneCheck {
   /// Why the job runs again, when not done: "no sidecar", "its sidecar records d-cart-p = 30,
   /// the manifest 25", "the CSV does not match its sidecar's sha256", ...
   std::string why;
+  /// Not done because a file is not there (its sidecar, its CSV, an output it lists): the merge's
+  /// "absent", where any other reason is a "mismatch".
+  bool absent = false;
   JobResult result;  ///< when done: ok, done, and the figures of its sidecar's summary
 };
 
-/// Done when the job's sidecar exists and vouches for its CSV (the recorded output_sha256),
-/// every other output it lists exists, and it describes this job: the same settings, the same
-/// input_sha256 as the input now and the same model_sha256 as the model now (a built-in's text,
-/// a URDF's file). Never throws: a file that cannot be read makes the job run again.
+/// Done when the job's sidecar exists and describes this job: the same settings, every field the
+/// job would record now (makeJobSidecar(job, its recorded q0), but job, defined_at and what is
+/// checked against files) and the engine of its summary; when it vouches for its CSV (the
+/// recorded output_sha256), every other output it lists exists, its waypoints (if any) are the
+/// recorded waypoints_sha256's, its input_sha256 is the input's now and its model_sha256 the
+/// model's now (a built-in's text, a URDF's file). The recorded fields are compared before any
+/// file is hashed. Never throws: a file that cannot be read makes the job run again.
 DoneCheck checkJobDone(const BatchJob& job, FileHashes& hashes);
 
 /// --skip-done over the jobs `which`: sets results[j] of each done job, writes "note: <where>:

@@ -5,10 +5,16 @@
 namespace haptictwin::app {
 
 Sidecar makeJobSidecar(const BatchJob& job, const Eigen::VectorXd& q0) {
+  Sidecar info = describeJob(job, q0);
+  setModelSource(info, job.twin.model);
+  return info;
+}
+
+Sidecar describeJob(const BatchJob& job, const Eigen::VectorXd& q0) {
   Sidecar info;
   info.job = job.name;
   info.defined_at = job.where;
-  setModelSource(info, job.twin.model);
+  info.model_file = modelFileOf(job.twin.model);
   info.input = job.input;
   // The names as the manifest spells them, from the one table that reads them.
   info.input_kind = findEntry(batchJobTable(), "kind")->get(job);

@@ -14,4 +14,8 @@ namespace haptictwin::app {
 /// output_sha256 to the publication (runBatchJob), which knows them last.
 Sidecar makeJobSidecar(const BatchJob& job, const Eigen::VectorXd& q0);
 
+/// makeJobSidecar() without model_sha256 (left empty): what `job` would record, its model named
+/// but not read (--skip-done hashes each file once, FileHashes).
+Sidecar describeJob(const BatchJob& job, const Eigen::VectorXd& q0);
+
 }  // namespace haptictwin::app

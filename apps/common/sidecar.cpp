@@ -1,12 +1,11 @@
 #include "sidecar.hpp"
 
-#include <fstream>
-
 #include "haptictwin/util/sha256.hpp"
+#include "json_file.hpp"
 
 namespace haptictwin::app {
 
-Json toJson(const Sidecar& s, const SessionSummary& summary, const Json& extra) {
+Json sidecarFields(const Sidecar& s) {
   const TwinParameters& p = s.params;
   Json j = {{"job", s.job},
             {"defined_at", s.defined_at},
@@ -33,6 +32,12 @@ Json toJson(const Sidecar& s, const SessionSummary& summary, const Json& extra) 
             {"settings", s.settings},
             {"outputs", s.outputs}};
   if (!s.output_sha256.empty()) j["output_sha256"] = s.output_sha256;
+  if (!s.waypoints_sha256.empty()) j["waypoints_sha256"] = s.waypoints_sha256;
+  return j;
+}
+
+Json toJson(const Sidecar& s, const SessionSummary& summary, const Json& extra) {
+  Json j = sidecarFields(s);
   j.update(extra);
   j["summary"] = summary.toJson();
   return j;
@@ -43,25 +48,33 @@ void writeSidecarJson(std::ostream& out, const Sidecar& s, const SessionSummary&
   writeJson(out, toJson(s, summary, extra));
 }
 
+std::string modelFileOf(const ModelOptions& model) {
+  return model.urdf.empty() ? "builtin:" + model.builtin : model.urdf;
+}
+
 void setModelSource(Sidecar& s, const ModelOptions& model) {
   const bool builtin = model.urdf.empty();
-  s.model_file = builtin ? "builtin:" + model.builtin : model.urdf;
+  s.model_file = modelFileOf(model);
   s.model_sha256 =
       builtin ? sha256Hex(getBuiltinModel(model.builtin).urdf) : sha256HexOfFile(model.urdf);
 }
 
+Json readSidecarFile(const std::string& path) {
+  return readJsonFile(path, kMaxSidecarBytes, "a sidecar");
+}
+
+bool sidecarVouchesFor(const Json& sidecar, const std::string& csv_sha256) {
+  if (!sidecar.is_object() || csv_sha256.empty()) return false;
+  const auto at = sidecar.find("output_sha256");
+  return at != sidecar.end() && at->is_string() && at->get<std::string>() == csv_sha256;
+}
+
 bool sidecarVouchesFor(const std::string& sidecar_path, const std::string& csv_path) {
-  std::ifstream in(sidecar_path, std::ios::binary);
-  if (!in) return false;
-  // A torn or foreign file does not vouch: no exception, a discarded value.
-  const Json json = Json::parse(in, nullptr, false);
-  if (!json.is_object()) return false;
-  const auto at = json.find("output_sha256");
-  if (at == json.end() || !at->is_string()) return false;
+  // A torn, foreign, huge or absent file does not vouch, nor does it beside no CSV.
   try {
-    return at->get<std::string>() == sha256HexOfFile(csv_path);
+    return sidecarVouchesFor(readSidecarFile(sidecar_path), sha256HexOfFile(csv_path));
   } catch (const std::exception&) {
-    return false;  // no CSV
+    return false;
   }
 }
 

@@ -3,6 +3,7 @@
 // that it can be reproduced.
 #pragma once
 
+#include <cstddef>
 #include <map>
 #include <ostream>
 #include <string>
@@ -28,11 +29,23 @@ struct Sidecar {
   /// sha256 of the trajectory CSV (`output`): the sidecar is the completion marker of a batch
   /// job, published last (docs/batch.md). Empty: not written.
   std::string output_sha256;
+  /// sha256 of the waypoints file, when the job writes one (waypoint-tolerance > 0); empty: none.
+  std::string waypoints_sha256;
 };
+
+/// Largest sidecar read back (bytes): a job's is a few KB (a joint's summary is ~300 bytes).
+inline constexpr std::size_t kMaxSidecarBytes = std::size_t{16} << 20;
+
+/// The URDF path, or "builtin:<name>": how a sidecar names its model (model_file).
+std::string modelFileOf(const ModelOptions& model);
 
 /// Sets s.model_file (the URDF path, or "builtin:<name>") and s.model_sha256 (of the URDF text)
 /// from the options that loaded the model: the one place a sidecar names its model.
 void setModelSource(Sidecar& s, const ModelOptions& model);
+
+/// `s`'s fields as the sidecar names them (no "summary", nothing of toJson()'s `extra`): what
+/// --skip-done compares with a recorded sidecar.
+Json sidecarFields(const Sidecar& s);
 
 /// The sidecar object (keys in docs/batch.md): `s`'s fields, then `extra`'s members (an object;
 /// the node's "node"), then "summary".
@@ -40,6 +53,14 @@ Json toJson(const Sidecar& s, const SessionSummary& summary, const Json& extra =
 /// toJson() written by writeJson().
 void writeSidecarJson(std::ostream& out, const Sidecar& s, const SessionSummary& summary,
                       const Json& extra = Json::object());
+
+/// Reads the sidecar `path` through kMaxSidecarBytes (readJsonFile); throws std::runtime_error
+/// naming the path when it cannot be read or is not JSON.
+Json readSidecarFile(const std::string& path);
+
+/// True when `sidecar` (as read) records `csv_sha256` as its output_sha256: the one test of "a
+/// sidecar vouches for its CSV".
+bool sidecarVouchesFor(const Json& sidecar, const std::string& csv_sha256);
 
 /// True when `sidecar_path` exists and records the sha256 of `csv_path` as it is now: the pair
 /// is one complete publication. False for a CSV without its sidecar, or beside an old one.
