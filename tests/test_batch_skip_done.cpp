@@ -13,6 +13,7 @@
 #include "batch_manifest.hpp"
 #include "haptictwin/util/sha256.hpp"
 #include "job_done.hpp"
+#include "sidecar.hpp"
 
 #include "batch_tool_run.hpp"  // after the others: merges with other branches
 
@@ -236,6 +237,20 @@ TEST_F(BatchSkipDone, TruncatedOrDeletedWaypointsRunAgain) {
       << deleted.err;
   EXPECT_EQ(reportStatuses(), std::vector<std::string>({"done", "done", "done", "ok"}));
   EXPECT_TRUE(fs::exists(path("out/j3.waypoints.csv")));
+}
+
+TEST_F(BatchSkipDone, SidecarOverItsBoundNeitherVouchesNorIsDone) {
+  // One bound for every reader of a sidecar: a huge one is refused, not parsed.
+  ASSERT_TRUE(app::sidecarVouchesFor(path("out/j0.json"), path("out/j0.csv")));
+  std::ofstream(path("out/j0.json"), std::ios::app) << std::string(app::kMaxSidecarBytes, ' ');
+  EXPECT_FALSE(app::sidecarVouchesFor(path("out/j0.json"), path("out/j0.csv")));
+  const test::ToolRun r = skipDone();
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("[j0]: re-running: its sidecar cannot be read: out/j0.json: larger than " +
+                       std::to_string(app::kMaxSidecarBytes) + " bytes"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(reportStatuses(), std::vector<std::string>({"ok", "done", "done", "done"}));
 }
 
 }  // namespace
