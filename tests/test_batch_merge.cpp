@@ -276,14 +276,21 @@ TEST_F(BatchMerge, MalformedReportsAreRefusedNamingTheField) {
 TEST_F(BatchMerge, MergedReportNeverReplacesAReportItReads) {
   runShards();
   const std::string shard0 = test::readFile(path("rep/shard-0.json"));
-  const test::ToolRun over = merge({"--report", "rep/shard-0.json"});
-  EXPECT_EQ(over.exit_code, 2);
-  EXPECT_NE(over.err.find("--report rep/shard-0.json is the report merged of this run"),
-            std::string::npos)
-      << over.err;
+  // Into a directory merged (over a report or beside them): refused, nothing read or written.
+  for (const std::string report : {"rep/shard-0.json", "rep/merged.json", "./rep/../rep/m.json"}) {
+    const test::ToolRun over = merge({"--report", report});
+    EXPECT_EQ(over.exit_code, 2);
+    EXPECT_NE(over.err.find("--report " + report +
+                            " is in the directory merged rep: every later "
+                            "merge of it would read it; write it elsewhere"),
+              std::string::npos)
+        << over.err;
+  }
   EXPECT_EQ(test::readFile(path("rep/shard-0.json")), shard0);
-  // Written beside the shards' reports, it is refused by the next merge, naming it.
-  ASSERT_EQ(merge({"--report", "rep/merged.json"}).exit_code, 0);
+  EXPECT_FALSE(fs::exists(path("rep/merged.json")));
+  // A merged report put there anyway is refused by the next merge, naming it.
+  ASSERT_EQ(merge({"--report", "merged.json"}).exit_code, 0);
+  fs::copy_file(path("merged.json"), path("rep/merged.json"));
   const test::ToolRun again = merge();
   EXPECT_EQ(again.exit_code, 2);
   EXPECT_NE(again.err.find("rep/merged.json: a merged report, not a shard's"), std::string::npos)

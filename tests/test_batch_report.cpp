@@ -2,13 +2,17 @@
 // report of a run and of a shard holds every job of it as its result was, is staged before any
 // job runs (an unwritable path fails first) and never half-written; --list creates nothing.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <filesystem>
+#include <map>
 #include <string>
 
 #include "batch_manifest.hpp"
 #include "batch_report.hpp"
 #include "haptictwin/util/sha256.hpp"
+#include "json_file.hpp"
 
 #include "batch_tool_run.hpp"  // after the others: merges with other branches
 
@@ -161,6 +165,74 @@ TEST_F(BatchReport, ReportIsNeverHalfWritten) {
     EXPECT_EQ(e.path().filename().string().find(".haptictwin-partial-"), std::string::npos)
         << e.path();
   }
+}
+
+TEST(BatchJsonFile, NestingDeeperThanTheBoundIsRefusedNamingTheLineAndByte) {
+  const std::string dir = tempDir("batch-json-depth");
+  const std::size_t n = app::kMaxJsonDepth;
+  // At the bound, with brackets inside a string that are not nesting: read.
+  writeText(dir + "/ok.json", "{\"s\": \"[[[{{\\\"\",\n\"a\": " + std::string(n - 1, '[') +
+                                  std::string(n - 1, ']') + "}");
+  EXPECT_NO_THROW(app::readJsonFile(dir + "/ok.json", 1000, "a batch report"));
+  // One deeper: refused before the parser builds it, at the opening bracket.
+  writeText(dir + "/deep.json", "{\"a\":\n" + std::string(n, '[') + std::string(n, ']') + "}");
+  try {
+    app::readJsonFile(dir + "/deep.json", 1000, "a batch report");
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("deep.json:2: byte " + std::to_string(6 + n) +
+                                         ": nested deeper than " + std::to_string(n) +
+                                         " levels, the most read as a batch report"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(BatchJobsDigest, ChangesWithEveryPartOfTheExpansion) {
+  auto job = [](const std::string& name, const std::string& output,
+                std::map<std::string, std::string> settings) {
+    app::BatchJob j;
+    j.name = name;
+    j.output = output;
+    j.settings = std::move(settings);
+    return j;
+  };
+  const std::vector<app::BatchJob> base = {job("a", "o/a.csv", {{"scale", "1"}, {"speed", "2"}}),
+                                           job("b", "o/b.csv", {{"scale", "1"}})};
+  const std::string d = app::jobsDigest(base);
+  EXPECT_EQ(d.size(), 64u);
+  EXPECT_EQ(app::jobsDigest(base), d);
+  auto changed = [&](auto edit) {
+    std::vector<app::BatchJob> jobs = base;
+    edit(jobs);
+    return app::jobsDigest(jobs);
+  };
+  EXPECT_NE(changed([](auto& j) { j[1].name = "c"; }), d);
+  EXPECT_NE(changed([](auto& j) { j[0].output = "o/x.csv"; }), d);
+  EXPECT_NE(changed([](auto& j) { j[0].settings["speed"] = "3"; }), d);
+  EXPECT_NE(changed([](auto& j) { j[1].settings["speed"] = "2"; }), d);
+  EXPECT_NE(changed([](auto& j) { std::swap(j[0], j[1]); }), d);
+  EXPECT_NE(changed([](auto& j) { j.pop_back(); }), d);
+  // Fields are length-prefixed: moving a byte from one field to the next changes the digest.
+  EXPECT_NE(app::jobsDigest({job("ab", "c", {})}), app::jobsDigest({job("a", "bc", {})}));
+  EXPECT_NE(app::jobsDigest({job("n", "o", {{"ab", "c"}})}),
+            app::jobsDigest({job("n", "o", {{"a", "bc"}})}));
+}
+
+TEST_F(BatchReport, StagingFileOfAKilledRunIsRemovedWithANote) {
+  writeText(path("jobs.ini"), test::tinyManifest(1));
+  const pid_t child = ::fork();  // reaped at once: no process has this id
+  if (child == 0) ::_exit(0);
+  ::waitpid(child, nullptr, 0);
+  const std::string dead = ".r.json.haptictwin-partial-" + std::to_string(child) + "-0";
+  writeText(path(dead), "{\"format\": ");
+  const test::ToolRun run = runBatchTool(dir_, {"--manifest", "jobs.ini", "--report", "r.json"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_FALSE(fs::exists(path(dead)));
+  EXPECT_NE(run.err.find("note: --report: removed " + dead +
+                         ", left by a process that is no longer running"),
+            std::string::npos)
+      << run.err;
 }
 
 TEST_F(BatchReport, RunFromFlagsReportsItsOneJob) {

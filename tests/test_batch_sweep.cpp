@@ -142,9 +142,8 @@ TEST(BatchSweep, JobsAndSweepsInFileOrderGiveTheIndices) {
       "[a]\ninput = a.csv\noutput = a.out\n"
       "[sweep s]\ninput = a.csv\nvary scale = 1 | 2\noutput = s{scale}.out\n"
       "[robot unused]\nmodel = scara\n"
-      "[b]\ninput = a.csv\noutput = b.out\n"
-      "[sweep]\ninput = a.csv\noutput = plain.out\n");  // no name: a job called "sweep"
-  EXPECT_EQ(names(jobs), (std::vector<std::string>{"a", "s1.out", "s2.out", "b", "sweep"}));
+      "[b]\ninput = a.csv\noutput = b.out\n");
+  EXPECT_EQ(names(jobs), (std::vector<std::string>{"a", "s1.out", "s2.out", "b"}));
   EXPECT_EQ(jobs[3].where, "jobs.ini:10 [b]");
 }
 
@@ -221,11 +220,13 @@ TEST(BatchSweep, VaryLinesAreCheckedAtReadTimeNamingTheLineAndTheItem) {
   EXPECT_CONTAINS(manifestError(head + "output = again.csv\n"),
                   "jobs.ini:4: 'output' is already set at line 3 in jobs.ini:1 [sweep s]");
   EXPECT_CONTAINS(manifestError(head + "vary input = logs/take #3.csv | b.csv\n"),
-                  "jobs.ini:4: 'vary input' = 'logs/take' is followed by a '#' after a blank");
+                  "jobs.ini:4 [sweep s]: 'vary input' = 'logs/take' is followed by a '#' after a "
+                  "blank");
   EXPECT_CONTAINS(manifestError(head + "vary = 1 | 2\n"),
                   "jobs.ini:4 [sweep s]: 'vary' needs a key: vary KEY = a | b | c");
   EXPECT_CONTAINS(manifestError(head + "vary robot = panda | scara  # two\n"),
-                  "jobs.ini:4: 'vary robot' = 'panda | scara' is followed by a '#' after a blank");
+                  "jobs.ini:4 [sweep s]: 'vary robot' = 'panda | scara' is followed by a '#' after "
+                  "a blank");
   EXPECT_CONTAINS(manifestError("vary scale = 1 | 2\n[sweep s]\n"),
                   "jobs.ini:1: key before the first [job] or [sweep NAME] section");
   EXPECT_CONTAINS(manifestError("[robot r]\nmodel = scara\n"),
@@ -293,15 +294,58 @@ TEST(BatchSweep, TemplatesAreCheckedNamingTheLineAndThePlaceholder) {
                   "jobs.ini:4 [sweep s]: name = '{}': unknown placeholder {}");
   EXPECT_CONTAINS(manifestError(head), "jobs.ini:1 [sweep s]: the sweep has no output template");
   EXPECT_CONTAINS(manifestError(head + "output = o.csv\n"),
-                  "jobs.ini:1 [sweep s: o.csv]: the job name 'o.csv' is already used by "
-                  "jobs.ini:1 [sweep s: o.csv]; job names must be unique: add a placeholder of a "
-                  "varied key");
+                  "jobs.ini:1 [sweep s: o.csv] (robot = scara): the job name 'o.csv' is already "
+                  "used by jobs.ini:1 [sweep s: o.csv] (robot = panda); job names must be unique: "
+                  "add a placeholder of a varied key");
   EXPECT_CONTAINS(manifestError("[scara-x]\ninput = a.csv\noutput = j.csv\n" + head +
                                 "name = {robot}-x\noutput = o{robot}.csv\n"),
-                  "jobs.ini:4 [sweep s: scara-x]: the job name 'scara-x' is already used by "
-                  "jobs.ini:1 [scara-x]");
+                  "jobs.ini:4 [sweep s: scara-x] (robot = scara): the job name 'scara-x' is "
+                  "already used by jobs.ini:1 [scara-x];");
   EXPECT_CONTAINS(manifestError("[sweep s]\nvary scale = 1 | 2\noutput = o{scale}.csv\n"),
                   "jobs.ini:1 [sweep s: o1.csv]: the job has no input");
+}
+
+TEST(BatchSweep, DuplicateNamesShowTheItemsThatTellTheJobsApart) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("haptictwin-sweep-dup-" + std::to_string(::getpid()));
+  fs::create_directories(dir / "a");
+  fs::create_directories(dir / "b");
+  std::ofstream(dir / "a/x.csv") << "t\n";
+  std::ofstream(dir / "b/x.csv") << "t\n";
+  const std::string d = dir.string();
+  EXPECT_CONTAINS(manifestError("[sweep x]\nvary scale = 1\nvary input = " + d +
+                                "/*/x.csv\noutput = o/{scale}-{input.stem}.csv\n"),
+                  "jobs.ini:1 [sweep x: o/1-x.csv] (scale = 1, input = " + d +
+                      "/b/x.csv): the job name 'o/1-x.csv' is already used by jobs.ini:1 [sweep "
+                      "x: o/1-x.csv] (scale = 1, input = " +
+                      d + "/a/x.csv)");
+  fs::remove_all(dir);
+}
+
+TEST(BatchSweep, NearMissSectionNamesAreRefusedNotRunAsJobs) {
+  const std::string body = "input = a.csv\noutput = o/{scale}.csv\n";
+  for (const char* header : {"[sweep]", "[sweep ]", "[Sweep x]", "[sweep\tx]", "[sweep  x]",
+                             "[SWEEP x]", "[robot]", "[Robot r]", "[robot  r]"}) {
+    const std::string e = manifestError(std::string(header) + "\n" + body);
+    EXPECT_CONTAINS(e, "jobs.ini:1: [");
+    EXPECT_TRUE(e.find("]: write [sweep NAME] (one blank, then the name)") != std::string::npos ||
+                e.find("]: write [robot NAME] (one blank, then the name)") != std::string::npos)
+        << header << ": " << e;
+  }
+  // Names that only begin like one are jobs.
+  EXPECT_EQ(readManifestText("[sweeps]\ninput = a.csv\noutput = o.csv\n").size(), 1u);
+  EXPECT_EQ(readManifestText("[robotic]\ninput = a.csv\noutput = o.csv\n").size(), 1u);
+}
+
+TEST(BatchSweep, VaryLinesAndPlaceholdersInAJobSectionAreRefused) {
+  EXPECT_CONTAINS(manifestError("[j]\ninput = a.csv\noutput = o.csv\nvary scale = 1 | 2\n"),
+                  "jobs.ini:4 [j]: 'vary scale': vary lines belong in a [sweep NAME] section");
+  EXPECT_CONTAINS(manifestError("[j]\ninput = a.csv\noutput = o/{scale}.csv\n"),
+                  "jobs.ini:1 [j]: output 'o/{scale}.csv' holds a brace: {KEY} placeholders are "
+                  "for [sweep NAME] sections");
+  EXPECT_CONTAINS(manifestError("[j-{scale}]\ninput = a.csv\noutput = o.csv\n"),
+                  "jobs.ini:1 [j-{scale}]: name 'j-{scale}' holds a brace");
+  EXPECT_CONTAINS(manifestError("[j]\ninput = a.csv\noutput = o}.csv\n"), "holds a brace");
 }
 
 TEST(BatchSweep, AGlobThatMatchesNothingIsRefusedNamingThePattern) {

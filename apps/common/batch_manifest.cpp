@@ -15,11 +15,19 @@
 namespace haptictwin::app {
 namespace {
 
-// Keys whose value is a path or a name (text entries of the job's table): a " #" may be part of
-// it ("runs/take #3.csv"), so a comment after them is refused rather than silently cutting it.
-bool takesAPathOrName(const std::string& key) {
-  const OptionEntry<BatchJob>* e = findEntry(batchJobTable(), key);
-  return e != nullptr && takesPathOrName(*e);
+// A [job]'s name and output are taken as written: a brace there is most likely a placeholder
+// meant for a sweep, which would silently name a literal file "o/{scale}.csv".
+void refuseBraces(const BatchJob& job) {
+  for (const auto& [key, value] : {std::pair{"name", &job.name}, {"output", &job.output}}) {
+    if (value->find_first_of("{}") != std::string::npos) {
+      throw std::runtime_error(job.where + ": " + key + " " + quoteInput(*value) +
+                               " holds a brace: {KEY} placeholders are for [sweep NAME] "
+                               "sections; a [job]'s " +
+                               key +
+                               " is taken as written and "
+                               "cannot hold '{' or '}'");
+    }
+  }
 }
 
 // A [job] or [sweep NAME] section, in file order: an index in the jobs or in the sweeps.
@@ -35,24 +43,27 @@ std::vector<BatchJob> expandManifest(const std::vector<Section>& order, std::vec
                                      const std::vector<SweepSection>& sweeps,
                                      const std::map<std::string, RobotSection>& robots) {
   std::vector<BatchJob> all;
-  std::vector<bool> from_sweep;
+  std::vector<std::string> varied;  // per job: a sweep's varied items, "" for a [job]
   for (const Section& s : order) {
     if (s.is_sweep) {
-      expandSweep(sweeps[s.index], robots, all);
+      expandSweep(sweeps[s.index], robots, all, varied);
     } else {
+      refuseBraces(jobs[s.index]);
       all.push_back(std::move(jobs[s.index]));
+      varied.emplace_back();
     }
-    from_sweep.resize(all.size(), s.is_sweep);
   }
   std::map<std::string, std::size_t> first_with_name;  // job name -> its index
   for (std::size_t i = 0; i < all.size(); ++i) {
     const BatchJob& j = all[i];
     const auto [it, inserted] = first_with_name.emplace(j.name, i);
     if (!inserted) {
-      const bool sweep = from_sweep[i] || from_sweep[it->second];
+      const std::size_t first = it->second;
+      const bool sweep = !varied[i].empty() || !varied[first].empty();
+      const auto told = [&](std::size_t k) { return varied[k].empty() ? "" : " " + varied[k]; };
       throw std::runtime_error(
-          j.where + ": the job name " + quoteInput(j.name) + " is already used by " +
-          all[it->second].where + "; job names must be unique" +
+          j.where + told(i) + ": the job name " + quoteInput(j.name) + " is already used by " +
+          all[first].where + told(first) + "; job names must be unique" +
           (sweep ? ": add a placeholder of a varied key ({KEY} or {KEY.index}) to the sweep's "
                    "name template (or to its output template, when it has no name template)"
                  : ""));
@@ -90,7 +101,7 @@ std::vector<BatchJob> readManifest(std::istream& in, const std::string& raw_sour
     if (kv.is_section) {
       finishSection();
       std::string name;
-      const std::string kind = sectionKind(kv.section, name);
+      const std::string kind = sectionKind(kv.section, where, name);
       if (kind == "robot") {
         RobotSection r{name, where + " [robot " + shownInput(name) + "]", {}};
         const auto [it, inserted] = robots.emplace(name, r);
@@ -132,6 +143,11 @@ std::vector<BatchJob> readManifest(std::istream& in, const std::string& raw_sour
     if (order.back().is_sweep) {
       addSweepLine(sweeps.back(), kv, where, max_jobs);
       continue;
+    }
+    if (isVaryKey(kv.key)) {
+      throw std::runtime_error(where + " [" + shownInput(jobs.back().name) +
+                               "]: " + quoteInput(kv.key) +
+                               ": vary lines belong in a [sweep NAME] section");
     }
     const auto [it, inserted] = key_lines.emplace(kv.key, kv.line);
     if (!inserted) {

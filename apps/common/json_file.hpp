@@ -9,9 +9,15 @@
 
 namespace haptictwin::app {
 
+/// The deepest nesting of arrays and objects read. The formats read are at most 4 deep (a report's
+/// results[].outputs[]; a sidecar's summary); 16 leaves room to grow and bounds the parser's
+/// per-level nodes and recursion.
+inline constexpr std::size_t kMaxJsonDepth = 16;
+
 /// Reads `path` (a regular file of at most `max_bytes` bytes) as JSON. Throws std::runtime_error
 /// "path: ..." naming what it was expected to be (`what`, "a batch report") when it cannot be
-/// opened, is larger, or is not valid JSON (with the parser's byte position).
+/// opened, is larger, nests deeper than kMaxJsonDepth ("path:LINE: byte N: nested deeper..."),
+/// is not valid JSON (with the parser's byte position), or exhausts memory.
 Json readJsonFile(const std::string& path, std::size_t max_bytes, const std::string& what);
 
 }  // namespace haptictwin::app

@@ -41,14 +41,7 @@ std::vector<Settings> robotSettings(const SweepSection& sweep, const SweepKey& v
       throw std::runtime_error(at + ": unknown robot " + quoteInput(item) +
                                ": neither a [robot NAME] section of the manifest (" +
                                std::to_string(robots.size()) + " of them) nor a built-in model (" +
-                               [&] {
-                                 std::string list;
-                                 for (const std::string& b : builtins) {
-                                   list += (list.empty() ? "" : ", ") + b;
-                                 }
-                                 return list;
-                               }() +
-                               ")" + (hint.empty() ? "" : "; " + hint));
+                               joined(builtins) + ")" + (hint.empty() ? "" : "; " + hint));
     }
     out.push_back(std::move(s));
   }
@@ -58,7 +51,7 @@ std::vector<Settings> robotSettings(const SweepSection& sweep, const SweepKey& v
 }  // namespace
 
 void expandSweep(const SweepSection& sweep, const std::map<std::string, RobotSection>& robots,
-                 std::vector<BatchJob>& jobs) {
+                 std::vector<BatchJob>& jobs, std::vector<std::string>& varied_items) {
   std::vector<Settings> robot_settings;
   std::vector<const SweepKey*> varied;
   std::size_t count = 1;
@@ -72,13 +65,17 @@ void expandSweep(const SweepSection& sweep, const std::map<std::string, RobotSec
   for (std::size_t n = 0; n < count; ++n) {
     std::map<std::string, std::string> values = {{"sweep", sweep.name}};
     Settings settings;
+    std::vector<std::string> shown;  // "scale = 1", each varied item
     std::size_t v = 0;
     for (const SweepKey& k : sweep.keys) {
       const std::size_t pos = k.varied ? at[v++] : 0;
       const std::string& item = k.items[pos];
       values[k.key] = item;
       values[k.key + ".stem"] = pathStem(item);
-      if (k.varied) values[k.key + ".index"] = std::to_string(pos);
+      if (k.varied) {
+        values[k.key + ".index"] = std::to_string(pos);
+        shown.push_back(k.key + " = " + shownInput(item));
+      }
       if (k.key == kSweepRobotKey) {
         settings.insert(settings.end(), robot_settings[pos].begin(), robot_settings[pos].end());
       } else {
@@ -98,6 +95,7 @@ void expandSweep(const SweepSection& sweep, const std::map<std::string, RobotSec
       throw std::runtime_error(e.what());
     }
     jobs.push_back(std::move(job));
+    varied_items.push_back(shown.empty() ? "(no vary line)" : "(" + joined(shown) + ")");
     for (std::size_t i = varied.size(); i-- > 0;) {  // the last vary line changes fastest
       if (++at[i] < varied[i]->items.size()) break;
       at[i] = 0;

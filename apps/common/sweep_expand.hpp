@@ -18,8 +18,9 @@ namespace haptictwin::app {
 /// built-in model), then output; its name is the name template's (default: the output) and its
 /// where "jobs.ini:3 [sweep s: name]". Throws std::runtime_error naming the vary robot line and
 /// item for a robot that is neither a section nor a built-in (with the closest names), or one
-/// whose section sets a key that the sweep sets too (naming both lines).
+/// whose section sets a key that the sweep sets too (naming both lines). `varied` gets, per job,
+/// the items that tell it from the others: "(scale = 1, input = a/x.csv)".
 void expandSweep(const SweepSection& sweep, const std::map<std::string, RobotSection>& robots,
-                 std::vector<BatchJob>& jobs);
+                 std::vector<BatchJob>& jobs, std::vector<std::string>& varied);
 
 }  // namespace haptictwin::app

@@ -1,5 +1,7 @@
 #include "sweep_section.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <set>
 #include <stdexcept>
 
@@ -12,11 +14,6 @@
 
 namespace haptictwin::app {
 namespace {
-
-bool takesAPathOrName(const std::string& key) {
-  const OptionEntry<BatchJob>* e = findEntry(batchJobTable(), key);
-  return e != nullptr && takesPathOrName(*e);
-}
 
 // The keys that choose the model: a sweep that varies robot leaves them to its robots.
 bool choosesTheModel(const std::string& key) {
@@ -59,12 +56,6 @@ std::vector<std::string> splitItems(const std::string& value, const std::string&
     if (bar == std::string::npos) return items;
     start = bar + 1;
   }
-}
-
-std::string joined(const std::vector<std::string>& names) {
-  std::string out;
-  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
-  return out;
 }
 
 // The items of a vary line: each checked by its key's parser, or a glob's matches (input,
@@ -115,12 +106,37 @@ void refuseModelBesideRobot(const SweepSection& sweep, const SweepKey& k) {
 
 }  // namespace
 
-std::string sectionKind(const std::string& header, std::string& name) {
-  for (const char* kind : {"sweep", "robot"}) {
-    const std::string prefix = std::string(kind) + " ";
-    if (header.size() > prefix.size() && header.compare(0, prefix.size(), prefix) == 0) {
+bool takesAPathOrName(const std::string& key) {
+  const OptionEntry<BatchJob>* e = findEntry(batchJobTable(), key);
+  return e != nullptr && takesPathOrName(*e);
+}
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+bool isVaryKey(const std::string& key) {
+  return key == "vary" ||
+         (key.size() > 4 && key.compare(0, 4, "vary") == 0 && (key[4] == ' ' || key[4] == '\t'));
+}
+
+std::string sectionKind(const std::string& header, const std::string& where, std::string& name) {
+  for (const std::string kind : {"sweep", "robot"}) {
+    const std::string prefix = kind + " ";
+    if (header.size() > prefix.size() && header.compare(0, prefix.size(), prefix) == 0 &&
+        header[prefix.size()] != ' ' && header[prefix.size()] != '\t') {
       name = header.substr(prefix.size());
       return kind;
+    }
+    // The first word is the kind in any case, alone or followed by blanks: meant as one.
+    const std::size_t word = std::min(header.find_first_of(" \t"), header.size());
+    std::string first = header.substr(0, word);
+    for (char& c : first) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (first == kind) {
+      throw std::runtime_error(where + ": [" + shownInput(header) + "]: write [" + kind +
+                               " NAME] (one blank, then the name)");
     }
   }
   return "";
@@ -144,8 +160,7 @@ void addSweepLine(SweepSection& sweep, const KeyValueLine& kv, const std::string
   k.key = kv.key;
   k.line = kv.line;
   k.where = where + " [sweep " + shownInput(sweep.name) + "]";
-  if (k.key == "vary" || (k.key.size() > 4 && k.key.compare(0, 4, "vary") == 0 &&
-                          (k.key[4] == ' ' || k.key[4] == '\t'))) {
+  if (isVaryKey(k.key)) {
     k.varied = true;
     k.key = trimBlanks(k.key.substr(4));
     if (k.key.empty()) {
@@ -171,7 +186,7 @@ void addSweepLine(SweepSection& sweep, const KeyValueLine& kv, const std::string
     throw std::runtime_error(k.where + ": vary " + quoteInput(k.key) + ": unknown key" +
                              (hint.empty() ? "" : "; " + hint));
   }
-  if (takesAPathOrName(k.key) || k.key == kSweepRobotKey) refuseCommentAfterText(where, kv);
+  if (takesAPathOrName(k.key) || k.key == kSweepRobotKey) refuseCommentAfterText(k.where, kv);
 
   // Each key once, varied or fixed, templates included.
   std::uint64_t first = lineOf(sweep.keys, k.key);
@@ -279,7 +294,7 @@ void addRobotLine(RobotSection& robot, const KeyValueLine& kv, const std::string
         at + ": " + quoteInput(kv.key) + " is not a model key: a [robot NAME] section takes only " +
         joined(keys) + " (set the other keys in the sweep)" + (hint.empty() ? "" : "; " + hint));
   }
-  if (takesAPathOrName(kv.key)) refuseCommentAfterText(where, kv);
+  if (takesAPathOrName(kv.key)) refuseCommentAfterText(at, kv);
   if (const std::uint64_t first = lineOf(robot.keys, kv.key)) {
     throw std::runtime_error(keyGivenTwice(where, kv.key, std::to_string(first), robot.where));
   }

@@ -19,8 +19,19 @@ namespace haptictwin::app {
 inline constexpr const char* kSweepRobotKey = "robot";
 
 /// "sweep" for a [sweep NAME] header, "robot" for [robot NAME] (one blank, NAME non-empty, set
-/// in `name`), "" for any other section (a job).
-std::string sectionKind(const std::string& header, std::string& name);
+/// in `name`), "" for any other section (a job). A near miss ([sweep], [sweep  x], [Sweep x],
+/// [sweep<tab>x], robot alike) would silently be a job: throws std::runtime_error naming `where`.
+std::string sectionKind(const std::string& header, const std::string& where, std::string& name);
+
+/// Whether `key` is a vary line's ("vary", "vary KEY").
+bool isVaryKey(const std::string& key);
+
+/// Whether the job key's value is a path or a name (a text entry of batchJobTable): a " #" may
+/// be part of it ("runs/take #3.csv"), so a comment after it is refused, and {KEY.stem} exists.
+bool takesAPathOrName(const std::string& key);
+
+/// "a, b, c".
+std::string joined(const std::vector<std::string>& names);
 
 /// One key line of a sweep or a robot section.
 struct SweepKey {

@@ -9,6 +9,7 @@
 #include <boost/program_options.hpp>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -68,6 +69,22 @@ void refuseWith(const po::variables_map& vm, const std::string& mode,
   }
 }
 
+// A merged report written into a DIR merged would be read, and refused, by every later merge of
+// that DIR: refused before anything is read.
+void refuseReportInMergedDirs(const std::string& report, const std::vector<std::string>& dirs) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path parent = fs::path(report).parent_path();
+  const fs::path report_dir = parent.empty() ? fs::path(".") : parent;
+  for (const std::string& dir : dirs) {
+    if (fs::equivalent(report_dir, dir, ec)) {
+      throw CommandLineError("--report " + haptictwin::shownPath(report) +
+                             " is in the directory merged " + haptictwin::shownPath(dir) +
+                             ": every later merge of it would read it; write it elsewhere");
+    }
+  }
+}
+
 int run(int argc, char** argv) {
   std::string manifest, shard = "0/1", report;
   std::vector<std::string> merge_dirs;
@@ -113,6 +130,7 @@ int run(int argc, char** argv) {
     const std::vector<std::string> keys = jobOptionKeys();
     refused.insert(refused.end(), keys.begin(), keys.end());
     refuseWith(vm, "merge-reports", refused);
+    if (!report.empty()) refuseReportInMergedDirs(report, merge_dirs);
     return mergeCommand(manifest, merge_dirs, report, std::cout, std::cerr);
   }
   if (list) refuseWith(vm, "list", {"report", "skip-done", "threads"});
@@ -155,6 +173,10 @@ int run(int argc, char** argv) {
   std::unique_ptr<haptictwin::StagedFile> staged_report;
   if (!report.empty()) {
     checkRunOutput("--report", report, jobs, {{manifest, "manifest"}});
+    for (const std::string& gone : haptictwin::removeDeadPartials(report)) {  // as jobs' outputs
+      std::cerr << "note: --report: removed " << gone
+                << ", left by a process that is no longer running\n";
+    }
     staged_report = std::make_unique<haptictwin::StagedFile>(report);
   }
   std::vector<JobResult> results(jobs.size());
@@ -203,6 +225,7 @@ int run(int argc, char** argv) {
   if (skip_done) std::cout << ", " << mine.size() - to_run.size() << " of them done before";
   std::cout << " (shard " << shard_i << "/" << shard_n << ", " << threads << " threads), "
             << std::setprecision(3) << elapsed() << " s\n";
+  bool report_failed = false;
   if (staged_report) {
     shard_report.shard_index = shard_i;
     shard_report.shard_count = shard_n;
@@ -210,7 +233,15 @@ int run(int argc, char** argv) {
     shard_report.skip_done = skip_done;
     shard_report.wall_s = elapsed();
     for (std::size_t j : mine) shard_report.results.push_back(reportResult(j, jobs[j], results[j]));
-    publishReport(*staged_report, toJson(shard_report));
+    // Jobs ran: a report that cannot be published fails the run with 1, not 2 ("nothing ran"),
+    // so that a job-array task fails and the merge names its shard missing.
+    try {
+      publishReport(*staged_report, toJson(shard_report));
+    } catch (const std::exception& e) {
+      std::cerr << "haptictwin-batch: --report " << haptictwin::shownPath(report)
+                << ": not written: " << describeFailure(e) << "\n";
+      report_failed = true;
+    }
   }
   for (std::size_t j : mine) {
     for (const std::string& note : results[j].notes) {
@@ -219,7 +250,7 @@ int run(int argc, char** argv) {
     if (!results[j].ok)
       std::cerr << "failed: " << jobs[j].where << ": " << results[j].error << "\n";
   }
-  return failures ? 1 : 0;
+  return failures || report_failed ? 1 : 0;
 }
 
 }  // namespace
