@@ -188,6 +188,30 @@ TEST(BatchJsonFile, NestingDeeperThanTheBoundIsRefusedNamingTheLineAndByte) {
   }
 }
 
+TEST(BatchJsonFile, AnObjectOfTooManyMembersIsRefusedNamingTheByte) {
+  const std::string dir = tempDir("batch-json-members");
+  auto object = [](std::size_t n) {  // {"k0":[1,2],"k1":[1,2],...}: array commas do not count
+    std::string text = "{";
+    for (std::size_t i = 0; i < n; ++i)
+      text += (i ? "," : "") + ("\"k" + std::to_string(i)) + "\":[1,2]";
+    return text + "}";
+  };
+  writeText(dir + "/ok.json", object(app::kMaxJsonObjectMembers));
+  EXPECT_EQ(app::readJsonFile(dir + "/ok.json", 1 << 20, "a sidecar").size(),
+            app::kMaxJsonObjectMembers);
+  writeText(dir + "/big.json", object(app::kMaxJsonObjectMembers + 1));
+  try {
+    app::readJsonFile(dir + "/big.json", 1 << 20, "a sidecar");
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("big.json:1: byte "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(": an object of more than 256 members, the most read as "
+                                         "a sidecar"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(BatchJobsDigest, ChangesWithEveryPartOfTheExpansion) {
   auto job = [](const std::string& name, const std::string& output,
                 std::map<std::string, std::string> settings) {

@@ -17,8 +17,10 @@ namespace haptictwin::app {
 inline constexpr const char* kReportFormat = "haptictwin-batch-report";
 inline constexpr const char* kMergedReportFormat = "haptictwin-batch-merged-report";
 inline constexpr int kReportVersion = 1;
-/// Largest report read (bytes): one of kMaxManifestJobs (100,000) jobs is about 40 MB.
-inline constexpr std::size_t kMaxReportBytes = std::size_t{128} << 20;
+/// Largest report read (bytes): one of kMaxManifestJobs (100,000) jobs is about 40 MB. Parsed,
+/// a byte costs up to ~17 bytes (measured: 16 MiB of [0,0,...] peaked at 272 MB), so 64 MiB
+/// bounds a hostile report to ~1.1 GB.
+inline constexpr std::size_t kMaxReportBytes = std::size_t{64} << 20;
 
 /// One job's line of a report.
 struct ReportResult {

@@ -4,6 +4,7 @@
 #include <iterator>
 #include <new>
 #include <stdexcept>
+#include <vector>
 
 #include "haptictwin/io/quote_input.hpp"
 #include "haptictwin/io/text_lines.hpp"
@@ -11,12 +12,21 @@
 namespace haptictwin::app {
 namespace {
 
-// Refuses nesting deeper than kMaxJsonDepth before the parser builds anything: nlohmann holds
-// each level as a heap node, so 10 MB of "[[[..." took 396 MB and 120 MB ended in bad_alloc.
-// Strings are skipped (a bracket in a name is no nesting); bad JSON is left to the parser.
-void checkNesting(const std::string& text, const std::string& path, const std::string& what) {
-  std::size_t depth = 0, line = 1;
+// Refuses, before the parser builds anything, nesting deeper than kMaxJsonDepth (nlohmann holds
+// each level as a heap node: 10 MB of "[[[..." took 396 MB, 120 MB ended in bad_alloc) and an
+// object of more than kMaxJsonObjectMembers (Json is an ordered_json, whose insert is linear: 16
+// MiB of one object's keys parsed for hours). Strings are skipped (a bracket in a name is no
+// nesting); other bad JSON is left to the parser.
+void checkShape(const std::string& text, const std::string& path, const std::string& what) {
+  std::vector<std::size_t> members;  // per open level: its members so far; 0 for an array
+  std::vector<bool> is_object;
+  std::size_t line = 1;
   bool in_string = false;
+  const auto refuse = [&](std::size_t i, const std::string& why) {
+    throw std::runtime_error(shownPath(path) + ":" + std::to_string(line) + ": byte " +
+                             std::to_string(i + 1) + ": " + why + ", the most read as " + what +
+                             " (docs/limits.md)");
+  };
   for (std::size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
     if (c == '\n') ++line;
@@ -29,18 +39,20 @@ void checkNesting(const std::string& text, const std::string& path, const std::s
     } else if (c == '"') {
       in_string = true;
     } else if (c == '[' || c == '{') {
-      if (++depth > kMaxJsonDepth) {
-        throw std::runtime_error(shownPath(path) + ":" + std::to_string(line) + ": byte " +
-                                 std::to_string(i + 1) + ": nested deeper than " +
-                                 std::to_string(kMaxJsonDepth) + " levels, the most read as " +
-                                 what + " (docs/limits.md)");
+      if (is_object.size() == kMaxJsonDepth) {
+        refuse(i, "nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
       }
-    } else if ((c == ']' || c == '}') && depth > 0) {
-      --depth;
+      is_object.push_back(c == '{');
+      members.push_back(1);
+    } else if ((c == ']' || c == '}') && !is_object.empty()) {
+      is_object.pop_back();
+      members.pop_back();
+    } else if (c == ',' && !is_object.empty() && is_object.back() &&
+               ++members.back() > kMaxJsonObjectMembers) {
+      refuse(i, "an object of more than " + std::to_string(kMaxJsonObjectMembers) + " members");
     }
   }
 }
-
 }  // namespace
 
 Json readJsonFile(const std::string& path, std::size_t max_bytes, const std::string& what) {
@@ -59,7 +71,7 @@ Json readJsonFile(const std::string& path, std::size_t max_bytes, const std::str
     if (in.bad()) {
       throw std::runtime_error(shownPath(path) + ": read error (expected " + what + ")");
     }
-    checkNesting(text, path, what);
+    checkShape(text, path, what);
     try {
       return Json::parse(text);
     } catch (const Json::parse_error& e) {
