@@ -15,7 +15,9 @@
 namespace haptictwin::app {
 namespace {
 
-// The keys that choose the model: a sweep that varies robot leaves them to its robots.
+// The keys that choose the model: a sweep that varies robot leaves them to its robots. A list is
+// the truth here: modelOptionTable's entries carry no property telling the keys that choose the
+// model (model, urdf, base, tip) from those that tune it (scale, q0, clamp-initial).
 bool choosesTheModel(const std::string& key) {
   return key == "model" || key == "urdf" || key == "base" || key == "tip";
 }
@@ -64,6 +66,7 @@ std::vector<std::string> varyItems(const SweepKey& k, const std::string& value,
                                    std::size_t max_items) {
   std::vector<std::string> items;
   const std::vector<std::string> listed = splitItems(value, k.where, k.key);
+  // The files a sweep ranges over; other path keys (output, a waypoint file) name one file.
   const bool globs = k.key == "input" || k.key == "urdf";
   for (std::size_t i = 0; i < listed.size(); ++i) {
     const std::string at = k.where + " item " + std::to_string(i + 1);
