@@ -269,6 +269,20 @@ TEST_F(BatchReport, RunFromFlagsReportsItsOneJob) {
   EXPECT_EQ(r["results"][0]["status"], "ok");
 }
 
+// A job key beside --manifest would apply to no job: refused before anything runs, naming it.
+TEST_F(BatchReport, AJobFlagBesideAManifestIsRefusedNotIgnored) {
+  writeText(path("jobs.ini"), "[a]\ninput = log.csv\noutput = out/a.csv\n");
+  for (const std::vector<std::string>& flag : {std::vector<std::string>{"--output-every", "10"},
+                                               {"--d-cart-p", "5"},
+                                               {"--model", "scara"}}) {
+    const test::ToolRun run = runBatchTool(dir_, {"--manifest", "jobs.ini", flag[0], flag[1]});
+    EXPECT_EQ(run.exit_code, 2) << flag[0];
+    EXPECT_NE(run.err.find(flag[0] + " does nothing with --manifest"), std::string::npos)
+        << run.err;
+    EXPECT_FALSE(fs::exists(path("out/a.csv"))) << flag[0] << ": a job ran";
+  }
+}
+
 TEST_F(BatchReport, ListPrintsTheShardsJobsAndCreatesNothing) {
   writeText(path("jobs.ini"),
             "[a]\ninput = log.csv\noutput = out/sub/a.csv\n\n[b\x1b]\ninput = log.csv\n"

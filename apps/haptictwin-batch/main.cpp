@@ -139,6 +139,15 @@ int run(int argc, char** argv) {
 
   std::vector<BatchJob> jobs;
   if (!manifest.empty()) {
+    // A job key beside a manifest would be silently ignored: the manifest sets every job's keys.
+    for (const std::string& key : jobOptionKeys()) {
+      if (vm.count(key) && !vm[key].defaulted()) {
+        throw CommandLineError("--" + key + " does nothing with --manifest: a manifest's jobs " +
+                               "take their keys from the manifest (write " + key +
+                               " = ... in its sections), or run one job from flags without "
+                               "--manifest");
+      }
+    }
     jobs = readManifest(manifest);
   } else {
     BatchJob job;
