@@ -1,10 +1,9 @@
 // libFuzzer target: the batch manifest parser (app::readManifest) on arbitrary bytes, through an
 // in-memory file. A std::runtime_error with a clean message is a pass; a crash, hang, other
 // exception, bad message, or a returned job that checkJob() refuses is a finding.
-// It explores the parser, not the file system: it runs in an empty working directory, with a
-// job bound of kFuzzMaxJobs, and skips inputs whose sweep globs name another directory.
-#include <unistd.h>
-
+// It explores the parser, not the file system: a job bound of kFuzzMaxJobs, and inputs whose
+// sweep globs name another directory are skipped (a glob in the working directory lists one
+// directory; libFuzzer's corpus paths are relative to it, so it is not changed).
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -50,12 +49,6 @@ bool globsElsewhere(const std::uint8_t* data, std::size_t size) {
 }
 
 }  // namespace
-
-extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  char dir[] = "/tmp/haptictwin-fuzz-manifest-XXXXXX";
-  if (::mkdtemp(dir) == nullptr || ::chdir(dir) != 0) std::abort();
-  return 0;
-}
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (globsElsewhere(data, size)) return 0;
