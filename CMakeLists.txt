@@ -124,6 +124,12 @@ add_library(haptictwin SHARED
   src/twin_parameters.cpp
   src/felt_mass.cpp
   src/wrench_sign.cpp
+  src/contact/collision_mesh.cpp
+  src/contact/contact_parameters.cpp
+  src/contact/scene.cpp
+  src/contact/twin_collision.cpp
+  src/contact/urdf_collision.cpp
+  src/engine/contact_system.cpp
   src/engine/engine_options.cpp
   src/engine/lcp_solver.cpp
   src/engine/reference_engine.cpp
@@ -189,6 +195,7 @@ add_library(haptictwin SHARED
   src/node/udp_socket.cpp
   src/visual/desktop_view.cpp
   src/visual/gltf_export.cpp
+  src/visual/mesh_file.cpp
   src/visual/twin_viewer.cpp
   src/visual/view_state.cpp
   src/visual/visual_model.cpp

@@ -3,7 +3,7 @@ find_package(Threads REQUIRED)
 # Option handling, the closed-loop runner and the batch jobs shared by the apps.
 add_library(haptictwin_app_common STATIC common/app_options.cpp common/closed_loop_app.cpp
   common/batch_job.cpp common/batch_inputs.cpp common/batch_manifest.cpp common/batch_outputs.cpp
-  common/batch_merge.cpp common/batch_report.cpp common/batch_table.cpp common/job_done.cpp
+  common/batch_merge.cpp common/batch_report.cpp common/batch_run_command.cpp common/contact_options.cpp common/batch_table.cpp common/job_done.cpp
   common/json_file.cpp
   common/command_line.cpp common/key_value_lines.cpp
   common/job_recording.cpp common/job_sidecar.cpp common/job_statistics.cpp

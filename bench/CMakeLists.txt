@@ -45,3 +45,10 @@ endif()
 add_executable(haptictwin-profile-cycle profile_cycle.cpp)
 target_link_libraries(haptictwin-profile-cycle PRIVATE haptictwin)
 target_compile_options(haptictwin-profile-cycle PRIVATE ${HAPTICTWIN_WARNINGS})
+
+# What contact with the 10-obstacle cell costs per cycle (docs/performance.md, "Contact").
+add_executable(bench_contact bench_contact.cpp)
+target_link_libraries(bench_contact PRIVATE haptictwin haptictwin_alloc_counter
+  benchmark::benchmark)
+target_compile_options(bench_contact PRIVATE ${HAPTICTWIN_WARNINGS})
+target_compile_definitions(bench_contact PRIVATE HAPTICTWIN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

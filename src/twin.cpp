@@ -102,8 +102,19 @@ void Twin::checkTimeStep(double dt_s, const ParameterNamer& name) const {
   } else if (params_.max_dt_s <= getStableTimeStep()) {  // max_dt_s is the tighter bound
     msg << " exceeds " << named("max_dt_s") << " = " << params_.max_dt_s
         << " s: use a shorter time step";
+  } else if (const StepBounds& b = engine_->getStepBounds(); b.limiting_contact) {
+    // The contact sets the bound (docs/contact.md, "Limits of the model").
+    const std::string field = b.limiting_contact;
+    const double value = b.limiting_contact_value;
+    msg << " exceeds the stable time step " << b.stable_dt_s << " s of the twin of '"
+        << model_->getRobotName() << "' in contact (link of joint '"
+        << model_->getJoint(b.limiting_joint).name << "', effective mass "
+        << b.contact_effective_mass_kg << " kg, against " << named("max_force_N") << " = "
+        << params_.max_force_N << " N): use " << named("dt") << " "
+        << typeable(b.stable_dt_s, false) << " s or less, or "
+        << (field == "transition_velocity_mps" ? "raise " : "lower ")
+        << contactOptionOf(b.limiting_contact) << " (now " << value << ")";
   } else {
-    const StepBounds& b = engine_->getStepBounds();
     const std::string damping = b.limiting_damping;
     const double damping_value = damping == "d_cart_p_Nspm"          ? params_.d_cart_p_Nspm
                                  : damping == "d_cart_theta_Nmsprad" ? params_.d_cart_theta_Nmsprad

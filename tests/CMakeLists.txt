@@ -22,6 +22,7 @@ set(HAPTICTWIN_TESTS
   test_protocol
   test_udp_haptic_device
   test_view_state
+  test_view_contact
   test_wrench_sign
   test_web_view_server
   test_visual_model
@@ -36,12 +37,16 @@ set(HAPTICTWIN_TESTS
   test_stop_stepper
   test_trajectory_io
   test_twin
+  test_contact_engine
   test_urdf_corpus
   test_urdf_errors
   test_urdf_loader
   test_wrench_log_replay
   test_number_text
   test_closest_names
+  test_collision_mesh
+  test_scene
+  test_twin_collision
   test_program_outputs)
 
 # Helpers shared by the tests (and the solver-sweep tool).
@@ -105,7 +110,8 @@ if(HAPTICTWIN_BUILD_APPS)
   foreach(name IN ITEMS test_closed_loop test_batch test_batch_outputs test_timed_csv
       test_batch_manifest test_option_ranges test_waypoints test_program_sessions
       test_stop_signals test_session_loop test_app_json test_option_tables test_command_line
-      test_ros2_options test_batch_output_every test_batch_sweep)
+      test_ros2_options test_batch_output_every test_batch_sweep test_contact_scene_meshes
+      test_contact_scenario)
     add_executable(${name} ${name}.cpp)
     target_link_libraries(${name} PRIVATE haptictwin_test_support haptictwin_app_common
       GTest::gtest_main)
@@ -155,6 +161,10 @@ find_program(HT_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(HT_PYTHON3)
   add_test(NAME MeshesAreUpToDate
     COMMAND ${HT_PYTHON3} ${CMAKE_SOURCE_DIR}/tools/make_meshes.py --check
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  # and the example work cell's (issue 20)
+  add_test(NAME CellMeshesAreUpToDate
+    COMMAND ${HT_PYTHON3} ${CMAKE_SOURCE_DIR}/tools/make_cell_meshes.py --check
     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 endif()
 
@@ -221,6 +231,26 @@ endif()
 
 # The glTF round trip re-imports with assimp.
 target_link_libraries(test_visual_model PRIVATE PkgConfig::ASSIMP)
+target_link_libraries(test_view_contact PRIVATE PkgConfig::ASSIMP)
+
+# The views with a scene and a body in contact (issue 20): the page's tint in headless Chromium,
+# the desktop view's colours under Xvfb, both on view_contact_demo (poses and contact bits set,
+# no engine).
+if(HAPTICTWIN_BUILD_APPS)
+  add_executable(view_contact_demo view_contact_demo.cpp)
+  target_link_libraries(view_contact_demo PRIVATE haptictwin_test_support)
+  target_compile_options(view_contact_demo PRIVATE ${HAPTICTWIN_WARNINGS})
+  add_test(NAME BrowserViewContact
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view_contact_test.sh browser
+            $<TARGET_FILE:view_contact_demo> ${CMAKE_SOURCE_DIR}/web
+            ${CMAKE_BINARY_DIR}/test-artifacts/browser-view-contact.png)
+  add_test(NAME DesktopViewContact
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view_contact_test.sh desktop
+            $<TARGET_FILE:view_contact_demo> $<TARGET_FILE:screenshot_check>
+            ${CMAKE_BINARY_DIR}/test-artifacts/desktop-view-contact.png)
+  set_tests_properties(BrowserViewContact DesktopViewContact PROPERTIES TIMEOUT 180
+    RUN_SERIAL TRUE)
+endif()
 
 # The browser view in headless Chromium (playwright-core from web/node_modules).
 if(HAPTICTWIN_BUILD_APPS)
@@ -331,4 +361,18 @@ if(HAPTICTWIN_BUILD_APPS AND HT_PYTHON3)
       PASS_REGULAR_EXPRESSION "ros2 ${scenario} ok" SKIP_RETURN_CODE 77)
   endforeach()
   set_tests_properties(Ros2.closed-loop Ros2.sigterm PROPERTIES RUN_SERIAL TRUE)
+endif()
+
+# Contact everywhere a twin runs (issue 20): haptictwin-run and haptictwin-batch as a user runs
+# them.
+if(HAPTICTWIN_BUILD_APPS)
+  add_executable(test_contact_apps test_contact_apps.cpp)
+  target_link_libraries(test_contact_apps PRIVATE haptictwin_test_support haptictwin_app_common
+    GTest::gtest_main)
+  target_compile_options(test_contact_apps PRIVATE ${HAPTICTWIN_WARNINGS})
+  target_compile_definitions(test_contact_apps PRIVATE
+    HAPTICTWIN_RUN="$<TARGET_FILE:haptictwin-run>"
+    HAPTICTWIN_BATCH="$<TARGET_FILE:haptictwin-batch>")
+  add_dependencies(test_contact_apps haptictwin-run haptictwin-batch)
+  gtest_discover_tests(test_contact_apps DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endif()

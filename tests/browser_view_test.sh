@@ -5,6 +5,7 @@
 # twin while it moves and ends on exactly the twin's final state as the app recorded it. The screenshot is kept as an artifact.
 # Usage: browser_view_test.sh <haptictwin-run> <web dir> <artifact.png>
 set -euo pipefail
+. "$(dirname "$0")/view_test_support.sh"
 RUN=$1 WEB=$2 PNG=$3
 WORK=$(mktemp -d)
 trap 'kill $APP_PID 2>/dev/null || true; rm -rf "$WORK"' EXIT
@@ -13,13 +14,6 @@ trap 'kill $APP_PID 2>/dev/null || true; rm -rf "$WORK"' EXIT
 "$RUN" --serve 127.0.0.1:0 --model panda --profile tour --duration 20 --hold 60 --plot false \
   --output "$WORK/run.csv" >"$WORK/run.log" 2>&1 &
 APP_PID=$!
-URL=""
-for _ in $(seq 100); do
-  URL=$(sed -n 's/^browser view: \(http[^ ]*\) (listening on .*)$/\1/p' "$WORK/run.log" | head -n 1)
-  [ -n "$URL" ] && break
-  kill -0 $APP_PID 2>/dev/null || { cat "$WORK/run.log"; exit 1; }
-  sleep 0.1
-done
-[ -n "$URL" ] || { echo "no URL from haptictwin-run"; cat "$WORK/run.log"; exit 1; }
+URL=$(wait_for_url "$WORK/run.log" $APP_PID)
 mkdir -p "$(dirname "$PNG")"
 node "$WEB/tests/view-test.mjs" "$URL" "$PNG" "$WORK/run.csv"

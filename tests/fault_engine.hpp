@@ -2,11 +2,13 @@
 // finite wrench (kFailingWrench, within Engine::step's contract, which the invariant checks
 // enforce) to the real engine; the speeds it gives are far beyond the plausibility bound, so the
 // failure goes through that engine's own step guard, reached through a Twin or a node as in a
-// real run.
+// real run. Its contact report can be set too (the views' tests: a body "in contact" without a
+// scene).
 #pragma once
 
 #include <memory>
 
+#include "haptictwin/contact/contact_model.hpp"
 #include "haptictwin/engine/engine.hpp"
 
 namespace haptictwin::test {
@@ -20,6 +22,15 @@ class FaultEngine final : public Engine {
 
   /// The next `steps` steps get the failing wrench.
   void failNextSteps(int steps) { fail_ = steps; }
+
+  /// From now on getContactReport() returns `report` (the inner engine's is ignored).
+  void setContactReport(const ContactReport& report) {
+    report_ = report;
+    report_set_ = true;
+  }
+  const ContactReport& getContactReport() const override {
+    return report_set_ ? report_ : inner_->getContactReport();
+  }
 
   void step(double dt_s, const Vector6d& wrench_E_R) noexcept override {
     if (fail_ > 0) {
@@ -54,6 +65,8 @@ class FaultEngine final : public Engine {
  private:
   std::unique_ptr<Engine> inner_;
   int fail_ = 0;
+  ContactReport report_;
+  bool report_set_ = false;
 };
 
 }  // namespace haptictwin::test

@@ -74,6 +74,8 @@ void expectDocumentedSummary(const Json& summary, const std::string& file) {
   ASSERT_GT(keys.size(), 25u) << "the table of docs/csv-schema.md was not found";
   for (const std::string& k : keys) {
     if (k == "allocations_not_measured") continue;  // only when not measured
+    // Only with a contact model (--scene or --self-collision): test_contact_apps checks them.
+    if (k == "contact" || k.rfind("contact.", 0) == 0) continue;
     EXPECT_TRUE(hasPath(summary, k)) << file << " has no '" << k << "': " << summary.dump(2);
   }
   // Every tool counts the allocations of the thread that steps, around its steps (issue 22:

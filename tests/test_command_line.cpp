@@ -283,6 +283,8 @@ TEST(CommandLine, ACommentAfterAValueIsCutUnlessTheValueIsAPathOrAName) {
       "name",  "output-dir", "key-file", "mesh-path",  "web-dir", "config"};
   // The ROS 2 device's haptic robot: a model and links, as --urdf, --base and --tip.
   kPathsAndNames.insert({"ros2-robot-model", "ros2-robot-base-link", "ros2-robot-flange-link"});
+  // The work cell (docs/contact.md): a file and a list of links.
+  kPathsAndNames.insert({"scene", "contact-links"});
   ToolOptions tools;
   for (auto& [tool, tool_desc] : tools.descs()) {
     auto& desc = tool_desc;  // a lambda below refers to it: C++17 cannot capture a binding

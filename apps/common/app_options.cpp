@@ -1,6 +1,7 @@
 #include "app_options.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -163,13 +164,25 @@ std::string outOfLimitsFix() {
 BuiltTwin makeTwin(const TwinOptions& o, double dt_s, const std::string& dt_what,
                    const std::string& option_prefix) {
   o.params.validate(optionNamer(twinParameterTable()));  // errors name the options
+  checkContactOptions(o.contact, option_prefix);         // before any file is read
   LoadedModel loaded = loadModel(o.model);
   TwinPlacement placement;
   placement.X_HR = parsePose("X_HR", o.X_HR);
   placement.X_EF = parsePose("X_EF", o.X_EF);
+  EngineOptions engine = o.engine;
+  if (o.contact.enabled()) {
+    VisualOptions model_meshes;
+    if (!o.model.urdf.empty()) {
+      model_meshes.urdf_dir = std::filesystem::path(o.model.urdf).parent_path().string();
+    }
+    model_meshes.search_path = defaultMeshSearchPath();
+    const std::string source = o.model.urdf.empty() ? "builtin:" + o.model.builtin : o.model.urdf;
+    engine.contact = makeContactModel(o.contact, *loaded.model, readModelUrdf(o.model), source,
+                                      model_meshes, option_prefix);
+  }
   Twin twin = [&] {
     try {
-      return Twin(loaded.model, o.params, placement, loaded.q0, loaded.out_of_limits, o.engine);
+      return Twin(loaded.model, o.params, placement, loaded.q0, loaded.out_of_limits, engine);
     } catch (const OutOfLimitsError& e) {
       throw ConfigurationError(e.problem() + ": " + outOfLimitsFix());
     }
@@ -189,7 +202,7 @@ BuiltTwin makeTwin(const TwinOptions& o, double dt_s, const std::string& dt_what
   } catch (const ParameterError& e) {
     throw ParameterError(dt_what + ": " + e.what());
   }
-  return BuiltTwin{std::move(loaded), std::move(twin)};
+  return BuiltTwin{std::move(loaded), std::move(twin), engine.contact};
 }
 
 void printBuiltinModels(std::ostream& out) {

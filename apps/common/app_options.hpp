@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "command_line.hpp"
+#include "contact_options.hpp"
 #include "haptictwin/io/text_fields.hpp"
 #include "haptictwin/model/builtin_models.hpp"
 #include "haptictwin/twin.hpp"
@@ -84,14 +85,16 @@ struct ModelOptions {
 };
 
 /// Everything a twin is built from: the model, its parameters, its placement texts (x,y,z (m),
-/// roll,pitch,yaw (rad)) and the engine with its settings. Its options: twinOptionTable() (the
-/// `engine` key sets engine.kind; the Simbody settings have no option: the other stepper
-/// allocates per step and is for measurements, tools/solver_sweep).
+/// roll,pitch,yaw (rad)), the engine with its settings and the contact with the work cell. Its
+/// options: twinOptionTable() (the `engine` key sets engine.kind; the Simbody settings have no
+/// option: the other stepper allocates per step and is for measurements, tools/solver_sweep;
+/// engine.contact is built by makeTwin from `contact`).
 struct TwinOptions {
   ModelOptions model;
   TwinParameters params;
   std::string X_HR = "0,0,0,0,0,0", X_EF = "0,0,0,0,0,0";
   EngineOptions engine;
+  ContactOptions contact;
 };
 
 /// Adds the model options (--model ... --clamp-initial) to `model` and the twin's parameters,
@@ -118,6 +121,8 @@ std::string readModelUrdf(const ModelOptions& o);
 struct BuiltTwin {
   LoadedModel loaded;
   Twin twin;
+  /// What the twin touches (its engine's EngineOptions::contact); null: free space.
+  std::shared_ptr<const ContactModel> contact;
 };
 
 /// The one way the apps build a twin: loads the model, parses q0 and the poses, constructs the
@@ -125,7 +130,9 @@ struct BuiltTwin {
 /// refused here, before any step (ParameterError "<dt_what>: time step ...: use --dt ... or
 /// less, ..., or raise --I-main ..."; dt_what names where dt came from: "--dt", "--rate", "dt"
 /// in a manifest's job, whose report adds the job). The twin's parameters are named as options
-/// with `option_prefix` ("--"; "" for a manifest's keys). Throws ModelError /
+/// with `option_prefix` ("--"; "" for a manifest's keys). With a --scene (or --self-collision)
+/// the contact model is built first (makeContactModel; a contact option without either is
+/// refused, ParameterError naming it). Throws ModelError / ParameterError /
 /// std::invalid_argument.
 BuiltTwin makeTwin(const TwinOptions& o, double dt_s, const std::string& dt_what,
                    const std::string& option_prefix = "--");

@@ -246,7 +246,8 @@ JobResult runBatchJob(const BatchJob& job, std::atomic<std::uint64_t>* steps_don
     BuiltTwin built = makeTwin(job.twin, job.dt_s, "dt", "");
     const LoadedModel& loaded = built.loaded;
     Twin& twin = built.twin;
-    Sidecar info = makeJobSidecar(job, loaded.q0);  // the model named and hashed
+    Sidecar info = makeJobSidecar(job, loaded.q0);                // the model named and hashed
+    setSceneSource(info, job.twin.contact, built.contact.get());  // the scene as loaded
     const bool path_job = job.kind == InputKind::kTargetPath;
     // One open, one read: the sha256 recorded is of the bytes parsed.
     std::ifstream input_file =
@@ -273,8 +274,9 @@ JobResult runBatchJob(const BatchJob& job, std::atomic<std::uint64_t>* steps_don
     // Every output is staged now, so that a bad path fails before the run.
     JobOutputs out = stageJobOutputs(job, r.notes);
     JobRecording recording(twin, steps + 1, path_job, out.csv().stream(), out.waypoints != nullptr,
-                           job.output_every);
+                           job.output_every, built.contact != nullptr);
     SessionSummary summary(twin);
+    if (built.contact) summary.setContact(*built.contact);
     FailedStepWatch failures(twin);
     SessionLoopOptions loop_options;
     loop_options.steps_done = steps_done;

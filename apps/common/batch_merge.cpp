@@ -29,15 +29,12 @@ std::string shardText(unsigned i, unsigned n) {
 // report names (output_sha256).
 void checkOutputsNow(const BatchJob& job, const ReportResult& reported, FileHashes& hashes,
                      MergedJob& m) {
-  std::error_code ec;
-  for (const JobOutputFile& f : jobOutputFiles(job)) {
-    if (!fs::is_regular_file(fs::symlink_status(f.path, ec))) {
-      m.status = "absent";
-      m.reason = "its " + f.role + " " + shownPath(f.path) + " is not there";
-      return;
-    }
-  }
   const DoneCheck now = checkJobDone(job, hashes);
+  if (!now.missing.empty()) {  // whatever else differs: a file of the job is not there
+    m.status = "absent";
+    m.reason = absentReason(now);
+    return;
+  }
   if (!now.done) {
     m.status = now.absent ? "absent" : "mismatch";
     m.reason = now.why;

@@ -100,6 +100,7 @@ InputIndex jobInputs(const std::vector<BatchJob>& jobs) {
   for (const BatchJob& job : jobs) {
     inputs.add(job.input, "input", job.where);
     if (!job.twin.model.urdf.empty()) inputs.add(job.twin.model.urdf, "URDF", job.where);
+    if (!job.twin.contact.scene.empty()) inputs.add(job.twin.contact.scene, "scene", job.where);
   }
   return inputs;
 }

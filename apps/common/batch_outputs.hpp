@@ -32,7 +32,7 @@ class InputIndex {
  public:
   struct Input {
     std::string path;   ///< as given
-    std::string role;   ///< "input", "URDF", "config"
+    std::string role;   ///< "input", "URDF", "scene", "config"
     std::string where;  ///< who reads it: "jobs.ini:3 [a]", "--urdf"
   };
   void add(const std::string& path, std::string role, std::string where);

@@ -1,4 +1,5 @@
 #include "closed_loop_app.hpp"
+#include "contact_options.hpp"
 #include "failed_steps.hpp"
 #include "session_loop.hpp"
 
@@ -8,6 +9,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -162,8 +164,8 @@ SessionResult runSession(const ClosedLoopScenario& s, double max_force_N, double
   std::unique_ptr<TrajectoryRecorder> recorder_storage;
   try {
     checkRecordingSize(steps, 2, "the tracking errors");
-    recorder_storage =
-        std::make_unique<TrajectoryRecorder>(model, write_files ? steps + 1 : 1, true);
+    recorder_storage = std::make_unique<TrajectoryRecorder>(model, write_files ? steps + 1 : 1,
+                                                            true, built.contact != nullptr);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument("--duration " + shortestText(s.duration_s) + " s at --dt " +
                                 shortestText(s.dt_s) + " s: " + e.what());
@@ -176,6 +178,7 @@ SessionResult runSession(const ClosedLoopScenario& s, double max_force_N, double
   }
   recorder.record(twin, Vector6d::Zero(), &robot.getX_HF());
   SessionSummary summary(twin);
+  if (built.contact) summary.setContact(*built.contact);
   FailedStepWatch failures(twin);
   r.label = label;
   r.errors.label = label;
@@ -263,8 +266,14 @@ int runClosedLoopApp(int argc, char** argv, const std::string& app_name,
       files.push_back(stageSessionFiles(s, labels.back()));
     }
     std::unique_ptr<TwinViewer> viewer;
-    if (s.view.any())
-      viewer = openViewer(s.twin.model, loadModel(s.twin.model).model, s.view, app_name, std::cerr);
+    if (s.view.any()) {
+      // Each session builds its own twin; the view draws the scene they share.
+      const std::optional<Scene> scene =
+          s.twin.contact.scene.empty() ? std::nullopt
+                                       : std::optional<Scene>(loadContactScene(s.twin.contact));
+      viewer = openViewer(s.twin.model, loadModel(s.twin.model).model, s.view, app_name, std::cerr,
+                          scene ? &*scene : nullptr);
+    }
     for (size_t k = 0; k < forces.size(); ++k) {
       const std::string& label = labels[k];
       std::cerr << app_name << ": session " << (k + 1) << "/" << forces.size() << ", F_max "

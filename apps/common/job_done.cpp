@@ -19,9 +19,9 @@ namespace fs = std::filesystem;
 
 /// The sidecar keys that are not what the job computes, or are checked against the files
 /// (hashes, outputs): a moved line or a renamed job (defined_at, job) runs nothing again.
-const char* const kNotCompared[] = {"job",          "defined_at",    "settings",
-                                    "outputs",      "output_sha256", "waypoints_sha256",
-                                    "input_sha256", "model_sha256",  "summary"};
+const char* const kNotCompared[] = {
+    "job",          "defined_at",   "settings", "outputs",     "output_sha256", "waypoints_sha256",
+    "input_sha256", "model_sha256", "summary",  "scene_sha256"};
 
 // A string member, "" when absent or not a string.
 std::string textOf(const Json& object, const char* key) {
@@ -162,6 +162,117 @@ DoneCheck runAgain(std::string why, bool absent = false) {
   return c;
 }
 
+// checkJobDone after its existence check: `missing` are the job's files (of `files`) that are
+// not there.
+DoneCheck checkRecordAndFiles(const BatchJob& job, FileHashes& hashes,
+                              const std::vector<JobOutputFile>& files,
+                              const std::vector<JobOutputFile>& missing) {
+  auto isMissing = [&](const std::string& path) {
+    return std::any_of(missing.begin(), missing.end(),
+                       [&](const JobOutputFile& f) { return f.path == path; });
+  };
+  const std::string& sidecar_path = files.back().path;
+  std::error_code ec;
+  if (isMissing(sidecar_path)) return runAgain("no sidecar", true);
+  Json sidecar;
+  try {
+    sidecar = readSidecarFile(sidecar_path);
+  } catch (const std::exception& e) {
+    return runAgain(std::string("its sidecar cannot be read: ") + e.what());
+  }
+  if (!sidecar.is_object())
+    return runAgain("its sidecar " + shownPath(sidecar_path) +
+                    " is not a sidecar (not a JSON object)");
+  // What it records first, from its text alone; then the files, each hashed once.
+  try {
+    const std::string changed = recordDifference(sidecar, job);
+    if (!changed.empty()) return runAgain(changed);
+  } catch (const std::exception& e) {
+    return runAgain(e.what());
+  }
+  if (isMissing(job.output)) {
+    return runAgain("its CSV " + shownPath(job.output) + " is not there", true);
+  }
+  for (const Json& o : sidecar.value("outputs", Json::array())) {
+    const std::string path = o.is_string() ? o.get<std::string>() : "";
+    if (path.empty() || !fs::is_regular_file(fs::symlink_status(path, ec))) {
+      return runAgain("its output " + (path.empty() ? o.dump() : shownPath(path)) +
+                          " listed in its sidecar is not there",
+                      true);
+    }
+  }
+  std::string csv_sha256;
+  try {
+    csv_sha256 = sha256HexOfFile(job.output);
+  } catch (const std::exception& e) {
+    return runAgain(std::string("its CSV cannot be read: ") + e.what());
+  }
+  if (!sidecarVouchesFor(sidecar, csv_sha256)) {
+    return runAgain(
+        "the CSV does not match its sidecar's sha256 (a publication cut short, or "
+        "a CSV changed since)");
+  }
+  if (files.size() == 3) {  // the waypoints, between the CSV and the sidecar
+    const std::string& waypoints = files[1].path;
+    if (isMissing(waypoints)) {
+      return runAgain("its waypoints " + shownPath(waypoints) + " are not there", true);
+    }
+    std::string now;
+    try {
+      now = sha256HexOfFile(waypoints);
+    } catch (const std::exception& e) {
+      return runAgain(std::string("its waypoints cannot be read: ") + e.what());
+    }
+    if (textOf(sidecar, "waypoints_sha256") != now) {
+      return runAgain("its waypoints " + shownPath(waypoints) +
+                      " do not match its sidecar's waypoints_sha256 (changed since, or a "
+                      "sidecar written before it was recorded)");
+    }
+  }
+  std::string input_sha256;
+  try {
+    input_sha256 = hashes.of(job.input);
+  } catch (const std::exception& e) {
+    return runAgain(std::string("its input cannot be read: ") + e.what());
+  }
+  if (textOf(sidecar, "input_sha256") != input_sha256) {
+    return runAgain("its input " + shownPath(job.input) +
+                    " changed since (its sha256 is not the one its sidecar records)");
+  }
+  std::string model_sha256;
+  try {
+    if (job.twin.model.urdf.empty()) {
+      Sidecar builtin;  // a built-in's text: no file read, no model built
+      setModelSource(builtin, job.twin.model);
+      model_sha256 = builtin.model_sha256;
+    } else {
+      model_sha256 = hashes.of(job.twin.model.urdf);
+    }
+  } catch (const std::exception& e) {
+    return runAgain(std::string("its model cannot be read: ") + e.what());
+  }
+  if (textOf(sidecar, "model_sha256") != model_sha256) {
+    return runAgain("its model " + textOf(sidecar, "model_file") +
+                    " changed since (its sha256 is not the one its sidecar records)");
+  }
+  if (job.twin.contact.enabled() && !job.twin.contact.scene.empty()) {
+    std::string scene_sha256;
+    try {
+      scene_sha256 = hashes.of(job.twin.contact.scene);
+    } catch (const std::exception& e) {
+      return runAgain(std::string("its scene cannot be read: ") + e.what());
+    }
+    if (textOf(sidecar, "scene_sha256") != scene_sha256) {
+      return runAgain("its scene " + shownPath(job.twin.contact.scene) +
+                      " changed since (its sha256 is not the one its sidecar records)");
+    }
+  }
+  DoneCheck c;
+  c.done = true;
+  c.result = resultOf(sidecar, job, csv_sha256);
+  return c;
+}
+
 }  // namespace
 
 const std::string& FileHashes::of(const std::string& path) {
@@ -175,95 +286,23 @@ DoneCheck checkJobDone(const BatchJob& job, FileHashes& hashes) {
     const std::vector<JobOutputFile> files = jobOutputFiles(job);
     const std::string& sidecar_path = files.back().path;
     std::error_code ec;
-    if (!fs::exists(fs::symlink_status(sidecar_path, ec))) return runAgain("no sidecar", true);
-    Json sidecar;
-    try {
-      sidecar = readSidecarFile(sidecar_path);
-    } catch (const std::exception& e) {
-      return runAgain(std::string("its sidecar cannot be read: ") + e.what());
+    // The one existence check of the job's own files; every answer below carries it.
+    std::vector<JobOutputFile> missing;
+    for (const JobOutputFile& f : files) {
+      if (!fs::is_regular_file(fs::symlink_status(f.path, ec))) missing.push_back(f);
     }
-    if (!sidecar.is_object())
-      return runAgain("its sidecar " + shownPath(sidecar_path) +
-                      " is not a sidecar (not a JSON object)");
-    // What it records first, from its text alone; then the files, each hashed once.
-    try {
-      const std::string changed = recordDifference(sidecar, job);
-      if (!changed.empty()) return runAgain(changed);
-    } catch (const std::exception& e) {
-      return runAgain(e.what());
-    }
-    if (!fs::exists(fs::symlink_status(job.output, ec))) {
-      return runAgain("its CSV " + shownPath(job.output) + " is not there", true);
-    }
-    for (const Json& o : sidecar.value("outputs", Json::array())) {
-      const std::string path = o.is_string() ? o.get<std::string>() : "";
-      if (path.empty() || !fs::is_regular_file(fs::symlink_status(path, ec))) {
-        return runAgain("its output " + (path.empty() ? o.dump() : shownPath(path)) +
-                            " listed in its sidecar is not there",
-                        true);
-      }
-    }
-    std::string csv_sha256;
-    try {
-      csv_sha256 = sha256HexOfFile(job.output);
-    } catch (const std::exception& e) {
-      return runAgain(std::string("its CSV cannot be read: ") + e.what());
-    }
-    if (!sidecarVouchesFor(sidecar, csv_sha256)) {
-      return runAgain(
-          "the CSV does not match its sidecar's sha256 (a publication cut short, or "
-          "a CSV changed since)");
-    }
-    if (files.size() == 3) {  // the waypoints, between the CSV and the sidecar
-      const std::string& waypoints = files[1].path;
-      if (!fs::is_regular_file(fs::symlink_status(waypoints, ec))) {
-        return runAgain("its waypoints " + shownPath(waypoints) + " are not there", true);
-      }
-      std::string now;
-      try {
-        now = sha256HexOfFile(waypoints);
-      } catch (const std::exception& e) {
-        return runAgain(std::string("its waypoints cannot be read: ") + e.what());
-      }
-      if (textOf(sidecar, "waypoints_sha256") != now) {
-        return runAgain("its waypoints " + shownPath(waypoints) +
-                        " do not match its sidecar's waypoints_sha256 (changed since, or a "
-                        "sidecar written before it was recorded)");
-      }
-    }
-    std::string input_sha256;
-    try {
-      input_sha256 = hashes.of(job.input);
-    } catch (const std::exception& e) {
-      return runAgain(std::string("its input cannot be read: ") + e.what());
-    }
-    if (textOf(sidecar, "input_sha256") != input_sha256) {
-      return runAgain("its input " + shownPath(job.input) +
-                      " changed since (its sha256 is not the one its sidecar records)");
-    }
-    std::string model_sha256;
-    try {
-      if (job.twin.model.urdf.empty()) {
-        Sidecar builtin;  // a built-in's text: no file read, no model built
-        setModelSource(builtin, job.twin.model);
-        model_sha256 = builtin.model_sha256;
-      } else {
-        model_sha256 = hashes.of(job.twin.model.urdf);
-      }
-    } catch (const std::exception& e) {
-      return runAgain(std::string("its model cannot be read: ") + e.what());
-    }
-    if (textOf(sidecar, "model_sha256") != model_sha256) {
-      return runAgain("its model " + textOf(sidecar, "model_file") +
-                      " changed since (its sha256 is not the one its sidecar records)");
-    }
-    DoneCheck c;
-    c.done = true;
-    c.result = resultOf(sidecar, job, csv_sha256);
+    DoneCheck c = checkRecordAndFiles(job, hashes, files, missing);
+    c.missing = std::move(missing);
     return c;
   } catch (const std::exception& e) {
     return runAgain(e.what());
   }
+}
+
+std::string absentReason(const DoneCheck& check) {
+  if (check.missing.empty()) return "";
+  const JobOutputFile& f = check.missing.front();
+  return "its " + f.role + " " + shownPath(f.path) + " is not there";
 }
 
 std::vector<std::size_t> jobsNotDone(const std::vector<BatchJob>& jobs,

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "batch_job.hpp"
+#include "batch_outputs.hpp"
 
 namespace haptictwin::app {
 
@@ -30,6 +31,10 @@ struct DoneCheck {
   /// Not done because a file is not there (its sidecar, its CSV, an output it lists): the merge's
   /// "absent", where any other reason is a "mismatch".
   bool absent = false;
+  /// The job's output files (jobOutputFiles: its trajectory, its waypoints, its sidecar) that are
+  /// not regular files now, in that order, whatever else made it run again: the merge's reason
+  /// "its <role> <path> is not there" names the first (absentReason).
+  std::vector<JobOutputFile> missing;
   JobResult result;  ///< when done: ok, done, and the figures of its sidecar's summary
 };
 
@@ -41,6 +46,9 @@ struct DoneCheck {
 /// model's now (a built-in's text, a URDF's file). The recorded fields are compared before any
 /// file is hashed. Never throws: a file that cannot be read makes the job run again.
 DoneCheck checkJobDone(const BatchJob& job, FileHashes& hashes);
+
+/// "its trajectory out/j3.csv is not there" for the first of `check.missing`, "" when none is.
+std::string absentReason(const DoneCheck& check);
 
 /// --skip-done over the jobs `which`: sets results[j] of each done job, writes "note: <where>:
 /// re-running: <why>" on `notes` for each other, and returns those (to run), in order.

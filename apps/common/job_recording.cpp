@@ -17,10 +17,10 @@ constexpr std::size_t kChunkRows = 4096;
 }  // namespace
 
 JobRecording::JobRecording(const Twin& twin, std::size_t rows, bool record_actual_pose,
-                           std::ostream& csv, bool keep_q, std::size_t every)
+                           std::ostream& csv, bool keep_q, std::size_t every, bool with_contact)
     : twin_(twin),
       n_(static_cast<std::size_t>(twin.getModel().getNumJoints())),
-      recorder_(twin.getModel(), std::min(rows, kChunkRows), record_actual_pose),
+      recorder_(twin.getModel(), std::min(rows, kChunkRows), record_actual_pose, with_contact),
       csv_(csv),
       rows_(csv),
       keep_q_(keep_q),

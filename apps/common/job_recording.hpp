@@ -19,9 +19,9 @@ class JobRecording {
   /// `keep_q`: keep every step's q for writeWaypoints() (bounded by kMaxRecordingBytes: throws
   /// std::invalid_argument beyond it). `every` (>= 1, else std::invalid_argument): the CSV keeps
   /// rows 0, every, 2 every, ... and the last of the `rows` (--output-every); the kept q are every
-  /// row's.
+  /// row's. `with_contact`: the twin has a ContactModel (the CSV's contact columns).
   JobRecording(const Twin& twin, std::size_t rows, bool record_actual_pose, std::ostream& csv,
-               bool keep_q, std::size_t every = 1);
+               bool keep_q, std::size_t every = 1, bool with_contact = false);
 
   /// Records the twin's state after a step that received wrench_F_H (N, N m), and the haptic
   /// robot's flange pose in H when recorded: the CSV row only when it is one the CSV keeps.

@@ -24,6 +24,7 @@ Sidecar describeJob(const BatchJob& job, const Eigen::VectorXd& q0) {
   info.params = job.twin.params;
   info.X_HR = job.twin.X_HR;
   info.X_EF = job.twin.X_EF;
+  info.contact = job.twin.contact;  // its scene_sha256 is the file's (makeJobSidecar's caller)
   info.settings = job.settings;
   return info;
 }

@@ -287,11 +287,13 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
 
   const std::string stem = stemOf(o.output);
   const std::string wrench_log = stem + ".wrench.csv", sidecar = stem + ".json";
-  SessionWriter writer(twin, o.output, wrench_log, dt, o.ring_records);
+  SessionWriter writer(twin, o.output, wrench_log, dt, o.ring_records, built.contact != nullptr);
   writer.sampleFeltMassWith(makeSimbodyEngine(loaded.model, o.twin.params));  // the same M and J
   HapticNode node(twin, *device, o.node, &writer.getRing());
+  if (built.contact) node.setContact(*built.contact);  // its summary's contact figures
   std::unique_ptr<TwinViewer> viewer = openViewer(
-      o.twin.model, loaded.model, o.view, "haptictwin-node: " + loaded.model->getRobotName(), out);
+      o.twin.model, loaded.model, o.view, "haptictwin-node: " + loaded.model->getRobotName(), out,
+      built.contact ? &built.contact->scene : nullptr);
   if (viewer) node.setViewOutput(&viewer->getBuffer());
   CycleStats stats(static_cast<std::int64_t>(std::llround(1e9 * dt)));
 
@@ -374,6 +376,7 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
   info.params = o.twin.params;
   info.X_HR = o.twin.X_HR;
   info.X_EF = o.twin.X_EF;
+  setSceneSource(info, o.twin.contact, built.contact.get());
   info.settings = o.settings;
   info.outputs = {o.output, wrench_log, sidecar};
   writeFileAtomically(sidecar, [&](std::ostream& s) {
@@ -385,6 +388,10 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
   summary.printFeltMassText(out);
   out << "  ";
   summary.printAllocationText(out);
+  if (summary.hasContact()) {
+    out << "  ";
+    summary.printContactText(out);
+  }
   if (node.hasLostDevice()) {
     // The recording up to the loss is published and valid; the run still did not do what was
     // asked, so it fails.

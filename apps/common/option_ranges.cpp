@@ -42,6 +42,15 @@ const std::map<std::string, OptionRange>& ranges() {
       {"d-cart-theta", {0.0, kBig, false, false, "N m s/rad"}},
       {"max-force", {0.0, kBig, true, false, "N"}},
       {"max-moment", {0.0, kBig, true, false, "N m"}},
+      // The contact law (docs/contact.md): stiffness in N/m^3 spans metals' 1e12 Pa/m; friction
+      // coefficients beyond 10 and speeds beyond 10 m/s are slips of the exponent.
+      {"contact-stiffness", {0.0, 1e13, true, false, "N/m^3"}},
+      {"contact-dissipation", {0.0, kBig, false, false, "s/m"}},
+      {"contact-mu-static", {0.0, 10.0, false, false, ""}},
+      {"contact-mu-dynamic", {0.0, 10.0, false, false, ""}},
+      {"contact-mu-viscous", {0.0, kBig, false, false, "s/m"}},
+      {"contact-transition-velocity", {0.0, 10.0, true, false, "m/s"}},
+      {"contact-mesh-resolution", {0.0, 1.0, true, false, "m"}},
       {"robot-frequency", {0.0, 1e4, true, false, "Hz"}},
       {"robot-damping-ratio", {0.0, 100.0, false, false, ""}},
       {"robot-delay", {0.0, kMaxTransportDelay_ms, false, false, "ms"}},  // the robot's bound

@@ -93,9 +93,10 @@ const OptionTable<TwinOptions>& twinOptionTable() {
                      "x,y,z,roll,pitch,yaw",
                      checkPoseText, "m, rad"),
     };
-    return concat(concat(concat(project(modelOptionTable(), &T::model), engine),
-                         project(twinParameterTable(), &T::params)),
-                  placement);
+    return concat(concat(concat(concat(project(modelOptionTable(), &T::model), engine),
+                                project(twinParameterTable(), &T::params)),
+                         placement),
+                  project(contactOptionTable(), &T::contact));
   }();
   return table;
 }

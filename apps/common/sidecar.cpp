@@ -31,6 +31,11 @@ Json sidecarFields(const Sidecar& s) {
               {"X_EF", s.X_EF}}},
             {"settings", s.settings},
             {"outputs", s.outputs}};
+  if (s.contact.enabled()) {
+    j["scene_file"] = s.contact.scene;
+    j["scene_sha256"] = s.scene_sha256;
+    j["parameters"]["contact"] = contactParametersJson(s.contact);
+  }
   if (!s.output_sha256.empty()) j["output_sha256"] = s.output_sha256;
   if (!s.waypoints_sha256.empty()) j["waypoints_sha256"] = s.waypoints_sha256;
   return j;
@@ -46,6 +51,17 @@ Json toJson(const Sidecar& s, const SessionSummary& summary, const Json& extra) 
 void writeSidecarJson(std::ostream& out, const Sidecar& s, const SessionSummary& summary,
                       const Json& extra) {
   writeJson(out, toJson(s, summary, extra));
+}
+
+void setSceneSource(Sidecar& s, const ContactOptions& o, const ContactModel* contact) {
+  s.contact = o;
+  s.scene_sha256 = contact != nullptr ? contact->scene.sha256 : "";
+}
+
+Json contactParametersJson(const ContactOptions& o) {
+  Json j = {{"links", o.links}};
+  j.update(toJson(o.params));
+  return j;
 }
 
 std::string modelFileOf(const ModelOptions& model) {

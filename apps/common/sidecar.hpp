@@ -24,6 +24,10 @@ struct Sidecar {
   Eigen::VectorXd q0;
   TwinParameters params;
   std::string X_HR, X_EF;
+  /// The scene and contact options (recorded when contact.enabled(): "scene_file",
+  /// "scene_sha256" and parameters.contact); scene_sha256 is of the scene file's bytes as loaded.
+  ContactOptions contact;
+  std::string scene_sha256;
   std::map<std::string, std::string> settings;
   std::vector<std::string> outputs;
   /// sha256 of the trajectory CSV (`output`): the sidecar is the completion marker of a batch
@@ -42,6 +46,13 @@ std::string modelFileOf(const ModelOptions& model);
 /// Sets s.model_file (the URDF path, or "builtin:<name>") and s.model_sha256 (of the URDF text)
 /// from the options that loaded the model: the one place a sidecar names its model.
 void setModelSource(Sidecar& s, const ModelOptions& model);
+
+/// Sets s.contact from `o` and s.scene_sha256 from the scene `contact` loaded (null: none).
+void setSceneSource(Sidecar& s, const ContactOptions& o, const ContactModel* contact);
+
+/// The contact options as a sidecar records them (parameters.contact): links and every
+/// ContactParameters field by its C++ name with its unit (stiffness_Npm3, ...).
+Json contactParametersJson(const ContactOptions& o);
 
 /// `s`'s fields as the sidecar names them (no "summary", nothing of toJson()'s `extra`): what
 /// --skip-done compares with a recorded sidecar.

@@ -64,7 +64,7 @@ VisualOptions meshLookup(const ModelOptions& mo, const ViewOptions& v) {
 std::unique_ptr<TwinViewer> openViewer(const ModelOptions& mo,
                                        std::shared_ptr<const RobotModel> model,
                                        const ViewOptions& v, const std::string& title,
-                                       std::ostream& log) {
+                                       std::ostream& log, const Scene* scene) {
   if (!v.any()) return nullptr;
   if (!v.serve.empty()) {
     // Only the cap can fail here: the timeout's option range is the server's.
@@ -84,7 +84,7 @@ std::unique_ptr<TwinViewer> openViewer(const ModelOptions& mo,
   options.web_dir = v.web_dir;
   options.web_limits = v.web_limits;
   options.title = title;
-  auto viewer = std::make_unique<TwinViewer>(std::move(model), visuals, options);
+  auto viewer = std::make_unique<TwinViewer>(std::move(model), visuals, options, scene);
   if (const WebViewServer* server = viewer->getWebServer()) {
     log << "browser view: " << server->getUrl() << " (listening on " << server->getListenAddress()
         << ")" << std::endl;

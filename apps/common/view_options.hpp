@@ -37,12 +37,12 @@ void addViewOptions(boost::program_options::options_description& desc, ViewOptio
 /// then --mesh-path, then defaultMeshSearchPath().
 VisualOptions meshLookup(const ModelOptions& model_options, const ViewOptions& v);
 
-/// Loads the model's visuals (warnings to `log`) and opens the requested views; null when none
-/// was asked for. Prints the browser view's URL.
+/// Loads the model's visuals (warnings to `log`) and opens the requested views, drawing `scene`
+/// when given (read only here); null when no view was asked for. Prints the browser view's URL.
 std::unique_ptr<TwinViewer> openViewer(const ModelOptions& model_options,
                                        std::shared_ptr<const RobotModel> model,
                                        const ViewOptions& v, const std::string& title,
-                                       std::ostream& log);
+                                       std::ostream& log, const Scene* scene = nullptr);
 
 /// One line on `out` with the browser view's connection cap and counters (refused at the cap,
 /// timed out, slow WebSocket clients dropped, oversized requests, paths outside the served tree);

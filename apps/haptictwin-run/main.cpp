@@ -58,14 +58,16 @@ int run(int argc, char** argv) {
       r.output, r.summary.empty() ? app::stemOf(r.output) + ".json" : r.summary, r.wrench_log};
   app::InputIndex inputs;  // the files the session reads, also under another name
   if (!m.urdf.empty()) inputs.add(m.urdf, "URDF", "--urdf");
+  if (!t.contact.scene.empty()) inputs.add(t.contact.scene, "scene", "--scene");
   if (vm.count("config")) inputs.add(vm["config"].as<std::string>(), "config file", "--config");
   app::RunOutputs files = app::stageRunOutputs(paths, inputs, std::cerr);
 
-  const app::ScriptedSessionSettings settings = {r.duration_s, r.dt_s, steps, r.record_every,
-                                                 !r.wrench_log.empty()};
+  const app::ScriptedSessionSettings settings = {
+      r.duration_s, r.dt_s, steps, r.record_every, !r.wrench_log.empty(), built.contact != nullptr};
   app::ScriptedSessionRecording recording =
       app::makeScriptedSessionRecording(*loaded.model, settings);
   SessionSummary summary(twin);
+  if (built.contact) summary.setContact(*built.contact);
   app::FailedStepWatch failures(twin);
 
   std::cerr << "haptictwin-run: " << loaded.model->getRobotName() << ", engine "
@@ -73,8 +75,9 @@ int run(int argc, char** argv) {
             << " s, profile " << toString(script.kind) << "\n";
   // The per-step allocation count is of this thread around each step: a view's threads
   // (desktop, --serve) allocate apart and are not counted.
-  std::unique_ptr<TwinViewer> viewer = app::openViewer(
-      m, loaded.model, view, "haptictwin-run: " + loaded.model->getRobotName(), std::cerr);
+  std::unique_ptr<TwinViewer> viewer =
+      app::openViewer(m, loaded.model, view, "haptictwin-run: " + loaded.model->getRobotName(),
+                      std::cerr, built.contact ? &built.contact->scene : nullptr);
   app::SessionLoopOptions loop_options;
   loop_options.viewer = viewer.get();
   app::SessionLoop loop(twin, summary, failures, loop_options);

@@ -12,7 +12,8 @@ ScriptedSessionRecording makeScriptedSessionRecording(const RobotModel& model,
   ScriptedSessionRecording recording;
   try {
     recording.trajectory = std::make_unique<TrajectoryRecorder>(
-        model, settings.steps / static_cast<std::size_t>(settings.record_every) + 2);
+        model, settings.steps / static_cast<std::size_t>(settings.record_every) + 2, false,
+        settings.contact);
     if (settings.log_wrench) {
       checkRecordingSize(settings.steps, sizeof(TimedRow) / sizeof(double), "the wrench log");
     }

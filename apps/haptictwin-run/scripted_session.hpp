@@ -19,6 +19,7 @@ struct ScriptedSessionSettings {
   std::size_t steps = 0;                ///< countSteps(duration_s, dt_s)
   unsigned record_every = 1;            ///< --record-every
   bool log_wrench = false;              ///< --wrench-log given
+  bool contact = false;                 ///< the twin has a ContactModel: the contact columns
 };
 
 /// What the session records: every record_every-th state, and the wrench of every step (the

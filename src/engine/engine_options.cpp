@@ -4,6 +4,7 @@
 
 #include "haptictwin/engine/reference_engine.hpp"
 #include "haptictwin/engine/simbody_engine.hpp"
+#include "haptictwin/errors.hpp"
 #include "haptictwin/io/quote_input.hpp"
 
 namespace haptictwin {
@@ -32,8 +33,12 @@ std::unique_ptr<Engine> makeEngine(std::shared_ptr<const RobotModel> model,
   if (!model) throw std::invalid_argument("makeEngine: model is null");
   switch (options.kind) {
     case EngineKind::kSimbody:
-      return makeSimbodyEngine(std::move(model), params, options.simbody);
+      return makeSimbodyEngine(std::move(model), params, options.simbody, options.contact);
     case EngineKind::kReference:
+      if (options.contact) {
+        throw ParameterError(
+            "--engine reference does not model contact with a scene: use --engine simbody");
+      }
       return makeReferenceEngine(std::move(model), params);
   }
   throw std::invalid_argument("unknown engine kind");

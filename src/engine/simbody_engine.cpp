@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "clamp_to_limits.hpp"
+#include "contact_system.hpp"
 #include "engine_base.hpp"
 #include "limit_state.hpp"
 #include "simbody_conversions.hpp"
@@ -36,9 +37,9 @@ Eigen::Isometry3d alignAxis(const Eigen::Vector3d& from, const Eigen::Vector3d& 
 class SimbodyEngine final : public detail::EngineBase {
  public:
   SimbodyEngine(std::shared_ptr<const RobotModel> model, const TwinParameters& params,
-                const SimbodySolverOptions& solver)
+                const SimbodySolverOptions& solver, std::shared_ptr<const ContactModel> contact)
       : EngineBase(std::move(model), params), solver_(solver), matter_(system_) {
-    buildSystem();
+    buildSystem(std::move(contact));
     setState(0.0, model_->getDefaultConfiguration(), Eigen::VectorXd::Zero(n_));
     // On a scratch State: setting q there costs a realization, a full setState() ten times more.
     bounds_ =
@@ -52,10 +53,33 @@ class SimbodyEngine final : public detail::EngineBase {
                          M = massMatrixAt(s);
                          J = jacobianAt(s);
                        });
+    if (contact_) {
+      addContactStepBounds(
+          *model_, params_, contact_->getModel(),
+          [this, s = system_.getDefaultState()](
+              const Eigen::VectorXd& q, const std::vector<Eigen::Vector3d>& p_B, Eigen::MatrixXd& M,
+              std::vector<Eigen::MatrixXd>& J) mutable {
+            for (int i = 0; i < n_; ++i) bodies_[static_cast<size_t>(i)].setOneQ(s, 0, q[i]);
+            system_.realize(s, SimTK::Stage::Position);
+            M = massMatrixAt(s);
+            J.assign(static_cast<size_t>(n_), Eigen::MatrixXd::Zero(3, n_));
+            SimTK::Matrix JS;
+            for (int i = 0; i < n_; ++i) {
+              matter_.calcStationJacobian(s,
+                                          bodies_[static_cast<size_t>(i)].getMobilizedBodyIndex(),
+                                          toVec3(p_B[static_cast<size_t>(i)]), JS);
+              for (int r = 0; r < 3; ++r)
+                for (int c = 0; c < n_; ++c) J[static_cast<size_t>(i)](r, c) = JS(r, c);
+            }
+          },
+          bounds_);
+    }
     guard_ = detail::StepGuard(n_, bounds_.max_speed);
   }
 
   const char* getName() const override { return "simbody"; }
+
+  const ContactReport& getContactReport() const override { return contact_report_; }
 
   void setState(double time_s, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) override {
     model_->checkConfiguration(q);
@@ -83,7 +107,9 @@ class SimbodyEngine final : public detail::EngineBase {
     try {
       SimTK::State& s = updState();
       for (int i = 0; i < n_; ++i) s.updU()[u_index_[static_cast<size_t>(i)]] = 0.0;
-      readOutputs();
+      // The contact report at zero speed without Simbody's force evaluation (it allocates):
+      // the springs' elastic part at the unchanged q (ContactSystem::report, at_rest).
+      readOutputs(/*at_rest=*/true);
     } catch (...) {
       // Setting speeds and realizing Position at a q that was already realized does not throw.
     }
@@ -156,7 +182,7 @@ class SimbodyEngine final : public detail::EngineBase {
     return J;
   }
 
-  void buildSystem() {
+  void buildSystem(std::shared_ptr<const ContactModel> contact) {
     const std::vector<BodyInertia> inertia = calcArtificialInertia(*model_, params_);
     const bool stop_stepper = solver_.stepper == SimbodySolverOptions::Stepper::kStopStepper;
     std::vector<int> limited;  // joints with position limits
@@ -197,6 +223,11 @@ class SimbodyEngine final : public detail::EngineBase {
     }
     p_CE_ = toVec3(model_->getX_CE().translation());
     X_CE_ = toTransform(model_->getX_CE());
+    // Only with a model: the free engine's system stays exactly what it was.
+    if (contact) {
+      contact_ =
+          std::make_unique<detail::ContactSystem>(system_, matter_, bodies_, std::move(contact));
+    }
     forces_ = std::make_unique<detail::TwinForceSubsystem>(system_, bodies_, p_CE_, params_);
     system_.realizeTopology();
 
@@ -256,8 +287,10 @@ class SimbodyEngine final : public detail::EngineBase {
   }
   SimTK::State& updState() { return simbody_stepper_ ? simbody_stepper_->updState() : state_; }
 
-  // Copies the stepper state into our Eigen outputs (no allocation: sizes are fixed).
-  void readOutputs() {
+  // Copies the stepper state into our Eigen outputs (no allocation: sizes are fixed). `at_rest`:
+  // u was just zeroed at an unchanged q (stopMotion), the contact report is evaluated at zero
+  // speed without asking Simbody for forces.
+  void readOutputs(bool at_rest = false) {
     const SimTK::State& s = getState();
     system_.realize(s, SimTK::Stage::Position);
     for (int i = 0; i < n_; ++i) {
@@ -267,6 +300,7 @@ class SimbodyEngine final : public detail::EngineBase {
           detail::classifyLimit(model_->getJoint(i), q_[i], params_.limit_contact_tolerance);
     }
     toIsometry(bodies_.back().getBodyTransform(s) * X_CE_, X_RE_);
+    if (contact_) contact_->report(s, contact_report_, at_rest);
   }
 
   // A failed step: back to the state from before it (the guard's copies), counted once.
@@ -303,19 +337,23 @@ class SimbodyEngine final : public detail::EngineBase {
   std::unique_ptr<detail::StopStepper> stop_stepper_;
   SimTK::State state_;
   std::unique_ptr<SimTK::SemiExplicitEulerTimeStepper> simbody_stepper_;
+  std::unique_ptr<detail::ContactSystem> contact_;  // null: free space
+  ContactReport contact_report_;
 };
 
 }  // namespace
 
 std::unique_ptr<Engine> makeSimbodyEngine(std::shared_ptr<const RobotModel> model,
                                           const TwinParameters& params,
-                                          const SimbodySolverOptions& solver) {
+                                          const SimbodySolverOptions& solver,
+                                          std::shared_ptr<const ContactModel> contact) {
   if (!(solver.pgs_convergence_tol > 0.0) || solver.pgs_max_iterations < 1) {
     throw ParameterError(
         "Simbody PGS solver: convergence tolerance must be > 0 and the "
         "iteration cap >= 1");
   }
-  return std::make_unique<SimbodyEngine>(std::move(model), params, solver);
+  if (contact) contact->params.validate();
+  return std::make_unique<SimbodyEngine>(std::move(model), params, solver, std::move(contact));
 }
 
 }  // namespace haptictwin

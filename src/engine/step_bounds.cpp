@@ -1,6 +1,7 @@
 #include "haptictwin/engine/step_bounds.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -34,7 +35,105 @@ double largestSingularValue(const Eigen::Matrix<double, 3, Eigen::Dynamic>& A) {
                         .eigenvalues()[2]));
 }
 
+// Area of a closed triangle mesh (m^2).
+double meshArea(const CollisionMesh& mesh) {
+  double area = 0.0;
+  for (const std::array<int, 3>& f : mesh.faces) {
+    const Eigen::Vector3d& a = mesh.vertices[static_cast<size_t>(f[0])];
+    const Eigen::Vector3d& b = mesh.vertices[static_cast<size_t>(f[1])];
+    const Eigen::Vector3d& c = mesh.vertices[static_cast<size_t>(f[2])];
+    area += 0.5 * (b - a).cross(c - a).norm();
+  }
+  return area;
+}
+
 }  // namespace
+
+const char* contactOptionOf(const char* field) {
+  const std::string f = field ? field : "";
+  if (f == "stiffness_Npm3") return "--contact-stiffness";
+  if (f == "dissipation_spm") return "--contact-dissipation";
+  if (f == "transition_velocity_mps") return "--contact-transition-velocity";
+  return "";
+}
+
+void addContactStepBounds(const RobotModel& model, const TwinParameters& p,
+                          const ContactModel& contact, const PointJacobiansAt& at, StepBounds& b) {
+  const int n = model.getNumJoints();
+  const ContactParameters& c = contact.params;
+  // Per moving body: half the area of its surfaces (m^2) and the centre of their vertices (m,
+  // in C_i), where the effective mass is taken.
+  std::vector<double> half_area(static_cast<size_t>(n), 0.0);
+  std::vector<Eigen::Vector3d> p_B(static_cast<size_t>(n), Eigen::Vector3d::Zero());
+  std::vector<double> weight(static_cast<size_t>(n), 0.0);
+  for (const CollisionShape& shape : contact.twin_shapes) {
+    if (shape.body < 0 || shape.body >= n) continue;
+    const auto i = static_cast<size_t>(shape.body);
+    half_area[i] += 0.5 * meshArea(shape.mesh);
+    for (const Eigen::Vector3d& v : shape.mesh.vertices) {
+      p_B[i] += shape.X_BS * v;
+      weight[i] += 1.0;
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    if (weight[static_cast<size_t>(i)] > 0.0)
+      p_B[static_cast<size_t>(i)] /= weight[static_cast<size_t>(i)];
+  }
+
+  // Per body and configuration, with m its effective mass, K = k A its stiffest patch, D = c F
+  // the Hunt-Crossley damping at F = max_force_N: semi-explicit Euler on m x'' = -K x - D x' is
+  // stable iff K dt^2 / m + 2 D dt / m < 4, up to dt_n = (sqrt(D^2 + 4 K m) - D) / K; friction,
+  // a damper of slope D_t = 1.875 mu_s F / v_t (the steepest slope of Simbody's step5
+  // regularisation), iff D_t dt / m < 2, up to dt_t = 2 m / D_t.
+  const double F = p.max_force_N;
+  const double D_n = c.dissipation_spm * F;
+  const double D_t = 1.875 * c.mu_static * F / c.transition_velocity_mps;
+  double best = std::numeric_limits<double>::infinity();
+  int best_body = 0;
+  const char* best_field = nullptr;
+  std::mt19937 rng(13);
+  for (int k = 0; k <= StepBounds::kNumSamples; ++k) {
+    const Eigen::VectorXd q =
+        k == 0 ? model.getDefaultConfiguration() : sampleConfiguration(model, rng);
+    Eigen::MatrixXd M;
+    std::vector<Eigen::MatrixXd> J;
+    at(q, p_B, M, J);
+    const Eigen::MatrixXd M_inv = M.inverse();
+    for (int i = 0; i < n; ++i) {
+      const double A = half_area[static_cast<size_t>(i)];
+      if (!(A > 0.0)) continue;
+      const Eigen::MatrixXd& Ji = J[static_cast<size_t>(i)];
+      const Eigen::Matrix3d G = Ji * M_inv * Ji.transpose();
+      const double lambda =
+          Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(G, Eigen::EigenvaluesOnly)
+              .eigenvalues()[2];
+      if (!(lambda > 0.0)) continue;
+      const double m = 1.0 / lambda;
+      const double K = c.stiffness_Npm3 * A;
+      const double dt_n = (std::sqrt(D_n * D_n + 4.0 * K * m) - D_n) / K;
+      const double dt_t = D_t > 0.0 ? 2.0 * m / D_t : std::numeric_limits<double>::infinity();
+      const double dt = std::min(dt_n, dt_t);
+      if (!(dt < best)) continue;
+      best = dt;
+      best_body = i;
+      b.contact_effective_mass_kg = m;
+      best_field = dt_t < dt_n                           ? "transition_velocity_mps"
+                   : K * dt_n * dt_n >= 2.0 * D_n * dt_n ? "stiffness_Npm3"
+                                                         : "dissipation_spm";
+    }
+  }
+  b.contact_stable_dt_s = StepBounds::kStableTimeStepMargin * best;
+  b.limiting_contact = nullptr;
+  if (b.contact_stable_dt_s < b.stable_dt_s) {
+    b.stable_dt_s = b.contact_stable_dt_s;
+    b.limiting_contact = best_field;
+    b.limiting_joint = best_body;
+    const std::string f = best_field;
+    b.limiting_contact_value = f == "stiffness_Npm3"    ? c.stiffness_Npm3
+                               : f == "dissipation_spm" ? c.dissipation_spm
+                                                        : c.transition_velocity_mps;
+  }
+}
 
 StepBounds calcStepBounds(const RobotModel& model, const TwinParameters& p,
                           const MassAndJacobianAt& at) {

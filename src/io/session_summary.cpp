@@ -56,6 +56,41 @@ void SessionSummary::add(const Twin& twin) noexcept {
   }
   refused_ = twin.getNumRefusedSteps();
   failed_engine_steps_ = twin.getNumFailedSteps();  // the steps that reported kEngineFailed
+  if (has_contact_) {
+    const ContactReport& c = twin.getEngine().getContactReport();
+    if (c.count > 0 && contact_.steps_in_contact++ == 0) contact_.first_contact_s = t_end_;
+    contact_.max_penetration_m = std::max(contact_.max_penetration_m, c.max_penetration_m);
+    contact_.max_normal_force_N = std::max(contact_.max_normal_force_N, c.normal_force_N);
+  }
+}
+
+Json toJson(const ContactParameters& p) {
+  return {{"stiffness_Npm3", p.stiffness_Npm3},
+          {"dissipation_spm", p.dissipation_spm},
+          {"mu_static", p.mu_static},
+          {"mu_dynamic", p.mu_dynamic},
+          {"mu_viscous_spm", p.mu_viscous_spm},
+          {"transition_velocity_mps", p.transition_velocity_mps},
+          {"mesh_resolution_m", p.mesh_resolution_m},
+          {"self_collision", p.self_collision}};
+}
+
+void SessionSummary::setContact(const ContactModel& contact) {
+  has_contact_ = true;
+  scene_file_ = contact.scene.source;
+  scene_sha256_ = contact.scene.sha256;
+  contact_params_ = contact.params;
+}
+
+void SessionSummary::printContactText(std::ostream& out) const {
+  if (!has_contact_) return;
+  out << "contact    " << contact_.steps_in_contact << " of " << steps_ << " steps in contact";
+  if (contact_.first_contact_s >= 0.0) {
+    out << " from t=" << contact_.first_contact_s << " s; max penetration "
+        << contact_.max_penetration_m * 1e3 << " mm, max normal force "
+        << contact_.max_normal_force_N << " N";
+  }
+  out << " (scene " << (scene_file_.empty() ? "none, self-collision" : scene_file_) << ")\n";
 }
 
 int SessionSummary::getFastestJoint() const {
@@ -135,6 +170,7 @@ void SessionSummary::printText(std::ostream& out) const {
   out << "\n";
   const int fastest = getFastestJoint();
   printFeltMassText(out);
+  printContactText(out);
   out << "max speed  " << joints_[static_cast<size_t>(fastest)].max_speed << " "
       << velocityUnit(model_->getJoint(fastest).type) << " at " << model_->getJoint(fastest).name
       << "\n";
@@ -208,6 +244,15 @@ Json SessionSummary::toJson() const {
          {{"min_kg", massJson(felt_range_.min_kg)},
           {"max_kg", massJson(felt_range_.max_kg)},
           {"samples", felt_range_.samples}}}};
+  }
+  if (has_contact_) {
+    j["contact"] = {{"scene_file", scene_file_},
+                    {"scene_sha256", scene_sha256_},
+                    {"parameters", haptictwin::toJson(contact_params_)},
+                    {"steps_in_contact", contact_.steps_in_contact},
+                    {"max_penetration_m", contact_.max_penetration_m},
+                    {"max_normal_force_N", contact_.max_normal_force_N},
+                    {"first_contact_s", contact_.first_contact_s}};
   }
   Json& joints = j["joints"] = Json::array();
   for (size_t i = 0; i < joints_.size(); ++i) {

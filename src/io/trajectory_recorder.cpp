@@ -20,12 +20,19 @@ void checkRecordingSize(std::size_t rows, std::size_t values_per_row, const std:
 }
 
 TrajectoryRecorder::TrajectoryRecorder(const RobotModel& model, std::size_t capacity_rows,
-                                       bool with_haptic_robot)
-    : n_(model.getNumJoints()), with_haptic_robot_(with_haptic_robot), capacity_(capacity_rows) {
+                                       bool with_haptic_robot, bool with_contact)
+    : n_(model.getNumJoints()),
+      with_haptic_robot_(with_haptic_robot),
+      with_contact_(with_contact),
+      capacity_(capacity_rows) {
   columns_.push_back("time_s");
   for (const Joint& j : model.getJoints()) columns_.push_back("q_" + j.name);
   for (const Joint& j : model.getJoints()) columns_.push_back("qd_" + j.name);
   for (const Joint& j : model.getJoints()) columns_.push_back("limit_" + j.name);
+  if (with_contact_) {
+    for (const char* c : {"contact_count", "contact_max_penetration_m", "contact_normal_force_N"})
+      columns_.push_back(c);
+  }
   appendPoseColumns(columns_, "RE");
   appendPoseColumns(columns_, "HF_setpoint");
   for (const char* c : {"x", "y", "z"}) columns_.push_back(std::string("f_F_H_") + c);
@@ -55,6 +62,12 @@ void TrajectoryRecorder::record(const Twin& twin, const Vector6d& wrench_F_H,
   for (int i = 0; i < n_; ++i) *out++ = twin.getQd()[i];
   for (int i = 0; i < n_; ++i) {
     *out++ = static_cast<double>(twin.getLimitStates()[static_cast<size_t>(i)]);
+  }
+  if (with_contact_) {
+    const ContactReport& contact = twin.getEngine().getContactReport();
+    *out++ = static_cast<double>(contact.count);
+    *out++ = contact.max_penetration_m;
+    *out++ = contact.normal_force_N;
   }
   out = storePose(twin.getX_RE(), out);
   out = storePose(twin.getX_HF_setpoint(), out);

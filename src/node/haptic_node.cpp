@@ -333,6 +333,10 @@ void HapticNode::record(std::int64_t now_ns, const Vector6d& raw) noexcept {
     rec_.raw_F_H[static_cast<std::size_t>(k)] = raw[k];
   }
   rec_.step_status = static_cast<std::uint8_t>(twin_.getLastStepStatus());
+  const ContactReport& contact = twin_.getEngine().getContactReport();  // filled by the step
+  rec_.contact_count = contact.count;
+  rec_.contact_max_penetration_m = contact.max_penetration_m;
+  rec_.contact_normal_force_N = contact.normal_force_N;
   rec_.node_state = static_cast<std::uint8_t>(state_);
   rec_.sensor_status = static_cast<std::uint8_t>(conditioner_.getStatus());
   if (!ring_->push(rec_)) ++counters_.records_dropped;

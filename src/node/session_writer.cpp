@@ -41,8 +41,9 @@ const std::vector<std::string>& SessionWriter::nodeColumns() {
 
 SessionWriter::SessionWriter(const Twin& twin, const std::string& csv_path,
                              const std::string& wrench_log_path, double dt_s,
-                             std::size_t ring_capacity)
+                             std::size_t ring_capacity, bool with_contact)
     : n_(twin.getModel().getNumJoints()),
+      with_contact_(with_contact),
       dt_(dt_s),
       csv_path_(csv_path),
       log_path_(wrench_log_path),
@@ -56,7 +57,7 @@ SessionWriter::SessionWriter(const Twin& twin, const std::string& csv_path,
     throw;
   }
   // The same header as the batch tool's target-path jobs, then ours.
-  const TrajectoryRecorder layout(twin.getModel(), 0, true);
+  const TrajectoryRecorder layout(twin.getModel(), 0, true, with_contact_);
   bool first = true;
   for (const std::string& c : layout.getColumnNames()) {
     csv_ << (first ? "" : ",") << c;
@@ -79,6 +80,10 @@ SessionWriter::SessionWriter(const Twin& twin, const std::string& csv_path,
     r.qd[k] = twin.getQd()[i];
     r.limit[k] = static_cast<std::int8_t>(twin.getLimitStates()[k]);
   }
+  const ContactReport& contact = twin.getEngine().getContactReport();
+  r.contact_count = contact.count;
+  r.contact_max_penetration_m = contact.max_penetration_m;
+  r.contact_normal_force_N = contact.normal_force_N;
   storePose(twin.getX_RE(), r.X_RE);
   storePose(twin.getX_HF_setpoint(), r.X_HF_setpoint);
   r.X_HF_sent = r.X_HF_actual = r.X_HF_setpoint;
@@ -148,6 +153,11 @@ void SessionWriter::writeRecord(const NodeRecord& r) {
   for (int i = 0; i < n_; ++i) sep(), put(r.q[static_cast<std::size_t>(i)]);
   for (int i = 0; i < n_; ++i) sep(), put(r.qd[static_cast<std::size_t>(i)]);
   for (int i = 0; i < n_; ++i) sep(), put(r.limit[static_cast<std::size_t>(i)]);
+  if (with_contact_) {
+    sep(), put(static_cast<double>(r.contact_count));
+    sep(), put(r.contact_max_penetration_m);
+    sep(), put(r.contact_normal_force_N);
+  }
   for (double v : r.X_RE) sep(), put(v);
   for (double v : r.X_HF_setpoint) sep(), put(v);
   for (double v : r.wrench_F_H) sep(), put(v);

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "../engine/simbody_conversions.hpp"
+#include "haptictwin/contact/scene.hpp"
 
 namespace haptictwin {
 namespace {
@@ -40,7 +41,8 @@ class TwinDecorations : public SimTK::DecorationGenerator {
     SimTK::Transform X_BV;
     SimTK::Vec3 colour;
     double opacity = 1.0;
-    int body = -1;
+    int body = -1;       ///< -1: the fixed base R (Ground)
+    bool scene = false;  ///< a scene visual: on Ground, never recoloured
   };
 
   TwinDecorations(std::vector<Piece> pieces, std::vector<SimTK::MobilizedBodyIndex> bodies)
@@ -62,10 +64,15 @@ class TwinDecorations : public SimTK::DecorationGenerator {
       SimTK::DecorativeMesh d(p.mesh);
       d.setTransform(p.X_BV);
       d.setBodyId(p.body < 0 ? 0 : static_cast<int>(bodies_[static_cast<std::size_t>(p.body)]));
-      // A body after joint i is red while joint i sits at a limit.
+      // A body after joint i is red while joint i sits at a limit, magenta while it touches
+      // something (bit body + 1 of bodies_in_contact).
       const bool at_limit = p.body >= 0 && p.body < view.num_joints &&
                             view.limit[static_cast<std::size_t>(p.body)] != 0;
-      d.setColor(at_limit ? SimTK::Vec3(0.9, 0.1, 0.1) : p.colour);
+      const bool in_contact =
+          !p.scene && p.body + 1 < 32 && (view.bodies_in_contact >> (p.body + 1) & 1u) != 0;
+      d.setColor(in_contact ? SimTK::Vec3(kContactColour[0], kContactColour[1], kContactColour[2])
+                 : at_limit ? SimTK::Vec3(0.9, 0.1, 0.1)
+                            : p.colour);
       d.setOpacity(p.opacity);
       geometry.push_back(d);
     }
@@ -122,7 +129,7 @@ struct DesktopView::Impl {
 };
 
 DesktopView::DesktopView(const RobotModel& model, const VisualModel& visuals,
-                         const std::string& title)
+                         const std::string& title, const Scene* scene)
     : impl_(std::make_unique<Impl>(model)) {
   Impl& v = *impl_;
   const SimTK::Body::Rigid body(SimTK::MassProperties(1.0, SimTK::Vec3(0), SimTK::UnitInertia(1)));
@@ -132,14 +139,19 @@ DesktopView::DesktopView(const RobotModel& model, const VisualModel& visuals,
     indices.push_back(v.bodies.back().getMobilizedBodyIndex());
   }
   std::vector<TwinDecorations::Piece> pieces;
-  for (const VisualMesh& m : visuals.meshes) {
+  const auto add = [&pieces](const VisualMesh& m, bool in_scene) {
     TwinDecorations::Piece p;
     p.mesh = toPolygonalMesh(m);
     p.X_BV = toTransform(m.X_BV);
     p.colour = SimTK::Vec3(m.rgba[0], m.rgba[1], m.rgba[2]);
     p.opacity = m.rgba[3];
-    p.body = m.body;
+    p.body = in_scene ? -1 : m.body;
+    p.scene = in_scene;
     pieces.push_back(std::move(p));
+  };
+  for (const VisualMesh& m : visuals.meshes) add(m, false);
+  if (scene) {
+    for (const VisualMesh& m : scene->visuals) add(m, true);
   }
   v.matter.setShowDefaultGeometry(false);  // no body frames: only the robot's own visuals
   v.system.realizeTopology();
@@ -167,7 +179,7 @@ DesktopView::DesktopView(const RobotModel& model, const VisualModel& visuals,
   v.viz->setMode(SimTK::Visualizer::PassThrough);
   v.decorations = new TwinDecorations(std::move(pieces), indices);
   v.viz->addDecorationGenerator(v.decorations);
-  // The first frame, with only the robot's own visuals, frames the camera.
+  // The first frame, with the robot's own visuals and the scene's, frames the camera.
   ViewState home;
   home.num_joints = std::min(model.getNumJoints(), ViewState::kMaxJoints);
   draw(home);

@@ -10,6 +10,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "haptictwin/contact/scene.hpp"
+
 namespace haptictwin {
 namespace {
 
@@ -85,13 +87,33 @@ aiMaterial* toAiMaterial(const Eigen::Vector4f& rgba, const std::string& name) {
   return material.release();
 }
 
+// The children of `parent` named names[i] for i in `mine`, each with its visual's X_BV and mesh.
+void addVisualNodes(aiNode* parent, const std::vector<size_t>& mine,
+                    const std::vector<const VisualMesh*>& kept,
+                    const std::vector<std::string>& names) {
+  if (mine.empty()) return;
+  parent->mNumChildren = static_cast<unsigned>(mine.size());
+  parent->mChildren = newArray<aiNode>(mine.size());
+  for (size_t c = 0; c < mine.size(); ++c) {
+    auto* node = new aiNode(names[mine[c]]);
+    node->mParent = parent;
+    node->mTransformation = toAi(kept[mine[c]]->X_BV);
+    node->mNumMeshes = 1;
+    node->mMeshes = new unsigned[1]{static_cast<unsigned>(mine[c])};
+    parent->mChildren[c] = node;
+  }
+}
+
 }  // namespace
 
-std::vector<std::uint8_t> exportGlb(const VisualModel& visuals) {
-  // Visuals to export, and their node/mesh names "<link>_<k>".
+std::vector<std::uint8_t> exportGlb(const VisualModel& visuals, const Scene* scene) {
+  // Visuals to export, their node/mesh names ("<link>_<k>", "scene_<link>_<k>") and their
+  // parents: the body index, or kSceneNode.
+  constexpr int kSceneNode = -2;
   std::vector<const VisualMesh*> kept;
   std::vector<std::string> names;
-  std::map<std::string, int> per_link;
+  std::vector<int> parents;
+  std::map<std::string, int> per_link, per_scene_link;
   for (const VisualMesh& v : visuals.meshes) {
     if (v.body < -1 || v.body >= visuals.num_bodies) {
       throw std::runtime_error("exportGlb: visual of link '" + v.link + "' is on body " +
@@ -102,51 +124,64 @@ std::vector<std::uint8_t> exportGlb(const VisualModel& visuals) {
     if (v.indices.size() < 3 || v.positions.empty()) continue;
     kept.push_back(&v);
     names.push_back(v.link + "_" + std::to_string(k));
+    parents.push_back(v.body);
+  }
+  const size_t num_scene_visuals = scene ? scene->visuals.size() : 0;
+  for (size_t i = 0; i < num_scene_visuals; ++i) {
+    const VisualMesh& v = scene->visuals[i];
+    if (v.body != -1) {
+      throw std::runtime_error("exportGlb: scene visual of link '" + v.link + "' is on body " +
+                               std::to_string(v.body) + ", not on the fixed base (-1)");
+    }
+    const int k = per_scene_link[v.link]++;
+    if (v.indices.size() < 3 || v.positions.empty()) continue;
+    kept.push_back(&v);
+    names.push_back("scene_" + v.link + "_" + std::to_string(k));
+    parents.push_back(kSceneNode);
   }
 
-  auto scene = std::make_unique<aiScene>();
-  scene->mRootNode = new aiNode("twin");
+  auto out = std::make_unique<aiScene>();
+  out->mRootNode = new aiNode("twin");
   // At least one material: the glTF exporter expects every scene to have one.
-  scene->mNumMaterials = static_cast<unsigned>(std::max<size_t>(kept.size(), 1));
-  scene->mMaterials = newArray<aiMaterial>(scene->mNumMaterials);
+  out->mNumMaterials = static_cast<unsigned>(std::max<size_t>(kept.size(), 1));
+  out->mMaterials = newArray<aiMaterial>(out->mNumMaterials);
   if (kept.empty()) {
-    scene->mMaterials[0] = toAiMaterial(Eigen::Vector4f(0.7f, 0.7f, 0.7f, 1.0f), "default");
+    out->mMaterials[0] = toAiMaterial(Eigen::Vector4f(0.7f, 0.7f, 0.7f, 1.0f), "default");
   }
-  scene->mNumMeshes = static_cast<unsigned>(kept.size());
-  scene->mMeshes = newArray<aiMesh>(scene->mNumMeshes);
+  out->mNumMeshes = static_cast<unsigned>(kept.size());
+  out->mMeshes = newArray<aiMesh>(out->mNumMeshes);
   for (size_t i = 0; i < kept.size(); ++i) {
-    scene->mMaterials[i] = toAiMaterial(kept[i]->rgba, names[i]);
-    scene->mMeshes[i] = toAiMesh(*kept[i], names[i], static_cast<unsigned>(i));
+    out->mMaterials[i] = toAiMaterial(kept[i]->rgba, names[i]);
+    out->mMeshes[i] = toAiMesh(*kept[i], names[i], static_cast<unsigned>(i));
   }
 
-  // Body nodes body_base, body_0 .. body_<n-1>, each with its visuals' nodes.
-  aiNode* root = scene->mRootNode;
+  // Body nodes body_base, body_0 .. body_<n-1>, each with its visuals' nodes, then "scene".
+  aiNode* root = out->mRootNode;
   const int num_bodies = std::max(visuals.num_bodies, 0);
-  root->mNumChildren = static_cast<unsigned>(num_bodies + 1);
+  root->mNumChildren = static_cast<unsigned>(num_bodies + 1 + (scene ? 1 : 0));
   root->mChildren = newArray<aiNode>(root->mNumChildren);
+  const auto children_of = [&](int parent) {
+    std::vector<size_t> mine;
+    for (size_t i = 0; i < kept.size(); ++i) {
+      if (parents[i] == parent) mine.push_back(i);
+    }
+    return mine;
+  };
   for (int b = -1; b < num_bodies; ++b) {
     auto* body = new aiNode(b < 0 ? std::string("body_base") : "body_" + std::to_string(b));
     body->mParent = root;
     root->mChildren[b + 1] = body;
-    std::vector<size_t> mine;
-    for (size_t i = 0; i < kept.size(); ++i) {
-      if (kept[i]->body == b) mine.push_back(i);
-    }
-    if (mine.empty()) continue;
-    body->mNumChildren = static_cast<unsigned>(mine.size());
-    body->mChildren = newArray<aiNode>(mine.size());
-    for (size_t c = 0; c < mine.size(); ++c) {
-      auto* node = new aiNode(names[mine[c]]);
-      node->mParent = body;
-      node->mTransformation = toAi(kept[mine[c]]->X_BV);
-      node->mNumMeshes = 1;
-      node->mMeshes = new unsigned[1]{static_cast<unsigned>(mine[c])};
-      body->mChildren[c] = node;
-    }
+    addVisualNodes(body, children_of(b), kept, names);
+  }
+  if (scene) {
+    auto* node = new aiNode("scene");
+    node->mParent = root;
+    root->mChildren[num_bodies + 1] = node;
+    addVisualNodes(node, children_of(kSceneNode), kept, names);
   }
 
   Assimp::Exporter exporter;
-  const aiExportDataBlob* blob = exporter.ExportToBlob(scene.get(), "glb2");
+  const aiExportDataBlob* blob = exporter.ExportToBlob(out.get(), "glb2");
   if (blob == nullptr) {
     throw std::runtime_error(std::string("exportGlb: assimp cannot export glTF binary: ") +
                              exporter.GetErrorString());

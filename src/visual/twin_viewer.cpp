@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "haptictwin/contact/scene.hpp"
 #include "haptictwin/io/host_port.hpp"
 #include "haptictwin/io/json.hpp"
 #include "haptictwin/visual/desktop_view.hpp"
@@ -32,7 +33,8 @@ std::string defaultWebDir() {
   return "";
 }
 
-std::string makeViewModelJson(const RobotModel& model, const VisualModel& visuals) {
+std::string makeViewModelJson(const RobotModel& model, const VisualModel& visuals,
+                              const Scene* scene) {
   Json joints = Json::array(), bodies = Json::array({"body_base"});
   for (int i = 0; i < model.getNumJoints(); ++i) {
     const Joint& j = model.getJoint(i);
@@ -44,15 +46,19 @@ std::string makeViewModelJson(const RobotModel& model, const VisualModel& visual
                       {"unit", j.type == JointType::kPrismatic ? "m" : "rad"}});
     bodies.push_back("body_" + std::to_string(i));
   }
-  const Json out = {{"name", model.getRobotName()}, {"frame", "R"},
-                    {"scale", model.getScale()},    {"joints", std::move(joints)},
-                    {"bodies", std::move(bodies)},  {"mesh_url", "/api/model.glb"},
-                    {"warnings", visuals.warnings}};
+  Json out = {{"name", model.getRobotName()}, {"frame", "R"},
+              {"scale", model.getScale()},    {"joints", std::move(joints)},
+              {"bodies", std::move(bodies)},  {"mesh_url", "/api/model.glb"},
+              {"warnings", visuals.warnings}};
+  out["scene"] = scene ? Json{{"file", scene->source},
+                              {"sha256", scene->sha256},
+                              {"visuals", scene->visuals.size()}}
+                       : Json();
   return toCompactJson(out);
 }
 
 TwinViewer::TwinViewer(std::shared_ptr<const RobotModel> model, const VisualModel& visuals,
-                       const ViewerOptions& options)
+                       const ViewerOptions& options, const Scene* scene)
     : model_(std::move(model)), options_(options) {
   if (!(options_.frame_rate_hz > 0.0)) {
     throw std::invalid_argument("viewer frame rate must be positive");
@@ -73,13 +79,14 @@ TwinViewer::TwinViewer(std::shared_ptr<const RobotModel> model, const VisualMode
           "'cd web && npm ci && npm run build' (tools/install-deps.sh does), or set "
           "HAPTICTWIN_WEB_DIR");
     }
-    content.model_json = makeViewModelJson(*model_, visuals);
-    content.model_glb = exportGlb(visuals);
+    content.model_json = makeViewModelJson(*model_, visuals, scene);
+    content.model_glb = exportGlb(visuals, scene);
     // The server's cap sits above the viewer's rate, so timing jitter never drops a frame.
     server_ = std::make_unique<WebViewServer>(where.host, where.port, std::move(content),
                                               2.0 * options_.frame_rate_hz, options_.web_limits);
   }
-  if (options_.desktop) desktop_ = std::make_unique<DesktopView>(*model_, visuals, options_.title);
+  if (options_.desktop)
+    desktop_ = std::make_unique<DesktopView>(*model_, visuals, options_.title, scene);
   thread_ = std::thread([this] { run(); });
 }
 

@@ -38,6 +38,7 @@ void fillViewState(const Twin& twin, const char* state, ViewState& view) noexcep
   storePose(twin.getX_RE(), view.X_RE.data());
   for (int k = 0; k < 6; ++k)
     view.wrench_E_R[static_cast<std::size_t>(k)] = twin.getWrench_E_R()[k];
+  view.bodies_in_contact = twin.getEngine().getContactReport().bodies_in_contact;
   std::strncpy(view.state, state, sizeof(view.state) - 1);
   view.state[sizeof(view.state) - 1] = '\0';
 }
@@ -59,7 +60,8 @@ std::string toViewJson(const RobotModel& model, const ViewState& view) {
                     {"limit", firstJson<int>(view.limit, n)},
                     {"bodies", std::move(bodies)},
                     {"X_RE", view.X_RE},
-                    {"wrench_E_R", view.wrench_E_R}};
+                    {"wrench_E_R", view.wrench_E_R},
+                    {"bodies_in_contact", view.bodies_in_contact}};
   return toCompactJson(out);
 }
 

@@ -10,7 +10,7 @@
 //   WS  /ws          pushes the twin's state as text JSON, --rate per second
 // The "twin" here is a Panda-like 7-joint chain moving along fixed sine
 // trajectories (some of them run into joint limits), with a fake operator
-// wrench. Meshes are read from ../../meshes/panda/*.stl when present (binary
+// wrench; the last body is marked in contact while that wrench pushes down. Meshes are read from ../../meshes/panda/*.stl when present (binary
 // STL), else each body gets a box.
 //
 // Usage: node dev/fake-server.mjs [--port 8080] [--host 127.0.0.1]
@@ -172,6 +172,9 @@ function stateAt(t) {
     bodies: poses.map(pose7),
     X_RE: pose7(XE),
     wrench_E_R: [...f, ...m],
+    // the last body "touches" while the fake operator pushes down harder than 8 N (no scene:
+    // only the page's contact tint is shown)
+    bodies_in_contact: f[2] < -8 ? 2 ** JOINTS.length : 0,
   };
 }
 

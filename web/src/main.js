@@ -19,6 +19,17 @@ const hook = {
   connection: 'connecting',
   warnings: [],
   setRobotVisible: (v) => viewer.setRobotVisible(v),
+  // the work cell: its meshes (0 without a scene), and hiding it (used by the contact test)
+  get sceneMeshCount() { return viewer.sceneMeshCount(); },
+  setSceneVisible: (v) => viewer.setSceneVisible(v),
+  // per model body (body_base first): its tint now (0, -1, 1, 'contact'), and the emissive
+  // and base colours of each of its materials as hex ('rrggbb'), now and untinted (own), e.g.
+  // to see a contact tint undone
+  get bodyTints() { return [...viewer.bodyTint]; },
+  bodyEmissive: (k) => (viewer.bodyMats[k] ?? []).map((e) => e.mat.emissive?.getHexString() ?? null),
+  bodyOwnEmissive: (k) => (viewer.bodyMats[k] ?? []).map((e) => e.emissive?.getHexString() ?? null),
+  bodyColor: (k) => (viewer.bodyMats[k] ?? []).map((e) => e.mat.color?.getHexString() ?? null),
+  bodyOwnColor: (k) => (viewer.bodyMats[k] ?? []).map((e) => e.color?.getHexString() ?? null),
   frame: () => viewer.frameRobot(),
 };
 window.__haptictwin = hook;

@@ -1,6 +1,7 @@
 // three.js scene of the twin: the glTF (z-up frame R) under a root rotated
 // so that R's z is three's y, ground grid, lights, orbit controls, the
-// operator's wrench arrows, limit tinting and WebXR.
+// operator's wrench arrows, limit and contact tinting, the work cell's scene
+// (the glTF's node "scene", fixed in R) and WebXR.
 
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
@@ -13,6 +14,10 @@ const FORCE_COLOR = 0xffd000;   // yellow
 const MOMENT_COLOR = 0x00c8ff;  // cyan
 const LOWER_TINT = new THREE.Color(0xff8c00); // orange: at lower limit
 const UPPER_TINT = new THREE.Color(0xff1a00); // red: at upper limit
+// magenta: in contact (ViewState::bodies_in_contact); wins over a limit tint.
+// The desktop view's kContactColour (0.85, 0.1, 0.85).
+export const CONTACT_TINT = new THREE.Color(0xd91ad9);
+const TINTS = { '-1': LOWER_TINT, 1: UPPER_TINT, contact: CONTACT_TINT };
 const FORCE_SCALE = 0.01;       // m per N
 const FORCE_MAX_LEN = 0.5;      // m
 const FORCE_MIN = 0.5;          // N: hidden below
@@ -99,7 +104,8 @@ export class Viewer {
 
     this.bodyNodes = [];   // per model body: the glTF node, or null
     this.bodyMats = [];    // per model body: [{ mat, emissive, intensity, color }]
-    this.bodyTint = [];    // per model body: current tint (-1, 0, 1)
+    this.bodyTint = [];    // per model body: current tint (0, -1, 1 or 'contact')
+    this.sceneNode = null; // the glTF's "scene" node (the work cell), or null
     this.meshCount = 0;
     this.framesRendered = 0;
     this.robot = null;
@@ -187,16 +193,20 @@ export class Viewer {
       return mats;
     });
     this.bodyTint = this.bodyNodes.map(() => 0);
+    // the scene node is a child of "twin" (the name alone could match the glTF's own scene)
+    const twin = root.getObjectByName('twin');
+    this.sceneNode = twin?.children.find((c) => c.name === 'scene') ?? null;
     this.twinRoot.add(root);
     this.robot = root;
     if (this.meshCount === 0) warnings.push('glTF has no meshes');
     return warnings;
   }
 
+  /** Tints body b: 0 (its own colours), -1 / 1 (at a lower / upper limit) or 'contact'. */
   _tintBody(b, side) {
     if (this.bodyTint[b] === side) return;
     this.bodyTint[b] = side;
-    const tint = side < 0 ? LOWER_TINT : UPPER_TINT;
+    const tint = TINTS[side];
     for (const e of this.bodyMats[b] ?? []) {
       if (e.emissive) {
         if (side) {
@@ -206,6 +216,11 @@ export class Viewer {
           e.mat.emissive.copy(e.emissive);
           e.mat.emissiveIntensity = e.intensity;
         }
+        // a glow alone turns a white body pale pink: a contact also colours the surface
+        if (e.color) {
+          if (side === 'contact') e.mat.color.copy(e.color).lerp(tint, 0.8);
+          else e.mat.color.copy(e.color);
+        }
       } else if (e.color) {
         // unlit/basic material: tint the colour itself
         if (side) e.mat.color.copy(e.color).lerp(tint, 0.6);
@@ -214,7 +229,7 @@ export class Viewer {
     }
   }
 
-  /** Applies one state: body poses, wrench arrows, limit tints. */
+  /** Applies one state: body poses, wrench arrows, limit and contact tints. */
   applyState(s) {
     const bodies = Array.isArray(s.bodies) ? s.bodies : [];
     for (let i = 0; i < this.bodyNodes.length && i < bodies.length; i++) {
@@ -223,9 +238,15 @@ export class Viewer {
       node.position.set(p[0], p[1], p[2]);
       node.quaternion.set(p[4], p[5], p[6], p[3]).normalize(); // [qw,qx,qy,qz] -> three's (x,y,z,w)
     }
-    // the body just after joint i is model body i + 1 (body_base is first)
+    // the body just after joint i is model body i + 1 (body_base is first); bit k of
+    // bodies_in_contact is model body k (the base's bit 0 tints the base, never the scene)
     const limit = Array.isArray(s.limit) ? s.limit : [];
-    for (let i = 0; i + 1 < this.bodyNodes.length; i++) this._tintBody(i + 1, Math.sign(limit[i] || 0));
+    const contact = Number.isInteger(s.bodies_in_contact) ? s.bodies_in_contact : 0;
+    for (let k = 0; k < this.bodyNodes.length; k++) {
+      const inContact = k < 32 && ((contact >>> k) & 1) === 1;
+      const side = k > 0 ? Math.sign(limit[k - 1] || 0) : 0;
+      this._tintBody(k, inContact ? 'contact' : side);
+    }
 
     const X = s.X_RE, w = s.wrench_E_R;
     if (Array.isArray(X) && X.length >= 3 && Array.isArray(w) && w.length >= 6) {
@@ -257,8 +278,23 @@ export class Viewer {
     this.controls.update();
   }
 
+  /** Shows or hides the robot's bodies (the scene stays as it is). */
   setRobotVisible(v) {
-    if (this.robot) this.robot.visible = v;
+    if (!this.robot) return;
+    for (const node of this.bodyNodes) if (node) node.visible = v;
+  }
+
+  /** Meshes of the work cell (the glTF's "scene" node); 0 without one. */
+  sceneMeshCount() {
+    let n = 0;
+    this.sceneNode?.traverse((o) => {
+      if (o.isMesh) n++;
+    });
+    return n;
+  }
+
+  setSceneVisible(v) {
+    if (this.sceneNode) this.sceneNode.visible = v;
   }
 
   /** Starts the render loop; beforeRender() runs once per frame (also in XR). */

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "haptictwin/contact/contact_model.hpp"
 #include "haptictwin/engine/step_bounds.hpp"
 #include "haptictwin/model/robot_model.hpp"
 #include "haptictwin/twin_parameters.hpp"
@@ -43,7 +44,8 @@ class Engine {
   virtual void step(double dt_s, const Vector6d& wrench_E_R) noexcept = 0;
 
   /// qd = 0 at the current q and time (the node's freezes). Real-time: never throws or
-  /// allocates.
+  /// allocates. getContactReport() then shows the contact at zero speed: the same contacts and
+  /// penetration, the normal force without its damping part.
   virtual void stopMotion() noexcept = 0;
 
   virtual double getTime() const = 0;
@@ -57,6 +59,12 @@ class Engine {
   virtual std::uint64_t getNumFailedSteps() const = 0;
   /// The stable time step and the speed bound, computed at construction (calcStepBounds).
   virtual const StepBounds& getStepBounds() const = 0;
+  /// Contact with the scene at the current state (docs/contact.md); all zero for an engine built
+  /// without a ContactModel. Real-time: the report is filled by step(), reading it costs nothing.
+  virtual const ContactReport& getContactReport() const {
+    static const ContactReport kNone{};
+    return kNone;
+  }
 
   // --- Analysis at the current state (for comparison tests; may allocate). ---
 

@@ -32,10 +32,14 @@ struct EngineOptions {
   EngineKind kind;
   /// Used by the Simbody engine only.
   SimbodySolverOptions simbody;
+  /// The scene the twin touches and the contact law (docs/contact.md); null: free space. The
+  /// Simbody engine only: makeEngine refuses it for the reference engine (ParameterError).
+  std::shared_ptr<const ContactModel> contact;
 };
 
 /// Creates the engine `options` names. Throws std::invalid_argument for a null model,
-/// ParameterError for invalid parameters or settings (makeSimbodyEngine, makeReferenceEngine).
+/// ParameterError for invalid parameters or settings (makeSimbodyEngine, makeReferenceEngine), or
+/// a contact model on an engine that does not model contact.
 std::unique_ptr<Engine> makeEngine(std::shared_ptr<const RobotModel> model,
                                    const TwinParameters& params, const EngineOptions& options);
 

@@ -3,6 +3,7 @@
 // (engine_options.hpp).
 #pragma once
 
+#include <cstdint>
 #include <memory>
 
 #include "haptictwin/engine/engine.hpp"
@@ -38,9 +39,19 @@ struct SimbodySolverOptions {
 
 /// Creates the Simbody engine (Release Simbody, joint stops as HardStopUpper/Lower, stepped as
 /// `solver` says; see docs/simbody-engine.md). Starts at q = default configuration, qd = 0,
-/// t = 0. Throws ParameterError for invalid parameters or solver settings.
+/// t = 0. With `contact` (null: free space, the system exactly as without contact) the twin's
+/// shapes touch the scene through Simbody's compliant contact (docs/contact.md), the contact is
+/// part of getStepBounds() and getContactReport() reports it after every step. Throws
+/// ParameterError for invalid parameters, solver settings or contact parameters, ModelError for
+/// an unusable collision mesh.
 std::unique_ptr<Engine> makeSimbodyEngine(std::shared_ptr<const RobotModel> model,
                                           const TwinParameters& params,
-                                          const SimbodySolverOptions& solver = {});
+                                          const SimbodySolverOptions& solver = {},
+                                          std::shared_ptr<const ContactModel> contact = nullptr);
+
+/// Nearest-point queries against obstacle meshes and spheres (ContactGeometry::findNearestPoint)
+/// made so far by the calling thread's Simbody engines with contact: the cost counter of the
+/// mesh-obstacle path (docs/contact.md, "Cost"). Brick queries are closed-form and not counted.
+std::uint64_t getThreadContactNearestPointQueries() noexcept;
 
 }  // namespace haptictwin

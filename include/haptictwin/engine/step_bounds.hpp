@@ -5,7 +5,10 @@
 #pragma once
 
 #include <functional>
+#include <limits>
+#include <vector>
 
+#include "haptictwin/contact/contact_model.hpp"
 #include "haptictwin/model/robot_model.hpp"
 #include "haptictwin/twin_parameters.hpp"
 #include "haptictwin/types.hpp"
@@ -39,7 +42,22 @@ struct StepBounds {
   /// sqrt(max lambda_max(M) / min lambda_min(M)) times that; kSpeedSafetyFactor times this.
   /// Infinite when d_joint = 0 (only finiteness is then checked).
   double max_speed = 0.0;
+
+  /// With a ContactModel (addContactStepBounds): kStableTimeStepMargin times the longest step at
+  /// which the explicit step stays stable against the contact (docs/contact.md, "Limits of the
+  /// model"), s; infinite without contact. stable_dt_s is the smaller of both.
+  double contact_stable_dt_s = std::numeric_limits<double>::infinity();
+  /// When the contact sets stable_dt_s: the ContactParameters field that limits it most
+  /// ("stiffness_Npm3", "dissipation_spm" or "transition_velocity_mps"; null when the damping
+  /// sets it), the body (limiting_joint is that body's joint) and its effective mass (kg).
+  const char* limiting_contact = nullptr;
+  double limiting_contact_value = 0.0;  ///< that field's value (N/m^3, s/m or m/s)
+  double contact_effective_mass_kg = 0.0;
 };
+
+/// The app option of a ContactParameters field named by StepBounds::limiting_contact
+/// ("--contact-stiffness", "--contact-dissipation", "--contact-transition-velocity").
+const char* contactOptionOf(const char* field);
 
 /// An engine's own mass matrix M(q) (n x n) and Jacobian of E J(q) (6 x n) at q.
 using MassAndJacobianAt =
@@ -51,5 +69,22 @@ using MassAndJacobianAt =
 /// positive definite there (a model whose magnitudes overflow).
 StepBounds calcStepBounds(const RobotModel& model, const TwinParameters& params,
                           const MassAndJacobianAt& at);
+
+/// An engine's M(q) (n x n) and, per moving body i, the translational Jacobian (3 x n) of the
+/// point `p_B[i]` (m, body frame C_i) at q.
+using PointJacobiansAt =
+    std::function<void(const Eigen::VectorXd& q, const std::vector<Eigen::Vector3d>& p_B,
+                       Eigen::MatrixXd& M, std::vector<Eigen::MatrixXd>& J)>;
+
+/// Folds the contact into `bounds` (docs/contact.md, "Limits of the model"): per moving body with
+/// shapes, the stiffest patch it can present, k times half the total area of its surfaces (no
+/// plane projection of a closed surface exceeds that), against its effective mass at the centre
+/// of its shapes (1 / lambda_max(J M^-1 J^T), the smallest over directions and the configurations
+/// calcStepBounds samples), with the Hunt-Crossley damping c max_force_N and the friction slope
+/// 1.875 mu_static max_force_N / transition velocity; sets contact_stable_dt_s, and stable_dt_s
+/// with limiting_contact and limiting_joint when it is the smaller. Not real-time.
+void addContactStepBounds(const RobotModel& model, const TwinParameters& params,
+                          const ContactModel& contact, const PointJacobiansAt& at,
+                          StepBounds& bounds);
 
 }  // namespace haptictwin

@@ -24,6 +24,19 @@ struct JointStats {
   double first_at_upper_s = -1.0;
 };
 
+/// Contact with the work cell over a session (docs/contact.md), from the engine's ContactReport
+/// after each step.
+struct ContactStats {
+  std::uint64_t steps_in_contact = 0;  ///< steps ending with at least one contact
+  double max_penetration_m = 0.0;      ///< deepest penetration after any step (m)
+  double max_normal_force_N = 0.0;     ///< largest total normal force after any step (N)
+  double first_contact_s = -1.0;       ///< time of the first step in contact (s), -1: never
+};
+
+/// The contact law as summaries and sidecars record it: every field by its C++ name (units in
+/// the names: stiffness_Npm3, ...), self_collision included.
+Json toJson(const ContactParameters& p);
+
 class SessionSummary {
  public:
   /// The offline tools sample the felt mass every this many steps (sampleFeltMass): at 1 kHz
@@ -45,6 +58,15 @@ class SessionSummary {
   /// Takes in felt-mass samples taken elsewhere (the node's writer thread, from recorded
   /// states).
   void mergeFeltMass(const FeltMassRange& range) { felt_range_.merge(range); }
+
+  /// The twin touches `contact` (the ContactModel its engine was built with): from now on add()
+  /// takes the contact figures, and toJson() and printText() report them with the scene (its
+  /// file and sha256) and the contact parameters. Not real-time: call before the session.
+  void setContact(const ContactModel& contact);
+  bool hasContact() const { return has_contact_; }
+  const ContactStats& getContactStats() const { return contact_; }
+  /// Its "contact" line alone: steps in contact, first contact, max penetration and force.
+  void printContactText(std::ostream& out) const;
 
   /// Sets the wall-clock time spent stepping (s), for the steps/s figure.
   void setWallTime(double seconds) { wall_time_s_ = seconds; }
@@ -105,6 +127,10 @@ class SessionSummary {
   FeltMass felt_start_;
   bool has_felt_start_ = false;
   FeltMassRange felt_range_;
+  bool has_contact_ = false;
+  std::string scene_file_, scene_sha256_;
+  ContactParameters contact_params_;
+  ContactStats contact_;
 };
 
 }  // namespace haptictwin

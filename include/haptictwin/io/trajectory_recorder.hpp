@@ -23,11 +23,14 @@ void checkRecordingSize(std::size_t rows, std::size_t values_per_row, const std:
 class TrajectoryRecorder {
  public:
   /// Reserves room for `capacity_rows` samples of a chain with `model`'s joints. With
-  /// `with_haptic_robot`, seven more columns hold the haptic robot's actual flange pose. Throws
+  /// `with_haptic_robot`, seven more columns hold the haptic robot's actual flange pose. With
+  /// `with_contact` (a twin built with a ContactModel), three columns after the limit columns
+  /// hold its engine's ContactReport: contact_count (-), contact_max_penetration_m (m),
+  /// contact_normal_force_N (N) (docs/csv-schema.md); without, the columns are as before. Throws
   /// std::invalid_argument (checkRecordingSize) when that storage would exceed
   /// kMaxRecordingBytes: it never allocates a wrapped or unbounded size.
   TrajectoryRecorder(const RobotModel& model, std::size_t capacity_rows,
-                     bool with_haptic_robot = false);
+                     bool with_haptic_robot = false, bool with_contact = false);
 
   /// Appends one sample of the twin's state after a step, with the wrench measured at F in H
   /// that the step received, and (when recording it) the haptic robot's actual flange pose.
@@ -50,10 +53,12 @@ class TrajectoryRecorder {
   }
   /// Index of a column by name, -1 when absent.
   int findColumn(const std::string& name) const;
+  bool hasContactColumns() const { return with_contact_; }
 
  private:
   int n_;
   bool with_haptic_robot_;
+  bool with_contact_;
   std::vector<std::string> columns_;
   std::vector<double> data_;
   std::size_t capacity_;

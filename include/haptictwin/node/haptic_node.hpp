@@ -106,6 +106,9 @@ class HapticNode {
 
   /// Every cycle also writes the twin's state into `views` (null: none), for the viewer thread.
   void setViewOutput(TripleBuffer<ViewState>* views) { views_ = views; }
+  /// The twin touches `contact` (its engine's ContactModel): the summary takes the contact
+  /// figures of every step (SessionSummary::setContact). Before the loop: allocates.
+  void setContact(const ContactModel& contact) { summary_.setContact(contact); }
 
   /// The wall-clock time spent rendering (s), for the session summary's steps/s figure.
   void setWallTime(double seconds) { summary_.setWallTime(seconds); }

@@ -23,6 +23,10 @@ struct NodeRecord {
   std::array<double, 6> wrench_F_H{};  ///< conditioned: what the twin received
   std::array<double, 6> raw_F_H{};     ///< the device's raw reading, before tare and filtering
   std::uint8_t step_status = 0, node_state = 0, sensor_status = 0;
+  /// The engine's ContactReport after the step (docs/contact.md): contacts (-), deepest
+  /// penetration (m), total normal force (N); zero without a scene.
+  std::int32_t contact_count = 0;
+  double contact_max_penetration_m = 0.0, contact_normal_force_N = 0.0;
 };
 
 /// p (m) and quaternion w, x, y, z of a pose, as recorded.

@@ -25,10 +25,11 @@ namespace haptictwin {
 class SessionWriter {
  public:
   /// Opens both partial files and writes the headers and the initial row (the twin's state
-  /// now, zero wrench). dt_s is the twin's step (s). Throws std::runtime_error naming a file
-  /// that cannot be created.
+  /// now, zero wrench). dt_s is the twin's step (s). `with_contact` (a twin with a
+  /// ContactModel): the CSV has the contact columns after the limit columns, as the batch
+  /// tool's (TrajectoryRecorder). Throws std::runtime_error naming a file that cannot be created.
   SessionWriter(const Twin& twin, const std::string& csv_path, const std::string& wrench_log_path,
-                double dt_s, std::size_t ring_capacity);
+                double dt_s, std::size_t ring_capacity, bool with_contact = false);
   ~SessionWriter();
   SessionWriter(const SessionWriter&) = delete;
   SessionWriter& operator=(const SessionWriter&) = delete;
@@ -63,6 +64,7 @@ class SessionWriter {
   void stopThread() noexcept;
 
   int n_;
+  bool with_contact_;
   double dt_;
   std::string csv_path_, log_path_;
   std::ofstream csv_, log_;

@@ -18,6 +18,7 @@
 namespace haptictwin {
 
 class DesktopView;
+struct Scene;
 
 struct ViewerOptions {
   bool desktop = false;         ///< open Simbody's Visualizer
@@ -32,15 +33,20 @@ struct ViewerOptions {
 /// installed share/haptictwin/web; "" when none has an index.html.
 std::string defaultWebDir();
 
-/// The model description of the browser view's /api/model (docs/visual.md).
-std::string makeViewModelJson(const RobotModel& model, const VisualModel& visuals);
+/// The model description of the browser view's /api/model (docs/visual.md); "scene" is null
+/// without a scene, else {"file", "sha256", "visuals"} (the file as given, its sha256, the number
+/// of Scene::visuals).
+std::string makeViewModelJson(const RobotModel& model, const VisualModel& visuals,
+                              const Scene* scene = nullptr);
 
 class TwinViewer {
  public:
-  /// Opens the requested views. Throws std::runtime_error naming what failed (no display for
-  /// the desktop view, address in use or no built front-end for the browser view).
+  /// Opens the requested views; with `scene`, both draw the scene's visuals (fixed in R). The
+  /// scene is read here only (the views keep copies). Throws std::runtime_error naming what
+  /// failed (no display for the desktop view, address in use or no built front-end for the
+  /// browser view).
   TwinViewer(std::shared_ptr<const RobotModel> model, const VisualModel& visuals,
-             const ViewerOptions& options);
+             const ViewerOptions& options, const Scene* scene = nullptr);
   ~TwinViewer();
   TwinViewer(const TwinViewer&) = delete;
   TwinViewer& operator=(const TwinViewer&) = delete;

@@ -1,0 +1,107 @@
+#include "contact_options.hpp"
+
+#include <filesystem>
+
+#include "haptictwin/contact/scene.hpp"
+#include "haptictwin/contact/twin_collision.hpp"
+#include "haptictwin/errors.hpp"
+
+namespace haptictwin::app {
+namespace {
+
+// The contact law's parameters, each named by its option; units and defaults are
+// ContactParameters' own (contact_parameters.hpp).
+const OptionTable<ContactParameters>& contactParameterTable() {
+  using P = ContactParameters;
+  static const OptionTable<P> table = {
+      numberEntry<P>("contact-stiffness", HT_MEMBER(P, stiffness_Npm3), "N/m^3",
+                     "elastic-foundation stiffness: contact pressure per metre of penetration"),
+      numberEntry<P>("contact-dissipation", HT_MEMBER(P, dissipation_spm), "s/m",
+                     "Hunt-Crossley dissipation c: pressure k d (1 + 1.5 c ddot)"),
+      numberEntry<P>("contact-mu-static", HT_MEMBER(P, mu_static), kDimensionless,
+                     "static Coulomb friction coefficient (dimensionless)"),
+      numberEntry<P>("contact-mu-dynamic", HT_MEMBER(P, mu_dynamic), kDimensionless,
+                     "dynamic (sliding) Coulomb friction coefficient (dimensionless), at most "
+                     "--contact-mu-static"),
+      numberEntry<P>("contact-mu-viscous", HT_MEMBER(P, mu_viscous_spm), "s/m",
+                     "viscous friction coefficient, per normal force"),
+      numberEntry<P>("contact-transition-velocity", HT_MEMBER(P, transition_velocity_mps), "m/s",
+                     "slip speed below which friction grows linearly to mu-static"),
+      numberEntry<P>("contact-mesh-resolution", HT_MEMBER(P, mesh_resolution_m), "m",
+                     "longest triangle edge of the contact meshes, before the model scale"),
+      flagEntry<P>("self-collision", HT_MEMBER(P, self_collision),
+                   "contact between the twin's own bodies two or more joints apart (needs no "
+                   "--scene)"),
+  };
+  return table;
+}
+
+}  // namespace
+
+const OptionTable<ContactOptions>& contactOptionTable() {
+  using C = ContactOptions;
+  static const OptionTable<C> table = [] {
+    const OptionTable<C> files = {
+        pathOrNameEntry<C>("scene", HT_MEMBER(C, scene),
+                           "robot-less URDF of the work cell the twin touches (docs/contact.md); "
+                           "default: none, free space"),
+        pathOrNameEntry<C>("contact-links", HT_MEMBER(C, links),
+                           "the twin's links that collide, comma separated; default: every link "
+                           "with <collision> geometry"),
+    };
+    return concat(files, project(contactParameterTable(), &C::params));
+  }();
+  return table;
+}
+
+std::vector<std::string> changedContactKeys(const ContactOptions& o) {
+  static const ContactOptions kDefaults;
+  std::vector<std::string> keys;
+  for (const OptionEntry<ContactOptions>& e : contactOptionTable()) {
+    if (e.get(o) != e.get(kDefaults)) keys.push_back(e.key);
+  }
+  return keys;
+}
+
+void checkContactOptions(const ContactOptions& o, const std::string& prefix) {
+  if (!o.enabled()) {
+    const std::vector<std::string> set = changedContactKeys(o);
+    if (!set.empty()) {
+      throw ParameterError(prefix + set.front() + " needs " + prefix + "scene FILE (or " + prefix +
+                           "self-collision): without either the twin touches nothing");
+    }
+    return;
+  }
+  const ParameterNamer option = optionNamer(contactParameterTable());
+  o.params.validate([&](const std::string& field) {
+    const std::string named = option(field);
+    return named.compare(0, 2, "--") == 0 ? prefix + named.substr(2) : named;
+  });
+}
+
+std::vector<std::string> contactLinkList(const std::string& text) {
+  return splitList(text);
+}
+
+Scene loadContactScene(const ContactOptions& o) {
+  VisualOptions scene_meshes;
+  scene_meshes.urdf_dir = std::filesystem::path(o.scene).parent_path().string();
+  scene_meshes.search_path = defaultMeshSearchPath();
+  return loadScene(o.scene, o.params.mesh_resolution_m, scene_meshes);
+}
+
+std::shared_ptr<const ContactModel> makeContactModel(
+    const ContactOptions& o, const RobotModel& model, const std::string& urdf_text,
+    const std::string& urdf_source, const VisualOptions& model_meshes, const std::string& prefix) {
+  checkContactOptions(o, prefix);
+  if (!o.enabled()) return nullptr;
+  auto contact = std::make_shared<ContactModel>();
+  contact->params = o.params;
+  const double resolution_m = o.params.mesh_resolution_m;
+  if (!o.scene.empty()) contact->scene = loadContactScene(o);
+  contact->twin_shapes = loadTwinCollision(model, urdf_text, urdf_source, contactLinkList(o.links),
+                                           resolution_m * model.getScale(), model_meshes);
+  return contact;
+}
+
+}  // namespace haptictwin::app

@@ -1,0 +1,57 @@
+// The twin's contact with its scene inside the Simbody engine (docs/contact.md, "The model"):
+// every twin shape a ContactGeometry::TriangleMesh on its MobilizedBody, the obstacles on Ground
+// (box: Brick, sphere: Sphere, cylinder and mesh: TriangleMesh), a ContactTrackerSubsystem with
+// our TriangleMesh-vs-Brick tracker adopted, and a CompliantContactSubsystem whose elastic
+// foundation produces the forces in the Dynamics stage, so the StopStepper integrates them.
+//
+// Simbody 3.7's ContactGeometry::Brick does not implement findNearestPoint() (it asserts), so its
+// ElasticFoundation generator cannot evaluate a spring against a Brick. Our generator for
+// TriangleMeshContact (TwinElasticFoundation, contact_system.cpp) evaluates the same law itself
+// for mesh-vs-Brick contacts, with the brick's exact nearest surface point. Twin mesh vs obstacle
+// mesh the same way: our tracker for (TriangleMesh, TriangleMesh) lists the twin's faces whose
+// centroid is inside the obstacle (Simbody's TriangleMeshTriangleMesh tracker lists faces of
+// both meshes partly inside and halves the mean patch area: finding 9 of changes-B.md), and the
+// springs meet the obstacle mesh's exact nearest point. Twin vs twin (self-collision) and
+// sphere vs mesh stay Simbody's (tracker and ElasticFoundation) unchanged.
+#pragma once
+
+#include <Simbody.h>
+
+#include <memory>
+#include <vector>
+
+#include "haptictwin/contact/contact_model.hpp"
+
+namespace haptictwin::detail {
+
+class ContactSystem {
+ public:
+  /// Adds the tracker and the contact force subsystems to `system` and the surfaces to Ground
+  /// and `bodies` (base to tip, body i of the model). Before system.realizeTopology(). Throws
+  /// ModelError naming the shape (CollisionShape::where) when a shape's mesh is not usable.
+  ContactSystem(SimTK::MultibodySystem& system, SimTK::SimbodyMatterSubsystem& matter,
+                std::vector<SimTK::MobilizedBody>& bodies,
+                std::shared_ptr<const ContactModel> model);
+
+  /// The contact at `s` (realized through Position; this realizes Velocity, so the contact
+  /// forces Simbody computes here are cached for the next Dynamics realization at the same q
+  /// and u): count, deepest spring, total normal force, bodies in contact. No heap allocation
+  /// of ours (Simbody's tracker allocates its snapshot: docs/contact.md, "Cost").
+  /// `at_rest` (stopMotion: u = 0 at a q whose contacts are already tracked): neither realizes
+  /// Velocity nor asks Simbody for forces (both allocate); the springs are evaluated by our loop
+  /// at zero speed, so the normal force is the elastic part k A d, exactly what the next step
+  /// starts from.
+  void report(const SimTK::State& s, ContactReport& out, bool at_rest = false) const;
+
+  const ContactModel& getModel() const { return *model_; }
+
+ private:
+  std::shared_ptr<const ContactModel> model_;
+  const SimTK::MultibodySystem& system_;
+  SimTK::ContactTrackerSubsystem tracker_;
+  SimTK::CompliantContactSubsystem contact_;
+  // Our body number (-1 Ground, 0..n-1) per MobilizedBodyIndex.
+  std::vector<int> body_of_mobod_;
+};
+
+}  // namespace haptictwin::detail
