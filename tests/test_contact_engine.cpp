@@ -104,7 +104,10 @@ Vector6d push(double fx, double fz) {
 // 1. Half-space: pushed down with F from touching at rest, the tool settles at d = F / (k A);
 // the contact never breaks while pushed and the error decays within the linearised envelope.
 TEST(ContactEngine, FlatFaceRestsAtForceOverStiffnessTimesArea) {
-  const ContactParameters cp;
+  // Weak dissipation, for the linearised envelope below (the default's strong damping is
+  // nonlinear over the first swing: it grows with d from zero).
+  ContactParameters cp;
+  cp.dissipation_spm = 1.0;
   const TwinParameters tp;
   auto engine = makeSimbodyEngine(chain({prismatic("z", Eigen::Vector3d::UnitZ())}), tp, {},
                                   toolAndTable(0, kTool, cp));
@@ -165,6 +168,38 @@ TEST(ContactEngine, ImpactDissipatesEnergy) {
   ASSERT_TRUE(left);
   EXPECT_GT(engine->getQd()[0], 0.0);
   EXPECT_LT(engine->calcKineticEnergy(), 0.99 * ke_before);
+}
+
+// 1c. No energy gain: without any dissipation (c = 0, the twin's damping off) the tool leaves
+// with the energy it came with, up to what the step's switching of the spring can add. The
+// semi-explicit step conserves 0.5 m v^2 + 0.5 K x^2 - 0.5 K dt x v exactly for the linear spring
+// K = k A of the flat face, and the spring switches on and off inside a step, at most v dt deep:
+// each crossing changes the energy by at most K (v dt)^2, so |KE_after / KE_before - 1| <=
+// 4 K dt^2 / m. Explicit Euler (forces after the position update) would gain about pi omega dt
+// (25 % here).
+TEST(ContactEngine, ImpactWithoutDissipationGainsNoEnergy) {
+  ContactParameters cp;
+  cp.dissipation_spm = 0.0;
+  TwinParameters tp;
+  tp.d_joint = 0.0;
+  tp.d_cart_p_Nspm = 0.0;
+  tp.d_cart_theta_Nmsprad = 0.0;
+  auto engine = makeSimbodyEngine(chain({prismatic("z", Eigen::Vector3d::UnitZ())}), tp, {},
+                                  toolAndTable(0, kTool, cp));
+  const double v0 = 0.5;  // m/s, downwards
+  engine->setState(0.0, Eigen::VectorXd::Constant(1, 0.03), Eigen::VectorXd::Constant(1, -v0));
+  const double ke_before = engine->calcKineticEnergy();
+  bool touched = false, left = false;
+  for (int k = 0; k < 2000 && !left; ++k) {
+    engine->step(kDt, Vector6d::Zero());
+    touched = touched || engine->getContactReport().count > 0;
+    left = touched && engine->getContactReport().count == 0;
+  }
+  ASSERT_TRUE(left);
+  const double m = engine->getStepBounds().contact_body_mass_kg[0];
+  const double a = cp.stiffness_Npm3 * kToolArea * kDt * kDt / m;
+  EXPECT_GT(engine->getQd()[0], 0.0);
+  EXPECT_NEAR(engine->calcKineticEnergy() / ke_before, 1.0, 4.0 * a);
 }
 
 // 2. Friction: z pressed with N, x pushed with F_t. Below mu_s N it creeps at the speed where
@@ -329,7 +364,8 @@ TEST(ContactEngine, MeshBallRestsWhereTheSphereDoesWithinTheChordalError) {
 // elastic part at the unchanged q (the flat tool: both bottom springs at the same depth d carry
 // k A d in total), the same contact and penetration as before.
 TEST(ContactEngine, StopMotionReportsTheElasticPartWithoutAllocating) {
-  const ContactParameters cp;
+  ContactParameters cp;
+  cp.dissipation_spm = 1.0;  // weakly damped: still moving after 0.2 s
   auto engine = makeSimbodyEngine(chain({prismatic("z", Eigen::Vector3d::UnitZ())}), {}, {},
                                   toolAndTable(0, kTool, cp));
   engine->setState(0.0, Eigen::VectorXd::Constant(1, 0.025), Eigen::VectorXd::Zero(1));
@@ -360,14 +396,15 @@ TEST(ContactEngine, ReferenceEngineRefusesContact) {
   }
 }
 
-// 5b. The step bound includes the contact: stiffer contact, a shorter stable step, named.
+// 5b. The step bound includes the contact: stiffer contact, a shorter stable step, named. Our
+// force generator caps its damping and friction (7.), so the stiffness alone bounds the step,
+// except for self-contact (Simbody's uncapped law) and viscous friction.
 TEST(ContactEngine, StepBoundsIncludeTheContact) {
   const TwinParameters tp;
   auto model = chain({prismatic("z", Eigen::Vector3d::UnitZ())});
   const double free_dt = makeSimbodyEngine(model, tp)->getStepBounds().stable_dt_s;
   ContactParameters cp;
   cp.stiffness_Npm3 = 1e10;
-  cp.transition_velocity_mps = 100.0;  // friction not the limit here
   const StepBounds b =
       makeSimbodyEngine(model, tp, {}, toolAndTable(0, kTool, cp))->getStepBounds();
   ASSERT_NE(b.limiting_contact, nullptr);
@@ -375,19 +412,113 @@ TEST(ContactEngine, StepBoundsIncludeTheContact) {
   EXPECT_STREQ(contactOptionOf(b.limiting_contact), "--contact-stiffness");
   EXPECT_LT(b.stable_dt_s, free_dt);
   // Closed form for one body of mass m = m_main, K = k A_half (A_half: half the tool's area),
-  // D = c max_force_N: half of (sqrt(D^2 + 4 K m) - D) / K.
+  // the damping capped at b = budget: half of sqrt((4 - 2 budget) m / K).
   const double A_half = 0.5 * 2 * (0.1 * 0.1 + 2 * 0.1 * 0.05);
-  const double K = cp.stiffness_Npm3 * A_half, D = cp.dissipation_spm * tp.max_force_N;
-  EXPECT_NEAR(b.stable_dt_s, 0.5 * (std::sqrt(D * D + 4 * K * tp.m_main_kg) - D) / K,
+  const double K = cp.stiffness_Npm3 * A_half;
+  const double budget = StepBounds::kContactDampingBudget;
+  EXPECT_NEAR(b.stable_dt_s, 0.5 * std::sqrt((4 - 2 * budget) * tp.m_main_kg / K),
               1e-9 * b.stable_dt_s);
   EXPECT_NEAR(b.contact_effective_mass_kg, tp.m_main_kg, 1e-9 * tp.m_main_kg);
+  ASSERT_EQ(b.contact_body_mass_kg.size(), 1u);
+  EXPECT_NEAR(b.contact_body_mass_kg[0], tp.m_main_kg, 1e-9 * tp.m_main_kg);
 
+  // Neither a tiny transition velocity nor a large dissipation shortens the step of our
+  // contacts: still the stiffness' closed form.
   cp.stiffness_Npm3 = 2e7;
   cp.transition_velocity_mps = 1e-4;
+  cp.dissipation_spm = 1e3;
+  const StepBounds s =
+      makeSimbodyEngine(model, tp, {}, toolAndTable(0, kTool, cp))->getStepBounds();
+  ASSERT_NE(s.limiting_contact, nullptr);
+  EXPECT_STREQ(s.limiting_contact, "stiffness_Npm3");
+  EXPECT_NEAR(s.stable_dt_s,
+              0.5 * std::sqrt((4 - 2 * budget) * tp.m_main_kg / (cp.stiffness_Npm3 * A_half)),
+              1e-9 * s.stable_dt_s);
+  // ... but they do with self-collision, where Simbody's law applies: c max_force_N and
+  // 1.875 mu_s max_force_N / v_t.
+  cp.self_collision = true;
   const StepBounds f =
       makeSimbodyEngine(model, tp, {}, toolAndTable(0, kTool, cp))->getStepBounds();
   ASSERT_NE(f.limiting_contact, nullptr);
   EXPECT_STREQ(f.limiting_contact, "transition_velocity_mps");
+  // Viscous friction mu_v F is never capped: at 10 s/m, 2 m / (mu_v F) is shorter.
+  cp = ContactParameters{};
+  cp.mu_viscous_spm = 10.0;
+  const StepBounds v =
+      makeSimbodyEngine(model, tp, {}, toolAndTable(0, kTool, cp))->getStepBounds();
+  ASSERT_NE(v.limiting_contact, nullptr);
+  EXPECT_STREQ(v.limiting_contact, "mu_viscous_spm");
+  EXPECT_NEAR(v.stable_dt_s, 0.5 * 2 * tp.m_main_kg / (cp.mu_viscous_spm * tp.max_force_N),
+              1e-9 * v.stable_dt_s);
+}
+
+// 7. Stable by construction: a 1 kg tool pressed at max_force_N, where the law's own damping
+// (b = c F dt / m = 60) and friction slope (b = 1.875 mu_s F dt / (v_t m) = 94) would make the
+// explicit step diverge (b < 2 is needed). The engine caps both against the body's effective
+// mass m: c_eff = budget m / (dt sum k a d), v_t,eff = 1.875 mu_s N dt / (budget m). So the tool
+// settles at F / (k A) without the contact ever breaking, and a tangential push of half mu_s N
+// creeps at the speed the capped law predicts (below v_t,eff).
+TEST(ContactEngine, LightToolAtMaxForceRestsAndCreepsAtTheCappedLaw) {
+  const ContactParameters cp;
+  TwinParameters tp;
+  tp.m_main_kg = 1.0;
+  auto engine = makeSimbodyEngine(
+      chain({prismatic("z", Eigen::Vector3d::UnitZ()), prismatic("x", Eigen::Vector3d::UnitX())}),
+      tp, {}, toolAndTable(1, kTool, cp));
+  const StepBounds& b = engine->getStepBounds();
+  ASSERT_GE(b.stable_dt_s, kDt);  // the stiffness alone: the step is allowed
+  const double m = b.contact_body_mass_kg[1];
+  EXPECT_NEAR(m, tp.m_main_kg, 1e-9);  // the x direction moves the tool's body alone
+  const double F = tp.max_force_N;
+  ASSERT_GT(cp.dissipation_spm * F * kDt / m, 2.0);  // uncapped, the step would diverge
+  ASSERT_GT(1.875 * cp.mu_static * F * kDt / (cp.transition_velocity_mps * m), 2.0);
+
+  Eigen::VectorXd q(2);
+  q << 0.025, 0.0;  // touching
+  engine->setState(0.0, q, Eigen::VectorXd::Zero(2));
+  const double d_eq = F / (cp.stiffness_Npm3 * kToolArea);
+  const int steps = 1500;
+  for (int k = 1; k <= steps; ++k) {
+    engine->step(kDt, push(0, -F));
+    ASSERT_EQ(engine->getContactReport().count, 1) << "contact broke (chatter) at step " << k;
+  }
+  // Along z both bodies move (m_z = m_main + m_other); the capped damping budget m / dt plus the
+  // twin's decays the deviation (at most d_eq) at sigma = D / (2 m_z) = 37 /s: after 1.5 s
+  // e^-55 of it is left, far below the rounding of q (0.025 m), itself far below 1e-9 d_eq.
+  const double sigma =
+      (StepBounds::kContactDampingBudget * m / kDt + tp.d_cart_p_Nspm + tp.d_joint) /
+      (2.0 * (tp.m_main_kg + tp.m_other_kg));
+  ASSERT_LT(std::exp(-sigma * steps * kDt), 1e-20);
+  EXPECT_NEAR(0.025 - engine->getQ()[0], d_eq, 1e-9 * d_eq);
+  EXPECT_NEAR(engine->getContactReport().normal_force_N, F, 1e-6 * F);
+
+  const double N = engine->getContactReport().normal_force_N;
+  const double vt = 1.875 * cp.mu_static * N * kDt / (StepBounds::kContactDampingBudget * m);
+  ASSERT_GT(vt, cp.transition_velocity_mps);  // the cap is what sets it
+  const double F_t = 0.5 * cp.mu_static * N;
+  const double d = tp.d_cart_p_Nspm + tp.d_joint;
+  // Creep: solve mu_s step5(x) N + d x v_t,eff = F_t for x in (0, 1) by bisection.
+  double lo = 0.0, hi = 1.0;
+  for (int i = 0; i < 60; ++i) {
+    const double x = 0.5 * (lo + hi);
+    const double s5 = x * x * x * (10 - 15 * x + 6 * x * x);
+    (cp.mu_static * s5 * N + d * x * vt < F_t ? lo : hi) = x;
+  }
+  const double v_creep = lo * vt;
+  // The slip's time constant is m over the capped slope's budget m / dt: a few steps. Settle
+  // 50 steps, then measure over 100 (0.1 s, inside the table and the joint's range).
+  for (int k = 0; k < 50; ++k) engine->step(kDt, push(F_t, -F));
+  const double x0 = engine->getQ()[1];
+  for (int k = 0; k < 100; ++k) {
+    engine->step(kDt, push(F_t, -F));
+    ASSERT_EQ(engine->getContactReport().count, 1) << "contact broke while creeping";
+  }
+  const double v = (engine->getQ()[1] - x0) / 0.1;
+  EXPECT_LT(v, vt);
+  // Steady (the settling tail is e^-25), the step's discretisation of the slope: dt slope / m
+  // = budget.
+  EXPECT_NEAR(v, v_creep, 0.02 * v_creep);
+  EXPECT_EQ(engine->getNumFailedSteps(), 0u);
 }
 
 // 6. Free space is unchanged: without a model the engine has no contact subsystems (the existing

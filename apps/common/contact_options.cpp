@@ -28,7 +28,8 @@ const OptionTable<ContactParameters>& contactParameterTable() {
       numberEntry<P>("contact-transition-velocity", HT_MEMBER(P, transition_velocity_mps), "m/s",
                      "slip speed below which friction grows linearly to mu-static"),
       numberEntry<P>("contact-mesh-resolution", HT_MEMBER(P, mesh_resolution_m), "m",
-                     "longest triangle edge of the contact meshes, before the model scale"),
+                     "longest triangle edge of the contact meshes, in R: the scene's and the scaled "
+                     "twin's"),
       flagEntry<P>("self-collision", HT_MEMBER(P, self_collision),
                    "contact between the twin's own bodies two or more joints apart (needs no "
                    "--scene)"),
@@ -100,7 +101,7 @@ std::shared_ptr<const ContactModel> makeContactModel(
   const double resolution_m = o.params.mesh_resolution_m;
   if (!o.scene.empty()) contact->scene = loadContactScene(o);
   contact->twin_shapes = loadTwinCollision(model, urdf_text, urdf_source, contactLinkList(o.links),
-                                           resolution_m * model.getScale(), model_meshes);
+                                           resolution_m, model_meshes);
   return contact;
 }
 

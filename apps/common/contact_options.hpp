@@ -28,7 +28,7 @@ struct ContactOptions {
 
 /// --scene, --contact-links, --contact-stiffness (N/m^3), --contact-dissipation (s/m),
 /// --contact-mu-static, --contact-mu-dynamic (-), --contact-mu-viscous (s/m),
-/// --contact-transition-velocity (m/s), --contact-mesh-resolution (m, before the model scale),
+/// --contact-transition-velocity (m/s), --contact-mesh-resolution (m, in R),
 /// --self-collision. Defaults are ContactParameters' own.
 const OptionTable<ContactOptions>& contactOptionTable();
 

@@ -1,6 +1,7 @@
 #include "contact_system.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <set>
 #include <string>
@@ -9,6 +10,7 @@
 #include "simbody_conversions.hpp"
 
 #include "haptictwin/engine/simbody_engine.hpp"
+#include "haptictwin/engine/step_bounds.hpp"
 #include "haptictwin/errors.hpp"
 
 namespace haptictwin {
@@ -125,68 +127,83 @@ void noOverlap(const SimTK::Contact& prior, const Transform& X_S1S2, SimTK::Cont
   }
 }
 
-// TriangleMesh (surface 1) against Brick (surface 2): the mesh faces whose centroid is strictly
-// inside the brick. The mesh's OBB tree prunes: a subtree whose box misses the brick is skipped,
-// so a twin far from a brick costs one box test (after Simbody's bounding-sphere broad phase).
-class TriangleMeshBrickTracker final : public SimTK::ContactTracker {
- public:
-  TriangleMeshBrickTracker()
-      : SimTK::ContactTracker(ContactGeometry::TriangleMesh::classTypeId(),
-                              ContactGeometry::Brick::classTypeId()) {}
-
-  bool trackContact(const SimTK::Contact& prior, const Transform& X_GS1,
-                    const ContactGeometry& surface1, const Transform& X_GS2,
-                    const ContactGeometry& surface2, Real /*cutoff*/,
-                    SimTK::Contact& current) const override {
-    const ContactGeometry::TriangleMesh& mesh = ContactGeometry::TriangleMesh::getAs(surface1);
-    const Vec3& h = ContactGeometry::Brick::getAs(surface2).getHalfLengths();
-    const Transform X_S2S1 = ~X_GS2 * X_GS1;  // the mesh in the brick's frame
-    // The brick as an OBB in its own frame: corner at -h, size 2 h.
-    const SimTK::OrientedBoundingBox brick(Transform(-h), 2.0 * h);
-    std::set<int> faces;
-    collect(mesh, mesh.getOBBTreeNode(), X_S2S1, brick, h, faces);
-    const Transform X_S1S2 = ~X_S2S1;
-    if (faces.empty()) {
-      noOverlap(prior, X_S1S2, current);
-      return true;
-    }
-    current = SimTK::TriangleMeshContact(prior.getSurface1(), prior.getSurface2(), X_S1S2, faces,
-                                         std::set<int>());
-    return true;
+// The obstacle's bounding box in its own frame: the brick and the sphere exactly, a mesh its OBB
+// tree's root.
+SimTK::OrientedBoundingBox boundsOf(const ContactGeometry& other) {
+  if (other.getTypeId() == ContactGeometry::Brick::classTypeId()) {
+    const Vec3& h = ContactGeometry::Brick::getAs(other).getHalfLengths();
+    return SimTK::OrientedBoundingBox(Transform(-h), 2.0 * h);
   }
+  if (other.getTypeId() == ContactGeometry::Sphere::classTypeId()) {
+    const Vec3 r(ContactGeometry::Sphere::getAs(other).getRadius());
+    return SimTK::OrientedBoundingBox(Transform(-r), 2.0 * r);
+  }
+  return ContactGeometry::TriangleMesh::getAs(other).getOBBTreeNode().getBounds();
+}
 
- private:
-  static void collect(const ContactGeometry::TriangleMesh& mesh,
+// Whether every point of the box `node_M` (in M) is inside box_O (in O): then every face
+// below it has its centroid inside box_O.
+bool boxInside(const SimTK::OrientedBoundingBox& node_M, const Transform& X_OM,
+               const SimTK::OrientedBoundingBox& box_O) {
+  Vec3 corners[8];
+  node_M.getCorners(corners);
+  for (const Vec3& c : corners) {
+    if (!box_O.containsPoint(X_OM * c)) return false;
+  }
+  return true;
+}
+
+// The faces of the twin mesh M whose centroid is inside the obstacle O (Brick, Sphere or
+// TriangleMesh), with the nearest surface point of O to each (in O): visit(face, centroid_O,
+// nearest_O) for each, in the order of M's OBB tree; stops early when visit returns false.
+// box_M (O's bounds in M) prunes M's tree and box_O rejects a centroid before the nearest-point
+// query; below a node wholly inside box_O neither test is needed (`within`). No allocation.
+template <class Visit>
+bool visitInsideFaces(const ContactGeometry::TriangleMesh& mesh,
                       const ContactGeometry::TriangleMesh::OBBTreeNode& node,
-                      const Transform& X_S2S1, const SimTK::OrientedBoundingBox& brick,
-                      const Vec3& h, std::set<int>& faces) {
-    if (!brick.intersectsBox(X_S2S1 * node.getBounds())) return;
-    if (!node.isLeafNode()) {
-      collect(mesh, node.getFirstChildNode(), X_S2S1, brick, h, faces);
-      collect(mesh, node.getSecondChildNode(), X_S2S1, brick, h, faces);
-      return;
-    }
-    const SimTK::Array_<int>& triangles = node.getTriangles();
-    for (const int f : triangles) {
-      const Vec3 c = X_S2S1 * mesh.findCentroid(f);
-      if (std::abs(c[0]) < h[0] && std::abs(c[1]) < h[1] && std::abs(c[2]) < h[2]) {
-        faces.insert(f);
-      }
-    }
+                      const SimTK::OrientedBoundingBox& box_M, const Transform& X_OM,
+                      const SimTK::OrientedBoundingBox& box_O, const ContactGeometry& other,
+                      Visit& visit, bool within) {
+  if (!within) {
+    if (!box_M.intersectsBox(node.getBounds())) return true;
+    within = boxInside(node.getBounds(), X_OM, box_O);
   }
-};
+  if (!node.isLeafNode()) {
+    return visitInsideFaces(mesh, node.getFirstChildNode(), box_M, X_OM, box_O, other, visit,
+                            within) &&
+           visitInsideFaces(mesh, node.getSecondChildNode(), box_M, X_OM, box_O, other, visit,
+                            within);
+  }
+  for (const int f : node.getTriangles()) {
+    const Vec3 c_O = X_OM * mesh.findCentroid(f);
+    if (!within && !box_O.containsPoint(c_O)) continue;
+    bool inside = false;
+    const Vec3 nearest_O = nearestOn(other, c_O, inside);
+    if (inside && !visit(f, c_O, nearest_O)) return false;
+  }
+  return true;
+}
 
-// TriangleMesh against TriangleMesh. Twin mesh vs obstacle mesh: the TWIN mesh's faces whose
-// centroid is inside the obstacle mesh (only the twin carries springs, as against a Brick). The
-// obstacle's root box in the twin mesh's frame prunes the twin's OBB tree; a surviving centroid
-// is tested against that box, then by one nearest-point query on the obstacle. Twin vs twin
-// (self-collision) goes to Simbody's TriangleMeshTriangleMesh tracker unchanged.
-class TriangleMeshObstacleTracker final : public SimTK::ContactTracker {
+template <class Visit>
+void forEachInsideFace(const ContactGeometry::TriangleMesh& mesh, const Transform& X_OM,
+                       const ContactGeometry& other, Visit&& visit) {
+  const SimTK::OrientedBoundingBox box_O = boundsOf(other);
+  const SimTK::OrientedBoundingBox box_M = ~X_OM * box_O;
+  visitInsideFaces(mesh, mesh.getOBBTreeNode(), box_M, X_OM, box_O, other, visit, false);
+}
+
+// Our tracker for a twin mesh against an obstacle: a Brick (the mesh is surface 1 by the type
+// order), a Sphere (surface 1, the mesh surface 2) or an obstacle mesh (either). It only decides
+// whether some twin face's centroid is inside the obstacle (stopping at the first) and lists
+// that one face: the force generator and the report enumerate the inside faces themselves
+// (visitInsideFaces) into storage reserved once, so a contact costs Simbody's few allocations
+// for its Contact and not a std::set node per face. Twin mesh vs twin mesh (self-collision) goes
+// to Simbody's TriangleMeshTriangleMesh tracker unchanged.
+class TwinObstacleTracker final : public SimTK::ContactTracker {
  public:
-  explicit TriangleMeshObstacleTracker(int num_obstacles)
-      : SimTK::ContactTracker(ContactGeometry::TriangleMesh::classTypeId(),
-                              ContactGeometry::TriangleMesh::classTypeId()),
-        num_obstacles_(num_obstacles) {}
+  TwinObstacleTracker(SimTK::ContactGeometryTypeId type1, SimTK::ContactGeometryTypeId type2,
+                      int num_obstacles)
+      : SimTK::ContactTracker(type1, type2), num_obstacles_(num_obstacles) {}
 
   bool trackContact(const SimTK::Contact& prior, const Transform& X_GS1,
                     const ContactGeometry& surface1, const Transform& X_GS2,
@@ -194,52 +211,31 @@ class TriangleMeshObstacleTracker final : public SimTK::ContactTracker {
                     SimTK::Contact& current) const override {
     const bool obstacle1 = isObstacle(prior.getSurface1(), num_obstacles_);
     const bool obstacle2 = isObstacle(prior.getSurface2(), num_obstacles_);
-    if (obstacle1 == obstacle2) {
+    if (obstacle1 == obstacle2) {  // only twin mesh vs twin mesh
       return simbody_.trackContact(prior, X_GS1, surface1, X_GS2, surface2, cutoff, current);
     }
     const ContactGeometry::TriangleMesh& twin =
         ContactGeometry::TriangleMesh::getAs(obstacle1 ? surface2 : surface1);
-    const ContactGeometry::TriangleMesh& obstacle =
-        ContactGeometry::TriangleMesh::getAs(obstacle1 ? surface1 : surface2);
+    const ContactGeometry& obstacle = obstacle1 ? surface1 : surface2;
     const Transform& X_GT = obstacle1 ? X_GS2 : X_GS1;
     const Transform& X_GO = obstacle1 ? X_GS1 : X_GS2;
-    const Transform X_OT = ~X_GO * X_GT;  // the twin mesh in the obstacle's frame
-    const SimTK::OrientedBoundingBox& box_O = obstacle.getOBBTreeNode().getBounds();
-    const SimTK::OrientedBoundingBox box_T = ~X_OT * box_O;  // the obstacle's box, twin frame
-    std::set<int> faces;
-    collect(twin, twin.getOBBTreeNode(), box_T, X_OT, box_O, obstacle, faces);
+    int first = -1;
+    forEachInsideFace(twin, ~X_GO * X_GT, obstacle, [&first](int f, const Vec3&, const Vec3&) {
+      first = f;
+      return false;
+    });
     const Transform X_S1S2 = ~X_GS1 * X_GS2;
-    if (faces.empty()) {
+    if (first < 0) {
       noOverlap(prior, X_S1S2, current);
       return true;
     }
-    const std::set<int> none;
+    const std::set<int> one{first}, none;
     current = SimTK::TriangleMeshContact(prior.getSurface1(), prior.getSurface2(), X_S1S2,
-                                         obstacle1 ? none : faces, obstacle1 ? faces : none);
+                                         obstacle1 ? none : one, obstacle1 ? one : none);
     return true;
   }
 
  private:
-  static void collect(const ContactGeometry::TriangleMesh& twin,
-                      const ContactGeometry::TriangleMesh::OBBTreeNode& node,
-                      const SimTK::OrientedBoundingBox& box_T, const Transform& X_OT,
-                      const SimTK::OrientedBoundingBox& box_O,
-                      const ContactGeometry::TriangleMesh& obstacle, std::set<int>& faces) {
-    if (!box_T.intersectsBox(node.getBounds())) return;
-    if (!node.isLeafNode()) {
-      collect(twin, node.getFirstChildNode(), box_T, X_OT, box_O, obstacle, faces);
-      collect(twin, node.getSecondChildNode(), box_T, X_OT, box_O, obstacle, faces);
-      return;
-    }
-    for (const int f : node.getTriangles()) {
-      const Vec3 c_O = X_OT * twin.findCentroid(f);
-      if (!box_O.containsPoint(c_O)) continue;
-      bool inside = false;
-      nearestOn(obstacle, c_O, inside);
-      if (inside) faces.insert(f);
-    }
-  }
-
   int num_obstacles_;
   SimTK::ContactTracker::TriangleMeshTriangleMesh simbody_;
 };
@@ -258,18 +254,51 @@ Real frictionCoefficient(Real us, Real ud, Real uv, Real v) {
   return dry + uv * v;
 }
 
-// The elastic foundation for TriangleMeshContact: twin mesh vs Brick and twin mesh vs obstacle
-// mesh evaluated here (springs on the twin's faces only), everything else (twin vs twin, sphere
-// vs mesh) by Simbody's ElasticFoundation. All surfaces carry the same material, so the pair's
-// law is k (N/m^3), c (s/m), mu_s, mu_d, mu_v and each deformation is shared half and half.
+}  // namespace
+
+// One spring of our law (docs/contact.md, "The model"), everything in S1.
+struct Spring {
+  Vec3 point_S1;  // contact point, halfway between the face centroid and the nearest point (m)
+  Vec3 n_S1;      // unit direction of the force on surface 2
+  Vec3 vel_S1;    // surface 2's point's velocity relative to surface 1 (m/s)
+  Real d = 0;     // penetration: face centroid to the other surface's nearest point (m)
+  Real fK = 0;    // elastic force k a d (N)
+  Real fN = 0;    // normal force fK (1 + c_eff ddot) (N); <= 0: yanked, no force
+};
+
+// What one of our contacts amounts to, for the force and the report alike.
+struct SpringSum {
+  Vec3 centroid_S1{0};  // the listed faces' area-weighted centroid: the force's point (m)
+  Real area_m2 = 0;     // their area
+  Real elastic_N = 0;   // sum of fK
+  Real normal_N = 0;    // sum of the positive fN
+  Real deepest_m = 0;   // the deepest spring producing force
+  Real c_eff_spm = 0;   // the dissipation after its cap (s/m)
+  Real vt_eff_mps = 0;  // the transition velocity after its cap (m/s)
+};
+
+// The elastic foundation for TriangleMeshContact: twin mesh vs Brick, vs Sphere and vs obstacle
+// mesh evaluated here (springs on the twin's faces only); twin vs twin (self-collision) by
+// Simbody's ElasticFoundation. All surfaces carry the same material, so the pair's law is k
+// (N/m^3), c (s/m), mu_s, mu_d, mu_v and each deformation is shared half and half.
+//
+// Stable by construction (docs/contact.md, "Stable by construction"): with m the effective mass
+// of the twin body carrying the springs, n its contacts and dt the step, the Hunt-Crossley
+// damping c sum fK and the friction slope 1.875 mu_s N / v_t each add at most
+// kContactDampingBudget / n to b = D dt / m: c_eff = min(c, budget m / (n dt sum fK)),
+// v_t,eff = max(v_t, 1.875 mu_s N n dt / (budget m)). Below those forces the law is exactly the
+// parameters'.
 class TwinElasticFoundation final : public SimTK::ContactForceGenerator {
  public:
   TwinElasticFoundation(const SimTK::CompliantContactSubsystem& subsystem,
-                        const ContactParameters& p, int num_obstacles)
+                        const ContactParameters& p, int num_obstacles,
+                        const ContactSystem::Budget& budget, size_t max_faces)
       : SimTK::ContactForceGenerator(SimTK::TriangleMeshContact::classTypeId()),
         p_(p),
-        num_obstacles_(num_obstacles) {
+        num_obstacles_(num_obstacles),
+        budget_(budget) {
     simbody_.setCompliantContactSubsystem(&subsystem);
+    springs_.reserve(max_faces);  // no allocation per step
   }
 
   void calcContactForce(const SimTK::State& state, const SimTK::Contact& overlap,
@@ -280,7 +309,7 @@ class TwinElasticFoundation final : public SimTK::ContactForceGenerator {
       simbody_.calcContactForce(state, overlap, V_S1S2, force_S1);
       return;
     }
-    springForce(overlap, side, V_S1S2, force_S1);
+    springForce(state, overlap, side, V_S1S2, force_S1);
   }
 
   void calcContactPatch(const SimTK::State& state, const SimTK::Contact& overlap,
@@ -293,19 +322,19 @@ class TwinElasticFoundation final : public SimTK::ContactForceGenerator {
     }
     // The resultant only (our callers never ask for per-element details of these contacts).
     patch_S1.clear();
-    springForce(overlap, side, V_S1S2, patch_S1.m_resultant);
+    springForce(state, overlap, side, V_S1S2, patch_S1.m_resultant);
   }
 
- private:
   // 1 or 2: the surface whose faces carry the springs in one of our contacts (mesh vs Brick:
-  // the mesh, surface 1 by the tracker's type order; twin mesh vs obstacle mesh: the twin);
-  // 0: Simbody's.
+  // the mesh, surface 1 by the tracker's type order; Sphere vs mesh: the mesh, surface 2; twin
+  // mesh vs obstacle mesh: the twin); 0: Simbody's (twin vs twin).
   int springSide(const SimTK::Contact& overlap) const {
     const SimTK::ContactTrackerSubsystem& tracker =
         getCompliantContactSubsystem().getContactTrackerSubsystem();
     const ContactGeometry& shape2 = tracker.getContactSurface(overlap.getSurface2()).getShape();
     if (shape2.getTypeId() == ContactGeometry::Brick::classTypeId()) return 1;
     const ContactGeometry& shape1 = tracker.getContactSurface(overlap.getSurface1()).getShape();
+    if (shape1.getTypeId() == ContactGeometry::Sphere::classTypeId()) return 2;
     const auto mesh = ContactGeometry::TriangleMesh::classTypeId();
     if (shape1.getTypeId() != mesh || shape2.getTypeId() != mesh) return 0;
     const bool obstacle1 = isObstacle(overlap.getSurface1(), num_obstacles_);
@@ -314,14 +343,12 @@ class TwinElasticFoundation final : public SimTK::ContactForceGenerator {
     return obstacle1 ? 2 : 1;
   }
 
-  // Springs at the spring side's listed face centroids against the other surface's exact
-  // nearest point; the force on surface 2 at the springs' area-weighted centroid, expressed in
-  // S1 (Simbody's ContactForce convention). V_S1S2: surface 2's spatial velocity in S1.
-  void springForce(const SimTK::Contact& overlap, int side, const SimTK::SpatialVec& V_S1S2,
-                   SimTK::ContactForce& force_S1) const {
-    const SimTK::TriangleMeshContact& contact = SimTK::TriangleMeshContact::getAs(overlap);
-    const SimTK::CompliantContactSubsystem& subsystem = getCompliantContactSubsystem();
-    const SimTK::ContactTrackerSubsystem& tracker = subsystem.getContactTrackerSubsystem();
+  // The springs of one of our contacts (springSide != 0) into springs_, and their sums, with
+  // the capped c and v_t. V_S1S2: surface 2's spatial velocity in S1 (zero: at rest).
+  SpringSum evaluate(const SimTK::State& state, const SimTK::TriangleMeshContact& contact, int side,
+                     const SimTK::SpatialVec& V_S1S2) const {
+    const SimTK::ContactTrackerSubsystem& tracker =
+        getCompliantContactSubsystem().getContactTrackerSubsystem();
     const SimTK::ContactSurfaceIndex spring_ix =
         side == 1 ? contact.getSurface1() : contact.getSurface2();
     const SimTK::ContactSurfaceIndex other_ix =
@@ -329,72 +356,171 @@ class TwinElasticFoundation final : public SimTK::ContactForceGenerator {
     const ContactGeometry::TriangleMesh& mesh =
         ContactGeometry::TriangleMesh::getAs(tracker.getContactSurface(spring_ix).getShape());
     const ContactGeometry& other = tracker.getContactSurface(other_ix).getShape();
-    const std::set<int>& faces =
-        side == 1 ? contact.getSurface1Faces() : contact.getSurface2Faces();
     const Transform& X_S1S2 = contact.getTransform();
     // The spring mesh M and the other surface O in S1.
     const Transform X_S1M = side == 1 ? Transform() : X_S1S2;
     const Transform X_S1O = side == 1 ? X_S1S2 : Transform();
-    const Transform X_OS1 = ~X_S1O;
-    const Real vt = subsystem.getTransitionVelocity();
-    const Real uv = p_.mu_viscous_spm * vt;  // per transition velocity
 
-    // Accumulation point: the listed faces' area-weighted centroid.
-    Vec3 centroid_S1(0);
-    Real area = 0;
-    for (const int f : faces) {
-      centroid_S1 += mesh.getFaceArea(f) * (X_S1M * mesh.findCentroid(f));
-      area += mesh.getFaceArea(f);
+    SpringSum sum;
+    springs_.clear();
+    const Vec3& w = V_S1S2[0];  // angular velocity of surface 2 in S1
+    const Vec3& v = V_S1S2[1];  // velocity of surface 2's origin in S1
+    forEachInsideFace(mesh, ~X_S1O * X_S1M, other,
+                      [&](int f, const Vec3& centroid_O, const Vec3& nearest_O) {
+                        const Vec3 spring_S1 = X_S1O * centroid_O;
+                        const Vec3 nearest_S1 = X_S1O * nearest_O;
+                        // out_S1: from the spring out of O. The force on the spring mesh M is along
+                        // it, so the force on surface 2 is -out_S1 when O is surface 2 and +out_S1
+                        // when M is.
+                        const Vec3 out_S1 = nearest_S1 - spring_S1;
+                        const Real d = out_S1.norm();
+                        if (d == 0 || springs_.size() == springs_.capacity()) return true;
+                        const Real a = mesh.getFaceArea(f);
+                        sum.centroid_S1 += a * spring_S1;
+                        sum.area_m2 += a;
+                        Spring sp;
+                        sp.n_S1 = (side == 1 ? -1.0 / d : 1.0 / d) * out_S1;
+                        sp.point_S1 = 0.5 * (spring_S1 + nearest_S1);  // equal materials: half each
+                        sp.vel_S1 = v + w % (sp.point_S1 - X_S1S2.p());
+                        sp.d = d;
+                        sp.fK = p_.stiffness_Npm3 * a * d;
+                        sum.elastic_N += sp.fK;
+                        springs_.push_back(sp);
+                        return true;
+                      });
+    if (!(sum.area_m2 > 0)) return sum;
+    sum.centroid_S1 /= sum.area_m2;
+
+    // The caps, against the spring body's effective mass shared among its contacts.
+    Real m_over_n_dt = SimTK::Infinity;  // m / (n dt), kg/s
+    const int body = bodyOf(tracker, spring_ix);
+    if (budget_.dt_s > 0 && body >= 0 && body < static_cast<int>(budget_.mass_kg.size())) {
+      const int n = contactsOf(tracker, state, tracker.getMobilizedBody(spring_ix));
+      m_over_n_dt = budget_.mass_kg[static_cast<size_t>(body)] / (std::max(n, 1) * budget_.dt_s);
     }
-    if (!(area > 0)) {
+    const Real budget = StepBounds::kContactDampingBudget;
+    sum.c_eff_spm = sum.elastic_N > 0
+                        ? std::min(p_.dissipation_spm, budget * m_over_n_dt / sum.elastic_N)
+                        : p_.dissipation_spm;
+    for (Spring& sp : springs_) {
+      const Real ddot = -SimTK::dot(sp.vel_S1, sp.n_S1);
+      sp.fN = sp.fK * (1 + sum.c_eff_spm * ddot);
+      if (sp.fN <= 0) continue;  // a yanked spring pulls nothing
+      sum.normal_N += sp.fN;
+      sum.deepest_m = std::max(sum.deepest_m, sp.d);
+    }
+    sum.vt_eff_mps = std::max(p_.transition_velocity_mps,
+                              1.875 * p_.mu_static * sum.normal_N / (budget * m_over_n_dt));
+    return sum;
+  }
+
+  // What the last force evaluation of this contact at exactly this placement and velocity
+  // found (the report follows the force evaluation at the same State: Simbody computes
+  // X_S1S2 and V_S1S2 as ContactSystem::report does, so they compare equal). False: evaluate.
+  bool recall(const SimTK::TriangleMeshContact& contact, const SimTK::SpatialVec& V_S1S2,
+              SpringSum& sum) const {
+    for (const Record& r : records_) {
+      if (r.id.isValid() && r.id == contact.getContactId() && r.V_S1S2 == V_S1S2 &&
+          r.X_S1S2.p() == contact.getTransform().p() &&
+          r.X_S1S2.R() == contact.getTransform().R()) {
+        sum = r.sum;
+        return true;
+      }
+    }
+    return false;
+  }
+
+  void forget() const {
+    for (Record& r : records_) r.id.invalidate();
+  }
+
+ private:
+  static int bodyOf(const SimTK::ContactTrackerSubsystem& tracker, SimTK::ContactSurfaceIndex ix,
+                    const std::vector<int>& body_of_mobod) {
+    const auto mobod = static_cast<size_t>(tracker.getMobilizedBody(ix).getMobilizedBodyIndex());
+    return mobod < body_of_mobod.size() ? body_of_mobod[mobod] : -1;
+  }
+  int bodyOf(const SimTK::ContactTrackerSubsystem& tracker, SimTK::ContactSurfaceIndex ix) const {
+    return bodyOf(tracker, ix, budget_.body_of_mobod);
+  }
+
+  // The contacts (not broken) the mobilized body takes part in: they share its budget.
+  static int contactsOf(const SimTK::ContactTrackerSubsystem& tracker, const SimTK::State& state,
+                        const SimTK::MobilizedBody& mobod) {
+    const SimTK::ContactSnapshot& active = tracker.getActiveContacts(state);
+    const SimTK::MobilizedBodyIndex ix = mobod.getMobilizedBodyIndex();
+    int n = 0;
+    for (int i = 0; i < active.getNumContacts(); ++i) {
+      const SimTK::Contact& c = active.getContact(i);
+      if (c.getCondition() == SimTK::Contact::Broken) continue;
+      if (tracker.getMobilizedBody(c.getSurface1()).getMobilizedBodyIndex() == ix ||
+          tracker.getMobilizedBody(c.getSurface2()).getMobilizedBodyIndex() == ix) {
+        ++n;
+      }
+    }
+    return n;
+  }
+
+  // The force on surface 2 at the springs' area-weighted centroid, expressed in S1 (Simbody's
+  // ContactForce convention), with friction against the slip at each spring.
+  void springForce(const SimTK::State& state, const SimTK::Contact& overlap, int side,
+                   const SimTK::SpatialVec& V_S1S2, SimTK::ContactForce& force_S1) const {
+    const SimTK::TriangleMeshContact& contact = SimTK::TriangleMeshContact::getAs(overlap);
+    const SpringSum sum = evaluate(state, contact, side, V_S1S2);
+    remember(contact, V_S1S2, sum);
+    if (!(sum.area_m2 > 0)) {
       force_S1.clear();
       return;
     }
-    centroid_S1 /= area;
-
-    SimTK::SpatialVec total(Vec3(0), Vec3(0));  // on surface 2, about centroid_S1, in S1
+    const Real vt = sum.vt_eff_mps;
+    const Real uv = p_.mu_viscous_spm * vt;     // per transition velocity
+    SimTK::SpatialVec total(Vec3(0), Vec3(0));  // on surface 2, about the centroid, in S1
     Real energy = 0, power = 0;
-    const Vec3& w = V_S1S2[0];  // angular velocity of surface 2 in S1
-    const Vec3& v = V_S1S2[1];  // velocity of surface 2's origin in S1
-    for (const int f : faces) {
-      const Vec3 spring_S1 = X_S1M * mesh.findCentroid(f);
-      bool inside = false;
-      const Vec3 nearest_S1 = X_S1O * nearestOn(other, X_OS1 * spring_S1, inside);
-      if (!inside) continue;
-      // out_S1: from the spring out of O. The force on the spring mesh M is along it, so the
-      // force on surface 2 is -out_S1 when O is surface 2 and +out_S1 when M is.
-      const Vec3 out_S1 = nearest_S1 - spring_S1;
-      const Real d = out_S1.norm();
-      if (d == 0) continue;
-      const Vec3 n = (side == 1 ? -1.0 / d : 1.0 / d) * out_S1;  // the force on S2
-      // Equal materials: each surface takes half of the deformation.
-      const Vec3 point_S1 = 0.5 * (spring_S1 + nearest_S1);
-      const Vec3 vel = v + w % (point_S1 - X_S1S2.p());  // surface 2's point, relative to S1
-      const Real ddot = -SimTK::dot(vel, n);
-      const Real fK = p_.stiffness_Npm3 * mesh.getFaceArea(f) * d;
-      const Real fN = fK * (1 + p_.dissipation_spm * ddot);
-      if (fN <= 0) continue;  // a yanked spring pulls nothing
-      Vec3 f_S1 = fN * n;
-      const Vec3 slip = vel + ddot * n;  // tangential part of vel
+    for (const Spring& sp : springs_) {
+      if (sp.fN <= 0) continue;
+      energy += 0.5 * sp.fK * sp.d;
+      Vec3 f_S1 = sp.fN * sp.n_S1;
+      const Real ddot = -SimTK::dot(sp.vel_S1, sp.n_S1);
+      const Vec3 slip = sp.vel_S1 + ddot * sp.n_S1;  // tangential part of vel
       const Real slip_speed = slip.norm();
       if (slip_speed > SimTK::SignificantReal) {
-        const Real ff = fN * frictionCoefficient(p_.mu_static, p_.mu_dynamic, uv, slip_speed / vt);
+        const Real ff =
+            sp.fN * frictionCoefficient(p_.mu_static, p_.mu_dynamic, uv, slip_speed / vt);
         f_S1 -= (ff / slip_speed) * slip;
         power += ff * slip_speed;
       }
-      power += fK * p_.dissipation_spm * ddot * ddot;
-      energy += 0.5 * fK * d;
-      total += SimTK::SpatialVec((point_S1 - centroid_S1) % f_S1, f_S1);
+      power += sp.fK * sum.c_eff_spm * ddot * ddot;
+      total += SimTK::SpatialVec((sp.point_S1 - sum.centroid_S1) % f_S1, f_S1);
     }
-    force_S1.setTo(contact.getContactId(), centroid_S1, total, energy, power);
+    force_S1.setTo(contact.getContactId(), sum.centroid_S1, total, energy, power);
+  }
+
+  struct Record {
+    SimTK::ContactId id;  // invalid: empty
+    Transform X_S1S2;
+    SimTK::SpatialVec V_S1S2;
+    SpringSum sum;
+  };
+
+  void remember(const SimTK::TriangleMeshContact& contact, const SimTK::SpatialVec& V_S1S2,
+                const SpringSum& sum) const {
+    Record* slot = &records_[next_record_];
+    for (Record& r : records_) {
+      if (r.id == contact.getContactId()) slot = &r;
+    }
+    if (slot == &records_[next_record_]) next_record_ = (next_record_ + 1) % records_.size();
+    *slot = Record{contact.getContactId(), contact.getTransform(), V_S1S2, sum};
   }
 
   ContactParameters p_;
   int num_obstacles_;
+  const ContactSystem::Budget& budget_;
+  // The last force evaluations, for the report (a ring: contacts are few).
+  mutable std::array<Record, 64> records_;
+  mutable size_t next_record_ = 0;
+  mutable std::vector<Spring> springs_;  // scratch, reserved for the largest twin mesh
   SimTK::ContactForceGenerator::ElasticFoundation simbody_;
 };
-
-}  // namespace
 
 ContactSystem::ContactSystem(SimTK::MultibodySystem& system, SimTK::SimbodyMatterSubsystem& matter,
                              std::vector<SimTK::MobilizedBody>& bodies,
@@ -404,9 +530,19 @@ ContactSystem::ContactSystem(SimTK::MultibodySystem& system, SimTK::SimbodyMatte
   const SimTK::ContactMaterial material = materialOf(p);
   const int n = static_cast<int>(bodies.size());
   const int num_obstacles = static_cast<int>(model_->scene.obstacles.size());
-  tracker_.adoptContactTracker(new TriangleMeshBrickTracker());
-  tracker_.adoptContactTracker(new TriangleMeshObstacleTracker(num_obstacles));
-  contact_.adoptForceGenerator(new TwinElasticFoundation(contact_, p, num_obstacles));
+  const auto mesh = ContactGeometry::TriangleMesh::classTypeId();
+  tracker_.adoptContactTracker(
+      new TwinObstacleTracker(mesh, ContactGeometry::Brick::classTypeId(), num_obstacles));
+  tracker_.adoptContactTracker(
+      new TwinObstacleTracker(ContactGeometry::Sphere::classTypeId(), mesh, num_obstacles));
+  tracker_.adoptContactTracker(new TwinObstacleTracker(mesh, mesh, num_obstacles));
+  size_t max_faces = 0;
+  for (const CollisionShape& shape : model_->twin_shapes) {
+    max_faces = std::max(max_faces, shape.mesh.faces.size());
+  }
+  auto* generator = new TwinElasticFoundation(contact_, p, num_obstacles, budget_, max_faces);
+  generator_ = generator;
+  contact_.adoptForceGenerator(generator);  // the subsystem owns it
   contact_.setTransitionVelocity(p.transition_velocity_mps);
 
   // Cliques (docs/contact.md): the scene and the base share one; without self-collision every
@@ -454,14 +590,27 @@ ContactSystem::ContactSystem(SimTK::MultibodySystem& system, SimTK::SimbodyMatte
                                                                         surface);
   }
 
-  body_of_mobod_.assign(static_cast<size_t>(matter.getNumBodies()), -1);
+  budget_.body_of_mobod.assign(static_cast<size_t>(matter.getNumBodies()), -1);
   for (int i = 0; i < n; ++i) {
-    body_of_mobod_[static_cast<size_t>(bodies[static_cast<size_t>(i)].getMobilizedBodyIndex())] = i;
+    budget_.body_of_mobod[static_cast<size_t>(
+        bodies[static_cast<size_t>(i)].getMobilizedBodyIndex())] = i;
   }
 }
 
-void ContactSystem::report(const SimTK::State& s, ContactReport& out, bool at_rest) const {
-  out = ContactReport{};
+void ContactSystem::setBodyMasses(const std::vector<double>& mass_kg) {
+  budget_.mass_kg = mass_kg;
+}
+
+bool ContactSystem::setStepSize(double dt_s) noexcept {
+  if (dt_s == budget_.dt_s) return false;
+  budget_.dt_s = dt_s;
+  generator_->forget();
+  return true;
+}
+
+void ContactSystem::report(const SimTK::State& s, ContactReport& result, bool at_rest) const {
+  // Built here and assigned at the end: a throw (Simbody's realization) leaves `result` whole.
+  ContactReport out;
   if (!at_rest) {
     system_.realize(s, SimTK::Stage::Velocity);
     // Computes (and caches at Velocity) the contact forces the next Dynamics stage applies.
@@ -477,6 +626,7 @@ void ContactSystem::report(const SimTK::State& s, ContactReport& out, bool at_re
     }
     const SimTK::TriangleMeshContact& mc = SimTK::TriangleMeshContact::getAs(contact);
     const SimTK::ContactSurfaceIndex sx[2] = {contact.getSurface1(), contact.getSurface2()};
+    const int side = generator_->springSide(contact);
     const std::set<int>* faces[2] = {&mc.getSurface1Faces(), &mc.getSurface2Faces()};
     const ContactGeometry* shape[2];
     Transform X_GS[2];
@@ -501,7 +651,17 @@ void ContactSystem::report(const SimTK::State& s, ContactReport& out, bool at_re
       scale[1] = mean / 2 / patch_area[1];
     }
     Real normal_force = 0, deepest = 0;
-    for (int k = 0; k < 2; ++k) {
+    if (side != 0) {
+      // Ours: exactly the springs the force generator applies, with its caps.
+      const SimTK::SpatialVec V_S1S2 =
+          SimTK::findRelativeVelocity(X_GS[0], V_GS[0], X_GS[1], V_GS[1]);
+      SpringSum sum;
+      if (at_rest || !generator_->recall(mc, V_S1S2, sum))
+        sum = generator_->evaluate(s, mc, side, V_S1S2);
+      normal_force = sum.normal_N;
+      deepest = sum.deepest_m;
+    }
+    for (int k = 0; k < 2 && side == 0; ++k) {
       if (patch_area[k] == 0) continue;
       const auto& mesh = ContactGeometry::TriangleMesh::getAs(*shape[k]);
       const int o = 1 - k;
@@ -532,13 +692,14 @@ void ContactSystem::report(const SimTK::State& s, ContactReport& out, bool at_re
     out.normal_force_N += normal_force;
     out.max_penetration_m = std::max(out.max_penetration_m, deepest);
     for (int k = 0; k < 2; ++k) {
-      const int body = body_of_mobod_[static_cast<size_t>(
+      const int body = budget_.body_of_mobod[static_cast<size_t>(
           tracker_.getMobilizedBody(sx[k]).getMobilizedBodyIndex())];
       // Bodies beyond bit 31 are counted in `count` but have no bit (ContactReport).
       if (body + 1 < 32)
         out.bodies_in_contact |= std::uint32_t{1} << static_cast<unsigned>(body + 1);
     }
   }
+  result = out;
 }
 
 }  // namespace detail

@@ -24,6 +24,8 @@
 
 namespace haptictwin::detail {
 
+class TwinElasticFoundation;
+
 class ContactSystem {
  public:
   /// Adds the tracker and the contact force subsystems to `system` and the surfaces to Ground
@@ -41,17 +43,33 @@ class ContactSystem {
   /// Velocity nor asks Simbody for forces (both allocate); the springs are evaluated by our loop
   /// at zero speed, so the normal force is the elastic part k A d, exactly what the next step
   /// starts from.
-  void report(const SimTK::State& s, ContactReport& out, bool at_rest = false) const;
+  void report(const SimTK::State& s, ContactReport& result, bool at_rest = false) const;
 
   const ContactModel& getModel() const { return *model_; }
+
+  /// The per-body effective masses (kg, base to tip; StepBounds::contact_body_mass_kg) against
+  /// which our force generator caps its damping and friction slope. Not real-time.
+  void setBodyMasses(const std::vector<double>& mass_kg);
+
+  /// The step (s) the caps are computed for. Returns true when it changed: the caller must then
+  /// invalidate the State's Velocity stage, so that the contact forces cached there are
+  /// recomputed with it. No allocation.
+  bool setStepSize(double dt_s) noexcept;
+
+  /// What our force generator needs at run time; owned here, read through a pointer.
+  struct Budget {
+    std::vector<int> body_of_mobod;  ///< our body number (-1 Ground, 0..n-1) per MobilizedBodyIndex
+    std::vector<double> mass_kg;     ///< effective mass per body (kg); empty: no caps
+    double dt_s = 0.0;               ///< the step (s); 0: no caps
+  };
 
  private:
   std::shared_ptr<const ContactModel> model_;
   const SimTK::MultibodySystem& system_;
   SimTK::ContactTrackerSubsystem tracker_;
   SimTK::CompliantContactSubsystem contact_;
-  // Our body number (-1 Ground, 0..n-1) per MobilizedBodyIndex.
-  std::vector<int> body_of_mobod_;
+  Budget budget_;
+  const TwinElasticFoundation* generator_ = nullptr;  // owned by contact_
 };
 
 }  // namespace haptictwin::detail

@@ -73,6 +73,7 @@ class SimbodyEngine final : public detail::EngineBase {
             }
           },
           bounds_);
+      contact_->setBodyMasses(bounds_.contact_body_mass_kg);
     }
     guard_ = detail::StepGuard(n_, bounds_.max_speed);
   }
@@ -142,6 +143,11 @@ class SimbodyEngine final : public detail::EngineBase {
       forces_->setWrench_E_R(SimTK::Vec3(wrench_E_R[0], wrench_E_R[1], wrench_E_R[2]),
                              SimTK::Vec3(wrench_E_R[3], wrench_E_R[4], wrench_E_R[5]));
       SimTK::State& s = updState();
+      // The contact's caps depend on dt (ContactSystem::setStepSize): a new dt recomputes the
+      // contact forces cached at Velocity (once: dt stays the same from cycle to cycle).
+      if (contact_ && contact_->setStepSize(dt_s)) {
+        s.invalidateAllCacheAtOrAbove(SimTK::Stage::Velocity);
+      }
       // Dynamics may be realized with the previous wrench; force a re-evaluation.
       s.invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
       if (simbody_stepper_) {

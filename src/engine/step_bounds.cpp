@@ -54,6 +54,7 @@ const char* contactOptionOf(const char* field) {
   if (f == "stiffness_Npm3") return "--contact-stiffness";
   if (f == "dissipation_spm") return "--contact-dissipation";
   if (f == "transition_velocity_mps") return "--contact-transition-velocity";
+  if (f == "mu_viscous_spm") return "--contact-mu-viscous";
   return "";
 }
 
@@ -80,15 +81,22 @@ void addContactStepBounds(const RobotModel& model, const TwinParameters& p,
       p_B[static_cast<size_t>(i)] /= weight[static_cast<size_t>(i)];
   }
 
-  // Per body and configuration, with m its effective mass, K = k A its stiffest patch, D = c F
-  // the Hunt-Crossley damping at F = max_force_N: semi-explicit Euler on m x'' = -K x - D x' is
-  // stable iff K dt^2 / m + 2 D dt / m < 4, up to dt_n = (sqrt(D^2 + 4 K m) - D) / K; friction,
-  // a damper of slope D_t = 1.875 mu_s F / v_t (the steepest slope of Simbody's step5
-  // regularisation), iff D_t dt / m < 2, up to dt_t = 2 m / D_t.
+  // Per body and configuration, with m its effective mass and K = k A its stiffest patch:
+  // semi-explicit Euler on m x'' = -K x - D x' is stable iff a + 2 b < 4 and b < 2
+  // (a = K dt^2 / m, b = D dt / m). Our force generator caps its Hunt-Crossley damping and its
+  // friction slope per body at b <= kContactDampingBudget each (ContactSystem), so the stiffness
+  // alone bounds dt: a < 4 - 2 budget, dt_n = sqrt((4 - 2 budget) m / K). Self-contact is
+  // Simbody's elastic foundation, uncapped: with --self-collision the damping D = c F and the
+  // friction slope 1.875 mu_s F / v_t at F = max_force_N are bounded as well (dt_n with D, and
+  // dt_t = 2 m / D_t). Viscous friction (mu_v F) is never capped.
   const double F = p.max_force_N;
-  const double D_n = c.dissipation_spm * F;
-  const double D_t = 1.875 * c.mu_static * F / c.transition_velocity_mps;
-  double best = std::numeric_limits<double>::infinity();
+  const double budget = StepBounds::kContactDampingBudget;
+  const double D_n = c.self_collision ? c.dissipation_spm * F : 0.0;
+  const double D_t = c.self_collision ? 1.875 * c.mu_static * F / c.transition_velocity_mps : 0.0;
+  const double D_v = c.mu_viscous_spm * F;
+  const double inf = std::numeric_limits<double>::infinity();
+  b.contact_body_mass_kg.assign(static_cast<size_t>(n), inf);
+  double best = inf;
   int best_body = 0;
   const char* best_field = nullptr;
   std::mt19937 rng(13);
@@ -109,15 +117,20 @@ void addContactStepBounds(const RobotModel& model, const TwinParameters& p,
               .eigenvalues()[2];
       if (!(lambda > 0.0)) continue;
       const double m = 1.0 / lambda;
+      double& m_i = b.contact_body_mass_kg[static_cast<size_t>(i)];
+      m_i = std::min(m_i, m);
       const double K = c.stiffness_Npm3 * A;
-      const double dt_n = (std::sqrt(D_n * D_n + 4.0 * K * m) - D_n) / K;
-      const double dt_t = D_t > 0.0 ? 2.0 * m / D_t : std::numeric_limits<double>::infinity();
-      const double dt = std::min(dt_n, dt_t);
+      const double dt_n = D_n > 0.0 ? (std::sqrt(D_n * D_n + 4.0 * K * m) - D_n) / K
+                                    : std::sqrt((4.0 - 2.0 * budget) * m / K);
+      const double dt_t = D_t > 0.0 ? 2.0 * m / D_t : inf;
+      const double dt_v = D_v > 0.0 ? 2.0 * m / D_v : inf;
+      const double dt = std::min({dt_n, dt_t, dt_v});
       if (!(dt < best)) continue;
       best = dt;
       best_body = i;
       b.contact_effective_mass_kg = m;
-      best_field = dt_t < dt_n                           ? "transition_velocity_mps"
+      best_field = dt == dt_v                            ? "mu_viscous_spm"
+                   : dt == dt_t                          ? "transition_velocity_mps"
                    : K * dt_n * dt_n >= 2.0 * D_n * dt_n ? "stiffness_Npm3"
                                                          : "dissipation_spm";
     }
@@ -131,6 +144,7 @@ void addContactStepBounds(const RobotModel& model, const TwinParameters& p,
     const std::string f = best_field;
     b.limiting_contact_value = f == "stiffness_Npm3"    ? c.stiffness_Npm3
                                : f == "dissipation_spm" ? c.dissipation_spm
+                               : f == "mu_viscous_spm"  ? c.mu_viscous_spm
                                                         : c.transition_velocity_mps;
   }
 }

@@ -14,8 +14,8 @@ namespace haptictwin {
 /// Every <collision> of the links named in `links` (empty: every link with collision geometry),
 /// on its body (placeUrdfLinks: the body its visuals are on), every length times
 /// model.getScale() (origins, primitive sizes, mesh vertices), each as a closed mesh refined to
-/// `resolution_m` (m, AFTER scale: the caller passes ContactParameters::mesh_resolution_m *
-/// model.getScale(), so a scaled robot keeps the same number of triangles). Shapes come in the
+/// `resolution_m` (m, after the scale: in R, as the scene's meshes, so that a robot scaled down
+/// resolves contact as finely as the cell it touches). Shapes come in the
 /// order of placeUrdfLinks, each link's in document order; `where` is "<source>:<line>". Throws
 /// ModelError naming `source` (the URDF file) and the line when a name in `links` is not a link of
 /// the URDF (with the closest names), a named link has no <collision>, a mesh is missing,

@@ -25,6 +25,11 @@ struct StepBounds {
   static constexpr double kSpeedSafetyFactor = 10.0;
   /// Configurations sampled within the limits besides the default configuration.
   static constexpr int kNumSamples = 64;
+  /// The most the contact's Hunt-Crossley damping and, separately, its friction slope may add
+  /// to b = D dt / m of a body of effective mass m (dimensionless): our force generator caps
+  /// both per step at this (docs/contact.md, "Stable by construction"); semi-explicit Euler
+  /// needs b < 2 and a + 2 b < 4.
+  static constexpr double kContactDampingBudget = 0.5;
 
   /// kStableTimeStepMargin * min over the sampled q of 2 / lambda_max(M(q)^-1 D(q)) (s), with
   /// D = d_joint I + J^T diag(d_cart_p I3, d_cart_theta I3) J; infinite without damping.
@@ -53,10 +58,15 @@ struct StepBounds {
   const char* limiting_contact = nullptr;
   double limiting_contact_value = 0.0;  ///< that field's value (N/m^3, s/m or m/s)
   double contact_effective_mass_kg = 0.0;
+  /// Per moving body (base to tip): its smallest effective mass at the centre of its collision
+  /// shapes over the sampled configurations (kg); infinite for a body without shapes. The
+  /// contact's force generator caps its damping and friction slope against it.
+  std::vector<double> contact_body_mass_kg;
 };
 
 /// The app option of a ContactParameters field named by StepBounds::limiting_contact
-/// ("--contact-stiffness", "--contact-dissipation", "--contact-transition-velocity").
+/// ("--contact-stiffness", "--contact-dissipation", "--contact-transition-velocity",
+/// "--contact-mu-viscous").
 const char* contactOptionOf(const char* field);
 
 /// An engine's own mass matrix M(q) (n x n) and Jacobian of E J(q) (6 x n) at q.
@@ -80,9 +90,11 @@ using PointJacobiansAt =
 /// shapes, the stiffest patch it can present, k times half the total area of its surfaces (no
 /// plane projection of a closed surface exceeds that), against its effective mass at the centre
 /// of its shapes (1 / lambda_max(J M^-1 J^T), the smallest over directions and the configurations
-/// calcStepBounds samples), with the Hunt-Crossley damping c max_force_N and the friction slope
-/// 1.875 mu_static max_force_N / transition velocity; sets contact_stable_dt_s, and stable_dt_s
-/// with limiting_contact and limiting_joint when it is the smaller. Not real-time.
+/// calcStepBounds samples); the damping and friction are capped at run time
+/// (kContactDampingBudget), except self-contact's (Simbody's law: c max_force_N and 1.875 mu_static
+/// max_force_N / transition velocity are bounded then) and viscous friction (mu_viscous
+/// max_force_N). Sets contact_body_mass_kg, contact_stable_dt_s, and stable_dt_s with
+/// limiting_contact and limiting_joint when it is the smaller. Not real-time.
 void addContactStepBounds(const RobotModel& model, const TwinParameters& params,
                           const ContactModel& contact, const PointJacobiansAt& at,
                           StepBounds& bounds);
