@@ -76,9 +76,36 @@ std::string tableScene(double top_m, double height_m = 0.05) {
          std::to_string(top_m - height_m / 2) + "\"/>\n  </joint>\n</robot>\n";
 }
 
-// Part B's contact step bound refuses dt = 1 ms with the default transition velocity (0.01 m/s:
-// the friction slope mu_s max_force / v_t); these runs use a slower slope, as its message says.
-const char* const kSlope = "1";
+// A closed ASCII STL cube of edge `edge_m` (m) centred at the origin, 12 outward triangles.
+std::string cubeStl(double edge_m) {
+  const double h = edge_m / 2;
+  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  auto corner = [h](int i) {
+    return std::to_string((i & 1) ? h : -h) + " " + std::to_string((i & 2) ? h : -h) + " " +
+           std::to_string((i & 4) ? h : -h);
+  };
+  std::string stl = "solid cube\n";
+  for (const auto& q : quads) {
+    const int tris[2][3] = {{q[0], q[1], q[2]}, {q[0], q[2], q[3]}};
+    for (const auto& t : tris) {
+      stl += "facet normal 0 0 0\nouter loop\n";
+      for (const int v : t) stl += "vertex " + corner(v) + "\n";
+      stl += "endloop\nendfacet\n";
+    }
+  }
+  return stl + "endsolid cube\n";
+}
+
+// A scene of one mesh obstacle, `file`, its centre at z = 0.1 m in front of the Panda.
+std::string meshScene(const std::string& file) {
+  return "<?xml version=\"1.0\"?>\n<robot name=\"cell\">\n  <link name=\"cell\"/>\n"
+         "  <link name=\"block\">\n    <collision>\n      <geometry><mesh filename=\"" +
+         file +
+         "\"/></geometry>\n    </collision>\n  </link>\n"
+         "  <joint name=\"cell_to_block\" type=\"fixed\">\n    <parent link=\"cell\"/>\n"
+         "    <child link=\"block\"/>\n    <origin xyz=\"0.65 0 0.1\"/>\n  </joint>\n</robot>\n";
+}
 
 class ContactApps : public ::testing::Test {
  protected:
@@ -150,8 +177,8 @@ TEST_F(ContactApps, MissingSceneFileNamesThePath) {
 }
 
 TEST_F(ContactApps, RunWithASceneWritesTheContactColumnsAndSummary) {
-  const Ran r = run({"--scene", "table.urdf", "--contact-transition-velocity", kSlope, "--duration",
-                     "0.05", "-o", "with.csv", "--plot", "false"});
+  const Ran r =
+      run({"--scene", "table.urdf", "--duration", "0.05", "-o", "with.csv", "--plot", "false"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::vector<std::string> cols = splitComma(firstLine(path("with.csv")));
   // After the limit columns, before the pose of E.
@@ -191,9 +218,7 @@ TEST_F(ContactApps, BatchSweepsOverTwoScenes) {
   test::writeText(path("low.urdf"), tableScene(0.1));
   test::writeText(path("jobs.ini"),
                   "[sweep cells]\nvary scene = table.urdf | low.urdf\nmodel = panda\n"
-                  "input = log.csv\nname = {scene.stem}\noutput = out/{scene.stem}.csv\n"
-                  "contact-transition-velocity = " +
-                      std::string(kSlope) + "\n");
+                  "input = log.csv\nname = {scene.stem}\noutput = out/{scene.stem}.csv\n");
   const Ran r = batch({"--manifest", "jobs.ini"});
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
   for (const char* stem : {"table", "low"}) {
@@ -211,10 +236,7 @@ TEST_F(ContactApps, SkipDoneRerunsAJobWhenItsSceneChanges) {
   test::writeTinyLog(path("log.csv"));
   test::writeText(path("jobs.ini"),
                   "[a]\nmodel = panda\nscene = table.urdf\ninput = log.csv\noutput = out/a.csv\n"
-                  "contact-transition-velocity = " +
-                      std::string(kSlope) +
-                      "\n"
-                      "\n[b]\nmodel = panda\ninput = log.csv\noutput = out/b.csv\n");
+                  "\n[b]\nmodel = panda\ninput = log.csv\noutput = out/b.csv\n");
   ASSERT_EQ(batch({"--manifest", "jobs.ini"}).exit_code, 0);
   const Ran same = batch({"--manifest", "jobs.ini", "--skip-done"});
   ASSERT_EQ(same.exit_code, 0) << same.err;
@@ -238,6 +260,43 @@ TEST_F(ContactApps, SkipDoneRerunsAJobWhenItsSceneChanges) {
   EXPECT_NE(option.err.find("[a]: re-running: its sidecar records no contact-stiffness"),
             std::string::npos)
       << option.err;
+}
+
+// The meshes change results, so a job whose collision mesh changed (the scene file itself the
+// same) runs again; the sidecar records each mesh's sha256.
+TEST_F(ContactApps, SkipDoneRerunsAJobWhenACollisionMeshChanges) {
+  test::writeTinyLog(path("log.csv"));
+  test::writeText(path("block.stl"), cubeStl(0.1));
+  test::writeText(path("block.urdf"), meshScene("block.stl"));
+  test::writeText(path("jobs.ini"),
+                  "[a]\nmodel = panda\nscene = block.urdf\ninput = log.csv\noutput = out/a.csv\n");
+  ASSERT_EQ(batch({"--manifest", "jobs.ini"}).exit_code, 0);
+  const Json sidecar = test::readJson(path("out/a.json"));
+  ASSERT_TRUE(sidecar.contains("contact_mesh_sha256")) << sidecar.dump();
+  EXPECT_EQ(sidecar["contact_mesh_sha256"].size(), 1u) << sidecar.dump();
+  const Ran same = batch({"--manifest", "jobs.ini", "--skip-done"});
+  ASSERT_EQ(same.exit_code, 0) << same.err;
+  EXPECT_EQ(same.err.find("re-running"), std::string::npos) << same.err;
+
+  test::writeText(path("block.stl"), cubeStl(0.12));  // the same scene file, a larger block
+  const Ran changed = batch({"--manifest", "jobs.ini", "--skip-done"});
+  ASSERT_EQ(changed.exit_code, 0) << changed.err;
+  EXPECT_NE(changed.err.find("[a]: re-running: its collision mesh"), std::string::npos)
+      << changed.err;
+  EXPECT_NE(changed.err.find("block.stl changed since"), std::string::npos) << changed.err;
+}
+
+// Shapes on the fixed base share the scene's clique: a twin without collision geometry on a
+// moving link would pass through every obstacle, so it is refused, not run.
+TEST_F(ContactApps, SceneWithNothingOfTheTwinThatMovesIsRefused) {
+  const Ran r = run({"--scene", "table.urdf", "--contact-links", "panda_link0", "--duration",
+                     "0.01", "-o", "a.csv"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("no link of the twin that moves has <collision> geometry among "
+                       "--contact-links panda_link0"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(path("a.csv")));
 }
 
 }  // namespace

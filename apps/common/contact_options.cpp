@@ -1,10 +1,13 @@
 #include "contact_options.hpp"
 
+#include <algorithm>
+
 #include <filesystem>
 
 #include "haptictwin/contact/scene.hpp"
 #include "haptictwin/contact/twin_collision.hpp"
 #include "haptictwin/errors.hpp"
+#include "haptictwin/io/quote_input.hpp"
 
 namespace haptictwin::app {
 namespace {
@@ -102,6 +105,19 @@ std::shared_ptr<const ContactModel> makeContactModel(
   if (!o.scene.empty()) contact->scene = loadContactScene(o);
   contact->twin_shapes = loadTwinCollision(model, urdf_text, urdf_source, contactLinkList(o.links),
                                            resolution_m, model_meshes);
+  // Shapes on the fixed base never touch the scene (they share its clique): without one on a
+  // moving body the twin would pass through every obstacle while the outputs record the scene.
+  const bool moving = std::any_of(contact->twin_shapes.begin(), contact->twin_shapes.end(),
+                                  [](const CollisionShape& shape) { return shape.body >= 0; });
+  if (!moving) {
+    throw ParameterError(
+        shownPath(urdf_source) + ": no link of the twin that moves has <collision> geometry" +
+        (o.links.empty() ? std::string() : " among " + prefix + "contact-links " + o.links) +
+        ", so nothing of it could touch " +
+        (o.scene.empty() ? std::string("itself (--self-collision)")
+                         : "the scene " + shownPath(o.scene)) +
+        ": add <collision> elements to the robot's links or name links that have them");
+  }
   return contact;
 }
 

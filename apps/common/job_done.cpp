@@ -21,7 +21,7 @@ namespace fs = std::filesystem;
 /// (hashes, outputs): a moved line or a renamed job (defined_at, job) runs nothing again.
 const char* const kNotCompared[] = {
     "job",          "defined_at",   "settings", "outputs",     "output_sha256", "waypoints_sha256",
-    "input_sha256", "model_sha256", "summary",  "scene_sha256"};
+    "input_sha256", "model_sha256", "summary",  "scene_sha256", "contact_mesh_sha256"};
 
 // A string member, "" when absent or not a string.
 std::string textOf(const Json& object, const char* key) {
@@ -265,6 +265,22 @@ DoneCheck checkRecordAndFiles(const BatchJob& job, FileHashes& hashes,
     if (textOf(sidecar, "scene_sha256") != scene_sha256) {
       return runAgain("its scene " + shownPath(job.twin.contact.scene) +
                       " changed since (its sha256 is not the one its sidecar records)");
+    }
+  }
+  // The collision meshes (scene's and twin's) the job loaded, each against its file now.
+  const auto meshes = sidecar.find("contact_mesh_sha256");
+  if (meshes != sidecar.end() && meshes->is_object()) {
+    for (const auto& [path, recorded] : meshes->items()) {
+      std::string now;
+      try {
+        now = hashes.of(path);
+      } catch (const std::exception& e) {
+        return runAgain("its collision mesh cannot be read: " + std::string(e.what()));
+      }
+      if (!recorded.is_string() || recorded.get<std::string>() != now) {
+        return runAgain("its collision mesh " + shownPath(path) +
+                        " changed since (its sha256 is not the one its sidecar records)");
+      }
     }
   }
   DoneCheck c;

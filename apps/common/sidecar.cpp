@@ -34,6 +34,7 @@ Json sidecarFields(const Sidecar& s) {
   if (s.contact.enabled()) {
     j["scene_file"] = s.contact.scene;
     j["scene_sha256"] = s.scene_sha256;
+    if (!s.contact_mesh_sha256.empty()) j["contact_mesh_sha256"] = s.contact_mesh_sha256;
     j["parameters"]["contact"] = contactParametersJson(s.contact);
   }
   if (!s.output_sha256.empty()) j["output_sha256"] = s.output_sha256;
@@ -56,6 +57,13 @@ void writeSidecarJson(std::ostream& out, const Sidecar& s, const SessionSummary&
 void setSceneSource(Sidecar& s, const ContactOptions& o, const ContactModel* contact) {
   s.contact = o;
   s.scene_sha256 = contact != nullptr ? contact->scene.sha256 : "";
+  s.contact_mesh_sha256.clear();
+  if (contact == nullptr) return;
+  for (const auto* shapes : {&contact->scene.obstacles, &contact->twin_shapes}) {
+    for (const CollisionShape& shape : *shapes) {
+      if (!shape.mesh_file.empty()) s.contact_mesh_sha256[shape.mesh_file] = shape.mesh_sha256;
+    }
+  }
 }
 
 Json contactParametersJson(const ContactOptions& o) {

@@ -28,6 +28,9 @@ struct Sidecar {
   /// "scene_sha256" and parameters.contact); scene_sha256 is of the scene file's bytes as loaded.
   ContactOptions contact;
   std::string scene_sha256;
+  /// The collision mesh files (scene's and twin's, resolved path -> sha256 of its bytes as
+  /// loaded), recorded as "contact_mesh_sha256" when there are any: they change results.
+  std::map<std::string, std::string> contact_mesh_sha256;
   std::map<std::string, std::string> settings;
   std::vector<std::string> outputs;
   /// sha256 of the trajectory CSV (`output`): the sidecar is the completion marker of a batch

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "../visual/mesh_file.hpp"
+#include "haptictwin/util/sha256.hpp"
 #include "haptictwin/errors.hpp"
 #include "haptictwin/io/number_text.hpp"
 #include "haptictwin/io/quote_input.hpp"
@@ -145,6 +146,11 @@ CollisionShape makeCollisionShape(const urdf::Collision& collision, const std::s
   const MeshUriResolution r = resolveMeshUri(m->filename, mesh_lookup);
   if (r.path.empty()) throw ModelError(meshNotFound(label, m->filename, r));
   shape.mesh_file = r.path;
+  try {
+    shape.mesh_sha256 = sha256HexOfFile(r.path);  // a mesh now changes results: sidecars say which
+  } catch (const std::exception& e) {
+    throw ModelError(label + ": " + uri + ": " + e.what());
+  }
   CollisionMesh read;
   const std::string why = readCollisionMeshFile(r.path, shape.size, read);
   if (!why.empty()) throw ModelError(label + ": " + uri + " (" + shownPath(r.path) + "): " + why);

@@ -138,6 +138,15 @@ std::string readVisualMeshFile(const std::string& path, const Eigen::Vector3d& s
   const Eigen::Vector3f inv_s(s.x() != 0 ? 1.0f / s.x() : 0.0f, s.y() != 0 ? 1.0f / s.y() : 0.0f,
                               s.z() != 0 ? 1.0f / s.z() : 0.0f);
   const bool mirrored = s.x() * s.y() * s.z() < 0.0f;
+  std::size_t faces = 0;  // bounded before anything is copied: a drawing must not exhaust memory
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    if (scene->mMeshes[m] != nullptr) faces += scene->mMeshes[m]->mNumFaces;
+  }
+  if (faces > kMaxVisualMeshTriangles) {
+    return "it has " + std::to_string(faces) + " faces, more than " +
+           std::to_string(kMaxVisualMeshTriangles) +
+           " (kMaxVisualMeshTriangles): decimate it for drawing";
+  }
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh* am = scene->mMeshes[m];
     if (am == nullptr || am->mVertices == nullptr) continue;

@@ -29,7 +29,9 @@ std::string joinTriedPaths(const std::vector<std::string>& tried);
 /// Reads `path` for drawing into `mesh` (appending): triangulated, identical vertices joined,
 /// normals generated where the file has none (smoothing up to 60 degrees), vertices scaled per
 /// axis by `scale` (-, a negative product mirrors and so flips the triangles). Returns "" on
-/// success, else why it failed ("assimp cannot read it: ...", "it has no triangles").
+/// success, else why it failed ("assimp cannot read it: ...", "it has no triangles", more than
+/// kMaxVisualMeshTriangles faces, counted before anything is copied).
+inline constexpr std::size_t kMaxVisualMeshTriangles = 2000000;
 std::string readVisualMeshFile(const std::string& path, const Eigen::Vector3d& scale,
                                VisualMesh& mesh);
 

@@ -35,7 +35,8 @@ struct CollisionShape {
   /// axis z of S as URDF; mesh: the URDF scale per axis times the model scale (non-zero; a
   /// negative product mirrors the mesh, its faces are then reversed). m (mesh: -).
   Eigen::Vector3d size = Eigen::Vector3d::Zero();
-  std::string mesh_file;  ///< kMesh: the resolved file (resolveMeshFile)
+  std::string mesh_file;    ///< kMesh: the resolved file (resolveMeshFile)
+  std::string mesh_sha256;  ///< kMesh: the sha256 of that file's bytes as loaded
   /// Twin: -1 the fixed base R, i the moving body C_i (the assignment of visual_model.hpp).
   /// Scene: always -1 (obstacles are fixed in R).
   int body = -1;
