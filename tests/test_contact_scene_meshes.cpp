@@ -43,18 +43,26 @@ constexpr double kObstacleTop_m = 0.05;  // every obstacle's highest point
 constexpr double kPush_N = 20.0;
 constexpr double kDt_s = 1e-3;
 
-// The twin settles under a Cartesian damping of 200 N s/m (the default 17 would take 20 s): the
-// contact's oscillation about rest decays with the damping at rest, Simbody's elastic-foundation
-// dissipation c F = 20 N s/m (k d (1 + c ddot) on every spring) with the Cartesian damping and
-// more from the joint, on the 30 kg artificial mass: time constant 2 m / b <= 60 / 220 = 0.27 s,
-// so 3 s leave e^-11 = 1.7e-5 of the first overshoot (at most the rest penetration: 0.1 mm on
-// the box, 2.5 mm on the sphere): 4e-8 m or less.
-constexpr double kCartesianDamping_Nspm = 200.0;
-constexpr int kSteps = 3000;
+// The twin settles under a Cartesian damping of 1400 N s/m (the default 17 would take 20 s), near
+// the critical damping of the sphere's rest (2 sqrt(K m) = 1.4e3 N s/m: K = 2 F / d = 1.6e4 N/m,
+// the foundation's F = k pi R d^2 at d = 2.5 mm, on the 30 kg artificial mass), so that the
+// twin comes to rest in 1 s instead of the several seconds an underdamped push would ring for
+// (this keeps the test at a few seconds). The push drives the tool in at no more than
+// F / b = 14 mm/s; at rest the slowest mode decays at b / 2m - sqrt((b / 2m)^2 - K / m) = 18 /s
+// on the sphere (b = 1400 + c F = 1420 N s/m), and at b / 2m = 24 /s on the box (K = k A =
+// 2e5 N/m, underdamped, rest 0.1 mm). In that mode the distance left to rest is the speed over
+// the rate, so the tests check the end speed against kSettledSpeed_mps = 18 /s * kSettled_m:
+// the tool is then within kSettled_m of its rest, which the assertions take as the settling
+// allowance. (Measured: 1.1e-8 m/s after 1 s on the sphere, 1e-8 m apart from 2 s.)
+constexpr double kCartesianDamping_Nspm = 1400.0;
+constexpr int kSteps = 1000;
 constexpr double kSettled_m = 1e-7;
-// The boxes' contact meshes are refined to 1 cm, not the default 5 mm, which keeps the test
-// short (a flat face is exact at any resolution); the sphere keeps the default.
-constexpr double kBoxResolution_m = 0.01;
+constexpr double kSettledSpeed_mps = 18.0 * kSettled_m;
+// The tool's contact mesh is refined to 1 cm, not the default 5 mm, which keeps the tests short:
+// the tool is a box, whose flat faces are exact at any resolution, and the obstacles are exact
+// (a Brick, a Sphere) or meshes whose own faces are refined to the same 1 cm (the STL sphere's
+// 6.5 mm edges are not split at all: its chordal deviation s below is the mesh file's).
+constexpr double kToolResolution_m = 0.01;
 
 struct Rest {
   double height_m = 0.0;  // of the tool's bottom face at the end
@@ -100,7 +108,7 @@ Rest pushOnto(const std::string& scene_file, int steps, double resolution) {
 }
 
 TEST(ContactSceneMeshes, BoxAsPrimitiveStlAndDaeRestAtTheSameHeight) {
-  const Rest prim = pushOnto("box_primitive.urdf", kSteps, kBoxResolution_m);
+  const Rest prim = pushOnto("box_primitive.urdf", kSteps, kToolResolution_m);
   // The brick is exact and the tool's 0.1 x 0.1 m bottom face lies wholly on its top: the
   // elastic foundation carries F = k A d, d = F / (k A) (0.1 mm at k = 2e7 N/m^3).
   const double k = ContactParameters{}.stiffness_Npm3;
@@ -109,28 +117,28 @@ TEST(ContactSceneMeshes, BoxAsPrimitiveStlAndDaeRestAtTheSameHeight) {
   EXPECT_NEAR(prim.report.normal_force_N, kPush_N, kPush_N * 1e-3);
   EXPECT_NEAR(prim.height_m, kObstacleTop_m - d, kSettled_m);
   EXPECT_NEAR(prim.report.max_penetration_m, d, kSettled_m);
-  EXPECT_LT(prim.speed_mps, 1e-4);
+  EXPECT_LT(prim.speed_mps, kSettledSpeed_mps);
   // A flat-faced box mesh is the same surface as the brick: its faces lie on the box's planes
   // (the refinement splits edges within them), and the springs live on the tool's faces, each
   // pushed by the obstacle's exact nearest point (docs/contact.md, "Mesh obstacles"), the same
   // point as the brick's under the tool. So nothing but the settling separates the rest heights.
   const double mesh_bound = 2 * kSettled_m;
   for (const char* file : {"box_stl.urdf", "box_dae.urdf"}) {
-    const Rest mesh = pushOnto(file, kSteps, kBoxResolution_m);
+    const Rest mesh = pushOnto(file, kSteps, kToolResolution_m);
     ASSERT_EQ(mesh.scene.obstacles.size(), 1u) << file;
     EXPECT_EQ(mesh.scene.obstacles[0].kind, ShapeKind::kMesh) << file;
     EXPECT_GT(mesh.report.count, 0) << file;
     EXPECT_NEAR(mesh.report.normal_force_N, kPush_N, kPush_N * 1e-3) << file;
     EXPECT_NEAR(mesh.height_m, prim.height_m, mesh_bound) << file;
+    EXPECT_LT(mesh.speed_mps, kSettledSpeed_mps) << file;
     std::printf("%s: rest %.9f m, primitive %.9f m (bound %.3g m)\n", file, mesh.height_m,
                 prim.height_m, mesh_bound);
   }
 }
 
 TEST(ContactSceneMeshes, SphereAsPrimitiveAndStlRestWithinTheMeshesDeviation) {
-  const Rest prim =
-      pushOnto("sphere_primitive.urdf", kSteps, ContactParameters{}.mesh_resolution_m);
-  const Rest mesh = pushOnto("sphere_stl.urdf", kSteps, ContactParameters{}.mesh_resolution_m);
+  const Rest prim = pushOnto("sphere_primitive.urdf", kSteps, kToolResolution_m);
+  const Rest mesh = pushOnto("sphere_stl.urdf", kSteps, kToolResolution_m);
   ASSERT_EQ(mesh.scene.obstacles.size(), 1u);
   // Every vertex of the mesh lies on the sphere (radius R about its centre c) and every face is
   // a plane chord inside it, so the mesh surface lies between R - s and R from c, with s the
@@ -156,6 +164,7 @@ TEST(ContactSceneMeshes, SphereAsPrimitiveAndStlRestWithinTheMeshesDeviation) {
   // tilted from the vertical by at most the patch's edge angle theta, cos theta = (R - d) / R,
   // so the sum is between the push and the push / cos theta.
   for (const Rest* r : {&prim, &mesh}) {
+    EXPECT_LT(r->speed_mps, kSettledSpeed_mps);
     const double d = kObstacleTop_m - r->height_m;
     EXPECT_GE(r->report.normal_force_N, kPush_N * (1 - 1e-3));
     EXPECT_LE(r->report.normal_force_N, kPush_N * R / (R - d));
