@@ -117,8 +117,14 @@ if(HAPTICTWIN_BUILD_APPS)
       GTest::gtest_main)
     target_compile_options(${name} PRIVATE ${HAPTICTWIN_WARNINGS})
     target_compile_definitions(${name} PRIVATE HAPTICTWIN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+    if(NOT name STREQUAL "test_contact_scenario")
+      gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+    endif()
   endforeach()
+  # The table session (about 10 s of CPU) is the fixture of all of test_contact_scenario's tests:
+  # one process runs it once for all of them, where one ctest test per gtest test ran it 7 times.
+  add_test(NAME TableSession COMMAND test_contact_scenario)
+  set_tests_properties(TableSession PROPERTIES TIMEOUT 600)
   # The session loop's allocation count is checked with the process's allocation counter.
   target_link_libraries(test_session_loop PRIVATE haptictwin_alloc_counter)
   # The option-table test checks haptictwin-device-sim's options too.
