@@ -32,7 +32,7 @@ import threading
 import time
 import urllib.request
 
-DOCUMENTS = ["README.md", "docs/batch.md", "docs/experiments.md", "docs/node.md",
+DOCUMENTS = ["README.md", "docs/batch.md", "docs/contact.md", "docs/experiments.md", "docs/node.md",
              "docs/program.md", "docs/ros2.md", "docs/visual.md"]
 TIMEOUT_S = 300      # one command; the whole test takes about 3 minutes on 2 busy cores
 BACKGROUND_EXIT_S = 30  # a background device process (--exit-on-stop) after its node stopped
