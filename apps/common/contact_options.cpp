@@ -17,18 +17,25 @@ const OptionTable<ContactParameters>& contactParameterTable() {
       numberEntry<P>("contact-stiffness", HT_MEMBER(P, stiffness_Npm3), "N/m^3",
                      "elastic-foundation stiffness: contact pressure per metre of penetration"),
       numberEntry<P>("contact-dissipation", HT_MEMBER(P, dissipation_spm), "s/m",
-                     "Hunt-Crossley dissipation c: pressure k d (1 + 1.5 c ddot)"),
+                     "Hunt-Crossley dissipation c: a face of area a pressed in by d pushes with "
+                     "penetration rate in m/s"),
       numberEntry<P>("contact-mu-static", HT_MEMBER(P, mu_static), kDimensionless,
                      "static Coulomb friction coefficient (dimensionless)"),
       numberEntry<P>("contact-mu-dynamic", HT_MEMBER(P, mu_dynamic), kDimensionless,
                      "dynamic (sliding) Coulomb friction coefficient (dimensionless), at most "
                      "--contact-mu-static"),
-      numberEntry<P>("contact-mu-viscous", HT_MEMBER(P, mu_viscous_spm), "s/m",
-                     "viscous friction coefficient, per normal force"),
-      numberEntry<P>("contact-transition-velocity", HT_MEMBER(P, transition_velocity_mps), "m/s",
-                     "slip speed below which friction grows linearly to mu-static"),
-      numberEntry<P>("contact-mesh-resolution", HT_MEMBER(P, mesh_resolution_m), "m",
-                     "longest triangle edge of the contact meshes, before the model scale"),
+      numberEntry<P>(
+          "contact-mu-viscous", HT_MEMBER(P, mu_viscous_spm), "s/m",
+          "viscous friction coefficient: friction mu-viscous v per unit normal force at slip "
+          "speed v, added to the Coulomb friction"),
+      numberEntry<P>(
+          "contact-transition-velocity", HT_MEMBER(P, transition_velocity_mps), "m/s",
+          "slip speed at which friction reaches mu-static (Simbody's regularised Coulomb law: "
+          "rising smoothly from 0 below it, falling to mu-dynamic by 3 times it)"),
+      numberEntry<P>(
+          "contact-mesh-resolution", HT_MEMBER(P, mesh_resolution_m), "m",
+          "longest triangle edge of the contact meshes: the twin's times the model scale, the "
+          "scene's as given (the scene is not scaled)"),
       flagEntry<P>("self-collision", HT_MEMBER(P, self_collision),
                    "contact between the twin's own bodies two or more joints apart (needs no "
                    "--scene)"),
