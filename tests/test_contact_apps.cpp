@@ -128,6 +128,32 @@ TEST_F(ContactApps, ContactOptionWithoutASceneIsRefusedNamingIt) {
   EXPECT_EQ(self.err.find("needs --scene"), std::string::npos) << self.err;
 }
 
+// Given is what counts, not the value: a contact option typed with its default value (2e7 is
+// ContactParameters' stiffness) is refused without a scene like any other, on the command line
+// and as a manifest key; without it (nothing given) the same run and job are accepted.
+TEST_F(ContactApps, ContactOptionGivenWithItsDefaultWithoutASceneIsRefused) {
+  const std::string k = shortestText(ContactParameters{}.stiffness_Npm3);
+  const Ran r = run({"--contact-stiffness", k, "--duration", "0.01", "-o", "a.csv"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--contact-stiffness needs --scene FILE"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(path("a.csv")));
+  const Ran free = run({"--duration", "0.01", "-o", "b.csv", "--plot", "false"});
+  EXPECT_EQ(free.exit_code, 0) << free.err;
+  test::writeTinyLog(path("log.csv"));
+  test::writeText(path("jobs.ini"),
+                  "[a]\nmodel = panda\ninput = log.csv\noutput = out/a.csv\n"
+                  "contact-stiffness = " +
+                      k +
+                      "\n\n[b]\nmodel = panda\n"
+                      "input = log.csv\noutput = out/b.csv\n");
+  const Ran b = batch({"--manifest", "jobs.ini"});
+  EXPECT_NE(b.exit_code, 0) << b.out;
+  EXPECT_NE((b.err + b.out).find("contact-stiffness needs scene FILE"), std::string::npos)
+      << b.err << b.out;
+  EXPECT_FALSE(fs::exists(path("out/a.csv")));
+  EXPECT_TRUE(fs::exists(path("out/b.csv"))) << b.err << b.out;
+}
+
 TEST_F(ContactApps, ReferenceEngineWithASceneIsRefused) {
   const Ran r =
       run({"--scene", "table.urdf", "--engine", "reference", "--duration", "0.01", "-o", "a.csv"});

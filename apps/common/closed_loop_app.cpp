@@ -124,6 +124,7 @@ bool parseScenario(int argc, const char* const* argv, const std::string& config_
                        config_text, vm, out, &origins, config_source)) {
     return false;
   }
+  markGivenContactOptions(vm, s.twin.contact);
   checkOptions([&] {
     checkControlPeriod(s.dt_s, s.twin.params.max_dt_s, "--dt");
     countSteps(s.duration_s, s.dt_s, "--duration");  // refused here, before any session

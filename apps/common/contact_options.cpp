@@ -1,5 +1,6 @@
 #include "contact_options.hpp"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "haptictwin/contact/scene.hpp"
@@ -56,26 +57,32 @@ const OptionTable<ContactOptions>& contactOptionTable() {
                            "the twin's links that collide, comma separated; default: every link "
                            "with <collision> geometry"),
     };
-    return concat(files, project(contactParameterTable(), &C::params));
+    OptionTable<C> all = concat(files, project(contactParameterTable(), &C::params));
+    for (OptionEntry<C>& e : all) {  // each setter records that its key was given
+      e.set = [set = e.set, key = e.key](C& o, const std::string& text) {
+        set(o, text);
+        if (std::find(o.given.begin(), o.given.end(), key) == o.given.end()) {
+          o.given.push_back(key);
+        }
+      };
+    }
+    return all;
   }();
   return table;
 }
 
-std::vector<std::string> changedContactKeys(const ContactOptions& o) {
-  static const ContactOptions kDefaults;
-  std::vector<std::string> keys;
+void markGivenContactOptions(const boost::program_options::variables_map& vm, ContactOptions& o) {
+  o.given.clear();
   for (const OptionEntry<ContactOptions>& e : contactOptionTable()) {
-    if (e.get(o) != e.get(kDefaults)) keys.push_back(e.key);
+    if (vm.count(e.key) != 0 && !vm[e.key].defaulted()) o.given.push_back(e.key);
   }
-  return keys;
 }
 
 void checkContactOptions(const ContactOptions& o, const std::string& prefix) {
   if (!o.enabled()) {
-    const std::vector<std::string> set = changedContactKeys(o);
-    if (!set.empty()) {
-      throw ParameterError(prefix + set.front() + " needs " + prefix + "scene FILE (or " + prefix +
-                           "self-collision): without either the twin touches nothing");
+    if (!o.given.empty()) {  // given, whatever the value: typed with its default value too
+      throw ParameterError(prefix + o.given.front() + " needs " + prefix + "scene FILE (or " +
+                           prefix + "self-collision): without either the twin touches nothing");
     }
     return;
   }

@@ -21,6 +21,12 @@ struct ContactOptions {
   std::string links;
   /// --contact-stiffness ... --contact-mesh-resolution, --self-collision.
   ContactParameters params;
+  /// The keys of contactOptionTable() the user gave (on the command line, in a --config file or
+  /// a scenario, as a manifest key), in the order given, each once, whatever their value: a
+  /// contact option typed with its default value is given too. Recorded by the table's setters
+  /// (a manifest key); on a command line markGivenContactOptions() replaces it from the
+  /// variables_map, since Boost also sets the defaulted values.
+  std::vector<std::string> given;
 
   /// Whether the twin gets a ContactModel: a scene, or self-collision.
   bool enabled() const { return !scene.empty() || params.self_collision; }
@@ -32,13 +38,15 @@ struct ContactOptions {
 /// --self-collision. Defaults are ContactParameters' own.
 const OptionTable<ContactOptions>& contactOptionTable();
 
-/// The keys of contactOptionTable() whose value in `o` is not its default, in table order.
-std::vector<std::string> changedContactKeys(const ContactOptions& o);
+/// o.given = the keys of contactOptionTable() that `vm` holds and not as their default (typed
+/// on the command line, or in a config file or scenario), in table order. Every tool that builds
+/// a twin from its command line calls it after parseAppOptions().
+void markGivenContactOptions(const boost::program_options::variables_map& vm, ContactOptions& o);
 
 /// Throws ParameterError "--contact-stiffness needs --scene FILE (or --self-collision): without
-/// one there is no contact" for the first contact option set without a scene and without
-/// self-collision (`prefix` "--" on a command line, "" for a manifest's keys), and validates the
-/// parameters naming the options.
+/// either the twin touches nothing" for the first contact option given (o.given, whatever its
+/// value) without a scene and without self-collision (`prefix` "--" on a command line, "" for a
+/// manifest's keys), and validates the parameters naming the options.
 void checkContactOptions(const ContactOptions& o, const std::string& prefix = "--");
 
 /// "a,b c" -> {"a", "b", "c"}.

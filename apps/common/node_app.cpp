@@ -209,6 +209,7 @@ bool parseNodeOptions(int argc, const char* const* argv, NodeOptions& o, std::os
                        "", "", vm, out)) {
     return false;
   }
+  markGivenContactOptions(vm, o.twin.contact);
   // Each option given, as its table reads it back (one formatter of option values).
   const OptionTable<NodeOptions>& table = nodeOptionTable();
   for (const auto& given : vm) {

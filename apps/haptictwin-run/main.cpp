@@ -38,6 +38,7 @@ int run(int argc, char** argv) {
                             "", "", vm, std::cout)) {
     return 0;
   }
+  app::markGivenContactOptions(vm, r.twin.contact);
 
   // Refused here, before any output is staged.
   ScriptedWrench script;
