@@ -113,7 +113,10 @@ void Twin::checkTimeStep(double dt_s, const ParameterNamer& name) const {
         << params_.max_force_N << " N): use " << named("dt") << " "
         << typeable(b.stable_dt_s, false) << " s or less, or "
         << (field == "transition_velocity_mps" ? "raise " : "lower ")
-        << contactOptionOf(b.limiting_contact) << " (now " << value << ")";
+        // As the damping below: named by the caller's namer (an app's option, "--contact-..." on
+        // a command line, "contact-..." for a manifest key), by its option without one.
+        << (name ? named(field) : std::string(contactOptionOf(b.limiting_contact))) << " (now "
+        << value << ")";
   } else {
     const std::string damping = b.limiting_damping;
     const double damping_value = damping == "d_cart_p_Nspm"          ? params_.d_cart_p_Nspm

@@ -154,6 +154,22 @@ TEST_F(ContactApps, ContactOptionGivenWithItsDefaultWithoutASceneIsRefused) {
   EXPECT_TRUE(fs::exists(path("out/b.csv"))) << b.err << b.out;
 }
 
+// The contact's dt refusal names the option as the user gives it: "--contact-..." on the command
+// line, the manifest's key "contact-..." in a batch job (as the damping's refusal does).
+TEST_F(ContactApps, ContactTimeStepRefusalNamesTheManifestKey) {
+  const Ran r = run({"--scene", "table.urdf", "--duration", "0.01", "-o", "a.csv"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("raise --contact-transition-velocity (now"), std::string::npos) << r.err;
+  test::writeTinyLog(path("log.csv"));
+  test::writeText(path("jobs.ini"),
+                  "[a]\nmodel = panda\nscene = table.urdf\ninput = log.csv\noutput = out/a.csv\n");
+  const Ran b = batch({"--manifest", "jobs.ini"});
+  const std::string said = b.err + b.out;
+  EXPECT_NE(b.exit_code, 0) << said;
+  EXPECT_NE(said.find("raise contact-transition-velocity (now"), std::string::npos) << said;
+  EXPECT_EQ(said.find("--contact-"), std::string::npos) << said;
+}
+
 TEST_F(ContactApps, ReferenceEngineWithASceneIsRefused) {
   const Ran r =
       run({"--scene", "table.urdf", "--engine", "reference", "--duration", "0.01", "-o", "a.csv"});

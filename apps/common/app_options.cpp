@@ -191,12 +191,14 @@ BuiltTwin makeTwin(const TwinOptions& o, double dt_s, const std::string& dt_what
     // Beyond the stable step every step would be refused: say which options to change, as the
     // user types them (--I-main on the command line, I-main in a manifest).
     const ParameterNamer option = optionNamer(twinParameterTable());
+    const ParameterNamer contact_option = optionNamer(contactOptionTable());
     twin.checkTimeStep(dt_s, [&](const std::string& field) {
       if (field == "dt") {  // "--dt", "dt" (a manifest), or the period of "--rate"
         const bool is_dt = dt_what.size() >= 2 && dt_what.compare(dt_what.size() - 2, 2, "dt") == 0;
         return is_dt ? dt_what : "dt (1 / " + dt_what + ")";
       }
-      const std::string named = option(field);
+      std::string named = option(field);
+      if (named == field) named = contact_option(field);  // a contact parameter's field
       return named.compare(0, 2, "--") == 0 ? option_prefix + named.substr(2) : named;
     });
   } catch (const ParameterError& e) {
