@@ -14,6 +14,7 @@
 // Saves a screenshot of the contact (the whole page), prints one line, exits 0, or 1 naming the failed check.
 // Browser: $CHROMIUM, default /usr/bin/chromium.
 
+import { pixelStats } from './pixel-stats.mjs';
 import fs from 'node:fs';
 import path from 'node:path';
 import { chromium } from 'playwright-core';
@@ -29,43 +30,6 @@ const TIMEOUT_MS = 30000;
 class CheckFailed extends Error {}
 function check(cond, name, detail) {
   if (!cond) throw new CheckFailed(`${name}: ${detail}`);
-}
-
-// Pixels of a PNG that differ from another PNG, and magenta ones (r, b > 150, g < 90: the
-// contact tint lit from any side; the Panda's white and grey, the wood and the grey fixture
-// and the dark background are all far from it).
-async function pixels(page, pngA, pngB) {
-  return page.evaluate(
-    async ({ a, b }) => {
-      const load = (src) =>
-        new Promise((res, rej) => {
-          const img = new Image();
-          img.onload = () => res(img);
-          img.onerror = () => rej(new Error('cannot decode screenshot'));
-          img.src = src;
-        });
-      const data = (img) => {
-        const c = document.createElement('canvas');
-        c.width = img.width;
-        c.height = img.height;
-        const g = c.getContext('2d');
-        g.drawImage(img, 0, 0);
-        return g.getImageData(0, 0, c.width, c.height).data;
-      };
-      const A = data(await load(a));
-      const B = b ? data(await load(b)) : null;
-      let diff = 0, magenta = 0;
-      for (let i = 0; i < A.length; i += 4) {
-        if (A[i] > 150 && A[i + 2] > 150 && A[i + 1] < 90) magenta++;
-        if (B) {
-          const e = Math.abs(A[i] - B[i]) + Math.abs(A[i + 1] - B[i + 1]) + Math.abs(A[i + 2] - B[i + 2]);
-          if (e > 24) diff++;
-        }
-      }
-      return { n: A.length / 4, diff, magenta };
-    },
-    { a: pngA, b: pngB },
-  );
 }
 
 async function main() {
@@ -138,7 +102,7 @@ async function main() {
     await twoFrames();
     const shotNoScene = await canvas.screenshot();
     await page.evaluate(() => window.__haptictwin.setSceneVisible(true));
-    const pxOn = await pixels(page, dataUrl(shotOn), dataUrl(shotNoScene));
+    const pxOn = await pixelStats(page, dataUrl(shotOn), dataUrl(shotNoScene));
     check(pxOn.diff / pxOn.n > 0.005, 'scene drawn',
       `hiding the scene changed only ${pxOn.diff} of ${pxOn.n} pixels`);
     const still = await page.evaluate(() => window.__haptictwin.lastState.bodies_in_contact);
@@ -158,7 +122,7 @@ async function main() {
       check(JSON.stringify(off.color[k]) === JSON.stringify(off.ownColor[k]), 'tint restored',
         `body ${k}: colour ${JSON.stringify(off.color[k])}, its own ${JSON.stringify(off.ownColor[k])}`);
     });
-    const pxOff = await pixels(page, dataUrl(shotOff), null);
+    const pxOff = await pixelStats(page, dataUrl(shotOff), null);
     const stillOff = await page.evaluate(() => window.__haptictwin.lastState.bodies_in_contact);
     check(stillOff === offBits, 'test timing', `the contact changed during the screenshot: a longer --period`);
     check(pxOff.magenta < 0.1 * pxOn.magenta, 'tint restored',

@@ -12,6 +12,7 @@
 // the failed check named otherwise.
 // Browser: $CHROMIUM, default /usr/bin/chromium (Debian's package).
 
+import { pixelStats } from './pixel-stats.mjs';
 import fs from 'node:fs';
 import path from 'node:path';
 import { chromium } from 'playwright-core';
@@ -42,46 +43,6 @@ class CheckFailed extends Error {
 }
 function check(cond, name, detail) {
   if (!cond) throw new CheckFailed(name, detail);
-}
-
-// Counts pixels of a PNG (a data URL) that differ from a colour, and the
-// pixels that differ between two PNGs. Runs inside the page (no PNG decoder
-// needed in node).
-async function pixelStats(page, pngA, pngB, bg) {
-  return page.evaluate(
-    async ({ a, b, bg }) => {
-      const load = (src) =>
-        new Promise((res, rej) => {
-          const img = new Image();
-          img.onload = () => res(img);
-          img.onerror = () => rej(new Error('cannot decode screenshot'));
-          img.src = src;
-        });
-      const pixels = (img) => {
-        const c = document.createElement('canvas');
-        c.width = img.width;
-        c.height = img.height;
-        const g = c.getContext('2d');
-        g.drawImage(img, 0, 0);
-        return g.getImageData(0, 0, c.width, c.height).data;
-      };
-      const A = pixels(await load(a));
-      const B = b ? pixels(await load(b)) : null;
-      const bgRGB = [(bg >> 16) & 255, (bg >> 8) & 255, bg & 255];
-      let notBg = 0, diff = 0;
-      const n = A.length / 4;
-      for (let i = 0; i < A.length; i += 4) {
-        const d = Math.abs(A[i] - bgRGB[0]) + Math.abs(A[i + 1] - bgRGB[1]) + Math.abs(A[i + 2] - bgRGB[2]);
-        if (d > 24) notBg++;
-        if (B && B.length === A.length) {
-          const e = Math.abs(A[i] - B[i]) + Math.abs(A[i + 1] - B[i + 1]) + Math.abs(A[i + 2] - B[i + 2]);
-          if (e > 24) diff++;
-        }
-      }
-      return { n, notBg, diff };
-    },
-    { a: pngA, b: pngB, bg },
-  );
 }
 
 async function main() {
