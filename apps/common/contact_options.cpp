@@ -1,7 +1,6 @@
 #include "contact_options.hpp"
 
 #include <algorithm>
-
 #include <filesystem>
 
 #include "haptictwin/contact/scene.hpp"
@@ -20,19 +19,24 @@ const OptionTable<ContactParameters>& contactParameterTable() {
       numberEntry<P>("contact-stiffness", HT_MEMBER(P, stiffness_Npm3), "N/m^3",
                      "elastic-foundation stiffness: contact pressure per metre of penetration"),
       numberEntry<P>("contact-dissipation", HT_MEMBER(P, dissipation_spm), "s/m",
-                     "Hunt-Crossley dissipation c: pressure k d (1 + 1.5 c ddot)"),
+                     "Hunt-Crossley dissipation c: a face of area a pressed in by d pushes with "
+                     "k a d (1 + c ddot), ddot the penetration rate in m/s"),
       numberEntry<P>("contact-mu-static", HT_MEMBER(P, mu_static), kDimensionless,
                      "static Coulomb friction coefficient (dimensionless)"),
       numberEntry<P>("contact-mu-dynamic", HT_MEMBER(P, mu_dynamic), kDimensionless,
                      "dynamic (sliding) Coulomb friction coefficient (dimensionless), at most "
                      "--contact-mu-static"),
-      numberEntry<P>("contact-mu-viscous", HT_MEMBER(P, mu_viscous_spm), "s/m",
-                     "viscous friction coefficient, per normal force"),
-      numberEntry<P>("contact-transition-velocity", HT_MEMBER(P, transition_velocity_mps), "m/s",
-                     "slip speed below which friction grows linearly to mu-static"),
+      numberEntry<P>(
+          "contact-mu-viscous", HT_MEMBER(P, mu_viscous_spm), "s/m",
+          "viscous friction coefficient: friction mu-viscous v per unit normal force at slip "
+          "speed v, added to the Coulomb friction"),
+      numberEntry<P>(
+          "contact-transition-velocity", HT_MEMBER(P, transition_velocity_mps), "m/s",
+          "slip speed at which friction reaches mu-static (Simbody's regularised Coulomb law: "
+          "rising smoothly from 0 below it, falling to mu-dynamic by 3 times it)"),
       numberEntry<P>("contact-mesh-resolution", HT_MEMBER(P, mesh_resolution_m), "m",
-                     "longest triangle edge of the contact meshes, in R: the scene's and the scaled "
-                     "twin's"),
+                     "longest triangle edge of the contact meshes, in R: the scene's and the "
+                     "scaled twin's"),
       flagEntry<P>("self-collision", HT_MEMBER(P, self_collision),
                    "contact between the twin's own bodies two or more joints apart (needs no "
                    "--scene)"),
@@ -53,26 +57,32 @@ const OptionTable<ContactOptions>& contactOptionTable() {
                            "the twin's links that collide, comma separated; default: every link "
                            "with <collision> geometry"),
     };
-    return concat(files, project(contactParameterTable(), &C::params));
+    OptionTable<C> all = concat(files, project(contactParameterTable(), &C::params));
+    for (OptionEntry<C>& e : all) {  // each setter records that its key was given
+      e.set = [set = e.set, key = e.key](C& o, const std::string& text) {
+        set(o, text);
+        if (std::find(o.given.begin(), o.given.end(), key) == o.given.end()) {
+          o.given.push_back(key);
+        }
+      };
+    }
+    return all;
   }();
   return table;
 }
 
-std::vector<std::string> changedContactKeys(const ContactOptions& o) {
-  static const ContactOptions kDefaults;
-  std::vector<std::string> keys;
+void markGivenContactOptions(const boost::program_options::variables_map& vm, ContactOptions& o) {
+  o.given.clear();
   for (const OptionEntry<ContactOptions>& e : contactOptionTable()) {
-    if (e.get(o) != e.get(kDefaults)) keys.push_back(e.key);
+    if (vm.count(e.key) != 0 && !vm[e.key].defaulted()) o.given.push_back(e.key);
   }
-  return keys;
 }
 
 void checkContactOptions(const ContactOptions& o, const std::string& prefix) {
   if (!o.enabled()) {
-    const std::vector<std::string> set = changedContactKeys(o);
-    if (!set.empty()) {
-      throw ParameterError(prefix + set.front() + " needs " + prefix + "scene FILE (or " + prefix +
-                           "self-collision): without either the twin touches nothing");
+    if (!o.given.empty()) {  // given, whatever the value: typed with its default value too
+      throw ParameterError(prefix + o.given.front() + " needs " + prefix + "scene FILE (or " +
+                           prefix + "self-collision): without either the twin touches nothing");
     }
     return;
   }
