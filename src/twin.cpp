@@ -109,9 +109,12 @@ void Twin::checkTimeStep(double dt_s, const ParameterNamer& name) const {
     msg << " exceeds the stable time step " << b.stable_dt_s << " s of the twin of '"
         << model_->getRobotName() << "' in contact (link of joint '"
         << model_->getJoint(b.limiting_joint).name << "', effective mass "
-        << b.contact_effective_mass_kg << " kg, against " << named("max_force_N") << " = "
-        << params_.max_force_N << " N): use " << named("dt") << " "
-        << typeable(b.stable_dt_s, false) << " s or less, or "
+        << b.contact_effective_mass_kg << " kg";
+    // The stiffness' bound holds at any force; the uncapped terms are taken at max_force_N.
+    if (field != "stiffness_Npm3") {
+      msg << ", against " << named("max_force_N") << " = " << params_.max_force_N << " N";
+    }
+    msg << "): use " << named("dt") << " " << typeable(b.stable_dt_s, false) << " s or less, or "
         << (field == "transition_velocity_mps" ? "raise " : "lower ")
         // As the damping below: named by the caller's namer (an app's option, "--contact-..." on
         // a command line, "contact-..." for a manifest key), by its option without one.

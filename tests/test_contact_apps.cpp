@@ -184,16 +184,19 @@ TEST_F(ContactApps, ContactOptionGivenWithItsDefaultWithoutASceneIsRefused) {
 // The contact's dt refusal names the option as the user gives it: "--contact-..." on the command
 // line, the manifest's key "contact-..." in a batch job (as the damping's refusal does).
 TEST_F(ContactApps, ContactTimeStepRefusalNamesTheManifestKey) {
-  const Ran r = run({"--scene", "table.urdf", "--duration", "0.01", "-o", "a.csv"});
+  // 1e10 N/m^3: the stiffness' bound (the only one of the defaults' contact) falls below 1 ms.
+  const Ran r = run({"--scene", "table.urdf", "--contact-stiffness", "1e10", "--duration", "0.01",
+                     "-o", "a.csv"});
   EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_NE(r.err.find("raise --contact-transition-velocity (now"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("lower --contact-stiffness (now 1e+10)"), std::string::npos) << r.err;
   test::writeTinyLog(path("log.csv"));
   test::writeText(path("jobs.ini"),
-                  "[a]\nmodel = panda\nscene = table.urdf\ninput = log.csv\noutput = out/a.csv\n");
+                  "[a]\nmodel = panda\nscene = table.urdf\ncontact-stiffness = 1e10\n"
+                  "input = log.csv\noutput = out/a.csv\n");
   const Ran b = batch({"--manifest", "jobs.ini"});
   const std::string said = b.err + b.out;
   EXPECT_NE(b.exit_code, 0) << said;
-  EXPECT_NE(said.find("raise contact-transition-velocity (now"), std::string::npos) << said;
+  EXPECT_NE(said.find("lower contact-stiffness (now 1e+10)"), std::string::npos) << said;
   EXPECT_EQ(said.find("--contact-"), std::string::npos) << said;
 }
 

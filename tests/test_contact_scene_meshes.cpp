@@ -78,6 +78,7 @@ Rest pushOnto(const std::string& scene_file, int steps, double resolution) {
       std::make_shared<const RobotModel>(loadRobotModelFromString(kSliderUrdf, "slider.urdf"));
   auto contact = std::make_shared<ContactModel>();
   contact->params.mesh_resolution_m = resolution;
+  contact->params.dissipation_spm = 1.0;  // s/m: the settling derivation above takes c F = 20 N s/m
   const double resolution_m = resolution * model->getScale();
   contact->twin_shapes =
       loadTwinCollision(*model, kSliderUrdf, "slider.urdf", {}, resolution_m, VisualOptions{});

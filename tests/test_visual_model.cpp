@@ -770,5 +770,13 @@ TEST(GltfExport, EmptyModelExportsBodyNodes) {
   EXPECT_THROW(exportGlb(empty), std::runtime_error);
 }
 
+// A URDF (or scene) given by a bare file name has its meshes beside it in the working
+// directory: an empty urdf_dir would skip that directory and look only in the search path.
+TEST(VisualModel, UrdfDirOfABareFileNameIsTheWorkingDirectory) {
+  EXPECT_EQ(urdfDirOf("cell.urdf"), ".");
+  EXPECT_EQ(urdfDirOf("cells/cell.urdf"), "cells");
+  EXPECT_EQ(urdfDirOf("/abs/cell.urdf"), "/abs");
+}
+
 }  // namespace
 }  // namespace haptictwin

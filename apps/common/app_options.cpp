@@ -1,7 +1,6 @@
 #include "app_options.hpp"
 
 #include <cmath>
-#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -173,7 +172,7 @@ BuiltTwin makeTwin(const TwinOptions& o, double dt_s, const std::string& dt_what
   if (o.contact.enabled()) {
     VisualOptions model_meshes;
     if (!o.model.urdf.empty()) {
-      model_meshes.urdf_dir = std::filesystem::path(o.model.urdf).parent_path().string();
+      model_meshes.urdf_dir = urdfDirOf(o.model.urdf);
     }
     model_meshes.search_path = defaultMeshSearchPath();
     const std::string source = o.model.urdf.empty() ? "builtin:" + o.model.builtin : o.model.urdf;

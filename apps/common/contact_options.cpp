@@ -1,7 +1,6 @@
 #include "contact_options.hpp"
 
 #include <algorithm>
-#include <filesystem>
 
 #include "haptictwin/contact/scene.hpp"
 #include "haptictwin/contact/twin_collision.hpp"
@@ -99,7 +98,7 @@ std::vector<std::string> contactLinkList(const std::string& text) {
 
 Scene loadContactScene(const ContactOptions& o) {
   VisualOptions scene_meshes;
-  scene_meshes.urdf_dir = std::filesystem::path(o.scene).parent_path().string();
+  scene_meshes.urdf_dir = urdfDirOf(o.scene);
   scene_meshes.search_path = defaultMeshSearchPath();
   return loadScene(o.scene, o.params.mesh_resolution_m, scene_meshes);
 }

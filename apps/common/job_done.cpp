@@ -19,9 +19,10 @@ namespace fs = std::filesystem;
 
 /// The sidecar keys that are not what the job computes, or are checked against the files
 /// (hashes, outputs): a moved line or a renamed job (defined_at, job) runs nothing again.
-const char* const kNotCompared[] = {
-    "job",          "defined_at",   "settings", "outputs",     "output_sha256", "waypoints_sha256",
-    "input_sha256", "model_sha256", "summary",  "scene_sha256", "contact_mesh_sha256"};
+const char* const kNotCompared[] = {"job",          "defined_at",         "settings",
+                                    "outputs",      "output_sha256",      "waypoints_sha256",
+                                    "input_sha256", "model_sha256",       "summary",
+                                    "scene_sha256", "contact_mesh_sha256"};
 
 // A string member, "" when absent or not a string.
 std::string textOf(const Json& object, const char* key) {

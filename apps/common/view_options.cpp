@@ -1,6 +1,5 @@
 #include "view_options.hpp"
 
-#include <filesystem>
 #include <sstream>
 #include <thread>
 
@@ -52,7 +51,7 @@ void addViewOptions(po::options_description& desc, ViewOptions& v) {
 
 VisualOptions meshLookup(const ModelOptions& mo, const ViewOptions& v) {
   VisualOptions vo;
-  if (!mo.urdf.empty()) vo.urdf_dir = std::filesystem::path(mo.urdf).parent_path().string();
+  if (!mo.urdf.empty()) vo.urdf_dir = urdfDirOf(mo.urdf);
   std::stringstream extra(v.mesh_path);
   for (std::string dir; std::getline(extra, dir, ':');) {
     if (!dir.empty()) vo.search_path.push_back(dir);

@@ -7,10 +7,10 @@
 #include <stdexcept>
 
 #include "../visual/mesh_file.hpp"
-#include "haptictwin/util/sha256.hpp"
 #include "haptictwin/errors.hpp"
 #include "haptictwin/io/number_text.hpp"
 #include "haptictwin/io/quote_input.hpp"
+#include "haptictwin/util/sha256.hpp"
 #include "urdf_parse.hpp"
 
 namespace haptictwin::detail {

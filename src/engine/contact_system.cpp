@@ -219,12 +219,23 @@ class TwinObstacleTracker final : public SimTK::ContactTracker {
     const ContactGeometry& obstacle = obstacle1 ? surface1 : surface2;
     const Transform& X_GT = obstacle1 ? X_GS2 : X_GS1;
     const Transform& X_GO = obstacle1 ? X_GS1 : X_GS2;
+    const Transform X_OT = ~X_GO * X_GT;  // the twin mesh in the obstacle's frame
+    const Transform X_S1S2 = obstacle1 ? X_OT : ~X_OT;
+    // Simbody's broad phase compares bounding spheres, which for a table or a fence hold most of
+    // the arm: the twin mesh's sphere against the obstacle's box rejects those pairs before any
+    // box is transformed (about half of the untouched cell's tracking cost).
+    const SimTK::OrientedBoundingBox box_O = boundsOf(obstacle);
+    Vec3 centre_T;
+    Real radius = 0;
+    twin.getBoundingSphere(centre_T, radius);
+    const Vec3 centre_O = X_OT * centre_T;
     int first = -1;
-    forEachInsideFace(twin, ~X_GO * X_GT, obstacle, [&first](int f, const Vec3&, const Vec3&) {
-      first = f;
-      return false;
-    });
-    const Transform X_S1S2 = ~X_GS1 * X_GS2;
+    if ((box_O.findNearestPoint(centre_O) - centre_O).normSqr() < radius * radius) {
+      forEachInsideFace(twin, X_OT, obstacle, [&first](int f, const Vec3&, const Vec3&) {
+        first = f;
+        return false;
+      });
+    }
     if (first < 0) {
       noOverlap(prior, X_S1S2, current);
       return true;

@@ -324,4 +324,9 @@ VisualModel loadVisualModel(const RobotModel& model, const std::string& urdf_tex
   return out;
 }
 
+std::string urdfDirOf(const std::string& urdf_file) {
+  const fs::path dir = fs::path(urdf_file).parent_path();
+  return dir.empty() ? "." : dir.string();
+}
+
 }  // namespace haptictwin

@@ -79,6 +79,10 @@ struct VisualOptions {
   std::vector<std::string> search_path;
 };
 
+/// VisualOptions::urdf_dir for the URDF file `urdf_file`: its directory, "." for a bare file
+/// name (whose meshes sit in the working directory beside it).
+std::string urdfDirOf(const std::string& urdf_file);
+
 /// The file that a URDF mesh filename `uri` names, resolved exactly as loadVisualModel resolves
 /// it (package://, model://, file://, absolute or relative paths against `options`): an existing
 /// file's path (absolute when the URDF directory or search path is), or "" when no candidate
