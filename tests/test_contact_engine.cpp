@@ -127,7 +127,7 @@ TEST(ContactEngine, FlatFaceRestsAtForceOverStiffnessTimesArea) {
     touched = touched || r.count > 0;
     if (touched) {
       ASSERT_EQ(r.count, 1) << "contact broke (chatter) at step " << k;
-      EXPECT_EQ(r.bodies_in_contact, 0b11u);  // base (scene) and body 0
+      EXPECT_EQ(r.bodies_in_contact, 0b10u);  // body 0 (the table, on Ground, is not the base)
     }
     const double d = 0.025 - engine->getQ()[0];
     // 1.5: the semi-explicit step's per-period deviation at omega dt = 0.08 and the nonlinear

@@ -156,8 +156,9 @@ TEST_F(TableSession, ContactStartsWhenTheHandReachesTheTable) {
   const double face_m = scenario().twin.contact.params.mesh_resolution_m;
   EXPECT_LE(c.lowest_m, kTableTop_m);
   EXPECT_GE(c.lowest_m, kTableTop_m - std::abs(step_m) - face_m * std::sin(tilt) - 1e-9);
-  // Only the hand touches, the table (and every obstacle) being the base's (bit 0).
-  EXPECT_EQ(c.contact.bodies_in_contact, (1u << 0) | (1u << (kHandBody + 1)));
+  // Only the hand touches; the table, on Ground, is not the twin's base (bit 0 stays clear, so
+  // the views tint the hand alone).
+  EXPECT_EQ(c.contact.bodies_in_contact, 1u << (kHandBody + 1));
 }
 
 // The tool stops on the table: from the first contact to the lift the hand's lowest point stays
@@ -222,7 +223,7 @@ TEST_F(TableSession, SlidingMovesAlongTheTableWhileInContact) {
   for (std::size_t i = at(5.0); i <= at(9.0); ++i) {
     const Sample& x = samples()[i];
     ASSERT_GT(x.contact.count, 0) << "lost contact while sliding at " << x.t << " s";
-    ASSERT_EQ(x.contact.bodies_in_contact, (1u << 0) | (1u << (kHandBody + 1))) << x.t;
+    ASSERT_EQ(x.contact.bodies_in_contact, 1u << (kHandBody + 1)) << x.t;
     ASSERT_LT(kTableTop_m - x.lowest_m, 1e-3) << x.t;
     ASSERT_GT(kTableTop_m - x.lowest_m, 0.0) << x.t;
   }

@@ -702,7 +702,10 @@ void ContactSystem::report(const SimTK::State& s, ContactReport& result, bool at
     ++out.count;
     out.normal_force_N += normal_force;
     out.max_penetration_m = std::max(out.max_penetration_m, deepest);
+    const int num_obstacles = static_cast<int>(model_->scene.obstacles.size());
     for (int k = 0; k < 2; ++k) {
+      // The scene's obstacles are on Ground too, but they are not the twin's base.
+      if (isObstacle(sx[k], num_obstacles)) continue;
       const int body = budget_.body_of_mobod[static_cast<size_t>(
           tracker_.getMobilizedBody(sx[k]).getMobilizedBodyIndex())];
       // Bodies beyond bit 31 are counted in `count` but have no bit (ContactReport).

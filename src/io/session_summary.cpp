@@ -205,9 +205,11 @@ std::string SessionSummary::getAllocationsNotMeasured() const {
 
 void SessionSummary::printAllocationText(std::ostream& out) const {
   if (hasAllocationsPerStep()) {
-    out << "heap       " << getAllocationsPerStep()
-        << " heap allocations per step (neither engine allocates per step, so anything "
-           "counted here is a regression)\n";
+    out << "heap       " << getAllocationsPerStep() << " heap allocations per step "
+        << (has_contact_ ? "(Simbody's contact tracking allocates per step, about 30 to 40 with a "
+                           "scene: docs/contact.md, \"Cost\")\n"
+                         : "(neither engine allocates per step, so anything counted here is a "
+                           "regression)\n");
   } else {
     out << "heap       allocations per step not measured: " << getAllocationsNotMeasured() << "\n";
   }

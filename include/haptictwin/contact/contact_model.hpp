@@ -25,8 +25,9 @@ struct ContactModel {
 struct ContactReport {
   int count = 0;                   ///< contacts producing force (twin shape, obstacle pairs)
   double max_penetration_m = 0.0;  ///< deepest penetration of any contact (m)
-  double normal_force_N = 0.0;     ///< sum of the contacts' normal force magnitudes (N)
-  /// Bit b + 1 set: body b (-1 the base, 0..n-1 the moving bodies) is in contact.
+  double normal_force_N = 0.0;     ///< sum of the springs' normal force magnitudes (N)
+  /// Bit b + 1 set: body b (-1 the base's own shapes, 0..n-1 the moving bodies) is in contact.
+  /// The scene's obstacles set no bit: they are not the twin's.
   std::uint32_t bodies_in_contact = 0;
 };
 

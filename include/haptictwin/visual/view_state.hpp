@@ -19,8 +19,9 @@ struct ViewState {
   std::array<std::int8_t, kMaxJoints> limit{};  ///< LimitState per joint
   std::array<double, 7> X_RE{};                 ///< p (m), quat w, x, y, z
   std::array<double, 6> wrench_E_R{};           ///< [f (N); m (N m)] at E in R
-  /// ContactReport::bodies_in_contact of the step: bit b + 1 set while body b (-1 the base,
-  /// 0..n-1 the moving bodies) is in contact, so bit k is the k-th entry of the JSON's "bodies".
+  /// ContactReport::bodies_in_contact of the step: bit b + 1 set while body b (-1 the base's
+  /// own shapes, 0..n-1 the moving bodies) is in contact (the scene sets none), so bit k is the
+  /// k-th entry of the JSON's "bodies".
   std::uint32_t bodies_in_contact = 0;
   char state[16] = "simulation";  ///< what the app is doing ("rendering", ...)
 };
