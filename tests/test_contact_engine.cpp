@@ -146,10 +146,15 @@ TEST(ContactEngine, FlatFaceRestsAtForceOverStiffnessTimesArea) {
               2.0 * cp.stiffness_Npm3 * kToolArea * 1.5 * d_eq * std::exp(-sigma * 5.0) + 1e-9);
 }
 
-// 1b. Dissipation: dropped onto the table at speed, the tool leaves with less kinetic energy
-// than it arrived with (Hunt-Crossley c > 0; the twin's damping is switched off).
-TEST(ContactEngine, ImpactDissipatesEnergy) {
-  ContactParameters cp;
+// Dropped onto the table at 0.5 m/s with the twin's own damping off: until the tool leaves the
+// table again (false if it never does within 2 s), then its kinetic energy over the one it came
+// with, its speed afterwards (m/s, > 0: upwards) and its body's effective mass (kg).
+struct Bounce {
+  bool left = false;
+  double energy_ratio = 0.0, qd_after = 0.0, mass_kg = 0.0;
+};
+
+Bounce dropOntoTheTable(const ContactParameters& cp) {
   TwinParameters tp;
   tp.d_joint = 0.0;
   tp.d_cart_p_Nspm = 0.0;
@@ -159,15 +164,29 @@ TEST(ContactEngine, ImpactDissipatesEnergy) {
   const double v0 = 0.5;  // m/s, downwards
   engine->setState(0.0, Eigen::VectorXd::Constant(1, 0.03), Eigen::VectorXd::Constant(1, -v0));
   const double ke_before = engine->calcKineticEnergy();
-  bool touched = false, left = false;
-  for (int k = 0; k < 2000 && !left; ++k) {
+  Bounce b;
+  bool touched = false;
+  for (int k = 0; k < 2000 && !b.left; ++k) {
     engine->step(kDt, Vector6d::Zero());
     touched = touched || engine->getContactReport().count > 0;
-    left = touched && engine->getContactReport().count == 0;
+    b.left = touched && engine->getContactReport().count == 0;
   }
-  ASSERT_TRUE(left);
-  EXPECT_GT(engine->getQd()[0], 0.0);
-  EXPECT_LT(engine->calcKineticEnergy(), 0.99 * ke_before);
+  b.energy_ratio = engine->calcKineticEnergy() / ke_before;
+  b.qd_after = engine->getQd()[0];
+  b.mass_kg = engine->getStepBounds().contact_body_mass_kg[0];
+  return b;
+}
+
+// 1b. Dissipation: the tool leaves with less kinetic energy than it arrived with (Hunt-Crossley
+// c > 0). Weak (c = 1 s/m, c v = 0.5) so that it does leave: (4/3) c v of the energy goes, the
+// restitution linear estimate (docs/contact.md, "Parameters and their defaults").
+TEST(ContactEngine, ImpactDissipatesEnergy) {
+  ContactParameters cp;
+  cp.dissipation_spm = 1.0;
+  const Bounce b = dropOntoTheTable(cp);
+  ASSERT_TRUE(b.left);
+  EXPECT_GT(b.qd_after, 0.0);
+  EXPECT_LT(b.energy_ratio, 0.99);
 }
 
 // 1c. No energy gain: without any dissipation (c = 0, the twin's damping off) the tool leaves
@@ -180,26 +199,11 @@ TEST(ContactEngine, ImpactDissipatesEnergy) {
 TEST(ContactEngine, ImpactWithoutDissipationGainsNoEnergy) {
   ContactParameters cp;
   cp.dissipation_spm = 0.0;
-  TwinParameters tp;
-  tp.d_joint = 0.0;
-  tp.d_cart_p_Nspm = 0.0;
-  tp.d_cart_theta_Nmsprad = 0.0;
-  auto engine = makeSimbodyEngine(chain({prismatic("z", Eigen::Vector3d::UnitZ())}), tp, {},
-                                  toolAndTable(0, kTool, cp));
-  const double v0 = 0.5;  // m/s, downwards
-  engine->setState(0.0, Eigen::VectorXd::Constant(1, 0.03), Eigen::VectorXd::Constant(1, -v0));
-  const double ke_before = engine->calcKineticEnergy();
-  bool touched = false, left = false;
-  for (int k = 0; k < 2000 && !left; ++k) {
-    engine->step(kDt, Vector6d::Zero());
-    touched = touched || engine->getContactReport().count > 0;
-    left = touched && engine->getContactReport().count == 0;
-  }
-  ASSERT_TRUE(left);
-  const double m = engine->getStepBounds().contact_body_mass_kg[0];
-  const double a = cp.stiffness_Npm3 * kToolArea * kDt * kDt / m;
-  EXPECT_GT(engine->getQd()[0], 0.0);
-  EXPECT_NEAR(engine->calcKineticEnergy() / ke_before, 1.0, 4.0 * a);
+  const Bounce b = dropOntoTheTable(cp);
+  ASSERT_TRUE(b.left);
+  const double a = cp.stiffness_Npm3 * kToolArea * kDt * kDt / b.mass_kg;
+  EXPECT_GT(b.qd_after, 0.0);
+  EXPECT_NEAR(b.energy_ratio, 1.0, 4.0 * a);
 }
 
 // 2. Friction: z pressed with N, x pushed with F_t. Below mu_s N it creeps at the speed where
