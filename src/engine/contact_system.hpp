@@ -1,18 +1,17 @@
 // The twin's contact with its scene inside the Simbody engine (docs/contact.md, "The model"):
 // every twin shape a ContactGeometry::TriangleMesh on its MobilizedBody, the obstacles on Ground
 // (box: Brick, sphere: Sphere, cylinder and mesh: TriangleMesh), a ContactTrackerSubsystem with
-// our TriangleMesh-vs-Brick tracker adopted, and a CompliantContactSubsystem whose elastic
-// foundation produces the forces in the Dynamics stage, so the StopStepper integrates them.
+// our tracker adopted for the twin against each obstacle type, and a CompliantContactSubsystem
+// whose force generator produces the forces in the Dynamics stage, so the StopStepper integrates
+// them.
 //
-// Simbody 3.7's ContactGeometry::Brick does not implement findNearestPoint() (it asserts), so its
-// ElasticFoundation generator cannot evaluate a spring against a Brick. Our generator for
-// TriangleMeshContact (TwinElasticFoundation, contact_system.cpp) evaluates the same law itself
-// for mesh-vs-Brick contacts, with the brick's exact nearest surface point. Twin mesh vs obstacle
-// mesh the same way: our tracker for (TriangleMesh, TriangleMesh) lists the twin's faces whose
-// centroid is inside the obstacle (Simbody's TriangleMeshTriangleMesh tracker lists faces of
-// both meshes partly inside and halves the mean patch area: finding 9 of changes-B.md), and the
-// springs meet the obstacle mesh's exact nearest point. Twin vs twin (self-collision) and
-// sphere vs mesh stay Simbody's (tracker and ElasticFoundation) unchanged.
+// Simbody 3.7's ContactGeometry::Brick does not implement findNearestPoint() (it asserts), and its
+// mesh-mesh elastic foundation is too stiff (finding 9 of changes-B.md). So our generator for
+// TriangleMeshContact (TwinElasticFoundation, contact_system.cpp) evaluates the law itself for
+// every twin-vs-obstacle contact: springs on the twin's faces whose centroid is inside the
+// obstacle, each against the obstacle's exact nearest point, with the damping and friction capped
+// for the explicit step ("Stable by construction"). Twin vs twin (self-collision) stays Simbody's
+// (tracker and ElasticFoundation) unchanged.
 #pragma once
 
 #include <Simbody.h>
