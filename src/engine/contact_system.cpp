@@ -541,6 +541,8 @@ ContactSystem::ContactSystem(SimTK::MultibodySystem& system, SimTK::SimbodyMatte
   const SimTK::ContactMaterial material = materialOf(p);
   const int n = static_cast<int>(bodies.size());
   const int num_obstacles = static_cast<int>(model_->scene.obstacles.size());
+  // Simbody keeps (and leaks) the default trackers these replace: 32 bytes once per engine
+  // (tools/lsan-suppressions.txt).
   const auto mesh = ContactGeometry::TriangleMesh::classTypeId();
   tracker_.adoptContactTracker(
       new TwinObstacleTracker(mesh, ContactGeometry::Brick::classTypeId(), num_obstacles));
