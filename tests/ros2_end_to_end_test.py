@@ -221,7 +221,10 @@ def silent_sensor(run):
     node = run.node(["--duration", "4"])
     summary, report = run.finish(node, peer, 90)
     n = summary["node"]
-    check(report["sent"]["silent_skipped"] >= 200, f"peer sent {report['sent']}")
+    # The silence is [1.5, 2) s after the grip by the peer's clock: the wrenches on either side
+    # of it are at least its length apart.
+    check(report["sent"]["silent_skipped"] > 0 and report["sent"]["longest_wrench_gap_s"] >= 0.5,
+          f"peer sent {report['sent']}")
     check(n["freezes"] > 0 and n["watchdog_trips"] > 0,
           f"freezes {n['freezes']}, watchdog_trips {n['watchdog_trips']}")
     # --duration counts twin time: 4000 steps means rendering resumed after the silence.

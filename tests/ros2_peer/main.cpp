@@ -6,6 +6,7 @@
 // simulated station of haptictwin-device-sim, stepped at 1 kHz on an absolute-deadline clock. A
 // receiver thread takes the targets (the latency: now - their stamp) and checks the twin's
 // JointState, /tf and robot description. At exit: a JSON report; exit code 1 when a check failed.
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <fstream>
@@ -142,6 +143,8 @@ void receive(PeerDds& dds, const PeerOptions& o, Received& r, TargetBox& box,
 // What the station's loop publishes, and counts.
 struct Sent {
   std::uint64_t wrenches = 0, wrong_frame = 0, silent_skipped = 0, poses = 0;
+  std::int64_t last_wrench_ns = -1;   ///< CLOCK_MONOTONIC
+  double longest_wrench_gap_s = 0.0;  ///< between two published wrenches, by the wall clock
 };
 
 class Publisher {
@@ -152,10 +155,11 @@ class Publisher {
     q_.resize(names_.size());
   }
 
-  // One sample of each stream, stamped now (CLOCK_REALTIME).
-  void publish(const SimulatedStation& station, Sent& sent) {
+  // One sample of each stream, stamped now (CLOCK_REALTIME). since_grip_s (s, the peer's
+  // monotonic clock; < 0 before the grip) times the injected faults.
+  void publish(const SimulatedStation& station, double since_grip_s, Sent& sent) {
     const std::int64_t stamp = realtimeNow_ns();
-    publishWrench(station, stamp, sent);
+    publishWrench(station, since_grip_s, stamp, sent);
     publishPose(station.getX_HF(), stamp);
     ++sent.poses;
   }
@@ -166,9 +170,13 @@ class Publisher {
   double max_residual_m = 0.0, max_residual_rad = 0.0;
 
  private:
-  void publishWrench(const SimulatedStation& station, std::int64_t stamp, Sent& sent) {
-    const double t = station.getHandTime_s();
-    const bool gripped = station.isGripped();
+  // The faults are timed by the wall clock, not by the hand's steps: a peer that falls behind on
+  // a loaded machine steps slower than the node renders, and a fault timed in its steps could
+  // come after the node's session has ended.
+  void publishWrench(const SimulatedStation& station, double since_grip_s, std::int64_t stamp,
+                     Sent& sent) {
+    const double t = since_grip_s;
+    const bool gripped = since_grip_s >= 0.0;
     if (gripped && o_.silent_at_s >= 0.0 && t >= o_.silent_at_s &&
         t < o_.silent_at_s + o_.silent_for_s) {
       ++sent.silent_skipped;
@@ -192,6 +200,12 @@ class Publisher {
     msg.wrench_.torque_ = {m_F.x(), m_F.y(), m_F.z()};
     checkDds(dds_write(dds_.wrench_writer, &msg), "dds_write (wrench)");
     ++sent.wrenches;
+    const std::int64_t now = monotonicNow_ns();
+    if (sent.last_wrench_ns >= 0) {
+      sent.longest_wrench_gap_s = std::max(sent.longest_wrench_gap_s,
+                                           static_cast<double>(now - sent.last_wrench_ns) * 1e-9);
+    }
+    sent.last_wrench_ns = now;
   }
 
   void publishPose(const Eigen::Isometry3d& X_HF, std::int64_t stamp) {
@@ -330,7 +344,9 @@ int main(int argc, char** argv) {
           station.applyCommand(command);
         }
         station.step();
-        if (steps++ % decimation == 0) publisher.publish(station, sent);
+        if (steps++ % decimation == 0) {
+          publisher.publish(station, grip ? static_cast<double>(now - grip_ns) * 1e-9 : -1.0, sent);
+        }
       }
     } catch (const std::exception& e) {
       loop_error = app::describeFailure(e);
@@ -344,6 +360,7 @@ int main(int argc, char** argv) {
     report["sent"] = {{"wrenches", sent.wrenches},
                       {"wrong_frame", sent.wrong_frame},
                       {"silent_skipped", sent.silent_skipped},
+                      {"longest_wrench_gap_s", sent.longest_wrench_gap_s},
                       {"poses", sent.poses}};
     report["received"] = {{"targets", received.targets.passed + received.targets.failed},
                           {"targets_unstamped", received.unstamped},

@@ -63,11 +63,13 @@ OptionTable<P> runTable() {
                           "no target for this long: the robot holds still"),
       app::numberEntry<P>("grip-after-still", HT_MEMBER(P, grip_after_still_s), "s",
                           "the hand grips once the target has not moved for this long"),
-      app::numberEntry<P>("silent-at", HT_MEMBER(P, silent_at_s), "s",
-                          "after the grip: no wrench published from then (< 0: never)"),
+      app::numberEntry<P>(
+          "silent-at", HT_MEMBER(P, silent_at_s), "s",
+          "after the grip, by the wall clock: no wrench published from then (< 0: never)"),
       app::numberEntry<P>("silent-for", HT_MEMBER(P, silent_for_s), "s", "the silence's length"),
-      app::numberEntry<P>("wrong-frame-at", HT_MEMBER(P, wrong_frame_at_s), "s",
-                          "after the grip: wrench samples with a wrong frame_id (< 0: never)"),
+      app::numberEntry<P>(
+          "wrong-frame-at", HT_MEMBER(P, wrong_frame_at_s), "s",
+          "after the grip, by the wall clock: wrench samples with a wrong frame_id (< 0: never)"),
       app::countEntry<P, unsigned>("wrong-frame-count", HT_MEMBER(P, wrong_frame_count),
                                    app::kDimensionless, "how many wrong-frame samples", 0, 1000000),
       app::textEntry<P>("wrong-frame-id", HT_MEMBER(P, wrong_frame_id), "their frame_id"),
