@@ -149,6 +149,12 @@ add_library(haptictwin SHARED
   src/model/artificial_inertia.cpp
   src/model/builtin_models.cpp
   src/model/joint.cpp
+  src/model/kdl_chain.cpp
+  src/model/haptic_robot_model.cpp
+  src/fit/haptic_robot_ik.cpp
+  src/fit/workspace_fit.cpp
+  src/fit/placement_search.cpp
+  src/fit/fit_plot.cpp
   src/model/robot_model.cpp
   src/model/urdf_loader.cpp
   src/model/model_limits.cpp

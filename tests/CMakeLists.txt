@@ -47,7 +47,8 @@ set(HAPTICTWIN_TESTS
   test_collision_mesh
   test_scene
   test_twin_collision
-  test_program_outputs)
+  test_program_outputs
+  test_workspace_fit)
 
 # Helpers shared by the tests (and the solver-sweep tool).
 add_library(haptictwin_test_support STATIC test_support.cpp impact_sweep.cpp)

@@ -14,6 +14,7 @@
 
 #include "clamp_to_limits.hpp"
 #include "engine_base.hpp"
+#include "kdl_chain.hpp"
 #include "limit_state.hpp"
 
 #include "haptictwin/engine/lcp_solver.hpp"
@@ -25,52 +26,11 @@
 namespace haptictwin {
 namespace {
 
-KDL::Vector toKdlVector(const Eigen::Vector3d& v) {
-  return KDL::Vector(v.x(), v.y(), v.z());
-}
-
-KDL::Rotation toKdlRotation(const Eigen::Matrix3d& R) {
-  return KDL::Rotation(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1),
-                       R(2, 2));
-}
-
-KDL::Frame toKdlFrame(const Eigen::Isometry3d& X) {
-  return KDL::Frame(toKdlRotation(X.linear()), toKdlVector(X.translation()));
-}
-
-// The KDL chain starts with a fixed segment R -> J_1 (joint 1's frame). Segment i then holds
-// joint i, turning (or sliding) about the URDF axis through the origin of J_i, and its tip is
-// the next joint frame J_{i+1} (or E after the last joint). KDL joints are therefore always
-// created with a zero origin, which every KDL version reads the same way. KDL expresses a
-// segment's inertia in the segment's tip frame, so body i's inertia, defined in C_i by
-// calcArtificialInertia(), is carried over into J_{i+1}.
-KDL::Chain buildChain(const RobotModel& model, const std::vector<BodyInertia>& inertia) {
-  KDL::Chain chain;
-  const int n = model.getNumJoints();
-  chain.addSegment(KDL::Segment(model.getBaseLink(), KDL::Joint(KDL::Joint::Fixed),
-                                toKdlFrame(model.getJoint(0).X_PJ)));
-  for (int i = 0; i < n; ++i) {
-    const Joint& j = model.getJoint(i);
-    const Eigen::Isometry3d& X_CiNext = i + 1 < n ? model.getJoint(i + 1).X_PJ : model.getX_CE();
-    const KDL::Joint::JointType type =
-        j.type == JointType::kPrismatic ? KDL::Joint::TransAxis : KDL::Joint::RotAxis;
-    const KDL::Joint joint(j.name, KDL::Vector::Zero(), toKdlVector(j.axis), type);
-    const BodyInertia& b = inertia[static_cast<size_t>(i)];
-    const Eigen::Matrix3d& I = b.I_com;
-    const KDL::RigidBodyInertia inertia_C(
-        b.mass_kg, toKdlVector(b.p_com),
-        KDL::RotationalInertia(I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)));
-    chain.addSegment(KDL::Segment(j.child_link, joint, toKdlFrame(X_CiNext),
-                                  toKdlFrame(X_CiNext.inverse()) * inertia_C));
-  }
-  return chain;
-}
-
 class ReferenceEngine final : public detail::EngineBase {
  public:
   ReferenceEngine(std::shared_ptr<const RobotModel> model, const TwinParameters& params)
       : EngineBase(std::move(model), params),
-        chain_(buildChain(*model_, calcArtificialInertia(*model_, params_))),
+        chain_(buildKdlChain(*model_, calcArtificialInertia(*model_, params_))),
         dyn_(chain_, KDL::Vector::Zero()),
         jac_solver_(chain_),
         fk_solver_(chain_),
@@ -208,23 +168,19 @@ class ReferenceEngine final : public detail::EngineBase {
   int joint(int contact) const { return contact_joint_[static_cast<size_t>(contact)]; }
   double sign(int contact) const { return contact_sign_[static_cast<size_t>(contact)]; }
 
-  void toKdl(const Eigen::VectorXd& q, KDL::JntArray& out) const {
-    for (int i = 0; i < n_; ++i) out(static_cast<unsigned>(i)) = q[i];
-  }
-
   void calcMassMatrixAt(const Eigen::VectorXd& q) const {
-    toKdl(q, kq_);
+    toKdlJoints(q, kq_);
     dyn_.JntToMass(kq_, kH_);
     H_ = kH_.data;
   }
   void calcCoriolisAt(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const {
-    toKdl(q, kq_);
-    toKdl(qd, kqd_);
+    toKdlJoints(q, kq_);
+    toKdlJoints(qd, kqd_);
     dyn_.JntToCoriolis(kq_, kqd_, kc_);
     c_ = kc_.data;
   }
   void calcJacobianAt(const Eigen::VectorXd& q) const {
-    toKdl(q, kq_);
+    toKdlJoints(q, kq_);
     jac_solver_.JntToJac(kq_, kJ_);
     J_ = kJ_.data;
   }
@@ -281,7 +237,7 @@ class ReferenceEngine final : public detail::EngineBase {
   }
 
   void updatePose() {
-    toKdl(q_, kq_);
+    toKdlJoints(q_, kq_);
     fk_solver_.JntToCart(kq_, kX_);
     for (int r = 0; r < 3; ++r) {
       for (int c = 0; c < 3; ++c) X_RE_.linear()(r, c) = kX_.M(r, c);

@@ -70,7 +70,7 @@ BuiltinModel getBuiltinModel(const std::string& name) {
 RobotModel loadBuiltinModel(const std::string& name, double scale) {
   BuiltinModel builtin = getBuiltinModel(name);
   if (scale > 0.0) builtin.chain.scale = scale;
-  return loadRobotModelFromString(builtin.urdf, "builtin:" + name, builtin.chain);
+  return loadRobotModelFromString(builtin.urdf, kBuiltinSource + name, builtin.chain);
 }
 
 Eigen::VectorXd getHomeConfiguration(const BuiltinModel& builtin, const RobotModel& model) {

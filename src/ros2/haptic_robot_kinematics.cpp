@@ -6,28 +6,13 @@
 
 #include "haptictwin/io/quote_input.hpp"
 #include "haptictwin/model/builtin_models.hpp"
-#include "haptictwin/model/urdf_loader.hpp"
+#include "haptictwin/model/haptic_robot_model.hpp"
 
 namespace haptictwin {
-namespace {
-constexpr const char* kBuiltinSource = "builtin:";  // + the name: a built-in model's source
-}  // namespace
 
 RobotModel loadHapticRobotModel(const Ros2DeviceConfig& config) {
-  ChainSpec chain;
-  std::string urdf, source;
-  for (const std::string& name : listBuiltinModels()) {
-    if (name != config.robot_model) continue;
-    const BuiltinModel builtin = getBuiltinModel(name);
-    chain = builtin.chain;
-    urdf = builtin.urdf;
-    source = kBuiltinSource + name;
-  }
-  if (!config.robot_base_link.empty()) chain.base_link = config.robot_base_link;
-  if (!config.robot_flange_link.empty()) chain.tip_link = config.robot_flange_link;
-  chain.scale = 1.0;  // the haptic robot itself, never scaled
-  if (source.empty()) return loadRobotModel(config.robot_model, chain);
-  return loadRobotModelFromString(urdf, source, chain);
+  return loadHapticRobotModel(
+      HapticRobotSpec{config.robot_model, config.robot_base_link, config.robot_flange_link});
 }
 
 std::string rosBaseFrameName(const RobotModel& model) {

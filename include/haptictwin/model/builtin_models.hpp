@@ -10,6 +10,9 @@
 
 namespace haptictwin {
 
+/// A built-in model's RobotModel::getSource() is this + its name.
+inline constexpr const char* kBuiltinSource = "builtin:";
+
 /// The model haptictwin-run uses when none is given.
 inline constexpr const char* kDefaultBuiltinModel = "panda";
 

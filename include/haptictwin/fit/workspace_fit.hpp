@@ -1,0 +1,80 @@
+// Does the programmed robot, placed at X_HR with the handle at X_EF, fit the haptic robot? Each
+// configuration of the PR (sampled from its joint space, or a recorded session's rows) gives its
+// E pose X_RE, the flange pose the haptic robot must reach, X_HF* = X_HR X_RE X_EF (eq. 23), and
+// the haptic robot's IK says whether it can (docs/fit.md).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "haptictwin/fit/haptic_robot_ik.hpp"
+#include "haptictwin/model/robot_model.hpp"
+
+namespace haptictwin {
+
+/// Most configurations one check takes (a sample count or a session's rows): at about a
+/// millisecond of IK each on an unreachable pose, the bound keeps a check under an hour.
+inline constexpr std::size_t kMaxFitSamples = 2'000'000;
+
+/// `count` points of the unit cube [0, 1)^n, uniform, from `seed` (the same for the same
+/// arguments): the PR's configurations at any scale (unitToConfiguration).
+std::vector<Eigen::VectorXd> sampleUnitCube(int n, std::size_t count, std::uint64_t seed);
+
+/// The configuration of `model` at the unit point u: each joint's limits (one turn, [-pi, pi),
+/// for a continuous joint) mapped linearly. Rad or m.
+Eigen::VectorXd unitToConfiguration(const RobotModel& model, const Eigen::VectorXd& u);
+
+/// Where the twin is placed in the haptic robot.
+struct FitPlacement {
+  Eigen::Isometry3d X_HR = Eigen::Isometry3d::Identity();  ///< R in H (m)
+  Eigen::Isometry3d X_EF = Eigen::Isometry3d::Identity();  ///< F in E (m)
+};
+
+/// One configuration's answer.
+struct FitSample {
+  Eigen::VectorXd q_PR;  ///< rad or m
+  Eigen::Isometry3d X_RE = Eigen::Isometry3d::Identity(), X_HF = Eigen::Isometry3d::Identity();
+  IkSolution ik;
+};
+
+struct FitResult {
+  std::vector<FitSample> samples;
+  std::size_t count[4] = {0, 0, 0, 0};  ///< by Reach
+  std::size_t reachable() const { return count[static_cast<int>(Reach::kReachable)]; }
+  /// Fraction reachable, in [0, 1] (0 for no samples).
+  double coverage() const;
+};
+
+/// How the IK is started for each configuration.
+enum class FitSeeding {
+  kHome,       ///< from q_HR_home every time: independent samples (a sampled workspace)
+  kContinuous  ///< from the previous solution (the first from q_HR_home): a session's rows
+};
+
+/// Checks every configuration. q_PR: rad or m, the PR's joints in chain order.
+FitResult checkFit(const RobotModel& pr, const HapticRobotIk& ik, const FitPlacement& placement,
+                   const std::vector<Eigen::VectorXd>& q_PR, const Eigen::VectorXd& q_HR_home,
+                   FitSeeding seeding);
+
+/// The coverage only, stopping as soon as it cannot reach `at_least` (then the value returned is
+/// below at_least but not the exact coverage). For the placement search.
+double coverageAtLeast(const RobotModel& pr, const HapticRobotIk& ik, const FitPlacement& placement,
+                       const std::vector<Eigen::VectorXd>& q_PR, const Eigen::VectorXd& q_HR_home,
+                       double at_least);
+
+/// Coverage over one slice of one PR joint's range: where the fit fails.
+struct JointRegion {
+  int joint = 0;
+  double lower = 0.0, upper = 0.0;  ///< rad or m: the slice [lower, upper)
+  std::size_t samples = 0, reachable = 0;
+  double coverage() const { return samples == 0 ? 0.0 : double(reachable) / double(samples); }
+};
+
+/// Each PR joint's range cut into `bins` equal slices (one turn for a continuous joint), with the
+/// result's coverage in each.
+std::vector<JointRegion> coverageByJointRange(const RobotModel& pr, const FitResult& result,
+                                              int bins);
+
+}  // namespace haptictwin
