@@ -63,10 +63,18 @@ install(TARGETS haptictwin-node haptictwin-device-sim RUNTIME DESTINATION ${CMAK
 
 # The robot program of a recorded session and its ROS 2 delivery (docs/program.md).
 target_sources(haptictwin_app_common PRIVATE common/program_app.cpp common/program_options.cpp
-  common/program_outputs.cpp common/program_sidecar.cpp common/session_model.cpp)
+  common/program_outputs.cpp common/program_sidecar.cpp common/stem_outputs.cpp common/session_model.cpp)
 set_source_files_properties(common/program_sidecar.cpp PROPERTIES
   COMPILE_DEFINITIONS HAPTICTWIN_VERSION="${PROJECT_VERSION}")
 add_executable(haptictwin-program haptictwin-program/main.cpp)
 target_link_libraries(haptictwin-program PRIVATE haptictwin_app_common)
 target_compile_options(haptictwin-program PRIVATE ${HAPTICTWIN_WARNINGS})
 install(TARGETS haptictwin-program RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The workspace fit check and placement search (docs/fit.md).
+target_sources(haptictwin_app_common PRIVATE common/fit_app.cpp common/fit_options.cpp
+  common/option_tables_fit.cpp common/node_reach_check.cpp)
+add_executable(haptictwin-fit haptictwin-fit/main.cpp)
+target_link_libraries(haptictwin-fit PRIVATE haptictwin_app_common)
+target_compile_options(haptictwin-fit PRIVATE ${HAPTICTWIN_WARNINGS})
+install(TARGETS haptictwin-fit RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -370,6 +370,15 @@ if(HAPTICTWIN_BUILD_APPS AND HT_PYTHON3)
   set_tests_properties(Ros2.closed-loop Ros2.sigterm PROPERTIES RUN_SERIAL TRUE)
 endif()
 
+# haptictwin-fit and the node's reach check (docs/fit.md), in process.
+if(HAPTICTWIN_BUILD_APPS)
+  add_executable(test_fit_app test_fit_app.cpp)
+  target_link_libraries(test_fit_app PRIVATE haptictwin_test_support haptictwin_app_common
+    GTest::gtest_main)
+  target_compile_options(test_fit_app PRIVATE ${HAPTICTWIN_WARNINGS})
+  gtest_discover_tests(test_fit_app DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endif()
+
 # Contact everywhere a twin runs (issue 20): haptictwin-run and haptictwin-batch as a user runs
 # them.
 if(HAPTICTWIN_BUILD_APPS)

@@ -282,25 +282,22 @@ def driver_lost(run):
 
 
 def unreachable(run):
-    """A twin placed where the UR16e cannot reach its flange target (docs/ros2.md): the peer's IK
-    fails, the robot does not follow, and the node's connect-timeout message counts the pose
-    jumps or restarts and says why. (While the peer publishes, each pose jump starts a new connect; the run
-    ends --connect-timeout after the peer stopped, so the peer runs 8 s only.)"""
+    """A twin placed where the UR16e cannot reach its flange pose (docs/ros2.md, docs/fit.md): with
+    the joint-states pose source the node knows the haptic robot's model, checks the twin's
+    initial flange pose with its IK before anything starts, and refuses (exit 2) with the numbers
+    and the fix; no participant, no file."""
     X_HR_far = "0.6,0,0.3,0,0,3.1416"
-    run.spawn([run.a.peer, "--report", run.path("peer.json"), "--twin-model", "excavator",
-               "--X_HR", X_HR_far, "--duration", "8"], "peer.log")
     node = run.spawn([run.a.node, "--device", "ros2", "--output", run.path("run.csv"),
                       "--model", "excavator", "--X_HR", X_HR_far, "--duration", "1"],
                      "node.log")
     rc = run.wait(node, 60, "haptictwin-node with an unreachable twin")
     log = run.log(node)
-    check(rc == 1, f"haptictwin-node exited {rc}, not 1:\n{log}")
-    # What the node counted depends on how far it got in 8 s (a start-up restart, pose jumps):
-    # each one named comes with its fix.
-    check("(--connect-timeout) after " in log, f"no counter said:\n{log}")
-    for counted, fix in ((" pose jumps", "the haptic robot does not follow the flange targets"),
-                         (" start-up restarts", "start-up restarts: the samples went stale")):
-        check(counted not in log or fix in log, f"{counted} without its fix:\n{log}")
+    check(rc == 2, f"haptictwin-node exited {rc}, not 2:\n{log}")
+    for said in ("initial flange pose X_HF* = (", "is not reachable", "--X_HR",
+                 "haptictwin-fit --search"):
+        check(said in log, f"'{said}' not said:\n{log}")
+    check(not os.path.exists(run.path("run.csv")) and not os.path.exists(run.path("run.json")),
+          f"files written: {os.listdir(run.dir)}")
 
 
 # What ROS 2 expects on the wire (rmw_cyclonedds): topic "rt/<name>", type

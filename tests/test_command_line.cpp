@@ -285,6 +285,8 @@ TEST(CommandLine, ACommentAfterAValueIsCutUnlessTheValueIsAPathOrAName) {
   kPathsAndNames.insert({"ros2-robot-model", "ros2-robot-base-link", "ros2-robot-flange-link"});
   // The work cell (docs/contact.md): a file and a list of links.
   kPathsAndNames.insert({"scene", "contact-links"});
+  // The haptic robot's model for the reach check (docs/fit.md).
+  kPathsAndNames.insert({"haptic-robot", "haptic-robot-base-link", "haptic-robot-flange-link"});
   ToolOptions tools;
   for (auto& [tool, tool_desc] : tools.descs()) {
     auto& desc = tool_desc;  // a lambda below refers to it: C++17 cannot capture a binding

@@ -301,7 +301,6 @@ const std::string& FileHashes::of(const std::string& path) {
 DoneCheck checkJobDone(const BatchJob& job, FileHashes& hashes) {
   try {
     const std::vector<JobOutputFile> files = jobOutputFiles(job);
-    const std::string& sidecar_path = files.back().path;
     std::error_code ec;
     // The one existence check of the job's own files; every answer below carries it.
     std::vector<JobOutputFile> missing;

@@ -25,6 +25,7 @@
 #include "haptictwin/util/sha256.hpp"
 #include "node_report.hpp"
 #include "option_tables_node.hpp"
+#include "node_reach_check.hpp"
 #include "option_tables_ros2.hpp"
 #include "option_tables_session.hpp"
 #include "sidecar.hpp"
@@ -97,6 +98,10 @@ const std::vector<NodeOptionGroup>& nodeOptionGroups() {
         {"Safety", project(nodeSafetyTable(), &N::node)},
         {"In-process simulated device (--device simulated)", sim},
         {"ROS 2 device (--device ros2)", project(ros2DeviceTable(), &N::ros2)},
+        {"Haptic robot's reach, checked before the ramp when --haptic-robot is given or "
+         "--device ros2 reads joint states (docs/fit.md)",
+         concat(project(hapticRobotSpecTable(), &N::haptic_robot),
+                project(ikSettingsTable(), &N::ik))},
         {"Views (docs/visual.md)", project(viewOptionTable(), &N::view)},
     };
   }();
@@ -240,6 +245,11 @@ NodeRunResult runNode(const NodeOptions& o, const std::atomic<bool>& stop, std::
   BuiltTwin built = makeTwin(o.twin, dt, "--rate");
   const LoadedModel& loaded = built.loaded;
   Twin& twin = built.twin;
+  // Before the ramp, before any device or file: can the haptic robot reach where the twin is?
+  if (const std::optional<HapticRobotSpec> robot = reachCheckRobot(o)) {
+    const std::string reached = checkInitialReach(*robot, o.ik, twin.getX_HF_setpoint());
+    out << "haptictwin-node: " << reached << "\n";
+  }
   // Refused here, not in the loop's thread.
   const std::uint64_t steps = countRealtimeSteps(o.duration_s, o.node.rate_hz);
   try {  // once the options and the twin passed: nothing is created for a refused run

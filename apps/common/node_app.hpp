@@ -13,6 +13,7 @@
 #include "haptictwin/node/haptic_node.hpp"
 #include "haptictwin/ros2/ros2_device_config.hpp"
 #include "option_table.hpp"
+#include "option_tables_fit.hpp"
 #include "option_tables.hpp"
 #include "simulation_options.hpp"
 #include "view_options.hpp"
@@ -53,6 +54,10 @@ struct NodeOptions {
   std::string sim_start_offset = "0.02,-0.02,0.03,0,0,0.05";
   /// The ROS 2 device (--device ros2): its --ros2-* options.
   Ros2DeviceConfig ros2;
+  /// The haptic robot's model and IK, for the reach check before the ramp (docs/fit.md): done
+  /// when --haptic-robot is given, or with --device ros2 on joint states (its --ros2-robot-*).
+  HapticRobotSpec haptic_robot;
+  IkSettings ik;
   ViewOptions view;
   /// Every option given (command line or --config), as its table reads it back: for the
   /// sidecar, and to tell which options were given.

@@ -77,6 +77,16 @@ const std::map<std::string, OptionRange>& ranges() {
       // the waits: publishJointTrajectory's own bound
       {"ros2-match-timeout", {0.0, kMaxRos2Timeout_s, true, false, "s"}},
       {"ros2-ack-timeout", {0.0, kMaxRos2Timeout_s, true, false, "s"}},
+      // the haptic robot's IK (haptictwin-fit, the node's reachability check; docs/fit.md): a
+      // tolerance beyond a millimetre would call a pose reachable that is not; a condition
+      // number below 1 does not exist
+      {"ik-tolerance", {0.0, 1e-3, true, false, "m and rad"}},
+      {"ik-joint-margin", {0.0, kBig, false, false, "rad or m"}},
+      {"ik-max-condition", {1.0, 1e300, false, false, ""}},
+      // haptictwin-fit's search: a resolution above a metre or a half turn searches nothing
+      {"target-coverage", {0.0, 1.0, true, false, ""}},
+      {"search-resolution", {0.0, 1.0, true, false, "m"}},
+      {"search-resolution-yaw", {0.0, M_PI, true, false, "rad"}},
       // haptictwin-run's scripted wrench
       {"force-amplitude", {0.0, kBig, false, false, "N"}},
       {"moment-amplitude", {0.0, kBig, false, false, "N m"}},

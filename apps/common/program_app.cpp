@@ -113,7 +113,7 @@ int runProgramApp(int argc, const char* const* argv, std::ostream& out, std::ost
   if (!o.model_given) inputs.add(sessionJsonPath(o.input), "session's JSON", "beside the input");
   if (!chosen.options.urdf.empty()) inputs.add(chosen.options.urdf, "URDF", chosen.origin);
   if (!o.joint_limits.empty()) inputs.add(o.joint_limits, "joint limits YAML", "--joint-limits");
-  checkProgramOutputs(files, sidecar_path, inputs, err);
+  checkStemOutputs(files, sidecar_path, inputs, err, "haptictwin-program");
 
   ProgramRecord r;
   r.input = o.input;
@@ -189,7 +189,7 @@ int runProgramApp(int argc, const char* const* argv, std::ostream& out, std::ost
   }
   const std::string sidecar =
       toText([&](std::ostream& s) { writeJson(s, programSidecarJson(r, files)); });
-  publishProgramOutputs(files, sidecar_path, sidecar);
+  publishStemOutputs(files, sidecar_path, sidecar);
 
   // The report.
   out << "source     " << shownPath(o.input) << " (" << r.rows << " rows, sha256 "

@@ -22,4 +22,13 @@ RobotModel loadHapticRobotModel(const HapticRobotSpec& spec) {
   return loadRobotModelFromString(urdf, source, chain);
 }
 
+Eigen::VectorXd hapticRobotHome(const HapticRobotSpec& spec, const RobotModel& model) {
+  for (const std::string& name : listBuiltinModels()) {
+    if (name == spec.model && spec.base_link.empty() && spec.flange_link.empty()) {
+      return getHomeConfiguration(getBuiltinModel(name), model);
+    }
+  }
+  return model.getDefaultConfiguration();
+}
+
 }  // namespace haptictwin

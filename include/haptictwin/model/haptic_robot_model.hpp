@@ -19,4 +19,8 @@ struct HapticRobotSpec {
 /// Loads `spec` at scale 1. Throws ModelError naming the model, file or link.
 RobotModel loadHapticRobotModel(const HapticRobotSpec& spec);
 
+/// Where the haptic robot's IK starts (rad or m): a built-in model's home on its own chain, else
+/// the model's default configuration (0, or mid-range).
+Eigen::VectorXd hapticRobotHome(const HapticRobotSpec& spec, const RobotModel& model);
+
 }  // namespace haptictwin

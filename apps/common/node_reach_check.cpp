@@ -1,0 +1,67 @@
+#include "node_reach_check.hpp"
+
+#include <cmath>
+#include <memory>
+#include <sstream>
+
+#include "haptictwin/io/number_text.hpp"
+
+namespace haptictwin::app {
+
+std::optional<HapticRobotSpec> reachCheckRobot(const NodeOptions& o) {
+  if (o.settings.count("haptic-robot")) return o.haptic_robot;
+  if (o.device == kRos2Device && o.ros2.pose_source == FlangePoseSource::kJointState) {
+    return HapticRobotSpec{o.ros2.robot_model, o.ros2.robot_base_link, o.ros2.robot_flange_link};
+  }
+  return std::nullopt;
+}
+
+std::string checkInitialReach(const HapticRobotSpec& robot, const IkSettings& settings,
+                              const Eigen::Isometry3d& X_HF_setpoint) {
+  const auto model = std::make_shared<const RobotModel>(loadHapticRobotModel(robot));
+  const HapticRobotIk ik(model, settings);
+  const IkSolution s = ik.solve(X_HF_setpoint, hapticRobotHome(robot, *model));
+  std::ostringstream out;
+  out.precision(4);
+  const Eigen::Vector3d& p = X_HF_setpoint.translation();
+  const Eigen::Matrix3d& R = X_HF_setpoint.linear();
+  const double distance = (p - model->getJoint(0).X_PJ.translation()).norm();
+  if (s.reach == Reach::kReachable) {
+    out << "the haptic robot " << model->getRobotName() << " reaches the twin's initial flange pose"
+        << ": joint margin " << s.joint_margin;
+    if (s.limiting_joint >= 0) out << " (" << model->getJoint(s.limiting_joint).name << ")";
+    out << ", condition number " << s.condition_number << " (at most "
+        << shortestText(settings.max_condition_number) << ")";
+    return out.str();
+  }
+  out << "the twin's initial flange pose X_HF* = (" << p.x() << ", " << p.y() << ", " << p.z()
+      << ") m, roll-pitch-yaw (" << std::atan2(R(2, 1), R(2, 2)) << ", "
+      << std::asin(std::max(-1.0, std::min(1.0, -R(2, 0)))) << ", " << std::atan2(R(1, 0), R(0, 0))
+      << ") rad in " << model->getRobotName() << "'s " << model->getBaseLink() << ", "
+      << distance << " m from its first joint (its reach at most " << ik.getReach_m()
+      << " m), is not reachable: ";
+  switch (s.reach) {
+    case Reach::kNearSingular:
+      out << "every solution found is too near a singularity (the best's condition number "
+          << s.condition_number << ", above --ik-max-condition "
+          << shortestText(settings.max_condition_number) << ")";
+      break;
+    case Reach::kJointLimits:
+      out << "every solution found passes a joint limit (the best is "
+          << -s.joint_margin + settings.joint_margin << " beyond "
+          << model->getJoint(s.limiting_joint).name << "'s limit less --ik-joint-margin "
+          << shortestText(settings.joint_margin) << ")";
+      break;
+    default:
+      if (s.starts_tried == 0) {
+        out << "it is beyond the reach";
+      } else {
+        out << "no IK solution from " << s.starts_tried << " starts";
+      }
+  }
+  out << ". Place the twin elsewhere (--X_HR), start it elsewhere (--q0) or scale it (--scale): "
+         "haptictwin-fit --search finds where it fits (docs/fit.md)";
+  throw std::runtime_error(out.str());
+}
+
+}  // namespace haptictwin::app
