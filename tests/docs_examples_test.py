@@ -9,7 +9,7 @@ linked where it exists), so that later commands use earlier outputs as a user's 
 command that would write through a link into the source fails. On Ctrl-C or SIGTERM every
 started process group is killed and the temporary directory removed; a fixed port that a
 command binds (--serve PORT, the device process's UDP port) must be free before it starts.
-Each must exit 0 and leave the outputs it names (-o, --output, --output-dir, --wrench-log, a
+Each must exit 0 (or the code its comment documents, '# exits N') and leave the outputs it names (-o, --output, --output-dir, --wrench-log, a
 manifest's outputs). An ```ini or ```bash block whose first line is '# examples/NAME' (a
 script's second, after its '#!' line) must be the text of that shipped file; ```bash blocks are
 not run (the Slurm script and its submissions: tests/slurm_array_test.py runs them on a real
@@ -32,7 +32,8 @@ import threading
 import time
 import urllib.request
 
-DOCUMENTS = ["README.md", "docs/batch.md", "docs/contact.md", "docs/experiments.md", "docs/node.md",
+DOCUMENTS = ["README.md", "docs/batch.md", "docs/contact.md", "docs/experiments.md", "docs/fit.md",
+             "docs/node.md",
              "docs/program.md", "docs/ros2.md", "docs/visual.md"]
 TIMEOUT_S = 300      # one command; the whole test takes about 3 minutes on 2 busy cores
 BACKGROUND_EXIT_S = 30  # a background device process (--exit-on-stop) after its node stopped
@@ -66,6 +67,8 @@ RULES = {
                  "end by it)",
     "no-display": "--visualize needs a display, and Xvfb is not installed",
     "repeat": "the same command ran already",
+    "exit-code": "'# exits N': the exit code the document gives (haptictwin-fit's 1 for a robot "
+                 "that does not fit), not 0",
 }
 
 
@@ -114,8 +117,10 @@ def split_comment(command):
 def named_outputs(words, cwd):
     """The files and directories a command says it writes."""
     outputs = []
-    # haptictwin-program's -o is a stem: its sidecar, <stem>.json, is the file it ends with.
-    stem_suffix = ".json" if words and words[0].endswith("haptictwin-program") else ""
+    # haptictwin-program's and haptictwin-fit's -o is a stem: its sidecar, <stem>.json, is the
+    # file it ends with.
+    stem_tools = ("haptictwin-program", "haptictwin-fit")
+    stem_suffix = ".json" if words and words[0].endswith(stem_tools) else ""
     for flag, value in zip(words, words[1:]):
         if flag in ("-o", "--output", "--output-dir", "--wrench-log"):
             outputs.append(value + (stem_suffix if flag in ("-o", "--output") else ""))
@@ -319,6 +324,10 @@ class Runner:
             process.interrupt()
             if visualize and "haptictwin-node" not in bare:
                 ok_codes = (0, -signal.SIGINT, 128 + signal.SIGINT)
+        documented = re.search(r"\bexits (\d+)\b", comment)
+        if documented:
+            rules.append("exit-code")
+            ok_codes = (int(documented.group(1)),)
         rc = process.finish(TIMEOUT_S)
         if rc not in ok_codes:
             return self.fail(where, command, "exit %s" % rc, process.tail())

@@ -93,8 +93,8 @@ void writeSamplesCsv(std::ostream& s, const RobotModel& pr, const RobotModel& hr
 
 Json countsJson(const FitResult& r) {
   Json j;
-  for (Reach reach : {Reach::kReachable, Reach::kNearSingular, Reach::kJointLimits,
-                      Reach::kOutOfReach}) {
+  for (Reach reach :
+       {Reach::kReachable, Reach::kNearSingular, Reach::kJointLimits, Reach::kOutOfReach}) {
     j[toString(reach)] = r.count[static_cast<int>(reach)];
   }
   return j;
@@ -167,8 +167,8 @@ int runFitApp(int argc, const char* const* argv, std::ostream& out, std::ostream
 
   // The PR's model: the options given, else the session's JSON's, else the default model.
   ModelOptions model_options = o.twin.model;
-  std::string model_origin = o.model_given ? (model_options.urdf.empty() ? "--model" : "--urdf")
-                                           : "the default --model";
+  std::string model_origin =
+      o.model_given ? (model_options.urdf.empty() ? "--model" : "--urdf") : "the default --model";
   if (!o.model_given && !o.session.empty()) {
     const SessionModel chosen = modelFromSessionJson(o.session);
     model_options = chosen.options;
@@ -188,8 +188,8 @@ int runFitApp(int argc, const char* const* argv, std::ostream& out, std::ostream
   }
   if (!model_options.urdf.empty()) inputs.add(model_options.urdf, "URDF", model_origin);
   const std::vector<std::string> builtins = listBuiltinModels();
-  const bool hr_is_file = std::find(builtins.begin(), builtins.end(), o.haptic_robot.model) ==
-                          builtins.end();
+  const bool hr_is_file =
+      std::find(builtins.begin(), builtins.end(), o.haptic_robot.model) == builtins.end();
   if (hr_is_file) inputs.add(o.haptic_robot.model, "haptic robot's URDF", "--haptic-robot");
   checkStemOutputs(files, sidecar_path, inputs, err, kTool);
 
@@ -212,11 +212,15 @@ int runFitApp(int argc, const char* const* argv, std::ostream& out, std::ostream
 
   Json report;
   report["tool"] = kTool;
-  report["programmed_robot"] = {{"source", pr.getSource()}, {"base_link", pr.getBaseLink()},
-                                {"tip_link", pr.getTipLink()}, {"scale", pr.getScale()},
+  report["programmed_robot"] = {{"source", pr.getSource()},
+                                {"base_link", pr.getBaseLink()},
+                                {"tip_link", pr.getTipLink()},
+                                {"scale", pr.getScale()},
                                 {"from", model_origin}};
-  report["haptic_robot"] = {{"source", hr->getSource()}, {"base_link", hr->getBaseLink()},
-                            {"flange_link", hr->getTipLink()}, {"reach_m", ik.getReach_m()}};
+  report["haptic_robot"] = {{"source", hr->getSource()},
+                            {"base_link", hr->getBaseLink()},
+                            {"flange_link", hr->getTipLink()},
+                            {"reach_m", ik.getReach_m()}};
   report["X_HR"] = o.twin.X_HR;
   report["X_EF"] = o.twin.X_EF;
   report["ik"] = {{"tolerance_m", o.ik.tolerance_m},
@@ -265,15 +269,16 @@ int runFitApp(int argc, const char* const* argv, std::ostream& out, std::ostream
         const JointRegion& g = slices[k];
         const Joint& j = pr.getJoint(g.joint);
         out << "  " << std::left << std::setw(20) << j.name << std::right << " in ["
-            << std::setprecision(4) << g.lower << ", " << g.upper << "] "
-            << positionUnit(j.type) << ": " << percent(g.coverage()) << " of " << g.samples
-            << "\n";
+            << std::setprecision(4) << g.lower << ", " << g.upper << "] " << positionUnit(j.type)
+            << ": " << percent(g.coverage()) << " of " << g.samples << "\n";
       }
     }
-    report["workspace"] = {{"samples", o.samples},     {"seed", o.seed},
+    report["workspace"] = {{"samples", o.samples},
+                           {"seed", o.seed},
                            {"coverage", workspace.coverage()},
                            {"target_coverage", o.target_coverage},
-                           {"fits", ok},               {"counts", countsJson(workspace)},
+                           {"fits", ok},
+                           {"counts", countsJson(workspace)},
                            {"regions", regions}};
   }
 
@@ -281,7 +286,7 @@ int runFitApp(int argc, const char* const* argv, std::ostream& out, std::ostream
   FitResult session;
   JointSamples rows;
   if (!o.session.empty()) {
-    rows = readJointSamples(o.session, pr);
+    rows = readJointSamples(o.session, pr, kMaxFitSamples);  // the file named beyond it
     std::vector<Eigen::VectorXd> q;
     for (std::size_t k = 0; k < rows.numRows(); ++k) {
       Eigen::VectorXd row(pr.getNumJoints());
@@ -306,15 +311,16 @@ int runFitApp(int argc, const char* const* argv, std::ostream& out, std::ostream
       const std::size_t k = st.first_lost;
       out << "  first lost at " << shortestText(rows.time_s[k]) << " s (" << shownPath(o.session)
           << ":" << rows.line[k] << "): " << toString(session.samples[k].ik.reach) << "\n";
-      js["first_lost"] = {{"time_s", rows.time_s[k]}, {"line", rows.line[k]},
+      js["first_lost"] = {{"time_s", rows.time_s[k]},
+                          {"line", rows.line[k]},
                           {"reach", toString(session.samples[k].ik.reach)}};
     }
     if (st.margin_joint >= 0) {
       out << "  the haptic robot's smallest joint margin " << std::setprecision(4) << st.margin
           << " " << positionUnit(hr->getJoint(st.margin_joint).type) << " ("
-          << hr->getJoint(st.margin_joint).name << " at " << shortestText(rows.time_s[st.margin_row])
-          << " s), largest condition number " << st.condition << " (at "
-          << shortestText(rows.time_s[st.condition_row]) << " s)\n";
+          << hr->getJoint(st.margin_joint).name << " at "
+          << shortestText(rows.time_s[st.margin_row]) << " s), largest condition number "
+          << st.condition << " (at " << shortestText(rows.time_s[st.condition_row]) << " s)\n";
       js["smallest_joint_margin"] = {{"value", st.margin},
                                      {"joint", hr->getJoint(st.margin_joint).name},
                                      {"time_s", rows.time_s[st.margin_row]}};
@@ -336,15 +342,28 @@ int runFitApp(int argc, const char* const* argv, std::ostream& out, std::ostream
     };
     const std::vector<PlacementCandidate> found =
         searchPlacement(at, ik, placement.X_HR, placement.X_EF, u, q_HR_home, bounds);
-    out << "search     x [" << bounds.x_m[0] << ", " << bounds.x_m[1] << "] m, y ["
-        << bounds.y_m[0] << ", " << bounds.y_m[1] << "] m, z [" << bounds.z_m[0] << ", "
-        << bounds.z_m[1] << "] m, yaw [" << bounds.yaw_rad[0] << ", " << bounds.yaw_rad[1]
-        << "] rad, on " << o.search_samples << " samples\n";
+    out << "search     x [" << bounds.x_m[0] << ", " << bounds.x_m[1] << "] m, y [" << bounds.y_m[0]
+        << ", " << bounds.y_m[1] << "] m, z [" << bounds.z_m[0] << ", " << bounds.z_m[1]
+        << "] m, yaw [" << bounds.yaw_rad[0] << ", " << bounds.yaw_rad[1] << "] rad, on "
+        << o.search_samples << " samples\n";
     Json candidates = Json::array();
     const PlacementCandidate* pick = nullptr;
     for (const PlacementCandidate& c : found) {
       out << "  --scale " << shortestText(c.scale) << " --X_HR " << poseText(c.X_HR) << "  "
-          << percent(c.coverage) << " (" << c.evaluations << " placements tried)\n";
+          << percent(c.coverage) << " (" << c.evaluations << " placements tried)";
+      // A best on the edge of the bounds may be better beyond it.
+      std::string edges;
+      const std::pair<const char*, std::pair<double, const double*>> coords[] = {
+          {"--search-x", {c.placement.x, bounds.x_m}},
+          {"--search-y", {c.placement.y, bounds.y_m}},
+          {"--search-z", {c.placement.z, bounds.z_m}}};
+      for (const auto& [option, v] : coords) {
+        if (v.second[0] < v.second[1] && (v.first == v.second[0] || v.first == v.second[1])) {
+          edges += std::string(edges.empty() ? "" : ", ") + option;
+        }
+      }
+      if (!edges.empty()) out << ", on the edge of " << edges << ": a wider range may do better";
+      out << "\n";
       candidates.push_back({{"scale", c.scale},
                             {"X_HR", poseText(c.X_HR)},
                             {"coverage", c.coverage},
@@ -366,10 +385,11 @@ int runFitApp(int argc, const char* const* argv, std::ostream& out, std::ostream
     if (pick) {
       out << "recommended --scale " << shortestText(pick->scale) << " --X_HR "
           << poseText(pick->X_HR) << " (" << percent(pick->coverage) << " of the search's samples"
-          << (pick->coverage >= o.target_coverage ? ", at or above the target)" : ": below the target)")
+          << (pick->coverage >= o.target_coverage ? ", at or above the target)"
+                                                  : ": below the target)")
           << "\n";
-      js["recommended"] = {{"scale", pick->scale}, {"X_HR", poseText(pick->X_HR)},
-                           {"coverage", pick->coverage}};
+      js["recommended"] = {
+          {"scale", pick->scale}, {"X_HR", poseText(pick->X_HR)}, {"coverage", pick->coverage}};
       if (o.samples > 0) {
         // Confirmed on the full samples at the pose as printed: what a rerun with it gives.
         FitPlacement best = placement;
@@ -401,9 +421,9 @@ int runFitApp(int argc, const char* const* argv, std::ostream& out, std::ostream
   }
   if (o.plot) {
     std::string png, why;
-    if (plotFitPositions(drawn, pr.getRobotName() + " on " + hr->getRobotName() + " at X_HR " +
-                                    o.twin.X_HR,
-                         &png, &why)) {
+    if (plotFitPositions(
+            drawn, pr.getRobotName() + " on " + hr->getRobotName() + " at X_HR " + o.twin.X_HR,
+            &png, &why)) {
       for (OutputFile& f : files) {
         if (f.role == "png") f.bytes = png;
       }
@@ -418,10 +438,10 @@ int runFitApp(int argc, const char* const* argv, std::ostream& out, std::ostream
   Json outputs = Json::object();
   for (const OutputFile& f : files) outputs[f.role] = f.path;
   report["outputs"] = outputs;
-  publishStemOutputs(files, sidecar_path,
-                     toText([&](std::ostream& s) { writeJson(s, report); }));
+  publishStemOutputs(files, sidecar_path, toText([&](std::ostream& s) { writeJson(s, report); }));
 
   out << "verdict    " << (fits ? "FITS" : "DOES NOT FIT");
+  if (o.search) out << " at the given --X_HR and scale";
   if (!fits && o.samples > 0 && workspace.coverage() < o.target_coverage) {
     out << ": the workspace's coverage " << percent(workspace.coverage()) << " is below "
         << percent(o.target_coverage);

@@ -37,10 +37,18 @@ namespace {
 
 constexpr double kTwoPi = 2.0 * M_PI;
 constexpr int kPolishSteps = 3;
+// Gauss-Newton converges quadratically from within about this of a solution (m, rad): KDL's
+// solver leaves a converged start near 1e-8, one that did not converge orders of magnitude
+// farther.
+constexpr double kPolishFrom_m = 1e-4, kPolishFrom_rad = 1e-4;
 
 // The range a start is drawn from: the limits, or one turn for a continuous joint.
-double startLower(const Joint& j) { return j.hasPositionLimits() ? j.lower : -M_PI; }
-double startUpper(const Joint& j) { return j.hasPositionLimits() ? j.upper : M_PI; }
+double startLower(const Joint& j) {
+  return j.hasPositionLimits() ? j.lower : -M_PI;
+}
+double startUpper(const Joint& j) {
+  return j.hasPositionLimits() ? j.upper : M_PI;
+}
 
 // KDL's LM solver knows no limits: a revolute joint's solution is moved by whole turns to the one
 // within its limits nearest to the seed (else nearest to the seed), a continuous joint's to the
@@ -104,7 +112,9 @@ double calcReach(const RobotModel& model) {
 
 // Worse is larger: a reachable solution beats one near a singularity, which beats one beyond a
 // limit.
-int rank(Reach r) { return static_cast<int>(r); }
+int rank(Reach r) {
+  return static_cast<int>(r);
+}
 
 }  // namespace
 
@@ -175,8 +185,7 @@ void HapticRobotIk::polish(const Eigen::Isometry3d& X_HF, Eigen::VectorXd& q) co
     if (e.head<3>().norm() < 1e-15 && e.tail<3>().norm() < 1e-15) return;
     toKdlJoints(q, kq);
     kdl_->jacobian->JntToJac(kq, J);
-    const Eigen::VectorXd dq =
-        J.data.jacobiSvd(Eigen::ComputeThinU | Eigen::ComputeThinV).solve(e);
+    const Eigen::VectorXd dq = J.data.jacobiSvd(Eigen::ComputeThinU | Eigen::ComputeThinV).solve(e);
     if (!dq.allFinite()) return;
     q += dq;
   }
@@ -201,7 +210,8 @@ double HapticRobotIk::conditionNumber(const Eigen::VectorXd& q) const {
   return sv(0) / sv(sv.size() - 1);
 }
 
-IkSolution HapticRobotIk::solve(const Eigen::Isometry3d& X_HF, const Eigen::VectorXd& q_seed) const {
+IkSolution HapticRobotIk::solve(const Eigen::Isometry3d& X_HF,
+                                const Eigen::VectorXd& q_seed) const {
   const RobotModel& m = *model_;
   const int n = m.getNumJoints();
   IkSolution best;
@@ -224,18 +234,21 @@ IkSolution HapticRobotIk::solve(const Eigen::Isometry3d& X_HF, const Eigen::Vect
     kdl_->ik->CartToJnt(q_init, goal, q_out);
     Eigen::VectorXd q = q_out.data;
     if (!q.allFinite()) continue;
+    // A start the LM solver left far from the pose has not converged: polishing cannot help.
+    const auto [dp0, dr0] = residuals(m, q, X_HF);
+    if (dp0 > kPolishFrom_m || dr0 > kPolishFrom_rad) continue;
     polish(X_HF, q);
     shiftTurns(m, q_seed, q);
     const auto [dp, dr] = residuals(m, q, X_HF);
     if (dp > settings_.tolerance_m || dr > settings_.tolerance_rad) continue;
     const auto [margin, joint] = jointMargin(m, q);
     const double c = conditionNumber(q);
-    const Reach reach = margin < settings_.joint_margin         ? Reach::kJointLimits
+    const Reach reach = margin < settings_.joint_margin          ? Reach::kJointLimits
                         : !(c <= settings_.max_condition_number) ? Reach::kNearSingular
                                                                  : Reach::kReachable;
     const double distance = (q - q_seed).norm();
-    const bool better = rank(reach) < rank(best.reach) ||
-                        (reach == best.reach && distance < best_distance);
+    const bool better =
+        rank(reach) < rank(best.reach) || (reach == best.reach && distance < best_distance);
     if (better) {
       best.reach = reach;
       best.q = q;

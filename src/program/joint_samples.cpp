@@ -128,9 +128,10 @@ JointSamples readJointSamples(std::istream& in, const std::string& raw_source,
   return s;
 }
 
-JointSamples readJointSamples(const std::string& path, const RobotModel& model) {
+JointSamples readJointSamples(const std::string& path, const RobotModel& model,
+                              std::size_t max_rows) {
   std::ifstream in = openTextInput(path, "a session CSV with time_s and q_<joint> columns");
-  return readJointSamples(in, path, model);
+  return readJointSamples(in, path, model, max_rows);
 }
 
 }  // namespace haptictwin

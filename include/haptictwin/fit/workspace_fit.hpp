@@ -14,8 +14,9 @@
 
 namespace haptictwin {
 
-/// Most configurations one check takes (a sample count or a session's rows): at about a
-/// millisecond of IK each on an unreachable pose, the bound keeps a check under an hour.
+/// Most configurations one check takes (a sample count or a session's rows): at up to 11 ms of
+/// IK each on an unreachable pose, a check stays under seven hours (a bound on a slip of the
+/// exponent, not a budget).
 inline constexpr std::size_t kMaxFitSamples = 2'000'000;
 
 /// `count` points of the unit cube [0, 1)^n, uniform, from `seed` (the same for the same

@@ -45,6 +45,7 @@ JointSamples readJointSamples(std::istream& in, const std::string& source, const
                               std::size_t max_rows = kMaxSessionCsvRows);
 
 /// Opens `path` (inputFileProblem() names a missing file, a directory, a FIFO) and reads it.
-JointSamples readJointSamples(const std::string& path, const RobotModel& model);
+JointSamples readJointSamples(const std::string& path, const RobotModel& model,
+                              std::size_t max_rows = kMaxSessionCsvRows);
 
 }  // namespace haptictwin
