@@ -109,8 +109,8 @@ TEST(FitApp, ASessionIsCheckedRowByRowAndTheFirstLostRowIsNamed) {
       csv << "\n";
     }
   }
-  const FitRun ok = runFit({"--model", "ur16e", "--session", dir + "/s.csv", "--samples", "0",
-                            "-o", dir + "/ok"});
+  const FitRun ok = runFit(
+      {"--model", "ur16e", "--session", dir + "/s.csv", "--samples", "0", "-o", dir + "/ok"});
   ASSERT_EQ(ok.code, 0) << ok.err << ok.out;
   const json j = readJson(dir + "/ok.json");
   EXPECT_EQ(j["session"]["rows"], 201);
@@ -134,15 +134,28 @@ TEST(FitApp, ASessionIsCheckedRowByRowAndTheFirstLostRowIsNamed) {
   const std::size_t reach = column(lost_rows[0], "reach");
   for (std::size_t r = 1; r < line - 1; ++r) EXPECT_EQ(lost_rows[r][reach], "reachable") << r;
   EXPECT_NE(lost_rows[line - 1][reach], "reachable");
+
+  // A node's or batch job's sidecar records the placement: taken unless --X_HR is given.
+  std::ofstream(dir + "/s.json") << R"({"model_file": "builtin:ur16e", "parameters": )"
+                                 << R"({"X_HR": "0,0,0.4,0,0,0", "X_EF": "0,0,0,0,0,0"}})";
+  const FitRun recorded =
+      runFit({"--session", dir + "/s.csv", "--samples", "0", "-o", dir + "/recorded"});
+  EXPECT_EQ(recorded.code, app::kFitDoesNotFit) << recorded.err << recorded.out;
+  EXPECT_EQ(readJson(dir + "/recorded.json")["X_HR"], "0,0,0.4,0,0,0");
+  const FitRun given = runFit({"--session", dir + "/s.csv", "--samples", "0", "--X_HR",
+                               "0,0,0,0,0,0", "-o", dir + "/given"});
+  EXPECT_EQ(given.code, 0) << given.err << given.out;
+  EXPECT_NE(given.out.find("the session was recorded at --X_HR 0,0,0.4,0,0,0"), std::string::npos)
+      << given.out;
 }
 
 // The recommendation, typed back as --scale and --X_HR, gives the coverage the search confirmed.
 TEST(FitApp, TheSearchsRecommendationGivesWhatItSaysOnARerun) {
   const std::string dir = test::tempDir("fit-search");
-  const FitRun s = runFit({"--model", "excavator", "--samples", "150", "--search",
-                           "--search-scales", "0.05", "--search-samples", "40",
-                           "--search-resolution", "0.1", "--search-resolution-yaw", "0.5",
-                           "--plot", "false", "-o", dir + "/s"});
+  const FitRun s =
+      runFit({"--model", "excavator", "--samples", "150", "--search", "--search-scales", "0.05",
+              "--search-samples", "40", "--search-resolution", "0.1", "--search-resolution-yaw",
+              "0.5", "--plot", "false", "-o", dir + "/s"});
   ASSERT_NE(s.code, 2) << s.err;
   const json j = readJson(dir + "/s.json");
   ASSERT_TRUE(j["search"].contains("recommended")) << j.dump(2);
@@ -152,7 +165,7 @@ TEST(FitApp, TheSearchsRecommendationGivesWhatItSaysOnARerun) {
   const FitRun again = runFit({"--model", "excavator", "--samples", "150", "--scale", "0.05",
                                "--X_HR", X_HR, "--plot", "false", "-o", dir + "/again"});
   const json a = readJson(dir + "/again.json");
-  EXPECT_EQ(a["workspace"]["coverage"].get<double>(), rec["coverage_all_samples"].get<double>());
+  EXPECT_EQ(a["workspace"]["coverage"].get<double>(), rec["coverage"].get<double>());
 }
 
 TEST(FitApp, BadInputIsRefusedNamingItAndWritesNothing) {
@@ -177,22 +190,24 @@ TEST(FitApp, BadInputIsRefusedNamingItAndWritesNothing) {
   refused({"--ik-max-condition", "0.5"}, "--ik-max-condition");
   refused({"--samples", "3000000"}, "--samples");
   // The session given as the output: that input would be destroyed.
-  {
-    std::ofstream(dir + "/x.session.csv") << "time_s\n";
-  }
+  const std::string session =
+      "time_s,q_shoulder_pan_joint,q_shoulder_lift_joint,q_elbow_joint,"
+      "q_wrist_1_joint,q_wrist_2_joint,q_wrist_3_joint\n"
+      "0,0,-1.5,1.5,-1.5,-1.5,0\n0.1,0,-1.5,1.5,-1.5,-1.5,0.1\n";
+  std::ofstream(dir + "/x.session.csv") << session;
   try {
     runFit({"--model", "ur16e", "--session", out + ".session.csv", "-o", out});
     ADD_FAILURE() << "an output over the input was accepted";
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("destroy"), std::string::npos) << e.what();
   }
-  EXPECT_EQ(test::readFile(out + ".session.csv"), "time_s\n");
+  EXPECT_EQ(test::readFile(out + ".session.csv"), session);
 }
 
 TEST(NodeReachCheck, ATwinOutOfTheHapticRobotsReachIsRefusedBeforeAnythingExists) {
   const std::string dir = test::tempDir("node-reach");
-  const std::vector<std::string> args = {"--haptic-robot", "ur16e", "--X_HR", "1.5,0,0,0,0,0",
-                                         "--duration", "0.1", "--output", dir + "/run.csv"};
+  const std::vector<std::string> args = {"--haptic-robot", "ur16e", "--X_HR",   "1.5,0,0,0,0,0",
+                                         "--duration",     "0.1",   "--output", dir + "/run.csv"};
   const std::vector<const char*> argv = test::argvOf(args);
   app::NodeOptions o;
   std::ostringstream out;
@@ -220,15 +235,22 @@ TEST(NodeReachCheck, ItRunsWhenTheHapticRobotsModelIsKnownAndOnlyThen) {
     return app::reachCheckRobot(o);
   };
   EXPECT_FALSE(robotFor({}).has_value());  // the simulated device has no model
+  // Options of a check that does not run, and a second model of the same robot, are refused.
+  EXPECT_NE(test::nodeErrorFor({"--ik-max-condition", "50"}).find("without --haptic-robot"),
+            std::string::npos);
+  EXPECT_NE(test::nodeErrorFor({"--device", "ros2", "--haptic-robot", "panda"})
+                .find("not the model the ROS 2 device reads joint states with"),
+            std::string::npos);
+  EXPECT_EQ(test::nodeErrorFor({"--device", "ros2", "--haptic-robot", "ur16e"}), "");
   EXPECT_FALSE(robotFor({"--device", "ros2", "--ros2-pose-source", "pose"}).has_value());
   const auto ros2 = robotFor({"--device", "ros2"});
   ASSERT_TRUE(ros2.has_value());
   EXPECT_EQ(ros2->model, "ur16e");
   // Reachable: the line names the margin and the condition number.
   const RobotModel ur16e = loadBuiltinModel("ur16e");
-  const std::string line = app::checkInitialReach(
-      HapticRobotSpec{}, IkSettings{},
-      ur16e.calcX_RE(getHomeConfiguration(getBuiltinModel("ur16e"), ur16e)));
+  const std::string line =
+      app::checkInitialReach(HapticRobotSpec{}, IkSettings{},
+                             ur16e.calcX_RE(getHomeConfiguration(getBuiltinModel("ur16e"), ur16e)));
   EXPECT_NE(line.find("condition number"), std::string::npos) << line;
 }
 

@@ -84,12 +84,16 @@ TEST(HapticRobotIk, UnreachablePosesAreReportedAsSuchWithoutASolution) {
   // A 4-joint SCARA cannot tilt its flange: a tilted pose within its reach has no solution.
   const auto scara = std::make_shared<const RobotModel>(loadHapticRobotModel({"scara", "", ""}));
   const HapticRobotIk scara_ik(scara, IkSettings{});
-  const Eigen::VectorXd q0 = scara->getDefaultConfiguration();
+  // Elbow bent (stretched at q = 0 it is singular), mid-stroke.
+  const Eigen::VectorXd q0 = unitToConfiguration(*scara, Eigen::Vector4d(0.3, 0.7, 0.5, 0.6));
   Eigen::Isometry3d tilted = scara->calcX_RE(q0);
   tilted.linear() = tilted.linear() * Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX());
   EXPECT_EQ(scara_ik.solve(tilted, q0).reach, Reach::kOutOfReach);
-  // ... while its own poses are found, each classified.
-  EXPECT_NE(scara_ik.solve(scara->calcX_RE(q0), q0).reach, Reach::kOutOfReach);
+  // ... while its own poses are found, and judged within the motions it has (its condition
+  // number over its 4 singular values).
+  const IkSolution own = scara_ik.solve(scara->calcX_RE(q0), q0);
+  EXPECT_EQ(own.reach, Reach::kReachable)
+      << toString(own.reach) << ", condition number " << own.condition_number;
 }
 
 // Every configuration the haptic robot itself can hold away from its singularities is covered:
@@ -99,7 +103,8 @@ TEST(WorkspaceFit, TheHapticRobotItselfAtScaleOneIsCoveredWhole) {
   const auto hr = ur16e();
   const HapticRobotIk ik(hr, IkSettings{});
   std::vector<Eigen::VectorXd> q;
-  for (const Eigen::VectorXd& u : sampleUnitCube(6, 300, 3)) q.push_back(unitToConfiguration(*hr, u));
+  for (const Eigen::VectorXd& u : sampleUnitCube(6, 300, 3))
+    q.push_back(unitToConfiguration(*hr, u));
   const FitResult r = checkFit(*hr, ik, FitPlacement{}, q, ur16eHome(*hr), FitSeeding::kHome);
   std::size_t conditioned = 0;
   for (std::size_t k = 0; k < q.size(); ++k) {

@@ -6,6 +6,7 @@
 #include <iomanip>
 #include <limits>
 #include <sstream>
+#include <tuple>
 
 #include "fit_options.hpp"
 #include "haptictwin/fit/fit_plot.hpp"
@@ -27,6 +28,8 @@ constexpr const char* kTool = "haptictwin-fit";
 // to be shown (fewer say nothing about the slice).
 constexpr std::size_t kWorstSlicesShown = 5;
 constexpr std::size_t kMinSliceSamples = 10;
+// The search's samples are drawn from --seed mixed with this, apart from the workspace's.
+constexpr std::uint64_t kSearchSeedMix = 0x9e3779b97f4a7c15ull;
 
 std::string toText(const std::function<void(std::ostream&)>& write) {
   std::ostringstream s;
@@ -45,11 +48,10 @@ std::string poseText(const Eigen::Isometry3d& X) {
   const Eigen::Matrix3d& R = X.linear();
   const double pitch = std::asin(std::max(-1.0, std::min(1.0, -R(2, 0))));
   const double roll = std::atan2(R(2, 1), R(2, 2)), yaw = std::atan2(R(1, 0), R(0, 0));
-  std::ostringstream s;
-  s << std::setprecision(6);
   const Eigen::Vector3d& p = X.translation();
   // Rounded to a micrometre and a microradian: a ready-to-use value, not a record.
-  const auto r = [](double v) { return std::round(v * 1e6) / 1e6 + 0.0; };
+  const auto r = [](double v) { return shortestText(std::round(v * 1e6) / 1e6 + 0.0); };
+  std::ostringstream s;
   s << r(p.x()) << "," << r(p.y()) << "," << r(p.z()) << "," << r(roll) << "," << r(pitch) << ","
     << r(yaw);
   return s.str();
@@ -112,9 +114,13 @@ void printCounts(std::ostream& out, const FitResult& r, const IkSettings& ik) {
 // condition number over the reachable rows.
 struct SessionStats {
   std::size_t first_lost = std::numeric_limits<std::size_t>::max();
-  std::size_t margin_row = 0, condition_row = 0;
+  std::size_t margin_row = 0, condition_row = 0, step_row = 0;
   double margin = std::numeric_limits<double>::infinity(), condition = 0.0;
   int margin_joint = -1;
+  // The largest change of one haptic robot joint between two reachable rows (rad or m): a jump
+  // is the IK changing branch (elbow, wrist), which the robot could not follow in one row.
+  double step = 0.0;
+  int step_joint = -1;
 };
 
 SessionStats sessionStats(const FitResult& r) {
@@ -133,6 +139,17 @@ SessionStats sessionStats(const FitResult& r) {
     if (ik.condition_number > s.condition) {
       s.condition = ik.condition_number;
       s.condition_row = k;
+    }
+    const IkSolution& before = r.samples[k > 0 ? k - 1 : 0].ik;
+    if (k > 0 && before.reach == Reach::kReachable) {
+      for (Eigen::Index i = 0; i < ik.q.size(); ++i) {
+        const double d = std::abs(ik.q(i) - before.q(i));
+        if (d > s.step) {
+          s.step = d;
+          s.step_joint = static_cast<int>(i);
+          s.step_row = k;
+        }
+      }
     }
   }
   return s;
@@ -174,8 +191,44 @@ int runFitApp(int argc, const char* const* argv, std::ostream& out, std::ostream
     model_options = chosen.options;
     model_origin = chosen.origin;
   }
+  // The placement: the options given, else the one the session's sidecar recorded.
+  std::string X_HR = o.twin.X_HR, X_EF = o.twin.X_EF, placement_origin = "--X_HR, --X_EF";
+  std::string recorded_note;
+  if (!o.session.empty()) {
+    const SessionPlacement recorded = placementFromSessionJson(o.session);
+    for (const auto& [given, text, value, option] :
+         {std::make_tuple(o.X_HR_given, &X_HR, recorded.X_HR, "X_HR"),
+          std::make_tuple(o.X_EF_given, &X_EF, recorded.X_EF, "X_EF")}) {
+      if (value.empty()) continue;
+      try {
+        checkPoseText(value);
+      } catch (const std::invalid_argument& e) {
+        throw std::runtime_error(recorded.origin + ": parameters." + option + " " +
+                                 quoteInput(value) + ": " + e.what());
+      }
+      if (!given) {
+        *text = value;
+        placement_origin = "the session's " + recorded.origin;
+      } else if (value != *text) {
+        recorded_note += std::string("  note: the session was recorded at --") + option + " " +
+                         value + " (" + recorded.origin + "); checked at the given " + *text + "\n";
+      }
+    }
+  }
 
-  // Every output is checked before any work.
+  // Every input is loaded and checked before any output or directory is touched.
+  const LoadedModel loaded = loadModel(model_options);
+  const RobotModel& pr = *loaded.model;
+  FitPlacement placement;
+  placement.X_HR = parsePose("--X_HR", X_HR);
+  placement.X_EF = parsePose("--X_EF", X_EF);
+  const auto hr = std::make_shared<const RobotModel>(loadHapticRobotModel(o.haptic_robot));
+  const HapticRobotIk ik(hr, o.ik);
+  const Eigen::VectorXd q_HR_home = hapticRobotHome(o.haptic_robot, *hr);
+  JointSamples rows;
+  if (!o.session.empty()) rows = readJointSamples(o.session, pr, kMaxFitSamples);
+  const SearchBounds bounds = o.search ? searchBounds(o, ik, pr.getScale()) : SearchBounds{};
+
   std::vector<OutputFile> files;
   if (o.samples > 0) files.push_back({"csv", o.output + ".csv", ""});
   if (!o.session.empty()) files.push_back({"session_csv", o.output + ".session.csv", ""});
@@ -184,23 +237,14 @@ int runFitApp(int argc, const char* const* argv, std::ostream& out, std::ostream
   InputIndex inputs;
   if (!o.session.empty()) {
     inputs.add(o.session, "session CSV", "--session");
-    if (!o.model_given) inputs.add(sessionJsonPath(o.session), "session's JSON", "--session");
+    inputs.add(sessionJsonPath(o.session), "session's JSON", "--session");
   }
   if (!model_options.urdf.empty()) inputs.add(model_options.urdf, "URDF", model_origin);
   const std::vector<std::string> builtins = listBuiltinModels();
-  const bool hr_is_file =
-      std::find(builtins.begin(), builtins.end(), o.haptic_robot.model) == builtins.end();
-  if (hr_is_file) inputs.add(o.haptic_robot.model, "haptic robot's URDF", "--haptic-robot");
+  if (std::find(builtins.begin(), builtins.end(), o.haptic_robot.model) == builtins.end()) {
+    inputs.add(o.haptic_robot.model, "haptic robot's URDF", "--haptic-robot");
+  }
   checkStemOutputs(files, sidecar_path, inputs, err, kTool);
-
-  const LoadedModel loaded = loadModel(model_options);
-  const RobotModel& pr = *loaded.model;
-  FitPlacement placement;
-  placement.X_HR = parsePose("--X_HR", o.twin.X_HR);
-  placement.X_EF = parsePose("--X_EF", o.twin.X_EF);
-  const auto hr = std::make_shared<const RobotModel>(loadHapticRobotModel(o.haptic_robot));
-  const HapticRobotIk ik(hr, o.ik);
-  const Eigen::VectorXd q_HR_home = hapticRobotHome(o.haptic_robot, *hr);
 
   out << "programmed " << pr.getRobotName() << " (" << pr.getSource() << "), " << pr.getBaseLink()
       << " -> " << pr.getTipLink() << ", scale " << shortestText(pr.getScale()) << ", from "
@@ -208,7 +252,9 @@ int runFitApp(int argc, const char* const* argv, std::ostream& out, std::ostream
   out << "haptic     " << hr->getRobotName() << " (" << hr->getSource() << "), "
       << hr->getBaseLink() << " -> " << hr->getTipLink() << ", reach at most "
       << std::setprecision(4) << ik.getReach_m() << " m\n";
-  out << "placement  --X_HR " << o.twin.X_HR << " --X_EF " << o.twin.X_EF << "\n";
+  out << "placement  --X_HR " << X_HR << " --X_EF " << X_EF << " (from " << placement_origin
+      << ")\n"
+      << recorded_note;
 
   Json report;
   report["tool"] = kTool;
@@ -221,8 +267,9 @@ int runFitApp(int argc, const char* const* argv, std::ostream& out, std::ostream
                             {"base_link", hr->getBaseLink()},
                             {"flange_link", hr->getTipLink()},
                             {"reach_m", ik.getReach_m()}};
-  report["X_HR"] = o.twin.X_HR;
-  report["X_EF"] = o.twin.X_EF;
+  report["X_HR"] = X_HR;
+  report["X_EF"] = X_EF;
+  report["placement_from"] = placement_origin;
   report["ik"] = {{"tolerance_m", o.ik.tolerance_m},
                   {"tolerance_rad", o.ik.tolerance_rad},
                   {"joint_margin", o.ik.joint_margin},
@@ -284,9 +331,7 @@ int runFitApp(int argc, const char* const* argv, std::ostream& out, std::ostream
 
   // The recorded session, row by row, each IK started from the previous row's solution.
   FitResult session;
-  JointSamples rows;
   if (!o.session.empty()) {
-    rows = readJointSamples(o.session, pr, kMaxFitSamples);  // the file named beyond it
     std::vector<Eigen::VectorXd> q;
     for (std::size_t k = 0; k < rows.numRows(); ++k) {
       Eigen::VectorXd row(pr.getNumJoints());
@@ -327,14 +372,26 @@ int runFitApp(int argc, const char* const* argv, std::ostream& out, std::ostream
       js["largest_condition_number"] = {{"value", st.condition},
                                         {"time_s", rows.time_s[st.condition_row]}};
     }
+    if (st.step_joint >= 0) {
+      const Joint& j = hr->getJoint(st.step_joint);
+      out << "  the haptic robot's largest joint step between rows " << std::setprecision(4)
+          << st.step << " " << positionUnit(j.type) << " (" << j.name << " at "
+          << shortestText(rows.time_s[st.step_row]) << " s, " << shownPath(o.session) << ":"
+          << rows.line[st.step_row] << ")\n";
+      js["largest_joint_step"] = {{"value", st.step},
+                                  {"joint", j.name},
+                                  {"time_s", rows.time_s[st.step_row]},
+                                  {"line", rows.line[st.step_row]}};
+    }
     report["session"] = js;
   }
 
-  // Where to put it: per scale, the best X_HR found on the search's samples.
+  // Where to put it: per scale, the best X_HR found on the search's samples, then confirmed on
+  // all samples at the pose as printed (what a rerun with it gives).
   if (o.search) {
-    const SearchBounds bounds = searchBounds(o, ik, pr.getScale());
+    // Samples of their own (another seed), so that the confirmation on all samples is a check.
     const std::vector<Eigen::VectorXd> u =
-        sampleUnitCube(pr.getNumJoints(), o.search_samples, o.seed);
+        sampleUnitCube(pr.getNumJoints(), o.search_samples, o.seed ^ kSearchSeedMix);
     const ModelAtScale at = [&](double scale) {
       ModelOptions m = model_options;
       m.scale = scale;
@@ -345,12 +402,29 @@ int runFitApp(int argc, const char* const* argv, std::ostream& out, std::ostream
     out << "search     x [" << bounds.x_m[0] << ", " << bounds.x_m[1] << "] m, y [" << bounds.y_m[0]
         << ", " << bounds.y_m[1] << "] m, z [" << bounds.z_m[0] << ", " << bounds.z_m[1]
         << "] m, yaw [" << bounds.yaw_rad[0] << ", " << bounds.yaw_rad[1] << "] rad, on "
-        << o.search_samples << " samples\n";
+        << o.search_samples << " samples of their own"
+        << (o.samples > 0 ? ", each best confirmed on all " + std::to_string(o.samples) : "")
+        << "\n";
     Json candidates = Json::array();
     const PlacementCandidate* pick = nullptr;
+    double pick_coverage = 0.0;
     for (const PlacementCandidate& c : found) {
-      out << "  --scale " << shortestText(c.scale) << " --X_HR " << poseText(c.X_HR) << "  "
-          << percent(c.coverage) << " (" << c.evaluations << " placements tried)";
+      const std::string X_HR_text = poseText(c.X_HR);
+      double confirmed = c.coverage;  // without workspace samples, the search's own
+      if (o.samples > 0) {
+        FitPlacement p = placement;
+        p.X_HR = parsePose("--X_HR", X_HR_text);
+        const std::shared_ptr<const RobotModel> scaled = at(c.scale);
+        std::vector<Eigen::VectorXd> q;
+        for (const Eigen::VectorXd& x : sampleUnitCube(pr.getNumJoints(), o.samples, o.seed)) {
+          q.push_back(unitToConfiguration(*scaled, x));
+        }
+        confirmed = checkFit(*scaled, ik, p, q, q_HR_home, FitSeeding::kHome).coverage();
+      }
+      out << "  --scale " << shortestText(c.scale) << " --X_HR " << X_HR_text << "  "
+          << percent(c.coverage) << " of the search's samples";
+      if (o.samples > 0) out << ", " << percent(confirmed) << " of all";
+      out << " (" << c.evaluations << " placements tried)";
       // A best on the edge of the bounds may be better beyond it.
       std::string edges;
       const std::pair<const char*, std::pair<double, const double*>> coords[] = {
@@ -365,15 +439,17 @@ int runFitApp(int argc, const char* const* argv, std::ostream& out, std::ostream
       if (!edges.empty()) out << ", on the edge of " << edges << ": a wider range may do better";
       out << "\n";
       candidates.push_back({{"scale", c.scale},
-                            {"X_HR", poseText(c.X_HR)},
-                            {"coverage", c.coverage},
+                            {"X_HR", X_HR_text},
+                            {"coverage_search_samples", c.coverage},
+                            {"coverage", confirmed},
                             {"evaluations", c.evaluations}});
-      // The largest scale that reaches the target; else the best coverage.
-      const bool meets = c.coverage >= o.target_coverage;
-      const bool pick_meets = pick && pick->coverage >= o.target_coverage;
+      // The largest scale whose confirmed coverage reaches the target; else the best coverage.
+      const bool meets = confirmed >= o.target_coverage;
+      const bool pick_meets = pick && pick_coverage >= o.target_coverage;
       if (!pick || (meets && (!pick_meets || c.scale > pick->scale)) ||
-          (!meets && !pick_meets && c.coverage > pick->coverage)) {
+          (!meets && !pick_meets && confirmed > pick_coverage)) {
         pick = &c;
+        pick_coverage = confirmed;
       }
     }
     Json js = {{"x_m", {bounds.x_m[0], bounds.x_m[1]}},
@@ -383,28 +459,15 @@ int runFitApp(int argc, const char* const* argv, std::ostream& out, std::ostream
                {"samples", o.search_samples},
                {"candidates", candidates}};
     if (pick) {
+      const bool meets = pick_coverage >= o.target_coverage;
       out << "recommended --scale " << shortestText(pick->scale) << " --X_HR "
-          << poseText(pick->X_HR) << " (" << percent(pick->coverage) << " of the search's samples"
-          << (pick->coverage >= o.target_coverage ? ", at or above the target)"
-                                                  : ": below the target)")
-          << "\n";
-      js["recommended"] = {
-          {"scale", pick->scale}, {"X_HR", poseText(pick->X_HR)}, {"coverage", pick->coverage}};
-      if (o.samples > 0) {
-        // Confirmed on the full samples at the pose as printed: what a rerun with it gives.
-        FitPlacement best = placement;
-        best.X_HR = parsePose("--X_HR", poseText(pick->X_HR));
-        const std::shared_ptr<const RobotModel> scaled = at(pick->scale);
-        std::vector<Eigen::VectorXd> q;
-        for (const Eigen::VectorXd& x : sampleUnitCube(pr.getNumJoints(), o.samples, o.seed)) {
-          q.push_back(unitToConfiguration(*scaled, x));
-        }
-        const double confirmed =
-            checkFit(*scaled, ik, best, q, q_HR_home, FitSeeding::kHome).coverage();
-        out << "           on all " << o.samples << " samples there: " << percent(confirmed)
-            << "\n";
-        js["recommended"]["coverage_all_samples"] = confirmed;
-      }
+          << poseText(pick->X_HR) << " (" << percent(pick_coverage)
+          << (o.samples > 0 ? " of all samples" : " of the search's samples")
+          << (meets ? ", at or above the target)" : ": below the target, the best found)") << "\n";
+      js["recommended"] = {{"scale", pick->scale},
+                           {"X_HR", poseText(pick->X_HR)},
+                           {"coverage", pick_coverage},
+                           {"meets_target", meets}};
     }
     report["search"] = js;
   }

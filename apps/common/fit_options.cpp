@@ -2,8 +2,8 @@
 
 #include "haptictwin/fit/placement_search.hpp"
 #include "haptictwin/fit/workspace_fit.hpp"
-#include "haptictwin/model/model_limits.hpp"
 #include "haptictwin/io/quote_input.hpp"
+#include "haptictwin/model/model_limits.hpp"
 #include "option_tables.hpp"
 
 namespace haptictwin::app {
@@ -54,8 +54,8 @@ OptionTable<F> makeFitTable() {
                    "lo,hi of X_HR's y (default: +-half the reach)", checkRangeText, "m"),
       textEntry<F>("search-z", HT_MEMBER(F, search_z),
                    "lo,hi of X_HR's z (default: +-a quarter of the reach)", checkRangeText, "m"),
-      textEntry<F>("search-yaw", HT_MEMBER(F, search_yaw),
-                   "lo,hi of X_HR's yaw (default: -pi,pi)", checkRangeText, "rad"),
+      textEntry<F>("search-yaw", HT_MEMBER(F, search_yaw), "lo,hi of X_HR's yaw (default: -pi,pi)",
+                   checkRangeText, "rad"),
       textEntry<F>("search-scales", HT_MEMBER(F, search_scales),
                    "the scales searched, comma separated (default: the model's scale)",
                    checkScalesText, kDimensionless),
@@ -134,6 +134,8 @@ bool parseFitOptions(int argc, const char* const* argv, FitOptions& o, std::ostr
   for (const char* key : {"model", "urdf", "base", "tip", "scale"}) {
     if (given(key)) o.model_given = true;
   }
+  o.X_HR_given = given("X_HR");
+  o.X_EF_given = given("X_EF");
   checkOptions([&] {
     if (o.samples == 0 && o.session.empty()) {
       throw std::invalid_argument("--samples 0 and no --session: nothing to check");

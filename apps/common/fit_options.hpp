@@ -15,21 +15,22 @@
 namespace haptictwin::app {
 
 struct FitOptions {
-  TwinOptions twin;                 ///< only its model and X_HR / X_EF are options here
-  bool model_given = false;         ///< a model option typed: else a session's JSON may name it
-  HapticRobotSpec haptic_robot;     ///< --haptic-robot ...
-  IkSettings ik;                    ///< --ik-...
-  std::string session;              ///< a recorded session's (or batch job's) CSV; "" none
-  std::size_t samples = 2000;       ///< of the PR's joint space (0: none)
-  std::uint64_t seed = 1;           ///< of the samples
-  double target_coverage = 0.95;    ///< (0, 1]: the workspace fits at or above it
+  TwinOptions twin;          ///< only its model and X_HR / X_EF are options here
+  bool model_given = false;  ///< a model option typed: else a session's JSON may name it
+  bool X_HR_given = false, X_EF_given = false;  ///< else a session's sidecar may record them
+  HapticRobotSpec haptic_robot;                 ///< --haptic-robot ...
+  IkSettings ik;                                ///< --ik-...
+  std::string session;            ///< a recorded session's (or batch job's) CSV; "" none
+  std::size_t samples = 2000;     ///< of the PR's joint space (0: none)
+  std::uint64_t seed = 1;         ///< of the samples
+  double target_coverage = 0.95;  ///< (0, 1]: the workspace fits at or above it
   bool search = false;
   std::string search_x, search_y, search_z, search_yaw;  ///< "lo,hi" (m, rad); "" derived
-  std::string search_scales;        ///< comma list; "" the model's scale only
-  std::size_t search_samples = 300; ///< samples the search evaluates each placement on
+  std::string search_scales;                             ///< comma list; "" the model's scale only
+  std::size_t search_samples = 300;  ///< samples the search evaluates each placement on
   double search_resolution_m = 0.01, search_resolution_rad = 0.02;
-  unsigned bins = 8;                ///< slices of each PR joint's range in the report
-  std::string output = "fit";       ///< stem: <stem>.csv, .png, .json (+ .session.csv)
+  unsigned bins = 8;           ///< slices of each PR joint's range in the report
+  std::string output = "fit";  ///< stem: <stem>.csv, .png, .json (+ .session.csv)
   bool plot = true;
 };
 

@@ -23,9 +23,9 @@
 #include "haptictwin/ros2/ros2_robot_description.hpp"
 #include "haptictwin/util/allocation_counter.hpp"
 #include "haptictwin/util/sha256.hpp"
+#include "node_reach_check.hpp"
 #include "node_report.hpp"
 #include "option_tables_node.hpp"
-#include "node_reach_check.hpp"
 #include "option_tables_ros2.hpp"
 #include "option_tables_session.hpp"
 #include "sidecar.hpp"
@@ -191,6 +191,33 @@ void checkNodeOptions(NodeOptions& o) {
                                 shortestText(o.twin.params.max_force_N) + " N, " +
                                 shortestText(o.twin.params.max_moment_Nm) +
                                 " N m): the twin would refuse what the conditioner passes");
+  }
+  // The reach check's options act only when it runs, and on one model of the haptic robot.
+  const bool ros2_model =
+      o.device == kRos2Device && o.ros2.pose_source == FlangePoseSource::kJointState;
+  if (o.settings.count("haptic-robot") && ros2_model) {
+    const HapticRobotSpec device{o.ros2.robot_model, o.ros2.robot_base_link,
+                                 o.ros2.robot_flange_link};
+    if (device.model != o.haptic_robot.model || device.base_link != o.haptic_robot.base_link ||
+        device.flange_link != o.haptic_robot.flange_link) {
+      throw std::invalid_argument(
+          "--haptic-robot " + quoteInput(o.haptic_robot.model) +
+          " is not the model the ROS 2 device reads joint states with (--ros2-robot-model " +
+          quoteInput(device.model) +
+          " and its links): the reach check uses that one; leave "
+          "--haptic-robot out");
+    }
+  }
+  if (!o.settings.count("haptic-robot") && !ros2_model) {
+    for (const auto& e : concat(project(hapticRobotSpecTable(), &NodeOptions::haptic_robot),
+                                project(ikSettingsTable(), &NodeOptions::ik))) {
+      if (o.settings.count(e.key)) {
+        throw std::invalid_argument("--" + e.key +
+                                    " without --haptic-robot: the reach check runs only with "
+                                    "the haptic robot's model (--haptic-robot, or --device ros2 "
+                                    "on joint states)");
+      }
+    }
   }
   if (1.0 / o.node.rate_hz > o.twin.params.max_dt_s) {
     throw std::invalid_argument("--rate: " + shortestText(o.node.rate_hz) + " Hz is a step of " +

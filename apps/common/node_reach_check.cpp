@@ -28,8 +28,13 @@ std::string checkInitialReach(const HapticRobotSpec& robot, const IkSettings& se
   const double distance = (p - model->getJoint(0).X_PJ.translation()).norm();
   if (s.reach == Reach::kReachable) {
     out << "the haptic robot " << model->getRobotName() << " reaches the twin's initial flange pose"
-        << ": joint margin " << s.joint_margin;
-    if (s.limiting_joint >= 0) out << " (" << model->getJoint(s.limiting_joint).name << ")";
+        << ": joint margin ";
+    if (s.limiting_joint >= 0) {
+      const Joint& j = model->getJoint(s.limiting_joint);
+      out << s.joint_margin << " " << positionUnit(j.type) << " (" << j.name << ")";
+    } else {
+      out << "none (no joint has limits)";
+    }
     out << ", condition number " << s.condition_number << " (at most "
         << shortestText(settings.max_condition_number) << ")";
     return out.str();
@@ -37,8 +42,8 @@ std::string checkInitialReach(const HapticRobotSpec& robot, const IkSettings& se
   out << "the twin's initial flange pose X_HF* = (" << p.x() << ", " << p.y() << ", " << p.z()
       << ") m, roll-pitch-yaw (" << std::atan2(R(2, 1), R(2, 2)) << ", "
       << std::asin(std::max(-1.0, std::min(1.0, -R(2, 0)))) << ", " << std::atan2(R(1, 0), R(0, 0))
-      << ") rad in " << model->getRobotName() << "'s " << model->getBaseLink() << ", "
-      << distance << " m from its first joint (its reach at most " << ik.getReach_m()
+      << ") rad in " << model->getRobotName() << "'s " << model->getBaseLink() << ", " << distance
+      << " m from its first joint (its reach at most " << ik.getReach_m()
       << " m), is not reachable: ";
   switch (s.reach) {
     case Reach::kNearSingular:
@@ -48,7 +53,8 @@ std::string checkInitialReach(const HapticRobotSpec& robot, const IkSettings& se
       break;
     case Reach::kJointLimits:
       out << "every solution found passes a joint limit (the best is "
-          << -s.joint_margin + settings.joint_margin << " beyond "
+          << settings.joint_margin - s.joint_margin << " "
+          << positionUnit(model->getJoint(s.limiting_joint).type) << " short of "
           << model->getJoint(s.limiting_joint).name << "'s limit less --ik-joint-margin "
           << shortestText(settings.joint_margin) << ")";
       break;

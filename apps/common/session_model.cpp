@@ -118,4 +118,19 @@ SessionModel modelFromSessionJson(const std::string& csv) {
   return out;
 }
 
+SessionPlacement placementFromSessionJson(const std::string& csv) {
+  SessionPlacement out;
+  const std::string path = sessionJsonPath(csv);
+  if (!inputFileProblem(path).empty()) return out;
+  std::ifstream in(path, std::ios::binary);
+  const Json json = Json::parse(in, nullptr, false);
+  if (!json.is_object()) return out;
+  const auto parameters = json.find("parameters");
+  if (parameters == json.end() || !parameters->is_object()) return out;
+  out.X_HR = stringAt(*parameters, "X_HR");
+  out.X_EF = stringAt(*parameters, "X_EF");
+  out.origin = shownPath(path);
+  return out;
+}
+
 }  // namespace haptictwin::app

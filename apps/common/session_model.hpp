@@ -27,4 +27,12 @@ std::string sessionJsonPath(const std::string& csv);
 /// the JSON, then in the working directory; both existing as different files is refused.
 SessionModel modelFromSessionJson(const std::string& csv);
 
+/// The twin's placement a session was recorded at: a batch job's or the node's sidecar beside
+/// the CSV records "parameters" {"X_HR", "X_EF"} (pose texts as the options take them). Empty
+/// texts when the JSON is absent or records none (haptictwin-run's summary).
+struct SessionPlacement {
+  std::string X_HR, X_EF, origin;
+};
+SessionPlacement placementFromSessionJson(const std::string& csv);
+
 }  // namespace haptictwin::app

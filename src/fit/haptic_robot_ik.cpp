@@ -37,6 +37,8 @@ namespace {
 
 constexpr double kTwoPi = 2.0 * M_PI;
 constexpr int kPolishSteps = 3;
+// A chain shorter than this (m) moves no flange: its reach scales the IK's weights.
+constexpr double kMinReach_m = 1e-6;
 // Gauss-Newton converges quadratically from within about this of a solution (m, rad): KDL's
 // solver leaves a converged start near 1e-8, one that did not converge orders of magnitude
 // farther.
@@ -144,6 +146,12 @@ HapticRobotIk::HapticRobotIk(std::shared_ptr<const RobotModel> model, const IkSe
     }
   }
   reach_m_ = calcReach(m);
+  if (!(reach_m_ >= kMinReach_m)) {
+    throw ParameterError("the haptic robot '" + m.getRobotName() + "' from " + m.getBaseLink() +
+                         " to " + m.getTipLink() + " spans " + std::to_string(reach_m_) +
+                         " m: no flange moves (give its --haptic-robot-base-link and "
+                         "--haptic-robot-flange-link)");
+  }
   kdl_->chain = buildKdlChain(m);
   // Rotation weighted by the reach: a radian at the flange counts as much as the reach's metre.
   Eigen::Matrix<double, 6, 1> weights;
@@ -202,11 +210,10 @@ Eigen::VectorXd HapticRobotIk::scaledSingularValues(const Eigen::VectorXd& q) co
 }
 
 double HapticRobotIk::conditionNumber(const Eigen::VectorXd& q) const {
+  // min(6, n) singular values: a robot of fewer than six joints is judged within the motions it
+  // has (the directions it lacks are the IK's to refuse, not a singularity).
   const Eigen::VectorXd sv = scaledSingularValues(q);
-  // A robot of fewer than 6 joints cannot move the flange in 6 - n directions.
-  if (q.size() < 6 || sv.size() == 0 || !(sv(sv.size() - 1) > 0.0)) {
-    return std::numeric_limits<double>::infinity();
-  }
+  if (sv.size() == 0 || !(sv(sv.size() - 1) > 0.0)) return std::numeric_limits<double>::infinity();
   return sv(0) / sv(sv.size() - 1);
 }
 

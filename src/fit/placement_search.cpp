@@ -36,7 +36,9 @@ void checkBounds(const SearchBounds& b) {
   }
 }
 
-double clampTo(double v, const double r[2]) { return std::min(r[1], std::max(r[0], v)); }
+double clampTo(double v, const double r[2]) {
+  return std::min(r[1], std::max(r[0], v));
+}
 
 // Compass search on the four coordinates: from `start`, try +-step on each, move to the best
 // strict improvement, halve the steps when none improves, stop below the resolutions.
@@ -45,16 +47,12 @@ struct Compass {
   const std::function<double(const Placement&, double at_least)>& coverage;
   std::size_t evaluations = 0;
 
+  // From p (in the bounds).
   std::pair<Placement, double> run(Placement p) {
-    p.x = clampTo(p.x, b.x_m);
-    p.y = clampTo(p.y, b.y_m);
-    p.z = clampTo(p.z, b.z_m);
-    p.yaw = clampTo(p.yaw, b.yaw_rad);
     double best = evaluate(p, 0.0);
     double step[4] = {0.25 * (b.x_m[1] - b.x_m[0]), 0.25 * (b.y_m[1] - b.y_m[0]),
                       0.25 * (b.z_m[1] - b.z_m[0]), 0.25 * (b.yaw_rad[1] - b.yaw_rad[0])};
-    const double resolution[4] = {b.resolution_m, b.resolution_m, b.resolution_m,
-                                  b.resolution_rad};
+    const double resolution[4] = {b.resolution_m, b.resolution_m, b.resolution_m, b.resolution_rad};
     const double* range[4] = {b.x_m, b.y_m, b.z_m, b.yaw_rad};
     for (;;) {
       bool refining = false;
@@ -70,6 +68,7 @@ struct Compass {
           *v[d] = clampTo(*v[d] + sign * step[d], range[d]);
           const double* now[4] = {&p.x, &p.y, &p.z, &p.yaw};
           if (*v[d] == *now[d]) continue;
+          if (evaluations >= kMaxEvaluationsPerScale) break;
           // Only a strict improvement counts: stop counting a candidate that cannot make it.
           const double cv = evaluate(c, std::nextafter(improved, 2.0));
           if (cv > improved) {
@@ -96,14 +95,17 @@ struct Compass {
 
 }  // namespace
 
-double yawOf(const Eigen::Isometry3d& X) { return std::atan2(X.linear()(1, 0), X.linear()(0, 0)); }
+double yawOf(const Eigen::Isometry3d& X) {
+  return std::atan2(X.linear()(1, 0), X.linear()(0, 0));
+}
 
 Eigen::Isometry3d placementPose(const Placement& p, const Eigen::Isometry3d& start) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.translation() << p.x, p.y, p.z;
   // R = Rz(yaw) Ry(pitch) Rx(roll): turning the start by (yaw - its yaw) about z keeps the rest.
-  X.linear() = Eigen::AngleAxisd(p.yaw - yawOf(start), Eigen::Vector3d::UnitZ()).toRotationMatrix() *
-               start.linear();
+  X.linear() =
+      Eigen::AngleAxisd(p.yaw - yawOf(start), Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+      start.linear();
   return X;
 }
 
@@ -128,22 +130,40 @@ std::vector<PlacementCandidate> searchPlacement(const ModelAtScale& pr_at, const
       return coverageAtLeast(*pr, ik, fp, q, q_HR_home, at_least);
     };
     Compass compass{bounds, coverage};
-    const Placement given{X_HR_start.translation().x(), X_HR_start.translation().y(),
-                          X_HR_start.translation().z(), yawOf(X_HR_start)};
-    const Placement centre{0.5 * (bounds.x_m[0] + bounds.x_m[1]),
-                           0.5 * (bounds.y_m[0] + bounds.y_m[1]),
-                           0.5 * (bounds.z_m[0] + bounds.z_m[1]),
-                           0.5 * (bounds.yaw_rad[0] + bounds.yaw_rad[1])};
+    const auto clamped = [&](Placement p) {
+      p.x = clampTo(p.x, bounds.x_m);
+      p.y = clampTo(p.y, bounds.y_m);
+      p.z = clampTo(p.z, bounds.z_m);
+      p.yaw = clampTo(p.yaw, bounds.yaw_rad);
+      return p;
+    };
+    // The starts: the given placement, the bounds' centre, the previous scale's best; each once.
+    std::vector<Placement> starts = {
+        clamped({X_HR_start.translation().x(), X_HR_start.translation().y(),
+                 X_HR_start.translation().z(), yawOf(X_HR_start)}),
+        clamped({0.5 * (bounds.x_m[0] + bounds.x_m[1]), 0.5 * (bounds.y_m[0] + bounds.y_m[1]),
+                 0.5 * (bounds.z_m[0] + bounds.z_m[1]),
+                 0.5 * (bounds.yaw_rad[0] + bounds.yaw_rad[1])})};
+    if (!out.empty()) starts.push_back(out.back().placement);
     PlacementCandidate c;
     c.scale = scale;
-    for (const Placement& start : {given, centre}) {
-      const auto [p, cov] = compass.run(start);
-      if (cov > c.coverage || c.evaluations == 0) {
+    bool found = false;
+    for (std::size_t k = 0; k < starts.size(); ++k) {
+      const Placement& s = starts[k];
+      bool repeated = false;
+      for (std::size_t i = 0; i < k; ++i) {
+        const Placement& t = starts[i];
+        repeated = repeated || (t.x == s.x && t.y == s.y && t.z == s.z && t.yaw == s.yaw);
+      }
+      if (repeated) continue;
+      const auto [p, cov] = compass.run(s);
+      if (!found || cov > c.coverage) {
         c.placement = p;
         c.coverage = cov;
+        found = true;
       }
-      c.evaluations = compass.evaluations;
     }
+    c.evaluations = compass.evaluations;
     c.X_HR = placementPose(c.placement, X_HR_start);
     out.push_back(c);
   }

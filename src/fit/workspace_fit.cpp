@@ -9,8 +9,12 @@
 namespace haptictwin {
 namespace {
 
-double sampleLower(const Joint& j) { return j.hasPositionLimits() ? j.lower : -M_PI; }
-double sampleUpper(const Joint& j) { return j.hasPositionLimits() ? j.upper : M_PI; }
+double sampleLower(const Joint& j) {
+  return j.hasPositionLimits() ? j.lower : -M_PI;
+}
+double sampleUpper(const Joint& j) {
+  return j.hasPositionLimits() ? j.upper : M_PI;
+}
 
 void checkCount(std::size_t count) {
   if (count > kMaxFitSamples) {
@@ -66,7 +70,8 @@ FitResult checkFit(const RobotModel& pr, const HapticRobotIk& ik, const FitPlace
     r.samples.push_back(checkOne(pr, ik, placement, q, seed));
     const IkSolution& s = r.samples.back().ik;
     ++r.count[static_cast<int>(s.reach)];
-    // Along a session the next row starts from this one's solution; a lost row from home.
+    // Along a session the next row starts from this one's solution (also a refused one: it is
+    // verified, and near where the arm is); a row without one from home.
     if (seeding == FitSeeding::kContinuous) seed = s.q.size() ? s.q : q_HR_home;
   }
   return r;

@@ -16,21 +16,21 @@
 namespace haptictwin {
 
 struct IkSettings {
-  double tolerance_m = 1e-9;      ///< m: largest position residual of a solution
-  double tolerance_rad = 1e-9;    ///< rad: largest rotation residual of a solution
-  double joint_margin = 0.0;      ///< rad or m kept from every position limit
+  double tolerance_m = 1e-9;            ///< m: largest position residual of a solution
+  double tolerance_rad = 1e-9;          ///< rad: largest rotation residual of a solution
+  double joint_margin = 0.0;            ///< rad or m kept from every position limit
   double max_condition_number = 100.0;  ///< largest accepted conditionNumber() (dimensionless)
-  int starts = 32;                ///< starts tried per pose: the seed, then fixed spread ones
-  int max_iterations = 30;        ///< of the LM solver per start
-  std::uint64_t seed = 1;         ///< of the fixed starts (the same for every pose)
+  int starts = 32;                      ///< starts tried per pose: the seed, then fixed spread ones
+  int max_iterations = 30;              ///< of the LM solver per start
+  std::uint64_t seed = 1;               ///< of the fixed starts (the same for every pose)
 };
 
 /// What a pose is, for the haptic robot.
 enum class Reach {
-  kReachable,    ///< a solution within the limits (less the margin), not near a singularity
-  kNearSingular, ///< solutions within the limits, all closer to a singularity than allowed
-  kJointLimits,  ///< solutions, all beyond a limit (or its margin)
-  kOutOfReach,   ///< no solution found: beyond the arm's reach or orientation range
+  kReachable,     ///< a solution within the limits (less the margin), not near a singularity
+  kNearSingular,  ///< solutions within the limits, all closer to a singularity than allowed
+  kJointLimits,   ///< solutions, all beyond a limit (or its margin)
+  kOutOfReach,    ///< no solution found: beyond the arm's reach or orientation range
 };
 
 /// "reachable", "near_singular", "joint_limits", "out_of_reach".
@@ -50,11 +50,12 @@ struct IkSolution {
   int starts_tried = 0;
 };
 
-/// The haptic robot's IK. Not real-time: it allocates (construction and every solve).
+/// The haptic robot's IK. Not real-time: it allocates (construction and every solve). Not
+/// thread-safe: its const methods use KDL solvers that keep state (one object per thread).
 class HapticRobotIk {
  public:
   /// `model`: the haptic robot from H to F (loadHapticRobotModel). Throws ParameterError for a
-  /// setting out of range (naming the field).
+  /// setting out of range (naming the field), and for a chain of no length.
   HapticRobotIk(std::shared_ptr<const RobotModel> model, const IkSettings& settings);
   ~HapticRobotIk();
   HapticRobotIk(const HapticRobotIk&) = delete;
@@ -66,10 +67,11 @@ class HapticRobotIk {
   IkSolution solve(const Eigen::Isometry3d& X_HF, const Eigen::VectorXd& q_seed) const;
 
   /// sigma_max / sigma_min of the flange's 6 x n Jacobian in H at q, with its translational rows
-  /// divided by getReach_m() (so both halves are per radian of joint motion): +inf at a
-  /// singularity (and for fewer than 6 joints). The joint speeds a flange twist needs are at most
+  /// divided by getReach_m() (so both halves are per radian of joint motion), over its min(6, n)
+  /// singular values: +inf at a singularity. The joint speeds a flange motion needs are at most
   /// this many times those of the best direction's: 100 (the default limit) lets the haptic robot
-  /// move its weakest direction a hundredth as fast as its best at the same joint speeds.
+  /// move its weakest direction a hundredth as fast as its best at the same joint speeds. A robot
+  /// of fewer than six joints is judged within the motions it has.
   double conditionNumber(const Eigen::VectorXd& q) const;
   /// The singular values of that scaled Jacobian, largest first (min(6, n) of them; per rad).
   Eigen::VectorXd scaledSingularValues(const Eigen::VectorXd& q) const;

@@ -41,8 +41,9 @@ struct PlacementCandidate {
 /// The PR at a scale (a fresh load: scale multiplies every translation and prismatic limit).
 using ModelAtScale = std::function<std::shared_ptr<const RobotModel>(double scale)>;
 
-/// For each of bounds.scales, the best placement found, from the start's translation and yaw
-/// (clamped into the bounds) and from the bounds' centre. `unit_samples` (sampleUnitCube) are
+/// For each of bounds.scales, the best placement found by compass searches from the start's
+/// translation and yaw (clamped into the bounds), from the bounds' centre and from the previous
+/// scale's best (each distinct start once). `unit_samples` (sampleUnitCube) are
 /// the same configurations at every scale. Throws ParameterError for empty or inverted bounds,
 /// a non-positive scale or resolution, more than kMaxSearchScales scales.
 std::vector<PlacementCandidate> searchPlacement(const ModelAtScale& pr_at, const HapticRobotIk& ik,

@@ -14,10 +14,10 @@
 
 namespace haptictwin {
 
-/// Most configurations one check takes (a sample count or a session's rows): at up to 11 ms of
-/// IK each on an unreachable pose, a check stays under seven hours (a bound on a slip of the
-/// exponent, not a budget).
-inline constexpr std::size_t kMaxFitSamples = 2'000'000;
+/// Most configurations one check takes (a sample count or a session's rows): each result is
+/// held (about 1.2 kB with its CSV row, measured: 120 MB for 100,000), so at most 1.2 GB; at up
+/// to 11 ms of IK for an unreachable pose, a check stays under three hours.
+inline constexpr std::size_t kMaxFitSamples = 1'000'000;
 
 /// `count` points of the unit cube [0, 1)^n, uniform, from `seed` (the same for the same
 /// arguments): the PR's configurations at any scale (unitToConfiguration).
