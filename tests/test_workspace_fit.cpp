@@ -157,6 +157,39 @@ TEST(WorkspaceFit, CoverageFallsWithScale) {
   EXPECT_LT(previous, 0.2);
 }
 
+// Split among workers, the check gives what one thread gives, sample by sample; the pruned
+// coverage is below its threshold exactly when the whole coverage is.
+TEST(WorkspaceFit, WorkersGiveTheOneThreadsAnswer) {
+  const auto hr = ur16e();
+  const HapticRobotIk ik(hr, IkSettings{});
+  const RobotModel pr = loadBuiltinModel("excavator");
+  std::vector<Eigen::VectorXd> q;
+  for (const Eigen::VectorXd& u : sampleUnitCube(4, 120, 9))
+    q.push_back(unitToConfiguration(pr, u));
+  const FitResult one = checkFit(pr, ik, FitPlacement{}, q, ur16eHome(*hr), FitSeeding::kHome);
+  const IkWorkers three(ik, 3);
+  ASSERT_EQ(three.size(), 3u);
+  const FitResult split = checkFit(pr, three, FitPlacement{}, q, ur16eHome(*hr), FitSeeding::kHome);
+  ASSERT_EQ(split.samples.size(), one.samples.size());
+  for (std::size_t k = 0; k < q.size(); ++k) {
+    EXPECT_EQ(split.samples[k].ik.reach, one.samples[k].ik.reach) << "sample " << k;
+    EXPECT_EQ(split.samples[k].ik.q, one.samples[k].ik.q) << "sample " << k;
+  }
+  const double c = one.coverage();
+  ASSERT_GT(c, 0.0);
+  ASSERT_LT(c, 1.0);
+  for (double at_least : {0.0, c - 0.05, c, std::nextafter(c, 2.0), c + 0.05}) {
+    for (const IkWorkers* w : {&three}) {
+      const double got = coverageAtLeast(pr, *w, FitPlacement{}, q, ur16eHome(*hr), at_least);
+      if (c >= at_least) {
+        EXPECT_EQ(got, c) << "at least " << at_least;
+      } else {
+        EXPECT_LT(got, at_least) << "at least " << at_least;
+      }
+    }
+  }
+}
+
 // The 1:10 excavator (1.7 m across) does not fit the UR16e (1.1 m reach) at identity: the
 // search over placement and scale finds where it does, and each coverage it reports is the
 // check's own at that placement.
@@ -187,8 +220,9 @@ TEST(PlacementSearch, FindsWhereTheExcavatorFits) {
   b.resolution_rad = 0.2;
   b.scales = {recommended, 0.75 * recommended, 0.5 * recommended};
   const double before = coverageAt(recommended, Eigen::Isometry3d::Identity());
-  const std::vector<PlacementCandidate> found = searchPlacement(
-      at, ik, Eigen::Isometry3d::Identity(), Eigen::Isometry3d::Identity(), u, ur16eHome(*hr), b);
+  const std::vector<PlacementCandidate> found =
+      searchPlacement(at, IkWorkers(ik, 2), Eigen::Isometry3d::Identity(),
+                      Eigen::Isometry3d::Identity(), u, ur16eHome(*hr), b);
   ASSERT_EQ(found.size(), b.scales.size());
   double best = 0.0;
   for (const PlacementCandidate& c : found) {

@@ -224,6 +224,7 @@ int runFitApp(int argc, const char* const* argv, std::ostream& out, std::ostream
   placement.X_EF = parsePose("--X_EF", X_EF);
   const auto hr = std::make_shared<const RobotModel>(loadHapticRobotModel(o.haptic_robot));
   const HapticRobotIk ik(hr, o.ik);
+  const IkWorkers workers(ik, o.threads);
   const Eigen::VectorXd q_HR_home = hapticRobotHome(o.haptic_robot, *hr);
   JointSamples rows;
   if (!o.session.empty()) rows = readJointSamples(o.session, pr, kMaxFitSamples);
@@ -285,7 +286,7 @@ int runFitApp(int argc, const char* const* argv, std::ostream& out, std::ostream
     for (const Eigen::VectorXd& u : sampleUnitCube(pr.getNumJoints(), o.samples, o.seed)) {
       q.push_back(unitToConfiguration(pr, u));
     }
-    workspace = checkFit(pr, ik, placement, q, q_HR_home, FitSeeding::kHome);
+    workspace = checkFit(pr, workers, placement, q, q_HR_home, FitSeeding::kHome);
     const bool ok = workspace.coverage() >= o.target_coverage;
     fits = fits && ok;
     out << "workspace  " << percent(workspace.coverage()) << " of " << o.samples
@@ -398,7 +399,7 @@ int runFitApp(int argc, const char* const* argv, std::ostream& out, std::ostream
       return loadModel(m).model;
     };
     const std::vector<PlacementCandidate> found =
-        searchPlacement(at, ik, placement.X_HR, placement.X_EF, u, q_HR_home, bounds);
+        searchPlacement(at, workers, placement.X_HR, placement.X_EF, u, q_HR_home, bounds);
     out << "search     x [" << bounds.x_m[0] << ", " << bounds.x_m[1] << "] m, y [" << bounds.y_m[0]
         << ", " << bounds.y_m[1] << "] m, z [" << bounds.z_m[0] << ", " << bounds.z_m[1]
         << "] m, yaw [" << bounds.yaw_rad[0] << ", " << bounds.yaw_rad[1] << "] rad, on "
@@ -419,7 +420,7 @@ int runFitApp(int argc, const char* const* argv, std::ostream& out, std::ostream
         for (const Eigen::VectorXd& x : sampleUnitCube(pr.getNumJoints(), o.samples, o.seed)) {
           q.push_back(unitToConfiguration(*scaled, x));
         }
-        confirmed = checkFit(*scaled, ik, p, q, q_HR_home, FitSeeding::kHome).coverage();
+        confirmed = checkFit(*scaled, workers, p, q, q_HR_home, FitSeeding::kHome).coverage();
       }
       out << "  --scale " << shortestText(c.scale) << " --X_HR " << X_HR_text << "  "
           << percent(c.coverage) << " of the search's samples";

@@ -67,6 +67,10 @@ OptionTable<F> makeFitTable() {
                      "the search refines the yaw down to this"),
       countEntry<F>("bins", HT_MEMBER(F, bins), kDimensionless,
                     "slices of each PR joint's range in the report of where it fails", 1, 1000),
+      countEntry<F>("threads", HT_MEMBER(F, threads), kDimensionless,
+                    "IK worker threads for the sampled check and the search (0: one per core; "
+                    "the results do not depend on it)",
+                    0, kMaxFitThreads),
       pathOrNameEntry<F>("output", HT_MEMBER(F, output),
                          "output stem: <stem>.csv, <stem>.png, <stem>.json (and "
                          "<stem>.session.csv with --session)"),

@@ -30,6 +30,7 @@ struct FitOptions {
   std::size_t search_samples = 300;  ///< samples the search evaluates each placement on
   double search_resolution_m = 0.01, search_resolution_rad = 0.02;
   unsigned bins = 8;           ///< slices of each PR joint's range in the report
+  unsigned threads = 0;        ///< IK worker threads (0: one per core)
   std::string output = "fit";  ///< stem: <stem>.csv, .png, .json (+ .session.csv)
   bool plot = true;
 };

@@ -109,7 +109,7 @@ Eigen::Isometry3d placementPose(const Placement& p, const Eigen::Isometry3d& sta
   return X;
 }
 
-std::vector<PlacementCandidate> searchPlacement(const ModelAtScale& pr_at, const HapticRobotIk& ik,
+std::vector<PlacementCandidate> searchPlacement(const ModelAtScale& pr_at, const IkWorkers& ik,
                                                 const Eigen::Isometry3d& X_HR_start,
                                                 const Eigen::Isometry3d& X_EF,
                                                 const std::vector<Eigen::VectorXd>& unit_samples,

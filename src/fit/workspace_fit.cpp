@@ -1,7 +1,12 @@
 #include "haptictwin/fit/workspace_fit.hpp"
 
+#include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
+#include <functional>
 #include <random>
+#include <thread>
 
 #include "haptictwin/adapter.hpp"
 #include "haptictwin/errors.hpp"
@@ -33,7 +38,40 @@ FitSample checkOne(const RobotModel& pr, const HapticRobotIk& ik, const FitPlace
   return s;
 }
 
+// Runs work(worker, begin, end) on contiguous chunks of [0, n), one per worker, each on a thread
+// of its own (the first on the caller's); the first exception is rethrown after all joined.
+void splitAmong(std::size_t workers, std::size_t n,
+                const std::function<void(std::size_t, std::size_t, std::size_t)>& work) {
+  workers = std::max<std::size_t>(1, std::min(workers, n));
+  std::vector<std::exception_ptr> failed(workers);
+  std::vector<std::thread> threads;
+  const auto run = [&](std::size_t w) {
+    try {
+      work(w, n * w / workers, n * (w + 1) / workers);
+    } catch (...) {
+      failed[w] = std::current_exception();
+    }
+  };
+  for (std::size_t w = 1; w < workers; ++w) threads.emplace_back(run, w);
+  run(0);
+  for (std::thread& t : threads) t.join();
+  for (const std::exception_ptr& e : failed) {
+    if (e) std::rethrow_exception(e);
+  }
+}
+
 }  // namespace
+
+IkWorkers::IkWorkers(const HapticRobotIk& ik, unsigned threads) : first_(ik) {
+  if (threads > kMaxFitThreads) {
+    throw ParameterError(std::to_string(threads) + " threads: at most " +
+                         std::to_string(kMaxFitThreads));
+  }
+  const unsigned n = threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : threads;
+  for (unsigned k = 1; k < n; ++k) {
+    copies_.push_back(std::make_unique<HapticRobotIk>(ik.getModelPtr(), ik.getSettings()));
+  }
+}
 
 std::vector<Eigen::VectorXd> sampleUnitCube(int n, std::size_t count, std::uint64_t seed) {
   checkCount(count);
@@ -59,38 +97,56 @@ double FitResult::coverage() const {
   return samples.empty() ? 0.0 : double(reachable()) / double(samples.size());
 }
 
-FitResult checkFit(const RobotModel& pr, const HapticRobotIk& ik, const FitPlacement& placement,
+FitResult checkFit(const RobotModel& pr, const IkWorkers& ik, const FitPlacement& placement,
                    const std::vector<Eigen::VectorXd>& q_PR, const Eigen::VectorXd& q_HR_home,
                    FitSeeding seeding) {
   checkCount(q_PR.size());
   FitResult r;
-  r.samples.reserve(q_PR.size());
-  Eigen::VectorXd seed = q_HR_home;
-  for (const Eigen::VectorXd& q : q_PR) {
-    r.samples.push_back(checkOne(pr, ik, placement, q, seed));
-    const IkSolution& s = r.samples.back().ik;
-    ++r.count[static_cast<int>(s.reach)];
+  r.samples.resize(q_PR.size());
+  if (seeding == FitSeeding::kContinuous) {
     // Along a session the next row starts from this one's solution (also a refused one: it is
     // verified, and near where the arm is); a row without one from home.
-    if (seeding == FitSeeding::kContinuous) seed = s.q.size() ? s.q : q_HR_home;
+    Eigen::VectorXd seed = q_HR_home;
+    for (std::size_t k = 0; k < q_PR.size(); ++k) {
+      r.samples[k] = checkOne(pr, ik.at(0), placement, q_PR[k], seed);
+      seed = r.samples[k].ik.q.size() ? r.samples[k].ik.q : q_HR_home;
+    }
+  } else {
+    splitAmong(ik.size(), q_PR.size(), [&](std::size_t w, std::size_t begin, std::size_t end) {
+      for (std::size_t k = begin; k < end; ++k) {
+        r.samples[k] = checkOne(pr, ik.at(w), placement, q_PR[k], q_HR_home);
+      }
+    });
   }
+  for (const FitSample& s : r.samples) ++r.count[static_cast<int>(s.ik.reach)];
   return r;
 }
 
-double coverageAtLeast(const RobotModel& pr, const HapticRobotIk& ik, const FitPlacement& placement,
+FitResult checkFit(const RobotModel& pr, const HapticRobotIk& ik, const FitPlacement& placement,
+                   const std::vector<Eigen::VectorXd>& q_PR, const Eigen::VectorXd& q_HR_home,
+                   FitSeeding seeding) {
+  return checkFit(pr, IkWorkers(ik, 1), placement, q_PR, q_HR_home, seeding);
+}
+
+double coverageAtLeast(const RobotModel& pr, const IkWorkers& ik, const FitPlacement& placement,
                        const std::vector<Eigen::VectorXd>& q_PR, const Eigen::VectorXd& q_HR_home,
                        double at_least) {
-  const double n = static_cast<double>(q_PR.size());
   if (q_PR.empty()) return 0.0;
-  std::size_t reachable = 0, failed = 0;
-  for (const Eigen::VectorXd& q : q_PR) {
-    if (checkOne(pr, ik, placement, q, q_HR_home).ik.reach == Reach::kReachable) {
-      ++reachable;
-    } else if (double(++failed) > (1.0 - at_least) * n) {
-      return double(q_PR.size() - failed) / n;  // an upper bound, already below at_least
+  const double n = static_cast<double>(q_PR.size());
+  // More failures than this and the coverage is below at_least, whatever the rest gives.
+  const double allowed = (1.0 - at_least) * n;
+  std::atomic<std::size_t> failed{0};
+  std::atomic<bool> below{false};
+  splitAmong(ik.size(), q_PR.size(), [&](std::size_t w, std::size_t begin, std::size_t end) {
+    for (std::size_t k = begin; k < end && !below.load(std::memory_order_relaxed); ++k) {
+      if (checkOne(pr, ik.at(w), placement, q_PR[k], q_HR_home).ik.reach == Reach::kReachable) {
+        continue;
+      }
+      if (static_cast<double>(failed.fetch_add(1) + 1) > allowed) below = true;
     }
-  }
-  return double(reachable) / n;
+  });
+  // Below: an upper bound of the coverage, already below at_least; else every sample counted.
+  return static_cast<double>(q_PR.size() - failed.load()) / n;
 }
 
 std::vector<JointRegion> coverageByJointRange(const RobotModel& pr, const FitResult& result,

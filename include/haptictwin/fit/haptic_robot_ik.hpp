@@ -51,7 +51,8 @@ struct IkSolution {
 };
 
 /// The haptic robot's IK. Not real-time: it allocates (construction and every solve). Not
-/// thread-safe: its const methods use KDL solvers that keep state (one object per thread).
+/// thread-safe: its const methods use KDL solvers that keep state (one object per thread:
+/// IkWorkers).
 class HapticRobotIk {
  public:
   /// `model`: the haptic robot from H to F (loadHapticRobotModel). Throws ParameterError for a
@@ -80,6 +81,7 @@ class HapticRobotIk {
   /// the chain's offsets and prismatic travel. A pose farther away is out of reach without IK.
   double getReach_m() const { return reach_m_; }
   const RobotModel& getModel() const { return *model_; }
+  const std::shared_ptr<const RobotModel>& getModelPtr() const { return model_; }
   const IkSettings& getSettings() const { return settings_; }
 
  private:

@@ -46,7 +46,7 @@ using ModelAtScale = std::function<std::shared_ptr<const RobotModel>(double scal
 /// scale's best (each distinct start once). `unit_samples` (sampleUnitCube) are
 /// the same configurations at every scale. Throws ParameterError for empty or inverted bounds,
 /// a non-positive scale or resolution, more than kMaxSearchScales scales.
-std::vector<PlacementCandidate> searchPlacement(const ModelAtScale& pr_at, const HapticRobotIk& ik,
+std::vector<PlacementCandidate> searchPlacement(const ModelAtScale& pr_at, const IkWorkers& ik,
                                                 const Eigen::Isometry3d& X_HR_start,
                                                 const Eigen::Isometry3d& X_EF,
                                                 const std::vector<Eigen::VectorXd>& unit_samples,

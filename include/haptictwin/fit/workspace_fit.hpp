@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -48,20 +49,43 @@ struct FitResult {
   double coverage() const;
 };
 
+/// The IK of several worker threads: the given one and copies of it (the same model, settings
+/// and fixed starts, so a pose gets the same answer from each). Threads 0: one per core.
+class IkWorkers {
+ public:
+  IkWorkers(const HapticRobotIk& ik, unsigned threads);
+  std::size_t size() const { return 1 + copies_.size(); }
+  const HapticRobotIk& at(std::size_t i) const { return i == 0 ? first_ : *copies_[i - 1]; }
+
+ private:
+  const HapticRobotIk& first_;
+  std::vector<std::unique_ptr<HapticRobotIk>> copies_;
+};
+
+/// Most worker threads (`--threads`).
+inline constexpr unsigned kMaxFitThreads = 256;
+
 /// How the IK is started for each configuration.
 enum class FitSeeding {
   kHome,       ///< from q_HR_home every time: independent samples (a sampled workspace)
   kContinuous  ///< from the previous solution (the first from q_HR_home): a session's rows
 };
 
-/// Checks every configuration. q_PR: rad or m, the PR's joints in chain order.
+/// Checks every configuration. q_PR: rad or m, the PR's joints in chain order. With kHome the
+/// configurations are split among the workers (the result is the same for any number of them);
+/// kContinuous runs in order on the first.
+FitResult checkFit(const RobotModel& pr, const IkWorkers& ik, const FitPlacement& placement,
+                   const std::vector<Eigen::VectorXd>& q_PR, const Eigen::VectorXd& q_HR_home,
+                   FitSeeding seeding);
+/// The same on one thread.
 FitResult checkFit(const RobotModel& pr, const HapticRobotIk& ik, const FitPlacement& placement,
                    const std::vector<Eigen::VectorXd>& q_PR, const Eigen::VectorXd& q_HR_home,
                    FitSeeding seeding);
 
-/// The coverage only, stopping as soon as it cannot reach `at_least` (then the value returned is
-/// below at_least but not the exact coverage). For the placement search.
-double coverageAtLeast(const RobotModel& pr, const HapticRobotIk& ik, const FitPlacement& placement,
+/// The coverage only, split among the workers, stopping as soon as it cannot reach `at_least`:
+/// the value returned is then below at_least (not the exact coverage), else exact. Whether it
+/// is below at_least does not depend on the number of workers. For the placement search.
+double coverageAtLeast(const RobotModel& pr, const IkWorkers& ik, const FitPlacement& placement,
                        const std::vector<Eigen::VectorXd>& q_PR, const Eigen::VectorXd& q_HR_home,
                        double at_least);
 
