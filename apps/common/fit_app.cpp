@@ -16,6 +16,7 @@
 #include "haptictwin/io/number_text.hpp"
 #include "haptictwin/io/quote_input.hpp"
 #include "haptictwin/program/joint_samples.hpp"
+#include "haptictwin/sim/rotation_math.hpp"
 #include "haptictwin/util/sha256.hpp"
 #include "session_model.hpp"
 #include "stem_outputs.hpp"
@@ -31,12 +32,6 @@ constexpr std::size_t kMinSliceSamples = 10;
 // The search's samples are drawn from --seed mixed with this, apart from the workspace's.
 constexpr std::uint64_t kSearchSeedMix = 0x9e3779b97f4a7c15ull;
 
-std::string toText(const std::function<void(std::ostream&)>& write) {
-  std::ostringstream s;
-  write(s);
-  return s.str();
-}
-
 std::string percent(double fraction) {
   std::ostringstream s;
   s << std::fixed << std::setprecision(1) << 100.0 * fraction << " %";
@@ -45,15 +40,13 @@ std::string percent(double fraction) {
 
 // x,y,z,roll,pitch,yaw of X (m, rad; Rz(yaw) Ry(pitch) Rx(roll), as --X_HR is parsed).
 std::string poseText(const Eigen::Isometry3d& X) {
-  const Eigen::Matrix3d& R = X.linear();
-  const double pitch = std::asin(std::max(-1.0, std::min(1.0, -R(2, 0))));
-  const double roll = std::atan2(R(2, 1), R(2, 2)), yaw = std::atan2(R(1, 0), R(0, 0));
+  const Eigen::Vector3d rpy = calcRollPitchYaw(X.linear());
   const Eigen::Vector3d& p = X.translation();
   // Rounded to a micrometre and a microradian: a ready-to-use value, not a record.
   const auto r = [](double v) { return shortestText(std::round(v * 1e6) / 1e6 + 0.0); };
   std::ostringstream s;
-  s << r(p.x()) << "," << r(p.y()) << "," << r(p.z()) << "," << r(roll) << "," << r(pitch) << ","
-    << r(yaw);
+  s << r(p.x()) << "," << r(p.y()) << "," << r(p.z()) << "," << r(rpy.x()) << "," << r(rpy.y())
+    << "," << r(rpy.z());
   return s.str();
 }
 
@@ -241,8 +234,7 @@ int runFitApp(int argc, const char* const* argv, std::ostream& out, std::ostream
     inputs.add(sessionJsonPath(o.session), "session's JSON", "--session");
   }
   if (!model_options.urdf.empty()) inputs.add(model_options.urdf, "URDF", model_origin);
-  const std::vector<std::string> builtins = listBuiltinModels();
-  if (std::find(builtins.begin(), builtins.end(), o.haptic_robot.model) == builtins.end()) {
+  if (!isBuiltinModel(o.haptic_robot.model)) {
     inputs.add(o.haptic_robot.model, "haptic robot's URDF", "--haptic-robot");
   }
   checkStemOutputs(files, sidecar_path, inputs, err, kTool);

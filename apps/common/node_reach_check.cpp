@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "haptictwin/io/number_text.hpp"
+#include "haptictwin/sim/rotation_math.hpp"
 
 namespace haptictwin::app {
 
@@ -24,7 +25,7 @@ std::string checkInitialReach(const HapticRobotSpec& robot, const IkSettings& se
   std::ostringstream out;
   out.precision(4);
   const Eigen::Vector3d& p = X_HF_setpoint.translation();
-  const Eigen::Matrix3d& R = X_HF_setpoint.linear();
+  const Eigen::Vector3d rpy = calcRollPitchYaw(X_HF_setpoint.linear());
   const double distance = (p - model->getJoint(0).X_PJ.translation()).norm();
   if (s.reach == Reach::kReachable) {
     out << "the haptic robot " << model->getRobotName() << " reaches the twin's initial flange pose"
@@ -40,9 +41,8 @@ std::string checkInitialReach(const HapticRobotSpec& robot, const IkSettings& se
     return out.str();
   }
   out << "the twin's initial flange pose X_HF* = (" << p.x() << ", " << p.y() << ", " << p.z()
-      << ") m, roll-pitch-yaw (" << std::atan2(R(2, 1), R(2, 2)) << ", "
-      << std::asin(std::max(-1.0, std::min(1.0, -R(2, 0)))) << ", " << std::atan2(R(1, 0), R(0, 0))
-      << ") rad in " << model->getRobotName() << "'s " << model->getBaseLink() << ", " << distance
+      << ") m, roll-pitch-yaw (" << rpy.x() << ", " << rpy.y() << ", " << rpy.z() << ") rad in "
+      << model->getRobotName() << "'s " << model->getBaseLink() << ", " << distance
       << " m from its first joint (its reach at most " << ik.getReach_m()
       << " m), is not reachable: ";
   switch (s.reach) {

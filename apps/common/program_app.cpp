@@ -84,12 +84,6 @@ void printLimits(std::ostream& out, const RobotModel& model,
   }
 }
 
-std::string toText(const std::function<void(std::ostream&)>& write) {
-  std::ostringstream s;
-  write(s);
-  return s.str();
-}
-
 // The model of the session: the options given, else its JSON's; `samples` must have its joints.
 SessionModel chooseModel(const ProgramOptions& o) {
   if (o.model_given) return {o.model, o.model.urdf.empty() ? "--model" : "--urdf"};

@@ -2,12 +2,19 @@
 
 #include <memory>
 #include <ostream>
+#include <sstream>
 #include <stdexcept>
 
 #include "haptictwin/io/atomic_file.hpp"
 #include "haptictwin/io/quote_input.hpp"
 
 namespace haptictwin::app {
+
+std::string toText(const std::function<void(std::ostream&)>& write) {
+  std::ostringstream s;
+  write(s);
+  return s.str();
+}
 
 void checkStemOutputs(const std::vector<OutputFile>& files, const std::string& sidecar,
                       const InputIndex& inputs, std::ostream& log, const char* tool) {
@@ -16,8 +23,7 @@ void checkStemOutputs(const std::vector<OutputFile>& files, const std::string& s
   outputs.push_back(sidecar);
   for (std::size_t i = 0; i < outputs.size(); ++i) {
     for (const std::string& gone : removeDeadPartials(outputs[i])) {
-      log << tool << ": removed " << gone
-          << ", left by a process that is no longer running\n";
+      log << tool << ": removed " << gone << ", left by a process that is no longer running\n";
     }
     if (const InputIndex::Input* in = inputs.find(outputs[i])) {
       throw std::invalid_argument(shownPath(outputs[i]) + " is the " + in->role + " (" + in->where +

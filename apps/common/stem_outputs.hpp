@@ -3,6 +3,7 @@
 // nothing is published unless every one is complete.
 #pragma once
 
+#include <functional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -22,6 +23,9 @@ struct OutputFile {
 /// target that is not a regular file (std::runtime_error), then creates the missing directories.
 void checkStemOutputs(const std::vector<OutputFile>& files, const std::string& sidecar,
                       const InputIndex& inputs, std::ostream& log, const char* tool);
+
+/// What `write` writes, as bytes (an output's content before it is staged).
+std::string toText(const std::function<void(std::ostream&)>& write);
 
 /// Stages every file of `data` and `sidecar_bytes`, then publishes them with the sidecar last
 /// (publishWithMarkerLast). On any failure nothing new is published and no staging file stays.

@@ -9,6 +9,7 @@
 #include <random>
 
 #include "haptictwin/errors.hpp"
+#include "haptictwin/sim/rotation_math.hpp"
 #include "kdl_chain.hpp"
 
 namespace haptictwin {
@@ -98,8 +99,7 @@ std::pair<double, double> residuals(const RobotModel& model, const Eigen::Vector
                                     const Eigen::Isometry3d& X_goal) {
   const Eigen::Isometry3d X = model.calcX_RE(q);
   const double dp = (X.translation() - X_goal.translation()).norm();
-  const Eigen::AngleAxisd da(X.linear().transpose() * X_goal.linear());
-  return {dp, std::abs(da.angle())};
+  return {dp, calcRotationAngle(X.linear(), X_goal.linear())};
 }
 
 double calcReach(const RobotModel& model) {
@@ -188,8 +188,7 @@ void HapticRobotIk::polish(const Eigen::Isometry3d& X_HF, Eigen::VectorXd& q) co
     const Eigen::Isometry3d X = m.calcX_RE(q);
     Eigen::Matrix<double, 6, 1> e;
     e.head<3>() = X_HF.translation() - X.translation();
-    const Eigen::AngleAxisd rotation(X_HF.linear() * X.linear().transpose());
-    e.tail<3>() = rotation.angle() * rotation.axis();
+    e.tail<3>() = calcRotationVector(X_HF.linear() * X.linear().transpose());  // in H
     if (e.head<3>().norm() < 1e-15 && e.tail<3>().norm() < 1e-15) return;
     toKdlJoints(q, kq);
     kdl_->jacobian->JntToJac(kq, J);

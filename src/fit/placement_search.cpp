@@ -5,6 +5,7 @@
 #include <string>
 
 #include "haptictwin/errors.hpp"
+#include "haptictwin/sim/rotation_math.hpp"
 
 namespace haptictwin {
 namespace {
@@ -96,7 +97,7 @@ struct Compass {
 }  // namespace
 
 double yawOf(const Eigen::Isometry3d& X) {
-  return std::atan2(X.linear()(1, 0), X.linear()(0, 0));
+  return calcRollPitchYaw(X.linear()).z();
 }
 
 Eigen::Isometry3d placementPose(const Placement& p, const Eigen::Isometry3d& start) {

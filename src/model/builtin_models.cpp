@@ -49,6 +49,11 @@ std::vector<std::string> listBuiltinModels() {
   return names;
 }
 
+bool isBuiltinModel(const std::string& name) {
+  const std::vector<std::string> names = listBuiltinModels();
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
 BuiltinModel getBuiltinModel(const std::string& name) {
   for (const detail::EmbeddedModel* m = detail::kEmbeddedModels; m->name; ++m) {
     if (name != m->name) continue;

@@ -6,27 +6,19 @@
 namespace haptictwin {
 
 RobotModel loadHapticRobotModel(const HapticRobotSpec& spec) {
-  ChainSpec chain;
-  std::string urdf, source;
-  for (const std::string& name : listBuiltinModels()) {
-    if (name != spec.model) continue;
-    const BuiltinModel builtin = getBuiltinModel(name);
-    chain = builtin.chain;
-    urdf = builtin.urdf;
-    source = kBuiltinSource + name;
-  }
+  const bool builtin = isBuiltinModel(spec.model);
+  ChainSpec chain = builtin ? getBuiltinModel(spec.model).chain : ChainSpec{};
   if (!spec.base_link.empty()) chain.base_link = spec.base_link;
   if (!spec.flange_link.empty()) chain.tip_link = spec.flange_link;
   chain.scale = 1.0;  // the haptic robot itself, never scaled
-  if (source.empty()) return loadRobotModel(spec.model, chain);
-  return loadRobotModelFromString(urdf, source, chain);
+  if (!builtin) return loadRobotModel(spec.model, chain);
+  return loadRobotModelFromString(getBuiltinModel(spec.model).urdf, kBuiltinSource + spec.model,
+                                  chain);
 }
 
 Eigen::VectorXd hapticRobotHome(const HapticRobotSpec& spec, const RobotModel& model) {
-  for (const std::string& name : listBuiltinModels()) {
-    if (name == spec.model && spec.base_link.empty() && spec.flange_link.empty()) {
-      return getHomeConfiguration(getBuiltinModel(name), model);
-    }
+  if (isBuiltinModel(spec.model) && spec.base_link.empty() && spec.flange_link.empty()) {
+    return getHomeConfiguration(getBuiltinModel(spec.model), model);
   }
   return model.getDefaultConfiguration();
 }

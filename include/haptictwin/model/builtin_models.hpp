@@ -27,6 +27,9 @@ struct BuiltinModel {
 /// Names of the built-in models, sorted.
 std::vector<std::string> listBuiltinModels();
 
+/// Whether `name` is a built-in model's name (else a URDF file, for the options that take either).
+bool isBuiltinModel(const std::string& name);
+
 /// The built-in model `name`; throws ModelError listing the known names when there is none.
 BuiltinModel getBuiltinModel(const std::string& name);
 
