@@ -265,9 +265,14 @@ def sigterm(run):
 def driver_lost(run):
     """A driver that dies after some rendering: the device ends its session after
     --reconnect-timeout with no wrench, the node ends by itself at --connect-timeout with exit 1,
-    "device_lost" in its JSON, and the recording up to the loss kept."""
-    peer = run.peer(["--setpoint-timeout", HANG_TIMEOUT], bound_s=8)
-    node = run.node(["--duration", "0", "--connect-timeout", "2"])
+    "device_lost" in its JSON, and the recording up to the loss kept.
+    The peer dies 2 s after its grip by its wall clock (not at a time after its start, which a
+    start-up slowed by this VM could outlast). A stall of this VM at the ramp is not this test's,
+    so the watchdogs are half of the 1 s reconnect timeout (which may not be shorter), not 20 ms
+    and 50 ms: CI saw four start-up restarts outlast a peer that lived 8 s from its start."""
+    peer = run.peer(["--setpoint-timeout", HANG_TIMEOUT, "--exit-after-grip", "2"])
+    node = run.node(["--duration", "0", "--connect-timeout", "2", "--reconnect-timeout", "1",
+                     "--watchdog", "0.5", "--ros2-max-pose-age", "0.5"])
     run.wait_for_line(peer, "gripped", 60)
     rc = run.wait(peer, 20, "haptictwin-ros2-peer")
     check(rc == 0, f"the peer's checks failed (exit {rc}):\n{run.log(peer)}")

@@ -54,11 +54,11 @@ OptionTable<Faults> makeFaultTable() {
                      "probability that a malformed datagram (size, version, NaN, magic in turn) "
                      "is sent instead"),
       numberEntry<F>("outage-at", HT_MEMBER(F, outage_at_s), "s",
-                     "start of a sensor outage after the grip (< 0: none)"),
+                     "start of a sensor outage after the grip, by the wall clock (< 0: none)"),
       numberEntry<F>("outage-for", HT_MEMBER(F, outage_for_s), "s", "length of the outage"),
       numberEntry<F>("restart-at", HT_MEMBER(F, restart_at_s), "s",
-                     "after the grip: forget the session, its sequences and the grip, as a "
-                     "process restart (< 0: never)"),
+                     "after the grip, by the wall clock: forget the session, its sequences and "
+                     "the grip, as a process restart (< 0: never)"),
       textEntry<F>("restart-offset", HT_MEMBER(F, restart_offset),
                    "the robot's pose after the restart, relative to where it was: x,y,z (m), "
                    "roll,pitch,yaw (rad) in H",

@@ -31,10 +31,19 @@ std::size_t corrupt(std::uint8_t* buf, std::size_t len, std::uint64_t k) {
 
 }  // namespace
 
+double FaultInjector::calcTimeSinceGrip_s() {
+  if (!robot_.getStation().isGripped()) {
+    grip_ns_ = -1;  // a restart forgets the grip: the next one starts the clock again
+    return -1.0;
+  }
+  const std::int64_t now_ns = monotonicNow_ns();
+  if (grip_ns_ < 0) grip_ns_ = now_ns;
+  return static_cast<double>(now_ns - grip_ns_) * 1e-9;
+}
+
 bool FaultInjector::restartAfterPeriod(BridgeLink& link) {
   const SimulatedStation& station = robot_.getStation();
-  if (restarted_ || f_.restart_at_s < 0.0 || !station.isGripped() ||
-      station.getHandTime_s() < f_.restart_at_s) {
+  if (restarted_ || f_.restart_at_s < 0.0 || calcTimeSinceGrip_s() < f_.restart_at_s) {
     return false;
   }
   restarted_ = true;
@@ -52,9 +61,8 @@ bool FaultInjector::restartAfterPeriod(BridgeLink& link) {
 }
 
 bool FaultInjector::withholdSample() {
-  const SimulatedStation& station = robot_.getStation();
-  const double t = station.getHandTime_s();
-  const bool out = station.isGripped() && f_.outage_at_s >= 0.0 && t >= f_.outage_at_s &&
+  const double t = calcTimeSinceGrip_s();
+  const bool out = t >= 0.0 && f_.outage_at_s >= 0.0 && t >= f_.outage_at_s &&
                    t < f_.outage_at_s + f_.outage_for_s;
   if (out) ++n_.outage_skipped;
   return out;

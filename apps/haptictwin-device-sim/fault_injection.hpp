@@ -17,6 +17,8 @@ namespace haptictwin {
 
 struct Faults {
   double loss = 0.0, duplicate = 0.0, reorder = 0.0, malformed = 0.0;  // probabilities per packet
+  // Both timed by the wall clock since the grip, not by the hand's steps: a simulator that falls
+  // behind real time on a busy machine would otherwise inject them late, after a short session.
   double outage_at_s = -1.0, outage_for_s = 0.0;  // s since the grip: no samples sent
   double restart_at_s = -1.0;  // s since the grip: forget the session, as a process restart
   std::string restart_offset = "0,0,0,0,0,0";  // where the robot is after the restart
@@ -66,6 +68,10 @@ class FaultInjector : public BridgeFaults {
   std::int64_t last_before_send_ns_ = 0, last_after_send_ns_ = 0;
   double outage_gap_min_s_ = -1.0, outage_gap_max_s_ = -1.0;
   bool restarted_ = false;
+  std::int64_t grip_ns_ = -1;  ///< monotonic time the hand was first seen gripping (-1: not yet)
+
+  /// Wall-clock time since the grip (s); < 0 while the hand does not grip.
+  double calcTimeSinceGrip_s();
 };
 
 }  // namespace haptictwin
