@@ -286,6 +286,10 @@ endif()
 # README's and docs' example commands as written, in a temporary directory laid out like a
 # checkout (issue 22; the rules for commands that cannot run unattended are in the script).
 # The docs use ports 8080 and 47000: alone.
+# DocsExamples' bound on a hang (s): 2.3x what it takes. Measured alone on 2 cores: 242-264 s in
+# this Release build, 531 s in the ASan + UBSan build (2.2x slower), which therefore passes
+# 1200 (tools/sanitize-and-fuzz.sh); at 600 there it once ran out beside another build.
+set(HAPTICTWIN_DOCS_EXAMPLES_TIMEOUT 600 CACHE STRING "DocsExamples' timeout (s)")
 if(HAPTICTWIN_BUILD_APPS AND HT_PYTHON3)
   # In a DDS domain of its own on the loopback (dds_test_domain.sh; the lock's descriptor
   # survives the exec), so the ROS 2 examples of docs/ros2.md meet only each other.
@@ -293,7 +297,8 @@ if(HAPTICTWIN_BUILD_APPS AND HT_PYTHON3)
     COMMAND bash -c ". '${CMAKE_CURRENT_SOURCE_DIR}/dds_test_domain.sh' && exec '${HT_PYTHON3}' \
             '${CMAKE_CURRENT_SOURCE_DIR}/docs_examples_test.py' '${CMAKE_SOURCE_DIR}' \
             '${CMAKE_BINARY_DIR}'")
-  set_tests_properties(DocsExamples PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE LABELS docs
+  set_tests_properties(DocsExamples PROPERTIES TIMEOUT ${HAPTICTWIN_DOCS_EXAMPLES_TIMEOUT}
+    RUN_SERIAL TRUE LABELS docs
     PASS_REGULAR_EXPRESSION "docs examples ok")
 endif()
 

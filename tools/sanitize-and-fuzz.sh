@@ -3,7 +3,8 @@
 # the README's test command. Stages, in order (default: all of them):
 #   deps   apt-get install clang and its sanitizer/libFuzzer runtimes (as root, else sudo)
 #   build  configure and build $BUILD_DIR with clang, ASan + UBSan (UB fatal), libFuzzer and
-#          the invariant checks (HAPTICTWIN_CHECK_INVARIANTS)
+#          the invariant checks (HAPTICTWIN_CHECK_INVARIANTS); DocsExamples' timeout for a
+#          build about 2.2x slower (tests/CMakeLists.txt)
 #   test   ctest in $BUILD_DIR, except the tests that cannot run there (EXCLUDED_TESTS)
 #   fuzz   each fuzz target for FUZZ_SECONDS with its seed corpora; any finding fails
 # Usage: tools/sanitize-and-fuzz.sh [STAGE...] [fuzz_TARGET...]
@@ -59,7 +60,7 @@ stage_build() {
   cmake -S . -B "$BUILD_DIR" -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
     -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DHAPTICTWIN_SANITIZE=ON -DHAPTICTWIN_FUZZ=ON -DHAPTICTWIN_CHECK_INVARIANTS=ON \
-    -DHAPTICTWIN_BUILD_BENCHMARKS=OFF >/dev/null &&
+    -DHAPTICTWIN_BUILD_BENCHMARKS=OFF -DHAPTICTWIN_DOCS_EXAMPLES_TIMEOUT=1200 >/dev/null &&
     cmake --build "$BUILD_DIR" -j"$JOBS"
 }
 
