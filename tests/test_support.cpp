@@ -75,8 +75,7 @@ Eigen::VectorXd randomConfiguration(const RobotModel& model, std::mt19937& rng) 
   Eigen::VectorXd q(model.getNumJoints());
   for (int i = 0; i < model.getNumJoints(); ++i) {
     const Joint& j = model.getJoint(i);
-    const double lo = j.hasPositionLimits() ? j.lower : -M_PI;
-    const double hi = j.hasPositionLimits() ? j.upper : M_PI;
+    const double lo = j.getSampleLower(), hi = j.getSampleUpper();
     q[i] = std::uniform_real_distribution<double>(lo, hi)(rng);
   }
   return q;

@@ -8,6 +8,7 @@
 #include "haptictwin/errors.hpp"
 #include "haptictwin/io/quote_input.hpp"
 #include "haptictwin/io/text_lines.hpp"
+#include "haptictwin/model/builtin_models.hpp"
 #include "option_tables.hpp"
 
 namespace po = boost::program_options;
@@ -124,7 +125,7 @@ LoadedModel loadModel(const ModelOptions& o) {
     if (!o.tip.empty()) chain.tip_link = o.tip;
     if (o.scale > 0.0) chain.scale = o.scale;
     out.model = std::make_shared<const RobotModel>(
-        loadRobotModelFromString(b.urdf, "builtin:" + b.name, chain));
+        loadRobotModelFromString(b.urdf, kBuiltinSource + b.name, chain));
     out.q0 = (o.base.empty() && o.tip.empty()) ? getHomeConfiguration(b, *out.model)
                                                : out.model->getDefaultConfiguration();
   }
@@ -175,7 +176,8 @@ BuiltTwin makeTwin(const TwinOptions& o, double dt_s, const std::string& dt_what
       model_meshes.urdf_dir = urdfDirOf(o.model.urdf);
     }
     model_meshes.search_path = defaultMeshSearchPath();
-    const std::string source = o.model.urdf.empty() ? "builtin:" + o.model.builtin : o.model.urdf;
+    const std::string source =
+        o.model.urdf.empty() ? kBuiltinSource + o.model.builtin : o.model.urdf;
     engine.contact = makeContactModel(o.contact, *loaded.model, readModelUrdf(o.model), source,
                                       model_meshes, option_prefix);
   }

@@ -215,7 +215,7 @@ int runFitApp(int argc, const char* const* argv, std::ostream& out, std::ostream
   FitPlacement placement;
   placement.X_HR = parsePose("--X_HR", X_HR);
   placement.X_EF = parsePose("--X_EF", X_EF);
-  const auto hr = std::make_shared<const RobotModel>(loadHapticRobotModel(o.haptic_robot));
+  const auto hr = std::make_shared<const RobotModel>(loadHapticRobotOption(o.haptic_robot));
   const HapticRobotIk ik(hr, o.ik);
   const IkWorkers workers(ik, o.threads);
   const Eigen::VectorXd q_HR_home = hapticRobotHome(o.haptic_robot, *hr);
@@ -271,13 +271,19 @@ int runFitApp(int argc, const char* const* argv, std::ostream& out, std::ostream
                   {"max_iterations", o.ik.max_iterations}};
   bool fits = true;
 
-  // The sampled workspace.
+  // The sampled workspace, drawn once in the unit cube: the check here and each search
+  // candidate's confirmation map the same samples onto the PR at their scale.
+  const std::vector<Eigen::VectorXd> workspace_unit =
+      sampleUnitCube(pr.getNumJoints(), o.samples, o.seed);
+  const auto configurationsOf = [&](const RobotModel& model) {
+    std::vector<Eigen::VectorXd> q;
+    q.reserve(workspace_unit.size());
+    for (const Eigen::VectorXd& u : workspace_unit) q.push_back(unitToConfiguration(model, u));
+    return q;
+  };
   FitResult workspace;
   if (o.samples > 0) {
-    std::vector<Eigen::VectorXd> q;
-    for (const Eigen::VectorXd& u : sampleUnitCube(pr.getNumJoints(), o.samples, o.seed)) {
-      q.push_back(unitToConfiguration(pr, u));
-    }
+    const std::vector<Eigen::VectorXd> q = configurationsOf(pr);
     workspace = checkFit(pr, workers, placement, q, q_HR_home, FitSeeding::kHome);
     const bool ok = workspace.coverage() >= o.target_coverage;
     fits = fits && ok;
@@ -408,11 +414,9 @@ int runFitApp(int argc, const char* const* argv, std::ostream& out, std::ostream
         FitPlacement p = placement;
         p.X_HR = parsePose("--X_HR", X_HR_text);
         const std::shared_ptr<const RobotModel> scaled = at(c.scale);
-        std::vector<Eigen::VectorXd> q;
-        for (const Eigen::VectorXd& x : sampleUnitCube(pr.getNumJoints(), o.samples, o.seed)) {
-          q.push_back(unitToConfiguration(*scaled, x));
-        }
-        confirmed = checkFit(*scaled, workers, p, q, q_HR_home, FitSeeding::kHome).coverage();
+        confirmed =
+            checkFit(*scaled, workers, p, configurationsOf(*scaled), q_HR_home, FitSeeding::kHome)
+                .coverage();
       }
       out << "  --scale " << shortestText(c.scale) << " --X_HR " << X_HR_text << "  "
           << percent(c.coverage) << " of the search's samples";

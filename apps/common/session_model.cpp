@@ -8,13 +8,13 @@
 #include "haptictwin/io/input_file.hpp"
 #include "haptictwin/io/json.hpp"
 #include "haptictwin/io/quote_input.hpp"
+#include "haptictwin/model/builtin_models.hpp"
 #include "haptictwin/util/sha256.hpp"
 
 namespace haptictwin::app {
 
 namespace {
 
-constexpr const char* kBuiltinPrefix = "builtin:";
 constexpr const char* kFix =
     ": give the model with --model or --urdf (with --base, --tip, --scale)";
 
@@ -90,8 +90,8 @@ SessionModel modelFromSessionJson(const std::string& csv) {
   SessionModel out;
   out.origin = shownPath(path);
   ModelOptions& o = out.options;
-  if (model.rfind(kBuiltinPrefix, 0) == 0) {
-    o.builtin = model.substr(std::string(kBuiltinPrefix).size());
+  if (model.rfind(kBuiltinSource, 0) == 0) {
+    o.builtin = model.substr(std::string(kBuiltinSource).size());
   } else {
     o.urdf = locateUrdf(model, path);
     if (const std::string problem = inputFileProblem(o.urdf); !problem.empty()) {

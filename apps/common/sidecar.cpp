@@ -1,5 +1,6 @@
 #include "sidecar.hpp"
 
+#include "haptictwin/model/builtin_models.hpp"
 #include "haptictwin/util/sha256.hpp"
 #include "json_file.hpp"
 
@@ -73,7 +74,7 @@ Json contactParametersJson(const ContactOptions& o) {
 }
 
 std::string modelFileOf(const ModelOptions& model) {
-  return model.urdf.empty() ? "builtin:" + model.builtin : model.urdf;
+  return model.urdf.empty() ? kBuiltinSource + model.builtin : model.urdf;
 }
 
 void setModelSource(Sidecar& s, const ModelOptions& model) {

@@ -21,8 +21,7 @@ Eigen::VectorXd sampleConfiguration(const RobotModel& model, std::mt19937& rng) 
   for (int i = 0; i < model.getNumJoints(); ++i) {
     const Joint& j = model.getJoint(i);
     const double u = (static_cast<double>(rng()) + 0.5) / 4294967296.0;  // in (0, 1)
-    const double lo = j.hasPositionLimits() ? j.lower : -M_PI;
-    const double hi = j.hasPositionLimits() ? j.upper : M_PI;
+    const double lo = j.getSampleLower(), hi = j.getSampleUpper();
     q[i] = lo + u * (hi - lo);
   }
   return q;

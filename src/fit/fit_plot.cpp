@@ -9,7 +9,8 @@ namespace haptictwin {
 bool plotFitPositions(const FitResult& result, const std::string& title, std::string* png,
                       std::string* why) {
   const std::size_t n = result.samples.size();
-  const std::size_t every = n > kMaxFitPlotPoints ? (n + kMaxFitPlotPoints - 1) / kMaxFitPlotPoints : 1;
+  const std::size_t every =
+      n > kMaxFitPlotPoints ? (n + kMaxFitPlotPoints - 1) / kMaxFitPlotPoints : 1;
   // One data block per kind, so each gets its own colour and key entry.
   static const Reach kinds[4] = {Reach::kReachable, Reach::kNearSingular, Reach::kJointLimits,
                                  Reach::kOutOfReach};

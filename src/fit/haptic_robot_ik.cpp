@@ -45,14 +45,6 @@ constexpr double kMinReach_m = 1e-6;
 // farther.
 constexpr double kPolishFrom_m = 1e-4, kPolishFrom_rad = 1e-4;
 
-// The range a start is drawn from: the limits, or one turn for a continuous joint.
-double startLower(const Joint& j) {
-  return j.hasPositionLimits() ? j.lower : -M_PI;
-}
-double startUpper(const Joint& j) {
-  return j.hasPositionLimits() ? j.upper : M_PI;
-}
-
 // KDL's LM solver knows no limits: a revolute joint's solution is moved by whole turns to the one
 // within its limits nearest to the seed (else nearest to the seed), a continuous joint's to the
 // turn nearest to the seed.
@@ -169,7 +161,7 @@ HapticRobotIk::HapticRobotIk(std::shared_ptr<const RobotModel> model, const IkSe
     Eigen::VectorXd q(m.getNumJoints());
     for (int i = 0; i < m.getNumJoints(); ++i) {
       const Joint& j = m.getJoint(i);
-      q(i) = startLower(j) + unit(rng) * (startUpper(j) - startLower(j));
+      q(i) = j.getSampleLower() + unit(rng) * (j.getSampleUpper() - j.getSampleLower());
     }
     starts_.push_back(std::move(q));
   }

@@ -14,13 +14,6 @@
 namespace haptictwin {
 namespace {
 
-double sampleLower(const Joint& j) {
-  return j.hasPositionLimits() ? j.lower : -M_PI;
-}
-double sampleUpper(const Joint& j) {
-  return j.hasPositionLimits() ? j.upper : M_PI;
-}
-
 void checkCount(std::size_t count) {
   if (count > kMaxFitSamples) {
     throw ParameterError(std::to_string(count) + " configurations to check: at most " +
@@ -88,7 +81,7 @@ Eigen::VectorXd unitToConfiguration(const RobotModel& model, const Eigen::Vector
   Eigen::VectorXd q(model.getNumJoints());
   for (int i = 0; i < model.getNumJoints(); ++i) {
     const Joint& j = model.getJoint(i);
-    q(i) = sampleLower(j) + u(i) * (sampleUpper(j) - sampleLower(j));
+    q(i) = j.getSampleLower() + u(i) * (j.getSampleUpper() - j.getSampleLower());
   }
   return q;
 }
@@ -155,7 +148,7 @@ std::vector<JointRegion> coverageByJointRange(const RobotModel& pr, const FitRes
   std::vector<JointRegion> out;
   for (int i = 0; i < pr.getNumJoints(); ++i) {
     const Joint& j = pr.getJoint(i);
-    const double lo = sampleLower(j), hi = sampleUpper(j), width = (hi - lo) / bins;
+    const double lo = j.getSampleLower(), hi = j.getSampleUpper(), width = (hi - lo) / bins;
     const std::size_t first = out.size();
     for (int b = 0; b < bins; ++b) {
       JointRegion g;

@@ -1,6 +1,7 @@
 // One movable joint of a serial chain, as stored in the immutable RobotModel.
 #pragma once
 
+#include <cmath>
 #include <limits>
 #include <string>
 
@@ -55,6 +56,12 @@ struct Joint {
 
   /// True when the joint has position limits (revolute, prismatic).
   bool hasPositionLimits() const { return type != JointType::kContinuous; }
+
+  /// The range configurations are drawn from (rad or m): the limits, or one turn [-pi, pi] for
+  /// a continuous joint (every position it has, up to whole turns). The workspace sample and the
+  /// IK's starts use it.
+  double getSampleLower() const { return hasPositionLimits() ? lower : -M_PI; }
+  double getSampleUpper() const { return hasPositionLimits() ? upper : M_PI; }
 
   /// Motion of the joint: X_JC(q), the pose of body frame C_i in joint frame J_i at q (rad or m).
   Eigen::Isometry3d calcMotion(double q) const;
