@@ -281,11 +281,9 @@ TEST(CommandLine, ACommentAfterAValueIsCutUnlessTheValueIsAPathOrAName) {
   std::set<std::string> kPathsAndNames = {
       "input", "output",     "summary",  "wrench-log", "urdf",    "base",  "tip",
       "name",  "output-dir", "key-file", "mesh-path",  "web-dir", "config"};
-  // The ROS 2 device's haptic robot: a model and links, as --urdf, --base and --tip.
-  kPathsAndNames.insert({"ros2-robot-model", "ros2-robot-base-link", "ros2-robot-flange-link"});
   // The work cell (docs/contact.md): a file and a list of links.
   kPathsAndNames.insert({"scene", "contact-links"});
-  // The haptic robot's model for the reach check (docs/fit.md).
+  // The haptic robot's model (the ROS 2 device's FK, the reach check): as --urdf, --base, --tip.
   kPathsAndNames.insert({"haptic-robot", "haptic-robot-base-link", "haptic-robot-flange-link"});
   ToolOptions tools;
   for (auto& [tool, tool_desc] : tools.descs()) {

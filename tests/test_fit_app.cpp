@@ -235,13 +235,19 @@ TEST(NodeReachCheck, ItRunsWhenTheHapticRobotsModelIsKnownAndOnlyThen) {
     return app::reachCheckRobot(o);
   };
   EXPECT_FALSE(robotFor({}).has_value());  // the simulated device has no model
-  // Options of a check that does not run, and a second model of the same robot, are refused.
+  // Options of a check that does not run are refused.
   EXPECT_NE(test::nodeErrorFor({"--ik-max-condition", "50"}).find("without --haptic-robot"),
             std::string::npos);
+  // One model: --haptic-robot is also the joint states' model, so the Panda's base must be the
+  // ROS 2 base frame (docs/ros2.md), and that one is checked.
   EXPECT_NE(test::nodeErrorFor({"--device", "ros2", "--haptic-robot", "panda"})
-                .find("not the model the ROS 2 device reads joint states with"),
+                .find("--ros2-base-frame 'base' is not the base of the haptic robot's model "
+                      "'panda'"),
             std::string::npos);
-  EXPECT_EQ(test::nodeErrorFor({"--device", "ros2", "--haptic-robot", "ur16e"}), "");
+  const auto panda =
+      robotFor({"--device", "ros2", "--haptic-robot", "panda", "--ros2-base-frame", "panda_link0"});
+  ASSERT_TRUE(panda.has_value());
+  EXPECT_EQ(panda->model, "panda");
   EXPECT_FALSE(robotFor({"--device", "ros2", "--ros2-pose-source", "pose"}).has_value());
   const auto ros2 = robotFor({"--device", "ros2"});
   ASSERT_TRUE(ros2.has_value());

@@ -12,6 +12,7 @@
 
 #include "haptictwin/errors.hpp"
 #include "haptictwin/model/builtin_models.hpp"
+#include "haptictwin/model/haptic_robot_model.hpp"
 #include "haptictwin/ros2/haptic_robot_kinematics.hpp"
 #include "haptictwin/ros2/ros2_device_config.hpp"
 #include "haptictwin/ros2/ros2_domain.hpp"
@@ -153,7 +154,7 @@ TEST(Ros2DeviceConfig, ValidateNamesTheField) {
             std::string::npos);
   EXPECT_NE(refusal([](Ros2DeviceConfig& c) { c.base_frame = ""; }).find("base_frame"),
             std::string::npos);
-  EXPECT_NE(refusal([](Ros2DeviceConfig& c) { c.robot_model = ""; }).find("robot_model"),
+  EXPECT_NE(refusal([](Ros2DeviceConfig& c) { c.robot.model = ""; }).find("robot.model"),
             std::string::npos);
   EXPECT_NE(refusal([](Ros2DeviceConfig& c) { c.domain_id = 233; }).find("domain_id 233"),
             std::string::npos);
@@ -181,7 +182,7 @@ TEST(Ros2DeviceConfig, ValidateNamesTheField) {
 class HapticRobotKinematicsTest : public ::testing::Test {
  protected:
   std::shared_ptr<const RobotModel> model =
-      std::make_shared<const RobotModel>(loadHapticRobotModel(Ros2DeviceConfig{}));
+      std::make_shared<const RobotModel>(loadHapticRobotModel(HapticRobotSpec{}));
   HapticRobotKinematics kinematics{model};
 };
 
@@ -242,27 +243,28 @@ TEST_F(HapticRobotKinematicsTest, MissingJointAndNonFiniteAreRefused) {
 
 TEST(HapticRobotModel, RosBaseFrameIsUrDescriptionsBaseForTheBuiltinUr16eElseTheBaseLink) {
   Ros2DeviceConfig config;
-  EXPECT_EQ(rosBaseFrameName(loadHapticRobotModel(config)), "base");
-  config.robot_model = "scara";
-  const RobotModel scara = loadHapticRobotModel(config);
+  EXPECT_EQ(rosBaseFrameName(loadHapticRobotModel(config.robot)), "base");
+  config.robot.model = "scara";
+  const RobotModel scara = loadHapticRobotModel(config.robot);
   EXPECT_EQ(rosBaseFrameName(scara), scara.getBaseLink());
   // The ur16e from another source, or from another base link, is not the DH base.
-  config.robot_model = "ur16e";
-  config.robot_base_link = "shoulder_link";
-  EXPECT_EQ(rosBaseFrameName(loadHapticRobotModel(config)), "shoulder_link");
+  config.robot.model = "ur16e";
+  config.robot.base_link = "shoulder_link";
+  EXPECT_EQ(rosBaseFrameName(loadHapticRobotModel(config.robot)), "shoulder_link");
 }
 
 TEST(HapticRobotModel, LinksAndFileFromTheConfig) {
   Ros2DeviceConfig config;
-  config.robot_flange_link = "wrist_3_link";
-  EXPECT_EQ(loadHapticRobotModel(config).getTipLink(), "wrist_3_link");
-  config.robot_flange_link = "no_such_link";
-  EXPECT_THROW(loadHapticRobotModel(config), ModelError);
+  config.robot.flange_link = "wrist_3_link";
+  EXPECT_EQ(loadHapticRobotModel(config.robot).getTipLink(), "wrist_3_link");
+  config.robot.flange_link = "no_such_link";
+  EXPECT_THROW(loadHapticRobotModel(config.robot), ModelError);
   config = Ros2DeviceConfig{};
-  config.robot_model = "/nonexistent/robot.urdf";
-  EXPECT_NE(
-      thrown<ModelError>([&] { loadHapticRobotModel(config); }).find("/nonexistent/robot.urdf"),
-      std::string::npos);
+  config.robot.model = "/nonexistent/robot.urdf";
+  EXPECT_NE(thrown<ModelError>([&] {
+              loadHapticRobotModel(config.robot);
+            }).find("/nonexistent/robot.urdf"),
+            std::string::npos);
 }
 
 // ---- The robot description ------------------------------------------------------------------

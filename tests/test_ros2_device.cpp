@@ -30,6 +30,7 @@
 #include "geometry_msgs/msg/dds_/PoseStamped_.h"
 #include "geometry_msgs/msg/dds_/WrenchStamped_.h"
 #include "haptictwin/model/builtin_models.hpp"
+#include "haptictwin/model/haptic_robot_model.hpp"
 #include "haptictwin/node/periodic_clock.hpp"
 #include "haptictwin/ros2/haptic_robot_kinematics.hpp"
 #include "haptictwin/ros2/ros2_haptic_device.hpp"
@@ -325,7 +326,7 @@ TEST_F(Ros2DeviceTest, PoseInAnotherFrameOrNotAUnitQuaternionIsRefused) {
 TEST_F(Ros2DeviceTest, JointStatesGiveTheUr16eForwardKinematics) {
   config.pose_source = FlangePoseSource::kJointState;
   makeDevice();
-  const RobotModel ur16e = loadHapticRobotModel(config);
+  const RobotModel ur16e = loadHapticRobotModel(config.robot);
   const dds_entity_t joints =
       writer(sensor_msgs_msg_dds__JointState__desc, config.joint_state_topic);
   const dds_entity_t wrench =
@@ -528,9 +529,9 @@ TEST_F(Ros2DeviceTest, JointStatesRefuseABaseFrameThatIsNotTheModelsBase) {
     std::ofstream out(file);
     out << getBuiltinModel("scara").urdf;
   }
-  config.robot_model = file;
+  config.robot.model = file;
   config.base_frame = "base";
-  const std::string scara_base = loadHapticRobotModel(config).getBaseLink();
+  const std::string scara_base = loadHapticRobotModel(config.robot).getBaseLink();
   ASSERT_NE(scara_base, "base");
   why = makeDeviceRefusal();
   EXPECT_NE(why.find("base_frame 'base'"), std::string::npos) << why;

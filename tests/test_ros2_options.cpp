@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "app_test_support.hpp"
+#include "haptictwin/errors.hpp"
 #include "node_app.hpp"
 #include "node_report.hpp"
 #include "option_tables_ros2.hpp"
@@ -55,10 +56,6 @@ std::vector<OptionCase> everyOption() {
       {"ros2-pose-topic", "/ur/pose", [](const C& c) { return c.pose_topic == "/ur/pose"; }},
       {"ros2-pose-reliability", "reliable",
        [](const C& c) { return c.pose_reliability == Ros2Reliability::kReliable; }},
-      {"ros2-robot-model", "panda", [](const C& c) { return c.robot_model == "panda"; }},
-      {"ros2-robot-base-link", "base", [](const C& c) { return c.robot_base_link == "base"; }},
-      {"ros2-robot-flange-link", "flange",
-       [](const C& c) { return c.robot_flange_link == "flange"; }},
       {"ros2-max-pose-age", "0.2", [](const C& c) { return c.max_pose_age_s == 0.2; }},
       {"ros2-base-frame", "world", [](const C& c) { return c.base_frame == "world"; }},
       {"ros2-target-topic", "/target", [](const C& c) { return c.target_topic == "/target"; }},
@@ -140,6 +137,49 @@ TEST(Ros2Options, ABadValueIsRefusedNamingTheOption) {
   // A field named inside another's name is not renamed there.
   const std::string twin = nodeErrorFor({"--device", "ros2", "--ros2-twin-joint-state-topic", "x"});
   EXPECT_FALSE(contains(twin, "--ros2-joint-state-topic")) << twin;
+}
+
+// One model of the haptic robot: --haptic-robot and its links are the joint states' FK model and
+// the reach check's; there is no second --ros2-robot-* set, and the device's refusals of the
+// model name these options, never its C++ fields.
+TEST(Ros2Options, TheHapticRobotOptionsAreTheJointStatesModel) {
+  const app::NodeOptions o =
+      parseNode({"--device", "ros2", "--haptic-robot", "ur16e", "--haptic-robot-base-link",
+                 "base_link", "--haptic-robot-flange-link", "wrist_3_link", "--output", "x.csv"});
+  EXPECT_EQ(o.ros2.robot.model, "ur16e");
+  EXPECT_EQ(o.ros2.robot.base_link, "base_link");
+  EXPECT_EQ(o.ros2.robot.flange_link, "wrist_3_link");
+  // The retired options are refused, naming what replaced them.
+  for (const auto& [gone, now] : std::vector<std::pair<std::string, std::string>>{
+           {"ros2-robot-model", "haptic-robot"},
+           {"ros2-robot-base-link", "haptic-robot-base-link"},
+           {"ros2-robot-flange-link", "haptic-robot-flange-link"}}) {
+    EXPECT_EQ(nodeErrorFor({"--device", "ros2", "--" + gone, "ur16e"}),
+              "unrecognised option '--" + gone + "'; --" + gone + " is now --" + now);
+  }
+  // A base link other than the DH base: its ROS frame is the link's own, so the default base
+  // frame 'base' is refused, the fix naming the options.
+  const std::string frame =
+      nodeErrorFor({"--device", "ros2", "--haptic-robot-base-link", "shoulder_link"});
+  EXPECT_TRUE(contains(frame,
+                       "--ros2-base-frame 'base' is not the base of the haptic robot's "
+                       "model 'ur16e'"))
+      << frame;
+  EXPECT_TRUE(contains(frame, "or --haptic-robot-base-link to the link --ros2-base-frame names"))
+      << frame;
+  EXPECT_FALSE(contains(frame, "robot.")) << frame;
+  // The model that must exist is the joint states' one, refused at the parse.
+  try {
+    parseNode({"--device", "ros2", "--haptic-robot", "/nonexistent.urdf"});
+    ADD_FAILURE() << "a missing model accepted";
+  } catch (const ModelError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("--haptic-robot: /nonexistent.urdf: no such file", 0), 0u)
+        << e.what();
+  }
+  // With the pose source there is no model, so the links alone are refused as doing nothing.
+  EXPECT_TRUE(contains(nodeErrorFor({"--device", "ros2", "--ros2-pose-source", "pose",
+                                     "--haptic-robot-base-link", "base_link"}),
+                       "--haptic-robot-base-link without --haptic-robot"));
 }
 
 TEST(Ros2Options, TheyAreRefusedWithAnotherDeviceAndTheKeyFileWithRos2) {

@@ -24,11 +24,36 @@ std::vector<std::string> longNames(const po::options_description& desc) {
   return names;
 }
 
+// Options that were folded into others: the old name, the one that replaced it. Refused like any
+// unknown option, but the error names the replacement rather than the closest spelling.
+struct RetiredOption {
+  const char* name;
+  const char* replacement;
+};
+constexpr RetiredOption kRetiredOptions[] = {
+    // One model of the haptic robot: the ROS 2 device's FK and the reach check (docs/ros2.md).
+    {"ros2-robot-model", "haptic-robot"},
+    {"ros2-robot-base-link", "haptic-robot-base-link"},
+    {"ros2-robot-flange-link", "haptic-robot-flange-link"},
+};
+
+// "--X is now --Y" when `name` is retired and this tool has its replacement, or "".
+std::string retiredHint(const std::string& name, const po::options_description& desc,
+                        const char* dashes) {
+  for (const RetiredOption& r : kRetiredOptions) {
+    if (name == r.name && desc.find_nothrow(r.replacement, false) != nullptr) {
+      return std::string(dashes) + r.name + " is now " + dashes + r.replacement;
+    }
+  }
+  return "";
+}
+
 // "; did you mean '--duration'?" for "--duraton=5", or "".
 std::string suggestOption(const std::string& typed, const po::options_description& desc) {
   std::string name = typed.substr(0, typed.find('='));
   name.erase(0, name.find_first_not_of('-'));
-  const std::string hint = didYouMean(name, longNames(desc), "--");
+  std::string hint = retiredHint(name, desc, "--");
+  if (hint.empty()) hint = didYouMean(name, longNames(desc), "--");
   return hint.empty() ? "" : "; " + hint;
 }
 
@@ -121,7 +146,8 @@ void storeConfig(std::istream& in, const std::string& source, int layer,
     }
     const po::option_description* d = desc.find_nothrow(kv.key, false);
     if (d == nullptr) {
-      const std::string hint = didYouMean(kv.key, longNames(desc));
+      std::string hint = retiredHint(kv.key, desc, "");
+      if (hint.empty()) hint = didYouMean(kv.key, longNames(desc));
       throw CommandLineError(where + ": unknown key " + quoteInput(kv.key) +
                              (hint.empty() ? "; the keys are the long options" : "; " + hint));
     }

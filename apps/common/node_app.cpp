@@ -98,8 +98,9 @@ const std::vector<NodeOptionGroup>& nodeOptionGroups() {
         {"Safety", project(nodeSafetyTable(), &N::node)},
         {"In-process simulated device (--device simulated)", sim},
         {"ROS 2 device (--device ros2)", project(ros2DeviceTable(), &N::ros2)},
-        {"Haptic robot's reach, checked before the ramp when --haptic-robot is given or "
-         "--device ros2 reads joint states (docs/fit.md)",
+        {"Haptic robot's model: the ROS 2 device's forward kinematics on joint states, and the "
+         "reach check before the ramp, which runs when --haptic-robot is given or --device ros2 "
+         "reads joint states (docs/fit.md)",
          concat(project(hapticRobotSpecTable(), &N::haptic_robot),
                 project(ikSettingsTable(), &N::ik))},
         {"Views (docs/visual.md)", project(viewOptionTable(), &N::view)},
@@ -160,7 +161,8 @@ void checkNodeOptions(NodeOptions& o) {
                "key out");
   }
   if (ros2) {
-    validateRos2Options(o.ros2);  // errors name the options
+    o.ros2.robot = o.haptic_robot;  // one model of the haptic robot: its FK and the reach check
+    validateRos2Options(o.ros2);    // errors name the options
     // A bad ROS_DOMAIN_ID is refused now, naming it and --ros2-domain, before any file exists.
     try {
       resolveRos2DomainId(o.ros2.domain_id);
@@ -192,23 +194,8 @@ void checkNodeOptions(NodeOptions& o) {
                                 shortestText(o.twin.params.max_moment_Nm) +
                                 " N m): the twin would refuse what the conditioner passes");
   }
-  // The reach check's options act only when it runs, and on one model of the haptic robot.
-  const bool ros2_model =
-      o.device == kRos2Device && o.ros2.pose_source == FlangePoseSource::kJointState;
-  if (o.settings.count("haptic-robot") && ros2_model) {
-    const HapticRobotSpec device{o.ros2.robot_model, o.ros2.robot_base_link,
-                                 o.ros2.robot_flange_link};
-    if (device.model != o.haptic_robot.model || device.base_link != o.haptic_robot.base_link ||
-        device.flange_link != o.haptic_robot.flange_link) {
-      throw std::invalid_argument(
-          "--haptic-robot " + quoteInput(o.haptic_robot.model) +
-          " is not the model the ROS 2 device reads joint states with (--ros2-robot-model " +
-          quoteInput(device.model) +
-          " and its links): the reach check uses that one; leave "
-          "--haptic-robot out");
-    }
-  }
-  if (!o.settings.count("haptic-robot") && !ros2_model) {
+  // The reach check's options act only when it runs.
+  if (!reachCheckRobot(o)) {
     for (const auto& e : concat(project(hapticRobotSpecTable(), &NodeOptions::haptic_robot),
                                 project(ikSettingsTable(), &NodeOptions::ik))) {
       if (o.settings.count(e.key)) {

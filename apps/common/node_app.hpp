@@ -13,8 +13,8 @@
 #include "haptictwin/node/haptic_node.hpp"
 #include "haptictwin/ros2/ros2_device_config.hpp"
 #include "option_table.hpp"
-#include "option_tables_fit.hpp"
 #include "option_tables.hpp"
+#include "option_tables_fit.hpp"
 #include "simulation_options.hpp"
 #include "view_options.hpp"
 
@@ -52,10 +52,12 @@ struct NodeOptions {
   /// Where the simulated flange starts, relative to the twin's initial flange pose (offsets
   /// x,y,z in H (m), roll,pitch,yaw about H's axes (rad)): the ramp brings it there.
   std::string sim_start_offset = "0.02,-0.02,0.03,0,0,0.05";
-  /// The ROS 2 device (--device ros2): its --ros2-* options.
+  /// The ROS 2 device (--device ros2): its --ros2-* options; its robot is haptic_robot
+  /// (checkNodeOptions copies it).
   Ros2DeviceConfig ros2;
-  /// The haptic robot's model and IK, for the reach check before the ramp (docs/fit.md): done
-  /// when --haptic-robot is given, or with --device ros2 on joint states (its --ros2-robot-*).
+  /// The haptic robot's model (--haptic-robot*): the ROS 2 device's FK on joint states, and with
+  /// `ik` the reach check before the ramp (docs/fit.md), done when --haptic-robot is given or
+  /// with --device ros2 on joint states.
   HapticRobotSpec haptic_robot;
   IkSettings ik;
   ViewOptions view;

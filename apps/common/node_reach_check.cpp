@@ -10,16 +10,15 @@
 namespace haptictwin::app {
 
 std::optional<HapticRobotSpec> reachCheckRobot(const NodeOptions& o) {
-  if (o.settings.count("haptic-robot")) return o.haptic_robot;
-  if (o.device == kRos2Device && o.ros2.pose_source == FlangePoseSource::kJointState) {
-    return HapticRobotSpec{o.ros2.robot_model, o.ros2.robot_base_link, o.ros2.robot_flange_link};
-  }
+  const bool ros2_joint_states =
+      o.device == kRos2Device && o.ros2.pose_source == FlangePoseSource::kJointState;
+  if (o.settings.count("haptic-robot") || ros2_joint_states) return o.haptic_robot;
   return std::nullopt;
 }
 
 std::string checkInitialReach(const HapticRobotSpec& robot, const IkSettings& settings,
                               const Eigen::Isometry3d& X_HF_setpoint) {
-  const auto model = std::make_shared<const RobotModel>(loadHapticRobotModel(robot));
+  const auto model = std::make_shared<const RobotModel>(loadHapticRobotOption(robot));
   const HapticRobotIk ik(model, settings);
   const IkSolution s = ik.solve(X_HF_setpoint, hapticRobotHome(robot, *model));
   std::ostringstream out;

@@ -12,9 +12,9 @@
 
 namespace haptictwin::app {
 
-/// The haptic robot to check with: --haptic-robot (and its links) when given, else with
-/// --device ros2 on joint states its --ros2-robot-* model; none otherwise (the UDP and simulated
-/// devices carry no model).
+/// The haptic robot to check with (--haptic-robot and its links, default the UR16e): when
+/// --haptic-robot is given, or with --device ros2 on joint states, whose FK is of that model; none
+/// otherwise (the UDP and simulated devices carry no model).
 std::optional<HapticRobotSpec> reachCheckRobot(const NodeOptions& o);
 
 /// The IK of `robot` for X_HF_setpoint (m, in H). Reachable: returns the line the node prints

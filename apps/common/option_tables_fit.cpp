@@ -1,6 +1,16 @@
 #include "option_tables_fit.hpp"
 
+#include "haptictwin/errors.hpp"
+
 namespace haptictwin::app {
+
+RobotModel loadHapticRobotOption(const HapticRobotSpec& spec) {
+  try {
+    return loadHapticRobotModel(spec);
+  } catch (const ModelError& e) {
+    throw ModelError(std::string("--haptic-robot: ") + e.what());
+  }
+}
 
 const OptionTable<HapticRobotSpec>& hapticRobotSpecTable() {
   using H = HapticRobotSpec;

@@ -3,8 +3,10 @@
 #include <cctype>
 #include <initializer_list>
 
+#include "haptictwin/model/haptic_robot_model.hpp"
 #include "haptictwin/ros2/haptic_robot_kinematics.hpp"
 #include "haptictwin/ros2/ros2_domain.hpp"
+#include "option_tables_fit.hpp"
 
 namespace haptictwin::app {
 
@@ -17,6 +19,22 @@ constexpr std::initializer_list<Ros2Reliability> kReliabilities = {Ros2Reliabili
 
 bool isNameChar(char c) {
   return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_';
+}
+
+// Every whole-word `field` in `message` replaced by `option`.
+void replaceField(std::string& message, const std::string& field, const std::string& option) {
+  for (std::size_t at = message.find(field); at != std::string::npos;
+       at = message.find(field, at)) {
+    const std::size_t end = at + field.size();
+    const bool whole = (at == 0 || !isNameChar(message[at - 1])) &&
+                       (end == message.size() || !isNameChar(message[end]));
+    if (whole) {
+      message.replace(at, field.size(), option);
+      at += option.size();
+    } else {
+      at = end;
+    }
+  }
 }
 
 }  // namespace
@@ -54,13 +72,6 @@ const OptionTable<C>& ros2DeviceTable() {
                      "QoS of the pose's subscription (JointState or PoseStamped), as "
                      "--ros2-wrench-reliability",
                      kReliabilities, parseRos2Reliability),
-      pathOrNameEntry<C>("ros2-robot-model", HT_MEMBER(C, robot_model),
-                         "the haptic robot's model for --ros2-pose-source joint-states: a "
-                         "built-in model's name (see --list-models) or a URDF file"),
-      pathOrNameEntry<C>("ros2-robot-base-link", HT_MEMBER(C, robot_base_link),
-                         "base link (frame H) of the haptic robot's model; default: the model's"),
-      pathOrNameEntry<C>("ros2-robot-flange-link", HT_MEMBER(C, robot_flange_link),
-                         "flange link (frame F) of the haptic robot's model; default: the model's"),
       numberEntry<C>("ros2-max-pose-age", HT_MEMBER(C, max_pose_age_s), "s",
                      "a wrench sample counts as fresh only while the newest pose sample is at "
                      "most this old: a pose stream that stops freezes the twin"),
@@ -89,19 +100,11 @@ const OptionTable<C>& ros2DeviceTable() {
 
 std::string nameRos2Options(std::string message) {
   for (const OptionEntry<C>& entry : ros2DeviceTable()) {
-    const std::string option = "--" + entry.key;
-    for (std::size_t at = message.find(entry.member); at != std::string::npos;
-         at = message.find(entry.member, at)) {
-      const std::size_t end = at + entry.member.size();
-      const bool whole = (at == 0 || !isNameChar(message[at - 1])) &&
-                         (end == message.size() || !isNameChar(message[end]));
-      if (whole) {
-        message.replace(at, entry.member.size(), option);
-        at += option.size();
-      } else {
-        at = end;
-      }
-    }
+    replaceField(message, entry.member, "--" + entry.key);
+  }
+  // The haptic robot's model (Ros2DeviceConfig::robot) is the node's --haptic-robot options.
+  for (const OptionEntry<HapticRobotSpec>& entry : hapticRobotSpecTable()) {
+    replaceField(message, "robot." + entry.member, "--" + entry.key);
   }
   return message;
 }
@@ -110,7 +113,7 @@ void validateRos2Options(const Ros2DeviceConfig& config) {
   try {
     config.validate();
     if (config.pose_source == FlangePoseSource::kJointState) {
-      checkBaseFrame(config, loadHapticRobotModel(config));  // here, before any file
+      checkBaseFrame(config, loadHapticRobotOption(config.robot));  // here, before any file
     }
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(nameRos2Options(e.what()));

@@ -26,14 +26,16 @@ OptionEntry<S> ros2DomainEntry(int S::*m, const char* member) {
   return e;
 }
 
-/// --ros2-domain, the subscriptions' topics, QoS and frames, the pose source and the haptic
-/// robot's model, the publications' topics, --ros2-tf-prefix and --ros2-viewer-rate.
+/// --ros2-domain, the subscriptions' topics, QoS and frames, the pose source, the publications'
+/// topics, --ros2-tf-prefix and --ros2-viewer-rate. The haptic robot's model (robot) is not
+/// here: the node's --haptic-robot options (hapticRobotSpecTable) set it.
 const OptionTable<Ros2DeviceConfig>& ros2DeviceTable();
 
 /// config.validate() and, for the joint-states pose source, the haptic robot's model loaded and
 /// checkBaseFrame(): at the parse, before any file. An error (which names a field by its C++ name,
 /// "wrench_topic") is rethrown naming the option instead ("--ros2-wrench-topic"), so that no
-/// message shows a C++ field. Throws std::invalid_argument, ModelError (a bad --ros2-robot-model).
+/// message shows a C++ field ("robot.model" -> "--haptic-robot"). Throws std::invalid_argument,
+/// ModelError (a bad --haptic-robot).
 void validateRos2Options(const Ros2DeviceConfig& config);
 
 /// `message` with every Ros2DeviceConfig field name in it replaced by its option

@@ -10,11 +10,6 @@
 
 namespace haptictwin {
 
-RobotModel loadHapticRobotModel(const Ros2DeviceConfig& config) {
-  return loadHapticRobotModel(
-      HapticRobotSpec{config.robot_model, config.robot_base_link, config.robot_flange_link});
-}
-
 std::string rosBaseFrameName(const RobotModel& model) {
   // The built-in ur16e is UR's DH model: its base_link is ur_description's `base`.
   const bool ur16e_dh_base = model.getSource() == kBuiltinSource + std::string("ur16e") &&
@@ -27,11 +22,11 @@ void checkBaseFrame(const Ros2DeviceConfig& config, const RobotModel& model) {
   if (config.base_frame == model_base) return;
   throw std::invalid_argument("base_frame " + quoteInput(config.base_frame) +
                               " is not the base of the haptic robot's model " +
-                              quoteInput(config.robot_model) + " (base link '" +
+                              quoteInput(config.robot.model) + " (base link '" +
                               model.getBaseLink() + "', ROS frame '" + model_base +
                               "'): the joint-states pose source gives the flange pose in '" +
                               model_base + "'; set base_frame to '" + model_base +
-                              "' (or robot_base_link to the link base_frame names)");
+                              "' (or robot.base_link to the link base_frame names)");
 }
 
 HapticRobotKinematics::HapticRobotKinematics(std::shared_ptr<const RobotModel> model)

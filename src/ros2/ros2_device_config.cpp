@@ -69,9 +69,9 @@ void Ros2DeviceConfig::validate() const {
   checkRos2TopicName("description_topic", description_topic);
   if (pose_source == FlangePoseSource::kJointState) {
     checkRos2TopicName("joint_state_topic", joint_state_topic);
-    if (robot_model.empty()) {
+    if (robot.model.empty()) {
       throw std::invalid_argument(
-          "robot_model is empty: the joint-states pose source needs the haptic robot's model "
+          "robot.model is empty: the joint-states pose source needs the haptic robot's model "
           "(a built-in name such as 'ur16e' or a URDF file)");
     }
   } else {

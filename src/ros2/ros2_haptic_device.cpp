@@ -29,6 +29,7 @@
 #include "geometry_msgs/msg/dds_/PoseStamped_.h"
 #include "geometry_msgs/msg/dds_/WrenchStamped_.h"
 #include "haptictwin/io/quote_input.hpp"
+#include "haptictwin/model/haptic_robot_model.hpp"
 #include "haptictwin/node/periodic_clock.hpp"
 #include "haptictwin/node/spsc_ring.hpp"
 #include "haptictwin/ros2/haptic_robot_kinematics.hpp"
@@ -419,7 +420,7 @@ Ros2HapticDevice::Ros2HapticDevice(const Ros2DeviceConfig& config,
   d.twin = std::move(twin);
   if (config.pose_source == FlangePoseSource::kJointState) {
     d.kinematics = std::make_unique<HapticRobotKinematics>(
-        std::make_shared<const RobotModel>(loadHapticRobotModel(config)));
+        std::make_shared<const RobotModel>(loadHapticRobotModel(config.robot)));
     checkBaseFrame(config, d.kinematics->getModel());
   }
   d.viewer = std::make_unique<detail::TwinViewerMessages>(d.twin, twin_urdf, X_HR,
@@ -584,8 +585,8 @@ std::string Ros2HapticDevice::describeConnectFailure() const {
   if (joints && !pose.empty() && d.missing_joints.load() > 0) {
     std::lock_guard<std::mutex> lock(d.missing_mutex);
     pose += " JointStates lacked joint '" + d.last_missing_joint +
-            "' of the haptic robot's model " + quoteInput(d.config.robot_model) +
-            ": check robot_model and the driver's joint names.";
+            "' of the haptic robot's model " + quoteInput(d.config.robot.model) +
+            ": check robot.model and the driver's joint names.";
   }
   if (!out.empty() && !pose.empty()) out += "\n";
   return out + pose;

@@ -5,16 +5,10 @@
 
 #include <string>
 
+#include "haptictwin/model/haptic_robot_spec.hpp"
 #include "haptictwin/model/robot_model.hpp"
 
 namespace haptictwin {
-
-/// Which robot is the haptic robot, and its chain.
-struct HapticRobotSpec {
-  std::string model = "ur16e";  ///< a built-in model's name, or else a URDF file
-  std::string base_link;        ///< frame H; empty: the model's own base
-  std::string flange_link;      ///< frame F; empty: the model's own tip
-};
 
 /// Loads `spec` at scale 1. Throws ModelError naming the model, file or link.
 RobotModel loadHapticRobotModel(const HapticRobotSpec& spec);

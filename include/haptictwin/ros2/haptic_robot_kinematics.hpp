@@ -12,12 +12,6 @@
 
 namespace haptictwin {
 
-/// The haptic robot's model for config.pose_source kJointState: config.robot_model is a built-in
-/// model's name (loadBuiltinModel's URDF) or else a URDF file; robot_base_link and
-/// robot_flange_link (empty: the model's own) are its base and tip; scale 1 (a real robot).
-/// Throws ModelError naming the model, file or link.
-RobotModel loadHapticRobotModel(const Ros2DeviceConfig& config);
-
 /// The TF frame name a ROS 2 driver gives the base link H of `model` (as loadHapticRobotModel
 /// loads it): the link's own name, except for the built-in ur16e's base_link. That link is UR's
 /// DH base, which ur_description names `base` (its `base_link` is yawed by pi from it, so a pose

@@ -6,6 +6,8 @@
 
 #include <string>
 
+#include "haptictwin/model/haptic_robot_spec.hpp"
+
 namespace haptictwin {
 
 /// Where the haptic robot's actual flange pose X_HF comes from.
@@ -58,10 +60,9 @@ struct Ros2DeviceConfig {
   /// geometry_msgs/PoseStamped of the flange in base_frame (pose_source kPoseStamped).
   std::string pose_topic = "/tcp_pose_broadcaster/pose";
   Ros2Reliability pose_reliability = Ros2Reliability::kBestEffort;
-  /// The haptic robot's model for kJointState: a built-in model's name or a URDF file, its base
-  /// link (H) and flange link (F); empty links: the model's defaults.
-  std::string robot_model = "ur16e";
-  std::string robot_base_link, robot_flange_link;
+  /// The haptic robot's model for kJointState (the node sets it from its --haptic-robot
+  /// options, the one model its reach check also uses).
+  HapticRobotSpec robot;
   /// A wrench sample counts as fresh only while the newest pose sample is at most this old (s):
   /// a pose stream that stops freezes the twin (the node's watchdog), as a silent sensor does.
   double max_pose_age_s = 0.05;
