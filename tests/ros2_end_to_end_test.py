@@ -77,6 +77,22 @@ class Run:
             time.sleep(0.05)
         raise Failure(f"'{text}' not printed within {timeout_s} s:\n{self.log(p)}")
 
+    def wait_for_rendering(self, node, steps, timeout_s):
+        """Until the node's partial CSV holds `steps` rendered rows (after its header and initial
+        row): what the node did, not a time that a slowed start-up could outlast."""
+        partial = self.path("run.csv.partial")
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline:
+            if node.poll() is not None:
+                raise Failure(f"haptictwin-node ended before {steps} steps:\n{self.log(node)}")
+            if os.path.exists(partial):
+                with open(partial, "rb") as f:
+                    if sum(1 for _ in f) >= steps + 2:
+                        return
+            time.sleep(0.05)
+        raise Failure(f"haptictwin-node did not render {steps} steps within {timeout_s} s:\n"
+                      f"{self.log(node)}")
+
     def kill_all(self):
         for p in self.procs:
             if p.poll() is None:
@@ -251,9 +267,7 @@ def wrong_frame(run):
 def sigterm(run):
     peer = run.peer(["--setpoint-timeout", HANG_TIMEOUT])
     node = run.node(["--duration", "0"] + quiet_watchdogs())
-    run.wait_for_line(peer, "gripped", 60)
-    time.sleep(2.0)  # rendering for about 2 s
-    check(node.poll() is None, f"haptictwin-node ended before SIGTERM:\n{run.log(node)}")
+    run.wait_for_rendering(node, 501, 60)
     node.send_signal(signal.SIGTERM)
     summary, _ = run.finish(node, peer, 30)
     check(summary["node"]["rendering_cycles"] > 500,
@@ -266,14 +280,12 @@ def driver_lost(run):
     """A driver that dies after some rendering: the device ends its session after
     --reconnect-timeout with no wrench, the node ends by itself at --connect-timeout with exit 1,
     "device_lost" in its JSON, and the recording up to the loss kept.
-    The peer dies 2 s after its grip by its wall clock (not at a time after its start, which a
-    start-up slowed by this VM could outlast). A stall of this VM at the ramp is not this test's,
-    so the watchdogs are half of the 1 s reconnect timeout (which may not be shorter), not 20 ms
-    and 50 ms: CI saw four start-up restarts outlast a peer that lived 8 s from its start."""
-    peer = run.peer(["--setpoint-timeout", HANG_TIMEOUT, "--exit-after-grip", "2"])
-    node = run.node(["--duration", "0", "--connect-timeout", "2", "--reconnect-timeout", "1",
-                     "--watchdog", "0.5", "--ros2-max-pose-age", "0.5"])
-    run.wait_for_line(peer, "gripped", 60)
+    The driver is stopped once the node has rendered, by what the node wrote: CI saw a peer that
+    lived a fixed time outlasted by the node's start-up restarts on a busy machine."""
+    peer = run.peer(["--setpoint-timeout", HANG_TIMEOUT])
+    node = run.node(["--duration", "0", "--connect-timeout", "2"])
+    run.wait_for_rendering(node, 200, 60)
+    peer.send_signal(signal.SIGTERM)  # the driver goes; its checks so far are reported
     rc = run.wait(peer, 20, "haptictwin-ros2-peer")
     check(rc == 0, f"the peer's checks failed (exit {rc}):\n{run.log(peer)}")
     # Bound: the peer is gone, so reconnect (1 s) + connect (2 s) timeouts, plus this VM's stalls.
@@ -282,7 +294,8 @@ def driver_lost(run):
     check("the device was lost after" in run.log(node), f"no loss said:\n{run.log(node)}")
     summary = load_json(run.path("run.json"))
     check(summary["node"]["device_lost"] is True, "the node's JSON says device_lost false")
-    check(summary["node"]["rendering_cycles"] > 0, "nothing rendered before the loss")
+    check(summary["node"]["rendering_cycles"] >= 200,
+          f"only {summary['node']['rendering_cycles']} steps before the loss")
     check_session_whole(run, summary)
 
 

@@ -357,6 +357,7 @@ TEST_F(Ros2DeviceTest, JointStatesGiveTheUr16eForwardKinematics) {
   const std::string why = device->describeConnectFailure();
   EXPECT_NE(why.find("1 publisher(s) matched but no valid sample came"), std::string::npos) << why;
   EXPECT_NE(why.find("lacked joint '" + ur16e.getJoint(0).name + "'"), std::string::npos) << why;
+  EXPECT_NE(why.find("check --haptic-robot (and"), std::string::npos) << why;  // the options
   EXPECT_NE(why.find("sensor_msgs::msg::dds_::JointState_"), std::string::npos) << why;
   write(names.size());
   ASSERT_TRUE(waitFor([&] { return device->getLinkStats().poses_received == 1; }));

@@ -176,6 +176,14 @@ TEST(Ros2Options, TheHapticRobotOptionsAreTheJointStatesModel) {
     EXPECT_EQ(std::string(e.what()).rfind("--haptic-robot: /nonexistent.urdf: no such file", 0), 0u)
         << e.what();
   }
+  // A link the model lacks is the link option's fault.
+  try {
+    parseNode({"--device", "ros2", "--haptic-robot-flange-link", "nope"});
+    ADD_FAILURE() << "a missing flange link accepted";
+  } catch (const ModelError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("--haptic-robot-flange-link 'nope': ", 0), 0u)
+        << e.what();
+  }
   // With the pose source there is no model, so the links alone are refused as doing nothing.
   EXPECT_TRUE(contains(nodeErrorFor({"--device", "ros2", "--ros2-pose-source", "pose",
                                      "--haptic-robot-base-link", "base_link"}),

@@ -1,14 +1,29 @@
 #include "option_tables_fit.hpp"
 
 #include "haptictwin/errors.hpp"
+#include "haptictwin/io/quote_input.hpp"
 
 namespace haptictwin::app {
 
 RobotModel loadHapticRobotOption(const HapticRobotSpec& spec) {
+  // The model alone first, so that a bad link is blamed on the link's option, not the model's.
+  try {
+    if (!spec.base_link.empty() || !spec.flange_link.empty()) {
+      loadHapticRobotModel(HapticRobotSpec{spec.model, "", ""});
+    }
+  } catch (const ModelError& e) {
+    throw ModelError(std::string("--haptic-robot: ") + e.what());
+  }
   try {
     return loadHapticRobotModel(spec);
   } catch (const ModelError& e) {
-    throw ModelError(std::string("--haptic-robot: ") + e.what());
+    std::string given;
+    if (!spec.base_link.empty()) given = "--haptic-robot-base-link " + quoteInput(spec.base_link);
+    if (!spec.flange_link.empty()) {
+      given += (given.empty() ? "" : ", ") + std::string("--haptic-robot-flange-link ") +
+               quoteInput(spec.flange_link);
+    }
+    throw ModelError((given.empty() ? std::string("--haptic-robot") : given) + ": " + e.what());
   }
 }
 

@@ -11,8 +11,9 @@ namespace haptictwin::app {
 /// --haptic-robot, --haptic-robot-base-link, --haptic-robot-flange-link.
 const OptionTable<HapticRobotSpec>& hapticRobotSpecTable();
 
-/// loadHapticRobotModel(spec) for a spec these options gave: a ModelError (no such file, link or
-/// model) is rethrown prefixed "--haptic-robot: ", so that the tool's error names the option.
+/// loadHapticRobotModel(spec) for a spec these options gave: a ModelError is rethrown prefixed
+/// with the option to fix: "--haptic-robot: " (no such file or model), else the links' options
+/// with their values (a link the model lacks).
 RobotModel loadHapticRobotOption(const HapticRobotSpec& spec);
 
 /// --ik-tolerance, --ik-joint-margin, --ik-max-condition, --ik-starts, --ik-max-iterations.

@@ -53,8 +53,10 @@ OptionTable<Faults> makeFaultTable() {
       numberEntry<F>("malformed", HT_MEMBER(F, malformed), kDimensionless,
                      "probability that a malformed datagram (size, version, NaN, magic in turn) "
                      "is sent instead"),
-      numberEntry<F>("outage-at", HT_MEMBER(F, outage_at_s), "s",
-                     "start of a sensor outage after the grip, by the wall clock (< 0: none)"),
+      numberEntry<F>(
+          "outage-at", HT_MEMBER(F, outage_at_s), "s",
+          "start of a sensor outage after the grip (after a --restart-at, the new grip), by "
+          "the wall clock (< 0: none)"),
       numberEntry<F>("outage-for", HT_MEMBER(F, outage_for_s), "s", "length of the outage"),
       numberEntry<F>("restart-at", HT_MEMBER(F, restart_at_s), "s",
                      "after the grip, by the wall clock: forget the session, its sequences and "

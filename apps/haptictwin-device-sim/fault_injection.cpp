@@ -56,6 +56,7 @@ bool FaultInjector::restartAfterPeriod(BridgeLink& link) {
   link = BridgeLink{};
   link.session = std::make_unique<DeviceLinkSession>(auth_, link_config_);
   robot_.restartAt(X_HF);
+  grip_ns_ = -1;  // the restarted station grips anew: an outage counts from that grip
   ++n_.restarts;
   return true;
 }

@@ -125,21 +125,25 @@ double coverageAtLeast(const RobotModel& pr, const IkWorkers& ik, const FitPlace
                        const std::vector<Eigen::VectorXd>& q_PR, const Eigen::VectorXd& q_HR_home,
                        double at_least) {
   if (q_PR.empty()) return 0.0;
-  const double n = static_cast<double>(q_PR.size());
-  // More failures than this and the coverage is below at_least, whatever the rest gives.
-  const double allowed = (1.0 - at_least) * n;
+  // The coverage if every sample not yet checked is reachable: an upper bound that only falls.
+  // The stop compares this very value, so the one returned is below at_least whenever the
+  // evaluation stopped (a threshold such as (1 - at_least) n can round across it by an ulp).
+  const std::size_t total = q_PR.size();
+  const auto upperBound = [total](std::size_t failed) {
+    return static_cast<double>(total - failed) / static_cast<double>(total);
+  };
   std::atomic<std::size_t> failed{0};
   std::atomic<bool> below{false};
-  splitAmong(ik.size(), q_PR.size(), [&](std::size_t w, std::size_t begin, std::size_t end) {
+  splitAmong(ik.size(), total, [&](std::size_t w, std::size_t begin, std::size_t end) {
     for (std::size_t k = begin; k < end && !below.load(std::memory_order_relaxed); ++k) {
       if (checkOne(pr, ik.at(w), placement, q_PR[k], q_HR_home).ik.reach == Reach::kReachable) {
         continue;
       }
-      if (static_cast<double>(failed.fetch_add(1) + 1) > allowed) below = true;
+      if (upperBound(failed.fetch_add(1) + 1) < at_least) below = true;
     }
   });
   // Below: an upper bound of the coverage, already below at_least; else every sample counted.
-  return static_cast<double>(q_PR.size() - failed.load()) / n;
+  return upperBound(failed.load());
 }
 
 std::vector<JointRegion> coverageByJointRange(const RobotModel& pr, const FitResult& result,

@@ -586,7 +586,8 @@ std::string Ros2HapticDevice::describeConnectFailure() const {
     std::lock_guard<std::mutex> lock(d.missing_mutex);
     pose += " JointStates lacked joint '" + d.last_missing_joint +
             "' of the haptic robot's model " + quoteInput(d.config.robot.model) +
-            ": check robot.model and the driver's joint names.";
+            ": check --haptic-robot (and --haptic-robot-base-link, --haptic-robot-flange-link) and "
+            "the driver's joint names.";
   }
   if (!out.empty() && !pose.empty()) out += "\n";
   return out + pose;

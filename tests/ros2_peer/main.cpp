@@ -326,9 +326,6 @@ int main(int argc, char** argv) {
         if (last_target_ns >= 0) {
           const double silence_s = (now - last_target_ns) * 1e-9;
           if (o.exit_after_silence_s > 0.0 && silence_s > o.exit_after_silence_s) break;
-          if (grip && o.exit_after_grip_s > 0.0 && (now - grip_ns) * 1e-9 > o.exit_after_grip_s) {
-            break;
-          }
           // A person waits for the robot to come to rest (the ramp's end and the tare) to grip.
           if (still_since_ns < 0 || !isStill(command.X_HF_setpoint, still_ref)) {
             still_ref = command.X_HF_setpoint;

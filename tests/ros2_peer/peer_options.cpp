@@ -78,8 +78,6 @@ OptionTable<P> runTable() {
       app::numberEntry<P>("duration", HT_MEMBER(P, duration_s), "s", "stop after this long"),
       app::numberEntry<P>("exit-after-silence", HT_MEMBER(P, exit_after_silence_s), "s",
                           "once targets came, none for this long ends the run (0: never)"),
-      app::numberEntry<P>("exit-after-grip", HT_MEMBER(P, exit_after_grip_s), "s",
-                          "after the grip, by the wall clock: the run ends (0: never)"),
       app::pathOrNameEntry<P>("report", HT_MEMBER(P, report), "the JSON report written at exit"),
   };
 }
@@ -93,9 +91,6 @@ void checkPeerOptions(const P& o) {
                                 " Hz must divide --rate " + std::to_string(o.rate_hz) + " Hz");
   }
   if (!(o.duration_s > 0.0)) throw std::invalid_argument("--duration must be > 0 s");
-  if (!(o.exit_after_grip_s >= 0.0)) {
-    throw std::invalid_argument("--exit-after-grip must be >= 0 s (0: never)");
-  }
   for (const std::string* topic :
        {&o.wrench_topic, &o.joint_state_topic, &o.pose_topic, &o.target_topic,
         &o.twin_joint_state_topic, &o.tf_topic, &o.description_topic}) {

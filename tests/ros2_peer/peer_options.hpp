@@ -63,9 +63,6 @@ struct PeerOptions {
   double duration_s = 60.0;  ///< stop after this long at most (s)
   /// Once targets came, none for this long ends the run (s; 0: never): the node has stopped.
   double exit_after_silence_s = 1.0;
-  /// The driver dies this long after the grip, by the wall clock (s; 0: never): a loss that
-  /// comes after rendering however slowly this machine reaches the grip.
-  double exit_after_grip_s = 0.0;
   std::string report;  ///< the JSON report's path ("" : none)
 };
 

@@ -1,7 +1,6 @@
 // One movable joint of a serial chain, as stored in the immutable RobotModel.
 #pragma once
 
-#include <cmath>
 #include <limits>
 #include <string>
 
@@ -60,8 +59,8 @@ struct Joint {
   /// The range configurations are drawn from (rad or m): the limits, or one turn [-pi, pi] for
   /// a continuous joint (every position it has, up to whole turns). The workspace sample and the
   /// IK's starts use it.
-  double getSampleLower() const { return hasPositionLimits() ? lower : -M_PI; }
-  double getSampleUpper() const { return hasPositionLimits() ? upper : M_PI; }
+  double getSampleLower() const { return hasPositionLimits() ? lower : -EIGEN_PI; }
+  double getSampleUpper() const { return hasPositionLimits() ? upper : EIGEN_PI; }
 
   /// Motion of the joint: X_JC(q), the pose of body frame C_i in joint frame J_i at q (rad or m).
   Eigen::Isometry3d calcMotion(double q) const;
