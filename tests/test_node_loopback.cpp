@@ -766,15 +766,21 @@ INSTANTIATE_TEST_SUITE_P(WithAndWithoutAKey, NodeLoopbackIntruder, ::testing::Bo
 /// Checks a session with one device restart in it: one restart counted, no pose jump, the
 /// robot never farther than the tracking bound from the setpoint in any recorded row, and
 /// rendering resumed at the twin's pose after a new ramp and tare (one gap in the cycles).
-void expectOneRestartWithoutAJump(const std::string& json, const Csv& csv, double steps) {
+/// `watchdog_s` is the node's --watchdog.
+void expectOneRestartWithoutAJump(const std::string& json, const Csv& csv, double steps,
+                                  double watchdog_s) {
   EXPECT_EQ(jsonNumber(json, "rendering_cycles"), steps);
   EXPECT_EQ(jsonNumber(json, "device_restarts"), 1);
   EXPECT_EQ(jsonNumber(json, "pose_jumps"), 0);
   EXPECT_EQ(jsonNumber(json, "startup_restarts"), 0);
   EXPECT_EQ(jsonNumberIn(json, "link", "sessions_started"), 2);
   EXPECT_EQ(nodeJson(json).at("replay_exact"), false);
-  // Two tares: the first and the one after the restart.
-  EXPECT_GE(jsonNumber(json, "tare_cycles"), 2 * 0.5 / kPeriod);
+  // Two tares: the first and the one after the restart. A tare completes when its samples' time
+  // reaches 0.5 s, and its first sample's time reaches back to the sample before the tare: up to
+  // the watchdog earlier (a longer gap is stale, a start-up restart, refused above). So each
+  // tare takes at least 0.5 s less that credit, less the one cycle the credit always includes.
+  const double credit_cycles = std::min(watchdog_s, 0.5) / kPeriod;
+  EXPECT_GE(jsonNumber(json, "tare_cycles"), 2 * (0.5 / kPeriod - credit_cycles + 1));
   ASSERT_EQ(static_cast<double>(csv.rows.size()), steps + 1);
   EXPECT_LT(maxTrackingError(csv), kTrackingBound);
   // The restart's gap: the longest in the cycle column; after it the robot is where the twin
@@ -809,7 +815,8 @@ TEST_F(NodeLoopback, ADeviceRestartLeadsToARampAndATareNeverToAJump) {
   const std::string device_log = readText(path("device.log"));
   EXPECT_EQ(countBefore(device_log, "restarts"), 1) << device_log;
   EXPECT_EQ(countBefore(device_log, "sessions bound"), 2) << device_log;
-  expectOneRestartWithoutAJump(readText(path("run.json")), readCsv(path("run.csv")), 3000);
+  expectOneRestartWithoutAJump(readText(path("run.json")), readCsv(path("run.csv")), 3000,
+                               std::stod(kHangTimeout));
 }
 
 // The same with a real process: the device killed mid-session and started again on its port.
@@ -823,7 +830,7 @@ TEST_F(NodeLoopback, AKilledAndRestartedDeviceProcessIsANewSession) {
   Process second = startDevice({"--exit-on-stop", "--setpoint-timeout", kHangTimeout});
   ASSERT_EQ(waitExit(node, 60), 0) << nodeLog();
   ASSERT_EQ(waitExit(second, 10), 0);
-  expectOneRestartWithoutAJump(readText(path("run.json")), readCsv(path("run.csv")), 3000);
+  expectOneRestartWithoutAJump(readText(path("run.json")), readCsv(path("run.csv")), 3000, 0.05);
 }
 
 // A device that dies for good mid-session: the node reconnects, waits --connect-timeout, then
